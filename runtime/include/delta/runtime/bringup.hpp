@@ -1,0 +1,63 @@
+#pragma once
+// The bringup file: one YAML describing the processes of the onboard PC and the host PC, which
+// components each hosts, their executors, parameter files, restart policy and dependencies.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "delta/runtime/time.hpp"
+
+namespace delta::runtime {
+
+struct ComponentInstance {
+  std::string type;
+  std::string name;
+};
+
+struct ExecutorConfig {
+  std::string name;
+  std::optional<Duration> period;
+  std::string trigger;               // "component.input"
+  std::string mode = "chain";        // chain | let
+  std::vector<std::string> members;  // "component" (all its steps) or "component.step"
+};
+
+struct RestartPolicy {
+  std::string policy = "no";         // no | on-failure | always
+  double delay_s = 1.0;
+  int max_restarts = 3;              // within window_s
+  double window_s = 60.0;
+};
+
+struct ProcessConfig {
+  std::string name;
+  std::string host = "onboard";
+  bool required = false;
+  RestartPolicy restart;
+  double sigterm_timeout_s = 3.0;
+  std::vector<std::string> depends_on;
+  std::vector<std::string> params;   // resolved paths
+  std::vector<std::string> overrides;
+  std::vector<ComponentInstance> components;
+  std::vector<ExecutorConfig> executors;
+  std::vector<std::string> command;  // a plain program instead of components
+  double ready_timeout_s = 10.0;
+};
+
+struct Bringup {
+  std::string path;
+  std::optional<int> domain_id;
+  std::string partition;
+  std::string dds_config;            // resolved path or ""
+  bool sim_time = false;
+  std::map<std::string, std::string> hosts;  // name -> address
+  std::vector<ProcessConfig> processes;      // in file order
+  const ProcessConfig& Process(const std::string& name) const;
+};
+
+// Parses and validates; relative paths are resolved against the bringup file's directory.
+// Throws ConfigError naming file and key.
+Bringup LoadBringup(const std::string& path);
+
+}  // namespace delta::runtime

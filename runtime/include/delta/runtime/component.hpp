@@ -1,0 +1,164 @@
+#pragma once
+// The component model. A component declares its inputs, outputs, parameters and steps in
+// Declare(); it never touches DDS, threads or clocks. The runtime samples inputs, calls steps
+// with the tick time and writes outputs.
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <spdlog/logger.h>
+
+#include "delta/runtime/parameters.hpp"
+#include "delta/runtime/ports.hpp"
+
+namespace delta::runtime {
+
+// Result of one step. An error makes the runtime publish the component's safe outputs.
+struct StepStatus {
+  bool ok = true;
+  std::string message;
+  static StepStatus Ok() { return {}; }
+  static StepStatus Error(std::string m) { return {false, std::move(m)}; }
+};
+
+struct TickContext {
+  Time now;           // activation time of this tick (executor clock)
+  Duration dt;        // since the previous tick of this step (0 on the first)
+  uint64_t tick = 0;  // 1-based count of this step's ticks
+  spdlog::logger* log = nullptr;
+};
+
+// How a step is activated when no bringup executor says otherwise.
+struct Activation {
+  std::optional<Duration> period;
+  std::string trigger_input;  // name of one of the component's inputs
+};
+
+struct StepSpec {
+  std::string name;
+  std::function<StepStatus(const TickContext&)> fn;
+  Activation activation;
+};
+
+// Typed handle to a declared parameter; reads the current value (updated between ticks).
+template <class T>
+class Param {
+ public:
+  Param() = default;
+  explicit Param(const ParamValue* slot) : slot_(slot) {}
+  const T& operator()() const { return std::get<T>(*slot_); }
+
+ private:
+  const ParamValue* slot_ = nullptr;
+};
+
+class Component;
+
+// Everything a component declared; owned by the runtime.
+struct ComponentRecord {
+  std::string name;  // instance name
+  std::string type;  // registered type
+  std::unique_ptr<Component> component;
+  std::vector<std::unique_ptr<InputPortBase>> inputs;
+  std::vector<std::unique_ptr<OutputPortBase>> outputs;
+  std::vector<StepSpec> steps;
+  ParameterSet params;
+};
+
+template <class T>
+struct ParamOptions {
+  std::string unit;
+  std::optional<double> min, max;
+  std::string description;
+  bool dynamic = false;
+};
+
+class Declarations {
+ public:
+  explicit Declarations(ComponentRecord& r) : r_(r) {}
+
+  template <class T>
+  InputPort<T>& Input(const std::string& name, std::string_view topic, QosClass qos, InputOptions o = {}) {
+    CheckNewPort(name);
+    if (o.max_age && *o.max_age < kMinReaderDeadline) {
+      throw ConfigError("component '" + r_.name + "': input '" + name + "': max_age below " +
+                        std::to_string(kMinReaderDeadline.count() / 1000000) + " ms is not supported");
+    }
+    if (o.queue == 0) throw ConfigError("component '" + r_.name + "': input '" + name + "': queue must be >= 1");
+    auto p = std::make_unique<InputPort<T>>(name, std::string(topic), qos, o);
+    auto& ref = *p;
+    r_.inputs.push_back(std::move(p));
+    return ref;
+  }
+
+  template <class T>
+  OutputPort<T>& Output(const std::string& name, std::string_view topic, QosClass qos) {
+    CheckNewPort(name);
+    auto p = std::make_unique<OutputPort<T>>(name, std::string(topic), qos);
+    auto& ref = *p;
+    r_.outputs.push_back(std::move(p));
+    return ref;
+  }
+
+  template <class T>
+  Param<T> Parameter(const std::string& name, T default_value, ParamOptions<T> o = {}) {
+    ParamSpec s;
+    s.name = name;
+    s.type = TypeOf<T>();
+    s.default_value = ParamValue(std::move(default_value));
+    s.unit = o.unit;
+    s.min = o.min;
+    s.max = o.max;
+    s.description = o.description;
+    s.dynamic = o.dynamic;
+    return Param<T>(r_.params.Declare(std::move(s)));
+  }
+
+  void Step(const std::string& name, std::function<StepStatus(const TickContext&)> fn, Activation a) {
+    for (const auto& s : r_.steps) {
+      if (s.name == name) throw ConfigError("component '" + r_.name + "': step '" + name + "' declared twice");
+    }
+    if (!a.period && a.trigger_input.empty()) {
+      throw ConfigError("component '" + r_.name + "': step '" + name + "' needs a period or a trigger input");
+    }
+    r_.steps.push_back(StepSpec{name, std::move(fn), std::move(a)});
+  }
+
+  const std::string& instance_name() const { return r_.name; }
+
+ private:
+  template <class T>
+  static constexpr ParamType TypeOf() {
+    if constexpr (std::is_same_v<T, bool>) return ParamType::kBool;
+    else if constexpr (std::is_same_v<T, int64_t>) return ParamType::kInt;
+    else if constexpr (std::is_same_v<T, double>) return ParamType::kDouble;
+    else if constexpr (std::is_same_v<T, std::string>) return ParamType::kString;
+    else if constexpr (std::is_same_v<T, std::vector<double>>) return ParamType::kDoubleList;
+    else if constexpr (std::is_same_v<T, std::vector<int64_t>>) return ParamType::kIntList;
+    else return ParamType::kStringList;
+  }
+  void CheckNewPort(const std::string& name) {
+    for (const auto& p : r_.inputs) {
+      if (p->name() == name) throw ConfigError("component '" + r_.name + "': port '" + name + "' declared twice");
+    }
+    for (const auto& p : r_.outputs) {
+      if (p->name() == name) throw ConfigError("component '" + r_.name + "': port '" + name + "' declared twice");
+    }
+  }
+  ComponentRecord& r_;
+};
+
+class Component {
+ public:
+  virtual ~Component() = default;
+  // Declares ports, parameters and steps. Called once, before parameters are bound.
+  virtual void Declare(Declarations& d) = 0;
+  // Called after parameters are bound and validated; throw ConfigError for cross-field rules.
+  virtual void Configure() {}
+  // Called between ticks after a dynamic parameter changed.
+  virtual void OnParameterChanged(const std::string& /*name*/) {}
+};
+
+}  // namespace delta::runtime

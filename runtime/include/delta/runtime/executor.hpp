@@ -1,0 +1,104 @@
+#pragma once
+// The deterministic executor: one thread, an ordered list of component steps, activated by a
+// period or by a trigger input.
+//
+// Chain mode: before each member's step its component's inputs are sampled; right after the
+//   step its outputs are written, so the next member in the same process sees them in the same
+//   tick (in-process delivery is synchronous).
+// LET mode (logical execution time): all inputs are sampled at the start of the period, and all
+//   outputs are written at the start of the next period (= the end of this one).
+// Timing: absolute periods on the executor clock; on overrun missed activations are skipped and
+//   counted, never run in a burst.
+// Simulated time (RunSimTime): the executor advances only on SimClock samples and acknowledges
+//   each step with a LockstepAck after running the ticks due up to that time (see lockstep.hpp).
+#include <atomic>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "delta/runtime/component.hpp"
+#include "delta/runtime/health.hpp"
+#include "delta/runtime/stats.hpp"
+#include "delta/runtime/time.hpp"
+
+namespace delta::runtime {
+
+enum class OutputMode { kChain, kLet };
+
+struct ExecutorMember {
+  ComponentRecord* component = nullptr;
+  const StepSpec* step = nullptr;
+  ComponentHealth* health = nullptr;
+};
+
+struct ExecutorSpec {
+  std::string name;                 // "<process>/<executor>"
+  std::optional<Duration> period;   // periodic activation ...
+  InputPortBase* trigger = nullptr; // ... or activation by new data on this input
+  OutputMode mode = OutputMode::kChain;
+  std::vector<ExecutorMember> members;
+};
+
+struct ExecutorStatsSnapshot {
+  uint64_t ticks = 0, overruns = 0, skipped = 0;
+  double tick_mean_us = 0, tick_max_us = 0, tick_p99_us = 0, jitter_p99_us = 0;
+};
+
+class Executor {
+ public:
+  // `sim_time`: sampling hides samples stamped at or after the tick time unless this executor
+  // wrote them (deterministic multi-process lockstep).
+  Executor(ExecutorSpec spec, const Clock& clock, bool sim_time = false);
+  ~Executor();
+  Executor(const Executor&) = delete;
+  Executor& operator=(const Executor&) = delete;
+
+  // One activation at time t: LET flush, sampling, steps, chain flush. Used directly by tests.
+  void RunOnce(Time t);
+  // Real-time loop on the executor clock until Stop().
+  void Run();
+  // Lockstep loop: processes SimClock samples, runs the ticks due, acknowledges each step.
+  // `clock` must be the ManualClock given to the constructor.
+  void RunSimTime(Participant& p, ManualClock& clock);
+  // Thread-safe; wakes the loop.
+  void Stop();
+  bool stopping() const { return stop_.load(); }
+  // Queues work (parameter changes) to run on the executor thread before the next tick.
+  void Post(std::function<void()> fn);
+
+  ExecutorStatsSnapshot Stats() const;
+  const std::string& name() const { return spec_.name; }
+  const ExecutorSpec& spec() const { return spec_; }
+
+  // Accounting for the real-time loop, exposed for tests: given the scheduled start of a
+  // tick and its end, returns the next scheduled start (skipping missed ones).
+  Time NextActivation(Time scheduled, Time end);
+
+ private:
+  void RunMember(ExecutorMember& m, Time t);
+  bool CheckRequiredInputs(ExecutorMember& m, Time t);
+  void SampleInputs(ComponentRecord& c, Time t);
+  void FlushOutputs(ComponentRecord& c, Time t);
+  void PublishSafe(ComponentRecord& c, Time t);
+  void ApplyPosted();
+  void RecordTick(double duration_us, double jitter_us);
+
+  ExecutorSpec spec_;
+  const Clock& clock_;
+  bool sim_time_;
+  std::vector<ComponentRecord*> components_;     // distinct, in member order
+  std::vector<dds_instance_handle_t> own_writers_;
+  std::vector<std::optional<Time>> last_tick_;   // per member
+  std::vector<uint64_t> member_ticks_;
+  std::atomic<bool> stop_{false};
+  dds_entity_t guard_ = 0;
+  mutable std::mutex mu_;                        // stats_, posted_
+  std::vector<std::function<void()>> posted_;
+  ExecutorStatsSnapshot counters_;
+  SampleWindow durations_us_{1024};
+  SampleWindow jitter_us_{1024};
+};
+
+}  // namespace delta::runtime

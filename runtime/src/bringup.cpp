@@ -1,0 +1,198 @@
+#include "delta/runtime/bringup.hpp"
+
+#include <filesystem>
+#include <set>
+
+#include <yaml-cpp/yaml.h>
+
+#include "delta/runtime/error.hpp"
+
+namespace delta::runtime {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Ctx {
+  std::string file;
+  std::string At(const YAML::Node& n, const std::string& key) const {
+    return file + ":" + std::to_string(n.Mark().line + 1) + ": " + key;
+  }
+};
+
+void CheckKeys(const Ctx& c, const YAML::Node& n, const std::string& where, const std::set<std::string>& allowed) {
+  if (!n.IsMap()) throw ConfigError(c.At(n, where) + " must be a map");
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    const auto k = it->first.as<std::string>();
+    if (!allowed.count(k)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw ConfigError(c.At(it->first, where + "." + k) + ": unknown key (allowed: " + list + ")");
+    }
+  }
+}
+
+template <class T>
+T Get(const Ctx& c, const YAML::Node& n, const std::string& where, const T& def) {
+  if (!n) return def;
+  try {
+    return n.as<T>();
+  } catch (const YAML::Exception&) {
+    throw ConfigError(c.At(n, where) + ": wrong type");
+  }
+}
+
+std::vector<std::string> Strings(const Ctx& c, const YAML::Node& n, const std::string& where) {
+  if (!n) return {};
+  if (!n.IsSequence()) throw ConfigError(c.At(n, where) + " must be a list");
+  std::vector<std::string> out;
+  for (const auto& e : n) out.push_back(Get<std::string>(c, e, where, ""));
+  return out;
+}
+
+std::string Resolve(const std::string& base_dir, const std::string& p) {
+  if (p.empty() || fs::path(p).is_absolute()) return p;
+  return (fs::path(base_dir) / p).lexically_normal().string();
+}
+
+ExecutorConfig ParseExecutor(const Ctx& c, const std::string& name, const YAML::Node& n, const std::string& where) {
+  CheckKeys(c, n, where, {"period_ms", "rate_hz", "trigger", "mode", "members"});
+  ExecutorConfig e;
+  e.name = name;
+  if (n["period_ms"] && n["rate_hz"]) throw ConfigError(c.At(n, where) + ": give period_ms or rate_hz, not both");
+  if (n["period_ms"]) {
+    double ms = Get<double>(c, n["period_ms"], where + ".period_ms", 0);
+    if (ms <= 0) throw ConfigError(c.At(n["period_ms"], where + ".period_ms") + ": must be > 0");
+    e.period = FromSeconds(ms * 1e-3);
+  }
+  if (n["rate_hz"]) {
+    double hz = Get<double>(c, n["rate_hz"], where + ".rate_hz", 0);
+    if (hz <= 0) throw ConfigError(c.At(n["rate_hz"], where + ".rate_hz") + ": must be > 0");
+    e.period = FromSeconds(1.0 / hz);
+  }
+  e.trigger = Get<std::string>(c, n["trigger"], where + ".trigger", "");
+  if (!e.period && e.trigger.empty()) throw ConfigError(c.At(n, where) + ": needs period_ms, rate_hz or trigger");
+  e.mode = Get<std::string>(c, n["mode"], where + ".mode", "chain");
+  if (e.mode != "chain" && e.mode != "let") throw ConfigError(c.At(n["mode"], where + ".mode") + ": must be chain or let, got '" + e.mode + "'");
+  e.members = Strings(c, n["members"], where + ".members");
+  if (e.members.empty()) throw ConfigError(c.At(n, where) + ": members must list at least one component or component.step");
+  return e;
+}
+
+ProcessConfig ParseProcess(const Ctx& c, const std::string& base, const std::string& name, const YAML::Node& n) {
+  const std::string where = "processes." + name;
+  CheckKeys(c, n, where, {"host", "required", "restart", "stop", "depends_on", "params", "overrides",
+                          "components", "executors", "command", "ready_timeout_s"});
+  ProcessConfig p;
+  p.name = name;
+  p.host = Get<std::string>(c, n["host"], where + ".host", "onboard");
+  p.required = Get<bool>(c, n["required"], where + ".required", false);
+  if (auto r = n["restart"]) {
+    CheckKeys(c, r, where + ".restart", {"policy", "delay_s", "max_restarts", "window_s"});
+    p.restart.policy = Get<std::string>(c, r["policy"], where + ".restart.policy", "no");
+    if (p.restart.policy != "no" && p.restart.policy != "on-failure" && p.restart.policy != "always") {
+      throw ConfigError(c.At(r["policy"], where + ".restart.policy") + ": must be no, on-failure or always, got '" + p.restart.policy + "'");
+    }
+    p.restart.delay_s = Get<double>(c, r["delay_s"], where + ".restart.delay_s", 1.0);
+    p.restart.max_restarts = Get<int>(c, r["max_restarts"], where + ".restart.max_restarts", 3);
+    p.restart.window_s = Get<double>(c, r["window_s"], where + ".restart.window_s", 60.0);
+    if (p.restart.delay_s < 0 || p.restart.max_restarts < 0 || p.restart.window_s <= 0) {
+      throw ConfigError(c.At(r, where + ".restart") + ": delay_s >= 0, max_restarts >= 0 and window_s > 0 required");
+    }
+  }
+  if (auto s = n["stop"]) {
+    CheckKeys(c, s, where + ".stop", {"sigterm_timeout_s"});
+    p.sigterm_timeout_s = Get<double>(c, s["sigterm_timeout_s"], where + ".stop.sigterm_timeout_s", 3.0);
+  }
+  p.ready_timeout_s = Get<double>(c, n["ready_timeout_s"], where + ".ready_timeout_s", 10.0);
+  p.depends_on = Strings(c, n["depends_on"], where + ".depends_on");
+  for (auto& f : Strings(c, n["params"], where + ".params")) p.params.push_back(Resolve(base, f));
+  p.overrides = Strings(c, n["overrides"], where + ".overrides");
+  p.command = Strings(c, n["command"], where + ".command");
+  if (auto comps = n["components"]) {
+    if (!comps.IsSequence()) throw ConfigError(c.At(comps, where + ".components") + " must be a list of {type, name}");
+    std::set<std::string> names;
+    for (const auto& e : comps) {
+      ComponentInstance ci;
+      if (e.IsScalar()) {
+        ci.type = ci.name = e.as<std::string>();
+      } else {
+        CheckKeys(c, e, where + ".components[]", {"type", "name"});
+        ci.type = Get<std::string>(c, e["type"], where + ".components[].type", "");
+        ci.name = Get<std::string>(c, e["name"], where + ".components[].name", ci.type);
+      }
+      if (ci.type.empty()) throw ConfigError(c.At(e, where + ".components[]") + ": type missing");
+      if (!names.insert(ci.name).second) throw ConfigError(c.At(e, where + ".components[]") + ": component name '" + ci.name + "' used twice");
+      p.components.push_back(ci);
+    }
+  }
+  if (auto ex = n["executors"]) {
+    if (!ex.IsMap()) throw ConfigError(c.At(ex, where + ".executors") + " must be a map");
+    for (auto it = ex.begin(); it != ex.end(); ++it) {
+      const auto en = it->first.as<std::string>();
+      p.executors.push_back(ParseExecutor(c, en, it->second, where + ".executors." + en));
+    }
+  }
+  if (p.command.empty() == p.components.empty()) {
+    throw ConfigError(c.At(n, where) + ": give either components or command");
+  }
+  return p;
+}
+
+}  // namespace
+
+const ProcessConfig& Bringup::Process(const std::string& name) const {
+  for (const auto& p : processes) {
+    if (p.name == name) return p;
+  }
+  throw ConfigError(path + ": no process named '" + name + "'");
+}
+
+Bringup LoadBringup(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path + ": cannot read bringup file");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+  }
+  Ctx c{path};
+  CheckKeys(c, root, "(top level)", {"deployment", "processes"});
+  const std::string base = fs::path(path).parent_path().string();
+  Bringup b;
+  b.path = path;
+  if (auto d = root["deployment"]) {
+    CheckKeys(c, d, "deployment", {"domain_id", "partition", "dds_config", "sim_time", "hosts"});
+    if (d["domain_id"]) b.domain_id = Get<int>(c, d["domain_id"], "deployment.domain_id", 0);
+    b.partition = Get<std::string>(c, d["partition"], "deployment.partition", "");
+    b.dds_config = Resolve(base, Get<std::string>(c, d["dds_config"], "deployment.dds_config", ""));
+    b.sim_time = Get<bool>(c, d["sim_time"], "deployment.sim_time", false);
+    if (auto h = d["hosts"]) {
+      for (auto it = h.begin(); it != h.end(); ++it) {
+        const auto hn = it->first.as<std::string>();
+        CheckKeys(c, it->second, "deployment.hosts." + hn, {"address", "interface"});
+        b.hosts[hn] = Get<std::string>(c, it->second["address"], "deployment.hosts." + hn + ".address", "");
+      }
+    }
+  }
+  auto procs = root["processes"];
+  if (!procs || !procs.IsMap() || procs.size() == 0) throw ConfigError(path + ": 'processes' must be a non-empty map");
+  for (auto it = procs.begin(); it != procs.end(); ++it) {
+    b.processes.push_back(ParseProcess(c, base, it->first.as<std::string>(), it->second));
+  }
+  std::set<std::string> names;
+  for (const auto& p : b.processes) names.insert(p.name);
+  for (const auto& p : b.processes) {
+    if (!b.hosts.empty() && !b.hosts.count(p.host)) {
+      throw ConfigError(path + ": processes." + p.name + ".host: '" + p.host + "' is not in deployment.hosts");
+    }
+    for (const auto& d : p.depends_on) {
+      if (!names.count(d)) throw ConfigError(path + ": processes." + p.name + ".depends_on: no process named '" + d + "'");
+      if (d == p.name) throw ConfigError(path + ": processes." + p.name + ".depends_on: a process cannot depend on itself");
+    }
+  }
+  return b;
+}
+
+}  // namespace delta::runtime

@@ -1,0 +1,266 @@
+#include "delta/runtime/executor.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "delta/runtime/error.hpp"
+#include "delta/runtime/topic.hpp"
+
+namespace delta::runtime {
+
+namespace {
+
+std::string FormatSeconds(Duration d) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f s", ToSeconds(d));
+  return buf;
+}
+
+}  // namespace
+
+Executor::Executor(ExecutorSpec spec, const Clock& clock, bool sim_time)
+    : spec_(std::move(spec)), clock_(clock), sim_time_(sim_time) {
+  if (!spec_.period && !spec_.trigger) {
+    throw ConfigError("executor '" + spec_.name + "': needs a period or a trigger input");
+  }
+  if (spec_.period && spec_.period->count() <= 0) {
+    throw ConfigError("executor '" + spec_.name + "': period must be positive");
+  }
+  if (spec_.mode == OutputMode::kLet && !spec_.period) {
+    throw ConfigError("executor '" + spec_.name + "': LET mode needs a period (outputs are written at its end)");
+  }
+  for (auto& m : spec_.members) {
+    DELTA_DEMAND(m.component && m.step && m.health);
+    if (std::find(components_.begin(), components_.end(), m.component) == components_.end()) {
+      components_.push_back(m.component);
+      for (auto& o : m.component->outputs) own_writers_.push_back(o->publication_handle());
+    }
+  }
+  last_tick_.resize(spec_.members.size());
+  member_ticks_.resize(spec_.members.size(), 0);
+  guard_ = CheckDds(dds_create_guardcondition(DDS_CYCLONEDDS_HANDLE), "creating guard condition of executor '" + spec_.name + "'");
+}
+
+Executor::~Executor() {
+  if (guard_ > 0) dds_delete(guard_);
+}
+
+void Executor::Stop() {
+  stop_.store(true);
+  dds_set_guardcondition(guard_, true);
+}
+
+void Executor::Post(std::function<void()> fn) {
+  std::lock_guard l(mu_);
+  posted_.push_back(std::move(fn));
+}
+
+void Executor::ApplyPosted() {
+  std::vector<std::function<void()>> work;
+  {
+    std::lock_guard l(mu_);
+    if (posted_.empty()) return;
+    work.swap(posted_);
+  }
+  for (auto& fn : work) fn();
+}
+
+void Executor::SampleInputs(ComponentRecord& c, Time t) {
+  SampleGate gate;
+  gate.filter_by_stamp = sim_time_;
+  gate.tick_time = t;
+  gate.own_writers = own_writers_;
+  for (auto& in : c.inputs) in->Sample(t, gate);
+}
+
+void Executor::FlushOutputs(ComponentRecord& c, Time t) {
+  for (auto& o : c.outputs) o->Flush(t);
+}
+
+void Executor::PublishSafe(ComponentRecord& c, Time t) {
+  for (auto& o : c.outputs) o->PublishSafe(t);
+}
+
+bool Executor::CheckRequiredInputs(ExecutorMember& m, Time t) {
+  for (auto& in : m.component->inputs) {
+    if (!in->required() || in->valid(t)) continue;
+    std::string why;
+    if (!in->has_value()) {
+      why = "waiting for required input '" + in->name() + "' on '" + in->topic() + "'";
+      m.health->Set(delta_msg_COMP_STARTING, why);
+    } else {
+      why = "required input '" + in->name() + "' on '" + in->topic() + "' is stale: age " +
+            FormatSeconds(in->age(t)) + " > max_age " + FormatSeconds(*in->options().max_age);
+      m.health->Set(delta_msg_COMP_DEGRADED, why);
+    }
+    return false;
+  }
+  return true;
+}
+
+void Executor::RunMember(ExecutorMember& m, Time t) {
+  const size_t idx = static_cast<size_t>(&m - spec_.members.data());
+  if (spec_.mode == OutputMode::kChain) SampleInputs(*m.component, t);
+  if (!CheckRequiredInputs(m, t)) {
+    PublishSafe(*m.component, t);
+    return;
+  }
+  TickContext ctx;
+  ctx.now = t;
+  ctx.dt = last_tick_[idx] ? t - *last_tick_[idx] : Duration{0};
+  ctx.tick = ++member_ticks_[idx];
+  last_tick_[idx] = t;
+  StepStatus status;
+  try {
+    status = m.step->fn(ctx);
+  } catch (const std::exception& e) {
+    status = StepStatus::Error(std::string("step threw: ") + e.what());
+  }
+  m.health->CountTick();
+  if (!status.ok) {
+    m.health->CountError();
+    m.health->Set(delta_msg_COMP_ERROR, "step '" + m.step->name + "': " + status.message);
+    for (auto& o : m.component->outputs) o->Discard();
+    PublishSafe(*m.component, t);
+    return;
+  }
+  m.health->Set(delta_msg_COMP_ACTIVE, "");
+  if (spec_.mode == OutputMode::kChain) FlushOutputs(*m.component, clock_.Now());
+}
+
+void Executor::RunOnce(Time t) {
+  ApplyPosted();
+  if (spec_.mode == OutputMode::kLet) {
+    // The previous period ends now: its outputs become visible, then this period samples.
+    for (auto* c : components_) FlushOutputs(*c, t);
+    for (auto* c : components_) SampleInputs(*c, t);
+  }
+  for (auto& m : spec_.members) RunMember(m, t);
+}
+
+Time Executor::NextActivation(Time scheduled, Time end) {
+  const Duration period = *spec_.period;
+  Time next = scheduled + period;
+  if (end >= next) {
+    const int64_t missed = (end - next).count() / period.count() + 1;
+    std::lock_guard l(mu_);
+    ++counters_.overruns;
+    counters_.skipped += static_cast<uint64_t>(missed);
+    next = next + period * missed;
+  }
+  return next;
+}
+
+void Executor::RecordTick(double duration_us, double jitter_us) {
+  std::lock_guard l(mu_);
+  ++counters_.ticks;
+  durations_us_.Add(duration_us);
+  jitter_us_.Add(jitter_us);
+}
+
+ExecutorStatsSnapshot Executor::Stats() const {
+  std::lock_guard l(mu_);
+  ExecutorStatsSnapshot s = counters_;
+  s.tick_mean_us = durations_us_.mean();
+  s.tick_max_us = durations_us_.max();
+  s.tick_p99_us = durations_us_.Quantile(0.99);
+  s.jitter_p99_us = jitter_us_.Quantile(0.99);
+  return s;
+}
+
+void Executor::Run() {
+  dds_entity_t ws = CheckDds(dds_create_waitset(DDS_CYCLONEDDS_HANDLE), "creating waitset of executor '" + spec_.name + "'");
+  Entity ws_owner(ws);
+  CheckDds(dds_waitset_attach(ws, guard_, 0), "attaching guard condition");
+  dds_entity_t cond = 0;
+  if (spec_.trigger) {
+    cond = CheckDds(dds_create_readcondition(spec_.trigger->reader_handle(), DDS_ANY_STATE), "creating read condition");
+    CheckDds(dds_waitset_attach(ws, cond, 1), "attaching trigger of executor '" + spec_.name + "'");
+  }
+  Entity cond_owner(cond);
+  Time next = clock_.Now();
+  while (!stop_.load()) {
+    Time scheduled{};
+    if (spec_.trigger) {
+      dds_attach_t xs[2];
+      // The period, when also given, is a watchdog: the members run even without trigger data,
+      // so that stale-input handling (safe outputs) still happens.
+      const dds_duration_t timeout = spec_.period ? spec_.period->count() : DDS_MSECS(100);
+      dds_return_t n = dds_waitset_wait(ws, xs, 2, timeout);
+      CheckDds(n, "waiting in executor '" + spec_.name + "'");
+      if (stop_.load()) break;
+      if (n == 0 && !spec_.period) continue;
+      scheduled = clock_.Now();
+    } else {
+      for (Time now = clock_.Now(); now < next && !stop_.load(); now = clock_.Now()) {
+        CheckDds(dds_waitset_wait(ws, nullptr, 0, (next - now).count()), "waiting in executor '" + spec_.name + "'");
+      }
+      if (stop_.load()) break;
+      scheduled = next;
+    }
+    const Time start = clock_.Now();
+    RunOnce(scheduled);
+    const Time end = clock_.Now();
+    RecordTick(static_cast<double>((end - start).count()) * 1e-3,
+               static_cast<double>(std::max<int64_t>(0, (start - scheduled).count())) * 1e-3);
+    if (!spec_.trigger) next = NextActivation(scheduled, end);
+  }
+}
+
+void Executor::RunSimTime(Participant& p, ManualClock& clock) {
+  DELTA_DEMAND(&clock == &clock_);
+  Reader<msg::SimClock> clock_reader(p, msg::topic::kSimClock, QosClass::kRequest, ReaderOptions{std::nullopt, 256});
+  Writer<msg::LockstepAck> ack_writer(p, msg::topic::kLockstepAck, QosClass::kRequest);
+  dds_entity_t ws = CheckDds(dds_create_waitset(DDS_CYCLONEDDS_HANDLE), "creating waitset of executor '" + spec_.name + "'");
+  Entity ws_owner(ws);
+  CheckDds(dds_waitset_attach(ws, guard_, 0), "attaching guard condition");
+  dds_entity_t clock_cond = CheckDds(dds_create_readcondition(clock_reader.handle(), DDS_ANY_STATE), "creating read condition");
+  Entity clock_cond_owner(clock_cond);
+  CheckDds(dds_waitset_attach(ws, clock_cond, 1), "attaching sim clock");
+  dds_entity_t trig_cond = 0;
+  if (spec_.trigger) {
+    trig_cond = CheckDds(dds_create_readcondition(spec_.trigger->reader_handle(), DDS_ANY_STATE), "creating read condition");
+  }
+  Entity trig_owner(trig_cond);
+  std::optional<Time> next;
+  std::vector<Received<msg::SimClock>> steps;
+  uint32_t ack_seq = 0;
+  while (!stop_.load()) {
+    CheckDds(dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(100)), "waiting for sim clock in '" + spec_.name + "'");
+    if (stop_.load()) break;
+    steps.clear();
+    clock_reader.Take(steps, 256);
+    for (const auto& s : steps) {
+      const Time t{s.value.time_ns};
+      uint32_t ticks = 0;
+      if (spec_.period) {
+        if (!next) next = Time{((t.ns + spec_.period->count() - 1) / spec_.period->count()) * spec_.period->count()};
+        while (*next <= t) {
+          clock.Set(*next);
+          const auto start = std::chrono::steady_clock::now();
+          RunOnce(*next);
+          RecordTick(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count(), 0.0);
+          ++ticks;
+          *next = *next + *spec_.period;
+        }
+      }
+      if (spec_.trigger && dds_triggered(trig_cond) > 0) {
+        clock.Set(t);
+        RunOnce(t);
+        ++ticks;
+      }
+      clock.Set(t);
+      msg::LockstepAck ack{};
+      std::snprintf(ack.executor, sizeof ack.executor, "%s", spec_.name.c_str());
+      ack.header.stamp_ns = t.ns;
+      ack.header.sample_stamp_ns = t.ns;
+      ack.header.seq = ++ack_seq;
+      ack.step = s.value.step;
+      ack.time_ns = t.ns;
+      ack.ticks_run = ticks;
+      ack_writer.Write(ack);
+    }
+  }
+}
+
+}  // namespace delta::runtime

@@ -1,0 +1,63 @@
+#include "delta/runtime/lockstep.hpp"
+
+#include <stdexcept>
+#include <thread>
+
+namespace delta::runtime {
+
+LockstepMaster::LockstepMaster(Participant& p, uint32_t expected_acks)
+    : clock_(p, msg::topic::kSimClock, QosClass::kRequest),
+      acks_(p, msg::topic::kLockstepAck, QosClass::kRequest, ReaderOptions{std::nullopt, 256}),
+      expected_(expected_acks) {
+  ws_ = CheckDds(dds_create_waitset(DDS_CYCLONEDDS_HANDLE), "creating lockstep waitset");
+  ws_owner_ = Entity(ws_);
+  dds_entity_t cond = CheckDds(dds_create_readcondition(acks_.handle(), DDS_ANY_STATE), "creating ack condition");
+  cond_owner_ = Entity(cond);
+  CheckDds(dds_waitset_attach(ws_, cond, 0), "attaching ack condition");
+  buf_.reserve(256);
+}
+
+bool LockstepMaster::WaitForExecutors(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (clock_.matched() < expected_ || acks_.matched() < expected_) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+void LockstepMaster::Step(Time t, std::chrono::milliseconds timeout) {
+  ++step_;
+  msg::SimClock c{};
+  c.header.stamp_ns = t.ns;
+  c.header.sample_stamp_ns = t.ns;
+  c.header.seq = static_cast<uint32_t>(step_);
+  c.step = step_;
+  c.time_ns = t.ns;
+  c.expected_acks = expected_;
+  clock_.Write(c);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    uint32_t done = 0;
+    for (const auto& [name, s] : last_ack_) done += (s >= step_) ? 1 : 0;
+    if (done >= expected_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now > deadline) {
+      std::string seen;
+      for (const auto& [name, s] : last_ack_) seen += " " + name + "@" + std::to_string(s);
+      throw std::runtime_error("lockstep step " + std::to_string(step_) + ": " + std::to_string(done) + " of " +
+                               std::to_string(expected_) + " executors acknowledged; last acks:" +
+                               (seen.empty() ? std::string(" none") : seen));
+    }
+    CheckDds(dds_waitset_wait(ws_, nullptr, 0, std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - now).count()),
+             "waiting for lockstep acks");
+    buf_.clear();
+    acks_.Take(buf_, 256);
+    for (const auto& a : buf_) {
+      auto& s = last_ack_[a.value.executor];
+      s = std::max(s, a.value.step);
+    }
+  }
+}
+
+}  // namespace delta::runtime

@@ -1,0 +1,57 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "delta/runtime/bringup.hpp"
+#include "delta/runtime/error.hpp"
+#include "test_domain.hpp"
+
+namespace delta::runtime {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+std::string Error(const std::string& yaml) {
+  const auto p = (fs::temp_directory_path() / ("delta_bringup_" + std::to_string(getpid()) + ".yaml")).string();
+  std::ofstream(p) << yaml;
+  try {
+    LoadBringup(p);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(BringupTest, ProjectBringupFilesLoad) {
+  for (const auto& e : fs::directory_iterator(testing::SourceDir() + "/bringup")) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    EXPECT_NO_THROW(LoadBringup(e.path().string()));
+  }
+}
+
+TEST(BringupTest, UnknownKeyIsNamed) {
+  EXPECT_THAT(Error("processes:\n  a:\n    components: [x]\n    restrat: {policy: always}\n"),
+              HasSubstr(":4: processes.a.restrat: unknown key"));
+}
+
+TEST(BringupTest, BadRestartPolicyIsNamed) {
+  EXPECT_THAT(Error("processes:\n  a:\n    components: [x]\n    restart: {policy: sometimes}\n"),
+              HasSubstr("processes.a.restart.policy: must be no, on-failure or always, got 'sometimes'"));
+}
+
+TEST(BringupTest, DependencyOnUnknownProcessIsRejected) {
+  EXPECT_THAT(Error("processes:\n  a:\n    components: [x]\n    depends_on: [b]\n"),
+              HasSubstr("processes.a.depends_on: no process named 'b'"));
+}
+
+TEST(BringupTest, ExecutorNeedsPeriodOrTrigger) {
+  EXPECT_THAT(Error("processes:\n  a:\n    components: [x]\n    executors:\n      e: {members: [x]}\n"),
+              HasSubstr("processes.a.executors.e: needs period_ms, rate_hz or trigger"));
+}
+
+}  // namespace
+}  // namespace delta::runtime

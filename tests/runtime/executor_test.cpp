@@ -1,0 +1,192 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "delta/runtime/executor.hpp"
+#include "test_rig.hpp"
+
+namespace delta::runtime {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::TestRig;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+constexpr std::string_view kA = "delta/test/a";
+constexpr std::string_view kB = "delta/test/b";
+
+// Publishes its tick count as position x on topic a.
+class Counter final : public Component {
+ public:
+  explicit Counter(std::vector<std::string>* log) : log_(log) {}
+  void Declare(Declarations& d) override {
+    out_ = &d.Output<msg::MocapPose>("a", kA, QosClass::kStream);
+    d.Step("count", [this](const TickContext& c) {
+      log_->push_back("counter@" + std::to_string(c.now.ns));
+      msg::MocapPose p{};
+      p.p_WB_m[0] = static_cast<double>(c.tick);
+      p.tracking_valid = true;
+      out_->Publish(p);
+      return StepStatus::Ok();
+    }, {.period = 10ms});
+  }
+  OutputPort<msg::MocapPose>* out_ = nullptr;
+  std::vector<std::string>* log_;
+};
+
+// Copies topic a to topic b and records what it saw.
+class Relay final : public Component {
+ public:
+  Relay(std::vector<std::string>* log, bool required, std::optional<Duration> max_age = std::nullopt, bool fail = false)
+      : log_(log), required_(required), max_age_(max_age), fail_(fail) {}
+  void Declare(Declarations& d) override {
+    in_ = &d.Input<msg::MocapPose>("a", kA, QosClass::kStream, {.required = required_, .max_age = max_age_});
+    out_ = &d.Output<msg::MocapPose>("b", kB, QosClass::kStream);
+    msg::MocapPose safe{};
+    safe.p_WB_m[0] = -1.0;
+    out_->SetSafeValue(safe);
+    d.Step("relay", [this](const TickContext& c) {
+      const double seen = in_->has_value() ? in_->value().p_WB_m[0] : 0.0;
+      log_->push_back("relay@" + std::to_string(c.now.ns) + " saw " + std::to_string(static_cast<int>(seen)));
+      if (fail_) return StepStatus::Error("injected failure");
+      if (in_->has_value()) out_->Publish(in_->value());
+      return StepStatus::Ok();
+    }, {.period = 10ms});
+  }
+  InputPort<msg::MocapPose>* in_ = nullptr;
+  OutputPort<msg::MocapPose>* out_ = nullptr;
+  std::vector<std::string>* log_;
+  bool required_;
+  std::optional<Duration> max_age_;
+  bool fail_;
+};
+
+double TakeB(Reader<msg::MocapPose>& r, bool* got) {
+  msg::MocapPose p{};
+  *got = r.TakeLatest(p);
+  return p.p_WB_m[0];
+}
+
+TEST(ExecutorTest, ChainRunsMembersInOrderAndDownstreamSeesSameTickOutput) {
+  TestRig rig;
+  std::vector<std::string> log;
+  auto& relay = rig.Add("relay", std::make_unique<Relay>(&log, false));
+  auto& counter = rig.Add("counter", std::make_unique<Counter>(&log));
+  Reader<msg::MocapPose> b(rig.participant(), kB, QosClass::kStream);
+  // Order is the member order given, not the order of creation.
+  auto ex = rig.MakeExecutor({&counter, &relay}, OutputMode::kChain, 10ms);
+  ex->RunOnce(Time{10'000'000});
+  ex->RunOnce(Time{20'000'000});
+  EXPECT_THAT(log, ElementsAre("counter@10000000", "relay@10000000 saw 1", "counter@20000000", "relay@20000000 saw 2"));
+  bool got = false;
+  EXPECT_EQ(TakeB(b, &got), 2.0);
+  EXPECT_TRUE(got);
+}
+
+TEST(ExecutorTest, LetSamplesAtPeriodStartAndPublishesAtPeriodEnd) {
+  TestRig rig;
+  std::vector<std::string> log;
+  auto& counter = rig.Add("counter", std::make_unique<Counter>(&log));
+  auto& relay = rig.Add("relay", std::make_unique<Relay>(&log, false));
+  Reader<msg::MocapPose> a(rig.participant(), kA, QosClass::kStream);
+  auto ex = rig.MakeExecutor({&counter, &relay}, OutputMode::kLet, 10ms);
+  ex->RunOnce(Time{10'000'000});
+  msg::MocapPose p{};
+  EXPECT_FALSE(a.TakeLatest(p)) << "LET must hold outputs until the end of the period";
+  ex->RunOnce(Time{20'000'000});
+  ASSERT_TRUE(a.TakeLatest(p));
+  EXPECT_EQ(p.p_WB_m[0], 1.0);
+  EXPECT_EQ(p.header.stamp_ns, 20'000'000) << "stamped at publication (end of period)";
+  // The relay saw nothing in period 1 and the counter's period-1 value in period 2.
+  EXPECT_THAT(log, ElementsAre("counter@10000000", "relay@10000000 saw 0", "counter@20000000", "relay@20000000 saw 1"));
+}
+
+TEST(ExecutorTest, OverrunSkipsMissedActivationsInsteadOfBursting) {
+  TestRig rig;
+  std::vector<std::string> log;
+  auto& counter = rig.Add("counter", std::make_unique<Counter>(&log));
+  auto ex = rig.MakeExecutor({&counter}, OutputMode::kChain, 10ms);
+  // A tick scheduled at 0 that ended at 35 ms missed the activations at 10, 20 and 30 ms.
+  EXPECT_EQ(ex->NextActivation(Time{0}, Time{35'000'000}), Time{40'000'000});
+  // A tick that ends in time does not count as an overrun.
+  EXPECT_EQ(ex->NextActivation(Time{40'000'000}, Time{41'000'000}), Time{50'000'000});
+  const auto s = ex->Stats();
+  EXPECT_EQ(s.overruns, 1u);
+  EXPECT_EQ(s.skipped, 3u);
+}
+
+TEST(ExecutorTest, MissingRequiredInputSkipsStepPublishesSafeValueAndSaysWhy) {
+  TestRig rig;
+  std::vector<std::string> log;
+  auto& relay = rig.Add("relay", std::make_unique<Relay>(&log, true, 50ms));
+  Reader<msg::MocapPose> b(rig.participant(), kB, QosClass::kStream);
+  auto ex = rig.MakeExecutor({&relay}, OutputMode::kChain, 10ms);
+  ex->RunOnce(Time{10'000'000});
+  EXPECT_TRUE(log.empty());
+  bool got = false;
+  EXPECT_EQ(TakeB(b, &got), -1.0);
+  EXPECT_TRUE(got);
+  EXPECT_EQ(relay.health.Get().state, delta_msg_COMP_STARTING);
+  EXPECT_THAT(relay.health.Get().message, HasSubstr("waiting for required input 'a' on 'delta/test/a'"));
+}
+
+TEST(ExecutorTest, StaleRequiredInputDegradesWithAgeInMessage) {
+  TestRig rig;
+  std::vector<std::string> log;
+  auto& relay = rig.Add("relay", std::make_unique<Relay>(&log, true, 50ms));
+  Writer<msg::MocapPose> a(rig.participant(), kA, QosClass::kStream);
+  auto ex = rig.MakeExecutor({&relay}, OutputMode::kChain, 10ms);
+  msg::MocapPose p{};
+  p.p_WB_m[0] = 7;
+  a.Write(p);
+  ex->RunOnce(Time{10'000'000});
+  EXPECT_EQ(relay.health.Get().state, delta_msg_COMP_ACTIVE);
+  ex->RunOnce(Time{70'000'000});  // 60 ms later, nothing new
+  EXPECT_EQ(relay.health.Get().state, delta_msg_COMP_DEGRADED);
+  EXPECT_THAT(relay.health.Get().message, HasSubstr("is stale: age 0.060 s > max_age 0.050 s"));
+  EXPECT_EQ(log.size(), 1u);
+}
+
+TEST(ExecutorTest, FailingStepPublishesSafeValueInsteadOfItsOutput) {
+  TestRig rig;
+  std::vector<std::string> log;
+  auto& counter = rig.Add("counter", std::make_unique<Counter>(&log));
+  auto& relay = rig.Add("relay", std::make_unique<Relay>(&log, false, std::nullopt, true));
+  Reader<msg::MocapPose> b(rig.participant(), kB, QosClass::kStream);
+  auto ex = rig.MakeExecutor({&counter, &relay}, OutputMode::kChain, 10ms);
+  ex->RunOnce(Time{10'000'000});
+  bool got = false;
+  EXPECT_EQ(TakeB(b, &got), -1.0);
+  EXPECT_EQ(relay.health.Get().state, delta_msg_COMP_ERROR);
+  EXPECT_THAT(relay.health.Get().message, HasSubstr("step 'relay': injected failure"));
+  EXPECT_EQ(relay.health.Get().errors, 1u);
+}
+
+TEST(ExecutorTest, SimTimeHidesSamplesStampedAtOrAfterTheTickFromOtherWriters) {
+  TestRig rig(/*sim_time=*/true);
+  std::vector<std::string> log;
+  auto& relay = rig.Add("relay", std::make_unique<Relay>(&log, false));
+  Writer<msg::MocapPose> a(rig.participant(), kA, QosClass::kStream);
+  auto ex = rig.MakeExecutor({&relay}, OutputMode::kChain, 10ms);
+  msg::MocapPose p{};
+  p.p_WB_m[0] = 5;
+  p.header.stamp_ns = 10'000'000;  // published by another process during step t = 10 ms
+  a.Write(p);
+  ex->RunOnce(Time{10'000'000});
+  ex->RunOnce(Time{20'000'000});
+  EXPECT_THAT(log, ElementsAre("relay@10000000 saw 0", "relay@20000000 saw 5"));
+}
+
+TEST(ExecutorTest, PostedWorkRunsBeforeTheNextTick) {
+  TestRig rig;
+  std::vector<std::string> log;
+  auto& counter = rig.Add("counter", std::make_unique<Counter>(&log));
+  auto ex = rig.MakeExecutor({&counter}, OutputMode::kChain, 10ms);
+  ex->Post([&] { log.push_back("posted"); });
+  EXPECT_TRUE(log.empty());
+  ex->RunOnce(Time{10'000'000});
+  EXPECT_THAT(log, ElementsAre("posted", "counter@10000000"));
+}
+
+}  // namespace
+}  // namespace delta::runtime

@@ -1,0 +1,88 @@
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "delta/runtime/topic.hpp"
+#include "test_domain.hpp"
+
+namespace delta::runtime {
+namespace {
+
+using namespace std::chrono_literals;
+
+bool EventuallyMatched(const auto& reader, uint32_t n = 1) {
+  for (int i = 0; i < 200; ++i) {
+    if (reader.matched() >= n) return true;
+    std::this_thread::sleep_for(5ms);
+  }
+  return false;
+}
+
+TEST(QosTest, StreamReaderWithDeadlineMatchesStreamWriter) {
+  Participant p(testing::TestDds(), {"qos", ""});
+  Writer<msg::MocapPose> w(p, "delta/test/qos1", QosClass::kStream);
+  Reader<msg::MocapPose> r(p, "delta/test/qos1", QosClass::kStream, ReaderOptions{50ms, 0});
+  EXPECT_TRUE(EventuallyMatched(r));
+}
+
+TEST(QosTest, ReliableReaderDoesNotMatchBestEffortWriter) {
+  Participant p(testing::TestDds(), {"qos", ""});
+  Writer<msg::MocapPose> w(p, "delta/test/qos2", QosClass::kStream);
+  Reader<msg::MocapPose> r(p, "delta/test/qos2", QosClass::kRequest);
+  Reader<msg::MocapPose> control(p, "delta/test/qos2", QosClass::kStream);
+  ASSERT_TRUE(EventuallyMatched(control));
+  EXPECT_EQ(r.matched(), 0u);
+}
+
+TEST(QosTest, LatchedReaderGetsValueWrittenBeforeItJoined) {
+  Participant p(testing::TestDds(), {"qos", ""});
+  Writer<msg::ModeState> w(p, "delta/test/qos3", QosClass::kLatched);
+  msg::ModeState s{};
+  s.flight_state = delta_msg_FS_HOVER;
+  w.Write(s);
+  Reader<msg::ModeState> late(p, "delta/test/qos3", QosClass::kLatched);
+  msg::ModeState got{};
+  bool ok = false;
+  for (int i = 0; i < 200 && !ok; ++i) {
+    ok = late.TakeLatest(got);
+    if (!ok) std::this_thread::sleep_for(5ms);
+  }
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(got.flight_state, delta_msg_FS_HOVER);
+}
+
+TEST(QosTest, RequestedDeadlineFiresWhenWriterGoesSilent) {
+  Participant p(testing::TestDds(), {"qos", ""});
+  Writer<msg::MocapPose> w(p, "delta/test/qos4", QosClass::kStream);
+  Reader<msg::MocapPose> r(p, "delta/test/qos4", QosClass::kStream, ReaderOptions{20ms, 0});
+  ASSERT_TRUE(EventuallyMatched(r));
+  w.Write(msg::MocapPose{});
+  const auto before = r.deadline_missed_total();
+  std::this_thread::sleep_for(100ms);
+  EXPECT_GE(r.deadline_missed_total(), before + 2);
+}
+
+TEST(QosTest, DifferentPartitionsDoNotMatch) {
+  auto a = testing::TestDds();
+  auto b = a;
+  b.partition += "-other";
+  Participant pa(a, {"qa", ""});
+  Participant pb(b, {"qb", ""});
+  Writer<msg::MocapPose> w(pa, "delta/test/qos5", QosClass::kStream);
+  Reader<msg::MocapPose> same(pa, "delta/test/qos5", QosClass::kStream);
+  Reader<msg::MocapPose> other(pb, "delta/test/qos5", QosClass::kStream);
+  ASSERT_TRUE(EventuallyMatched(same));
+  EXPECT_EQ(other.matched(), 0u);
+}
+
+TEST(QosTest, DefaultConfigurationIsLoopbackOnly) {
+  const auto& xml = DefaultCycloneXml();
+  EXPECT_NE(xml.find("<NetworkInterface name=\"lo\"/>"), std::string::npos);
+  EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
+  EXPECT_NE(xml.find("<Peer address=\"127.0.0.1\"/>"), std::string::npos);
+  EXPECT_NE(xml.find("<ParticipantIndex>auto</ParticipantIndex>"), std::string::npos);
+  EXPECT_NE(xml.find("<MaxAutoParticipantIndex>"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace delta::runtime

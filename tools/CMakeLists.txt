@@ -1,0 +1,3 @@
+add_subdirectory(host)
+add_subdirectory(launch)
+add_subdirectory(cli)

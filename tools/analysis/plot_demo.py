@@ -1,0 +1,34 @@
+#!/usr/bin/env python3
+"""Plots for the runtime demo report: received path and hop-latency histogram."""
+import csv
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main(out):
+    rows = list(csv.DictReader(open(f"{out}/samples.csv")))
+    pose = [r for r in rows if r["topic"] == "pose"]
+    echo = [r for r in rows if r["topic"] == "echo"]
+    fig, ax = plt.subplots(figsize=(5, 5))
+    ax.plot([float(r["x_m"]) for r in pose], [float(r["y_m"]) for r in pose], label="source (delta/demo/pose)")
+    ax.plot([float(r["x_m"]) for r in echo], [float(r["y_m"]) for r in echo], "--", label="echo (delta/demo/echo)")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_aspect("equal")
+    ax.legend()
+    ax.set_title("Pose received over DDS")
+    fig.savefig(f"{out}/path.png", dpi=100, bbox_inches="tight")
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ax.hist([float(r["latency_us"]) for r in echo], bins=80)
+    ax.set_xlabel("source tick -> echo publication [us]")
+    ax.set_ylabel("samples")
+    ax.set_yscale("log")
+    fig.savefig(f"{out}/latency.png", dpi=100, bbox_inches="tight")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])

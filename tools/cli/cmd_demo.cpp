@@ -1,0 +1,136 @@
+// delta demo: the main job. Until the flight stack exists it runs the richest end-to-end thing
+// the project has: bringup/demo.yaml (two component processes exchanging data over DDS through
+// the launcher) observed from this process, and writes results/demo/report.md, metrics.json,
+// samples.csv and plots.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "cli_args.hpp"
+#include "commands.hpp"
+#include "delta/runtime/error.hpp"
+#include "delta/runtime/liveness_monitor.hpp"
+#include "delta/runtime/logging.hpp"
+#include "delta/runtime/stats.hpp"
+#include "delta/runtime/topic.hpp"
+
+namespace delta::tools {
+
+namespace fs = std::filesystem;
+
+std::string SourceDir() {
+  const char* env = std::getenv("DELTA_SOURCE_DIR");
+  return env ? env : DELTA_SOURCE_DIR_DEFAULT;
+}
+
+int CmdDemo(int argc, char** argv) {
+  auto flags = kDdsFlags;
+  flags.insert(flags.end(), {"--out", "--seconds"});
+  Args a(argc, argv, 2, flags, {});
+  runtime::ConfigureLogging(a.Get("--log-level", "info"));
+  auto log = runtime::MakeLogger("demo");
+  const std::string out = a.Get("--out", "results/demo");
+  const double seconds = a.GetDouble("--seconds", 10.0);
+  fs::create_directories(out);
+  const auto dds = DdsFromArgs(a, 17);
+  const std::string bringup = SourceDir() + "/bringup/demo.yaml";
+  log->info("NOTE: the flight stack does not exist yet; this demo runs {} (two processes over DDS) for {:.0f} s", bringup, seconds);
+
+  runtime::Participant p(dds, {"delta-demo", ""});
+  runtime::Reader<msg::MocapPose> pose(p, msg::topic::kDemoPose, msg::QosClass::kStream, {std::nullopt, 64});
+  runtime::Reader<msg::MocapPose> echo(p, msg::topic::kDemoEcho, msg::QosClass::kStream, {std::nullopt, 64});
+  runtime::LivenessMonitor monitor(p);
+
+  const pid_t launcher = fork();
+  if (launcher == 0) {
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    const std::string self = BinDir() + "/delta";
+    const std::string dur = std::to_string(seconds + 2.0);
+    execl(self.c_str(), self.c_str(), "launch", bringup.c_str(), "--all-local", "--duration", dur.c_str(), "--domain",
+          std::to_string(dds.domain_id).c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::ofstream csv(out + "/samples.csv");
+  csv << "t_s,topic,x_m,y_m,latency_us\n";
+  runtime::SampleWindow latency_us(1 << 20);
+  std::vector<runtime::Received<msg::MocapPose>> buf;
+  size_t n_pose = 0, n_echo = 0;
+  std::optional<int64_t> t0;
+  int64_t first_ns[2] = {0, 0}, last_ns[2] = {0, 0};
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  while (elapsed() < seconds + 1.0) {
+    monitor.Poll();
+    for (auto* r : {&pose, &echo}) {
+      buf.clear();
+      r->Take(buf, 64);
+      for (const auto& s : buf) {
+        const auto& m = s.value;
+        if (!t0) t0 = m.header.sample_stamp_ns;
+        const bool is_echo = r == &echo;
+        const double lat = static_cast<double>(m.header.stamp_ns - m.header.sample_stamp_ns) * 1e-3;
+        const int k = is_echo ? 1 : 0;
+        if (first_ns[k] == 0) first_ns[k] = m.header.stamp_ns;
+        last_ns[k] = m.header.stamp_ns;
+        if (is_echo) {
+          ++n_echo;
+          latency_us.Add(lat);
+        } else {
+          ++n_pose;
+        }
+        csv << static_cast<double>(m.header.sample_stamp_ns - *t0) * 1e-9 << "," << (is_echo ? "echo" : "pose") << ","
+            << m.p_WB_m[0] << "," << m.p_WB_m[1] << "," << (is_echo ? lat : 0.0) << "\n";
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  int st = 0;
+  waitpid(launcher, &st, 0);
+  const int launch_rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  csv.close();
+  const double secs = static_cast<double>(last_ns[0] - first_ns[0]) * 1e-9;
+  auto rate = [&](int k, size_t n) { return n > 1 ? static_cast<double>(n - 1) / (static_cast<double>(last_ns[k] - first_ns[k]) * 1e-9) : 0.0; };
+  const double pose_hz = rate(0, n_pose);
+  const double echo_hz = rate(1, n_echo);
+  const double delivered = n_pose ? static_cast<double>(n_echo) / static_cast<double>(n_pose) : 0.0;
+  std::ofstream m(out + "/metrics.json");
+  m << "{\n  \"kind\": \"runtime_demo\",\n  \"note\": \"flight stack not implemented yet; two-process DDS exchange\",\n"
+    << "  \"seconds\": " << secs << ",\n  \"pose_rate_hz\": " << pose_hz << ",\n  \"echo_rate_hz\": " << echo_hz
+    << ",\n  \"echo_delivery_ratio\": " << delivered << ",\n  \"hop_latency_median_us\": " << latency_us.Quantile(0.5)
+    << ",\n  \"hop_latency_p99_us\": " << latency_us.Quantile(0.99) << ",\n  \"hop_latency_max_us\": " << latency_us.max()
+    << ",\n  \"components_seen\": " << monitor.components().size() << ",\n  \"launcher_exit_code\": " << launch_rc << "\n}\n";
+  m.close();
+  const std::string plot = "/usr/bin/python3 " + SourceDir() + "/tools/analysis/plot_demo.py " + out;
+  const bool plotted = std::system(plot.c_str()) == 0;
+  std::ofstream r(out + "/report.md");
+  r << "# DELTA demo report\n\n"
+    << "**Scope.** The flight and ground stacks are not implemented yet. This run shows the foundation end to end: "
+    << "`" << bringup << "` launched by `delta launch --all-local` as two processes (`source`: a pose source at 100 Hz; "
+    << "`echo`: a trigger-activated executor republishing every pose), observed over DDS from a third process "
+    << "with the loopback-only configuration (domain " << dds.domain_id << ").\n\n"
+    << "| metric | value |\n|---|---|\n"
+    << "| pose rate | " << pose_hz << " Hz |\n| echo rate | " << echo_hz << " Hz |\n"
+    << "| echoed / sent | " << delivered << " |\n"
+    << "| source tick -> echo publication, median | " << latency_us.Quantile(0.5) << " us |\n"
+    << "| same, p99 | " << latency_us.Quantile(0.99) << " us |\n"
+    << "| components seen by heartbeat | " << monitor.components().size() << " |\n"
+    << "| launcher exit code | " << launch_rc << " |\n\n";
+  if (plotted) r << "![path](path.png)\n\n![latency](latency.png)\n";
+  else r << "(plots not generated: python3-matplotlib missing)\n";
+  log->info("wrote {}/report.md: pose {:.1f} Hz, echo {:.1f} Hz, hop median {:.0f} us p99 {:.0f} us", out, pose_hz, echo_hz,
+            latency_us.Quantile(0.5), latency_us.Quantile(0.99));
+  const bool ok = launch_rc == 0 && n_echo > 0 && delivered > 0.9;
+  if (!ok) log->error("demo failed: launcher exit {}, {} echoes for {} poses", launch_rc, n_echo, n_pose);
+  return ok ? 0 : 1;
+}
+
+}  // namespace delta::tools

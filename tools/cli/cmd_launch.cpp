@@ -1,0 +1,52 @@
+// delta launch BRINGUP.yaml [--host NAME | --all-local] [--duration S] [--emit-systemd DIR]
+#include <unistd.h>
+
+#include <climits>
+#include <cstdio>
+#include <filesystem>
+
+#include "cli_args.hpp"
+#include "commands.hpp"
+#include "delta/runtime/error.hpp"
+#include "delta/runtime/logging.hpp"
+#include "delta/runtime/participant.hpp"
+#include "launcher.hpp"
+#include "systemd_units.hpp"
+
+namespace delta::tools {
+
+std::string BinDir() {
+  char buf[PATH_MAX] = {0};
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  return std::filesystem::path(std::string(buf, static_cast<size_t>(n))).parent_path().string();
+}
+
+int CmdLaunch(int argc, char** argv) {
+  auto flags = kDdsFlags;
+  flags.insert(flags.end(), {"--host", "--duration", "--emit-systemd"});
+  Args a(argc, argv, 2, flags, {"--all-local"});
+  runtime::ConfigureLogging(a.Get("--log-level"));
+  if (a.positional().size() != 1) throw runtime::ConfigError("usage: delta launch BRINGUP.yaml [--host NAME | --all-local] [--duration S]");
+  const auto bringup = runtime::LoadBringup(a.positional()[0]);
+  LaunchOptions o;
+  o.bin_dir = BinDir();
+  o.all_local = a.Has("--all-local");
+  o.host = a.Get("--host", o.all_local ? "" : runtime::HostName());
+  if (a.Has("--emit-systemd")) {
+    if (!a.Has("--host")) throw runtime::ConfigError("--emit-systemd needs --host NAME");
+    const int n = EmitSystemdUnits(bringup, o.host, a.Get("--emit-systemd"), o.bin_dir);
+    std::printf("wrote %d unit(s) and delta.target to %s\n", n, a.Get("--emit-systemd").c_str());
+    return 0;
+  }
+  if (a.Has("--duration")) o.duration_s = a.GetDouble("--duration", 0);
+  o.dds = DdsFromArgs(a, bringup.domain_id.value_or(-1), bringup.dds_config, bringup.partition);
+  // Children get the resolved domain and configuration explicitly, never Cyclone's defaults.
+  o.pass_flags = {"--domain", std::to_string(o.dds.domain_id)};
+  if (a.Has("--dds-config")) o.pass_flags.insert(o.pass_flags.end(), {"--dds-config", a.Get("--dds-config")});
+  if (!o.dds.partition.empty()) o.pass_flags.insert(o.pass_flags.end(), {"--partition", o.dds.partition});
+  if (a.Has("--log-level")) o.pass_flags.insert(o.pass_flags.end(), {"--log-level", a.Get("--log-level")});
+  return Launch(bringup, o);
+}
+
+}  // namespace delta::tools

@@ -1,0 +1,15 @@
+#pragma once
+#include <string>
+// Verbs of the `delta` CLI. Each takes argv after the verb and returns the exit code.
+namespace delta::tools {
+int CmdLaunch(int argc, char** argv);
+int CmdTopic(int argc, char** argv);
+int CmdComponent(int argc, char** argv);
+int CmdParam(int argc, char** argv);
+int CmdBench(int argc, char** argv);
+int CmdDemo(int argc, char** argv);
+// Directory of the running executable (the build's bin/), for sibling binaries.
+std::string BinDir();
+// Source tree (bringup/, config/), baked in at build time; DELTA_SOURCE_DIR overrides.
+std::string SourceDir();
+}  // namespace delta::tools

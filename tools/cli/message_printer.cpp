@@ -1,0 +1,1 @@
+// ToYaml is a template over message types; see message_printer_impl.hpp.

@@ -1,0 +1,6 @@
+add_library(delta_cli_common STATIC cli_args.cpp)
+target_include_directories(delta_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(delta_cli_common PUBLIC delta_runtime)
+
+add_executable(delta_host main.cpp)
+target_link_libraries(delta_host PRIVATE delta_cli_common delta_components delta_demo_components)

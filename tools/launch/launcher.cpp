@@ -1,0 +1,207 @@
+#include "launcher.hpp"
+
+#include <signal.h>
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <map>
+#include <memory>
+#include <set>
+
+#include "child.hpp"
+#include "delta/runtime/error.hpp"
+#include "delta/runtime/liveness_monitor.hpp"
+#include "delta/runtime/logging.hpp"
+
+namespace delta::tools {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Supervised {
+  const runtime::ProcessConfig* cfg = nullptr;
+  std::unique_ptr<Child> child;
+  bool started_once = false;
+  bool finished = false;                  // ended and will not be restarted
+  std::optional<Clock::time_point> restart_at;
+  std::deque<Clock::time_point> restarts;  // within the policy window
+  int last_code = 0;
+};
+
+std::string Substitute(std::string s, const std::string& bin) {
+  for (size_t p; (p = s.find("${bin}")) != std::string::npos;) s.replace(p, 6, bin);
+  return s;
+}
+
+std::vector<std::string> Argv(const runtime::Bringup& b, const runtime::ProcessConfig& p, const LaunchOptions& o) {
+  std::vector<std::string> argv;
+  if (!p.command.empty()) {
+    for (const auto& a : p.command) argv.push_back(Substitute(a, o.bin_dir));
+    return argv;
+  }
+  argv = {o.bin_dir + "/delta_host", "--bringup", b.path, "--process", p.name};
+  argv.insert(argv.end(), o.pass_flags.begin(), o.pass_flags.end());
+  return argv;
+}
+
+// Sleeps up to `ms` unless SIGINT/SIGTERM arrives; returns the signal or 0.
+int WaitSignal(int ms) {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  timespec ts{ms / 1000, (ms % 1000) * 1000000L};
+  int sig = sigtimedwait(&set, nullptr, &ts);
+  return sig > 0 ? sig : 0;
+}
+
+}  // namespace
+
+int Launch(const runtime::Bringup& bringup, const LaunchOptions& o) {
+  auto log = runtime::MakeLogger("launch");
+  std::vector<Supervised> procs;
+  for (const auto& p : bringup.processes) {
+    if (o.all_local || p.host == o.host) procs.push_back(Supervised{&p});
+  }
+  if (procs.empty()) {
+    throw runtime::ConfigError(bringup.path + ": no process for host '" + o.host + "' (use --all-local to run every host here)");
+  }
+  std::set<std::string> local;
+  for (const auto& s : procs) local.insert(s.cfg->name);
+
+  runtime::Participant participant(o.dds, {"delta-launch", ""});
+  runtime::LivenessMonitor monitor(participant);
+  std::vector<std::string> env = {"DELTA_DOMAIN_ID=" + std::to_string(o.dds.domain_id)};
+  if (!o.dds.partition.empty()) env.push_back("DELTA_PARTITION=" + o.dds.partition);
+
+  auto ready = [&](const runtime::ProcessConfig& p) {
+    if (!p.command.empty()) {
+      for (const auto& s : procs) {
+        if (s.cfg == &p) return s.child != nullptr;
+      }
+      return true;  // on another host: its heartbeats are all we could see, it has none
+    }
+    return std::all_of(p.components.begin(), p.components.end(), [&](const auto& c) { return monitor.IsAlive(c.name); });
+  };
+  auto not_ready_list = [&](const runtime::ProcessConfig& p) {
+    std::string s;
+    for (const auto& c : p.components) {
+      if (!monitor.IsAlive(c.name)) s += (s.empty() ? "" : ", ") + c.name;
+    }
+    return s;
+  };
+
+  std::vector<Supervised*> start_order;
+  int exit_code = 0;
+  bool stopping = false;
+  const auto t0 = Clock::now();
+  std::map<const Supervised*, Clock::time_point> waiting_since;
+
+  auto start = [&](Supervised& s) {
+    s.child = std::make_unique<Child>(s.cfg->name, Argv(bringup, *s.cfg, o), env);
+    log->info("started '{}' (pid {})", s.cfg->name, s.child->pid());
+    if (!s.started_once) start_order.push_back(&s);
+    s.started_once = true;
+    s.restart_at.reset();
+  };
+
+  while (!stopping) {
+    monitor.Poll();
+    const auto now = Clock::now();
+    // Start processes whose dependencies are ready.
+    for (auto& s : procs) {
+      if (s.started_once) continue;
+      bool deps_ready = true;
+      std::string blocking;
+      for (const auto& d : s.cfg->depends_on) {
+        const auto& dep = bringup.Process(d);
+        if (!ready(dep)) {
+          deps_ready = false;
+          blocking = d + " (" + (dep.command.empty() ? "not ready: " + not_ready_list(dep) : std::string("not started")) + ")";
+        }
+      }
+      if (deps_ready) {
+        start(s);
+        continue;
+      }
+      auto [it, fresh] = waiting_since.emplace(&s, now);
+      if (std::chrono::duration<double>(now - it->second).count() > s.cfg->ready_timeout_s) {
+        log->error("'{}' waited {:.1f} s for {}; stopping", s.cfg->name, s.cfg->ready_timeout_s, blocking);
+        exit_code = 3;
+        stopping = true;
+      }
+    }
+    // Reap, restart, give up.
+    for (auto& s : procs) {
+      if (!s.child || s.finished) {
+        if (s.restart_at && now >= *s.restart_at) start(s);
+        continue;
+      }
+      auto code = s.child->Poll();
+      if (!code) continue;
+      s.last_code = *code;
+      s.child.reset();
+      const auto& r = s.cfg->restart;
+      const bool failed = *code != 0;
+      const bool wants = r.policy == "always" || (r.policy == "on-failure" && failed);
+      while (!s.restarts.empty() && std::chrono::duration<double>(now - s.restarts.front()).count() > r.window_s) {
+        s.restarts.pop_front();
+      }
+      if (wants && static_cast<int>(s.restarts.size()) < r.max_restarts) {
+        s.restarts.push_back(now);
+        s.restart_at = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(r.delay_s));
+        log->warn("'{}' exited with code {}; restart {} of {} in {:.1f} s", s.cfg->name, *code, s.restarts.size(),
+                  r.max_restarts, r.delay_s);
+        continue;
+      }
+      s.finished = true;
+      if (wants) {
+        log->error("'{}' exited with code {} and has used its {} restarts within {:.0f} s; giving up", s.cfg->name, *code,
+                   r.max_restarts, r.window_s);
+      } else if (failed) {
+        log->error("'{}' exited with code {}", s.cfg->name, *code);
+      } else {
+        log->info("'{}' exited cleanly", s.cfg->name);
+      }
+      if (failed && s.cfg->required) {
+        log->error("required process '{}' failed; shutting down", s.cfg->name);
+        exit_code = 1;
+        stopping = true;
+      }
+    }
+    if (std::all_of(procs.begin(), procs.end(), [](const Supervised& s) { return s.finished; })) {
+      const bool any_failed = std::any_of(procs.begin(), procs.end(), [](const Supervised& s) { return s.last_code != 0; });
+      if (any_failed && exit_code == 0) exit_code = 1;
+      break;
+    }
+    if (o.duration_s && std::chrono::duration<double>(now - t0).count() >= *o.duration_s) {
+      log->info("duration of {:.1f} s reached; shutting down", *o.duration_s);
+      break;
+    }
+    if (int sig = WaitSignal(20)) {
+      log->info("received signal {}; shutting down", sig);
+      break;
+    }
+  }
+  // Reverse start order: SIGTERM, then SIGKILL after the process's timeout.
+  for (auto it = start_order.rbegin(); it != start_order.rend(); ++it) {
+    Supervised& s = **it;
+    if (!s.child) continue;
+    s.child->Signal(SIGTERM);
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s.cfg->sigterm_timeout_s));
+    while (!s.child->Poll() && Clock::now() < deadline) WaitSignal(10);
+    if (!s.child->Poll()) {
+      log->warn("'{}' ignored SIGTERM for {:.1f} s; sending SIGKILL", s.cfg->name, s.cfg->sigterm_timeout_s);
+      s.child->Signal(SIGKILL);
+    }
+    s.child.reset();
+    log->info("stopped '{}'", s.cfg->name);
+  }
+  return exit_code;
+}
+
+}  // namespace delta::tools
