@@ -1,6 +1,7 @@
-# delta_add_gtest(<name> LABEL unit|component|scenario SOURCES ... LIBS ...)
-# Every test binary links delta_test_support, whose main() reserves a DDS
-# domain id for the process, so tests run in parallel without crosstalk.
+# delta_add_gtest(<name> LABEL unit|component|scenario SOURCES ... LIBS ... [TIMEOUT s])
+# Every test binary links delta_test_support, which reserves a DDS domain id per test process,
+# so that ctest can run the individual tests (registered one by one) in parallel.
+include(GoogleTest)
 function(delta_add_gtest name)
   cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
   if(NOT T_LABEL)
@@ -11,7 +12,9 @@ function(delta_add_gtest name)
   endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE delta_test_support ${T_LIBS})
-  add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
-    ENVIRONMENT "DELTA_BIN_DIR=${CMAKE_BINARY_DIR}/bin;DELTA_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${name}
+    TEST_PREFIX "${T_LABEL}."
+    PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+      ENVIRONMENT "DELTA_BIN_DIR=${CMAKE_BINARY_DIR}/bin;DELTA_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+    DISCOVERY_TIMEOUT 30)
 endfunction()

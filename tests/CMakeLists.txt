@@ -5,3 +5,4 @@ target_compile_definitions(delta_test_support PRIVATE
 target_link_libraries(delta_test_support PUBLIC delta_runtime GTest::gtest GTest::gtest_main GTest::gmock)
 
 add_subdirectory(runtime)
+add_subdirectory(component)

@@ -4,7 +4,11 @@
 #include <cstdio>
 
 #include "delta/runtime/error.hpp"
+#include "delta/runtime/lockstep.hpp"
+#include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"
+
+#include <thread>
 
 namespace delta::runtime {
 
@@ -65,11 +69,16 @@ void Executor::ApplyPosted() {
   for (auto& fn : work) fn();
 }
 
-void Executor::SampleInputs(ComponentRecord& c, Time t) {
+SampleGate Executor::Gate(Time t) const {
   SampleGate gate;
   gate.filter_by_stamp = sim_time_;
   gate.tick_time = t;
   gate.own_writers = own_writers_;
+  return gate;
+}
+
+void Executor::SampleInputs(ComponentRecord& c, Time t) {
+  const SampleGate gate = Gate(t);
   for (auto& in : c.inputs) in->Sample(t, gate);
 }
 
@@ -209,22 +218,25 @@ void Executor::Run() {
 
 void Executor::RunSimTime(Participant& p, ManualClock& clock) {
   DELTA_DEMAND(&clock == &clock_);
+  auto log = MakeLogger(spec_.name);
   Reader<msg::SimClock> clock_reader(p, msg::topic::kSimClock, QosClass::kRequest, ReaderOptions{std::nullopt, 256});
   Writer<msg::LockstepAck> ack_writer(p, msg::topic::kLockstepAck, QosClass::kRequest);
   dds_entity_t ws = CheckDds(dds_create_waitset(DDS_CYCLONEDDS_HANDLE), "creating waitset of executor '" + spec_.name + "'");
   Entity ws_owner(ws);
   CheckDds(dds_waitset_attach(ws, guard_, 0), "attaching guard condition");
-  dds_entity_t clock_cond = CheckDds(dds_create_readcondition(clock_reader.handle(), DDS_ANY_STATE), "creating read condition");
-  Entity clock_cond_owner(clock_cond);
-  CheckDds(dds_waitset_attach(ws, clock_cond, 1), "attaching sim clock");
-  dds_entity_t trig_cond = 0;
-  if (spec_.trigger) {
-    trig_cond = CheckDds(dds_create_readcondition(spec_.trigger->reader_handle(), DDS_ANY_STATE), "creating read condition");
+  Entity clock_cond(CheckDds(dds_create_readcondition(clock_reader.handle(), DDS_ANY_STATE), "creating read condition"));
+  CheckDds(dds_waitset_attach(ws, clock_cond.get(), 1), "attaching sim clock");
+  std::vector<InputPortBase*> inputs;
+  std::vector<OutputPortBase*> outputs;
+  for (auto* c : components_) {
+    for (auto& in : c->inputs) inputs.push_back(in.get());
+    for (auto& out : c->outputs) outputs.push_back(out.get());
   }
-  Entity trig_owner(trig_cond);
   std::optional<Time> next;
   std::vector<Received<msg::SimClock>> steps;
+  auto ack = std::make_unique<msg::LockstepAck>();
   uint32_t ack_seq = 0;
+  uint32_t input_timeouts = 0;
   while (!stop_.load()) {
     CheckDds(dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(100)), "waiting for sim clock in '" + spec_.name + "'");
     if (stop_.load()) break;
@@ -232,33 +244,53 @@ void Executor::RunSimTime(Participant& p, ManualClock& clock) {
     clock_reader.Take(steps, 256);
     for (const auto& s : steps) {
       const Time t{s.value.time_ns};
-      uint32_t ticks = 0;
-      if (spec_.period) {
-        if (!next) next = Time{((t.ns + spec_.period->count() - 1) / spec_.period->count()) * spec_.period->count()};
-        while (*next <= t) {
-          clock.Set(*next);
-          const auto start = std::chrono::steady_clock::now();
-          RunOnce(*next);
-          RecordTick(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count(), 0.0);
-          ++ticks;
-          *next = *next + *spec_.period;
+      // Everything written before this step must be here before any tick of it runs; otherwise
+      // the result would depend on delivery timing across processes.
+      const TopicCounts expected = TopicCounts::FromMsg(s.value.written, s.value.written_count);
+      for (auto* in : inputs) {
+        const uint64_t want = expected.Get(in->topic());
+        const auto deadline = std::chrono::steady_clock::now() + kLockstepInputTimeout;
+        while (in->Pull() < want && !stop_.load()) {
+          if (std::chrono::steady_clock::now() > deadline) {
+            ++input_timeouts;
+            log->warn("step {}: input '{}' on '{}' has {} of {} samples after {} ms; the run is not reproducible",
+                      s.value.step, in->name(), in->topic(), in->Pull(), want,
+                      std::chrono::duration_cast<std::chrono::milliseconds>(kLockstepInputTimeout).count());
+            break;
+          }
+          std::this_thread::sleep_for(std::chrono::microseconds(20));
         }
       }
-      if (spec_.trigger && dds_triggered(trig_cond) > 0) {
-        clock.Set(t);
-        RunOnce(t);
+      uint32_t ticks = 0;
+      auto run = [&](Time at) {
+        clock.Set(at);
+        const auto start = std::chrono::steady_clock::now();
+        RunOnce(at);
+        RecordTick(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count(), 0.0);
         ++ticks;
+      };
+      if (spec_.period) {
+        if (!next) next = Time{((t.ns + spec_.period->count() - 1) / spec_.period->count()) * spec_.period->count()};
+        for (; *next <= t; *next = *next + *spec_.period) run(*next);
+      }
+      if (spec_.trigger) {
+        spec_.trigger->Pull();
+        if (spec_.trigger->HasAdmissible(Gate(t))) run(t);
       }
       clock.Set(t);
-      msg::LockstepAck ack{};
-      std::snprintf(ack.executor, sizeof ack.executor, "%s", spec_.name.c_str());
-      ack.header.stamp_ns = t.ns;
-      ack.header.sample_stamp_ns = t.ns;
-      ack.header.seq = ++ack_seq;
-      ack.step = s.value.step;
-      ack.time_ns = t.ns;
-      ack.ticks_run = ticks;
-      ack_writer.Write(ack);
+      TopicCounts mine;
+      for (auto* o : outputs) mine.Add(o->topic(), o->written());
+      *ack = msg::LockstepAck{};
+      std::snprintf(ack->executor, sizeof ack->executor, "%s", spec_.name.c_str());
+      ack->header.stamp_ns = t.ns;
+      ack->header.sample_stamp_ns = t.ns;
+      ack->header.seq = ++ack_seq;
+      ack->step = s.value.step;
+      ack->time_ns = t.ns;
+      ack->ticks_run = ticks;
+      ack->input_timeouts = input_timeouts;
+      mine.ToMsg(ack->written, ack->written_count);
+      ack_writer.Write(*ack);
     }
   }
 }

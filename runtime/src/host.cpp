@@ -290,7 +290,7 @@ void Host::Housekeeping() {
       const Time now = steady_.Now();
       if (now >= next_hb) {
         PublishHeartbeats(hb, delta_msg_COMP_ACTIVE, false);
-        next_hb = now + std::chrono::milliseconds(100);
+        next_hb = now + kHeartbeatPeriod;
       }
       if (now >= next_stats) {
         for (auto& ex : executors_) {

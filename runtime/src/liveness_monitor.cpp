@@ -3,32 +3,23 @@
 namespace delta::runtime {
 
 LivenessMonitor::LivenessMonitor(Participant& p)
-    : reader_(p, msg::topic::kComponentStatus, QosClass::kHeartbeat) {}
+    : reader_(p, msg::topic::kComponentStatus, QosClass::kHeartbeat, ReaderOptions{std::nullopt, 0}) {}
 
 void LivenessMonitor::Poll() {
-  constexpr size_t kBatch = 32;
-  msg::ComponentStatus buf[kBatch];
-  void* ptrs[kBatch];
-  dds_sample_info_t infos[kBatch];
-  for (;;) {
-    for (size_t i = 0; i < kBatch; ++i) ptrs[i] = &buf[i];
-    // Invalid samples (liveliness lost, writer gone) carry only the key: it is read back with
-    // dds_instance_get_key so that the death of a component is attributed by name.
-    dds_return_t n = CheckDds(dds_take(reader_.handle(), ptrs, infos, kBatch, kBatch), "taking heartbeats");
-    for (dds_return_t i = 0; i < n; ++i) {
-      std::string name;
-      if (infos[i].valid_data) {
-        name = buf[i].name;
-      } else {
-        msg::ComponentStatus key{};
-        if (dds_instance_get_key(reader_.handle(), infos[i].instance_handle, &key) < 0) continue;
-        name = key.name;
-      }
-      auto& v = components_[name];
-      if (infos[i].valid_data) v.last = buf[i];
-      v.alive = infos[i].instance_state == DDS_IST_ALIVE && !(infos[i].valid_data && buf[i].state == delta_msg_COMP_STOPPING);
-    }
-    if (static_cast<size_t>(n) < kBatch) break;
+  const Time now = clock_.Now();
+  buf_.clear();
+  reader_.Take(buf_, 1024);
+  for (const auto& r : buf_) {
+    auto& v = components_[r.value.name];
+    v.last = r.value;
+    v.received_at = now;
+    v.stopped = r.value.state == delta_msg_COMP_STOPPING;
+  }
+  // Death is decided here, from the heartbeat period, not from Cyclone's instance states: with
+  // AUTOMATIC liveliness 0.10.2 was seen to report a live writer NOT_ALIVE (and auto-dispose its
+  // instances) shortly after start-up, which would read as a spurious component death.
+  for (auto& [name, v] : components_) {
+    v.alive = !v.stopped && (now - v.received_at) <= kHeartbeatLease;
   }
 }
 

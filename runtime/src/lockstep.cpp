@@ -1,9 +1,28 @@
 #include "delta/runtime/lockstep.hpp"
 
+#include <cstdio>
 #include <stdexcept>
 #include <thread>
 
 namespace delta::runtime {
+
+void TopicCounts::ToMsg(delta_msg_TopicCount (&out)[delta_msg_MAX_LOCKSTEP_TOPICS], uint8_t& n) const {
+  if (counts_.size() > static_cast<size_t>(delta_msg_MAX_LOCKSTEP_TOPICS)) {
+    throw std::length_error("lockstep: more than " + std::to_string(delta_msg_MAX_LOCKSTEP_TOPICS) + " topics");
+  }
+  n = 0;
+  for (const auto& [topic, count] : counts_) {
+    std::snprintf(out[n].topic, sizeof out[n].topic, "%s", topic.c_str());
+    out[n].count = count;
+    ++n;
+  }
+}
+
+TopicCounts TopicCounts::FromMsg(const delta_msg_TopicCount (&in)[delta_msg_MAX_LOCKSTEP_TOPICS], uint8_t n) {
+  TopicCounts c;
+  for (uint8_t i = 0; i < n && i < delta_msg_MAX_LOCKSTEP_TOPICS; ++i) c.Set(in[i].topic, in[i].count);
+  return c;
+}
 
 LockstepMaster::LockstepMaster(Participant& p, uint32_t expected_acks)
     : clock_(p, msg::topic::kSimClock, QosClass::kRequest),
@@ -28,7 +47,13 @@ bool LockstepMaster::WaitForExecutors(std::chrono::milliseconds timeout) {
 
 void LockstepMaster::Step(Time t, std::chrono::milliseconds timeout) {
   ++step_;
-  msg::SimClock c{};
+  TopicCounts total = own_;
+  for (const auto& [exec, counts] : written_) {
+    for (const auto& [topic, n] : counts.all()) total.Add(topic, n);
+  }
+  auto holder = std::make_unique<msg::SimClock>();
+  msg::SimClock& c = *holder;
+  total.ToMsg(c.written, c.written_count);
   c.header.stamp_ns = t.ns;
   c.header.sample_stamp_ns = t.ns;
   c.header.seq = static_cast<uint32_t>(step_);
@@ -55,6 +80,7 @@ void LockstepMaster::Step(Time t, std::chrono::milliseconds timeout) {
     acks_.Take(buf_, 256);
     for (const auto& a : buf_) {
       auto& s = last_ack_[a.value.executor];
+      if (a.value.step >= s) written_[a.value.executor] = TopicCounts::FromMsg(a.value.written, a.value.written_count);
       s = std::max(s, a.value.step);
     }
   }

@@ -79,6 +79,7 @@ class Executor {
  private:
   void RunMember(ExecutorMember& m, Time t);
   bool CheckRequiredInputs(ExecutorMember& m, Time t);
+  SampleGate Gate(Time t) const;
   void SampleInputs(ComponentRecord& c, Time t);
   void FlushOutputs(ComponentRecord& c, Time t);
   void PublishSafe(ComponentRecord& c, Time t);

@@ -1,6 +1,6 @@
 #pragma once
-// Watches component heartbeats: who is alive (liveliness AUTOMATIC, lease kHeartbeatLease),
-// their last reported state, and who died. Used by the supervisor, the launcher (readiness)
+// Watches component heartbeats (published every kHeartbeatPeriod): who is alive (a heartbeat
+// within kHeartbeatLease and not STOPPING), their last reported state, and who died. Used by the supervisor, the launcher (readiness)
 // and `delta component list`.
 #include <map>
 #include <string>
@@ -13,7 +13,9 @@ namespace delta::runtime {
 
 struct ComponentView {
   msg::ComponentStatus last{};
-  bool alive = false;   // false after the writer's liveliness was lost or it disposed/unregistered
+  Time received_at{};   // monitor clock
+  bool stopped = false; // announced its shutdown
+  bool alive = false;
 };
 
 class LivenessMonitor {
@@ -27,6 +29,8 @@ class LivenessMonitor {
 
  private:
   Reader<msg::ComponentStatus> reader_;
+  SteadyClock clock_;
+  std::vector<Received<msg::ComponentStatus>> buf_;
   std::map<std::string, ComponentView> components_;
 };
 

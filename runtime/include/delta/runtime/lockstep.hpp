@@ -1,11 +1,15 @@
 #pragma once
 // Lockstep protocol between the simulator (master) and executors in simulated-time mode.
 //
-//   1. Every participating executor runs Executor::RunSimTime and subscribes to delta/sim/clock
+//   0. Every lockstep participant counts what it writes per topic. Acks report an executor's
+//      cumulative counts; SimClock{k} carries the sum over all executors (and the master's own
+//      writes), i.e. everything written before step k. runs Executor::RunSimTime and subscribes to delta/sim/clock
 //      (reliable). The master knows how many executors take part (expected_acks).
 //   2. For step k the master first publishes the sensor data of time t_k, then SimClock{step=k,
 //      time_ns=t_k}.
-//   3. Each executor runs every activation due at or before t_k (periodic: n*period <= t_k;
+//   3. Each executor first waits until each of its inputs has received as many samples as
+//      SimClock{k}.written says were written on that topic (kLockstepInputTimeout, then a warning
+//      and ack.input_timeouts), then runs every activation due at or before t_k (periodic: n*period <= t_k;
 //      trigger: once if trigger data is pending), with its clock set to the activation time,
 //      writes its outputs, then publishes LockstepAck{executor, step=k} (reliable).
 //   4. The master waits for an ack of step k from every executor, then takes the outputs
@@ -23,9 +27,32 @@
 
 namespace delta::runtime {
 
+// How long an executor waits for the data of a step before declaring the run broken.
+inline constexpr std::chrono::milliseconds kLockstepInputTimeout{2000};
+
+// Per-topic sample counts, as carried in SimClock and LockstepAck.
+class TopicCounts {
+ public:
+  void Add(const std::string& topic, uint64_t n) { counts_[topic] += n; }
+  void Set(const std::string& topic, uint64_t n) { counts_[topic] = n; }
+  uint64_t Get(const std::string& topic) const {
+    auto it = counts_.find(topic);
+    return it == counts_.end() ? 0 : it->second;
+  }
+  // Throws std::length_error beyond MAX_LOCKSTEP_TOPICS topics.
+  void ToMsg(delta_msg_TopicCount (&out)[delta_msg_MAX_LOCKSTEP_TOPICS], uint8_t& n) const;
+  static TopicCounts FromMsg(const delta_msg_TopicCount (&in)[delta_msg_MAX_LOCKSTEP_TOPICS], uint8_t n);
+  const std::map<std::string, uint64_t>& all() const { return counts_; }
+
+ private:
+  std::map<std::string, uint64_t> counts_;
+};
+
 class LockstepMaster {
  public:
   LockstepMaster(Participant& p, uint32_t expected_acks);
+  // The master's own writes (e.g. sensor data of the simulator) that executors must wait for.
+  void CountOwnWrite(const std::string& topic, uint64_t n = 1) { own_.Add(topic, n); }
   // Publishes step k at time t and blocks until all expected executors acknowledged it.
   // Throws std::runtime_error naming the executors seen so far when `timeout` (wall) expires.
   void Step(Time t, std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
@@ -42,6 +69,8 @@ class LockstepMaster {
   Entity ws_owner_;
   Entity cond_owner_;
   std::map<std::string, uint64_t> last_ack_;
+  std::map<std::string, TopicCounts> written_;  // per executor, from its latest ack
+  TopicCounts own_;
   std::vector<Received<msg::LockstepAck>> buf_;
 };
 

@@ -42,7 +42,13 @@ class InputPortBase {
   virtual ~InputPortBase() = default;
 
   virtual void Attach(Participant& p, bool sim_time) = 0;
+  // Moves newly arrived samples into the port's holding buffer; returns how many samples the
+  // port has received in total (lockstep waits on this count).
+  virtual uint64_t Pull() = 0;
+  // Makes the newest admitted sample the port's value; admitted samples leave the buffer.
   virtual void Sample(Time now, const SampleGate& gate) = 0;
+  // True when a Sample with this gate would bring a new sample (trigger in simulated time).
+  virtual bool HasAdmissible(const SampleGate& gate) const = 0;
   virtual dds_entity_t reader_handle() const = 0;
   virtual uint32_t deadline_missed_total() const = 0;
 
@@ -87,14 +93,26 @@ class InputPort final : public InputPortBase {
     tick_.reserve(options_.queue);
   }
 
+  uint64_t Pull() override {
+    taken_.clear();
+    const size_t n = reader_.Take(taken_, 64);
+    for (size_t i = 0; i < n; ++i) held_.push_back(taken_[i]);
+    received_total_ += n;
+    return received_total_;
+  }
+
+  bool HasAdmissible(const SampleGate& gate) const override {
+    for (const auto& r : held_) {
+      if (gate.Admits(r.value.header.stamp_ns, r.publication)) return true;
+    }
+    return false;
+  }
+
   void Sample(Time now, const SampleGate& gate) override {
     updated_ = false;
     tick_.clear();
-    reader_.Take(taken_, 64);
+    Pull();
     // Samples from the future (simulated time) wait in held_ for a later tick.
-    size_t n = taken_.size();
-    for (size_t i = 0; i < n; ++i) held_.push_back(taken_[i]);
-    taken_.clear();
     size_t keep = 0;
     for (size_t i = 0; i < held_.size(); ++i) {
       const auto& r = held_[i];
@@ -126,6 +144,7 @@ class InputPort final : public InputPortBase {
   std::vector<Received<T>> taken_;
   std::vector<Received<T>> held_;
   std::vector<T> tick_;
+  uint64_t received_total_ = 0;
 };
 
 class OutputPortBase {
@@ -143,10 +162,12 @@ class OutputPortBase {
   const std::string& name() const { return name_; }
   const std::string& topic() const { return topic_; }
   QosClass qos() const { return qos_; }
+  uint64_t written() const { return written_; }
 
  protected:
   std::string name_, topic_;
   QosClass qos_;
+  uint64_t written_ = 0;
 };
 
 template <class T>
@@ -195,6 +216,7 @@ class OutputPort final : public OutputPortBase {
       s.header.seq = ++seq_;
     }
     writer_.Write(s);
+    ++written_;
   }
   Writer<T> writer_;
   std::vector<T> pending_;

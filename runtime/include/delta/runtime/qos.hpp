@@ -18,7 +18,9 @@ struct QosDeleter {
 };
 using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
 
-// Liveliness lease of heartbeats: a killed process is seen NOT_ALIVE after this.
+// Heartbeats are published every kHeartbeatPeriod; a component whose last heartbeat is older
+// than kHeartbeatLease is dead (also the AUTOMATIC liveliness lease of the heartbeat writers).
+inline constexpr Duration kHeartbeatPeriod = std::chrono::milliseconds(50);
 inline constexpr Duration kHeartbeatLease = std::chrono::milliseconds(250);
 
 // Offered deadline of stream/command writers; requested deadlines must be at least this.

@@ -1,5 +1,6 @@
 #pragma once
 // Typed writer and reader for idlc-generated message types.
+#include <algorithm>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -57,7 +58,7 @@ class Reader {
     reader_ = Entity(CheckDds(dds_create_reader(p.subscriber(), t, qos.get(), nullptr),
                               "creating reader on '" + topic_ + "'"));
   }
-  // Takes up to out.size() valid samples; returns how many were written into out.
+  // Appends up to `max` valid samples to `out`; returns how many were appended.
   size_t Take(std::vector<Received<T>>& out, size_t max) const {
     constexpr size_t kBatch = 16;
     void* ptrs[kBatch];
@@ -66,18 +67,15 @@ class Reader {
     size_t n_out = 0;
     while (n_out < max) {
       for (size_t i = 0; i < kBatch; ++i) ptrs[i] = &buf[i];
-      dds_return_t n = CheckDds(dds_take(reader_.get(), ptrs, infos, kBatch, kBatch),
+      const size_t want = std::min(kBatch, max - n_out);
+      dds_return_t n = CheckDds(dds_take(reader_.get(), ptrs, infos, want, static_cast<uint32_t>(want)),
                                 "taking from '" + topic_ + "'");
-      if (n == 0) break;
-      for (dds_return_t i = 0; i < n && n_out < max; ++i) {
+      for (dds_return_t i = 0; i < n; ++i) {
         if (!infos[i].valid_data) continue;
-        if (out.size() <= n_out) out.resize(n_out + 1);
-        out[n_out].value = buf[i];
-        out[n_out].publication = infos[i].publication_handle;
-        out[n_out].source_time = infos[i].source_timestamp;
+        out.push_back(Received<T>{buf[i], infos[i].publication_handle, infos[i].source_timestamp});
         ++n_out;
       }
-      if (static_cast<size_t>(n) < kBatch) break;
+      if (static_cast<size_t>(n) < want) break;
     }
     return n_out;
   }

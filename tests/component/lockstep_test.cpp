@@ -1,0 +1,50 @@
+#include <gtest/gtest.h>
+
+#include "delta/runtime/lockstep.hpp"
+#include "host_fixture.hpp"
+
+namespace delta::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct Trace {
+  std::vector<double> x;
+  std::vector<int64_t> stamps;
+};
+
+// Drives source and relay in two simulated-time processes for 300 steps of 1 ms.
+Trace RunLockstep(const std::string& tag) {
+  runtime::Participant p(TestDds(), {"master", ""});
+  runtime::Reader<msg::MocapPose> echo(p, msg::topic::kDemoEcho, runtime::QosClass::kStream, {std::nullopt, 64});
+  runtime::LockstepMaster master(p, 2);
+  auto src = SpawnHost({"--sim-time", "--component", "demo_pose_source:src", "-p", "src.angular_rate_radps:=3.0"}, tag + "_src");
+  auto relay = SpawnHost({"--sim-time", "--component", "demo_pose_echo:relay"}, tag + "_relay");
+  EXPECT_TRUE(master.WaitForExecutors(10s)) << src->Log() << relay->Log();
+  std::this_thread::sleep_for(200ms);  // let the relay's input reader match the source's writer
+  Trace t;
+  std::vector<runtime::Received<msg::MocapPose>> buf;
+  for (int k = 1; k <= 300; ++k) master.Step(runtime::Time{k * 1'000'000LL});
+  // The observer is not a lockstep participant: collect after the run (history depth 64).
+  std::this_thread::sleep_for(200ms);
+  echo.Take(buf, 64);
+  for (const auto& r : buf) {
+    t.x.push_back(r.value.p_WB_m[0]);
+    t.stamps.push_back(r.value.header.stamp_ns);
+  }
+  return t;
+}
+
+TEST(LockstepTest, TwoProcessRunIsReproducibleAndFollowsSimulatedTime) {
+  const Trace a = RunLockstep("a");
+  const Trace b = RunLockstep("b");
+  ASSERT_GE(a.x.size(), 25u);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.stamps, b.stamps);
+  // Stamps are simulated times: the relay answers each 10 ms source tick one 1 ms step later.
+  EXPECT_EQ(a.stamps.front(), 11'000'000);
+  for (size_t i = 1; i < a.stamps.size(); ++i) EXPECT_EQ(a.stamps[i] - a.stamps[i - 1], 10'000'000) << i;
+}
+
+}  // namespace
+}  // namespace delta::testing

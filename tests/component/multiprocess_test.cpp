@@ -1,0 +1,124 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "delta/runtime/liveness_monitor.hpp"
+#include "delta/runtime/topic.hpp"
+#include "host_fixture.hpp"
+
+namespace delta::testing {
+namespace {
+
+using namespace std::chrono_literals;
+using ::testing::HasSubstr;
+using runtime::QosClass;
+
+class MultiProcessTest : public ::testing::Test {
+ protected:
+  runtime::Participant p_{TestDds(), {"test", ""}};
+};
+
+TEST_F(MultiProcessTest, DeclaredOutputsFlowThroughAComponentInAnotherProcess) {
+  runtime::Reader<msg::MocapPose> echo(p_, msg::topic::kDemoEcho, QosClass::kStream, {std::nullopt, 32});
+  auto src = SpawnHost({"--component", "demo_pose_source:src"}, "flow_src");
+  auto relay = SpawnHost({"--component", "demo_pose_echo:relay"}, "flow_relay");
+  std::vector<runtime::Received<msg::MocapPose>> got;
+  ASSERT_TRUE(WaitFor([&] { echo.Take(got, 64); return got.size() >= 20; }, 10s)) << src->Log() << relay->Log();
+  // The relay keeps the source's sample stamp and the source's circle (radius 0.75 m default).
+  const auto& m = got.back().value;
+  EXPECT_TRUE(m.tracking_valid);
+  EXPECT_NEAR(std::hypot(m.p_WB_m[0], m.p_WB_m[1]), 0.75, 1e-9);
+  EXPECT_LT(m.header.sample_stamp_ns, m.header.stamp_ns);
+}
+
+TEST_F(MultiProcessTest, ReaderDeadlineFiresWhenTheWriterProcessStops) {
+  runtime::Reader<msg::MocapPose> pose(p_, msg::topic::kDemoPose, QosClass::kStream, {30ms, 0});
+  auto src = SpawnHost({"--component", "demo_pose_source:src"}, "deadline_src");
+  msg::MocapPose m{};
+  ASSERT_TRUE(WaitFor([&] { return pose.TakeLatest(m); }, 10s)) << src->Log();
+  const uint32_t before = pose.deadline_missed_total();
+  std::this_thread::sleep_for(100ms);
+  EXPECT_LE(pose.deadline_missed_total(), before + 1) << "a 100 Hz writer must not miss a 30 ms deadline repeatedly";
+  src->Signal(SIGSTOP);  // alive but silent: a hung loop
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(WaitFor([&] { return pose.deadline_missed_total() > before + 1; }, 2s));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 200ms);
+  src->Signal(SIGCONT);
+}
+
+TEST_F(MultiProcessTest, KillNineIsSeenAsDeadComponentWithinHalfASecond) {
+  runtime::LivenessMonitor mon(p_);
+  auto src = SpawnHost({"--component", "demo_pose_source:victim"}, "kill_src");
+  ASSERT_TRUE(WaitFor([&] { mon.Poll(); return mon.IsAlive("victim"); }, 10s)) << src->Log();
+  const auto t0 = std::chrono::steady_clock::now();
+  src->Signal(SIGKILL);
+  ASSERT_TRUE(WaitFor([&] { mon.Poll(); return !mon.IsAlive("victim"); }, 3s));
+  const auto dt = std::chrono::steady_clock::now() - t0;
+  EXPECT_LT(dt, 500ms) << std::chrono::duration<double>(dt).count() << " s";
+  RecordProperty("kill9_detect_ms", static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(dt).count()));
+}
+
+TEST_F(MultiProcessTest, SigtermShutsDownCleanlyAndPeersSeeItAtOnce) {
+  runtime::LivenessMonitor mon(p_);
+  auto src = SpawnHost({"--component", "demo_pose_source:polite"}, "term_src");
+  ASSERT_TRUE(WaitFor([&] { mon.Poll(); return mon.IsAlive("polite"); }, 10s));
+  const auto t0 = std::chrono::steady_clock::now();
+  src->Signal(SIGTERM);
+  auto rc = src->Wait(5s);
+  ASSERT_TRUE(rc.has_value());
+  EXPECT_EQ(*rc, 0) << src->Log();
+  ASSERT_TRUE(WaitFor([&] { mon.Poll(); return !mon.IsAlive("polite"); }, 1s));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 200ms);
+}
+
+TEST_F(MultiProcessTest, ParametersAreSetOverDdsAndReadOnlyOnesRefused) {
+  auto src = SpawnHost({"--component", "demo_pose_source:src"}, "param_src");
+  runtime::LivenessMonitor mon(p_);
+  ASSERT_TRUE(WaitFor([&] { mon.Poll(); return mon.IsAlive("src"); }, 10s));
+  auto [rc_set, out_set] = RunCli({"param", "set", "src", "angular_rate_radps", "2.5"});
+  EXPECT_EQ(rc_set, 0) << out_set;
+  EXPECT_THAT(out_set, HasSubstr("src.angular_rate_radps := 2.5"));
+  auto [rc_get, out_get] = RunCli({"param", "get", "src", "angular_rate_radps"});
+  EXPECT_EQ(rc_get, 0) << out_get;
+  EXPECT_THAT(out_get, HasSubstr("2.5"));
+  auto [rc_ro, out_ro] = RunCli({"param", "set", "src", "radius_m", "1.0"});
+  EXPECT_EQ(rc_ro, 1);
+  EXPECT_THAT(out_ro, HasSubstr("parameter 'radius_m' is read-only"));
+  auto [rc_rng, out_rng] = RunCli({"param", "set", "src", "angular_rate_radps", "99"});
+  EXPECT_EQ(rc_rng, 1);
+  EXPECT_THAT(out_rng, HasSubstr("out of range [-10, 10]"));
+  auto [rc_dump, out_dump] = RunCli({"param", "dump", "src"});
+  EXPECT_THAT(out_dump, HasSubstr("src:\n  ros__parameters:\n    radius_m: 0.75"));
+}
+
+TEST_F(MultiProcessTest, CliEchoPrintsFieldNamesAndComponentListShowsHosts) {
+  auto src = SpawnHost({"--component", "demo_pose_source:src"}, "echo_src");
+  auto [rc, out] = RunCli({"topic", "echo", msg::topic::kDemoPose.data(), "--count", "1", "--timeout", "10"});
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_THAT(out, HasSubstr("header: \n  stamp_ns: "));
+  EXPECT_THAT(out, HasSubstr("tracking_valid: true"));
+  EXPECT_THAT(out, HasSubstr("p_WB_m: ["));
+  auto [rc2, list] = RunCli({"component", "list", "--wait", "1"});
+  EXPECT_EQ(rc2, 0);
+  EXPECT_THAT(list, HasSubstr("src"));
+  EXPECT_THAT(list, HasSubstr("demo_pose_source"));
+  EXPECT_THAT(list, HasSubstr("ACTIVE"));
+  auto [rc3, topics] = RunCli({"topic", "list"});
+  EXPECT_THAT(topics, HasSubstr("delta/demo/pose  [delta::msg::MocapPose]"));
+}
+
+TEST_F(MultiProcessTest, BadParameterFileFailsWithFileComponentAndKey) {
+  const std::string f = TempPath("bad_params.yaml");
+  std::ofstream(f) << "src:\n  ros__parameters:\n    radius: 2.0\n";
+  auto host = SpawnHost({"--component", "demo_pose_source:src", "--params", f}, "bad_params");
+  auto rc = host->Wait(10s);
+  ASSERT_TRUE(rc.has_value());
+  EXPECT_EQ(*rc, 2);
+  EXPECT_THAT(host->Log(), HasSubstr(f + ":3: component 'src': unknown parameter 'radius'"));
+}
+
+}  // namespace
+}  // namespace delta::testing
