@@ -35,3 +35,9 @@ add_subdirectory(runtime)
 add_subdirectory(components)
 add_subdirectory(tools)
 add_subdirectory(tests)
+
+# Benchmarks print figures (ratios against baselines measured in the same run); never tests.
+add_custom_target(bench
+  COMMAND $<TARGET_FILE:delta> bench dds
+  DEPENDS delta delta_host
+  USES_TERMINAL)

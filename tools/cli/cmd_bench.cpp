@@ -31,6 +31,7 @@ struct Proc {
 
 Proc Spawn(const std::vector<std::string>& argv, const std::string& out, const std::vector<std::string>& env) {
   Proc p;
+  std::fflush(stdout);  // the child must not inherit (and print again) our buffered output
   p.pid = fork();
   if (p.pid == 0) {
     FILE* f = std::freopen(out.c_str(), "w", stdout);

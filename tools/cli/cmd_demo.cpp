@@ -48,6 +48,7 @@ int CmdDemo(int argc, char** argv) {
   runtime::Reader<msg::MocapPose> echo(p, msg::topic::kDemoEcho, msg::QosClass::kStream, {std::nullopt, 64});
   runtime::LivenessMonitor monitor(p);
 
+  std::fflush(stdout);
   const pid_t launcher = fork();
   if (launcher == 0) {
     sigset_t none;
