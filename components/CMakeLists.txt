@@ -1,4 +1,6 @@
 add_subdirectory(demo)
+add_subdirectory(robot_model)
+add_subdirectory(allocation)
 
 # Every component type a host process can instantiate.
 add_library(delta_components STATIC register_all.cpp)
