@@ -1,1 +1,12 @@
+# Control allocation: flight and ground, NLopt SLSQP references and fast exact solvers, fallback
+# chains. Pure functions of (geometry, target, options); no I/O, no clocks.
+add_library(delta_allocation STATIC
+  src/rotor_geometry.cpp
+  src/flight_sequential.cpp
+  src/flight_slsqp.cpp)
+target_include_directories(delta_allocation PUBLIC include)
+target_link_libraries(delta_allocation PUBLIC delta_robot_model Eigen3::Eigen PRIVATE NLopt::nlopt)
 
+delta_add_gtest(allocation_tests LABEL unit
+  SOURCES test/flight_allocation_test.cpp
+  LIBS delta_allocation delta_runtime)
