@@ -3,10 +3,14 @@
 add_library(delta_allocation STATIC
   src/rotor_geometry.cpp
   src/flight_sequential.cpp
-  src/flight_slsqp.cpp)
+  src/flight_slsqp.cpp
+  src/ground_problem.cpp
+  src/ground_slsqp.cpp
+  src/ground_sequential.cpp
+  src/small_qp.cpp)
 target_include_directories(delta_allocation PUBLIC include)
 target_link_libraries(delta_allocation PUBLIC delta_robot_model Eigen3::Eigen PRIVATE NLopt::nlopt)
 
 delta_add_gtest(allocation_tests LABEL unit
-  SOURCES test/flight_allocation_test.cpp
+  SOURCES test/flight_allocation_test.cpp test/ground_allocation_test.cpp
   LIBS delta_allocation delta_runtime)

@@ -1,0 +1,51 @@
+#pragma once
+// Ground allocation solvers on a GroundProblem:
+//  - GroundSlsqp: NLopt LD_SLSQP with analytic gradients, formulation (i) or (ii).
+//  - SolveGroundSequential: the fast exact solver. Per-rotor plane vectors with the tilt term
+//    linearised at the previous iterate (as in flight); each iteration is one small dense QP
+//    (moment equalities; friction, lift-off, thrust, joint-torque and vectoring-range
+//    inequalities; the cost with phi linearised), solved by a primal-dual active-set method.
+//    The result is verified against the exact model before it is accepted.
+//  - GroundAllocator: fallback chain fast -> SLSQP (ii) -> last good.
+#include <memory>
+#include <optional>
+
+#include "delta/allocation/flight_allocation.hpp"
+#include "delta/allocation/ground_problem.hpp"
+
+namespace delta::alloc {
+
+class GroundSlsqp {
+ public:
+  GroundSlsqp(int n_rotors, GroundFormulation f);
+  ~GroundSlsqp();
+  AllocationResult Solve(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0,
+                         const SlsqpOptions& o = {});
+  GroundFormulation formulation() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+struct GroundSequentialOptions {
+  int max_iterations = 60;
+  double tolerance = 1e-7;       // moment residual (Nm) and constraint violation accepted
+};
+
+AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0,
+                                       const GroundSequentialOptions& o = {});
+
+class GroundAllocator {
+ public:
+  explicit GroundAllocator(int n_rotors);
+  // `lambda0`/`phi0`: warm start (the previous command, or the current state on entry).
+  AllocationResult Solve(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0);
+  void Reset() { last_good_.reset(); }
+
+ private:
+  GroundSlsqp slsqp_;
+  std::optional<AllocationResult> last_good_;
+};
+
+}  // namespace delta::alloc

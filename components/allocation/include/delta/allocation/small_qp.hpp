@@ -1,0 +1,23 @@
+#pragma once
+// Dense convex QP for allocation-sized problems (<= ~20 variables, <= ~40 constraints):
+//   minimise 1/2 x'Hx + g'x  subject to  Aeq x = beq,  Ain x <= bin,   H positive definite.
+// Primal-dual active set: solve the KKT system of the equalities plus the working set; drop
+// the working constraint with the most negative multiplier, else add the most violated one.
+// Cross-checked against NLopt SLSQP through the ground allocation tests.
+#include <string>
+
+#include <Eigen/Core>
+
+namespace delta::alloc {
+
+struct QpResult {
+  bool ok = false;
+  Eigen::VectorXd x;
+  int iterations = 0;
+  std::string reason;
+};
+
+QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
+                      const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int max_iterations = 60);
+
+}  // namespace delta::alloc

@@ -1,0 +1,110 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "delta/allocation/ground_allocation.hpp"
+#include "test_domain.hpp"
+
+namespace delta::alloc {
+namespace {
+
+const model::RobotDescription& Delta() {
+  static const auto d = model::LoadRobotDescription(testing::SourceDir() + "/config/robot_delta.yaml");
+  return d;
+}
+
+// A standing-up / rolling pose whose target moment is feasible by construction: it is the moment
+// of random thrusts and angles (within limits) that satisfy friction, lift-off and joint limits.
+GroundProblem RandomGroundCase(const model::RobotDescription& d, std::mt19937& rng, bool vertical, Eigen::VectorXd* phi_now) {
+  std::uniform_real_distribution<double> U(0, 1);
+  std::normal_distribution<double> N(0, 1);
+  for (;;) {
+    model::Kinematics k(d);
+    const double roll = vertical ? M_PI / 2 + 0.1 * N(rng) : 0.2 + (M_PI / 2 - 0.2) * U(rng);
+    const double pitch = 2.0 * M_PI * U(rng);
+    *phi_now = Eigen::VectorXd::Constant(d.link_count(), vertical ? M_PI / 2 : 0.3);
+    ComputeKinematics(d, k, d.standard_joint_angles_rad, *phi_now, roll, pitch);
+    const auto c = model::ComputeContactPoint(d, k);
+    const auto probe = MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), *phi_now, GroundWeights{}, vertical);
+    Eigen::VectorXd lambda(d.link_count()), phi(d.link_count());
+    for (int i = 0; i < d.link_count(); ++i) {
+      lambda[i] = 12.0 * U(rng);
+      phi[i] = vertical ? 0.2 + 2.7 * U(rng) : -1.5 + 3.0 * U(rng);
+    }
+    const Eigen::Vector3d fc = SubstitutedContactForce(probe, lambda, phi);
+    const Eigen::Vector3d tau_des = WrenchAtCog(probe.g, lambda, phi).tail<3>() + c.p_C.cross(fc);
+    const auto p = MakeGroundProblem(d, k, c, tau_des, *phi_now, GroundWeights{}, vertical);
+    if (CheckGroundSolution(p, lambda, phi).max_violation == 0.0) return p;
+  }
+}
+
+TEST(GroundAllocationTest, ChainOutputsAlwaysRespectFrictionLiftOffAndLimits) {
+  std::mt19937 rng(21);
+  int ok = 0, total = 0, fast = 0;
+  for (bool vertical : {false, true}) {
+    for (int t = 0; t < 300; ++t) {
+      Eigen::VectorXd phi_now;
+      const auto p = RandomGroundCase(Delta(), rng, vertical, &phi_now);
+      GroundAllocator chain(3);
+      const auto r = chain.Solve(p, Eigen::VectorXd::Constant(3, 8.0), phi_now);
+      ++total;
+      if (!r.ok) continue;
+      ++ok;
+      fast += r.stage == Stage::kFast ? 1 : 0;
+      const auto c = CheckGroundSolution(p, r.lambda, r.phi);
+      EXPECT_LT(c.moment_residual, 1e-7);
+      EXPECT_LT(c.max_violation, 1e-7);
+      EXPECT_LE(c.friction_ratio, p.mu + 1e-9);
+      EXPECT_GE(r.contact_force.z(), p.lift_margin_N - 1e-9);
+      if (vertical) {
+        EXPECT_GE(r.phi.minCoeff(), -1e-12);
+        EXPECT_LE(r.phi.maxCoeff(), M_PI + 1e-12);
+      }
+    }
+  }
+  EXPECT_GE(ok, total * 99 / 100) << ok << " of " << total;
+  // The fast stage takes the large majority; the rest is SLSQP's (see the allocation README).
+  EXPECT_GE(fast, total * 3 / 4) << fast << " of " << total;
+}
+
+TEST(GroundAllocationTest, BothSlsqpFormulationsReachTheSameOptimum) {
+  std::mt19937 rng(22);
+  GroundSlsqp full(3, GroundFormulation::kFullContactForce), sub(3, GroundFormulation::kSubstitutedContactForce);
+  int compared = 0;
+  for (int t = 0; t < 200; ++t) {
+    Eigen::VectorXd phi_now;
+    const auto p = RandomGroundCase(Delta(), rng, t % 2 == 0, &phi_now);
+    const auto fast = SolveGroundSequential(p, Eigen::VectorXd::Constant(3, 8.0), phi_now);
+    if (!fast.ok) continue;
+    const SlsqpOptions tight{1e-12, 1e-10, 2000, 0.5};
+    const auto a = full.Solve(p, fast.lambda, fast.phi, tight);
+    const auto b = sub.Solve(p, fast.lambda, fast.phi, tight);
+    if (!a.ok || !b.ok) continue;
+    ++compared;
+    const double ca = GroundCost(p, a.lambda, a.phi, a.tau_joint), cb = GroundCost(p, b.lambda, b.phi, b.tau_joint);
+    EXPECT_NEAR(ca, cb, 1e-5 * (1 + cb)) << t;
+    EXPECT_LT((a.lambda - b.lambda).norm(), 1e-3);
+    // Formulation (i)'s contact force equals the one (ii) implies.
+    EXPECT_LT((a.contact_force - SubstitutedContactForce(p, a.lambda, a.phi)).norm(), 1e-6);
+  }
+  EXPECT_GE(compared, 150);
+}
+
+TEST(GroundAllocationTest, ImpossibleMomentIsReportedAsAFailureWithReason) {
+  const auto& d = Delta();
+  model::Kinematics k(d);
+  const Eigen::VectorXd phi = Eigen::VectorXd::Constant(3, M_PI / 2);
+  ComputeKinematics(d, k, d.standard_joint_angles_rad, phi, M_PI / 2, 0.0);
+  const auto c = model::ComputeContactPoint(d, k);
+  const auto p = MakeGroundProblem(d, k, c, Eigen::Vector3d(0, 0, 80.0), phi, GroundWeights{}, true);
+  GroundAllocator alloc(3);
+  const auto r = alloc.Solve(p, Eigen::VectorXd::Constant(3, 5.0), phi);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.stage, Stage::kLastGood);
+  EXPECT_TRUE(r.lambda.allFinite() && r.phi.allFinite());
+  EXPECT_THAT(r.reason, ::testing::HasSubstr("no good command yet"));
+}
+
+}  // namespace
+}  // namespace delta::alloc
