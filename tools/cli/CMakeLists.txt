@@ -6,7 +6,8 @@ add_executable(delta
   cmd_param.cpp
   cmd_bench.cpp
   cmd_demo.cpp
+  cmd_analyze.cpp
   message_printer.cpp)
 target_include_directories(delta PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(delta PRIVATE delta_cli_common delta_launch delta_runtime)
+target_link_libraries(delta PRIVATE delta_cli_common delta_launch delta_runtime delta_analysis)
 target_compile_definitions(delta PRIVATE DELTA_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")

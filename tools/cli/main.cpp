@@ -16,6 +16,7 @@ constexpr const char* kUsage = R"(usage: delta <verb> ...
   param get COMPONENT NAME | set COMPONENT NAME VALUE | dump [COMPONENT] | describe COMPONENT
   bench dds [--samples N]
   demo [--out DIR]
+  analyze tilt|alloc-bench [--out DIR] [--seed N] [--trials N]
 Common flags: --domain N  --dds-config FILE  --partition P  --log-level L
 Without --dds-config (or DELTA_DDS_CONFIG) every command uses the loopback-only default
 configuration (config/cyclonedds.xml).
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
     if (verb == "param") return delta::tools::CmdParam(argc, argv);
     if (verb == "bench") return delta::tools::CmdBench(argc, argv);
     if (verb == "demo") return delta::tools::CmdDemo(argc, argv);
+    if (verb == "analyze") return delta::tools::CmdAnalyze(argc, argv);
     std::fprintf(stderr, "delta: unknown verb '%s'\n%s", verb.c_str(), kUsage);
     return 2;
   } catch (const delta::runtime::ConfigError& e) {

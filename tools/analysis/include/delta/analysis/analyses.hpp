@@ -1,0 +1,24 @@
+#pragma once
+// The paper's design analyses. Each writes DIR/metrics.json (and CSV data for the plots) and
+// prints a summary; they are tools (they time things), not tests.
+#include <string>
+
+#include "delta/robot_model/robot_description.hpp"
+
+namespace delta::analysis {
+
+struct AnalysisOptions {
+  std::string out_dir;
+  unsigned seed = 1;
+  int trials = 1000;
+};
+
+// Appendix A: 3..7 links, formulations (i), (ii) and the fast solver, `trials` noisy ground
+// problems each. Last printed line: ground3_p99_us=<fast p99 for 3 links>.
+int RunAllocBench(const model::RobotDescription& d, const AnalysisOptions& o);
+
+// Propeller-tilt design: maximise w1 tau_min/lambda_max - w2 |theta|^2 with NLopt GN_ISRES on the
+// minimum feasible torque of the standard shape (weights 4.0 and 1.0).
+int RunTiltDesign(const model::RobotDescription& d, const AnalysisOptions& o);
+
+}  // namespace delta::analysis

@@ -1,0 +1,107 @@
+// Appendix A benchmark: ground allocation for 3..7 links, formulation (i) and (ii) with SLSQP and
+// the fast sequential solver, on noisy feedback moments around a standing pose.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "delta/allocation/ground_allocation.hpp"
+#include "delta/analysis/analyses.hpp"
+#include "delta/analysis/metrics_writer.hpp"
+
+namespace delta::analysis {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Stats {
+  int success = 0, trials = 0;
+  double iterations = 0;
+  std::vector<double> us;
+  double Mean() const {
+    double s = 0;
+    for (double v : us) s += v;
+    return us.empty() ? 0 : s / static_cast<double>(us.size());
+  }
+  double Quantile(double q) const {
+    if (us.empty()) return 0;
+    auto v = us;
+    std::sort(v.begin(), v.end());
+    return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+  }
+};
+
+template <class F>
+void Time(Stats& s, F&& solve) {
+  const auto t0 = Clock::now();
+  const alloc::AllocationResult r = solve();
+  const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+  ++s.trials;
+  if (!r.ok) return;
+  ++s.success;
+  s.iterations += r.iterations;
+  s.us.push_back(us);
+}
+
+}  // namespace
+
+int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o) {
+  std::ofstream csv(o.out_dir + "/alloc_bench.csv");
+  csv << "links,solver,success_rate,mean_iterations,mean_us,p99_us\n";
+  std::ostringstream table;
+  double ground3_p99 = 0, ground3_full_mean = 0, ground3_fast_mean = 0;
+  std::printf("%-6s %-22s %8s %8s %10s %10s\n", "links", "solver", "success", "iter", "mean_us", "p99_us");
+  for (int n = 3; n <= 7; ++n) {
+    const model::RobotDescription d = n == base.link_count() ? base : model::MakeChainDescription(base, n);
+    std::mt19937 rng(o.seed + static_cast<unsigned>(n));
+    std::normal_distribution<double> N(0, 1);
+    std::uniform_real_distribution<double> U(0, 1);
+    alloc::GroundSlsqp full(n, alloc::GroundFormulation::kFullContactForce), sub(n, alloc::GroundFormulation::kSubstitutedContactForce);
+    Stats s_full, s_sub, s_fast;
+    for (int t = 0; t < o.trials; ++t) {
+      // Standing near vertical at a random rolling phase; the controller's previous solution
+      // (the nominal problem's) is the warm start, as at 100 Hz in the loop.
+      model::Kinematics k(d);
+      const Eigen::VectorXd phi_now = Eigen::VectorXd::Constant(n, M_PI / 2);
+      ComputeKinematics(d, k, d.standard_joint_angles_rad, phi_now, M_PI / 2 + 0.05 * N(rng), 2.0 * M_PI * U(rng));
+      const auto c = model::ComputeContactPoint(d, k);
+      const auto nominal = alloc::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, alloc::GroundWeights{}, true);
+      alloc::GroundAllocator warm(n);
+      const auto prev = warm.Solve(nominal, Eigen::VectorXd::Constant(n, 3.0), phi_now);
+      const Eigen::Vector3d noise(0.3 * N(rng), 0.3 * N(rng), 0.2 * N(rng));
+      const auto p = alloc::MakeGroundProblem(d, k, c, noise, phi_now, alloc::GroundWeights{}, true);
+      Time(s_full, [&] { return full.Solve(p, prev.lambda, prev.phi); });
+      Time(s_sub, [&] { return sub.Solve(p, prev.lambda, prev.phi); });
+      Time(s_fast, [&] { return alloc::SolveGroundSequential(p, prev.lambda, prev.phi); });
+    }
+    for (auto [name, s] : {std::pair<const char*, Stats*>{"(i) slsqp", &s_full}, {"(ii) slsqp", &s_sub}, {"fast sequential", &s_fast}}) {
+      const double rate = static_cast<double>(s->success) / std::max(1, s->trials);
+      const double iters = s->success ? s->iterations / s->success : 0;
+      std::printf("%-6d %-22s %7.1f%% %8.1f %10.1f %10.1f\n", n, name, 100 * rate, iters, s->Mean(), s->Quantile(0.99));
+      csv << n << "," << name << "," << rate << "," << iters << "," << s->Mean() << "," << s->Quantile(0.99) << "\n";
+      table << (table.tellp() > 0 ? ", " : "") << "{\"links\": " << n << ", \"solver\": \"" << name << "\", \"success_rate\": " << rate
+            << ", \"mean_iterations\": " << iters << ", \"mean_us\": " << s->Mean() << ", \"p99_us\": " << s->Quantile(0.99) << "}";
+    }
+    if (n == 3) {
+      ground3_p99 = s_fast.Quantile(0.99);
+      ground3_full_mean = s_full.Mean();
+      ground3_fast_mean = s_fast.Mean();
+    }
+  }
+  {
+    MetricsWriter m(o.out_dir + "/metrics.json");
+    m.Number("seed", o.seed);
+    m.Number("trials", o.trials);
+    m.Raw("cases", "[" + table.str() + "]");
+    m.Number("ground3_p99_us", ground3_p99);
+    m.Number("ground3_speedup_vs_formulation_i", ground3_fast_mean > 0 ? ground3_full_mean / ground3_fast_mean : 0);
+  }
+  std::printf("ground3_speedup_vs_formulation_i=%.2f\n", ground3_fast_mean > 0 ? ground3_full_mean / ground3_fast_mean : 0);
+  std::printf("ground3_p99_us=%.1f\n", ground3_p99);
+  return 0;
+}
+
+}  // namespace delta::analysis

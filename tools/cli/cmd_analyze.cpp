@@ -1,0 +1,30 @@
+// delta analyze <tilt|alloc-bench> [--out DIR] [--seed N] [--trials N] [--robot FILE]
+#include <cstdio>
+#include <filesystem>
+
+#include "cli_args.hpp"
+#include "commands.hpp"
+#include "delta/analysis/analyses.hpp"
+#include "delta/runtime/error.hpp"
+
+namespace delta::tools {
+
+int CmdAnalyze(int argc, char** argv) {
+  Args a(argc, argv, 2, {"--out", "--seed", "--trials", "--robot"}, {});
+  if (a.positional().size() != 1) throw runtime::ConfigError("usage: delta analyze tilt|alloc-bench [--out DIR] [--seed N] [--trials N]");
+  const std::string name = a.positional()[0];
+  analysis::AnalysisOptions o;
+  o.out_dir = a.Get("--out", "results/analyze/" + name);
+  o.seed = static_cast<unsigned>(a.GetDouble("--seed", 1));
+  o.trials = static_cast<int>(a.GetDouble("--trials", 1000));
+  std::filesystem::create_directories(o.out_dir);
+  const auto robot = model::LoadRobotDescription(a.Get("--robot", SourceDir() + "/config/robot_delta.yaml"));
+  int rc = 0;
+  if (name == "alloc-bench") rc = analysis::RunAllocBench(robot, o);
+  else if (name == "tilt") rc = analysis::RunTiltDesign(robot, o);
+  else throw runtime::ConfigError("unknown analysis '" + name + "' (available: tilt, alloc-bench; joint-torque, payload, ee-force not implemented yet)");
+  std::printf("wrote %s/metrics.json\n", o.out_dir.c_str());
+  return rc;
+}
+
+}  // namespace delta::tools
