@@ -12,5 +12,5 @@ target_include_directories(delta_allocation PUBLIC include)
 target_link_libraries(delta_allocation PUBLIC delta_robot_model Eigen3::Eigen PRIVATE NLopt::nlopt)
 
 delta_add_gtest(allocation_tests LABEL unit
-  SOURCES test/flight_allocation_test.cpp test/ground_allocation_test.cpp
+  SOURCES test/flight_allocation_test.cpp test/ground_allocation_test.cpp test/small_qp_test.cpp
   LIBS delta_allocation delta_runtime)
