@@ -1,6 +1,7 @@
 // delta bench dds: one-way latency of a typed writer->reader hop through the runtime's executors
 // across two processes, against ddsperf ping/pong with the same Cyclone configuration, in the
 // same run. One-way = round trip / 2 for both (ddsperf's own convention).
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -17,6 +18,7 @@
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "delta/runtime/error.hpp"
+#include "child.hpp"
 #include "delta/runtime/logging.hpp"
 
 namespace delta::tools {
@@ -30,23 +32,10 @@ struct Proc {
 };
 
 Proc Spawn(const std::vector<std::string>& argv, const std::string& out, const std::vector<std::string>& env) {
-  Proc p;
-  std::fflush(stdout);  // the child must not inherit (and print again) our buffered output
-  p.pid = fork();
-  if (p.pid == 0) {
-    FILE* f = std::freopen(out.c_str(), "w", stdout);
-    (void)f;
-    dup2(1, 2);
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    for (const auto& e : env) putenv(strdup(e.c_str()));
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(strdup(a.c_str()));
-    args.push_back(nullptr);
-    execvp(args[0], args.data());
-    _exit(127);
-  }
+  const int fd = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + out);
+  Proc p{SpawnProcess(argv, env, fd)};
+  close(fd);
   return p;
 }
 

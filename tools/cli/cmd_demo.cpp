@@ -15,6 +15,7 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "child.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/liveness_monitor.hpp"
 #include "delta/runtime/logging.hpp"
@@ -48,18 +49,9 @@ int CmdDemo(int argc, char** argv) {
   runtime::Reader<msg::MocapPose> echo(p, msg::topic::kDemoEcho, msg::QosClass::kStream, {std::nullopt, 64});
   runtime::LivenessMonitor monitor(p);
 
-  std::fflush(stdout);
-  const pid_t launcher = fork();
-  if (launcher == 0) {
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    const std::string self = BinDir() + "/delta";
-    const std::string dur = std::to_string(seconds + 2.0);
-    execl(self.c_str(), self.c_str(), "launch", bringup.c_str(), "--all-local", "--duration", dur.c_str(), "--domain",
-          std::to_string(dds.domain_id).c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t launcher = SpawnProcess({BinDir() + "/delta", "launch", bringup, "--all-local", "--duration",
+                                       std::to_string(seconds + 2.0), "--domain", std::to_string(dds.domain_id)},
+                                      {}, -1);
   std::ofstream csv(out + "/samples.csv");
   csv << "t_s,topic,x_m,y_m,latency_us\n";
   runtime::SampleWindow latency_us(1 << 20);

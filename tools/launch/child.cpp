@@ -1,6 +1,7 @@
 #include "child.hpp"
 
 #include <signal.h>
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,28 +17,34 @@ namespace {
 std::mutex g_print_mu;  // whole lines from different children never interleave
 }
 
+pid_t SpawnProcess(const std::vector<std::string>& argv, const std::vector<std::string>& env, int out_fd) {
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork: " + std::string(std::strerror(errno)));
+  if (pid > 0) return pid;
+  if (out_fd >= 0) {
+    dup2(out_fd, 1);
+    dup2(out_fd, 2);
+  }
+  setpgid(0, 0);  // own process group: a terminal's Ctrl-C reaches only the parent
+  sigset_t none;
+  sigemptyset(&none);
+  sigprocmask(SIG_SETMASK, &none, nullptr);
+  for (const auto& e : env) putenv(strdup(e.c_str()));
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(strdup(a.c_str()));
+  args.push_back(nullptr);
+  execvp(args[0], args.data());
+  std::fprintf(stderr, "cannot execute '%s': %s\n", args[0], std::strerror(errno));
+  _exit(127);
+}
+
 Child::Child(const std::string& name, const std::vector<std::string>& argv, const std::vector<std::string>& env) {
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
-  pid_ = fork();
-  if (pid_ < 0) throw std::runtime_error("fork: " + std::string(std::strerror(errno)));
-  if (pid_ == 0) {
-    dup2(fds[1], 1);
-    dup2(fds[1], 2);
-    close(fds[0]);
-    close(fds[1]);
-    setpgid(0, 0);  // own process group: a terminal's Ctrl-C reaches the launcher only
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    for (const auto& e : env) putenv(strdup(e.c_str()));
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(strdup(a.c_str()));
-    args.push_back(nullptr);
-    execvp(args[0], args.data());
-    std::fprintf(stderr, "cannot execute '%s': %s\n", args[0], std::strerror(errno));
-    _exit(127);
-  }
+  fcntl(fds[0], F_SETFD, FD_CLOEXEC);
+  pid_ = SpawnProcess(argv, env, fds[1]);
   close(fds[1]);
   out_fd_ = fds[0];
   reader_ = std::thread([fd = out_fd_, prefix = "[" + name + "] "] {

@@ -10,6 +10,11 @@
 
 namespace delta::tools {
 
+// fork + exec of `argv` (PATH lookup) with `env` entries added, the signal mask cleared (our
+// processes block SIGINT/SIGTERM for sigwait) and stdout/stderr on `out_fd` (-1: inherited).
+// The caller's stdout is flushed first so that the child cannot print it again.
+pid_t SpawnProcess(const std::vector<std::string>& argv, const std::vector<std::string>& env, int out_fd);
+
 class Child {
  public:
   Child(const std::string& name, const std::vector<std::string>& argv, const std::vector<std::string>& env);

@@ -8,11 +8,7 @@ namespace delta::alloc {
 
 namespace {
 
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
+using model::Skew;
 
 ConstraintBlock Empty(int rows, int n, int nj, bool with_tau, bool with_fc) {
   ConstraintBlock b;

@@ -5,11 +5,7 @@
 namespace delta::alloc {
 
 namespace {
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
+using model::Skew;
 }  // namespace
 
 Eigen::Vector3d RotorGeometry::Dir(double tilt, double phi) { return model::RotorDirectionInLink(tilt, phi); }

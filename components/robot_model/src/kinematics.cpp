@@ -47,6 +47,12 @@ Eigen::Vector3d RotorDirectionDerivative(double tilt, double phi) {
   return {0.0, -std::cos(phi) * std::cos(tilt), -std::sin(phi) * std::cos(tilt)};
 }
 
+Eigen::Matrix3d Skew(const Eigen::Vector3d& a) {
+  Eigen::Matrix3d s;
+  s << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+  return s;
+}
+
 Eigen::Matrix3d RotationFromRpy(double roll, double pitch, double yaw) {
   return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))

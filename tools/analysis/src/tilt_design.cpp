@@ -15,11 +15,7 @@ namespace delta::analysis {
 
 namespace {
 
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
+using model::Skew;
 
 struct TiltContext {
   model::RobotDescription d;

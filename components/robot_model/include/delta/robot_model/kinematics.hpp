@@ -46,6 +46,9 @@ Eigen::Vector3d RotorDirectionDerivative(double tilt_rad, double phi_rad);
 void ComputeKinematics(const RobotDescription& d, Kinematics& k, const Eigen::VectorXd& q, const Eigen::VectorXd& phi,
                        double roll_des = 0.0, double pitch_des = 0.0);
 
+// The cross-product matrix: Skew(a) b = a x b.
+Eigen::Matrix3d Skew(const Eigen::Vector3d& a);
+
 // R = Rz(yaw) Ry(pitch) Rx(roll).
 Eigen::Matrix3d RotationFromRpy(double roll, double pitch, double yaw);
 
