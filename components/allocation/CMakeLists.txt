@@ -6,7 +6,7 @@ add_library(delta_allocation STATIC
   src/flight_slsqp.cpp
   src/ground_problem.cpp
   src/ground_slsqp.cpp
-  src/ground_sequential.cpp
+  src/ground_fast.cpp
   src/small_qp.cpp)
 target_include_directories(delta_allocation PUBLIC include)
 target_link_libraries(delta_allocation PUBLIC delta_robot_model Eigen3::Eigen PRIVATE NLopt::nlopt)

@@ -79,6 +79,12 @@ QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const 
     if (p < 0) {
       r.ok = true;
       r.x = x;
+      r.y_eq = Eigen::VectorXd::Zero(me);
+      r.y_in = Eigen::VectorXd::Zero(mi);
+      for (size_t a = 0; a < active.size(); ++a) {
+        if (active[a] < 0) r.y_eq[-active[a] - 1] = u[a];
+        else r.y_in[active[a]] = u[a];
+      }
       return r;
     }
     const Eigen::VectorXd np = normal(p);
@@ -99,7 +105,8 @@ QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const 
         }
       }
       const double zn = z.dot(np);
-      const bool no_primal_step = z.norm() < 1e-14 || std::abs(zn) < 1e-14;
+      // Relative test: a constraint (nearly) dependent on the active set gives no primal step.
+      const bool no_primal_step = std::abs(zn) < 1e-11 * (1.0 + np.squaredNorm() * Hinv.norm());
       if (no_primal_step && drop < 0) {
         r.reason = "constraints are infeasible";
         r.x = x;

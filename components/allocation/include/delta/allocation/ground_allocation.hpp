@@ -1,11 +1,10 @@
 #pragma once
 // Ground allocation solvers on a GroundProblem:
 //  - GroundSlsqp: NLopt LD_SLSQP with analytic gradients, formulation (i) or (ii).
-//  - SolveGroundSequential: the fast exact solver. Per-rotor plane vectors with the tilt term
-//    linearised at the previous iterate (as in flight); each iteration is one small dense QP
-//    (moment equalities; friction, lift-off, thrust, joint-torque and vectoring-range
-//    inequalities; the cost with phi linearised), solved by a primal-dual active-set method.
-//    The result is verified against the exact model before it is accepted.
+//  - SolveGroundSequential: the fast exact solver for formulation (ii): SQP on (lambda, phi) with
+//    the exact Lagrangian Hessian (per-rotor blocks floored to stay convex) and one small dense
+//    Goldfarb-Idnani QP per iteration (moment equalities; friction, lift-off, thrust, joint-torque
+//    and vectoring-range inequalities). Verified against the exact model before acceptance.
 //  - GroundAllocator: fallback chain fast -> SLSQP (ii) -> last good.
 #include <memory>
 #include <optional>
@@ -29,7 +28,7 @@ class GroundSlsqp {
 };
 
 struct GroundSequentialOptions {
-  int max_iterations = 60;
+  int max_iterations = 25;
   double tolerance = 1e-7;       // moment residual (Nm) and constraint violation accepted
 };
 

@@ -13,6 +13,8 @@ namespace delta::alloc {
 struct QpResult {
   bool ok = false;
   Eigen::VectorXd x;
+  // Multipliers with L = 1/2 x'Hx + g'x - y_eq'(Aeq x - beq) + y_in'(Ain x - bin), y_in >= 0.
+  Eigen::VectorXd y_eq, y_in;
   int iterations = 0;
   std::string reason;
 };
