@@ -21,4 +21,8 @@ int RunAllocBench(const model::RobotDescription& d, const AnalysisOptions& o);
 // minimum feasible torque of the standard shape (weights 4.0 and 1.0).
 int RunTiltDesign(const model::RobotDescription& d, const AnalysisOptions& o);
 
+// Required joint torque over a sweep of shapes and attitudes, in flight and on the ground
+// (flight_required_Nm, ground_required_Nm).
+int RunJointTorque(const model::RobotDescription& d, const AnalysisOptions& o);
+
 }  // namespace delta::analysis
