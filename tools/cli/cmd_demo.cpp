@@ -119,6 +119,17 @@ int CmdDemo(int argc, char** argv) {
     << "| launcher exit code | " << launch_rc << " |\n\n";
   if (plotted) r << "![path](path.png)\n\n![latency](latency.png)\n";
   else r << "(plots not generated: python3-matplotlib missing)\n";
+  // The model and allocation analyses, so that the report shows the mathematical core too.
+  r << "\n## Model and allocation analyses\n\nEach runs as `delta analyze <name>`; full metrics in the sub-folders.\n\n";
+  for (const std::string name : {"tilt", "joint-torque", "alloc-bench"}) {
+    const std::string dir = out + "/analyze/" + name;
+    const std::string cmd = BinDir() + "/delta analyze " + name + " --out " + dir + (name == "alloc-bench" ? " --trials 300" : "") +
+                            " > " + dir + ".log 2>&1";
+    fs::create_directories(dir);
+    const int arc = std::system(cmd.c_str());
+    std::ifstream logf(dir + ".log");
+    r << "### " << name << (arc == 0 ? "" : " (FAILED)") << "\n\n```\n" << logf.rdbuf() << "```\n\n";
+  }
   log->info("wrote {}/report.md: pose {:.1f} Hz, echo {:.1f} Hz, hop median {:.0f} us p99 {:.0f} us", out, pose_hz, echo_hz,
             latency_us.Quantile(0.5), latency_us.Quantile(0.99));
   const bool ok = launch_rc == 0 && n_echo > 0 && delivered > 0.9;
