@@ -1,4 +1,4 @@
-// delta analyze <tilt|joint-torque|alloc-bench> [--out DIR] [--seed N] [--trials N] [--robot FILE]
+// delta analyze <tilt|joint-torque|payload|ee-force|alloc-bench> [--out DIR] [--seed N] [--trials N] [--robot FILE]
 #include <cstdio>
 #include <filesystem>
 
@@ -11,7 +11,7 @@ namespace delta::tools {
 
 int CmdAnalyze(int argc, char** argv) {
   Args a(argc, argv, 2, {"--out", "--seed", "--trials", "--robot"}, {});
-  if (a.positional().size() != 1) throw runtime::ConfigError("usage: delta analyze tilt|joint-torque|alloc-bench [--out DIR] [--seed N] [--trials N]");
+  if (a.positional().size() != 1) throw runtime::ConfigError("usage: delta analyze tilt|joint-torque|payload|ee-force|alloc-bench [--out DIR] [--seed N] [--trials N]");
   const std::string name = a.positional()[0];
   analysis::AnalysisOptions o;
   o.out_dir = a.Get("--out", "results/analyze/" + name);
@@ -23,7 +23,9 @@ int CmdAnalyze(int argc, char** argv) {
   if (name == "alloc-bench") rc = analysis::RunAllocBench(robot, o);
   else if (name == "tilt") rc = analysis::RunTiltDesign(robot, o);
   else if (name == "joint-torque") rc = analysis::RunJointTorque(robot, o);
-  else throw runtime::ConfigError("unknown analysis '" + name + "' (available: tilt, joint-torque, alloc-bench; payload and ee-force are not implemented yet)");
+  else if (name == "payload") rc = analysis::RunPayload(robot, o);
+  else if (name == "ee-force") rc = analysis::RunEndEffectorForce(robot, o);
+  else throw runtime::ConfigError("unknown analysis '" + name + "' (available: tilt, joint-torque, payload, ee-force, alloc-bench)");
   std::printf("wrote %s/metrics.json\n", o.out_dir.c_str());
   return rc;
 }

@@ -121,7 +121,7 @@ int CmdDemo(int argc, char** argv) {
   else r << "(plots not generated: python3-matplotlib missing)\n";
   // The model and allocation analyses, so that the report shows the mathematical core too.
   r << "\n## Model and allocation analyses\n\nEach runs as `delta analyze <name>`; full metrics in the sub-folders.\n\n";
-  for (const std::string name : {"tilt", "joint-torque", "alloc-bench"}) {
+  for (const std::string name : {"tilt", "joint-torque", "payload", "ee-force", "alloc-bench"}) {
     const std::string dir = out + "/analyze/" + name;
     const std::string cmd = BinDir() + "/delta analyze " + name + " --out " + dir + (name == "alloc-bench" ? " --trials 300" : "") +
                             " > " + dir + ".log 2>&1";

@@ -31,7 +31,7 @@ Eigen::Matrix<double, 5, 3> FrictionRows(double mu) {
 
 GroundProblem MakeGroundProblem(const model::RobotDescription& d, const model::Kinematics& k, const model::ContactPoint& contact,
                                 const Eigen::Vector3d& tau_des, const Eigen::VectorXd& phi_current, const GroundWeights& w,
-                                bool vertical) {
+                                bool vertical, const std::vector<ExternalForce>& external) {
   GroundProblem p;
   p.g = MakeRotorGeometry(d, k, contact.p_C);
   p.n = d.link_count();
@@ -49,6 +49,12 @@ GroundProblem MakeGroundProblem(const model::RobotDescription& d, const model::K
   model::ComputeJointTorqueMap(d, k, contact.link, contact.p_C, map);
   p.tau_gravity = map.gravity_Nm;
   p.Kc = map.per_contact;
+  p.external = external;
+  for (const auto& e : external) {
+    p.external_force += e.f_C;
+    p.external_moment += e.p_C.cross(e.f_C);
+    p.tau_gravity += -model::PointJacobian(d, k, e.link, e.p_C).transpose() * e.f_C;
+  }
   for (int i = 0; i < p.n; ++i) {
     const size_t s = static_cast<size_t>(i);
     const auto Jp = model::PointJacobian(d, k, i, k.p_CRotor_C[s]);
@@ -56,7 +62,8 @@ GroundProblem MakeGroundProblem(const model::RobotDescription& d, const model::K
     p.K.push_back(-(Jp.transpose() + d.links[s].rotor.sigma() * Jr.transpose()));
   }
   const int n = p.n, nj = p.n_joints;
-  const Eigen::Vector3d mg(0, 0, p.mass_kg * p.gravity);
+  // Ground reaction when the thrusts carry nothing: weight minus the known external forces.
+  const Eigen::Vector3d mg = Eigen::Vector3d(0, 0, p.mass_kg * p.gravity) - p.external_force;
   const auto fr = FrictionRows(p.mu);
   // (i): moment about the CoG, force balance, joint equation; friction on f_c.
   p.eq_full = Empty(6 + nj, n, nj, true, true);
@@ -70,7 +77,7 @@ GroundProblem MakeGroundProblem(const model::RobotDescription& d, const model::K
   p.eq_full.Lfc.block(3, 0, 3, 3) = Eigen::Matrix3d::Identity();
   p.eq_full.Lfc.block(6, 0, nj, 3) = -p.Kc;
   p.eq_full.Ltau.block(6, 0, nj, nj) = Eigen::MatrixXd::Identity(nj, nj);
-  p.eq_full.c << -tau_des, -mg, -p.tau_gravity;
+  p.eq_full.c << p.external_moment - tau_des, -mg, -p.tau_gravity;
   p.ineq_full = Empty(5, n, nj, true, true);
   p.ineq_full.Lfc = fr;
   p.ineq_full.c << p.lift_margin_N, 0, 0, 0, 0;
@@ -83,7 +90,7 @@ GroundProblem MakeGroundProblem(const model::RobotDescription& d, const model::K
     L.block(3, 0, nj, 3) = -(p.K[static_cast<size_t>(i)] - p.Kc);
   }
   p.eq_sub.Ltau.block(3, 0, nj, nj) = Eigen::MatrixXd::Identity(nj, nj);
-  p.eq_sub.c << -(tau_des - p.p_contact_C.cross(mg)), -(p.tau_gravity + p.Kc * mg);
+  p.eq_sub.c << -(tau_des - p.p_contact_C.cross(mg) - p.external_moment), -(p.tau_gravity + p.Kc * mg);
   p.ineq_sub = Empty(5, n, nj, true, false);
   for (int i = 0; i < n; ++i) p.ineq_sub.L[static_cast<size_t>(i)] = -fr;
   p.ineq_sub.c = fr * mg;
@@ -92,7 +99,7 @@ GroundProblem MakeGroundProblem(const model::RobotDescription& d, const model::K
 }
 
 Eigen::Vector3d SubstitutedContactForce(const GroundProblem& p, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi) {
-  return Eigen::Vector3d(0, 0, p.mass_kg * p.gravity) - TotalForce(p.g, lambda, phi);
+  return Eigen::Vector3d(0, 0, p.mass_kg * p.gravity) - p.external_force - TotalForce(p.g, lambda, phi);
 }
 
 Eigen::VectorXd JointTorques(const GroundProblem& p, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi, const Eigen::Vector3d& fc) {
@@ -113,7 +120,7 @@ GroundCheck CheckGroundSolution(const GroundProblem& p, const Eigen::VectorXd& l
   GroundCheck c;
   const Eigen::Vector3d fc = SubstitutedContactForce(p, lambda, phi);
   const auto w = WrenchAtCog(p.g, lambda, phi);
-  c.moment_residual = (w.tail<3>() + p.p_contact_C.cross(fc) - p.tau_des).norm();
+  c.moment_residual = (w.tail<3>() + p.p_contact_C.cross(fc) + p.external_moment - p.tau_des).norm();
   double v = 0.0;
   v = std::max(v, p.lift_margin_N - fc.z() - 1e-9);
   v = std::max(v, std::abs(fc.x()) - p.mu * fc.z());

@@ -5,7 +5,6 @@
 #include <vector>
 
 #include <Eigen/Cholesky>
-#include <Eigen/LU>
 
 namespace delta::alloc {
 
@@ -17,63 +16,71 @@ QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const 
                       const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int max_iterations) {
   const int n = static_cast<int>(H.rows()), me = static_cast<int>(Aeq.rows()), mi = static_cast<int>(Ain.rows());
   QpResult r;
-  Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
-  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) {
+  Eigen::LLT<Eigen::MatrixXd> llt(H);
+  if (llt.info() != Eigen::Success) {
     r.reason = "Hessian is not positive definite";
     return r;
   }
-  const Eigen::MatrixXd Hinv = ldlt.solve(Eigen::MatrixXd::Identity(n, n));
+  const Eigen::MatrixXd Hinv = llt.solve(Eigen::MatrixXd::Identity(n, n));
+  const double hscale = Hinv.norm();
+  // All constraint normals in >= form, equalities first: column c, right-hand side b[c].
+  Eigen::MatrixXd Nall(n, me + mi);
+  Eigen::VectorXd ball(me + mi);
+  Nall.leftCols(me) = Aeq.transpose();
+  ball.head(me) = beq;
+  Nall.rightCols(mi) = -Ain.transpose();
+  ball.tail(mi) = -bin;
   Eigen::VectorXd x = -Hinv * g;
-  // Active constraints: id >= 0 inequality j, id < 0 equality -id-1.
-  std::vector<int> active;
+  std::vector<int> active;  // columns of Nall
+  std::vector<char> is_active(static_cast<size_t>(me + mi), 0);
   std::vector<double> u;
-  auto normal = [&](int id) -> Eigen::VectorXd {
-    return id >= 0 ? Eigen::VectorXd(-Ain.row(id).transpose()) : Eigen::VectorXd(Aeq.row(-id - 1).transpose());
-  };
-  auto rhs = [&](int id) { return id >= 0 ? -bin[id] : beq[-id - 1]; };
-  Eigen::MatrixXd N;
-  auto directions = [&](const Eigen::VectorXd& np, Eigen::VectorXd& z, Eigen::VectorXd& rr) -> bool {
+  active.reserve(static_cast<size_t>(n));
+  u.reserve(static_cast<size_t>(n));
+  Eigen::MatrixXd N(n, n), HN(n, n);
+  Eigen::VectorXd z(n), rr(n), slack(mi);
+  auto directions = [&](const Eigen::VectorXd& np) -> bool {
     const int q = static_cast<int>(active.size());
     if (q == 0) {
-      z = Hinv * np;
+      z.noalias() = Hinv * np;
       rr.resize(0);
       return true;
     }
-    N.resize(n, q);
-    for (int k = 0; k < q; ++k) N.col(k) = normal(active[static_cast<size_t>(k)]);
-    const Eigen::MatrixXd HN = Hinv * N;
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(N.transpose() * HN);
-    if (!lu.isInvertible()) return false;
-    rr = lu.solve(HN.transpose() * np);
-    z = Hinv * (np - N * rr);
+    if (q > n) return false;
+    for (int k = 0; k < q; ++k) N.col(k) = Nall.col(active[static_cast<size_t>(k)]);
+    HN.leftCols(q).noalias() = Hinv * N.leftCols(q);
+    const Eigen::MatrixXd M = N.leftCols(q).transpose() * HN.leftCols(q);
+    Eigen::LLT<Eigen::MatrixXd> m(M);
+    if (m.info() != Eigen::Success) return false;
+    rr = m.solve(HN.leftCols(q).transpose() * np);
+    z.noalias() = Hinv * (np - N.leftCols(q) * rr);
     return true;
   };
-  Eigen::VectorXd z, rr;
+  auto add = [&](int c, double multiplier) {
+    active.push_back(c);
+    is_active[static_cast<size_t>(c)] = 1;
+    u.push_back(multiplier);
+  };
   for (int k = 0; k < me; ++k) {
-    const int id = -k - 1;
-    const Eigen::VectorXd np = normal(id);
-    if (!directions(np, z, rr) || std::abs(z.dot(np)) < 1e-14) {
+    const Eigen::VectorXd np = Nall.col(k);
+    if (!directions(np) || std::abs(z.dot(np)) < 1e-12 * (1.0 + np.squaredNorm() * hscale)) {
       r.reason = "equality constraints are linearly dependent";
       return r;
     }
-    const double t = -(np.dot(x) - rhs(id)) / z.dot(np);
+    const double t = -(np.dot(x) - ball[k]) / z.dot(np);
     x += t * z;
     for (size_t a = 0; a < u.size(); ++a) u[a] -= t * rr[static_cast<Eigen::Index>(a)];
-    active.push_back(id);
-    u.push_back(t);
+    add(k, t);
   }
   for (int it = 1; it <= max_iterations; ++it) {
     r.iterations = it;
+    slack.noalias() = Nall.rightCols(mi).transpose() * x;
+    slack -= ball.tail(mi);
     int p = -1;
     double worst = -1e-10;
     for (int j = 0; j < mi; ++j) {
-      bool is_active = false;
-      for (int a : active) is_active = is_active || a == j;
-      if (is_active) continue;
-      const double s = normal(j).dot(x) - rhs(j);
-      if (s < worst) {
-        worst = s;
-        p = j;
+      if (!is_active[static_cast<size_t>(me + j)] && slack[j] < worst) {
+        worst = slack[j];
+        p = me + j;
       }
     }
     if (p < 0) {
@@ -82,22 +89,22 @@ QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const 
       r.y_eq = Eigen::VectorXd::Zero(me);
       r.y_in = Eigen::VectorXd::Zero(mi);
       for (size_t a = 0; a < active.size(); ++a) {
-        if (active[a] < 0) r.y_eq[-active[a] - 1] = u[a];
-        else r.y_in[active[a]] = u[a];
+        if (active[a] < me) r.y_eq[active[a]] = u[a];
+        else r.y_in[active[a] - me] = u[a];
       }
       return r;
     }
-    const Eigen::VectorXd np = normal(p);
+    const Eigen::VectorXd np = Nall.col(p);
     double up = 0.0;
     for (int inner = 0; inner <= n + mi + me; ++inner) {
-      if (!directions(np, z, rr)) {
+      if (!directions(np)) {
         r.reason = "active set became degenerate";
         return r;
       }
       double t1 = std::numeric_limits<double>::infinity();
       int drop = -1;
       for (size_t a = 0; a < active.size(); ++a) {
-        if (active[a] < 0) continue;  // equalities stay
+        if (active[a] < me) continue;  // equalities stay
         const double ra = rr[static_cast<Eigen::Index>(a)];
         if (ra > 1e-14 && u[a] / ra < t1) {
           t1 = u[a] / ra;
@@ -106,22 +113,22 @@ QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const 
       }
       const double zn = z.dot(np);
       // Relative test: a constraint (nearly) dependent on the active set gives no primal step.
-      const bool no_primal_step = std::abs(zn) < 1e-11 * (1.0 + np.squaredNorm() * Hinv.norm());
+      const bool no_primal_step = std::abs(zn) < 1e-11 * (1.0 + np.squaredNorm() * hscale);
       if (no_primal_step && drop < 0) {
         r.reason = "constraints are infeasible";
         r.x = x;
         return r;
       }
-      const double t2 = no_primal_step ? std::numeric_limits<double>::infinity() : -(np.dot(x) - rhs(p)) / zn;
+      const double t2 = no_primal_step ? std::numeric_limits<double>::infinity() : -(np.dot(x) - ball[p]) / zn;
       const double t = std::min(t1, t2);
       if (!no_primal_step) x += t * z;
       for (size_t a = 0; a < u.size(); ++a) u[a] -= t * rr[static_cast<Eigen::Index>(a)];
       up += t;
       if (t2 <= t1) {
-        active.push_back(p);
-        u.push_back(up);
+        add(p, up);
         break;
       }
+      is_active[static_cast<size_t>(active[static_cast<size_t>(drop)])] = 0;
       active.erase(active.begin() + drop);
       u.erase(u.begin() + drop);
     }

@@ -27,6 +27,13 @@ struct ConstraintBlock {
   int rows() const { return static_cast<int>(c.size()); }
 };
 
+// A known external force on the robot (end-effector push, grasp reaction), in the CoG frame.
+struct ExternalForce {
+  int link = 0;
+  Eigen::Vector3d p_C = Eigen::Vector3d::Zero();
+  Eigen::Vector3d f_C = Eigen::Vector3d::Zero();
+};
+
 struct GroundWeights {
   double thrust = 1.0;
   double torque = 0.1;
@@ -45,7 +52,12 @@ struct GroundProblem {
   Eigen::Vector3d tau_des = Eigen::Vector3d::Zero();  // I(PID + ff) + w x I w, about the CoG
   Eigen::VectorXd phi_current;
   GroundWeights weights;
-  // Joint torque: tau = tau_gravity + sum K[i] f_i + Kc f_c.
+  // Known external forces: their sum, moment about the CoG and joint torques are constants.
+  std::vector<ExternalForce> external;
+  Eigen::Vector3d external_force = Eigen::Vector3d::Zero();
+  Eigen::Vector3d external_moment = Eigen::Vector3d::Zero();
+  // Joint torque: tau = tau_gravity + sum K[i] f_i + Kc f_c (tau_gravity includes the external
+  // forces' share).
   Eigen::VectorXd tau_gravity;
   std::vector<Eigen::MatrixXd> K;
   Eigen::MatrixXd Kc;
@@ -57,7 +69,7 @@ struct GroundProblem {
 // Builds the problem for the current shape; `contact` from model::ComputeContactPoint.
 GroundProblem MakeGroundProblem(const model::RobotDescription& d, const model::Kinematics& k, const model::ContactPoint& contact,
                                 const Eigen::Vector3d& tau_des, const Eigen::VectorXd& phi_current, const GroundWeights& w,
-                                bool vertical);
+                                bool vertical, const std::vector<ExternalForce>& external = {});
 
 // Contact force implied by (ii) for given thrusts: m g e_z - sum f_i.
 Eigen::Vector3d SubstitutedContactForce(const GroundProblem& p, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi);

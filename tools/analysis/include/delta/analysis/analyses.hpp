@@ -25,4 +25,10 @@ int RunTiltDesign(const model::RobotDescription& d, const AnalysisOptions& o);
 // (flight_required_Nm, ground_required_Nm).
 int RunJointTorque(const model::RobotDescription& d, const AnalysisOptions& o);
 
+// Maximum graspable mass over shapes (max_payload_kg, mean_solve_ms).
+int RunPayload(const model::RobotDescription& d, const AnalysisOptions& o);
+
+// Maximum end-effector force in +x and +y on the ground (max_force_x_N, max_force_y_N).
+int RunEndEffectorForce(const model::RobotDescription& d, const AnalysisOptions& o);
+
 }  // namespace delta::analysis
