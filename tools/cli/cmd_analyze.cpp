@@ -1,5 +1,6 @@
 // delta analyze <tilt|joint-torque|payload|ee-force|alloc-bench> [--out DIR] [--seed N] [--trials N] [--robot FILE]
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "cli_args.hpp"
@@ -27,6 +28,8 @@ int CmdAnalyze(int argc, char** argv) {
   else if (name == "ee-force") rc = analysis::RunEndEffectorForce(robot, o);
   else throw runtime::ConfigError("unknown analysis '" + name + "' (available: tilt, joint-torque, payload, ee-force, alloc-bench)");
   std::printf("wrote %s/metrics.json\n", o.out_dir.c_str());
+  const std::string plot = "/usr/bin/python3 " + SourceDir() + "/tools/analysis/plot_analysis.py " + name + " " + o.out_dir;
+  if (name != "tilt" && std::system(plot.c_str()) != 0) std::fprintf(stderr, "delta analyze: plotting failed (is python3-matplotlib installed?)\n");
   return rc;
 }
 
