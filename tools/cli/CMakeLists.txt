@@ -7,7 +7,8 @@ add_executable(delta
   cmd_bench.cpp
   cmd_demo.cpp
   cmd_analyze.cpp
+  cmd_spinal.cpp
   message_printer.cpp)
 target_include_directories(delta PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(delta PRIVATE delta_cli_common delta_launch delta_runtime delta_analysis)
+target_link_libraries(delta PRIVATE delta_cli_common delta_launch delta_runtime delta_analysis delta_spinal_protocol)
 target_compile_definitions(delta PRIVATE DELTA_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")

@@ -16,6 +16,7 @@ constexpr const char* kUsage = R"(usage: delta <verb> ...
   param get COMPONENT NAME | set COMPONENT NAME VALUE | dump [COMPONENT] | describe COMPONENT
   bench dds [--samples N]
   demo [--out DIR]
+  spinal messages
   analyze tilt|alloc-bench [--out DIR] [--seed N] [--trials N]
 Common flags: --domain N  --dds-config FILE  --partition P  --log-level L
 Without --dds-config (or DELTA_DDS_CONFIG) every command uses the loopback-only default
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
     if (verb == "bench") return delta::tools::CmdBench(argc, argv);
     if (verb == "demo") return delta::tools::CmdDemo(argc, argv);
     if (verb == "analyze") return delta::tools::CmdAnalyze(argc, argv);
+    if (verb == "spinal") return delta::tools::CmdSpinal(argc, argv);
     std::fprintf(stderr, "delta: unknown verb '%s'\n%s", verb.c_str(), kUsage);
     return 2;
   } catch (const delta::runtime::ConfigError& e) {
