@@ -6,3 +6,27 @@ target_link_libraries(delta_test_support PUBLIC delta_runtime GTest::gtest GTest
 
 add_subdirectory(runtime)
 add_subdirectory(component)
+
+# libFuzzer target for the Spinal decoder, built with clang when it is available (the project
+# itself builds with the default compiler); a short smoke run is a unit test.
+find_program(DELTA_CLANGXX NAMES clang++-14 clang++)
+if(DELTA_CLANGXX)
+  set(FUZZ_BIN ${CMAKE_BINARY_DIR}/bin/spinal_fuzz)
+  set(FUZZ_SRC ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/spinal_fuzz.cpp
+               ${CMAKE_SOURCE_DIR}/components/spinal_protocol/src/frame.cpp)
+  add_custom_command(OUTPUT ${FUZZ_BIN}
+    COMMAND ${DELTA_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined
+            -I${CMAKE_SOURCE_DIR}/components/spinal_protocol/include ${FUZZ_SRC} -o ${FUZZ_BIN}
+    DEPENDS ${FUZZ_SRC} ${CMAKE_SOURCE_DIR}/components/spinal_protocol/include/delta/spinal/frame.hpp
+            ${CMAKE_SOURCE_DIR}/components/spinal_protocol/include/delta/spinal/ros1_codec.hpp
+            ${CMAKE_SOURCE_DIR}/components/spinal_protocol/include/delta/spinal/spinal_msgs.hpp
+            ${CMAKE_SOURCE_DIR}/components/spinal_protocol/include/delta/spinal/ros_msgs.hpp
+    COMMENT "Building the libFuzzer target spinal_fuzz with ${DELTA_CLANGXX}")
+  add_custom_target(spinal_fuzz ALL DEPENDS ${FUZZ_BIN})
+  add_test(NAME unit.SpinalFuzzSmoke
+    COMMAND sh -c "rm -rf \"$0\" && mkdir -p \"$0\" && \"$1\" -seed=1 -runs=30000 -max_len=2048 \"$0\" \"$2\""
+            ${CMAKE_BINARY_DIR}/fuzz_work ${FUZZ_BIN} ${CMAKE_CURRENT_SOURCE_DIR}/data/spinal_corpus)
+  set_tests_properties(unit.SpinalFuzzSmoke PROPERTIES LABELS unit TIMEOUT 300)
+else()
+  message(STATUS "clang++ not found: the spinal_fuzz target and its smoke test are skipped")
+endif()
