@@ -2,6 +2,7 @@ add_subdirectory(demo)
 add_subdirectory(robot_model)
 add_subdirectory(allocation)
 add_subdirectory(spinal_protocol)
+add_subdirectory(spinal_bridge)
 
 # Every component type a host process can instantiate.
 add_library(delta_components STATIC register_all.cpp)
