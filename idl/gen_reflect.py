@@ -90,22 +90,15 @@ def main():
     o.append("")
     o.append("// Calls v.Scalar/Enum/String/Struct/Array(name, member) for every member, in IDL order.")
     for s in order:
-        o.append(f"template <class V> void VisitFields(const {cname(s)}& m, V&& v) {{")
-        for (t, n, arr) in structs[s]:
-            k = kind_of(t, enums, structs, typedefs)
-            if arr:
-                k = "Array"
-            o.append(f'  v.{k}("{n}", m.{n});')
-        if not structs[s]:
-            o.append("  (void)m; (void)v;")
-        o.append("}")
-        o.append(f"template <class V> void VisitFieldsMut({cname(s)}& m, V&& v) {{")
-        for (t, n, arr) in structs[s]:
-            k = kind_of(t, enums, structs, typedefs)
-            if arr:
-                k = "Array"
-            o.append(f'  v.{k}("{n}", m.{n});')
-        o.append("}")
+        # One body, emitted for const (printing) and mutable (filling) access.
+        for fn, qual in (("VisitFields", "const "), ("VisitFieldsMut", "")):
+            o.append(f"template <class V> void {fn}({qual}{cname(s)}& m, V&& v) {{")
+            for (t, n, arr) in structs[s]:
+                k = "Array" if arr else kind_of(t, enums, structs, typedefs)
+                o.append(f'  v.{k}("{n}", m.{n});')
+            if not structs[s]:
+                o.append("  (void)m; (void)v;")
+            o.append("}")
     o.append("")
     o.append("template <class T> struct MsgTraits;")
     for s in order:
