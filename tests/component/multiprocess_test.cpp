@@ -108,6 +108,12 @@ TEST_F(MultiProcessTest, CliEchoPrintsFieldNamesAndComponentListShowsHosts) {
   EXPECT_THAT(list, HasSubstr("ACTIVE"));
   auto [rc3, topics] = RunCli({"topic", "list"});
   EXPECT_THAT(topics, HasSubstr("delta/demo/pose  [delta::msg::MocapPose]"));
+  auto [rc4, hz] = RunCli({"topic", "hz", msg::topic::kDemoPose.data(), "--window", "1", "--count", "1"});
+  EXPECT_EQ(rc4, 0) << hz;
+  const auto at = hz.find("average rate: ");
+  ASSERT_NE(at, std::string::npos) << hz;
+  const double rate = std::stod(hz.substr(at + 14));
+  EXPECT_NEAR(rate, 100.0, 15.0) << "the source publishes at its 10 ms default period";
 }
 
 TEST_F(MultiProcessTest, BadParameterFileFailsWithFileComponentAndKey) {
