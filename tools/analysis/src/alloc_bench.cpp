@@ -95,7 +95,10 @@ int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o)
     MetricsWriter m(o.out_dir + "/metrics.json");
     m.Number("seed", o.seed);
     m.Number("trials", o.trials);
-    m.Raw("cases", "[" + table.str() + "]");
+    std::string cases = "[";
+    cases += table.str();
+    cases += "]";
+    m.Raw("cases", cases);
     m.Number("ground3_p99_us", ground3_p99);
     m.Number("ground3_speedup_vs_formulation_i", ground3_fast_mean > 0 ? ground3_full_mean / ground3_fast_mean : 0);
   }
