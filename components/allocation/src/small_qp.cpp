@@ -8,6 +8,16 @@
 
 namespace delta::alloc {
 
+namespace {
+// Fixed-capacity storage: allocation problems stay below these sizes (7 links in elastic mode:
+// 37 variables, 71 constraints), so the solver works without heap allocation in its loop.
+constexpr int kMaxVars = 48, kMaxCons = 96;
+using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVars, kMaxVars>;
+using ConsMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVars, kMaxCons>;
+using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxVars, 1>;
+using ConsVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxCons, 1>;
+}  // namespace
+
 // Goldfarb-Idnani dual active-set method (Math. Programming 27, 1983), dense form: constraints
 // are written n_j'x >= b_j (inequalities) or = b_j (equalities, added first and never dropped).
 // Starting from the unconstrained minimiser, the most violated constraint is added; partial
@@ -16,29 +26,35 @@ QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const 
                       const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int max_iterations) {
   const int n = static_cast<int>(H.rows()), me = static_cast<int>(Aeq.rows()), mi = static_cast<int>(Ain.rows());
   QpResult r;
-  Eigen::LLT<Eigen::MatrixXd> llt(H);
+  if (n > kMaxVars || me + mi > kMaxCons) {
+    r.reason = "problem larger than the solver's capacity";
+    return r;
+  }
+  Eigen::LLT<Mat> llt(H);
   if (llt.info() != Eigen::Success) {
     r.reason = "Hessian is not positive definite";
     return r;
   }
-  const Eigen::MatrixXd Hinv = llt.solve(Eigen::MatrixXd::Identity(n, n));
+  const Mat Hinv = llt.solve(Mat::Identity(n, n));
   const double hscale = Hinv.norm();
   // All constraint normals in >= form, equalities first: column c, right-hand side b[c].
-  Eigen::MatrixXd Nall(n, me + mi);
-  Eigen::VectorXd ball(me + mi);
+  ConsMat Nall(n, me + mi);
+  ConsVec ball(me + mi);
   Nall.leftCols(me) = Aeq.transpose();
   ball.head(me) = beq;
   Nall.rightCols(mi) = -Ain.transpose();
   ball.tail(mi) = -bin;
-  Eigen::VectorXd x = -Hinv * g;
+  Vec x = -Hinv * g;
   std::vector<int> active;  // columns of Nall
   std::vector<char> is_active(static_cast<size_t>(me + mi), 0);
   std::vector<double> u;
   active.reserve(static_cast<size_t>(n));
   u.reserve(static_cast<size_t>(n));
-  Eigen::MatrixXd N(n, n), HN(n, n);
-  Eigen::VectorXd z(n), rr(n), slack(mi);
-  auto directions = [&](const Eigen::VectorXd& np) -> bool {
+  Mat N(n, n), HN(n, n), M;
+  Vec z(n), rr(n), np(n);
+  ConsVec slack(mi);
+  Eigen::LLT<Mat> mllt(n);
+  auto directions = [&](const Vec& np) -> bool {
     const int q = static_cast<int>(active.size());
     if (q == 0) {
       z.noalias() = Hinv * np;
@@ -48,10 +64,10 @@ QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const 
     if (q > n) return false;
     for (int k = 0; k < q; ++k) N.col(k) = Nall.col(active[static_cast<size_t>(k)]);
     HN.leftCols(q).noalias() = Hinv * N.leftCols(q);
-    const Eigen::MatrixXd M = N.leftCols(q).transpose() * HN.leftCols(q);
-    Eigen::LLT<Eigen::MatrixXd> m(M);
-    if (m.info() != Eigen::Success) return false;
-    rr = m.solve(HN.leftCols(q).transpose() * np);
+    M.noalias() = N.leftCols(q).transpose() * HN.leftCols(q);
+    mllt.compute(M);
+    if (mllt.info() != Eigen::Success) return false;
+    rr = mllt.solve(HN.leftCols(q).transpose() * np);
     z.noalias() = Hinv * (np - N.leftCols(q) * rr);
     return true;
   };
@@ -61,7 +77,7 @@ QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const 
     u.push_back(multiplier);
   };
   for (int k = 0; k < me; ++k) {
-    const Eigen::VectorXd np = Nall.col(k);
+    np = Nall.col(k);
     if (!directions(np) || std::abs(z.dot(np)) < 1e-12 * (1.0 + np.squaredNorm() * hscale)) {
       r.reason = "equality constraints are linearly dependent";
       return r;
@@ -94,7 +110,7 @@ QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const 
       }
       return r;
     }
-    const Eigen::VectorXd np = Nall.col(p);
+    np = Nall.col(p);
     double up = 0.0;
     for (int inner = 0; inner <= n + mi + me; ++inner) {
       if (!directions(np)) {
