@@ -219,14 +219,18 @@ RobotDescription MakeChainDescription(const RobotDescription& base, int n) {
   const LinkSpec& module = base.links[static_cast<size_t>(base.baselink)];
   const double L = module.length_m;
   const double turn = 2.0 * M_PI / n;
-  // Regular n-gon of side L: the centroid sits L / (2 tan(pi/n)) to the left of each side.
+  // Regular n-gon of side L: the centroid sits L / (2 tan(pi/n)) to the left of each side. The
+  // frames keep the base design's clearance outside the links (radius minus apothem).
   const Eigen::Vector2d centre(L / 2.0, L / (2.0 * std::tan(M_PI / n)));
+  const double clearance = module.arc.radius_m - module.arc.center_m.y();
+  const double radius = centre.y() + clearance;
   double total = 0.0;
   for (int i = 0; i < n; ++i) {
     LinkSpec l = module;
     l.name = "link" + std::to_string(i + 1);
     l.extra_bodies.clear();
     l.arc.center_m = centre;
+    l.arc.radius_m = radius;
     l.arc.start_rad = M_PI / 2 - turn / 2;
     l.arc.end_rad = M_PI / 2 + turn / 2;
     // Rotor pattern of the 3-link robot repeated: tilts (-,+,-), spins (+,-,+).

@@ -85,8 +85,9 @@ struct RobotDescription {
 RobotDescription LoadRobotDescription(const std::string& path);
 
 // The paper's Appendix A extension: `n_links` (3..7) copies of the baselink module of `base`,
-// joined at the regular-polygon angle 2*pi/n, with arcs re-centred so that the standard shape
-// again closes into a circle, rotor tilts and spins alternating as in the 3-link robot.
+// joined at the regular-polygon angle 2*pi/n, with arcs re-centred (and their radius grown by the
+// same clearance outside the links as the base design) so that the standard shape again closes
+// into a circle around the links; rotor tilts and spins alternating as in the 3-link robot.
 RobotDescription MakeChainDescription(const RobotDescription& base, int n_links);
 
 // Checks the cross-field rules (also run by LoadRobotDescription); throws ConfigError.
