@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "delta/runtime/error.hpp"
+#include "delta/runtime/yaml_file.hpp"
 
 namespace delta::runtime {
 
@@ -149,14 +150,7 @@ const ProcessConfig& Bringup::Process(const std::string& name) const {
 }
 
 Bringup LoadBringup(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot read bringup file");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
-  }
+  const YAML::Node root = runtime::LoadYamlFile(path, "bringup file");
   Ctx c{path};
   CheckKeys(c, root, "(top level)", {"deployment", "processes"});
   const std::string base = fs::path(path).parent_path().string();

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "delta/runtime/error.hpp"
+#include "delta/runtime/yaml_file.hpp"
 
 namespace delta::runtime {
 
@@ -121,14 +122,7 @@ void Flatten(const YAML::Node& n, const std::string& prefix, const std::string& 
 }  // namespace
 
 void ParameterSources::AddFile(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot read parameter file");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
-  }
+  const YAML::Node root = runtime::LoadYamlFile(path, "parameter file");
   if (root.IsNull()) return;
   if (!root.IsMap()) throw ConfigError(path + ": top level must be a map of component names");
   for (auto it = root.begin(); it != root.end(); ++it) {

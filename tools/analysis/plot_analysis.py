@@ -13,17 +13,24 @@ def rows(path):
     return list(csv.DictReader(open(path)))
 
 
-def joint_torque(d):
-    data = rows(f"{d}/joint_torque.csv")
+def scatter_pair(d, csv_name, key, groups, x, y, value, titles, labels, colorbar, png, cmap):
+    """Two side-by-side scatter plots of `value` over (x, y), one per group of rows."""
+    data = rows(f"{d}/{csv_name}")
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-    for ax, mode in zip(axes, ["flight", "ground"]):
-        r = [x for x in data if x["mode"] == mode]
-        sc = ax.scatter([float(x["q1"]) for x in r], [float(x["q2"]) for x in r], c=[float(x["required_Nm"]) for x in r], cmap="viridis")
-        ax.set_title(f"{mode}: required joint torque")
-        ax.set_xlabel("q1 [rad]")
-        ax.set_ylabel("q2 [rad]")
-        fig.colorbar(sc, ax=ax, label="N m")
-    fig.savefig(f"{d}/joint_torque.png", dpi=100, bbox_inches="tight")
+    for ax, group, title in zip(axes, groups, titles):
+        r = [row for row in data if row[key] == group]
+        sc = ax.scatter([float(row[x]) for row in r], [float(row[y]) for row in r], c=[float(row[value]) for row in r], cmap=cmap)
+        ax.set_title(title)
+        ax.set_xlabel(labels[0])
+        ax.set_ylabel(labels[1])
+        fig.colorbar(sc, ax=ax, label=colorbar)
+    fig.savefig(f"{d}/{png}", dpi=100, bbox_inches="tight")
+
+
+def joint_torque(d):
+    scatter_pair(d, "joint_torque.csv", "mode", ["flight", "ground"], "q1", "q2", "required_Nm",
+                 ["flight: required joint torque", "ground: required joint torque"], ["q1 [rad]", "q2 [rad]"], "N m",
+                 "joint_torque.png", "viridis")
 
 
 def payload(d):
@@ -37,16 +44,9 @@ def payload(d):
 
 
 def ee_force(d):
-    data = rows(f"{d}/ee_force.csv")
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-    for ax, axis in zip(axes, ["x", "y"]):
-        r = [x for x in data if x["axis"] == axis]
-        sc = ax.scatter([float(x["ee_x_m"]) for x in r], [float(x["ee_z_m"]) for x in r], c=[float(x["max_force_N"]) for x in r], cmap="plasma")
-        ax.set_title(f"max end-effector force along +{axis}")
-        ax.set_xlabel("end effector x [m] (CoG frame)")
-        ax.set_ylabel("end effector z [m]")
-        fig.colorbar(sc, ax=ax, label="N")
-    fig.savefig(f"{d}/ee_force.png", dpi=100, bbox_inches="tight")
+    scatter_pair(d, "ee_force.csv", "axis", ["x", "y"], "ee_x_m", "ee_z_m", "max_force_N",
+                 ["max end-effector force along +x", "max end-effector force along +y"],
+                 ["end effector x [m] (CoG frame)", "end effector z [m]"], "N", "ee_force.png", "plasma")
 
 
 def alloc_bench(d):

@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "delta/runtime/error.hpp"
+#include "delta/runtime/yaml_file.hpp"
 
 namespace delta::model {
 
@@ -138,14 +139,7 @@ void ValidateRobotDescription(const RobotDescription& d) {
 }
 
 RobotDescription LoadRobotDescription(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot read robot description");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
-  }
+  const YAML::Node root = runtime::LoadYamlFile(path, "robot description");
   const Reader r(path);
   RobotDescription d;
   d.source = path;
