@@ -30,3 +30,7 @@ if(DELTA_CLANGXX)
 else()
   message(STATUS "clang++ not found: the spinal_fuzz target and its smoke test are skipped")
 endif()
+
+delta_add_gtest(sil_tests LABEL unit
+  SOURCES sil/spinal_emulator_test.cpp
+  LIBS delta_emulated_spinal delta_spinal_bridge)

@@ -1,4 +1,5 @@
 add_subdirectory(host)
+add_subdirectory(sim)
 add_subdirectory(launch)
 add_subdirectory(analysis)
 add_subdirectory(cli)

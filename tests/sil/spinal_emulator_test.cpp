@@ -1,0 +1,90 @@
+// The emulated board against the bridge's protocol logic, in process, on simulated time.
+#include <gtest/gtest.h>
+
+#include "delta/spinal/ros_msgs.hpp"
+#include "delta/spinal_bridge/rosserial_host.hpp"
+#include "emulated_spinal/spinal_emulator.hpp"
+
+namespace delta::sim {
+namespace {
+
+using namespace delta::spinal;
+
+class EmulatorTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    host_.Subscribe("imu", [&](const spinal_bridge::AnnouncedTopic&, std::span<const uint8_t> p) { imu_.push_back(Deserialize<ImuDelta>(p)); });
+    host_.Subscribe("flight_config_ack", [&](const spinal_bridge::AnnouncedTopic&, std::span<const uint8_t> p) { acks_.push_back(Deserialize<UInt8>(p).data); });
+    ToBoard(host_.SyncQuery());
+    Run(10);
+  }
+  void ToBoard(const std::vector<uint8_t>& bytes) { ToHost(board_.OnBytes(bytes, now_)); }
+  void ToHost(const std::vector<uint8_t>& bytes) {
+    if (!bytes.empty()) ToBoard(host_.OnBytes(bytes, now_, Ros1Time{1000, 0}));
+  }
+  template <class T>
+  void Send(const std::string& topic, const T& m) {
+    auto f = host_.Publish(topic, m);
+    ASSERT_TRUE(f.has_value()) << topic;
+    ToBoard(*f);
+  }
+  void Run(int ms) {
+    for (int i = 0; i < ms; ++i) {
+      now_ += 1'000'000;
+      ToHost(board_.Step(now_, sensors_));
+    }
+  }
+  std::vector<std::string> errors_;
+  spinal_bridge::RosserialHost host_{[this](const std::string& e) { errors_.push_back(e); }};
+  SpinalEmulator board_;
+  BoardSensors sensors_;
+  int64_t now_ = 0;
+  std::vector<ImuDelta> imu_;
+  std::vector<uint8_t> acks_;
+};
+
+TEST_F(EmulatorTest, NegotiatesAndStreamsImuAt200Hz) {
+  EXPECT_TRUE(errors_.empty());
+  EXPECT_NE(host_.FindPublisher("imu"), nullptr);
+  EXPECT_NE(host_.FindSubscriber("four_axes/command"), nullptr);
+  imu_.clear();
+  Run(1000);
+  EXPECT_EQ(imu_.size(), 200u);
+  EXPECT_NEAR(imu_.back().acc_data[2], 9.80665f, 1e-5);
+  EXPECT_NEAR(imu_.back().angles[2], 1.0f, 1e-6) << "gravity direction at rest";
+}
+
+TEST_F(EmulatorTest, ArmingIsRefusedBeforeUavAndMotorInfoAndAcceptedAfter) {
+  Send("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOn});
+  Run(5);
+  EXPECT_FALSE(board_.outputs().armed);
+  Send("uav_info", UavInfo{3, UavInfo::kDrone, 2});
+  Send("motor_info", PwmInfo{0.55f, 0.9f, 0.0f, 5.0f, 1, {MotorInfo{25.2f, 26.5f, {53.3f, 29.9f, -17.4f, 6.78f, -0.95f}}}});
+  Send("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOn});
+  Run(5);
+  EXPECT_TRUE(board_.outputs().armed);
+  ASSERT_FALSE(acks_.empty());
+  EXPECT_EQ(acks_.back(), FlightConfigCmd::kArmOn);
+}
+
+TEST_F(EmulatorTest, ForceLandsWhenCommandsStopFor500ms) {
+  Send("uav_info", UavInfo{3, UavInfo::kDrone, 2});
+  Send("motor_info", PwmInfo{0.55f, 0.9f, 0.0f, 5.0f, 1, {}});
+  Send("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOn});
+  for (int i = 0; i < 20; ++i) {
+    Send("four_axes/command", FourAxisCommand{{0, 0, 0}, {12.0f, 12.0f, 12.0f}});
+    Run(10);
+  }
+  EXPECT_FALSE(board_.outputs().force_landing);
+  EXPECT_FLOAT_EQ(board_.outputs().thrust_N[0], 12.0f);
+  Run(490);
+  EXPECT_FALSE(board_.outputs().force_landing) << "490 ms without a command is still within the failsafe";
+  Run(20);
+  EXPECT_TRUE(board_.outputs().force_landing);
+  EXPECT_EQ(acks_.back(), FlightConfigCmd::kForceLanding);
+  Run(1000);
+  EXPECT_NEAR(board_.outputs().thrust_N[0], 12.0 - 0.0025 * 1000, 0.05) << "thrust ramps down by 2.5 mN per tick";
+}
+
+}  // namespace
+}  // namespace delta::sim

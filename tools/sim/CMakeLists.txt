@@ -1,0 +1,8 @@
+# The SIL twin: the emulated Spinal board (firmware behaviour behind the real protocol); the
+# MuJoCo simulator (delta_sim) will drive it with physics.
+add_library(delta_emulated_spinal STATIC emulated_spinal/spinal_emulator.cpp)
+target_include_directories(delta_emulated_spinal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(delta_emulated_spinal PUBLIC delta_spinal_protocol Eigen3::Eigen)
+
+add_executable(delta_spinal_emulator emulator_main.cpp)
+target_link_libraries(delta_spinal_emulator PRIVATE delta_emulated_spinal delta_spinal_bridge)

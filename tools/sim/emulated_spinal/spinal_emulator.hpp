@@ -1,0 +1,60 @@
+#pragma once
+// The emulated Spinal board: the firmware behaviour the PC depends on, behind the real serial
+// protocol (rosserial v2 client). Stepped at 1 kHz by its host (the simulator, or the stand-alone
+// emulator binary), it publishes IMU at 200 Hz, servo states at 50 Hz and the battery voltage at
+// 10 Hz, arms only after uav_info and motor_info, acknowledges flight-config commands, and forces
+// a landing when four_axes/command stops for 500 ms. Attitude control on the board and the PWM
+// conversion are not emulated yet: the motor thrusts are the commanded base thrusts.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "delta/spinal/board_link.hpp"
+#include "delta/spinal/spinal_msgs.hpp"
+#include "emulated_spinal/servo_codec.hpp"
+
+namespace delta::sim {
+
+struct BoardSensors {
+  Eigen::Vector3d acc_mps2{0, 0, 9.80665};
+  Eigen::Vector3d gyro_radps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mag_uT{30, 0, -40};
+  std::vector<double> joint_rad{2.0943951, 2.0943951};
+  std::vector<double> gimbal_rad{0, 0, 0};
+  double battery_V = 25.2;
+};
+
+struct BoardOutputs {
+  bool armed = false;
+  bool force_landing = false;
+  std::vector<double> thrust_N;          // per motor
+  std::vector<double> joint_target_rad;  // servo targets as received
+  std::vector<double> gimbal_target_rad;
+};
+
+class SpinalEmulator {
+ public:
+  explicit SpinalEmulator(int motors = 3);
+  std::vector<uint8_t> OnBytes(std::span<const uint8_t> bytes, int64_t now_ns);
+  // One 1 kHz firmware tick; returns the bytes to transmit.
+  std::vector<uint8_t> Step(int64_t now_ns, const BoardSensors& s);
+  const BoardOutputs& outputs() const { return out_; }
+  bool configured() const { return link_.configured(); }
+
+ private:
+  void OnFlightConfig(const spinal::FlightConfigCmd& c, int64_t now_ns);
+  spinal::BoardLink link_;
+  uint16_t imu_id_ = 0, servo_id_ = 0, battery_id_ = 0, ack_id_ = 0;
+  int motors_;
+  bool have_uav_info_ = false, have_motor_info_ = false;
+  spinal::PwmInfo pwm_info_;
+  int64_t last_command_ns_ = -1;
+  uint64_t tick_ = 0;
+  std::vector<uint8_t> pending_;
+  int64_t now_ns_ = 0;
+  BoardOutputs out_;
+};
+
+}  // namespace delta::sim
