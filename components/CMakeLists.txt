@@ -7,4 +7,4 @@ add_subdirectory(spinal_bridge)
 # Every component type a host process can instantiate.
 add_library(delta_components STATIC register_all.cpp)
 target_include_directories(delta_components PUBLIC include)
-target_link_libraries(delta_components PUBLIC delta_runtime PRIVATE delta_demo_components)
+target_link_libraries(delta_components PUBLIC delta_runtime PRIVATE delta_demo_components delta_spinal_bridge)

@@ -118,6 +118,7 @@ void Executor::RunMember(ExecutorMember& m, Time t) {
   ctx.now = t;
   ctx.dt = last_tick_[idx] ? t - *last_tick_[idx] : Duration{0};
   ctx.tick = ++member_ticks_[idx];
+  ctx.log = m.component->logger.get();
   last_tick_[idx] = t;
   StepStatus status;
   try {

@@ -39,6 +39,7 @@ Host::Host(const HostOptions& options, const ComponentRegistry& registry, const 
     hc->record.name = ci.name;
     hc->record.type = ci.type;
     hc->record.params = ParameterSet(ci.name);
+    hc->record.logger = MakeLogger(ci.name);
     hc->record.component = registry.Create(ci.type);
     Declarations d(hc->record);
     hc->record.component->Declare(d);

@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   auto next = t0;
   uint8_t buf[4096];
+  bool was_armed = false, was_landing = false;
   while (!g_stop) {
     const auto now = std::chrono::steady_clock::now();
     const int64_t ns = std::chrono::duration_cast<std::chrono::nanoseconds>(now - t0).count();
@@ -59,6 +60,14 @@ int main(int argc, char** argv) {
       if (!reply.empty() && write(pty.master, reply.data(), reply.size()) < 0) break;
     }
     const auto out = board.Step(ns, sensors);
+    // State changes on stdout, for logs and tests.
+    const bool armed = board.outputs().armed, landing = board.outputs().force_landing;
+    if (armed != was_armed || landing != was_landing) {
+      std::printf("board: %s%s (t=%.3f s)\n", armed ? "ARMED" : "DISARMED", landing ? ", FORCE_LANDING" : "", ns * 1e-9);
+      std::fflush(stdout);
+      was_armed = armed;
+      was_landing = landing;
+    }
     // Nothing is sent while no host holds the pty (writes would fill its buffer).
     if (!out.empty() && write(pty.master, out.data(), out.size()) < 0 && errno != EAGAIN && errno != EIO) break;
     next += std::chrono::milliseconds(1);

@@ -42,11 +42,11 @@ SpinalEmulator::SpinalEmulator(int motors) : motors_(motors) {
       if (id == 1 || id == 3) {
         auto& t = out_.joint_target_rad;
         t.resize(2);
-        t[static_cast<size_t>(id / 2)] = JointServoCodec().ToRad(c.angles[i]);
+        t[static_cast<size_t>(id / 2)] = spinal::JointServoCodec().ToRad(c.angles[i]);
       } else if (id == 0 || id == 2 || id == 4) {
         auto& t = out_.gimbal_target_rad;
         t.resize(3);
-        t[static_cast<size_t>(id / 2)] = GimbalServoCodec().ToRad(c.angles[i]);
+        t[static_cast<size_t>(id / 2)] = spinal::GimbalServoCodec().ToRad(c.angles[i]);
       }
     }
   });
@@ -118,8 +118,8 @@ std::vector<uint8_t> SpinalEmulator::Step(int64_t now_ns, const BoardSensors& s)
   if (tick_ % 20 == 0) {
     ServoStates st;
     st.stamp = link_.Now(now_ns);
-    for (size_t g = 0; g < s.gimbal_rad.size(); ++g) st.servos.push_back({static_cast<uint8_t>(2 * g), GimbalServoCodec().ToRaw(s.gimbal_rad[g]), 35, 0, 0});
-    for (size_t j = 0; j < s.joint_rad.size(); ++j) st.servos.push_back({static_cast<uint8_t>(2 * j + 1), JointServoCodec().ToRaw(s.joint_rad[j]), 35, 0, 0});
+    for (size_t g = 0; g < s.gimbal_rad.size(); ++g) st.servos.push_back({static_cast<uint8_t>(2 * g), spinal::GimbalServoCodec().ToRaw(s.gimbal_rad[g]), 35, 0, 0});
+    for (size_t j = 0; j < s.joint_rad.size(); ++j) st.servos.push_back({static_cast<uint8_t>(2 * j + 1), spinal::JointServoCodec().ToRaw(s.joint_rad[j]), 35, 0, 0});
     Append(out, link_.Publish(servo_id_, st));
   }
   if (tick_ % 100 == 0) Append(out, link_.Publish(battery_id_, Float32{static_cast<float>(s.battery_V)}));

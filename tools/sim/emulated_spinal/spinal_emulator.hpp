@@ -13,7 +13,7 @@
 
 #include "delta/spinal/board_link.hpp"
 #include "delta/spinal/spinal_msgs.hpp"
-#include "emulated_spinal/servo_codec.hpp"
+#include "delta/spinal/servo_codec.hpp"
 
 namespace delta::sim {
 

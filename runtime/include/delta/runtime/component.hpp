@@ -65,6 +65,7 @@ struct ComponentRecord {
   std::vector<std::unique_ptr<OutputPortBase>> outputs;
   std::vector<StepSpec> steps;
   ParameterSet params;
+  std::shared_ptr<spdlog::logger> logger;  // named after the instance; null in bare test rigs
 };
 
 template <class T>

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-namespace delta::sim {
+namespace delta::spinal {
 
 struct ServoCodec {
   double scale_rad_per_count = 0.00076699;
@@ -18,4 +18,4 @@ struct ServoCodec {
 inline ServoCodec JointServoCodec() { return {0.00076699, 2047, 1}; }
 inline ServoCodec GimbalServoCodec() { return {0.00230209525, 2047, -1}; }
 
-}  // namespace delta::sim
+}  // namespace delta::spinal

@@ -1,0 +1,66 @@
+#pragma once
+// The Spinal bridge component: the board's serial link on one side, DDS on the other.
+//
+// inputs:  command (delta/spinal/command, ActuatorCommand from the mode supervisor, max age 200 ms)
+// outputs: imu (delta/imu), servo_states (delta/servo/states), battery (delta/battery)
+// params:  device, baud, reconnect_period_s, motor/PWM info sent before arming
+//
+// The serial port is served by the component's own I/O thread (never by an executor): it opens
+// and re-opens the device, negotiates, answers time requests and queues decoded samples; the
+// step publishes them and turns the latest command into board frames. A stale command while armed
+// makes the bridge send FORCE_LANDING and stop the command stream (the board's own 500 ms
+// failsafe is the second line).
+#include <atomic>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "delta/runtime/component.hpp"
+#include "delta/spinal_bridge/rosserial_host.hpp"
+#include "delta/spinal_bridge/serial_port.hpp"
+
+namespace delta::spinal_bridge {
+
+struct LinkCounters {
+  uint64_t opens = 0, reconnects = 0, bytes_in = 0, bytes_out = 0, dropped_samples = 0;
+};
+
+class SpinalBridgeComponent final : public runtime::Component {
+ public:
+  SpinalBridgeComponent();
+  ~SpinalBridgeComponent() override;
+  void Declare(runtime::Declarations& d) override;
+  void Configure() override;
+
+ private:
+  runtime::StepStatus Tick(const runtime::TickContext& ctx);
+  void IoLoop();
+  void Queue(std::vector<uint8_t> frame);
+  void SendCommand(const msg::ActuatorCommand& c, const runtime::TickContext& ctx);
+
+  runtime::InputPort<msg::ActuatorCommand>* command_ = nullptr;
+  runtime::OutputPort<msg::ImuSample>* imu_ = nullptr;
+  runtime::OutputPort<msg::ServoStates>* servos_ = nullptr;
+  runtime::OutputPort<msg::BatteryState>* battery_ = nullptr;
+  runtime::Param<std::string> device_;
+  runtime::Param<int64_t> baud_;
+  runtime::Param<double> reconnect_s_, max_thrust_N_, min_pwm_, max_pwm_, force_landing_thrust_N_, voltage_V_;
+  runtime::Param<std::vector<double>> polynomial_;
+
+  std::unique_ptr<RosserialHost> host_;
+  std::mutex host_mu_;                      // guards host_; taken before mu_ (its handlers take mu_)
+  std::mutex mu_;                           // guards the queues and the link state
+  std::deque<msg::ImuSample> imu_in_;
+  std::deque<msg::ServoStates> servo_in_;
+  std::deque<msg::BatteryState> battery_in_;
+  std::vector<std::vector<uint8_t>> outbox_;
+  bool board_armed_ = false;                // from flight_config_ack
+  bool connected_ = false;
+  LinkCounters counters_;
+  std::atomic<bool> stop_{false};
+  std::thread io_;
+  bool commanding_ = false;                 // a fresh command stream is being forwarded
+};
+
+}  // namespace delta::spinal_bridge

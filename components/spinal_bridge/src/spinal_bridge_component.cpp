@@ -1,0 +1,290 @@
+#include "delta/spinal_bridge/spinal_bridge_component.hpp"
+
+#include <chrono>
+
+#include "delta/runtime/logging.hpp"
+#include "delta/spinal/ros_msgs.hpp"
+#include "delta/spinal/servo_codec.hpp"
+#include "delta/spinal/spinal_msgs.hpp"
+
+namespace delta::spinal_bridge {
+
+using namespace std::chrono_literals;
+using namespace delta::spinal;
+
+namespace {
+
+constexpr size_t kMaxQueued = 64;  // per stream; older samples are dropped (and counted) beyond it
+
+int64_t MonotonicNs() {
+  // The I/O thread ages partial frames and detects link loss on wall time: it is real I/O.
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+template <class T>
+void Push(std::deque<T>& q, T v, uint64_t& dropped) {
+  if (q.size() == kMaxQueued) {
+    q.pop_front();
+    ++dropped;
+  }
+  q.push_back(std::move(v));
+}
+
+}  // namespace
+
+SpinalBridgeComponent::SpinalBridgeComponent() = default;
+
+SpinalBridgeComponent::~SpinalBridgeComponent() {
+  stop_.store(true);
+  if (io_.joinable()) io_.join();
+}
+
+void SpinalBridgeComponent::Declare(runtime::Declarations& d) {
+  command_ = &d.Input<msg::ActuatorCommand>("command", msg::topic::kBoardCommand, msg::QosClass::kCommand,
+                                            {.required = false, .max_age = 200ms});
+  imu_ = &d.Output<msg::ImuSample>("imu", msg::topic::kImu, msg::QosClass::kStream);
+  servos_ = &d.Output<msg::ServoStates>("servo_states", msg::topic::kServoStates, msg::QosClass::kStream);
+  battery_ = &d.Output<msg::BatteryState>("battery", msg::topic::kBattery, msg::QosClass::kStream);
+  device_ = d.Parameter<std::string>("device", "/dev/ttyACM0", {.description = "serial device (or pty) of the board"});
+  baud_ = d.Parameter<int64_t>("baud", 921600, {.unit = "baud", .min = 115200.0, .max = 1000000.0, .description = "serial speed"});
+  reconnect_s_ = d.Parameter<double>("reconnect_period_s", 0.5, {.unit = "s", .min = 0.05, .max = 10.0, .description = "retry period of a lost device"});
+  max_thrust_N_ = d.Parameter<double>("motor.max_thrust_N", 26.5, {.unit = "N", .min = 1.0, .max = 100.0, .description = "motor_info max thrust"});
+  min_pwm_ = d.Parameter<double>("motor.min_pwm", 0.55, {.min = 0.0, .max = 1.0, .description = "duty at zero thrust"});
+  max_pwm_ = d.Parameter<double>("motor.max_pwm", 0.9, {.min = 0.0, .max = 1.0, .description = "duty limit"});
+  force_landing_thrust_N_ = d.Parameter<double>("motor.force_landing_thrust_N", 5.0, {.unit = "N", .min = 0.0, .max = 50.0, .description = "board force-landing floor"});
+  voltage_V_ = d.Parameter<double>("motor.reference_voltage_V", 25.2, {.unit = "V", .min = 5.0, .max = 60.0, .description = "voltage of the PWM polynomial"});
+  polynomial_ = d.Parameter<std::vector<double>>("motor.polynomial", {53.289280, 29.914980, -17.370407, 6.7802379, -0.95246872},
+                                                 {.description = "pwm[%] = sum p_k (thrust/10)^k (9-inch props, 6S)"});
+  d.Step("bridge", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 2500us});
+}
+
+void SpinalBridgeComponent::Configure() {
+  if (polynomial_().size() != 5) throw runtime::ConfigError("spinal_bridge: motor.polynomial needs 5 coefficients");
+  if (!(max_pwm_() > min_pwm_())) throw runtime::ConfigError("spinal_bridge: motor.max_pwm must exceed motor.min_pwm");
+  auto log = runtime::MakeLogger("spinal_bridge");
+  host_ = std::make_unique<RosserialHost>([log](const std::string& e) { log->warn("{}", e); });
+  host_->Subscribe("imu", [this](const AnnouncedTopic& t, std::span<const uint8_t> p) {
+    msg::ImuSample s{};
+    if (t.variant == "delta-fork") {
+      const auto m = Deserialize<ImuDelta>(p);
+      for (int k = 0; k < 3; ++k) {
+        s.acc_mps2[k] = m.acc_data[static_cast<size_t>(k)];
+        s.gyro_radps[k] = m.gyro_data[static_cast<size_t>(k)];
+        s.mag_uT[k] = m.mag_data[static_cast<size_t>(k)];
+        s.gravity_body[k] = m.angles[static_cast<size_t>(k)];
+      }
+      s.gravity_valid = true;
+    } else {
+      const auto m = Deserialize<ImuMaster>(p);
+      for (int k = 0; k < 3; ++k) {
+        s.acc_mps2[k] = m.acc[static_cast<size_t>(k)];
+        s.gyro_radps[k] = m.gyro[static_cast<size_t>(k)];
+        s.mag_uT[k] = m.mag[static_cast<size_t>(k)];
+      }
+      s.gravity_valid = false;  // master firmware sends a quaternion instead
+    }
+    s.acc_valid = s.gyro_valid = s.mag_valid = true;
+    std::lock_guard l(mu_);
+    Push(imu_in_, s, counters_.dropped_samples);
+  });
+  host_->Subscribe("servo/states", [this](const AnnouncedTopic&, std::span<const uint8_t> p) {
+    const auto m = Deserialize<spinal::ServoStates>(p);
+    msg::ServoStates s{};
+    for (const auto& sv : m.servos) {
+      if (s.count == msg::kMaxServos) break;
+      auto& o = s.servos[s.count++];
+      const bool joint = sv.index % 2 == 1;
+      o.index = sv.index;
+      o.kind = joint ? delta_msg_SERVO_JOINT : delta_msg_SERVO_GIMBAL;
+      o.link = static_cast<uint8_t>(sv.index / 2);
+      o.angle_rad = (joint ? JointServoCodec() : GimbalServoCodec()).ToRad(sv.angle);
+      o.velocity_valid = false;
+      o.load_frac = sv.load * 1e-3;  // the servo reports load in 0.1 % of stall
+      o.temperature_C = sv.temp;
+      o.error_code = sv.error;
+    }
+    std::lock_guard l(mu_);
+    Push(servo_in_, s, counters_.dropped_samples);
+  });
+  host_->Subscribe("battery_voltage_status", [this](const AnnouncedTopic&, std::span<const uint8_t> p) {
+    msg::BatteryState b{};
+    b.voltage_V = Deserialize<Float32>(p).data;
+    b.voltage_valid = true;
+    std::lock_guard l(mu_);
+    Push(battery_in_, b, counters_.dropped_samples);
+  });
+  host_->Subscribe("flight_config_ack", [this](const AnnouncedTopic&, std::span<const uint8_t> p) {
+    const uint8_t cmd = Deserialize<UInt8>(p).data;
+    std::lock_guard l(mu_);
+    if (cmd == FlightConfigCmd::kArmOn) board_armed_ = true;
+    if (cmd == FlightConfigCmd::kArmOff || cmd == FlightConfigCmd::kForceLanding) board_armed_ = false;
+  });
+  io_ = std::thread([this] { IoLoop(); });
+}
+
+void SpinalBridgeComponent::Queue(std::vector<uint8_t> frame) {
+  std::lock_guard l(mu_);
+  outbox_.push_back(std::move(frame));
+}
+
+void SpinalBridgeComponent::IoLoop() {
+  auto log = runtime::MakeLogger("spinal_bridge");
+  SerialPort port;
+  int64_t last_attempt = -1'000'000'000'000, last_query = 0;
+  bool was_open = false;
+  std::vector<uint8_t> buf(4096);
+  std::vector<std::vector<uint8_t>> out;
+  while (!stop_.load()) {
+    const int64_t now = MonotonicNs();
+    if (!port.is_open()) {
+      if (was_open) {
+        log->error("serial '{}' lost; reconnecting every {:.2f} s", device_(), reconnect_s_());
+        was_open = false;
+        std::lock_guard l(mu_);
+        connected_ = false;
+        board_armed_ = false;
+      }
+      if (now - last_attempt < static_cast<int64_t>(reconnect_s_() * 1e9)) {
+        std::this_thread::sleep_for(10ms);
+        continue;
+      }
+      last_attempt = now;
+      std::string error;
+      if (!port.Open(device_(), static_cast<int>(baud_()), &error)) continue;
+      {
+        std::lock_guard l(mu_);
+        if (counters_.opens++ > 0) ++counters_.reconnects;
+      }
+      log->info("serial '{}' open at {} baud; negotiating", device_(), baud_());
+      was_open = true;
+      std::vector<uint8_t> query;
+      {
+        std::lock_guard h(host_mu_);
+        query = host_->SyncQuery();
+      }
+      port.Write(query);
+      last_query = now;
+    }
+    const long n = port.Read(std::span(buf), 2);
+    if (n < 0) continue;
+    std::unique_lock host_lock(host_mu_);
+    if (n > 0) {
+      const auto reply = host_->OnBytes(std::span<const uint8_t>(buf.data(), static_cast<size_t>(n)), now, [] {
+        const auto wall = std::chrono::system_clock::now().time_since_epoch();
+        const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(wall).count();
+        return Ros1Time{static_cast<uint32_t>(ns / 1'000'000'000), static_cast<uint32_t>(ns % 1'000'000'000)};
+      }());
+      if (!reply.empty()) port.Write(reply);
+    }
+    const bool connected = host_->Connected(now, 3'000'000'000);
+    std::vector<uint8_t> query;
+    // The board answers a sync query with a time request; without one for 3 s, ask again.
+    if (!connected && now - last_query > 3'000'000'000) {
+      query = host_->SyncQuery();
+      last_query = now;
+    }
+    host_lock.unlock();
+    if (!query.empty()) port.Write(query);
+    {
+      std::lock_guard l(mu_);
+      out.swap(outbox_);
+      counters_.bytes_in += static_cast<uint64_t>(std::max(0L, n));
+      connected_ = connected;
+    }
+    for (const auto& f : out) {
+      port.Write(f);
+      std::lock_guard l(mu_);
+      counters_.bytes_out += f.size();
+    }
+    out.clear();
+  }
+}
+
+void SpinalBridgeComponent::SendCommand(const msg::ActuatorCommand& c, const runtime::TickContext&) {
+  bool armed;
+  {
+    std::lock_guard l(mu_);
+    armed = board_armed_;
+  }
+  // Frames are built on the I/O thread (it owns the negotiated topic table).
+  auto publish = [this](auto make) {
+    std::lock_guard h(host_mu_);
+    auto f = make(*host_);
+    std::lock_guard l(mu_);
+    if (f) outbox_.push_back(std::move(*f));
+  };
+  if (c.armed && !armed) {
+    // The firmware arms only after uav_info and motor_info; ARM_ON is repeated until acknowledged.
+    const auto uav = UavInfo{c.rotor_count, UavInfo::kDrone, 2};
+    PwmInfo pwm{static_cast<float>(min_pwm_()), static_cast<float>(max_pwm_()), 0.0f, static_cast<float>(force_landing_thrust_N_()),
+                MotorInfo::kPolynominalMode, {}};
+    MotorInfo mi{static_cast<float>(voltage_V_()), static_cast<float>(max_thrust_N_()), {}};
+    for (size_t k = 0; k < 5; ++k) mi.polynominal[k] = static_cast<float>(polynomial_()[k]);
+    pwm.motor_info.push_back(mi);
+    publish([&](RosserialHost& h) { return h.Publish("uav_info", uav); });
+    publish([&](RosserialHost& h) { return h.Publish("motor_info", pwm); });
+    publish([&](RosserialHost& h) { return h.Publish("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOn}); });
+  } else if (!c.armed && armed) {
+    publish([&](RosserialHost& h) { return h.Publish("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOff}); });
+  }
+  FourAxisCommand f;
+  for (int i = 0; i < c.rotor_count; ++i) f.base_thrust.push_back(c.armed ? static_cast<float>(c.thrust_N[i]) : 0.0f);
+  publish([&](RosserialHost& h) { return h.Publish("four_axes/command", f); });
+  ServoControlCmd s;
+  for (int i = 0; i < c.rotor_count; ++i) {
+    s.index.push_back(static_cast<uint8_t>(2 * i));
+    s.angles.push_back(GimbalServoCodec().ToRaw(c.vectoring_rad[i]));
+  }
+  if (c.joint_targets_valid) {
+    for (int j = 0; j < c.joint_count; ++j) {
+      s.index.push_back(static_cast<uint8_t>(2 * j + 1));
+      s.angles.push_back(JointServoCodec().ToRaw(c.joint_target_rad[j]));
+    }
+  }
+  publish([&](RosserialHost& h) { return h.Publish("servo/target_states", s); });
+}
+
+runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx) {
+  std::deque<msg::ImuSample> imu;
+  std::deque<msg::ServoStates> servo;
+  std::deque<msg::BatteryState> battery;
+  {
+    std::lock_guard l(mu_);
+    const size_t take = runtime::OutputPort<msg::ImuSample>::kMaxPerTick;
+    while (!imu_in_.empty() && imu.size() < take) {
+      imu.push_back(imu_in_.front());
+      imu_in_.pop_front();
+    }
+    servo.swap(servo_in_);
+    battery.swap(battery_in_);
+  }
+  for (auto& s : imu) {
+    s.header.sample_stamp_ns = ctx.now.ns;
+    imu_->Publish(s);
+  }
+  if (!servo.empty()) {
+    servo.back().header.sample_stamp_ns = ctx.now.ns;
+    servos_->Publish(servo.back());
+  }
+  if (!battery.empty()) {
+    battery.back().header.sample_stamp_ns = ctx.now.ns;
+    battery_->Publish(battery.back());
+  }
+  if (command_->valid(ctx.now)) {
+    if (command_->updated()) {
+      commanding_ = true;
+      SendCommand(command_->value(), ctx);
+    }
+  } else if (commanding_) {
+    // The supervisor's stream stopped: land now instead of waiting for the board's failsafe.
+    commanding_ = false;
+    std::lock_guard h(host_mu_);
+    auto f = host_->Publish("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kForceLanding});
+    std::lock_guard l(mu_);
+    if (f) outbox_.push_back(std::move(*f));
+    if (ctx.log) ctx.log->error("board command stream stale (> 200 ms): FORCE_LANDING sent");
+  }
+  return runtime::StepStatus::Ok();
+}
+
+}  // namespace delta::spinal_bridge

@@ -1,0 +1,76 @@
+// The Spinal bridge component and the emulated board in separate processes over a pty.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include "delta/runtime/topic.hpp"
+#include "host_fixture.hpp"
+
+namespace delta::testing {
+namespace {
+
+using namespace std::chrono_literals;
+using ::testing::HasSubstr;
+
+class SpinalLinkTest : public ::testing::Test {
+ protected:
+  std::unique_ptr<ChildProcess> StartBoard(const std::string& tag) {
+    return std::make_unique<ChildProcess>(std::vector<std::string>{BinDir() + "/delta_spinal_emulator", "--link", link_}, TempPath(tag + ".log"));
+  }
+  size_t ImuWithin(runtime::Reader<msg::ImuSample>& r, std::chrono::milliseconds window) {
+    std::vector<runtime::Received<msg::ImuSample>> got;
+    const auto until = std::chrono::steady_clock::now() + window;
+    while (std::chrono::steady_clock::now() < until) {
+      r.Take(got, 64);
+      std::this_thread::sleep_for(2ms);
+    }
+    return got.size();
+  }
+  std::string link_ = TempPath("spinal_pty");
+  runtime::Participant p_{TestDds(), {"test", ""}};
+};
+
+TEST_F(SpinalLinkTest, ImuReachesDdsAt200HzAndTheBridgeReconnectsWhenTheBoardReturns) {
+  auto board = StartBoard("board1");
+  ASSERT_TRUE(WaitFor([&] { return access(link_.c_str(), F_OK) == 0; }, 5s));
+  runtime::Reader<msg::ImuSample> imu(p_, msg::topic::kImu, runtime::QosClass::kStream, {std::nullopt, 64});
+  auto bridge = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_, "-p", "bridge.reconnect_period_s:=0.2"}, "bridge");
+  ASSERT_TRUE(WaitFor([&] { return ImuWithin(imu, 100ms) > 0; }, 10s)) << bridge->Log();
+  const size_t n = ImuWithin(imu, 1000ms);
+  EXPECT_GE(n, 170u) << "IMU at 200 Hz";
+  EXPECT_LE(n, 230u);
+  board->Signal(SIGTERM);
+  board->Wait(3s);
+  ImuWithin(imu, 100ms);  // samples already in flight
+  EXPECT_EQ(ImuWithin(imu, 300ms), 0u);
+  auto board2 = StartBoard("board2");
+  EXPECT_TRUE(WaitFor([&] { return ImuWithin(imu, 100ms) > 0; }, 5s)) << bridge->Log();
+  EXPECT_THAT(bridge->Log(), HasSubstr("lost; reconnecting"));
+}
+
+TEST_F(SpinalLinkTest, CommandsArmTheBoardAndAStaleStreamForcesALanding) {
+  auto board = StartBoard("board_arm");
+  ASSERT_TRUE(WaitFor([&] { return access(link_.c_str(), F_OK) == 0; }, 5s));
+  auto bridge = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_}, "bridge_arm");
+  runtime::Writer<msg::ActuatorCommand> cmd(p_, msg::topic::kBoardCommand, runtime::QosClass::kCommand);
+  runtime::Reader<msg::ImuSample> imu(p_, msg::topic::kImu, runtime::QosClass::kStream);
+  ASSERT_TRUE(WaitFor([&] { msg::ImuSample s; return imu.TakeLatest(s); }, 10s)) << bridge->Log();
+  msg::ActuatorCommand c{};
+  c.armed = true;
+  c.rotor_count = 3;
+  for (int i = 0; i < 3; ++i) c.thrust_N[i] = 6.0;
+  for (int k = 0; k < 50; ++k) {
+    cmd.Write(c);
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_THAT(board->Log(), HasSubstr("board: ARMED"));
+  EXPECT_THAT(board->Log(), ::testing::Not(HasSubstr("FORCE_LANDING")));
+  // The supervisor stops: the bridge sends FORCE_LANDING after 200 ms, before the board's own
+  // 500 ms failsafe.
+  std::this_thread::sleep_for(1s);
+  EXPECT_THAT(bridge->Log(), HasSubstr("FORCE_LANDING sent"));
+  EXPECT_THAT(board->Log(), HasSubstr("FORCE_LANDING"));
+}
+
+}  // namespace
+}  // namespace delta::testing
