@@ -21,7 +21,7 @@ find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-find_package(mujoco QUIET)
+find_package(mujoco REQUIRED)
 
 # Source-tree locations baked into binaries so that they find the project's
 # default configuration without depending on the working directory.

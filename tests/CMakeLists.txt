@@ -32,5 +32,5 @@ else()
 endif()
 
 delta_add_gtest(sil_tests LABEL unit
-  SOURCES sil/spinal_emulator_test.cpp
-  LIBS delta_emulated_spinal delta_spinal_bridge)
+  SOURCES sil/spinal_emulator_test.cpp sil/twin_test.cpp
+  LIBS delta_emulated_spinal delta_spinal_bridge delta_twin)

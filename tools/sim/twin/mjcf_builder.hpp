@@ -1,0 +1,28 @@
+#pragma once
+// MuJoCo model generated from the robot description at start-up (no hand-written MJCF that can
+// drift from the model): a free-floating chain rooted at the baselink, in-plane joint hinges with
+// position servos pressing against their limits, vectoring gimbal hinges, one thrust-plus-drag
+// actuator per rotor on its tilted site, convex-mesh contact arcs, IMU site, ground plane.
+#include <string>
+
+#include "delta/robot_model/robot_description.hpp"
+
+namespace delta::sim {
+
+struct MjcfOptions {
+  double timestep_s = 0.001;
+  double ground_friction = 1.0;
+  int arc_facets = 128;
+  double initial_height_m = 0.6;  // baselink origin above the ground
+};
+
+std::string BuildMjcf(const model::RobotDescription& d, const MjcfOptions& o = {});
+
+// Names used in the generated model.
+std::string LinkBodyName(int link);
+std::string JointName(int joint);
+std::string GimbalJointName(int link);
+std::string RotorSiteName(int link);
+inline constexpr const char* kImuSite = "imu";
+
+}  // namespace delta::sim

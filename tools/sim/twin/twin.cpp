@@ -1,0 +1,137 @@
+#include "twin/twin.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+namespace delta::sim {
+
+Twin::Twin(const model::RobotDescription& d, const MjcfOptions& o, MotorModel motors, unsigned seed)
+    : desc_(d), motors_(motors), rng_(seed) {
+  const std::string xml = BuildMjcf(d, o);
+  mjVFS vfs;
+  mj_defaultVFS(&vfs);
+  const char* name = "delta_twin.xml";
+  if (mj_makeEmptyFileVFS(&vfs, name, static_cast<int>(xml.size())) != 0) throw std::runtime_error("MuJoCo VFS: cannot allocate the model file");
+  const int idx = mj_findFileVFS(&vfs, name);
+  std::memcpy(vfs.filedata[idx], xml.data(), xml.size());
+  char error[1024] = {0};
+  model_ = mj_loadXML(name, &vfs, error, sizeof error);
+  mj_deleteVFS(&vfs);
+  if (!model_) throw std::runtime_error(std::string("generated MuJoCo model does not compile: ") + error);
+  data_ = mj_makeData(model_);
+  const int n = d.link_count();
+  for (int j = 0; j < d.joint_count(); ++j) {
+    joint_qpos_.push_back(model_->jnt_qposadr[Id(mjOBJ_JOINT, JointName(j))]);
+    joint_act_.push_back(Id(mjOBJ_ACTUATOR, "servo_" + JointName(j)));
+  }
+  for (int i = 0; i < n; ++i) {
+    gimbal_qpos_.push_back(model_->jnt_qposadr[Id(mjOBJ_JOINT, GimbalJointName(i))]);
+    gimbal_act_.push_back(Id(mjOBJ_ACTUATOR, "servo_" + GimbalJointName(i)));
+    thrust_act_.push_back(Id(mjOBJ_ACTUATOR, "thrust" + std::to_string(i + 1)));
+  }
+  acc_adr_ = model_->sensor_adr[Id(mjOBJ_SENSOR, "acc")];
+  gyro_adr_ = model_->sensor_adr[Id(mjOBJ_SENSOR, "gyro")];
+  thrust_cmd_.assign(static_cast<size_t>(n), 0.0);
+  thrust_.assign(static_cast<size_t>(n), 0.0);
+  Reset();
+}
+
+Twin::~Twin() {
+  if (data_) mj_deleteData(data_);
+  if (model_) mj_deleteModel(model_);
+}
+
+int Twin::Id(mjtObj type, const std::string& name) const {
+  const int id = mj_name2id(model_, type, name.c_str());
+  if (id < 0) throw std::runtime_error("generated MuJoCo model has no '" + name + "'");
+  return id;
+}
+
+void Twin::Reset() {
+  mj_resetData(model_, data_);
+  std::vector<double> q(desc_.standard_joint_angles_rad.data(), desc_.standard_joint_angles_rad.data() + desc_.joint_count());
+  SetShape(q, std::vector<double>(static_cast<size_t>(desc_.link_count()), 0.0));
+  SetJointTargets(q);
+  SetGimbalTargets(std::vector<double>(static_cast<size_t>(desc_.link_count()), 0.0));
+  std::fill(thrust_cmd_.begin(), thrust_cmd_.end(), 0.0);
+  std::fill(thrust_.begin(), thrust_.end(), 0.0);
+  mj_forward(model_, data_);
+}
+
+void Twin::SetShape(const std::vector<double>& q, const std::vector<double>& phi) {
+  for (size_t j = 0; j < joint_qpos_.size() && j < q.size(); ++j) data_->qpos[joint_qpos_[j]] = q[j];
+  for (size_t i = 0; i < gimbal_qpos_.size() && i < phi.size(); ++i) data_->qpos[gimbal_qpos_[i]] = phi[i];
+  mj_kinematics(model_, data_);
+}
+
+void Twin::SetThrustCommand(const std::vector<double>& t) {
+  for (size_t i = 0; i < thrust_cmd_.size() && i < t.size(); ++i) thrust_cmd_[i] = t[i];
+}
+
+void Twin::SetJointTargets(const std::vector<double>& q) {
+  for (size_t j = 0; j < joint_act_.size() && j < q.size(); ++j) data_->ctrl[joint_act_[j]] = q[j];
+}
+
+void Twin::SetGimbalTargets(const std::vector<double>& phi) {
+  for (size_t i = 0; i < gimbal_act_.size() && i < phi.size(); ++i) data_->ctrl[gimbal_act_[i]] = phi[i];
+}
+
+void Twin::Step() {
+  const double dt = model_->opt.timestep;
+  std::normal_distribution<double> noise(0.0, motors_.noise_std_N);
+  for (size_t i = 0; i < thrust_.size(); ++i) {
+    const double target = thrust_cmd_[i] < motors_.dead_zone_N ? 0.0 : thrust_cmd_[i];
+    thrust_[i] += (target - thrust_[i]) * (dt / (motors_.time_constant_s + dt));
+    const double applied = thrust_[i] > 0.0 ? std::max(0.0, thrust_[i] + noise(rng_)) : 0.0;
+    data_->ctrl[thrust_act_[i]] = applied;
+  }
+  mj_step(model_, data_);
+}
+
+Eigen::Vector3d Twin::BasePosition() const { return Eigen::Vector3d(data_->qpos[0], data_->qpos[1], data_->qpos[2]); }
+
+Eigen::Matrix3d Twin::BaseRotation() const {
+  const Eigen::Quaterniond q(data_->qpos[3], data_->qpos[4], data_->qpos[5], data_->qpos[6]);
+  return q.normalized().toRotationMatrix();
+}
+
+Eigen::Vector3d Twin::SiteInBase(const std::string& site) const {
+  const int id = Id(mjOBJ_SITE, site);
+  const Eigen::Vector3d p(data_->site_xpos[3 * id], data_->site_xpos[3 * id + 1], data_->site_xpos[3 * id + 2]);
+  return BaseRotation().transpose() * (p - BasePosition());
+}
+
+Eigen::Vector3d Twin::ImuAccel() const { return Eigen::Vector3d(data_->sensordata + acc_adr_); }
+Eigen::Vector3d Twin::ImuGyro() const { return Eigen::Vector3d(data_->sensordata + gyro_adr_); }
+
+std::vector<double> Twin::JointAngles() const {
+  std::vector<double> q;
+  for (int a : joint_qpos_) q.push_back(data_->qpos[a]);
+  return q;
+}
+
+std::vector<double> Twin::GimbalAngles() const {
+  std::vector<double> q;
+  for (int a : gimbal_qpos_) q.push_back(data_->qpos[a]);
+  return q;
+}
+
+double Twin::MotorPower_W() const {
+  // Momentum-theory power with a figure of merit: P = T^1.5 / (FM sqrt(2 rho A)), 9-inch rotor.
+  constexpr double kRho = 1.225, kArea = M_PI * 0.1143 * 0.1143, kFigureOfMerit = 0.6;
+  double p = 0;
+  for (double t : thrust_) p += std::pow(std::max(0.0, t), 1.5) / (kFigureOfMerit * std::sqrt(2.0 * kRho * kArea));
+  return p;
+}
+
+std::vector<double> Twin::StateVector() const {
+  std::vector<double> s(data_->qpos, data_->qpos + model_->nq);
+  s.insert(s.end(), data_->qvel, data_->qvel + model_->nv);
+  s.push_back(data_->time);
+  return s;
+}
+
+}  // namespace delta::sim

@@ -1,0 +1,67 @@
+#pragma once
+// The MuJoCo twin of the robot: the generated model, its state, and the actuator interface
+// (rotor thrusts with a first-order motor lag and a dead zone, servo targets), stepped at 1 kHz.
+// Deterministic: no global RNG; noise comes from the caller's seeded generator.
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <mujoco/mujoco.h>
+
+#include "delta/robot_model/robot_description.hpp"
+#include "twin/mjcf_builder.hpp"
+
+namespace delta::sim {
+
+struct MotorModel {
+  double time_constant_s = 0.02;    // first-order lag of thrust
+  double dead_zone_N = 2.0;         // commands below this produce no thrust
+  double noise_std_N = 0.05;        // per step
+};
+
+class Twin {
+ public:
+  // Throws std::runtime_error with MuJoCo's message when the generated model does not compile.
+  Twin(const model::RobotDescription& d, const MjcfOptions& o = {}, MotorModel motors = {}, unsigned seed = 1);
+  ~Twin();
+  Twin(const Twin&) = delete;
+  Twin& operator=(const Twin&) = delete;
+
+  // Standard shape, gimbals at zero, at rest at the configured height.
+  void Reset();
+  void SetThrustCommand(const std::vector<double>& thrust_N);   // clamped by ctrlrange (reported)
+  void SetJointTargets(const std::vector<double>& q_rad);
+  void SetGimbalTargets(const std::vector<double>& phi_rad);
+  // Joint angles set directly (kinematics only, for tests).
+  void SetShape(const std::vector<double>& q_rad, const std::vector<double>& phi_rad);
+  void Step();
+
+  double time() const { return data_->time; }
+  Eigen::Vector3d BasePosition() const;
+  Eigen::Matrix3d BaseRotation() const;
+  Eigen::Vector3d SiteInBase(const std::string& site) const;   // site position in the baselink frame
+  Eigen::Vector3d ImuAccel() const;
+  Eigen::Vector3d ImuGyro() const;
+  std::vector<double> JointAngles() const;
+  std::vector<double> GimbalAngles() const;
+  std::vector<double> Thrusts() const { return thrust_; }
+  double MotorPower_W() const;          // electrical power estimate from thrust
+  const mjModel* model() const { return model_; }
+  mjData* data() { return data_; }
+  std::vector<double> StateVector() const;  // qpos, qvel, act, time: for bit-exactness checks
+
+ private:
+  int Id(mjtObj type, const std::string& name) const;
+  const model::RobotDescription& desc_;
+  MotorModel motors_;
+  mjModel* model_ = nullptr;
+  mjData* data_ = nullptr;
+  std::mt19937 rng_;
+  std::vector<double> thrust_cmd_, thrust_;
+  std::vector<int> joint_qpos_, gimbal_qpos_, thrust_act_, joint_act_, gimbal_act_;
+  int acc_adr_ = 0, gyro_adr_ = 0;
+};
+
+}  // namespace delta::sim
