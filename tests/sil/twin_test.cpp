@@ -97,6 +97,8 @@ TEST(TwinTest, StandardShapeStandsOnItsFramesAndRollsWithoutSlip) {
   const double rolled = std::abs(angle) * d.links[0].arc.radius_m;
   ASSERT_GT(rolled, 1.0) << "it rolled";
   const double slip = std::abs(1.0 - travel / rolled);
+  RecordProperty("slip_ratio", std::to_string(slip));
+  std::printf("rolled %.3f m of arc, travelled %.3f m, slip %.4f\n", rolled, travel, slip);
   EXPECT_LT(slip, 0.02) << "travel " << travel << " m for " << rolled << " m of arc";
 }
 

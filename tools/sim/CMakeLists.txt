@@ -8,8 +8,10 @@ add_executable(delta_spinal_emulator emulator_main.cpp)
 target_link_libraries(delta_spinal_emulator PRIVATE delta_emulated_spinal delta_spinal_bridge)
 
 # The MuJoCo twin (model generated from the robot description).
-if(mujoco_FOUND)
-  add_library(delta_twin STATIC twin/mjcf_builder.cpp twin/twin.cpp)
-  target_include_directories(delta_twin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(delta_twin PUBLIC delta_robot_model mujoco::mujoco Eigen3::Eigen)
-endif()
+add_library(delta_twin STATIC twin/mjcf_builder.cpp twin/twin.cpp)
+target_include_directories(delta_twin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(delta_twin PUBLIC delta_robot_model mujoco::mujoco Eigen3::Eigen)
+
+add_executable(delta_sim sim_main.cpp)
+target_link_libraries(delta_sim PRIVATE delta_twin delta_emulated_spinal delta_spinal_bridge delta_cli_common delta_runtime)
+target_compile_definitions(delta_sim PRIVATE DELTA_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")

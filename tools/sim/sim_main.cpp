@@ -1,0 +1,131 @@
+// delta_sim: the software-in-the-loop twin. MuJoCo physics at 1 kHz generated from the robot
+// description, the emulated Spinal board behind a pty (connect the bridge to the printed path or
+// to --link), motion capture published on DDS. Real-time pacing by --speed (1 = real time,
+// 0 = as fast as possible); the achieved real-time factor is reported at the end.
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <thread>
+
+#include "cli_args.hpp"
+#include "delta/runtime/error.hpp"
+#include "delta/runtime/logging.hpp"
+#include "delta/runtime/topic.hpp"
+#include "delta/spinal_bridge/serial_port.hpp"
+#include "emulated_spinal/spinal_emulator.hpp"
+#include "twin/sensor_models.hpp"
+#include "twin/twin.hpp"
+
+namespace {
+volatile sig_atomic_t g_stop = 0;
+void OnSignal(int) { g_stop = 1; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace delta;
+  signal(SIGINT, OnSignal);
+  signal(SIGTERM, OnSignal);
+  try {
+    auto flags = tools::kDdsFlags;
+    flags.insert(flags.end(), {"--robot", "--seed", "--link", "--speed", "--seconds", "--mocap-rate", "--mocap-latency-ms"});
+    tools::Args a(argc, argv, 1, flags, {});
+    runtime::ConfigureLogging(a.Get("--log-level"));
+    auto log = runtime::MakeLogger("delta_sim");
+    const std::string robot = a.Get("--robot", std::string(DELTA_SOURCE_DIR_DEFAULT) + "/config/robot_delta.yaml");
+    const auto desc = model::LoadRobotDescription(robot);
+    const unsigned seed = static_cast<unsigned>(a.GetDouble("--seed", 1));
+    const double speed = a.GetDouble("--speed", 1.0);
+    const double seconds = a.GetDouble("--seconds", 1e9);
+    if (speed < 0) throw runtime::ConfigError("--speed must be >= 0 (0 = as fast as possible)");
+    std::mt19937 rng(seed);
+    sim::Twin twin(desc, {}, {}, seed);
+    sim::ImuModel imu(rng, {});
+    sim::MocapModel mocap(rng, a.GetDouble("--mocap-rate", 120.0), a.GetDouble("--mocap-latency-ms", 10.0) * 1e-3, 0.001, 0.002);
+    sim::SpinalEmulator board(desc.link_count());
+    runtime::Participant participant(tools::DdsFromArgs(a), {"delta_sim", ""});
+    runtime::Writer<msg::MocapPose> mocap_out(participant, msg::topic::kMocapPose, msg::QosClass::kStream);
+    const auto pty = spinal_bridge::OpenPty();
+    fcntl(pty.master, F_SETFL, fcntl(pty.master, F_GETFL) | O_NONBLOCK);
+    const std::string link = a.Get("--link");
+    if (!link.empty()) {
+      unlink(link.c_str());
+      if (symlink(pty.slave_path.c_str(), link.c_str()) != 0) throw runtime::ConfigError("--link " + link + ": " + std::strerror(errno));
+    }
+    std::printf("pty: %s\n", pty.slave_path.c_str());
+    std::fflush(stdout);
+    log->info("robot {} ({} links), seed {}, speed {}", desc.name, desc.link_count(), seed, speed);
+    uint8_t buf[4096];
+    uint32_t seq = 0;
+    bool was_armed = false;
+    const auto wall0 = std::chrono::steady_clock::now();
+    while (!g_stop && twin.time() < seconds) {
+      const int64_t now_ns = static_cast<int64_t>(std::llround(twin.time() * 1e9));
+      for (;;) {
+        const ssize_t n = read(pty.master, buf, sizeof buf);
+        if (n <= 0) break;
+        const auto reply = board.OnBytes(std::span<const uint8_t>(buf, static_cast<size_t>(n)), now_ns);
+        if (!reply.empty() && write(pty.master, reply.data(), reply.size()) < 0) break;
+      }
+      sim::BoardSensors s;
+      s.acc_mps2 = imu.Acc(twin.ImuAccel());
+      s.gyro_radps = imu.Gyro(twin.ImuGyro());
+      s.joint_rad = twin.JointAngles();
+      s.gimbal_rad = twin.GimbalAngles();
+      s.battery_V = sim::BatteryVoltage(twin.MotorPower_W());
+      const auto out_bytes = board.Step(now_ns, s);
+      if (!out_bytes.empty()) {
+        const ssize_t w = write(pty.master, out_bytes.data(), out_bytes.size());
+        (void)w;  // no host on the pty yet: the bytes are dropped, as on a board without a PC
+      }
+      const auto& o = board.outputs();
+      twin.SetThrustCommand(o.armed ? o.thrust_N : std::vector<double>(o.thrust_N.size(), 0.0));
+      if (!o.joint_target_rad.empty()) twin.SetJointTargets(o.joint_target_rad);
+      if (!o.gimbal_target_rad.empty()) twin.SetGimbalTargets(o.gimbal_target_rad);
+      if (o.armed != was_armed) {
+        log->info("board {} at t={:.3f} s", o.armed ? "armed" : "disarmed", twin.time());
+        was_armed = o.armed;
+      }
+      twin.Step();
+      if (std::fmod(twin.time() + 1e-9, 1.0) < 1e-3) {
+        const auto th = twin.Thrusts();
+        log->info("t={:.1f} s base z={:.3f} m thrust=[{:.1f} {:.1f} {:.1f}] N{}", twin.time(), twin.BasePosition().z(), th[0], th[1], th[2],
+                  o.armed ? " armed" : "");
+      }
+      sim::MocapSample m;
+      if (mocap.Update(twin.time(), twin.BasePosition(), Eigen::Quaterniond(twin.BaseRotation()), m)) {
+        msg::MocapPose pose{};
+        pose.header.seq = ++seq;
+        pose.header.stamp_ns = static_cast<int64_t>(std::llround(twin.time() * 1e9));
+        pose.header.sample_stamp_ns = static_cast<int64_t>(std::llround(m.t_s * 1e9));
+        for (int k = 0; k < 3; ++k) pose.p_WB_m[k] = m.p[k];
+        pose.q_WB[0] = m.q.w();
+        pose.q_WB[1] = m.q.x();
+        pose.q_WB[2] = m.q.y();
+        pose.q_WB[3] = m.q.z();
+        pose.tracking_valid = true;
+        mocap_out.Write(pose);
+      }
+      if (speed > 0) {
+        const auto due = wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(twin.time() / speed));
+        std::this_thread::sleep_until(due);
+      }
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    std::printf("sim_seconds=%.3f wall_seconds=%.3f real_time_factor=%.2f\n", twin.time(), wall, wall > 0 ? twin.time() / wall : 0.0);
+    if (!link.empty()) unlink(link.c_str());
+    close(pty.master);
+    return 0;
+  } catch (const runtime::ConfigError& e) {
+    std::fprintf(stderr, "delta_sim: configuration error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "delta_sim: %s\n", e.what());
+    return 1;
+  }
+}
