@@ -134,7 +134,7 @@ void Executor::RunMember(ExecutorMember& m, Time t) {
     PublishSafe(*m.component, t);
     return;
   }
-  m.health->Set(delta_msg_COMP_ACTIVE, "");
+  m.health->Set(delta_msg_COMP_ACTIVE, status.message);
   if (spec_.mode == OutputMode::kChain) FlushOutputs(*m.component, clock_.Now());
 }
 

@@ -284,7 +284,32 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
     if (f) outbox_.push_back(std::move(*f));
     if (ctx.log) ctx.log->error("board command stream stale (> 200 ms): FORCE_LANDING sent");
   }
-  return runtime::StepStatus::Ok();
+  return runtime::StepStatus::Ok(LinkSummary(ctx.now));
+}
+
+std::string SpinalBridgeComponent::LinkSummary(runtime::Time now) {
+  // Link utilisation over the last second: bytes both ways against the line rate (10 bits/byte).
+  LinkCounters c;
+  bool connected;
+  {
+    std::lock_guard l(mu_);
+    c = counters_;
+    connected = connected_;
+  }
+  if (now - window_start_ >= std::chrono::seconds(1)) {
+    const double s = runtime::ToSeconds(now - window_start_);
+    rx_Bps_ = static_cast<double>(c.bytes_in - window_in_) / s;
+    tx_Bps_ = static_cast<double>(c.bytes_out - window_out_) / s;
+    window_in_ = c.bytes_in;
+    window_out_ = c.bytes_out;
+    window_start_ = now;
+  }
+  const double line_Bps = static_cast<double>(baud_()) / 10.0;
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%s rx %.1f kB/s (%.0f%%) tx %.1f kB/s (%.0f%%) reconnects %llu dropped %llu",
+                connected ? "linked" : "no link", rx_Bps_ * 1e-3, 100.0 * rx_Bps_ / line_Bps, tx_Bps_ * 1e-3, 100.0 * tx_Bps_ / line_Bps,
+                static_cast<unsigned long long>(c.reconnects), static_cast<unsigned long long>(c.dropped_samples));
+  return buf;
 }
 
 }  // namespace delta::spinal_bridge

@@ -18,8 +18,9 @@ namespace delta::runtime {
 // Result of one step. An error makes the runtime publish the component's safe outputs.
 struct StepStatus {
   bool ok = true;
-  std::string message;
+  std::string message;  // error text, or (ok) a status line shown in the component's heartbeat
   static StepStatus Ok() { return {}; }
+  static StepStatus Ok(std::string info) { return {true, std::move(info)}; }
   static StepStatus Error(std::string m) { return {false, std::move(m)}; }
 };
 

@@ -38,6 +38,7 @@ class SpinalBridgeComponent final : public runtime::Component {
   void IoLoop();
   void Queue(std::vector<uint8_t> frame);
   void SendCommand(const msg::ActuatorCommand& c, const runtime::TickContext& ctx);
+  std::string LinkSummary(runtime::Time now);
 
   runtime::InputPort<msg::ActuatorCommand>* command_ = nullptr;
   runtime::OutputPort<msg::ImuSample>* imu_ = nullptr;
@@ -61,6 +62,9 @@ class SpinalBridgeComponent final : public runtime::Component {
   std::atomic<bool> stop_{false};
   std::thread io_;
   bool commanding_ = false;                 // a fresh command stream is being forwarded
+  runtime::Time window_start_{};            // utilisation window (executor thread only)
+  uint64_t window_in_ = 0, window_out_ = 0;
+  double rx_Bps_ = 0, tx_Bps_ = 0;
 };
 
 }  // namespace delta::spinal_bridge
