@@ -86,5 +86,46 @@ TEST_F(EmulatorTest, ForceLandsWhenCommandsStopFor500ms) {
   EXPECT_NEAR(board_.outputs().thrust_N[0], 12.0 - 0.0025 * 1000, 0.05) << "thrust ramps down by 2.5 mN per tick";
 }
 
+TEST_F(EmulatorTest, ConvertsThrustToDutyWithTheVoltageCompensatedPolynomial) {
+  const MotorInfo mi{25.2f, 26.5f, {53.289280f, 29.914980f, -17.370407f, 6.7802379f, -0.95246872f}};
+  Send("uav_info", UavInfo{3, UavInfo::kDrone, 2});
+  Send("motor_info", PwmInfo{0.55f, 0.9f, 0.0f, 5.0f, 1, {mi}});
+  Send("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOn});
+  sensors_.battery_V = 25.2;
+  Send("four_axes/command", FourAxisCommand{{0, 0, 0}, {10.0f, 26.5f, 40.0f}});
+  Run(2);
+  const auto& o = board_.outputs();
+  const double x = 1.0;  // 10 N / 10
+  EXPECT_NEAR(o.duty[0], (53.289280 + 29.914980 * x - 17.370407 * x * x + 6.7802379 * x * x * x - 0.95246872 * x * x * x * x) / 100.0, 1e-5);
+  EXPECT_NEAR(o.duty[1], 0.898, 0.002) << "26.5 N at 25.2 V is the top of the polynomial (reference: ~89.8 %)";
+  EXPECT_NEAR(o.thrust_N[2], 26.5, 1e-4) << "40 N commanded: the board's thrust limit applies";
+  EXPECT_NEAR(o.duty[2], o.duty[1], 1e-9);
+  sensors_.battery_V = 22.2;  // a sagging battery needs more duty for the same thrust
+  Run(2);
+  EXPECT_GT(board_.outputs().duty[0], o.duty[0] - 1e-12);
+}
+
+TEST_F(EmulatorTest, BoardAttitudeTermsOpposeRotationThroughTheAllocationInverse) {
+  Send("uav_info", UavInfo{3, UavInfo::kDrone, 2});
+  Send("motor_info", PwmInfo{0.55f, 0.9f, 0.0f, 5.0f, 1, {}});
+  Send("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOn});
+  Send("rpy/gain", RollPitchYawTerms{{RollPitchYawTerm{0, 0, 2000, 0, 0, 0, 0}}});  // roll D = 2.0
+  Send("torque_allocation_matrix_inv", TorqueAllocationMatrixInv{{Vector3Int16{1000, 0, 0}, Vector3Int16{-1000, 0, 0}, Vector3Int16{0, 0, 0}}});
+  Send("four_axes/command", FourAxisCommand{{0, 0, 0}, {10.0f, 10.0f, 10.0f}});
+  sensors_.gyro_radps = Eigen::Vector3d(0.5, 0, 0);  // rolling positively
+  Run(1);
+  const auto& o = board_.outputs();
+  EXPECT_NEAR(o.thrust_N[0], 10.0 - 2.0 * 0.5, 1e-3) << "thrust_i = base + (P e + I int e - D w) . TAMinv_i";
+  EXPECT_NEAR(o.thrust_N[1], 10.0 + 2.0 * 0.5, 1e-3);
+  EXPECT_NEAR(o.thrust_N[2], 10.0, 1e-9);
+}
+
+TEST_F(EmulatorTest, ComplementaryFilterConvergesToTheMeasuredGravity) {
+  sensors_.acc_mps2 = Eigen::Vector3d(0, 9.80665 * std::sin(0.3), 9.80665 * std::cos(0.3));  // rolled by 0.3 rad, at rest
+  Run(20000);
+  const Eigen::Vector3d g = board_.outputs().gravity_body;
+  EXPECT_NEAR(std::atan2(g.y(), g.z()), 0.3, 1e-3);
+}
+
 }  // namespace
 }  // namespace delta::sim

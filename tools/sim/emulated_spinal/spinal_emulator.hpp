@@ -3,8 +3,11 @@
 // protocol (rosserial v2 client). Stepped at 1 kHz by its host (the simulator, or the stand-alone
 // emulator binary), it publishes IMU at 200 Hz, servo states at 50 Hz and the battery voltage at
 // 10 Hz, arms only after uav_info and motor_info, acknowledges flight-config commands, and forces
-// a landing when four_axes/command stops for 500 ms. Attitude control on the board and the PWM
-// conversion are not emulated yet: the motor thrusts are the commanded base thrusts.
+// a landing when four_axes/command stops for 500 ms or the virtual-frame tilt exceeds the limit.
+// It estimates the gravity direction with the firmware's complementary filter, adds its own
+// attitude PID (gains from rpy/gain, mapped through torque_allocation_matrix_inv, both x1000) to
+// the base thrusts, converts thrust to PWM duty with the voltage-compensated polynomial and duty
+// clamps, and reports the duties on motor_pwms; the applied thrust saturates with the duty.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -29,7 +32,9 @@ struct BoardSensors {
 struct BoardOutputs {
   bool armed = false;
   bool force_landing = false;
-  std::vector<double> thrust_N;          // per motor
+  std::vector<double> thrust_N;          // per motor, after the board's attitude terms and saturation
+  std::vector<double> duty;              // PWM duty per motor (0.5 = idle)
+  Eigen::Vector3d gravity_body{0, 0, 1}; // AHRS estimate
   std::vector<double> joint_target_rad;  // servo targets as received
   std::vector<double> gimbal_target_rad;
 };
@@ -45,8 +50,17 @@ class SpinalEmulator {
 
  private:
   void OnFlightConfig(const spinal::FlightConfigCmd& c, int64_t now_ns);
+  void UpdateAhrs(const BoardSensors& s);
+  void Mix(const BoardSensors& s);
   spinal::BoardLink link_;
-  uint16_t imu_id_ = 0, servo_id_ = 0, battery_id_ = 0, ack_id_ = 0;
+  uint16_t imu_id_ = 0, servo_id_ = 0, battery_id_ = 0, ack_id_ = 0, pwm_id_ = 0;
+  std::vector<double> base_thrust_;
+  spinal::RollPitchYawTerm gains_{};        // x1000
+  std::vector<spinal::Vector3Int16> tam_inv_;  // per motor, x1000
+  spinal::DesireCoordDelta desire_{};
+  bool integrate_ = false;
+  Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
+  uint64_t acc_updates_ = 0;
   int motors_;
   bool have_uav_info_ = false, have_motor_info_ = false;
   spinal::PwmInfo pwm_info_;
