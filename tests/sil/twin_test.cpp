@@ -104,3 +104,28 @@ TEST(TwinTest, StandardShapeStandsOnItsFramesAndRollsWithoutSlip) {
 
 }  // namespace
 }  // namespace delta::sim
+
+namespace delta::sim {
+namespace {
+
+TEST(TwinTest, ScenarioObjectsJoinTheGeneratedModel) {
+  MjcfOptions o;
+  o.extra_worldbody_xml = "    <body name=\"box\" pos=\"1 0 0.1\"><freejoint/><geom type=\"box\" size=\"0.1 0.1 0.1\" mass=\"0.5\"/></body>\n";
+  Twin twin(Delta(), o);
+  EXPECT_GE(mj_name2id(twin.model(), mjOBJ_BODY, "box"), 0);
+}
+
+TEST(TwinTest, AnImpulseDisturbanceMovesTheRobotByItsMomentum) {
+  MjcfOptions o;
+  o.initial_height_m = 50.0;  // in the air: no contact, so momentum is exact
+  Twin twin(Delta(), o);
+  twin.AddDisturbance(Delta().baselink, 0.1, 0.1, Eigen::Vector3d(36.5, 0, 0), Eigen::Vector3d::Zero());
+  for (int i = 0; i < 300; ++i) twin.Step();
+  // 36.5 N for 0.1 s on 3.65 kg: 1 m/s along x (linear momentum of the whole free body).
+  const int root = mj_name2id(twin.model(), mjOBJ_BODY, LinkBodyName(Delta().baselink).c_str());
+  mj_subtreeVel(twin.model(), twin.data());
+  EXPECT_NEAR(twin.data()->subtree_linvel[3 * root], 1.0, 0.01);
+}
+
+}  // namespace
+}  // namespace delta::sim

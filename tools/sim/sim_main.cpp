@@ -9,6 +9,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <cstring>
 #include <random>
 #include <thread>
@@ -33,7 +35,8 @@ int main(int argc, char** argv) {
   signal(SIGTERM, OnSignal);
   try {
     auto flags = tools::kDdsFlags;
-    flags.insert(flags.end(), {"--robot", "--seed", "--link", "--speed", "--seconds", "--mocap-rate", "--mocap-latency-ms"});
+    flags.insert(flags.end(), {"--robot", "--seed", "--link", "--speed", "--seconds", "--mocap-rate", "--mocap-latency-ms", "--objects",
+                               "--disturbance"});
     tools::Args a(argc, argv, 1, flags, {});
     runtime::ConfigureLogging(a.Get("--log-level"));
     auto log = runtime::MakeLogger("delta_sim");
@@ -44,7 +47,24 @@ int main(int argc, char** argv) {
     const double seconds = a.GetDouble("--seconds", 1e9);
     if (speed < 0) throw runtime::ConfigError("--speed must be >= 0 (0 = as fast as possible)");
     std::mt19937 rng(seed);
-    sim::Twin twin(desc, {}, {}, seed);
+    sim::MjcfOptions mjcf;
+    if (a.Has("--objects")) {
+      std::ifstream f(a.Get("--objects"));
+      if (!f) throw runtime::ConfigError("--objects: cannot read '" + a.Get("--objects") + "'");
+      mjcf.extra_worldbody_xml.assign(std::istreambuf_iterator<char>(f), {});
+    }
+    sim::Twin twin(desc, mjcf, {}, seed);
+    // --disturbance LINK,T,DURATION,FX,FY,FZ,TX,TY,TZ (1-based link, s, N, Nm; repeatable)
+    for (const auto& spec : a.All("--disturbance")) {
+      std::vector<double> v;
+      std::stringstream ss(spec);
+      for (std::string item; std::getline(ss, item, ',');) v.push_back(std::stod(item));
+      if (v.size() != 9 || v[0] < 1 || v[0] > desc.link_count()) {
+        throw runtime::ConfigError("--disturbance '" + spec + "': expected LINK,T,DURATION,FX,FY,FZ,TX,TY,TZ with LINK in 1.." +
+                                   std::to_string(desc.link_count()));
+      }
+      twin.AddDisturbance(static_cast<int>(v[0]) - 1, v[1], v[2], Eigen::Vector3d(v[3], v[4], v[5]), Eigen::Vector3d(v[6], v[7], v[8]));
+    }
     sim::ImuModel imu(rng, {});
     sim::MocapModel mocap(rng, a.GetDouble("--mocap-rate", 120.0), a.GetDouble("--mocap-latency-ms", 10.0) * 1e-3, 0.001, 0.002);
     sim::SpinalEmulator board(desc.link_count());

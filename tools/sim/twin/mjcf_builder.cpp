@@ -78,8 +78,9 @@ std::string BuildMjcf(const model::RobotDescription& d, const MjcfOptions& o) {
     << -d.gravity_mps2 << "\"/>\n"
     << "  <size nconmax=\"50\" njmax=\"200\"/>\n  <asset>\n";
   for (int i = 0; i < n; ++i) x << "    <mesh name=\"arc" << i + 1 << "\" vertex=\"" << ArcMesh(d.links[static_cast<size_t>(i)], o.arc_facets) << "\"/>\n";
-  x << "  </asset>\n  <worldbody>\n"
-    << "    <geom name=\"ground\" type=\"plane\" size=\"50 50 0.1\" friction=\"" << o.ground_friction << " 0.005 0.0001\"/>\n";
+  x << o.extra_asset_xml << "  </asset>\n  <worldbody>\n"
+    << "    <geom name=\"ground\" type=\"plane\" size=\"50 50 0.1\" friction=\"" << o.ground_friction << " 0.005 0.0001\"/>\n"
+    << o.extra_worldbody_xml;
   // One link body: inertial, arc geom, gimbal child with the rotor site; children appended by caller.
   auto link_open = [&](int i, const std::string& pos, const std::string& joint_xml, int indent) {
     const auto& l = d.links[static_cast<size_t>(i)];

@@ -14,6 +14,10 @@ struct MjcfOptions {
   double ground_friction = 1.0;
   int arc_facets = 128;
   double initial_height_m = 0.6;  // baselink origin above the ground
+  // Scenario hook: MJCF elements inserted into <worldbody> (objects such as a button, a slide
+  // door, a box or a ladder), and into <asset>.
+  std::string extra_worldbody_xml;
+  std::string extra_asset_xml;
 };
 
 std::string BuildMjcf(const model::RobotDescription& d, const MjcfOptions& o = {});

@@ -79,8 +79,19 @@ void Twin::SetGimbalTargets(const std::vector<double>& phi) {
   for (size_t i = 0; i < gimbal_act_.size() && i < phi.size(); ++i) data_->ctrl[gimbal_act_[i]] = phi[i];
 }
 
+void Twin::AddDisturbance(int link, double t_s, double duration_s, const Eigen::Vector3d& f, const Eigen::Vector3d& tau) {
+  disturbances_.push_back({Id(mjOBJ_BODY, LinkBodyName(link)), t_s, duration_s, f, tau});
+}
+
 void Twin::Step() {
   const double dt = model_->opt.timestep;
+  for (const auto& d : disturbances_) {
+    const bool on = data_->time + 1e-12 >= d.t && data_->time < d.t + d.duration;
+    for (int k = 0; k < 3; ++k) {
+      data_->xfrc_applied[6 * d.body + k] = on ? d.f[k] : 0.0;
+      data_->xfrc_applied[6 * d.body + 3 + k] = on ? d.tau[k] : 0.0;
+    }
+  }
   std::normal_distribution<double> noise(0.0, motors_.noise_std_N);
   for (size_t i = 0; i < thrust_.size(); ++i) {
     const double target = thrust_cmd_[i] < motors_.dead_zone_N ? 0.0 : thrust_cmd_[i];

@@ -37,6 +37,9 @@ class Twin {
   // Joint angles set directly (kinematics only, for tests).
   void SetShape(const std::vector<double>& q_rad, const std::vector<double>& phi_rad);
   void Step();
+  // Disturbance: an external force and torque (world frame, at the link's frame origin) held for
+  // `duration_s` from simulated time `t_s`; several may be queued.
+  void AddDisturbance(int link, double t_s, double duration_s, const Eigen::Vector3d& force_N, const Eigen::Vector3d& torque_Nm);
 
   double time() const { return data_->time; }
   Eigen::Vector3d BasePosition() const;
@@ -62,6 +65,12 @@ class Twin {
   std::vector<double> thrust_cmd_, thrust_;
   std::vector<int> joint_qpos_, gimbal_qpos_, thrust_act_, joint_act_, gimbal_act_;
   int acc_adr_ = 0, gyro_adr_ = 0;
+  struct Disturbance {
+    int body;
+    double t, duration;
+    Eigen::Vector3d f, tau;
+  };
+  std::vector<Disturbance> disturbances_;
 };
 
 }  // namespace delta::sim
