@@ -262,6 +262,7 @@ void Executor::RunSimTime(Participant& p, ManualClock& clock) {
           std::this_thread::sleep_for(std::chrono::microseconds(20));
         }
       }
+      for (auto* c : components_) c->component->LockstepWait(expected.all());
       uint32_t ticks = 0;
       auto run = [&](Time at) {
         clock.Set(at);
@@ -281,6 +282,9 @@ void Executor::RunSimTime(Participant& p, ManualClock& clock) {
       clock.Set(t);
       TopicCounts mine;
       for (auto* o : outputs) mine.Add(o->topic(), o->written());
+      std::map<std::string, uint64_t> extra;
+      for (auto* c : components_) c->component->AddLockstepCounts(extra);
+      for (const auto& [k, v] : extra) mine.Add(k, v);
       *ack = msg::LockstepAck{};
       std::snprintf(ack->executor, sizeof ack->executor, "%s", spec_.name.c_str());
       ack->header.stamp_ns = t.ns;

@@ -36,6 +36,14 @@ LockstepMaster::LockstepMaster(Participant& p, uint32_t expected_acks)
   buf_.reserve(256);
 }
 
+TopicCounts LockstepMaster::Written() const {
+  TopicCounts total;
+  for (const auto& [exec, counts] : written_) {
+    for (const auto& [topic, n] : counts.all()) total.Add(topic, n);
+  }
+  return total;
+}
+
 bool LockstepMaster::WaitForExecutors(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (clock_.matched() < expected_ || acks_.matched() < expected_) {

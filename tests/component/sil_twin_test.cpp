@@ -2,6 +2,9 @@
 // data of the simulated robot reach DDS, and actuator commands on DDS move the robot.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <map>
+
 #include "delta/allocation/flight_allocation.hpp"
 #include "delta/runtime/topic.hpp"
 #include <Eigen/Core>
@@ -58,6 +61,56 @@ TEST(SilTwinTest, SimulatedSensorsReachDdsAndCommandsLiftTheRobot) {
   mocap.Take(poses, 64);
   ASSERT_FALSE(poses.empty());
   EXPECT_GT(poses.back().value.p_WB_m[2], z0 + 0.3) << "the commanded thrust lifted the simulated robot" << "\n" << sim.Log();
+}
+
+}  // namespace
+}  // namespace delta::testing
+
+namespace delta::testing {
+namespace {
+
+struct ImuTrace {
+  std::map<int64_t, std::array<double, 6>> by_stamp;  // sample time -> acc, gyro
+  std::string sim_log;
+};
+
+// delta_sim in lockstep with the bridge in simulated time, 3 s of simulated time as fast as possible.
+ImuTrace RunLockstepTwin(const std::string& tag, unsigned seed) {
+  const std::string link = TempPath(tag + "_pty");
+  runtime::Participant p(TestDds(), {"observer", ""});
+  runtime::Reader<msg::ImuSample> imu(p, msg::topic::kImu, runtime::QosClass::kStream, {std::nullopt, 2048});
+  ChildProcess sim({BinDir() + "/delta_sim", "--link", link, "--lockstep", "1", "--speed", "0", "--seconds", "3", "--seed", std::to_string(seed),
+                    "--domain", std::to_string(TestDomainId()), "--partition", TestDds().partition},
+                   TempPath(tag + "_sim.log"));
+  EXPECT_TRUE(WaitFor([&] { return access(link.c_str(), F_OK) == 0; }, 10s));
+  auto bridge = SpawnHost({"--sim-time", "--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link, "-p", "bridge.lockstep:=true"},
+                          tag + "_bridge");
+  EXPECT_TRUE(sim.Wait(60s).has_value()) << sim.Log();
+  std::this_thread::sleep_for(200ms);
+  std::vector<runtime::Received<msg::ImuSample>> got;
+  imu.Take(got, 4096);
+  ImuTrace t;
+  for (const auto& r : got) {
+    const auto& s = r.value;
+    t.by_stamp[s.header.stamp_ns] = {s.acc_mps2[0], s.acc_mps2[1], s.acc_mps2[2], s.gyro_radps[0], s.gyro_radps[1], s.gyro_radps[2]};
+  }
+  t.sim_log = sim.Log();
+  return t;
+}
+
+TEST(SilTwinTest, LockstepRunsThroughTheSerialBridgeAreReproducible) {
+  const ImuTrace a = RunLockstepTwin("ls_a", 5), b = RunLockstepTwin("ls_b", 5);
+  ASSERT_GT(a.by_stamp.size(), 300u) << a.sim_log;
+  size_t compared = 0;
+  for (const auto& [stamp, v] : a.by_stamp) {
+    if (stamp < 500'000'000) continue;  // the observer may join late
+    auto it = b.by_stamp.find(stamp);
+    ASSERT_NE(it, b.by_stamp.end()) << "sample at " << stamp << " ns only in run a";
+    EXPECT_EQ(v, it->second) << stamp;
+    ++compared;
+  }
+  EXPECT_GE(compared, 400u);
+  EXPECT_NE(a.sim_log.find("real_time_factor="), std::string::npos);
 }
 
 }  // namespace

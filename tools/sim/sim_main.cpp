@@ -17,6 +17,7 @@
 
 #include "cli_args.hpp"
 #include "delta/runtime/error.hpp"
+#include "delta/runtime/lockstep.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"
 #include "delta/spinal_bridge/serial_port.hpp"
@@ -36,7 +37,7 @@ int main(int argc, char** argv) {
   try {
     auto flags = tools::kDdsFlags;
     flags.insert(flags.end(), {"--robot", "--seed", "--link", "--speed", "--seconds", "--mocap-rate", "--mocap-latency-ms", "--objects",
-                               "--disturbance"});
+                               "--disturbance", "--lockstep"});
     tools::Args a(argc, argv, 1, flags, {});
     runtime::ConfigureLogging(a.Get("--log-level"));
     auto log = runtime::MakeLogger("delta_sim");
@@ -79,6 +80,19 @@ int main(int argc, char** argv) {
     }
     std::printf("pty: %s\n", pty.slave_path.c_str());
     std::fflush(stdout);
+    // Lockstep: every physics step is a SimClock step acknowledged by `--lockstep N` executors;
+    // the serial bytes each side wrote are counted so that each reads exactly those of the
+    // previous step (see runtime/include/delta/runtime/lockstep.hpp).
+    const int lockstep = static_cast<int>(a.GetDouble("--lockstep", 0));
+    if (lockstep > 0 && link.empty()) throw runtime::ConfigError("--lockstep needs --link (the serial channel is named after it)");
+    std::unique_ptr<runtime::LockstepMaster> master;
+    const std::string to_host = "serial:" + link + ":to_host", to_board = "serial:" + link + ":to_board";
+    uint64_t read_from_host = 0;
+    if (lockstep > 0) {
+      master = std::make_unique<runtime::LockstepMaster>(participant, static_cast<uint32_t>(lockstep));
+      if (!master->WaitForExecutors(std::chrono::seconds(30))) throw std::runtime_error("lockstep: executors did not join within 30 s");
+      log->info("lockstep with {} executor(s)", lockstep);
+    }
     log->info("robot {} ({} links), seed {}, speed {}", desc.name, desc.link_count(), seed, speed);
     uint8_t buf[4096];
     uint32_t seq = 0;
@@ -86,11 +100,30 @@ int main(int argc, char** argv) {
     const auto wall0 = std::chrono::steady_clock::now();
     while (!g_stop && twin.time() < seconds) {
       const int64_t now_ns = static_cast<int64_t>(std::llround(twin.time() * 1e9));
-      for (;;) {
-        const ssize_t n = read(pty.master, buf, sizeof buf);
-        if (n <= 0) break;
-        const auto reply = board.OnBytes(std::span<const uint8_t>(buf, static_cast<size_t>(n)), now_ns);
-        if (!reply.empty() && write(pty.master, reply.data(), reply.size()) < 0) break;
+      std::vector<uint8_t> to_send;
+      if (master) {
+        // Exactly what the bridge wrote up to its acks of the previous step.
+        const uint64_t want = master->Written().Get(to_board);
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+        std::vector<uint8_t> got;
+        while (read_from_host < want && std::chrono::steady_clock::now() < deadline) {
+          const ssize_t n = read(pty.master, buf, std::min<uint64_t>(sizeof buf, want - read_from_host));
+          if (n > 0) {
+            got.insert(got.end(), buf, buf + n);
+            read_from_host += static_cast<uint64_t>(n);
+          } else {
+            std::this_thread::sleep_for(std::chrono::microseconds(20));
+          }
+        }
+        if (read_from_host < want) log->error("lockstep: {} of {} serial bytes from the bridge arrived", read_from_host, want);
+        to_send = board.OnBytes(got, now_ns);
+      } else {
+        for (;;) {
+          const ssize_t n = read(pty.master, buf, sizeof buf);
+          if (n <= 0) break;
+          const auto reply = board.OnBytes(std::span<const uint8_t>(buf, static_cast<size_t>(n)), now_ns);
+          to_send.insert(to_send.end(), reply.begin(), reply.end());
+        }
       }
       sim::BoardSensors s;
       s.acc_mps2 = imu.Acc(twin.ImuAccel());
@@ -98,7 +131,9 @@ int main(int argc, char** argv) {
       s.joint_rad = twin.JointAngles();
       s.gimbal_rad = twin.GimbalAngles();
       s.battery_V = sim::BatteryVoltage(twin.MotorPower_W());
-      const auto out_bytes = board.Step(now_ns, s);
+      auto out_bytes = board.Step(now_ns, s);
+      out_bytes.insert(out_bytes.begin(), to_send.begin(), to_send.end());
+      if (master) master->CountOwnWrite(to_host, out_bytes.size());
       if (!out_bytes.empty()) {
         const ssize_t w = write(pty.master, out_bytes.data(), out_bytes.size());
         (void)w;  // no host on the pty yet: the bytes are dropped, as on a board without a PC
@@ -130,8 +165,10 @@ int main(int argc, char** argv) {
         pose.q_WB[3] = m.q.z();
         pose.tracking_valid = true;
         mocap_out.Write(pose);
+        if (master) master->CountOwnWrite(std::string(msg::topic::kMocapPose));
       }
-      if (speed > 0) {
+      if (master) master->Step(runtime::Time{static_cast<int64_t>(std::llround(twin.time() * 1e9))});
+      if (speed > 0 && !master) {
         const auto due = wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(twin.time() / speed));
         std::this_thread::sleep_until(due);
       }

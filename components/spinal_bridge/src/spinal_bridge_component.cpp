@@ -55,6 +55,7 @@ void SpinalBridgeComponent::Declare(runtime::Declarations& d) {
   voltage_V_ = d.Parameter<double>("motor.reference_voltage_V", 25.2, {.unit = "V", .min = 5.0, .max = 60.0, .description = "voltage of the PWM polynomial"});
   polynomial_ = d.Parameter<std::vector<double>>("motor.polynomial", {53.289280, 29.914980, -17.370407, 6.7802379, -0.95246872},
                                                  {.description = "pwm[%] = sum p_k (thrust/10)^k (9-inch props, 6S)"});
+  lockstep_ = d.Parameter<bool>("lockstep", false, {.description = "serial I/O in the step, counted in the lockstep acks (simulated time)"});
   d.Step("bridge", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 2500us});
 }
 
@@ -119,7 +120,42 @@ void SpinalBridgeComponent::Configure() {
     if (cmd == FlightConfigCmd::kArmOn) board_armed_ = true;
     if (cmd == FlightConfigCmd::kArmOff || cmd == FlightConfigCmd::kForceLanding) board_armed_ = false;
   });
+  if (lockstep_()) {
+    std::string error;
+    if (!ls_port_.Open(device_(), static_cast<int>(baud_()), &error)) throw runtime::ConfigError("spinal_bridge (lockstep): " + error);
+    LockstepWrite(host_->SyncQuery());
+    return;
+  }
   io_ = std::thread([this] { IoLoop(); });
+}
+
+void SpinalBridgeComponent::LockstepWrite(const std::vector<uint8_t>& bytes) {
+  if (bytes.empty()) return;
+  ls_port_.Write(bytes);
+  ls_out_ += bytes.size();
+  std::lock_guard l(mu_);
+  counters_.bytes_out += bytes.size();
+}
+
+void SpinalBridgeComponent::LockstepWait(const std::map<std::string, uint64_t>& expected) {
+  if (!lockstep_()) return;
+  const auto it = expected.find("serial:" + device_() + ":to_host");
+  const uint64_t want = it == expected.end() ? 0 : it->second;
+  const auto deadline = std::chrono::steady_clock::now() + 2s;
+  uint8_t buf[4096];
+  while (ls_in_ < want && std::chrono::steady_clock::now() < deadline) {
+    // Exactly the announced bytes: anything beyond belongs to a later step.
+    const size_t room = static_cast<size_t>(std::min<uint64_t>(sizeof buf, want - ls_in_));
+    const long n = ls_port_.Read(std::span(buf, room), 2);
+    if (n < 0) break;
+    ls_pending_.insert(ls_pending_.end(), buf, buf + n);
+    ls_in_ += static_cast<uint64_t>(n);
+  }
+  if (ls_in_ < want) runtime::MakeLogger("spinal_bridge")->error("lockstep: {} of {} serial bytes arrived; the run is not reproducible", ls_in_, want);
+}
+
+void SpinalBridgeComponent::AddLockstepCounts(std::map<std::string, uint64_t>& written) const {
+  if (lockstep_()) written["serial:" + device_() + ":to_board"] = ls_out_;
 }
 
 void SpinalBridgeComponent::Queue(std::vector<uint8_t> frame) {
@@ -245,6 +281,19 @@ void SpinalBridgeComponent::SendCommand(const msg::ActuatorCommand& c, const run
 }
 
 runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx) {
+  if (lockstep_() && !ls_pending_.empty()) {
+    // The time reply carries simulated time, so that the board's stamps are reproducible too.
+    const Ros1Time sim_time{static_cast<uint32_t>(ctx.now.ns / 1'000'000'000), static_cast<uint32_t>(ctx.now.ns % 1'000'000'000)};
+    std::vector<uint8_t> reply;
+    {
+      std::lock_guard h(host_mu_);
+      reply = host_->OnBytes(ls_pending_, ctx.now.ns, sim_time);
+    }
+    ls_pending_.clear();
+    LockstepWrite(reply);
+    std::lock_guard l(mu_);
+    connected_ = true;
+  }
   std::deque<msg::ImuSample> imu;
   std::deque<msg::ServoStates> servo;
   std::deque<msg::BatteryState> battery;
@@ -283,6 +332,14 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
     std::lock_guard l(mu_);
     if (f) outbox_.push_back(std::move(*f));
     if (ctx.log) ctx.log->error("board command stream stale (> 200 ms): FORCE_LANDING sent");
+  }
+  if (lockstep_()) {
+    std::vector<std::vector<uint8_t>> out;
+    {
+      std::lock_guard l(mu_);
+      out.swap(outbox_);
+    }
+    for (const auto& f : out) LockstepWrite(f);
   }
   return runtime::StepStatus::Ok(LinkSummary(ctx.now));
 }

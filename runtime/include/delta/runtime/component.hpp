@@ -3,6 +3,7 @@
 // Declare(); it never touches DDS, threads or clocks. The runtime samples inputs, calls steps
 // with the tick time and writes outputs.
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -161,6 +162,11 @@ class Component {
   virtual void Configure() {}
   // Called between ticks after a dynamic parameter changed.
   virtual void OnParameterChanged(const std::string& /*name*/) {}
+  // Simulated time only, for components with I/O outside DDS (the serial bridge): before the
+  // ticks of a lockstep step, wait until the data the step's SimClock announces (`expected`,
+  // per channel name) has arrived; and report what the component itself wrote.
+  virtual void LockstepWait(const std::map<std::string, uint64_t>& /*expected*/) {}
+  virtual void AddLockstepCounts(std::map<std::string, uint64_t>& /*written*/) const {}
 };
 
 }  // namespace delta::runtime

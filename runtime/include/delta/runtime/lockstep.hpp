@@ -59,6 +59,8 @@ class LockstepMaster {
   // Waits until `expected_acks` clock readers are matched (executors started).
   bool WaitForExecutors(std::chrono::milliseconds timeout);
   uint64_t step() const { return step_; }
+  // What the executors reported written up to their latest acks, per channel.
+  TopicCounts Written() const;
 
  private:
   Writer<msg::SimClock> clock_;

@@ -32,6 +32,11 @@ class SpinalBridgeComponent final : public runtime::Component {
   ~SpinalBridgeComponent() override;
   void Declare(runtime::Declarations& d) override;
   void Configure() override;
+  // Lockstep (parameter lockstep: true, with the host in simulated time): the serial I/O runs in
+  // the step instead of the I/O thread, exactly the bytes the simulator announced are read, and
+  // the bytes written are reported in the acks, so that a run is reproducible.
+  void LockstepWait(const std::map<std::string, uint64_t>& expected) override;
+  void AddLockstepCounts(std::map<std::string, uint64_t>& written) const override;
 
  private:
   runtime::StepStatus Tick(const runtime::TickContext& ctx);
@@ -48,6 +53,11 @@ class SpinalBridgeComponent final : public runtime::Component {
   runtime::Param<int64_t> baud_;
   runtime::Param<double> reconnect_s_, max_thrust_N_, min_pwm_, max_pwm_, force_landing_thrust_N_, voltage_V_;
   runtime::Param<std::vector<double>> polynomial_;
+  runtime::Param<bool> lockstep_;
+  SerialPort ls_port_;                      // lockstep mode: used on the executor thread only
+  std::vector<uint8_t> ls_pending_;
+  uint64_t ls_in_ = 0, ls_out_ = 0;
+  void LockstepWrite(const std::vector<uint8_t>& bytes);
 
   std::unique_ptr<RosserialHost> host_;
   std::mutex host_mu_;                      // guards host_; taken before mu_ (its handlers take mu_)
