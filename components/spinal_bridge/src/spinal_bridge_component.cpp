@@ -4,6 +4,7 @@
 
 #include "delta/runtime/logging.hpp"
 #include "delta/spinal/ros_msgs.hpp"
+#include "delta/spinal/fixed_point.hpp"
 #include "delta/spinal/servo_codec.hpp"
 #include "delta/spinal/spinal_msgs.hpp"
 
@@ -278,6 +279,37 @@ void SpinalBridgeComponent::SendCommand(const msg::ActuatorCommand& c, const run
     }
   }
   publish([&](RosserialHost& h) { return h.Publish("servo/target_states", s); });
+  // Board attitude loop: gains and the allocation inverse at 50 Hz, as the original controller.
+  if (ctx_now_ns_ - last_attitude_ns_ >= 20'000'000) {
+    last_attitude_ns_ = ctx_now_ns_;
+    std::string error;
+    RollPitchYawTerm g;
+    int16_t* fields[7] = {&g.roll_p, &g.roll_i, &g.roll_d, &g.pitch_p, &g.pitch_i, &g.pitch_d, &g.yaw_d};
+    bool ok = true;
+    for (int k = 0; k < 7 && ok; ++k) {
+      const auto v = ToMilli(c.board_gains[k], "board_gains[" + std::to_string(k) + "]", &error);
+      ok = v.has_value();
+      if (ok) *fields[k] = *v;
+    }
+    if (ok) publish([&](RosserialHost& h) { return h.Publish("rpy/gain", RollPitchYawTerms{{g}}); });
+    if (ok && c.torque_allocation_inv_valid) {
+      TorqueAllocationMatrixInv tam;
+      for (int i = 0; i < c.rotor_count && ok; ++i) {
+        Vector3Int16 row;
+        int16_t* axes[3] = {&row.x, &row.y, &row.z};
+        for (int k = 0; k < 3 && ok; ++k) {
+          const auto v = ToMilli(c.torque_allocation_inv[3 * i + k], "torque_allocation_inv[" + std::to_string(i) + "][" + std::to_string(k) + "]", &error);
+          ok = v.has_value();
+          if (ok) *axes[k] = *v;
+        }
+        tam.rows.push_back(row);
+      }
+      if (ok) publish([&](RosserialHost& h) { return h.Publish("torque_allocation_matrix_inv", tam); });
+    }
+    if (ok) publish([&](RosserialHost& h) { return h.Publish("desire_coordinate", DesireCoordDelta{}); });
+    // Not sent, and reported: the board keeps its previous values.
+    attitude_error_ = ok ? std::string() : error;
+  }
 }
 
 runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx) {
@@ -319,6 +351,7 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
     battery.back().header.sample_stamp_ns = ctx.now.ns;
     battery_->Publish(battery.back());
   }
+  ctx_now_ns_ = ctx.now.ns;
   if (command_->valid(ctx.now)) {
     if (command_->updated()) {
       commanding_ = true;
@@ -362,11 +395,17 @@ std::string SpinalBridgeComponent::LinkSummary(runtime::Time now) {
     window_start_ = now;
   }
   const double line_Bps = static_cast<double>(baud_()) / 10.0;
-  char buf[128];
-  std::snprintf(buf, sizeof buf, "%s rx %.1f kB/s (%.0f%%) tx %.1f kB/s (%.0f%%) reconnects %llu dropped %llu",
+  spinal::DecoderStats ds;
+  {
+    std::lock_guard h(host_mu_);
+    ds = host_->decoder_stats();
+  }
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%s rx %.1f kB/s (%.0f%%) tx %.1f kB/s (%.0f%%) frames %llu crc_err %llu reconnects %llu dropped %llu",
                 connected ? "linked" : "no link", rx_Bps_ * 1e-3, 100.0 * rx_Bps_ / line_Bps, tx_Bps_ * 1e-3, 100.0 * tx_Bps_ / line_Bps,
+                static_cast<unsigned long long>(ds.frames), static_cast<unsigned long long>(ds.header_checksum_errors + ds.body_checksum_errors),
                 static_cast<unsigned long long>(c.reconnects), static_cast<unsigned long long>(c.dropped_samples));
-  return buf;
+  return attitude_error_.empty() ? std::string(buf) : std::string(buf) + "; " + attitude_error_;
 }
 
 }  // namespace delta::spinal_bridge

@@ -122,3 +122,20 @@ TEST(SpinalMessagesTest, TruncatedAndOverlongPayloadsAreRejectedWithFieldAndOffs
 
 }  // namespace
 }  // namespace delta::spinal
+
+#include "delta/spinal/fixed_point.hpp"
+
+namespace delta::spinal {
+namespace {
+
+TEST(FixedPointTest, EncodesMilliUnitsAndRefusesOverflowByName) {
+  std::string error;
+  EXPECT_EQ(ToMilli(1.5, "x", &error), std::optional<int16_t>(1500));
+  EXPECT_EQ(ToMilli(-32.768, "x", &error), std::optional<int16_t>(-32768));
+  EXPECT_EQ(ToMilli(32.8, "tam_inv[1][2]", &error), std::nullopt);
+  EXPECT_EQ(error, "tam_inv[1][2] = 32.800000 does not fit int16 x 1000 (limit +-32.767)");
+  EXPECT_EQ(ToMilli(NAN, "g", &error), std::nullopt);
+}
+
+}  // namespace
+}  // namespace delta::spinal

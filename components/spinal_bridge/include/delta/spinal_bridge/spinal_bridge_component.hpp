@@ -75,6 +75,8 @@ class SpinalBridgeComponent final : public runtime::Component {
   runtime::Time window_start_{};            // utilisation window (executor thread only)
   uint64_t window_in_ = 0, window_out_ = 0;
   double rx_Bps_ = 0, tx_Bps_ = 0;
+  int64_t ctx_now_ns_ = 0, last_attitude_ns_ = -1'000'000'000;
+  std::string attitude_error_;              // last gains/TAM value that did not fit int16 x 1000
 };
 
 }  // namespace delta::spinal_bridge
