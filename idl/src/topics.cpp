@@ -24,6 +24,7 @@ const std::vector<TopicInfo>& KnownTopics() {
       {topic::kFlightCommand, "delta::msg::ActuatorCommand", Q::kStream},
       {topic::kGroundCommand, "delta::msg::ActuatorCommand", Q::kStream},
       {topic::kBoardCommand, "delta::msg::ActuatorCommand", Q::kCommand},
+      {topic::kBoardStatus, "delta::msg::BoardStatus", Q::kLatched},
       {topic::kSetpoint, "delta::msg::PoseSetpoint", Q::kCommand},
       {topic::kModeCommand, "delta::msg::ModeCommand", Q::kRequest},
       {topic::kModeState, "delta::msg::ModeState", Q::kLatched},

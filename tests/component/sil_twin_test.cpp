@@ -115,3 +115,41 @@ TEST(SilTwinTest, LockstepRunsThroughTheSerialBridgeAreReproducible) {
 
 }  // namespace
 }  // namespace delta::testing
+
+namespace delta::testing {
+namespace {
+
+TEST(SilTwinTest, BringupFileBringsSensorAndBoardDataOntoDds) {
+  runtime::Participant p(TestDds(), {"observer", ""});
+  runtime::Reader<msg::ImuSample> imu(p, msg::topic::kImu, runtime::QosClass::kStream, {std::nullopt, 256});
+  runtime::Reader<msg::ServoStates> servos(p, msg::topic::kServoStates, runtime::QosClass::kStream);
+  runtime::Reader<msg::BatteryState> battery(p, msg::topic::kBattery, runtime::QosClass::kStream);
+  runtime::Reader<msg::BoardStatus> status(p, msg::topic::kBoardStatus, runtime::QosClass::kLatched);
+  runtime::Reader<msg::MocapPose> mocap(p, msg::topic::kMocapPose, runtime::QosClass::kStream);
+  std::vector<std::string> argv = {BinDir() + "/delta", "launch", SourceDir() + "/bringup/sil.yaml", "--all-local", "--duration", "6",
+                                   "--domain", std::to_string(TestDomainId()), "--partition", TestDds().partition};
+  ChildProcess launch(argv, TempPath("sil_launch.log"));
+  msg::ServoStates sv{};
+  msg::BatteryState bat{};
+  msg::BoardStatus st{};
+  msg::MocapPose mp{};
+  ASSERT_TRUE(WaitFor([&] { return servos.TakeLatest(sv); }, 15s)) << launch.Log();
+  EXPECT_TRUE(WaitFor([&] { return battery.TakeLatest(bat); }, 3s));
+  EXPECT_TRUE(WaitFor([&] { return mocap.TakeLatest(mp); }, 3s));
+  EXPECT_TRUE(WaitFor([&] { return status.TakeLatest(st) && st.link_up && st.rx_Bps > 0; }, 5s));
+  EXPECT_EQ(sv.count, 5) << "3 gimbals and 2 joints";
+  double joint = 0;
+  for (int i = 0; i < sv.count; ++i) {
+    if (sv.servos[i].kind == delta_msg_SERVO_JOINT) joint = sv.servos[i].angle_rad;
+  }
+  EXPECT_NEAR(joint, 2.094, 0.05) << "the standard shape, read through the servo counts";
+  EXPECT_NEAR(bat.voltage_V, 25.2, 0.3);
+  std::vector<runtime::Received<msg::ImuSample>> got;
+  imu.Take(got, 256);
+  EXPECT_FALSE(got.empty());
+  EXPECT_GT(st.rx_Bps, 5000.0) << "link utilisation reported";
+  EXPECT_TRUE(launch.Wait(20s).has_value());
+}
+
+}  // namespace
+}  // namespace delta::testing

@@ -46,6 +46,7 @@ void SpinalBridgeComponent::Declare(runtime::Declarations& d) {
   imu_ = &d.Output<msg::ImuSample>("imu", msg::topic::kImu, msg::QosClass::kStream);
   servos_ = &d.Output<msg::ServoStates>("servo_states", msg::topic::kServoStates, msg::QosClass::kStream);
   battery_ = &d.Output<msg::BatteryState>("battery", msg::topic::kBattery, msg::QosClass::kStream);
+  status_ = &d.Output<msg::BoardStatus>("status", msg::topic::kBoardStatus, msg::QosClass::kLatched);
   device_ = d.Parameter<std::string>("device", "/dev/ttyACM0", {.description = "serial device (or pty) of the board"});
   baud_ = d.Parameter<int64_t>("baud", 921600, {.unit = "baud", .min = 115200.0, .max = 1000000.0, .description = "serial speed"});
   reconnect_s_ = d.Parameter<double>("reconnect_period_s", 0.5, {.unit = "s", .min = 0.05, .max = 10.0, .description = "retry period of a lost device"});
@@ -120,6 +121,9 @@ void SpinalBridgeComponent::Configure() {
     std::lock_guard l(mu_);
     if (cmd == FlightConfigCmd::kArmOn) board_armed_ = true;
     if (cmd == FlightConfigCmd::kArmOff || cmd == FlightConfigCmd::kForceLanding) board_armed_ = false;
+    board_landing_ = cmd == FlightConfigCmd::kForceLanding;
+    last_ack_ = cmd;
+    ack_valid_ = true;
   });
   if (lockstep_()) {
     std::string error;
@@ -366,6 +370,30 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
     if (f) outbox_.push_back(std::move(*f));
     if (ctx.log) ctx.log->error("board command stream stale (> 200 ms): FORCE_LANDING sent");
   }
+  const std::string summary = LinkSummary(ctx.now);
+  if (ctx.now.ns - last_status_ns_ >= 100'000'000) {
+    last_status_ns_ = ctx.now.ns;
+    msg::BoardStatus st{};
+    st.header.sample_stamp_ns = ctx.now.ns;
+    spinal::DecoderStats ds;
+    {
+      std::lock_guard h(host_mu_);
+      ds = host_->decoder_stats();
+    }
+    std::lock_guard l(mu_);
+    st.link_up = connected_;
+    st.armed = board_armed_;
+    st.force_landing = board_landing_;
+    st.last_ack = last_ack_;
+    st.ack_valid = ack_valid_;
+    st.rx_Bps = rx_Bps_;
+    st.tx_Bps = tx_Bps_;
+    st.frames = ds.frames;
+    st.checksum_errors = ds.header_checksum_errors + ds.body_checksum_errors;
+    st.reconnects = counters_.reconnects;
+    std::snprintf(st.last_error, sizeof st.last_error, "%s", attitude_error_.c_str());
+    status_->Publish(st);
+  }
   if (lockstep_()) {
     std::vector<std::vector<uint8_t>> out;
     {
@@ -374,7 +402,7 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
     }
     for (const auto& f : out) LockstepWrite(f);
   }
-  return runtime::StepStatus::Ok(LinkSummary(ctx.now));
+  return runtime::StepStatus::Ok(summary);
 }
 
 std::string SpinalBridgeComponent::LinkSummary(runtime::Time now) {

@@ -1,6 +1,7 @@
 #include "twin/twin.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
@@ -56,6 +57,9 @@ void Twin::Reset() {
   SetShape(q, std::vector<double>(static_cast<size_t>(desc_.link_count()), 0.0));
   SetJointTargets(q);
   SetGimbalTargets(std::vector<double>(static_cast<size_t>(desc_.link_count()), 0.0));
+  // Set-points start where the servos are (no slew from zero at start-up).
+  for (size_t j = 0; j < joint_act_.size(); ++j) data_->ctrl[joint_act_[j]] = joint_target_[j];
+  for (size_t i = 0; i < gimbal_act_.size(); ++i) data_->ctrl[gimbal_act_[i]] = gimbal_target_[i];
   std::fill(thrust_cmd_.begin(), thrust_cmd_.end(), 0.0);
   std::fill(thrust_.begin(), thrust_.end(), 0.0);
   mj_forward(model_, data_);
@@ -72,12 +76,14 @@ void Twin::SetThrustCommand(const std::vector<double>& t) {
 }
 
 void Twin::SetJointTargets(const std::vector<double>& q) {
-  for (size_t j = 0; j < joint_act_.size() && j < q.size(); ++j) data_->ctrl[joint_act_[j]] = q[j];
+  joint_target_.assign(q.begin(), q.end());
+  // A target at the 120 deg stop presses slightly into it, as the real servo holds the wheel shape.
+  for (auto& t : joint_target_) {
+    if (t >= desc_.joint.upper_rad - 1e-6) t = desc_.joint.upper_rad + 0.05;
+  }
 }
 
-void Twin::SetGimbalTargets(const std::vector<double>& phi) {
-  for (size_t i = 0; i < gimbal_act_.size() && i < phi.size(); ++i) data_->ctrl[gimbal_act_[i]] = phi[i];
-}
+void Twin::SetGimbalTargets(const std::vector<double>& phi) { gimbal_target_.assign(phi.begin(), phi.end()); }
 
 void Twin::AddDisturbance(int link, double t_s, double duration_s, const Eigen::Vector3d& f, const Eigen::Vector3d& tau) {
   disturbances_.push_back({Id(mjOBJ_BODY, LinkBodyName(link)), t_s, duration_s, f, tau});
@@ -85,6 +91,10 @@ void Twin::AddDisturbance(int link, double t_s, double duration_s, const Eigen::
 
 void Twin::Step() {
   const double dt = model_->opt.timestep;
+  // Servo set-points move at most at the servos' rate limits.
+  auto slew = [dt](double& ctrl, double target, double rate) { ctrl += std::clamp(target - ctrl, -rate * dt, rate * dt); };
+  for (size_t j = 0; j < joint_act_.size() && j < joint_target_.size(); ++j) slew(data_->ctrl[joint_act_[j]], joint_target_[j], desc_.joint.rate_limit_radps);
+  for (size_t i = 0; i < gimbal_act_.size() && i < gimbal_target_.size(); ++i) slew(data_->ctrl[gimbal_act_[i]], gimbal_target_[i], desc_.vectoring.rate_limit_radps);
   for (const auto& d : disturbances_) {
     const bool on = data_->time + 1e-12 >= d.t && data_->time < d.t + d.duration;
     for (int k = 0; k < 3; ++k) {

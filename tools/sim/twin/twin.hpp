@@ -62,7 +62,7 @@ class Twin {
   mjModel* model_ = nullptr;
   mjData* data_ = nullptr;
   std::mt19937 rng_;
-  std::vector<double> thrust_cmd_, thrust_;
+  std::vector<double> thrust_cmd_, thrust_, joint_target_, gimbal_target_;
   std::vector<int> joint_qpos_, gimbal_qpos_, thrust_act_, joint_act_, gimbal_act_;
   int acc_adr_ = 0, gyro_adr_ = 0;
   struct Disturbance {

@@ -10,6 +10,7 @@ using MocapPose = delta_msg_MocapPose;
 using ServoState = delta_msg_ServoState;
 using ServoStates = delta_msg_ServoStates;
 using BatteryState = delta_msg_BatteryState;
+using BoardStatus = delta_msg_BoardStatus;
 using RobotState = delta_msg_RobotState;
 using ActuatorCommand = delta_msg_ActuatorCommand;
 using PoseSetpoint = delta_msg_PoseSetpoint;

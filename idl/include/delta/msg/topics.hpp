@@ -32,6 +32,7 @@ inline constexpr std::string_view kRobotState = "delta/robot_state";
 inline constexpr std::string_view kFlightCommand = "delta/flight/command";
 inline constexpr std::string_view kGroundCommand = "delta/ground/command";
 inline constexpr std::string_view kBoardCommand = "delta/spinal/command";
+inline constexpr std::string_view kBoardStatus = "delta/spinal/status";
 inline constexpr std::string_view kSetpoint = "delta/setpoint";
 inline constexpr std::string_view kModeCommand = "delta/mode/command";
 inline constexpr std::string_view kModeState = "delta/mode/state";

@@ -49,6 +49,10 @@ class SpinalBridgeComponent final : public runtime::Component {
   runtime::OutputPort<msg::ImuSample>* imu_ = nullptr;
   runtime::OutputPort<msg::ServoStates>* servos_ = nullptr;
   runtime::OutputPort<msg::BatteryState>* battery_ = nullptr;
+  runtime::OutputPort<msg::BoardStatus>* status_ = nullptr;
+  int64_t last_status_ns_ = -1'000'000'000;
+  uint8_t last_ack_ = 0;
+  bool ack_valid_ = false, board_landing_ = false;
   runtime::Param<std::string> device_;
   runtime::Param<int64_t> baud_;
   runtime::Param<double> reconnect_s_, max_thrust_N_, min_pwm_, max_pwm_, force_landing_thrust_N_, voltage_V_;
