@@ -30,5 +30,21 @@ def main(out):
     fig.savefig(f"{out}/latency.png", dpi=100, bbox_inches="tight")
 
 
+def sil(out):
+    r = list(csv.DictReader(open(f"{out}/sil.csv")))
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    t = [float(x["t_s"]) for x in r]
+    ax.plot(t, [float(x["z_m"]) for x in r], label="mocap z")
+    ax.fill_between(t, 0, [float(x["armed"]) * max(0.1, max(float(y["z_m"]) for y in r)) for x in r], alpha=0.2, label="armed, lift command")
+    ax.set_xlabel("simulated time [s]")
+    ax.set_ylabel("height [m]")
+    ax.legend()
+    ax.set_title("SIL twin: open-loop hop")
+    fig.savefig(f"{out}/sil_hop.png", dpi=100, bbox_inches="tight")
+
+
 if __name__ == "__main__":
-    main(sys.argv[1])
+    if len(sys.argv) > 2 and sys.argv[2] == "sil":
+        sil(sys.argv[1])
+    else:
+        main(sys.argv[1])

@@ -16,6 +16,7 @@
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "child.hpp"
+#include "delta/allocation/flight_allocation.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/liveness_monitor.hpp"
 #include "delta/runtime/logging.hpp"
@@ -32,6 +33,7 @@ std::string SourceDir() {
 }
 
 int CmdDemo(int argc, char** argv) {
+  double m_sil_z_max = 0;
   auto flags = kDdsFlags;
   flags.insert(flags.end(), {"--out", "--seconds"});
   Args a(argc, argv, 2, flags, {});
@@ -119,6 +121,73 @@ int CmdDemo(int argc, char** argv) {
     << "| launcher exit code | " << launch_rc << " |\n\n";
   if (plotted) r << "![path](path.png)\n\n![latency](latency.png)\n";
   else r << "(plots not generated: python3-matplotlib missing)\n";
+  // The SIL twin: delta_sim (MuJoCo + emulated Spinal board on a pty) and the Spinal bridge from
+  // bringup/sil.yaml; an open-loop hop (no flight controller exists yet) commanded over DDS.
+  r << "\n## SIL twin: open-loop hop through the real serial protocol\n\n";
+  {
+    const auto desc = model::LoadRobotDescription(SourceDir() + "/config/robot_delta.yaml");
+    model::Kinematics k(desc);
+    ComputeKinematics(desc, k, desc.standard_joint_angles_rad, Eigen::VectorXd::Zero(desc.link_count()));
+    alloc::Wrench w;
+    w << 0, 0, 1.25 * k.mass_kg * desc.gravity_mps2, 0, 0, 0;
+    alloc::FlightAllocator allocator(desc.link_count());
+    const auto lift = allocator.Solve(alloc::MakeRotorGeometry(desc, k), w);
+    runtime::Writer<msg::ActuatorCommand> cmd(p, msg::topic::kBoardCommand, msg::QosClass::kCommand);
+    runtime::Reader<msg::MocapPose> mocap(p, msg::topic::kMocapPose, msg::QosClass::kStream, {std::nullopt, 64});
+    runtime::Reader<msg::ImuSample> imu(p, msg::topic::kImu, msg::QosClass::kStream, {std::nullopt, 64});
+    runtime::Reader<msg::BoardStatus> status(p, msg::topic::kBoardStatus, msg::QosClass::kLatched);
+    const pid_t sil = SpawnProcess({BinDir() + "/delta", "launch", SourceDir() + "/bringup/sil.yaml", "--all-local", "--duration", "14",
+                                    "--domain", std::to_string(dds.domain_id)},
+                                   {}, -1);
+    std::ofstream sil_csv(out + "/sil.csv");
+    sil_csv << "t_s,z_m,armed\n";
+    msg::BoardStatus st{};
+    const auto t0 = std::chrono::steady_clock::now();
+    auto since = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    while (since() < 8.0 && !(status.TakeLatest(st) && st.link_up)) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    size_t n_imu = 0;
+    double z_max = -1, z_rest = -1, t_link = since();
+    std::vector<runtime::Received<msg::MocapPose>> poses;
+    std::vector<runtime::Received<msg::ImuSample>> imus;
+    msg::ActuatorCommand c{};
+    c.rotor_count = static_cast<uint8_t>(desc.link_count());
+    for (int i = 0; i < desc.link_count(); ++i) {
+      c.thrust_N[i] = lift.lambda[i];
+      c.vectoring_rad[i] = lift.phi[i];
+    }
+    const double t_cmd = since() + 1.0;
+    while (since() < t_cmd + 4.0) {
+      const double t = since();
+      c.armed = t >= t_cmd && t < t_cmd + 0.8;  // 0.8 s of lift, then disarmed
+      if (t >= t_cmd && t < t_cmd + 1.5) cmd.Write(c);
+      poses.clear();
+      mocap.Take(poses, 64);
+      for (const auto& m : poses) {
+        const double z = m.value.p_WB_m[2];
+        if (t < t_cmd) z_rest = z;
+        z_max = std::max(z_max, z);
+        sil_csv << static_cast<double>(m.value.header.sample_stamp_ns) * 1e-9 << "," << z << "," << (c.armed ? 1 : 0) << "\n";
+      }
+      imus.clear();
+      n_imu += imu.Take(imus, 64);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    status.TakeLatest(st);
+    kill(sil, SIGTERM);
+    int sst = 0;
+    waitpid(sil, &sst, 0);
+    sil_csv.close();
+    const double imu_hz = static_cast<double>(n_imu) / (since() - t_link);
+    r << "`bringup/sil.yaml` (delta_sim + spinal_bridge), link up after " << t_link << " s. Open loop, no controller: the "
+      << "allocation of 1.25 m g straight up for 0.8 s, then disarmed.\n\n| metric | value |\n|---|---|\n"
+      << "| rest height (mocap) | " << z_rest << " m |\n| highest point | " << z_max << " m |\n"
+      << "| IMU on DDS | " << imu_hz << " Hz |\n| serial rx / tx | " << st.rx_Bps * 1e-3 << " / " << st.tx_Bps * 1e-3 << " kB/s |\n"
+      << "| serial frames / checksum errors | " << st.frames << " / " << st.checksum_errors << " |\n\n"
+      << (plotted ? "![SIL hop](sil_hop.png)\n\n" : "");
+    if (plotted) std::system(("/usr/bin/python3 " + SourceDir() + "/tools/analysis/plot_demo.py " + out + " sil").c_str());
+    m_sil_z_max = z_max;
+  }
+
   // The model and allocation analyses, so that the report shows the mathematical core too.
   r << "\n## Model and allocation analyses\n\nEach runs as `delta analyze <name>`; full metrics in the sub-folders.\n\n";
   for (const std::string name : {"tilt", "joint-torque", "payload", "ee-force", "alloc-bench"}) {
@@ -132,8 +201,8 @@ int CmdDemo(int argc, char** argv) {
   }
   log->info("wrote {}/report.md: pose {:.1f} Hz, echo {:.1f} Hz, hop median {:.0f} us p99 {:.0f} us", out, pose_hz, echo_hz,
             latency_us.Quantile(0.5), latency_us.Quantile(0.99));
-  const bool ok = launch_rc == 0 && n_echo > 0 && delivered > 0.9;
-  if (!ok) log->error("demo failed: launcher exit {}, {} echoes for {} poses", launch_rc, n_echo, n_pose);
+  const bool ok = launch_rc == 0 && n_echo > 0 && delivered > 0.9 && m_sil_z_max > 0.2;
+  if (!ok) log->error("demo failed: launcher exit {}, {} echoes for {} poses, SIL hop to {:.2f} m", launch_rc, n_echo, n_pose, m_sil_z_max);
   return ok ? 0 : 1;
 }
 
