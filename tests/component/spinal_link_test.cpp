@@ -72,5 +72,21 @@ TEST_F(SpinalLinkTest, CommandsArmTheBoardAndAStaleStreamForcesALanding) {
   EXPECT_THAT(board->Log(), HasSubstr("FORCE_LANDING"));
 }
 
+TEST_F(SpinalLinkTest, LineNoiseIsSkippedAndTheStreamKeepsItsRate) {
+  ChildProcess sim({BinDir() + "/delta_sim", "--link", link_, "--speed", "1", "--seconds", "20", "--inject-garbage-hz", "50", "--domain",
+                    std::to_string(TestDomainId()), "--partition", TestDds().partition},
+                   TempPath("noisy_sim.log"));
+  ASSERT_TRUE(WaitFor([&] { return access(link_.c_str(), F_OK) == 0; }, 10s));
+  runtime::Reader<msg::ImuSample> imu(p_, msg::topic::kImu, runtime::QosClass::kStream, {std::nullopt, 64});
+  runtime::Reader<msg::BoardStatus> status(p_, msg::topic::kBoardStatus, runtime::QosClass::kLatched);
+  auto bridge = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_}, "noisy_bridge");
+  ASSERT_TRUE(WaitFor([&] { return ImuWithin(imu, 100ms) > 0; }, 10s)) << bridge->Log();
+  const size_t n = ImuWithin(imu, 2000ms);
+  EXPECT_GE(n, 2 * 170u) << "50 bursts of garbage per second cost at most a few frames";
+  msg::BoardStatus st{};
+  ASSERT_TRUE(WaitFor([&] { return status.TakeLatest(st) && st.garbage_bytes > 0; }, 3s));
+  EXPECT_GT(st.garbage_bytes + st.checksum_errors, 50u);
+}
+
 }  // namespace
 }  // namespace delta::testing

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
   try {
     auto flags = tools::kDdsFlags;
     flags.insert(flags.end(), {"--robot", "--seed", "--link", "--speed", "--seconds", "--mocap-rate", "--mocap-latency-ms", "--objects",
-                               "--disturbance", "--lockstep"});
+                               "--disturbance", "--lockstep", "--inject-garbage-hz"});
     tools::Args a(argc, argv, 1, flags, {});
     runtime::ConfigureLogging(a.Get("--log-level"));
     auto log = runtime::MakeLogger("delta_sim");
@@ -84,6 +84,10 @@ int main(int argc, char** argv) {
     // the serial bytes each side wrote are counted so that each reads exactly those of the
     // previous step (see runtime/include/delta/runtime/lockstep.hpp).
     const int lockstep = static_cast<int>(a.GetDouble("--lockstep", 0));
+    // Line noise for robustness tests: 16 random bytes between frames, this often (simulated time).
+    const double garbage_hz = a.GetDouble("--inject-garbage-hz", 0.0);
+    const int64_t garbage_period_ns = garbage_hz > 0 ? static_cast<int64_t>(1e9 / garbage_hz) : 0;
+    int64_t next_garbage_ns = garbage_period_ns;
     if (lockstep > 0 && link.empty()) throw runtime::ConfigError("--lockstep needs --link (the serial channel is named after it)");
     std::unique_ptr<runtime::LockstepMaster> master;
     const std::string to_host = "serial:" + link + ":to_host", to_board = "serial:" + link + ":to_board";
@@ -133,6 +137,10 @@ int main(int argc, char** argv) {
       s.battery_V = sim::BatteryVoltage(twin.MotorPower_W());
       auto out_bytes = board.Step(now_ns, s);
       out_bytes.insert(out_bytes.begin(), to_send.begin(), to_send.end());
+      if (garbage_period_ns > 0 && now_ns >= next_garbage_ns) {
+        next_garbage_ns += garbage_period_ns;
+        for (int k = 0; k < 16; ++k) out_bytes.push_back(static_cast<uint8_t>(rng() & 0xFF));
+      }
       if (master) master->CountOwnWrite(to_host, out_bytes.size());
       if (!out_bytes.empty()) {
         const ssize_t w = write(pty.master, out_bytes.data(), out_bytes.size());

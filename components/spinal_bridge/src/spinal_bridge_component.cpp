@@ -390,6 +390,7 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
     st.tx_Bps = tx_Bps_;
     st.frames = ds.frames;
     st.checksum_errors = ds.header_checksum_errors + ds.body_checksum_errors;
+    st.garbage_bytes = ds.garbage_bytes;
     st.reconnects = counters_.reconnects;
     std::snprintf(st.last_error, sizeof st.last_error, "%s", attitude_error_.c_str());
     status_->Publish(st);
