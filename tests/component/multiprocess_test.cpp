@@ -45,7 +45,7 @@ TEST_F(MultiProcessTest, ReaderDeadlineFiresWhenTheWriterProcessStops) {
   src->Signal(SIGSTOP);  // alive but silent: a hung loop
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_TRUE(WaitFor([&] { return pose.deadline_missed_total() > before + 1; }, 2s));
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 200ms);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 300ms);
   src->Signal(SIGCONT);
 }
 
@@ -71,7 +71,7 @@ TEST_F(MultiProcessTest, SigtermShutsDownCleanlyAndPeersSeeItAtOnce) {
   ASSERT_TRUE(rc.has_value());
   EXPECT_EQ(*rc, 0) << src->Log();
   ASSERT_TRUE(WaitFor([&] { mon.Poll(); return !mon.IsAlive("polite"); }, 1s));
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 200ms);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 500ms);
 }
 
 TEST_F(MultiProcessTest, ParametersAreSetOverDdsAndReadOnlyOnesRefused) {

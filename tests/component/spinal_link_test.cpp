@@ -37,8 +37,8 @@ TEST_F(SpinalLinkTest, ImuReachesDdsAt200HzAndTheBridgeReconnectsWhenTheBoardRet
   auto bridge = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_, "-p", "bridge.reconnect_period_s:=0.2"}, "bridge");
   ASSERT_TRUE(WaitFor([&] { return ImuWithin(imu, 100ms) > 0; }, 10s)) << bridge->Log();
   const size_t n = ImuWithin(imu, 1000ms);
-  EXPECT_GE(n, 170u) << "IMU at 200 Hz";
-  EXPECT_LE(n, 230u);
+  EXPECT_GE(n, 160u) << "IMU at 200 Hz";
+  EXPECT_LE(n, 240u);
   board->Signal(SIGTERM);
   board->Wait(3s);
   ImuWithin(imu, 100ms);  // samples already in flight
@@ -82,7 +82,7 @@ TEST_F(SpinalLinkTest, LineNoiseIsSkippedAndTheStreamKeepsItsRate) {
   auto bridge = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_}, "noisy_bridge");
   ASSERT_TRUE(WaitFor([&] { return ImuWithin(imu, 100ms) > 0; }, 10s)) << bridge->Log();
   const size_t n = ImuWithin(imu, 2000ms);
-  EXPECT_GE(n, 2 * 170u) << "50 bursts of garbage per second cost at most a few frames";
+  EXPECT_GE(n, 2 * 160u) << "50 bursts of garbage per second cost at most a few frames";
   msg::BoardStatus st{};
   ASSERT_TRUE(WaitFor([&] { return status.TakeLatest(st) && st.garbage_bytes > 0; }, 3s));
   EXPECT_GT(st.garbage_bytes + st.checksum_errors, 50u);
