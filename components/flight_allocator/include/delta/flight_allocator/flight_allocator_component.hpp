@@ -1,0 +1,45 @@
+#pragma once
+// Flight allocator component: the paper's position and attitude PID and the nonlinear allocation
+// (fast exact solver -> SLSQP -> linear -> last good), at 100 Hz by default.
+//
+// inputs:  state (delta/robot_state, required, 100 ms), setpoint (delta/setpoint, optional, 1 s)
+// outputs: command (delta/flight/command: thrusts, vectoring, allocation inverse; safe value =
+//          zero thrust), diagnostics (delta/flight/diagnostics)
+// params:  robot_description, gains.position.{p,i,d}, gains.attitude.{p,i,d} (dynamic)
+// Without a setpoint it holds the position and yaw of its first valid state.
+#include <memory>
+#include <optional>
+
+#include "delta/allocation/flight_allocation.hpp"
+#include "delta/flight_allocator/flight_control.hpp"
+#include "delta/robot_model/kinematics.hpp"
+#include "delta/runtime/component.hpp"
+
+namespace delta::flight {
+
+class FlightAllocatorComponent final : public runtime::Component {
+ public:
+  void Declare(runtime::Declarations& d) override;
+  void Configure() override;
+  void OnParameterChanged(const std::string& name) override;
+
+ private:
+  runtime::StepStatus Tick(const runtime::TickContext& ctx);
+  void LoadGains();
+
+  runtime::InputPort<msg::RobotState>* state_ = nullptr;
+  runtime::InputPort<msg::PoseSetpoint>* setpoint_ = nullptr;
+  runtime::OutputPort<msg::ActuatorCommand>* command_ = nullptr;
+  runtime::OutputPort<msg::AllocatorDiagnostics>* diagnostics_ = nullptr;
+  runtime::Param<std::string> robot_;
+  runtime::Param<std::vector<double>> pos_p_, pos_i_, pos_d_, att_p_, att_i_, att_d_;
+
+  std::unique_ptr<model::RobotDescription> desc_;
+  std::unique_ptr<model::Kinematics> kin_;
+  std::unique_ptr<alloc::FlightAllocator> allocator_;
+  FlightController controller_;
+  FlightGains gains_;
+  std::optional<FlightReference> hold_;
+};
+
+}  // namespace delta::flight

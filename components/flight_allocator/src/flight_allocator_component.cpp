@@ -1,0 +1,136 @@
+#include "delta/flight_allocator/flight_allocator_component.hpp"
+
+#include <Eigen/QR>
+
+#include "delta/robot_model/wrench_map.hpp"
+
+namespace delta::flight {
+
+using namespace std::chrono_literals;
+
+namespace {
+
+Eigen::Vector3d V3(const std::vector<double>& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+Eigen::Quaterniond Q(const double* wxyz) { return Eigen::Quaterniond(wxyz[0], wxyz[1], wxyz[2], wxyz[3]).normalized(); }
+
+}  // namespace
+
+void FlightAllocatorComponent::Declare(runtime::Declarations& d) {
+  state_ = &d.Input<msg::RobotState>("state", msg::topic::kRobotState, msg::QosClass::kStream, {.required = true, .max_age = 100ms});
+  setpoint_ = &d.Input<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand, {.required = false, .max_age = 1s});
+  command_ = &d.Output<msg::ActuatorCommand>("command", msg::topic::kFlightCommand, msg::QosClass::kStream);
+  diagnostics_ = &d.Output<msg::AllocatorDiagnostics>("diagnostics", msg::topic::kFlightDiagnostics, msg::QosClass::kStream);
+  msg::ActuatorCommand safe{};
+  safe.allocator = delta_msg_ALLOC_FLIGHT;
+  safe.solver_ok = false;
+  command_->SetSafeValue(safe);
+  robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML"});
+  const FlightGains g = DefaultFlightGains();
+  auto list = [](const Eigen::Vector3d& v) { return std::vector<double>{v.x(), v.y(), v.z()}; };
+  const runtime::ParamOptions<std::vector<double>> gain{.min = 0.0, .max = 1000.0, .description = "PID gains x, y, z (or roll, pitch, yaw)", .dynamic = true};
+  pos_p_ = d.Parameter("gains.position.p", list(g.position.p), gain);
+  pos_i_ = d.Parameter("gains.position.i", list(g.position.i), gain);
+  pos_d_ = d.Parameter("gains.position.d", list(g.position.d), gain);
+  att_p_ = d.Parameter("gains.attitude.p", list(g.attitude.p), gain);
+  att_i_ = d.Parameter("gains.attitude.i", list(g.attitude.i), gain);
+  att_d_ = d.Parameter("gains.attitude.d", list(g.attitude.d), gain);
+  d.Step("allocate", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 10ms});
+}
+
+void FlightAllocatorComponent::LoadGains() {
+  for (const auto* p : {&pos_p_, &pos_i_, &pos_d_, &att_p_, &att_i_, &att_d_}) {
+    if ((*p)().size() != 3) throw runtime::ConfigError("flight_allocator: every gain list needs 3 values (x, y, z)");
+  }
+  gains_ = DefaultFlightGains();
+  gains_.position.p = V3(pos_p_());
+  gains_.position.i = V3(pos_i_());
+  gains_.position.d = V3(pos_d_());
+  gains_.attitude.p = V3(att_p_());
+  gains_.attitude.i = V3(att_i_());
+  gains_.attitude.d = V3(att_d_());
+}
+
+void FlightAllocatorComponent::Configure() {
+  desc_ = std::make_unique<model::RobotDescription>(model::LoadRobotDescription(robot_()));
+  kin_ = std::make_unique<model::Kinematics>(*desc_);
+  allocator_ = std::make_unique<alloc::FlightAllocator>(desc_->link_count());
+  LoadGains();
+}
+
+void FlightAllocatorComponent::OnParameterChanged(const std::string&) { LoadGains(); }
+
+runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& ctx) {
+  const msg::RobotState& s = state_->value();
+  if (!s.valid) return runtime::StepStatus::Error(std::string("robot state not valid: ") + s.health_reason);
+  const int n = desc_->link_count();
+  if (s.joint_count != desc_->joint_count() || s.gimbal_count != n) {
+    return runtime::StepStatus::Error("robot state has " + std::to_string(s.joint_count) + " joints and " + std::to_string(s.gimbal_count) +
+                                      " gimbals, the description " + std::to_string(desc_->joint_count()) + " and " + std::to_string(n));
+  }
+  const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(s.joint_angle_rad, desc_->joint_count());
+  const Eigen::VectorXd phi = Eigen::Map<const Eigen::VectorXd>(s.gimbal_angle_rad, n);
+  model::ComputeKinematics(*desc_, *kin_, q, phi);
+  FlightStateInput in;
+  in.p_W = Eigen::Map<const Eigen::Vector3d>(s.p_WC_m);
+  in.v_W = Eigen::Map<const Eigen::Vector3d>(s.v_WC_mps);
+  in.R_WC = Q(s.q_WC).toRotationMatrix();
+  in.w_C = Eigen::Map<const Eigen::Vector3d>(s.w_WC_C_radps);
+  FlightReference ref;
+  if (setpoint_->valid(ctx.now) && setpoint_->value().position_valid) {
+    const auto& sp = setpoint_->value();
+    ref.p_W = Eigen::Map<const Eigen::Vector3d>(sp.p_WC_m);
+    ref.v_W = Eigen::Map<const Eigen::Vector3d>(sp.v_WC_mps);
+    ref.a_W = Eigen::Map<const Eigen::Vector3d>(sp.a_WC_mps2);
+    ref.yaw = sp.yaw_valid ? sp.yaw_rad : 0.0;
+  } else {
+    if (!hold_) {
+      hold_ = FlightReference{};
+      hold_->p_W = in.p_W;
+      hold_->yaw = std::atan2(in.R_WC(1, 0), in.R_WC(0, 0));
+    }
+    ref = *hold_;
+  }
+  const double dt = std::max(runtime::ToSeconds(ctx.dt), 1e-3);
+  const alloc::Wrench w = controller_.Update(gains_, in, ref, kin_->mass_kg, kin_->I_C, desc_->gravity_mps2, dt, true);
+  const alloc::RotorGeometry geometry = alloc::MakeRotorGeometry(*desc_, *kin_);
+  const alloc::AllocationResult r = allocator_->Solve(geometry, w);
+  msg::ActuatorCommand c{};
+  c.header.sample_stamp_ns = s.header.sample_stamp_ns;
+  c.allocator = delta_msg_ALLOC_FLIGHT;
+  c.stage = static_cast<delta_msg_SolverStage>(static_cast<int>(r.stage));
+  c.solver_ok = r.ok;
+  c.rotor_count = static_cast<uint8_t>(n);
+  for (int i = 0; i < n; ++i) {
+    c.thrust_N[i] = r.lambda[i];
+    c.vectoring_rad[i] = r.phi[i];
+  }
+  // Rotational columns of pinv(Q) at the commanded angles, for the board's own attitude terms.
+  model::Kinematics kc = *kin_;
+  model::ComputeKinematics(*desc_, kc, q, r.phi);
+  model::WrenchMap Qm;
+  model::ComputeWrenchMap(*desc_, kc, Qm);
+  const Eigen::MatrixXd pinv = Qm.completeOrthogonalDecomposition().pseudoInverse();
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) c.torque_allocation_inv[3 * i + k] = pinv(i, 3 + k);
+  }
+  c.torque_allocation_inv_valid = true;
+  command_->Publish(c);
+  msg::AllocatorDiagnostics dg{};
+  dg.header.sample_stamp_ns = s.header.sample_stamp_ns;
+  dg.allocator = delta_msg_ALLOC_FLIGHT;
+  dg.stage = c.stage;
+  std::snprintf(dg.stage_reason, sizeof dg.stage_reason, "%s", r.reason.c_str());
+  dg.iterations = static_cast<uint32_t>(r.iterations);
+  const auto achieved = alloc::WrenchAtCog(geometry, r.lambda, r.phi);
+  for (int k = 0; k < 6; ++k) {
+    dg.target_wrench[k] = w[k];
+    dg.achieved_wrench[k] = achieved[k];
+  }
+  dg.residual_norm = r.residual;
+  dg.saturated_mask = r.saturated_mask;
+  dg.infeasible = r.infeasible;
+  diagnostics_->Publish(dg);
+  return r.ok ? runtime::StepStatus::Ok() : runtime::StepStatus::Ok(std::string("allocation fallback: ") + alloc::StageName(r.stage) + ": " + r.reason);
+}
+
+}  // namespace delta::flight

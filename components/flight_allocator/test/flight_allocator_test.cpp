@@ -1,0 +1,103 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "delta/flight_allocator/flight_allocator_component.hpp"
+#include "test_rig.hpp"
+
+namespace delta::flight {
+namespace {
+
+using namespace std::chrono_literals;
+using runtime::Time;
+
+class FlightAllocatorTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    comp_ = &rig_.Add("flight_allocator", std::make_unique<FlightAllocatorComponent>());
+    exec_ = rig_.MakeExecutor({comp_}, runtime::OutputMode::kChain, 10ms);
+  }
+  msg::RobotState Hover(double z = 0.8, double roll = 0.0) {
+    msg::RobotState s{};
+    s.valid = true;
+    s.p_WC_m[2] = z;
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
+    s.q_WC[0] = q.w();
+    s.q_WC[1] = q.x();
+    s.q_WC[2] = q.y();
+    s.q_WC[3] = q.z();
+    s.joint_count = 2;
+    s.joint_angle_rad[0] = s.joint_angle_rad[1] = 2.0943951;
+    s.gimbal_count = 3;
+    return s;
+  }
+  void Setpoint(double z) {
+    msg::PoseSetpoint sp{};
+    sp.position_valid = true;
+    sp.p_WC_m[2] = z;
+    sp.yaw_valid = true;
+    setpoint_.Write(sp);
+  }
+  msg::AllocatorDiagnostics Run(const msg::RobotState& s, int64_t t_ms) {
+    state_.Write(s);
+    exec_->RunOnce(Time{t_ms * 1'000'000});
+    msg::AllocatorDiagnostics d{};
+    EXPECT_TRUE(diag_.TakeLatest(d));
+    return d;
+  }
+  testing::TestRig rig_;
+  testing::RigComponent* comp_ = nullptr;
+  std::unique_ptr<runtime::Executor> exec_;
+  runtime::Writer<msg::RobotState> state_{rig_.participant(), msg::topic::kRobotState, runtime::QosClass::kStream};
+  runtime::Writer<msg::PoseSetpoint> setpoint_{rig_.participant(), msg::topic::kSetpoint, runtime::QosClass::kCommand};
+  runtime::Reader<msg::AllocatorDiagnostics> diag_{rig_.participant(), msg::topic::kFlightDiagnostics, runtime::QosClass::kStream};
+  runtime::Reader<msg::ActuatorCommand> cmd_{rig_.participant(), msg::topic::kFlightCommand, runtime::QosClass::kStream};
+};
+
+TEST_F(FlightAllocatorTest, HoverAtTheSetpointCarriesTheWeightExactly) {
+  Setpoint(0.8);
+  const auto d = Run(Hover(), 10);
+  EXPECT_NEAR(d.target_wrench[2], 3.65 * 9.80665, 1e-6);
+  EXPECT_NEAR(d.achieved_wrench[2], d.target_wrench[2], 1e-6);
+  EXPECT_EQ(d.stage, delta_msg_STAGE_FAST);
+  msg::ActuatorCommand c{};
+  ASSERT_TRUE(cmd_.TakeLatest(c));
+  EXPECT_TRUE(c.solver_ok);
+  EXPECT_EQ(c.allocator, delta_msg_ALLOC_FLIGHT);
+  EXPECT_TRUE(c.torque_allocation_inv_valid);
+  double sum = 0;
+  for (int i = 0; i < 3; ++i) sum += c.thrust_N[i];
+  EXPECT_GT(sum, 3.65 * 9.80665) << "the tilted rotors need a little more than the weight";
+}
+
+TEST_F(FlightAllocatorTest, ErrorsProduceCorrectiveForceAndTorque) {
+  Setpoint(1.0);
+  const auto low = Run(Hover(0.8), 10);
+  EXPECT_GT(low.target_wrench[2], 3.65 * 9.80665 + 1.0) << "below the setpoint: more lift";
+  const auto rolled = Run(Hover(1.0, 0.1), 20);
+  EXPECT_LT(rolled.target_wrench[3], -0.1) << "rolled positively: negative roll torque";
+}
+
+TEST_F(FlightAllocatorTest, StaleOrInvalidStateYieldsTheSafeCommand) {
+  Setpoint(0.8);
+  Run(Hover(), 10);
+  msg::ActuatorCommand c{};
+  cmd_.TakeLatest(c);
+  exec_->RunOnce(Time{200'000'000});  // no state for 190 ms (max age 100 ms)
+  ASSERT_TRUE(cmd_.TakeLatest(c));
+  EXPECT_FALSE(c.solver_ok);
+  EXPECT_EQ(c.thrust_N[0], 0.0);
+  EXPECT_THAT(comp_->health.Get().message, ::testing::HasSubstr("is stale"));
+  auto bad = Hover();
+  bad.valid = false;
+  std::snprintf(bad.health_reason, sizeof bad.health_reason, "mocap timeout");
+  state_.Write(bad);
+  exec_->RunOnce(Time{210'000'000});
+  ASSERT_TRUE(cmd_.TakeLatest(c));
+  EXPECT_EQ(c.thrust_N[0], 0.0);
+  EXPECT_THAT(comp_->health.Get().message, ::testing::HasSubstr("robot state not valid: mocap timeout"));
+}
+
+}  // namespace
+}  // namespace delta::flight
