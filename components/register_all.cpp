@@ -3,6 +3,7 @@
 #include "demo/bench_ping_pong.hpp"
 #include "demo/pose_echo.hpp"
 #include "demo/pose_source.hpp"
+#include "delta/estimator/estimator_component.hpp"
 #include "delta/flight_allocator/flight_allocator_component.hpp"
 #include "delta/spinal_bridge/spinal_bridge_component.hpp"
 
@@ -13,6 +14,7 @@ void RegisterAll(runtime::ComponentRegistry& r) {
   r.Register<demo::PoseEcho>("demo_pose_echo", "republishes each received pose (demo, tests)");
   r.Register<demo::BenchPing>("bench_ping", "latency benchmark: sends pings, measures round trips");
   r.Register<demo::BenchPong>("bench_pong", "latency benchmark: answers pings");
+  r.Register<estimation::EstimatorComponent>("estimator", "IMU + motion capture fusion with latency compensation; robot state");
   r.Register<flight::FlightAllocatorComponent>("flight_allocator", "position/attitude PID and nonlinear thrust/vectoring allocation");
   r.Register<spinal_bridge::SpinalBridgeComponent>("spinal_bridge", "the Spinal flight controller over its serial link <-> DDS");
 }

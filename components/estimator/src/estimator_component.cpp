@@ -1,0 +1,115 @@
+#include "delta/estimator/estimator_component.hpp"
+
+#include <cstdio>
+
+#include "delta/robot_model/contact.hpp"
+
+namespace delta::estimation {
+
+using namespace std::chrono_literals;
+
+void EstimatorComponent::Declare(runtime::Declarations& d) {
+  imu_ = &d.Input<msg::ImuSample>("imu", msg::topic::kImu, msg::QosClass::kStream, {.required = false, .queue = 32});
+  mocap_ = &d.Input<msg::MocapPose>("mocap", msg::topic::kMocapPose, msg::QosClass::kStream, {.required = false, .queue = 8});
+  servos_ = &d.Input<msg::ServoStates>("servos", msg::topic::kServoStates, msg::QosClass::kStream, {.required = false});
+  setpoint_ = &d.Input<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand, {.required = false, .max_age = 1s});
+  state_ = &d.Output<msg::RobotState>("state", msg::topic::kRobotState, msg::QosClass::kStream);
+  robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML"});
+  mocap_latency_s_ = d.Parameter<double>("mocap_latency_s", 0.010, {.unit = "s", .min = 0.0, .max = 0.4, .description = "motion capture latency (measured per system)"});
+  mocap_timeout_s_ = d.Parameter<double>("mocap_timeout_s", 0.5, {.unit = "s", .min = 0.05, .max = 5.0, .description = "unhealthy without mocap this long"});
+  imu_timeout_s_ = d.Parameter<double>("imu_timeout_s", 0.5, {.unit = "s", .min = 0.01, .max = 5.0, .description = "unhealthy without IMU this long"});
+  gain_p_ = d.Parameter<double>("gains.position", 0.25, {.min = 0.0, .max = 1.0, .description = "share of the position innovation per mocap sample"});
+  gain_v_ = d.Parameter<double>("gains.velocity", 20.0, {.unit = "1/s^2", .min = 0.0, .max = 100.0, .description = "velocity correction"});
+  gain_att_ = d.Parameter<double>("gains.attitude", 0.1, {.min = 0.0, .max = 1.0, .description = "share of the attitude innovation per mocap sample"});
+  d.Step("estimate", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 5ms, .trigger_input = "imu"});
+}
+
+void EstimatorComponent::Configure() {
+  desc_ = std::make_unique<model::RobotDescription>(model::LoadRobotDescription(robot_()));
+  kin_ = std::make_unique<model::Kinematics>(*desc_);
+  filter_ = std::make_unique<PoseFilter>(PoseFilterGains{gain_p_(), gain_v_(), gain_att_(), desc_->gravity_mps2});
+  q_ = desc_->standard_joint_angles_rad;
+  phi_ = Eigen::VectorXd::Zero(desc_->link_count());
+}
+
+runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
+  // Measurements in time order: mocap first (its samples are older by the latency), then IMU.
+  for (const auto& m : mocap_->received()) {
+    if (!m.tracking_valid) continue;
+    seen_mocap_ = true;
+    last_mocap_ = ctx.now;
+    const int64_t t_meas = ctx.now.ns - static_cast<int64_t>(mocap_latency_s_() * 1e9);
+    filter_->Correct(t_meas, Eigen::Vector3d(m.p_WB_m[0], m.p_WB_m[1], m.p_WB_m[2]),
+                     Eigen::Quaterniond(m.q_WB[0], m.q_WB[1], m.q_WB[2], m.q_WB[3]));
+  }
+  for (const auto& s : imu_->received()) {
+    seen_imu_ = true;
+    last_imu_ = ctx.now;
+    filter_->Predict(s.header.sample_stamp_ns ? s.header.sample_stamp_ns : ctx.now.ns, Eigen::Vector3d(s.acc_mps2[0], s.acc_mps2[1], s.acc_mps2[2]),
+                     Eigen::Vector3d(s.gyro_radps[0], s.gyro_radps[1], s.gyro_radps[2]));
+  }
+  if (servos_->has_value()) {
+    const auto& sv = servos_->value();
+    for (int i = 0; i < sv.count; ++i) {
+      const auto& o = sv.servos[i];
+      if (o.kind == delta_msg_SERVO_JOINT && o.link < q_.size()) q_[o.link] = o.angle_rad;
+      if (o.kind == delta_msg_SERVO_GIMBAL && o.link < phi_.size()) phi_[o.link] = o.angle_rad;
+    }
+  }
+  double roll_des = 0, pitch_des = 0;
+  if (setpoint_->valid(ctx.now) && setpoint_->value().baselink_rpy_valid) {
+    roll_des = setpoint_->value().rpy_WB_rad[0];
+    pitch_des = setpoint_->value().rpy_WB_rad[1];
+  }
+  model::ComputeKinematics(*desc_, *kin_, q_, phi_, roll_des, pitch_des);
+  msg::RobotState st{};
+  st.header.sample_stamp_ns = ctx.now.ns;
+  std::string why;
+  if (!seen_imu_ || ctx.now - last_imu_ > runtime::FromSeconds(imu_timeout_s_())) why = seen_imu_ ? "IMU timeout" : "no IMU yet";
+  if (!seen_mocap_ || ctx.now - last_mocap_ > runtime::FromSeconds(mocap_timeout_s_())) why += std::string(why.empty() ? "" : ", ") + (seen_mocap_ ? "mocap timeout" : "no mocap yet");
+  st.valid = filter_->initialised() && why.empty();
+  st.health = why.empty() ? delta_msg_EST_OK : delta_msg_EST_UNHEALTHY;
+  std::snprintf(st.health_reason, sizeof st.health_reason, "%s", why.c_str());
+  const auto& x = filter_->estimate();
+  const Eigen::Matrix3d R_WB = x.q_WB.toRotationMatrix();
+  const Eigen::Matrix3d R_WC = R_WB * kin_->R_CB.transpose();
+  const Eigen::Vector3d p_WC = x.p_W + R_WB * kin_->p_BCo_B;
+  const Eigen::Vector3d v_WC = x.v_W + R_WB * x.w_B.cross(kin_->p_BCo_B);
+  const Eigen::Quaterniond q_WC(R_WC);
+  for (int k = 0; k < 3; ++k) {
+    st.p_WC_m[k] = p_WC[k];
+    st.v_WC_mps[k] = v_WC[k];
+    st.w_WC_C_radps[k] = (kin_->R_CB * x.w_B)[k];
+    st.position_std_m[k] = 0.001 + std::abs(filter_->last_position_innovation()[k]);
+    st.attitude_std_rad[k] = 0.002 + filter_->last_attitude_innovation();
+  }
+  st.q_WC[0] = q_WC.w();
+  st.q_WC[1] = q_WC.x();
+  st.q_WC[2] = q_WC.y();
+  st.q_WC[3] = q_WC.z();
+  st.q_WB[0] = x.q_WB.w();
+  st.q_WB[1] = x.q_WB.x();
+  st.q_WB[2] = x.q_WB.y();
+  st.q_WB[3] = x.q_WB.z();
+  const Eigen::Vector3d rpy = R_WB.eulerAngles(2, 1, 0).reverse();
+  for (int k = 0; k < 3; ++k) st.rpy_WB_rad[k] = rpy[k];
+  st.joint_count = static_cast<uint8_t>(q_.size());
+  for (int j = 0; j < q_.size(); ++j) st.joint_angle_rad[j] = q_[j];
+  st.gimbal_count = static_cast<uint8_t>(phi_.size());
+  for (int i = 0; i < phi_.size(); ++i) st.gimbal_angle_rad[i] = phi_[i];
+  // The contact point in the gravity-aligned CoG frame of the current attitude.
+  model::Kinematics kg = *kin_;
+  const double roll = std::atan2(R_WB(2, 1), R_WB(2, 2)), pitch = std::asin(std::clamp(-R_WB(2, 0), -1.0, 1.0));
+  model::ComputeKinematics(*desc_, kg, q_, phi_, roll, pitch);
+  const auto c = model::ComputeContactPoint(*desc_, kg);
+  st.contact_valid = c.valid;
+  const Eigen::Matrix3d R_WCg = R_WB * kg.R_CB.transpose();
+  const Eigen::Vector3d p_contact = p_WC + R_WCg * c.p_C;
+  for (int k = 0; k < 3; ++k) st.p_WContact_m[k] = p_contact[k];
+  st.contact_link = static_cast<uint8_t>(std::max(0, c.link));
+  st.contact_arc_angle_rad = c.arc_angle_rad;
+  state_->Publish(st);
+  return why.empty() ? runtime::StepStatus::Ok() : runtime::StepStatus::Ok("unhealthy: " + why);
+}
+
+}  // namespace delta::estimation

@@ -1,0 +1,61 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "delta/estimator/pose_filter.hpp"
+
+namespace delta::estimation {
+namespace {
+
+// A circle of radius 0.75 m at 1 m height, yawing with the path; IMU at 200 Hz, mocap at 120 Hz
+// delayed by `latency_s`. The filter is told the measurement time = receipt - assumed latency.
+double RunCircle(double latency_s, double assumed_latency_s, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n_acc(0, 0.05), n_gyro(0, 0.002), n_pos(0, 0.002);
+  const double r = 0.75, w = 1.0, g = 9.80665;
+  auto pos = [&](double t) { return Eigen::Vector3d(r * std::cos(w * t), r * std::sin(w * t), 1.0); };
+  auto rot = [&](double t) { return Eigen::Quaterniond(Eigen::AngleAxisd(w * t, Eigen::Vector3d::UnitZ())); };
+  PoseFilter f;
+  f.Correct(0, pos(0), rot(0));
+  double sum = 0;
+  int count = 0;
+  const int64_t dt_imu = 5'000'000, dt_mocap = 8'333'333;
+  int64_t next_mocap = dt_mocap;
+  for (int64_t t = dt_imu; t <= 20'000'000'000; t += dt_imu) {
+    const double ts = static_cast<double>(t) * 1e-9;
+    const Eigen::Vector3d a_W(-r * w * w * std::cos(w * ts), -r * w * w * std::sin(w * ts), 0.0);
+    const Eigen::Vector3d acc_B = rot(ts).conjugate() * (a_W + Eigen::Vector3d(0, 0, g)) + Eigen::Vector3d(n_acc(rng), n_acc(rng), n_acc(rng));
+    const Eigen::Vector3d gyro_B = Eigen::Vector3d(0, 0, w) + Eigen::Vector3d(n_gyro(rng), n_gyro(rng), n_gyro(rng));
+    f.Predict(t, acc_B, gyro_B);
+    // Mocap samples measured at t_m arrive at t_m + latency.
+    while (next_mocap + static_cast<int64_t>(latency_s * 1e9) <= t) {
+      const double tm = static_cast<double>(next_mocap) * 1e-9;
+      const Eigen::Vector3d pm = pos(tm) + Eigen::Vector3d(n_pos(rng), n_pos(rng), n_pos(rng));
+      f.Correct(t - static_cast<int64_t>(assumed_latency_s * 1e9), pm, rot(tm));
+      next_mocap += dt_mocap;
+    }
+    if (ts > 2.0) {
+      sum += (f.estimate().p_W - pos(ts)).squaredNorm();
+      ++count;
+    }
+  }
+  return std::sqrt(sum / count);
+}
+
+TEST(PoseFilterTest, LatencyCompensationBeatsUsingDelayedMocapAsCurrent) {
+  const double compensated = RunCircle(0.03, 0.03, 1);
+  const double naive = RunCircle(0.03, 0.0, 1);
+  EXPECT_LT(compensated, 0.01) << "RMS position error with 30 ms mocap latency";
+  EXPECT_LT(compensated, 0.6 * naive) << "compensated " << compensated << " m vs naive " << naive << " m";
+}
+
+TEST(PoseFilterTest, TracksAttitudeFromGyroBetweenMocapSamples) {
+  PoseFilter f;
+  f.Correct(0, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+  for (int k = 1; k <= 200; ++k) f.Predict(k * 5'000'000, Eigen::Vector3d(0, 0, 9.80665), Eigen::Vector3d(0.5, 0, 0));
+  const Eigen::AngleAxisd aa(f.estimate().q_WB);
+  EXPECT_NEAR(aa.angle(), 0.5, 1e-9) << "0.5 rad/s for 1 s";
+}
+
+}  // namespace
+}  // namespace delta::estimation
