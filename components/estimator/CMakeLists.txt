@@ -5,5 +5,5 @@ target_link_libraries(delta_estimator PUBLIC delta_runtime delta_robot_model)
 target_compile_definitions(delta_estimator PRIVATE DELTA_DEFAULT_ROBOT="${CMAKE_SOURCE_DIR}/config/robot_delta.yaml")
 
 delta_add_gtest(estimator_tests LABEL unit
-  SOURCES test/pose_filter_test.cpp
+  SOURCES test/pose_filter_test.cpp test/estimator_component_test.cpp
   LIBS delta_estimator)
