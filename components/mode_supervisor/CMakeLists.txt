@@ -1,0 +1,8 @@
+# Mode supervisor: flight state machine, gating of the board command, failsafes.
+add_library(delta_mode_supervisor STATIC src/flight_state_machine.cpp src/mode_supervisor_component.cpp)
+target_include_directories(delta_mode_supervisor PUBLIC include)
+target_link_libraries(delta_mode_supervisor PUBLIC delta_runtime Eigen3::Eigen)
+
+delta_add_gtest(mode_supervisor_tests LABEL unit
+  SOURCES test/flight_state_machine_test.cpp
+  LIBS delta_mode_supervisor)

@@ -1,0 +1,54 @@
+#pragma once
+// The flight state machine of the original navigator, as a pure function of (state, inputs, time):
+// ARM_OFF -> START (board info sent) -> ARM_ON -> TAKEOFF -> HOVER -> LAND -> STOP -> ARM_OFF,
+// FORCE_LANDING from any flying state on a failsafe. Every transition records its reason.
+#include <string>
+
+#include <Eigen/Core>
+
+#include "delta/msg/messages.hpp"
+
+namespace delta::supervisor {
+
+struct SupervisorParams {
+  double takeoff_height_m = 0.8;
+  double z_convergent_thresh_m = 0.05;
+  double xy_convergent_thresh_m = 0.15;
+  double hover_convergent_duration_s = 1.0;
+  double land_descend_vel_mps = -0.3;
+  double land_check_duration_s = 0.5;
+  double land_vel_convergent_thresh_mps = 0.05;
+  double arm_delay_s = 0.3;            // START: give the board its uav/motor info first
+  double force_landing_to_halt_s = 1.0;
+};
+
+struct SupervisorInputs {
+  bool estimator_healthy = false;
+  std::string estimator_reason;
+  bool allocator_alive = false;        // flight command fresh
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero(), v_W = Eigen::Vector3d::Zero();
+};
+
+enum class Request { kNone, kArm, kDisarm, kTakeoff, kLand, kForceLand, kHalt };
+
+class FlightStateMachine {
+ public:
+  explicit FlightStateMachine(SupervisorParams p = {}) : p_(p) {}
+  // Advances at time t_s; returns false (and sets `error`) when `request` is refused in this state.
+  bool Update(double t_s, const SupervisorInputs& in, Request request, std::string* error);
+  delta_msg_FlightState state() const { return state_; }
+  const std::string& reason() const { return reason_; }
+  // Position reference while flying (takeoff/hover/land), in world.
+  const Eigen::Vector3d& target() const { return target_; }
+  bool motors_armed() const;
+
+ private:
+  void Go(delta_msg_FlightState s, double t, std::string why);
+  SupervisorParams p_;
+  delta_msg_FlightState state_ = delta_msg_FS_ARM_OFF;
+  std::string reason_ = "start-up";
+  double entered_s_ = 0.0, converged_since_ = -1.0;
+  Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace delta::supervisor

@@ -1,0 +1,75 @@
+#include <gtest/gtest.h>
+
+#include "delta/mode_supervisor/flight_state_machine.hpp"
+
+namespace delta::supervisor {
+namespace {
+
+SupervisorInputs Healthy(double z = 0.0) {
+  SupervisorInputs in;
+  in.estimator_healthy = true;
+  in.allocator_alive = true;
+  in.p_W = Eigen::Vector3d(0, 0, z);
+  return in;
+}
+
+TEST(FlightStateMachineTest, ArmTakeoffHoverLandSequence) {
+  FlightStateMachine sm;
+  std::string err;
+  ASSERT_TRUE(sm.Update(0.0, Healthy(), Request::kArm, &err)) << err;
+  EXPECT_EQ(sm.state(), delta_msg_FS_START);
+  sm.Update(0.5, Healthy(), Request::kNone, nullptr);
+  EXPECT_EQ(sm.state(), delta_msg_FS_ARM_ON);
+  ASSERT_TRUE(sm.Update(0.6, Healthy(), Request::kTakeoff, &err));
+  EXPECT_EQ(sm.state(), delta_msg_FS_TAKEOFF);
+  EXPECT_DOUBLE_EQ(sm.target().z(), 0.8);
+  for (double t = 0.7; t < 2.0; t += 0.01) sm.Update(t, Healthy(0.8), Request::kNone, nullptr);
+  EXPECT_EQ(sm.state(), delta_msg_FS_HOVER);
+  EXPECT_EQ(sm.reason(), "takeoff height reached");
+  ASSERT_TRUE(sm.Update(2.0, Healthy(0.8), Request::kLand, &err));
+  for (double t = 2.0; t < 5.0; t += 0.01) sm.Update(t, Healthy(0.0), Request::kNone, nullptr);
+  EXPECT_EQ(sm.state(), delta_msg_FS_ARM_OFF);
+  EXPECT_EQ(sm.reason(), "landed: motors stopped");
+}
+
+TEST(FlightStateMachineTest, RefusesOutOfOrderRequestsWithAReason) {
+  FlightStateMachine sm;
+  std::string err;
+  EXPECT_FALSE(sm.Update(0.0, Healthy(), Request::kTakeoff, &err));
+  EXPECT_EQ(err, "takeoff: arm first");
+  auto sick = Healthy();
+  sick.estimator_healthy = false;
+  sick.estimator_reason = "mocap timeout";
+  EXPECT_FALSE(sm.Update(0.0, sick, Request::kArm, &err));
+  EXPECT_EQ(err, "arm: estimator unhealthy (mocap timeout)");
+}
+
+struct FailsafeCase {
+  const char* name;
+  bool healthy, allocator;
+  const char* reason;
+};
+
+class FailsafeTest : public ::testing::TestWithParam<FailsafeCase> {};
+
+TEST_P(FailsafeTest, FlyingFailuresForceALandingAndSayWhy) {
+  FlightStateMachine sm;
+  sm.Update(0.0, Healthy(), Request::kArm, nullptr);
+  sm.Update(0.5, Healthy(), Request::kNone, nullptr);
+  sm.Update(0.6, Healthy(), Request::kTakeoff, nullptr);
+  auto in = Healthy(0.3);
+  in.estimator_healthy = GetParam().healthy;
+  in.estimator_reason = "mocap timeout";
+  in.allocator_alive = GetParam().allocator;
+  sm.Update(0.7, in, Request::kNone, nullptr);
+  EXPECT_EQ(sm.state(), delta_msg_FS_FORCE_LANDING);
+  EXPECT_EQ(sm.reason(), GetParam().reason);
+}
+
+INSTANTIATE_TEST_SUITE_P(All, FailsafeTest,
+                         ::testing::Values(FailsafeCase{"estimator", false, true, "failsafe: estimator unhealthy (mocap timeout)"},
+                                           FailsafeCase{"allocator", true, false, "failsafe: flight allocator command stale"}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace delta::supervisor
