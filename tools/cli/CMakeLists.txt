@@ -8,6 +8,7 @@ add_executable(delta
   cmd_demo.cpp
   cmd_analyze.cpp
   cmd_spinal.cpp
+  cmd_cmd.cpp
   message_printer.cpp)
 target_include_directories(delta PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(delta PRIVATE delta_cli_common delta_launch delta_runtime delta_analysis delta_spinal_protocol)

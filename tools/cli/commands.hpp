@@ -10,6 +10,7 @@ int CmdBench(int argc, char** argv);
 int CmdDemo(int argc, char** argv);
 int CmdAnalyze(int argc, char** argv);
 int CmdSpinal(int argc, char** argv);
+int CmdCmd(int argc, char** argv);
 // Directory of the running executable (the build's bin/), for sibling binaries.
 std::string BinDir();
 // Source tree (bringup/, config/), baked in at build time; DELTA_SOURCE_DIR overrides.

@@ -16,6 +16,7 @@ constexpr const char* kUsage = R"(usage: delta <verb> ...
   param get COMPONENT NAME | set COMPONENT NAME VALUE | dump [COMPONENT] | describe COMPONENT
   bench dds [--samples N]
   demo [--out DIR]
+  cmd arm|disarm|takeoff|land|force-land|halt
   spinal messages
   analyze tilt|alloc-bench [--out DIR] [--seed N] [--trials N]
 Common flags: --domain N  --dds-config FILE  --partition P  --log-level L
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
     if (verb == "demo") return delta::tools::CmdDemo(argc, argv);
     if (verb == "analyze") return delta::tools::CmdAnalyze(argc, argv);
     if (verb == "spinal") return delta::tools::CmdSpinal(argc, argv);
+    if (verb == "cmd") return delta::tools::CmdCmd(argc, argv);
     std::fprintf(stderr, "delta: unknown verb '%s'\n%s", verb.c_str(), kUsage);
     return 2;
   } catch (const delta::runtime::ConfigError& e) {

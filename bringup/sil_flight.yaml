@@ -1,0 +1,32 @@
+# The flight stack in the SIL twin: simulator + bridge + estimator + flight allocator + mode
+# supervisor, each its own process. Fly it with `delta cmd arm`, `delta cmd takeoff`, `delta cmd land`.
+deployment:
+  hosts:
+    onboard: {address: 127.0.0.1}
+    ground: {address: 127.0.0.1}
+processes:
+  sim:
+    host: onboard
+    required: true
+    command: ["${bin}/delta_sim", "--link", "/tmp/delta_spinal_flight", "--speed", "1"]
+  bridge:
+    host: onboard
+    depends_on: [sim]
+    required: true
+    overrides: ["spinal_bridge.device:=/tmp/delta_spinal_flight"]
+    components: [{type: spinal_bridge, name: spinal_bridge}]
+  estimator:
+    host: onboard
+    depends_on: [bridge]
+    components: [{type: estimator, name: estimator}]
+  flight:
+    host: onboard
+    depends_on: [estimator]
+    components: [{type: flight_allocator, name: flight_allocator}]
+    executors:
+      control: {rate_hz: 100, mode: chain, members: [flight_allocator]}
+  supervisor:
+    host: onboard
+    depends_on: [flight]
+    required: true
+    components: [{type: mode_supervisor, name: mode_supervisor}]
