@@ -34,3 +34,8 @@ endif()
 delta_add_gtest(sil_tests LABEL unit
   SOURCES sil/spinal_emulator_test.cpp sil/twin_test.cpp
   LIBS delta_emulated_spinal delta_spinal_bridge delta_twin)
+
+delta_add_gtest(scenario_tests LABEL scenario TIMEOUT 180
+  SOURCES scenario/hover_test.cpp
+  LIBS delta_runtime)
+add_dependencies(scenario_tests delta_host delta delta_sim)
