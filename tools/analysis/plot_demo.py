@@ -43,8 +43,27 @@ def sil(out):
     fig.savefig(f"{out}/sil_hop.png", dpi=100, bbox_inches="tight")
 
 
+def hover(out):
+    r = list(csv.DictReader(open(f"{out}/hover.csv")))
+    t = [float(x["t_s"]) for x in r]
+    fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    for k in ["x_m", "y_m", "z_m"]:
+        axes[0].plot(t, [float(x[k]) for x in r], label=k[0])
+    axes[0].set_ylabel("position error [m]")
+    axes[0].legend()
+    for k in ["roll_rad", "pitch_rad", "yaw_rad"]:
+        axes[1].plot(t, [float(x[k]) for x in r], label=k.split("_")[0])
+    axes[1].set_ylabel("CoG attitude [rad]")
+    axes[1].set_xlabel("hover time [s]")
+    axes[1].legend()
+    axes[0].set_title("SIL hover at 0.8 m: estimator + flight allocator + supervisor")
+    fig.savefig(f"{out}/hover.png", dpi=100, bbox_inches="tight")
+
+
 if __name__ == "__main__":
     if len(sys.argv) > 2 and sys.argv[2] == "sil":
         sil(sys.argv[1])
+    elif len(sys.argv) > 2 and sys.argv[2] == "hover":
+        hover(sys.argv[1])
     else:
         main(sys.argv[1])

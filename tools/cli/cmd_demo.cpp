@@ -16,7 +16,8 @@
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "child.hpp"
-#include "delta/allocation/flight_allocation.hpp"
+#include <Eigen/Geometry>
+
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/liveness_monitor.hpp"
 #include "delta/runtime/logging.hpp"
@@ -44,7 +45,8 @@ int CmdDemo(int argc, char** argv) {
   fs::create_directories(out);
   const auto dds = DdsFromArgs(a, 17);
   const std::string bringup = SourceDir() + "/bringup/demo.yaml";
-  log->info("NOTE: the flight stack does not exist yet; this demo runs {} (two processes over DDS) for {:.0f} s", bringup, seconds);
+  log->info("NOTE: ground control and the circle/transformation missions are not implemented yet; this demo runs the runtime "
+            "exchange ({}), a hover mission of the flight stack in the SIL twin, and the design analyses", bringup);
 
   runtime::Participant p(dds, {"delta-demo", ""});
   runtime::Reader<msg::MocapPose> pose(p, msg::topic::kDemoPose, msg::QosClass::kStream, {std::nullopt, 64});
@@ -108,7 +110,9 @@ int CmdDemo(int argc, char** argv) {
   const bool plotted = std::system(plot.c_str()) == 0;
   std::ofstream r(out + "/report.md");
   r << "# DELTA demo report\n\n"
-    << "**Scope.** The flight and ground stacks are not implemented yet. This run shows the foundation end to end: "
+    << "**Scope.** Implemented so far: the runtime, the model and allocation, the SIL twin with the Spinal bridge, and a first "
+    << "flight stack (estimator, flight allocator, supervisor) flying a hover mission below. The circle and aerial-transformation "
+    << "missions, ground control (standing, rolling) and energy figures are not implemented yet. First, the runtime end to end: "
     << "`" << bringup << "` launched by `delta launch --all-local` as two processes (`source`: a pose source at 100 Hz; "
     << "`echo`: a trigger-activated executor republishing every pose), observed over DDS from a third process "
     << "with the loopback-only configuration (domain " << dds.domain_id << ").\n\n"
@@ -121,71 +125,112 @@ int CmdDemo(int argc, char** argv) {
     << "| launcher exit code | " << launch_rc << " |\n\n";
   if (plotted) r << "![path](path.png)\n\n![latency](latency.png)\n";
   else r << "(plots not generated: python3-matplotlib missing)\n";
-  // The SIL twin: delta_sim (MuJoCo + emulated Spinal board on a pty) and the Spinal bridge from
-  // bringup/sil.yaml; an open-loop hop (no flight controller exists yet) commanded over DDS.
-  r << "\n## SIL twin: open-loop hop through the real serial protocol\n\n";
+  // The flight stack in the SIL twin (bringup/sil_flight.yaml: delta_sim, spinal_bridge, estimator,
+  // flight_allocator, mode_supervisor as five processes), driven through the supervisor as a user
+  // would: arm, take off to 0.8 m, hover 10 s, land.
+  r << "\n## Hover mission: the flight stack in the SIL twin\n\n";
   {
-    const auto desc = model::LoadRobotDescription(SourceDir() + "/config/robot_delta.yaml");
-    model::Kinematics k(desc);
-    ComputeKinematics(desc, k, desc.standard_joint_angles_rad, Eigen::VectorXd::Zero(desc.link_count()));
-    alloc::Wrench w;
-    w << 0, 0, 1.25 * k.mass_kg * desc.gravity_mps2, 0, 0, 0;
-    alloc::FlightAllocator allocator(desc.link_count());
-    const auto lift = allocator.Solve(alloc::MakeRotorGeometry(desc, k), w);
-    runtime::Writer<msg::ActuatorCommand> cmd(p, msg::topic::kBoardCommand, msg::QosClass::kCommand);
-    runtime::Reader<msg::MocapPose> mocap(p, msg::topic::kMocapPose, msg::QosClass::kStream, {std::nullopt, 64});
+    runtime::Writer<msg::ModeCommand> cmd(p, msg::topic::kModeCommand, msg::QosClass::kRequest);
+    runtime::Reader<msg::ModeState> mode(p, msg::topic::kModeState, msg::QosClass::kLatched);
+    runtime::Reader<msg::RobotState> state(p, msg::topic::kRobotState, msg::QosClass::kStream, {std::nullopt, 64});
+    runtime::Reader<msg::ActuatorCommand> board(p, msg::topic::kBoardCommand, msg::QosClass::kStream, {std::nullopt, 64});
     runtime::Reader<msg::ImuSample> imu(p, msg::topic::kImu, msg::QosClass::kStream, {std::nullopt, 64});
     runtime::Reader<msg::BoardStatus> status(p, msg::topic::kBoardStatus, msg::QosClass::kLatched);
-    const pid_t sil = SpawnProcess({BinDir() + "/delta", "launch", SourceDir() + "/bringup/sil.yaml", "--all-local", "--duration", "14",
+    const pid_t sil = SpawnProcess({BinDir() + "/delta", "launch", SourceDir() + "/bringup/sil_flight.yaml", "--all-local", "--duration", "70",
                                     "--domain", std::to_string(dds.domain_id)},
                                    {}, -1);
-    std::ofstream sil_csv(out + "/sil.csv");
-    sil_csv << "t_s,z_m,armed\n";
-    msg::BoardStatus st{};
     const auto t0 = std::chrono::steady_clock::now();
     auto since = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-    while (since() < 8.0 && !(status.TakeLatest(st) && st.link_up)) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    msg::RobotState st{};
+    msg::ModeState ms{};
+    auto wait_mode = [&](delta_msg_FlightState want, double timeout) {
+      const double until = since() + timeout;
+      while (since() < until) {
+        if (mode.TakeLatest(ms) && ms.flight_state == want) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+      return false;
+    };
+    uint32_t id = 0;
+    auto request = [&](delta_msg_ModeCommandKind k) {
+      msg::ModeCommand c{};
+      c.request_id = ++id;
+      c.kind = k;
+      std::snprintf(c.source, sizeof c.source, "demo");
+      cmd.Write(c);
+    };
+    while (since() < 25 && !(state.TakeLatest(st) && st.valid && cmd.matched() > 0)) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the twin settles on the ground
+    state.TakeLatest(st);
+    const Eigen::Vector3d start(st.p_WC_m[0], st.p_WC_m[1], st.p_WC_m[2]);
+    request(delta_msg_CMD_ARM);
+    const bool armed = wait_mode(delta_msg_FS_ARM_ON, 5);
+    request(delta_msg_CMD_TAKEOFF);
+    const double t_takeoff = since();
+    const bool hovering = armed && wait_mode(delta_msg_FS_HOVER, 25);
+    const double takeoff_s = since() - t_takeoff;
+    std::ofstream csv(out + "/hover.csv");
+    csv << "t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad\n";
+    Eigen::Vector3d sq_p = Eigen::Vector3d::Zero(), sq_a = Eigen::Vector3d::Zero();
+    int n = 0;
+    double max_thrust = 0;
     size_t n_imu = 0;
-    double z_max = -1, z_rest = -1, t_link = since();
-    std::vector<runtime::Received<msg::MocapPose>> poses;
+    const Eigen::Vector3d target = start + Eigen::Vector3d(0, 0, 0.8);
+    std::vector<runtime::Received<msg::RobotState>> states;
+    std::vector<runtime::Received<msg::ActuatorCommand>> cmds;
     std::vector<runtime::Received<msg::ImuSample>> imus;
-    msg::ActuatorCommand c{};
-    c.rotor_count = static_cast<uint8_t>(desc.link_count());
-    for (int i = 0; i < desc.link_count(); ++i) {
-      c.thrust_N[i] = lift.lambda[i];
-      c.vectoring_rad[i] = lift.phi[i];
-    }
-    const double t_cmd = since() + 1.0;
-    while (since() < t_cmd + 4.0) {
-      const double t = since();
-      c.armed = t >= t_cmd && t < t_cmd + 0.8;  // 0.8 s of lift, then disarmed
-      if (t >= t_cmd && t < t_cmd + 1.5) cmd.Write(c);
-      poses.clear();
-      mocap.Take(poses, 64);
-      for (const auto& m : poses) {
-        const double z = m.value.p_WB_m[2];
-        if (t < t_cmd) z_rest = z;
-        z_max = std::max(z_max, z);
-        sil_csv << static_cast<double>(m.value.header.sample_stamp_ns) * 1e-9 << "," << z << "," << (c.armed ? 1 : 0) << "\n";
+    const double t_hover = since();
+    while (hovering && since() < t_hover + 10.0) {
+      states.clear();
+      state.Take(states, 64);
+      for (const auto& rs : states) {
+        const auto& s2 = rs.value;
+        const Eigen::Vector3d pe = Eigen::Vector3d(s2.p_WC_m[0], s2.p_WC_m[1], s2.p_WC_m[2]) - target;
+        const Eigen::Matrix3d R = Eigen::Quaterniond(s2.q_WC[0], s2.q_WC[1], s2.q_WC[2], s2.q_WC[3]).toRotationMatrix();
+        const Eigen::Vector3d rpy(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0)));
+        sq_p += pe.cwiseAbs2();
+        sq_a += rpy.cwiseAbs2();
+        ++n;
+        csv << since() - t_hover << "," << pe.x() << "," << pe.y() << "," << pe.z() << "," << rpy.x() << "," << rpy.y() << "," << rpy.z() << "\n";
+      }
+      cmds.clear();
+      board.Take(cmds, 64);
+      for (const auto& c : cmds) {
+        for (int i = 0; i < c.value.rotor_count; ++i) max_thrust = std::max(max_thrust, c.value.thrust_N[i]);
       }
       imus.clear();
       n_imu += imu.Take(imus, 64);
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    status.TakeLatest(st);
+    csv.close();
+    const double imu_hz = static_cast<double>(n_imu) / std::max(1e-3, since() - t_hover);
+    msg::BoardStatus bs{};
+    status.TakeLatest(bs);
+    request(delta_msg_CMD_LAND);
+    const bool landed = hovering && wait_mode(delta_msg_FS_ARM_OFF, 25);
     kill(sil, SIGTERM);
     int sst = 0;
     waitpid(sil, &sst, 0);
-    sil_csv.close();
-    const double imu_hz = static_cast<double>(n_imu) / (since() - t_link);
-    r << "`bringup/sil.yaml` (delta_sim + spinal_bridge), link up after " << t_link << " s. Open loop, no controller: the "
-      << "allocation of 1.25 m g straight up for 0.8 s, then disarmed.\n\n| metric | value |\n|---|---|\n"
-      << "| rest height (mocap) | " << z_rest << " m |\n| highest point | " << z_max << " m |\n"
-      << "| IMU on DDS | " << imu_hz << " Hz |\n| serial rx / tx | " << st.rx_Bps * 1e-3 << " / " << st.tx_Bps * 1e-3 << " kB/s |\n"
-      << "| serial frames / checksum errors | " << st.frames << " / " << st.checksum_errors << " |\n\n"
-      << (plotted ? "![SIL hop](sil_hop.png)\n\n" : "");
-    if (plotted) std::system(("/usr/bin/python3 " + SourceDir() + "/tools/analysis/plot_demo.py " + out + " sil").c_str());
-    m_sil_z_max = z_max;
+    const Eigen::Vector3d pos_rms = n ? Eigen::Vector3d((sq_p / n).cwiseSqrt()) : Eigen::Vector3d::Constant(NAN);
+    const Eigen::Vector3d att_rms = n ? Eigen::Vector3d((sq_a / n).cwiseSqrt()) : Eigen::Vector3d::Constant(NAN);
+    r << "`bringup/sil_flight.yaml`: five processes over DDS, the board behind a pty. Mission: arm, take off to 0.8 m, hover "
+      << "10 s, land, all through `delta/mode/command` as `delta cmd` does.\n\n| metric | value |\n|---|---|\n"
+      << "| armed / hovering / landed | " << armed << " / " << hovering << " / " << landed << " |\n"
+      << "| takeoff to HOVER | " << takeoff_s << " s |\n"
+      << "| hover position RMS x, y, z | " << pos_rms.x() << ", " << pos_rms.y() << ", " << pos_rms.z() << " m |\n"
+      << "| hover attitude RMS roll, pitch, yaw (CoG frame) | " << att_rms.x() << ", " << att_rms.y() << ", " << att_rms.z() << " rad |\n"
+      << "| max commanded thrust | " << max_thrust << " N (limit 26.5 N) |\n| IMU on DDS | " << imu_hz << " Hz |\n"
+      << "| serial rx / tx | " << bs.rx_Bps * 1e-3 << " / " << bs.tx_Bps * 1e-3 << " kB/s |\n\n"
+      << "Paper's circle experiment (for scale, not the same mission): position RMS 0.0466, 0.0478, 0.0209 m.\n\n"
+      << (plotted ? "![hover](hover.png)\n\n" : "");
+    if (plotted) std::system(("/usr/bin/python3 " + SourceDir() + "/tools/analysis/plot_demo.py " + out + " hover").c_str());
+    std::ofstream hm(out + "/hover_metrics.json");
+    hm << "{\n  \"scenario\": \"hover\",\n  \"landed\": " << (landed ? "true" : "false") << ",\n  \"pos_rms_m\": [" << pos_rms.x() << ", "
+       << pos_rms.y() << ", " << pos_rms.z() << "],\n  \"att_rms_rad\": [" << att_rms.x() << ", " << att_rms.y() << ", " << att_rms.z()
+       << "],\n  \"max_thrust_N\": " << max_thrust << "\n}\n";
+    m_sil_z_max = landed ? 1.0 : 0.0;
+    log->info("hover mission: armed {} hovering {} landed {}, position RMS [{:.3f} {:.3f} {:.3f}] m", armed, hovering, landed, pos_rms.x(),
+              pos_rms.y(), pos_rms.z());
   }
 
   // The model and allocation analyses, so that the report shows the mathematical core too.
@@ -201,8 +246,8 @@ int CmdDemo(int argc, char** argv) {
   }
   log->info("wrote {}/report.md: pose {:.1f} Hz, echo {:.1f} Hz, hop median {:.0f} us p99 {:.0f} us", out, pose_hz, echo_hz,
             latency_us.Quantile(0.5), latency_us.Quantile(0.99));
-  const bool ok = launch_rc == 0 && n_echo > 0 && delivered > 0.9 && m_sil_z_max > 0.2;
-  if (!ok) log->error("demo failed: launcher exit {}, {} echoes for {} poses, SIL hop to {:.2f} m", launch_rc, n_echo, n_pose, m_sil_z_max);
+  const bool ok = launch_rc == 0 && n_echo > 0 && delivered > 0.9 && m_sil_z_max > 0.5;
+  if (!ok) log->error("demo failed: launcher exit {}, {} echoes for {} poses, hover mission landed: {}", launch_rc, n_echo, n_pose, m_sil_z_max > 0.5);
   return ok ? 0 : 1;
 }
 
