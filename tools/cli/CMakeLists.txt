@@ -9,6 +9,7 @@ add_executable(delta
   cmd_analyze.cpp
   cmd_spinal.cpp
   cmd_cmd.cpp
+  cmd_scenario.cpp
   message_printer.cpp)
 target_include_directories(delta PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(delta PRIVATE delta_cli_common delta_launch delta_runtime delta_analysis delta_spinal_protocol)

@@ -130,107 +130,20 @@ int CmdDemo(int argc, char** argv) {
   // would: arm, take off to 0.8 m, hover 10 s, land.
   r << "\n## Hover mission: the flight stack in the SIL twin\n\n";
   {
-    runtime::Writer<msg::ModeCommand> cmd(p, msg::topic::kModeCommand, msg::QosClass::kRequest);
-    runtime::Reader<msg::ModeState> mode(p, msg::topic::kModeState, msg::QosClass::kLatched);
-    runtime::Reader<msg::RobotState> state(p, msg::topic::kRobotState, msg::QosClass::kStream, {std::nullopt, 64});
-    runtime::Reader<msg::ActuatorCommand> board(p, msg::topic::kBoardCommand, msg::QosClass::kStream, {std::nullopt, 64});
-    runtime::Reader<msg::ImuSample> imu(p, msg::topic::kImu, msg::QosClass::kStream, {std::nullopt, 64});
-    runtime::Reader<msg::BoardStatus> status(p, msg::topic::kBoardStatus, msg::QosClass::kLatched);
-    const pid_t sil = SpawnProcess({BinDir() + "/delta", "launch", SourceDir() + "/bringup/sil_flight.yaml", "--all-local", "--duration", "70",
-                                    "--domain", std::to_string(dds.domain_id)},
-                                   {}, -1);
-    const auto t0 = std::chrono::steady_clock::now();
-    auto since = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-    msg::RobotState st{};
-    msg::ModeState ms{};
-    auto wait_mode = [&](delta_msg_FlightState want, double timeout) {
-      const double until = since() + timeout;
-      while (since() < until) {
-        if (mode.TakeLatest(ms) && ms.flight_state == want) return true;
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      }
-      return false;
-    };
-    uint32_t id = 0;
-    auto request = [&](delta_msg_ModeCommandKind k) {
-      msg::ModeCommand c{};
-      c.request_id = ++id;
-      c.kind = k;
-      std::snprintf(c.source, sizeof c.source, "demo");
-      cmd.Write(c);
-    };
-    while (since() < 25 && !(state.TakeLatest(st) && st.valid && cmd.matched() > 0)) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the twin settles on the ground
-    state.TakeLatest(st);
-    const Eigen::Vector3d start(st.p_WC_m[0], st.p_WC_m[1], st.p_WC_m[2]);
-    request(delta_msg_CMD_ARM);
-    const bool armed = wait_mode(delta_msg_FS_ARM_ON, 5);
-    request(delta_msg_CMD_TAKEOFF);
-    const double t_takeoff = since();
-    const bool hovering = armed && wait_mode(delta_msg_FS_HOVER, 25);
-    const double takeoff_s = since() - t_takeoff;
-    std::ofstream csv(out + "/hover.csv");
-    csv << "t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad\n";
-    Eigen::Vector3d sq_p = Eigen::Vector3d::Zero(), sq_a = Eigen::Vector3d::Zero();
-    int n = 0;
-    double max_thrust = 0;
-    size_t n_imu = 0;
-    const Eigen::Vector3d target = start + Eigen::Vector3d(0, 0, 0.8);
-    std::vector<runtime::Received<msg::RobotState>> states;
-    std::vector<runtime::Received<msg::ActuatorCommand>> cmds;
-    std::vector<runtime::Received<msg::ImuSample>> imus;
-    const double t_hover = since();
-    while (hovering && since() < t_hover + 10.0) {
-      states.clear();
-      state.Take(states, 64);
-      for (const auto& rs : states) {
-        const auto& s2 = rs.value;
-        const Eigen::Vector3d pe = Eigen::Vector3d(s2.p_WC_m[0], s2.p_WC_m[1], s2.p_WC_m[2]) - target;
-        const Eigen::Matrix3d R = Eigen::Quaterniond(s2.q_WC[0], s2.q_WC[1], s2.q_WC[2], s2.q_WC[3]).toRotationMatrix();
-        const Eigen::Vector3d rpy(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0)));
-        sq_p += pe.cwiseAbs2();
-        sq_a += rpy.cwiseAbs2();
-        ++n;
-        csv << since() - t_hover << "," << pe.x() << "," << pe.y() << "," << pe.z() << "," << rpy.x() << "," << rpy.y() << "," << rpy.z() << "\n";
-      }
-      cmds.clear();
-      board.Take(cmds, 64);
-      for (const auto& c : cmds) {
-        for (int i = 0; i < c.value.rotor_count; ++i) max_thrust = std::max(max_thrust, c.value.thrust_N[i]);
-      }
-      imus.clear();
-      n_imu += imu.Take(imus, 64);
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    csv.close();
-    const double imu_hz = static_cast<double>(n_imu) / std::max(1e-3, since() - t_hover);
-    msg::BoardStatus bs{};
-    status.TakeLatest(bs);
-    request(delta_msg_CMD_LAND);
-    const bool landed = hovering && wait_mode(delta_msg_FS_ARM_OFF, 25);
-    kill(sil, SIGTERM);
-    int sst = 0;
-    waitpid(sil, &sst, 0);
-    const Eigen::Vector3d pos_rms = n ? Eigen::Vector3d((sq_p / n).cwiseSqrt()) : Eigen::Vector3d::Constant(NAN);
-    const Eigen::Vector3d att_rms = n ? Eigen::Vector3d((sq_a / n).cwiseSqrt()) : Eigen::Vector3d::Constant(NAN);
+    const HoverResult h = RunHoverScenario(dds, out + "/hover", 1);
     r << "`bringup/sil_flight.yaml`: five processes over DDS, the board behind a pty. Mission: arm, take off to 0.8 m, hover "
-      << "10 s, land, all through `delta/mode/command` as `delta cmd` does.\n\n| metric | value |\n|---|---|\n"
-      << "| armed / hovering / landed | " << armed << " / " << hovering << " / " << landed << " |\n"
-      << "| takeoff to HOVER | " << takeoff_s << " s |\n"
-      << "| hover position RMS x, y, z | " << pos_rms.x() << ", " << pos_rms.y() << ", " << pos_rms.z() << " m |\n"
-      << "| hover attitude RMS roll, pitch, yaw (CoG frame) | " << att_rms.x() << ", " << att_rms.y() << ", " << att_rms.z() << " rad |\n"
-      << "| max commanded thrust | " << max_thrust << " N (limit 26.5 N) |\n| IMU on DDS | " << imu_hz << " Hz |\n"
-      << "| serial rx / tx | " << bs.rx_Bps * 1e-3 << " / " << bs.tx_Bps * 1e-3 << " kB/s |\n\n"
+      << "10 s, land, all through `delta/mode/command` as `delta cmd` does (`delta scenario run hover`).\n\n| metric | value |\n|---|---|\n"
+      << "| armed / hovering / landed | " << h.armed << " / " << h.hovering << " / " << h.landed << " |\n"
+      << "| takeoff to HOVER | " << h.takeoff_s << " s |\n"
+      << "| hover position RMS x, y, z | " << h.pos_rms.x() << ", " << h.pos_rms.y() << ", " << h.pos_rms.z() << " m |\n"
+      << "| hover attitude RMS roll, pitch, yaw (CoG frame) | " << h.att_rms.x() << ", " << h.att_rms.y() << ", " << h.att_rms.z() << " rad |\n"
+      << "| max commanded thrust | " << h.max_thrust_N << " N (limit 26.5 N) |\n| IMU on DDS | " << h.imu_hz << " Hz |\n"
+      << "| serial rx / tx | " << h.rx_kBps << " / " << h.tx_kBps << " kB/s |\n\n"
       << "Paper's circle experiment (for scale, not the same mission): position RMS 0.0466, 0.0478, 0.0209 m.\n\n"
-      << (plotted ? "![hover](hover.png)\n\n" : "");
-    if (plotted) std::system(("/usr/bin/python3 " + SourceDir() + "/tools/analysis/plot_demo.py " + out + " hover").c_str());
-    std::ofstream hm(out + "/hover_metrics.json");
-    hm << "{\n  \"scenario\": \"hover\",\n  \"landed\": " << (landed ? "true" : "false") << ",\n  \"pos_rms_m\": [" << pos_rms.x() << ", "
-       << pos_rms.y() << ", " << pos_rms.z() << "],\n  \"att_rms_rad\": [" << att_rms.x() << ", " << att_rms.y() << ", " << att_rms.z()
-       << "],\n  \"max_thrust_N\": " << max_thrust << "\n}\n";
-    m_sil_z_max = landed ? 1.0 : 0.0;
-    log->info("hover mission: armed {} hovering {} landed {}, position RMS [{:.3f} {:.3f} {:.3f}] m", armed, hovering, landed, pos_rms.x(),
-              pos_rms.y(), pos_rms.z());
+      << (plotted ? "![hover](hover/hover.png)\n\nMetrics: `hover/metrics.json`.\n\n" : "");
+    m_sil_z_max = h.landed ? 1.0 : 0.0;
+    log->info("hover mission: armed {} hovering {} landed {}, position RMS [{:.3f} {:.3f} {:.3f}] m", h.armed, h.hovering, h.landed,
+              h.pos_rms.x(), h.pos_rms.y(), h.pos_rms.z());
   }
 
   // The model and allocation analyses, so that the report shows the mathematical core too.

@@ -1,7 +1,21 @@
 #pragma once
+#include <cmath>
 #include <string>
 // Verbs of the `delta` CLI. Each takes argv after the verb and returns the exit code.
+#include <Eigen/Core>
+
+#include "delta/runtime/dds_config.hpp"
+
 namespace delta::tools {
+
+struct HoverResult {
+  bool armed = false, hovering = false, landed = false;
+  double takeoff_s = 0, max_thrust_N = 0, imu_hz = 0, rx_kBps = 0, tx_kBps = 0, hover_seconds = 0;
+  Eigen::Vector3d pos_rms = Eigen::Vector3d::Constant(NAN), att_rms = Eigen::Vector3d::Constant(NAN);
+};
+// The hover mission in the SIL twin (see cmd_scenario.cpp); writes DIR/metrics.json and plots.
+HoverResult RunHoverScenario(const runtime::DdsConfig& dds, const std::string& out_dir, unsigned seed);
+
 int CmdLaunch(int argc, char** argv);
 int CmdTopic(int argc, char** argv);
 int CmdComponent(int argc, char** argv);
@@ -11,6 +25,7 @@ int CmdDemo(int argc, char** argv);
 int CmdAnalyze(int argc, char** argv);
 int CmdSpinal(int argc, char** argv);
 int CmdCmd(int argc, char** argv);
+int CmdScenario(int argc, char** argv);
 // Directory of the running executable (the build's bin/), for sibling binaries.
 std::string BinDir();
 // Source tree (bringup/, config/), baked in at build time; DELTA_SOURCE_DIR overrides.

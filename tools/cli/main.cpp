@@ -16,6 +16,7 @@ constexpr const char* kUsage = R"(usage: delta <verb> ...
   param get COMPONENT NAME | set COMPONENT NAME VALUE | dump [COMPONENT] | describe COMPONENT
   bench dds [--samples N]
   demo [--out DIR]
+  scenario run hover [--seed N] [--out DIR]
   cmd arm|disarm|takeoff|land|force-land|halt
   spinal messages
   analyze tilt|alloc-bench [--out DIR] [--seed N] [--trials N]
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
     if (verb == "analyze") return delta::tools::CmdAnalyze(argc, argv);
     if (verb == "spinal") return delta::tools::CmdSpinal(argc, argv);
     if (verb == "cmd") return delta::tools::CmdCmd(argc, argv);
+    if (verb == "scenario") return delta::tools::CmdScenario(argc, argv);
     std::fprintf(stderr, "delta: unknown verb '%s'\n%s", verb.c_str(), kUsage);
     return 2;
   } catch (const delta::runtime::ConfigError& e) {

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <cstring>
@@ -43,7 +44,9 @@ int main(int argc, char** argv) {
     auto log = runtime::MakeLogger("delta_sim");
     const std::string robot = a.Get("--robot", std::string(DELTA_SOURCE_DIR_DEFAULT) + "/config/robot_delta.yaml");
     const auto desc = model::LoadRobotDescription(robot);
-    const unsigned seed = static_cast<unsigned>(a.GetDouble("--seed", 1));
+    // --seed, else DELTA_SIM_SEED (set by scenario runners through the launcher), else 1.
+    const char* env_seed = std::getenv("DELTA_SIM_SEED");
+    const unsigned seed = static_cast<unsigned>(a.GetDouble("--seed", env_seed ? std::atof(env_seed) : 1.0));
     const double speed = a.GetDouble("--speed", 1.0);
     const double seconds = a.GetDouble("--seconds", 1e9);
     if (speed < 0) throw runtime::ConfigError("--speed must be >= 0 (0 = as fast as possible)");
