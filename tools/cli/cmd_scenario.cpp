@@ -135,6 +135,72 @@ HoverResult RunHoverScenario(const runtime::DdsConfig& dds, const std::string& o
   return h;
 }
 
+// Mocap stops (at 12 s of simulated time, while hovering): the estimator turns unhealthy, the
+// supervisor force-lands and stops the command stream, the bridge sends FORCE_LANDING before the
+// board's own 500 ms failsafe. Metrics: reaction_s (last mocap sample -> FORCE_LANDING), landed.
+int RunMocapLossScenario(const runtime::DdsConfig& dds, const std::string& out, unsigned seed) {
+  std::filesystem::create_directories(out);
+  runtime::Participant p(dds, {"delta-scenario", ""});
+  runtime::Writer<msg::ModeCommand> cmd(p, msg::topic::kModeCommand, msg::QosClass::kRequest);
+  runtime::Reader<msg::ModeState> mode(p, msg::topic::kModeState, msg::QosClass::kLatched);
+  runtime::Reader<msg::RobotState> state(p, msg::topic::kRobotState, msg::QosClass::kStream);
+  runtime::Reader<msg::MocapPose> mocap(p, msg::topic::kMocapPose, msg::QosClass::kStream, {std::nullopt, 64});
+  runtime::Reader<msg::BoardStatus> status(p, msg::topic::kBoardStatus, msg::QosClass::kLatched);
+  const pid_t sil = SpawnProcess({BinDir() + "/delta", "launch", SourceDir() + "/bringup/sil_flight.yaml", "--all-local", "--duration", "45",
+                                  "--domain", std::to_string(dds.domain_id)},
+                                 {"DELTA_SIM_SEED=" + std::to_string(seed), "DELTA_SIM_MOCAP_DROPOUT_S=12"}, -1);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto since = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  msg::RobotState st{};
+  msg::ModeState ms{};
+  while (since() < 25 && !(state.TakeLatest(st) && st.valid && cmd.matched() > 0)) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  uint32_t id = 0;
+  auto request = [&](delta_msg_ModeCommandKind k) {
+    msg::ModeCommand c{};
+    c.request_id = ++id;
+    c.kind = k;
+    cmd.Write(c);
+  };
+  request(delta_msg_CMD_ARM);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  request(delta_msg_CMD_TAKEOFF);
+  double last_mocap = -1, t_force = -1, t_board_landing = -1;
+  bool hovered = false, stopped = false;
+  std::vector<runtime::Received<msg::MocapPose>> poses;
+  msg::BoardStatus bs{};
+  while (since() < 40) {
+    poses.clear();
+    if (mocap.Take(poses, 64) > 0) last_mocap = since();
+    if (mode.TakeLatest(ms)) {
+      hovered = hovered || ms.flight_state == delta_msg_FS_HOVER;
+      if (ms.flight_state == delta_msg_FS_FORCE_LANDING && t_force < 0) t_force = since();
+      if (t_force > 0 && ms.flight_state == delta_msg_FS_ARM_OFF) {
+        stopped = true;
+        break;
+      }
+    }
+    if (status.TakeLatest(bs) && bs.force_landing && t_board_landing < 0) t_board_landing = since();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::string reason = ms.last_transition_reason;
+  state.TakeLatest(st);
+  kill(sil, SIGTERM);
+  int sst = 0;
+  waitpid(sil, &sst, 0);
+  const double reaction = t_force > 0 && last_mocap > 0 ? t_force - last_mocap : NAN;
+  const double board = t_board_landing > 0 && last_mocap > 0 ? t_board_landing - last_mocap : NAN;
+  const bool landed = stopped && std::abs(st.v_WC_mps[2]) < 0.2;
+  std::ofstream m(out + "/metrics.json");
+  m << "{\n  \"scenario\": \"failsafe_mocap_loss\",\n  \"seed\": " << seed << ",\n  \"hovered_before_loss\": " << (hovered ? "true" : "false")
+    << ",\n  \"reaction_s\": " << reaction << ",\n  \"board_force_landing_after_s\": " << board << ",\n  \"landed\": "
+    << (landed ? "true" : "false") << ",\n  \"reason\": \"" << reason << "\"\n}\n";
+  std::printf("failsafe_mocap_loss: hovered %s, reaction %.3f s (supervisor FORCE_LANDING), board force landing %.3f s after the last mocap "
+              "sample, landed %s (%s)\nwrote %s/metrics.json\n",
+              hovered ? "true" : "false", reaction, board, landed ? "true" : "false", reason.c_str(), out.c_str());
+  return hovered && landed && reaction < 1.0 ? 0 : 1;
+}
+
 int CmdScenario(int argc, char** argv) {
   auto flags = kDdsFlags;
   flags.insert(flags.end(), {"--seed", "--out"});
@@ -142,9 +208,13 @@ int CmdScenario(int argc, char** argv) {
   runtime::ConfigureLogging(a.Get("--log-level", "info"));
   const auto& pos = a.positional();
   if (pos.size() != 2 || pos[0] != "run") throw runtime::ConfigError("usage: delta scenario run hover [--seed N] [--out DIR]");
-  if (pos[1] != "hover") throw runtime::ConfigError("unknown scenario '" + pos[1] + "' (available: hover; circle, aerial_transform and the ground scenarios are not implemented yet)");
   const std::string out = a.Get("--out", "results/" + pos[1]);
-  const HoverResult h = RunHoverScenario(DdsFromArgs(a, 23), out, static_cast<unsigned>(a.GetDouble("--seed", 1)));
+  const unsigned seed = static_cast<unsigned>(a.GetDouble("--seed", 1));
+  if (pos[1] == "failsafe_mocap_loss") return RunMocapLossScenario(DdsFromArgs(a, 23), out, seed);
+  if (pos[1] != "hover") {
+    throw runtime::ConfigError("unknown scenario '" + pos[1] + "' (available: hover, failsafe_mocap_loss; circle, aerial_transform and the ground scenarios are not implemented yet)");
+  }
+  const HoverResult h = RunHoverScenario(DdsFromArgs(a, 23), out, seed);
   std::printf("hover: landed %s, pos_rms_m [%.4f, %.4f, %.4f], att_rms_rad [%.4f, %.4f, %.4f], max_thrust_N %.2f\nwrote %s/metrics.json\n",
               h.landed ? "true" : "false", h.pos_rms.x(), h.pos_rms.y(), h.pos_rms.z(), h.att_rms.x(), h.att_rms.y(), h.att_rms.z(), h.max_thrust_N,
               out.c_str());

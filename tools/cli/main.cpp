@@ -16,7 +16,7 @@ constexpr const char* kUsage = R"(usage: delta <verb> ...
   param get COMPONENT NAME | set COMPONENT NAME VALUE | dump [COMPONENT] | describe COMPONENT
   bench dds [--samples N]
   demo [--out DIR]
-  scenario run hover [--seed N] [--out DIR]
+  scenario run hover|failsafe_mocap_loss [--seed N] [--out DIR]
   cmd arm|disarm|takeoff|land|force-land|halt
   spinal messages
   analyze tilt|alloc-bench [--out DIR] [--seed N] [--trials N]

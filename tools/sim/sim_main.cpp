@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   try {
     auto flags = tools::kDdsFlags;
     flags.insert(flags.end(), {"--robot", "--seed", "--link", "--speed", "--seconds", "--mocap-rate", "--mocap-latency-ms", "--objects",
-                               "--disturbance", "--lockstep", "--inject-garbage-hz"});
+                               "--disturbance", "--lockstep", "--inject-garbage-hz", "--mocap-dropout-s"});
     tools::Args a(argc, argv, 1, flags, {});
     runtime::ConfigureLogging(a.Get("--log-level"));
     auto log = runtime::MakeLogger("delta_sim");
@@ -48,6 +48,9 @@ int main(int argc, char** argv) {
     const char* env_seed = std::getenv("DELTA_SIM_SEED");
     const unsigned seed = static_cast<unsigned>(a.GetDouble("--seed", env_seed ? std::atof(env_seed) : 1.0));
     const double speed = a.GetDouble("--speed", 1.0);
+    // Failure injection for the mocap-loss scenario: the motion-capture stream stops at this time.
+    const char* env_dropout = std::getenv("DELTA_SIM_MOCAP_DROPOUT_S");
+    const double mocap_dropout_s = a.GetDouble("--mocap-dropout-s", env_dropout ? std::atof(env_dropout) : 1e18);
     const double seconds = a.GetDouble("--seconds", 1e9);
     if (speed < 0) throw runtime::ConfigError("--speed must be >= 0 (0 = as fast as possible)");
     std::mt19937 rng(seed);
@@ -164,7 +167,7 @@ int main(int argc, char** argv) {
                   o.armed ? " armed" : "");
       }
       sim::MocapSample m;
-      if (mocap.Update(twin.time(), twin.BasePosition(), Eigen::Quaterniond(twin.BaseRotation()), m)) {
+      if (mocap.Update(twin.time(), twin.BasePosition(), Eigen::Quaterniond(twin.BaseRotation()), m) && twin.time() < mocap_dropout_s) {
         msg::MocapPose pose{};
         pose.header.seq = ++seq;
         pose.header.stamp_ns = static_cast<int64_t>(std::llround(twin.time() * 1e9));
