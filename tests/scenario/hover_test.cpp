@@ -86,3 +86,25 @@ TEST(HoverScenario, ArmTakeoffHoverAndLandInTheSilTwin) {
 
 }  // namespace
 }  // namespace delta::testing
+
+namespace delta::testing {
+namespace {
+
+TEST(MocapLossScenario, SupervisorForceLandsBeforeTheBoardFailsafe) {
+  const std::string out = TempPath("mocap_loss");
+  auto [rc, log] = RunCli({"scenario", "run", "failsafe_mocap_loss", "--out", out}, 120s);
+  EXPECT_EQ(rc, 0) << log;
+  std::ifstream f(out + "/metrics.json");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string m = ss.str();
+  EXPECT_NE(m.find("\"landed\": true"), std::string::npos) << m;
+  const auto at = m.find("\"reaction_s\": ");
+  ASSERT_NE(at, std::string::npos) << m;
+  const double reaction = std::stod(m.substr(at + 14));
+  EXPECT_GT(reaction, 0.45) << "the estimator's 0.5 s mocap timeout";
+  EXPECT_LT(reaction, 0.8) << "well before the board's own failsafe";
+}
+
+}  // namespace
+}  // namespace delta::testing

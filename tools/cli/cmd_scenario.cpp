@@ -9,6 +9,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <unistd.h>
 #include <thread>
 
 #include <Eigen/Geometry>
@@ -22,6 +26,37 @@
 
 namespace delta::tools {
 
+namespace {
+
+// A private copy of bringup/sil_flight.yaml with its own pty link, so that scenarios (and tests)
+// can run side by side; removed when the scenario ends.
+// The launch arguments that put the stack on the scenario's own DDS domain and partition.
+std::vector<std::string> LaunchArgs(const std::string& bringup, const char* duration_s, const runtime::DdsConfig& dds) {
+  std::vector<std::string> a = {BinDir() + "/delta", "launch", bringup, "--all-local", "--duration", duration_s,
+                                "--domain", std::to_string(dds.domain_id)};
+  if (!dds.partition.empty()) a.insert(a.end(), {"--partition", dds.partition});
+  return a;
+}
+
+class ScenarioBringup {
+ public:
+  ScenarioBringup() {
+    std::ifstream in(SourceDir() + "/bringup/sil_flight.yaml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string tag = std::to_string(getpid());
+    path_ = SourceDir() + "/bringup/.scenario_" + tag + ".yaml";
+    std::ofstream(path_) << std::regex_replace(ss.str(), std::regex("/tmp/delta_spinal_flight"), "/tmp/delta_spinal_scenario_" + tag);
+  }
+  ~ScenarioBringup() { std::remove(path_.c_str()); }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+
 HoverResult RunHoverScenario(const runtime::DdsConfig& dds, const std::string& out, unsigned seed) {
   HoverResult h;
   std::filesystem::create_directories(out);
@@ -34,8 +69,8 @@ HoverResult RunHoverScenario(const runtime::DdsConfig& dds, const std::string& o
     runtime::Reader<msg::ActuatorCommand> board(p, msg::topic::kBoardCommand, msg::QosClass::kStream, {std::nullopt, 64});
     runtime::Reader<msg::ImuSample> imu(p, msg::topic::kImu, msg::QosClass::kStream, {std::nullopt, 64});
     runtime::Reader<msg::BoardStatus> status(p, msg::topic::kBoardStatus, msg::QosClass::kLatched);
-    const pid_t sil = SpawnProcess({BinDir() + "/delta", "launch", SourceDir() + "/bringup/sil_flight.yaml", "--all-local", "--duration", "70",
-                                    "--domain", std::to_string(dds.domain_id)},
+    const ScenarioBringup bringup;
+    const pid_t sil = SpawnProcess(LaunchArgs(bringup.path(), "70", dds),
                                    {"DELTA_SIM_SEED=" + std::to_string(seed)}, -1);
     const auto t0 = std::chrono::steady_clock::now();
     auto since = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
@@ -146,8 +181,8 @@ int RunMocapLossScenario(const runtime::DdsConfig& dds, const std::string& out, 
   runtime::Reader<msg::RobotState> state(p, msg::topic::kRobotState, msg::QosClass::kStream);
   runtime::Reader<msg::MocapPose> mocap(p, msg::topic::kMocapPose, msg::QosClass::kStream, {std::nullopt, 64});
   runtime::Reader<msg::BoardStatus> status(p, msg::topic::kBoardStatus, msg::QosClass::kLatched);
-  const pid_t sil = SpawnProcess({BinDir() + "/delta", "launch", SourceDir() + "/bringup/sil_flight.yaml", "--all-local", "--duration", "45",
-                                  "--domain", std::to_string(dds.domain_id)},
+  const ScenarioBringup bringup;
+  const pid_t sil = SpawnProcess(LaunchArgs(bringup.path(), "45", dds),
                                  {"DELTA_SIM_SEED=" + std::to_string(seed), "DELTA_SIM_MOCAP_DROPOUT_S=12"}, -1);
   const auto t0 = std::chrono::steady_clock::now();
   auto since = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
@@ -184,13 +219,19 @@ int RunMocapLossScenario(const runtime::DdsConfig& dds, const std::string& out, 
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   std::string reason = ms.last_transition_reason;
-  state.TakeLatest(st);
+  // Landed means the board acknowledged ARM_OFF: with mocap gone the estimator's velocity is not
+  // evidence of anything.
+  bool board_disarmed = false;
+  for (const auto until = since() + 3.0; stopped && !board_disarmed && since() < until;) {
+    if (status.TakeLatest(bs)) board_disarmed = bs.ack_valid && !bs.armed;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   kill(sil, SIGTERM);
   int sst = 0;
   waitpid(sil, &sst, 0);
   const double reaction = t_force > 0 && last_mocap > 0 ? t_force - last_mocap : NAN;
   const double board = t_board_landing > 0 && last_mocap > 0 ? t_board_landing - last_mocap : NAN;
-  const bool landed = stopped && std::abs(st.v_WC_mps[2]) < 0.2;
+  const bool landed = stopped && board_disarmed;
   std::ofstream m(out + "/metrics.json");
   m << "{\n  \"scenario\": \"failsafe_mocap_loss\",\n  \"seed\": " << seed << ",\n  \"hovered_before_loss\": " << (hovered ? "true" : "false")
     << ",\n  \"reaction_s\": " << reaction << ",\n  \"board_force_landing_after_s\": " << board << ",\n  \"landed\": "

@@ -76,9 +76,16 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
       Go(delta_msg_FS_ARM_OFF, t, "landed: motors stopped");
       break;
     case delta_msg_FS_FORCE_LANDING:
-      // The board ramps the thrust down itself; once still, stop.
-      if (dt_state > p_.force_landing_to_halt_s && std::abs(in.v_W.z()) < p_.land_vel_convergent_thresh_mps) Go(delta_msg_FS_ARM_OFF, t, "force landing finished");
+    {
+      // The board ramps the thrust down itself; once at rest, stop. Without a healthy estimator
+      // (mocap lost: its velocity drifts on the IMU alone) the IMU's own reading decides.
+      const bool still = in.estimator_healthy ? std::abs(in.v_W.z()) < p_.land_vel_convergent_thresh_mps : in.imu_at_rest;
+      if (still && converged_since_ < 0) converged_since_ = t;
+      if (!still) converged_since_ = -1;
+      if (dt_state > p_.force_landing_to_halt_s && still && t - converged_since_ >= p_.land_check_duration_s)
+        Go(delta_msg_FS_ARM_OFF, t, in.estimator_healthy ? "force landing finished: at rest" : "force landing finished: at rest (IMU)");
       break;
+    }
     default:
       break;
   }

@@ -20,10 +20,17 @@ Request FromCommand(delta_msg_ModeCommandKind k) {
   }
 }
 
+// Thresholds a few times the twin's (and a typical MEMS IMU's) noise plus bias.
+bool ImuAtRest(const msg::ImuSample& m) {
+  const Eigen::Vector3d acc(m.acc_mps2[0], m.acc_mps2[1], m.acc_mps2[2]), gyro(m.gyro_radps[0], m.gyro_radps[1], m.gyro_radps[2]);
+  return m.acc_valid && m.gyro_valid && std::abs(acc.norm() - 9.80665) < 0.4 && gyro.norm() < 0.05;
+}
+
 }  // namespace
 
 void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
   state_ = &d.Input<msg::RobotState>("state", msg::topic::kRobotState, msg::QosClass::kStream, {.required = false, .max_age = 500ms});
+  imu_ = &d.Input<msg::ImuSample>("imu", msg::topic::kImu, msg::QosClass::kStream, {.required = false, .max_age = 100ms});
   flight_ = &d.Input<msg::ActuatorCommand>("flight", msg::topic::kFlightCommand, msg::QosClass::kStream, {.required = false, .max_age = 100ms});
   request_ = &d.Input<msg::ModeCommand>("request", msg::topic::kModeCommand, msg::QosClass::kRequest, {.required = false, .queue = 8});
   board_ = &d.Output<msg::ActuatorCommand>("board", msg::topic::kBoardCommand, msg::QosClass::kCommand);
@@ -51,6 +58,7 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
     in.estimator_reason = state_->has_value() ? "robot state stale" : "no robot state";
   }
   in.allocator_alive = flight_->valid(ctx.now) && flight_->value().solver_ok;
+  in.imu_at_rest = imu_->valid(ctx.now) && ImuAtRest(imu_->value());
   const double t = ctx.now.seconds();
   bool handled = false;
   for (const auto& r : request_->received()) {

@@ -71,5 +71,28 @@ INSTANTIATE_TEST_SUITE_P(All, FailsafeTest,
                                            FailsafeCase{"allocator", true, false, "failsafe: flight allocator command stale"}),
                          [](const auto& info) { return std::string(info.param.name); });
 
+// Mocap lost: the estimator's velocity is not to be trusted, so only the IMU at rest ends the
+// force landing, and only after it has stayed at rest for the land check duration.
+TEST(FlightStateMachineTest, ForceLandingWithoutEstimatorHaltsOnlyOnceTheImuIsAtRest) {
+  FlightStateMachine sm;
+  sm.Update(0.0, Healthy(), Request::kArm, nullptr);
+  sm.Update(0.5, Healthy(), Request::kNone, nullptr);
+  sm.Update(0.6, Healthy(), Request::kTakeoff, nullptr);
+  auto lost = Healthy(0.5);
+  lost.estimator_healthy = false;
+  lost.estimator_reason = "mocap timeout";
+  lost.v_W.z() = 0.0;  // a drifting estimate that happens to look still must not end the landing
+  double t = 0.7;
+  for (; t < 3.0; t += 0.01) sm.Update(t, lost, Request::kNone, nullptr);
+  EXPECT_EQ(sm.state(), delta_msg_FS_FORCE_LANDING) << "falling: IMU not at rest";
+  lost.imu_at_rest = true;
+  const double rest_from = t;
+  for (; t < rest_from + 0.4; t += 0.01) sm.Update(t, lost, Request::kNone, nullptr);
+  EXPECT_EQ(sm.state(), delta_msg_FS_FORCE_LANDING) << "at rest for less than land_check_duration";
+  for (; t < rest_from + 0.7; t += 0.01) sm.Update(t, lost, Request::kNone, nullptr);
+  EXPECT_EQ(sm.state(), delta_msg_FS_ARM_OFF);
+  EXPECT_EQ(sm.reason(), "force landing finished: at rest (IMU)");
+}
+
 }  // namespace
 }  // namespace delta::supervisor

@@ -27,6 +27,9 @@ struct SupervisorInputs {
   std::string estimator_reason;
   bool allocator_alive = false;        // flight command fresh
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero(), v_W = Eigen::Vector3d::Zero();
+  // The IMU reads gravity and no rotation. Alone it cannot tell hovering from resting; during a
+  // force landing the board's thrust floor is below the weight, so it means "on the ground".
+  bool imu_at_rest = false;
 };
 
 enum class Request { kNone, kArm, kDisarm, kTakeoff, kLand, kForceLand, kHalt };

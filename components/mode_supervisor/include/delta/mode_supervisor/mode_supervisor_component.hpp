@@ -5,7 +5,7 @@
 // last transition. Failsafes: estimator unhealthy or the allocator's command stale while flying
 // -> FORCE_LANDING (the command stream to the board stops, so the bridge and the board land).
 //
-// inputs:  state (delta/robot_state), flight (delta/flight/command), request (delta/mode/command)
+// inputs:  state (delta/robot_state), imu (delta/imu: touchdown while force landing), flight (delta/flight/command), request (delta/mode/command)
 // outputs: board (delta/spinal/command), setpoint (delta/setpoint), mode (delta/mode/state)
 #include "delta/mode_supervisor/flight_state_machine.hpp"
 #include "delta/runtime/component.hpp"
@@ -20,6 +20,7 @@ class ModeSupervisorComponent final : public runtime::Component {
  private:
   runtime::StepStatus Tick(const runtime::TickContext& ctx);
   runtime::InputPort<msg::RobotState>* state_ = nullptr;
+  runtime::InputPort<msg::ImuSample>* imu_ = nullptr;
   runtime::InputPort<msg::ActuatorCommand>* flight_ = nullptr;
   runtime::InputPort<msg::ModeCommand>* request_ = nullptr;
   runtime::OutputPort<msg::ActuatorCommand>* board_ = nullptr;
