@@ -146,6 +146,23 @@ int CmdDemo(int argc, char** argv) {
               h.pos_rms.x(), h.pos_rms.y(), h.pos_rms.z());
   }
 
+  // The mocap-loss failsafe in the same stack: the estimator's 0.5 s timeout must make the
+  // supervisor force-land before the board's own 500 ms command-stream failsafe would.
+  bool failsafe_ok = false;
+  {
+    const std::string dir = out + "/failsafe_mocap_loss";
+    fs::create_directories(dir);
+    const std::string cmd = BinDir() + "/delta scenario run failsafe_mocap_loss --out " + dir + " --domain " + std::to_string(dds.domain_id) +
+                            " > " + dir + ".log 2>&1";
+    failsafe_ok = std::system(cmd.c_str()) == 0;
+    std::ifstream metrics(dir + "/metrics.json");
+    r << "\n## Failsafe: motion capture lost in hover\n\nThe twin stops sending mocap 12 s into the mission "
+      << "(`delta scenario run failsafe_mocap_loss`). Expected: estimator unhealthy after 0.5 s, supervisor FORCE_LANDING, "
+      << "bridge sends FORCE_LANDING to the board, touchdown detected on the IMU, motors disarmed."
+      << (failsafe_ok ? "" : " **FAILED** (see `failsafe_mocap_loss.log`).") << "\n\n```\n" << metrics.rdbuf() << "```\n";
+    log->info("failsafe_mocap_loss scenario: {}", failsafe_ok ? "passed" : "FAILED");
+  }
+
   // The model and allocation analyses, so that the report shows the mathematical core too.
   r << "\n## Model and allocation analyses\n\nEach runs as `delta analyze <name>`; full metrics in the sub-folders.\n\n";
   for (const std::string name : {"tilt", "joint-torque", "payload", "ee-force", "alloc-bench"}) {
@@ -159,8 +176,10 @@ int CmdDemo(int argc, char** argv) {
   }
   log->info("wrote {}/report.md: pose {:.1f} Hz, echo {:.1f} Hz, hop median {:.0f} us p99 {:.0f} us", out, pose_hz, echo_hz,
             latency_us.Quantile(0.5), latency_us.Quantile(0.99));
-  const bool ok = launch_rc == 0 && n_echo > 0 && delivered > 0.9 && m_sil_z_max > 0.5;
-  if (!ok) log->error("demo failed: launcher exit {}, {} echoes for {} poses, hover mission landed: {}", launch_rc, n_echo, n_pose, m_sil_z_max > 0.5);
+  const bool ok = launch_rc == 0 && n_echo > 0 && delivered > 0.9 && m_sil_z_max > 0.5 && failsafe_ok;
+  if (!ok)
+    log->error("demo failed: launcher exit {}, {} echoes for {} poses, hover mission landed: {}, mocap-loss failsafe: {}", launch_rc, n_echo, n_pose,
+               m_sil_z_max > 0.5, failsafe_ok);
   return ok ? 0 : 1;
 }
 
