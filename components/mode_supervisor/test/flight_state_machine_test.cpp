@@ -44,6 +44,15 @@ TEST(FlightStateMachineTest, RefusesOutOfOrderRequestsWithAReason) {
   EXPECT_EQ(err, "arm: estimator unhealthy (mocap timeout)");
 }
 
+// Armed and taking off at t = 0.6 s, as every failsafe case starts.
+FlightStateMachine TakingOff() {
+  FlightStateMachine sm;
+  sm.Update(0.0, Healthy(), Request::kArm, nullptr);
+  sm.Update(0.5, Healthy(), Request::kNone, nullptr);
+  sm.Update(0.6, Healthy(), Request::kTakeoff, nullptr);
+  return sm;
+}
+
 struct FailsafeCase {
   const char* name;
   bool healthy, allocator;
@@ -53,10 +62,7 @@ struct FailsafeCase {
 class FailsafeTest : public ::testing::TestWithParam<FailsafeCase> {};
 
 TEST_P(FailsafeTest, FlyingFailuresForceALandingAndSayWhy) {
-  FlightStateMachine sm;
-  sm.Update(0.0, Healthy(), Request::kArm, nullptr);
-  sm.Update(0.5, Healthy(), Request::kNone, nullptr);
-  sm.Update(0.6, Healthy(), Request::kTakeoff, nullptr);
+  FlightStateMachine sm = TakingOff();
   auto in = Healthy(0.3);
   in.estimator_healthy = GetParam().healthy;
   in.estimator_reason = "mocap timeout";
@@ -74,10 +80,7 @@ INSTANTIATE_TEST_SUITE_P(All, FailsafeTest,
 // Mocap lost: the estimator's velocity is not to be trusted, so only the IMU at rest ends the
 // force landing, and only after it has stayed at rest for the land check duration.
 TEST(FlightStateMachineTest, ForceLandingWithoutEstimatorHaltsOnlyOnceTheImuIsAtRest) {
-  FlightStateMachine sm;
-  sm.Update(0.0, Healthy(), Request::kArm, nullptr);
-  sm.Update(0.5, Healthy(), Request::kNone, nullptr);
-  sm.Update(0.6, Healthy(), Request::kTakeoff, nullptr);
+  FlightStateMachine sm = TakingOff();
   auto lost = Healthy(0.5);
   lost.estimator_healthy = false;
   lost.estimator_reason = "mocap timeout";
