@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <regex>
@@ -33,32 +34,69 @@ msg::ModeState WaitState(runtime::Reader<msg::ModeState>& r, delta_msg_FlightSta
   return s;
 }
 
-TEST(HoverScenario, ArmTakeoffHoverAndLandInTheSilTwin) {
-  const std::string bringup = UniqueBringup();
-  ChildProcess launch({BinDir() + "/delta", "launch", bringup, "--all-local", "--duration", "60", "--domain", std::to_string(TestDomainId()),
-                       "--partition", TestDds().partition},
-                      TempPath("hover_launch.log"));
-  runtime::Participant p(TestDds(), {"scenario", ""});
-  runtime::Reader<msg::RobotState> state(p, msg::topic::kRobotState, runtime::QosClass::kStream);
-  runtime::Reader<msg::ModeState> mode(p, msg::topic::kModeState, runtime::QosClass::kLatched);
-  runtime::Writer<msg::ModeCommand> cmd(p, msg::topic::kModeCommand, runtime::QosClass::kRequest);
-  msg::RobotState s{};
-  ASSERT_TRUE(WaitFor([&] { return state.TakeLatest(s) && s.valid; }, 20s)) << launch.Log();
-  ASSERT_TRUE(WaitFor([&] { return cmd.matched() > 0; }, 10s));
-  std::this_thread::sleep_for(1500ms);  // the twin starts 0.6 m up and settles on the ground first
-  ASSERT_TRUE(WaitFor([&] { return state.TakeLatest(s); }, 2s));
-  const double x0 = s.p_WC_m[0], y0 = s.p_WC_m[1], z0 = s.p_WC_m[2];
-  auto request = [&](delta_msg_ModeCommandKind k, uint32_t id) {
+// The five-process flight stack on this test's domain, flown up to HOVER through the supervisor.
+class FlyingStack {
+ public:
+  FlyingStack()
+      : bringup_(UniqueBringup()),
+        launch({BinDir() + "/delta", "launch", bringup_, "--all-local", "--duration", "60", "--domain", std::to_string(TestDomainId()),
+                "--partition", TestDds().partition},
+               TempPath("hover_launch.log")),
+        p_(TestDds(), {"scenario", ""}),
+        state(p_, msg::topic::kRobotState, runtime::QosClass::kStream),
+        mode(p_, msg::topic::kModeState, runtime::QosClass::kLatched),
+        cmd_(p_, msg::topic::kModeCommand, runtime::QosClass::kRequest) {}
+  ~FlyingStack() {
+    launch.Signal(SIGTERM);
+    launch.Wait(15s);
+    std::remove(bringup_.c_str());
+  }
+  void Request(delta_msg_ModeCommandKind k) {
     msg::ModeCommand c{};
-    c.request_id = id;
+    c.request_id = ++request_id_;
     c.kind = k;
-    cmd.Write(c);
-  };
-  request(delta_msg_CMD_ARM, 1);
-  EXPECT_EQ(WaitState(mode, delta_msg_FS_ARM_ON, 5s).flight_state, delta_msg_FS_ARM_ON);
-  request(delta_msg_CMD_TAKEOFF, 2);
-  const auto hover = WaitState(mode, delta_msg_FS_HOVER, 20s);
-  ASSERT_EQ(hover.flight_state, delta_msg_FS_HOVER) << hover.last_transition_reason << "\n" << launch.Log();
+    cmd_.Write(c);
+  }
+  // Waits for the stack, records the start position on the ground, arms and takes off to HOVER.
+  void ArmAndTakeOff() {
+    msg::RobotState s{};
+    ASSERT_TRUE(WaitFor([&] { return state.TakeLatest(s) && s.valid && s.health == delta_msg_EST_OK; }, 20s)) << launch.Log();
+    ASSERT_TRUE(WaitFor([&] { return cmd_.matched() > 0; }, 10s));
+    std::this_thread::sleep_for(1500ms);  // the twin starts 0.6 m up and settles on the ground first
+    ASSERT_TRUE(WaitFor([&] { return state.TakeLatest(s); }, 2s));
+    start = {s.p_WC_m[0], s.p_WC_m[1], s.p_WC_m[2]};
+    Request(delta_msg_CMD_ARM);
+    EXPECT_EQ(WaitState(mode, delta_msg_FS_ARM_ON, 5s).flight_state, delta_msg_FS_ARM_ON);
+    Request(delta_msg_CMD_TAKEOFF);
+    const auto hover = WaitState(mode, delta_msg_FS_HOVER, 20s);
+    ASSERT_EQ(hover.flight_state, delta_msg_FS_HOVER) << hover.last_transition_reason << "\n" << launch.Log();
+  }
+
+ private:
+  std::string bringup_;
+
+ public:
+  ChildProcess launch;
+
+ private:
+  runtime::Participant p_;
+
+ public:
+  runtime::Reader<msg::RobotState> state;
+  runtime::Reader<msg::ModeState> mode;
+  std::array<double, 3> start{};
+
+ private:
+  runtime::Writer<msg::ModeCommand> cmd_;
+  uint32_t request_id_ = 0;
+};
+
+TEST(HoverScenario, ArmTakeoffHoverAndLandInTheSilTwin) {
+  FlyingStack stack;
+  ASSERT_NO_FATAL_FAILURE(stack.ArmAndTakeOff());
+  auto& state = stack.state;
+  msg::RobotState s{};
+  const auto [x0, y0, z0] = stack.start;
   // Hover 3 s: the CoG stays at the takeoff height.
   double sum = 0;
   int n = 0;
@@ -75,13 +113,34 @@ TEST(HoverScenario, ArmTakeoffHoverAndLandInTheSilTwin) {
   RecordProperty("hover_pos_rms_m", std::to_string(rms));
   std::printf("hover position RMS %.4f m over %d samples\n", rms, n);
   EXPECT_LT(rms, 0.1);
-  request(delta_msg_CMD_LAND, 3);
-  const auto off = WaitState(mode, delta_msg_FS_ARM_OFF, 20s);
+  stack.Request(delta_msg_CMD_LAND);
+  const auto off = WaitState(stack.mode, delta_msg_FS_ARM_OFF, 20s);
   EXPECT_EQ(off.flight_state, delta_msg_FS_ARM_OFF) << off.last_transition_reason;
   EXPECT_STREQ(off.last_transition_reason, "landed: motors stopped");
-  launch.Signal(SIGTERM);
-  launch.Wait(15s);
-  std::remove(bringup.c_str());
+}
+
+// A dead component in flight: kill -9 the flight allocator's process while hovering. The
+// supervisor must see its command stream go stale, force-land, and stop the motors on the ground.
+TEST(AllocatorDeathScenario, KillingTheFlightAllocatorInHoverForceLandsAndDisarms) {
+  FlyingStack stack;
+  ASSERT_NO_FATAL_FAILURE(stack.ArmAndTakeOff());
+  std::smatch m;
+  const std::string log = stack.launch.Log();
+  ASSERT_TRUE(std::regex_search(log, m, std::regex("started 'flight' \\(pid ([0-9]+)\\)"))) << log;
+  const auto killed_at = std::chrono::steady_clock::now();
+  ASSERT_EQ(kill(static_cast<pid_t>(std::stoi(m[1])), SIGKILL), 0);
+  const auto landing = WaitState(stack.mode, delta_msg_FS_FORCE_LANDING, 2s);
+  const double reaction_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count();
+  ASSERT_EQ(landing.flight_state, delta_msg_FS_FORCE_LANDING) << landing.last_transition_reason;
+  EXPECT_STREQ(landing.last_transition_reason, "failsafe: flight allocator command stale");
+  EXPECT_LT(reaction_s, 0.5) << "the allocator's command max_age is 100 ms; the board's own failsafe is 500 ms";
+  RecordProperty("allocator_death_reaction_s", std::to_string(reaction_s));
+  const auto off = WaitState(stack.mode, delta_msg_FS_ARM_OFF, 20s);
+  EXPECT_EQ(off.flight_state, delta_msg_FS_ARM_OFF) << off.last_transition_reason << "\n" << stack.launch.Log();
+  EXPECT_STREQ(off.last_transition_reason, "force landing finished: at rest");
+  msg::RobotState s{};
+  ASSERT_TRUE(WaitFor([&] { return stack.state.TakeLatest(s); }, 2s));
+  EXPECT_LT(s.p_WC_m[2], stack.start[2] + 0.1) << "on the ground";
 }
 
 }  // namespace
