@@ -37,5 +37,5 @@ delta_add_gtest(sil_tests LABEL unit
 
 delta_add_gtest(scenario_tests LABEL scenario TIMEOUT 180
   SOURCES scenario/hover_test.cpp
-  LIBS delta_runtime)
+  LIBS delta_runtime delta_launch)
 add_dependencies(scenario_tests delta_host delta delta_sim)

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "delta/runtime/topic.hpp"
+#include "private_bringup.hpp"
 #include "../component/host_fixture.hpp"
 
 namespace delta::testing {
@@ -17,16 +18,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-std::string UniqueBringup() {
-  std::ifstream in(SourceDir() + "/bringup/sil_flight.yaml");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string text = std::regex_replace(ss.str(), std::regex("/tmp/delta_spinal_flight"), TempPath("flight_pty"));
-  // Relative params/config paths in the file resolve against its directory: keep it beside the original.
-  const std::string path = SourceDir() + "/bringup/.test_sil_flight_" + std::to_string(getpid()) + ".yaml";
-  std::ofstream(path) << text;
-  return path;
-}
 
 msg::ModeState WaitState(runtime::Reader<msg::ModeState>& r, delta_msg_FlightState want, std::chrono::milliseconds timeout) {
   msg::ModeState s{};
@@ -38,8 +29,8 @@ msg::ModeState WaitState(runtime::Reader<msg::ModeState>& r, delta_msg_FlightSta
 class FlyingStack {
  public:
   FlyingStack()
-      : bringup_(UniqueBringup()),
-        launch({BinDir() + "/delta", "launch", bringup_, "--all-local", "--duration", "60", "--domain", std::to_string(TestDomainId()),
+      : bringup_(SourceDir() + "/bringup/sil_flight.yaml", "/tmp/delta_spinal_flight", TempPath("flight_pty"), "test_" + std::to_string(getpid())),
+        launch({BinDir() + "/delta", "launch", bringup_.path(), "--all-local", "--duration", "60", "--domain", std::to_string(TestDomainId()),
                 "--partition", TestDds().partition},
                TempPath("hover_launch.log")),
         p_(TestDds(), {"scenario", ""}),
@@ -49,7 +40,6 @@ class FlyingStack {
   ~FlyingStack() {
     launch.Signal(SIGTERM);
     launch.Wait(15s);
-    std::remove(bringup_.c_str());
   }
   void Request(delta_msg_ModeCommandKind k) {
     msg::ModeCommand c{};
@@ -73,7 +63,7 @@ class FlyingStack {
   }
 
  private:
-  std::string bringup_;
+  tools::PrivateBringup bringup_;
 
  public:
   ChildProcess launch;

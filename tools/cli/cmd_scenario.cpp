@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include <unistd.h>
@@ -20,6 +19,7 @@
 #include "child.hpp"
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "private_bringup.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"
@@ -28,8 +28,6 @@ namespace delta::tools {
 
 namespace {
 
-// A private copy of bringup/sil_flight.yaml with its own pty link, so that scenarios (and tests)
-// can run side by side; removed when the scenario ends.
 // The launch arguments that put the stack on the scenario's own DDS domain and partition.
 std::vector<std::string> LaunchArgs(const std::string& bringup, const char* duration_s, const runtime::DdsConfig& dds) {
   std::vector<std::string> a = {BinDir() + "/delta", "launch", bringup, "--all-local", "--duration", duration_s,
@@ -38,22 +36,12 @@ std::vector<std::string> LaunchArgs(const std::string& bringup, const char* dura
   return a;
 }
 
-class ScenarioBringup {
- public:
-  ScenarioBringup() {
-    std::ifstream in(SourceDir() + "/bringup/sil_flight.yaml");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string tag = std::to_string(getpid());
-    path_ = SourceDir() + "/bringup/.scenario_" + tag + ".yaml";
-    std::ofstream(path_) << std::regex_replace(ss.str(), std::regex("/tmp/delta_spinal_flight"), "/tmp/delta_spinal_scenario_" + tag);
-  }
-  ~ScenarioBringup() { std::remove(path_.c_str()); }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
+// A private copy of bringup/sil_flight.yaml with its own pty link, so that scenarios (and tests)
+// can run side by side.
+PrivateBringup ScenarioBringup() {
+  const std::string tag = "scenario_" + std::to_string(getpid());
+  return PrivateBringup(SourceDir() + "/bringup/sil_flight.yaml", "/tmp/delta_spinal_flight", "/tmp/delta_spinal_" + tag, tag);
+}
 
 }  // namespace
 
@@ -69,7 +57,7 @@ HoverResult RunHoverScenario(const runtime::DdsConfig& dds, const std::string& o
     runtime::Reader<msg::ActuatorCommand> board(p, msg::topic::kBoardCommand, msg::QosClass::kStream, {std::nullopt, 64});
     runtime::Reader<msg::ImuSample> imu(p, msg::topic::kImu, msg::QosClass::kStream, {std::nullopt, 64});
     runtime::Reader<msg::BoardStatus> status(p, msg::topic::kBoardStatus, msg::QosClass::kLatched);
-    const ScenarioBringup bringup;
+    const PrivateBringup bringup = ScenarioBringup();
     const pid_t sil = SpawnProcess(LaunchArgs(bringup.path(), "70", dds),
                                    {"DELTA_SIM_SEED=" + std::to_string(seed)}, -1);
     const auto t0 = std::chrono::steady_clock::now();
@@ -181,7 +169,7 @@ int RunMocapLossScenario(const runtime::DdsConfig& dds, const std::string& out, 
   runtime::Reader<msg::RobotState> state(p, msg::topic::kRobotState, msg::QosClass::kStream);
   runtime::Reader<msg::MocapPose> mocap(p, msg::topic::kMocapPose, msg::QosClass::kStream, {std::nullopt, 64});
   runtime::Reader<msg::BoardStatus> status(p, msg::topic::kBoardStatus, msg::QosClass::kLatched);
-  const ScenarioBringup bringup;
+  const PrivateBringup bringup = ScenarioBringup();
   const pid_t sil = SpawnProcess(LaunchArgs(bringup.path(), "45", dds),
                                  {"DELTA_SIM_SEED=" + std::to_string(seed), "DELTA_SIM_MOCAP_DROPOUT_S=12"}, -1);
   const auto t0 = std::chrono::steady_clock::now();

@@ -1,0 +1,27 @@
+#include "private_bringup.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace delta::tools {
+
+PrivateBringup::PrivateBringup(const std::string& original, const std::string& replace, const std::string& with, const std::string& tag) {
+  std::ifstream in(original);
+  if (!in) throw std::runtime_error("bringup '" + original + "': cannot be read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::filesystem::path src(original);
+  path_ = (src.parent_path() / ("." + tag + "_" + src.filename().string())).string();
+  std::string text = ss.str();
+  for (auto at = text.find(replace); !replace.empty() && at != std::string::npos; at = text.find(replace, at + with.size()))
+    text.replace(at, replace.size(), with);
+  std::ofstream out(path_);
+  if (!(out << text)) throw std::runtime_error("bringup copy '" + path_ + "': cannot be written");
+}
+
+PrivateBringup::~PrivateBringup() { std::remove(path_.c_str()); }
+
+}  // namespace delta::tools

@@ -1,0 +1,23 @@
+#pragma once
+// A private copy of a bringup file with one string (typically the twin's pty link path) replaced,
+// so that several copies of the same stack can run side by side (tests, scenarios). The copy sits
+// beside the original, because relative params/config paths resolve against the file's folder,
+// and is removed on destruction. Names starting with "." in bringup/ are git-ignored.
+#include <string>
+
+namespace delta::tools {
+
+class PrivateBringup {
+ public:
+  // Throws std::runtime_error naming the file when `original` cannot be read or the copy written.
+  PrivateBringup(const std::string& original, const std::string& replace, const std::string& with, const std::string& tag);
+  ~PrivateBringup();
+  PrivateBringup(const PrivateBringup&) = delete;
+  PrivateBringup& operator=(const PrivateBringup&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace delta::tools
