@@ -16,6 +16,16 @@ const model::RobotDescription& Delta() {
   return d;
 }
 
+// The three-link robot in its standard (flight) joint angles, at rest.
+struct StandardShape {
+  StandardShape() : k(Delta()) {
+    ComputeKinematics(Delta(), k, Delta().standard_joint_angles_rad, Eigen::VectorXd::Zero(3));
+    g = MakeRotorGeometry(Delta(), k);
+  }
+  model::Kinematics k;
+  RotorGeometry g;
+};
+
 struct Case {
   RotorGeometry g;
   Wrench w;
@@ -72,9 +82,9 @@ TEST(FlightAllocationTest, SlsqpMeetsRandomFeasibleWrenchesAndBounds) {
 
 TEST(FlightAllocationTest, SolversAgreeAroundHover) {
   const auto& d = Delta();
-  model::Kinematics k(d);
-  ComputeKinematics(d, k, d.standard_joint_angles_rad, Eigen::VectorXd::Zero(3));
-  const RotorGeometry g = MakeRotorGeometry(d, k);
+  const StandardShape shape;
+  const auto& k = shape.k;
+  const RotorGeometry& g = shape.g;
   std::mt19937 rng(9);
   std::normal_distribution<double> N(0, 1);
   FlightSlsqp slsqp(3);
@@ -95,10 +105,8 @@ TEST(FlightAllocationTest, SolversAgreeAroundHover) {
 }
 
 TEST(FlightAllocationTest, InfeasibleTargetIsReportedNotClamped) {
-  const auto& d = Delta();
-  model::Kinematics k(d);
-  ComputeKinematics(d, k, d.standard_joint_angles_rad, Eigen::VectorXd::Zero(3));
-  const RotorGeometry g = MakeRotorGeometry(d, k);
+  const StandardShape shape;
+  const RotorGeometry& g = shape.g;
   FlightAllocator alloc(3);
   Wrench w;
   w << 0, 0, 120.0, 0, 0, 0;  // more than 3 x 26.5 N
@@ -113,9 +121,9 @@ TEST(FlightAllocationTest, InfeasibleTargetIsReportedNotClamped) {
 
 TEST(FlightAllocationTest, ChainWarmStartsAndHoldsLastGoodOnFailure) {
   const auto& d = Delta();
-  model::Kinematics k(d);
-  ComputeKinematics(d, k, d.standard_joint_angles_rad, Eigen::VectorXd::Zero(3));
-  const RotorGeometry g = MakeRotorGeometry(d, k);
+  const StandardShape shape;
+  const auto& k = shape.k;
+  const RotorGeometry& g = shape.g;
   FlightAllocator alloc(3);
   Wrench hover;
   hover << 0, 0, k.mass_kg * d.gravity_mps2, 0, 0, 0;
