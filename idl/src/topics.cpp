@@ -26,6 +26,7 @@ const std::vector<TopicInfo>& KnownTopics() {
       {topic::kBoardCommand, "delta::msg::ActuatorCommand", Q::kCommand},
       {topic::kBoardStatus, "delta::msg::BoardStatus", Q::kLatched},
       {topic::kSetpoint, "delta::msg::PoseSetpoint", Q::kCommand},
+      {topic::kTrajectory, "delta::msg::PoseSetpoint", Q::kStream},
       {topic::kModeCommand, "delta::msg::ModeCommand", Q::kRequest},
       {topic::kModeState, "delta::msg::ModeState", Q::kLatched},
       {topic::kTeleop, "delta::msg::TeleopCommand", Q::kCommand},

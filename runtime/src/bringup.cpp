@@ -57,7 +57,7 @@ std::string Resolve(const std::string& base_dir, const std::string& p) {
 }
 
 ExecutorConfig ParseExecutor(const Ctx& c, const std::string& name, const YAML::Node& n, const std::string& where) {
-  CheckKeys(c, n, where, {"period_ms", "rate_hz", "trigger", "mode", "members"});
+  CheckKeys(c, n, where, {"period_ms", "rate_hz", "trigger", "every", "mode", "members"});
   ExecutorConfig e;
   e.name = name;
   if (n["period_ms"] && n["rate_hz"]) throw ConfigError(c.At(n, where) + ": give period_ms or rate_hz, not both");
@@ -73,6 +73,12 @@ ExecutorConfig ParseExecutor(const Ctx& c, const std::string& name, const YAML::
   }
   e.trigger = Get<std::string>(c, n["trigger"], where + ".trigger", "");
   if (!e.period && e.trigger.empty()) throw ConfigError(c.At(n, where) + ": needs period_ms, rate_hz or trigger");
+  if (n["every"]) {
+    if (e.trigger.empty()) throw ConfigError(c.At(n["every"], where + ".every") + ": only with a trigger");
+    const auto every = Get<int64_t>(c, n["every"], where + ".every", 1);
+    if (every < 1 || every > 1000) throw ConfigError(c.At(n["every"], where + ".every") + ": must be in 1..1000, got " + std::to_string(every));
+    e.trigger_every = static_cast<uint32_t>(every);
+  }
   e.mode = Get<std::string>(c, n["mode"], where + ".mode", "chain");
   if (e.mode != "chain" && e.mode != "let") throw ConfigError(c.At(n["mode"], where + ".mode") + ": must be chain or let, got '" + e.mode + "'");
   e.members = Strings(c, n["members"], where + ".members");

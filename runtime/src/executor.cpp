@@ -178,6 +178,15 @@ ExecutorStatsSnapshot Executor::Stats() const {
   return s;
 }
 
+bool Executor::TriggerDue() {
+  // Counting received samples (not wake-ups) makes the decimation the same in real and simulated
+  // time; pulling also drains the reader, so a skipped sample does not wake the waitset again.
+  const uint64_t batch = spec_.trigger->Pull() / spec_.trigger_every;
+  if (batch == trigger_batch_) return false;
+  trigger_batch_ = batch;
+  return true;
+}
+
 void Executor::Run() {
   dds_entity_t ws = CheckDds(dds_create_waitset(DDS_CYCLONEDDS_HANDLE), "creating waitset of executor '" + spec_.name + "'");
   Entity ws_owner(ws);
@@ -200,6 +209,7 @@ void Executor::Run() {
       CheckDds(n, "waiting in executor '" + spec_.name + "'");
       if (stop_.load()) break;
       if (n == 0 && !spec_.period) continue;
+      if (n > 0 && !TriggerDue()) continue;
       scheduled = clock_.Now();
     } else {
       for (Time now = clock_.Now(); now < next && !stop_.load(); now = clock_.Now()) {
@@ -275,10 +285,7 @@ void Executor::RunSimTime(Participant& p, ManualClock& clock) {
         if (!next) next = Time{((t.ns + spec_.period->count() - 1) / spec_.period->count()) * spec_.period->count()};
         for (; *next <= t; *next = *next + *spec_.period) run(*next);
       }
-      if (spec_.trigger) {
-        spec_.trigger->Pull();
-        if (spec_.trigger->HasAdmissible(Gate(t))) run(t);
-      }
+      if (spec_.trigger && TriggerDue() && spec_.trigger->HasAdmissible(Gate(t))) run(t);
       clock.Set(t);
       TopicCounts mine;
       for (auto* o : outputs) mine.Add(o->topic(), o->written());

@@ -139,6 +139,7 @@ void Host::BuildExecutors(const std::vector<ExecutorConfig>& configs) {
         if (in->name() == input) spec.trigger = in.get();
       }
       if (!spec.trigger) throw ConfigError(where + ": trigger '" + cfg.trigger + "': component '" + cname + "' has no input '" + input + "'");
+      spec.trigger_every = cfg.trigger_every;
     }
     make(std::move(spec));
   }

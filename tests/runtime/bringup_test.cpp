@@ -53,5 +53,13 @@ TEST(BringupTest, ExecutorNeedsPeriodOrTrigger) {
               HasSubstr("processes.a.executors.e: needs period_ms, rate_hz or trigger"));
 }
 
+
+TEST(BringupTest, TriggerEveryNeedsATriggerAndAPositiveCount) {
+  EXPECT_THAT(Error("processes:\n  a:\n    components: [x]\n    executors:\n      e: {rate_hz: 100, every: 2, members: [x]}\n"),
+              HasSubstr("processes.a.executors.e.every: only with a trigger"));
+  EXPECT_THAT(Error("processes:\n  a:\n    components: [x]\n    executors:\n      e: {trigger: x.in, every: 0, members: [x]}\n"),
+              HasSubstr("processes.a.executors.e.every: must be in 1..1000, got 0"));
+}
+
 }  // namespace
 }  // namespace delta::runtime

@@ -1,6 +1,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include "delta/runtime/executor.hpp"
 #include "test_rig.hpp"
 
@@ -186,6 +188,34 @@ TEST(ExecutorTest, PostedWorkRunsBeforeTheNextTick) {
   EXPECT_TRUE(log.empty());
   ex->RunOnce(Time{10'000'000});
   EXPECT_THAT(log, ElementsAre("posted", "counter@10000000"));
+}
+
+
+// 100 Hz control on a 200 Hz sensor chain: every second trigger sample runs the members.
+TEST(ExecutorTest, TriggerEveryNRunsOnEveryNthSample) {
+  TestRig rig;
+  std::vector<std::string> log;
+  auto& relay = rig.Add("relay", std::make_unique<Relay>(&log, false));
+  ExecutorSpec spec;
+  spec.name = "rig/decimated";
+  spec.trigger = relay.record.inputs.front().get();
+  spec.trigger_every = 3;
+  for (auto& st : relay.record.steps) spec.members.push_back({&relay.record, &st, &relay.health});
+  Executor ex(std::move(spec), rig.clock());
+  Writer<msg::MocapPose> a(rig.participant(), kA, QosClass::kStream);
+  for (int k = 0; k < 100 && a.matched() == 0; ++k) std::this_thread::sleep_for(10ms);
+  std::thread loop([&] { ex.Run(); });
+  for (int k = 1; k <= 7; ++k) {
+    msg::MocapPose p{};
+    p.p_WB_m[0] = k;
+    a.Write(p);
+    std::this_thread::sleep_for(30ms);  // one wake-up per sample
+  }
+  ex.Stop();
+  loop.join();
+  ASSERT_EQ(log.size(), 2u) << "7 samples, every 3rd";
+  EXPECT_THAT(log[0], HasSubstr("saw 3"));
+  EXPECT_THAT(log[1], HasSubstr("saw 6"));
 }
 
 }  // namespace

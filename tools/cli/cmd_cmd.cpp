@@ -1,9 +1,11 @@
-// delta cmd arm|disarm|takeoff|land|force-land|halt: a request to the mode supervisor, answered
-// through the latched mode state (accepted, or refused with the reason).
+// delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]: a request to
+// the mode supervisor, answered through the latched mode state (accepted, or refused with the reason).
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <thread>
 
 #include "cli_args.hpp"
@@ -19,7 +21,8 @@ int CmdCmd(int argc, char** argv) {
   flags.push_back("--timeout");
   Args a(argc, argv, 2, flags, {});
   runtime::ConfigureLogging(a.Get("--log-level", "warn"));
-  if (a.positional().empty()) throw runtime::ConfigError("usage: delta cmd arm|disarm|takeoff|land|force-land|halt");
+  constexpr const char* kUsage = "usage: delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]";
+  if (a.positional().empty()) throw runtime::ConfigError(kUsage);
   const std::string verb = a.positional()[0];
   delta_msg_ModeCommandKind kind;
   if (verb == "arm") kind = delta_msg_CMD_ARM;
@@ -28,7 +31,21 @@ int CmdCmd(int argc, char** argv) {
   else if (verb == "land") kind = delta_msg_CMD_LAND;
   else if (verb == "force-land") kind = delta_msg_CMD_FORCE_LAND;
   else if (verb == "halt") kind = delta_msg_CMD_HALT;
-  else throw runtime::ConfigError("delta cmd: unknown command '" + verb + "' (arm, disarm, takeoff, land, force-land, halt)");
+  else if (verb == "goto") kind = delta_msg_CMD_GOTO;
+  else if (verb == "joints") kind = delta_msg_CMD_JOINTS;
+  else throw runtime::ConfigError("delta cmd: unknown command '" + verb + "' (arm, disarm, takeoff, land, force-land, halt, goto, joints)");
+  // Numbers after the verb; how many a verb needs is the supervisor's to check (it knows the robot).
+  std::vector<double> values;
+  for (size_t i = 1; i < a.positional().size(); ++i) {
+    const std::string& v = a.positional()[i];
+    char* end = nullptr;
+    const double d = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0') throw runtime::ConfigError("delta cmd " + verb + ": argument " + std::to_string(i) + " '" + v + "' is not a number");
+    values.push_back(d);
+  }
+  if (values.size() > std::size(msg::ModeCommand{}.args)) throw runtime::ConfigError("delta cmd " + verb + ": at most 8 values");
+  const bool takes_values = kind == delta_msg_CMD_GOTO || kind == delta_msg_CMD_JOINTS;
+  if (takes_values == values.empty()) throw runtime::ConfigError(std::string("delta cmd ") + verb + (takes_values ? ": values missing; " : ": takes no values; ") + kUsage);
   runtime::Participant p(DdsFromArgs(a), {"delta-cli", ""});
   runtime::Writer<msg::ModeCommand> w(p, msg::topic::kModeCommand, msg::QosClass::kRequest);
   runtime::Reader<msg::ModeState> state(p, msg::topic::kModeState, msg::QosClass::kLatched);
@@ -43,6 +60,8 @@ int CmdCmd(int argc, char** argv) {
   msg::ModeCommand c{};
   c.request_id = static_cast<uint32_t>(getpid()) * 100u + static_cast<uint32_t>(kind);
   c.kind = kind;
+  c.arg_count = static_cast<uint8_t>(values.size());
+  std::copy(values.begin(), values.end(), c.args);
   std::snprintf(c.source, sizeof c.source, "cli");
   w.Write(c);
   msg::ModeState s{};

@@ -1,5 +1,7 @@
 #include "delta/mode_supervisor/flight_state_machine.hpp"
 
+#include <cmath>
+
 namespace delta::supervisor {
 
 bool FlightStateMachine::motors_armed() const {
@@ -12,6 +14,60 @@ void FlightStateMachine::Go(delta_msg_FlightState s, double t, std::string why) 
   entered_s_ = t;
   converged_since_ = -1.0;
   reason_ = std::move(why);
+  goal_.reset();
+  track_stamp_s_ = -1e9;
+  target_.v.setZero();
+  target_.a.setZero();
+}
+
+bool FlightStateMachine::Goto(const Eigen::Vector3d& goal, std::optional<double> yaw, std::string* error) {
+  if (state_ != delta_msg_FS_HOVER) {
+    if (error) *error = "goto: only while hovering";
+    return false;
+  }
+  if (!goal.allFinite() || (yaw && !std::isfinite(*yaw))) {
+    if (error) *error = "goto: target is not finite";
+    return false;
+  }
+  goal_ = goal;
+  track_stamp_s_ = -1e9;
+  if (yaw) target_.yaw = *yaw;
+  return true;
+}
+
+bool FlightStateMachine::Track(double t, const Setpoint& s, std::string* error) {
+  if (state_ != delta_msg_FS_HOVER) {
+    if (error) *error = "trajectory: only while hovering";
+    return false;
+  }
+  if (!s.p.allFinite() || !s.v.allFinite() || !s.a.allFinite() || !std::isfinite(s.yaw)) {
+    if (error) *error = "trajectory: sample is not finite";
+    return false;
+  }
+  goal_.reset();
+  target_ = s;
+  track_stamp_s_ = t;
+  return true;
+}
+
+void FlightStateMachine::MoveReference(double t) {
+  constexpr double kDt = 0.01;  // the supervisor runs at 100 Hz
+  if (goal_) {
+    const Eigen::Vector3d d = *goal_ - target_.p;
+    const double step = p_.goto_speed_mps * kDt;
+    if (d.norm() <= step) {
+      target_.p = *goal_;
+      target_.v.setZero();
+      goal_.reset();
+    } else {
+      target_.v = d.normalized() * p_.goto_speed_mps;
+      target_.p += d.normalized() * step;
+    }
+    target_.a.setZero();
+  } else if (t - track_stamp_s_ > p_.track_timeout_s) {
+    target_.v.setZero();
+    target_.a.setZero();
+  }
 }
 
 bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request req, std::string* error) {
@@ -23,6 +79,11 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
   // Failsafes first: they win over any request.
   if (flying && !in.estimator_healthy) Go(delta_msg_FS_FORCE_LANDING, t, "failsafe: estimator unhealthy (" + in.estimator_reason + ")");
   else if (flying && !in.allocator_alive) Go(delta_msg_FS_FORCE_LANDING, t, "failsafe: flight allocator command stale");
+  // A low battery still flies under control: land where we are rather than drop.
+  else if ((state_ == delta_msg_FS_HOVER || state_ == delta_msg_FS_TAKEOFF) && in.battery_low) {
+    target_.p = in.p_W;
+    Go(delta_msg_FS_LAND, t, "failsafe: battery low, landing");
+  }
   switch (req) {
     case Request::kNone: break;
     case Request::kArm:
@@ -36,12 +97,13 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
       break;
     case Request::kTakeoff:
       if (state_ != delta_msg_FS_ARM_ON) return refuse("takeoff: arm first");
-      target_ = in.p_W + Eigen::Vector3d(0, 0, p_.takeoff_height_m);
+      target_.p = in.p_W + Eigen::Vector3d(0, 0, p_.takeoff_height_m);
+      target_.yaw = in.yaw;
       Go(delta_msg_FS_TAKEOFF, t, "takeoff requested");
       break;
     case Request::kLand:
       if (state_ != delta_msg_FS_HOVER && state_ != delta_msg_FS_TAKEOFF) return refuse("land: not flying");
-      target_ = in.p_W;
+      target_.p = in.p_W;
       Go(delta_msg_FS_LAND, t, "land requested");
       break;
     case Request::kForceLand:
@@ -58,14 +120,17 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
       if (dt_state >= p_.arm_delay_s) Go(delta_msg_FS_ARM_ON, t, "board informed; motors armed");
       break;
     case delta_msg_FS_TAKEOFF: {
-      const bool conv = std::abs(in.p_W.z() - target_.z()) < p_.z_convergent_thresh_m && (in.p_W - target_).head<2>().norm() < p_.xy_convergent_thresh_m;
+      const bool conv = std::abs(in.p_W.z() - target_.p.z()) < p_.z_convergent_thresh_m && (in.p_W - target_.p).head<2>().norm() < p_.xy_convergent_thresh_m;
       if (conv && converged_since_ < 0) converged_since_ = t;
       if (!conv) converged_since_ = -1;
       if (conv && t - converged_since_ >= p_.hover_convergent_duration_s) Go(delta_msg_FS_HOVER, t, "takeoff height reached");
       break;
     }
+    case delta_msg_FS_HOVER:
+      MoveReference(t);
+      break;
     case delta_msg_FS_LAND: {
-      target_.z() += p_.land_descend_vel_mps * 0.01;  // the supervisor runs at 100 Hz
+      target_.p.z() += p_.land_descend_vel_mps * 0.01;  // the supervisor runs at 100 Hz
       const bool still = std::abs(in.v_W.z()) < p_.land_vel_convergent_thresh_mps && dt_state > 1.0;
       if (still && converged_since_ < 0) converged_since_ = t;
       if (!still) converged_since_ = -1;

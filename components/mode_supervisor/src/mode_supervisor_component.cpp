@@ -1,5 +1,6 @@
 #include "delta/mode_supervisor/mode_supervisor_component.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 namespace delta::supervisor {
@@ -26,6 +27,11 @@ bool ImuAtRest(const msg::ImuSample& m) {
   return m.acc_valid && m.gyro_valid && std::abs(acc.norm() - 9.80665) < 0.4 && gyro.norm() < 0.05;
 }
 
+double YawOf(const double* q_wxyz) {
+  const double w = q_wxyz[0], x = q_wxyz[1], y = q_wxyz[2], z = q_wxyz[3];
+  return std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+}
+
 }  // namespace
 
 void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
@@ -33,20 +39,29 @@ void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
   imu_ = &d.Input<msg::ImuSample>("imu", msg::topic::kImu, msg::QosClass::kStream, {.required = false, .max_age = 100ms});
   flight_ = &d.Input<msg::ActuatorCommand>("flight", msg::topic::kFlightCommand, msg::QosClass::kStream, {.required = false, .max_age = 100ms});
   request_ = &d.Input<msg::ModeCommand>("request", msg::topic::kModeCommand, msg::QosClass::kRequest, {.required = false, .queue = 8});
+  trajectory_ = &d.Input<msg::PoseSetpoint>("trajectory", msg::topic::kTrajectory, msg::QosClass::kStream, {.required = false, .max_age = 200ms});
+  battery_ = &d.Input<msg::BatteryState>("battery", msg::topic::kBattery, msg::QosClass::kStream, {.required = false, .max_age = 1s});
   board_ = &d.Output<msg::ActuatorCommand>("board", msg::topic::kBoardCommand, msg::QosClass::kCommand);
   setpoint_ = &d.Output<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand);
   mode_ = &d.Output<msg::ModeState>("mode", msg::topic::kModeState, msg::QosClass::kLatched);
   takeoff_height_m_ = d.Parameter<double>("takeoff_height_m", 0.8, {.unit = "m", .min = 0.1, .max = 5.0, .description = "takeoff height above the start"});
+  goto_speed_mps_ = d.Parameter<double>("goto_speed_mps", 0.5, {.unit = "m/s", .min = 0.05, .max = 3.0, .description = "speed of the reference on goto"});
+  // 3.5 V per cell of the original 6S pack under load.
+  low_voltage_V_ = d.Parameter<double>("battery.low_voltage_V", 21.0, {.unit = "V", .min = 0.0, .max = 60.0, .description = "land below this voltage"});
+  low_duration_s_ = d.Parameter<double>("battery.low_duration_s", 2.0, {.unit = "s", .min = 0.0, .max = 60.0, .description = "for this long (load sags)"});
+  robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML (joint count and limits)"});
   d.Step("supervise", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 10ms});
 }
 
 void ModeSupervisorComponent::Configure() {
   SupervisorParams p;
   p.takeoff_height_m = takeoff_height_m_();
+  p.goto_speed_mps = goto_speed_mps_();
   sm_ = std::make_unique<FlightStateMachine>(p);
+  desc_ = std::make_unique<model::RobotDescription>(model::LoadRobotDescription(robot_()));
 }
 
-runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ctx) {
+SupervisorInputs ModeSupervisorComponent::ReadInputs(const runtime::TickContext& ctx) {
   SupervisorInputs in;
   if (state_->valid(ctx.now)) {
     const auto& s = state_->value();
@@ -54,44 +69,129 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
     in.estimator_reason = s.health_reason;
     in.p_W = Eigen::Vector3d(s.p_WC_m[0], s.p_WC_m[1], s.p_WC_m[2]);
     in.v_W = Eigen::Vector3d(s.v_WC_mps[0], s.v_WC_mps[1], s.v_WC_mps[2]);
+    in.yaw = YawOf(s.q_WC);
   } else {
     in.estimator_reason = state_->has_value() ? "robot state stale" : "no robot state";
   }
   in.allocator_alive = flight_->valid(ctx.now) && flight_->value().solver_ok;
   in.imu_at_rest = imu_->valid(ctx.now) && ImuAtRest(imu_->value());
   const double t = ctx.now.seconds();
+  const bool low = battery_->valid(ctx.now) && battery_->value().voltage_valid && battery_->value().voltage_V < low_voltage_V_();
+  if (!low) low_since_s_ = -1.0;
+  else if (low_since_s_ < 0) low_since_s_ = t;
+  in.battery_low = low && t - low_since_s_ >= low_duration_s_();
+  return in;
+}
+
+bool ModeSupervisorComponent::SetJointTargets(const msg::ModeCommand& r, std::string* error) {
+  const auto fs = sm_->state();
+  if (fs != delta_msg_FS_HOVER && fs != delta_msg_FS_ARM_OFF && fs != delta_msg_FS_ARM_ON) {
+    *error = std::string("joints: only while hovering or on the ground (now ") + std::string(msg::EnumName(fs)) + ")";
+    return false;
+  }
+  const int n = desc_->joint_count();
+  if (r.arg_count != n) {
+    *error = "joints: " + std::to_string(n) + " angles expected, got " + std::to_string(r.arg_count);
+    return false;
+  }
+  for (int j = 0; j < n; ++j) {
+    const double q = r.args[j];
+    if (!std::isfinite(q) || q < desc_->joint.lower_rad || q > desc_->joint.upper_rad) {
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "joints: q%d = %g rad outside the joint limits [%g, %g]", j + 1, q, desc_->joint.lower_rad, desc_->joint.upper_rad);
+      *error = buf;
+      return false;
+    }
+  }
+  joint_targets_.assign(r.args, r.args + n);
+  return true;
+}
+
+bool ModeSupervisorComponent::HandleRequest(double t, const SupervisorInputs& in, const msg::ModeCommand& r, std::string* error) {
+  switch (r.kind) {
+    case delta_msg_CMD_GOTO:
+      if (r.arg_count != 3 && r.arg_count != 4) {
+        *error = "goto: x y z [yaw] expected, got " + std::to_string(r.arg_count) + " values";
+        return false;
+      }
+      return sm_->Goto(Eigen::Vector3d(r.args[0], r.args[1], r.args[2]), r.arg_count == 4 ? std::optional<double>(r.args[3]) : std::nullopt,
+                       error);
+    case delta_msg_CMD_JOINTS:
+      return SetJointTargets(r, error);
+    default:
+      break;
+  }
+  const Request req = FromCommand(r.kind);
+  if (req == Request::kNone) {
+    *error = std::string(msg::EnumName(r.kind)) + ": not handled by the flight supervisor yet";
+    return false;
+  }
+  return sm_->Update(t, in, req, error);
+}
+
+void ModeSupervisorComponent::PublishBoardCommand(const runtime::TickContext& ctx) {
+  const auto fs = sm_->state();
+  const bool flying = fs == delta_msg_FS_TAKEOFF || fs == delta_msg_FS_HOVER || fs == delta_msg_FS_LAND;
+  // Idle-armed on the ground, the allocator's numbers in flight, nothing while force landing (the
+  // stale stream makes the bridge send FORCE_LANDING), disarmed otherwise.
+  if (fs == delta_msg_FS_FORCE_LANDING) return;
+  msg::ActuatorCommand c{};
+  if (flying && flight_->has_value()) c = flight_->value();
+  c.rotor_count = c.rotor_count ? c.rotor_count : static_cast<uint8_t>(desc_->link_count());
+  c.armed = sm_->motors_armed();
+  c.allocator = flying ? delta_msg_ALLOC_FLIGHT : delta_msg_ALLOC_SUPERVISOR_SAFE;
+  if (!flying) {
+    for (auto& th : c.thrust_N) th = 0.0;
+  }
+  c.joint_targets_valid = !joint_targets_.empty();
+  c.joint_count = static_cast<uint8_t>(joint_targets_.size());
+  for (size_t j = 0; j < joint_targets_.size(); ++j) c.joint_target_rad[j] = joint_targets_[j];
+  c.header.sample_stamp_ns = flying ? c.header.sample_stamp_ns : ctx.now.ns;
+  board_->Publish(c);
+}
+
+runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ctx) {
+  const SupervisorInputs in = ReadInputs(ctx);
+  const double t = ctx.now.seconds();
   bool handled = false;
   for (const auto& r : request_->received()) {
     std::string error;
     last_request_id_ = r.request_id;
-    last_accepted_ = sm_->Update(t, in, FromCommand(r.kind), &error);
+    last_accepted_ = HandleRequest(t, in, r, &error);
     last_error_ = error;
-    if (ctx.log && !last_accepted_) ctx.log->warn("request {} refused: {}", r.request_id, error);
-    handled = true;
+    if (ctx.log && !last_accepted_) ctx.log->warn("request {} ({}) refused: {}", r.request_id, msg::EnumName(r.kind), error);
+    handled = handled || FromCommand(r.kind) != Request::kNone;
+  }
+  if (trajectory_->valid(ctx.now) && trajectory_->updated()) {
+    const auto& tr = trajectory_->value();
+    Setpoint s;
+    s.p = Eigen::Vector3d(tr.p_WC_m[0], tr.p_WC_m[1], tr.p_WC_m[2]);
+    s.v = Eigen::Vector3d(tr.v_WC_mps[0], tr.v_WC_mps[1], tr.v_WC_mps[2]);
+    s.a = Eigen::Vector3d(tr.a_WC_mps2[0], tr.a_WC_mps2[1], tr.a_WC_mps2[2]);
+    s.yaw = tr.yaw_valid ? tr.yaw_rad : sm_->target().yaw;
+    std::string error;
+    if (!tr.position_valid) error = "trajectory: sample without a position";
+    else sm_->Track(t, s, &error);
+    // Said once per kind of refusal, not at the stream's rate.
+    if (ctx.log && !error.empty() && error != trajectory_error_) ctx.log->warn("{}", error);
+    trajectory_error_ = error;
   }
   if (!handled) sm_->Update(t, in, Request::kNone, nullptr);
+  PublishBoardCommand(ctx);
   const auto fs = sm_->state();
   const bool flying = fs == delta_msg_FS_TAKEOFF || fs == delta_msg_FS_HOVER || fs == delta_msg_FS_LAND;
-  // The board command: idle-armed on the ground, the allocator's numbers in flight, nothing while
-  // force landing (the stale stream makes the bridge send FORCE_LANDING), disarmed otherwise.
-  if (fs != delta_msg_FS_FORCE_LANDING) {
-    msg::ActuatorCommand c{};
-    if (flying && flight_->has_value()) c = flight_->value();
-    c.rotor_count = c.rotor_count ? c.rotor_count : 3;
-    c.armed = sm_->motors_armed();
-    c.allocator = flying ? delta_msg_ALLOC_FLIGHT : delta_msg_ALLOC_SUPERVISOR_SAFE;
-    if (!flying) {
-      for (auto& th : c.thrust_N) th = 0.0;
-    }
-    c.header.sample_stamp_ns = flying ? c.header.sample_stamp_ns : ctx.now.ns;
-    board_->Publish(c);
-  }
   if (flying) {
+    const Setpoint& target = sm_->target();
     msg::PoseSetpoint sp{};
     sp.header.sample_stamp_ns = ctx.now.ns;
     sp.position_valid = true;
-    for (int k = 0; k < 3; ++k) sp.p_WC_m[k] = sm_->target()[k];
+    for (int k = 0; k < 3; ++k) {
+      sp.p_WC_m[k] = target.p[k];
+      sp.v_WC_mps[k] = target.v[k];
+      sp.a_WC_mps2[k] = target.a[k];
+    }
     sp.yaw_valid = true;
+    sp.yaw_rad = target.yaw;
     setpoint_->Publish(sp);
   }
   msg::ModeState m{};

@@ -22,7 +22,7 @@ TEST(FlightStateMachineTest, ArmTakeoffHoverLandSequence) {
   EXPECT_EQ(sm.state(), delta_msg_FS_ARM_ON);
   ASSERT_TRUE(sm.Update(0.6, Healthy(), Request::kTakeoff, &err));
   EXPECT_EQ(sm.state(), delta_msg_FS_TAKEOFF);
-  EXPECT_DOUBLE_EQ(sm.target().z(), 0.8);
+  EXPECT_DOUBLE_EQ(sm.target().p.z(), 0.8);
   for (double t = 0.7; t < 2.0; t += 0.01) sm.Update(t, Healthy(0.8), Request::kNone, nullptr);
   EXPECT_EQ(sm.state(), delta_msg_FS_HOVER);
   EXPECT_EQ(sm.reason(), "takeoff height reached");
@@ -95,6 +95,66 @@ TEST(FlightStateMachineTest, ForceLandingWithoutEstimatorHaltsOnlyOnceTheImuIsAt
   for (; t < rest_from + 0.7; t += 0.01) sm.Update(t, lost, Request::kNone, nullptr);
   EXPECT_EQ(sm.state(), delta_msg_FS_ARM_OFF);
   EXPECT_EQ(sm.reason(), "force landing finished: at rest (IMU)");
+}
+
+
+// Hovering at 0.8 m from t = 2 s.
+FlightStateMachine Hovering() {
+  FlightStateMachine sm = TakingOff();
+  for (double t = 0.7; t < 2.0; t += 0.01) sm.Update(t, Healthy(0.8), Request::kNone, nullptr);
+  return sm;
+}
+
+TEST(FlightStateMachineTest, GotoMovesTheReferenceAtTheGotoSpeedWithFeedForward) {
+  FlightStateMachine sm = Hovering();
+  ASSERT_EQ(sm.state(), delta_msg_FS_HOVER);
+  std::string err;
+  ASSERT_TRUE(sm.Goto(Eigen::Vector3d(1.0, 0.0, 0.8), 0.5, &err)) << err;
+  double t = 2.0;
+  for (int k = 0; k < 100; ++k, t += 0.01) sm.Update(t, Healthy(0.8), Request::kNone, nullptr);
+  EXPECT_NEAR(sm.target().p.x(), 0.5, 1e-9) << "1 s at 0.5 m/s";
+  EXPECT_NEAR(sm.target().v.x(), 0.5, 1e-9);
+  EXPECT_DOUBLE_EQ(sm.target().yaw, 0.5);
+  for (int k = 0; k < 200; ++k, t += 0.01) sm.Update(t, Healthy(0.8), Request::kNone, nullptr);
+  EXPECT_DOUBLE_EQ(sm.target().p.x(), 1.0);
+  EXPECT_DOUBLE_EQ(sm.target().v.norm(), 0.0) << "arrived: no feed-forward left";
+}
+
+TEST(FlightStateMachineTest, GotoAndTrajectoryAreRefusedUnlessHovering) {
+  FlightStateMachine sm = TakingOff();
+  std::string err;
+  EXPECT_FALSE(sm.Goto(Eigen::Vector3d(1, 0, 1), std::nullopt, &err));
+  EXPECT_EQ(err, "goto: only while hovering");
+  EXPECT_FALSE(sm.Track(0.7, Setpoint{}, &err));
+  EXPECT_EQ(err, "trajectory: only while hovering");
+  FlightStateMachine h = Hovering();
+  EXPECT_FALSE(h.Goto(Eigen::Vector3d(NAN, 0, 1), std::nullopt, &err));
+  EXPECT_EQ(err, "goto: target is not finite");
+}
+
+TEST(FlightStateMachineTest, AStoppedTrajectoryIsHeldWithoutFeedForward) {
+  FlightStateMachine sm = Hovering();
+  Setpoint s;
+  s.p = Eigen::Vector3d(0.75, 0.0, 0.8);
+  s.v = Eigen::Vector3d(0.0, 0.3, 0.0);
+  s.a = Eigen::Vector3d(-0.12, 0.0, 0.0);
+  std::string err;
+  ASSERT_TRUE(sm.Track(2.0, s, &err)) << err;
+  sm.Update(2.1, Healthy(0.8), Request::kNone, nullptr);
+  EXPECT_DOUBLE_EQ(sm.target().v.y(), 0.3) << "fresh sample: feed-forward kept";
+  sm.Update(2.3, Healthy(0.8), Request::kNone, nullptr);
+  EXPECT_DOUBLE_EQ(sm.target().v.norm(), 0.0);
+  EXPECT_DOUBLE_EQ(sm.target().a.norm(), 0.0);
+  EXPECT_DOUBLE_EQ(sm.target().p.x(), 0.75) << "held where the stream stopped";
+}
+
+TEST(FlightStateMachineTest, LowBatteryLandsInsteadOfDropping) {
+  FlightStateMachine sm = Hovering();
+  auto in = Healthy(0.8);
+  in.battery_low = true;
+  sm.Update(2.5, in, Request::kNone, nullptr);
+  EXPECT_EQ(sm.state(), delta_msg_FS_LAND);
+  EXPECT_EQ(sm.reason(), "failsafe: battery low, landing");
 }
 
 }  // namespace

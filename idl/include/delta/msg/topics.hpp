@@ -34,6 +34,8 @@ inline constexpr std::string_view kGroundCommand = "delta/ground/command";
 inline constexpr std::string_view kBoardCommand = "delta/spinal/command";
 inline constexpr std::string_view kBoardStatus = "delta/spinal/status";
 inline constexpr std::string_view kSetpoint = "delta/setpoint";
+// Streamed trajectory from a user (mission script, planner) to the supervisor, which forwards it while hovering.
+inline constexpr std::string_view kTrajectory = "delta/trajectory";
 inline constexpr std::string_view kModeCommand = "delta/mode/command";
 inline constexpr std::string_view kModeState = "delta/mode/state";
 inline constexpr std::string_view kTeleop = "delta/teleop";

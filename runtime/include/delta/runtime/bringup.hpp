@@ -19,6 +19,7 @@ struct ExecutorConfig {
   std::string name;
   std::optional<Duration> period;
   std::string trigger;               // "component.input"
+  uint32_t trigger_every = 1;        // run on every n-th trigger sample (e.g. 100 Hz control on a 200 Hz IMU chain)
   std::string mode = "chain";        // chain | let
   std::vector<std::string> members;  // "component" (all its steps) or "component.step"
 };

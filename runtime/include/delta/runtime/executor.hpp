@@ -37,6 +37,7 @@ struct ExecutorSpec {
   std::string name;                 // "<process>/<executor>"
   std::optional<Duration> period;   // periodic activation ...
   InputPortBase* trigger = nullptr; // ... or activation by new data on this input
+  uint32_t trigger_every = 1;       // ... on every n-th sample of it
   OutputMode mode = OutputMode::kChain;
   std::vector<ExecutorMember> members;
 };
@@ -85,10 +86,13 @@ class Executor {
   void PublishSafe(ComponentRecord& c, Time t);
   void ApplyPosted();
   void RecordTick(double duration_us, double jitter_us);
+  // True when the trigger input has completed another batch of `trigger_every` samples.
+  bool TriggerDue();
 
   ExecutorSpec spec_;
   const Clock& clock_;
   bool sim_time_;
+  uint64_t trigger_batch_ = 0;
   std::vector<ComponentRecord*> components_;     // distinct, in member order
   std::vector<dds_instance_handle_t> own_writers_;
   std::vector<std::optional<Time>> last_tick_;   // per member

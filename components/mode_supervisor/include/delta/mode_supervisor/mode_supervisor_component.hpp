@@ -3,11 +3,18 @@
 // machine on requests (delta/mode/command), forwards the flight allocator's command only while
 // flying, publishes the position reference and the latched mode state with the reason of the
 // last transition. Failsafes: estimator unhealthy or the allocator's command stale while flying
-// -> FORCE_LANDING (the command stream to the board stops, so the bridge and the board land).
+// -> FORCE_LANDING (the command stream to the board stops, so the bridge and the board land);
+// battery below battery.low_voltage_V for battery.low_duration_s -> LAND.
+// Requests: arm, disarm, takeoff, land, force-land, halt, goto x y z [yaw] (hovering), joints
+// q1..qN (hovering or on the ground; each within the description's joint limits, else refused).
 //
-// inputs:  state (delta/robot_state), imu (delta/imu: touchdown while force landing), flight (delta/flight/command), request (delta/mode/command)
+// inputs:  state (delta/robot_state), imu (delta/imu: touchdown while force landing), flight (delta/flight/command),
+//          request (delta/mode/command), trajectory (delta/trajectory: followed while hovering), battery (delta/battery)
 // outputs: board (delta/spinal/command), setpoint (delta/setpoint), mode (delta/mode/state)
+#include <memory>
+
 #include "delta/mode_supervisor/flight_state_machine.hpp"
+#include "delta/robot_model/robot_description.hpp"
 #include "delta/runtime/component.hpp"
 
 namespace delta::supervisor {
@@ -19,15 +26,27 @@ class ModeSupervisorComponent final : public runtime::Component {
 
  private:
   runtime::StepStatus Tick(const runtime::TickContext& ctx);
+  SupervisorInputs ReadInputs(const runtime::TickContext& ctx);
+  // Handles one request; false and `error` when refused.
+  bool HandleRequest(double t, const SupervisorInputs& in, const msg::ModeCommand& r, std::string* error);
+  bool SetJointTargets(const msg::ModeCommand& r, std::string* error);
+  void PublishBoardCommand(const runtime::TickContext& ctx);
   runtime::InputPort<msg::RobotState>* state_ = nullptr;
   runtime::InputPort<msg::ImuSample>* imu_ = nullptr;
   runtime::InputPort<msg::ActuatorCommand>* flight_ = nullptr;
   runtime::InputPort<msg::ModeCommand>* request_ = nullptr;
+  runtime::InputPort<msg::PoseSetpoint>* trajectory_ = nullptr;
+  runtime::InputPort<msg::BatteryState>* battery_ = nullptr;
   runtime::OutputPort<msg::ActuatorCommand>* board_ = nullptr;
   runtime::OutputPort<msg::PoseSetpoint>* setpoint_ = nullptr;
   runtime::OutputPort<msg::ModeState>* mode_ = nullptr;
-  runtime::Param<double> takeoff_height_m_;
+  runtime::Param<double> takeoff_height_m_, goto_speed_mps_, low_voltage_V_, low_duration_s_;
+  runtime::Param<std::string> robot_;
+  std::unique_ptr<model::RobotDescription> desc_;
   std::unique_ptr<FlightStateMachine> sm_;
+  std::vector<double> joint_targets_;  // empty: joints stay where they are
+  double low_since_s_ = -1.0;
+  std::string trajectory_error_;
   uint32_t last_request_id_ = 0;
   bool last_accepted_ = true;
   std::string last_error_;
