@@ -1,5 +1,9 @@
 # The flight stack in the SIL twin: simulator + bridge + estimator + flight allocator + mode
 # supervisor, each its own process. Fly it with `delta cmd arm`, `delta cmd takeoff`, `delta cmd land`.
+# The control chain is event-driven: IMU (200 Hz, bridge) -> estimator -> every 2nd state ->
+# flight allocator (100 Hz) -> supervisor -> bridge, each triggered by its upstream sample; the
+# rates are watchdogs that keep failsafes running when the upstream stops (set well above the
+# upstream period, so that a watchdog tick never races the next sample).
 deployment:
   hosts:
     onboard: {address: 127.0.0.1}
@@ -15,6 +19,8 @@ processes:
     required: true
     overrides: ["spinal_bridge.device:=/tmp/delta_spinal_flight"]
     components: [{type: spinal_bridge, name: spinal_bridge}]
+    executors:
+      serial: {trigger: spinal_bridge.command, rate_hz: 400, members: [spinal_bridge]}
   estimator:
     host: onboard
     depends_on: [bridge]
@@ -24,9 +30,11 @@ processes:
     depends_on: [estimator]
     components: [{type: flight_allocator, name: flight_allocator}]
     executors:
-      control: {rate_hz: 100, mode: chain, members: [flight_allocator]}
+      control: {trigger: flight_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [flight_allocator]}
   supervisor:
     host: onboard
     depends_on: [flight]
     required: true
     components: [{type: mode_supervisor, name: mode_supervisor}]
+    executors:
+      supervise: {trigger: mode_supervisor.flight, period_ms: 30, members: [mode_supervisor]}

@@ -1,7 +1,6 @@
-// delta demo: the main job. Until the flight stack exists it runs the richest end-to-end thing
-// the project has: bringup/demo.yaml (two component processes exchanging data over DDS through
-// the launcher) observed from this process, and writes results/demo/report.md, metrics.json,
-// samples.csv and plots.
+// delta demo: the main job. The runtime exchange (bringup/demo.yaml, two processes over DDS), the
+// paper's flight experiments and a failsafe in the SIL twin (demo_flight_section.cpp), and the
+// design analyses; writes results/demo/report.md with metrics next to the paper's and plots.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,6 +14,7 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "scenario/demo_flight_section.hpp"
 #include "child.hpp"
 #include <Eigen/Geometry>
 
@@ -34,7 +34,6 @@ std::string SourceDir() {
 }
 
 int CmdDemo(int argc, char** argv) {
-  double m_sil_z_max = 0;
   auto flags = kDdsFlags;
   flags.insert(flags.end(), {"--out", "--seconds"});
   Args a(argc, argv, 2, flags, {});
@@ -45,8 +44,8 @@ int CmdDemo(int argc, char** argv) {
   fs::create_directories(out);
   const auto dds = DdsFromArgs(a, 17);
   const std::string bringup = SourceDir() + "/bringup/demo.yaml";
-  log->info("NOTE: ground control and the circle/transformation missions are not implemented yet; this demo runs the runtime "
-            "exchange ({}), a hover mission of the flight stack in the SIL twin, and the design analyses", bringup);
+  log->info("NOTE: ground control (standing, rolling) is not implemented yet; this demo runs the runtime exchange ({}), the "
+            "hover, circle and aerial_transform flight missions and the mocap-loss failsafe in the SIL twin, and the design analyses", bringup);
 
   runtime::Participant p(dds, {"delta-demo", ""});
   runtime::Reader<msg::MocapPose> pose(p, msg::topic::kDemoPose, msg::QosClass::kStream, {std::nullopt, 64});
@@ -100,7 +99,7 @@ int CmdDemo(int argc, char** argv) {
   const double echo_hz = rate(1, n_echo);
   const double delivered = n_pose ? static_cast<double>(n_echo) / static_cast<double>(n_pose) : 0.0;
   std::ofstream m(out + "/metrics.json");
-  m << "{\n  \"kind\": \"runtime_demo\",\n  \"note\": \"flight stack not implemented yet; two-process DDS exchange\",\n"
+  m << "{\n  \"kind\": \"runtime_demo\",\n  \"note\": \"two-process DDS exchange; flight scenarios in their own folders\",\n"
     << "  \"seconds\": " << secs << ",\n  \"pose_rate_hz\": " << pose_hz << ",\n  \"echo_rate_hz\": " << echo_hz
     << ",\n  \"echo_delivery_ratio\": " << delivered << ",\n  \"hop_latency_median_us\": " << latency_us.Quantile(0.5)
     << ",\n  \"hop_latency_p99_us\": " << latency_us.Quantile(0.99) << ",\n  \"hop_latency_max_us\": " << latency_us.max()
@@ -111,8 +110,8 @@ int CmdDemo(int argc, char** argv) {
   std::ofstream r(out + "/report.md");
   r << "# DELTA demo report\n\n"
     << "**Scope.** Implemented so far: the runtime, the model and allocation, the SIL twin with the Spinal bridge, and a first "
-    << "flight stack (estimator, flight allocator, supervisor) flying a hover mission below. The circle and aerial-transformation "
-    << "missions, ground control (standing, rolling) and energy figures are not implemented yet. First, the runtime end to end: "
+    << "flight stack (estimator, flight allocator, supervisor) flying the paper's hover, circle and aerial-transformation experiments "
+    << "below. Ground control (standing, rolling) and the air/ground energy comparison are not implemented yet. First, the runtime end to end: "
     << "`" << bringup << "` launched by `delta launch --all-local` as two processes (`source`: a pose source at 100 Hz; "
     << "`echo`: a trigger-activated executor republishing every pose), observed over DDS from a third process "
     << "with the loopback-only configuration (domain " << dds.domain_id << ").\n\n"
@@ -125,43 +124,10 @@ int CmdDemo(int argc, char** argv) {
     << "| launcher exit code | " << launch_rc << " |\n\n";
   if (plotted) r << "![path](path.png)\n\n![latency](latency.png)\n";
   else r << "(plots not generated: python3-matplotlib missing)\n";
-  // The flight stack in the SIL twin (bringup/sil_flight.yaml: delta_sim, spinal_bridge, estimator,
-  // flight_allocator, mode_supervisor as five processes), driven through the supervisor as a user
-  // would: arm, take off to 0.8 m, hover 10 s, land.
-  r << "\n## Hover mission: the flight stack in the SIL twin\n\n";
-  {
-    const HoverResult h = RunHoverScenario(dds, out + "/hover", 1);
-    r << "`bringup/sil_flight.yaml`: five processes over DDS, the board behind a pty. Mission: arm, take off to 0.8 m, hover "
-      << "10 s, land, all through `delta/mode/command` as `delta cmd` does (`delta scenario run hover`).\n\n| metric | value |\n|---|---|\n"
-      << "| armed / hovering / landed | " << h.armed << " / " << h.hovering << " / " << h.landed << " |\n"
-      << "| takeoff to HOVER | " << h.takeoff_s << " s |\n"
-      << "| hover position RMS x, y, z | " << h.pos_rms.x() << ", " << h.pos_rms.y() << ", " << h.pos_rms.z() << " m |\n"
-      << "| hover attitude RMS roll, pitch, yaw (CoG frame) | " << h.att_rms.x() << ", " << h.att_rms.y() << ", " << h.att_rms.z() << " rad |\n"
-      << "| max commanded thrust | " << h.max_thrust_N << " N (limit 26.5 N) |\n| IMU on DDS | " << h.imu_hz << " Hz |\n"
-      << "| serial rx / tx | " << h.rx_kBps << " / " << h.tx_kBps << " kB/s |\n\n"
-      << "Paper's circle experiment (for scale, not the same mission): position RMS 0.0466, 0.0478, 0.0209 m.\n\n"
-      << (plotted ? "![hover](hover/hover.png)\n\nMetrics: `hover/metrics.json`.\n\n" : "");
-    m_sil_z_max = h.landed ? 1.0 : 0.0;
-    log->info("hover mission: armed {} hovering {} landed {}, position RMS [{:.3f} {:.3f} {:.3f}] m", h.armed, h.hovering, h.landed,
-              h.pos_rms.x(), h.pos_rms.y(), h.pos_rms.z());
-  }
-
-  // The mocap-loss failsafe in the same stack: the estimator's 0.5 s timeout must make the
-  // supervisor force-land before the board's own 500 ms command-stream failsafe would.
-  bool failsafe_ok = false;
-  {
-    const std::string dir = out + "/failsafe_mocap_loss";
-    fs::create_directories(dir);
-    const std::string cmd = BinDir() + "/delta scenario run failsafe_mocap_loss --out " + dir + " --domain " + std::to_string(dds.domain_id) +
-                            " > " + dir + ".log 2>&1";
-    failsafe_ok = std::system(cmd.c_str()) == 0;
-    std::ifstream metrics(dir + "/metrics.json");
-    r << "\n## Failsafe: motion capture lost in hover\n\nThe twin stops sending mocap 12 s into the mission "
-      << "(`delta scenario run failsafe_mocap_loss`). Expected: estimator unhealthy after 0.5 s, supervisor FORCE_LANDING, "
-      << "bridge sends FORCE_LANDING to the board, touchdown detected on the IMU, motors disarmed."
-      << (failsafe_ok ? "" : " **FAILED** (see `failsafe_mocap_loss.log`).") << "\n\n```\n" << metrics.rdbuf() << "```\n";
-    log->info("failsafe_mocap_loss scenario: {}", failsafe_ok ? "passed" : "FAILED");
-  }
+  // The paper's flight experiments and the mocap-loss failsafe, each a scenario run of the flight
+  // stack (bringup/sil_flight.yaml: five processes) driven through the supervisor.
+  const bool flight_ok = WriteFlightSection(r, dds, out, 1);
+  log->info("flight scenarios: {}", flight_ok ? "all passed" : "FAILED (see the report)");
 
   // The model and allocation analyses, so that the report shows the mathematical core too.
   r << "\n## Model and allocation analyses\n\nEach runs as `delta analyze <name>`; full metrics in the sub-folders.\n\n";
@@ -176,10 +142,9 @@ int CmdDemo(int argc, char** argv) {
   }
   log->info("wrote {}/report.md: pose {:.1f} Hz, echo {:.1f} Hz, hop median {:.0f} us p99 {:.0f} us", out, pose_hz, echo_hz,
             latency_us.Quantile(0.5), latency_us.Quantile(0.99));
-  const bool ok = launch_rc == 0 && n_echo > 0 && delivered > 0.9 && m_sil_z_max > 0.5 && failsafe_ok;
+  const bool ok = launch_rc == 0 && n_echo > 0 && delivered > 0.9 && flight_ok;
   if (!ok)
-    log->error("demo failed: launcher exit {}, {} echoes for {} poses, hover mission landed: {}, mocap-loss failsafe: {}", launch_rc, n_echo, n_pose,
-               m_sil_z_max > 0.5, failsafe_ok);
+    log->error("demo failed: launcher exit {}, {} echoes for {} poses, flight scenarios passed: {}", launch_rc, n_echo, n_pose, flight_ok);
   return ok ? 0 : 1;
 }
 

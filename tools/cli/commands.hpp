@@ -8,14 +8,6 @@
 
 namespace delta::tools {
 
-struct HoverResult {
-  bool armed = false, hovering = false, landed = false;
-  double takeoff_s = 0, max_thrust_N = 0, imu_hz = 0, rx_kBps = 0, tx_kBps = 0, hover_seconds = 0;
-  Eigen::Vector3d pos_rms = Eigen::Vector3d::Constant(NAN), att_rms = Eigen::Vector3d::Constant(NAN);
-};
-// The hover mission in the SIL twin (see cmd_scenario.cpp); writes DIR/metrics.json and plots.
-HoverResult RunHoverScenario(const runtime::DdsConfig& dds, const std::string& out_dir, unsigned seed);
-
 int CmdLaunch(int argc, char** argv);
 int CmdTopic(int argc, char** argv);
 int CmdComponent(int argc, char** argv);

@@ -21,7 +21,9 @@ void EstimatorComponent::Declare(runtime::Declarations& d) {
   gain_p_ = d.Parameter<double>("gains.position", 0.25, {.min = 0.0, .max = 1.0, .description = "share of the position innovation per mocap sample"});
   gain_v_ = d.Parameter<double>("gains.velocity", 20.0, {.unit = "1/s^2", .min = 0.0, .max = 100.0, .description = "velocity correction"});
   gain_att_ = d.Parameter<double>("gains.attitude", 0.1, {.min = 0.0, .max = 1.0, .description = "share of the attitude innovation per mocap sample"});
-  d.Step("estimate", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 5ms, .trigger_input = "imu"});
+  // On every IMU sample; the period is only a watchdog (IMU timeout detection), well above the IMU
+  // period so that it never races the next sample.
+  d.Step("estimate", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 25ms, .trigger_input = "imu"});
 }
 
 void EstimatorComponent::Configure() {
@@ -45,6 +47,7 @@ runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
   for (const auto& s : imu_->received()) {
     seen_imu_ = true;
     last_imu_ = ctx.now;
+    last_imu_stamp_ns_ = s.header.sample_stamp_ns ? s.header.sample_stamp_ns : ctx.now.ns;
     filter_->Predict(s.header.sample_stamp_ns ? s.header.sample_stamp_ns : ctx.now.ns, Eigen::Vector3d(s.acc_mps2[0], s.acc_mps2[1], s.acc_mps2[2]),
                      Eigen::Vector3d(s.gyro_radps[0], s.gyro_radps[1], s.gyro_radps[2]));
   }
@@ -63,7 +66,9 @@ runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
   }
   model::ComputeKinematics(*desc_, *kin_, q_, phi_, roll_des, pitch_des);
   msg::RobotState st{};
-  st.header.sample_stamp_ns = ctx.now.ns;
+  // The state is that of the newest IMU sample: its stamp travels down the control chain, so that
+  // the bridge can measure IMU-to-command latency.
+  st.header.sample_stamp_ns = seen_imu_ ? last_imu_stamp_ns_ : ctx.now.ns;
   std::string why;
   if (!seen_imu_ || ctx.now - last_imu_ > runtime::FromSeconds(imu_timeout_s_())) why = seen_imu_ ? "IMU timeout" : "no IMU yet";
   if (!seen_mocap_ || ctx.now - last_mocap_ > runtime::FromSeconds(mocap_timeout_s_())) why += std::string(why.empty() ? "" : ", ") + (seen_mocap_ ? "mocap timeout" : "no mocap yet");

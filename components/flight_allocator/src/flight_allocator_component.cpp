@@ -1,5 +1,7 @@
 #include "delta/flight_allocator/flight_allocator_component.hpp"
 
+#include <chrono>
+
 #include <Eigen/QR>
 
 #include "delta/robot_model/wrench_map.hpp"
@@ -93,7 +95,9 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   const double dt = std::max(runtime::ToSeconds(ctx.dt), 1e-3);
   const alloc::Wrench w = controller_.Update(gains_, in, ref, kin_->mass_kg, kin_->I_C, desc_->gravity_mps2, dt, true);
   const alloc::RotorGeometry geometry = alloc::MakeRotorGeometry(*desc_, *kin_);
+  const auto solve_start = std::chrono::steady_clock::now();
   const alloc::AllocationResult r = allocator_->Solve(geometry, w);
+  const double solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - solve_start).count();
   msg::ActuatorCommand c{};
   c.header.sample_stamp_ns = s.header.sample_stamp_ns;
   c.allocator = delta_msg_ALLOC_FLIGHT;
@@ -121,6 +125,7 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   dg.stage = c.stage;
   std::snprintf(dg.stage_reason, sizeof dg.stage_reason, "%s", r.reason.c_str());
   dg.iterations = static_cast<uint32_t>(r.iterations);
+  dg.solve_time_us = solve_us;
   const auto achieved = alloc::WrenchAtCog(geometry, r.lambda, r.phi);
   for (int k = 0; k < 6; ++k) {
     dg.target_wrench[k] = w[k];

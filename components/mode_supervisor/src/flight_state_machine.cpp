@@ -1,5 +1,6 @@
 #include "delta/mode_supervisor/flight_state_machine.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace delta::supervisor {
@@ -50,11 +51,10 @@ bool FlightStateMachine::Track(double t, const Setpoint& s, std::string* error) 
   return true;
 }
 
-void FlightStateMachine::MoveReference(double t) {
-  constexpr double kDt = 0.01;  // the supervisor runs at 100 Hz
+void FlightStateMachine::MoveReference(double t, double dt) {
   if (goal_) {
     const Eigen::Vector3d d = *goal_ - target_.p;
-    const double step = p_.goto_speed_mps * kDt;
+    const double step = p_.goto_speed_mps * dt;
     if (d.norm() <= step) {
       target_.p = *goal_;
       target_.v.setZero();
@@ -115,6 +115,10 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
       break;
   }
   const double dt_state = t - entered_s_;
+  // Ramps use the real step (the supervisor may be triggered by the allocator), bounded so that a
+  // pause does not become a jump.
+  const double dt = std::clamp(t - last_update_s_, 0.0, 0.05);
+  last_update_s_ = t;
   switch (state_) {
     case delta_msg_FS_START:
       if (dt_state >= p_.arm_delay_s) Go(delta_msg_FS_ARM_ON, t, "board informed; motors armed");
@@ -127,10 +131,10 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
       break;
     }
     case delta_msg_FS_HOVER:
-      MoveReference(t);
+      MoveReference(t, dt);
       break;
     case delta_msg_FS_LAND: {
-      target_.p.z() += p_.land_descend_vel_mps * 0.01;  // the supervisor runs at 100 Hz
+      target_.p.z() += p_.land_descend_vel_mps * dt;
       const bool still = std::abs(in.v_W.z()) < p_.land_vel_convergent_thresh_mps && dt_state > 1.0;
       if (still && converged_since_ < 0) converged_since_ = t;
       if (!still) converged_since_ = -1;

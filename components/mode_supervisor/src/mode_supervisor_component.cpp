@@ -96,7 +96,9 @@ bool ModeSupervisorComponent::SetJointTargets(const msg::ModeCommand& r, std::st
   }
   for (int j = 0; j < n; ++j) {
     const double q = r.args[j];
-    if (!std::isfinite(q) || q < desc_->joint.lower_rad || q > desc_->joint.upper_rad) {
+    // The description gives limits to 8 digits (2pi/3 = 2.0943951); 1 urad absorbs that rounding.
+    constexpr double kLimitRounding = 1e-6;
+    if (!std::isfinite(q) || q < desc_->joint.lower_rad - kLimitRounding || q > desc_->joint.upper_rad + kLimitRounding) {
       char buf[128];
       std::snprintf(buf, sizeof buf, "joints: q%d = %g rad outside the joint limits [%g, %g]", j + 1, q, desc_->joint.lower_rad, desc_->joint.upper_rad);
       *error = buf;

@@ -241,7 +241,13 @@ void SpinalBridgeComponent::IoLoop() {
   }
 }
 
-void SpinalBridgeComponent::SendCommand(const msg::ActuatorCommand& c, const runtime::TickContext&) {
+void SpinalBridgeComponent::SendCommand(const msg::ActuatorCommand& c, const runtime::TickContext& ctx) {
+  // Only allocator output carries an IMU stamp; the supervisor's own ground commands do not.
+  const bool from_chain = c.allocator == delta_msg_ALLOC_FLIGHT || c.allocator == delta_msg_ALLOC_GROUND;
+  // A repeated command (the supervisor's watchdog re-sending the last one) is not a new measurement.
+  const bool fresh = c.header.sample_stamp_ns != last_chain_stamp_ns_;
+  last_chain_stamp_ns_ = c.header.sample_stamp_ns;
+  if (from_chain && fresh && c.header.sample_stamp_ns > 0 && c.header.sample_stamp_ns <= ctx.now.ns) chain_latency_us_.Add(static_cast<double>(ctx.now.ns - c.header.sample_stamp_ns) * 1e-3);
   bool armed;
   {
     std::lock_guard l(mu_);
@@ -392,6 +398,10 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
     st.checksum_errors = ds.header_checksum_errors + ds.body_checksum_errors;
     st.garbage_bytes = ds.garbage_bytes;
     st.reconnects = counters_.reconnects;
+    st.chain_latency_count = static_cast<uint32_t>(chain_latency_us_.total());
+    st.chain_latency_p50_us = chain_latency_us_.Quantile(0.5);
+    st.chain_latency_p99_us = chain_latency_us_.Quantile(0.99);
+    st.chain_latency_max_us = chain_latency_us_.max();
     std::snprintf(st.last_error, sizeof st.last_error, "%s", attitude_error_.c_str());
     status_->Publish(st);
   }

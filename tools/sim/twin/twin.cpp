@@ -1,5 +1,7 @@
 #include "twin/twin.hpp"
 
+#include "delta/robot_model/rotor_power.hpp"
+
 #include <cmath>
 #include <algorithm>
 #include <cstring>
@@ -141,10 +143,8 @@ std::vector<double> Twin::GimbalAngles() const {
 }
 
 double Twin::MotorPower_W() const {
-  // Momentum-theory power with a figure of merit: P = T^1.5 / (FM sqrt(2 rho A)), 9-inch rotor.
-  constexpr double kRho = 1.225, kArea = M_PI * 0.1143 * 0.1143, kFigureOfMerit = 0.6;
   double p = 0;
-  for (double t : thrust_) p += std::pow(std::max(0.0, t), 1.5) / (kFigureOfMerit * std::sqrt(2.0 * kRho * kArea));
+  for (double t : thrust_) p += model::RotorPower_W(t);
   return p;
 }
 

@@ -36,6 +36,7 @@ class EstimatorComponent final : public runtime::Component {
   Eigen::VectorXd q_, phi_;
   runtime::Time last_mocap_{}, last_imu_{};
   bool seen_mocap_ = false, seen_imu_ = false;
+  int64_t last_imu_stamp_ns_ = 0;
 };
 
 }  // namespace delta::estimation

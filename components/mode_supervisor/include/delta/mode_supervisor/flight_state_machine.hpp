@@ -71,7 +71,8 @@ class FlightStateMachine {
   Setpoint target_;
   std::optional<Eigen::Vector3d> goal_;
   double track_stamp_s_ = -1e9;
-  void MoveReference(double t);
+  void MoveReference(double t, double dt);
+  double last_update_s_ = 0.0;
 };
 
 }  // namespace delta::supervisor

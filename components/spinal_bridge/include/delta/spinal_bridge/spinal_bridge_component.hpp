@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "delta/runtime/component.hpp"
+#include "delta/runtime/stats.hpp"
 #include "delta/spinal_bridge/rosserial_host.hpp"
 #include "delta/spinal_bridge/serial_port.hpp"
 
@@ -80,6 +81,8 @@ class SpinalBridgeComponent final : public runtime::Component {
   uint64_t window_in_ = 0, window_out_ = 0;
   double rx_Bps_ = 0, tx_Bps_ = 0;
   int64_t ctx_now_ns_ = 0, last_attitude_ns_ = -1'000'000'000;
+  runtime::SampleWindow chain_latency_us_{1000};
+  int64_t last_chain_stamp_ns_ = 0;
   std::string attitude_error_;              // last gains/TAM value that did not fit int16 x 1000
 };
 

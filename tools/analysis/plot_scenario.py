@@ -1,0 +1,70 @@
+#!/usr/bin/env python3
+"""Plots of a flight scenario run (DIR/<name>.csv from the scenario recorder), laid out like the
+paper's flight figures: trajectory against reference, position and attitude errors, thrusts,
+vectoring and joint angles, and power. Usage: plot_scenario.py DIR NAME"""
+import csv
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def column(rows, key):
+    return [float(r[key]) for r in rows]
+
+
+def main(out, name):
+    rows = list(csv.DictReader(open(f"{out}/{name}.csv")))
+    if not rows:
+        raise SystemExit(f"{out}/{name}.csv: no samples")
+    t = column(rows, "t_s")
+    fig, axes = plt.subplots(3, 2, figsize=(11, 10))
+    ax = axes[0][0]
+    ax.plot(column(rows, "ref_x"), column(rows, "ref_y"), "--", label="reference")
+    ax.plot(column(rows, "x_m"), column(rows, "y_m"), label="CoG (estimate)")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend()
+    ax.set_title("trajectory")
+    ax = axes[0][1]
+    for k in "xyz":
+        ax.plot(t, column(rows, f"err_{k}"), label=f"e_{k}")
+    ax.set_ylabel("position error [m]")
+    ax.legend()
+    ax = axes[1][0]
+    for k in ("roll", "pitch", "yaw"):
+        ax.plot(t, column(rows, f"{k}_rad"), label=k)
+    ax.set_ylabel("CoG attitude [rad]")
+    ax.legend()
+    ax = axes[1][1]
+    for i in (1, 2, 3):
+        ax.plot(t, column(rows, f"thrust{i}_N"), label=f"rotor {i}")
+    ax.axhline(26.5, color="k", linestyle=":", label="limit")
+    ax.set_ylabel("thrust [N]")
+    ax.legend()
+    ax = axes[2][0]
+    for i in (1, 2, 3):
+        ax.plot(t, column(rows, f"phi{i}_rad"), label=f"phi {i}")
+    for j in (1, 2):
+        ax.plot(t, column(rows, f"q{j}_rad"), "--", label=f"joint {j}")
+    ax.set_ylabel("angle [rad]")
+    ax.set_xlabel("t [s]")
+    ax.legend()
+    ax = axes[2][1]
+    ax.plot(t, column(rows, "power_W"))
+    ax.set_ylabel("rotor power [W]")
+    ax.set_xlabel("t [s]")
+    rec = [r for r in rows if r["recording"] == "1"]
+    if rec:
+        for a in axes.flat[1:]:
+            a.axvspan(float(rec[0]["t_s"]), float(rec[-1]["t_s"]), color="0.9", zorder=0)
+    fig.suptitle(f"{name} (shaded: measured interval)")
+    fig.tight_layout()
+    fig.savefig(f"{out}/{name}.png", dpi=90)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])

@@ -1,0 +1,83 @@
+// failsafe_mocap_loss: motion capture stops at 12 s of simulated time while hovering. The
+// estimator turns unhealthy, the supervisor force-lands and stops the command stream, the bridge
+// sends FORCE_LANDING before the board's own 500 ms failsafe. Metrics: reaction_s (last mocap
+// sample -> FORCE_LANDING), board_force_landing_after_s, landed (the board acknowledged ARM_OFF).
+#include <cmath>
+#include <filesystem>
+
+#include "scenario/flight_mission.hpp"
+#include "scenario/scenario_result.hpp"
+
+namespace delta::tools {
+
+ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& out, unsigned seed) {
+  std::filesystem::create_directories(out);
+  ScenarioResult r;
+  r.name = "failsafe_mocap_loss";
+  ScenarioSession s(dds, {seed, 60, {"DELTA_SIM_MOCAP_DROPOUT_S=12"}});
+  FlightRecorder rec(s.participant(), out + "/failsafe_mocap_loss.csv");
+  runtime::Reader<msg::MocapPose> mocap(s.participant(), msg::topic::kMocapPose, msg::QosClass::kStream, {std::nullopt, 64});
+  std::string why;
+  Eigen::Vector3d from;
+  double yaw = 0;
+  double last_mocap = -1, t_force = -1, t_board_landing = -1;
+  std::vector<runtime::Received<msg::MocapPose>> poses;
+  auto watch = [&](double t) {
+    rec.Pump(t);
+    poses.clear();
+    if (mocap.Take(poses, 64) > 0) last_mocap = t;
+    const auto& ms = s.mode();
+    if (ms.flight_state == delta_msg_FS_FORCE_LANDING && t_force < 0) t_force = t;
+    if (s.board_status().force_landing && t_board_landing < 0) t_board_landing = t;
+  };
+  // Mocap may already be gone before HOVER on a slow machine: the takeoff then fails safe too.
+  const bool hovered = TakeOff(s, rec, &from, &yaw, &why);
+  bool stopped = false;
+  if (hovered) {
+    s.RunFor(30.0, [&](double t) {
+      watch(t);
+      stopped = t_force > 0 && s.mode().flight_state == delta_msg_FS_ARM_OFF;
+      return !stopped;
+    });
+  }
+  const std::string reason = s.mode().last_transition_reason;
+  // Landed means the board acknowledged ARM_OFF: with mocap gone the estimator's velocity is not
+  // evidence of anything.
+  bool board_disarmed = false;
+  s.RunFor(stopped ? 3.0 : 0.0, [&](double) {
+    const auto bs = s.board_status();
+    board_disarmed = bs.ack_valid && !bs.armed;
+    return !board_disarmed;
+  });
+  const double reaction = t_force > 0 && last_mocap > 0 ? t_force - last_mocap : NAN;
+  const double board = t_board_landing > 0 && last_mocap > 0 ? t_board_landing - last_mocap : NAN;
+  const bool landed = stopped && board_disarmed;
+  auto& m = r.metrics;
+  m.Set("scenario", "failsafe_mocap_loss");
+  m.Set("hovered_before_loss", hovered);
+  m.Set("reaction_s", reaction);
+  m.Set("board_force_landing_after_s", board);
+  m.Set("landed", landed);
+  m.Set("reason", reason);
+  CommonMetrics(s, rec, m);
+  rec.FlushCsv();
+  m.Set("plotted", PlotScenario(out, "failsafe_mocap_loss"));
+  m.WriteJson(out + "/metrics.json");
+  r.passed = hovered && landed && reaction < 1.0;
+  r.failure = !hovered ? why : (!landed ? "not landed: " + reason : (reaction < 1.0 ? "" : "reaction slower than 1 s"));
+  char b[256];
+  std::snprintf(b, sizeof b, "failsafe_mocap_loss: hovered %s, reaction %.3f s (supervisor FORCE_LANDING), board force landing %.3f s after the last mocap sample, landed %s (%s)",
+                hovered ? "true" : "false", reaction, board, landed ? "true" : "false", reason.c_str());
+  r.summary = b;
+  return r;
+}
+
+ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dds, const std::string& out, unsigned seed) {
+  if (name == "hover") return RunHover(dds, out, seed);
+  if (name == "circle") return RunCircle(dds, out, seed);
+  if (name == "aerial_transform") return RunAerialTransform(dds, out, seed);
+  if (name == "failsafe_mocap_loss") return RunMocapLoss(dds, out, seed);
+  throw runtime::ConfigError("unknown scenario '" + name + "' (available: hover, circle, aerial_transform, failsafe_mocap_loss; the ground scenarios are not implemented yet)");
+}
+
+}  // namespace delta::tools

@@ -1,0 +1,80 @@
+#include "scenario/flight_mission.hpp"
+
+#include <cstdlib>
+
+#include <Eigen/Geometry>
+
+#include "commands.hpp"
+
+namespace delta::tools {
+
+bool TakeOff(ScenarioSession& s, FlightRecorder& rec, Eigen::Vector3d* from, double* yaw, std::string* why) {
+  auto pump = [&](double t) { rec.Pump(t); };
+  // The twin starts 0.6 m up and settles on the ground first.
+  if (!s.WaitReady(30.0, 1.5, why)) return false;
+  const auto& st = s.robot_state();
+  *from = Eigen::Vector3d(st.p_WC_m[0], st.p_WC_m[1], st.p_WC_m[2]);
+  const Eigen::Quaterniond q(st.q_WC[0], st.q_WC[1], st.q_WC[2], st.q_WC[3]);
+  const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
+  *yaw = std::atan2(R(1, 0), R(0, 0));
+  rec.SetReference({*from + Eigen::Vector3d(0, 0, 0.8), *yaw});
+  if (!s.Request(delta_msg_CMD_ARM, {}, why)) return false;
+  if (!s.WaitMode(delta_msg_FS_ARM_ON, 5.0, pump)) {
+    *why = "not ARM_ON within 5 s: " + std::string(s.mode().last_transition_reason);
+    return false;
+  }
+  if (!s.Request(delta_msg_CMD_TAKEOFF, {}, why)) return false;
+  if (!s.WaitMode(delta_msg_FS_HOVER, 25.0, pump)) {
+    *why = "not HOVER within 25 s of takeoff: " + std::string(s.mode().last_transition_reason);
+    return false;
+  }
+  return true;
+}
+
+bool Land(ScenarioSession& s, FlightRecorder& rec, std::string* why) {
+  if (!s.Request(delta_msg_CMD_LAND, {}, why)) return false;
+  if (!s.WaitMode(delta_msg_FS_ARM_OFF, 25.0, [&](double t) { rec.Pump(t); })) {
+    *why = "not landed (ARM_OFF) within 25 s: " + std::string(s.mode().last_transition_reason);
+    return false;
+  }
+  return true;
+}
+
+void Hold(ScenarioSession& s, FlightRecorder& rec, double seconds) {
+  s.RunFor(seconds, [&](double t) {
+    rec.Pump(t);
+    return true;
+  });
+}
+
+void CommonMetrics(ScenarioSession& s, const FlightRecorder& rec, Metrics& m) {
+  const msg::BoardStatus bs = s.board_status();
+  const double wall = s.wall_seconds();
+  m.Set("seed", static_cast<double>(s.seed()));
+  // Real-time pacing: the twin runs at --speed 1, so simulated and wall time advance together.
+  m.Set("sim_seconds", wall);
+  m.Set("wall_seconds", wall);
+  m.Set("real_time_factor", 1.0);
+  m.Set("allocation_mean_us", rec.allocation_mean_us());
+  m.Set("allocation_p99_us", rec.allocation_p99_us());
+  m.Set("allocation_fallbacks", static_cast<double>(rec.fallbacks()));
+  m.Set("chain_latency_samples", static_cast<double>(bs.chain_latency_count));
+  m.Set("chain_latency_p50_us", bs.chain_latency_count ? bs.chain_latency_p50_us : NAN);
+  m.Set("chain_latency_p99_us", bs.chain_latency_count ? bs.chain_latency_p99_us : NAN);
+  m.Set("chain_hops_p50_us", rec.chain_hops_us(0.5));   // state, flight command, board command
+  m.Set("chain_hops_p99_us", rec.chain_hops_us(0.99));
+}
+
+void TrackingMetrics(const TrackingStats& t, Metrics& m) {
+  m.Set("pos_rms_m", t.pos_rms);
+  m.Set("pos_max_m", t.pos_max);
+  m.Set("att_rms_rad", t.att_rms);
+  m.Set("att_max_rad", t.att_max);
+}
+
+bool PlotScenario(const std::string& out, const std::string& name) {
+  const std::string cmd = "/usr/bin/python3 " + SourceDir() + "/tools/analysis/plot_scenario.py " + out + " " + name + " > /dev/null 2>&1";
+  return std::system(cmd.c_str()) == 0;
+}
+
+}  // namespace delta::tools

@@ -1,0 +1,26 @@
+#pragma once
+// Steps shared by the flight scenarios: take off through the supervisor, land, and the metrics
+// block every scenario's metrics.json carries (seed, timing, allocation and chain latency).
+#include <string>
+
+#include "scenario/flight_recorder.hpp"
+#include "scenario/scenario_metrics.hpp"
+#include "scenario/scenario_session.hpp"
+
+namespace delta::tools {
+
+// Waits for the stack, arms, takes off and waits for HOVER, pumping `rec` throughout. On success
+// `takeoff_from` is the CoG position on the ground; false with the reason otherwise.
+bool TakeOff(ScenarioSession& s, FlightRecorder& rec, Eigen::Vector3d* takeoff_from, double* yaw, std::string* why);
+// Lands and waits for ARM_OFF; false with the reason otherwise.
+bool Land(ScenarioSession& s, FlightRecorder& rec, std::string* why);
+// Hovers for `seconds` at `ref`, pumping `rec`.
+void Hold(ScenarioSession& s, FlightRecorder& rec, double seconds);
+// seed, sim/wall seconds, real-time factor, allocation_p99_us, chain_latency_{p50,p99}_us.
+void CommonMetrics(ScenarioSession& s, const FlightRecorder& rec, Metrics& m);
+// Tracking block: pos_rms_m, pos_max_m, att_rms_rad, att_max_rad.
+void TrackingMetrics(const TrackingStats& t, Metrics& m);
+// Runs tools/analysis/plot_scenario.py on DIR/<name>.csv; false when it could not plot.
+bool PlotScenario(const std::string& out, const std::string& name);
+
+}  // namespace delta::tools

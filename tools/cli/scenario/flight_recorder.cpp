@@ -1,0 +1,116 @@
+#include "scenario/flight_recorder.hpp"
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "delta/robot_model/rotor_power.hpp"
+#include "delta/runtime/error.hpp"
+
+namespace delta::tools {
+
+namespace {
+
+// Roll, pitch, yaw (ZYX) of the CoG frame.
+Eigen::Vector3d Rpy(const double* q_wxyz) {
+  const Eigen::Matrix3d R = Eigen::Quaterniond(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]).normalized().toRotationMatrix();
+  return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0))};
+}
+
+double WrapPi(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+}  // namespace
+
+FlightRecorder::FlightRecorder(runtime::Participant& p, const std::string& csv_path)
+    : state_(p, msg::topic::kRobotState, msg::QosClass::kStream, {std::nullopt, 256}),
+      board_(p, msg::topic::kBoardCommand, msg::QosClass::kStream, {std::nullopt, 256}),
+      diag_(p, msg::topic::kFlightDiagnostics, msg::QosClass::kStream, {std::nullopt, 256}),
+      flight_(p, msg::topic::kFlightCommand, msg::QosClass::kStream, {std::nullopt, 256}),
+      csv_(csv_path) {
+  if (!csv_) throw runtime::ConfigError("cannot write '" + csv_path + "'");
+  csv_ << "t_s,recording,ref_x,ref_y,ref_z,x_m,y_m,z_m,err_x,err_y,err_z,roll_rad,pitch_rad,yaw_rad,ref_yaw,"
+          "thrust1_N,thrust2_N,thrust3_N,phi1_rad,phi2_rad,phi3_rad,q1_rad,q2_rad,power_W\n";
+}
+
+void FlightRecorder::Pump(double t) {
+  cmds_.clear();
+  board_.Take(cmds_, 256);
+  auto hop = [](runtime::SampleWindow& w, const msg::Header& h) {
+    if (h.sample_stamp_ns > 0 && h.stamp_ns >= h.sample_stamp_ns) w.Add(static_cast<double>(h.stamp_ns - h.sample_stamp_ns) * 1e-3);
+  };
+  flights_.clear();
+  flight_.Take(flights_, 256);
+  for (const auto& f : flights_) hop(hop_flight_us_, f.value.header);
+  for (const auto& c : cmds_) {
+    last_cmd_ = c.value;
+    if (c.value.allocator == delta_msg_ALLOC_FLIGHT && c.value.header.sample_stamp_ns != last_board_stamp_) hop(hop_board_us_, c.value.header);
+    last_board_stamp_ = c.value.header.sample_stamp_ns;
+    double power = 0;
+    for (int i = 0; i < c.value.rotor_count; ++i) {
+      max_thrust_ = std::max(max_thrust_, c.value.thrust_N[i]);
+      if (recording_) max_thrust_rec_ = std::max(max_thrust_rec_, c.value.thrust_N[i]);
+      if (c.value.armed) power += model::RotorPower_W(c.value.thrust_N[i]);
+    }
+    if (recording_) {
+      power_sum_ += power;
+      ++n_power_;
+    }
+  }
+  diags_.clear();
+  diag_.Take(diags_, 256);
+  for (const auto& d : diags_) {
+    solve_us_.Add(d.value.solve_time_us);
+    if (d.value.stage != delta_msg_STAGE_FAST) ++fallbacks_;
+  }
+  states_.clear();
+  state_.Take(states_, 256);
+  for (const auto& r : states_) {
+    const auto& s = r.value;
+    hop(hop_state_us_, s.header);
+    if (!s.valid) continue;
+    const Eigen::Vector3d p(s.p_WC_m[0], s.p_WC_m[1], s.p_WC_m[2]);
+    const Eigen::Vector3d e = p - ref_.p;
+    Eigen::Vector3d rpy = Rpy(s.q_WC);
+    Eigen::Vector3d ea(rpy.x(), rpy.y(), WrapPi(rpy.z() - ref_.yaw));
+    if (recording_) {
+      sq_p_ += e.cwiseAbs2();
+      sq_a_ += ea.cwiseAbs2();
+      max_p_ = max_p_.cwiseMax(e.cwiseAbs());
+      max_a_ = max_a_.cwiseMax(ea.cwiseAbs());
+      ++n_;
+      if (std::isnan(t_first_)) t_first_ = t;
+      t_last_ = t;
+    }
+    double power = 0;
+    for (int i = 0; i < last_cmd_.rotor_count; ++i) power += last_cmd_.armed ? model::RotorPower_W(last_cmd_.thrust_N[i]) : 0.0;
+    csv_ << t << "," << recording_ << "," << ref_.p.x() << "," << ref_.p.y() << "," << ref_.p.z() << "," << p.x() << "," << p.y() << "," << p.z()
+         << "," << e.x() << "," << e.y() << "," << e.z() << "," << rpy.x() << "," << rpy.y() << "," << rpy.z() << "," << ref_.yaw;
+    for (int i = 0; i < 3; ++i) csv_ << "," << last_cmd_.thrust_N[i];
+    for (int i = 0; i < 3; ++i) csv_ << "," << s.gimbal_angle_rad[i];
+    for (int j = 0; j < 2; ++j) csv_ << "," << s.joint_angle_rad[j];
+    csv_ << "," << power << "\n";
+  }
+}
+
+Eigen::Vector3d FlightRecorder::chain_hops_us(double q) const {
+  auto at = [q](const runtime::SampleWindow& w) { return w.total() ? w.Quantile(q) : NAN; };
+  return {at(hop_state_us_), at(hop_flight_us_), at(hop_board_us_)};
+}
+
+TrackingStats FlightRecorder::Stats() const {
+  TrackingStats t;
+  t.max_thrust_N = max_thrust_rec_;
+  t.max_thrust_run_N = max_thrust_;
+  t.samples = n_;
+  if (n_ == 0) return t;
+  const double n = static_cast<double>(n_);
+  t.pos_rms = (sq_p_ / n).cwiseSqrt();
+  t.att_rms = (sq_a_ / n).cwiseSqrt();
+  t.pos_max = max_p_;
+  t.att_max = max_a_;
+  t.mean_power_W = n_power_ ? power_sum_ / static_cast<double>(n_power_) : NAN;
+  t.recorded_s = t_last_ - t_first_;
+  return t;
+}
+
+}  // namespace delta::tools

@@ -1,0 +1,69 @@
+#pragma once
+// Records a flight scenario from DDS as an observer (never a lockstep participant): estimated
+// CoG state against the mission's reference, board commands (thrust, vectoring, joints, power),
+// allocator solve times. Errors are accumulated only while recording is on.
+#include <fstream>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "delta/runtime/stats.hpp"
+#include "delta/runtime/topic.hpp"
+
+namespace delta::tools {
+
+struct Reference {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+};
+
+struct TrackingStats {
+  Eigen::Vector3d pos_rms = Eigen::Vector3d::Constant(NAN), pos_max = Eigen::Vector3d::Constant(NAN);
+  Eigen::Vector3d att_rms = Eigen::Vector3d::Constant(NAN), att_max = Eigen::Vector3d::Constant(NAN);
+  double max_thrust_N = 0.0;     // while recording
+  double max_thrust_run_N = 0.0; // over the whole run (take-off included)
+  double mean_power_W = NAN;     // while recording
+  double recorded_s = 0.0;
+  size_t samples = 0;
+};
+
+class FlightRecorder {
+ public:
+  FlightRecorder(runtime::Participant& p, const std::string& csv_path);
+  // The reference the state is compared with from now on (the mission knows it).
+  void SetReference(const Reference& r) { ref_ = r; }
+  void Record(bool on) { recording_ = on; }
+  // Drains the readers; `t_s` is the mission clock for the CSV.
+  void Pump(double t_s);
+  TrackingStats Stats() const;
+  void FlushCsv() { csv_.flush(); }
+  double allocation_p99_us() const { return solve_us_.total() ? solve_us_.Quantile(0.99) : NAN; }
+  double allocation_mean_us() const { return solve_us_.total() ? solve_us_.mean() : NAN; }
+  size_t fallbacks() const { return fallbacks_; }   // allocator results not from the exact solver
+  // Where the chain latency goes: IMU stamp -> publication of the state (estimator), of the flight
+  // command (allocator) and of the board command (supervisor), p50 and p99 in us.
+  Eigen::Vector3d chain_hops_us(double q) const;
+
+ private:
+  runtime::Reader<msg::RobotState> state_;
+  runtime::Reader<msg::ActuatorCommand> board_;
+  runtime::Reader<msg::AllocatorDiagnostics> diag_;
+  runtime::Reader<msg::ActuatorCommand> flight_;
+  runtime::SampleWindow hop_state_us_{1 << 14}, hop_flight_us_{1 << 14}, hop_board_us_{1 << 14};
+  int64_t last_board_stamp_ = 0;
+  std::vector<runtime::Received<msg::ActuatorCommand>> flights_;
+  std::ofstream csv_;
+  Reference ref_;
+  bool recording_ = false;
+  Eigen::Vector3d sq_p_ = Eigen::Vector3d::Zero(), sq_a_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max_p_ = Eigen::Vector3d::Zero(), max_a_ = Eigen::Vector3d::Zero();
+  size_t n_ = 0, n_power_ = 0, fallbacks_ = 0;
+  double power_sum_ = 0.0, max_thrust_ = 0.0, max_thrust_rec_ = 0.0, t_first_ = NAN, t_last_ = NAN;
+  msg::ActuatorCommand last_cmd_{};
+  runtime::SampleWindow solve_us_{1 << 16};
+  std::vector<runtime::Received<msg::RobotState>> states_;
+  std::vector<runtime::Received<msg::ActuatorCommand>> cmds_;
+  std::vector<runtime::Received<msg::AllocatorDiagnostics>> diags_;
+};
+
+}  // namespace delta::tools

@@ -1,0 +1,28 @@
+#pragma once
+// What a scenario run returns: its metrics (also in DIR/metrics.json), whether it met its own
+// pass condition, and a one-line summary for the console.
+#include <string>
+
+#include "scenario/scenario_metrics.hpp"
+#include "delta/runtime/dds_config.hpp"
+
+namespace delta::tools {
+
+struct ScenarioResult {
+  std::string name;
+  Metrics metrics;
+  bool passed = false;
+  std::string failure;   // why not passed (empty when passed)
+  std::string summary;
+};
+
+// Flight scenarios (flight_scenarios.cpp): hover, circle, aerial_transform.
+ScenarioResult RunHover(const runtime::DdsConfig& dds, const std::string& out, unsigned seed);
+ScenarioResult RunCircle(const runtime::DdsConfig& dds, const std::string& out, unsigned seed);
+ScenarioResult RunAerialTransform(const runtime::DdsConfig& dds, const std::string& out, unsigned seed);
+// Failsafe scenarios (failsafe_scenarios.cpp): failsafe_mocap_loss.
+ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& out, unsigned seed);
+// By name; throws runtime::ConfigError naming the available ones for an unknown name.
+ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dds, const std::string& out, unsigned seed);
+
+}  // namespace delta::tools
