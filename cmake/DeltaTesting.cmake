@@ -12,9 +12,15 @@ function(delta_add_gtest name)
   endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE delta_test_support ${T_LIBS})
+  # Scenario tests fly the real-time SIL twin: alone on the machine, so that a parallel build or
+  # test does not starve its 1 kHz physics and turn a timing margin into a failure.
+  set(serial "")
+  if(T_LABEL STREQUAL "scenario")
+    set(serial RUN_SERIAL TRUE)
+  endif()
   gtest_discover_tests(${name}
     TEST_PREFIX "${T_LABEL}."
-    PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+    PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT} ${serial}
       ENVIRONMENT "DELTA_BIN_DIR=${CMAKE_BINARY_DIR}/bin;DELTA_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
     DISCOVERY_TIMEOUT 30)
 endfunction()

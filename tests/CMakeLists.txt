@@ -35,7 +35,7 @@ delta_add_gtest(sil_tests LABEL unit
   SOURCES sil/spinal_emulator_test.cpp sil/twin_test.cpp
   LIBS delta_emulated_spinal delta_spinal_bridge delta_twin)
 
-delta_add_gtest(scenario_tests LABEL scenario TIMEOUT 180
+delta_add_gtest(scenario_tests LABEL scenario TIMEOUT 200
   SOURCES scenario/hover_test.cpp
-  LIBS delta_runtime delta_launch)
+  LIBS delta_runtime delta_launch Eigen3::Eigen)
 add_dependencies(scenario_tests delta_host delta delta_sim)

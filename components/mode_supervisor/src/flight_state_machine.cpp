@@ -78,7 +78,7 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
   const bool flying = state_ == delta_msg_FS_TAKEOFF || state_ == delta_msg_FS_HOVER || state_ == delta_msg_FS_LAND;
   // Failsafes first: they win over any request.
   if (flying && !in.estimator_healthy) Go(delta_msg_FS_FORCE_LANDING, t, "failsafe: estimator unhealthy (" + in.estimator_reason + ")");
-  else if (flying && !in.allocator_alive) Go(delta_msg_FS_FORCE_LANDING, t, "failsafe: flight allocator command stale");
+  else if (flying && !in.allocator_alive) Go(delta_msg_FS_FORCE_LANDING, t, "failsafe: " + in.allocator_reason);
   // A low battery still flies under control: land where we are rather than drop.
   else if ((state_ == delta_msg_FS_HOVER || state_ == delta_msg_FS_TAKEOFF) && in.battery_low) {
     target_.p = in.p_W;

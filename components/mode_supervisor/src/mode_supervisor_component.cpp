@@ -73,7 +73,18 @@ SupervisorInputs ModeSupervisorComponent::ReadInputs(const runtime::TickContext&
   } else {
     in.estimator_reason = state_->has_value() ? "robot state stale" : "no robot state";
   }
-  in.allocator_alive = flight_->valid(ctx.now) && flight_->value().solver_ok;
+  // A safe value (stage NONE: the allocator's own inputs are stale or its step failed) means zero
+  // thrust and is acted on at once; solver failures with a fallback stage only when repeated.
+  if (flight_->valid(ctx.now) && flight_->updated()) failed_allocations_ = flight_->value().solver_ok ? 0 : failed_allocations_ + 1;
+  if (!flight_->valid(ctx.now)) {
+    in.allocator_reason = "flight allocator command stale";
+  } else if (flight_->value().stage == delta_msg_STAGE_NONE) {
+    in.allocator_reason = "flight allocator publishes its safe value (its inputs are stale or it failed)";
+  } else if (failed_allocations_ >= kMaxFailedAllocations) {
+    in.allocator_reason = "flight allocation failed " + std::to_string(failed_allocations_) + " times in a row";
+  } else {
+    in.allocator_alive = true;
+  }
   in.imu_at_rest = imu_->valid(ctx.now) && ImuAtRest(imu_->value());
   const double t = ctx.now.seconds();
   const bool low = battery_->valid(ctx.now) && battery_->value().voltage_valid && battery_->value().voltage_V < low_voltage_V_();

@@ -36,7 +36,8 @@ struct Setpoint {
 struct SupervisorInputs {
   bool estimator_healthy = false;
   std::string estimator_reason;
-  bool allocator_alive = false;        // flight command fresh
+  bool allocator_alive = false;        // flight command fresh, not a safe value, not failing repeatedly
+  std::string allocator_reason = "flight allocator command stale";  // why not alive
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero(), v_W = Eigen::Vector3d::Zero();
   double yaw = 0.0;                    // of the CoG frame: takeoff keeps it
   // The IMU reads gravity and no rotation. Alone it cannot tell hovering from resting; during a

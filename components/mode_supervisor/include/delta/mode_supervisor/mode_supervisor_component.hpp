@@ -46,6 +46,9 @@ class ModeSupervisorComponent final : public runtime::Component {
   std::unique_ptr<FlightStateMachine> sm_;
   std::vector<double> joint_targets_;  // empty: joints stay where they are
   double low_since_s_ = -1.0;
+  // Consecutive allocator results from a fallback stage; 10 (0.1 s at 100 Hz) force-land.
+  static constexpr int kMaxFailedAllocations = 10;
+  int failed_allocations_ = 0;
   std::string trajectory_error_;
   uint32_t last_request_id_ = 0;
   bool last_accepted_ = true;

@@ -1,0 +1,134 @@
+// The supervisor is the only path to the board: a mode_supervisor in its own delta_host process,
+// fed over DDS by a fake estimator and fake allocators from this process.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+
+#include "delta/runtime/topic.hpp"
+#include "host_fixture.hpp"
+
+namespace delta::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+class SupervisorGatingTest : public ::testing::Test {
+ protected:
+  SupervisorGatingTest()
+      : host_(SpawnHost({"--component", "mode_supervisor:mode_supervisor"}, "gating_supervisor")),
+        p_(TestDds(), {"gating", ""}),
+        state_(p_, msg::topic::kRobotState, runtime::QosClass::kStream),
+        flight_(p_, msg::topic::kFlightCommand, runtime::QosClass::kStream),
+        ground_(p_, msg::topic::kGroundCommand, runtime::QosClass::kStream),
+        request_(p_, msg::topic::kModeCommand, runtime::QosClass::kRequest),
+        board_(p_, msg::topic::kBoardCommand, runtime::QosClass::kCommand, {std::nullopt, 256}),
+        mode_(p_, msg::topic::kModeState, runtime::QosClass::kLatched) {
+    feeder_ = std::thread([this] {
+      // A healthy robot on the ground, a flight allocator asking for 10 N and a ground allocator
+      // asking for 19 N on every rotor, both at 100 Hz.
+      while (!stop_) {
+        msg::RobotState s{};
+        s.valid = true;
+        s.health = delta_msg_EST_OK;
+        s.q_WC[0] = 1.0;
+        s.joint_count = 2;
+        s.gimbal_count = 3;
+        state_.Write(s);
+        for (auto* w : {&flight_, &ground_}) {
+          msg::ActuatorCommand c{};
+          const bool flight = w == &flight_;
+          c.allocator = flight ? delta_msg_ALLOC_FLIGHT : delta_msg_ALLOC_GROUND;
+          c.solver_ok = !(flight && failing_);
+          c.stage = flight && failing_ ? delta_msg_STAGE_LINEAR : delta_msg_STAGE_FAST;
+          c.rotor_count = 3;
+          for (int i = 0; i < 3; ++i) c.thrust_N[i] = flight ? 10.0 : 19.0;
+          w->Write(c);
+        }
+        std::this_thread::sleep_for(10ms);
+      }
+    });
+  }
+  ~SupervisorGatingTest() override {
+    stop_ = true;
+    feeder_.join();
+  }
+  void Request(delta_msg_ModeCommandKind k) {
+    msg::ModeCommand c{};
+    c.request_id = ++id_;
+    c.kind = k;
+    request_.Write(c);
+  }
+  bool WaitMode(delta_msg_FlightState want, msg::ModeState* seen = nullptr) {
+    msg::ModeState m{};
+    const bool ok = WaitFor([&] { return mode_.TakeLatest(m) && m.flight_state == want; }, 5s);
+    if (seen) *seen = m;
+    return ok;
+  }
+  // Board commands received in the next `d`: the largest thrust and whether any was armed.
+  std::pair<double, bool> Observe(std::chrono::milliseconds d) {
+    std::vector<runtime::Received<msg::ActuatorCommand>> got;
+    double max_thrust = -1;
+    bool armed = false;
+    for (const auto until = std::chrono::steady_clock::now() + d; std::chrono::steady_clock::now() < until;) {
+      got.clear();
+      board_.Take(got, 256);
+      for (const auto& c : got) {
+        for (int i = 0; i < c.value.rotor_count; ++i) max_thrust = std::max(max_thrust, c.value.thrust_N[i]);
+        armed = armed || c.value.armed;
+      }
+      std::this_thread::sleep_for(5ms);
+    }
+    return {max_thrust, armed};
+  }
+
+  std::unique_ptr<ChildProcess> host_;
+  runtime::Participant p_;
+  runtime::Writer<msg::RobotState> state_;
+  runtime::Writer<msg::ActuatorCommand> flight_, ground_;
+  runtime::Writer<msg::ModeCommand> request_;
+  runtime::Reader<msg::ActuatorCommand> board_;
+  runtime::Reader<msg::ModeState> mode_;
+  std::atomic<bool> stop_{false}, failing_{false};
+  std::thread feeder_;
+  uint32_t id_ = 0;
+};
+
+TEST_F(SupervisorGatingTest, NoAllocatorReachesTheBoardUnlessItIsTheActiveOne) {
+  ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_OFF)) << host_->Log();
+  auto [idle_thrust, idle_armed] = Observe(500ms);
+  EXPECT_EQ(idle_thrust, 0.0) << "disarmed: zero thrust whatever the allocators say";
+  EXPECT_FALSE(idle_armed);
+  Request(delta_msg_CMD_ARM);
+  ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_ON)) << host_->Log();
+  auto [armed_thrust, armed] = Observe(300ms);
+  EXPECT_EQ(armed_thrust, 0.0) << "armed on the ground: idle, not the flight allocator's 10 N";
+  EXPECT_TRUE(armed);
+  Request(delta_msg_CMD_TAKEOFF);
+  ASSERT_TRUE(WaitMode(delta_msg_FS_TAKEOFF)) << host_->Log();
+  auto [flying_thrust, flying_armed] = Observe(500ms);
+  EXPECT_EQ(flying_thrust, 10.0) << "flying: the flight allocator's numbers, never the ground allocator's 19 N";
+  EXPECT_TRUE(flying_armed);
+}
+
+// One failed solve is ridden out on the fallback stage; a run of them force-lands and says why.
+TEST_F(SupervisorGatingTest, RepeatedAllocationFailuresForceALanding) {
+  ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_OFF)) << host_->Log();
+  Request(delta_msg_CMD_ARM);
+  ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_ON)) << host_->Log();
+  Request(delta_msg_CMD_TAKEOFF);
+  ASSERT_TRUE(WaitMode(delta_msg_FS_TAKEOFF)) << host_->Log();
+  failing_ = true;
+  std::this_thread::sleep_for(40ms);  // about four failed solves
+  failing_ = false;
+  std::this_thread::sleep_for(300ms);
+  msg::ModeState m{};
+  ASSERT_TRUE(WaitFor([&] { return mode_.TakeLatest(m); }, 1s));
+  EXPECT_EQ(m.flight_state, delta_msg_FS_TAKEOFF) << "a short run of fallbacks is tolerated: " << m.last_transition_reason;
+  failing_ = true;
+  ASSERT_TRUE(WaitMode(delta_msg_FS_FORCE_LANDING, &m)) << host_->Log();
+  EXPECT_STREQ(m.last_transition_reason, "failsafe: flight allocation failed 10 times in a row");
+}
+
+}  // namespace
+}  // namespace delta::testing
