@@ -285,7 +285,11 @@ void Executor::RunSimTime(Participant& p, ManualClock& clock) {
         if (!next) next = Time{((t.ns + spec_.period->count() - 1) / spec_.period->count()) * spec_.period->count()};
         for (; *next <= t; *next = *next + *spec_.period) run(*next);
       }
-      if (spec_.trigger && TriggerDue() && spec_.trigger->HasAdmissible(Gate(t))) run(t);
+      if (spec_.trigger) {
+        // Admissible first: a sample hidden in this step (stamped at t) must still count in the next.
+        spec_.trigger->Pull();
+        if (spec_.trigger->HasAdmissible(Gate(t)) && TriggerDue()) run(t);
+      }
       clock.Set(t);
       TopicCounts mine;
       for (auto* o : outputs) mine.Add(o->topic(), o->written());

@@ -39,8 +39,10 @@ class SupervisorGatingTest : public ::testing::Test {
           msg::ActuatorCommand c{};
           const bool flight = w == &flight_;
           c.allocator = flight ? delta_msg_ALLOC_FLIGHT : delta_msg_ALLOC_GROUND;
-          c.solver_ok = !(flight && failing_);
-          c.stage = flight && failing_ ? delta_msg_STAGE_LINEAR : delta_msg_STAGE_FAST;
+          const bool fail = flight && (failing_ || failures_left_ > 0);
+          if (flight && failures_left_ > 0) --failures_left_;
+          c.solver_ok = !fail;
+          c.stage = fail ? delta_msg_STAGE_LINEAR : delta_msg_STAGE_FAST;
           c.rotor_count = 3;
           for (int i = 0; i < 3; ++i) c.thrust_N[i] = flight ? 10.0 : 19.0;
           w->Write(c);
@@ -90,6 +92,7 @@ class SupervisorGatingTest : public ::testing::Test {
   runtime::Reader<msg::ActuatorCommand> board_;
   runtime::Reader<msg::ModeState> mode_;
   std::atomic<bool> stop_{false}, failing_{false};
+  std::atomic<int> failures_left_{0};
   std::thread feeder_;
   uint32_t id_ = 0;
 };
@@ -118,9 +121,7 @@ TEST_F(SupervisorGatingTest, RepeatedAllocationFailuresForceALanding) {
   ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_ON)) << host_->Log();
   Request(delta_msg_CMD_TAKEOFF);
   ASSERT_TRUE(WaitMode(delta_msg_FS_TAKEOFF)) << host_->Log();
-  failing_ = true;
-  std::this_thread::sleep_for(40ms);  // about four failed solves
-  failing_ = false;
+  failures_left_ = 4;
   std::this_thread::sleep_for(300ms);
   msg::ModeState m{};
   ASSERT_TRUE(WaitFor([&] { return mode_.TakeLatest(m); }, 1s));
