@@ -178,10 +178,11 @@ ExecutorStatsSnapshot Executor::Stats() const {
   return s;
 }
 
-bool Executor::TriggerDue() {
+bool Executor::TriggerDue(Time t) {
   // Counting received samples (not wake-ups) makes the decimation the same in real and simulated
   // time; pulling also drains the reader, so a skipped sample does not wake the waitset again.
-  const uint64_t batch = spec_.trigger->Pull() / spec_.trigger_every;
+  spec_.trigger->Pull();
+  const uint64_t batch = spec_.trigger->AdmissibleTotal(Gate(t)) / spec_.trigger_every;
   if (batch == trigger_batch_) return false;
   trigger_batch_ = batch;
   return true;
@@ -209,7 +210,7 @@ void Executor::Run() {
       CheckDds(n, "waiting in executor '" + spec_.name + "'");
       if (stop_.load()) break;
       if (n == 0 && !spec_.period) continue;
-      if (n > 0 && !TriggerDue()) continue;
+      if (n > 0 && !TriggerDue(clock_.Now())) continue;
       scheduled = clock_.Now();
     } else {
       for (Time now = clock_.Now(); now < next && !stop_.load(); now = clock_.Now()) {
@@ -281,14 +282,28 @@ void Executor::RunSimTime(Participant& p, ManualClock& clock) {
         RecordTick(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count(), 0.0);
         ++ticks;
       };
-      if (spec_.period) {
-        if (!next) next = Time{((t.ns + spec_.period->count() - 1) / spec_.period->count()) * spec_.period->count()};
-        for (; *next <= t; *next = *next + *spec_.period) run(*next);
-      }
+      bool triggered = false;
       if (spec_.trigger) {
         // Admissible first: a sample hidden in this step (stamped at t) must still count in the next.
         spec_.trigger->Pull();
-        if (spec_.trigger->HasAdmissible(Gate(t)) && TriggerDue()) run(t);
+        if (spec_.trigger->HasAdmissible(Gate(t)) && TriggerDue(t)) {
+          run(t);
+          triggered = true;
+        }
+      }
+      if (spec_.period) {
+        if (!next) next = Time{((t.ns + spec_.period->count() - 1) / spec_.period->count()) * spec_.period->count()};
+        if (spec_.trigger) {
+          // As in real time, the period of a triggered executor is a watchdog: it runs only when
+          // no trigger came for a whole period.
+          if (triggered) next = t + *spec_.period;
+          else if (*next <= t) {
+            run(t);
+            next = t + *spec_.period;
+          }
+        } else {
+          for (; *next <= t; *next = *next + *spec_.period) run(*next);
+        }
       }
       clock.Set(t);
       TopicCounts mine;

@@ -53,7 +53,7 @@ bool LockstepMaster::WaitForExecutors(std::chrono::milliseconds timeout) {
   return true;
 }
 
-void LockstepMaster::Step(Time t, std::chrono::milliseconds timeout) {
+bool LockstepMaster::Step(Time t, std::chrono::milliseconds timeout, const std::function<bool()>& cancelled) {
   ++step_;
   TopicCounts total = own_;
   for (const auto& [exec, counts] : written_) {
@@ -73,7 +73,8 @@ void LockstepMaster::Step(Time t, std::chrono::milliseconds timeout) {
   for (;;) {
     uint32_t done = 0;
     for (const auto& [name, s] : last_ack_) done += (s >= step_) ? 1 : 0;
-    if (done >= expected_) return;
+    if (done >= expected_) return true;
+    if (cancelled && cancelled()) return false;
     const auto now = std::chrono::steady_clock::now();
     if (now > deadline) {
       std::string seen;
@@ -82,8 +83,9 @@ void LockstepMaster::Step(Time t, std::chrono::milliseconds timeout) {
                                std::to_string(expected_) + " executors acknowledged; last acks:" +
                                (seen.empty() ? std::string(" none") : seen));
     }
-    CheckDds(dds_waitset_wait(ws_, nullptr, 0, std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - now).count()),
-             "waiting for lockstep acks");
+    // In slices, so that a cancellation is seen within 50 ms.
+    const auto slice = std::min<std::chrono::nanoseconds>(deadline - now, std::chrono::milliseconds(50));
+    CheckDds(dds_waitset_wait(ws_, nullptr, 0, slice.count()), "waiting for lockstep acks");
     buf_.clear();
     acks_.Take(buf_, 256);
     for (const auto& a : buf_) {

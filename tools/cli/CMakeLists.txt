@@ -12,6 +12,8 @@ add_executable(delta
   cmd_scenario.cpp
   scenario/scenario_metrics.cpp
   scenario/scenario_session.cpp
+  scenario/realtime_backend.cpp
+  scenario/lockstep_backend.cpp
   scenario/flight_recorder.cpp
   scenario/flight_mission.cpp
   scenario/flight_scenarios.cpp

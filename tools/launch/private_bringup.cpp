@@ -8,7 +8,8 @@
 
 namespace delta::tools {
 
-PrivateBringup::PrivateBringup(const std::string& original, const std::string& replace, const std::string& with, const std::string& tag) {
+PrivateBringup::PrivateBringup(const std::string& original, const std::vector<std::pair<std::string, std::string>>& replacements,
+                               const std::string& tag) {
   std::ifstream in(original);
   if (!in) throw std::runtime_error("bringup '" + original + "': cannot be read");
   std::stringstream ss;
@@ -16,8 +17,10 @@ PrivateBringup::PrivateBringup(const std::string& original, const std::string& r
   const std::filesystem::path src(original);
   path_ = (src.parent_path() / ("." + tag + "_" + src.filename().string())).string();
   std::string text = ss.str();
-  for (auto at = text.find(replace); !replace.empty() && at != std::string::npos; at = text.find(replace, at + with.size()))
-    text.replace(at, replace.size(), with);
+  for (const auto& [replace, with] : replacements) {
+    for (auto at = text.find(replace); !replace.empty() && at != std::string::npos; at = text.find(replace, at + with.size()))
+      text.replace(at, replace.size(), with);
+  }
   std::ofstream out(path_);
   if (!(out << text)) throw std::runtime_error("bringup copy '" + path_ + "': cannot be written");
 }

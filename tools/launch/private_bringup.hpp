@@ -4,13 +4,18 @@
 // beside the original, because relative params/config paths resolve against the file's folder,
 // and is removed on destruction. Names starting with "." in bringup/ are git-ignored.
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace delta::tools {
 
 class PrivateBringup {
  public:
   // Throws std::runtime_error naming the file when `original` cannot be read or the copy written.
-  PrivateBringup(const std::string& original, const std::string& replace, const std::string& with, const std::string& tag);
+  PrivateBringup(const std::string& original, const std::string& replace, const std::string& with, const std::string& tag)
+      : PrivateBringup(original, {{replace, with}}, tag) {}
+  // Every (replace, with) pair applied in order.
+  PrivateBringup(const std::string& original, const std::vector<std::pair<std::string, std::string>>& replacements, const std::string& tag);
   ~PrivateBringup();
   PrivateBringup(const PrivateBringup&) = delete;
   PrivateBringup& operator=(const PrivateBringup&) = delete;

@@ -181,7 +181,10 @@ int main(int argc, char** argv) {
         mocap_out.Write(pose);
         if (master) master->CountOwnWrite(std::string(msg::topic::kMocapPose));
       }
-      if (master) master->Step(runtime::Time{static_cast<int64_t>(std::llround(twin.time() * 1e9))});
+      if (master && !master->Step(runtime::Time{static_cast<int64_t>(std::llround(twin.time() * 1e9))}, std::chrono::milliseconds(5000),
+                                  [] { return g_stop != 0; })) {
+        break;  // stopped while the executors were finishing the step
+      }
       if (speed > 0 && !master) {
         const auto due = wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(twin.time() / speed));
         std::this_thread::sleep_until(due);

@@ -49,7 +49,7 @@ bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const st
     << "commanded thrusts (the paper estimated it on the real motors from thrust, voltage and PWM).\n\n";
   bool all = true;
   auto run = [&](const std::string& name) {
-    ScenarioResult res = RunScenario(name, dds, out + "/" + name, seed);
+    ScenarioResult res = RunScenario(name, dds, out + "/" + name, {seed, false});
     all = all && res.passed;
     r << "### " << name << (res.passed ? "" : " — **FAILED: " + res.failure + "**") << "\n\n";
     return res;

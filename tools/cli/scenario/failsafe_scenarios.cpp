@@ -10,22 +10,18 @@
 
 namespace delta::tools {
 
-ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& out, unsigned seed) {
+ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
   std::filesystem::create_directories(out);
   ScenarioResult r;
   r.name = "failsafe_mocap_loss";
-  ScenarioSession s(dds, {seed, 60, {"DELTA_SIM_MOCAP_DROPOUT_S=12"}});
-  FlightRecorder rec(s.participant(), out + "/failsafe_mocap_loss.csv");
-  runtime::Reader<msg::MocapPose> mocap(s.participant(), msg::topic::kMocapPose, msg::QosClass::kStream, {std::nullopt, 64});
+  ScenarioSession s(dds, {opt.seed, opt.lockstep ? 600.0 : 60.0, {"DELTA_SIM_MOCAP_DROPOUT_S=12"}, opt.lockstep});
+  FlightRecorder rec(s, out + "/failsafe_mocap_loss.csv");
   std::string why;
   Eigen::Vector3d from;
   double yaw = 0;
-  double last_mocap = -1, t_force = -1, t_board_landing = -1;
-  std::vector<runtime::Received<msg::MocapPose>> poses;
+  double t_force = -1, t_board_landing = -1;
   auto watch = [&](double t) {
     rec.Pump(t);
-    poses.clear();
-    if (mocap.Take(poses, 64) > 0) last_mocap = t;
     const auto& ms = s.mode();
     if (ms.flight_state == delta_msg_FS_FORCE_LANDING && t_force < 0) t_force = t;
     if (s.board_status().force_landing && t_board_landing < 0) t_board_landing = t;
@@ -49,6 +45,7 @@ ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& ou
     board_disarmed = bs.ack_valid && !bs.armed;
     return !board_disarmed;
   });
+  const double last_mocap = rec.last_mocap_s();
   const double reaction = t_force > 0 && last_mocap > 0 ? t_force - last_mocap : NAN;
   const double board = t_board_landing > 0 && last_mocap > 0 ? t_board_landing - last_mocap : NAN;
   const bool landed = stopped && board_disarmed;
@@ -72,11 +69,11 @@ ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& ou
   return r;
 }
 
-ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dds, const std::string& out, unsigned seed) {
-  if (name == "hover") return RunHover(dds, out, seed);
-  if (name == "circle") return RunCircle(dds, out, seed);
-  if (name == "aerial_transform") return RunAerialTransform(dds, out, seed);
-  if (name == "failsafe_mocap_loss") return RunMocapLoss(dds, out, seed);
+ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
+  if (name == "hover") return RunHover(dds, out, opt);
+  if (name == "circle") return RunCircle(dds, out, opt);
+  if (name == "aerial_transform") return RunAerialTransform(dds, out, opt);
+  if (name == "failsafe_mocap_loss") return RunMocapLoss(dds, out, opt);
   throw runtime::ConfigError("unknown scenario '" + name + "' (available: hover, circle, aerial_transform, failsafe_mocap_loss; the ground scenarios are not implemented yet)");
 }
 

@@ -51,10 +51,13 @@ void CommonMetrics(ScenarioSession& s, const FlightRecorder& rec, Metrics& m) {
   const msg::BoardStatus bs = s.board_status();
   const double wall = s.wall_seconds();
   m.Set("seed", static_cast<double>(s.seed()));
-  // Real-time pacing: the twin runs at --speed 1, so simulated and wall time advance together.
-  m.Set("sim_seconds", wall);
+  m.Set("time", s.lockstep() ? "lockstep" : "real time");
+  // Real time: the twin runs at --speed 1, simulated and wall time advance together (the stack
+  // starts in wall time before the mission clock). Lockstep: the mission clock is simulated time.
+  const double sim = s.lockstep() ? s.Since() : wall;
+  m.Set("sim_seconds", sim);
   m.Set("wall_seconds", wall);
-  m.Set("real_time_factor", 1.0);
+  m.Set("real_time_factor", s.lockstep() ? sim / wall : 1.0);
   m.Set("allocation_mean_us", rec.allocation_mean_us());
   m.Set("allocation_p99_us", rec.allocation_p99_us());
   m.Set("allocation_fallbacks", static_cast<double>(rec.fallbacks()));

@@ -21,51 +21,39 @@ double WrapPi(double a) { return std::remainder(a, 2.0 * M_PI); }
 
 }  // namespace
 
-FlightRecorder::FlightRecorder(runtime::Participant& p, const std::string& csv_path)
-    : state_(p, msg::topic::kRobotState, msg::QosClass::kStream, {std::nullopt, 256}),
-      board_(p, msg::topic::kBoardCommand, msg::QosClass::kStream, {std::nullopt, 256}),
-      diag_(p, msg::topic::kFlightDiagnostics, msg::QosClass::kStream, {std::nullopt, 256}),
-      flight_(p, msg::topic::kFlightCommand, msg::QosClass::kStream, {std::nullopt, 256}),
-      csv_(csv_path) {
+FlightRecorder::FlightRecorder(ScenarioSession& s, const std::string& csv_path) : session_(s), csv_(csv_path) {
   if (!csv_) throw runtime::ConfigError("cannot write '" + csv_path + "'");
   csv_ << "t_s,recording,ref_x,ref_y,ref_z,x_m,y_m,z_m,err_x,err_y,err_z,roll_rad,pitch_rad,yaw_rad,ref_yaw,"
           "thrust1_N,thrust2_N,thrust3_N,phi1_rad,phi2_rad,phi3_rad,q1_rad,q2_rad,power_W\n";
 }
 
 void FlightRecorder::Pump(double t) {
-  cmds_.clear();
-  board_.Take(cmds_, 256);
+  const Inbox in = session_.TakeStreams();
+  if (in.mocap_samples > 0) last_mocap_s_ = t;
   auto hop = [](runtime::SampleWindow& w, const msg::Header& h) {
     if (h.sample_stamp_ns > 0 && h.stamp_ns >= h.sample_stamp_ns) w.Add(static_cast<double>(h.stamp_ns - h.sample_stamp_ns) * 1e-3);
   };
-  flights_.clear();
-  flight_.Take(flights_, 256);
-  for (const auto& f : flights_) hop(hop_flight_us_, f.value.header);
-  for (const auto& c : cmds_) {
-    last_cmd_ = c.value;
-    if (c.value.allocator == delta_msg_ALLOC_FLIGHT && c.value.header.sample_stamp_ns != last_board_stamp_) hop(hop_board_us_, c.value.header);
-    last_board_stamp_ = c.value.header.sample_stamp_ns;
+  for (const auto& f : in.flight) hop(hop_flight_us_, f.header);
+  for (const auto& c : in.board) {
+    last_cmd_ = c;
+    if (c.allocator == delta_msg_ALLOC_FLIGHT && c.header.sample_stamp_ns != last_board_stamp_) hop(hop_board_us_, c.header);
+    last_board_stamp_ = c.header.sample_stamp_ns;
     double power = 0;
-    for (int i = 0; i < c.value.rotor_count; ++i) {
-      max_thrust_ = std::max(max_thrust_, c.value.thrust_N[i]);
-      if (recording_) max_thrust_rec_ = std::max(max_thrust_rec_, c.value.thrust_N[i]);
-      if (c.value.armed) power += model::RotorPower_W(c.value.thrust_N[i]);
+    for (int i = 0; i < c.rotor_count; ++i) {
+      max_thrust_ = std::max(max_thrust_, c.thrust_N[i]);
+      if (recording_) max_thrust_rec_ = std::max(max_thrust_rec_, c.thrust_N[i]);
+      if (c.armed) power += model::RotorPower_W(c.thrust_N[i]);
     }
     if (recording_) {
       power_sum_ += power;
       ++n_power_;
     }
   }
-  diags_.clear();
-  diag_.Take(diags_, 256);
-  for (const auto& d : diags_) {
-    solve_us_.Add(d.value.solve_time_us);
-    if (d.value.stage != delta_msg_STAGE_FAST) ++fallbacks_;
+  for (const auto& d : in.diagnostics) {
+    solve_us_.Add(d.solve_time_us);
+    if (d.stage != delta_msg_STAGE_FAST) ++fallbacks_;
   }
-  states_.clear();
-  state_.Take(states_, 256);
-  for (const auto& r : states_) {
-    const auto& s = r.value;
+  for (const auto& s : in.states) {
     hop(hop_state_us_, s.header);
     if (!s.valid) continue;
     const Eigen::Vector3d p(s.p_WC_m[0], s.p_WC_m[1], s.p_WC_m[2]);

@@ -1,14 +1,14 @@
 #pragma once
-// Records a flight scenario from DDS as an observer (never a lockstep participant): estimated
-// CoG state against the mission's reference, board commands (thrust, vectoring, joints, power),
-// allocator solve times. Errors are accumulated only while recording is on.
+// Records a flight scenario from the streams its session hands out: estimated CoG state against
+// the mission's reference, board commands (thrust, vectoring, joints, power), allocator solve
+// times, per-hop chain latency. Errors are accumulated only while recording is on.
 #include <fstream>
 #include <string>
 
 #include <Eigen/Core>
 
 #include "delta/runtime/stats.hpp"
-#include "delta/runtime/topic.hpp"
+#include "scenario/scenario_session.hpp"
 
 namespace delta::tools {
 
@@ -29,12 +29,13 @@ struct TrackingStats {
 
 class FlightRecorder {
  public:
-  FlightRecorder(runtime::Participant& p, const std::string& csv_path);
+  FlightRecorder(ScenarioSession& s, const std::string& csv_path);
   // The reference the state is compared with from now on (the mission knows it).
   void SetReference(const Reference& r) { ref_ = r; }
   void Record(bool on) { recording_ = on; }
-  // Drains the readers; `t_s` is the mission clock for the CSV.
+  // Takes the session's streams; `t_s` is the mission clock for the CSV.
   void Pump(double t_s);
+  double last_mocap_s() const { return last_mocap_s_; }  // mission time of the last Pump that saw mocap
   TrackingStats Stats() const;
   void FlushCsv() { csv_.flush(); }
   double allocation_p99_us() const { return solve_us_.total() ? solve_us_.Quantile(0.99) : NAN; }
@@ -45,13 +46,10 @@ class FlightRecorder {
   Eigen::Vector3d chain_hops_us(double q) const;
 
  private:
-  runtime::Reader<msg::RobotState> state_;
-  runtime::Reader<msg::ActuatorCommand> board_;
-  runtime::Reader<msg::AllocatorDiagnostics> diag_;
-  runtime::Reader<msg::ActuatorCommand> flight_;
+  ScenarioSession& session_;
   runtime::SampleWindow hop_state_us_{1 << 14}, hop_flight_us_{1 << 14}, hop_board_us_{1 << 14};
   int64_t last_board_stamp_ = 0;
-  std::vector<runtime::Received<msg::ActuatorCommand>> flights_;
+  double last_mocap_s_ = -1.0;
   std::ofstream csv_;
   Reference ref_;
   bool recording_ = false;
@@ -61,9 +59,6 @@ class FlightRecorder {
   double power_sum_ = 0.0, max_thrust_ = 0.0, max_thrust_rec_ = 0.0, t_first_ = NAN, t_last_ = NAN;
   msg::ActuatorCommand last_cmd_{};
   runtime::SampleWindow solve_us_{1 << 16};
-  std::vector<runtime::Received<msg::RobotState>> states_;
-  std::vector<runtime::Received<msg::ActuatorCommand>> cmds_;
-  std::vector<runtime::Received<msg::AllocatorDiagnostics>> diags_;
 };
 
 }  // namespace delta::tools

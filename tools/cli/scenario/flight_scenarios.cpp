@@ -19,8 +19,8 @@ namespace {
 constexpr double kMaxThrustN = 26.5;  // per rotor, config/robot_delta.yaml
 
 struct FlightRun {
-  FlightRun(const runtime::DdsConfig& dds, const std::string& out, const std::string& name, unsigned seed, double duration_s)
-      : dir(out), session(dds, {seed, duration_s, {}}), recorder(session.participant(), out + "/" + name + ".csv") {
+  FlightRun(const runtime::DdsConfig& dds, const std::string& out, const std::string& name, const ScenarioOptions& opt, double duration_s)
+      : dir(out), session(dds, {opt.seed, opt.lockstep ? 10 * duration_s : duration_s, {}, opt.lockstep}), recorder(session, out + "/" + name + ".csv") {
     result.name = name;
   }
   // Finishes: common metrics, metrics.json, plots; `failure` empty means the mission completed.
@@ -63,8 +63,8 @@ bool WaitJoints(ScenarioSession& s, FlightRecorder& rec, const std::vector<doubl
 
 }  // namespace
 
-ScenarioResult RunHover(const runtime::DdsConfig& dds, const std::string& out, unsigned seed) {
-  FlightRun run(dds, out, "hover", seed, 90);
+ScenarioResult RunHover(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
+  FlightRun run(dds, out, "hover", opt, 90);
   std::string why;
   Eigen::Vector3d from;
   double yaw = 0;
@@ -86,10 +86,10 @@ ScenarioResult RunHover(const runtime::DdsConfig& dds, const std::string& out, u
   return run.Finish(out, landed ? "" : why);
 }
 
-ScenarioResult RunCircle(const runtime::DdsConfig& dds, const std::string& out, unsigned seed) {
+ScenarioResult RunCircle(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
   constexpr double kRadius = 0.75, kLapS = 25.0, kRampS = 3.0;
   constexpr double kOmega = 2.0 * M_PI / kLapS;
-  FlightRun run(dds, out, "circle", seed, 120);
+  FlightRun run(dds, out, "circle", opt, 120);
   std::string why;
   Eigen::Vector3d from;
   double yaw = 0;
@@ -150,10 +150,10 @@ ScenarioResult RunCircle(const runtime::DdsConfig& dds, const std::string& out, 
   return run.Finish(out, landed ? "" : why);
 }
 
-ScenarioResult RunAerialTransform(const runtime::DdsConfig& dds, const std::string& out, unsigned seed) {
+ScenarioResult RunAerialTransform(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
   const std::vector<std::vector<double>> shapes = {{0.0, 2.0 * M_PI / 3.0}, {M_PI / 2.0, M_PI / 2.0}};
   const std::vector<double> standard = {2.0 * M_PI / 3.0, 2.0 * M_PI / 3.0};
-  FlightRun run(dds, out, "aerial_transform", seed, 150);
+  FlightRun run(dds, out, "aerial_transform", opt, 150);
   std::string why;
   Eigen::Vector3d from;
   double yaw = 0;

@@ -16,13 +16,18 @@ struct ScenarioResult {
   std::string summary;
 };
 
+struct ScenarioOptions {
+  unsigned seed = 1;
+  bool lockstep = false;   // bringup/sim.yaml in lockstep simulated time (reproducible) instead of real time
+};
+
 // Flight scenarios (flight_scenarios.cpp): hover, circle, aerial_transform.
-ScenarioResult RunHover(const runtime::DdsConfig& dds, const std::string& out, unsigned seed);
-ScenarioResult RunCircle(const runtime::DdsConfig& dds, const std::string& out, unsigned seed);
-ScenarioResult RunAerialTransform(const runtime::DdsConfig& dds, const std::string& out, unsigned seed);
+ScenarioResult RunHover(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
+ScenarioResult RunCircle(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
+ScenarioResult RunAerialTransform(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Failsafe scenarios (failsafe_scenarios.cpp): failsafe_mocap_loss.
-ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& out, unsigned seed);
+ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // By name; throws runtime::ConfigError naming the available ones for an unknown name.
-ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dds, const std::string& out, unsigned seed);
+ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 
 }  // namespace delta::tools

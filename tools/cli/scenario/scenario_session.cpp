@@ -4,21 +4,30 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
-#include <thread>
 
 #include "child.hpp"
 #include "commands.hpp"
+#include "scenario/lockstep_backend.hpp"
+#include "scenario/realtime_backend.hpp"
 
 namespace delta::tools {
 
 namespace {
 
-using namespace std::chrono_literals;
-
-PrivateBringup SessionBringup() {
+// Real time: sil_flight.yaml. Lockstep: sim.yaml with the scenario as the fifth executor the
+// simulator waits for.
+std::unique_ptr<PrivateBringup> SessionBringup(bool lockstep) {
   const std::string tag = "scenario_" + std::to_string(getpid());
-  return PrivateBringup(SourceDir() + "/bringup/sil_flight.yaml", "/tmp/delta_spinal_flight", "/tmp/delta_spinal_" + tag, tag);
+  const std::string link = "/tmp/delta_spinal_" + tag;
+  if (lockstep) {
+    return std::make_unique<PrivateBringup>(SourceDir() + "/bringup/sim.yaml",
+                                            std::vector<std::pair<std::string, std::string>>{{"/tmp/delta_spinal_sim", link},
+                                                                                            {"\"--lockstep\", \"4\"", "\"--lockstep\", \"5\""}},
+                                            tag);
+  }
+  return std::make_unique<PrivateBringup>(SourceDir() + "/bringup/sil_flight.yaml", "/tmp/delta_spinal_flight", link, tag);
 }
 
 std::vector<std::string> LaunchArgs(const std::string& bringup, double duration_s, const runtime::DdsConfig& dds) {
@@ -30,22 +39,19 @@ std::vector<std::string> LaunchArgs(const std::string& bringup, double duration_
 
 }  // namespace
 
-ScenarioSession::ScenarioSession(const runtime::DdsConfig& dds, const SessionOptions& o)
-    : seed_(o.seed),
-      participant_(dds, {"delta-scenario", ""}),
-      cmd_(participant_, msg::topic::kModeCommand, msg::QosClass::kRequest),
-      trajectory_(participant_, msg::topic::kTrajectory, msg::QosClass::kStream),
-      mode_(participant_, msg::topic::kModeState, msg::QosClass::kLatched),
-      state_(participant_, msg::topic::kRobotState, msg::QosClass::kStream),
-      status_(participant_, msg::topic::kBoardStatus, msg::QosClass::kLatched),
-      bringup_(SessionBringup()) {
+ScenarioSession::ScenarioSession(const runtime::DdsConfig& dds, const SessionOptions& o) : seed_(o.seed) {
+  // The lockstep party must exist before the simulator starts counting its executors.
+  if (o.lockstep) backend_ = std::make_unique<LockstepBackend>(dds);
+  else backend_ = std::make_unique<RealtimeBackend>(dds);
+  bringup_ = SessionBringup(o.lockstep);
   std::vector<std::string> env = {"DELTA_SIM_SEED=" + std::to_string(o.seed)};
   env.insert(env.end(), o.env.begin(), o.env.end());
-  stack_ = SpawnProcess(LaunchArgs(bringup_.path(), o.duration_s, dds), env, -1);
-  t0_ = std::chrono::steady_clock::now();
+  stack_ = SpawnProcess(LaunchArgs(bringup_->path(), o.duration_s, dds), env, -1);
+  wall0_ = std::chrono::steady_clock::now();
 }
 
 ScenarioSession::~ScenarioSession() {
+  if (auto* l = dynamic_cast<LockstepBackend*>(backend_.get())) l->Release();
   if (stack_ > 0) {
     kill(stack_, SIGTERM);
     int st = 0;
@@ -53,27 +59,34 @@ ScenarioSession::~ScenarioSession() {
   }
 }
 
-double ScenarioSession::Since() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+double ScenarioSession::Since() { return backend_->Now(); }
 
-void ScenarioSession::Poll() {
-  mode_.TakeLatest(mode_state_);
-  state_.TakeLatest(robot_state_);
-  status_.TakeLatest(board_status_);
+double ScenarioSession::wall_seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count(); }
+
+Inbox ScenarioSession::TakeStreams() {
+  Poll();
+  Inbox out;
+  out.states.swap(inbox_.states);
+  out.board.swap(inbox_.board);
+  out.flight.swap(inbox_.flight);
+  out.diagnostics.swap(inbox_.diagnostics);
+  out.mocap_samples = inbox_.mocap_samples;
+  inbox_.mocap_samples = 0;
+  return out;
 }
 
 bool ScenarioSession::WaitReady(double timeout_s, double settle_s, std::string* why) {
-  const double until = Since() + timeout_s;
-  while (Since() < until) {
+  // Wall-clock bound: in lockstep, simulated time only starts once every party has joined.
+  while (wall_seconds() < timeout_s) {
     Poll();
-    if (robot_state_.valid && robot_state_.health == delta_msg_EST_OK && cmd_.matched() > 0) {
-      std::this_thread::sleep_for(std::chrono::duration<double>(settle_s));
-      Poll();
+    if (inbox_.state.valid && inbox_.state.health == delta_msg_EST_OK && backend_->SupervisorMatched()) {
+      RunFor(settle_s, [](double) { return true; });
       return true;
     }
-    std::this_thread::sleep_for(20ms);
+    backend_->Wait();
   }
   if (why) {
-    *why = cmd_.matched() == 0 ? "no mode supervisor matched" : std::string("estimator not healthy: ") + robot_state_.health_reason;
+    *why = !backend_->SupervisorMatched() ? "no mode supervisor matched" : std::string("estimator not healthy: ") + inbox_.state.health_reason;
   }
   return false;
 }
@@ -85,14 +98,14 @@ bool ScenarioSession::Request(delta_msg_ModeCommandKind k, const std::vector<dou
   c.arg_count = static_cast<uint8_t>(std::min<size_t>(args.size(), 8));
   std::copy(args.begin(), args.begin() + c.arg_count, c.args);
   std::snprintf(c.source, sizeof c.source, "scenario");
-  cmd_.Write(c);
+  backend_->Send(c);
   for (const double until = Since() + 3.0; Since() < until;) {
+    backend_->Wait();
     Poll();
-    if (mode_state_.last_request_id == c.request_id) {
-      if (!mode_state_.last_request_accepted && error) *error = mode_state_.last_request_error;
-      return mode_state_.last_request_accepted;
+    if (inbox_.mode.last_request_id == c.request_id) {
+      if (!inbox_.mode.last_request_accepted && error) *error = inbox_.mode.last_request_error;
+      return inbox_.mode.last_request_accepted;
     }
-    std::this_thread::sleep_for(5ms);
   }
   if (error) *error = std::string(msg::EnumName(k)) + ": no answer from the supervisor within 3 s";
   return false;
@@ -102,8 +115,8 @@ bool ScenarioSession::WaitMode(delta_msg_FlightState want, double timeout_s, con
   for (const double until = Since() + timeout_s; Since() < until;) {
     Poll();
     if (each) each(Since());
-    if (mode_state_.flight_state == want) return true;
-    std::this_thread::sleep_for(10ms);
+    if (inbox_.mode.flight_state == want) return true;
+    backend_->Wait();
   }
   return false;
 }
@@ -112,23 +125,13 @@ void ScenarioSession::RunFor(double seconds, const std::function<bool(double)>& 
   for (const double until = Since() + seconds; Since() < until;) {
     Poll();
     if (!each(Since())) return;
-    std::this_thread::sleep_for(10ms);
+    backend_->Wait();
   }
-}
-
-Eigen::Vector3d ScenarioSession::position() {
-  Poll();
-  return {robot_state_.p_WC_m[0], robot_state_.p_WC_m[1], robot_state_.p_WC_m[2]};
 }
 
 std::vector<double> ScenarioSession::joints() {
   Poll();
-  return std::vector<double>(robot_state_.joint_angle_rad, robot_state_.joint_angle_rad + robot_state_.joint_count);
-}
-
-msg::BoardStatus ScenarioSession::board_status() {
-  Poll();
-  return board_status_;
+  return std::vector<double>(inbox_.state.joint_angle_rad, inbox_.state.joint_angle_rad + inbox_.state.joint_count);
 }
 
 }  // namespace delta::tools

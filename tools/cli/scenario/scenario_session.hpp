@@ -1,28 +1,28 @@
 #pragma once
-// One run of the flight stack for a scenario: a private copy of bringup/sil_flight.yaml (own pty
-// link) launched on the scenario's DDS domain and partition, and the user's side of it: mode
-// requests answered through the latched mode state, a trajectory stream, the board status.
-// The stack is stopped (SIGTERM, then waited for) when the session ends.
+// One run of the flight stack for a scenario: a private copy of the bringup (own pty link)
+// launched on the scenario's DDS domain and partition, and the user's side of it: mode requests
+// answered through the latched mode state, a trajectory stream, the board status. Real time
+// (bringup/sil_flight.yaml) or lockstep (bringup/sim.yaml, the script a lockstep party: the same
+// seed gives the same run). The stack is stopped (SIGTERM, then waited for) when the session ends.
 #include <sys/types.h>
 
-#include <chrono>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
-#include "delta/runtime/topic.hpp"
 #include "private_bringup.hpp"
+#include "scenario/session_backend.hpp"
 
 namespace delta::tools {
 
-class FlightRecorder;
-
 struct SessionOptions {
   unsigned seed = 1;
-  double duration_s = 120.0;          // the launcher stops the stack after this long regardless
+  double duration_s = 120.0;          // the launcher stops the stack after this long regardless (wall)
   std::vector<std::string> env;       // extra environment for the stack (failure injection)
+  bool lockstep = false;
 };
 
 class ScenarioSession {
@@ -32,7 +32,8 @@ class ScenarioSession {
   ScenarioSession(const ScenarioSession&) = delete;
   ScenarioSession& operator=(const ScenarioSession&) = delete;
 
-  double Since() const;
+  // Mission clock: wall seconds since the launch, or simulated seconds in lockstep.
+  double Since();
   // A healthy estimator and a matched supervisor, then `settle_s` for the twin to come to rest on
   // the ground; false with the reason otherwise.
   bool WaitReady(double timeout_s, double settle_s, std::string* why);
@@ -42,31 +43,25 @@ class ScenarioSession {
   bool WaitMode(delta_msg_FlightState want, double timeout_s, const std::function<void(double)>& each = {});
   // Calls `each(t)` every 10 ms for `seconds`; stops early when `each` returns false.
   void RunFor(double seconds, const std::function<bool(double)>& each);
-  void StreamTrajectory(const msg::PoseSetpoint& s) { trajectory_.Write(s); }
-  Eigen::Vector3d position();          // latest estimated CoG position
+  void StreamTrajectory(const msg::PoseSetpoint& s) { backend_->Send(s); }
   std::vector<double> joints();         // latest estimated joint angles
-  const msg::RobotState& robot_state() { Poll(); return robot_state_; }
-  const msg::ModeState& mode() { Poll(); return mode_state_; }
-  msg::BoardStatus board_status();
-  runtime::Participant& participant() { return participant_; }
+  const msg::RobotState& robot_state() { Poll(); return inbox_.state; }
+  const msg::ModeState& mode() { Poll(); return inbox_.mode; }
+  const msg::BoardStatus& board_status() { Poll(); return inbox_.status; }
+  // Streams since the last call (for the recorder); each sample is handed out once.
+  Inbox TakeStreams();
   unsigned seed() const { return seed_; }
-  double wall_seconds() const { return Since(); }
+  bool lockstep() const { return backend_->simulated_time(); }
+  double wall_seconds() const;
 
  private:
-  void Poll();
+  void Poll() { backend_->Collect(inbox_); }
   unsigned seed_;
-  runtime::Participant participant_;
-  runtime::Writer<msg::ModeCommand> cmd_;
-  runtime::Writer<msg::PoseSetpoint> trajectory_;
-  runtime::Reader<msg::ModeState> mode_;
-  runtime::Reader<msg::RobotState> state_;
-  runtime::Reader<msg::BoardStatus> status_;
-  PrivateBringup bringup_;
+  std::unique_ptr<SessionBackend> backend_;
+  std::unique_ptr<PrivateBringup> bringup_;
   pid_t stack_ = -1;
-  std::chrono::steady_clock::time_point t0_;
-  msg::ModeState mode_state_{};
-  msg::RobotState robot_state_{};
-  msg::BoardStatus board_status_{};
+  std::chrono::steady_clock::time_point wall0_;
+  Inbox inbox_;
   uint32_t request_id_ = 0;
 };
 

@@ -87,7 +87,7 @@ class Executor {
   void ApplyPosted();
   void RecordTick(double duration_us, double jitter_us);
   // True when the trigger input has completed another batch of `trigger_every` samples.
-  bool TriggerDue();
+  bool TriggerDue(Time t);
 
   ExecutorSpec spec_;
   const Clock& clock_;

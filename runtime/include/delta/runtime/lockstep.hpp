@@ -18,6 +18,7 @@
 // same executor), so the order in which processes finish a step never changes what a tick
 // sees: a multi-process run is reproducible for a given seed.
 #include <chrono>
+#include <functional>
 #include <map>
 #include <string>
 
@@ -54,8 +55,9 @@ class LockstepMaster {
   // The master's own writes (e.g. sensor data of the simulator) that executors must wait for.
   void CountOwnWrite(const std::string& topic, uint64_t n = 1) { own_.Add(topic, n); }
   // Publishes step k at time t and blocks until all expected executors acknowledged it.
-  // Throws std::runtime_error naming the executors seen so far when `timeout` (wall) expires.
-  void Step(Time t, std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
+  // Throws std::runtime_error naming the executors seen so far when `timeout` (wall) expires;
+  // returns false (step not complete) as soon as `cancelled` says so (shutdown while waiting).
+  bool Step(Time t, std::chrono::milliseconds timeout = std::chrono::milliseconds(5000), const std::function<bool()>& cancelled = {});
   // Waits until `expected_acks` clock readers are matched (executors started).
   bool WaitForExecutors(std::chrono::milliseconds timeout);
   uint64_t step() const { return step_; }

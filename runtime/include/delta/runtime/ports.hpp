@@ -49,6 +49,9 @@ class InputPortBase {
   virtual void Sample(Time now, const SampleGate& gate) = 0;
   // True when a Sample with this gate would bring a new sample (trigger in simulated time).
   virtual bool HasAdmissible(const SampleGate& gate) const = 0;
+  // Samples received so far that this gate admits (all of them in real time). In simulated time
+  // a sample of the current step may or may not have arrived yet; it must not count.
+  virtual uint64_t AdmissibleTotal(const SampleGate& gate) const = 0;
   virtual dds_entity_t reader_handle() const = 0;
   virtual uint32_t deadline_missed_total() const = 0;
 
@@ -106,6 +109,12 @@ class InputPort final : public InputPortBase {
       if (gate.Admits(r.value.header.stamp_ns, r.publication)) return true;
     }
     return false;
+  }
+
+  uint64_t AdmissibleTotal(const SampleGate& gate) const override {
+    uint64_t hidden = 0;
+    for (const auto& r : held_) hidden += gate.Admits(r.value.header.stamp_ns, r.publication) ? 0 : 1;
+    return received_total_ - hidden;
   }
 
   void Sample(Time now, const SampleGate& gate) override {

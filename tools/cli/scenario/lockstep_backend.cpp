@@ -1,0 +1,153 @@
+#include "scenario/lockstep_backend.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+#include "delta/runtime/component.hpp"
+#include "delta/runtime/registry.hpp"
+
+namespace delta::tools {
+
+using namespace std::chrono_literals;
+
+class MissionComponent final : public runtime::Component {
+ public:
+  explicit MissionComponent(LockstepBackend* b) : backend_(b) {}
+  void Declare(runtime::Declarations& d) override {
+    mode_ = &d.Input<msg::ModeState>("mode", msg::topic::kModeState, msg::QosClass::kLatched, {.required = false});
+    status_ = &d.Input<msg::BoardStatus>("status", msg::topic::kBoardStatus, msg::QosClass::kLatched, {.required = false});
+    state_ = &d.Input<msg::RobotState>("state", msg::topic::kRobotState, msg::QosClass::kStream, {.required = false, .queue = 64});
+    board_ = &d.Input<msg::ActuatorCommand>("board", msg::topic::kBoardCommand, msg::QosClass::kCommand, {.required = false, .queue = 64});
+    flight_ = &d.Input<msg::ActuatorCommand>("flight", msg::topic::kFlightCommand, msg::QosClass::kStream, {.required = false, .queue = 64});
+    diag_ = &d.Input<msg::AllocatorDiagnostics>("diagnostics", msg::topic::kFlightDiagnostics, msg::QosClass::kStream,
+                                                {.required = false, .queue = 64});
+    mocap_ = &d.Input<msg::MocapPose>("mocap", msg::topic::kMocapPose, msg::QosClass::kStream, {.required = false, .queue = 64});
+    request_ = &d.Output<msg::ModeCommand>("request", msg::topic::kModeCommand, msg::QosClass::kRequest);
+    trajectory_ = &d.Output<msg::PoseSetpoint>("trajectory", msg::topic::kTrajectory, msg::QosClass::kStream);
+    d.Step("mission", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 10ms});
+  }
+  uint32_t matched() const { return request_->matched(); }
+
+ private:
+  runtime::StepStatus Tick(const runtime::TickContext& ctx) {
+    Inbox in;
+    if (mode_->has_value()) in.mode = mode_->value();
+    if (status_->has_value()) in.status = status_->value();
+    if (state_->has_value()) in.state = state_->value();
+    for (const auto& s : state_->received()) in.states.push_back(s);
+    for (const auto& c : board_->received()) in.board.push_back(c);
+    for (const auto& c : flight_->received()) in.flight.push_back(c);
+    for (const auto& g : diag_->received()) in.diagnostics.push_back(g);
+    in.mocap_samples = mocap_->received().size();
+    std::vector<msg::ModeCommand> cmds;
+    std::vector<msg::PoseSetpoint> traj;
+    backend_->OnTick(ctx.now.seconds(), in, &cmds, &traj);
+    for (const auto& c : cmds) request_->Publish(c);
+    for (const auto& t : traj) trajectory_->Publish(t);
+    return runtime::StepStatus::Ok();
+  }
+
+  LockstepBackend* backend_;
+  runtime::InputPort<msg::ModeState>* mode_ = nullptr;
+  runtime::InputPort<msg::BoardStatus>* status_ = nullptr;
+  runtime::InputPort<msg::RobotState>* state_ = nullptr;
+  runtime::InputPort<msg::ActuatorCommand>* board_ = nullptr;
+  runtime::InputPort<msg::ActuatorCommand>* flight_ = nullptr;
+  runtime::InputPort<msg::AllocatorDiagnostics>* diag_ = nullptr;
+  runtime::InputPort<msg::MocapPose>* mocap_ = nullptr;
+  runtime::OutputPort<msg::ModeCommand>* request_ = nullptr;
+  runtime::OutputPort<msg::PoseSetpoint>* trajectory_ = nullptr;
+};
+
+LockstepBackend::LockstepBackend(const runtime::DdsConfig& dds) {
+  runtime::ComponentRegistry registry;
+  registry.Register("scenario_mission", [this] {
+    auto m = std::make_unique<MissionComponent>(this);
+    mission_ = m.get();
+    return m;
+  }, "the scenario script as a lockstep party");
+  runtime::HostOptions o;
+  o.process = "scenario";
+  o.components = {{"scenario_mission", "mission"}};
+  o.sim_time = true;
+  host_ = std::make_unique<runtime::Host>(o, registry, dds);
+  host_->Start();
+}
+
+LockstepBackend::~LockstepBackend() {
+  Release();
+  host_->RequestStop();
+  host_->Join();
+}
+
+void LockstepBackend::Release() {
+  std::lock_guard l(mu_);
+  released_ = true;
+  cv_.notify_all();
+}
+
+void LockstepBackend::OnTick(double now_s, const Inbox& arrived, std::vector<msg::ModeCommand>* cmds, std::vector<msg::PoseSetpoint>* traj) {
+  std::unique_lock l(mu_);
+  now_s_ = now_s;
+  pending_.mode = arrived.mode;
+  pending_.status = arrived.status;
+  pending_.state = arrived.state;
+  pending_.states.insert(pending_.states.end(), arrived.states.begin(), arrived.states.end());
+  pending_.board.insert(pending_.board.end(), arrived.board.begin(), arrived.board.end());
+  pending_.flight.insert(pending_.flight.end(), arrived.flight.begin(), arrived.flight.end());
+  pending_.diagnostics.insert(pending_.diagnostics.end(), arrived.diagnostics.begin(), arrived.diagnostics.end());
+  pending_.mocap_samples += arrived.mocap_samples;
+  if (released_) return;
+  script_turn_ = true;
+  cv_.notify_all();
+  cv_.wait(l, [&] { return !script_turn_ || released_; });
+  cmds->swap(cmds_);
+  traj->swap(traj_);
+  cmds_.clear();
+  traj_.clear();
+}
+
+double LockstepBackend::Now() {
+  std::lock_guard l(mu_);
+  return now_s_;
+}
+
+void LockstepBackend::Wait() {
+  std::unique_lock l(mu_);
+  script_turn_ = false;
+  cv_.notify_all();
+  if (!cv_.wait_for(l, 10s, [&] { return script_turn_ || released_; })) {
+    throw std::runtime_error("lockstep stalled: no tick of simulated time for 10 s (is the simulator running with this party counted?)");
+  }
+}
+
+void LockstepBackend::Collect(Inbox& in) {
+  std::lock_guard l(mu_);
+  in.mode = pending_.mode;
+  in.status = pending_.status;
+  in.state = pending_.state;
+  in.states.insert(in.states.end(), pending_.states.begin(), pending_.states.end());
+  in.board.insert(in.board.end(), pending_.board.begin(), pending_.board.end());
+  in.flight.insert(in.flight.end(), pending_.flight.begin(), pending_.flight.end());
+  in.diagnostics.insert(in.diagnostics.end(), pending_.diagnostics.begin(), pending_.diagnostics.end());
+  in.mocap_samples += pending_.mocap_samples;
+  pending_.states.clear();
+  pending_.board.clear();
+  pending_.flight.clear();
+  pending_.diagnostics.clear();
+  pending_.mocap_samples = 0;
+}
+
+void LockstepBackend::Send(const msg::ModeCommand& c) {
+  std::lock_guard l(mu_);
+  cmds_.push_back(c);
+}
+
+void LockstepBackend::Send(const msg::PoseSetpoint& s) {
+  std::lock_guard l(mu_);
+  traj_.push_back(s);
+}
+
+bool LockstepBackend::SupervisorMatched() { return mission_ && mission_->matched() > 0; }
+
+}  // namespace delta::tools

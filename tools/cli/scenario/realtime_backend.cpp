@@ -1,0 +1,45 @@
+#include "scenario/realtime_backend.hpp"
+
+#include <thread>
+
+namespace delta::tools {
+
+namespace {
+
+template <class T>
+void Drain(runtime::Reader<T>& r, std::vector<T>& out) {
+  std::vector<runtime::Received<T>> got;
+  r.Take(got, 256);
+  for (auto& g : got) out.push_back(g.value);
+}
+
+}  // namespace
+
+RealtimeBackend::RealtimeBackend(const runtime::DdsConfig& dds)
+    : participant_(dds, {"delta-scenario", ""}),
+      cmd_(participant_, msg::topic::kModeCommand, msg::QosClass::kRequest),
+      trajectory_(participant_, msg::topic::kTrajectory, msg::QosClass::kStream),
+      mode_(participant_, msg::topic::kModeState, msg::QosClass::kLatched),
+      status_(participant_, msg::topic::kBoardStatus, msg::QosClass::kLatched),
+      state_(participant_, msg::topic::kRobotState, msg::QosClass::kStream, {std::nullopt, 256}),
+      board_(participant_, msg::topic::kBoardCommand, msg::QosClass::kStream, {std::nullopt, 256}),
+      flight_(participant_, msg::topic::kFlightCommand, msg::QosClass::kStream, {std::nullopt, 256}),
+      diag_(participant_, msg::topic::kFlightDiagnostics, msg::QosClass::kStream, {std::nullopt, 256}),
+      mocap_(participant_, msg::topic::kMocapPose, msg::QosClass::kStream, {std::nullopt, 256}) {}
+
+void RealtimeBackend::Wait() { std::this_thread::sleep_for(std::chrono::milliseconds(10)); }
+
+void RealtimeBackend::Collect(Inbox& in) {
+  mode_.TakeLatest(in.mode);
+  status_.TakeLatest(in.status);
+  const size_t before = in.states.size();
+  Drain(state_, in.states);
+  if (in.states.size() > before) in.state = in.states.back();
+  Drain(board_, in.board);
+  Drain(flight_, in.flight);
+  Drain(diag_, in.diagnostics);
+  std::vector<runtime::Received<msg::MocapPose>> poses;
+  in.mocap_samples += mocap_.Take(poses, 256);
+}
+
+}  // namespace delta::tools

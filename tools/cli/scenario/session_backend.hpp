@@ -1,0 +1,35 @@
+#pragma once
+// How a scenario script meets the running stack. Two backends: real time (DDS readers polled by
+// the script every 10 ms of wall time) and lockstep (the script is a party of the simulator's
+// lockstep, advancing one 10 ms tick of simulated time per wait, so that a run is reproducible).
+#include <vector>
+
+#include "delta/runtime/topic.hpp"
+
+namespace delta::tools {
+
+// What arrived since the script last looked: the latest of each state topic, and every sample of
+// the streams the recorder needs (the recorder takes them out).
+struct Inbox {
+  msg::ModeState mode{};
+  msg::RobotState state{};
+  msg::BoardStatus status{};
+  std::vector<msg::RobotState> states;
+  std::vector<msg::ActuatorCommand> board, flight;
+  std::vector<msg::AllocatorDiagnostics> diagnostics;
+  size_t mocap_samples = 0;
+};
+
+class SessionBackend {
+ public:
+  virtual ~SessionBackend() = default;
+  virtual double Now() = 0;                 // mission clock, s (wall or simulated)
+  virtual void Wait() = 0;                  // until the next 10 ms tick
+  virtual void Collect(Inbox& in) = 0;      // appends what arrived, updates the latest values
+  virtual void Send(const msg::ModeCommand& c) = 0;
+  virtual void Send(const msg::PoseSetpoint& s) = 0;
+  virtual bool SupervisorMatched() = 0;
+  virtual bool simulated_time() const = 0;
+};
+
+}  // namespace delta::tools
