@@ -19,6 +19,7 @@ struct ScenarioResult {
 struct ScenarioOptions {
   unsigned seed = 1;
   bool lockstep = false;   // bringup/sim.yaml in lockstep simulated time (reproducible) instead of real time
+  bool container = false;  // lockstep with all components in one process (bringup/sim_container.yaml)
 };
 
 // Flight scenarios (flight_scenarios.cpp): hover, circle, aerial_transform.

@@ -18,11 +18,11 @@ namespace {
 
 // Real time: sil_flight.yaml. Lockstep: sim.yaml with the scenario as the fifth executor the
 // simulator waits for.
-std::unique_ptr<PrivateBringup> SessionBringup(bool lockstep) {
+std::unique_ptr<PrivateBringup> SessionBringup(bool lockstep, bool container) {
   const std::string tag = "scenario_" + std::to_string(getpid());
   const std::string link = "/tmp/delta_spinal_" + tag;
   if (lockstep) {
-    return std::make_unique<PrivateBringup>(SourceDir() + "/bringup/sim.yaml",
+    return std::make_unique<PrivateBringup>(SourceDir() + (container ? "/bringup/sim_container.yaml" : "/bringup/sim.yaml"),
                                             std::vector<std::pair<std::string, std::string>>{{"/tmp/delta_spinal_sim", link},
                                                                                             {"\"--lockstep\", \"4\"", "\"--lockstep\", \"5\""}},
                                             tag);
@@ -43,7 +43,7 @@ ScenarioSession::ScenarioSession(const runtime::DdsConfig& dds, const SessionOpt
   // The lockstep party must exist before the simulator starts counting its executors.
   if (o.lockstep) backend_ = std::make_unique<LockstepBackend>(dds);
   else backend_ = std::make_unique<RealtimeBackend>(dds);
-  bringup_ = SessionBringup(o.lockstep);
+  bringup_ = SessionBringup(o.lockstep, o.container);
   std::vector<std::string> env = {"DELTA_SIM_SEED=" + std::to_string(o.seed)};
   env.insert(env.end(), o.env.begin(), o.env.end());
   stack_ = SpawnProcess(LaunchArgs(bringup_->path(), o.duration_s, dds), env, -1);

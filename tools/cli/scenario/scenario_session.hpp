@@ -23,6 +23,7 @@ struct SessionOptions {
   double duration_s = 120.0;          // the launcher stops the stack after this long regardless (wall)
   std::vector<std::string> env;       // extra environment for the stack (failure injection)
   bool lockstep = false;
+  bool container = false;             // lockstep: all components in one process (sim_container.yaml)
 };
 
 class ScenarioSession {
