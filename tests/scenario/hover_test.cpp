@@ -101,12 +101,13 @@ TEST(HoverScenario, ArmTakeoffHoverTwentySecondsAndLand) {
   RecordProperty("hover_pos_rms_m", std::to_string(pos.norm()));
 }
 
-// The paper's circle experiment; targets are the paper's RMS errors (position on every axis,
-// attitude on roll and yaw). Pitch: see the closing note (gimbal quantisation bias of ~2 mrad
-// that the paper's attitude integral gain removes only over tens of seconds).
+// The paper's circle experiment, in lockstep simulated time (immune to a busy machine); targets
+// are the paper's RMS errors (position on every axis, attitude on roll and yaw). Pitch: see the
+// closing note (a ~2 mrad bias from the gimbal servos' 2.3 mrad resolution that the paper's
+// attitude integral gain removes only over tens of seconds).
 TEST(CircleScenario, TracksTheCcwCircleNoWorseThanThePaper) {
   const std::string out = TempPath("circle");
-  auto [rc, log] = RunCli({"scenario", "run", "circle", "--out", out}, 170s);
+  auto [rc, log] = RunCli({"scenario", "run", "circle", "--lockstep", "--out", out}, 170s);
   ASSERT_EQ(rc, 0) << log;
   const MetricsFile m(out + "/metrics.json");
   const Eigen::Vector3d pos = m.Vector("pos_rms_m"), att = m.Vector("att_rms_rad");
@@ -118,6 +119,32 @@ TEST(CircleScenario, TracksTheCcwCircleNoWorseThanThePaper) {
   EXPECT_NEAR(m.Number("distance_m"), 2 * M_PI * 0.75, 0.05) << "one full lap measured";
   EXPECT_GT(m.Number("energy_per_m_J"), 0.0);
   EXPECT_TRUE(m.Flag("landed")) << m.text();
+}
+
+// Lockstep simulated time makes a multi-process run reproducible: the same seed twice gives the
+// same trajectory, byte for byte, and the same metrics (except the wall-clock ones).
+TEST(LockstepScenario, SameSeedGivesIdenticalMetricsAndTrajectory) {
+  std::string metrics[2], csv[2];
+  for (int run = 0; run < 2; ++run) {
+    const std::string out = TempPath("hover_lockstep_" + std::to_string(run));
+    auto [rc, log] = RunCli({"scenario", "run", "hover", "--lockstep", "--seed", "7", "--out", out}, 150s);
+    ASSERT_EQ(rc, 0) << log;
+    std::ifstream m(out + "/metrics.json"), c(out + "/hover.csv");
+    std::stringstream ms, cs;
+    for (std::string line; std::getline(m, line);) {
+      // Wall-clock figures differ by nature; everything simulated must not.
+      if (line.find("wall") == std::string::npos && line.find("real_time") == std::string::npos && line.find("allocation_") == std::string::npos)
+        ms << line << "\n";
+    }
+    cs << c.rdbuf();
+    metrics[run] = ms.str();
+    csv[run] = cs.str();
+  }
+  EXPECT_NE(metrics[0].find("\"seed\": 7"), std::string::npos) << metrics[0];
+  EXPECT_NE(metrics[0].find("\"landed\": true"), std::string::npos) << metrics[0];
+  EXPECT_EQ(metrics[0], metrics[1]);
+  EXPECT_GT(csv[0].size(), 10000u);
+  EXPECT_TRUE(csv[0] == csv[1]) << "trajectories differ";
 }
 
 // A dead component in flight: kill -9 one process of the stack while hovering. The supervisor
