@@ -42,20 +42,25 @@ void Common(std::ostream& r, const Metrics& m) {
 
 bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const std::string& out, unsigned seed) {
   r << "\n## Flight experiments in the SIL twin\n\n"
-    << "Each mission is `delta scenario run <name>`: `bringup/sil_flight.yaml` launched as five processes (simulator with the "
+    << "Each mission is `delta scenario run <name>`: the flight stack launched as five processes (simulator with the "
     << "emulated Spinal board behind a pty, bridge, estimator, flight allocator, supervisor) on its own DDS domain, driven "
     << "through `delta/mode/command` and `delta/trajectory` exactly as `delta cmd` and a user's script would. Errors are the "
     << "estimator's CoG state against the reference; power is the momentum-theory rotor model of the twin applied to the "
-    << "commanded thrusts (the paper estimated it on the real motors from thrust, voltage and PWM).\n\n";
+    << "commanded thrusts (the paper estimated it on the real motors from thrust, voltage and PWM). Hover runs in real time, "
+    << "so that its control-chain latency is a real one; the others run in lockstep simulated time (`--lockstep`), so that "
+    << "their numbers are reproducible: the same seed gives the same metrics (`delta scenario run NAME --lockstep --seed N`). "
+    << "In lockstep each hop of the control chain takes one 1 ms simulation step by construction, so its chain latency is 4 ms; "
+    << "the real-time figure is the one to compare with hardware.\n\n";
   bool all = true;
-  auto run = [&](const std::string& name) {
-    ScenarioResult res = RunScenario(name, dds, out + "/" + name, {seed, false});
+  auto run = [&](const std::string& name, bool lockstep) {
+    ScenarioResult res = RunScenario(name, dds, out + "/" + name, {seed, lockstep, false});
     all = all && res.passed;
-    r << "### " << name << (res.passed ? "" : " — **FAILED: " + res.failure + "**") << "\n\n";
+    r << "### " << name << (lockstep ? " (lockstep, `bringup/sim.yaml`)" : " (real time, `bringup/sil_flight.yaml`)")
+      << (res.passed ? "" : " — **FAILED: " + res.failure + "**") << "\n\n";
     return res;
   };
   {
-    const auto h = run("hover");
+    const auto h = run("hover", false);
     const auto& m = h.metrics;
     Table(r, {{"landed", m.Raw("landed"), "-"},
               {"position RMS x, y, z [m]", V(m.Vector("pos_rms_m")), "- (hover not reported)"},
@@ -66,7 +71,7 @@ bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const st
     r << "![hover](hover/hover.png)\n\n";
   }
   {
-    const auto c = run("circle");
+    const auto c = run("circle", true);
     const auto& m = c.metrics;
     Table(r, {{"position RMS x, y, z [m]", V(m.Vector("pos_rms_m")), "0.0466, 0.0478, 0.0209"},
               {"position max x, y, z [m]", V(m.Vector("pos_max_m")), "0.0885, 0.0973, 0.0479"},
@@ -79,7 +84,7 @@ bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const st
     r << "![circle](circle/circle.png)\n\n";
   }
   {
-    const auto t = run("aerial_transform");
+    const auto t = run("aerial_transform", true);
     const auto& m = t.metrics;
     Table(r, {{"position RMS x, y, z [m]", V(m.Vector("pos_rms_m")), "0.00971, 0.0171, 0.0179"},
               {"attitude RMS roll, pitch, yaw [rad]", V(m.Vector("att_rms_rad")), "-"},
@@ -90,7 +95,7 @@ bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const st
     r << "![aerial_transform](aerial_transform/aerial_transform.png)\n\n";
   }
   {
-    const auto f = run("failsafe_mocap_loss");
+    const auto f = run("failsafe_mocap_loss", true);
     r << "The twin stops sending mocap 12 s into the mission. Expected: estimator unhealthy after 0.5 s, supervisor FORCE_LANDING, "
       << "bridge sends FORCE_LANDING to the board before the board's own 500 ms failsafe, touchdown on the IMU, motors disarmed.\n\n"
       << f.summary << "\n\n```\n" << f.metrics.Json() << "```\n";

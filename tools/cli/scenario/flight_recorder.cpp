@@ -51,7 +51,8 @@ void FlightRecorder::Pump(double t) {
   }
   for (const auto& d : in.diagnostics) {
     solve_us_.Add(d.solve_time_us);
-    if (d.stage != delta_msg_STAGE_FAST) ++fallbacks_;
+    // NONE is the allocator's safe value before its inputs are valid, not a solver fallback.
+    if (d.stage != delta_msg_STAGE_FAST && d.stage != delta_msg_STAGE_NONE) ++fallbacks_;
   }
   for (const auto& s : in.states) {
     hop(hop_state_us_, s.header);
