@@ -1,0 +1,45 @@
+# The flight stack on the real robot: the same components, executors and parameters as
+# bringup/sil_flight.yaml, deployed on two machines. The onboard PC runs the bridge on the
+# Spinal board's USB serial device, the estimator, the allocator and the supervisor; the host PC
+# runs the operator tools (`delta cmd ...`, `delta topic ...`, teleop). Motion capture arrives on
+# delta/mocap/pose from the mocap bridge of your lab (not part of this stack).
+#
+#   onboard$ delta launch bringup/robot.yaml --host onboard
+#   host$    delta cmd arm --dds-config config/cyclonedds_robot.xml   (your network config)
+#
+# Across two machines DDS must leave loopback: pass your own Cyclone configuration with
+# --dds-config on both (interface of the robot network, peers of both machines); the project's
+# default configuration is loopback only on purpose.
+deployment:
+  hosts:
+    onboard: {address: 192.168.1.10}
+    host: {address: 192.168.1.20}
+processes:
+  bridge:
+    host: onboard
+    required: true
+    restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}
+    params: [../config/robot.yaml]
+    components: [{type: spinal_bridge, name: spinal_bridge}]
+    executors:
+      serial: {trigger: spinal_bridge.command, rate_hz: 400, members: [spinal_bridge]}
+  estimator:
+    host: onboard
+    depends_on: [bridge]
+    params: [../config/robot.yaml]
+    components: [{type: estimator, name: estimator}]
+  flight:
+    host: onboard
+    depends_on: [estimator]
+    params: [../config/robot.yaml]
+    components: [{type: flight_allocator, name: flight_allocator}]
+    executors:
+      control: {trigger: flight_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [flight_allocator]}
+  supervisor:
+    host: onboard
+    depends_on: [flight]
+    required: true
+    params: [../config/robot.yaml]
+    components: [{type: mode_supervisor, name: mode_supervisor}]
+    executors:
+      supervise: {trigger: mode_supervisor.flight, period_ms: 30, members: [mode_supervisor]}
