@@ -21,6 +21,7 @@ const std::vector<TopicInfo>& KnownTopics() {
       {topic::kServoStates, "delta::msg::ServoStates", Q::kStream},
       {topic::kBattery, "delta::msg::BatteryState", Q::kStream},
       {topic::kRobotState, "delta::msg::RobotState", Q::kStream},
+      {topic::kEstimatorDiagnostics, "delta::msg::EstimatorDiagnostics", Q::kStream},
       {topic::kFlightCommand, "delta::msg::ActuatorCommand", Q::kStream},
       {topic::kGroundCommand, "delta::msg::ActuatorCommand", Q::kStream},
       {topic::kBoardCommand, "delta::msg::ActuatorCommand", Q::kCommand},

@@ -14,6 +14,7 @@ void EstimatorComponent::Declare(runtime::Declarations& d) {
   servos_ = &d.Input<msg::ServoStates>("servos", msg::topic::kServoStates, msg::QosClass::kStream, {.required = false});
   setpoint_ = &d.Input<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand, {.required = false, .max_age = 1s});
   state_ = &d.Output<msg::RobotState>("state", msg::topic::kRobotState, msg::QosClass::kStream);
+  diagnostics_ = &d.Output<msg::EstimatorDiagnostics>("diagnostics", msg::topic::kEstimatorDiagnostics, msg::QosClass::kStream);
   robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML"});
   mocap_latency_s_ = d.Parameter<double>("mocap_latency_s", 0.010, {.unit = "s", .min = 0.0, .max = 0.4, .description = "motion capture latency (measured per system)"});
   mocap_timeout_s_ = d.Parameter<double>("mocap_timeout_s", 0.5, {.unit = "s", .min = 0.05, .max = 5.0, .description = "unhealthy without mocap this long"});
@@ -36,8 +37,11 @@ void EstimatorComponent::Configure() {
 
 runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
   // Measurements in time order: mocap first (its samples are older by the latency), then IMU.
+  bool corrected = false;
   for (const auto& m : mocap_->received()) {
     if (!m.tracking_valid) continue;
+    corrected = true;
+    ++mocap_samples_;
     seen_mocap_ = true;
     last_mocap_ = ctx.now;
     const int64_t t_meas = ctx.now.ns - static_cast<int64_t>(mocap_latency_s_() * 1e9);
@@ -46,6 +50,7 @@ runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
   }
   for (const auto& s : imu_->received()) {
     seen_imu_ = true;
+    ++imu_samples_;
     last_imu_ = ctx.now;
     last_imu_stamp_ns_ = s.header.sample_stamp_ns ? s.header.sample_stamp_ns : ctx.now.ns;
     filter_->Predict(s.header.sample_stamp_ns ? s.header.sample_stamp_ns : ctx.now.ns, Eigen::Vector3d(s.acc_mps2[0], s.acc_mps2[1], s.acc_mps2[2]),
@@ -114,6 +119,20 @@ runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
   st.contact_link = static_cast<uint8_t>(std::max(0, c.link));
   st.contact_arc_angle_rad = c.arc_angle_rad;
   state_->Publish(st);
+  if (corrected) {
+    msg::EstimatorDiagnostics dg{};
+    dg.header.sample_stamp_ns = st.header.sample_stamp_ns;
+    for (int k = 0; k < 3; ++k) {
+      dg.position_innovation_m[k] = filter_->last_position_innovation()[k];
+      dg.position_std_m[k] = st.position_std_m[k];
+      dg.attitude_std_rad[k] = st.attitude_std_rad[k];
+    }
+    dg.attitude_innovation_rad = filter_->last_attitude_innovation();
+    dg.mocap_latency_s = mocap_latency_s_();
+    dg.mocap_samples = mocap_samples_;
+    dg.imu_samples = imu_samples_;
+    diagnostics_->Publish(dg);
+  }
   return why.empty() ? runtime::StepStatus::Ok() : runtime::StepStatus::Ok("unhealthy: " + why);
 }
 

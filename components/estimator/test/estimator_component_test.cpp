@@ -58,5 +58,44 @@ TEST(EstimatorComponentTest, PublishesTheCogStateAndTurnsUnhealthyWithoutMocap) 
   EXPECT_STREQ(st.health_reason, "mocap timeout");
 }
 
+// A mocap jump shows up as an innovation of that size on delta/estimator/diagnostics (one
+// sample per correction), and shrinks as the filter converges.
+TEST(EstimatorComponentTest, PublishesInnovationsPerMocapCorrection) {
+  testing::TestRig rig;
+  auto& comp = rig.Add("estimator", std::make_unique<EstimatorComponent>());
+  auto exec = rig.MakeExecutor({&comp}, runtime::OutputMode::kChain, 5ms);
+  runtime::Writer<msg::ImuSample> imu(rig.participant(), msg::topic::kImu, runtime::QosClass::kStream);
+  runtime::Writer<msg::MocapPose> mocap(rig.participant(), msg::topic::kMocapPose, runtime::QosClass::kStream);
+  runtime::Reader<msg::EstimatorDiagnostics> diag(rig.participant(), msg::topic::kEstimatorDiagnostics, runtime::QosClass::kStream,
+                                                   {std::nullopt, 256});
+  std::vector<runtime::Received<msg::EstimatorDiagnostics>> got;
+  auto step = [&](int k, double x) {
+    msg::ImuSample s{};
+    s.header.sample_stamp_ns = k * 5'000'000LL;
+    s.acc_mps2[2] = 9.80665;
+    imu.Write(s);
+    if (k % 2 == 0) {
+      msg::MocapPose m{};
+      m.p_WB_m[0] = x;
+      m.q_WB[0] = 1.0;
+      m.tracking_valid = true;
+      mocap.Write(m);
+    }
+    exec->RunOnce(Time{k * 5'000'000LL});
+    diag.Take(got, 256);
+  };
+  for (int k = 1; k <= 200; ++k) step(k, 0.0);
+  const size_t before = got.size();
+  EXPECT_EQ(before, 100u) << "one diagnostics sample per mocap sample";
+  EXPECT_LT(std::abs(got.back().value.position_innovation_m[0]), 1e-6) << "converged on a still robot";
+  step(201, 0.0);
+  step(202, 0.1);  // the robot "jumps" 10 cm
+  ASSERT_GT(got.size(), before);
+  EXPECT_NEAR(got.back().value.position_innovation_m[0], 0.1, 0.01);
+  EXPECT_EQ(got.back().value.mocap_samples, 101u);
+  for (int k = 203; k <= 300; ++k) step(k, 0.1);
+  EXPECT_LT(std::abs(got.back().value.position_innovation_m[0]), 0.01) << "the filter caught up";
+}
+
 }  // namespace
 }  // namespace delta::estimation

@@ -12,6 +12,7 @@ using ServoStates = delta_msg_ServoStates;
 using BatteryState = delta_msg_BatteryState;
 using BoardStatus = delta_msg_BoardStatus;
 using RobotState = delta_msg_RobotState;
+using EstimatorDiagnostics = delta_msg_EstimatorDiagnostics;
 using ActuatorCommand = delta_msg_ActuatorCommand;
 using PoseSetpoint = delta_msg_PoseSetpoint;
 using ModeCommand = delta_msg_ModeCommand;

@@ -29,6 +29,7 @@ inline constexpr std::string_view kMocapPose = "delta/mocap/pose";
 inline constexpr std::string_view kServoStates = "delta/servo/states";
 inline constexpr std::string_view kBattery = "delta/battery";
 inline constexpr std::string_view kRobotState = "delta/robot_state";
+inline constexpr std::string_view kEstimatorDiagnostics = "delta/estimator/diagnostics";
 inline constexpr std::string_view kFlightCommand = "delta/flight/command";
 inline constexpr std::string_view kGroundCommand = "delta/ground/command";
 inline constexpr std::string_view kBoardCommand = "delta/spinal/command";

@@ -5,7 +5,7 @@
 //
 // inputs:  imu (delta/imu, trigger), mocap (delta/mocap/pose), servos (delta/servo/states),
 //          setpoint (delta/setpoint: desired baselink roll/pitch define the CoG frame)
-// outputs: state (delta/robot_state)
+// outputs: state (delta/robot_state), diagnostics (delta/estimator/diagnostics: innovations, spread; per mocap sample)
 // params:  robot_description, mocap_latency_s, mocap_timeout_s, imu_timeout_s, gains.*
 // Health: UNHEALTHY with the reason when mocap or IMU stop for longer than their timeouts.
 #include <memory>
@@ -28,6 +28,7 @@ class EstimatorComponent final : public runtime::Component {
   runtime::InputPort<msg::ServoStates>* servos_ = nullptr;
   runtime::InputPort<msg::PoseSetpoint>* setpoint_ = nullptr;
   runtime::OutputPort<msg::RobotState>* state_ = nullptr;
+  runtime::OutputPort<msg::EstimatorDiagnostics>* diagnostics_ = nullptr;
   runtime::Param<std::string> robot_;
   runtime::Param<double> mocap_latency_s_, mocap_timeout_s_, imu_timeout_s_, gain_p_, gain_v_, gain_att_;
   std::unique_ptr<model::RobotDescription> desc_;
@@ -37,6 +38,7 @@ class EstimatorComponent final : public runtime::Component {
   runtime::Time last_mocap_{}, last_imu_{};
   bool seen_mocap_ = false, seen_imu_ = false;
   int64_t last_imu_stamp_ns_ = 0;
+  uint32_t mocap_samples_ = 0, imu_samples_ = 0;
 };
 
 }  // namespace delta::estimation
