@@ -17,8 +17,34 @@ void FlightStateMachine::Go(delta_msg_FlightState s, double t, std::string why) 
   reason_ = std::move(why);
   goal_.reset();
   track_stamp_s_ = -1e9;
+  teleop_active_ = false;
   target_.v.setZero();
   target_.a.setZero();
+}
+
+bool FlightStateMachine::Teleop(double t, const Eigen::Vector3d& v_W, double yaw_rate, std::string* error) {
+  if (state_ != delta_msg_FS_HOVER) {
+    if (error) *error = "teleop: only while hovering";
+    return false;
+  }
+  if (!v_W.allFinite() || !std::isfinite(yaw_rate)) {
+    if (error) *error = "teleop: command is not finite";
+    return false;
+  }
+  goal_.reset();
+  track_stamp_s_ = -1e9;
+  teleop_active_ = true;
+  teleop_stamp_s_ = t;
+  target_.v = v_W;
+  target_.a.setZero();
+  teleop_yaw_rate_ = yaw_rate;
+  return true;
+}
+
+void FlightStateMachine::ReleaseTeleop() {
+  teleop_active_ = false;
+  target_.v.setZero();
+  teleop_yaw_rate_ = 0.0;
 }
 
 bool FlightStateMachine::Goto(const Eigen::Vector3d& goal, std::optional<double> yaw, std::string* error) {
@@ -52,7 +78,11 @@ bool FlightStateMachine::Track(double t, const Setpoint& s, std::string* error) 
 }
 
 void FlightStateMachine::MoveReference(double t, double dt) {
-  if (goal_) {
+  if (teleop_active_) {
+    // Integrate the operator's velocity; the feed-forward is that velocity.
+    target_.p += target_.v * dt;
+    target_.yaw = std::remainder(target_.yaw + teleop_yaw_rate_ * dt, 2.0 * M_PI);
+  } else if (goal_) {
     const Eigen::Vector3d d = *goal_ - target_.p;
     const double step = p_.goto_speed_mps * dt;
     if (d.norm() <= step) {
@@ -79,6 +109,11 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
   // Failsafes first: they win over any request.
   if (flying && !in.estimator_healthy) Go(delta_msg_FS_FORCE_LANDING, t, "failsafe: estimator unhealthy (" + in.estimator_reason + ")");
   else if (flying && !in.allocator_alive) Go(delta_msg_FS_FORCE_LANDING, t, "failsafe: " + in.allocator_reason);
+  // The operator's link died while it had control: nobody steers any more, land here.
+  else if (state_ == delta_msg_FS_HOVER && teleop_active_ && t - teleop_stamp_s_ > p_.teleop_timeout_s) {
+    target_.p = in.p_W;
+    Go(delta_msg_FS_LAND, t, "failsafe: teleop lost while it had control, landing");
+  }
   // A low battery still flies under control: land where we are rather than drop.
   else if ((state_ == delta_msg_FS_HOVER || state_ == delta_msg_FS_TAKEOFF) && in.battery_low) {
     target_.p = in.p_W;

@@ -41,6 +41,7 @@ void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
   request_ = &d.Input<msg::ModeCommand>("request", msg::topic::kModeCommand, msg::QosClass::kRequest, {.required = false, .queue = 8});
   trajectory_ = &d.Input<msg::PoseSetpoint>("trajectory", msg::topic::kTrajectory, msg::QosClass::kStream, {.required = false, .max_age = 200ms});
   battery_ = &d.Input<msg::BatteryState>("battery", msg::topic::kBattery, msg::QosClass::kStream, {.required = false, .max_age = 1s});
+  teleop_ = &d.Input<msg::TeleopCommand>("teleop", msg::topic::kTeleop, msg::QosClass::kCommand, {.required = false});
   board_ = &d.Output<msg::ActuatorCommand>("board", msg::topic::kBoardCommand, msg::QosClass::kCommand);
   setpoint_ = &d.Output<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand);
   mode_ = &d.Output<msg::ModeState>("mode", msg::topic::kModeState, msg::QosClass::kLatched);
@@ -49,6 +50,8 @@ void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
   // 3.5 V per cell of the original 6S pack under load.
   low_voltage_V_ = d.Parameter<double>("battery.low_voltage_V", 21.0, {.unit = "V", .min = 0.0, .max = 60.0, .description = "land below this voltage"});
   low_duration_s_ = d.Parameter<double>("battery.low_duration_s", 2.0, {.unit = "s", .min = 0.0, .max = 60.0, .description = "for this long (load sags)"});
+  teleop_speed_mps_ = d.Parameter<double>("teleop.max_speed_mps", 0.5, {.unit = "m/s", .min = 0.0, .max = 3.0, .description = "reference speed at full stick"});
+  teleop_yaw_rate_radps_ = d.Parameter<double>("teleop.max_yaw_rate_radps", 0.5, {.unit = "rad/s", .min = 0.0, .max = 3.0, .description = "yaw rate at full stick"});
   robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML (joint count and limits)"});
   d.Step("supervise", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 10ms});
 }
@@ -163,6 +166,29 @@ void ModeSupervisorComponent::PublishBoardCommand(const runtime::TickContext& ct
   board_->Publish(c);
 }
 
+void ModeSupervisorComponent::HandleTeleop(const runtime::TickContext& ctx) {
+  if (!teleop_->updated()) return;
+  const auto& tc = teleop_->value();
+  std::string error;
+  const Eigen::Vector3d lin(tc.linear[0], tc.linear[1], tc.linear[2]);
+  if (!tc.deadman) {
+    if (sm_->teleop_active()) sm_->ReleaseTeleop();
+    return;
+  }
+  // Normalised sticks: a value outside [-1, 1] is a broken client, not a request to go faster.
+  if (!lin.allFinite() || lin.cwiseAbs().maxCoeff() > 1.0 || !std::isfinite(tc.angular[2]) || std::abs(tc.angular[2]) > 1.0) {
+    char b[160];
+    std::snprintf(b, sizeof b, "teleop: sample outside the normalised range [-1, 1] (linear %g %g %g, angular z %g): ignored, reference held", lin.x(), lin.y(),
+                  lin.z(), tc.angular[2]);
+    error = b;
+    if (sm_->teleop_active()) sm_->ReleaseTeleop();
+  } else {
+    sm_->Teleop(ctx.now.seconds(), lin * teleop_speed_mps_(), tc.angular[2] * teleop_yaw_rate_radps_(), &error);
+  }
+  if (ctx.log && !error.empty() && error != teleop_error_) ctx.log->warn("{}", error);
+  teleop_error_ = error;
+}
+
 runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ctx) {
   const SupervisorInputs in = ReadInputs(ctx);
   const double t = ctx.now.seconds();
@@ -189,6 +215,7 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
     if (ctx.log && !error.empty() && error != trajectory_error_) ctx.log->warn("{}", error);
     trajectory_error_ = error;
   }
+  HandleTeleop(ctx);
   if (!handled) sm_->Update(t, in, Request::kNone, nullptr);
   PublishBoardCommand(ctx);
   const auto fs = sm_->state();

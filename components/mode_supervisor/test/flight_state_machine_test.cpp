@@ -157,5 +157,37 @@ TEST(FlightStateMachineTest, LowBatteryLandsInsteadOfDropping) {
   EXPECT_EQ(sm.reason(), "failsafe: battery low, landing");
 }
 
+TEST(FlightStateMachineTest, TeleopMovesTheReferenceAndItsLossLands) {
+  FlightStateMachine sm = Hovering();
+  std::string err;
+  double t = 2.0;
+  for (int k = 0; k < 100; ++k, t += 0.01) {
+    ASSERT_TRUE(sm.Teleop(t, Eigen::Vector3d(0.2, 0, 0), 0.1, &err)) << err;
+    sm.Update(t, Healthy(0.8), Request::kNone, nullptr);
+  }
+  EXPECT_NEAR(sm.target().p.x(), 0.2, 0.01) << "1 s at 0.2 m/s";
+  EXPECT_NEAR(sm.target().yaw, 0.1, 0.01);
+  EXPECT_TRUE(sm.teleop_active());
+  // Silence for less than the timeout: still hovering (a late packet is not a failure) ...
+  for (int k = 0; k < 40; ++k, t += 0.01) sm.Update(t, Healthy(0.8), Request::kNone, nullptr);
+  EXPECT_EQ(sm.state(), delta_msg_FS_HOVER);
+  // ... past it: land, and say why.
+  for (int k = 0; k < 20; ++k, t += 0.01) sm.Update(t, Healthy(0.8), Request::kNone, nullptr);
+  EXPECT_EQ(sm.state(), delta_msg_FS_LAND);
+  EXPECT_EQ(sm.reason(), "failsafe: teleop lost while it had control, landing");
+}
+
+TEST(FlightStateMachineTest, ReleasingTheDeadManStopsWithoutAFailsafe) {
+  FlightStateMachine sm = Hovering();
+  ASSERT_TRUE(sm.Teleop(2.0, Eigen::Vector3d(0.2, 0, 0), 0.0, nullptr));
+  sm.Update(2.01, Healthy(0.8), Request::kNone, nullptr);
+  sm.ReleaseTeleop();
+  const double x = sm.target().p.x();
+  for (double t = 2.02; t < 4.0; t += 0.01) sm.Update(t, Healthy(0.8), Request::kNone, nullptr);
+  EXPECT_EQ(sm.state(), delta_msg_FS_HOVER);
+  EXPECT_DOUBLE_EQ(sm.target().p.x(), x);
+  EXPECT_FALSE(sm.teleop_active());
+}
+
 }  // namespace
 }  // namespace delta::supervisor

@@ -25,6 +25,7 @@ struct SupervisorParams {
   double force_landing_to_halt_s = 1.0;
   double goto_speed_mps = 0.5;
   double track_timeout_s = 0.2;        // a trajectory stream this old is held (zero feed-forward)
+  double teleop_timeout_s = 0.5;       // teleop with control silent this long -> LAND
 };
 
 // Reference for the flight allocator, in world.
@@ -59,6 +60,12 @@ class FlightStateMachine {
   bool Goto(const Eigen::Vector3d& goal, std::optional<double> yaw, std::string* error);
   // One sample of a streamed trajectory at time t_s; HOVER only. Cancels a running goto.
   bool Track(double t_s, const Setpoint& sample, std::string* error);
+  // One teleop sample with the dead-man held: the reference moves at `v_W` and turns at
+  // `yaw_rate`; HOVER only. Teleop then has control until Release or its timeout (-> LAND).
+  bool Teleop(double t_s, const Eigen::Vector3d& v_W, double yaw_rate, std::string* error);
+  // The operator let go of the dead-man: the reference stops where it is.
+  void ReleaseTeleop();
+  bool teleop_active() const { return teleop_active_; }
   // Reference while flying (takeoff/hover/land), in world.
   const Setpoint& target() const { return target_; }
   bool motors_armed() const;
@@ -72,6 +79,8 @@ class FlightStateMachine {
   Setpoint target_;
   std::optional<Eigen::Vector3d> goal_;
   double track_stamp_s_ = -1e9;
+  bool teleop_active_ = false;
+  double teleop_stamp_s_ = -1e9, teleop_yaw_rate_ = 0.0;
   void MoveReference(double t, double dt);
   double last_update_s_ = 0.0;
 };

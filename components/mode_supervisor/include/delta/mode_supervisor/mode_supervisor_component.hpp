@@ -4,12 +4,14 @@
 // flying, publishes the position reference and the latched mode state with the reason of the
 // last transition. Failsafes: estimator unhealthy or the allocator's command stale while flying
 // -> FORCE_LANDING (the command stream to the board stops, so the bridge and the board land);
-// battery below battery.low_voltage_V for battery.low_duration_s -> LAND.
+// battery below battery.low_voltage_V for battery.low_duration_s -> LAND; teleop silent for 0.5 s
+// while it has control (dead-man held while hovering) -> LAND.
 // Requests: arm, disarm, takeoff, land, force-land, halt, goto x y z [yaw] (hovering), joints
 // q1..qN (hovering or on the ground; each within the description's joint limits, else refused).
 //
 // inputs:  state (delta/robot_state), imu (delta/imu: touchdown while force landing), flight (delta/flight/command),
-//          request (delta/mode/command), trajectory (delta/trajectory: followed while hovering), battery (delta/battery)
+//          request (delta/mode/command), trajectory (delta/trajectory: followed while hovering), battery (delta/battery),
+//          teleop (delta/teleop: velocity and yaw rate of the reference while the dead-man is held)
 // outputs: board (delta/spinal/command), setpoint (delta/setpoint), mode (delta/mode/state)
 #include <memory>
 
@@ -37,10 +39,11 @@ class ModeSupervisorComponent final : public runtime::Component {
   runtime::InputPort<msg::ModeCommand>* request_ = nullptr;
   runtime::InputPort<msg::PoseSetpoint>* trajectory_ = nullptr;
   runtime::InputPort<msg::BatteryState>* battery_ = nullptr;
+  runtime::InputPort<msg::TeleopCommand>* teleop_ = nullptr;
   runtime::OutputPort<msg::ActuatorCommand>* board_ = nullptr;
   runtime::OutputPort<msg::PoseSetpoint>* setpoint_ = nullptr;
   runtime::OutputPort<msg::ModeState>* mode_ = nullptr;
-  runtime::Param<double> takeoff_height_m_, goto_speed_mps_, low_voltage_V_, low_duration_s_;
+  runtime::Param<double> takeoff_height_m_, goto_speed_mps_, low_voltage_V_, low_duration_s_, teleop_speed_mps_, teleop_yaw_rate_radps_;
   runtime::Param<std::string> robot_;
   std::unique_ptr<model::RobotDescription> desc_;
   std::unique_ptr<FlightStateMachine> sm_;
@@ -49,7 +52,8 @@ class ModeSupervisorComponent final : public runtime::Component {
   // Consecutive allocator results from a fallback stage; 10 (0.1 s at 100 Hz) force-land.
   static constexpr int kMaxFailedAllocations = 10;
   int failed_allocations_ = 0;
-  std::string trajectory_error_;
+  std::string trajectory_error_, teleop_error_;
+  void HandleTeleop(const runtime::TickContext& ctx);
   uint32_t last_request_id_ = 0;
   bool last_accepted_ = true;
   std::string last_error_;
