@@ -86,12 +86,24 @@ void ComputeKinematics(const RobotDescription& d, Kinematics& k, const Eigen::Ve
   // Mass properties in {B}.
   k.mass_kg = 0.0;
   Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();
+  // The gimbal turns about the link's x axis at the rotor station: its centre of mass (0.01 m off
+  // the axis on DELTA) moves with phi, which shifts the CoG by ~0.15 mm at hover vectoring angles;
+  // enough to leave a steady pitch torque error of ~5 mNm if ignored.
+  auto gimbal_in_link = [&](int i) {
+    const auto& l = d.links[static_cast<size_t>(i)];
+    const Eigen::Vector3d axis_point(l.rotor.x_m, 0, 0);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(phi[i], Eigen::Vector3d::UnitX()).toRotationMatrix();
+    RigidBody g = l.gimbal;
+    g.com_m = axis_point + R * (l.gimbal.com_m - axis_point);
+    g.inertia_kgm2 = R * l.gimbal.inertia_kgm2 * R.transpose();
+    return g;
+  };
   auto for_each_body = [&](auto&& fn) {
     size_t idx = 0;
     for (int i = 0; i < n; ++i) {
       const auto& l = d.links[static_cast<size_t>(i)];
       fn(idx++, i, l.body);
-      fn(idx++, i, l.gimbal);
+      fn(idx++, i, gimbal_in_link(i));
       for (const auto& e : l.extra_bodies) fn(idx++, i, e);
     }
   };

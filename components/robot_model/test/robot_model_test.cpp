@@ -140,12 +140,32 @@ TEST_F(DerivativeTest, WrenchMapDerivativeMatchesFiniteDifferences) {
       pm[i] -= h;
       ComputeKinematics(d, kp, q, pp, roll, pitch);
       ComputeKinematics(d, km, q, pm, roll, pitch);
+      // The derivative is taken at a fixed CoG (see wrench_map.hpp): undo the gimbal's CoG shift.
+      for (auto* kk : {&kp, &km}) {
+        for (auto& p : kk->p_CRotor_C) p += kk->R_CB * (kk->p_BCo_B - k.p_BCo_B);
+      }
       ComputeWrenchMap(d, kp, Qp);
       ComputeWrenchMap(d, km, Qm);
       const Eigen::Matrix<double, 6, 1> fd = (Qp.col(i) - Qm.col(i)) / (2 * h);
       EXPECT_LT((fd - dQ.col(i)).norm(), 1e-8) << "trial " << trial << " rotor " << i;
     }
   }
+}
+
+// The gimbal's centre of mass sits off its axis, so turning a gimbal half a turn moves the CoG
+// by twice that offset (perpendicular to the link axis) times the gimbal's share of the mass.
+TEST_F(DerivativeTest, TurningAGimbalMovesTheCogByItsOffAxisMass) {
+  const auto& d = Delta();
+  Kinematics a(d), b(d);
+  const Eigen::VectorXd q = d.standard_joint_angles_rad;
+  Eigen::VectorXd phi = Eigen::VectorXd::Zero(3);
+  ComputeKinematics(d, a, q, phi);
+  phi[1] = M_PI;
+  ComputeKinematics(d, b, q, phi);
+  const auto& g = d.links[1].gimbal;
+  const double off_axis = std::hypot(g.com_m.y(), g.com_m.z());
+  EXPECT_NEAR((b.p_BCo_B - a.p_BCo_B).norm(), 2.0 * off_axis * g.mass_kg / a.mass_kg, 1e-9);
+  EXPECT_NEAR(a.mass_kg, b.mass_kg, 1e-12);
 }
 
 TEST_F(DerivativeTest, GravityJointTorqueIsTheGradientOfPotentialEnergy) {
