@@ -101,10 +101,8 @@ TEST(HoverScenario, ArmTakeoffHoverTwentySecondsAndLand) {
   RecordProperty("hover_pos_rms_m", std::to_string(pos.norm()));
 }
 
-// The paper's circle experiment, in lockstep simulated time (immune to a busy machine); targets
-// are the paper's RMS errors (position on every axis, attitude on roll and yaw). Pitch: see the
-// closing note (a ~2 mrad bias from the gimbal servos' 2.3 mrad resolution that the paper's
-// attitude integral gain removes only over tens of seconds).
+// The paper's circle experiment, in lockstep simulated time (reproducible, immune to a busy
+// machine); targets are the paper's RMS errors on every axis.
 TEST(CircleScenario, TracksTheCcwCircleNoWorseThanThePaper) {
   const std::string out = TempPath("circle");
   auto [rc, log] = RunCli({"scenario", "run", "circle", "--lockstep", "--out", out}, 170s);
@@ -112,10 +110,10 @@ TEST(CircleScenario, TracksTheCcwCircleNoWorseThanThePaper) {
   const MetricsFile m(out + "/metrics.json");
   const Eigen::Vector3d pos = m.Vector("pos_rms_m"), att = m.Vector("att_rms_rad");
   const Eigen::Vector3d paper_pos(0.0466, 0.0478, 0.0209), paper_att(0.0154, 0.00057, 0.0411);
-  for (int k = 0; k < 3; ++k) EXPECT_LE(pos[k], paper_pos[k]) << "axis " << k << "\n" << m.text();
-  EXPECT_LE(att[0], paper_att[0]) << m.text();
-  EXPECT_LT(att[1], 0.005) << m.text();
-  EXPECT_LE(att[2], paper_att[2]) << m.text();
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LE(pos[k], paper_pos[k]) << "axis " << k << "\n" << m.text();
+    EXPECT_LE(att[k], paper_att[k]) << "axis " << k << "\n" << m.text();
+  }
   EXPECT_NEAR(m.Number("distance_m"), 2 * M_PI * 0.75, 0.05) << "one full lap measured";
   EXPECT_GT(m.Number("energy_per_m_J"), 0.0);
   EXPECT_TRUE(m.Flag("landed")) << m.text();

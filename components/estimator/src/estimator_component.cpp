@@ -21,7 +21,7 @@ void EstimatorComponent::Declare(runtime::Declarations& d) {
   imu_timeout_s_ = d.Parameter<double>("imu_timeout_s", 0.5, {.unit = "s", .min = 0.01, .max = 5.0, .description = "unhealthy without IMU this long"});
   gain_p_ = d.Parameter<double>("gains.position", 0.25, {.min = 0.0, .max = 1.0, .description = "share of the position innovation per mocap sample"});
   gain_v_ = d.Parameter<double>("gains.velocity", 20.0, {.unit = "1/s^2", .min = 0.0, .max = 100.0, .description = "velocity correction"});
-  gain_att_ = d.Parameter<double>("gains.attitude", 0.1, {.min = 0.0, .max = 1.0, .description = "share of the attitude innovation per mocap sample"});
+  gain_att_ = d.Parameter<double>("gains.attitude", 0.02, {.min = 0.0, .max = 1.0, .description = "share of the attitude innovation per mocap sample"});
   // On every IMU sample; the period is only a watchdog (IMU timeout detection), well above the IMU
   // period so that it never races the next sample.
   d.Step("estimate", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 25ms, .trigger_input = "imu"});
