@@ -6,6 +6,7 @@ add_subdirectory(spinal_bridge)
 add_subdirectory(flight_allocator)
 add_subdirectory(estimator)
 add_subdirectory(mode_supervisor)
+add_subdirectory(ground_control)
 
 # Every component type a host process can instantiate.
 add_library(delta_components STATIC register_all.cpp)

@@ -13,15 +13,17 @@ namespace delta::tools {
 
 int CmdScenario(int argc, char** argv) {
   auto flags = kDdsFlags;
-  flags.insert(flags.end(), {"--seed", "--out"});
+  flags.insert(flags.end(), {"--seed", "--out", "--bringup"});
   Args a(argc, argv, 2, flags, {"--lockstep", "--container"});
   runtime::ConfigureLogging(a.Get("--log-level", "info"));
   const auto& pos = a.positional();
-  if (pos.size() != 2 || pos[0] != "run") throw runtime::ConfigError("usage: delta scenario run hover|circle|aerial_transform|failsafe_mocap_loss [--seed N] [--out DIR] [--lockstep [--container]]");
+  if (pos.size() != 2 || pos[0] != "run") throw runtime::ConfigError("usage: delta scenario run hover|circle|aerial_transform|failsafe_mocap_loss [--seed N] [--out DIR] [--lockstep [--container] | --bringup FILE]");
   const std::string out = a.Get("--out", "results/" + pos[1]);
   const double seed = a.GetDouble("--seed", 1);
   if (seed < 0 || seed != static_cast<unsigned>(seed)) throw runtime::ConfigError("--seed must be a non-negative integer");
-  const ScenarioResult r = RunScenario(pos[1], DdsFromArgs(a, 23), out, {static_cast<unsigned>(seed), a.Has("--lockstep") || a.Has("--container"), a.Has("--container")});
+  const bool lockstep = a.Has("--lockstep") || a.Has("--container");
+  if (lockstep && a.Has("--bringup")) throw runtime::ConfigError("--bringup is for real-time runs; lockstep uses bringup/sim.yaml (or sim_container.yaml)");
+  const ScenarioResult r = RunScenario(pos[1], DdsFromArgs(a, 23), out, {static_cast<unsigned>(seed), lockstep, a.Has("--container"), a.Get("--bringup", "")});
   std::printf("%s\n", r.summary.c_str());
   if (!r.passed) std::printf("FAILED: %s\n", r.failure.c_str());
   std::printf("wrote %s/metrics.json\n", out.c_str());

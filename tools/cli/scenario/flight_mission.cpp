@@ -68,7 +68,10 @@ void CommonMetrics(ScenarioSession& s, const FlightRecorder& rec, Metrics& m) {
   m.Set("chain_hops_p99_us", rec.chain_hops_us(0.99));
 }
 
-void TrackingMetrics(const TrackingStats& t, Metrics& m) {
+void FlightMetrics(const std::string& scenario, bool landed, const TrackingStats& t, Metrics& m) {
+  m.Set("scenario", scenario);
+  m.Set("landed", landed);
+  m.Set("mean_power_W", t.mean_power_W);
   m.Set("pos_rms_m", t.pos_rms);
   m.Set("pos_max_m", t.pos_max);
   m.Set("att_rms_rad", t.att_rms);

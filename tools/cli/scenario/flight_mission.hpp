@@ -18,8 +18,9 @@ bool Land(ScenarioSession& s, FlightRecorder& rec, std::string* why);
 void Hold(ScenarioSession& s, FlightRecorder& rec, double seconds);
 // seed, sim/wall seconds, real-time factor, allocation_p99_us, chain_latency_{p50,p99}_us.
 void CommonMetrics(ScenarioSession& s, const FlightRecorder& rec, Metrics& m);
-// Tracking block: pos_rms_m, pos_max_m, att_rms_rad, att_max_rad.
-void TrackingMetrics(const TrackingStats& t, Metrics& m);
+// The block every flight mission reports: scenario, landed, pos_rms_m, pos_max_m, att_rms_rad,
+// att_max_rad, mean_power_W.
+void FlightMetrics(const std::string& scenario, bool landed, const TrackingStats& t, Metrics& m);
 // Runs tools/analysis/plot_scenario.py on DIR/<name>.csv; false when it could not plot.
 bool PlotScenario(const std::string& out, const std::string& name);
 

@@ -20,7 +20,7 @@ constexpr double kMaxThrustN = 26.5;  // per rotor, config/robot_delta.yaml
 
 struct FlightRun {
   FlightRun(const runtime::DdsConfig& dds, const std::string& out, const std::string& name, const ScenarioOptions& opt, double duration_s)
-      : dir(out), session(dds, {opt.seed, opt.lockstep ? 10 * duration_s : duration_s, {}, opt.lockstep, opt.container}), recorder(session, out + "/" + name + ".csv") {
+      : dir(out), session(dds, {opt.seed, opt.lockstep ? 10 * duration_s : duration_s, {}, opt.lockstep, opt.container, opt.bringup}), recorder(session, out + "/" + name + ".csv") {
     result.name = name;
   }
   // Finishes: common metrics, metrics.json, plots; `failure` empty means the mission completed.
@@ -75,11 +75,8 @@ ScenarioResult RunHover(const runtime::DdsConfig& dds, const std::string& out, c
   const bool landed = Land(run.session, run.recorder, &why);
   const TrackingStats t = run.recorder.Stats();
   auto& m = run.result.metrics;
-  m.Set("scenario", "hover");
-  m.Set("landed", landed);
-  TrackingMetrics(t, m);
+  FlightMetrics("hover", landed, t, m);
   m.Set("max_thrust_N", t.max_thrust_run_N);
-  m.Set("mean_power_W", t.mean_power_W);
   m.Set("hover_seconds", t.recorded_s);
   run.result.passed = landed;
   run.result.summary = "hover: landed " + std::string(landed ? "true" : "false") + ", pos_rms_m " + Vec(t.pos_rms) + ", att_rms_rad " + Vec(t.att_rms);
@@ -135,11 +132,8 @@ ScenarioResult RunCircle(const runtime::DdsConfig& dds, const std::string& out, 
   Hold(run.session, run.recorder, 2.0);  // the supervisor holds where the stream stopped
   const bool landed = Land(run.session, run.recorder, &why);
   auto& m = run.result.metrics;
-  m.Set("scenario", "circle");
-  m.Set("landed", landed);
-  TrackingMetrics(t, m);
+  FlightMetrics("circle", landed, t, m);
   m.Set("max_thrust_N", t.max_thrust_N);
-  m.Set("mean_power_W", t.mean_power_W);
   const double distance = kRadius * kOmega * t.recorded_s;
   m.Set("lap_seconds", t.recorded_s);
   m.Set("distance_m", distance);
@@ -172,10 +166,8 @@ ScenarioResult RunAerialTransform(const runtime::DdsConfig& dds, const std::stri
   const bool restored = WaitJoints(run.session, run.recorder, standard, 25.0);
   const bool landed = Land(run.session, run.recorder, &why);
   auto& m = run.result.metrics;
-  m.Set("scenario", "aerial_transform");
+  FlightMetrics("aerial_transform", landed, t, m);
   m.Set("shapes_reached", reached && restored);
-  m.Set("landed", landed);
-  TrackingMetrics(t, m);
   m.Set("max_thrust_N", t.max_thrust_N);
   m.Set("thrust_margin_frac", 1.0 - t.max_thrust_N / kMaxThrustN);
   m.Set("transform_seconds", t.recorded_s);

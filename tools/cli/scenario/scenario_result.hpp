@@ -20,6 +20,7 @@ struct ScenarioOptions {
   unsigned seed = 1;
   bool lockstep = false;   // bringup/sim.yaml in lockstep simulated time (reproducible) instead of real time
   bool container = false;  // lockstep with all components in one process (bringup/sim_container.yaml)
+  std::string bringup;     // real time: a bringup file other than bringup/sil_flight.yaml
 };
 
 // Flight scenarios (flight_scenarios.cpp): hover, circle, aerial_transform.

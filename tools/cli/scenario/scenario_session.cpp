@@ -18,7 +18,7 @@ namespace {
 
 // Real time: sil_flight.yaml. Lockstep: sim.yaml with the scenario as the fifth executor the
 // simulator waits for.
-std::unique_ptr<PrivateBringup> SessionBringup(bool lockstep, bool container) {
+std::unique_ptr<PrivateBringup> SessionBringup(bool lockstep, bool container, const std::string& realtime_file) {
   const std::string tag = "scenario_" + std::to_string(getpid());
   const std::string link = "/tmp/delta_spinal_" + tag;
   if (lockstep) {
@@ -27,7 +27,9 @@ std::unique_ptr<PrivateBringup> SessionBringup(bool lockstep, bool container) {
                                                                                             {"\"--lockstep\", \"4\"", "\"--lockstep\", \"5\""}},
                                             tag);
   }
-  return std::make_unique<PrivateBringup>(SourceDir() + "/bringup/sil_flight.yaml", "/tmp/delta_spinal_flight", link, tag);
+  // A user's real-time bringup must use the twin link /tmp/delta_spinal_flight, as sil_flight.yaml does.
+  return std::make_unique<PrivateBringup>(realtime_file.empty() ? SourceDir() + "/bringup/sil_flight.yaml" : realtime_file, "/tmp/delta_spinal_flight",
+                                          link, tag);
 }
 
 std::vector<std::string> LaunchArgs(const std::string& bringup, double duration_s, const runtime::DdsConfig& dds) {
@@ -43,7 +45,7 @@ ScenarioSession::ScenarioSession(const runtime::DdsConfig& dds, const SessionOpt
   // The lockstep party must exist before the simulator starts counting its executors.
   if (o.lockstep) backend_ = std::make_unique<LockstepBackend>(dds);
   else backend_ = std::make_unique<RealtimeBackend>(dds);
-  bringup_ = SessionBringup(o.lockstep, o.container);
+  bringup_ = SessionBringup(o.lockstep, o.container, o.bringup);
   std::vector<std::string> env = {"DELTA_SIM_SEED=" + std::to_string(o.seed)};
   env.insert(env.end(), o.env.begin(), o.env.end());
   stack_ = SpawnProcess(LaunchArgs(bringup_->path(), o.duration_s, dds), env, -1);

@@ -24,6 +24,7 @@ struct SessionOptions {
   std::vector<std::string> env;       // extra environment for the stack (failure injection)
   bool lockstep = false;
   bool container = false;             // lockstep: all components in one process (sim_container.yaml)
+  std::string bringup;                // real time: this file instead of bringup/sil_flight.yaml
 };
 
 class ScenarioSession {
