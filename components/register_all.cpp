@@ -5,6 +5,7 @@
 #include "demo/pose_source.hpp"
 #include "delta/estimator/estimator_component.hpp"
 #include "delta/flight_allocator/flight_allocator_component.hpp"
+#include "delta/ground_allocator/ground_allocator_component.hpp"
 #include "delta/mode_supervisor/mode_supervisor_component.hpp"
 #include "delta/spinal_bridge/spinal_bridge_component.hpp"
 
@@ -17,6 +18,7 @@ void RegisterAll(runtime::ComponentRegistry& r) {
   r.Register<demo::BenchPong>("bench_pong", "latency benchmark: answers pings");
   r.Register<estimation::EstimatorComponent>("estimator", "IMU + motion capture fusion with latency compensation; robot state");
   r.Register<flight::FlightAllocatorComponent>("flight_allocator", "position/attitude PID and nonlinear thrust/vectoring allocation");
+  r.Register<ground::GroundAllocatorComponent>("ground_allocator", "attitude control on the contact frames and ground allocation (friction pyramid, no lift-off)");
   r.Register<supervisor::ModeSupervisorComponent>("mode_supervisor", "flight state machine, the only writer of the board command, failsafes");
   r.Register<spinal_bridge::SpinalBridgeComponent>("spinal_bridge", "the Spinal flight controller over its serial link <-> DDS");
 }

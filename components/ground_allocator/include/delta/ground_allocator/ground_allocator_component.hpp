@@ -1,0 +1,54 @@
+#pragma once
+// Ground allocator component: attitude control with the robot on its contact frames. Per tick:
+// the current shape's kinematics in the CoG frame of the commanded baselink roll/pitch, the
+// contact point {c0} from the model, the ground attitude law, and the ground allocation (fast
+// SQP -> SLSQP (ii) -> last good) with the friction pyramid at the controller's mu, no lift-off,
+// joint-torque and thrust limits, the vectoring-change penalty and, in VERTICAL_STATE
+// (| pi/2 - |roll_b| | < 0.2 rad), 0 < phi_i < pi.
+//
+// inputs:  state (delta/robot_state, required, 100 ms), setpoint (delta/setpoint: baselink rpy,
+//          rates, accelerations; optional, 1 s)
+// outputs: command (delta/ground/command; safe value = zero thrust), diagnostics (delta/ground/diagnostics)
+// params:  robot_description, gains.attitude.{p,i,d} (dynamic; defaults: the original
+//          standing_controller), weights.{thrust,torque,phi}, vertical.threshold_rad, vertical.hysteresis_rad
+// Without a setpoint it holds the baselink attitude of its first valid state.
+#include <memory>
+#include <optional>
+
+#include "delta/allocation/ground_allocation.hpp"
+#include "delta/ground_allocator/ground_attitude_control.hpp"
+#include "delta/ground_control/vectoring_state.hpp"
+#include "delta/robot_model/kinematics.hpp"
+#include "delta/runtime/component.hpp"
+
+namespace delta::ground {
+
+class GroundAllocatorComponent final : public runtime::Component {
+ public:
+  void Declare(runtime::Declarations& d) override;
+  void Configure() override;
+  void OnParameterChanged(const std::string& name) override;
+
+ private:
+  runtime::StepStatus Tick(const runtime::TickContext& ctx);
+  void LoadGains();
+
+  runtime::InputPort<msg::RobotState>* state_ = nullptr;
+  runtime::InputPort<msg::PoseSetpoint>* setpoint_ = nullptr;
+  runtime::OutputPort<msg::ActuatorCommand>* command_ = nullptr;
+  runtime::OutputPort<msg::AllocatorDiagnostics>* diagnostics_ = nullptr;
+  runtime::Param<std::string> robot_;
+  runtime::Param<std::vector<double>> att_p_, att_i_, att_d_;
+  runtime::Param<double> w_thrust_, w_torque_, w_phi_, vertical_threshold_, vertical_hysteresis_;
+
+  std::unique_ptr<model::RobotDescription> desc_;
+  std::unique_ptr<model::Kinematics> kin_;
+  std::unique_ptr<alloc::GroundAllocator> allocator_;
+  std::unique_ptr<VectoringStateSwitch> vertical_;
+  GroundAttitudeController controller_;
+  flight::PidGains gains_;
+  std::optional<Eigen::Vector3d> hold_rpy_;
+  Eigen::VectorXd last_lambda_;
+};
+
+}  // namespace delta::ground

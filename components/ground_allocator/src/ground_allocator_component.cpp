@@ -1,0 +1,139 @@
+#include "delta/ground_allocator/ground_allocator_component.hpp"
+
+#include <chrono>
+#include <cstdio>
+
+#include <Eigen/Geometry>
+
+#include "delta/robot_model/contact.hpp"
+
+namespace delta::ground {
+
+using namespace std::chrono_literals;
+
+namespace {
+
+Eigen::Vector3d V3(const std::vector<double>& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+
+}  // namespace
+
+void GroundAllocatorComponent::Declare(runtime::Declarations& d) {
+  state_ = &d.Input<msg::RobotState>("state", msg::topic::kRobotState, msg::QosClass::kStream, {.required = true, .max_age = 100ms});
+  setpoint_ = &d.Input<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand, {.required = false, .max_age = 1s});
+  command_ = &d.Output<msg::ActuatorCommand>("command", msg::topic::kGroundCommand, msg::QosClass::kStream);
+  diagnostics_ = &d.Output<msg::AllocatorDiagnostics>("diagnostics", msg::topic::kGroundDiagnostics, msg::QosClass::kStream);
+  msg::ActuatorCommand safe{};
+  safe.allocator = delta_msg_ALLOC_GROUND;
+  safe.solver_ok = false;
+  command_->SetSafeValue(safe);
+  robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML"});
+  const runtime::ParamOptions<std::vector<double>> gain{.min = 0.0, .max = 1000.0, .description = "attitude PID gains roll, pitch, yaw", .dynamic = true};
+  // The original platform's standing_controller (original-platform.md section 1.5).
+  att_p_ = d.Parameter("gains.attitude.p", std::vector<double>{5.0, 6.0, 2.0}, gain);
+  att_i_ = d.Parameter("gains.attitude.i", std::vector<double>{0.1, 0.0, 0.0}, gain);
+  att_d_ = d.Parameter("gains.attitude.d", std::vector<double>{8.0, 4.0, 1.0}, gain);
+  w_thrust_ = d.Parameter<double>("weights.thrust", 1.0, {.min = 0.0, .max = 100.0, .description = "cost weight of sum lambda^2"});
+  w_torque_ = d.Parameter<double>("weights.torque", 0.1, {.min = 0.0, .max = 100.0, .description = "cost weight of sum tau_joint^2"});
+  w_phi_ = d.Parameter<double>("weights.phi", 0.5, {.min = 0.0, .max = 100.0, .description = "cost weight of the vectoring change"});
+  vertical_threshold_ = d.Parameter<double>("vertical.threshold_rad", 0.2, {.unit = "rad", .min = 0.01, .max = 1.0, .description = "phi_alpha"});
+  vertical_hysteresis_ = d.Parameter<double>("vertical.hysteresis_rad", 0.02, {.unit = "rad", .min = 0.0, .max = 0.5, .description = "switch-back margin"});
+  d.Step("allocate", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 10ms});
+}
+
+void GroundAllocatorComponent::LoadGains() {
+  for (const auto* p : {&att_p_, &att_i_, &att_d_}) {
+    if ((*p)().size() != 3) throw runtime::ConfigError("ground_allocator: every gain list needs 3 values (roll, pitch, yaw)");
+  }
+  gains_ = flight::PidGains{};
+  gains_.p = V3(att_p_());
+  gains_.i = V3(att_i_());
+  gains_.d = V3(att_d_());
+  gains_.i_limit = Eigen::Vector3d::Constant(20.0);
+  gains_.out_limit = Eigen::Vector3d::Constant(50.0);
+}
+
+void GroundAllocatorComponent::Configure() {
+  desc_ = std::make_unique<model::RobotDescription>(model::LoadRobotDescription(robot_()));
+  kin_ = std::make_unique<model::Kinematics>(*desc_);
+  allocator_ = std::make_unique<alloc::GroundAllocator>(desc_->link_count());
+  if (vertical_hysteresis_() >= vertical_threshold_()) {
+    throw runtime::ConfigError("ground_allocator: vertical.hysteresis_rad must be below vertical.threshold_rad");
+  }
+  vertical_ = std::make_unique<VectoringStateSwitch>(VectoringStateParams{vertical_threshold_(), vertical_hysteresis_()});
+  LoadGains();
+}
+
+void GroundAllocatorComponent::OnParameterChanged(const std::string&) { LoadGains(); }
+
+runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& ctx) {
+  const msg::RobotState& s = state_->value();
+  if (!s.valid) return runtime::StepStatus::Error(std::string("robot state not valid: ") + s.health_reason);
+  const int n = desc_->link_count();
+  if (s.joint_count != desc_->joint_count() || s.gimbal_count != n) {
+    return runtime::StepStatus::Error("robot state has " + std::to_string(s.joint_count) + " joints and " + std::to_string(s.gimbal_count) +
+                                      " gimbals, the description " + std::to_string(desc_->joint_count()) + " and " + std::to_string(n));
+  }
+  const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(s.joint_angle_rad, desc_->joint_count());
+  const Eigen::VectorXd phi = Eigen::Map<const Eigen::VectorXd>(s.gimbal_angle_rad, n);
+  // Baselink attitude target (and feed-forward) from the setpoint, else held from the first state.
+  Eigen::Vector3d rpy_des, rate = Eigen::Vector3d::Zero(), acc = Eigen::Vector3d::Zero();
+  if (setpoint_->valid(ctx.now) && setpoint_->value().baselink_rpy_valid) {
+    const auto& sp = setpoint_->value();
+    rpy_des = Eigen::Map<const Eigen::Vector3d>(sp.rpy_WB_rad);
+    rate = Eigen::Map<const Eigen::Vector3d>(sp.rpy_rate_WB_radps);
+    acc = Eigen::Map<const Eigen::Vector3d>(sp.rpy_acc_WB_radps2);
+  } else {
+    if (!hold_rpy_) hold_rpy_ = Eigen::Map<const Eigen::Vector3d>(s.rpy_WB_rad);
+    rpy_des = *hold_rpy_;
+  }
+  model::ComputeKinematics(*desc_, *kin_, q, phi, rpy_des.x(), rpy_des.y());
+  const model::ContactPoint contact = model::ComputeContactPoint(*desc_, *kin_);
+  if (!contact.valid) return runtime::StepStatus::Error("no ground contact point for this shape (the frames do not reach below the CoG)");
+  // The CoG frame of the commanded roll/pitch: level when the baselink is on target.
+  const Eigen::Quaterniond q_WB(s.q_WB[0], s.q_WB[1], s.q_WB[2], s.q_WB[3]);
+  const Eigen::Matrix3d R_WC = q_WB.normalized().toRotationMatrix() * kin_->R_CB.transpose();
+  GroundAttitudeReference ref;
+  ref.yaw = rpy_des.z();
+  // Roll about the baselink x axis (unchanged by R_CB's roll), pitch about the CoG y, yaw about z.
+  ref.w_C = kin_->R_CB * Eigen::Vector3d(rate.x(), 0, 0) + Eigen::Vector3d(0, rate.y(), rate.z());
+  ref.wdot_C = kin_->R_CB * Eigen::Vector3d(acc.x(), 0, 0) + Eigen::Vector3d(0, acc.y(), acc.z());
+  const Eigen::Vector3d w_C = Eigen::Map<const Eigen::Vector3d>(s.w_WC_C_radps);
+  const double dt = std::max(runtime::ToSeconds(ctx.dt), 1e-3);
+  const Eigen::Vector3d tau_des = controller_.Update(gains_, R_WC, w_C, ref, kin_->I_C, dt, true);
+  const bool vertical = vertical_->Update(s.rpy_WB_rad[0]) == VectoringState::kVertical;
+  const alloc::GroundProblem problem =
+      alloc::MakeGroundProblem(*desc_, *kin_, contact, tau_des, phi, alloc::GroundWeights{w_thrust_(), w_torque_(), w_phi_()}, vertical);
+  if (last_lambda_.size() != n) last_lambda_ = Eigen::VectorXd::Constant(n, kin_->mass_kg * desc_->gravity_mps2 / (2.0 * n));
+  const auto t0 = std::chrono::steady_clock::now();
+  const alloc::AllocationResult r = allocator_->Solve(problem, last_lambda_, phi);
+  const double solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  const alloc::GroundCheck check = alloc::CheckGroundSolution(problem, r.lambda, r.phi);
+  if (r.ok) last_lambda_ = r.lambda;
+  msg::ActuatorCommand c{};
+  c.header.sample_stamp_ns = s.header.sample_stamp_ns;
+  c.allocator = delta_msg_ALLOC_GROUND;
+  c.stage = static_cast<delta_msg_SolverStage>(static_cast<int>(r.stage));
+  c.solver_ok = r.ok;
+  c.rotor_count = static_cast<uint8_t>(n);
+  for (int i = 0; i < n; ++i) {
+    c.thrust_N[i] = r.lambda[i];
+    c.vectoring_rad[i] = r.phi[i];
+  }
+  command_->Publish(c);
+  msg::AllocatorDiagnostics dg{};
+  dg.header.sample_stamp_ns = s.header.sample_stamp_ns;
+  dg.allocator = delta_msg_ALLOC_GROUND;
+  dg.stage = c.stage;
+  std::snprintf(dg.stage_reason, sizeof dg.stage_reason, "%s%s", vertical ? "[VERTICAL] " : "[STANDING] ", r.reason.c_str());
+  dg.iterations = static_cast<uint32_t>(r.iterations);
+  dg.solve_time_us = solve_us;
+  for (int k = 0; k < 3; ++k) dg.target_wrench[3 + k] = tau_des[k];
+  dg.residual_norm = check.moment_residual;
+  dg.saturated_mask = r.saturated_mask;
+  dg.infeasible = r.infeasible;
+  diagnostics_->Publish(dg);
+  return r.ok ? runtime::StepStatus::Ok(vertical ? "VERTICAL_STATE" : "STANDING_STATE")
+              : runtime::StepStatus::Ok(std::string("allocation fallback: ") + alloc::StageName(r.stage) + ": " + r.reason);
+}
+
+}  // namespace delta::ground

@@ -1,0 +1,139 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "delta/allocation/ground_problem.hpp"
+#include "delta/ground_allocator/ground_allocator_component.hpp"
+#include "delta/robot_model/contact.hpp"
+#include "test_rig.hpp"
+
+namespace delta::ground {
+namespace {
+
+using namespace std::chrono_literals;
+using runtime::Time;
+
+class GroundAllocatorTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    comp_ = &rig_.Add("ground_allocator", std::make_unique<GroundAllocatorComponent>());
+    exec_ = rig_.MakeExecutor({comp_}, runtime::OutputMode::kChain, 10ms);
+    desc_ = model::LoadRobotDescription(::delta::testing::SourceDir() + "/config/robot_delta.yaml");
+  }
+  // Standing on the frames in the standard shape, baselink at (roll, pitch), at rest.
+  msg::RobotState Standing(double roll, double pitch, const Eigen::Vector3d& phi) {
+    msg::RobotState s{};
+    s.valid = true;
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
+    s.q_WB[0] = q.w();
+    s.q_WB[1] = q.x();
+    s.q_WB[2] = q.y();
+    s.q_WB[3] = q.z();
+    s.rpy_WB_rad[0] = roll;
+    s.rpy_WB_rad[1] = pitch;
+    s.joint_count = 2;
+    s.joint_angle_rad[0] = s.joint_angle_rad[1] = desc_.standard_joint_angles_rad[0];
+    s.gimbal_count = 3;
+    for (int i = 0; i < 3; ++i) s.gimbal_angle_rad[i] = phi[i];
+    return s;
+  }
+  void Target(double roll) {
+    msg::PoseSetpoint sp{};
+    sp.baselink_rpy_valid = true;
+    sp.rpy_WB_rad[0] = roll;
+    setpoint_.Write(sp);
+  }
+  // One tick; the command and the problem it solved, rebuilt here from the same inputs.
+  struct Tick {
+    msg::ActuatorCommand cmd{};
+    msg::AllocatorDiagnostics diag{};
+    alloc::GroundCheck check{};
+  };
+  Tick Run(const msg::RobotState& s, double roll_des, bool vertical, int64_t t_ms) {
+    state_.Write(s);
+    exec_->RunOnce(Time{t_ms * 1'000'000});
+    Tick t;
+    EXPECT_TRUE(cmd_.TakeLatest(t.cmd));
+    EXPECT_TRUE(diag_.TakeLatest(t.diag));
+    model::Kinematics k(desc_);
+    const Eigen::VectorXd q = desc_.standard_joint_angles_rad;
+    const Eigen::Vector3d phi(s.gimbal_angle_rad[0], s.gimbal_angle_rad[1], s.gimbal_angle_rad[2]);
+    model::ComputeKinematics(desc_, k, q, phi, roll_des, 0.0);
+    const auto contact = model::ComputeContactPoint(desc_, k);
+    const Eigen::Vector3d tau(t.diag.target_wrench[3], t.diag.target_wrench[4], t.diag.target_wrench[5]);
+    const auto p = alloc::MakeGroundProblem(desc_, k, contact, tau, phi, alloc::GroundWeights{1.0, 0.1, 0.5}, vertical);
+    t.check = alloc::CheckGroundSolution(p, Eigen::Map<const Eigen::VectorXd>(t.cmd.thrust_N, 3), Eigen::Map<const Eigen::VectorXd>(t.cmd.vectoring_rad, 3));
+    return t;
+  }
+
+  testing::TestRig rig_;
+  testing::RigComponent* comp_ = nullptr;
+  std::unique_ptr<runtime::Executor> exec_;
+  model::RobotDescription desc_;
+  runtime::Writer<msg::RobotState> state_{rig_.participant(), msg::topic::kRobotState, runtime::QosClass::kStream};
+  runtime::Writer<msg::PoseSetpoint> setpoint_{rig_.participant(), msg::topic::kSetpoint, runtime::QosClass::kCommand};
+  runtime::Reader<msg::AllocatorDiagnostics> diag_{rig_.participant(), msg::topic::kGroundDiagnostics, runtime::QosClass::kStream};
+  runtime::Reader<msg::ActuatorCommand> cmd_{rig_.participant(), msg::topic::kGroundCommand, runtime::QosClass::kStream};
+};
+
+// Standing vertically on target: the moment is met, the contact force stays in the friction
+// pyramid (the controller's mu) with no lift-off, the rotors face outward (VERTICAL_STATE).
+TEST_F(GroundAllocatorTest, StandingVerticalIsHeldInsideTheFrictionPyramid) {
+  Target(M_PI / 2);
+  const Tick t = Run(Standing(M_PI / 2, 0.0, Eigen::Vector3d::Constant(M_PI / 2)), M_PI / 2, true, 10);
+  EXPECT_TRUE(t.cmd.solver_ok) << t.diag.stage_reason;
+  EXPECT_EQ(t.cmd.allocator, delta_msg_ALLOC_GROUND);
+  EXPECT_STREQ(std::string(t.diag.stage_reason).substr(0, 10).c_str(), "[VERTICAL]");
+  EXPECT_LT(t.check.moment_residual, 1e-6);
+  EXPECT_LE(t.check.max_violation, 1e-6);
+  EXPECT_LE(t.check.friction_ratio, desc_.friction_mu + 1e-6);
+  std::printf("standing vertical: thrust [%.2f %.2f %.2f] N, phi [%.3f %.3f %.3f] rad, friction ratio %.3f, stage %s\n", t.cmd.thrust_N[0],
+              t.cmd.thrust_N[1], t.cmd.thrust_N[2], t.cmd.vectoring_rad[0], t.cmd.vectoring_rad[1], t.cmd.vectoring_rad[2], t.check.friction_ratio,
+              t.diag.stage_reason);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GE(t.cmd.thrust_N[i], 0.0);
+    EXPECT_LE(t.cmd.thrust_N[i], 26.5);
+    EXPECT_GT(t.cmd.vectoring_rad[i], 0.0) << "outward-facing rotors in VERTICAL_STATE";
+    EXPECT_LT(t.cmd.vectoring_rad[i], M_PI);
+  }
+}
+
+// Over a sweep of baselink attitudes around the vertical (attitude errors up to 0.3 rad in roll
+// and 0.2 rad in pitch), every accepted output satisfies the friction pyramid and no lift-off;
+// a failed solve is flagged (solver_ok false), never passed off as good.
+TEST_F(GroundAllocatorTest, EveryAcceptedOutputRespectsFrictionAndLiftOffOverASweep) {
+  Target(M_PI / 2);
+  int t_ms = 10, accepted = 0, total = 0;
+  for (double roll = M_PI / 2 - 0.3; roll <= M_PI / 2 + 0.3 + 1e-9; roll += 0.1) {
+    for (double pitch = -0.2; pitch <= 0.2 + 1e-9; pitch += 0.1) {
+      const bool vertical = std::abs(M_PI / 2 - std::abs(roll)) < 0.2;
+      const Tick t = Run(Standing(roll, pitch, Eigen::Vector3d::Constant(M_PI / 2)), M_PI / 2, vertical, t_ms += 10);
+      ++total;
+      for (int i = 0; i < 3; ++i) ASSERT_TRUE(std::isfinite(t.cmd.thrust_N[i]) && std::isfinite(t.cmd.vectoring_rad[i]));
+      if (!t.cmd.solver_ok) continue;
+      ++accepted;
+      EXPECT_LE(t.check.friction_ratio, desc_.friction_mu + 1e-6) << "roll " << roll << " pitch " << pitch;
+      EXPECT_LE(t.check.max_violation, 1e-6) << "roll " << roll << " pitch " << pitch;
+      EXPECT_LT(t.check.moment_residual, 1e-6) << "roll " << roll << " pitch " << pitch;
+    }
+  }
+  EXPECT_GE(accepted, total * 8 / 10) << accepted << " of " << total << " attitudes allocated";
+  std::printf("%d of %d attitudes allocated\n", accepted, total);
+}
+
+TEST_F(GroundAllocatorTest, InvalidStateGivesTheSafeZeroThrustCommand) {
+  auto s = Standing(M_PI / 2, 0.0, Eigen::Vector3d::Constant(M_PI / 2));
+  s.valid = false;
+  std::snprintf(s.health_reason, sizeof s.health_reason, "mocap timeout");
+  state_.Write(s);
+  exec_->RunOnce(Time{10'000'000});
+  msg::ActuatorCommand c{};
+  ASSERT_TRUE(cmd_.TakeLatest(c));
+  EXPECT_FALSE(c.solver_ok);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(c.thrust_N[i], 0.0);
+  EXPECT_EQ(comp_->health.Get().state, delta_msg_COMP_ERROR);
+  EXPECT_NE(comp_->health.Get().message.find("mocap timeout"), std::string::npos) << comp_->health.Get().message;
+}
+
+}  // namespace
+}  // namespace delta::ground
