@@ -131,5 +131,25 @@ TEST_F(SupervisorGatingTest, RepeatedAllocationFailuresForceALanding) {
   EXPECT_STREQ(m.last_transition_reason, "failsafe: flight allocation failed 10 times in a row");
 }
 
+// `delta cmd` as a user types it: bad numbers are caught by the CLI, bad requests are refused by
+// the supervisor with the reason, nothing is clamped.
+TEST_F(SupervisorGatingTest, BadCommandsAreRefusedWithTheReason) {
+  ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_OFF)) << host_->Log();
+  auto [rc1, log1] = RunCli({"cmd", "goto", "1", "x", "1"});
+  EXPECT_EQ(rc1, 2) << log1;
+  EXPECT_NE(log1.find("argument 2 'x' is not a number"), std::string::npos) << log1;
+  auto [rc2, log2] = RunCli({"cmd", "joints", "2.5", "0"});
+  EXPECT_EQ(rc2, 1) << log2;
+  EXPECT_NE(log2.find("joints: q1 = 2.5 rad outside the joint limits"), std::string::npos) << log2;
+  auto [rc3, log3] = RunCli({"cmd", "joints", "1.0"});
+  EXPECT_EQ(rc3, 1) << log3;
+  EXPECT_NE(log3.find("joints: 2 angles expected, got 1"), std::string::npos) << log3;
+  auto [rc4, log4] = RunCli({"cmd", "goto", "0", "0", "1"});
+  EXPECT_EQ(rc4, 1) << log4;
+  EXPECT_NE(log4.find("goto: only while hovering"), std::string::npos) << log4;
+  auto [rc5, log5] = RunCli({"cmd", "joints", "1.0", "2.0"});
+  EXPECT_EQ(rc5, 0) << "on the ground a shape change is allowed: " << log5;
+}
+
 }  // namespace
 }  // namespace delta::testing
