@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <thread>
 
 #include "delta/runtime/topic.hpp"
@@ -36,6 +37,7 @@ class SupervisorGatingTest : public ::testing::Test {
         s.gimbal_count = 3;
         state_.Write(s);
         for (auto* w : {&flight_, &ground_}) {
+          if (w == &ground_ && ground_dead_) continue;
           msg::ActuatorCommand c{};
           const bool flight = w == &flight_;
           c.allocator = flight ? delta_msg_ALLOC_FLIGHT : delta_msg_ALLOC_GROUND;
@@ -93,6 +95,7 @@ class SupervisorGatingTest : public ::testing::Test {
   runtime::Reader<msg::ModeState> mode_;
   std::atomic<bool> stop_{false}, failing_{false};
   std::atomic<int> failures_left_{0};
+  std::atomic<bool> ground_dead_{false};
   std::thread feeder_;
   uint32_t id_ = 0;
 };
@@ -149,6 +152,33 @@ TEST_F(SupervisorGatingTest, BadCommandsAreRefusedWithTheReason) {
   EXPECT_NE(log4.find("goto: only while hovering"), std::string::npos) << log4;
   auto [rc5, log5] = RunCli({"cmd", "joints", "1.0", "2.0"});
   EXPECT_EQ(rc5, 0) << "on the ground a shape change is allowed: " << log5;
+}
+
+// STANDING: armed on the ground, `stand` hands the board to the ground allocator (19 N here, the
+// flight allocator's 10 N never) and publishes the rising baselink roll; when the ground
+// allocator's stream stops, the motors stop and the mode state says why.
+TEST_F(SupervisorGatingTest, StandHandsTheBoardToTheGroundAllocatorAndStopsWhenItDies) {
+  runtime::Reader<msg::PoseSetpoint> setpoint(p_, msg::topic::kSetpoint, runtime::QosClass::kCommand, {std::nullopt, 256});
+  ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_OFF)) << host_->Log();
+  Request(delta_msg_CMD_ARM);
+  ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_ON)) << host_->Log();
+  Request(delta_msg_CMD_STAND);
+  msg::ModeState m{};
+  ASSERT_TRUE(WaitFor([&] { return mode_.TakeLatest(m) && m.ground_mode == delta_msg_GM_STANDING; }, 5s)) << host_->Log();
+  EXPECT_EQ(m.active_allocator, delta_msg_ALLOC_GROUND);
+  auto [thrust, armed] = Observe(400ms);
+  EXPECT_EQ(thrust, 19.0) << "the ground allocator's numbers reach the board";
+  EXPECT_TRUE(armed);
+  std::vector<runtime::Received<msg::PoseSetpoint>> sps;
+  setpoint.Take(sps, 256);
+  ASSERT_GT(sps.size(), 10u);
+  EXPECT_TRUE(sps.back().value.baselink_rpy_valid);
+  EXPECT_GT(sps.back().value.rpy_WB_rad[0], sps.front().value.rpy_WB_rad[0]) << "the stand-up roll target rises";
+  EXPECT_LT(sps.back().value.rpy_WB_rad[0], M_PI / 2);
+  ground_dead_ = true;
+  ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_OFF, &m)) << host_->Log();
+  EXPECT_STREQ(m.last_transition_reason, "failsafe: ground allocator command stale or failing, motors stopped on the ground");
+  EXPECT_EQ(m.ground_mode, delta_msg_GM_FLYING);
 }
 
 }  // namespace

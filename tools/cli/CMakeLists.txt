@@ -18,8 +18,9 @@ add_executable(delta
   scenario/flight_mission.cpp
   scenario/flight_scenarios.cpp
   scenario/failsafe_scenarios.cpp
+  scenario/ground_scenarios.cpp
   scenario/demo_flight_section.cpp
   message_printer.cpp)
 target_include_directories(delta PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(delta PRIVATE delta_cli_common delta_launch delta_runtime delta_analysis delta_spinal_protocol delta_robot_model)
+target_link_libraries(delta PRIVATE delta_cli_common delta_launch delta_runtime delta_analysis delta_spinal_protocol delta_robot_model delta_ground_control)
 target_compile_definitions(delta PRIVATE DELTA_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")

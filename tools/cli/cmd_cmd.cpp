@@ -21,7 +21,7 @@ int CmdCmd(int argc, char** argv) {
   flags.push_back("--timeout");
   Args a(argc, argv, 2, flags, {});
   runtime::ConfigureLogging(a.Get("--log-level", "warn"));
-  constexpr const char* kUsage = "usage: delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]";
+  constexpr const char* kUsage = "usage: delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|stand";
   if (a.positional().empty()) throw runtime::ConfigError(kUsage);
   const std::string verb = a.positional()[0];
   delta_msg_ModeCommandKind kind;
@@ -33,7 +33,8 @@ int CmdCmd(int argc, char** argv) {
   else if (verb == "halt") kind = delta_msg_CMD_HALT;
   else if (verb == "goto") kind = delta_msg_CMD_GOTO;
   else if (verb == "joints") kind = delta_msg_CMD_JOINTS;
-  else throw runtime::ConfigError("delta cmd: unknown command '" + verb + "' (arm, disarm, takeoff, land, force-land, halt, goto, joints)");
+  else if (verb == "stand") kind = delta_msg_CMD_STAND;
+  else throw runtime::ConfigError("delta cmd: unknown command '" + verb + "' (arm, disarm, takeoff, land, force-land, halt, goto, joints, stand)");
   // Numbers after the verb; how many a verb needs is the supervisor's to check (it knows the robot).
   std::vector<double> values;
   for (size_t i = 1; i < a.positional().size(); ++i) {

@@ -13,7 +13,7 @@ namespace delta::tools {
 
 int CmdScenario(int argc, char** argv) {
   auto flags = kDdsFlags;
-  flags.insert(flags.end(), {"--seed", "--out", "--bringup"});
+  flags.insert(flags.end(), {"--seed", "--out", "--bringup", "--profile"});
   Args a(argc, argv, 2, flags, {"--lockstep", "--container"});
   runtime::ConfigureLogging(a.Get("--log-level", "info"));
   const auto& pos = a.positional();
@@ -23,7 +23,10 @@ int CmdScenario(int argc, char** argv) {
   if (seed < 0 || seed != static_cast<unsigned>(seed)) throw runtime::ConfigError("--seed must be a non-negative integer");
   const bool lockstep = a.Has("--lockstep") || a.Has("--container");
   if (lockstep && a.Has("--bringup")) throw runtime::ConfigError("--bringup is for real-time runs; lockstep uses bringup/sim.yaml (or sim_container.yaml)");
-  const ScenarioResult r = RunScenario(pos[1], DdsFromArgs(a, 23), out, {static_cast<unsigned>(seed), lockstep, a.Has("--container"), a.Get("--bringup", "")});
+  const std::string profile = a.Get("--profile", "min_jerk");
+  if (profile != "min_jerk" && profile != "linear") throw runtime::ConfigError("--profile must be min_jerk or linear, got '" + profile + "'");
+  const ScenarioResult r =
+      RunScenario(pos[1], DdsFromArgs(a, 23), out, {static_cast<unsigned>(seed), lockstep, a.Has("--container"), a.Get("--bringup", ""), profile == "linear"});
   std::printf("%s\n", r.summary.c_str());
   if (!r.passed) std::printf("FAILED: %s\n", r.failure.c_str());
   std::printf("wrote %s/metrics.json\n", out.c_str());

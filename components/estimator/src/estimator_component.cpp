@@ -1,5 +1,8 @@
 #include "delta/estimator/estimator_component.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <cstdio>
 
 #include "delta/robot_model/contact.hpp"
@@ -101,7 +104,9 @@ runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
   st.q_WB[1] = x.q_WB.x();
   st.q_WB[2] = x.q_WB.y();
   st.q_WB[3] = x.q_WB.z();
-  const Eigen::Vector3d rpy = R_WB.eulerAngles(2, 1, 0).reverse();
+  // ZYX roll, pitch, yaw by atan2: Eigen's eulerAngles() keeps its first angle in [0, pi] and
+  // flips the set (roll 0.13 read as -3.01 with yaw pi), which the VERTICAL/STANDING switch reads.
+  const Eigen::Vector3d rpy(std::atan2(R_WB(2, 1), R_WB(2, 2)), std::asin(std::clamp(-R_WB(2, 0), -1.0, 1.0)), std::atan2(R_WB(1, 0), R_WB(0, 0)));
   for (int k = 0; k < 3; ++k) st.rpy_WB_rad[k] = rpy[k];
   st.joint_count = static_cast<uint8_t>(q_.size());
   for (int j = 0; j < q_.size(); ++j) st.joint_angle_rad[j] = q_[j];

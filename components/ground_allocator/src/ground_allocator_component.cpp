@@ -33,8 +33,8 @@ void GroundAllocatorComponent::Declare(runtime::Declarations& d) {
   att_i_ = d.Parameter("gains.attitude.i", std::vector<double>{0.1, 0.0, 0.0}, gain);
   att_d_ = d.Parameter("gains.attitude.d", std::vector<double>{8.0, 4.0, 1.0}, gain);
   w_thrust_ = d.Parameter<double>("weights.thrust", 1.0, {.min = 0.0, .max = 100.0, .description = "cost weight of sum lambda^2"});
-  w_torque_ = d.Parameter<double>("weights.torque", 0.1, {.min = 0.0, .max = 100.0, .description = "cost weight of sum tau_joint^2"});
-  w_phi_ = d.Parameter<double>("weights.phi", 0.5, {.min = 0.0, .max = 100.0, .description = "cost weight of the vectoring change"});
+  w_torque_ = d.Parameter<double>("weights.torque", 6.0, {.min = 0.0, .max = 100.0, .description = "cost weight of sum tau_joint^2"});
+  w_phi_ = d.Parameter<double>("weights.phi", 3.0, {.min = 0.0, .max = 100.0, .description = "cost weight of the vectoring change"});
   vertical_threshold_ = d.Parameter<double>("vertical.threshold_rad", 0.2, {.unit = "rad", .min = 0.01, .max = 1.0, .description = "phi_alpha"});
   vertical_hysteresis_ = d.Parameter<double>("vertical.hysteresis_rad", 0.02, {.unit = "rad", .min = 0.0, .max = 0.5, .description = "switch-back margin"});
   d.Step("allocate", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 10ms});

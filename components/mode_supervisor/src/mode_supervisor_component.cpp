@@ -42,6 +42,7 @@ void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
   trajectory_ = &d.Input<msg::PoseSetpoint>("trajectory", msg::topic::kTrajectory, msg::QosClass::kStream, {.required = false, .max_age = 200ms});
   battery_ = &d.Input<msg::BatteryState>("battery", msg::topic::kBattery, msg::QosClass::kStream, {.required = false, .max_age = 1s});
   teleop_ = &d.Input<msg::TeleopCommand>("teleop", msg::topic::kTeleop, msg::QosClass::kCommand, {.required = false});
+  ground_ = &d.Input<msg::ActuatorCommand>("ground", msg::topic::kGroundCommand, msg::QosClass::kStream, {.required = false, .max_age = 100ms});
   board_ = &d.Output<msg::ActuatorCommand>("board", msg::topic::kBoardCommand, msg::QosClass::kCommand);
   setpoint_ = &d.Output<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand);
   mode_ = &d.Output<msg::ModeState>("mode", msg::topic::kModeState, msg::QosClass::kLatched);
@@ -52,11 +53,16 @@ void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
   low_duration_s_ = d.Parameter<double>("battery.low_duration_s", 2.0, {.unit = "s", .min = 0.0, .max = 60.0, .description = "for this long (load sags)"});
   teleop_speed_mps_ = d.Parameter<double>("teleop.max_speed_mps", 0.5, {.unit = "m/s", .min = 0.0, .max = 3.0, .description = "reference speed at full stick"});
   teleop_yaw_rate_radps_ = d.Parameter<double>("teleop.max_yaw_rate_radps", 0.5, {.unit = "rad/s", .min = 0.0, .max = 3.0, .description = "yaw rate at full stick"});
+  stand_duration_s_ = d.Parameter<double>("stand.duration_s", 5.0, {.unit = "s", .min = 0.5, .max = 60.0, .description = "stand-up time t1"});
+  stand_profile_ = d.Parameter<std::string>("stand.profile", "min_jerk", {.description = "stand-up roll profile: min_jerk or linear"});
   robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML (joint count and limits)"});
   d.Step("supervise", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 10ms});
 }
 
 void ModeSupervisorComponent::Configure() {
+  if (stand_profile_() != "min_jerk" && stand_profile_() != "linear") {
+    throw runtime::ConfigError("mode_supervisor: stand.profile must be min_jerk or linear, got '" + stand_profile_() + "'");
+  }
   SupervisorParams p;
   p.takeoff_height_m = takeoff_height_m_();
   p.goto_speed_mps = goto_speed_mps_();
@@ -134,15 +140,61 @@ bool ModeSupervisorComponent::HandleRequest(double t, const SupervisorInputs& in
                        error);
     case delta_msg_CMD_JOINTS:
       return SetJointTargets(r, error);
+    case delta_msg_CMD_STAND:
+      return RequestStand(t, error);
     default:
       break;
   }
   const Request req = FromCommand(r.kind);
+  if (ground_mode_ != delta_msg_GM_FLYING && (req == Request::kTakeoff || req == Request::kLand)) {
+    *error = std::string(msg::EnumName(r.kind)) + ": on the ground in a ground mode; fly is not implemented yet";
+    return false;
+  }
   if (req == Request::kNone) {
     *error = std::string(msg::EnumName(r.kind)) + ": not handled by the flight supervisor yet";
     return false;
   }
   return sm_->Update(t, in, req, error);
+}
+
+bool ModeSupervisorComponent::RequestStand(double t, std::string* error) {
+  if (sm_->state() != delta_msg_FS_ARM_ON) {
+    *error = std::string("stand: arm first, on the ground (now ") + std::string(msg::EnumName(sm_->state())) + ")";
+    return false;
+  }
+  if (ground_mode_ != delta_msg_GM_FLYING) {
+    *error = "stand: already in a ground mode";
+    return false;
+  }
+  if (!state_->has_value()) {
+    *error = "stand: no robot state";
+    return false;
+  }
+  const auto& s = state_->value();
+  const double roll0 = s.rpy_WB_rad[0];
+  stand_up_ = std::make_unique<ground::StandUpProfile>(roll0, M_PI / 2.0, stand_duration_s_(),
+                                                       stand_profile_() == "linear" ? ground::StandUpShape::kLinear : ground::StandUpShape::kMinimumJerk);
+  stand_t0_s_ = t;
+  stand_yaw_ = s.rpy_WB_rad[2];
+  ground_mode_ = delta_msg_GM_STANDING;
+  ground_reason_ = "stand requested";
+  return true;
+}
+
+void ModeSupervisorComponent::SuperviseGround(double t, const SupervisorInputs& in, const runtime::TickContext& ctx) {
+  if (ground_mode_ == delta_msg_GM_FLYING) return;
+  // On the ground the safe action is to stop the motors: the frames carry the robot.
+  std::string why;
+  if (!in.estimator_healthy) why = "failsafe: estimator unhealthy (" + in.estimator_reason + "), motors stopped on the ground";
+  else if (!ground_->valid(ctx.now) || !ground_->value().solver_ok) why = "failsafe: ground allocator command stale or failing, motors stopped on the ground";
+  if (sm_->state() != delta_msg_FS_ARM_ON) why = "left ARM_ON (" + sm_->reason() + ")";
+  if (!why.empty()) {
+    if (sm_->state() == delta_msg_FS_ARM_ON) sm_->Update(t, in, Request::kHalt, nullptr);
+    ground_mode_ = delta_msg_GM_FLYING;
+    ground_reason_ = why;
+    ground_failsafe_ = true;
+    if (ctx.log) ctx.log->warn("{}", why);
+  }
 }
 
 void ModeSupervisorComponent::PublishBoardCommand(const runtime::TickContext& ctx) {
@@ -152,17 +204,19 @@ void ModeSupervisorComponent::PublishBoardCommand(const runtime::TickContext& ct
   // stale stream makes the bridge send FORCE_LANDING), disarmed otherwise.
   if (fs == delta_msg_FS_FORCE_LANDING) return;
   msg::ActuatorCommand c{};
+  const bool on_ground_control = ground_mode_ != delta_msg_GM_FLYING && ground_->has_value();
   if (flying && flight_->has_value()) c = flight_->value();
+  else if (on_ground_control) c = ground_->value();
   c.rotor_count = c.rotor_count ? c.rotor_count : static_cast<uint8_t>(desc_->link_count());
   c.armed = sm_->motors_armed();
-  c.allocator = flying ? delta_msg_ALLOC_FLIGHT : delta_msg_ALLOC_SUPERVISOR_SAFE;
-  if (!flying) {
+  c.allocator = flying ? delta_msg_ALLOC_FLIGHT : (on_ground_control ? delta_msg_ALLOC_GROUND : delta_msg_ALLOC_SUPERVISOR_SAFE);
+  if (!flying && !on_ground_control) {
     for (auto& th : c.thrust_N) th = 0.0;
   }
   c.joint_targets_valid = !joint_targets_.empty();
   c.joint_count = static_cast<uint8_t>(joint_targets_.size());
   for (size_t j = 0; j < joint_targets_.size(); ++j) c.joint_target_rad[j] = joint_targets_[j];
-  c.header.sample_stamp_ns = flying ? c.header.sample_stamp_ns : ctx.now.ns;
+  c.header.sample_stamp_ns = flying || on_ground_control ? c.header.sample_stamp_ns : ctx.now.ns;
   board_->Publish(c);
 }
 
@@ -197,6 +251,7 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
     std::string error;
     last_request_id_ = r.request_id;
     last_accepted_ = HandleRequest(t, in, r, &error);
+    if (last_accepted_) ground_failsafe_ = false;
     last_error_ = error;
     if (ctx.log && !last_accepted_) ctx.log->warn("request {} ({}) refused: {}", r.request_id, msg::EnumName(r.kind), error);
     handled = handled || FromCommand(r.kind) != Request::kNone;
@@ -217,10 +272,21 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
   }
   HandleTeleop(ctx);
   if (!handled) sm_->Update(t, in, Request::kNone, nullptr);
+  SuperviseGround(t, in, ctx);
   PublishBoardCommand(ctx);
   const auto fs = sm_->state();
   const bool flying = fs == delta_msg_FS_TAKEOFF || fs == delta_msg_FS_HOVER || fs == delta_msg_FS_LAND;
-  if (flying) {
+  if (ground_mode_ == delta_msg_GM_STANDING && stand_up_) {
+    const auto p = stand_up_->At(t - stand_t0_s_);
+    msg::PoseSetpoint sp{};
+    sp.header.sample_stamp_ns = ctx.now.ns;
+    sp.baselink_rpy_valid = true;
+    sp.rpy_WB_rad[0] = p.angle;
+    sp.rpy_WB_rad[2] = stand_yaw_;
+    sp.rpy_rate_WB_radps[0] = p.rate;
+    sp.rpy_acc_WB_radps2[0] = p.acceleration;
+    setpoint_->Publish(sp);
+  } else if (flying) {
     const Setpoint& target = sm_->target();
     msg::PoseSetpoint sp{};
     sp.header.sample_stamp_ns = ctx.now.ns;
@@ -237,10 +303,13 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
   msg::ModeState m{};
   m.header.sample_stamp_ns = ctx.now.ns;
   m.flight_state = fs;
-  m.ground_mode = delta_msg_GM_FLYING;
+  m.ground_mode = ground_mode_;
   m.motion_mode = delta_msg_MM_LOCOMOTION;
-  m.active_allocator = flying ? delta_msg_ALLOC_FLIGHT : delta_msg_ALLOC_NONE;
-  std::snprintf(m.last_transition_reason, sizeof m.last_transition_reason, "%s", sm_->reason().c_str());
+  m.active_allocator = flying ? delta_msg_ALLOC_FLIGHT : (ground_mode_ != delta_msg_GM_FLYING ? delta_msg_ALLOC_GROUND : delta_msg_ALLOC_NONE);
+  // A ground failsafe halts the motors; its reason stays visible until the next transition.
+  const bool ground_reason = ground_mode_ != delta_msg_GM_FLYING || (ground_failsafe_ && fs == delta_msg_FS_ARM_OFF);
+  const std::string& reason = ground_reason ? ground_reason_ : sm_->reason();
+  std::snprintf(m.last_transition_reason, sizeof m.last_transition_reason, "%s", reason.c_str());
   m.last_request_id = last_request_id_;
   m.last_request_accepted = last_accepted_;
   std::snprintf(m.last_request_error, sizeof m.last_request_error, "%s", last_error_.c_str());

@@ -74,7 +74,8 @@ ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dd
   if (name == "circle") return RunCircle(dds, out, opt);
   if (name == "aerial_transform") return RunAerialTransform(dds, out, opt);
   if (name == "failsafe_mocap_loss") return RunMocapLoss(dds, out, opt);
-  throw runtime::ConfigError("unknown scenario '" + name + "' (available: hover, circle, aerial_transform, failsafe_mocap_loss; the ground scenarios are not implemented yet)");
+  if (name == "stand_up") return RunStandUp(dds, out, opt);
+  throw runtime::ConfigError("unknown scenario '" + name + "' (available: hover, circle, aerial_transform, failsafe_mocap_loss, stand_up; the other ground scenarios are not implemented yet)");
 }
 
 }  // namespace delta::tools

@@ -21,6 +21,7 @@ struct ScenarioOptions {
   bool lockstep = false;   // bringup/sim.yaml in lockstep simulated time (reproducible) instead of real time
   bool container = false;  // lockstep with all components in one process (bringup/sim_container.yaml)
   std::string bringup;     // real time: a bringup file other than bringup/sil_flight.yaml
+  bool linear_profile = false;  // stand_up: linear interpolation instead of min-jerk
 };
 
 // Flight scenarios (flight_scenarios.cpp): hover, circle, aerial_transform.
@@ -29,6 +30,8 @@ ScenarioResult RunCircle(const runtime::DdsConfig& dds, const std::string& out, 
 ScenarioResult RunAerialTransform(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Failsafe scenarios (failsafe_scenarios.cpp): failsafe_mocap_loss.
 ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
+// Ground scenarios (ground_scenarios.cpp): stand_up.
+ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // By name; throws runtime::ConfigError naming the available ones for an unknown name.
 ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 

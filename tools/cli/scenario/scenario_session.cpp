@@ -6,9 +6,13 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <regex>
+#include <sstream>
 
 #include "child.hpp"
 #include "commands.hpp"
+#include "delta/runtime/error.hpp"
 #include "scenario/lockstep_backend.hpp"
 #include "scenario/realtime_backend.hpp"
 
@@ -18,14 +22,28 @@ namespace {
 
 // Real time: sil_flight.yaml. Lockstep: sim.yaml with the scenario as the fifth executor the
 // simulator waits for.
-std::unique_ptr<PrivateBringup> SessionBringup(bool lockstep, bool container, const std::string& realtime_file) {
+// The lockstep bringup's simulator counts its executors (`"--lockstep", "N"`); the script is one more.
+std::pair<std::string, std::string> OneMoreParty(const std::string& file) {
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::smatch m;
+  const std::string text = ss.str();
+  if (!std::regex_search(text, m, std::regex("\"--lockstep\", \"([0-9]+)\""))) {
+    throw runtime::ConfigError("lockstep bringup '" + file + "': no \"--lockstep\", \"N\" in the simulator's command");
+  }
+  return {m[0].str(), "\"--lockstep\", \"" + std::to_string(std::stoi(m[1].str()) + 1) + "\""};
+}
+
+std::unique_ptr<PrivateBringup> SessionBringup(bool lockstep, bool container, bool ground, const std::string& realtime_file,
+                                               const std::vector<std::pair<std::string, std::string>>& extra) {
   const std::string tag = "scenario_" + std::to_string(getpid());
   const std::string link = "/tmp/delta_spinal_" + tag;
   if (lockstep) {
-    return std::make_unique<PrivateBringup>(SourceDir() + (container ? "/bringup/sim_container.yaml" : "/bringup/sim.yaml"),
-                                            std::vector<std::pair<std::string, std::string>>{{"/tmp/delta_spinal_sim", link},
-                                                                                            {"\"--lockstep\", \"4\"", "\"--lockstep\", \"5\""}},
-                                            tag);
+    const std::string file = SourceDir() + (ground ? "/bringup/sim_ground.yaml" : container ? "/bringup/sim_container.yaml" : "/bringup/sim.yaml");
+    std::vector<std::pair<std::string, std::string>> edits = {{"/tmp/delta_spinal_sim", link}, OneMoreParty(file)};
+    edits.insert(edits.end(), extra.begin(), extra.end());
+    return std::make_unique<PrivateBringup>(file, edits, tag);
   }
   // A user's real-time bringup must use the twin link /tmp/delta_spinal_flight, as sil_flight.yaml does.
   return std::make_unique<PrivateBringup>(realtime_file.empty() ? SourceDir() + "/bringup/sil_flight.yaml" : realtime_file, "/tmp/delta_spinal_flight",
@@ -45,7 +63,7 @@ ScenarioSession::ScenarioSession(const runtime::DdsConfig& dds, const SessionOpt
   // The lockstep party must exist before the simulator starts counting its executors.
   if (o.lockstep) backend_ = std::make_unique<LockstepBackend>(dds);
   else backend_ = std::make_unique<RealtimeBackend>(dds);
-  bringup_ = SessionBringup(o.lockstep, o.container, o.bringup);
+  bringup_ = SessionBringup(o.lockstep, o.container, o.ground, o.bringup, o.replacements);
   std::vector<std::string> env = {"DELTA_SIM_SEED=" + std::to_string(o.seed)};
   env.insert(env.end(), o.env.begin(), o.env.end());
   stack_ = SpawnProcess(LaunchArgs(bringup_->path(), o.duration_s, dds), env, -1);

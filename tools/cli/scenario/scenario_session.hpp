@@ -25,6 +25,8 @@ struct SessionOptions {
   bool lockstep = false;
   bool container = false;             // lockstep: all components in one process (sim_container.yaml)
   std::string bringup;                // real time: this file instead of bringup/sil_flight.yaml
+  bool ground = false;                // lockstep with the ground allocator (bringup/sim_ground.yaml)
+  std::vector<std::pair<std::string, std::string>> replacements;  // further edits of the private bringup copy
 };
 
 class ScenarioSession {

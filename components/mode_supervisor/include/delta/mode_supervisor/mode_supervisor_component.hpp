@@ -15,6 +15,7 @@
 // outputs: board (delta/spinal/command), setpoint (delta/setpoint), mode (delta/mode/state)
 #include <memory>
 
+#include "delta/ground_control/stand_up_profile.hpp"
 #include "delta/mode_supervisor/flight_state_machine.hpp"
 #include "delta/robot_model/robot_description.hpp"
 #include "delta/runtime/component.hpp"
@@ -40,6 +41,7 @@ class ModeSupervisorComponent final : public runtime::Component {
   runtime::InputPort<msg::PoseSetpoint>* trajectory_ = nullptr;
   runtime::InputPort<msg::BatteryState>* battery_ = nullptr;
   runtime::InputPort<msg::TeleopCommand>* teleop_ = nullptr;
+  runtime::InputPort<msg::ActuatorCommand>* ground_ = nullptr;
   runtime::OutputPort<msg::ActuatorCommand>* board_ = nullptr;
   runtime::OutputPort<msg::PoseSetpoint>* setpoint_ = nullptr;
   runtime::OutputPort<msg::ModeState>* mode_ = nullptr;
@@ -54,6 +56,17 @@ class ModeSupervisorComponent final : public runtime::Component {
   int failed_allocations_ = 0;
   std::string trajectory_error_, teleop_error_;
   void HandleTeleop(const runtime::TickContext& ctx);
+  // Ground modes (issue 6, first part): STANDING from ARM_ON, the ground allocator's command to
+  // the board, the stand-up profile as the baselink roll reference.
+  bool RequestStand(double t, std::string* error);
+  void SuperviseGround(double t, const SupervisorInputs& in, const runtime::TickContext& ctx);
+  delta_msg_GroundMode ground_mode_ = delta_msg_GM_FLYING;
+  std::unique_ptr<ground::StandUpProfile> stand_up_;
+  double stand_t0_s_ = 0.0, stand_yaw_ = 0.0;
+  std::string ground_reason_;
+  bool ground_failsafe_ = false;
+  runtime::Param<double> stand_duration_s_;
+  runtime::Param<std::string> stand_profile_;
   uint32_t last_request_id_ = 0;
   bool last_accepted_ = true;
   std::string last_error_;
