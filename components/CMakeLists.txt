@@ -1,3 +1,7 @@
+# Headers shared by components (no library of their own).
+add_library(delta_component_support INTERFACE)
+target_include_directories(delta_component_support INTERFACE include)
+
 add_subdirectory(demo)
 add_subdirectory(robot_model)
 add_subdirectory(allocation)

@@ -4,6 +4,7 @@
 
 #include <Eigen/QR>
 
+#include "delta/components/state_shape.hpp"
 #include "delta/robot_model/wrench_map.hpp"
 
 namespace delta::flight {
@@ -63,14 +64,9 @@ void FlightAllocatorComponent::OnParameterChanged(const std::string&) { LoadGain
 
 runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& ctx) {
   const msg::RobotState& s = state_->value();
-  if (!s.valid) return runtime::StepStatus::Error(std::string("robot state not valid: ") + s.health_reason);
+  Eigen::VectorXd q, phi;
+  if (const std::string why = components::ShapeFromState(*desc_, s, q, phi); !why.empty()) return runtime::StepStatus::Error(why);
   const int n = desc_->link_count();
-  if (s.joint_count != desc_->joint_count() || s.gimbal_count != n) {
-    return runtime::StepStatus::Error("robot state has " + std::to_string(s.joint_count) + " joints and " + std::to_string(s.gimbal_count) +
-                                      " gimbals, the description " + std::to_string(desc_->joint_count()) + " and " + std::to_string(n));
-  }
-  const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(s.joint_angle_rad, desc_->joint_count());
-  const Eigen::VectorXd phi = Eigen::Map<const Eigen::VectorXd>(s.gimbal_angle_rad, n);
   model::ComputeKinematics(*desc_, *kin_, q, phi);
   FlightStateInput in;
   in.p_W = Eigen::Map<const Eigen::Vector3d>(s.p_WC_m);

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include "delta/components/state_shape.hpp"
 #include "delta/robot_model/contact.hpp"
 
 namespace delta::ground {
@@ -67,14 +68,9 @@ void GroundAllocatorComponent::OnParameterChanged(const std::string&) { LoadGain
 
 runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& ctx) {
   const msg::RobotState& s = state_->value();
-  if (!s.valid) return runtime::StepStatus::Error(std::string("robot state not valid: ") + s.health_reason);
+  Eigen::VectorXd q, phi;
+  if (const std::string why = components::ShapeFromState(*desc_, s, q, phi); !why.empty()) return runtime::StepStatus::Error(why);
   const int n = desc_->link_count();
-  if (s.joint_count != desc_->joint_count() || s.gimbal_count != n) {
-    return runtime::StepStatus::Error("robot state has " + std::to_string(s.joint_count) + " joints and " + std::to_string(s.gimbal_count) +
-                                      " gimbals, the description " + std::to_string(desc_->joint_count()) + " and " + std::to_string(n));
-  }
-  const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(s.joint_angle_rad, desc_->joint_count());
-  const Eigen::VectorXd phi = Eigen::Map<const Eigen::VectorXd>(s.gimbal_angle_rad, n);
   // Baselink attitude target (and feed-forward) from the setpoint, else held from the first state.
   Eigen::Vector3d rpy_des, rate = Eigen::Vector3d::Zero(), acc = Eigen::Vector3d::Zero();
   if (setpoint_->valid(ctx.now) && setpoint_->value().baselink_rpy_valid) {
