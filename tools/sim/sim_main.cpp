@@ -101,6 +101,10 @@ int main(int argc, char** argv) {
     if (lockstep > 0) {
       master = std::make_unique<runtime::LockstepMaster>(participant, static_cast<uint32_t>(lockstep));
       if (!master->WaitForExecutors(std::chrono::seconds(30))) throw std::runtime_error("lockstep: executors did not join within 30 s");
+      // Every executor has joined the clock, but their data readers may not all have discovered
+      // the writers yet (a restarted bridge is discovered afresh); a best-effort sample written
+      // before the match is lost and its count never reached. Let discovery settle first.
+      std::this_thread::sleep_for(std::chrono::seconds(1));
       log->info("lockstep with {} executor(s)", lockstep);
     }
     log->info("robot {} ({} links), seed {}, speed {}", desc.name, desc.link_count(), seed, speed);
