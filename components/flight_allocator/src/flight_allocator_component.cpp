@@ -4,6 +4,7 @@
 
 #include <Eigen/QR>
 
+#include "delta/components/allocator_ports.hpp"
 #include "delta/components/state_shape.hpp"
 #include "delta/robot_model/wrench_map.hpp"
 
@@ -19,14 +20,11 @@ Eigen::Quaterniond Q(const double* wxyz) { return Eigen::Quaterniond(wxyz[0], wx
 }  // namespace
 
 void FlightAllocatorComponent::Declare(runtime::Declarations& d) {
-  state_ = &d.Input<msg::RobotState>("state", msg::topic::kRobotState, msg::QosClass::kStream, {.required = true, .max_age = 100ms});
-  setpoint_ = &d.Input<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand, {.required = false, .max_age = 1s});
-  command_ = &d.Output<msg::ActuatorCommand>("command", msg::topic::kFlightCommand, msg::QosClass::kStream);
-  diagnostics_ = &d.Output<msg::AllocatorDiagnostics>("diagnostics", msg::topic::kFlightDiagnostics, msg::QosClass::kStream);
-  msg::ActuatorCommand safe{};
-  safe.allocator = delta_msg_ALLOC_FLIGHT;
-  safe.solver_ok = false;
-  command_->SetSafeValue(safe);
+  const auto ports = components::DeclareAllocatorPorts(d, delta_msg_ALLOC_FLIGHT, msg::topic::kFlightCommand, msg::topic::kFlightDiagnostics);
+  state_ = ports.state;
+  setpoint_ = ports.setpoint;
+  command_ = ports.command;
+  diagnostics_ = ports.diagnostics;
   robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML"});
   const FlightGains g = DefaultFlightGains();
   auto list = [](const Eigen::Vector3d& v) { return std::vector<double>{v.x(), v.y(), v.z()}; };

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include "delta/components/allocator_ports.hpp"
 #include "delta/components/state_shape.hpp"
 #include "delta/robot_model/contact.hpp"
 
@@ -19,14 +20,11 @@ Eigen::Vector3d V3(const std::vector<double>& v) { return Eigen::Vector3d(v[0], 
 }  // namespace
 
 void GroundAllocatorComponent::Declare(runtime::Declarations& d) {
-  state_ = &d.Input<msg::RobotState>("state", msg::topic::kRobotState, msg::QosClass::kStream, {.required = true, .max_age = 100ms});
-  setpoint_ = &d.Input<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand, {.required = false, .max_age = 1s});
-  command_ = &d.Output<msg::ActuatorCommand>("command", msg::topic::kGroundCommand, msg::QosClass::kStream);
-  diagnostics_ = &d.Output<msg::AllocatorDiagnostics>("diagnostics", msg::topic::kGroundDiagnostics, msg::QosClass::kStream);
-  msg::ActuatorCommand safe{};
-  safe.allocator = delta_msg_ALLOC_GROUND;
-  safe.solver_ok = false;
-  command_->SetSafeValue(safe);
+  const auto ports = components::DeclareAllocatorPorts(d, delta_msg_ALLOC_GROUND, msg::topic::kGroundCommand, msg::topic::kGroundDiagnostics);
+  state_ = ports.state;
+  setpoint_ = ports.setpoint;
+  command_ = ports.command;
+  diagnostics_ = ports.diagnostics;
   robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML"});
   const runtime::ParamOptions<std::vector<double>> gain{.min = 0.0, .max = 1000.0, .description = "attitude PID gains roll, pitch, yaw", .dynamic = true};
   // The original platform's standing_controller (original-platform.md section 1.5).
