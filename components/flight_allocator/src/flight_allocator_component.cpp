@@ -4,6 +4,7 @@
 
 #include <Eigen/QR>
 
+#include "delta/components/allocation_messages.hpp"
 #include "delta/components/allocator_ports.hpp"
 #include "delta/components/state_shape.hpp"
 #include "delta/robot_model/wrench_map.hpp"
@@ -54,6 +55,7 @@ void FlightAllocatorComponent::LoadGains() {
 void FlightAllocatorComponent::Configure() {
   desc_ = std::make_unique<model::RobotDescription>(model::LoadRobotDescription(robot_()));
   kin_ = std::make_unique<model::Kinematics>(*desc_);
+  kin_cmd_ = std::make_unique<model::Kinematics>(*desc_);
   allocator_ = std::make_unique<alloc::FlightAllocator>(desc_->link_count());
   LoadGains();
 }
@@ -92,42 +94,24 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   const auto solve_start = std::chrono::steady_clock::now();
   const alloc::AllocationResult r = allocator_->Solve(geometry, w);
   const double solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - solve_start).count();
-  msg::ActuatorCommand c{};
-  c.header.sample_stamp_ns = s.header.sample_stamp_ns;
-  c.allocator = delta_msg_ALLOC_FLIGHT;
-  c.stage = static_cast<delta_msg_SolverStage>(static_cast<int>(r.stage));
-  c.solver_ok = r.ok;
-  c.rotor_count = static_cast<uint8_t>(n);
-  for (int i = 0; i < n; ++i) {
-    c.thrust_N[i] = r.lambda[i];
-    c.vectoring_rad[i] = r.phi[i];
-  }
-  // Rotational columns of pinv(Q) at the commanded angles, for the board's own attitude terms.
-  model::Kinematics kc = *kin_;
-  model::ComputeKinematics(*desc_, kc, q, r.phi);
-  model::WrenchMap Qm;
-  model::ComputeWrenchMap(*desc_, kc, Qm);
-  const Eigen::MatrixXd pinv = Qm.completeOrthogonalDecomposition().pseudoInverse();
+  msg::ActuatorCommand c;
+  msg::AllocatorDiagnostics dg;
+  components::ToMessages(r, delta_msg_ALLOC_FLIGHT, s.header.sample_stamp_ns, solve_us, "", c, dg);
+  // Rotational columns of pinv(Q) at the commanded angles, for the board's own attitude terms
+  // (kinematics at the commanded angles in a member: no per-tick copy of the model's buffers).
+  model::ComputeKinematics(*desc_, *kin_cmd_, q, r.phi);
+  model::ComputeWrenchMap(*desc_, *kin_cmd_, Q_cmd_);
+  const Eigen::MatrixXd pinv = Q_cmd_.completeOrthogonalDecomposition().pseudoInverse();
   for (int i = 0; i < n; ++i) {
     for (int k = 0; k < 3; ++k) c.torque_allocation_inv[3 * i + k] = pinv(i, 3 + k);
   }
   c.torque_allocation_inv_valid = true;
   command_->Publish(c);
-  msg::AllocatorDiagnostics dg{};
-  dg.header.sample_stamp_ns = s.header.sample_stamp_ns;
-  dg.allocator = delta_msg_ALLOC_FLIGHT;
-  dg.stage = c.stage;
-  std::snprintf(dg.stage_reason, sizeof dg.stage_reason, "%s", r.reason.c_str());
-  dg.iterations = static_cast<uint32_t>(r.iterations);
-  dg.solve_time_us = solve_us;
   const auto achieved = alloc::WrenchAtCog(geometry, r.lambda, r.phi);
   for (int k = 0; k < 6; ++k) {
     dg.target_wrench[k] = w[k];
     dg.achieved_wrench[k] = achieved[k];
   }
-  dg.residual_norm = r.residual;
-  dg.saturated_mask = r.saturated_mask;
-  dg.infeasible = r.infeasible;
   diagnostics_->Publish(dg);
   return r.ok ? runtime::StepStatus::Ok() : runtime::StepStatus::Ok(std::string("allocation fallback: ") + alloc::StageName(r.stage) + ": " + r.reason);
 }

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include "delta/components/allocation_messages.hpp"
 #include "delta/components/allocator_ports.hpp"
 #include "delta/components/state_shape.hpp"
 #include "delta/robot_model/contact.hpp"
@@ -103,28 +104,12 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   const double solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   const alloc::GroundCheck check = alloc::CheckGroundSolution(problem, r.lambda, r.phi);
   if (r.ok) last_lambda_ = r.lambda;
-  msg::ActuatorCommand c{};
-  c.header.sample_stamp_ns = s.header.sample_stamp_ns;
-  c.allocator = delta_msg_ALLOC_GROUND;
-  c.stage = static_cast<delta_msg_SolverStage>(static_cast<int>(r.stage));
-  c.solver_ok = r.ok;
-  c.rotor_count = static_cast<uint8_t>(n);
-  for (int i = 0; i < n; ++i) {
-    c.thrust_N[i] = r.lambda[i];
-    c.vectoring_rad[i] = r.phi[i];
-  }
+  msg::ActuatorCommand c;
+  msg::AllocatorDiagnostics dg;
+  components::ToMessages(r, delta_msg_ALLOC_GROUND, s.header.sample_stamp_ns, solve_us, vertical ? "[VERTICAL] " : "[STANDING] ", c, dg);
   command_->Publish(c);
-  msg::AllocatorDiagnostics dg{};
-  dg.header.sample_stamp_ns = s.header.sample_stamp_ns;
-  dg.allocator = delta_msg_ALLOC_GROUND;
-  dg.stage = c.stage;
-  std::snprintf(dg.stage_reason, sizeof dg.stage_reason, "%s%s", vertical ? "[VERTICAL] " : "[STANDING] ", r.reason.c_str());
-  dg.iterations = static_cast<uint32_t>(r.iterations);
-  dg.solve_time_us = solve_us;
   for (int k = 0; k < 3; ++k) dg.target_wrench[3 + k] = tau_des[k];
-  dg.residual_norm = check.moment_residual;
-  dg.saturated_mask = r.saturated_mask;
-  dg.infeasible = r.infeasible;
+  dg.residual_norm = check.moment_residual;  // against the exact model, with the implied contact force
   diagnostics_->Publish(dg);
   return r.ok ? runtime::StepStatus::Ok(vertical ? "VERTICAL_STATE" : "STANDING_STATE")
               : runtime::StepStatus::Ok(std::string("allocation fallback: ") + alloc::StageName(r.stage) + ": " + r.reason);

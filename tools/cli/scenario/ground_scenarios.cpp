@@ -22,7 +22,7 @@ ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out,
   ScenarioSession s(dds, so);
   FlightRecorder rec(s, out + "/stand_up_recorder.csv");
   std::ofstream csv(out + "/stand_up.csv");
-  csv << "t_s,target_roll_rad,roll_rad,pitch_rad,thrust1_N,thrust2_N,thrust3_N\n";
+  csv << "t_s,target_roll_rad,roll_rad,pitch_rad\n";
   std::string why;
   auto fail = [&](const std::string& w) {
     r.failure = w;
@@ -42,19 +42,15 @@ ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out,
   const double t0 = s.Since();
   const ground::StandUpProfile profile(roll0, M_PI / 2, kDuration, opt.linear_profile ? ground::StandUpShape::kLinear : ground::StandUpShape::kMinimumJerk);
   std::vector<std::pair<double, double>> trace;  // (t since stand, roll)
-  double max_thrust = 0;
   s.RunFor(kDuration + kAfter, [&](double t) {
     rec.Pump(t);
     const auto& st = s.robot_state();
     const double tau = t - t0;
     trace.emplace_back(tau, st.rpy_WB_rad[0]);
-    const auto& bs = s.board_status();
-    (void)bs;
     csv << tau << "," << profile.At(tau).angle << "," << st.rpy_WB_rad[0] << "," << st.rpy_WB_rad[1] << "\n";
     return s.mode().ground_mode == delta_msg_GM_STANDING;
   });
-  const TrackingStats ts = rec.Stats();
-  max_thrust = ts.max_thrust_run_N;
+  const double max_thrust = rec.Stats().max_thrust_run_N;
   // Delay: for each target angle on the way up, how much later the robot reached it.
   double max_delay = 0;
   for (const auto& [tau, roll] : trace) {

@@ -89,14 +89,7 @@ void LockstepBackend::Release() {
 void LockstepBackend::OnTick(double now_s, const Inbox& arrived, std::vector<msg::ModeCommand>* cmds, std::vector<msg::PoseSetpoint>* traj) {
   std::unique_lock l(mu_);
   now_s_ = now_s;
-  pending_.mode = arrived.mode;
-  pending_.status = arrived.status;
-  pending_.state = arrived.state;
-  pending_.states.insert(pending_.states.end(), arrived.states.begin(), arrived.states.end());
-  pending_.board.insert(pending_.board.end(), arrived.board.begin(), arrived.board.end());
-  pending_.flight.insert(pending_.flight.end(), arrived.flight.begin(), arrived.flight.end());
-  pending_.diagnostics.insert(pending_.diagnostics.end(), arrived.diagnostics.begin(), arrived.diagnostics.end());
-  pending_.mocap_samples += arrived.mocap_samples;
+  pending_.Append(arrived);
   if (released_) return;
   script_turn_ = true;
   cv_.notify_all();
@@ -123,19 +116,8 @@ void LockstepBackend::Wait() {
 
 void LockstepBackend::Collect(Inbox& in) {
   std::lock_guard l(mu_);
-  in.mode = pending_.mode;
-  in.status = pending_.status;
-  in.state = pending_.state;
-  in.states.insert(in.states.end(), pending_.states.begin(), pending_.states.end());
-  in.board.insert(in.board.end(), pending_.board.begin(), pending_.board.end());
-  in.flight.insert(in.flight.end(), pending_.flight.begin(), pending_.flight.end());
-  in.diagnostics.insert(in.diagnostics.end(), pending_.diagnostics.begin(), pending_.diagnostics.end());
-  in.mocap_samples += pending_.mocap_samples;
-  pending_.states.clear();
-  pending_.board.clear();
-  pending_.flight.clear();
-  pending_.diagnostics.clear();
-  pending_.mocap_samples = 0;
+  in.Append(pending_);
+  pending_.ClearStreams();
 }
 
 void LockstepBackend::Send(const msg::ModeCommand& c) {

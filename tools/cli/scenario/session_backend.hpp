@@ -18,6 +18,24 @@ struct Inbox {
   std::vector<msg::ActuatorCommand> board, flight;
   std::vector<msg::AllocatorDiagnostics> diagnostics;
   size_t mocap_samples = 0;
+  // Appends `more`'s streams and takes its latest values.
+  void Append(const Inbox& more) {
+    mode = more.mode;
+    status = more.status;
+    state = more.state;
+    states.insert(states.end(), more.states.begin(), more.states.end());
+    board.insert(board.end(), more.board.begin(), more.board.end());
+    flight.insert(flight.end(), more.flight.begin(), more.flight.end());
+    diagnostics.insert(diagnostics.end(), more.diagnostics.begin(), more.diagnostics.end());
+    mocap_samples += more.mocap_samples;
+  }
+  void ClearStreams() {
+    states.clear();
+    board.clear();
+    flight.clear();
+    diagnostics.clear();
+    mocap_samples = 0;
+  }
 };
 
 class SessionBackend {

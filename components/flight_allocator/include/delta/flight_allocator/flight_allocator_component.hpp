@@ -13,6 +13,7 @@
 #include "delta/allocation/flight_allocation.hpp"
 #include "delta/flight_allocator/flight_control.hpp"
 #include "delta/robot_model/kinematics.hpp"
+#include "delta/robot_model/wrench_map.hpp"
 #include "delta/runtime/component.hpp"
 
 namespace delta::flight {
@@ -35,7 +36,8 @@ class FlightAllocatorComponent final : public runtime::Component {
   runtime::Param<std::vector<double>> pos_p_, pos_i_, pos_d_, att_p_, att_i_, att_d_;
 
   std::unique_ptr<model::RobotDescription> desc_;
-  std::unique_ptr<model::Kinematics> kin_;
+  std::unique_ptr<model::Kinematics> kin_, kin_cmd_;  // measured angles; commanded angles
+  model::WrenchMap Q_cmd_;
   std::unique_ptr<alloc::FlightAllocator> allocator_;
   FlightController controller_;
   FlightGains gains_;
