@@ -129,3 +129,30 @@ TEST_F(EmulatorTest, ComplementaryFilterConvergesToTheMeasuredGravity) {
 
 }  // namespace
 }  // namespace delta::sim
+
+namespace delta::sim {
+namespace {
+
+TEST_F(EmulatorTest, ArmedMotorsNeverProduceLessThanTheIdleThrustOfMinPwm) {
+  const MotorInfo mi{25.2f, 26.5f, {53.289280f, 29.914980f, -17.370407f, 6.7802379f, -0.95246872f}};
+  Send("uav_info", UavInfo{3, UavInfo::kDrone, 2});
+  Send("motor_info", PwmInfo{0.55f, 0.9f, 0.0f, 5.0f, 1, {mi}});
+  Send("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOn});
+  sensors_.battery_V = 25.2;
+  Send("four_axes/command", FourAxisCommand{{0, 0, 0}, {0.0f, 0.3f, 2.0f}});
+  Run(2);
+  const auto& o = board_.outputs();
+  // The polynomial reaches 55 % at x = 0.0592 (0.592 N): commands below get that thrust.
+  const auto pct = [](double x) { return 53.289280 + x * (29.914980 + x * (-17.370407 + x * (6.7802379 + x * -0.95246872))); };
+  EXPECT_NEAR(pct(o.thrust_N[0] / 10.0), 55.0, 1e-4);  // float coefficients on the wire
+  EXPECT_NEAR(o.thrust_N[0], 0.592, 0.002);
+  EXPECT_DOUBLE_EQ(o.thrust_N[1], o.thrust_N[0]);
+  EXPECT_NEAR(o.duty[0], 0.55, 1e-6);
+  EXPECT_NEAR(o.thrust_N[2], 2.0, 1e-6) << "above idle the command passes";
+  Send("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOff});
+  Run(2);
+  EXPECT_EQ(board_.outputs().thrust_N[0], 0.0) << "disarmed: no thrust";
+}
+
+}  // namespace
+}  // namespace delta::sim

@@ -66,7 +66,10 @@ TEST(TwinTest, SameSeedGivesBitIdenticalRuns) {
 
 TEST(TwinTest, StandardShapeStandsOnItsFramesAndRollsWithoutSlip) {
   const auto& d = Delta();
-  Twin twin(d);
+  // A 4 cm wide rim, so that the wheel stands without control (the default thin rim does not).
+  MjcfOptions o;
+  o.arc_width_m = 0.04;
+  Twin twin(d, o);
   // Stand the wheel up: the link plane vertical, the wheel centre 0.405 m above the ground.
   mjData* data = twin.data();
   const Eigen::Quaterniond q(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));

@@ -8,6 +8,7 @@
 #include "delta/components/allocation_messages.hpp"
 #include "delta/components/allocator_ports.hpp"
 #include "delta/components/state_shape.hpp"
+#include "delta/ground_control/pivot_roll.hpp"
 #include "delta/robot_model/contact.hpp"
 
 namespace delta::ground {
@@ -81,20 +82,26 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
     if (!hold_rpy_) hold_rpy_ = Eigen::Map<const Eigen::Vector3d>(s.rpy_WB_rad);
     rpy_des = *hold_rpy_;
   }
-  model::ComputeKinematics(*desc_, *kin_, q, phi, rpy_des.x(), rpy_des.y());
-  const model::ContactPoint contact = model::ComputeContactPoint(*desc_, *kin_);
-  if (!contact.valid) return runtime::StepStatus::Error("no ground contact point for this shape (the frames do not reach below the CoG)");
-  // The CoG frame of the commanded roll/pitch: level when the baselink is on target.
+  // Attitude error in the commanded CoG frame (level when the baselink is on target).
+  const Eigen::Matrix3d R_CB_des = model::RotationFromRpy(rpy_des.x(), rpy_des.y(), 0.0);
   const Eigen::Quaterniond q_WB(s.q_WB[0], s.q_WB[1], s.q_WB[2], s.q_WB[3]);
-  const Eigen::Matrix3d R_WC = q_WB.normalized().toRotationMatrix() * kin_->R_CB.transpose();
+  const Eigen::Matrix3d R_WC_des = q_WB.normalized().toRotationMatrix() * R_CB_des.transpose();
   GroundAttitudeReference ref;
   ref.yaw = rpy_des.z();
   // Roll about the baselink x axis (unchanged by R_CB's roll), pitch about the CoG y, yaw about z.
-  ref.w_C = kin_->R_CB * Eigen::Vector3d(rate.x(), 0, 0) + Eigen::Vector3d(0, rate.y(), rate.z());
-  ref.wdot_C = kin_->R_CB * Eigen::Vector3d(acc.x(), 0, 0) + Eigen::Vector3d(0, acc.y(), acc.z());
-  const Eigen::Vector3d w_C = Eigen::Map<const Eigen::Vector3d>(s.w_WC_C_radps);
+  ref.w_C = R_CB_des * Eigen::Vector3d(rate.x(), 0, 0) + Eigen::Vector3d(0, rate.y(), rate.z());
+  ref.wdot_C = R_CB_des * Eigen::Vector3d(acc.x(), 0, 0) + Eigen::Vector3d(0, acc.y(), acc.z());
+  const Eigen::Vector3d w_Cdes = Eigen::Map<const Eigen::Vector3d>(s.w_WC_C_radps);  // the estimator's frame: the commanded one
   const double dt = std::max(runtime::ToSeconds(ctx.dt), 1e-3);
-  const Eigen::Vector3d tau_des = controller_.Update(gains_, R_WC, w_C, ref, kin_->I_C, dt, true);
+  const Eigen::Vector3d alpha_Cdes = controller_.AngularAcceleration(gains_, R_WC_des, w_Cdes, ref, dt, true);
+  // Allocation in the CoG frame of the measured attitude (see pivot_roll.hpp).
+  const double roll_k = PivotRoll(s.rpy_WB_rad[0], rpy_des.x(), rate.x());
+  model::ComputeKinematics(*desc_, *kin_, q, phi, roll_k, s.rpy_WB_rad[1]);
+  const model::ContactPoint contact = model::ComputeContactPoint(*desc_, *kin_);
+  if (!contact.valid) return runtime::StepStatus::Error("no ground contact point for this shape (the frames do not reach below the CoG)");
+  const Eigen::Matrix3d R_meas_des = kin_->R_CB * R_CB_des.transpose();
+  const Eigen::Matrix3d I_cp = InertiaAboutContact(kin_->I_C, kin_->mass_kg, contact.p_C);
+  const Eigen::Vector3d tau_des = PivotTorque(I_cp, R_meas_des * alpha_Cdes, R_meas_des * w_Cdes);
   const bool vertical = vertical_->Update(s.rpy_WB_rad[0]) == VectoringState::kVertical;
   const alloc::GroundProblem problem =
       alloc::MakeGroundProblem(*desc_, *kin_, contact, tau_des, phi, alloc::GroundWeights{w_thrust_(), w_torque_(), w_phi_()}, vertical);

@@ -4,11 +4,18 @@
 
 namespace delta::ground {
 
-Eigen::Vector3d GroundAttitudeController::Update(const flight::PidGains& g, const Eigen::Matrix3d& R_WC, const Eigen::Vector3d& w_C,
-                                                 const GroundAttitudeReference& r, const Eigen::Matrix3d& I_C, double dt, bool integrate) {
+Eigen::Vector3d GroundAttitudeController::AngularAcceleration(const flight::PidGains& g, const Eigen::Matrix3d& R_WC, const Eigen::Vector3d& w_C,
+                                                              const GroundAttitudeReference& r, double dt, bool integrate) {
   const Eigen::Vector3d e_R = flight::FlightController::AttitudeError(R_WC, r.yaw);
-  const Eigen::Vector3d alpha = pid_.Update(g, e_R, r.w_C - w_C, dt, integrate) + r.wdot_C;
-  return I_C * alpha + w_C.cross(I_C * w_C);
+  return pid_.Update(g, e_R, r.w_C - w_C, dt, integrate) + r.wdot_C;
+}
+
+Eigen::Matrix3d InertiaAboutContact(const Eigen::Matrix3d& I_C, double mass_kg, const Eigen::Vector3d& p_contact) {
+  return I_C + mass_kg * (p_contact.squaredNorm() * Eigen::Matrix3d::Identity() - p_contact * p_contact.transpose());
+}
+
+Eigen::Vector3d PivotTorque(const Eigen::Matrix3d& I_cp, const Eigen::Vector3d& alpha, const Eigen::Vector3d& w) {
+  return I_cp * alpha + w.cross(I_cp * w);
 }
 
 }  // namespace delta::ground

@@ -4,6 +4,7 @@
 
 #include "delta/allocation/ground_problem.hpp"
 #include "delta/ground_allocator/ground_allocator_component.hpp"
+#include "delta/ground_control/pivot_roll.hpp"
 #include "delta/robot_model/contact.hpp"
 #include "test_rig.hpp"
 
@@ -58,7 +59,8 @@ class GroundAllocatorTest : public ::testing::Test {
     model::Kinematics k(desc_);
     const Eigen::VectorXd q = desc_.standard_joint_angles_rad;
     const Eigen::Vector3d phi(s.gimbal_angle_rad[0], s.gimbal_angle_rad[1], s.gimbal_angle_rad[2]);
-    model::ComputeKinematics(desc_, k, q, phi, roll_des, 0.0);
+    // The allocation's frame: the measured attitude (gravity-aligned), pivot side as the component picks it.
+    model::ComputeKinematics(desc_, k, q, phi, PivotRoll(s.rpy_WB_rad[0], roll_des, 0.0), s.rpy_WB_rad[1]);
     const auto contact = model::ComputeContactPoint(desc_, k);
     const Eigen::Vector3d tau(t.diag.target_wrench[3], t.diag.target_wrench[4], t.diag.target_wrench[5]);
     const auto p = alloc::MakeGroundProblem(desc_, k, contact, tau, phi, alloc::GroundWeights{1.0, 0.1, 0.5}, vertical);
@@ -133,6 +135,26 @@ TEST_F(GroundAllocatorTest, InvalidStateGivesTheSafeZeroThrustCommand) {
   for (int i = 0; i < 3; ++i) EXPECT_EQ(c.thrust_N[i], 0.0);
   EXPECT_EQ(comp_->health.Get().state, delta_msg_COMP_ERROR);
   EXPECT_NE(comp_->health.Get().message.find("mocap timeout"), std::string::npos) << comp_->health.Get().message;
+}
+
+}  // namespace
+}  // namespace delta::ground
+
+namespace delta::ground {
+namespace {
+
+// The parallel-axis theorem: a contact 0.4 m below the CoG adds m r^2 about the two horizontal
+// axes and nothing about the vertical; the gyroscopic term vanishes for a spin about a principal axis.
+TEST(GroundAttitudeLawTest, InertiaAboutTheContactIsTheParallelAxisShift) {
+  const Eigen::Matrix3d I_C = Eigen::Vector3d(0.10, 0.12, 0.20).asDiagonal();
+  const Eigen::Matrix3d I_cp = InertiaAboutContact(I_C, 3.65, Eigen::Vector3d(0, 0, -0.4));
+  EXPECT_NEAR(I_cp(0, 0), 0.10 + 3.65 * 0.16, 1e-12);
+  EXPECT_NEAR(I_cp(1, 1), 0.12 + 3.65 * 0.16, 1e-12);
+  EXPECT_NEAR(I_cp(2, 2), 0.20, 1e-12);
+  EXPECT_NEAR((I_cp - I_cp.transpose()).norm(), 0.0, 1e-15);
+  const Eigen::Vector3d alpha(1.0, -2.0, 0.5);
+  EXPECT_LT((PivotTorque(I_cp, alpha, Eigen::Vector3d(0, 0, 3.0)) - I_cp * alpha).norm(), 1e-12);
+  EXPECT_GT(PivotTorque(I_cp, Eigen::Vector3d::Zero(), Eigen::Vector3d(1.0, 0, 1.0)).norm(), 1e-3) << "off-axis spin: w x I w";
 }
 
 }  // namespace

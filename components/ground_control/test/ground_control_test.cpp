@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "delta/ground_control/pivot_roll.hpp"
 #include "delta/ground_control/stand_up_profile.hpp"
 #include "delta/ground_control/vectoring_state.hpp"
 
@@ -72,3 +73,14 @@ TEST(VectoringStateTest, ZeroHysteresisIsThePapersRuleAndBadParametersAreRefused
 
 }  // namespace
 }  // namespace delta::ground
+
+TEST(PivotRollTest, MeasuredRollUnlessLyingFlatThenTheCommandedSide) {
+  using delta::ground::PivotRoll;
+  EXPECT_DOUBLE_EQ(PivotRoll(0.4, 0.9, 0.5), 0.4);     // tilted: the real attitude
+  EXPECT_DOUBLE_EQ(PivotRoll(-0.4, 0.9, 0.5), -0.4);   // even against the command
+  EXPECT_DOUBLE_EQ(PivotRoll(-0.001, 0.3, 0.0), 0.02);  // flat: toward the commanded roll
+  EXPECT_DOUBLE_EQ(PivotRoll(0.001, -0.3, 0.0), -0.02);
+  EXPECT_DOUBLE_EQ(PivotRoll(-0.001, -0.001, 0.2), 0.02);  // commanded roll flat too: its rate
+  EXPECT_DOUBLE_EQ(PivotRoll(0.001, 0.001, -0.2), -0.02);
+  EXPECT_DOUBLE_EQ(PivotRoll(-0.001, -0.001, 0.0), 0.02);  // nothing commanded: the stand-up side
+}

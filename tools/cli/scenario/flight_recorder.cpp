@@ -50,6 +50,8 @@ void FlightRecorder::Pump(double t) {
     }
   }
   for (const auto& d : in.diagnostics) {
+    // Only the allocator that drives the board: the idle one may fail on a state it is not for.
+    if (d.allocator != last_cmd_.allocator) continue;
     solve_us_.Add(d.solve_time_us);
     // NONE is the allocator's safe value before its inputs are valid, not a solver fallback.
     if (d.stage != delta_msg_STAGE_FAST && d.stage != delta_msg_STAGE_NONE) ++fallbacks_;

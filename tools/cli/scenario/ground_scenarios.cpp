@@ -48,7 +48,8 @@ ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out,
     const double tau = t - t0;
     trace.emplace_back(tau, st.rpy_WB_rad[0]);
     csv << tau << "," << profile.At(tau).angle << "," << st.rpy_WB_rad[0] << "," << st.rpy_WB_rad[1] << "\n";
-    return s.mode().ground_mode == delta_msg_GM_STANDING;
+    // The supervisor's mode report follows the command by a tick or two.
+    return tau < 0.5 || s.mode().ground_mode == delta_msg_GM_STANDING;
   });
   const double max_thrust = rec.Stats().max_thrust_run_N;
   // Delay: for each target angle on the way up, how much later the robot reached it.

@@ -21,6 +21,8 @@ class MissionComponent final : public runtime::Component {
     flight_ = &d.Input<msg::ActuatorCommand>("flight", msg::topic::kFlightCommand, msg::QosClass::kStream, {.required = false, .queue = 64});
     diag_ = &d.Input<msg::AllocatorDiagnostics>("diagnostics", msg::topic::kFlightDiagnostics, msg::QosClass::kStream,
                                                 {.required = false, .queue = 64});
+    ground_diag_ = &d.Input<msg::AllocatorDiagnostics>("ground_diagnostics", msg::topic::kGroundDiagnostics, msg::QosClass::kStream,
+                                                       {.required = false, .queue = 64});
     mocap_ = &d.Input<msg::MocapPose>("mocap", msg::topic::kMocapPose, msg::QosClass::kStream, {.required = false, .queue = 64});
     request_ = &d.Output<msg::ModeCommand>("request", msg::topic::kModeCommand, msg::QosClass::kRequest);
     trajectory_ = &d.Output<msg::PoseSetpoint>("trajectory", msg::topic::kTrajectory, msg::QosClass::kStream);
@@ -38,6 +40,7 @@ class MissionComponent final : public runtime::Component {
     for (const auto& c : board_->received()) in.board.push_back(c);
     for (const auto& c : flight_->received()) in.flight.push_back(c);
     for (const auto& g : diag_->received()) in.diagnostics.push_back(g);
+    for (const auto& g : ground_diag_->received()) in.diagnostics.push_back(g);
     in.mocap_samples = mocap_->received().size();
     std::vector<msg::ModeCommand> cmds;
     std::vector<msg::PoseSetpoint> traj;
@@ -54,6 +57,7 @@ class MissionComponent final : public runtime::Component {
   runtime::InputPort<msg::ActuatorCommand>* board_ = nullptr;
   runtime::InputPort<msg::ActuatorCommand>* flight_ = nullptr;
   runtime::InputPort<msg::AllocatorDiagnostics>* diag_ = nullptr;
+  runtime::InputPort<msg::AllocatorDiagnostics>* ground_diag_ = nullptr;
   runtime::InputPort<msg::MocapPose>* mocap_ = nullptr;
   runtime::OutputPort<msg::ModeCommand>* request_ = nullptr;
   runtime::OutputPort<msg::PoseSetpoint>* trajectory_ = nullptr;

@@ -25,6 +25,7 @@ RealtimeBackend::RealtimeBackend(const runtime::DdsConfig& dds)
       board_(participant_, msg::topic::kBoardCommand, msg::QosClass::kStream, {std::nullopt, 256}),
       flight_(participant_, msg::topic::kFlightCommand, msg::QosClass::kStream, {std::nullopt, 256}),
       diag_(participant_, msg::topic::kFlightDiagnostics, msg::QosClass::kStream, {std::nullopt, 256}),
+      ground_diag_(participant_, msg::topic::kGroundDiagnostics, msg::QosClass::kStream, {std::nullopt, 256}),
       mocap_(participant_, msg::topic::kMocapPose, msg::QosClass::kStream, {std::nullopt, 256}) {}
 
 void RealtimeBackend::Wait() { std::this_thread::sleep_for(std::chrono::milliseconds(10)); }
@@ -38,6 +39,7 @@ void RealtimeBackend::Collect(Inbox& in) {
   Drain(board_, in.board);
   Drain(flight_, in.flight);
   Drain(diag_, in.diagnostics);
+  Drain(ground_diag_, in.diagnostics);
   std::vector<runtime::Received<msg::MocapPose>> poses;
   in.mocap_samples += mocap_.Take(poses, 256);
 }

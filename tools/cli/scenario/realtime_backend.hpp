@@ -25,7 +25,7 @@ class RealtimeBackend final : public SessionBackend {
   runtime::Reader<msg::BoardStatus> status_;
   runtime::Reader<msg::RobotState> state_;
   runtime::Reader<msg::ActuatorCommand> board_, flight_;
-  runtime::Reader<msg::AllocatorDiagnostics> diag_;
+  runtime::Reader<msg::AllocatorDiagnostics> diag_, ground_diag_;
   runtime::Reader<msg::MocapPose> mocap_;
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
 };

@@ -16,7 +16,7 @@ struct Inbox {
   msg::BoardStatus status{};
   std::vector<msg::RobotState> states;
   std::vector<msg::ActuatorCommand> board, flight;
-  std::vector<msg::AllocatorDiagnostics> diagnostics;
+  std::vector<msg::AllocatorDiagnostics> diagnostics;  // flight and ground allocators
   size_t mocap_samples = 0;
   // Appends `more`'s streams and takes its latest values.
   void Append(const Inbox& more) {

@@ -194,10 +194,27 @@ void SpinalEmulator::Mix(const BoardSensors& s) {
       const double x = vfactor * t / 10.0;
       const double pct = p[0] + x * (p[1] + x * (p[2] + x * (p[3] + x * p[4])));
       duty = std::clamp(pct / 100.0, static_cast<double>(pwm_info_.min_pwm), static_cast<double>(pwm_info_.max_pwm));
+      // An armed motor never idles below min_pwm: smaller commands get the idle thrust.
+      t = std::max(t, IdleThrust() / vfactor);
     }
     out_.thrust_N[i] = t;
     out_.duty[i] = duty;
   }
+}
+
+double SpinalEmulator::IdleThrust() const {
+  if (pwm_info_.motor_info.empty()) return 0.0;
+  const auto& m = pwm_info_.motor_info[0];
+  const auto pct = [&](double x) { return m.polynominal[0] + x * (m.polynominal[1] + x * (m.polynominal[2] + x * (m.polynominal[3] + x * m.polynominal[4]))); };
+  const double target = 100.0 * pwm_info_.min_pwm;
+  double lo = 0.0, hi = m.max_thrust / 10.0;
+  if (pct(lo) >= target) return 0.0;
+  if (pct(hi) <= target) return m.max_thrust;
+  for (int k = 0; k < 60; ++k) {  // the polynomial rises over [0, max]: bisection is exact enough
+    const double mid = 0.5 * (lo + hi);
+    (pct(mid) < target ? lo : hi) = mid;
+  }
+  return 10.0 * 0.5 * (lo + hi);
 }
 
 }  // namespace delta::sim

@@ -52,6 +52,9 @@ class SpinalEmulator {
   void OnFlightConfig(const spinal::FlightConfigCmd& c, int64_t now_ns);
   void UpdateAhrs(const BoardSensors& s);
   void Mix(const BoardSensors& s);
+  // Thrust at the reference voltage for which the polynomial gives min_pwm (0.58 N for the
+  // original 6S fit): what an armed motor produces at its idle duty.
+  double IdleThrust() const;
   spinal::BoardLink link_;
   uint16_t imu_id_ = 0, servo_id_ = 0, battery_id_ = 0, ack_id_ = 0, pwm_id_ = 0;
   std::vector<double> base_thrust_;

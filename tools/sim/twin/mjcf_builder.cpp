@@ -51,14 +51,15 @@ std::string FullInertia(const Eigen::Matrix3d& I) {
   return os.str();
 }
 
-// The arc as a convex solid: outer and inner radius (3 cm thick), +-2 cm across the plane.
-std::string ArcMesh(const model::LinkSpec& l, int facets) {
+// The arc as a convex solid between its outer and inner radius, centred on the link plane.
+std::string ArcMesh(const model::LinkSpec& l, const MjcfOptions& o) {
+  const int facets = o.arc_facets;
   std::ostringstream os;
   os.precision(12);
   for (int k = 0; k <= facets; ++k) {
     const double a = l.arc.start_rad + (l.arc.end_rad - l.arc.start_rad) * k / facets;
-    for (double r : {l.arc.radius_m, l.arc.radius_m - 0.03}) {
-      for (double z : {-0.02, 0.02}) {
+    for (double r : {l.arc.radius_m, l.arc.radius_m - o.arc_depth_m}) {
+      for (double z : {-0.5 * o.arc_width_m, 0.5 * o.arc_width_m}) {
         os << (l.arc.center_m.x() - r * std::cos(a)) << " " << (l.arc.center_m.y() - r * std::sin(a)) << " " << z << " ";
       }
     }
@@ -77,7 +78,7 @@ std::string BuildMjcf(const model::RobotDescription& d, const MjcfOptions& o) {
     << "  <option timestep=\"" << o.timestep_s << "\" integrator=\"implicit\" cone=\"elliptic\" impratio=\"10\" gravity=\"0 0 "
     << -d.gravity_mps2 << "\"/>\n"
     << "  <size nconmax=\"50\" njmax=\"200\"/>\n  <asset>\n";
-  for (int i = 0; i < n; ++i) x << "    <mesh name=\"arc" << i + 1 << "\" vertex=\"" << ArcMesh(d.links[static_cast<size_t>(i)], o.arc_facets) << "\"/>\n";
+  for (int i = 0; i < n; ++i) x << "    <mesh name=\"arc" << i + 1 << "\" vertex=\"" << ArcMesh(d.links[static_cast<size_t>(i)], o) << "\"/>\n";
   x << o.extra_asset_xml << "  </asset>\n  <worldbody>\n"
     << "    <geom name=\"ground\" type=\"plane\" size=\"50 50 0.1\" friction=\"" << o.ground_friction << " 0.005 0.0001\"/>\n"
     << o.extra_worldbody_xml;

@@ -106,7 +106,7 @@ void Twin::Step() {
   }
   std::normal_distribution<double> noise(0.0, motors_.noise_std_N);
   for (size_t i = 0; i < thrust_.size(); ++i) {
-    const double target = thrust_cmd_[i] < motors_.dead_zone_N ? 0.0 : thrust_cmd_[i];
+    const double target = thrust_cmd_[i];
     thrust_[i] += (target - thrust_[i]) * (dt / (motors_.time_constant_s + dt));
     const double applied = thrust_[i] > 0.0 ? std::max(0.0, thrust_[i] + noise(rng_)) : 0.0;
     data_->ctrl[thrust_act_[i]] = applied;

@@ -17,7 +17,6 @@ namespace delta::sim {
 
 struct MotorModel {
   double time_constant_s = 0.02;    // first-order lag of thrust
-  double dead_zone_N = 2.0;         // commands below this produce no thrust
   double noise_std_N = 0.05;        // per step
 };
 

@@ -1,7 +1,9 @@
 #pragma once
 // Ground allocator component: attitude control with the robot on its contact frames. Per tick:
-// the current shape's kinematics in the CoG frame of the commanded baselink roll/pitch, the
-// contact point {c0} from the model, the ground attitude law, and the ground allocation (fast
+// the ground attitude law on the error in the CoG frame of the commanded baselink roll/pitch,
+// the current shape's kinematics and contact point {c0} in the CoG frame of the measured
+// roll/pitch (gravity-aligned; pivot_roll.hpp), the torque with the inertia about {c0}, and the
+// ground allocation (fast
 // SQP -> SLSQP (ii) -> last good) with the friction pyramid at the controller's mu, no lift-off,
 // joint-torque and thrust limits, the vectoring-change penalty and, in VERTICAL_STATE
 // (| pi/2 - |roll_b| | < 0.2 rad), 0 < phi_i < pi.

@@ -1,0 +1,37 @@
+// Ground scenarios in lockstep: the flight stack plus the ground allocator in the SIL twin,
+// driven through the supervisor as a user would.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "metrics_file.hpp"
+#include "../component/host_fixture.hpp"
+
+namespace delta::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+// Lying flat, `stand`: the robot reaches the vertical with both profiles, and the minimum-jerk
+// profile is followed more closely than the linear one (the paper: ~1 s against up to 3 s).
+TEST(StandUpScenario, StandsWithBothProfilesAndMinimumJerkLagsLess) {
+  double delay[2] = {NAN, NAN};
+  const char* profiles[2] = {"min_jerk", "linear"};
+  for (int k = 0; k < 2; ++k) {
+    const std::string out = TempPath(std::string("stand_up_") + profiles[k]);
+    auto [rc, log] = RunCli({"scenario", "run", "stand_up", "--profile", profiles[k], "--out", out}, 120s);
+    ASSERT_EQ(rc, 0) << log;
+    const MetricsFile m(out + "/metrics.json");
+    EXPECT_TRUE(m.Flag("stood")) << m.text();
+    EXPECT_NEAR(m.Number("final_roll_rad"), M_PI / 2, 0.05) << m.text();
+    EXPECT_LT(m.Number("overshoot_rad"), 0.2) << m.text();
+    EXPECT_LT(m.Number("max_thrust_N"), 26.5) << m.text();
+    EXPECT_EQ(m.Number("allocation_fallbacks"), 0.0) << m.text();
+    delay[k] = m.Number("max_delay_s");
+    RecordProperty(std::string("max_delay_s_") + profiles[k], std::to_string(delay[k]));
+  }
+  EXPECT_LT(delay[0], delay[1]) << "min-jerk " << delay[0] << " s, linear " << delay[1] << " s";
+}
+
+}  // namespace
+}  // namespace delta::testing
