@@ -1,6 +1,8 @@
 #include "delta/ground_allocator/ground_allocator_component.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include <Eigen/Geometry>
@@ -8,7 +10,7 @@
 #include "delta/components/allocation_messages.hpp"
 #include "delta/components/allocator_ports.hpp"
 #include "delta/components/state_shape.hpp"
-#include "delta/ground_control/pivot_roll.hpp"
+#include "delta/ground_control/allocation_frame.hpp"
 #include "delta/robot_model/contact.hpp"
 
 namespace delta::ground {
@@ -94,15 +96,18 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   const Eigen::Vector3d w_Cdes = Eigen::Map<const Eigen::Vector3d>(s.w_WC_C_radps);  // the estimator's frame: the commanded one
   const double dt = std::max(runtime::ToSeconds(ctx.dt), 1e-3);
   const Eigen::Vector3d alpha_Cdes = controller_.AngularAcceleration(gains_, R_WC_des, w_Cdes, ref, dt, true);
-  // Allocation in the CoG frame of the measured attitude (see pivot_roll.hpp).
-  const double roll_k = PivotRoll(s.rpy_WB_rad[0], rpy_des.x(), rate.x());
-  model::ComputeKinematics(*desc_, *kin_, q, phi, roll_k, s.rpy_WB_rad[1]);
+  // Allocation in the CoG frame of the measured attitude (see allocation_frame.hpp).
+  const Eigen::Matrix3d R_WB = q_WB.normalized().toRotationMatrix();
+  model::ComputeKinematics(*desc_, *kin_, q, phi, AllocationFrame(R_WB, rpy_des.z(), rpy_des.x(), rate.x()));
   const model::ContactPoint contact = model::ComputeContactPoint(*desc_, *kin_);
   if (!contact.valid) return runtime::StepStatus::Error("no ground contact point for this shape (the frames do not reach below the CoG)");
   const Eigen::Matrix3d R_meas_des = kin_->R_CB * R_CB_des.transpose();
   const Eigen::Matrix3d I_cp = InertiaAboutContact(kin_->I_C, kin_->mass_kg, contact.p_C);
   const Eigen::Vector3d tau_des = PivotTorque(I_cp, R_meas_des * alpha_Cdes, R_meas_des * w_Cdes);
-  const bool vertical = vertical_->Update(s.rpy_WB_rad[0]) == VectoringState::kVertical;
+  // The link plane's tilt from horizontal (the baselink roll at zero pitch), free of the Euler
+  // singularity that rolling passes.
+  const double plane_tilt = std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0));
+  const bool vertical = vertical_->Update(plane_tilt) == VectoringState::kVertical;
   const alloc::GroundProblem problem =
       alloc::MakeGroundProblem(*desc_, *kin_, contact, tau_des, phi, alloc::GroundWeights{w_thrust_(), w_torque_(), w_phi_()}, vertical);
   if (last_lambda_.size() != n) last_lambda_ = Eigen::VectorXd::Constant(n, kin_->mass_kg * desc_->gravity_mps2 / (2.0 * n));

@@ -4,7 +4,7 @@
 
 #include "delta/allocation/ground_problem.hpp"
 #include "delta/ground_allocator/ground_allocator_component.hpp"
-#include "delta/ground_control/pivot_roll.hpp"
+#include "delta/ground_control/allocation_frame.hpp"
 #include "delta/robot_model/contact.hpp"
 #include "test_rig.hpp"
 
@@ -60,7 +60,8 @@ class GroundAllocatorTest : public ::testing::Test {
     const Eigen::VectorXd q = desc_.standard_joint_angles_rad;
     const Eigen::Vector3d phi(s.gimbal_angle_rad[0], s.gimbal_angle_rad[1], s.gimbal_angle_rad[2]);
     // The allocation's frame: the measured attitude (gravity-aligned), pivot side as the component picks it.
-    model::ComputeKinematics(desc_, k, q, phi, PivotRoll(s.rpy_WB_rad[0], roll_des, 0.0), s.rpy_WB_rad[1]);
+    const Eigen::Quaterniond q_WB(s.q_WB[0], s.q_WB[1], s.q_WB[2], s.q_WB[3]);
+    model::ComputeKinematics(desc_, k, q, phi, AllocationFrame(q_WB.toRotationMatrix(), 0.0, roll_des, 0.0));
     const auto contact = model::ComputeContactPoint(desc_, k);
     const Eigen::Vector3d tau(t.diag.target_wrench[3], t.diag.target_wrench[4], t.diag.target_wrench[5]);
     const auto p = alloc::MakeGroundProblem(desc_, k, contact, tau, phi, alloc::GroundWeights{1.0, 0.1, 0.5}, vertical);

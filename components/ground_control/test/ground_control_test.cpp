@@ -3,7 +3,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "delta/ground_control/pivot_roll.hpp"
+#include <Eigen/Geometry>
+
+#include "delta/ground_control/allocation_frame.hpp"
 #include "delta/ground_control/stand_up_profile.hpp"
 #include "delta/ground_control/vectoring_state.hpp"
 
@@ -83,4 +85,36 @@ TEST(PivotRollTest, MeasuredRollUnlessLyingFlatThenTheCommandedSide) {
   EXPECT_DOUBLE_EQ(PivotRoll(-0.001, -0.001, 0.2), 0.02);  // commanded roll flat too: its rate
   EXPECT_DOUBLE_EQ(PivotRoll(0.001, 0.001, -0.2), -0.02);
   EXPECT_DOUBLE_EQ(PivotRoll(-0.001, -0.001, 0.0), 0.02);  // nothing commanded: the stand-up side
+}
+
+// Standing and rolling through a full turn (the baselink x axis passes the vertical twice, where
+// roll-pitch-yaw is singular): the frame stays gravity-aligned, heading = the commanded yaw, and
+// moves continuously with the wheel.
+TEST(AllocationFrameTest, GravityAlignedAndContinuousThroughTheEulerSingularity) {
+  using delta::ground::AllocationFrame;
+  const double yaw = 0.3;
+  Eigen::Matrix3d previous = Eigen::Matrix3d::Zero();
+  for (double pitch = 0.0; pitch <= 2.0 * M_PI + 1e-9; pitch += 0.01) {
+    const Eigen::Matrix3d R_WB = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                                  Eigen::AngleAxisd(M_PI / 2 - 0.1, Eigen::Vector3d::UnitX()))
+                                     .toRotationMatrix();
+    const Eigen::Matrix3d R_CB = AllocationFrame(R_WB, yaw, M_PI / 2, 0.0);
+    const Eigen::Matrix3d R_WC = R_WB * R_CB.transpose();
+    ASSERT_LT((R_WC - Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix()).norm(), 1e-12) << "pitch " << pitch;
+    if (pitch > 0) ASSERT_LT((R_CB - previous).norm(), 0.02) << "continuous at pitch " << pitch;
+    previous = R_CB;
+  }
+}
+
+TEST(AllocationFrameTest, LyingFlatPivotsOnTheCommandedSide) {
+  using delta::ground::AllocationFrame;
+  const Eigen::Matrix3d flat = Eigen::AngleAxisd(-0.001, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  // Commanded up (+roll): the frame is that of roll +0.02, so the lowest point is on the -y side.
+  const Eigen::Matrix3d up = AllocationFrame(flat, 0.0, 0.3, 0.0);
+  EXPECT_NEAR(std::atan2(up(2, 1), up(2, 2)), 0.02, 1e-12);
+  const Eigen::Matrix3d down = AllocationFrame(flat, 0.0, -0.3, 0.0);
+  EXPECT_NEAR(std::atan2(down(2, 1), down(2, 2)), -0.02, 1e-12);
+  // Tilted beyond the flat band: the measured attitude itself.
+  const Eigen::Matrix3d tilted = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  EXPECT_LT((AllocationFrame(tilted, 0.0, -0.3, 0.0) - tilted).norm(), 1e-12);
 }

@@ -1,5 +1,6 @@
 #include "delta/robot_model/kinematics.hpp"
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -61,13 +62,20 @@ Eigen::Matrix3d RotationFromRpy(double roll, double pitch, double yaw) {
 
 void ComputeKinematics(const RobotDescription& d, Kinematics& k, const Eigen::VectorXd& q, const Eigen::VectorXd& phi,
                        double roll_des, double pitch_des) {
+  ComputeKinematics(d, k, q, phi,
+                    (Eigen::AngleAxisd(pitch_des, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(roll_des, Eigen::Vector3d::UnitX())).toRotationMatrix());
+  k.roll_des = roll_des;
+  k.pitch_des = pitch_des;
+}
+
+void ComputeKinematics(const RobotDescription& d, Kinematics& k, const Eigen::VectorXd& q, const Eigen::VectorXd& phi,
+                       const Eigen::Matrix3d& R_CB) {
   const int n = d.link_count();
   CheckSize("ComputeKinematics: joint angles q", q.size(), d.joint_count());
   CheckSize("ComputeKinematics: vectoring angles phi", phi.size(), n);
   k.q = q;
   k.phi = phi;
-  k.roll_des = roll_des;
-  k.pitch_des = pitch_des;
+  k.roll_des = k.pitch_des = std::numeric_limits<double>::quiet_NaN();
   // Chain: X_{L_{i+1}} = X_{L_i} * Trans(length_i, 0, 0) * Rz(q_i), expressed from the baselink.
   const int b = d.baselink;
   k.X_BL[static_cast<size_t>(b)] = Eigen::Isometry3d::Identity();
@@ -112,7 +120,7 @@ void ComputeKinematics(const RobotDescription& d, Kinematics& k, const Eigen::Ve
     first_moment += body.mass_kg * (k.X_BL[static_cast<size_t>(i)] * body.com_m);
   });
   k.p_BCo_B = first_moment / k.mass_kg;
-  k.R_CB = (Eigen::AngleAxisd(pitch_des, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(roll_des, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  k.R_CB = R_CB;
   k.I_C.setZero();
   for_each_body([&](size_t idx, int i, const RigidBody& body) {
     const Eigen::Matrix3d R_CLi = k.R_CB * k.X_BL[static_cast<size_t>(i)].linear();

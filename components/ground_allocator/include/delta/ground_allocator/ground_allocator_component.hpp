@@ -2,7 +2,7 @@
 // Ground allocator component: attitude control with the robot on its contact frames. Per tick:
 // the ground attitude law on the error in the CoG frame of the commanded baselink roll/pitch,
 // the current shape's kinematics and contact point {c0} in the CoG frame of the measured
-// roll/pitch (gravity-aligned; pivot_roll.hpp), the torque with the inertia about {c0}, and the
+// roll/pitch (gravity-aligned; allocation_frame.hpp), the torque with the inertia about {c0}, and the
 // ground allocation (fast
 // SQP -> SLSQP (ii) -> last good) with the friction pyramid at the controller's mu, no lift-off,
 // joint-torque and thrust limits, the vectoring-change penalty and, in VERTICAL_STATE

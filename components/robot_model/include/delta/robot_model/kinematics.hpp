@@ -18,7 +18,7 @@ struct Kinematics {
   // Inputs of the last ComputeKinematics call.
   Eigen::VectorXd q;        // joint angles (N-1)
   Eigen::VectorXd phi;      // vectoring angles (N)
-  double roll_des = 0.0, pitch_des = 0.0;
+  double roll_des = 0.0, pitch_des = 0.0;   // NaN when the frame was given as R_CB
 
   // Link frames in {B}.
   std::vector<Eigen::Isometry3d> X_BL;
@@ -45,6 +45,10 @@ Eigen::Vector3d RotorDirectionDerivative(double tilt_rad, double phi_rad);
 // Fills `k` for the given shape. Sizes are checked (std::invalid_argument names expected/got).
 void ComputeKinematics(const RobotDescription& d, Kinematics& k, const Eigen::VectorXd& q, const Eigen::VectorXd& phi,
                        double roll_des = 0.0, double pitch_des = 0.0);
+// The same with any CoG frame orientation R_CB (e.g. a gravity-aligned frame that the Euler
+// angles cannot describe near their singularity, as a rolling wheel passes it every half turn).
+void ComputeKinematics(const RobotDescription& d, Kinematics& k, const Eigen::VectorXd& q, const Eigen::VectorXd& phi,
+                       const Eigen::Matrix3d& R_CB);
 
 // The cross-product matrix: Skew(a) b = a x b.
 Eigen::Matrix3d Skew(const Eigen::Vector3d& a);

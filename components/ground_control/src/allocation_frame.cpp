@@ -1,0 +1,32 @@
+#include "delta/ground_control/allocation_frame.hpp"
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+namespace delta::ground {
+
+double PivotRoll(double measured_roll_rad, double commanded_roll_rad, double commanded_rate_radps, double flat_rad) {
+  if (std::abs(measured_roll_rad) >= flat_rad) return measured_roll_rad;
+  double side = 1.0;
+  if (std::abs(commanded_roll_rad) >= flat_rad) {
+    side = std::copysign(1.0, commanded_roll_rad);
+  } else if (commanded_rate_radps != 0.0) {
+    side = std::copysign(1.0, commanded_rate_radps);
+  }
+  return side * flat_rad;
+}
+
+Eigen::Matrix3d AllocationFrame(const Eigen::Matrix3d& R_WB, double commanded_yaw_rad, double commanded_roll_rad, double commanded_rate_radps,
+                                double flat_rad) {
+  // R_WB(2,2) is the vertical component of the link-plane normal: +-1 lying flat.
+  if (std::abs(R_WB(2, 2)) < std::cos(flat_rad)) return Eigen::AngleAxisd(-commanded_yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_WB;
+  // Flat: the baselink x axis is horizontal, far from the Euler singularity.
+  const double roll = std::atan2(R_WB(2, 1), R_WB(2, 2));
+  const double pitch = std::asin(std::clamp(-R_WB(2, 0), -1.0, 1.0));
+  return (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(PivotRoll(roll, commanded_roll_rad, commanded_rate_radps, flat_rad), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+}  // namespace delta::ground
