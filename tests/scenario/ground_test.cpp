@@ -33,5 +33,33 @@ TEST(StandUpScenario, StandsWithBothProfilesAndMinimumJerkLagsLess) {
   EXPECT_LT(delay[0], delay[1]) << "min-jerk " << delay[0] << " s, linear " << delay[1] << " s";
 }
 
+// The paper's straight rolling: 0.25 m/s with about 0.1 rad of roll tracking error, no position
+// feedback.
+TEST(RollStraightScenario, RollsAtAQuarterMetrePerSecondWithinTheRollErrorOfThePaper) {
+  const std::string out = TempPath("roll_straight");
+  auto [rc, log] = RunCli({"scenario", "run", "roll_straight", "--out", out}, 150s);
+  ASSERT_EQ(rc, 0) << log;
+  const MetricsFile m(out + "/metrics.json");
+  EXPECT_TRUE(m.Flag("completed")) << m.text();
+  EXPECT_GE(m.Number("speed_mps"), 0.25) << m.text();
+  EXPECT_LE(m.Number("roll_err_rms_rad"), 0.1) << m.text();
+  EXPECT_GT(m.Number("distance_m"), 2.0) << m.text();
+  EXPECT_LT(std::abs(m.Number("slip_ratio")), 0.05) << m.text();
+  EXPECT_GT(m.Number("energy_per_m_J"), 0.0) << m.text();
+  EXPECT_LT(m.Number("allocation_fallbacks"), 5.0) << m.text();
+}
+
+// Steering by yaw rate on a CCW circle of 0.75 m: the paper's path error stays within 0.2 m.
+TEST(RollCircleScenario, FollowsTheCircleWithinThePapersPathError) {
+  const std::string out = TempPath("roll_circle");
+  auto [rc, log] = RunCli({"scenario", "run", "roll_circle", "--out", out}, 150s);
+  ASSERT_EQ(rc, 0) << log;
+  const MetricsFile m(out + "/metrics.json");
+  EXPECT_TRUE(m.Flag("completed")) << m.text();
+  EXPECT_LE(m.Number("path_err_max_m"), 0.2) << m.text();
+  EXPECT_LE(m.Number("roll_err_max_rad"), 0.4) << m.text();
+  EXPECT_GT(m.Number("distance_m"), 2 * M_PI * 0.75 * 0.9) << "one lap " << m.text();
+}
+
 }  // namespace
 }  // namespace delta::testing

@@ -19,6 +19,8 @@ add_executable(delta
   scenario/flight_scenarios.cpp
   scenario/failsafe_scenarios.cpp
   scenario/ground_scenarios.cpp
+  scenario/ground_mission.cpp
+  scenario/rolling_scenarios.cpp
   scenario/demo_flight_section.cpp
   message_printer.cpp)
 target_include_directories(delta PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,4 +1,5 @@
-// delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]: a request to
+// delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|stand|roll PITCH_RATE
+// [YAW_RATE]|down|fly: a request to
 // the mode supervisor, answered through the latched mode state (accepted, or refused with the reason).
 #include <unistd.h>
 
@@ -21,7 +22,7 @@ int CmdCmd(int argc, char** argv) {
   flags.push_back("--timeout");
   Args a(argc, argv, 2, flags, {});
   runtime::ConfigureLogging(a.Get("--log-level", "warn"));
-  constexpr const char* kUsage = "usage: delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|stand";
+  constexpr const char* kUsage = "usage: delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|stand|roll PITCH_RATE [YAW_RATE]|down|fly";
   if (a.positional().empty()) throw runtime::ConfigError(kUsage);
   const std::string verb = a.positional()[0];
   delta_msg_ModeCommandKind kind;
@@ -34,7 +35,10 @@ int CmdCmd(int argc, char** argv) {
   else if (verb == "goto") kind = delta_msg_CMD_GOTO;
   else if (verb == "joints") kind = delta_msg_CMD_JOINTS;
   else if (verb == "stand") kind = delta_msg_CMD_STAND;
-  else throw runtime::ConfigError("delta cmd: unknown command '" + verb + "' (arm, disarm, takeoff, land, force-land, halt, goto, joints, stand)");
+  else if (verb == "roll") kind = delta_msg_CMD_ROLL;
+  else if (verb == "down") kind = delta_msg_CMD_DOWN;
+  else if (verb == "fly") kind = delta_msg_CMD_FLY;
+  else throw runtime::ConfigError("delta cmd: unknown command '" + verb + "' (arm, disarm, takeoff, land, force-land, halt, goto, joints, stand, roll, down, fly)");
   // Numbers after the verb; how many a verb needs is the supervisor's to check (it knows the robot).
   std::vector<double> values;
   for (size_t i = 1; i < a.positional().size(); ++i) {
@@ -45,7 +49,7 @@ int CmdCmd(int argc, char** argv) {
     values.push_back(d);
   }
   if (values.size() > std::size(msg::ModeCommand{}.args)) throw runtime::ConfigError("delta cmd " + verb + ": at most 8 values");
-  const bool takes_values = kind == delta_msg_CMD_GOTO || kind == delta_msg_CMD_JOINTS;
+  const bool takes_values = kind == delta_msg_CMD_GOTO || kind == delta_msg_CMD_JOINTS || kind == delta_msg_CMD_ROLL;
   if (takes_values == values.empty()) throw runtime::ConfigError(std::string("delta cmd ") + verb + (takes_values ? ": values missing; " : ": takes no values; ") + kUsage);
   runtime::Participant p(DdsFromArgs(a), {"delta-cli", ""});
   runtime::Writer<msg::ModeCommand> w(p, msg::topic::kModeCommand, msg::QosClass::kRequest);
@@ -72,7 +76,8 @@ int CmdCmd(int argc, char** argv) {
         std::fprintf(stderr, "delta cmd %s: refused: %s\n", verb.c_str(), s.last_request_error);
         return 1;
       }
-      std::printf("%s accepted; flight state %s (%s)\n", verb.c_str(), std::string(msg::EnumName(s.flight_state)).c_str(), s.last_transition_reason);
+      std::printf("%s accepted; flight state %s, ground mode %s (%s)\n", verb.c_str(), std::string(msg::EnumName(s.flight_state)).c_str(),
+                  std::string(msg::EnumName(s.ground_mode)).c_str(), s.last_transition_reason);
       return 0;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -31,10 +31,13 @@ void GroundAllocatorComponent::Declare(runtime::Declarations& d) {
   diagnostics_ = ports.diagnostics;
   robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML"});
   const runtime::ParamOptions<std::vector<double>> gain{.min = 0.0, .max = 1000.0, .description = "attitude PID gains roll, pitch, yaw", .dynamic = true};
-  // The original platform's standing_controller (original-platform.md section 1.5).
-  att_p_ = d.Parameter("gains.attitude.p", std::vector<double>{5.0, 6.0, 2.0}, gain);
+  // The original platform's standing_controller (original-platform.md section 1.5) for roll and
+  // pitch. Yaw 8/0/4 instead of its 2/0/1: steering while rolling (roll_circle), 2/0/1 left a
+  // periodic yaw error of +-0.6 rad as the rotors pass the contact and a path error of 0.45 m in
+  // the twin; 8/0/4 gives 0.10 m (the paper: 0.2 m).
+  att_p_ = d.Parameter("gains.attitude.p", std::vector<double>{5.0, 6.0, 8.0}, gain);
   att_i_ = d.Parameter("gains.attitude.i", std::vector<double>{0.1, 0.0, 0.0}, gain);
-  att_d_ = d.Parameter("gains.attitude.d", std::vector<double>{8.0, 4.0, 1.0}, gain);
+  att_d_ = d.Parameter("gains.attitude.d", std::vector<double>{8.0, 4.0, 4.0}, gain);
   w_thrust_ = d.Parameter<double>("weights.thrust", 1.0, {.min = 0.0, .max = 100.0, .description = "cost weight of sum lambda^2"});
   w_torque_ = d.Parameter<double>("weights.torque", 6.0, {.min = 0.0, .max = 100.0, .description = "cost weight of sum tau_joint^2"});
   w_phi_ = d.Parameter<double>("weights.phi", 3.0, {.min = 0.0, .max = 100.0, .description = "cost weight of the vectoring change"});

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <Eigen/Geometry>
+
 namespace delta::supervisor {
 
 using namespace std::chrono_literals;
@@ -55,6 +57,9 @@ void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
   teleop_yaw_rate_radps_ = d.Parameter<double>("teleop.max_yaw_rate_radps", 0.5, {.unit = "rad/s", .min = 0.0, .max = 3.0, .description = "yaw rate at full stick"});
   stand_duration_s_ = d.Parameter<double>("stand.duration_s", 5.0, {.unit = "s", .min = 0.5, .max = 60.0, .description = "stand-up time t1"});
   stand_profile_ = d.Parameter<std::string>("stand.profile", "min_jerk", {.description = "stand-up roll profile: min_jerk or linear"});
+  max_pitch_rate_ = d.Parameter<double>("rolling.max_pitch_rate_radps", 1.0, {.unit = "rad/s", .min = 0.0, .max = 5.0, .description = "largest roll command"});
+  max_yaw_rate_ = d.Parameter<double>("rolling.max_yaw_rate_radps", 1.0, {.unit = "rad/s", .min = 0.0, .max = 5.0, .description = "largest steering command"});
+  handover_s_ = d.Parameter<double>("handover_s", 0.3, {.unit = "s", .min = 0.0, .max = 5.0, .description = "thrust blend between allocators"});
   robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML (joint count and limits)"});
   d.Step("supervise", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 10ms});
 }
@@ -68,6 +73,18 @@ void ModeSupervisorComponent::Configure() {
   p.goto_speed_mps = goto_speed_mps_();
   sm_ = std::make_unique<FlightStateMachine>(p);
   desc_ = std::make_unique<model::RobotDescription>(model::LoadRobotDescription(robot_()));
+  GroundParams g;
+  g.stand_duration_s = stand_duration_s_();
+  g.stand_shape = stand_profile_() == "linear" ? ground::StandUpShape::kLinear : ground::StandUpShape::kMinimumJerk;
+  g.max_pitch_rate_radps = max_pitch_rate_();
+  g.max_yaw_rate_radps = max_yaw_rate_();
+  gm_ = std::make_unique<GroundModeMachine>(g);
+  blend_ = std::make_unique<CommandBlend>(handover_s_());
+}
+
+Eigen::Matrix3d ModeSupervisorComponent::MeasuredAttitude() const {
+  const auto& s = state_->value();
+  return Eigen::Quaterniond(s.q_WB[0], s.q_WB[1], s.q_WB[2], s.q_WB[3]).normalized().toRotationMatrix();
 }
 
 SupervisorInputs ModeSupervisorComponent::ReadInputs(const runtime::TickContext& ctx) {
@@ -141,13 +158,16 @@ bool ModeSupervisorComponent::HandleRequest(double t, const SupervisorInputs& in
     case delta_msg_CMD_JOINTS:
       return SetJointTargets(r, error);
     case delta_msg_CMD_STAND:
-      return RequestStand(t, error);
+    case delta_msg_CMD_ROLL:
+    case delta_msg_CMD_DOWN:
+    case delta_msg_CMD_FLY:
+      return HandleGroundRequest(t, in, r, error);
     default:
       break;
   }
   const Request req = FromCommand(r.kind);
-  if (ground_mode_ != delta_msg_GM_FLYING && (req == Request::kTakeoff || req == Request::kLand)) {
-    *error = std::string(msg::EnumName(r.kind)) + ": on the ground in a ground mode; fly is not implemented yet";
+  if (gm_->mode() != delta_msg_GM_FLYING && (req == Request::kTakeoff || req == Request::kLand)) {
+    *error = std::string(msg::EnumName(r.kind)) + ": in the ground mode " + std::string(msg::EnumName(gm_->mode())) + "; down, then fly";
     return false;
   }
   if (req == Request::kNone) {
@@ -157,32 +177,40 @@ bool ModeSupervisorComponent::HandleRequest(double t, const SupervisorInputs& in
   return sm_->Update(t, in, req, error);
 }
 
-bool ModeSupervisorComponent::RequestStand(double t, std::string* error) {
+bool ModeSupervisorComponent::HandleGroundRequest(double t, const SupervisorInputs& in, const msg::ModeCommand& r, std::string* error) {
+  const std::string verb(msg::EnumName(r.kind));
   if (sm_->state() != delta_msg_FS_ARM_ON) {
-    *error = std::string("stand: arm first, on the ground (now ") + std::string(msg::EnumName(sm_->state())) + ")";
-    return false;
-  }
-  if (ground_mode_ != delta_msg_GM_FLYING) {
-    *error = "stand: already in a ground mode";
+    *error = verb + ": arm first, on the ground (now " + std::string(msg::EnumName(sm_->state())) + ")";
     return false;
   }
   if (!state_->has_value()) {
-    *error = "stand: no robot state";
+    *error = verb + ": no robot state";
     return false;
   }
-  const auto& s = state_->value();
-  const double roll0 = s.rpy_WB_rad[0];
-  stand_up_ = std::make_unique<ground::StandUpProfile>(roll0, M_PI / 2.0, stand_duration_s_(),
-                                                       stand_profile_() == "linear" ? ground::StandUpShape::kLinear : ground::StandUpShape::kMinimumJerk);
-  stand_t0_s_ = t;
-  stand_yaw_ = s.rpy_WB_rad[2];
-  ground_mode_ = delta_msg_GM_STANDING;
-  ground_reason_ = "stand requested";
-  return true;
+  const Eigen::Matrix3d R_WB = MeasuredAttitude();
+  switch (r.kind) {
+    case delta_msg_CMD_STAND:
+      return gm_->Stand(t, R_WB, error);
+    case delta_msg_CMD_ROLL:
+      if (r.arg_count != 1 && r.arg_count != 2) {
+        *error = "roll: PITCH_RATE [YAW_RATE] expected, got " + std::to_string(r.arg_count) + " values";
+        return false;
+      }
+      return gm_->Roll(t, r.args[0], r.arg_count == 2 ? r.args[1] : 0.0, R_WB, error);
+    case delta_msg_CMD_DOWN:
+      return gm_->Down(t, R_WB, error);
+    case delta_msg_CMD_FLY:
+      if (!gm_->Fly(R_WB, error)) return false;
+      // Lying in ARM_ON: the flight state machine takes off; the board command blends over.
+      return sm_->Update(t, in, Request::kTakeoff, error);
+    default:
+      *error = verb + ": not a ground request";
+      return false;
+  }
 }
 
 void ModeSupervisorComponent::SuperviseGround(double t, const SupervisorInputs& in, const runtime::TickContext& ctx) {
-  if (ground_mode_ == delta_msg_GM_FLYING) return;
+  if (gm_->mode() == delta_msg_GM_FLYING) return;
   // On the ground the safe action is to stop the motors: the frames carry the robot.
   std::string why;
   if (!in.estimator_healthy) why = "failsafe: estimator unhealthy (" + in.estimator_reason + "), motors stopped on the ground";
@@ -190,9 +218,9 @@ void ModeSupervisorComponent::SuperviseGround(double t, const SupervisorInputs& 
   if (sm_->state() != delta_msg_FS_ARM_ON) why = "left ARM_ON (" + sm_->reason() + ")";
   if (!why.empty()) {
     if (sm_->state() == delta_msg_FS_ARM_ON) sm_->Update(t, in, Request::kHalt, nullptr);
-    ground_mode_ = delta_msg_GM_FLYING;
-    ground_reason_ = why;
+    gm_->Abort(why);
     ground_failsafe_ = true;
+    ground_failsafe_reason_ = why;
     if (ctx.log) ctx.log->warn("{}", why);
   }
 }
@@ -204,7 +232,7 @@ void ModeSupervisorComponent::PublishBoardCommand(const runtime::TickContext& ct
   // stale stream makes the bridge send FORCE_LANDING), disarmed otherwise.
   if (fs == delta_msg_FS_FORCE_LANDING) return;
   msg::ActuatorCommand c{};
-  const bool on_ground_control = ground_mode_ != delta_msg_GM_FLYING && ground_->has_value();
+  const bool on_ground_control = gm_->mode() != delta_msg_GM_FLYING && ground_->has_value();
   if (flying && flight_->has_value()) c = flight_->value();
   else if (on_ground_control) c = ground_->value();
   c.rotor_count = c.rotor_count ? c.rotor_count : static_cast<uint8_t>(desc_->link_count());
@@ -217,6 +245,7 @@ void ModeSupervisorComponent::PublishBoardCommand(const runtime::TickContext& ct
   c.joint_count = static_cast<uint8_t>(joint_targets_.size());
   for (size_t j = 0; j < joint_targets_.size(); ++j) c.joint_target_rad[j] = joint_targets_[j];
   c.header.sample_stamp_ns = flying || on_ground_control ? c.header.sample_stamp_ns : ctx.now.ns;
+  blend_->Apply(ctx.now.seconds(), c);
   board_->Publish(c);
 }
 
@@ -276,15 +305,16 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
   PublishBoardCommand(ctx);
   const auto fs = sm_->state();
   const bool flying = fs == delta_msg_FS_TAKEOFF || fs == delta_msg_FS_HOVER || fs == delta_msg_FS_LAND;
-  if (ground_mode_ == delta_msg_GM_STANDING && stand_up_) {
-    const auto p = stand_up_->At(t - stand_t0_s_);
+  if (gm_->mode() != delta_msg_GM_FLYING && state_->has_value()) {
+    const BaselinkReference ref = gm_->Update(t, MeasuredAttitude());
     msg::PoseSetpoint sp{};
     sp.header.sample_stamp_ns = ctx.now.ns;
     sp.baselink_rpy_valid = true;
-    sp.rpy_WB_rad[0] = p.angle;
-    sp.rpy_WB_rad[2] = stand_yaw_;
-    sp.rpy_rate_WB_radps[0] = p.rate;
-    sp.rpy_acc_WB_radps2[0] = p.acceleration;
+    for (int k = 0; k < 3; ++k) {
+      sp.rpy_WB_rad[k] = ref.rpy[k];
+      sp.rpy_rate_WB_radps[k] = ref.rate[k];
+      sp.rpy_acc_WB_radps2[k] = ref.acc[k];
+    }
     setpoint_->Publish(sp);
   } else if (flying) {
     const Setpoint& target = sm_->target();
@@ -303,12 +333,12 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
   msg::ModeState m{};
   m.header.sample_stamp_ns = ctx.now.ns;
   m.flight_state = fs;
-  m.ground_mode = ground_mode_;
+  m.ground_mode = gm_->mode();
   m.motion_mode = delta_msg_MM_LOCOMOTION;
-  m.active_allocator = flying ? delta_msg_ALLOC_FLIGHT : (ground_mode_ != delta_msg_GM_FLYING ? delta_msg_ALLOC_GROUND : delta_msg_ALLOC_NONE);
+  m.active_allocator = flying ? delta_msg_ALLOC_FLIGHT : (gm_->mode() != delta_msg_GM_FLYING ? delta_msg_ALLOC_GROUND : delta_msg_ALLOC_NONE);
   // A ground failsafe halts the motors; its reason stays visible until the next transition.
-  const bool ground_reason = ground_mode_ != delta_msg_GM_FLYING || (ground_failsafe_ && fs == delta_msg_FS_ARM_OFF);
-  const std::string& reason = ground_reason ? ground_reason_ : sm_->reason();
+  const bool ground_reason = gm_->mode() != delta_msg_GM_FLYING || (ground_failsafe_ && fs == delta_msg_FS_ARM_OFF);
+  const std::string& reason = gm_->mode() != delta_msg_GM_FLYING ? gm_->reason() : ground_reason ? ground_failsafe_reason_ : sm_->reason();
   std::snprintf(m.last_transition_reason, sizeof m.last_transition_reason, "%s", reason.c_str());
   m.last_request_id = last_request_id_;
   m.last_request_accepted = last_accepted_;

@@ -75,7 +75,9 @@ ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dd
   if (name == "aerial_transform") return RunAerialTransform(dds, out, opt);
   if (name == "failsafe_mocap_loss") return RunMocapLoss(dds, out, opt);
   if (name == "stand_up") return RunStandUp(dds, out, opt);
-  throw runtime::ConfigError("unknown scenario '" + name + "' (available: hover, circle, aerial_transform, failsafe_mocap_loss, stand_up; the other ground scenarios are not implemented yet)");
+  if (name == "roll_straight") return RunRollStraight(dds, out, opt);
+  if (name == "roll_circle") return RunRollCircle(dds, out, opt);
+  throw runtime::ConfigError("unknown scenario '" + name + "' (available: hover, circle, aerial_transform, failsafe_mocap_loss, stand_up, roll_straight, roll_circle)");
 }
 
 }  // namespace delta::tools

@@ -7,7 +7,10 @@
 // battery below battery.low_voltage_V for battery.low_duration_s -> LAND; teleop silent for 0.5 s
 // while it has control (dead-man held while hovering) -> LAND.
 // Requests: arm, disarm, takeoff, land, force-land, halt, goto x y z [yaw] (hovering), joints
-// q1..qN (hovering or on the ground; each within the description's joint limits, else refused).
+// q1..qN (hovering or on the ground; each within the description's joint limits, else refused);
+// on the ground (ground_mode_machine.hpp): stand (from ARM_ON, lying), roll w_pitch [w_yaw],
+// down, fly (lying after down: takes off). Ground failsafes stop the motors (the frames carry
+// the robot).
 //
 // inputs:  state (delta/robot_state), imu (delta/imu: touchdown while force landing), flight (delta/flight/command),
 //          request (delta/mode/command), trajectory (delta/trajectory: followed while hovering), battery (delta/battery),
@@ -15,8 +18,9 @@
 // outputs: board (delta/spinal/command), setpoint (delta/setpoint), mode (delta/mode/state)
 #include <memory>
 
-#include "delta/ground_control/stand_up_profile.hpp"
+#include "delta/mode_supervisor/command_blend.hpp"
 #include "delta/mode_supervisor/flight_state_machine.hpp"
+#include "delta/mode_supervisor/ground_mode_machine.hpp"
 #include "delta/robot_model/robot_description.hpp"
 #include "delta/runtime/component.hpp"
 
@@ -56,16 +60,16 @@ class ModeSupervisorComponent final : public runtime::Component {
   int failed_allocations_ = 0;
   std::string trajectory_error_, teleop_error_;
   void HandleTeleop(const runtime::TickContext& ctx);
-  // Ground modes (issue 6, first part): STANDING from ARM_ON, the ground allocator's command to
-  // the board, the stand-up profile as the baselink roll reference.
-  bool RequestStand(double t, std::string* error);
+  // Ground modes: the ground allocator's command to the board and the baselink reference of the
+  // ground mode machine; a hand-over between allocators is blended (no thrust jump).
+  bool HandleGroundRequest(double t, const SupervisorInputs& in, const msg::ModeCommand& r, std::string* error);
   void SuperviseGround(double t, const SupervisorInputs& in, const runtime::TickContext& ctx);
-  delta_msg_GroundMode ground_mode_ = delta_msg_GM_FLYING;
-  std::unique_ptr<ground::StandUpProfile> stand_up_;
-  double stand_t0_s_ = 0.0, stand_yaw_ = 0.0;
-  std::string ground_reason_;
+  Eigen::Matrix3d MeasuredAttitude() const;
+  std::unique_ptr<GroundModeMachine> gm_;
+  std::unique_ptr<CommandBlend> blend_;
   bool ground_failsafe_ = false;
-  runtime::Param<double> stand_duration_s_;
+  std::string ground_failsafe_reason_;
+  runtime::Param<double> stand_duration_s_, max_pitch_rate_, max_yaw_rate_, handover_s_;
   runtime::Param<std::string> stand_profile_;
   uint32_t last_request_id_ = 0;
   bool last_accepted_ = true;

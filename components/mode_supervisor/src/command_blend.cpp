@@ -1,0 +1,31 @@
+#include "delta/mode_supervisor/command_blend.hpp"
+
+#include <cmath>
+
+namespace delta::supervisor {
+
+namespace {
+
+bool IsAllocator(delta_msg_AllocatorId id) { return id == delta_msg_ALLOC_FLIGHT || id == delta_msg_ALLOC_GROUND; }
+
+}  // namespace
+
+void CommandBlend::Apply(double t_s, msg::ActuatorCommand& c) {
+  if (have_last_ && c.allocator != last_.allocator && IsAllocator(c.allocator) && IsAllocator(last_.allocator)) {
+    from_ = last_;
+    t_switch_ = t_s;
+  }
+  if (!IsAllocator(c.allocator)) t_switch_ = -1.0;
+  if (blending(t_s)) {
+    const double s = (t_s - t_switch_) / duration_;
+    for (int i = 0; i < c.rotor_count; ++i) {
+      c.thrust_N[i] = (1.0 - s) * from_.thrust_N[i] + s * c.thrust_N[i];
+      // Vectoring along the shorter way round.
+      c.vectoring_rad[i] = from_.vectoring_rad[i] + s * std::remainder(c.vectoring_rad[i] - from_.vectoring_rad[i], 2.0 * M_PI);
+    }
+  }
+  last_ = c;
+  have_last_ = true;
+}
+
+}  // namespace delta::supervisor
