@@ -61,5 +61,20 @@ TEST(RollCircleScenario, FollowsTheCircleWithinThePapersPathError) {
   EXPECT_GT(m.Number("distance_m"), 2 * M_PI * 0.75 * 0.9) << "one lap " << m.text();
 }
 
+// Flight, ground and back through the supervisor: every hand-over to an allocator ramps (no
+// thrust step above 2 N between consecutive board commands), and the robot takes off again from
+// lying after rolling 2 m.
+TEST(AirGroundScenario, FliesLandsStandsRollsLiesDownAndFliesAgain) {
+  const std::string out = TempPath("air_ground");
+  auto [rc, log] = RunCli({"scenario", "run", "air_ground", "--out", out}, 200s);
+  ASSERT_EQ(rc, 0) << log;
+  const MetricsFile m(out + "/metrics.json");
+  EXPECT_TRUE(m.Flag("completed")) << m.text();
+  for (const char* mode : {"GM_STANDING", "GM_ROLLING", "GM_DOWN", "FS_HOVER"}) EXPECT_NE(m.text().find(mode), std::string::npos) << mode;
+  EXPECT_NE(m.text().find("ALLOC_GROUND -> ALLOC_FLIGHT"), std::string::npos) << "the take-off from lying is a hand-over\n" << m.text();
+  EXPECT_LT(m.Number("max_thrust_jump_max_N"), 2.0) << m.text();
+  EXPECT_GE(m.Number("rolled_m"), 2.0) << m.text();
+}
+
 }  // namespace
 }  // namespace delta::testing

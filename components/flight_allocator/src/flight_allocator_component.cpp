@@ -80,6 +80,15 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
     ref.v_W = Eigen::Map<const Eigen::Vector3d>(sp.v_WC_mps);
     ref.a_W = Eigen::Map<const Eigen::Vector3d>(sp.a_WC_mps2);
     ref.yaw = sp.yaw_valid ? sp.yaw_rad : 0.0;
+  } else if (setpoint_->valid(ctx.now)) {
+    // A setpoint without a position: the supervisor has the robot under ground control. Track the
+    // current pose without integrating, so that a hand-over back to flight starts from here and
+    // not from wound-up integrators or a reference left behind where the robot last flew.
+    hold_ = FlightReference{};
+    hold_->p_W = in.p_W;
+    hold_->yaw = std::atan2(in.R_WC(1, 0), in.R_WC(0, 0));
+    controller_.Reset();
+    ref = *hold_;
   } else {
     if (!hold_) {
       hold_ = FlightReference{};

@@ -11,7 +11,9 @@ bool IsAllocator(delta_msg_AllocatorId id) { return id == delta_msg_ALLOC_FLIGHT
 }  // namespace
 
 void CommandBlend::Apply(double t_s, msg::ActuatorCommand& c) {
-  if (have_last_ && c.allocator != last_.allocator && IsAllocator(c.allocator) && IsAllocator(last_.allocator)) {
+  // Into an allocator from anything that was driving armed motors (the other allocator, or the
+  // idle-armed safe value): ramp. Out of an allocator to the safe value: at once.
+  if (have_last_ && c.allocator != last_.allocator && IsAllocator(c.allocator) && last_.armed) {
     from_ = last_;
     t_switch_ = t_s;
   }

@@ -210,11 +210,16 @@ bool ModeSupervisorComponent::HandleGroundRequest(double t, const SupervisorInpu
 }
 
 void ModeSupervisorComponent::SuperviseGround(double t, const SupervisorInputs& in, const runtime::TickContext& ctx) {
+  if (ground_->valid(ctx.now) && ground_->updated()) failed_ground_allocations_ = ground_->value().solver_ok ? 0 : failed_ground_allocations_ + 1;
   if (gm_->mode() == delta_msg_GM_FLYING) return;
   // On the ground the safe action is to stop the motors: the frames carry the robot.
   std::string why;
   if (!in.estimator_healthy) why = "failsafe: estimator unhealthy (" + in.estimator_reason + "), motors stopped on the ground";
-  else if (!ground_->valid(ctx.now) || !ground_->value().solver_ok) why = "failsafe: ground allocator command stale or failing, motors stopped on the ground";
+  else if (!ground_->valid(ctx.now)) why = "failsafe: ground allocator command stale, motors stopped on the ground";
+  else if (ground_->value().stage == delta_msg_STAGE_NONE) why = "failsafe: ground allocator publishes its safe value, motors stopped on the ground";
+  else if (failed_ground_allocations_ >= kMaxFailedAllocations) {
+    why = "failsafe: ground allocation failed " + std::to_string(failed_ground_allocations_) + " times in a row, motors stopped on the ground";
+  }
   if (sm_->state() != delta_msg_FS_ARM_ON) why = "left ARM_ON (" + sm_->reason() + ")";
   if (!why.empty()) {
     if (sm_->state() == delta_msg_FS_ARM_ON) sm_->Update(t, in, Request::kHalt, nullptr);

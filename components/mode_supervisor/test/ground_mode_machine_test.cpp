@@ -112,6 +112,7 @@ namespace {
 msg::ActuatorCommand Command(delta_msg_AllocatorId id, double thrust, double phi) {
   msg::ActuatorCommand c{};
   c.allocator = id;
+  c.armed = id != delta_msg_ALLOC_SUPERVISOR_SAFE;
   c.rotor_count = 3;
   for (int i = 0; i < 3; ++i) {
     c.thrust_N[i] = thrust;
@@ -136,8 +137,23 @@ TEST(CommandBlendTest, HandOverRampsFromTheLastCommandAndStoppingIsImmediate) {
   EXPECT_EQ(previous, 12.0);
   EXPECT_LT(max_step, 8.0 * 0.01 / 0.3 + 1e-9) << "8 N over 0.3 s in 10 ms steps";
   auto safe = Command(delta_msg_ALLOC_SUPERVISOR_SAFE, 0.0, 0.0);
+  safe.armed = true;
   b.Apply(0.6, safe);
   EXPECT_EQ(safe.thrust_N[0], 0.0) << "stopping is never blended";
+  // From idling armed into an allocator: a ramp up, not a step.
+  auto g2 = Command(delta_msg_ALLOC_GROUND, 9.0, 0.0);
+  b.Apply(0.61, g2);
+  EXPECT_NEAR(g2.thrust_N[0], 0.0, 1e-9);
+  auto g3 = Command(delta_msg_ALLOC_GROUND, 9.0, 0.0);
+  b.Apply(0.76, g3);
+  EXPECT_NEAR(g3.thrust_N[0], 4.5, 1e-9);
+  // Disarmed before: nothing to blend from.
+  CommandBlend fresh(0.3);
+  auto off = Command(delta_msg_ALLOC_SUPERVISOR_SAFE, 0.0, 0.0);
+  fresh.Apply(0.0, off);
+  auto f2 = Command(delta_msg_ALLOC_FLIGHT, 12.0, 0.0);
+  fresh.Apply(0.01, f2);
+  EXPECT_EQ(f2.thrust_N[0], 12.0);
 }
 
 }  // namespace

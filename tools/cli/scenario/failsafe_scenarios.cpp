@@ -77,7 +77,9 @@ ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dd
   if (name == "stand_up") return RunStandUp(dds, out, opt);
   if (name == "roll_straight") return RunRollStraight(dds, out, opt);
   if (name == "roll_circle") return RunRollCircle(dds, out, opt);
-  throw runtime::ConfigError("unknown scenario '" + name + "' (available: hover, circle, aerial_transform, failsafe_mocap_loss, stand_up, roll_straight, roll_circle)");
+  if (name == "air_ground") return RunAirGround(dds, out, opt);
+  throw runtime::ConfigError("unknown scenario '" + name +
+                             "' (available: hover, circle, aerial_transform, failsafe_mocap_loss, stand_up, roll_straight, roll_circle, air_ground)");
 }
 
 }  // namespace delta::tools

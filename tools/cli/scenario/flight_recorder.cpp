@@ -35,6 +35,16 @@ void FlightRecorder::Pump(double t) {
   };
   for (const auto& f : in.flight) hop(hop_flight_us_, f.header);
   for (const auto& c : in.board) {
+    if (have_cmd_ && c.allocator != last_cmd_.allocator && (c.allocator == delta_msg_ALLOC_FLIGHT || c.allocator == delta_msg_ALLOC_GROUND)) {
+      handovers_.push_back({last_cmd_.allocator, c.allocator, t, 0.0});
+    }
+    if (have_cmd_ && !handovers_.empty() && t - handovers_.back().t_s <= 1.0) {
+      for (int i = 0; i < c.rotor_count; ++i) {
+        const double before = last_cmd_.armed ? last_cmd_.thrust_N[i] : 0.0, now = c.armed ? c.thrust_N[i] : 0.0;
+        handovers_.back().max_step_N = std::max(handovers_.back().max_step_N, std::abs(now - before));
+      }
+    }
+    have_cmd_ = true;
     last_cmd_ = c;
     if (c.allocator == delta_msg_ALLOC_FLIGHT && c.header.sample_stamp_ns != last_board_stamp_) hop(hop_board_us_, c.header);
     last_board_stamp_ = c.header.sample_stamp_ns;

@@ -4,6 +4,7 @@
 // times, per-hop chain latency. Errors are accumulated only while recording is on.
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -27,6 +28,14 @@ struct TrackingStats {
   size_t samples = 0;
 };
 
+// A change of the board command's source to an allocator, and the largest per-command thrust
+// step of any rotor in the second after it.
+struct HandOver {
+  delta_msg_AllocatorId from = delta_msg_ALLOC_NONE, to = delta_msg_ALLOC_NONE;
+  double t_s = 0.0;
+  double max_step_N = 0.0;
+};
+
 class FlightRecorder {
  public:
   FlightRecorder(ScenarioSession& s, const std::string& csv_path);
@@ -44,6 +53,7 @@ class FlightRecorder {
   // Where the chain latency goes: IMU stamp -> publication of the state (estimator), of the flight
   // command (allocator) and of the board command (supervisor), p50 and p99 in us.
   Eigen::Vector3d chain_hops_us(double q) const;
+  const std::vector<HandOver>& handovers() const { return handovers_; }
 
  private:
   ScenarioSession& session_;
@@ -58,6 +68,8 @@ class FlightRecorder {
   size_t n_ = 0, n_power_ = 0, fallbacks_ = 0;
   double power_sum_ = 0.0, max_thrust_ = 0.0, max_thrust_rec_ = 0.0, t_first_ = NAN, t_last_ = NAN;
   msg::ActuatorCommand last_cmd_{};
+  bool have_cmd_ = false;
+  std::vector<HandOver> handovers_;
   runtime::SampleWindow solve_us_{1 << 16};
 };
 

@@ -17,6 +17,7 @@ class Metrics {
   void Set(const std::string& key, const std::string& v);
   void Set(const std::string& key, const Eigen::Vector3d& v);
   void Set(const std::string& key, const std::vector<std::string>& v);
+  void Set(const std::string& key, const std::vector<double>& v);
   // The JSON text of the value stored under `key`; empty when absent.
   std::string Raw(const std::string& key) const;
   double Number(const std::string& key) const;   // NaN when absent or not a number

@@ -6,7 +6,8 @@
 // outputs: command (delta/flight/command: thrusts, vectoring, allocation inverse; safe value =
 //          zero thrust), diagnostics (delta/flight/diagnostics)
 // params:  robot_description, gains.position.{p,i,d}, gains.attitude.{p,i,d} (dynamic)
-// Without a setpoint it holds the position and yaw of its first valid state.
+// Without a setpoint it holds the position and yaw of its first valid state; with a setpoint that
+// carries no position (ground modes) it tracks the current pose with its integrators reset.
 #include <memory>
 #include <optional>
 

@@ -1,9 +1,9 @@
 #pragma once
 // Hand-over between allocators without a jump in commanded thrust (issue 6): when the board
-// command's source changes from one allocator to the other (flight <-> ground), thrusts and
-// vectoring angles go linearly from the last command sent to the new allocator's over
-// `duration_s`. A change to or from the supervisor's safe value (motors stopped) is not blended:
-// stopping is never delayed.
+// command's source changes to an allocator (flight <-> ground, or from idling armed on the
+// ground), thrusts and vectoring angles go linearly from the last command sent to the new
+// allocator's over `duration_s`. A change to the supervisor's safe value (motors stopped or
+// idling) is not blended: stopping is never delayed.
 #include "delta/msg/messages.hpp"
 
 namespace delta::supervisor {
