@@ -177,7 +177,7 @@ TEST_F(SupervisorGatingTest, StandHandsTheBoardToTheGroundAllocatorAndStopsWhenI
   EXPECT_LT(sps.back().value.rpy_WB_rad[0], M_PI / 2);
   ground_dead_ = true;
   ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_OFF, &m)) << host_->Log();
-  EXPECT_STREQ(m.last_transition_reason, "failsafe: ground allocator command stale or failing, motors stopped on the ground");
+  EXPECT_STREQ(m.last_transition_reason, "failsafe: ground allocator command stale, motors stopped on the ground");
   EXPECT_EQ(m.ground_mode, delta_msg_GM_FLYING);
 }
 
