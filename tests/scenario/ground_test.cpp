@@ -76,5 +76,19 @@ TEST(AirGroundScenario, FliesLandsStandsRollsLiesDownAndFliesAgain) {
   EXPECT_GE(m.Number("rolled_m"), 2.0) << m.text();
 }
 
+// Standing vertically, pushed about the CoG frame's roll and pitch axes: back on the vertical.
+TEST(DisturbanceScenario, RecoversFromPushesAboutRollAndPitch) {
+  const std::string out = TempPath("disturbance");
+  auto [rc, log] = RunCli({"scenario", "run", "disturbance", "--out", out}, 150s);
+  ASSERT_EQ(rc, 0) << log;
+  const MetricsFile m(out + "/metrics.json");
+  EXPECT_TRUE(m.Flag("recovered")) << m.text();
+  EXPECT_GT(m.Number("max_roll_err_rad"), 0.02) << "the roll push reached the robot\n" << m.text();
+  EXPECT_GT(m.Number("max_pitch_err_rad"), 0.02) << "the pitch push reached the robot\n" << m.text();
+  EXPECT_LT(m.Number("max_roll_err_rad"), 0.3) << m.text();
+  EXPECT_LT(m.Number("max_pitch_err_rad"), 0.3) << m.text();
+  EXPECT_GT(m.Number("mean_power_W"), m.Number("mean_power_rest_W")) << "pushed, it works harder\n" << m.text();
+}
+
 }  // namespace
 }  // namespace delta::testing

@@ -130,5 +130,20 @@ TEST(TwinTest, AnImpulseDisturbanceMovesTheRobotByItsMomentum) {
   EXPECT_NEAR(twin.data()->subtree_linvel[3 * root], 1.0, 0.01);
 }
 
+// Two pushes on the same body at different times both act (the later one's idle time must not
+// cancel the earlier one).
+TEST(TwinTest, SeveralDisturbancesOnOneBodyAddUp) {
+  MjcfOptions o;
+  o.initial_height_m = 50.0;
+  Twin twin(Delta(), o);
+  twin.AddDisturbance(Delta().baselink, 0.1, 0.1, Eigen::Vector3d(36.5, 0, 0), Eigen::Vector3d::Zero());
+  twin.AddDisturbance(Delta().baselink, 0.3, 0.1, Eigen::Vector3d(0, 36.5, 0), Eigen::Vector3d::Zero());
+  for (int i = 0; i < 500; ++i) twin.Step();
+  const int root = mj_name2id(twin.model(), mjOBJ_BODY, LinkBodyName(Delta().baselink).c_str());
+  mj_subtreeVel(twin.model(), twin.data());
+  EXPECT_NEAR(twin.data()->subtree_linvel[3 * root], 1.0, 0.01);
+  EXPECT_NEAR(twin.data()->subtree_linvel[3 * root + 1], 1.0, 0.01);
+}
+
 }  // namespace
 }  // namespace delta::sim

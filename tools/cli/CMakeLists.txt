@@ -22,6 +22,7 @@ add_executable(delta
   scenario/ground_mission.cpp
   scenario/rolling_scenarios.cpp
   scenario/air_ground_scenario.cpp
+  scenario/disturbance_scenario.cpp
   scenario/demo_flight_section.cpp
   message_printer.cpp)
 target_include_directories(delta PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -78,8 +78,9 @@ ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dd
   if (name == "roll_straight") return RunRollStraight(dds, out, opt);
   if (name == "roll_circle") return RunRollCircle(dds, out, opt);
   if (name == "air_ground") return RunAirGround(dds, out, opt);
+  if (name == "disturbance") return RunDisturbance(dds, out, opt);
   throw runtime::ConfigError("unknown scenario '" + name +
-                             "' (available: hover, circle, aerial_transform, failsafe_mocap_loss, stand_up, roll_straight, roll_circle, air_ground)");
+                             "' (available: hover, circle, aerial_transform, failsafe_mocap_loss, stand_up, disturbance, roll_straight, roll_circle, air_ground)");
 }
 
 }  // namespace delta::tools

@@ -35,6 +35,8 @@ ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out,
 // Rolling scenarios (rolling_scenarios.cpp): roll_straight, roll_circle.
 ScenarioResult RunRollStraight(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 ScenarioResult RunRollCircle(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
+// disturbance_scenario.cpp: pushes while standing.
+ScenarioResult RunDisturbance(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // air_ground_scenario.cpp: flight, ground and back.
 ScenarioResult RunAirGround(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // By name; throws runtime::ConfigError naming the available ones for an unknown name.

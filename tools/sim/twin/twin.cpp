@@ -2,8 +2,8 @@
 
 #include "delta/robot_model/rotor_power.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -97,11 +97,13 @@ void Twin::Step() {
   auto slew = [dt](double& ctrl, double target, double rate) { ctrl += std::clamp(target - ctrl, -rate * dt, rate * dt); };
   for (size_t j = 0; j < joint_act_.size() && j < joint_target_.size(); ++j) slew(data_->ctrl[joint_act_[j]], joint_target_[j], desc_.joint.rate_limit_radps);
   for (size_t i = 0; i < gimbal_act_.size() && i < gimbal_target_.size(); ++i) slew(data_->ctrl[gimbal_act_[i]], gimbal_target_[i], desc_.vectoring.rate_limit_radps);
+  // Cleared first, then summed: several disturbances may act on one body, at different times.
+  for (const auto& d : disturbances_) std::fill_n(data_->xfrc_applied + 6 * d.body, 6, 0.0);
   for (const auto& d : disturbances_) {
-    const bool on = data_->time + 1e-12 >= d.t && data_->time < d.t + d.duration;
+    if (data_->time + 1e-12 < d.t || data_->time >= d.t + d.duration) continue;
     for (int k = 0; k < 3; ++k) {
-      data_->xfrc_applied[6 * d.body + k] = on ? d.f[k] : 0.0;
-      data_->xfrc_applied[6 * d.body + 3 + k] = on ? d.tau[k] : 0.0;
+      data_->xfrc_applied[6 * d.body + k] += d.f[k];
+      data_->xfrc_applied[6 * d.body + 3 + k] += d.tau[k];
     }
   }
   std::normal_distribution<double> noise(0.0, motors_.noise_std_N);
