@@ -42,3 +42,6 @@ processes:
     host: onboard
     depends_on: [estimator]
     components: [{type: ground_allocator, name: ground_allocator}]
+    # Event-driven like the flight allocator: every second state sample (100 Hz), watchdog 50 ms.
+    executors:
+      control: {trigger: ground_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [ground_allocator]}

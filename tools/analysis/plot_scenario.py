@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
-"""Plots of a flight scenario run (DIR/<name>.csv from the scenario recorder), laid out like the
-paper's flight figures: trajectory against reference, position and attitude errors, thrusts,
-vectoring and joint angles, and power. Usage: plot_scenario.py DIR NAME"""
+"""Plots of a scenario run (DIR/<name>.csv), laid out like the paper's figures. A recorder CSV gives
+the trajectory against its reference (none on the ground), position and attitude errors, thrusts,
+vectoring and joint angles, and power (DIR/<name>.png); a stand-up CSV (target and measured
+baselink roll) gives the stand-up tracking plot (DIR/<name>_profile.png).
+Usage: plot_scenario.py DIR NAME"""
 import csv
 import sys
 
@@ -15,14 +17,31 @@ def column(rows, key):
     return [float(r[key]) for r in rows]
 
 
+def stand_up(out, name, rows):
+    t = column(rows, "t_s")
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(t, column(rows, "target_roll_rad"), "--", label="target")
+    ax.plot(t, column(rows, "roll_rad"), label="baselink roll")
+    ax.plot(t, column(rows, "pitch_rad"), label="baselink pitch")
+    ax.set_xlabel("t since stand [s]")
+    ax.set_ylabel("[rad]")
+    ax.legend()
+    ax.set_title(name)
+    fig.tight_layout()
+    fig.savefig(f"{out}/{name}_profile.png", dpi=90)
+
+
 def main(out, name):
     rows = list(csv.DictReader(open(f"{out}/{name}.csv")))
     if not rows:
         raise SystemExit(f"{out}/{name}.csv: no samples")
+    if "target_roll_rad" in rows[0]:
+        return stand_up(out, name, rows)
     t = column(rows, "t_s")
     fig, axes = plt.subplots(3, 2, figsize=(11, 10))
     ax = axes[0][0]
-    ax.plot(column(rows, "ref_x"), column(rows, "ref_y"), "--", label="reference")
+    if any(float(r["ref_x"]) or float(r["ref_y"]) for r in rows):
+        ax.plot(column(rows, "ref_x"), column(rows, "ref_y"), "--", label="reference")
     ax.plot(column(rows, "x_m"), column(rows, "y_m"), label="CoG (estimate)")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")

@@ -24,6 +24,7 @@ add_executable(delta
   scenario/air_ground_scenario.cpp
   scenario/disturbance_scenario.cpp
   scenario/demo_flight_section.cpp
+  scenario/demo_ground_section.cpp
   message_printer.cpp)
 target_include_directories(delta PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(delta PRIVATE delta_cli_common delta_launch delta_runtime delta_analysis delta_spinal_protocol delta_robot_model delta_ground_control)

@@ -1,5 +1,6 @@
 // delta demo: the main job. The runtime exchange (bringup/demo.yaml, two processes over DDS), the
-// paper's flight experiments and a failsafe in the SIL twin (demo_flight_section.cpp), and the
+// paper's flight experiments and a failsafe (demo_flight_section.cpp), the ground experiments and the
+// air/ground energy comparison (demo_ground_section.cpp) in the SIL twin, and the
 // design analyses; writes results/demo/report.md with metrics next to the paper's and plots.
 #include <signal.h>
 #include <sys/wait.h>
@@ -15,6 +16,7 @@
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "scenario/demo_flight_section.hpp"
+#include "scenario/demo_ground_section.hpp"
 #include "child.hpp"
 #include <Eigen/Geometry>
 
@@ -109,9 +111,11 @@ int CmdDemo(int argc, char** argv) {
   const bool plotted = std::system(plot.c_str()) == 0;
   std::ofstream r(out + "/report.md");
   r << "# DELTA demo report\n\n"
-    << "**Scope.** Implemented so far: the runtime, the model and allocation, the SIL twin with the Spinal bridge, and a first "
-    << "flight stack (estimator, flight allocator, supervisor) flying the paper's hover, circle and aerial-transformation experiments "
-    << "below. Ground control (standing, rolling) and the air/ground energy comparison are not implemented yet. First, the runtime end to end: "
+    << "**Scope.** Implemented so far: the runtime, the model and allocation, the SIL twin with the Spinal bridge, the flight "
+    << "stack (estimator, flight allocator, supervisor) flying the paper's hover, circle and aerial-transformation experiments, "
+    << "and the ground stack (ground allocator, ground modes of the supervisor) standing up, withstanding pushes, rolling "
+    << "straight and on a circle, and going from the air to the ground and back, with the air/ground energy comparison; "
+    << "manipulation (whole-body IK, joystick) comes later. First, the runtime end to end: "
     << "`" << bringup << "` launched by `delta launch --all-local` as two processes (`source`: a pose source at 100 Hz; "
     << "`echo`: a trigger-activated executor republishing every pose), observed over DDS from a third process "
     << "with the loopback-only configuration (domain " << dds.domain_id << ").\n\n"
@@ -126,8 +130,12 @@ int CmdDemo(int argc, char** argv) {
   else r << "(plots not generated: python3-matplotlib missing)\n";
   // The paper's flight experiments and the mocap-loss failsafe, each a scenario run of the flight
   // stack (bringup/sil_flight.yaml: five processes) driven through the supervisor.
-  const bool flight_ok = WriteFlightSection(r, dds, out, 1);
+  double circle_energy = NAN;
+  const bool flight_ok = WriteFlightSection(r, dds, out, 1, &circle_energy);
   log->info("flight scenarios: {}", flight_ok ? "all passed" : "FAILED (see the report)");
+  // The ground experiments and the air/ground energy comparison (bringup/sim_ground.yaml).
+  const bool ground_ok = WriteGroundSection(r, dds, out, 1, circle_energy);
+  log->info("ground scenarios: {}", ground_ok ? "all passed" : "FAILED (see the report)");
 
   // The model and allocation analyses, so that the report shows the mathematical core too.
   r << "\n## Model and allocation analyses\n\nEach runs as `delta analyze <name>`; full metrics in the sub-folders.\n\n";
@@ -142,9 +150,10 @@ int CmdDemo(int argc, char** argv) {
   }
   log->info("wrote {}/report.md: pose {:.1f} Hz, echo {:.1f} Hz, hop median {:.0f} us p99 {:.0f} us", out, pose_hz, echo_hz,
             latency_us.Quantile(0.5), latency_us.Quantile(0.99));
-  const bool ok = launch_rc == 0 && n_echo > 0 && delivered > 0.9 && flight_ok;
+  const bool ok = launch_rc == 0 && n_echo > 0 && delivered > 0.9 && flight_ok && ground_ok;
   if (!ok)
-    log->error("demo failed: launcher exit {}, {} echoes for {} poses, flight scenarios passed: {}", launch_rc, n_echo, n_pose, flight_ok);
+    log->error("demo failed: launcher exit {}, {} echoes for {} poses, flight scenarios passed: {}, ground scenarios passed: {}", launch_rc, n_echo,
+               n_pose, flight_ok, ground_ok);
   return ok ? 0 : 1;
 }
 

@@ -107,6 +107,8 @@ ScenarioResult RunAirGround(const runtime::DdsConfig& dds, const std::string& ou
   m.Set("max_thrust_jump_max_N", max_jump);
   m.Set("rolled_m", rolled);
   CommonMetrics(s, rec, m);
+  rec.FlushCsv();
+  m.Set("plotted", PlotScenario(out, "air_ground"));
   m.WriteJson(out + "/metrics.json");
   r.passed = completed;
   r.failure = completed ? "" : step + ": " + why;

@@ -2,45 +2,17 @@
 
 #include <cstdio>
 
+#include "scenario/demo_tables.hpp"
 #include "scenario/scenario_result.hpp"
 
 namespace delta::tools {
 
-namespace {
+using report::N;
+using report::Row;
+using report::Table;
+using report::V;
 
-std::string V(const Eigen::Vector3d& v) {
-  char b[96];
-  std::snprintf(b, sizeof b, "%.4f, %.4f, %.4f", v.x(), v.y(), v.z());
-  return b;
-}
-
-std::string N(double v, const char* fmt = "%.4g") {
-  char b[48];
-  std::snprintf(b, sizeof b, fmt, v);
-  return b;
-}
-
-struct Row {
-  const char* metric;
-  std::string ours, paper;
-};
-
-void Table(std::ostream& r, const std::vector<Row>& rows) {
-  r << "| metric | SIL twin | paper |\n|---|---|---|\n";
-  for (const auto& row : rows) r << "| " << row.metric << " | " << row.ours << " | " << row.paper << " |\n";
-  r << "\n";
-}
-
-void Common(std::ostream& r, const Metrics& m) {
-  r << "Timing: " << N(m.Number("wall_seconds"), "%.1f") << " s wall, real-time factor " << N(m.Number("real_time_factor"))
-    << "; allocation p99 " << N(m.Number("allocation_p99_us"), "%.0f") << " us (mean " << N(m.Number("allocation_mean_us"), "%.0f")
-    << " us, " << N(m.Number("allocation_fallbacks"), "%.0f") << " fallbacks); IMU-to-board-command chain latency p50 "
-    << N(m.Number("chain_latency_p50_us"), "%.0f") << " us, p99 " << N(m.Number("chain_latency_p99_us"), "%.0f") << " us.\n\n";
-}
-
-}  // namespace
-
-bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const std::string& out, unsigned seed) {
+bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const std::string& out, unsigned seed, double* circle_energy_per_m_J) {
   r << "\n## Flight experiments in the SIL twin\n\n"
     << "Each mission is `delta scenario run <name>`: the flight stack launched as five processes (simulator with the "
     << "emulated Spinal board behind a pty, bridge, estimator, flight allocator, supervisor) on its own DDS domain, driven "
@@ -67,12 +39,13 @@ bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const st
               {"attitude RMS roll, pitch, yaw [rad]", V(m.Vector("att_rms_rad")), "-"},
               {"max thrust [N]", N(m.Number("max_thrust_N")), "-"},
               {"mean power [W]", N(m.Number("mean_power_W")), "-"}});
-    Common(r, m);
+    report::Timing(r, m);
     r << "![hover](hover/hover.png)\n\n";
   }
   {
     const auto c = run("circle", true);
     const auto& m = c.metrics;
+    *circle_energy_per_m_J = m.Number("energy_per_m_J");
     Table(r, {{"position RMS x, y, z [m]", V(m.Vector("pos_rms_m")), "0.0466, 0.0478, 0.0209"},
               {"position max x, y, z [m]", V(m.Vector("pos_max_m")), "0.0885, 0.0973, 0.0479"},
               {"attitude RMS roll, pitch, yaw [rad]", V(m.Vector("att_rms_rad")), "0.0154, 0.00057, 0.0411"},
@@ -80,7 +53,7 @@ bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const st
               {"mean power [W]", N(m.Number("mean_power_W")), "1025"},
               {"energy per metre [J/m]", N(m.Number("energy_per_m_J")), "5438"},
               {"landed", m.Raw("landed"), "-"}});
-    Common(r, m);
+    report::Timing(r, m);
     r << "![circle](circle/circle.png)\n\n";
   }
   {
@@ -91,7 +64,7 @@ bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const st
               {"max thrust [N]", N(m.Number("max_thrust_N")), "~23 (of 26.5)"},
               {"thrust margin", N(m.Number("thrust_margin_frac")), "~0.13"},
               {"shapes reached, landed", m.Raw("shapes_reached") + ", " + m.Raw("landed"), "-"}});
-    Common(r, m);
+    report::Timing(r, m);
     r << "![aerial_transform](aerial_transform/aerial_transform.png)\n\n";
   }
   {

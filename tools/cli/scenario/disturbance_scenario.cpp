@@ -79,6 +79,8 @@ ScenarioResult RunDisturbance(const runtime::DdsConfig& dds, const std::string& 
   m.Set("mean_power_W", disturbed_power);
   m.Set("max_thrust_N", t.max_thrust_N);
   CommonMetrics(s, rec, m);
+  rec.FlushCsv();
+  m.Set("plotted", PlotScenario(out, "disturbance"));
   m.WriteJson(out + "/metrics.json");
   r.passed = recovered;
   r.failure = recovered ? "" : (why.empty() ? "not back within 0.05 rad of the vertical " + std::to_string(kRecover) + " s after the last push" : why);

@@ -90,6 +90,9 @@ ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out,
   m.Set("max_thrust_N", max_thrust);
   m.Set("reason", std::string(s.mode().last_transition_reason));
   CommonMetrics(s, rec, m);
+  csv.flush();
+  rec.FlushCsv();
+  m.Set("plotted", PlotScenario(out, "stand_up") && PlotScenario(out, "stand_up_recorder"));
   m.WriteJson(out + "/metrics.json");
   r.passed = stood;
   r.failure = stood ? "" : std::string("did not stand: final roll ") + std::to_string(final_roll) + " rad (" + s.mode().last_transition_reason + ")";

@@ -51,6 +51,8 @@ ScenarioResult Finish(ScenarioSession& s, FlightRecorder& rec, ScenarioResult& r
   r.metrics.Set("completed", ok);
   if (!ok) r.metrics.Set("failure", why);
   CommonMetrics(s, rec, r.metrics);
+  rec.FlushCsv();
+  r.metrics.Set("plotted", PlotScenario(out, r.name));
   r.metrics.WriteJson(out + "/metrics.json");
   r.failure = r.passed ? std::string() : why;
   return r;
