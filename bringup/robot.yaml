@@ -1,6 +1,6 @@
-# The flight stack on the real robot: the same components, executors and parameters as
+# The stack on the real robot: the same components, executors and parameters as
 # bringup/sil_flight.yaml, deployed on two machines. The onboard PC runs the bridge on the
-# Spinal board's USB serial device, the estimator, the allocator and the supervisor; the host PC
+# Spinal board's USB serial device, the estimator, the flight and ground allocators and the supervisor; the host PC
 # runs the operator tools (`delta cmd ...`, `delta topic ...`, teleop). Motion capture arrives on
 # delta/mocap/pose from the mocap bridge of your lab (not part of this stack).
 #
@@ -43,3 +43,10 @@ processes:
     components: [{type: mode_supervisor, name: mode_supervisor}]
     executors:
       supervise: {trigger: mode_supervisor.flight, period_ms: 30, members: [mode_supervisor]}
+  ground:
+    host: onboard
+    depends_on: [estimator]
+    params: [../config/robot.yaml]
+    components: [{type: ground_allocator, name: ground_allocator}]
+    executors:
+      control: {trigger: ground_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [ground_allocator]}

@@ -1,5 +1,6 @@
-# The flight stack in the SIL twin: simulator + bridge + estimator + flight allocator + mode
-# supervisor, each its own process. Fly it with `delta cmd arm`, `delta cmd takeoff`, `delta cmd land`.
+# The stack in the SIL twin in real time: simulator + bridge + estimator + flight allocator + mode
+# supervisor + ground allocator, each its own process. Fly it with `delta cmd arm`, `delta cmd
+# takeoff`, `delta cmd land`; on the ground `delta cmd arm`, `stand`, `roll 0.6 [0.3]`, `down`, `fly`.
 # The control chain is event-driven: IMU (200 Hz, bridge) -> estimator -> every 2nd state ->
 # flight allocator (100 Hz) -> supervisor -> bridge, each triggered by its upstream sample; the
 # rates are watchdogs that keep failsafes running when the upstream stops (set well above the
@@ -38,3 +39,9 @@ processes:
     components: [{type: mode_supervisor, name: mode_supervisor}]
     executors:
       supervise: {trigger: mode_supervisor.flight, period_ms: 30, members: [mode_supervisor]}
+  ground:
+    host: onboard
+    depends_on: [estimator]
+    components: [{type: ground_allocator, name: ground_allocator}]
+    executors:
+      control: {trigger: ground_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [ground_allocator]}

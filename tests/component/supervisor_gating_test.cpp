@@ -181,5 +181,33 @@ TEST_F(SupervisorGatingTest, StandHandsTheBoardToTheGroundAllocatorAndStopsWhenI
   EXPECT_EQ(m.ground_mode, delta_msg_GM_FLYING);
 }
 
+// Ground requests out of order or out of range are refused with the reason, never clamped.
+TEST_F(SupervisorGatingTest, GroundRequestsOutOfOrderOrRangeAreRefusedWithTheReason) {
+  ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_OFF)) << host_->Log();
+  auto [rc0, log0] = RunCli({"cmd", "stand"});
+  EXPECT_EQ(rc0, 1) << log0;
+  EXPECT_NE(log0.find("stand: arm first"), std::string::npos) << log0;
+  Request(delta_msg_CMD_ARM);
+  ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_ON)) << host_->Log();
+  auto [rc1, log1] = RunCli({"cmd", "roll", "0.5"});
+  EXPECT_EQ(rc1, 1) << log1;
+  EXPECT_NE(log1.find("roll: stand first"), std::string::npos) << log1;
+  auto [rc2, log2] = RunCli({"cmd", "roll", "5", "0"});
+  EXPECT_EQ(rc2, 1) << log2;
+  EXPECT_NE(log2.find("roll: pitch rate 5 rad/s outside +-1 rad/s"), std::string::npos) << log2;
+  auto [rc3, log3] = RunCli({"cmd", "fly"});
+  EXPECT_EQ(rc3, 1) << log3;
+  EXPECT_NE(log3.find("fly: already flying"), std::string::npos) << log3;
+  auto [rc4, log4] = RunCli({"cmd", "manipulation"});
+  EXPECT_EQ(rc4, 0) << log4;
+  msg::ModeState m{};
+  ASSERT_TRUE(WaitFor([&] { return mode_.TakeLatest(m) && m.motion_mode == delta_msg_MM_MANIPULATION; }, 2s));
+  auto [rc5, log5] = RunCli({"cmd", "roll", "0.5"});
+  EXPECT_EQ(rc5, 1) << log5;
+  EXPECT_NE(log5.find("in MANIPULATION"), std::string::npos) << log5;
+  auto [rc6, log6] = RunCli({"cmd", "roll"});
+  EXPECT_EQ(rc6, 2) << "roll needs its rate: " << log6;
+}
+
 }  // namespace
 }  // namespace delta::testing

@@ -22,7 +22,7 @@ int CmdCmd(int argc, char** argv) {
   flags.push_back("--timeout");
   Args a(argc, argv, 2, flags, {});
   runtime::ConfigureLogging(a.Get("--log-level", "warn"));
-  constexpr const char* kUsage = "usage: delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|stand|roll PITCH_RATE [YAW_RATE]|down|fly";
+  constexpr const char* kUsage = "usage: delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|stand|roll PITCH_RATE [YAW_RATE]|down|fly|locomotion|manipulation";
   if (a.positional().empty()) throw runtime::ConfigError(kUsage);
   const std::string verb = a.positional()[0];
   delta_msg_ModeCommandKind kind;
@@ -38,7 +38,10 @@ int CmdCmd(int argc, char** argv) {
   else if (verb == "roll") kind = delta_msg_CMD_ROLL;
   else if (verb == "down") kind = delta_msg_CMD_DOWN;
   else if (verb == "fly") kind = delta_msg_CMD_FLY;
-  else throw runtime::ConfigError("delta cmd: unknown command '" + verb + "' (arm, disarm, takeoff, land, force-land, halt, goto, joints, stand, roll, down, fly)");
+  else if (verb == "locomotion") kind = delta_msg_CMD_LOCOMOTION;
+  else if (verb == "manipulation") kind = delta_msg_CMD_MANIPULATION;
+  else throw runtime::ConfigError("delta cmd: unknown command '" + verb +
+                                  "' (arm, disarm, takeoff, land, force-land, halt, goto, joints, stand, roll, down, fly, locomotion, manipulation)");
   // Numbers after the verb; how many a verb needs is the supervisor's to check (it knows the robot).
   std::vector<double> values;
   for (size_t i = 1; i < a.positional().size(); ++i) {

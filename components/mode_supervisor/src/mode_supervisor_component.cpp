@@ -1,5 +1,7 @@
 #include "delta/mode_supervisor/mode_supervisor_component.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 
@@ -157,8 +159,18 @@ bool ModeSupervisorComponent::HandleRequest(double t, const SupervisorInputs& in
                        error);
     case delta_msg_CMD_JOINTS:
       return SetJointTargets(r, error);
-    case delta_msg_CMD_STAND:
+    case delta_msg_CMD_LOCOMOTION:
+    case delta_msg_CMD_MANIPULATION:
+      // The motion flag; manipulation itself (whole-body IK, end-effector targets) comes later.
+      motion_mode_ = r.kind == delta_msg_CMD_MANIPULATION ? delta_msg_MM_MANIPULATION : delta_msg_MM_LOCOMOTION;
+      return true;
     case delta_msg_CMD_ROLL:
+      if (motion_mode_ == delta_msg_MM_MANIPULATION) {
+        *error = "roll: in MANIPULATION the base holds still; send locomotion first";
+        return false;
+      }
+      return HandleGroundRequest(t, in, r, error);
+    case delta_msg_CMD_STAND:
     case delta_msg_CMD_DOWN:
     case delta_msg_CMD_FLY:
       return HandleGroundRequest(t, in, r, error);
@@ -178,7 +190,9 @@ bool ModeSupervisorComponent::HandleRequest(double t, const SupervisorInputs& in
 }
 
 bool ModeSupervisorComponent::HandleGroundRequest(double t, const SupervisorInputs& in, const msg::ModeCommand& r, std::string* error) {
-  const std::string verb(msg::EnumName(r.kind));
+  // "CMD_STAND" -> "stand", as the user typed it.
+  std::string verb(msg::EnumName(r.kind).substr(4));
+  std::transform(verb.begin(), verb.end(), verb.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
   if (sm_->state() != delta_msg_FS_ARM_ON) {
     *error = verb + ": arm first, on the ground (now " + std::string(msg::EnumName(sm_->state())) + ")";
     return false;
@@ -339,7 +353,7 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
   m.header.sample_stamp_ns = ctx.now.ns;
   m.flight_state = fs;
   m.ground_mode = gm_->mode();
-  m.motion_mode = delta_msg_MM_LOCOMOTION;
+  m.motion_mode = motion_mode_;
   m.active_allocator = flying ? delta_msg_ALLOC_FLIGHT : (gm_->mode() != delta_msg_GM_FLYING ? delta_msg_ALLOC_GROUND : delta_msg_ALLOC_NONE);
   // A ground failsafe halts the motors; its reason stays visible until the next transition.
   const bool ground_reason = gm_->mode() != delta_msg_GM_FLYING || (ground_failsafe_ && fs == delta_msg_FS_ARM_OFF);

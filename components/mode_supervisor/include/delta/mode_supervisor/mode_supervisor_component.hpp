@@ -9,8 +9,8 @@
 // Requests: arm, disarm, takeoff, land, force-land, halt, goto x y z [yaw] (hovering), joints
 // q1..qN (hovering or on the ground; each within the description's joint limits, else refused);
 // on the ground (ground_mode_machine.hpp): stand (from ARM_ON, lying), roll w_pitch [w_yaw],
-// down, fly (lying after down: takes off). Ground failsafes stop the motors (the frames carry
-// the robot).
+// down, fly (lying after down: takes off); locomotion|manipulation set the motion flag (roll is
+// refused in MANIPULATION). Ground failsafes stop the motors (the frames carry the robot).
 //
 // inputs:  state (delta/robot_state), imu (delta/imu: touchdown while force landing), flight (delta/flight/command),
 //          request (delta/mode/command), trajectory (delta/trajectory: followed while hovering), battery (delta/battery),
@@ -68,6 +68,7 @@ class ModeSupervisorComponent final : public runtime::Component {
   std::unique_ptr<GroundModeMachine> gm_;
   std::unique_ptr<CommandBlend> blend_;
   bool ground_failsafe_ = false;
+  delta_msg_MotionMode motion_mode_ = delta_msg_MM_LOCOMOTION;
   std::string ground_failsafe_reason_;
   runtime::Param<double> stand_duration_s_, max_pitch_rate_, max_yaw_rate_, handover_s_;
   runtime::Param<std::string> stand_profile_;
