@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "metrics_file.hpp"
 #include "../component/host_fixture.hpp"
@@ -27,6 +29,9 @@ TEST(StandUpScenario, StandsWithBothProfilesAndMinimumJerkLagsLess) {
     EXPECT_LT(m.Number("overshoot_rad"), 0.2) << m.text();
     EXPECT_LT(m.Number("max_thrust_N"), 26.5) << m.text();
     EXPECT_LT(m.Number("allocation_fallbacks"), 5.0) << "the exact solver serves (almost) every tick\n" << m.text();
+    EXPECT_GT(m.Number("ground_commands"), 500.0) << m.text();
+    EXPECT_LE(m.Number("max_friction_ratio"), m.Number("friction_mu") + 1e-6) << "inside the friction pyramid on every command\n" << m.text();
+    EXPECT_LE(m.Number("max_constraint_violation"), 1e-6) << m.text();
     delay[k] = m.Number("max_delay_s");
     RecordProperty(std::string("max_delay_s_") + profiles[k], std::to_string(delay[k]));
   }
@@ -47,6 +52,31 @@ TEST(RollStraightScenario, RollsAtAQuarterMetrePerSecondWithinTheRollErrorOfTheP
   EXPECT_LT(std::abs(m.Number("slip_ratio")), 0.05) << m.text();
   EXPECT_GT(m.Number("energy_per_m_J"), 0.0) << m.text();
   EXPECT_LT(m.Number("allocation_fallbacks"), 5.0) << m.text();
+  EXPECT_LE(m.Number("max_friction_ratio"), m.Number("friction_mu") + 1e-6) << m.text();
+  EXPECT_LE(m.Number("max_constraint_violation"), 1e-6) << m.text();
+}
+
+// Lockstep: the same seed gives the same ground run, metric for metric and sample for sample.
+TEST(StandUpScenario, SameSeedGivesIdenticalMetricsAndProfile) {
+  std::string metrics[2], csv[2];
+  for (int run = 0; run < 2; ++run) {
+    const std::string out = TempPath("stand_up_seed_" + std::to_string(run));
+    auto [rc, log] = RunCli({"scenario", "run", "stand_up", "--seed", "5", "--out", out}, 120s);
+    ASSERT_EQ(rc, 0) << log;
+    std::ifstream m(out + "/metrics.json"), c(out + "/stand_up.csv");
+    std::stringstream ms, cs;
+    for (std::string line; std::getline(m, line);) {
+      if (line.find("wall") == std::string::npos && line.find("real_time") == std::string::npos && line.find("allocation_") == std::string::npos)
+        ms << line << "\n";
+    }
+    cs << c.rdbuf();
+    metrics[run] = ms.str();
+    csv[run] = cs.str();
+  }
+  EXPECT_NE(metrics[0].find("\"seed\": 5"), std::string::npos) << metrics[0];
+  EXPECT_EQ(metrics[0], metrics[1]);
+  EXPECT_GT(csv[0].size(), 10000u);
+  EXPECT_TRUE(csv[0] == csv[1]) << "the stand-up profiles differ";
 }
 
 // Steering by yaw rate on a CCW circle of 0.75 m: the paper's path error stays within 0.2 m.

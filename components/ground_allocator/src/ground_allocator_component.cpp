@@ -125,6 +125,9 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   command_->Publish(c);
   for (int k = 0; k < 3; ++k) dg.target_wrench[3 + k] = tau_des[k];
   dg.residual_norm = check.moment_residual;  // against the exact model, with the implied contact force
+  dg.friction_ratio = check.friction_ratio;
+  dg.friction_mu = problem.mu;
+  dg.max_violation = check.max_violation;
   diagnostics_->Publish(dg);
   return r.ok ? runtime::StepStatus::Ok(vertical ? "VERTICAL_STATE" : "STANDING_STATE")
               : runtime::StepStatus::Ok(std::string("allocation fallback: ") + alloc::StageName(r.stage) + ": " + r.reason);

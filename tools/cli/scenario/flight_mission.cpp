@@ -66,6 +66,13 @@ void CommonMetrics(ScenarioSession& s, const FlightRecorder& rec, Metrics& m) {
   m.Set("chain_latency_p99_us", bs.chain_latency_count ? bs.chain_latency_p99_us : NAN);
   m.Set("chain_hops_p50_us", rec.chain_hops_us(0.5));   // state, flight command, board command
   m.Set("chain_hops_p99_us", rec.chain_hops_us(0.99));
+  // On the ground: the friction pyramid and the other limits on every command sent.
+  if (const auto& g = rec.ground_constraints(); g.samples > 0) {
+    m.Set("ground_commands", static_cast<double>(g.samples));
+    m.Set("max_friction_ratio", g.max_friction_ratio);
+    m.Set("friction_mu", g.friction_mu);
+    m.Set("max_constraint_violation", g.max_violation);
+  }
 }
 
 void FlightMetrics(const std::string& scenario, bool landed, const TrackingStats& t, Metrics& m) {

@@ -63,6 +63,12 @@ void FlightRecorder::Pump(double t) {
     // Only the allocator that drives the board: the idle one may fail on a state it is not for.
     if (d.allocator != last_cmd_.allocator) continue;
     solve_us_.Add(d.solve_time_us);
+    if (d.allocator == delta_msg_ALLOC_GROUND) {
+      ground_.samples++;
+      ground_.max_friction_ratio = std::max(ground_.max_friction_ratio, d.friction_ratio);
+      ground_.friction_mu = d.friction_mu;
+      ground_.max_violation = std::max(ground_.max_violation, d.max_violation);
+    }
     // NONE is the allocator's safe value before its inputs are valid, not a solver fallback.
     if (d.stage != delta_msg_STAGE_FAST && d.stage != delta_msg_STAGE_NONE) ++fallbacks_;
   }

@@ -36,6 +36,12 @@ struct HandOver {
   double max_step_N = 0.0;
 };
 
+// What the ground allocator's diagnostics said about the commands that reached the board.
+struct GroundConstraintStats {
+  size_t samples = 0;
+  double max_friction_ratio = 0.0, friction_mu = 0.0, max_violation = 0.0;
+};
+
 class FlightRecorder {
  public:
   FlightRecorder(ScenarioSession& s, const std::string& csv_path);
@@ -54,6 +60,7 @@ class FlightRecorder {
   // command (allocator) and of the board command (supervisor), p50 and p99 in us.
   Eigen::Vector3d chain_hops_us(double q) const;
   const std::vector<HandOver>& handovers() const { return handovers_; }
+  const GroundConstraintStats& ground_constraints() const { return ground_; }
 
  private:
   ScenarioSession& session_;
@@ -70,6 +77,7 @@ class FlightRecorder {
   msg::ActuatorCommand last_cmd_{};
   bool have_cmd_ = false;
   std::vector<HandOver> handovers_;
+  GroundConstraintStats ground_;
   runtime::SampleWindow solve_us_{1 << 16};
 };
 
