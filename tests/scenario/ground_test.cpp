@@ -3,8 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "metrics_file.hpp"
 #include "../component/host_fixture.hpp"
@@ -58,25 +56,17 @@ TEST(RollStraightScenario, RollsAtAQuarterMetrePerSecondWithinTheRollErrorOfTheP
 
 // Lockstep: the same seed gives the same ground run, metric for metric and sample for sample.
 TEST(StandUpScenario, SameSeedGivesIdenticalMetricsAndProfile) {
-  std::string metrics[2], csv[2];
+  SeededRun runs[2];
   for (int run = 0; run < 2; ++run) {
     const std::string out = TempPath("stand_up_seed_" + std::to_string(run));
     auto [rc, log] = RunCli({"scenario", "run", "stand_up", "--seed", "5", "--out", out}, 120s);
     ASSERT_EQ(rc, 0) << log;
-    std::ifstream m(out + "/metrics.json"), c(out + "/stand_up.csv");
-    std::stringstream ms, cs;
-    for (std::string line; std::getline(m, line);) {
-      if (line.find("wall") == std::string::npos && line.find("real_time") == std::string::npos && line.find("allocation_") == std::string::npos)
-        ms << line << "\n";
-    }
-    cs << c.rdbuf();
-    metrics[run] = ms.str();
-    csv[run] = cs.str();
+    runs[run] = ReadSeededRun(out, "stand_up.csv");
   }
-  EXPECT_NE(metrics[0].find("\"seed\": 5"), std::string::npos) << metrics[0];
-  EXPECT_EQ(metrics[0], metrics[1]);
-  EXPECT_GT(csv[0].size(), 10000u);
-  EXPECT_TRUE(csv[0] == csv[1]) << "the stand-up profiles differ";
+  EXPECT_NE(runs[0].simulated_metrics.find("\"seed\": 5"), std::string::npos) << runs[0].simulated_metrics;
+  EXPECT_EQ(runs[0].simulated_metrics, runs[1].simulated_metrics);
+  EXPECT_GT(runs[0].csv.size(), 10000u);
+  EXPECT_TRUE(runs[0].csv == runs[1].csv) << "the stand-up profiles differ";
 }
 
 // Steering by yaw rate on a CCW circle of 0.75 m: the paper's path error stays within 0.2 m.

@@ -122,27 +122,18 @@ TEST(CircleScenario, TracksTheCcwCircleNoWorseThanThePaper) {
 // Lockstep simulated time makes a multi-process run reproducible: the same seed twice gives the
 // same trajectory, byte for byte, and the same metrics (except the wall-clock ones).
 TEST(LockstepScenario, SameSeedGivesIdenticalMetricsAndTrajectory) {
-  std::string metrics[2], csv[2];
+  SeededRun runs[2];
   for (int run = 0; run < 2; ++run) {
     const std::string out = TempPath("hover_lockstep_" + std::to_string(run));
     auto [rc, log] = RunCli({"scenario", "run", "hover", "--lockstep", "--seed", "7", "--out", out}, 150s);
     ASSERT_EQ(rc, 0) << log;
-    std::ifstream m(out + "/metrics.json"), c(out + "/hover.csv");
-    std::stringstream ms, cs;
-    for (std::string line; std::getline(m, line);) {
-      // Wall-clock figures differ by nature; everything simulated must not.
-      if (line.find("wall") == std::string::npos && line.find("real_time") == std::string::npos && line.find("allocation_") == std::string::npos)
-        ms << line << "\n";
-    }
-    cs << c.rdbuf();
-    metrics[run] = ms.str();
-    csv[run] = cs.str();
+    runs[run] = ReadSeededRun(out, "hover.csv");
   }
-  EXPECT_NE(metrics[0].find("\"seed\": 7"), std::string::npos) << metrics[0];
-  EXPECT_NE(metrics[0].find("\"landed\": true"), std::string::npos) << metrics[0];
-  EXPECT_EQ(metrics[0], metrics[1]);
-  EXPECT_GT(csv[0].size(), 10000u);
-  EXPECT_TRUE(csv[0] == csv[1]) << "trajectories differ";
+  EXPECT_NE(runs[0].simulated_metrics.find("\"seed\": 7"), std::string::npos) << runs[0].simulated_metrics;
+  EXPECT_NE(runs[0].simulated_metrics.find("\"landed\": true"), std::string::npos) << runs[0].simulated_metrics;
+  EXPECT_EQ(runs[0].simulated_metrics, runs[1].simulated_metrics);
+  EXPECT_GT(runs[0].csv.size(), 10000u);
+  EXPECT_TRUE(runs[0].csv == runs[1].csv) << "trajectories differ";
 }
 
 // A dead component in flight: kill -9 one process of the stack while hovering. The supervisor

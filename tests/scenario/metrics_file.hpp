@@ -39,4 +39,21 @@ class MetricsFile {
   std::string text_;
 };
 
+// Two runs of one lockstep scenario with the same seed: the metrics without the wall-clock figures
+// (which differ by nature) and the CSV, text for text.
+struct SeededRun {
+  std::string simulated_metrics, csv;
+};
+
+inline SeededRun ReadSeededRun(const std::string& out, const std::string& csv_name) {
+  std::ifstream m(out + "/metrics.json"), c(out + "/" + csv_name);
+  std::stringstream ms, cs;
+  for (std::string line; std::getline(m, line);) {
+    if (line.find("wall") == std::string::npos && line.find("real_time") == std::string::npos && line.find("allocation_") == std::string::npos)
+      ms << line << "\n";
+  }
+  cs << c.rdbuf();
+  return {ms.str(), cs.str()};
+}
+
 }  // namespace delta::testing

@@ -1,6 +1,9 @@
 // The emulated board against the bridge's protocol logic, in process, on simulated time.
 #include <gtest/gtest.h>
 
+#include <utility>
+#include <vector>
+
 #include "delta/spinal/ros_msgs.hpp"
 #include "delta/spinal_bridge/rosserial_host.hpp"
 #include "emulated_spinal/spinal_emulator.hpp"
@@ -27,6 +30,14 @@ class EmulatorTest : public ::testing::Test {
     auto f = host_.Publish(topic, m);
     ASSERT_TRUE(f.has_value()) << topic;
     ToBoard(*f);
+  }
+  // The original 6S motor fit (original-platform.md section 1.4).
+  static MotorInfo OriginalMotor() { return MotorInfo{25.2f, 26.5f, {53.289280f, 29.914980f, -17.370407f, 6.7802379f, -0.95246872f}}; }
+  // The bridge's arming sequence: uav_info, motor_info (with `motors`), ARM_ON.
+  void Arm(std::vector<MotorInfo> motors) {
+    Send("uav_info", UavInfo{3, UavInfo::kDrone, 2});
+    Send("motor_info", PwmInfo{0.55f, 0.9f, 0.0f, 5.0f, 1, std::move(motors)});
+    Send("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOn});
   }
   void Run(int ms) {
     for (int i = 0; i < ms; ++i) {
@@ -68,9 +79,7 @@ TEST_F(EmulatorTest, ArmingIsRefusedBeforeUavAndMotorInfoAndAcceptedAfter) {
 }
 
 TEST_F(EmulatorTest, ForceLandsWhenCommandsStopFor500ms) {
-  Send("uav_info", UavInfo{3, UavInfo::kDrone, 2});
-  Send("motor_info", PwmInfo{0.55f, 0.9f, 0.0f, 5.0f, 1, {}});
-  Send("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOn});
+  Arm({});
   for (int i = 0; i < 20; ++i) {
     Send("four_axes/command", FourAxisCommand{{0, 0, 0}, {12.0f, 12.0f, 12.0f}});
     Run(10);
@@ -87,10 +96,7 @@ TEST_F(EmulatorTest, ForceLandsWhenCommandsStopFor500ms) {
 }
 
 TEST_F(EmulatorTest, ConvertsThrustToDutyWithTheVoltageCompensatedPolynomial) {
-  const MotorInfo mi{25.2f, 26.5f, {53.289280f, 29.914980f, -17.370407f, 6.7802379f, -0.95246872f}};
-  Send("uav_info", UavInfo{3, UavInfo::kDrone, 2});
-  Send("motor_info", PwmInfo{0.55f, 0.9f, 0.0f, 5.0f, 1, {mi}});
-  Send("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOn});
+  Arm({OriginalMotor()});
   sensors_.battery_V = 25.2;
   Send("four_axes/command", FourAxisCommand{{0, 0, 0}, {10.0f, 26.5f, 40.0f}});
   Run(2);
@@ -106,9 +112,7 @@ TEST_F(EmulatorTest, ConvertsThrustToDutyWithTheVoltageCompensatedPolynomial) {
 }
 
 TEST_F(EmulatorTest, BoardAttitudeTermsOpposeRotationThroughTheAllocationInverse) {
-  Send("uav_info", UavInfo{3, UavInfo::kDrone, 2});
-  Send("motor_info", PwmInfo{0.55f, 0.9f, 0.0f, 5.0f, 1, {}});
-  Send("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOn});
+  Arm({});
   Send("rpy/gain", RollPitchYawTerms{{RollPitchYawTerm{0, 0, 2000, 0, 0, 0, 0}}});  // roll D = 2.0
   Send("torque_allocation_matrix_inv", TorqueAllocationMatrixInv{{Vector3Int16{1000, 0, 0}, Vector3Int16{-1000, 0, 0}, Vector3Int16{0, 0, 0}}});
   Send("four_axes/command", FourAxisCommand{{0, 0, 0}, {10.0f, 10.0f, 10.0f}});
@@ -134,10 +138,7 @@ namespace delta::sim {
 namespace {
 
 TEST_F(EmulatorTest, ArmedMotorsNeverProduceLessThanTheIdleThrustOfMinPwm) {
-  const MotorInfo mi{25.2f, 26.5f, {53.289280f, 29.914980f, -17.370407f, 6.7802379f, -0.95246872f}};
-  Send("uav_info", UavInfo{3, UavInfo::kDrone, 2});
-  Send("motor_info", PwmInfo{0.55f, 0.9f, 0.0f, 5.0f, 1, {mi}});
-  Send("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOn});
+  Arm({OriginalMotor()});
   sensors_.battery_V = 25.2;
   Send("four_axes/command", FourAxisCommand{{0, 0, 0}, {0.0f, 0.3f, 2.0f}});
   Run(2);

@@ -5,7 +5,6 @@
 // the hand-overs to an allocator with the largest thrust step after each (max_thrust_jump_N).
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 #include "delta/msg/reflect.hpp"
 #include "scenario/flight_mission.hpp"
@@ -14,20 +13,11 @@
 
 namespace delta::tools {
 
-namespace {
-
-double PlaneTilt(const msg::RobotState& st) {
-  return std::acos(std::clamp(1.0 - 2.0 * (st.q_WB[1] * st.q_WB[1] + st.q_WB[2] * st.q_WB[2]), -1.0, 1.0));
-}
-
-}  // namespace
-
 ScenarioResult RunAirGround(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
-  std::filesystem::create_directories(out);
-  ScenarioResult r;
-  r.name = "air_ground";
-  ScenarioSession s(dds, GroundSessionOptions(opt.seed, false));
-  FlightRecorder rec(s, out + "/air_ground.csv");
+  GroundRun g(dds, out, "air_ground", opt.seed);
+  ScenarioSession& s = g.session;
+  FlightRecorder& rec = g.recorder;
+  ScenarioResult& r = g.result;
   std::vector<std::string> modes;
   auto pump = [&](double t) {
     rec.Pump(t);
@@ -85,7 +75,6 @@ ScenarioResult RunAirGround(const runtime::DdsConfig& dds, const std::string& ou
     if (PlaneTilt(s.robot_state()) > 0.1) return why = "not lying 6.5 s after down (plane at " + std::to_string(PlaneTilt(s.robot_state())) + " rad)", false;
     return fly_and_land(delta_msg_CMD_FLY);
   }();
-  if (!completed) s.Request(delta_msg_CMD_HALT, {}, nullptr);
   std::vector<double> jumps;
   std::vector<std::string> handovers;
   double max_jump = 0.0;
@@ -106,10 +95,7 @@ ScenarioResult RunAirGround(const runtime::DdsConfig& dds, const std::string& ou
   m.Set("max_thrust_jump_N", jumps);
   m.Set("max_thrust_jump_max_N", max_jump);
   m.Set("rolled_m", rolled);
-  CommonMetrics(s, rec, m);
-  rec.FlushCsv();
-  m.Set("plotted", PlotScenario(out, "air_ground"));
-  m.WriteJson(out + "/metrics.json");
+  g.Finish();
   r.passed = completed;
   r.failure = completed ? "" : step + ": " + why;
   char b[200];

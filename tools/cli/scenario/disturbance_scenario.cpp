@@ -6,7 +6,6 @@
 // while disturbed (the paper: about 100 W at rest, 300 W under a large disturbance).
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 #include "scenario/flight_mission.hpp"
 #include "scenario/ground_mission.hpp"
@@ -28,14 +27,12 @@ std::string Push(double t, const Eigen::Vector3d& torque) {
 }  // namespace
 
 ScenarioResult RunDisturbance(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
-  std::filesystem::create_directories(out);
-  ScenarioResult r;
-  r.name = "disturbance";
-  SessionOptions so = GroundSessionOptions(opt.seed, false);
   // The robot stands up facing yaw 0 (it lies so in the twin): CoG x and y are the world's.
-  so.replacements.push_back({"\"--seconds\", \"600\"", "\"--seconds\", \"600\", " + Push(kRollPushAt, {kPush, 0, 0}) + ", " + Push(kPitchPushAt, {0, kPush, 0})});
-  ScenarioSession s(dds, so);
-  FlightRecorder rec(s, out + "/disturbance.csv");
+  GroundRun g(dds, out, "disturbance", opt.seed, false,
+              {{"\"--seconds\", \"600\"", "\"--seconds\", \"600\", " + Push(kRollPushAt, {kPush, 0, 0}) + ", " + Push(kPitchPushAt, {0, kPush, 0})}});
+  ScenarioSession& s = g.session;
+  FlightRecorder& rec = g.recorder;
+  ScenarioResult& r = g.result;
   std::string why;
   bool ok = ArmAndStand(s, rec, &why);
   if (ok && s.Since() > kRollPushAt - 2.0) ok = false, why = "stood up too late for the scheduled pushes (" + std::to_string(s.Since()) + " s)";
@@ -56,16 +53,13 @@ ScenarioResult RunDisturbance(const runtime::DdsConfig& dds, const std::string& 
       return standing;
     });
     rec.Record(false);
-    const auto& st = s.robot_state();
-    const double tilt = std::acos(std::clamp(1.0 - 2.0 * (st.q_WB[1] * st.q_WB[1] + st.q_WB[2] * st.q_WB[2]), -1.0, 1.0));
-    final_err = std::abs(tilt - M_PI / 2);
+    final_err = std::abs(PlaneTilt(s.robot_state()) - M_PI / 2);
     if (!standing) why = std::string("left STANDING: ") + s.mode().last_transition_reason;
   }
   const TrackingStats t = rec.Stats();
   const double disturbed_s = t.recorded_s - rest_s;
   const double disturbed_power = disturbed_s > 0 ? (t.mean_power_W * t.recorded_s - rest_power * rest_s) / disturbed_s : NAN;
   const bool recovered = ok && standing && final_err < 0.05;
-  s.Request(delta_msg_CMD_HALT, {}, nullptr);
   auto& m = r.metrics;
   m.Set("scenario", "disturbance");
   m.Set("recovered", recovered);
@@ -78,10 +72,7 @@ ScenarioResult RunDisturbance(const runtime::DdsConfig& dds, const std::string& 
   m.Set("mean_power_rest_W", rest_power);
   m.Set("mean_power_W", disturbed_power);
   m.Set("max_thrust_N", t.max_thrust_N);
-  CommonMetrics(s, rec, m);
-  rec.FlushCsv();
-  m.Set("plotted", PlotScenario(out, "disturbance"));
-  m.WriteJson(out + "/metrics.json");
+  g.Finish();
   r.passed = recovered;
   r.failure = recovered ? "" : (why.empty() ? "not back within 0.05 rad of the vertical " + std::to_string(kRecover) + " s after the last push" : why);
   char b[240];

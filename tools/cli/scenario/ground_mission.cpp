@@ -1,6 +1,9 @@
 #include "scenario/ground_mission.hpp"
 
+#include <algorithm>
 #include <cmath>
+
+#include "scenario/flight_mission.hpp"
 
 namespace delta::tools {
 
@@ -8,6 +11,38 @@ SessionOptions GroundSessionOptions(unsigned seed, bool linear_profile) {
   SessionOptions so{seed, 900.0, {}, true, false, "", true};
   so.replacements = {{"mode_supervisor.stand.profile:=min_jerk", std::string("mode_supervisor.stand.profile:=") + (linear_profile ? "linear" : "min_jerk")}};
   return so;
+}
+
+namespace {
+
+SessionOptions WithEdits(SessionOptions so, const std::vector<std::pair<std::string, std::string>>& edits) {
+  so.replacements.insert(so.replacements.end(), edits.begin(), edits.end());
+  return so;
+}
+
+}  // namespace
+
+GroundRun::GroundRun(const runtime::DdsConfig& dds, const std::string& out_dir, const std::string& name, unsigned seed, bool linear_profile,
+                     const std::vector<std::pair<std::string, std::string>>& edits, const std::string& csv)
+    : dir(out_dir),
+      out(out_dir),
+      csv_name(csv.empty() ? name : csv),
+      session(dds, WithEdits(GroundSessionOptions(seed, linear_profile), edits)),
+      recorder(session, out_dir + "/" + csv_name + ".csv") {
+  result.name = name;
+}
+
+void GroundRun::Finish() {
+  session.Request(delta_msg_CMD_HALT, {}, nullptr);
+  CommonMetrics(session, recorder, result.metrics);
+  recorder.FlushCsv();
+  result.metrics.Set("plotted", PlotScenario(out, csv_name));
+  result.metrics.WriteJson(out + "/metrics.json");
+}
+
+double PlaneTilt(const msg::RobotState& st) {
+  // R_WB(2,2) = 1 - 2 (x^2 + y^2): the vertical component of the link-plane normal.
+  return std::acos(std::clamp(1.0 - 2.0 * (st.q_WB[1] * st.q_WB[1] + st.q_WB[2] * st.q_WB[2]), -1.0, 1.0));
 }
 
 bool ArmAndStand(ScenarioSession& s, FlightRecorder& rec, std::string* why) {
@@ -25,8 +60,7 @@ bool ArmAndStand(ScenarioSession& s, FlightRecorder& rec, std::string* why) {
     ok = t - t0 < 0.5 || s.mode().ground_mode == delta_msg_GM_STANDING;
     return ok;
   });
-  const auto& st = s.robot_state();
-  const double tilt = std::acos(std::clamp(1.0 - 2.0 * (st.q_WB[1] * st.q_WB[1] + st.q_WB[2] * st.q_WB[2]), -1.0, 1.0));
+  const double tilt = PlaneTilt(s.robot_state());
   if (!ok || std::abs(tilt - M_PI / 2) > 0.2) {
     *why = std::string("did not stand up (link plane at ") + std::to_string(tilt) + " rad; " + s.mode().last_transition_reason + ")";
     return false;

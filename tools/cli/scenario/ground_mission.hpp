@@ -1,17 +1,40 @@
 #pragma once
 // Steps shared by the ground scenarios: arm lying on the ground and stand up; the rolling
 // measurements (distance, speed, wheel angle rolled, energy) over a window of a run.
+#include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 
 #include "scenario/flight_recorder.hpp"
 #include "scenario/scenario_metrics.hpp"
+#include "scenario/scenario_result.hpp"
 
 namespace delta::tools {
 
 // The options every ground scenario starts its session with (lockstep, bringup/sim_ground.yaml).
 SessionOptions GroundSessionOptions(unsigned seed, bool linear_profile);
+
+// One ground scenario run: its output folder, the stack (lockstep, sim_ground.yaml, with
+// `edits` to the private bringup copy), the recorder writing OUT/<csv_name>.csv, the result.
+struct GroundRun {
+  GroundRun(const runtime::DdsConfig& dds, const std::string& out, const std::string& name, unsigned seed, bool linear_profile = false,
+            const std::vector<std::pair<std::string, std::string>>& edits = {}, const std::string& csv_name = "");
+  // Halts the motors, adds the common metrics, plots OUT/<csv_name>.csv, writes metrics.json.
+  void Finish();
+  struct OutDir {
+    explicit OutDir(const std::string& d) { std::filesystem::create_directories(d); }
+  } dir;
+  std::string out, csv_name;
+  ScenarioSession session;
+  FlightRecorder recorder;
+  ScenarioResult result;
+};
+
+// The link plane's tilt from horizontal (0 lying, pi/2 standing), from the baselink quaternion.
+double PlaneTilt(const msg::RobotState& st);
 
 // Ready, arm, `stand`, and wait until the supervisor reports STANDING with the link plane vertical
 // and the stand-up profile done (6 s); false with the reason.

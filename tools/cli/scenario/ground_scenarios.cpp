@@ -3,24 +3,21 @@
 //             the stand-up profile 0 -> pi/2 in 5 s (min-jerk, or linear with --profile linear).
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 
 #include "delta/ground_control/stand_up_profile.hpp"
 #include "scenario/flight_mission.hpp"
+#include "scenario/ground_mission.hpp"
 #include "scenario/scenario_result.hpp"
 
 namespace delta::tools {
 
 ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
   constexpr double kDuration = 5.0, kAfter = 6.0;
-  std::filesystem::create_directories(out);
-  ScenarioResult r;
-  r.name = "stand_up";
-  SessionOptions so{opt.seed, 900.0, {}, true, false, "", true};
-  so.replacements = {{"mode_supervisor.stand.profile:=min_jerk", "mode_supervisor.stand.profile:=" + std::string(opt.linear_profile ? "linear" : "min_jerk")}};
-  ScenarioSession s(dds, so);
-  FlightRecorder rec(s, out + "/stand_up_recorder.csv");
+  GroundRun g(dds, out, "stand_up", opt.seed, opt.linear_profile, {}, "stand_up_recorder");
+  ScenarioSession& s = g.session;
+  FlightRecorder& rec = g.recorder;
+  ScenarioResult& r = g.result;
   std::ofstream csv(out + "/stand_up.csv");
   csv << "t_s,target_roll_rad,roll_rad,pitch_rad\n";
   std::string why;
@@ -29,8 +26,7 @@ ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out,
     r.metrics.Set("scenario", "stand_up");
     r.metrics.Set("stood", false);
     r.metrics.Set("failure", w);
-    CommonMetrics(s, rec, r.metrics);
-    r.metrics.WriteJson(out + "/metrics.json");
+    g.Finish();
     r.summary = "stand_up: FAILED: " + w;
     return r;
   };
@@ -78,7 +74,6 @@ ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out,
   }
   const double final_roll = trace.empty() ? NAN : trace.back().second;
   const bool stood = s.mode().ground_mode == delta_msg_GM_STANDING && std::abs(final_roll - M_PI / 2) < 0.1;
-  s.Request(delta_msg_CMD_HALT, {}, nullptr);
   auto& m = r.metrics;
   m.Set("scenario", "stand_up");
   m.Set("profile", opt.linear_profile ? "linear" : "min_jerk");
@@ -89,11 +84,9 @@ ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out,
   m.Set("settle_s", settle);
   m.Set("max_thrust_N", max_thrust);
   m.Set("reason", std::string(s.mode().last_transition_reason));
-  CommonMetrics(s, rec, m);
   csv.flush();
-  rec.FlushCsv();
-  m.Set("plotted", PlotScenario(out, "stand_up") && PlotScenario(out, "stand_up_recorder"));
-  m.WriteJson(out + "/metrics.json");
+  m.Set("profile_plotted", PlotScenario(out, "stand_up"));
+  g.Finish();
   r.passed = stood;
   r.failure = stood ? "" : std::string("did not stand: final roll ") + std::to_string(final_roll) + " rad (" + s.mode().last_transition_reason + ")";
   char b[200];

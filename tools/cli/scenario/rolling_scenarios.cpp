@@ -4,7 +4,6 @@
 //   roll_circle:   the same with the yaw rate of a CCW circle of 0.75 m radius, one lap.
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -45,15 +44,13 @@ bool StandAndRoll(ScenarioSession& s, FlightRecorder& rec, RollingMeter& meter, 
   return standing;
 }
 
-ScenarioResult Finish(ScenarioSession& s, FlightRecorder& rec, ScenarioResult& r, const std::string& out, bool ok, const std::string& why) {
-  s.Request(delta_msg_CMD_HALT, {}, nullptr);
+// Completion fields, then the run's common metrics, plot and metrics.json.
+ScenarioResult Finish(GroundRun& g, bool ok, const std::string& why) {
+  auto& r = g.result;
   r.metrics.Set("scenario", r.name);
   r.metrics.Set("completed", ok);
   if (!ok) r.metrics.Set("failure", why);
-  CommonMetrics(s, rec, r.metrics);
-  rec.FlushCsv();
-  r.metrics.Set("plotted", PlotScenario(out, r.name));
-  r.metrics.WriteJson(out + "/metrics.json");
+  g.Finish();
   r.failure = r.passed ? std::string() : why;
   return r;
 }
@@ -61,11 +58,10 @@ ScenarioResult Finish(ScenarioSession& s, FlightRecorder& rec, ScenarioResult& r
 }  // namespace
 
 ScenarioResult RunRollStraight(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
-  std::filesystem::create_directories(out);
-  ScenarioResult r;
-  r.name = "roll_straight";
-  ScenarioSession s(dds, GroundSessionOptions(opt.seed, false));
-  FlightRecorder rec(s, out + "/roll_straight.csv");
+  GroundRun g(dds, out, "roll_straight", opt.seed);
+  ScenarioSession& s = g.session;
+  FlightRecorder& rec = g.recorder;
+  ScenarioResult& r = g.result;
   RollingMeter meter;
   std::vector<Eigen::Vector2d> path;
   std::string why;
@@ -88,16 +84,15 @@ ScenarioResult RunRollStraight(const runtime::DdsConfig& dds, const std::string&
   std::snprintf(b, sizeof b, "roll_straight: %s, speed %.3f m/s (paper 0.25), roll error rms %.3f rad (paper ~0.1), %.0f J/m, slip %.3f",
                 ok ? "completed" : "FAILED", speed, err, r.metrics.Number("energy_per_m_J"), r.metrics.Number("slip_ratio"));
   r.summary = b;
-  return Finish(s, rec, r, out, ok, why);
+  return Finish(g, ok, why);
 }
 
 ScenarioResult RunRollCircle(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
   constexpr double kRadius = 0.75;
-  std::filesystem::create_directories(out);
-  ScenarioResult r;
-  r.name = "roll_circle";
-  ScenarioSession s(dds, GroundSessionOptions(opt.seed, false));
-  FlightRecorder rec(s, out + "/roll_circle.csv");
+  GroundRun g(dds, out, "roll_circle", opt.seed);
+  ScenarioSession& s = g.session;
+  FlightRecorder& rec = g.recorder;
+  ScenarioResult& r = g.result;
   RollingMeter meter;
   const double speed_cmd = kPitchRate * kArcRadius, yaw_rate = speed_cmd / kRadius;
   const double lap_s = 2.0 * M_PI / yaw_rate;
@@ -135,7 +130,7 @@ ScenarioResult RunRollCircle(const runtime::DdsConfig& dds, const std::string& o
                 ok ? "completed" : "FAILED", path_err_max, r.metrics.Number("roll_err_max_rad"), r.metrics.Number("mean_power_W"),
                 r.metrics.Number("energy_per_m_J"));
   r.summary = b;
-  return Finish(s, rec, r, out, ok, why);
+  return Finish(g, ok, why);
 }
 
 }  // namespace delta::tools
