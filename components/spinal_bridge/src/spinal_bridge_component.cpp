@@ -365,7 +365,21 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
   if (command_->valid(ctx.now)) {
     if (command_->updated()) {
       commanding_ = true;
-      SendCommand(command_->value(), ctx);
+      // Until the board has announced its subscribers there is nowhere to send a command: the
+      // supervisor only idles then (the board cannot be armed before negotiation), so wait and
+      // say so once instead of refusing every frame.
+      bool negotiated;
+      {
+        std::lock_guard h(host_mu_);
+        negotiated = host_->FindSubscriber("four_axes/command") != nullptr;
+      }
+      if (negotiated) {
+        SendCommand(command_->value(), ctx);
+        waiting_for_board_logged_ = false;
+      } else if (!waiting_for_board_logged_) {
+        waiting_for_board_logged_ = true;
+        if (ctx.log) ctx.log->info("commands held until the board has announced its topics");
+      }
     }
   } else if (commanding_) {
     // The supervisor's stream stopped: land now instead of waiting for the board's failsafe.

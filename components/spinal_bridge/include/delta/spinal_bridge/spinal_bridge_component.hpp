@@ -44,6 +44,7 @@ class SpinalBridgeComponent final : public runtime::Component {
   void IoLoop();
   void Queue(std::vector<uint8_t> frame);
   void SendCommand(const msg::ActuatorCommand& c, const runtime::TickContext& ctx);
+  bool waiting_for_board_logged_ = false;
   std::string LinkSummary(runtime::Time now);
 
   runtime::InputPort<msg::ActuatorCommand>* command_ = nullptr;
