@@ -67,7 +67,8 @@ ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out,
   for (const auto& [tau, roll] : trace) overshoot = std::max(overshoot, roll - M_PI / 2);
   for (size_t i = trace.size(); i-- > 0;) {
     if (std::abs(trace[i].second - M_PI / 2) > 0.05) {
-      settle = i + 1 < trace.size() ? trace[i + 1].first - kDuration : NAN;
+      // Rounded to the sample clock: a settle within the profile reads 0, not -1e-16.
+      settle = i + 1 < trace.size() ? std::max(0.0, std::round((trace[i + 1].first - kDuration) * 1e6) * 1e-6) : NAN;
       break;
     }
     if (i == 0) settle = 0.0;
