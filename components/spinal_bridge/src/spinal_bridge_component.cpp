@@ -1,6 +1,7 @@
 #include "delta/spinal_bridge/spinal_bridge_component.hpp"
 
 #include <chrono>
+#include <thread>
 
 #include "delta/runtime/logging.hpp"
 #include "delta/spinal/ros_msgs.hpp"
@@ -58,6 +59,7 @@ void SpinalBridgeComponent::Declare(runtime::Declarations& d) {
   polynomial_ = d.Parameter<std::vector<double>>("motor.polynomial", {53.289280, 29.914980, -17.370407, 6.7802379, -0.95246872},
                                                  {.description = "pwm[%] = sum p_k (thrust/10)^k (9-inch props, 6S)"});
   lockstep_ = d.Parameter<bool>("lockstep", false, {.description = "serial I/O in the step, counted in the lockstep acks (simulated time)"});
+  device_wait_s_ = d.Parameter<double>("device_wait_s", 5.0, {.unit = "s", .min = 0.0, .max = 120.0, .description = "lockstep: how long to wait for the serial device to appear"});
   d.Step("bridge", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 2500us});
 }
 
@@ -126,8 +128,17 @@ void SpinalBridgeComponent::Configure() {
     ack_valid_ = true;
   });
   if (lockstep_()) {
+    // The simulator creates its pty link when it starts, maybe after this process: wait for it
+    // (as for a USB device that enumerates late) instead of failing on the first try.
     std::string error;
-    if (!ls_port_.Open(device_(), static_cast<int>(baud_()), &error)) throw runtime::ConfigError("spinal_bridge (lockstep): " + error);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(device_wait_s_());
+    bool opened = false, said = false;
+    while (!(opened = ls_port_.Open(device_(), static_cast<int>(baud_()), &error)) && std::chrono::steady_clock::now() < until) {
+      if (!said) runtime::MakeLogger("spinal_bridge")->info("waiting up to {} s for serial device '{}'", device_wait_s_(), device_());
+      said = true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (!opened) throw runtime::ConfigError("spinal_bridge (lockstep): " + error + " (waited " + std::to_string(device_wait_s_()) + " s)");
     LockstepWrite(host_->SyncQuery());
     return;
   }

@@ -3,7 +3,8 @@
 //
 // inputs:  command (delta/spinal/command, ActuatorCommand from the mode supervisor, max age 200 ms)
 // outputs: imu (delta/imu), servo_states (delta/servo/states), battery (delta/battery)
-// params:  device, baud, reconnect_period_s, motor/PWM info sent before arming
+// params:  device, baud, reconnect_period_s, motor/PWM info sent before arming, lockstep (serial I/O in
+//          the simulated-time step), device_wait_s (lockstep: how long to wait for the device to appear)
 //
 // The serial port is served by the component's own I/O thread (never by an executor): it opens
 // and re-opens the device, negotiates, answers time requests and queues decoded samples; the
@@ -57,7 +58,7 @@ class SpinalBridgeComponent final : public runtime::Component {
   bool ack_valid_ = false, board_landing_ = false;
   runtime::Param<std::string> device_;
   runtime::Param<int64_t> baud_;
-  runtime::Param<double> reconnect_s_, max_thrust_N_, min_pwm_, max_pwm_, force_landing_thrust_N_, voltage_V_;
+  runtime::Param<double> reconnect_s_, max_thrust_N_, min_pwm_, max_pwm_, force_landing_thrust_N_, voltage_V_, device_wait_s_;
   runtime::Param<std::vector<double>> polynomial_;
   runtime::Param<bool> lockstep_;
   SerialPort ls_port_;                      // lockstep mode: used on the executor thread only
