@@ -205,7 +205,7 @@ AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::Vect
     last_cost = c_now;
   }
   r.lambda = lam;
-  r.phi = p.vertical ? phi : phi;
+  r.phi = phi;
   r.contact_force = SubstitutedContactForce(p, r.lambda, r.phi);
   r.tau_joint = JointTorques(p, r.lambda, r.phi, r.contact_force);
   const GroundCheck c = CheckGroundSolution(p, r.lambda, r.phi);
