@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "cli_args.hpp"
 #include "commands.hpp"
@@ -25,23 +27,20 @@ int CmdCmd(int argc, char** argv) {
   constexpr const char* kUsage = "usage: delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|stand|roll PITCH_RATE [YAW_RATE]|down|fly|locomotion|manipulation";
   if (a.positional().empty()) throw runtime::ConfigError(kUsage);
   const std::string verb = a.positional()[0];
-  delta_msg_ModeCommandKind kind;
-  if (verb == "arm") kind = delta_msg_CMD_ARM;
-  else if (verb == "disarm") kind = delta_msg_CMD_DISARM;
-  else if (verb == "takeoff") kind = delta_msg_CMD_TAKEOFF;
-  else if (verb == "land") kind = delta_msg_CMD_LAND;
-  else if (verb == "force-land") kind = delta_msg_CMD_FORCE_LAND;
-  else if (verb == "halt") kind = delta_msg_CMD_HALT;
-  else if (verb == "goto") kind = delta_msg_CMD_GOTO;
-  else if (verb == "joints") kind = delta_msg_CMD_JOINTS;
-  else if (verb == "stand") kind = delta_msg_CMD_STAND;
-  else if (verb == "roll") kind = delta_msg_CMD_ROLL;
-  else if (verb == "down") kind = delta_msg_CMD_DOWN;
-  else if (verb == "fly") kind = delta_msg_CMD_FLY;
-  else if (verb == "locomotion") kind = delta_msg_CMD_LOCOMOTION;
-  else if (verb == "manipulation") kind = delta_msg_CMD_MANIPULATION;
-  else throw runtime::ConfigError("delta cmd: unknown command '" + verb +
-                                  "' (arm, disarm, takeoff, land, force-land, halt, goto, joints, stand, roll, down, fly, locomotion, manipulation)");
+  // One table for parsing and for the error message.
+  static const std::vector<std::pair<std::string, delta_msg_ModeCommandKind>> kVerbs = {
+      {"arm", delta_msg_CMD_ARM},       {"disarm", delta_msg_CMD_DISARM},   {"takeoff", delta_msg_CMD_TAKEOFF},
+      {"land", delta_msg_CMD_LAND},     {"force-land", delta_msg_CMD_FORCE_LAND}, {"halt", delta_msg_CMD_HALT},
+      {"goto", delta_msg_CMD_GOTO},     {"joints", delta_msg_CMD_JOINTS},   {"stand", delta_msg_CMD_STAND},
+      {"roll", delta_msg_CMD_ROLL},     {"down", delta_msg_CMD_DOWN},       {"fly", delta_msg_CMD_FLY},
+      {"locomotion", delta_msg_CMD_LOCOMOTION}, {"manipulation", delta_msg_CMD_MANIPULATION}};
+  const auto found = std::find_if(kVerbs.begin(), kVerbs.end(), [&](const auto& v) { return v.first == verb; });
+  if (found == kVerbs.end()) {
+    std::string names;
+    for (const auto& v : kVerbs) names += (names.empty() ? "" : ", ") + v.first;
+    throw runtime::ConfigError("unknown command '" + verb + "' (" + names + ")");
+  }
+  const delta_msg_ModeCommandKind kind = found->second;
   // Numbers after the verb; how many a verb needs is the supervisor's to check (it knows the robot).
   std::vector<double> values;
   for (size_t i = 1; i < a.positional().size(); ++i) {

@@ -106,7 +106,7 @@ runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
   st.q_WB[3] = x.q_WB.z();
   // ZYX roll, pitch, yaw by atan2: Eigen's eulerAngles() keeps its first angle in [0, pi] and
   // flips the set (roll 0.13 read as -3.01 with yaw pi), which the VERTICAL/STANDING switch reads.
-  const Eigen::Vector3d rpy(std::atan2(R_WB(2, 1), R_WB(2, 2)), std::asin(std::clamp(-R_WB(2, 0), -1.0, 1.0)), std::atan2(R_WB(1, 0), R_WB(0, 0)));
+  const Eigen::Vector3d rpy = model::RpyFromRotation(R_WB);
   for (int k = 0; k < 3; ++k) st.rpy_WB_rad[k] = rpy[k];
   st.joint_count = static_cast<uint8_t>(q_.size());
   for (int j = 0; j < q_.size(); ++j) st.joint_angle_rad[j] = q_[j];
@@ -114,8 +114,7 @@ runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
   for (int i = 0; i < phi_.size(); ++i) st.gimbal_angle_rad[i] = phi_[i];
   // The contact point in the gravity-aligned CoG frame of the current attitude.
   model::Kinematics kg = *kin_;
-  const double roll = std::atan2(R_WB(2, 1), R_WB(2, 2)), pitch = std::asin(std::clamp(-R_WB(2, 0), -1.0, 1.0));
-  model::ComputeKinematics(*desc_, kg, q_, phi_, roll, pitch);
+  model::ComputeKinematics(*desc_, kg, q_, phi_, rpy.x(), rpy.y());
   const auto c = model::ComputeContactPoint(*desc_, kg);
   st.contact_valid = c.valid;
   const Eigen::Matrix3d R_WCg = R_WB * kg.R_CB.transpose();

@@ -89,8 +89,8 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   }
   // Attitude error in the commanded CoG frame (level when the baselink is on target).
   const Eigen::Matrix3d R_CB_des = model::RotationFromRpy(rpy_des.x(), rpy_des.y(), 0.0);
-  const Eigen::Quaterniond q_WB(s.q_WB[0], s.q_WB[1], s.q_WB[2], s.q_WB[3]);
-  const Eigen::Matrix3d R_WC_des = q_WB.normalized().toRotationMatrix() * R_CB_des.transpose();
+  const Eigen::Matrix3d R_WB = Eigen::Quaterniond(s.q_WB[0], s.q_WB[1], s.q_WB[2], s.q_WB[3]).normalized().toRotationMatrix();
+  const Eigen::Matrix3d R_WC_des = R_WB * R_CB_des.transpose();
   GroundAttitudeReference ref;
   ref.yaw = rpy_des.z();
   // Roll about the baselink x axis (unchanged by R_CB's roll), pitch about the CoG y, yaw about z.
@@ -100,17 +100,14 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   const double dt = std::max(runtime::ToSeconds(ctx.dt), 1e-3);
   const Eigen::Vector3d alpha_Cdes = controller_.AngularAcceleration(gains_, R_WC_des, w_Cdes, ref, dt, true);
   // Allocation in the CoG frame of the measured attitude (see allocation_frame.hpp).
-  const Eigen::Matrix3d R_WB = q_WB.normalized().toRotationMatrix();
   model::ComputeKinematics(*desc_, *kin_, q, phi, AllocationFrame(R_WB, rpy_des.z(), rpy_des.x(), rate.x()));
   const model::ContactPoint contact = model::ComputeContactPoint(*desc_, *kin_);
   if (!contact.valid) return runtime::StepStatus::Error("no ground contact point for this shape (the frames do not reach below the CoG)");
   const Eigen::Matrix3d R_meas_des = kin_->R_CB * R_CB_des.transpose();
   const Eigen::Matrix3d I_cp = InertiaAboutContact(kin_->I_C, kin_->mass_kg, contact.p_C);
   const Eigen::Vector3d tau_des = PivotTorque(I_cp, R_meas_des * alpha_Cdes, R_meas_des * w_Cdes);
-  // The link plane's tilt from horizontal (the baselink roll at zero pitch), free of the Euler
-  // singularity that rolling passes.
-  const double plane_tilt = std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0));
-  const bool vertical = vertical_->Update(plane_tilt) == VectoringState::kVertical;
+  // On the link plane's tilt (the baselink roll at zero pitch), free of the Euler singularity.
+  const bool vertical = vertical_->Update(PlaneTilt(R_WB)) == VectoringState::kVertical;
   const alloc::GroundProblem problem =
       alloc::MakeGroundProblem(*desc_, *kin_, contact, tau_des, phi, alloc::GroundWeights{w_thrust_(), w_torque_(), w_phi_()}, vertical);
   if (last_lambda_.size() != n) last_lambda_ = Eigen::VectorXd::Constant(n, kin_->mass_kg * desc_->gravity_mps2 / (2.0 * n));

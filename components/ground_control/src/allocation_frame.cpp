@@ -17,6 +17,8 @@ double PivotRoll(double measured_roll_rad, double commanded_roll_rad, double com
   return side * flat_rad;
 }
 
+double PlaneTilt(const Eigen::Matrix3d& R_WB) { return std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0)); }
+
 Eigen::Matrix3d AllocationFrame(const Eigen::Matrix3d& R_WB, double commanded_yaw_rad, double commanded_roll_rad, double commanded_rate_radps,
                                 double flat_rad) {
   // R_WB(2,2) is the vertical component of the link-plane normal: +-1 lying flat.

@@ -6,7 +6,9 @@
 
 #include <Eigen/Geometry>
 
+#include "delta/ground_control/allocation_frame.hpp"
 #include "delta/msg/reflect.hpp"
+#include "delta/robot_model/kinematics.hpp"
 
 namespace delta::supervisor {
 
@@ -15,15 +17,7 @@ namespace {
 Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
 Eigen::Matrix3d Rx(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
 
-Eigen::Matrix3d FromRpy(const Eigen::Vector3d& rpy) {
-  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
-
-Eigen::Vector3d ToRpy(const Eigen::Matrix3d& R) {
-  return Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0)));
-}
+Eigen::Matrix3d FromRpy(const Eigen::Vector3d& rpy) { return model::RotationFromRpy(rpy.x(), rpy.y(), rpy.z()); }
 
 std::string Fmt(const char* f, double a, double b) {
   char buf[160];
@@ -35,9 +29,7 @@ std::string Fmt(const char* f, double a, double b) {
 
 GroundModeMachine::GroundModeMachine(GroundParams p) : p_(p) {}
 
-double GroundModeMachine::PlaneTilt(const Eigen::Matrix3d& R_WB) { return std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0)); }
-
-bool GroundModeMachine::lying(const Eigen::Matrix3d& R_WB) const { return PlaneTilt(R_WB) < p_.lying_thresh_rad; }
+bool GroundModeMachine::lying(const Eigen::Matrix3d& R_WB) const { return ground::PlaneTilt(R_WB) < p_.lying_thresh_rad; }
 
 Eigen::Vector3d GroundModeMachine::AttitudeError(const Eigen::Matrix3d& R_WB, const BaselinkReference& ref) {
   const Eigen::Matrix3d E = Rz(ref.rpy.z()).transpose() * R_WB * FromRpy(ref.rpy).transpose() * Rz(ref.rpy.z());
@@ -46,7 +38,7 @@ Eigen::Vector3d GroundModeMachine::AttitudeError(const Eigen::Matrix3d& R_WB, co
 }
 
 bool GroundModeMachine::Standing(double t, const Eigen::Matrix3d& R_WB) const {
-  return mode_ == delta_msg_GM_STANDING && t - t0_ >= profile_.duration() && std::abs(PlaneTilt(R_WB) - M_PI / 2) < p_.standing_converged_rad;
+  return mode_ == delta_msg_GM_STANDING && t - t0_ >= profile_.duration() && std::abs(ground::PlaneTilt(R_WB) - M_PI / 2) < p_.standing_converged_rad;
 }
 
 bool GroundModeMachine::Stand(double t, const Eigen::Matrix3d& R_WB, std::string* error) {
@@ -54,7 +46,7 @@ bool GroundModeMachine::Stand(double t, const Eigen::Matrix3d& R_WB, std::string
     *error = std::string("stand: only lying on the ground (now ") + std::string(msg::EnumName(mode_)) + ")";
     return false;
   }
-  const Eigen::Vector3d rpy = ToRpy(R_WB);
+  const Eigen::Vector3d rpy = model::RpyFromRotation(R_WB);
   profile_ = ground::StandUpProfile(rpy.x(), M_PI / 2, p_.stand_duration_s, p_.stand_shape);
   t0_ = last_t_ = t;
   ref_ = BaselinkReference{};
@@ -74,7 +66,7 @@ bool GroundModeMachine::Roll(double t, double pitch_rate, double yaw_rate, const
     return false;
   }
   if (mode_ != delta_msg_GM_ROLLING && !Standing(t, R_WB)) {
-    *error = mode_ == delta_msg_GM_STANDING ? Fmt("roll: not standing yet (link plane at %.3f rad, stand-up %.1f s in)", PlaneTilt(R_WB), t - t0_)
+    *error = mode_ == delta_msg_GM_STANDING ? Fmt("roll: not standing yet (link plane at %.3f rad, stand-up %.1f s in)", ground::PlaneTilt(R_WB), t - t0_)
                                             : std::string("roll: stand first (now ") + std::string(msg::EnumName(mode_)) + ")";
     return false;
   }
@@ -110,7 +102,7 @@ bool GroundModeMachine::Fly(const Eigen::Matrix3d& R_WB, std::string* error) {
     return false;
   }
   if (mode_ != delta_msg_GM_DOWN || !lying(R_WB)) {
-    *error = Fmt("fly: lie down first (link plane at %.3f rad from horizontal, limit %.3f)", PlaneTilt(R_WB), p_.lying_thresh_rad);
+    *error = Fmt("fly: lie down first (link plane at %.3f rad from horizontal, limit %.3f)", ground::PlaneTilt(R_WB), p_.lying_thresh_rad);
     return false;
   }
   mode_ = delta_msg_GM_FLYING;
@@ -150,7 +142,7 @@ BaselinkReference GroundModeMachine::Update(double t, const Eigen::Matrix3d& R_W
       // No feed-forward rates: the tilt-back rotation has no Euler-rate form that stays regular
       // at every in-plane angle; feedback alone follows the slow profile.
       const double tilt = profile_.At(t - t0_).angle;
-      ref_.rpy = ToRpy(Rz(down_yaw_) * Rx(tilt) * Rz(down_spin_));
+      ref_.rpy = model::RpyFromRotation(Rz(down_yaw_) * Rx(tilt) * Rz(down_spin_));
       ref_.rate.setZero();
       ref_.acc.setZero();
       break;

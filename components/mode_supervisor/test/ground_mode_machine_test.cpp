@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include "delta/ground_control/allocation_frame.hpp"
 #include "delta/mode_supervisor/ground_mode_machine.hpp"
 
 namespace delta::supervisor {
@@ -87,7 +88,7 @@ TEST_F(GroundModeTest, DownTiltsThePlaneBackKeepingHeadingAndSpinThenFlyNeedsLyi
     ref_ = r;
   }
   const Eigen::Matrix3d lying = FromReference(ref_);
-  EXPECT_NEAR(GroundModeMachine::PlaneTilt(lying), 0.0, 1e-9);
+  EXPECT_NEAR(ground::PlaneTilt(lying), 0.0, 1e-9);
   // The wheel's x axis keeps its heading in the plane: the lying attitude is a pure yaw.
   EXPECT_NEAR(lying(2, 2), 1.0, 1e-12);
   ASSERT_TRUE(g_.Fly(lying, &error_)) << error_;

@@ -60,6 +60,10 @@ Eigen::Matrix3d RotationFromRpy(double roll, double pitch, double yaw) {
       .toRotationMatrix();
 }
 
+Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R) {
+  return Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0)));
+}
+
 void ComputeKinematics(const RobotDescription& d, Kinematics& k, const Eigen::VectorXd& q, const Eigen::VectorXd& phi,
                        double roll_des, double pitch_des) {
   ComputeKinematics(d, k, q, phi,

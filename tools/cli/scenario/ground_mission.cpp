@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Geometry>
+
+#include "delta/ground_control/allocation_frame.hpp"
 #include "scenario/flight_mission.hpp"
 
 namespace delta::tools {
@@ -41,8 +44,7 @@ void GroundRun::Finish() {
 }
 
 double PlaneTilt(const msg::RobotState& st) {
-  // R_WB(2,2) = 1 - 2 (x^2 + y^2): the vertical component of the link-plane normal.
-  return std::acos(std::clamp(1.0 - 2.0 * (st.q_WB[1] * st.q_WB[1] + st.q_WB[2] * st.q_WB[2]), -1.0, 1.0));
+  return ground::PlaneTilt(Eigen::Quaterniond(st.q_WB[0], st.q_WB[1], st.q_WB[2], st.q_WB[3]).normalized().toRotationMatrix());
 }
 
 bool ArmAndStand(ScenarioSession& s, FlightRecorder& rec, std::string* why) {

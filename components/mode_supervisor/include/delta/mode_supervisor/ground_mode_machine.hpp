@@ -54,8 +54,6 @@ class GroundModeMachine {
   delta_msg_GroundMode mode() const { return mode_; }
   const std::string& reason() const { return reason_; }
   bool lying(const Eigen::Matrix3d& R_WB) const;
-  // The link plane's tilt from horizontal (0 lying face down, pi/2 standing), Euler-free.
-  static double PlaneTilt(const Eigen::Matrix3d& R_WB);
   // Rotation of the measured attitude away from the reference, in the reference CoG frame.
   static Eigen::Vector3d AttitudeError(const Eigen::Matrix3d& R_WB, const BaselinkReference& ref);
 

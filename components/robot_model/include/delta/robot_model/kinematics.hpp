@@ -55,5 +55,7 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& a);
 
 // R = Rz(yaw) Ry(pitch) Rx(roll).
 Eigen::Matrix3d RotationFromRpy(double roll, double pitch, double yaw);
+// Its inverse: (roll, pitch, yaw) with pitch in [-pi/2, pi/2] (ill-defined roll and yaw at +-pi/2).
+Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R);
 
 }  // namespace delta::model
