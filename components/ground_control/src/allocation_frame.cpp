@@ -1,8 +1,11 @@
 #include "delta/ground_control/allocation_frame.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>
+
+#include "delta/robot_model/kinematics.hpp"
 
 namespace delta::ground {
 
@@ -24,11 +27,8 @@ Eigen::Matrix3d AllocationFrame(const Eigen::Matrix3d& R_WB, double commanded_ya
   // R_WB(2,2) is the vertical component of the link-plane normal: +-1 lying flat.
   if (std::abs(R_WB(2, 2)) < std::cos(flat_rad)) return Eigen::AngleAxisd(-commanded_yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_WB;
   // Flat: the baselink x axis is horizontal, far from the Euler singularity.
-  const double roll = std::atan2(R_WB(2, 1), R_WB(2, 2));
-  const double pitch = std::asin(std::clamp(-R_WB(2, 0), -1.0, 1.0));
-  return (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(PivotRoll(roll, commanded_roll_rad, commanded_rate_radps, flat_rad), Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
+  const Eigen::Vector3d rpy = model::RpyFromRotation(R_WB);
+  return model::RotationFromRpy(PivotRoll(rpy.x(), commanded_roll_rad, commanded_rate_radps, flat_rad), rpy.y(), 0.0);
 }
 
 }  // namespace delta::ground
