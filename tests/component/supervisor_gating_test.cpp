@@ -63,6 +63,17 @@ class SupervisorGatingTest : public ::testing::Test {
     c.kind = k;
     request_.Write(c);
   }
+  // Arms as a user would: the supervisor refuses ARM until the fed robot state has reached it
+  // (DDS discovery of the test's writer can lag the mode state on a loaded machine), so the
+  // request is repeated, at most 5 times a second apart.
+  bool Arm() {
+    for (int attempt = 0; attempt < 5; ++attempt) {
+      Request(delta_msg_CMD_ARM);
+      msg::ModeState m{};
+      if (WaitFor([&] { return mode_.TakeLatest(m) && m.flight_state == delta_msg_FS_ARM_ON; }, 1s)) return true;
+    }
+    return false;
+  }
   bool WaitMode(delta_msg_FlightState want, msg::ModeState* seen = nullptr) {
     msg::ModeState m{};
     const bool ok = WaitFor([&] { return mode_.TakeLatest(m) && m.flight_state == want; }, 5s);
@@ -105,8 +116,7 @@ TEST_F(SupervisorGatingTest, NoAllocatorReachesTheBoardUnlessItIsTheActiveOne) {
   auto [idle_thrust, idle_armed] = Observe(500ms);
   EXPECT_EQ(idle_thrust, 0.0) << "disarmed: zero thrust whatever the allocators say";
   EXPECT_FALSE(idle_armed);
-  Request(delta_msg_CMD_ARM);
-  ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_ON)) << host_->Log();
+  ASSERT_TRUE(Arm()) << host_->Log();
   auto [armed_thrust, armed] = Observe(300ms);
   EXPECT_EQ(armed_thrust, 0.0) << "armed on the ground: idle, not the flight allocator's 10 N";
   EXPECT_TRUE(armed);
@@ -120,8 +130,7 @@ TEST_F(SupervisorGatingTest, NoAllocatorReachesTheBoardUnlessItIsTheActiveOne) {
 // One failed solve is ridden out on the fallback stage; a run of them force-lands and says why.
 TEST_F(SupervisorGatingTest, RepeatedAllocationFailuresForceALanding) {
   ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_OFF)) << host_->Log();
-  Request(delta_msg_CMD_ARM);
-  ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_ON)) << host_->Log();
+  ASSERT_TRUE(Arm()) << host_->Log();
   Request(delta_msg_CMD_TAKEOFF);
   ASSERT_TRUE(WaitMode(delta_msg_FS_TAKEOFF)) << host_->Log();
   failures_left_ = 4;
@@ -160,8 +169,7 @@ TEST_F(SupervisorGatingTest, BadCommandsAreRefusedWithTheReason) {
 TEST_F(SupervisorGatingTest, StandHandsTheBoardToTheGroundAllocatorAndStopsWhenItDies) {
   runtime::Reader<msg::PoseSetpoint> setpoint(p_, msg::topic::kSetpoint, runtime::QosClass::kCommand, {std::nullopt, 256});
   ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_OFF)) << host_->Log();
-  Request(delta_msg_CMD_ARM);
-  ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_ON)) << host_->Log();
+  ASSERT_TRUE(Arm()) << host_->Log();
   Request(delta_msg_CMD_STAND);
   msg::ModeState m{};
   ASSERT_TRUE(WaitFor([&] { return mode_.TakeLatest(m) && m.ground_mode == delta_msg_GM_STANDING; }, 5s)) << host_->Log();
@@ -187,8 +195,7 @@ TEST_F(SupervisorGatingTest, GroundRequestsOutOfOrderOrRangeAreRefusedWithTheRea
   auto [rc0, log0] = RunCli({"cmd", "stand"});
   EXPECT_EQ(rc0, 1) << log0;
   EXPECT_NE(log0.find("stand: arm first"), std::string::npos) << log0;
-  Request(delta_msg_CMD_ARM);
-  ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_ON)) << host_->Log();
+  ASSERT_TRUE(Arm()) << host_->Log();
   auto [rc1, log1] = RunCli({"cmd", "roll", "0.5"});
   EXPECT_EQ(rc1, 1) << log1;
   EXPECT_NE(log1.find("roll: stand first"), std::string::npos) << log1;
