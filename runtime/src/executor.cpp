@@ -228,6 +228,18 @@ void Executor::Run() {
   }
 }
 
+LockstepWake Executor::Wake(const std::optional<Time>& next_periodic) const {
+  LockstepWake w;
+  if (spec_.period && next_periodic) w.next_due = *next_periodic;
+  if (spec_.trigger) {
+    // TriggerDue fires when the admissible count reaches the next multiple of trigger_every;
+    // the master compares with samples written, which is never less.
+    w.topic = spec_.trigger->topic();
+    w.at_count = (trigger_batch_ + 1) * spec_.trigger_every;
+  }
+  return w;
+}
+
 void Executor::RunSimTime(Participant& p, ManualClock& clock) {
   DELTA_DEMAND(&clock == &clock_);
   auto log = MakeLogger(spec_.name);
@@ -238,6 +250,10 @@ void Executor::RunSimTime(Participant& p, ManualClock& clock) {
   CheckDds(dds_waitset_attach(ws, guard_, 0), "attaching guard condition");
   Entity clock_cond(CheckDds(dds_create_readcondition(clock_reader.handle(), DDS_ANY_STATE), "creating read condition"));
   CheckDds(dds_waitset_attach(ws, clock_cond.get(), 1), "attaching sim clock");
+  // Once the master targets steps, only those with work for this executor arrive here.
+  Reader<msg::SimClock> own_clock_reader(p, LockstepClockTopic(spec_.name), QosClass::kRequest, ReaderOptions{std::nullopt, 256});
+  Entity own_clock_cond(CheckDds(dds_create_readcondition(own_clock_reader.handle(), DDS_ANY_STATE), "creating read condition"));
+  CheckDds(dds_waitset_attach(ws, own_clock_cond.get(), 2), "attaching own sim clock");
   std::vector<InputPortBase*> inputs;
   std::vector<OutputPortBase*> outputs;
   for (auto* c : components_) {
@@ -254,6 +270,10 @@ void Executor::RunSimTime(Participant& p, ManualClock& clock) {
     if (stop_.load()) break;
     steps.clear();
     clock_reader.Take(steps, 256);
+    own_clock_reader.Take(steps, 256);
+    // The master sends a step only after all acks of the previous one: at most the switch from
+    // the shared to the own topic can put two steps here, in either order.
+    std::sort(steps.begin(), steps.end(), [](const auto& a, const auto& b) { return a.value.step < b.value.step; });
     for (const auto& s : steps) {
       const Time t{s.value.time_ns};
       // Everything written before this step must be here before any tick of it runs; otherwise
@@ -321,6 +341,10 @@ void Executor::RunSimTime(Participant& p, ManualClock& clock) {
       ack->ticks_run = ticks;
       ack->input_timeouts = input_timeouts;
       mine.ToMsg(ack->written, ack->written_count);
+      const LockstepWake wake = Wake(next);
+      ack->next_due_ns = wake.next_due.ns;
+      std::snprintf(ack->wake_topic, sizeof ack->wake_topic, "%s", wake.topic.c_str());
+      ack->wake_at_count = wake.at_count;
       ack_writer.Write(*ack);
     }
   }

@@ -1,5 +1,6 @@
 #include "delta/runtime/lockstep.hpp"
 
+#include <cctype>
 #include <cstdio>
 #include <stdexcept>
 #include <thread>
@@ -24,8 +25,22 @@ TopicCounts TopicCounts::FromMsg(const delta_msg_TopicCount (&in)[delta_msg_MAX_
   return c;
 }
 
-LockstepMaster::LockstepMaster(Participant& p, uint32_t expected_acks)
-    : clock_(p, msg::topic::kSimClock, QosClass::kRequest),
+std::string LockstepClockTopic(const std::string& executor) {
+  std::string name(msg::topic::kSimClock);
+  name += '/';
+  // Executor names hold '.' and other characters DDS topic names may not.
+  for (char ch : executor) name += std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' ? ch : '_';
+  return name;
+}
+
+bool LockstepWake::Due(Time t, const TopicCounts& written) const {
+  return next_due <= t || (!topic.empty() && written.Get(topic) >= at_count);
+}
+
+LockstepMaster::LockstepMaster(Participant& p, uint32_t expected_acks, LockstepOptions options)
+    : participant_(p),
+      options_(options),
+      clock_(p, msg::topic::kSimClock, QosClass::kRequest),
       acks_(p, msg::topic::kLockstepAck, QosClass::kRequest, ReaderOptions{std::nullopt, 256}),
       expected_(expected_acks) {
   ws_ = CheckDds(dds_create_waitset(DDS_CYCLONEDDS_HANDLE), "creating lockstep waitset");
@@ -38,8 +53,8 @@ LockstepMaster::LockstepMaster(Participant& p, uint32_t expected_acks)
 
 TopicCounts LockstepMaster::Written() const {
   TopicCounts total;
-  for (const auto& [exec, counts] : written_) {
-    for (const auto& [topic, n] : counts.all()) total.Add(topic, n);
+  for (const auto& [exec, party] : parties_) {
+    for (const auto& [topic, n] : party.written.all()) total.Add(topic, n);
   }
   return total;
 }
@@ -53,12 +68,48 @@ bool LockstepMaster::WaitForExecutors(std::chrono::milliseconds timeout) {
   return true;
 }
 
+bool LockstepMaster::Targeting() {
+  if (targeting_ || !options_.targeted || parties_.size() < expected_) return targeting_;
+  // Only once every executor's own clock reader is matched: a step sent before would be lost.
+  for (auto& [name, party] : parties_) {
+    if (!party.clock) party.clock = std::make_unique<Writer<msg::SimClock>>(participant_, LockstepClockTopic(name), QosClass::kRequest);
+    if (party.clock->matched() == 0) return false;
+  }
+  targeting_ = true;
+  return true;
+}
+
+void LockstepMaster::TakeAcks() {
+  buf_.clear();
+  acks_.Take(buf_, 256);
+  for (const auto& a : buf_) {
+    Party& party = parties_[a.value.executor];
+    if (a.value.step < party.last_ack) continue;
+    party.last_ack = a.value.step;
+    party.written = TopicCounts::FromMsg(a.value.written, a.value.written_count);
+    party.wake.next_due = Time{a.value.next_due_ns};
+    party.wake.topic = a.value.wake_topic;
+    party.wake.at_count = a.value.wake_at_count;
+  }
+}
+
 bool LockstepMaster::Step(Time t, std::chrono::milliseconds timeout, const std::function<bool()>& cancelled) {
   ++step_;
+  ++stats_.steps;
   TopicCounts total = own_;
-  for (const auto& [exec, counts] : written_) {
-    for (const auto& [topic, n] : counts.all()) total.Add(topic, n);
+  for (const auto& [exec, party] : parties_) {
+    for (const auto& [topic, n] : party.written.all()) total.Add(topic, n);
   }
+  const bool targeted = Targeting();
+  due_.clear();
+  if (targeted) {
+    for (auto& [name, party] : parties_) {
+      if (party.wake.Due(t, total)) due_.push_back(&party);
+    }
+    if (due_.empty()) return true;
+  }
+  ++stats_.steps_with_work;
+  stats_.executor_steps += targeted ? due_.size() : expected_;
   auto holder = std::make_unique<msg::SimClock>();
   msg::SimClock& c = *holder;
   total.ToMsg(c.written, c.written_count);
@@ -67,32 +118,34 @@ bool LockstepMaster::Step(Time t, std::chrono::milliseconds timeout, const std::
   c.header.seq = static_cast<uint32_t>(step_);
   c.step = step_;
   c.time_ns = t.ns;
-  c.expected_acks = expected_;
-  clock_.Write(c);
+  c.expected_acks = targeted ? static_cast<uint32_t>(due_.size()) : expected_;
+  if (targeted) {
+    for (Party* party : due_) party->clock->Write(c);
+  } else {
+    clock_.Write(c);
+  }
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
     uint32_t done = 0;
-    for (const auto& [name, s] : last_ack_) done += (s >= step_) ? 1 : 0;
-    if (done >= expected_) return true;
+    if (targeted) {
+      for (const Party* party : due_) done += party->last_ack >= step_ ? 1 : 0;
+    } else {
+      for (const auto& [name, party] : parties_) done += party.last_ack >= step_ ? 1 : 0;
+    }
+    if (done >= c.expected_acks) return true;
     if (cancelled && cancelled()) return false;
     const auto now = std::chrono::steady_clock::now();
     if (now > deadline) {
       std::string seen;
-      for (const auto& [name, s] : last_ack_) seen += " " + name + "@" + std::to_string(s);
+      for (const auto& [name, party] : parties_) seen += " " + name + "@" + std::to_string(party.last_ack);
       throw std::runtime_error("lockstep step " + std::to_string(step_) + ": " + std::to_string(done) + " of " +
-                               std::to_string(expected_) + " executors acknowledged; last acks:" +
+                               std::to_string(c.expected_acks) + " executors acknowledged; last acks:" +
                                (seen.empty() ? std::string(" none") : seen));
     }
     // In slices, so that a cancellation is seen within 50 ms.
     const auto slice = std::min<std::chrono::nanoseconds>(deadline - now, std::chrono::milliseconds(50));
     CheckDds(dds_waitset_wait(ws_, nullptr, 0, slice.count()), "waiting for lockstep acks");
-    buf_.clear();
-    acks_.Take(buf_, 256);
-    for (const auto& a : buf_) {
-      auto& s = last_ack_[a.value.executor];
-      if (a.value.step >= s) written_[a.value.executor] = TopicCounts::FromMsg(a.value.written, a.value.written_count);
-      s = std::max(s, a.value.step);
-    }
+    TakeAcks();
   }
 }
 

@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
     auto flags = tools::kDdsFlags;
     flags.insert(flags.end(), {"--robot", "--seed", "--link", "--speed", "--seconds", "--mocap-rate", "--mocap-latency-ms", "--objects",
                                "--disturbance", "--lockstep", "--inject-garbage-hz", "--mocap-dropout-s"});
-    tools::Args a(argc, argv, 1, flags, {});
+    tools::Args a(argc, argv, 1, flags, {"--lockstep-all"});
     runtime::ConfigureLogging(a.Get("--log-level"));
     auto log = runtime::MakeLogger("delta_sim");
     const std::string robot = a.Get("--robot", std::string(DELTA_SOURCE_DIR_DEFAULT) + "/config/robot_delta.yaml");
@@ -99,7 +99,10 @@ int main(int argc, char** argv) {
     const std::string to_host = "serial:" + link + ":to_host", to_board = "serial:" + link + ":to_board";
     uint64_t read_from_host = 0;
     if (lockstep > 0) {
-      master = std::make_unique<runtime::LockstepMaster>(participant, static_cast<uint32_t>(lockstep));
+      // --lockstep-all: every executor processes every step (the reference the targeted
+      // protocol must reproduce exactly; slower).
+      const bool all = a.Has("--lockstep-all") || std::getenv("DELTA_LOCKSTEP_ALL") != nullptr;
+      master = std::make_unique<runtime::LockstepMaster>(participant, static_cast<uint32_t>(lockstep), runtime::LockstepOptions{!all});
       if (!master->WaitForExecutors(std::chrono::seconds(30))) throw std::runtime_error("lockstep: executors did not join within 30 s");
       // Every executor has joined the clock, but their data readers may not all have discovered
       // the writers yet (a restarted bridge is discovered afresh); a best-effort sample written
@@ -196,6 +199,12 @@ int main(int argc, char** argv) {
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     std::printf("sim_seconds=%.3f wall_seconds=%.3f real_time_factor=%.2f\n", twin.time(), wall, wall > 0 ? twin.time() / wall : 0.0);
+    if (master) {
+      const auto& st = master->stats();
+      std::printf("lockstep_steps=%llu steps_with_work=%llu executor_steps=%llu (%.2f per step)\n", static_cast<unsigned long long>(st.steps),
+                  static_cast<unsigned long long>(st.steps_with_work), static_cast<unsigned long long>(st.executor_steps),
+                  st.steps ? static_cast<double>(st.executor_steps) / static_cast<double>(st.steps) : 0.0);
+    }
     if (!link.empty()) unlink(link.c_str());
     close(pty.master);
     return 0;

@@ -20,6 +20,7 @@
 
 #include "delta/runtime/component.hpp"
 #include "delta/runtime/health.hpp"
+#include "delta/runtime/lockstep.hpp"
 #include "delta/runtime/stats.hpp"
 #include "delta/runtime/time.hpp"
 
@@ -88,6 +89,8 @@ class Executor {
   void RecordTick(double duration_us, double jitter_us);
   // True when the trigger input has completed another batch of `trigger_every` samples.
   bool TriggerDue(Time t);
+  // When this executor next has work, for the lockstep master (see lockstep.hpp).
+  LockstepWake Wake(const std::optional<Time>& next_periodic) const;
 
   ExecutorSpec spec_;
   const Clock& clock_;

@@ -13,6 +13,11 @@
 
 namespace delta::runtime {
 
+// Extra reader history in simulated time: a lockstep executor left out of steps for up to this
+// many samples of one input still receives all of them (the longest gap in the bringups is a
+// 50 ms watchdog, 10 samples of a 200 Hz topic).
+inline constexpr int kSimTimeExtraDepth = 64;
+
 struct InputOptions {
   bool required = true;               // the step does not run without a valid sample
   std::optional<Duration> max_age;    // older samples are invalid; also the reader deadline
@@ -87,8 +92,10 @@ class InputPort final : public InputPortBase {
   void Attach(Participant& p, bool sim_time) override {
     ReaderOptions ro;
     ro.deadline = options_.max_age;
-    // In simulated time a sample from the current step must not displace the previous one.
-    ro.depth = static_cast<int>(options_.queue) + (sim_time ? 4 : 0);
+    // In simulated time a sample from the current step must not displace the previous one, and
+    // the lockstep master may leave this executor out of steps (lockstep.hpp) while samples
+    // arrive: every one of them must still be there when it next runs.
+    ro.depth = static_cast<int>(options_.queue) + (sim_time ? kSimTimeExtraDepth : 0);
     if (qos_ == QosClass::kRequest) ro.depth = 0;  // class default (keep-last-32)
     reader_ = Reader<T>(p, topic_, qos_, ro);
     held_.reserve(64);
