@@ -1,9 +1,10 @@
+#include <algorithm>
 #include <cmath>
 
 #include "delta/allocation/ground_allocation.hpp"
 #include "delta/allocation/small_qp.hpp"
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Cholesky>
 
 namespace delta::alloc {
 
@@ -34,34 +35,22 @@ FastMaps Split(const GroundProblem& p) {
   return m;
 }
 
-// Elastic mode (as in SNOPT): when the linearisation at a poor iterate is infeasible, the
-// equalities and the first `n_soft` inequalities get non-negative slacks with a large l1 (plus a
-// small quadratic) penalty; the QP is then always feasible and the merit step moves towards
-// feasibility. Returns the step and the multipliers of the original rows.
-QpResult SolveElastic(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
+// When the linearisation at a poor iterate is infeasible: the equalities become a quadratic
+// penalty and the first `n_soft` inequalities (friction, lift-off, joint torque) may keep at
+// most their current violation, so that the step d = 0 is feasible and the QP always solvable,
+// with no more variables than the original (an elastic QP with slacks cost 100-150 us for 3
+// links, three times a whole solve). The step then reduces the equality residual as far as the
+// limits allow; the penalty's implied multipliers keep the Lagrangian Hessian of the next
+// iteration.
+QpResult SolveRelaxed(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
                       const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int n_soft) {
-  const int nx = static_cast<int>(H.rows()), me = static_cast<int>(Aeq.rows()), mi = static_cast<int>(Ain.rows());
-  const int ns = 2 * me + n_soft, N = nx + ns;
-  constexpr double kPenalty = 1e3, kCurvature = 1e-2;
-  Eigen::MatrixXd He = Eigen::MatrixXd::Zero(N, N), Ae = Eigen::MatrixXd::Zero(me, N), Ai = Eigen::MatrixXd::Zero(mi + ns, N);
-  Eigen::VectorXd ge = Eigen::VectorXd::Constant(N, kPenalty), bi = Eigen::VectorXd::Zero(mi + ns);
-  He.topLeftCorner(nx, nx) = H;
-  He.diagonal().tail(ns).setConstant(kCurvature);
-  ge.head(nx) = g;
-  Ae.leftCols(nx) = Aeq;
-  for (int k = 0; k < me; ++k) {
-    Ae(k, nx + 2 * k) = 1.0;
-    Ae(k, nx + 2 * k + 1) = -1.0;
-  }
-  Ai.topLeftCorner(mi, nx) = Ain;
-  bi.head(mi) = bin;
-  for (int k = 0; k < n_soft; ++k) Ai(k, nx + 2 * me + k) = -1.0;
-  for (int k = 0; k < ns; ++k) Ai(mi + k, nx + k) = -1.0;  // slacks >= 0
-  QpResult e = SolveSmallQp(He, ge, Ae, beq, Ai, bi, 120);
-  if (!e.ok) return e;
-  QpResult r = e;
-  r.x = e.x.head(nx);
-  r.y_in = e.y_in.head(mi);
+  constexpr double kPenalty = 1e4;
+  const Eigen::MatrixXd Hp = H + kPenalty * Aeq.transpose() * Aeq;
+  const Eigen::VectorXd gp = g - kPenalty * Aeq.transpose() * beq;
+  Eigen::VectorXd b = bin;
+  b.head(n_soft) = b.head(n_soft).cwiseMax(0.0);
+  QpResult r = SolveSmallQp(Hp, gp, Eigen::MatrixXd(0, H.rows()), Eigen::VectorXd(0), Ain, b);
+  if (r.ok) r.y_eq = kPenalty * (beq - Aeq * r.x);
   return r;
 }
 
@@ -83,18 +72,29 @@ AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::Vect
   r.stage = Stage::kFast;
   std::vector<Eigen::Vector3d> f(static_cast<size_t>(n)), fl(static_cast<size_t>(n)), fp(static_cast<size_t>(n)), fpp(static_cast<size_t>(n));
   const int n_in = 5 + 2 * nj + 2 * n + 2 * n;
-  Eigen::MatrixXd H(nx, nx), Aeq(3, nx), Ain(n_in, nx), Jt(nj, nx), Jf(5, nx);
-  Eigen::VectorXd g(nx), beq(3), bin(n_in), tau(nj);
+  Eigen::MatrixXd H(nx, nx), Hexact(nx, nx), Hx(nx, nx), Hexact_try(nx, nx), JtJ(nx, nx), AtA(nx, nx), Aeq(3, nx), Ain(n_in, nx), Jt(nj, nx), Jf(5, nx);
+  Eigen::LLT<Eigen::MatrixXd> pd_check(nx);
+  Eigen::VectorXd lam_new, phi_new;
+  Eigen::VectorXd g(nx), g_qp(nx), beq(3), bin(n_in), tau(nj);
   Eigen::Matrix<double, 5, 1> fr;
   Eigen::Vector3d h;
   QpResult qp;
+  // u(phi) = [sin b, -sin phi cos b, cos phi cos b] and its derivatives from one sin/cos of phi.
+  Eigen::VectorXd sin_b(n), cos_b(n);
+  for (int i = 0; i < n; ++i) {
+    sin_b[i] = std::sin(p.g.tilt_rad[i]);
+    cos_b[i] = std::cos(p.g.tilt_rad[i]);
+  }
+  std::vector<Eigen::Vector3d> du(static_cast<size_t>(n));  // d u / d phi in {C}
   auto evaluate = [&](const Eigen::VectorXd& l, const Eigen::VectorXd& ph) {
     for (int i = 0; i < n; ++i) {
       const size_t s = static_cast<size_t>(i);
-      const double b = p.g.tilt_rad[i];
-      fl[s] = p.g.R[s] * RotorGeometry::Dir(b, ph[i]);
-      fp[s] = l[i] * (p.g.R[s] * RotorGeometry::DirDerivative(b, ph[i]));
-      fpp[s] = l[i] * (p.g.R[s] * Eigen::Vector3d(0, std::sin(ph[i]) * std::cos(b), -std::cos(ph[i]) * std::cos(b)));
+      const double sp = std::sin(ph[i]), cp = std::cos(ph[i]);
+      const Eigen::Matrix3d& R = p.g.R[s];
+      fl[s] = R * Eigen::Vector3d(sin_b[i], -sp * cos_b[i], cp * cos_b[i]);
+      du[s] = R * Eigen::Vector3d(0.0, -cp * cos_b[i], -sp * cos_b[i]);
+      fp[s] = l[i] * du[s];
+      fpp[s] = l[i] * (R * Eigen::Vector3d(0.0, sp * cos_b[i], -cp * cos_b[i]));
       f[s] = l[i] * fl[s];
     }
     h = m.cm;
@@ -153,40 +153,62 @@ AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::Vect
     // Gradient and Hessian of the Lagrangian (multipliers of the previous QP).
     g.head(n) = 2.0 * p.weights.thrust * lam;
     g.tail(n) = 2.0 * p.weights.phi * (phi - p.phi_current);
-    g += 2.0 * p.weights.torque * Jt.transpose() * tau;
+    g.noalias() += 2.0 * p.weights.torque * Jt.transpose() * tau;
     H.setZero();
+    Hexact.setZero();
     for (int i = 0; i < n; ++i) {
       const size_t s = static_cast<size_t>(i);
       // Aggregate row weights on f_i: y_hat . d2f gives the curvature of every row at once.
       Eigen::Vector3d yh = -m.Lm[s].transpose() * y_eq + m.Lf[s].transpose() * y_in.head(5) +
                            m.T[s].transpose() * (y_in.segment(5, nj) - y_in.segment(5 + nj, nj) + 2.0 * p.weights.torque * tau);
-      const double a = yh.dot(fl[s].isZero() ? fl[s] : Eigen::Vector3d(p.g.R[s] * RotorGeometry::DirDerivative(p.g.tilt_rad[i], phi[i])));
+      const double a = yh.dot(du[s]);
       const double b = yh.dot(fpp[s]);
-      Eigen::Matrix2d W;
-      W << 2.0 * p.weights.thrust, a, a, 2.0 * p.weights.phi + b;
-      // Keep each rotor's block positive definite (eigenvalues floored), so the QP is convex.
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(W);
+      // Keep each rotor's block positive definite, so the QP is convex: floor the diagonal, then
+      // shrink only the thrust-vectoring coupling. Flooring the eigenvalues instead inflated the
+      // vectoring curvature of a rotor idling at zero thrust (whose coupling stays large), and
+      // its angle then crept to the optimum in 25 linearly converging steps.
       const double floor = 1e-3 * (p.weights.thrust + p.weights.phi);
-      const Eigen::Vector2d ev = es.eigenvalues().cwiseMax(floor);
-      W = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
-      H(i, i) = W(0, 0);
-      H(i, n + i) = H(n + i, i) = W(0, 1);
-      H(n + i, n + i) = W(1, 1);
+      const double w11 = std::max(2.0 * p.weights.thrust, floor), w22 = std::max(2.0 * p.weights.phi + b, floor);
+      const double limit = 0.9 * std::sqrt(w11 * w22);
+      H(i, i) = w11;
+      H(i, n + i) = H(n + i, i) = std::clamp(a, -limit, limit);
+      H(n + i, n + i) = w22;
+      Hexact(i, i) = 2.0 * p.weights.thrust;
+      Hexact(i, n + i) = Hexact(n + i, i) = a;
+      Hexact(n + i, n + i) = 2.0 * p.weights.phi + b;
     }
     // Positive definite blocks plus the PSD Gauss-Newton torque term: a convex QP.
-    H += 2.0 * p.weights.torque * Jt.transpose() * Jt;
-    qp = SolveSmallQp(H, g, Aeq, beq, Ain, bin);
-    if (!qp.ok && qp.reason == "constraints are infeasible") qp = SolveElastic(H, g, Aeq, beq, Ain, bin, 5 + 2 * nj);
+    JtJ.noalias() = Jt.transpose().lazyProduct(Jt);
+    AtA.noalias() = Aeq.transpose().lazyProduct(Aeq);
+    H += 2.0 * p.weights.torque * JtJ;
+    // Better: the exact Lagrangian Hessian, made positive definite by an augmented-Lagrangian
+    // term rho Aeq'Aeq that changes nothing on the equality-feasible set, so the QP step is the
+    // exact Newton step whenever the Hessian reduced to the equalities' null space is positive
+    // definite (then superlinear convergence, also for a rotor near zero thrust).
+    Hx = Hexact + 2.0 * p.weights.torque * JtJ;
+    bool exact = false;
+    for (double rho : {0.0, 10.0, 100.0, 1000.0}) {
+      Hexact_try = Hx + rho * AtA;
+      if (pd_check.compute(Hexact_try).info() == Eigen::Success) {
+        H = Hexact_try;
+        g_qp = g - rho * Aeq.transpose() * beq;
+        exact = true;
+        break;
+      }
+    }
+    if (!exact) g_qp = g;
+    qp = SolveSmallQp(H, g_qp, Aeq, beq, Ain, bin);
+    // Infeasible or numerically degenerate linearisation: the relaxed QP (d = 0 is feasible).
+    if (!qp.ok) qp = SolveRelaxed(H, g_qp, Aeq, beq, Ain, bin, 5 + 2 * nj);
     if (!qp.ok) {
       r.reason = "QP failed at iteration " + std::to_string(it) + ": " + qp.reason;
       break;
     }
-    const Eigen::VectorXd d = qp.x;
+    const Eigen::VectorXd& d = qp.x;
     // l1 merit backtracking (penalty above the largest multiplier).
-    const double rho = 1.0 + 2.0 * std::max(qp.y_eq.cwiseAbs().maxCoeff(), qp.y_in.size() ? qp.y_in.maxCoeff() : 0.0);
+    const double rho = 0.1 + 1.1 * std::max(qp.y_eq.cwiseAbs().maxCoeff(), qp.y_in.size() ? qp.y_in.maxCoeff() : 0.0);
     const double merit0 = cost(lam, phi) + rho * violation();
     double step = 1.0;
-    Eigen::VectorXd lam_new, phi_new;
     for (int ls = 0; ls < 6; ++ls, step *= 0.5) {
       lam_new = (lam + step * d.head(n)).cwiseMax(0.0).cwiseMin(p.g.max_thrust_N);
       phi_new = (phi + step * d.tail(n)).cwiseMax(phi_lo).cwiseMin(phi_hi);

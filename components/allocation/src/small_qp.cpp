@@ -63,8 +63,9 @@ QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const 
     }
     if (q > n) return false;
     for (int k = 0; k < q; ++k) N.col(k) = Nall.col(active[static_cast<size_t>(k)]);
-    HN.leftCols(q).noalias() = Hinv * N.leftCols(q);
-    M.noalias() = N.leftCols(q).transpose() * HN.leftCols(q);
+    // Coefficient-based products: at these sizes Eigen's blocked GEMM spends its time packing.
+    HN.leftCols(q).noalias() = Hinv.lazyProduct(N.leftCols(q));
+    M.noalias() = N.leftCols(q).transpose().lazyProduct(HN.leftCols(q));
     mllt.compute(M);
     if (mllt.info() != Eigen::Success) return false;
     rr = mllt.solve(HN.leftCols(q).transpose() * np);

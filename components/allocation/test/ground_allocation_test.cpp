@@ -68,6 +68,48 @@ TEST(GroundAllocationTest, ChainOutputsAlwaysRespectFrictionLiftOffAndLimits) {
   EXPECT_GE(fast, total * 3 / 4) << fast << " of " << total;
 }
 
+// Appendix A's trials (noisy feedback moment around a standing pose, warm-started from the
+// nominal solution): the fast solver converges in few iterations, also where a rotor fades to
+// zero thrust while its vectoring angle swings (a convexified Hessian once needed 25 iterations
+// there), and reaches an optimum at least as good as SLSQP's.
+TEST(GroundAllocationTest, FastSolverConvergesQuicklyOnNoisyStandingTrials) {
+  const auto& d = Delta();
+  std::mt19937 rng(7);
+  std::normal_distribution<double> N(0, 1);
+  std::uniform_real_distribution<double> U(0, 1);
+  GroundSlsqp reference(3, GroundFormulation::kSubstitutedContactForce);
+  int trials = 0, solvable = 0, ok = 0, slow = 0, iterations = 0, compared = 0, as_good = 0;
+  while (trials < 200) {
+    model::Kinematics k(d);
+    const Eigen::VectorXd phi_now = Eigen::VectorXd::Constant(3, M_PI / 2);
+    ComputeKinematics(d, k, d.standard_joint_angles_rad, phi_now, M_PI / 2 + 0.05 * N(rng), 2.0 * M_PI * U(rng));
+    const auto c = model::ComputeContactPoint(d, k);
+    GroundAllocator warm(3);
+    const auto prev = warm.Solve(MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, GroundWeights{}, true),
+                                 Eigen::VectorXd::Constant(3, 3.0), phi_now);
+    if (!prev.ok) continue;
+    ++trials;
+    const auto p = MakeGroundProblem(d, k, c, Eigen::Vector3d(0.3 * N(rng), 0.3 * N(rng), 0.2 * N(rng)), phi_now, GroundWeights{}, true);
+    const auto r = SolveGroundSequential(p, prev.lambda, prev.phi);
+    const auto s = reference.Solve(p, prev.lambda, prev.phi);
+    // A noisy moment can be beyond the actuators; count what either solver shows solvable.
+    solvable += r.ok || s.ok ? 1 : 0;
+    if (!r.ok) continue;
+    ++ok;
+    iterations += r.iterations;
+    slow += r.iterations > 20 ? 1 : 0;
+    if (!s.ok) continue;
+    ++compared;
+    const double mine = GroundCost(p, r.lambda, r.phi, r.tau_joint), theirs = GroundCost(p, s.lambda, s.phi, s.tau_joint);
+    as_good += mine <= theirs + 1e-4 * (1.0 + theirs) ? 1 : 0;
+  }
+  EXPECT_GE(solvable, 190);
+  EXPECT_GE(ok, solvable - 2) << "of " << solvable << " solvable";
+  EXPECT_LE(static_cast<double>(iterations) / ok, 8.0);
+  EXPECT_LE(slow, 4) << "trials over 20 iterations";
+  EXPECT_GE(as_good, compared * 97 / 100) << as_good << " of " << compared;
+}
+
 TEST(GroundAllocationTest, BothSlsqpFormulationsReachTheSameOptimum) {
   std::mt19937 rng(22);
   GroundSlsqp full(3, GroundFormulation::kFullContactForce), sub(3, GroundFormulation::kSubstitutedContactForce);

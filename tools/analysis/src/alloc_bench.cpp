@@ -1,7 +1,9 @@
 // Appendix A benchmark: ground allocation for 3..7 links, formulation (i) and (ii) with SLSQP and
-// the fast sequential solver, on noisy feedback moments around a standing pose.
+// the fast sequential solver, on noisy feedback moments around a standing pose; each time is the
+// fastest of kRepeats identical solves.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <random>
@@ -34,16 +36,26 @@ struct Stats {
   }
 };
 
+// Each trial's problem is solved kRepeats times (the solvers are deterministic) and the fastest
+// time kept: on this virtual machine a solve is often preempted (the same trial measured twice
+// differed by up to 50 %), which would put scheduling, not the solver, into the p99.
+constexpr int kRepeats = 3;
+
 template <class F>
-void Time(Stats& s, F&& solve) {
-  const auto t0 = Clock::now();
-  const alloc::AllocationResult r = solve();
-  const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+bool Time(Stats& s, F&& solve) {
+  alloc::AllocationResult r;
+  double us = INFINITY;
+  for (int k = 0; k < kRepeats; ++k) {
+    const auto t0 = Clock::now();
+    r = solve();
+    us = std::min(us, std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+  }
   ++s.trials;
-  if (!r.ok) return;
+  if (!r.ok) return false;
   ++s.success;
   s.iterations += r.iterations;
   s.us.push_back(us);
+  return true;
 }
 
 }  // namespace
@@ -51,7 +63,7 @@ void Time(Stats& s, F&& solve) {
 int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o) {
   std::ofstream csv(o.out_dir + "/alloc_bench.csv");
   csv << "links,solver,success_rate,mean_iterations,mean_us,p99_us\n";
-  std::ostringstream table;
+  std::ostringstream table, holdable_json;
   double ground3_p99 = 0, ground3_full_mean = 0, ground3_fast_mean = 0;
   std::printf("%-6s %-22s %8s %8s %10s %10s\n", "links", "solver", "success", "iter", "mean_us", "p99_us");
   for (int n = 3; n <= 7; ++n) {
@@ -61,22 +73,42 @@ int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o)
     std::uniform_real_distribution<double> U(0, 1);
     alloc::GroundSlsqp full(n, alloc::GroundFormulation::kFullContactForce), sub(n, alloc::GroundFormulation::kSubstitutedContactForce);
     Stats s_full, s_sub, s_fast;
+    int poses = 0, unsolved = 0, fast_missed = 0;
     for (int t = 0; t < o.trials; ++t) {
-      // Standing near vertical at a random rolling phase; the controller's previous solution
-      // (the nominal problem's) is the warm start, as at 100 Hz in the loop.
+      // Standing near vertical at a random rolling phase that the robot can hold without
+      // feedback (the nominal problem solves; from 6 links on the chain's own weight exceeds the
+      // joint servos' torque at some phases, and no solver can succeed there); the controller's
+      // previous solution (the nominal problem's) is the warm start, as at 100 Hz in the loop.
       model::Kinematics k(d);
       const Eigen::VectorXd phi_now = Eigen::VectorXd::Constant(n, M_PI / 2);
-      ComputeKinematics(d, k, d.standard_joint_angles_rad, phi_now, M_PI / 2 + 0.05 * N(rng), 2.0 * M_PI * U(rng));
-      const auto c = model::ComputeContactPoint(d, k);
-      const auto nominal = alloc::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, alloc::GroundWeights{}, true);
-      alloc::GroundAllocator warm(n);
-      const auto prev = warm.Solve(nominal, Eigen::VectorXd::Constant(n, 3.0), phi_now);
+      model::ContactPoint c;
+      alloc::AllocationResult prev;
+      do {
+        ++poses;
+        ComputeKinematics(d, k, d.standard_joint_angles_rad, phi_now, M_PI / 2 + 0.05 * N(rng), 2.0 * M_PI * U(rng));
+        c = model::ComputeContactPoint(d, k);
+        const auto nominal = alloc::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, alloc::GroundWeights{}, true);
+        alloc::GroundAllocator warm(n);
+        prev = warm.Solve(nominal, Eigen::VectorXd::Constant(n, 3.0), phi_now);
+      } while (!prev.ok && poses < 100 * o.trials);
       const Eigen::Vector3d noise(0.3 * N(rng), 0.3 * N(rng), 0.2 * N(rng));
       const auto p = alloc::MakeGroundProblem(d, k, c, noise, phi_now, alloc::GroundWeights{}, true);
-      Time(s_full, [&] { return full.Solve(p, prev.lambda, prev.phi); });
-      Time(s_sub, [&] { return sub.Solve(p, prev.lambda, prev.phi); });
-      Time(s_fast, [&] { return alloc::SolveGroundSequential(p, prev.lambda, prev.phi); });
+      const bool ok_full = Time(s_full, [&] { return full.Solve(p, prev.lambda, prev.phi); });
+      const bool ok_sub = Time(s_sub, [&] { return sub.Solve(p, prev.lambda, prev.phi); });
+      const bool ok_fast = Time(s_fast, [&] { return alloc::SolveGroundSequential(p, prev.lambda, prev.phi); });
+      // Trials no solver solves are (very likely) beyond the actuators; the fast solver's own
+      // failures are those where an SLSQP formulation succeeded.
+      unsolved += !ok_full && !ok_sub && !ok_fast;
+      fast_missed += (ok_full || ok_sub) && !ok_fast;
     }
+    const double holdable = static_cast<double>(o.trials) / std::max(1, poses);
+    const int solvable = o.trials - unsolved;
+    const double fast_on_solvable = solvable > 0 ? 1.0 - static_cast<double>(fast_missed) / solvable : 0.0;
+    std::printf("%-6d holdable poses %.1f%%, trials no solver solves %d, fast solver on the others %.2f%% (%d missed)\n", n, 100 * holdable,
+                unsolved, 100 * fast_on_solvable, fast_missed);
+    holdable_json << (holdable_json.tellp() > 0 ? ", " : "") << "{\"links\": " << n << ", \"holdable_fraction\": " << holdable
+                  << ", \"unsolved_trials\": " << unsolved << ", \"fast_missed\": " << fast_missed
+                  << ", \"fast_success_on_solvable\": " << fast_on_solvable << "}";
     for (auto [name, s] : {std::pair<const char*, Stats*>{"(i) slsqp", &s_full}, {"(ii) slsqp", &s_sub}, {"fast sequential", &s_fast}}) {
       const double rate = static_cast<double>(s->success) / std::max(1, s->trials);
       const double iters = s->success ? s->iterations / s->success : 0;
@@ -99,6 +131,7 @@ int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o)
     cases += table.str();
     cases += "]";
     m.Raw("cases", cases);
+    m.Raw("feasibility", "[" + holdable_json.str() + "]");
     m.Number("ground3_p99_us", ground3_p99);
     m.Number("ground3_speedup_vs_formulation_i", ground3_fast_mean > 0 ? ground3_full_mean / ground3_fast_mean : 0);
   }
