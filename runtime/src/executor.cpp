@@ -43,10 +43,23 @@ Executor::Executor(ExecutorSpec spec, const Clock& clock, bool sim_time)
   last_tick_.resize(spec_.members.size());
   member_ticks_.resize(spec_.members.size(), 0);
   guard_ = CheckDds(dds_create_guardcondition(DDS_CYCLONEDDS_HANDLE), "creating guard condition of executor '" + spec_.name + "'");
+  run_guard_ = CheckDds(dds_create_guardcondition(DDS_CYCLONEDDS_HANDLE), "creating run guard of executor '" + spec_.name + "'");
 }
 
 Executor::~Executor() {
   if (guard_ > 0) dds_delete(guard_);
+  if (run_guard_ > 0) dds_delete(run_guard_);
+}
+
+void Executor::RequestRun() {
+  run_requested_.store(true);
+  dds_set_guardcondition(run_guard_, true);
+}
+
+bool Executor::TakeRunRequest() {
+  // Guard first: a request racing with this call then wakes the loop once more, harmlessly.
+  dds_set_guardcondition(run_guard_, false);
+  return run_requested_.exchange(false);
 }
 
 void Executor::Stop() {
@@ -192,6 +205,7 @@ void Executor::Run() {
   dds_entity_t ws = CheckDds(dds_create_waitset(DDS_CYCLONEDDS_HANDLE), "creating waitset of executor '" + spec_.name + "'");
   Entity ws_owner(ws);
   CheckDds(dds_waitset_attach(ws, guard_, 0), "attaching guard condition");
+  CheckDds(dds_waitset_attach(ws, run_guard_, 2), "attaching run guard");
   dds_entity_t cond = 0;
   if (spec_.trigger) {
     cond = CheckDds(dds_create_readcondition(spec_.trigger->reader_handle(), DDS_ANY_STATE), "creating read condition");
@@ -201,30 +215,35 @@ void Executor::Run() {
   Time next = clock_.Now();
   while (!stop_.load()) {
     Time scheduled{};
+    bool requested = false;
     if (spec_.trigger) {
-      dds_attach_t xs[2];
+      dds_attach_t xs[3];
       // The period, when also given, is a watchdog: the members run even without trigger data,
       // so that stale-input handling (safe outputs) still happens.
       const dds_duration_t timeout = spec_.period ? spec_.period->count() : DDS_MSECS(100);
-      dds_return_t n = dds_waitset_wait(ws, xs, 2, timeout);
+      dds_return_t n = dds_waitset_wait(ws, xs, 3, timeout);
       CheckDds(n, "waiting in executor '" + spec_.name + "'");
       if (stop_.load()) break;
-      if (n == 0 && !spec_.period) continue;
-      if (n > 0 && !TriggerDue(clock_.Now())) continue;
+      requested = TakeRunRequest();
+      // Pulled even on a requested run, so that trigger counting sees every sample.
+      const bool due = n > 0 && TriggerDue(clock_.Now());
+      if (!due && !requested && !(n == 0 && spec_.period)) continue;
       scheduled = clock_.Now();
     } else {
-      for (Time now = clock_.Now(); now < next && !stop_.load(); now = clock_.Now()) {
+      for (Time now = clock_.Now(); now < next && !stop_.load() && !run_requested_.load(); now = clock_.Now()) {
         CheckDds(dds_waitset_wait(ws, nullptr, 0, (next - now).count()), "waiting in executor '" + spec_.name + "'");
       }
       if (stop_.load()) break;
-      scheduled = next;
+      requested = TakeRunRequest() && clock_.Now() < next;
+      scheduled = requested ? clock_.Now() : next;
     }
     const Time start = clock_.Now();
     RunOnce(scheduled);
     const Time end = clock_.Now();
     RecordTick(static_cast<double>((end - start).count()) * 1e-3,
                static_cast<double>(std::max<int64_t>(0, (start - scheduled).count())) * 1e-3);
-    if (!spec_.trigger) next = NextActivation(scheduled, end);
+    // A requested run leaves the periodic schedule alone.
+    if (!spec_.trigger && !requested) next = NextActivation(scheduled, end);
   }
 }
 

@@ -164,6 +164,11 @@ void Host::BuildExecutors(const std::vector<ExecutorConfig>& configs) {
 
 void Host::Start() {
   auto log = MakeLogger(options_.process);
+  if (!options_.sim_time) {
+    for (auto& hc : components_) {
+      if (hc->executor) hc->record.component->SetRunRequester(hc->executor);
+    }
+  }
   for (size_t i = 0; i < executors_.size(); ++i) {
     Executor* ex = executors_[i].get();
     ManualClock* sim = options_.sim_time ? sim_clocks_[i].get() : nullptr;
@@ -185,6 +190,8 @@ void Host::Start() {
 
 void Host::RequestStop() {
   if (stop_.exchange(true)) return;
+  // Before the executors go: a component's I/O thread may still ask for a run.
+  for (auto& hc : components_) hc->record.component->SetRunRequester(nullptr);
   for (auto& ex : executors_) ex->Stop();
   if (guard_ > 0) dds_set_guardcondition(guard_, true);
 }

@@ -1,6 +1,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <functional>
 #include <thread>
 
 #include "delta/runtime/executor.hpp"
@@ -216,6 +218,70 @@ TEST(ExecutorTest, TriggerEveryNRunsOnEveryNthSample) {
   ASSERT_EQ(log.size(), 2u) << "7 samples, every 3rd";
   EXPECT_THAT(log[0], HasSubstr("saw 3"));
   EXPECT_THAT(log[1], HasSubstr("saw 6"));
+}
+
+// Counts its ticks (read from another thread).
+class TickCounter final : public Component {
+ public:
+  void Declare(Declarations& d) override {
+    d.Step("count", [this](const TickContext&) {
+      ticks.fetch_add(1);
+      return StepStatus::Ok();
+    }, {.period = 10ms});
+  }
+  std::atomic<int> ticks{0};
+};
+
+bool WaitFor(const std::function<bool()>& done) {
+  for (int k = 0; k < 400 && !done(); ++k) std::this_thread::sleep_for(5ms);
+  return done();
+}
+
+// The serial bridge's reader thread asks for a run when an IMU frame arrives, instead of waiting
+// for the executor's next period.
+TEST(ExecutorTest, RequestedRunHappensOutOfScheduleAndLeavesThePeriodAlone) {
+  TestRig rig;
+  auto& c = rig.Add("counter", std::make_unique<TickCounter>());
+  auto* counter = static_cast<TickCounter*>(c.record.component.get());
+  ExecutorSpec spec;
+  spec.name = "rig/slow";
+  spec.period = Duration{std::chrono::seconds(30)};
+  for (auto& st : c.record.steps) spec.members.push_back({&c.record, &st, &c.health});
+  SteadyClock clock;
+  Executor ex(std::move(spec), clock);
+  c.record.component->SetRunRequester(&ex);
+  std::thread loop([&] { ex.Run(); });
+  ASSERT_TRUE(WaitFor([&] { return counter->ticks.load() == 1; })) << "the first activation is at start";
+  c.record.component->RequestRun();
+  EXPECT_TRUE(WaitFor([&] { return counter->ticks.load() == 2; })) << "a requested run, 30 s before the next period";
+  c.record.component->RequestRun();
+  EXPECT_TRUE(WaitFor([&] { return counter->ticks.load() == 3; }));
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(counter->ticks.load(), 3) << "requests do not repeat, and the period is still 30 s away";
+  c.record.component->SetRunRequester(nullptr);
+  c.record.component->RequestRun();  // unhosted: nothing happens
+  ex.Stop();
+  loop.join();
+  EXPECT_EQ(counter->ticks.load(), 3);
+}
+
+TEST(ExecutorTest, RequestedRunWakesATriggeredExecutorWithoutTriggerData) {
+  TestRig rig;
+  std::vector<std::string> log;
+  auto& relay = rig.Add("relay", std::make_unique<Relay>(&log, false));
+  ExecutorSpec spec;
+  spec.name = "rig/triggered";
+  spec.trigger = relay.record.inputs.front().get();
+  for (auto& st : relay.record.steps) spec.members.push_back({&relay.record, &st, &relay.health});
+  SteadyClock clock;
+  Executor ex(std::move(spec), clock);
+  std::thread loop([&] { ex.Run(); });
+  ex.RequestRun();
+  EXPECT_TRUE(WaitFor([&] { return ex.Stats().ticks == 1; }));
+  ex.Stop();
+  loop.join();
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_THAT(log[0], HasSubstr("saw 0"));
 }
 
 }  // namespace

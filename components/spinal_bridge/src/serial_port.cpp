@@ -67,12 +67,19 @@ void SerialPort::Close() {
   fd_ = -1;
 }
 
-long SerialPort::Read(std::span<uint8_t> buf, int timeout_ms) {
+long SerialPort::Read(std::span<uint8_t> buf, int timeout_ms, int wake_fd) {
   if (fd_ < 0) return -1;
-  pollfd p{fd_, POLLIN, 0};
-  const int r = poll(&p, 1, timeout_ms);
+  pollfd fds[2] = {{fd_, POLLIN, 0}, {wake_fd, POLLIN, 0}};
+  const int r = poll(fds, wake_fd >= 0 ? 2 : 1, timeout_ms);
   if (r == 0) return 0;
   if (r < 0) return errno == EINTR ? 0 : -1;
+  if (wake_fd >= 0 && (fds[1].revents & POLLIN)) {
+    uint64_t count;
+    const ssize_t w = read(wake_fd, &count, sizeof count);  // an eventfd: resets it
+    (void)w;
+    if (!(fds[0].revents & POLLIN)) return 0;
+  }
+  pollfd& p = fds[0];
   if (p.revents & (POLLERR | POLLNVAL)) {
     Close();
     return -1;

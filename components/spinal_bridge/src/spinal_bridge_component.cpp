@@ -1,5 +1,11 @@
 #include "delta/spinal_bridge/spinal_bridge_component.hpp"
 
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include <chrono>
 #include <thread>
 
@@ -38,7 +44,16 @@ SpinalBridgeComponent::SpinalBridgeComponent() = default;
 
 SpinalBridgeComponent::~SpinalBridgeComponent() {
   stop_.store(true);
+  WakeIo();
   if (io_.joinable()) io_.join();
+  if (io_wake_fd_ >= 0) close(io_wake_fd_);
+}
+
+void SpinalBridgeComponent::WakeIo() {
+  if (io_wake_fd_ < 0) return;
+  const uint64_t one = 1;
+  const ssize_t n = write(io_wake_fd_, &one, sizeof one);
+  (void)n;  // a full counter already means a pending wake-up
 }
 
 void SpinalBridgeComponent::Declare(runtime::Declarations& d) {
@@ -89,8 +104,14 @@ void SpinalBridgeComponent::Configure() {
       s.gravity_valid = false;  // master firmware sends a quaternion instead
     }
     s.acc_valid = s.gyro_valid = s.mag_valid = true;
-    std::lock_guard l(mu_);
-    Push(imu_in_, s, counters_.dropped_samples);
+    // The chain latency starts here, at receipt of the bytes (not at the tick publishing it).
+    s.header.sample_stamp_ns = rx_stamp_ns_;
+    {
+      std::lock_guard l(mu_);
+      Push(imu_in_, s, counters_.dropped_samples);
+    }
+    // Publish now rather than at the next 400 Hz tick (up to 2.5 ms later).
+    RequestRun();
   });
   host_->Subscribe("servo/states", [this](const AnnouncedTopic&, std::span<const uint8_t> p) {
     const auto m = Deserialize<spinal::ServoStates>(p);
@@ -142,6 +163,8 @@ void SpinalBridgeComponent::Configure() {
     LockstepWrite(host_->SyncQuery());
     return;
   }
+  io_wake_fd_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  if (io_wake_fd_ < 0) throw std::runtime_error(std::string("spinal_bridge: eventfd: ") + std::strerror(errno));
   io_ = std::thread([this] { IoLoop(); });
 }
 
@@ -217,9 +240,10 @@ void SpinalBridgeComponent::IoLoop() {
       port.Write(query);
       last_query = now;
     }
-    const long n = port.Read(std::span(buf), 2);
+    const long n = port.Read(std::span(buf), 2, io_wake_fd_);
     if (n < 0) continue;
     std::unique_lock host_lock(host_mu_);
+    rx_stamp_ns_ = MonotonicNs();
     if (n > 0) {
       const auto reply = host_->OnBytes(std::span<const uint8_t>(buf.data(), static_cast<size_t>(n)), now, [] {
         const auto wall = std::chrono::system_clock::now().time_since_epoch();
@@ -340,6 +364,7 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
     std::vector<uint8_t> reply;
     {
       std::lock_guard h(host_mu_);
+      rx_stamp_ns_ = ctx.now.ns;
       reply = host_->OnBytes(ls_pending_, ctx.now.ns, sim_time);
     }
     ls_pending_.clear();
@@ -360,10 +385,7 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
     servo.swap(servo_in_);
     battery.swap(battery_in_);
   }
-  for (auto& s : imu) {
-    s.header.sample_stamp_ns = ctx.now.ns;
-    imu_->Publish(s);
-  }
+  for (auto& s : imu) imu_->Publish(s);
   if (!servo.empty()) {
     servo.back().header.sample_stamp_ns = ctx.now.ns;
     servos_->Publish(servo.back());
@@ -437,6 +459,14 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
       out.swap(outbox_);
     }
     for (const auto& f : out) LockstepWrite(f);
+  } else {
+    bool pending;
+    {
+      std::lock_guard l(mu_);
+      pending = !outbox_.empty();
+    }
+    // The I/O thread sleeps in poll() for up to 2 ms: wake it, so the command goes out now.
+    if (pending) WakeIo();
   }
   return runtime::StepStatus::Ok(summary);
 }

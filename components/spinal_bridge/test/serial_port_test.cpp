@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <sys/eventfd.h>
 #include <unistd.h>
 
 #include "delta/spinal/frame.hpp"
@@ -37,6 +38,30 @@ TEST(SerialPortTest, ExchangesFramesOverAPtyAndNoticesWhenTheOtherSideGoes) {
   for (int i = 0; i < 100 && r >= 0; ++i) r = port.Read(std::span(buf), 10);
   EXPECT_EQ(r, -1);
   EXPECT_FALSE(port.is_open());
+}
+
+// The bridge's writer sleeps in Read; a queued command wakes it through an eventfd.
+TEST(SerialPortTest, ReadReturnsEarlyWhenItsWakeFdIsSignalledAndStillDeliversData) {
+  PtyPair pty = OpenPty();
+  SerialPort port;
+  std::string error;
+  ASSERT_TRUE(port.Open(pty.slave_path, 921600, &error)) << error;
+  const int wake = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  ASSERT_GE(wake, 0);
+  const uint64_t one = 1;
+  ASSERT_EQ(write(wake, &one, sizeof one), static_cast<ssize_t>(sizeof one));
+  uint8_t buf[64];
+  // A one-minute timeout: only the wake-up can end this call in a test run.
+  EXPECT_EQ(port.Read(std::span(buf), 60'000, wake), 0);
+  uint64_t count = 0;
+  EXPECT_LT(read(wake, &count, sizeof count), 0) << "the wake-up was consumed";
+  const uint8_t data[3] = {1, 2, 3};
+  ASSERT_EQ(write(pty.master, data, sizeof data), 3);
+  long r = 0;
+  for (int i = 0; i < 100 && r == 0; ++i) r = port.Read(std::span(buf), 10, wake);
+  EXPECT_EQ(r, 3);
+  close(wake);
+  close(pty.master);
 }
 
 TEST(SerialPortTest, MissingDeviceAndBadBaudAreErrorsThatNameThem) {

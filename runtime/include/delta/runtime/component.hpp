@@ -2,6 +2,7 @@
 // The component model. A component declares its inputs, outputs, parameters and steps in
 // Declare(); it never touches DDS, threads or clocks. The runtime samples inputs, calls steps
 // with the tick time and writes outputs.
+#include <atomic>
 #include <functional>
 #include <map>
 #include <memory>
@@ -153,9 +154,24 @@ class Declarations {
   ComponentRecord& r_;
 };
 
+// Implemented by the executor that runs a component's steps (real time).
+class RunRequester {
+ public:
+  virtual ~RunRequester() = default;
+  virtual void RequestRun() = 0;
+};
+
 class Component {
  public:
   virtual ~Component() = default;
+  // For components with I/O outside DDS (the serial bridge's reader thread): run this
+  // component's executor now rather than at its next activation, e.g. because a sensor frame
+  // arrived. Thread-safe; does nothing before the component is hosted, after the host stops,
+  // and in simulated time (where such I/O happens inside the step).
+  void RequestRun() const {
+    if (RunRequester* r = run_requester_.load(std::memory_order_acquire)) r->RequestRun();
+  }
+  void SetRunRequester(RunRequester* r) { run_requester_.store(r, std::memory_order_release); }
   // Declares ports, parameters and steps. Called once, before parameters are bound.
   virtual void Declare(Declarations& d) = 0;
   // Called after parameters are bound and validated; throw ConfigError for cross-field rules.
@@ -167,6 +183,9 @@ class Component {
   // per channel name) has arrived; and report what the component itself wrote.
   virtual void LockstepWait(const std::map<std::string, uint64_t>& /*expected*/) {}
   virtual void AddLockstepCounts(std::map<std::string, uint64_t>& /*written*/) const {}
+
+ private:
+  std::atomic<RunRequester*> run_requester_{nullptr};
 };
 
 }  // namespace delta::runtime

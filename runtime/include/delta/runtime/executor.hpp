@@ -48,12 +48,12 @@ struct ExecutorStatsSnapshot {
   double tick_mean_us = 0, tick_max_us = 0, tick_p99_us = 0, jitter_p99_us = 0;
 };
 
-class Executor {
+class Executor final : public RunRequester {
  public:
   // `sim_time`: sampling hides samples stamped at or after the tick time unless this executor
   // wrote them (deterministic multi-process lockstep).
   Executor(ExecutorSpec spec, const Clock& clock, bool sim_time = false);
-  ~Executor();
+  ~Executor() override;
   Executor(const Executor&) = delete;
   Executor& operator=(const Executor&) = delete;
 
@@ -66,6 +66,9 @@ class Executor {
   void RunSimTime(Participant& p, ManualClock& clock);
   // Thread-safe; wakes the loop.
   void Stop();
+  // Thread-safe (real time): run the members now, out of schedule; the periodic schedule and
+  // trigger counting stay as they are.
+  void RequestRun() override;
   bool stopping() const { return stop_.load(); }
   // Queues work (parameter changes) to run on the executor thread before the next tick.
   void Post(std::function<void()> fn);
@@ -102,6 +105,10 @@ class Executor {
   std::vector<uint64_t> member_ticks_;
   std::atomic<bool> stop_{false};
   dds_entity_t guard_ = 0;
+  dds_entity_t run_guard_ = 0;
+  std::atomic<bool> run_requested_{false};
+  // Resets the run request; true if one was pending.
+  bool TakeRunRequest();
   mutable std::mutex mu_;                        // stats_, posted_
   std::vector<std::function<void()>> posted_;
   ExecutorStatsSnapshot counters_;

@@ -21,7 +21,8 @@ class SerialPort {
   bool is_open() const { return fd_ >= 0; }
   // Waits up to `timeout_ms` for input; returns bytes read (0 on timeout), -1 when the device is
   // gone (the port is then closed).
-  long Read(std::span<uint8_t> buf, int timeout_ms);
+  // `wake_fd` (an eventfd, optional): returns 0 early when it is signalled, and resets it.
+  long Read(std::span<uint8_t> buf, int timeout_ms, int wake_fd = -1);
   // Writes everything or fails (returns false and closes the port when the device is gone).
   bool Write(std::span<const uint8_t> bytes);
   const std::string& path() const { return path_; }

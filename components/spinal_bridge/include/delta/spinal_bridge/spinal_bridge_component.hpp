@@ -64,6 +64,9 @@ class SpinalBridgeComponent final : public runtime::Component {
   SerialPort ls_port_;                      // lockstep mode: used on the executor thread only
   std::vector<uint8_t> ls_pending_;
   uint64_t ls_in_ = 0, ls_out_ = 0;
+  int io_wake_fd_ = -1;       // eventfd: a frame is waiting in outbox_ (real time)
+  void WakeIo();
+  int64_t rx_stamp_ns_ = 0;  // receipt time of the bytes being parsed (guarded by host_mu_)
   void LockstepWrite(const std::vector<uint8_t>& bytes);
 
   std::unique_ptr<RosserialHost> host_;
