@@ -65,6 +65,16 @@ class Relay final : public Component {
   bool fail_;
 };
 
+// An executor running `c` on every `every`-th sample of its first input.
+ExecutorSpec TriggeredBy(testing::RigComponent& c, const std::string& name, uint32_t every = 1) {
+  ExecutorSpec spec;
+  spec.name = name;
+  spec.trigger = c.record.inputs.front().get();
+  spec.trigger_every = every;
+  for (auto& st : c.record.steps) spec.members.push_back({&c.record, &st, &c.health});
+  return spec;
+}
+
 double TakeB(Reader<msg::MocapPose>& r, bool* got) {
   msg::MocapPose p{};
   *got = r.TakeLatest(p);
@@ -198,12 +208,7 @@ TEST(ExecutorTest, TriggerEveryNRunsOnEveryNthSample) {
   TestRig rig;
   std::vector<std::string> log;
   auto& relay = rig.Add("relay", std::make_unique<Relay>(&log, false));
-  ExecutorSpec spec;
-  spec.name = "rig/decimated";
-  spec.trigger = relay.record.inputs.front().get();
-  spec.trigger_every = 3;
-  for (auto& st : relay.record.steps) spec.members.push_back({&relay.record, &st, &relay.health});
-  Executor ex(std::move(spec), rig.clock());
+  Executor ex(TriggeredBy(relay, "rig/decimated", 3), rig.clock());
   Writer<msg::MocapPose> a(rig.participant(), kA, QosClass::kStream);
   for (int k = 0; k < 100 && a.matched() == 0; ++k) std::this_thread::sleep_for(10ms);
   std::thread loop([&] { ex.Run(); });
@@ -269,12 +274,8 @@ TEST(ExecutorTest, RequestedRunWakesATriggeredExecutorWithoutTriggerData) {
   TestRig rig;
   std::vector<std::string> log;
   auto& relay = rig.Add("relay", std::make_unique<Relay>(&log, false));
-  ExecutorSpec spec;
-  spec.name = "rig/triggered";
-  spec.trigger = relay.record.inputs.front().get();
-  for (auto& st : relay.record.steps) spec.members.push_back({&relay.record, &st, &relay.health});
   SteadyClock clock;
-  Executor ex(std::move(spec), clock);
+  Executor ex(TriggeredBy(relay, "rig/triggered"), clock);
   std::thread loop([&] { ex.Run(); });
   ex.RequestRun();
   EXPECT_TRUE(WaitFor([&] { return ex.Stats().ticks == 1; }));
