@@ -1,8 +1,10 @@
-# The flight stack in lockstep simulated time with all components in one process (a container):
-# the same components, executors and parameters as sim.yaml, but the DDS hops between them are
-# in-process (synchronous delivery), so a lockstep step costs one wake-up per executor instead of
-# a loopback round trip per process. For fast batch runs (`delta scenario run NAME --lockstep
-# --container`); sim.yaml remains the one-process-per-component reference.
+# The flight stack in lockstep simulated time with all components inside the simulator's process:
+# the same components, executors and parameters as sim.yaml, but the simulator steps each
+# executor on its own thread when it has work (LockstepMaster::AddLocal): no DDS round trip and
+# no process wake-up per step, and the DDS hops between components are in-process deliveries.
+# For fast batch runs (`delta scenario run NAME --container`); a run gives the same metrics as
+# sim.yaml, which remains the one-process-per-component reference. Only the scenario script is
+# a lockstep party in another process (`--lockstep 0`, raised to 1 by the scenario runner).
 deployment:
   sim_time: true
   hosts:
@@ -11,13 +13,11 @@ processes:
   sim:
     host: onboard
     required: true
-    command: ["${bin}/delta_sim", "--link", "/tmp/delta_spinal_sim", "--speed", "0", "--lockstep", "4", "--seconds", "600"]
+    command: ["${bin}/delta_sim", "--link", "/tmp/delta_spinal_sim", "--speed", "0", "--lockstep", "0", "--seconds", "600",
+              "--host-bringup", "${bringup}", "--host-process", "stack"]
   stack:
     host: onboard
-    depends_on: [sim]
-    required: true
-    # The simulator creates the pty link when it starts; the bridge retries until it is there.
-    restart: {policy: on-failure, delay_s: 0.5, max_restarts: 10, window_s: 30}
+    hosted_by: sim
     overrides: ["spinal_bridge.device:=/tmp/delta_spinal_sim", "spinal_bridge.lockstep:=true"]
     components:
       - {type: spinal_bridge, name: spinal_bridge}

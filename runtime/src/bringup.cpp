@@ -1,5 +1,7 @@
 #include "delta/runtime/bringup.hpp"
 
+#include <algorithm>
+
 #include <filesystem>
 #include <set>
 
@@ -89,7 +91,7 @@ ExecutorConfig ParseExecutor(const Ctx& c, const std::string& name, const YAML::
 ProcessConfig ParseProcess(const Ctx& c, const std::string& base, const std::string& name, const YAML::Node& n) {
   const std::string where = "processes." + name;
   CheckKeys(c, n, where, {"host", "required", "restart", "stop", "depends_on", "params", "overrides",
-                          "components", "executors", "command", "ready_timeout_s"});
+                          "components", "executors", "command", "ready_timeout_s", "hosted_by"});
   ProcessConfig p;
   p.name = name;
   p.host = Get<std::string>(c, n["host"], where + ".host", "onboard");
@@ -116,6 +118,7 @@ ProcessConfig ParseProcess(const Ctx& c, const std::string& base, const std::str
   for (auto& f : Strings(c, n["params"], where + ".params")) p.params.push_back(Resolve(base, f));
   p.overrides = Strings(c, n["overrides"], where + ".overrides");
   p.command = Strings(c, n["command"], where + ".command");
+  p.hosted_by = Get<std::string>(c, n["hosted_by"], where + ".hosted_by", "");
   if (auto comps = n["components"]) {
     if (!comps.IsSequence()) throw ConfigError(c.At(comps, where + ".components") + " must be a list of {type, name}");
     std::set<std::string> names;
@@ -143,6 +146,7 @@ ProcessConfig ParseProcess(const Ctx& c, const std::string& base, const std::str
   if (p.command.empty() == p.components.empty()) {
     throw ConfigError(c.At(n, where) + ": give either components or command");
   }
+  if (!p.hosted_by.empty() && p.components.empty()) throw ConfigError(c.At(n, where) + ": hosted_by is for a process of components");
   return p;
 }
 
@@ -190,6 +194,12 @@ Bringup LoadBringup(const std::string& path) {
     for (const auto& d : p.depends_on) {
       if (!names.count(d)) throw ConfigError(path + ": processes." + p.name + ".depends_on: no process named '" + d + "'");
       if (d == p.name) throw ConfigError(path + ": processes." + p.name + ".depends_on: a process cannot depend on itself");
+    }
+    if (!p.hosted_by.empty()) {
+      const auto host = std::find_if(b.processes.begin(), b.processes.end(), [&](const ProcessConfig& q) { return q.name == p.hosted_by; });
+      if (host == b.processes.end() || host->command.empty()) {
+        throw ConfigError(path + ": processes." + p.name + ".hosted_by: '" + p.hosted_by + "' is not a command process of this file");
+      }
     }
   }
   return b;

@@ -260,8 +260,6 @@ LockstepWake Executor::Wake(const std::optional<Time>& next_periodic) const {
 }
 
 void Executor::RunSimTime(Participant& p, ManualClock& clock) {
-  DELTA_DEMAND(&clock == &clock_);
-  auto log = MakeLogger(spec_.name);
   Reader<msg::SimClock> clock_reader(p, msg::topic::kSimClock, QosClass::kRequest, ReaderOptions{std::nullopt, 256});
   Writer<msg::LockstepAck> ack_writer(p, msg::topic::kLockstepAck, QosClass::kRequest);
   dds_entity_t ws = CheckDds(dds_create_waitset(DDS_CYCLONEDDS_HANDLE), "creating waitset of executor '" + spec_.name + "'");
@@ -273,17 +271,8 @@ void Executor::RunSimTime(Participant& p, ManualClock& clock) {
   Reader<msg::SimClock> own_clock_reader(p, LockstepClockTopic(spec_.name), QosClass::kRequest, ReaderOptions{std::nullopt, 256});
   Entity own_clock_cond(CheckDds(dds_create_readcondition(own_clock_reader.handle(), DDS_ANY_STATE), "creating read condition"));
   CheckDds(dds_waitset_attach(ws, own_clock_cond.get(), 2), "attaching own sim clock");
-  std::vector<InputPortBase*> inputs;
-  std::vector<OutputPortBase*> outputs;
-  for (auto* c : components_) {
-    for (auto& in : c->inputs) inputs.push_back(in.get());
-    for (auto& out : c->outputs) outputs.push_back(out.get());
-  }
-  std::optional<Time> next;
   std::vector<Received<msg::SimClock>> steps;
   auto ack = std::make_unique<msg::LockstepAck>();
-  uint32_t ack_seq = 0;
-  uint32_t input_timeouts = 0;
   while (!stop_.load()) {
     CheckDds(dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(100)), "waiting for sim clock in '" + spec_.name + "'");
     if (stop_.load()) break;
@@ -294,79 +283,88 @@ void Executor::RunSimTime(Participant& p, ManualClock& clock) {
     // the shared to the own topic can put two steps here, in either order.
     std::sort(steps.begin(), steps.end(), [](const auto& a, const auto& b) { return a.value.step < b.value.step; });
     for (const auto& s : steps) {
-      const Time t{s.value.time_ns};
-      // Everything written before this step must be here before any tick of it runs; otherwise
-      // the result would depend on delivery timing across processes.
-      const TopicCounts expected = TopicCounts::FromMsg(s.value.written, s.value.written_count);
-      for (auto* in : inputs) {
-        const uint64_t want = expected.Get(in->topic());
-        const auto deadline = std::chrono::steady_clock::now() + kLockstepInputTimeout;
-        while (in->Pull() < want && !stop_.load()) {
-          if (std::chrono::steady_clock::now() > deadline) {
-            ++input_timeouts;
-            log->warn("step {}: input '{}' on '{}' has {} of {} samples after {} ms; the run is not reproducible",
-                      s.value.step, in->name(), in->topic(), in->Pull(), want,
-                      std::chrono::duration_cast<std::chrono::milliseconds>(kLockstepInputTimeout).count());
-            break;
-          }
-          std::this_thread::sleep_for(std::chrono::microseconds(20));
-        }
-      }
-      for (auto* c : components_) c->component->LockstepWait(expected.all());
-      uint32_t ticks = 0;
-      auto run = [&](Time at) {
-        clock.Set(at);
-        const auto start = std::chrono::steady_clock::now();
-        RunOnce(at);
-        RecordTick(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count(), 0.0);
-        ++ticks;
-      };
-      bool triggered = false;
-      if (spec_.trigger) {
-        // Admissible first: a sample hidden in this step (stamped at t) must still count in the next.
-        spec_.trigger->Pull();
-        if (spec_.trigger->HasAdmissible(Gate(t)) && TriggerDue(t)) {
-          run(t);
-          triggered = true;
-        }
-      }
-      if (spec_.period) {
-        if (!next) next = Time{((t.ns + spec_.period->count() - 1) / spec_.period->count()) * spec_.period->count()};
-        if (spec_.trigger) {
-          // As in real time, the period of a triggered executor is a watchdog: it runs only when
-          // no trigger came for a whole period.
-          if (triggered) next = t + *spec_.period;
-          else if (*next <= t) {
-            run(t);
-            next = t + *spec_.period;
-          }
-        } else {
-          for (; *next <= t; *next = *next + *spec_.period) run(*next);
-        }
-      }
-      clock.Set(t);
-      TopicCounts mine;
-      for (auto* o : outputs) mine.Add(o->topic(), o->written());
-      std::map<std::string, uint64_t> extra;
-      for (auto* c : components_) c->component->AddLockstepCounts(extra);
-      for (const auto& [k, v] : extra) mine.Add(k, v);
-      *ack = msg::LockstepAck{};
-      std::snprintf(ack->executor, sizeof ack->executor, "%s", spec_.name.c_str());
-      ack->header.stamp_ns = t.ns;
-      ack->header.sample_stamp_ns = t.ns;
-      ack->header.seq = ++ack_seq;
-      ack->step = s.value.step;
-      ack->time_ns = t.ns;
-      ack->ticks_run = ticks;
-      ack->input_timeouts = input_timeouts;
-      mine.ToMsg(ack->written, ack->written_count);
-      const LockstepWake wake = Wake(next);
-      ack->next_due_ns = wake.next_due.ns;
-      std::snprintf(ack->wake_topic, sizeof ack->wake_topic, "%s", wake.topic.c_str());
-      ack->wake_at_count = wake.at_count;
+      ProcessStep(s.value, clock, *ack);
       ack_writer.Write(*ack);
     }
   }
+}
+
+void Executor::ProcessStep(const msg::SimClock& step, ManualClock& clock, msg::LockstepAck& ack) {
+  DELTA_DEMAND(&clock == &clock_);
+  if (!sim_log_) sim_log_ = MakeLogger(spec_.name);
+  const Time t{step.time_ns};
+  // Everything written before this step must be here before any tick of it runs; otherwise
+  // the result would depend on delivery timing across processes.
+  const TopicCounts expected = TopicCounts::FromMsg(step.written, step.written_count);
+  for (auto* c : components_) {
+    for (auto& in : c->inputs) {
+      const uint64_t want = expected.Get(in->topic());
+      const auto deadline = std::chrono::steady_clock::now() + kLockstepInputTimeout;
+      while (in->Pull() < want && !stop_.load()) {
+        if (std::chrono::steady_clock::now() > deadline) {
+          ++input_timeouts_;
+          sim_log_->warn("step {}: input '{}' on '{}' has {} of {} samples after {} ms; the run is not reproducible", step.step, in->name(),
+                         in->topic(), in->Pull(), want, std::chrono::duration_cast<std::chrono::milliseconds>(kLockstepInputTimeout).count());
+          break;
+        }
+        std::this_thread::sleep_for(std::chrono::microseconds(20));
+      }
+    }
+  }
+  for (auto* c : components_) c->component->LockstepWait(expected.all());
+  uint32_t ticks = 0;
+  auto run = [&](Time at) {
+    clock.Set(at);
+    const auto start = std::chrono::steady_clock::now();
+    RunOnce(at);
+    RecordTick(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count(), 0.0);
+    ++ticks;
+  };
+  bool triggered = false;
+  if (spec_.trigger) {
+    // Admissible first: a sample hidden in this step (stamped at t) must still count in the next.
+    spec_.trigger->Pull();
+    if (spec_.trigger->HasAdmissible(Gate(t)) && TriggerDue(t)) {
+      run(t);
+      triggered = true;
+    }
+  }
+  if (spec_.period) {
+    if (!sim_next_) sim_next_ = Time{((t.ns + spec_.period->count() - 1) / spec_.period->count()) * spec_.period->count()};
+    if (spec_.trigger) {
+      // As in real time, the period of a triggered executor is a watchdog: it runs only when
+      // no trigger came for a whole period.
+      if (triggered) sim_next_ = t + *spec_.period;
+      else if (*sim_next_ <= t) {
+        run(t);
+        sim_next_ = t + *spec_.period;
+      }
+    } else {
+      for (; *sim_next_ <= t; *sim_next_ = *sim_next_ + *spec_.period) run(*sim_next_);
+    }
+  }
+  clock.Set(t);
+  TopicCounts mine;
+  for (auto* c : components_) {
+    for (auto& o : c->outputs) mine.Add(o->topic(), o->written());
+  }
+  std::map<std::string, uint64_t> extra;
+  for (auto* c : components_) c->component->AddLockstepCounts(extra);
+  for (const auto& [k, v] : extra) mine.Add(k, v);
+  ack = msg::LockstepAck{};
+  std::snprintf(ack.executor, sizeof ack.executor, "%s", spec_.name.c_str());
+  ack.header.stamp_ns = t.ns;
+  ack.header.sample_stamp_ns = t.ns;
+  ack.header.seq = ++ack_seq_;
+  ack.step = step.step;
+  ack.time_ns = t.ns;
+  ack.ticks_run = ticks;
+  ack.input_timeouts = input_timeouts_;
+  mine.ToMsg(ack.written, ack.written_count);
+  const LockstepWake wake = Wake(sim_next_);
+  ack.next_due_ns = wake.next_due.ns;
+  std::snprintf(ack.wake_topic, sizeof ack.wake_topic, "%s", wake.topic.c_str());
+  ack.wake_at_count = wake.at_count;
 }
 
 }  // namespace delta::runtime

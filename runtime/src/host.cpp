@@ -169,7 +169,8 @@ void Host::Start() {
       if (hc->executor) hc->record.component->SetRunRequester(hc->executor);
     }
   }
-  for (size_t i = 0; i < executors_.size(); ++i) {
+  if (options_.external_stepping && !options_.sim_time) throw ConfigError("host '" + options_.process + "': external stepping needs simulated time");
+  for (size_t i = 0; i < executors_.size() && !options_.external_stepping; ++i) {
     Executor* ex = executors_[i].get();
     ManualClock* sim = options_.sim_time ? sim_clocks_[i].get() : nullptr;
     threads_.emplace_back([this, ex, sim, log] {

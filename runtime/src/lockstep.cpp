@@ -1,5 +1,7 @@
 #include "delta/runtime/lockstep.hpp"
 
+#include "delta/runtime/executor.hpp"
+
 #include <cctype>
 #include <cstdio>
 #include <stdexcept>
@@ -68,10 +70,18 @@ bool LockstepMaster::WaitForExecutors(std::chrono::milliseconds timeout) {
   return true;
 }
 
+void LockstepMaster::AddLocal(Executor& executor, ManualClock& clock) {
+  Party& party = parties_[executor.name()];
+  party.local = &executor;
+  party.local_clock = &clock;
+  ++locals_;
+}
+
 bool LockstepMaster::Targeting() {
-  if (targeting_ || !options_.targeted || parties_.size() < expected_) return targeting_;
+  if (targeting_ || !options_.targeted || parties_.size() < expected_ + locals_) return targeting_;
   // Only once every executor's own clock reader is matched: a step sent before would be lost.
   for (auto& [name, party] : parties_) {
+    if (party.local) continue;
     if (!party.clock) party.clock = std::make_unique<Writer<msg::SimClock>>(participant_, LockstepClockTopic(name), QosClass::kRequest);
     if (party.clock->matched() == 0) return false;
   }
@@ -79,18 +89,21 @@ bool LockstepMaster::Targeting() {
   return true;
 }
 
+void LockstepMaster::Record(const msg::LockstepAck& a) {
+  Party& party = parties_[a.executor];
+  if (a.step < party.last_ack) return;
+  party.last_ack = a.step;
+  party.seen = true;
+  party.written = TopicCounts::FromMsg(a.written, a.written_count);
+  party.wake.next_due = Time{a.next_due_ns};
+  party.wake.topic = a.wake_topic;
+  party.wake.at_count = a.wake_at_count;
+}
+
 void LockstepMaster::TakeAcks() {
   buf_.clear();
   acks_.Take(buf_, 256);
-  for (const auto& a : buf_) {
-    Party& party = parties_[a.value.executor];
-    if (a.value.step < party.last_ack) continue;
-    party.last_ack = a.value.step;
-    party.written = TopicCounts::FromMsg(a.value.written, a.value.written_count);
-    party.wake.next_due = Time{a.value.next_due_ns};
-    party.wake.topic = a.value.wake_topic;
-    party.wake.at_count = a.value.wake_at_count;
-  }
+  for (const auto& a : buf_) Record(a.value);
 }
 
 bool LockstepMaster::Step(Time t, std::chrono::milliseconds timeout, const std::function<bool()>& cancelled) {
@@ -102,14 +115,15 @@ bool LockstepMaster::Step(Time t, std::chrono::milliseconds timeout, const std::
   }
   const bool targeted = Targeting();
   due_.clear();
-  if (targeted) {
-    for (auto& [name, party] : parties_) {
-      if (party.wake.Due(t, total)) due_.push_back(&party);
-    }
-    if (due_.empty()) return true;
+  local_due_.clear();
+  for (auto& [name, party] : parties_) {
+    // Local executors get every step until they told when they next have work, as remote ones do.
+    if (party.local && (!targeted || !party.seen || party.wake.Due(t, total))) local_due_.push_back(&party);
+    else if (!party.local && targeted && party.wake.Due(t, total)) due_.push_back(&party);
   }
+  if (targeted && due_.empty() && local_due_.empty()) return true;
   ++stats_.steps_with_work;
-  stats_.executor_steps += targeted ? due_.size() : expected_;
+  stats_.executor_steps += (targeted ? due_.size() : expected_) + local_due_.size();
   auto holder = std::make_unique<msg::SimClock>();
   msg::SimClock& c = *holder;
   total.ToMsg(c.written, c.written_count);
@@ -121,8 +135,13 @@ bool LockstepMaster::Step(Time t, std::chrono::milliseconds timeout, const std::
   c.expected_acks = targeted ? static_cast<uint32_t>(due_.size()) : expected_;
   if (targeted) {
     for (Party* party : due_) party->clock->Write(c);
-  } else {
+  } else if (expected_ > 0) {
     clock_.Write(c);
+  }
+  // Meanwhile the local executors, here: within a step no party sees another's outputs.
+  for (Party* party : local_due_) {
+    party->local->ProcessStep(c, *party->local_clock, *local_ack_);
+    Record(*local_ack_);
   }
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
@@ -130,7 +149,7 @@ bool LockstepMaster::Step(Time t, std::chrono::milliseconds timeout, const std::
     if (targeted) {
       for (const Party* party : due_) done += party->last_ack >= step_ ? 1 : 0;
     } else {
-      for (const auto& [name, party] : parties_) done += party.last_ack >= step_ ? 1 : 0;
+      for (const auto& [name, party] : parties_) done += !party.local && party.last_ack >= step_ ? 1 : 0;
     }
     if (done >= c.expected_acks) return true;
     if (cancelled && cancelled()) return false;

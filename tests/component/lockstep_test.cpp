@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "delta/components/register_all.hpp"
+#include "delta/runtime/host.hpp"
 #include "delta/runtime/lockstep.hpp"
 #include "host_fixture.hpp"
 
@@ -46,6 +48,49 @@ TEST(LockstepTest, TwoProcessRunIsReproducibleAndFollowsSimulatedTime) {
   // Stamps are simulated times: the relay answers each 10 ms source tick one 1 ms step later.
   EXPECT_EQ(a.stamps.front(), 11'000'000);
   for (size_t i = 1; i < a.stamps.size(); ++i) EXPECT_EQ(a.stamps[i] - a.stamps[i - 1], 10'000'000) << i;
+}
+
+// The same with the relay hosted in the master's process and stepped on its thread (how the
+// simulator runs bringup/sim_container.yaml): the source stays a separate process.
+Trace RunLockstepWithLocalRelay(const std::string& tag) {
+  runtime::Participant p(TestDds(), {"master", ""});
+  runtime::Reader<msg::MocapPose> echo(p, msg::topic::kDemoEcho, runtime::QosClass::kStream, {std::nullopt, 64});
+  runtime::LockstepMaster master(p, 1);
+  auto src = SpawnHost({"--sim-time", "--component", "demo_pose_source:src", "-p", "src.angular_rate_radps:=3.0"}, tag + "_src");
+  runtime::ComponentRegistry registry;
+  components::RegisterAll(registry);
+  runtime::HostOptions o;
+  o.process = "local";
+  o.components = {{"demo_pose_echo", "relay"}};
+  o.sim_time = true;
+  o.external_stepping = true;
+  runtime::Host relay(o, registry, TestDds());
+  for (size_t i = 0; i < relay.executors().size(); ++i) master.AddLocal(*relay.executors()[i], relay.sim_clock(i));
+  relay.Start();
+  EXPECT_TRUE(master.WaitForExecutors(10s)) << src->Log();
+  std::this_thread::sleep_for(200ms);  // let the relay's input reader match the source's writer
+  for (int k = 1; k <= 300; ++k) master.Step(runtime::Time{k * 1'000'000LL});
+  std::this_thread::sleep_for(200ms);
+  std::vector<runtime::Received<msg::MocapPose>> buf;
+  echo.Take(buf, 64);
+  Trace t;
+  for (const auto& r : buf) {
+    t.x.push_back(r.value.p_WB_m[0]);
+    t.stamps.push_back(r.value.header.stamp_ns);
+  }
+  t.stats = master.stats();
+  relay.RequestStop();
+  relay.Join();
+  return t;
+}
+
+TEST(LockstepTest, ExecutorSteppedInTheMastersProcessGivesTheSameOutputs) {
+  const Trace reference = RunLockstep("ref", {.targeted = false});
+  const Trace local = RunLockstepWithLocalRelay("local");
+  ASSERT_GE(reference.x.size(), 25u);
+  EXPECT_EQ(local.x, reference.x);
+  EXPECT_EQ(local.stamps, reference.stamps);
+  EXPECT_LT(local.stats.executor_steps, reference.stats.executor_steps / 3) << "the local relay is stepped only when it has work";
 }
 
 // Sending each step only to the executors with work in it must not change a single output.

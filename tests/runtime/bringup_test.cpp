@@ -48,6 +48,14 @@ TEST(BringupTest, DependencyOnUnknownProcessIsRejected) {
               HasSubstr("processes.a.depends_on: no process named 'b'"));
 }
 
+TEST(BringupTest, HostedProcessNeedsACommandProcessToHostIt) {
+  EXPECT_THAT(Error("processes:\n  a:\n    components: [x]\n    hosted_by: sim\n"),
+              HasSubstr("processes.a.hosted_by: 'sim' is not a command process of this file"));
+  EXPECT_THAT(Error("processes:\n  a:\n    components: [x]\n  b:\n    components: [y]\n    hosted_by: a\n"),
+              HasSubstr("processes.b.hosted_by: 'a' is not a command process of this file"));
+  EXPECT_EQ(Error("processes:\n  sim:\n    command: [true]\n  b:\n    components: [y]\n    hosted_by: sim\n"), "");
+}
+
 TEST(BringupTest, ExecutorNeedsPeriodOrTrigger) {
   EXPECT_THAT(Error("processes:\n  a:\n    components: [x]\n    executors:\n      e: {members: [x]}\n"),
               HasSubstr("processes.a.executors.e: needs period_ms, rate_hz or trigger"));

@@ -120,12 +120,13 @@ TEST(CircleScenario, TracksTheCcwCircleNoWorseThanThePaper) {
 }
 
 // Lockstep simulated time makes a multi-process run reproducible: the same seed twice gives the
-// same trajectory, byte for byte, and the same metrics (except the wall-clock ones).
-TEST(LockstepScenario, SameSeedGivesIdenticalMetricsAndTrajectory) {
+// same trajectory, byte for byte, and the same metrics (except the wall-clock ones) — also when
+// the second run has the whole stack inside the simulator's process (bringup/sim_container.yaml).
+TEST(LockstepScenario, SameSeedGivesIdenticalMetricsAndTrajectoryInEitherDeployment) {
   SeededRun runs[2];
   for (int run = 0; run < 2; ++run) {
     const std::string out = TempPath("hover_lockstep_" + std::to_string(run));
-    auto [rc, log] = RunCli({"scenario", "run", "hover", "--lockstep", "--seed", "7", "--out", out}, 150s);
+    auto [rc, log] = RunCli({"scenario", "run", "hover", run == 0 ? "--lockstep" : "--container", "--seed", "7", "--out", out}, 150s);
     ASSERT_EQ(rc, 0) << log;
     runs[run] = ReadSeededRun(out, "hover.csv");
   }

@@ -32,15 +32,18 @@ struct Supervised {
   int last_code = 0;
 };
 
-std::string Substitute(std::string s, const std::string& bin) {
+// ${bin}: the build's bin folder; ${bringup}: this bringup file (for a process hosting another's
+// components).
+std::string Substitute(std::string s, const std::string& bin, const std::string& bringup) {
   for (size_t p; (p = s.find("${bin}")) != std::string::npos;) s.replace(p, 6, bin);
+  for (size_t p; (p = s.find("${bringup}")) != std::string::npos;) s.replace(p, 10, bringup);
   return s;
 }
 
 std::vector<std::string> Argv(const runtime::Bringup& b, const runtime::ProcessConfig& p, const LaunchOptions& o) {
   std::vector<std::string> argv;
   if (!p.command.empty()) {
-    for (const auto& a : p.command) argv.push_back(Substitute(a, o.bin_dir));
+    for (const auto& a : p.command) argv.push_back(Substitute(a, o.bin_dir, b.path));
     return argv;
   }
   argv = {o.bin_dir + "/delta_host", "--bringup", b.path, "--process", p.name};
@@ -65,7 +68,8 @@ int Launch(const runtime::Bringup& bringup, const LaunchOptions& o) {
   auto log = runtime::MakeLogger("launch");
   std::vector<Supervised> procs;
   for (const auto& p : bringup.processes) {
-    if (o.all_local || p.host == o.host) procs.push_back(Supervised{&p});
+    // A hosted process runs inside its host's process.
+    if ((o.all_local || p.host == o.host) && p.hosted_by.empty()) procs.push_back(Supervised{&p});
   }
   if (procs.empty()) {
     throw runtime::ConfigError(bringup.path + ": no process for host '" + o.host + "' (use --all-local to run every host here)");

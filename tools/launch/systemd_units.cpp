@@ -18,7 +18,7 @@ int EmitSystemdUnits(const runtime::Bringup& b, const std::string& host, const s
   int n = 0;
   std::string wants;
   for (const auto& p : b.processes) {
-    if (p.host != host) continue;
+    if (p.host != host || !p.hosted_by.empty()) continue;  // a hosted process lives in its host's unit
     const std::string unit = "delta-" + p.name + ".service";
     std::ofstream f(fs::path(dir) / unit);
     if (!f) throw runtime::ConfigError("--emit-systemd: cannot write '" + (fs::path(dir) / unit).string() + "'");
@@ -35,6 +35,7 @@ int EmitSystemdUnits(const runtime::Bringup& b, const std::string& host, const s
       for (const auto& a : p.command) {
         std::string s = a;
         for (size_t pos; (pos = s.find("${bin}")) != std::string::npos;) s.replace(pos, 6, bin);
+        for (size_t pos; (pos = s.find("${bringup}")) != std::string::npos;) s.replace(pos, 10, bringup);
         exec += (exec.empty() ? "" : " ") + s;
       }
     }

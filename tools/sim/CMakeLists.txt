@@ -13,5 +13,6 @@ target_include_directories(delta_twin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(delta_twin PUBLIC delta_robot_model mujoco::mujoco Eigen3::Eigen)
 
 add_executable(delta_sim sim_main.cpp)
-target_link_libraries(delta_sim PRIVATE delta_twin delta_emulated_spinal delta_spinal_bridge delta_cli_common delta_runtime)
+# delta_components: --host-process runs a bringup process's components inside the simulator.
+target_link_libraries(delta_sim PRIVATE delta_twin delta_emulated_spinal delta_spinal_bridge delta_cli_common delta_runtime delta_components)
 target_compile_definitions(delta_sim PRIVATE DELTA_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")

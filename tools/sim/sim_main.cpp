@@ -17,7 +17,10 @@
 #include <thread>
 
 #include "cli_args.hpp"
+#include "delta/components/register_all.hpp"
+#include "delta/runtime/bringup.hpp"
 #include "delta/runtime/error.hpp"
+#include "delta/runtime/host.hpp"
 #include "delta/runtime/lockstep.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"
@@ -38,7 +41,8 @@ int main(int argc, char** argv) {
   try {
     auto flags = tools::kDdsFlags;
     flags.insert(flags.end(), {"--robot", "--seed", "--link", "--speed", "--seconds", "--mocap-rate", "--mocap-latency-ms", "--objects",
-                               "--disturbance", "--lockstep", "--inject-garbage-hz", "--mocap-dropout-s"});
+                               "--disturbance", "--lockstep", "--inject-garbage-hz", "--mocap-dropout-s", "--host-bringup",
+                               "--host-process"});
     tools::Args a(argc, argv, 1, flags, {"--lockstep-all"});
     runtime::ConfigureLogging(a.Get("--log-level"));
     auto log = runtime::MakeLogger("delta_sim");
@@ -94,21 +98,47 @@ int main(int argc, char** argv) {
     const double garbage_hz = a.GetDouble("--inject-garbage-hz", 0.0);
     const int64_t garbage_period_ns = garbage_hz > 0 ? static_cast<int64_t>(1e9 / garbage_hz) : 0;
     int64_t next_garbage_ns = garbage_period_ns;
-    if (lockstep > 0 && link.empty()) throw runtime::ConfigError("--lockstep needs --link (the serial channel is named after it)");
+    // --host-bringup FILE --host-process NAME: that bringup process's components run inside this
+    // process, stepped on this thread by the lockstep master (no DDS round trip per step; their
+    // data still goes over DDS, delivered in-process).
+    std::unique_ptr<runtime::Host> stack;
+    if (a.Has("--host-process")) {
+      if (!a.Has("--host-bringup")) throw runtime::ConfigError("--host-process needs --host-bringup FILE");
+      const auto bringup = runtime::LoadBringup(a.Get("--host-bringup"));
+      const auto& proc = bringup.Process(a.Get("--host-process"));
+      if (proc.components.empty()) throw runtime::ConfigError("--host-process '" + proc.name + "' runs a command, not components");
+      if (!bringup.sim_time) throw runtime::ConfigError("--host-process: '" + bringup.path + "' is not a simulated-time bringup");
+      runtime::HostOptions ho;
+      ho.process = proc.name;
+      ho.components = proc.components;
+      ho.executors = proc.executors;
+      ho.param_files = proc.params;
+      ho.overrides = proc.overrides;
+      ho.sim_time = true;
+      ho.external_stepping = true;
+      static runtime::ComponentRegistry registry;
+      components::RegisterAll(registry);
+      stack = std::make_unique<runtime::Host>(ho, registry, tools::DdsFromArgs(a));
+    }
+    if ((lockstep > 0 || stack) && link.empty()) throw runtime::ConfigError("--lockstep needs --link (the serial channel is named after it)");
     std::unique_ptr<runtime::LockstepMaster> master;
     const std::string to_host = "serial:" + link + ":to_host", to_board = "serial:" + link + ":to_board";
     uint64_t read_from_host = 0;
-    if (lockstep > 0) {
+    if (lockstep > 0 || stack) {
       // --lockstep-all: every executor processes every step (the reference the targeted
       // protocol must reproduce exactly; slower).
       const bool all = a.Has("--lockstep-all") || std::getenv("DELTA_LOCKSTEP_ALL") != nullptr;
       master = std::make_unique<runtime::LockstepMaster>(participant, static_cast<uint32_t>(lockstep), runtime::LockstepOptions{!all});
+      if (stack) {
+        for (size_t i = 0; i < stack->executors().size(); ++i) master->AddLocal(*stack->executors()[i], stack->sim_clock(i));
+        stack->Start();  // heartbeats and parameters; the executors are stepped here
+      }
       if (!master->WaitForExecutors(std::chrono::seconds(30))) throw std::runtime_error("lockstep: executors did not join within 30 s");
       // Every executor has joined the clock, but their data readers may not all have discovered
       // the writers yet (a restarted bridge is discovered afresh); a best-effort sample written
       // before the match is lost and its count never reached. Let discovery settle first.
       std::this_thread::sleep_for(std::chrono::seconds(1));
-      log->info("lockstep with {} executor(s)", lockstep);
+      log->info("lockstep with {} executor(s) in other processes and {} in this one", lockstep, stack ? stack->executors().size() : 0);
     }
     log->info("robot {} ({} links), seed {}, speed {}", desc.name, desc.link_count(), seed, speed);
     uint8_t buf[4096];
@@ -198,6 +228,10 @@ int main(int argc, char** argv) {
       }
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    if (stack) {
+      stack->RequestStop();
+      stack->Join();
+    }
     std::printf("sim_seconds=%.3f wall_seconds=%.3f real_time_factor=%.2f\n", twin.time(), wall, wall > 0 ? twin.time() / wall : 0.0);
     if (master) {
       const auto& st = master->stats();

@@ -19,15 +19,17 @@ bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const st
     << "through `delta/mode/command` and `delta/trajectory` exactly as `delta cmd` and a user's script would. Errors are the "
     << "estimator's CoG state against the reference; power is the momentum-theory rotor model of the twin applied to the "
     << "commanded thrusts (the paper estimated it on the real motors from thrust, voltage and PWM). Hover runs in real time, "
-    << "so that its control-chain latency is a real one; the others run in lockstep simulated time (`--lockstep`), so that "
-    << "their numbers are reproducible: the same seed gives the same metrics (`delta scenario run NAME --lockstep --seed N`). "
+    << "so that its control-chain latency is a real one; the others run in lockstep simulated time, so that their numbers "
+    << "are reproducible: the same seed gives the same metrics (`delta scenario run NAME --lockstep --seed N`). Here they "
+    << "run with the stack inside the simulator's process (`--container`, `bringup/sim_container.yaml`), which gives the "
+    << "same metrics as the five processes of `bringup/sim.yaml` (test `LockstepScenario`) at about four times the speed. "
     << "In lockstep each hop of the control chain takes one 1 ms simulation step by construction, so its chain latency is 4 ms; "
     << "the real-time figure is the one to compare with hardware.\n\n";
   bool all = true;
   auto run = [&](const std::string& name, bool lockstep) {
-    ScenarioResult res = RunScenario(name, dds, out + "/" + name, {seed, lockstep, false, "", false});
+    ScenarioResult res = RunScenario(name, dds, out + "/" + name, {seed, lockstep, lockstep, "", false});
     all = all && res.passed;
-    r << "### " << name << (lockstep ? " (lockstep, `bringup/sim.yaml`)" : " (real time, `bringup/sil_flight.yaml`)")
+    r << "### " << name << (lockstep ? " (lockstep, `bringup/sim_container.yaml`)" : " (real time, `bringup/sil_flight.yaml`)")
       << (res.passed ? "" : " — **FAILED: " + res.failure + "**") << "\n\n";
     return res;
   };

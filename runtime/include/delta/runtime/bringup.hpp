@@ -44,6 +44,9 @@ struct ProcessConfig {
   std::vector<ExecutorConfig> executors;
   std::vector<std::string> command;  // a plain program instead of components
   double ready_timeout_s = 10.0;
+  // Its components run inside that (command) process, which loads them from this file
+  // (delta_sim --host-bringup ${bringup} --host-process NAME); the launcher starts nothing for it.
+  std::string hosted_by;
 };
 
 struct Bringup {

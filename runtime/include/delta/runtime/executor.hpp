@@ -64,6 +64,10 @@ class Executor final : public RunRequester {
   // Lockstep loop: processes SimClock samples, runs the ticks due, acknowledges each step.
   // `clock` must be the ManualClock given to the constructor.
   void RunSimTime(Participant& p, ManualClock& clock);
+  // One lockstep step: waits for the step's inputs, runs the activations due up to its time and
+  // fills its acknowledgement. RunSimTime's body; the simulator calls it directly for executors
+  // hosted in its own process (LockstepMaster::AddLocal), on its thread, without a DDS round trip.
+  void ProcessStep(const msg::SimClock& step, ManualClock& clock, msg::LockstepAck& ack);
   // Thread-safe; wakes the loop.
   void Stop();
   // Thread-safe (real time): run the members now, out of schedule; the periodic schedule and
@@ -99,6 +103,10 @@ class Executor final : public RunRequester {
   const Clock& clock_;
   bool sim_time_;
   uint64_t trigger_batch_ = 0;
+  // Simulated time: the next periodic activation, acks sent, inputs that timed out.
+  std::optional<Time> sim_next_;
+  uint32_t ack_seq_ = 0, input_timeouts_ = 0;
+  std::shared_ptr<spdlog::logger> sim_log_;
   std::vector<ComponentRecord*> components_;     // distinct, in member order
   std::vector<dds_instance_handle_t> own_writers_;
   std::vector<std::optional<Time>> last_tick_;   // per member

@@ -22,6 +22,9 @@ struct HostOptions {
   std::vector<std::string> param_files;
   std::vector<std::string> overrides;
   bool sim_time = false;
+  // Simulated time only: no executor threads; the caller steps the executors (the simulator
+  // hosting the stack in its own process, LockstepMaster::AddLocal with sim_clock(i)).
+  bool external_stepping = false;
 };
 
 struct HostedComponent {
@@ -44,6 +47,8 @@ class Host {
 
   const std::vector<std::unique_ptr<HostedComponent>>& components() const { return components_; }
   const std::vector<std::unique_ptr<Executor>>& executors() const { return executors_; }
+  // The simulated-time clock of executors()[i] (sim_time only).
+  ManualClock& sim_clock(size_t i) { return *sim_clocks_.at(i); }
   Participant& participant() { return *participant_; }
   bool failed() const { return failed_.load(); }
 

@@ -62,6 +62,8 @@ class TopicCounts {
   std::map<std::string, uint64_t> counts_;
 };
 
+class Executor;
+
 // The clock topic on which the master sends `executor` its steps once targeting is on.
 std::string LockstepClockTopic(const std::string& executor);
 
@@ -96,6 +98,9 @@ class LockstepMaster {
   // (wall) expires; returns false (step not complete) as soon as `cancelled` says so (shutdown
   // while waiting).
   bool Step(Time t, std::chrono::milliseconds timeout = std::chrono::milliseconds(5000), const std::function<bool()>& cancelled = {});
+  // An executor of the simulator's own process, stepped on the caller's thread inside Step()
+  // (no DDS round trip); not counted in `expected_acks`. `clock` is the executor's ManualClock.
+  void AddLocal(Executor& executor, ManualClock& clock);
   // Waits until `expected_acks` clock readers are matched (executors started).
   bool WaitForExecutors(std::chrono::milliseconds timeout);
   uint64_t step() const { return step_; }
@@ -106,12 +111,16 @@ class LockstepMaster {
  private:
   struct Party {
     uint64_t last_ack = 0;
+    bool seen = false;                                 // has acknowledged a step
     TopicCounts written;
     LockstepWake wake;
-    std::unique_ptr<Writer<msg::SimClock>> clock;
+    std::unique_ptr<Writer<msg::SimClock>> clock;      // remote, once targeting
+    Executor* local = nullptr;                         // in this process
+    ManualClock* local_clock = nullptr;
   };
   bool Targeting();
   void TakeAcks();
+  void Record(const msg::LockstepAck& a);
 
   Participant& participant_;
   LockstepOptions options_;
@@ -127,7 +136,9 @@ class LockstepMaster {
   std::map<std::string, Party> parties_;
   TopicCounts own_;
   std::vector<Received<msg::LockstepAck>> buf_;
-  std::vector<Party*> due_;
+  std::vector<Party*> due_, local_due_;
+  std::unique_ptr<msg::LockstepAck> local_ack_ = std::make_unique<msg::LockstepAck>();
+  uint32_t locals_ = 0;
 };
 
 }  // namespace delta::runtime
