@@ -92,6 +92,7 @@ void LockstepBackend::Release() {
 
 void LockstepBackend::OnTick(double now_s, const Inbox& arrived, std::vector<msg::ModeCommand>* cmds, std::vector<msg::PoseSetpoint>* traj) {
   std::unique_lock l(mu_);
+  if (!first_tick_) first_tick_ = std::chrono::steady_clock::now();
   now_s_ = now_s;
   pending_.Append(arrived);
   if (released_) return;
@@ -102,6 +103,11 @@ void LockstepBackend::OnTick(double now_s, const Inbox& arrived, std::vector<msg
   traj->swap(traj_);
   cmds_.clear();
   traj_.clear();
+}
+
+double LockstepBackend::WallSinceFirstTick() {
+  std::lock_guard l(mu_);
+  return first_tick_ ? std::chrono::duration<double>(std::chrono::steady_clock::now() - *first_tick_).count() : 0.0;
 }
 
 double LockstepBackend::Now() {

@@ -4,9 +4,11 @@
 // to the script thread and waits until the script waits again; what the script sends is
 // published by that tick, what the stack published reaches the script through the tick's inputs.
 // The script therefore sees and acts at the same simulated times in every run.
+#include <chrono>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
+#include <optional>
 
 #include "delta/runtime/host.hpp"
 #include "scenario/session_backend.hpp"
@@ -27,6 +29,7 @@ class LockstepBackend final : public SessionBackend {
   void Send(const msg::PoseSetpoint& s) override;
   bool SupervisorMatched() override;
   bool simulated_time() const override { return true; }
+  double WallSinceFirstTick() override;
   // The script is done: ticks stop waiting for it (the stack keeps stepping until stopped).
   void Release();
 
@@ -39,6 +42,7 @@ class LockstepBackend final : public SessionBackend {
   std::condition_variable cv_;
   bool script_turn_ = false, released_ = false;
   double now_s_ = 0.0;
+  std::optional<std::chrono::steady_clock::time_point> first_tick_;
   Inbox pending_;
   std::vector<msg::ModeCommand> cmds_;
   std::vector<msg::PoseSetpoint> traj_;

@@ -16,6 +16,7 @@ class RealtimeBackend final : public SessionBackend {
   void Send(const msg::PoseSetpoint& s) override { trajectory_.Write(s); }
   bool SupervisorMatched() override { return cmd_.matched() > 0; }
   bool simulated_time() const override { return false; }
+  double WallSinceFirstTick() override { return Now(); }
 
  private:
   runtime::Participant participant_;

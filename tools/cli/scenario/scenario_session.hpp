@@ -57,6 +57,8 @@ class ScenarioSession {
   unsigned seed() const { return seed_; }
   bool lockstep() const { return backend_->simulated_time(); }
   double wall_seconds() const;
+  // Wall seconds of the mission itself (without the stack's start-up).
+  double mission_wall_seconds() { return backend_->WallSinceFirstTick(); }
 
  private:
   void Poll() { backend_->Collect(inbox_); }

@@ -48,6 +48,8 @@ class SessionBackend {
   virtual void Send(const msg::PoseSetpoint& s) = 0;
   virtual bool SupervisorMatched() = 0;
   virtual bool simulated_time() const = 0;
+  // Wall seconds since the first tick of the mission clock (the stack's start-up excluded).
+  virtual double WallSinceFirstTick() = 0;
 };
 
 }  // namespace delta::tools
