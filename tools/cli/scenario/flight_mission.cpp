@@ -60,7 +60,7 @@ void CommonMetrics(ScenarioSession& s, const FlightRecorder& rec, Metrics& m) {
   // The factor of the simulation itself: the start-up (launch, discovery, the simulator's 1 s
   // settle) is reported apart.
   const double mission_wall = s.mission_wall_seconds();
-  m.Set("startup_s", wall - mission_wall);
+  m.Set("startup_wall_s", wall - mission_wall);
   m.Set("real_time_factor", s.lockstep() && mission_wall > 0 ? sim / mission_wall : 1.0);
   m.Set("allocation_mean_us", rec.allocation_mean_us());
   m.Set("allocation_p99_us", rec.allocation_p99_us());
