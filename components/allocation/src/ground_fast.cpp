@@ -67,7 +67,10 @@ AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::Vect
   const double phi_lo = p.vertical ? 0.0 : p.g.phi_lower, phi_hi = p.vertical ? M_PI : p.g.phi_upper;
   // A rotor warm-started at zero thrust has no vectoring sensitivity (d f/d phi = 0), which can
   // make the first linearisation infeasible; starting it slightly above zero avoids that.
-  Eigen::VectorXd lam = lambda0.cwiseMax(0.5).cwiseMin(p.g.max_thrust_N), phi = phi0.cwiseMax(phi_lo).cwiseMin(phi_hi);
+  constexpr double kIdleLift = 0.5;
+  Eigen::VectorXd lam = lambda0.cwiseMax(kIdleLift).cwiseMin(p.g.max_thrust_N), phi = phi0.cwiseMax(phi_lo).cwiseMin(phi_hi);
+  bool reseeded = false;
+  double merit_violation = INFINITY;
   AllocationResult r;
   r.stage = Stage::kFast;
   std::vector<Eigen::Vector3d> f(static_cast<size_t>(n)), fl(static_cast<size_t>(n)), fp(static_cast<size_t>(n)), fpp(static_cast<size_t>(n));
@@ -198,6 +201,7 @@ AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::Vect
     }
     if (!exact) g_qp = g;
     qp = SolveSmallQp(H, g_qp, Aeq, beq, Ain, bin);
+    const bool linearisation_feasible = qp.ok;
     // Infeasible or numerically degenerate linearisation: the relaxed QP (d = 0 is feasible).
     if (!qp.ok) qp = SolveRelaxed(H, g_qp, Aeq, beq, Ain, bin, 5 + 2 * nj);
     if (!qp.ok) {
@@ -215,8 +219,19 @@ AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::Vect
       evaluate(lam_new, phi_new);
       if (cost(lam_new, phi_new) + rho * violation() <= merit0 + 1e-12 * (1.0 + merit0) || ls == 5) break;
     }
+    const double violation_before = merit_violation;
     lam = lam_new;
     phi = phi_new;
+    merit_violation = violation();
+    if (!linearisation_feasible && merit_violation > 0.99 * violation_before && !reseeded) {
+      // Stalled on an infeasible linearisation: rotors at zero thrust have no vectoring
+      // sensitivity (d f / d phi = 0), so no step can use them (two idle rotors held a 2e-3 Nm
+      // residual for 40 iterations). Lift them once, as at the start, and linearise again.
+      for (int i = 0; i < n; ++i) lam[i] = std::max(lam[i], kIdleLift);
+      reseeded = true;
+      evaluate(lam, phi);
+      merit_violation = violation();
+    }
 
     y_eq = qp.y_eq;
     y_in = qp.y_in;

@@ -28,7 +28,7 @@ class GroundSlsqp {
 };
 
 struct GroundSequentialOptions {
-  int max_iterations = 40;
+  int max_iterations = 60;
   double tolerance = 1e-7;       // moment residual (Nm) and constraint violation accepted
 };
 
