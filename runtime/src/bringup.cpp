@@ -152,6 +152,12 @@ ProcessConfig ParseProcess(const Ctx& c, const std::string& base, const std::str
 
 }  // namespace
 
+std::string ExpandCommandArg(std::string arg, const std::string& bin_dir, const std::string& bringup_path) {
+  for (size_t p; (p = arg.find("${bin}")) != std::string::npos;) arg.replace(p, 6, bin_dir);
+  for (size_t p; (p = arg.find("${bringup}")) != std::string::npos;) arg.replace(p, 10, bringup_path);
+  return arg;
+}
+
 const ProcessConfig& Bringup::Process(const std::string& name) const {
   for (const auto& p : processes) {
     if (p.name == name) return p;

@@ -162,6 +162,18 @@ void Host::BuildExecutors(const std::vector<ExecutorConfig>& configs) {
   }
 }
 
+HostOptions HostOptionsFor(const Bringup& bringup, const ProcessConfig& process) {
+  if (process.components.empty()) throw ConfigError("process '" + process.name + "' runs a command, not components");
+  HostOptions o;
+  o.process = process.name;
+  o.components = process.components;
+  o.executors = process.executors;
+  o.param_files = process.params;
+  o.overrides = process.overrides;
+  o.sim_time = bringup.sim_time;
+  return o;
+}
+
 void Host::Start() {
   auto log = MakeLogger(options_.process);
   if (!options_.sim_time) {

@@ -109,10 +109,8 @@ void LockstepMaster::TakeAcks() {
 bool LockstepMaster::Step(Time t, std::chrono::milliseconds timeout, const std::function<bool()>& cancelled) {
   ++step_;
   ++stats_.steps;
-  TopicCounts total = own_;
-  for (const auto& [exec, party] : parties_) {
-    for (const auto& [topic, n] : party.written.all()) total.Add(topic, n);
-  }
+  TopicCounts total = Written();
+  for (const auto& [topic, n] : own_.all()) total.Add(topic, n);
   const bool targeted = Targeting();
   due_.clear();
   local_due_.clear();

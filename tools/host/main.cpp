@@ -38,13 +38,7 @@ int main(int argc, char** argv) {
     if (args.Has("--bringup")) {
       const auto bringup = runtime::LoadBringup(args.Get("--bringup"));
       const auto& proc = bringup.Process(args.Get("--process"));
-      if (proc.components.empty()) throw runtime::ConfigError("process '" + proc.name + "' runs a command, not components");
-      opts.process = proc.name;
-      opts.components = proc.components;
-      opts.executors = proc.executors;
-      opts.param_files = proc.params;
-      opts.overrides = proc.overrides;
-      opts.sim_time = bringup.sim_time;
+      opts = runtime::HostOptionsFor(bringup, proc);
       // Precedence: command line, then the bringup file, then environment and defaults.
       dds = tools::DdsFromArgs(args, bringup.domain_id.value_or(-1), bringup.dds_config, bringup.partition);
     } else {

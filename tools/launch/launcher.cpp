@@ -32,18 +32,10 @@ struct Supervised {
   int last_code = 0;
 };
 
-// ${bin}: the build's bin folder; ${bringup}: this bringup file (for a process hosting another's
-// components).
-std::string Substitute(std::string s, const std::string& bin, const std::string& bringup) {
-  for (size_t p; (p = s.find("${bin}")) != std::string::npos;) s.replace(p, 6, bin);
-  for (size_t p; (p = s.find("${bringup}")) != std::string::npos;) s.replace(p, 10, bringup);
-  return s;
-}
-
 std::vector<std::string> Argv(const runtime::Bringup& b, const runtime::ProcessConfig& p, const LaunchOptions& o) {
   std::vector<std::string> argv;
   if (!p.command.empty()) {
-    for (const auto& a : p.command) argv.push_back(Substitute(a, o.bin_dir, b.path));
+    for (const auto& a : p.command) argv.push_back(runtime::ExpandCommandArg(a, o.bin_dir, b.path));
     return argv;
   }
   argv = {o.bin_dir + "/delta_host", "--bringup", b.path, "--process", p.name};

@@ -105,16 +105,8 @@ int main(int argc, char** argv) {
     if (a.Has("--host-process")) {
       if (!a.Has("--host-bringup")) throw runtime::ConfigError("--host-process needs --host-bringup FILE");
       const auto bringup = runtime::LoadBringup(a.Get("--host-bringup"));
-      const auto& proc = bringup.Process(a.Get("--host-process"));
-      if (proc.components.empty()) throw runtime::ConfigError("--host-process '" + proc.name + "' runs a command, not components");
       if (!bringup.sim_time) throw runtime::ConfigError("--host-process: '" + bringup.path + "' is not a simulated-time bringup");
-      runtime::HostOptions ho;
-      ho.process = proc.name;
-      ho.components = proc.components;
-      ho.executors = proc.executors;
-      ho.param_files = proc.params;
-      ho.overrides = proc.overrides;
-      ho.sim_time = true;
+      runtime::HostOptions ho = runtime::HostOptionsFor(bringup, bringup.Process(a.Get("--host-process")));
       ho.external_stepping = true;
       static runtime::ComponentRegistry registry;
       components::RegisterAll(registry);

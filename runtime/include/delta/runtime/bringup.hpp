@@ -49,6 +49,10 @@ struct ProcessConfig {
   std::string hosted_by;
 };
 
+// A command argument of the file with ${bin} (the build's bin folder) and ${bringup} (the file
+// itself, for a process hosting another's components) expanded.
+std::string ExpandCommandArg(std::string arg, const std::string& bin_dir, const std::string& bringup_path);
+
 struct Bringup {
   std::string path;
   std::optional<int> domain_id;

@@ -27,6 +27,10 @@ struct HostOptions {
   bool external_stepping = false;
 };
 
+// The host options of process `process` of `bringup` (components, executors, parameter files,
+// overrides, simulated time). Throws ConfigError for a process that runs a command.
+HostOptions HostOptionsFor(const Bringup& bringup, const ProcessConfig& process);
+
 struct HostedComponent {
   ComponentRecord record;
   ComponentHealth health;
