@@ -260,7 +260,7 @@ LockstepWake Executor::Wake(const std::optional<Time>& next_periodic) const {
 }
 
 void Executor::RunSimTime(Participant& p, ManualClock& clock) {
-  Reader<msg::SimClock> clock_reader(p, msg::topic::kSimClock, QosClass::kRequest, ReaderOptions{std::nullopt, 256});
+  Reader<msg::SimClock> clock_reader(p, msg::topic::kSimClock, QosClass::kRequest, ReaderOptions{256});
   Writer<msg::LockstepAck> ack_writer(p, msg::topic::kLockstepAck, QosClass::kRequest);
   dds_entity_t ws = CheckDds(dds_create_waitset(DDS_CYCLONEDDS_HANDLE), "creating waitset of executor '" + spec_.name + "'");
   Entity ws_owner(ws);
@@ -268,7 +268,7 @@ void Executor::RunSimTime(Participant& p, ManualClock& clock) {
   Entity clock_cond(CheckDds(dds_create_readcondition(clock_reader.handle(), DDS_ANY_STATE), "creating read condition"));
   CheckDds(dds_waitset_attach(ws, clock_cond.get(), 1), "attaching sim clock");
   // Once the master targets steps, only those with work for this executor arrive here.
-  Reader<msg::SimClock> own_clock_reader(p, LockstepClockTopic(spec_.name), QosClass::kRequest, ReaderOptions{std::nullopt, 256});
+  Reader<msg::SimClock> own_clock_reader(p, LockstepClockTopic(spec_.name), QosClass::kRequest, ReaderOptions{256});
   Entity own_clock_cond(CheckDds(dds_create_readcondition(own_clock_reader.handle(), DDS_ANY_STATE), "creating read condition"));
   CheckDds(dds_waitset_attach(ws, own_clock_cond.get(), 2), "attaching own sim clock");
   std::vector<Received<msg::SimClock>> steps;

@@ -3,7 +3,7 @@
 namespace delta::runtime {
 
 LivenessMonitor::LivenessMonitor(Participant& p)
-    : reader_(p, msg::topic::kComponentStatus, QosClass::kHeartbeat, ReaderOptions{std::nullopt, 0}) {}
+    : reader_(p, msg::topic::kComponentStatus, QosClass::kHeartbeat, ReaderOptions{0}) {}
 
 void LivenessMonitor::Poll() {
   const Time now = clock_.Now();

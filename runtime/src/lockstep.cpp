@@ -43,7 +43,7 @@ LockstepMaster::LockstepMaster(Participant& p, uint32_t expected_acks, LockstepO
     : participant_(p),
       options_(options),
       clock_(p, msg::topic::kSimClock, QosClass::kRequest),
-      acks_(p, msg::topic::kLockstepAck, QosClass::kRequest, ReaderOptions{std::nullopt, 256}),
+      acks_(p, msg::topic::kLockstepAck, QosClass::kRequest, ReaderOptions{256}),
       expected_(expected_acks) {
   ws_ = CheckDds(dds_create_waitset(DDS_CYCLONEDDS_HANDLE), "creating lockstep waitset");
   ws_owner_ = Entity(ws_);

@@ -37,24 +37,9 @@ QosPtr Base(QosClass c, int depth_override) {
 
 }  // namespace
 
-QosPtr WriterQos(QosClass c) {
-  auto q = Base(c, 0);
-  // A reader's requested deadline matches only writers offering a shorter one (offered
-  // INFINITE would not match), so writers offer kMinReaderDeadline and the real deadline is
-  // declared once, on the consumer side.
-  if (c == QosClass::kStream || c == QosClass::kCommand) {
-    dds_qset_deadline(q.get(), kMinReaderDeadline.count());
-  }
-  return q;
-}
+QosPtr WriterQos(QosClass c) { return Base(c, 0); }
 
-QosPtr ReaderQos(QosClass c, const ReaderOptions& o) {
-  auto q = Base(c, o.depth);
-  if (o.deadline && (c == QosClass::kStream || c == QosClass::kCommand)) {
-    dds_qset_deadline(q.get(), o.deadline->count());
-  }
-  return q;
-}
+QosPtr ReaderQos(QosClass c, const ReaderOptions& o) { return Base(c, o.depth); }
 
 QosPtr PartitionQos(const std::string& partition) {
   if (partition.empty()) return nullptr;

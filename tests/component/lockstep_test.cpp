@@ -19,7 +19,7 @@ struct Trace {
 // Drives source and relay in two simulated-time processes for 300 steps of 1 ms.
 Trace RunLockstep(const std::string& tag, runtime::LockstepOptions options = {}) {
   runtime::Participant p(TestDds(), {"master", ""});
-  runtime::Reader<msg::MocapPose> echo(p, msg::topic::kDemoEcho, runtime::QosClass::kStream, {std::nullopt, 64});
+  runtime::Reader<msg::MocapPose> echo(p, msg::topic::kDemoEcho, runtime::QosClass::kStream, {64});
   runtime::LockstepMaster master(p, 2, options);
   auto src = SpawnHost({"--sim-time", "--component", "demo_pose_source:src", "-p", "src.angular_rate_radps:=3.0"}, tag + "_src");
   auto relay = SpawnHost({"--sim-time", "--component", "demo_pose_echo:relay"}, tag + "_relay");
@@ -54,7 +54,7 @@ TEST(LockstepTest, TwoProcessRunIsReproducibleAndFollowsSimulatedTime) {
 // simulator runs bringup/sim_container.yaml): the source stays a separate process.
 Trace RunLockstepWithLocalRelay(const std::string& tag) {
   runtime::Participant p(TestDds(), {"master", ""});
-  runtime::Reader<msg::MocapPose> echo(p, msg::topic::kDemoEcho, runtime::QosClass::kStream, {std::nullopt, 64});
+  runtime::Reader<msg::MocapPose> echo(p, msg::topic::kDemoEcho, runtime::QosClass::kStream, {64});
   runtime::LockstepMaster master(p, 1);
   auto src = SpawnHost({"--sim-time", "--component", "demo_pose_source:src", "-p", "src.angular_rate_radps:=3.0"}, tag + "_src");
   runtime::ComponentRegistry registry;

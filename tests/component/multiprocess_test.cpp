@@ -22,7 +22,7 @@ class MultiProcessTest : public ::testing::Test {
 };
 
 TEST_F(MultiProcessTest, DeclaredOutputsFlowThroughAComponentInAnotherProcess) {
-  runtime::Reader<msg::MocapPose> echo(p_, msg::topic::kDemoEcho, QosClass::kStream, {std::nullopt, 32});
+  runtime::Reader<msg::MocapPose> echo(p_, msg::topic::kDemoEcho, QosClass::kStream, {32});
   auto src = SpawnHost({"--component", "demo_pose_source:src"}, "flow_src");
   auto relay = SpawnHost({"--component", "demo_pose_echo:relay"}, "flow_relay");
   std::vector<runtime::Received<msg::MocapPose>> got;
@@ -34,19 +34,17 @@ TEST_F(MultiProcessTest, DeclaredOutputsFlowThroughAComponentInAnotherProcess) {
   EXPECT_LT(m.header.sample_stamp_ns, m.header.stamp_ns);
 }
 
-TEST_F(MultiProcessTest, ReaderDeadlineFiresWhenTheWriterProcessStops) {
-  runtime::Reader<msg::MocapPose> pose(p_, msg::topic::kDemoPose, QosClass::kStream, {30ms, 0});
-  auto src = SpawnHost({"--component", "demo_pose_source:src"}, "deadline_src");
-  msg::MocapPose m{};
-  ASSERT_TRUE(WaitFor([&] { return pose.TakeLatest(m); }, 10s)) << src->Log();
-  const uint32_t before = pose.deadline_missed_total();
-  std::this_thread::sleep_for(100ms);
-  EXPECT_LE(pose.deadline_missed_total(), before + 1) << "a 100 Hz writer must not miss a 30 ms deadline repeatedly";
-  src->Signal(SIGSTOP);  // alive but silent: a hung loop
+TEST_F(MultiProcessTest, StoppedProcessIsSeenAsDeadWithinHalfASecondAndAliveAfterContinuing) {
+  // A hung loop (alive but silent): its heartbeats stop, so the liveness monitor declares it dead.
+  runtime::LivenessMonitor mon(p_);
+  auto src = SpawnHost({"--component", "demo_pose_source:stopped"}, "stop_src");
+  ASSERT_TRUE(WaitFor([&] { mon.Poll(); return mon.IsAlive("stopped"); }, 10s)) << src->Log();
+  src->Signal(SIGSTOP);
   const auto t0 = std::chrono::steady_clock::now();
-  ASSERT_TRUE(WaitFor([&] { return pose.deadline_missed_total() > before + 1; }, 2s));
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 300ms);
+  ASSERT_TRUE(WaitFor([&] { mon.Poll(); return !mon.IsAlive("stopped"); }, 3s));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 500ms);
   src->Signal(SIGCONT);
+  EXPECT_TRUE(WaitFor([&] { mon.Poll(); return mon.IsAlive("stopped"); }, 3s)) << "heartbeats resume after SIGCONT";
 }
 
 TEST_F(MultiProcessTest, KillNineIsSeenAsDeadComponentWithinHalfASecond) {

@@ -25,7 +25,7 @@ TEST(SilTwinTest, SimulatedSensorsReachDdsAndCommandsLiftTheRobot) {
   auto bridge = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link}, "sil_bridge");
   runtime::Participant p(TestDds(), {"test", ""});
   runtime::Reader<msg::ImuSample> imu(p, msg::topic::kImu, runtime::QosClass::kStream);
-  runtime::Reader<msg::MocapPose> mocap(p, msg::topic::kMocapPose, runtime::QosClass::kStream, {std::nullopt, 64});
+  runtime::Reader<msg::MocapPose> mocap(p, msg::topic::kMocapPose, runtime::QosClass::kStream, {64});
   runtime::Writer<msg::ActuatorCommand> cmd(p, msg::topic::kBoardCommand, runtime::QosClass::kCommand);
   msg::ImuSample s{};
   ASSERT_TRUE(WaitFor([&] { return imu.TakeLatest(s); }, 10s)) << bridge->Log();
@@ -78,7 +78,7 @@ struct ImuTrace {
 ImuTrace RunLockstepTwin(const std::string& tag, unsigned seed) {
   const std::string link = TempPath(tag + "_pty");
   runtime::Participant p(TestDds(), {"observer", ""});
-  runtime::Reader<msg::ImuSample> imu(p, msg::topic::kImu, runtime::QosClass::kStream, {std::nullopt, 2048});
+  runtime::Reader<msg::ImuSample> imu(p, msg::topic::kImu, runtime::QosClass::kStream, {2048});
   ChildProcess sim({BinDir() + "/delta_sim", "--link", link, "--lockstep", "1", "--speed", "0", "--seconds", "3", "--seed", std::to_string(seed),
                     "--domain", std::to_string(TestDomainId()), "--partition", TestDds().partition},
                    TempPath(tag + "_sim.log"));
@@ -121,7 +121,7 @@ namespace {
 
 TEST(SilTwinTest, BringupFileBringsSensorAndBoardDataOntoDds) {
   runtime::Participant p(TestDds(), {"observer", ""});
-  runtime::Reader<msg::ImuSample> imu(p, msg::topic::kImu, runtime::QosClass::kStream, {std::nullopt, 256});
+  runtime::Reader<msg::ImuSample> imu(p, msg::topic::kImu, runtime::QosClass::kStream, {256});
   runtime::Reader<msg::ServoStates> servos(p, msg::topic::kServoStates, runtime::QosClass::kStream);
   runtime::Reader<msg::BatteryState> battery(p, msg::topic::kBattery, runtime::QosClass::kStream);
   runtime::Reader<msg::BoardStatus> status(p, msg::topic::kBoardStatus, runtime::QosClass::kLatched);

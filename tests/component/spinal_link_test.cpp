@@ -33,7 +33,7 @@ class SpinalLinkTest : public ::testing::Test {
 TEST_F(SpinalLinkTest, ImuReachesDdsAt200HzAndTheBridgeReconnectsWhenTheBoardReturns) {
   auto board = StartBoard("board1");
   ASSERT_TRUE(WaitFor([&] { return access(link_.c_str(), F_OK) == 0; }, 5s));
-  runtime::Reader<msg::ImuSample> imu(p_, msg::topic::kImu, runtime::QosClass::kStream, {std::nullopt, 64});
+  runtime::Reader<msg::ImuSample> imu(p_, msg::topic::kImu, runtime::QosClass::kStream, {64});
   auto bridge = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_, "-p", "bridge.reconnect_period_s:=0.2"}, "bridge");
   ASSERT_TRUE(WaitFor([&] { return ImuWithin(imu, 100ms) > 0; }, 10s)) << bridge->Log();
   const size_t n = ImuWithin(imu, 1000ms);
@@ -77,7 +77,7 @@ TEST_F(SpinalLinkTest, LineNoiseIsSkippedAndTheStreamKeepsItsRate) {
                     std::to_string(TestDomainId()), "--partition", TestDds().partition},
                    TempPath("noisy_sim.log"));
   ASSERT_TRUE(WaitFor([&] { return access(link_.c_str(), F_OK) == 0; }, 10s));
-  runtime::Reader<msg::ImuSample> imu(p_, msg::topic::kImu, runtime::QosClass::kStream, {std::nullopt, 64});
+  runtime::Reader<msg::ImuSample> imu(p_, msg::topic::kImu, runtime::QosClass::kStream, {64});
   runtime::Reader<msg::BoardStatus> status(p_, msg::topic::kBoardStatus, runtime::QosClass::kLatched);
   auto bridge = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_}, "noisy_bridge");
   ASSERT_TRUE(WaitFor([&] { return ImuWithin(imu, 100ms) > 0; }, 10s)) << bridge->Log();

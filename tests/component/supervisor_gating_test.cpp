@@ -23,7 +23,7 @@ class SupervisorGatingTest : public ::testing::Test {
         flight_(p_, msg::topic::kFlightCommand, runtime::QosClass::kStream),
         ground_(p_, msg::topic::kGroundCommand, runtime::QosClass::kStream),
         request_(p_, msg::topic::kModeCommand, runtime::QosClass::kRequest),
-        board_(p_, msg::topic::kBoardCommand, runtime::QosClass::kCommand, {std::nullopt, 256}),
+        board_(p_, msg::topic::kBoardCommand, runtime::QosClass::kCommand, {256}),
         mode_(p_, msg::topic::kModeState, runtime::QosClass::kLatched) {
     feeder_ = std::thread([this] {
       // A healthy robot on the ground, a flight allocator asking for 10 N and a ground allocator
@@ -167,7 +167,7 @@ TEST_F(SupervisorGatingTest, BadCommandsAreRefusedWithTheReason) {
 // flight allocator's 10 N never) and publishes the rising baselink roll; when the ground
 // allocator's stream stops, the motors stop and the mode state says why.
 TEST_F(SupervisorGatingTest, StandHandsTheBoardToTheGroundAllocatorAndStopsWhenItDies) {
-  runtime::Reader<msg::PoseSetpoint> setpoint(p_, msg::topic::kSetpoint, runtime::QosClass::kCommand, {std::nullopt, 256});
+  runtime::Reader<msg::PoseSetpoint> setpoint(p_, msg::topic::kSetpoint, runtime::QosClass::kCommand, {256});
   ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_OFF)) << host_->Log();
   ASSERT_TRUE(Arm()) << host_->Log();
   Request(delta_msg_CMD_STAND);

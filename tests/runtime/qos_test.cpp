@@ -18,10 +18,10 @@ bool EventuallyMatched(const auto& reader, uint32_t n = 1) {
   return false;
 }
 
-TEST(QosTest, StreamReaderWithDeadlineMatchesStreamWriter) {
+TEST(QosTest, StreamReaderWithDepthMatchesStreamWriter) {
   Participant p(testing::TestDds(), {"qos", ""});
   Writer<msg::MocapPose> w(p, "delta/test/qos1", QosClass::kStream);
-  Reader<msg::MocapPose> r(p, "delta/test/qos1", QosClass::kStream, ReaderOptions{50ms, 0});
+  Reader<msg::MocapPose> r(p, "delta/test/qos1", QosClass::kStream, ReaderOptions{64});
   EXPECT_TRUE(EventuallyMatched(r));
 }
 
@@ -51,15 +51,20 @@ TEST(QosTest, LatchedReaderGetsValueWrittenBeforeItJoined) {
   EXPECT_EQ(got.flight_state, delta_msg_FS_HOVER);
 }
 
-TEST(QosTest, RequestedDeadlineFiresWhenWriterGoesSilent) {
+TEST(QosTest, SlowStreamWriterArmsNoDeadlineTimer) {
+  // A deadline offered by a writer fires at every missed period; at 5 ms it woke each process's
+  // timed-event thread ~400 times a second. Streams therefore offer none.
   Participant p(testing::TestDds(), {"qos", ""});
   Writer<msg::MocapPose> w(p, "delta/test/qos4", QosClass::kStream);
-  Reader<msg::MocapPose> r(p, "delta/test/qos4", QosClass::kStream, ReaderOptions{20ms, 0});
+  Reader<msg::MocapPose> r(p, "delta/test/qos4", QosClass::kStream);
   ASSERT_TRUE(EventuallyMatched(r));
-  w.Write(msg::MocapPose{});
-  const auto before = r.deadline_missed_total();
-  std::this_thread::sleep_for(100ms);
-  EXPECT_GE(r.deadline_missed_total(), before + 2);
+  for (int i = 0; i < 5; ++i) {
+    w.Write(msg::MocapPose{});
+    std::this_thread::sleep_for(30ms);
+  }
+  dds_offered_deadline_missed_status_t st{};
+  ASSERT_EQ(dds_get_offered_deadline_missed_status(w.handle(), &st), DDS_RETCODE_OK);
+  EXPECT_EQ(st.total_count, 0u);
 }
 
 TEST(QosTest, DifferentPartitionsDoNotMatch) {

@@ -50,8 +50,8 @@ int CmdDemo(int argc, char** argv) {
             "hover, circle and aerial_transform flight missions and the mocap-loss failsafe in the SIL twin, and the design analyses", bringup);
 
   runtime::Participant p(dds, {"delta-demo", ""});
-  runtime::Reader<msg::MocapPose> pose(p, msg::topic::kDemoPose, msg::QosClass::kStream, {std::nullopt, 64});
-  runtime::Reader<msg::MocapPose> echo(p, msg::topic::kDemoEcho, msg::QosClass::kStream, {std::nullopt, 64});
+  runtime::Reader<msg::MocapPose> pose(p, msg::topic::kDemoPose, msg::QosClass::kStream, {64});
+  runtime::Reader<msg::MocapPose> echo(p, msg::topic::kDemoEcho, msg::QosClass::kStream, {64});
   runtime::LivenessMonitor monitor(p);
 
   const pid_t launcher = SpawnProcess({BinDir() + "/delta", "launch", bringup, "--all-local", "--duration",

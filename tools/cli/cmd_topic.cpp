@@ -64,7 +64,7 @@ std::string TypeOf(runtime::Participant& p, const std::string& topic, msg::QosCl
                              std::to_string(p.config().domain_id));
 }
 
-// Readers in tools never impose deadlines, and request/latched topics keep their reliability so
+// Request/latched topics keep their reliability in tools so
 // that they match (a best-effort reader would also match, but would miss latched history).
 msg::QosClass ToolReaderClass(msg::QosClass c) {
   return c == msg::QosClass::kCommand ? msg::QosClass::kStream : c;

@@ -67,7 +67,7 @@ TEST(EstimatorComponentTest, PublishesInnovationsPerMocapCorrection) {
   runtime::Writer<msg::ImuSample> imu(rig.participant(), msg::topic::kImu, runtime::QosClass::kStream);
   runtime::Writer<msg::MocapPose> mocap(rig.participant(), msg::topic::kMocapPose, runtime::QosClass::kStream);
   runtime::Reader<msg::EstimatorDiagnostics> diag(rig.participant(), msg::topic::kEstimatorDiagnostics, runtime::QosClass::kStream,
-                                                   {std::nullopt, 256});
+                                                   {256});
   std::vector<runtime::Received<msg::EstimatorDiagnostics>> got;
   auto step = [&](int k, double x) {
     msg::ImuSample s{};

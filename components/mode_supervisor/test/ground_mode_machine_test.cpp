@@ -133,7 +133,9 @@ TEST(CommandBlendTest, HandOverRampsFromTheLastCommandAndStoppingIsImmediate) {
     b.Apply(t, f);
     max_step = std::max(max_step, std::abs(f.thrust_N[0] - previous));
     previous = f.thrust_N[0];
-    if (t < 0.3) EXPECT_TRUE(std::abs(f.vectoring_rad[0]) > 2.9) << "3.0 -> -3.0 the short way, through pi";
+    if (t < 0.3) {
+      EXPECT_TRUE(std::abs(f.vectoring_rad[0]) > 2.9) << "3.0 -> -3.0 the short way, through pi";
+    }
   }
   EXPECT_EQ(previous, 12.0);
   EXPECT_LT(max_step, 8.0 * 0.01 / 0.3 + 1e-9) << "8 N over 0.3 s in 10 ms steps";

@@ -21,12 +21,12 @@ RealtimeBackend::RealtimeBackend(const runtime::DdsConfig& dds)
       trajectory_(participant_, msg::topic::kTrajectory, msg::QosClass::kStream),
       mode_(participant_, msg::topic::kModeState, msg::QosClass::kLatched),
       status_(participant_, msg::topic::kBoardStatus, msg::QosClass::kLatched),
-      state_(participant_, msg::topic::kRobotState, msg::QosClass::kStream, {std::nullopt, 256}),
-      board_(participant_, msg::topic::kBoardCommand, msg::QosClass::kStream, {std::nullopt, 256}),
-      flight_(participant_, msg::topic::kFlightCommand, msg::QosClass::kStream, {std::nullopt, 256}),
-      diag_(participant_, msg::topic::kFlightDiagnostics, msg::QosClass::kStream, {std::nullopt, 256}),
-      ground_diag_(participant_, msg::topic::kGroundDiagnostics, msg::QosClass::kStream, {std::nullopt, 256}),
-      mocap_(participant_, msg::topic::kMocapPose, msg::QosClass::kStream, {std::nullopt, 256}) {}
+      state_(participant_, msg::topic::kRobotState, msg::QosClass::kStream, {256}),
+      board_(participant_, msg::topic::kBoardCommand, msg::QosClass::kStream, {256}),
+      flight_(participant_, msg::topic::kFlightCommand, msg::QosClass::kStream, {256}),
+      diag_(participant_, msg::topic::kFlightDiagnostics, msg::QosClass::kStream, {256}),
+      ground_diag_(participant_, msg::topic::kGroundDiagnostics, msg::QosClass::kStream, {256}),
+      mocap_(participant_, msg::topic::kMocapPose, msg::QosClass::kStream, {256}) {}
 
 void RealtimeBackend::Wait() { std::this_thread::sleep_for(std::chrono::milliseconds(10)); }
 

@@ -8,8 +8,8 @@ namespace delta::msg {
 
 // QoS classes (see runtime/include/delta/runtime/qos.hpp for the policies of each).
 enum class QosClass {
-  kStream,     // periodic data: best-effort, keep-last-1, reader deadline
-  kCommand,    // setpoints/commands: best-effort, keep-last-1, deadline
+  kStream,     // periodic data: best-effort, keep-last-1 (staleness: the input's max_age)
+  kCommand,    // setpoints/commands: best-effort, keep-last-1
   kRequest,    // discrete requests/responses: reliable, keep-last-32
   kLatched,    // state for late joiners: reliable, keep-last-1, transient-local
   kHeartbeat,  // component status: best-effort, keep-last-1 per key, liveliness AUTOMATIC

@@ -86,9 +86,8 @@ class Declarations {
   template <class T>
   InputPort<T>& Input(const std::string& name, std::string_view topic, QosClass qos, InputOptions o = {}) {
     CheckNewPort(name);
-    if (o.max_age && *o.max_age < kMinReaderDeadline) {
-      throw ConfigError("component '" + r_.name + "': input '" + name + "': max_age below " +
-                        std::to_string(kMinReaderDeadline.count() / 1000000) + " ms is not supported");
+    if (o.max_age && o.max_age->count() <= 0) {
+      throw ConfigError("component '" + r_.name + "': input '" + name + "': max_age must be positive");
     }
     if (o.queue == 0) throw ConfigError("component '" + r_.name + "': input '" + name + "': queue must be >= 1");
     auto p = std::make_unique<InputPort<T>>(name, std::string(topic), qos, o);

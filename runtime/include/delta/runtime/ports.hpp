@@ -20,7 +20,7 @@ inline constexpr int kSimTimeExtraDepth = 64;
 
 struct InputOptions {
   bool required = true;               // the step does not run without a valid sample
-  std::optional<Duration> max_age;    // older samples are invalid; also the reader deadline
+  std::optional<Duration> max_age;    // older samples are invalid (checked by the executor)
   size_t queue = 1;                   // samples kept per tick; >1 for request/command topics
 };
 
@@ -58,7 +58,6 @@ class InputPortBase {
   // a sample of the current step may or may not have arrived yet; it must not count.
   virtual uint64_t AdmissibleTotal(const SampleGate& gate) const = 0;
   virtual dds_entity_t reader_handle() const = 0;
-  virtual uint32_t deadline_missed_total() const = 0;
 
   const std::string& name() const { return name_; }
   const std::string& topic() const { return topic_; }
@@ -91,7 +90,6 @@ class InputPort final : public InputPortBase {
 
   void Attach(Participant& p, bool sim_time) override {
     ReaderOptions ro;
-    ro.deadline = options_.max_age;
     // In simulated time a sample from the current step must not displace the previous one, and
     // the lockstep master may leave this executor out of steps (lockstep.hpp) while samples
     // arrive: every one of them must still be there when it next runs.
@@ -152,7 +150,6 @@ class InputPort final : public InputPortBase {
   std::span<const T> received() const { return tick_; }
 
   dds_entity_t reader_handle() const override { return reader_.handle(); }
-  uint32_t deadline_missed_total() const override { return reader_.deadline_missed_total(); }
 
  private:
   Reader<T> reader_;

@@ -23,12 +23,11 @@ using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
 inline constexpr Duration kHeartbeatPeriod = std::chrono::milliseconds(50);
 inline constexpr Duration kHeartbeatLease = std::chrono::milliseconds(250);
 
-// Offered deadline of stream/command writers; requested deadlines must be at least this.
-inline constexpr Duration kMinReaderDeadline = std::chrono::milliseconds(5);
-
+// No DDS deadline QoS: a writer offering one arms a timer per instance that fires at every
+// missed period (a 5 ms offer cost the flight stack ~2,800 timer wake-ups per second). Staleness
+// is the input's max_age, checked by the executor; a silent process by the liveness monitor.
 struct ReaderOptions {
-  std::optional<Duration> deadline;  // requested deadline (streams, commands)
-  int depth = 0;                     // history depth; 0 = the class default
+  int depth = 0;  // history depth; 0 = the class default
 };
 
 QosPtr WriterQos(QosClass c);

@@ -87,11 +87,6 @@ class Reader {
     out = v[n - 1].value;
     return true;
   }
-  uint32_t deadline_missed_total() const {
-    dds_requested_deadline_missed_status_t st{};
-    CheckDds(dds_get_requested_deadline_missed_status(reader_.get(), &st), "deadline status of '" + topic_ + "'");
-    return st.total_count;
-  }
   uint32_t matched() const {
     dds_subscription_matched_status_t st{};
     CheckDds(dds_get_subscription_matched_status(reader_.get(), &st), "matched status of '" + topic_ + "'");
