@@ -111,7 +111,24 @@ TEST_F(MultiProcessTest, CliEchoPrintsFieldNamesAndComponentListShowsHosts) {
   const auto at = hz.find("average rate: ");
   ASSERT_NE(at, std::string::npos) << hz;
   const double rate = std::stod(hz.substr(at + 14));
-  EXPECT_NEAR(rate, 100.0, 15.0) << "the source publishes at its 10 ms default period";
+  EXPECT_NEAR(rate, 100.0, 5.0) << "the source publishes at its 10 ms default period; windows start at the first sample";
+  EXPECT_THAT(hz, ::testing::Not(HasSubstr("no new messages"))) << "discovery is not reported as a silent window";
+}
+
+TEST_F(MultiProcessTest, CliHelpAndUsageErrorsQuoteTheSameSynopsis) {
+  auto [rc, help] = RunCli({"help"});
+  EXPECT_EQ(rc, 0);
+  for (const char* s : {"scenario run NAME", "roll_circle", "air_ground", "ee-force", "goto X Y Z", "--emit-systemd"}) EXPECT_THAT(help, HasSubstr(s));
+  auto [rc2, scen] = RunCli({"scenario", "run"});
+  EXPECT_EQ(rc2, 2);
+  EXPECT_THAT(scen, HasSubstr("usage: delta scenario run NAME"));
+  EXPECT_THAT(scen, HasSubstr("NAME: hover|circle|aerial_transform"));
+  auto [rc3, unknown] = RunCli({"scenario", "run", "loop_the_loop"});
+  EXPECT_EQ(rc3, 2);
+  EXPECT_THAT(unknown, HasSubstr("unknown scenario 'loop_the_loop' (available: hover|circle"));
+  auto [rc4, cmd] = RunCli({"cmd"});
+  EXPECT_EQ(rc4, 2);
+  EXPECT_THAT(cmd, HasSubstr("usage: delta cmd arm|disarm|takeoff"));
 }
 
 TEST_F(MultiProcessTest, BadParameterFileFailsWithFileComponentAndKey) {

@@ -5,6 +5,7 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "usage.hpp"
 #include "delta/analysis/analyses.hpp"
 #include "delta/runtime/error.hpp"
 
@@ -12,7 +13,7 @@ namespace delta::tools {
 
 int CmdAnalyze(int argc, char** argv) {
   Args a(argc, argv, 2, {"--out", "--seed", "--trials", "--robot"}, {});
-  if (a.positional().size() != 1) throw runtime::ConfigError("usage: delta analyze tilt|joint-torque|payload|ee-force|alloc-bench [--out DIR] [--seed N] [--trials N]");
+  if (a.positional().size() != 1) throw runtime::ConfigError(Usage("analyze"));
   const std::string name = a.positional()[0];
   analysis::AnalysisOptions o;
   o.out_dir = a.Get("--out", "results/analyze/" + name);

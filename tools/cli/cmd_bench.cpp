@@ -17,6 +17,7 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "usage.hpp"
 #include "delta/runtime/error.hpp"
 #include "child.hpp"
 #include "delta/runtime/logging.hpp"
@@ -121,7 +122,7 @@ int CmdBench(int argc, char** argv) {
   flags.insert(flags.end(), {"--samples", "--seconds"});
   Args a(argc, argv, 2, flags, {});
   runtime::ConfigureLogging(a.Get("--log-level", "warn"));
-  if (a.positional().empty() || a.positional()[0] != "dds") throw runtime::ConfigError("usage: delta bench dds [--samples N] [--seconds S]");
+  if (a.positional().empty() || a.positional()[0] != "dds") throw runtime::ConfigError(Usage("bench"));
   const auto dds = DdsFromArgs(a, 91);
   const long samples = static_cast<long>(a.GetDouble("--samples", 20000));
   const double seconds = a.GetDouble("--seconds", 8);

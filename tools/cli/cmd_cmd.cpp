@@ -13,6 +13,7 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "usage.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"
@@ -24,8 +25,8 @@ int CmdCmd(int argc, char** argv) {
   flags.push_back("--timeout");
   Args a(argc, argv, 2, flags, {});
   runtime::ConfigureLogging(a.Get("--log-level", "warn"));
-  constexpr const char* kUsage = "usage: delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|stand|roll PITCH_RATE [YAW_RATE]|down|fly|locomotion|manipulation";
-  if (a.positional().empty()) throw runtime::ConfigError(kUsage);
+  const std::string usage = Usage("cmd");
+  if (a.positional().empty()) throw runtime::ConfigError(usage);
   const std::string verb = a.positional()[0];
   // One table for parsing and for the error message.
   static const std::vector<std::pair<std::string, delta_msg_ModeCommandKind>> kVerbs = {
@@ -52,7 +53,7 @@ int CmdCmd(int argc, char** argv) {
   }
   if (values.size() > std::size(msg::ModeCommand{}.args)) throw runtime::ConfigError("delta cmd " + verb + ": at most 8 values");
   const bool takes_values = kind == delta_msg_CMD_GOTO || kind == delta_msg_CMD_JOINTS || kind == delta_msg_CMD_ROLL;
-  if (takes_values == values.empty()) throw runtime::ConfigError(std::string("delta cmd ") + verb + (takes_values ? ": values missing; " : ": takes no values; ") + kUsage);
+  if (takes_values == values.empty()) throw runtime::ConfigError(std::string("delta cmd ") + verb + (takes_values ? ": values missing; " : ": takes no values; ") + usage);
   runtime::Participant p(DdsFromArgs(a), {"delta-cli", ""});
   runtime::Writer<msg::ModeCommand> w(p, msg::topic::kModeCommand, msg::QosClass::kRequest);
   runtime::Reader<msg::ModeState> state(p, msg::topic::kModeState, msg::QosClass::kLatched);

@@ -5,6 +5,7 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "usage.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/liveness_monitor.hpp"
 #include "delta/runtime/logging.hpp"
@@ -16,7 +17,7 @@ int CmdComponent(int argc, char** argv) {
   flags.push_back("--wait");
   Args a(argc, argv, 2, flags, {});
   runtime::ConfigureLogging(a.Get("--log-level", "warn"));
-  if (a.positional().empty() || a.positional()[0] != "list") throw runtime::ConfigError("usage: delta component list [--wait S]");
+  if (a.positional().empty() || a.positional()[0] != "list") throw runtime::ConfigError(Usage("component"));
   runtime::Participant p(DdsFromArgs(a), {"delta-cli", ""});
   runtime::LivenessMonitor m(p);
   const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(a.GetDouble("--wait", 1.0) * 1000));

@@ -7,6 +7,7 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "usage.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/participant.hpp"
@@ -27,7 +28,7 @@ int CmdLaunch(int argc, char** argv) {
   flags.insert(flags.end(), {"--host", "--duration", "--emit-systemd"});
   Args a(argc, argv, 2, flags, {"--all-local"});
   runtime::ConfigureLogging(a.Get("--log-level"));
-  if (a.positional().size() != 1) throw runtime::ConfigError("usage: delta launch BRINGUP.yaml [--host NAME | --all-local] [--duration S]");
+  if (a.positional().size() != 1) throw runtime::ConfigError(Usage("launch"));
   const auto bringup = runtime::LoadBringup(a.positional()[0]);
   LaunchOptions o;
   o.bin_dir = BinDir();

@@ -7,6 +7,7 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "usage.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"
@@ -29,7 +30,7 @@ int CmdParam(int argc, char** argv) {
   Args a(argc, argv, 2, flags, {});
   runtime::ConfigureLogging(a.Get("--log-level", "warn"));
   const auto& pos = a.positional();
-  const char* usage = "usage: delta param get COMPONENT NAME | set COMPONENT NAME VALUE | dump [COMPONENT] | describe COMPONENT";
+  const std::string usage = Usage("param");
   if (pos.empty()) throw runtime::ConfigError(usage);
   auto req = std::make_unique<msg::ParamRequest>();
   const std::string& op = pos[0];

@@ -5,6 +5,7 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "usage.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "scenario/scenario_result.hpp"
@@ -17,7 +18,7 @@ int CmdScenario(int argc, char** argv) {
   Args a(argc, argv, 2, flags, {"--lockstep", "--container"});
   runtime::ConfigureLogging(a.Get("--log-level", "info"));
   const auto& pos = a.positional();
-  if (pos.size() != 2 || pos[0] != "run") throw runtime::ConfigError("usage: delta scenario run hover|circle|aerial_transform|failsafe_mocap_loss [--seed N] [--out DIR] [--lockstep [--container] | --bringup FILE]");
+  if (pos.size() != 2 || pos[0] != "run") throw runtime::ConfigError(Usage("scenario"));
   const std::string out = a.Get("--out", "results/" + pos[1]);
   const double seed = a.GetDouble("--seed", 1);
   if (seed < 0 || seed != static_cast<unsigned>(seed)) throw runtime::ConfigError("--seed must be a non-negative integer");

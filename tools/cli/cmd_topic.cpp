@@ -11,6 +11,7 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "usage.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/stats.hpp"
@@ -135,21 +136,34 @@ int Hz(const Args& a, const std::string& topic) {
     std::optional<Clock::time_point> last;
     auto window_start = Clock::now();
     long done = 0, n_window = 0;
+    bool waiting_said = false;
     while (!Interrupted() && (reports == 0 || done < reports)) {
       buf.clear();
       const size_t n = r.Take(buf, 256);
       const auto now = Clock::now();
+      if (!last && n > 0) window_start = now;
       for (size_t i = 0; i < n; ++i) {
         if (last) gaps.Add(std::chrono::duration<double>(now - *last).count());
         last = now;
         ++n_window;
+      }
+      if (!last) {
+        // Windows start at the first sample: before it, discovery (up to ~1 s with several
+        // processes) would show as a silent window.
+        if (std::chrono::duration<double>(now - window_start).count() >= window && !waiting_said) {
+          std::printf("waiting for the first message on '%s'...\n", topic.c_str());
+          std::fflush(stdout);
+          waiting_said = true;
+        }
+        if (n == 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
+        continue;
       }
       if (std::chrono::duration<double>(now - window_start).count() >= window) {
         const double secs = std::chrono::duration<double>(now - window_start).count();
         if (n_window > 1) {
           const double med = gaps.Quantile(0.5);
           std::printf("average rate: %.2f Hz  median period: %.3f ms  jitter p99-p1: %.3f ms  max gap: %.3f ms  (%ld msgs in %.2f s)\n",
-                      static_cast<double>(n_window) / secs, med * 1e3, (gaps.Quantile(0.99) - gaps.Quantile(0.01)) * 1e3,
+                      static_cast<double>(gaps.total()) / secs, med * 1e3, (gaps.Quantile(0.99) - gaps.Quantile(0.01)) * 1e3,
                       gaps.max() * 1e3, n_window, secs);
         } else {
           std::printf("no new messages on '%s' in %.2f s\n", topic.c_str(), secs);
@@ -175,7 +189,7 @@ int CmdTopic(int argc, char** argv) {
   Args a(argc, argv, 2, flags, {});
   runtime::ConfigureLogging(a.Get("--log-level", "warn"));
   const auto& pos = a.positional();
-  if (pos.empty()) throw runtime::ConfigError("usage: delta topic list | echo TOPIC | hz TOPIC");
+  if (pos.empty()) throw runtime::ConfigError(Usage("topic"));
   if (pos[0] == "list") return List(a);
   if (pos.size() < 2) throw runtime::ConfigError("delta topic " + pos[0] + ": missing TOPIC");
   if (pos[0] == "echo") return Echo(a, pos[1]);

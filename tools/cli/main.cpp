@@ -4,33 +4,15 @@
 #include <string>
 
 #include "commands.hpp"
+#include "usage.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/host.hpp"
 
-namespace {
-
-constexpr const char* kUsage = R"(usage: delta <verb> ...
-  launch BRINGUP.yaml [--host NAME | --all-local] [--duration S] [--emit-systemd DIR]
-  topic list | echo TOPIC [--count N] [--timeout S] | hz TOPIC [--window S]
-  component list [--wait S]
-  param get COMPONENT NAME | set COMPONENT NAME VALUE | dump [COMPONENT] | describe COMPONENT
-  bench dds [--samples N]
-  demo [--out DIR]
-  scenario run hover|failsafe_mocap_loss [--seed N] [--out DIR]
-  cmd arm|disarm|takeoff|land|force-land|halt
-  spinal messages
-  analyze tilt|alloc-bench [--out DIR] [--seed N] [--trials N]
-Common flags: --domain N  --dds-config FILE  --partition P  --log-level L
-Without --dds-config (or DELTA_DDS_CONFIG) every command uses the loopback-only default
-configuration (config/cyclonedds.xml).
-)";
-
-}  // namespace
 
 int main(int argc, char** argv) {
   delta::runtime::BlockStopSignals();
   if (argc < 2 || !std::strcmp(argv[1], "help") || !std::strcmp(argv[1], "--help")) {
-    std::fputs(kUsage, stdout);
+    std::fputs(delta::tools::HelpText().c_str(), stdout);
     return argc < 2 ? 2 : 0;
   }
   const std::string verb = argv[1];
@@ -45,7 +27,7 @@ int main(int argc, char** argv) {
     if (verb == "spinal") return delta::tools::CmdSpinal(argc, argv);
     if (verb == "cmd") return delta::tools::CmdCmd(argc, argv);
     if (verb == "scenario") return delta::tools::CmdScenario(argc, argv);
-    std::fprintf(stderr, "delta: unknown verb '%s'\n%s", verb.c_str(), kUsage);
+    std::fprintf(stderr, "delta: unknown verb '%s'\n%s", verb.c_str(), delta::tools::HelpText().c_str());
     return 2;
   } catch (const delta::runtime::ConfigError& e) {
     std::fprintf(stderr, "delta %s: %s\n", verb.c_str(), e.what());

@@ -7,6 +7,7 @@
 
 #include "scenario/flight_mission.hpp"
 #include "scenario/scenario_result.hpp"
+#include "usage.hpp"
 
 namespace delta::tools {
 
@@ -79,8 +80,7 @@ ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dd
   if (name == "roll_circle") return RunRollCircle(dds, out, opt);
   if (name == "air_ground") return RunAirGround(dds, out, opt);
   if (name == "disturbance") return RunDisturbance(dds, out, opt);
-  throw runtime::ConfigError("unknown scenario '" + name +
-                             "' (available: hover, circle, aerial_transform, failsafe_mocap_loss, stand_up, disturbance, roll_straight, roll_circle, air_ground)");
+  throw runtime::ConfigError("unknown scenario '" + name + "' (available: " + std::string(kScenarioNames) + ")");
 }
 
 }  // namespace delta::tools

@@ -1,0 +1,52 @@
+#pragma once
+// One synopsis per verb of the `delta` CLI: `delta help` lists them and each verb's own usage error
+// quotes its line, so the two cannot drift apart (they had: the help listed two of nine scenarios).
+#include <array>
+#include <string>
+#include <string_view>
+
+namespace delta::tools {
+
+inline constexpr std::string_view kScenarioNames =
+    "hover|circle|aerial_transform|failsafe_mocap_loss|stand_up|roll_straight|roll_circle|air_ground|disturbance";
+
+struct VerbUsage {
+  std::string_view verb, synopsis;
+};
+
+inline constexpr std::array kVerbUsages{
+    VerbUsage{"launch", "launch BRINGUP.yaml [--host NAME | --all-local] [--duration S] [--emit-systemd DIR]"},
+    VerbUsage{"topic", "topic list | echo TOPIC [--count N] [--timeout S] | hz TOPIC [--window S]"},
+    VerbUsage{"component", "component list [--wait S]"},
+    VerbUsage{"param", "param get COMPONENT NAME | set COMPONENT NAME VALUE | dump [COMPONENT] | describe COMPONENT"},
+    VerbUsage{"bench", "bench dds [--samples N] [--seconds S]"},
+    VerbUsage{"demo", "demo [--out DIR]"},
+    VerbUsage{"scenario", "scenario run NAME [--seed N] [--out DIR] [--lockstep [--container] | --bringup FILE] [--profile min_jerk|linear]"},
+    VerbUsage{"cmd", "cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|stand|roll PITCH_RATE [YAW_RATE]|down|fly|locomotion|manipulation"},
+    VerbUsage{"spinal", "spinal messages"},
+    VerbUsage{"analyze", "analyze tilt|joint-torque|payload|ee-force|alloc-bench [--out DIR] [--seed N] [--trials N]"},
+};
+
+// "usage: delta <synopsis>" of one verb (the scenario line also names the scenarios).
+inline std::string Usage(std::string_view verb) {
+  for (const auto& v : kVerbUsages) {
+    if (v.verb != verb) continue;
+    std::string s = "usage: delta " + std::string(v.synopsis);
+    if (verb == "scenario") s += "\n  NAME: " + std::string(kScenarioNames);
+    return s;
+  }
+  return "usage: delta " + std::string(verb);
+}
+
+// The help text: every verb's synopsis, the scenario names and the common flags.
+inline std::string HelpText() {
+  std::string s = "usage: delta <verb> ...\n";
+  for (const auto& v : kVerbUsages) s += "  " + std::string(v.synopsis) + "\n";
+  s += "Scenarios: " + std::string(kScenarioNames) + "\n";
+  s += "Common flags: --domain N  --dds-config FILE  --partition P  --log-level L\n"
+       "Without --dds-config (or DELTA_DDS_CONFIG) every command uses the loopback-only default\n"
+       "configuration (config/cyclonedds.xml).\n";
+  return s;
+}
+
+}  // namespace delta::tools
