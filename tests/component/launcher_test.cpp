@@ -24,6 +24,18 @@ size_t Count(const std::string& s, const std::string& what) {
   return n;
 }
 
+TEST(LauncherTest, ChildrenInheritNoneOfTheLaunchersSockets) {
+  // The launcher's own DDS participant has UDP sockets; a child holding copies kept the
+  // launcher's ports bound after it died (seen with `ss -ulpn` in a scenario run).
+  const auto b = WriteBringup("fds.yaml", R"yaml(processes:
+  fds:
+    required: true
+    command: [sh, -c, "echo sockets=$(ls -l /proc/$$/fd | grep -c socket)"]
+)yaml");
+  auto [rc, out] = RunCli({"launch", b, "--all-local", "--duration", "20"}, 30s);
+  EXPECT_THAT(out, HasSubstr("[fds] sockets=0")) << out;
+}
+
 TEST(LauncherTest, RestartsACrashingProcessPerPolicyThenGivesUp) {
   const auto b = WriteBringup("crash.yaml", R"(processes:
   crasher:

@@ -21,6 +21,7 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, std::string log_path) 
       dup2(fd, 1);
       dup2(fd, 2);
     }
+    close_range(3, ~0U, 0);  // not the test's own DDS sockets (as tools/launch/child.cpp)
     sigset_t none;
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);

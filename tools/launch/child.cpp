@@ -27,6 +27,9 @@ pid_t SpawnProcess(const std::vector<std::string>& argv, const std::vector<std::
     dup2(out_fd, 1);
     dup2(out_fd, 2);
   }
+  // Nothing else of the parent's: Cyclone's sockets are not close-on-exec, and a child holding
+  // copies keeps the parent's ports bound (and its participant index taken) after it died.
+  close_range(3, ~0U, 0);
   setpgid(0, 0);  // own process group: a terminal's Ctrl-C reaches only the parent
   sigset_t none;
   sigemptyset(&none);
