@@ -10,6 +10,12 @@
 # Across two machines DDS must leave loopback: pass your own Cyclone configuration with
 # --dds-config on both (interface of the robot network, peers of both machines); the project's
 # default configuration is loopback only on purpose.
+#
+# The control chain's executors run SCHED_FIFO (rt_priority; the launcher must run as root or
+# with CAP_SYS_NICE / an rtprio limit, otherwise the process stops with an error naming the
+# executor): bridge and supervisor, the safety path, above estimator and allocators. Pin them
+# with `cpus: [N]` on an onboard PC with spare cores. (In the SIL twin on a 2-vCPU VM neither
+# changed the chain latency measurably, so the sim bringups leave them out.)
 deployment:
   hosts:
     onboard: {address: 192.168.1.10}
@@ -22,19 +28,21 @@ processes:
     params: [../config/robot.yaml]
     components: [{type: spinal_bridge, name: spinal_bridge}]
     executors:
-      serial: {trigger: spinal_bridge.command, rate_hz: 400, members: [spinal_bridge]}
+      serial: {trigger: spinal_bridge.command, rate_hz: 400, rt_priority: 80, members: [spinal_bridge]}
   estimator:
     host: onboard
     depends_on: [bridge]
     params: [../config/robot.yaml]
     components: [{type: estimator, name: estimator}]
+    executors:
+      estimate: {trigger: estimator.imu, period_ms: 25, rt_priority: 70, members: [estimator]}
   flight:
     host: onboard
     depends_on: [estimator]
     params: [../config/robot.yaml]
     components: [{type: flight_allocator, name: flight_allocator}]
     executors:
-      control: {trigger: flight_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [flight_allocator]}
+      control: {trigger: flight_allocator.state, every: 2, rate_hz: 20, mode: chain, rt_priority: 65, members: [flight_allocator]}
   supervisor:
     host: onboard
     depends_on: [flight]
@@ -42,11 +50,11 @@ processes:
     params: [../config/robot.yaml]
     components: [{type: mode_supervisor, name: mode_supervisor}]
     executors:
-      supervise: {trigger: mode_supervisor.flight, period_ms: 30, members: [mode_supervisor]}
+      supervise: {trigger: mode_supervisor.flight, period_ms: 30, rt_priority: 75, members: [mode_supervisor]}
   ground:
     host: onboard
     depends_on: [estimator]
     params: [../config/robot.yaml]
     components: [{type: ground_allocator, name: ground_allocator}]
     executors:
-      control: {trigger: ground_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [ground_allocator]}
+      control: {trigger: ground_allocator.state, every: 2, rate_hz: 20, mode: chain, rt_priority: 65, members: [ground_allocator]}

@@ -15,6 +15,7 @@ add_library(delta_runtime STATIC
   src/parameters.cpp
   src/participant.cpp
   src/qos.cpp
+  src/thread_policy.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_config.cpp)
 target_include_directories(delta_runtime PUBLIC include)
 target_link_libraries(delta_runtime PUBLIC delta_msgs CycloneDDS::ddsc yaml-cpp spdlog::spdlog Threads::Threads)

@@ -59,7 +59,7 @@ std::string Resolve(const std::string& base_dir, const std::string& p) {
 }
 
 ExecutorConfig ParseExecutor(const Ctx& c, const std::string& name, const YAML::Node& n, const std::string& where) {
-  CheckKeys(c, n, where, {"period_ms", "rate_hz", "trigger", "every", "mode", "members"});
+  CheckKeys(c, n, where, {"period_ms", "rate_hz", "trigger", "every", "mode", "members", "rt_priority", "cpus"});
   ExecutorConfig e;
   e.name = name;
   if (n["period_ms"] && n["rate_hz"]) throw ConfigError(c.At(n, where) + ": give period_ms or rate_hz, not both");
@@ -83,6 +83,22 @@ ExecutorConfig ParseExecutor(const Ctx& c, const std::string& name, const YAML::
   }
   e.mode = Get<std::string>(c, n["mode"], where + ".mode", "chain");
   if (e.mode != "chain" && e.mode != "let") throw ConfigError(c.At(n["mode"], where + ".mode") + ": must be chain or let, got '" + e.mode + "'");
+  if (n["rt_priority"]) {
+    const auto prio = Get<int64_t>(c, n["rt_priority"], where + ".rt_priority", 0);
+    if (prio < kMinRtPriority || prio > kMaxRtPriority) {
+      throw ConfigError(c.At(n["rt_priority"], where + ".rt_priority") + ": must be in " + std::to_string(kMinRtPriority) + ".." +
+                        std::to_string(kMaxRtPriority) + " (SCHED_FIFO), got " + std::to_string(prio));
+    }
+    e.thread.rt_priority = static_cast<int>(prio);
+  }
+  if (auto cpus = n["cpus"]) {
+    if (!cpus.IsSequence() || cpus.size() == 0) throw ConfigError(c.At(cpus, where + ".cpus") + ": must be a non-empty list of CPU numbers");
+    for (const auto& cpu : cpus) {
+      const auto k = Get<int64_t>(c, cpu, where + ".cpus", -1);
+      if (k < 0 || k >= 1024) throw ConfigError(c.At(cpu, where + ".cpus") + ": CPU numbers are 0..1023, got " + std::to_string(k));
+      e.thread.cpus.push_back(static_cast<int>(k));
+    }
+  }
   e.members = Strings(c, n["members"], where + ".members");
   if (e.members.empty()) throw ConfigError(c.At(n, where) + ": members must list at least one component or component.step");
   return e;

@@ -120,6 +120,7 @@ void Host::BuildExecutors(const std::vector<ExecutorConfig>& configs) {
     spec.name = options_.process + "/" + cfg.name;
     spec.period = cfg.period;
     spec.mode = cfg.mode == "let" ? OutputMode::kLet : OutputMode::kChain;
+    spec.thread = cfg.thread;
     for (const auto& member : cfg.members) {
       auto [cname, step] = SplitDot(member);
       auto& hc = find_component(cname, where);
@@ -182,11 +183,17 @@ void Host::Start() {
     }
   }
   if (options_.external_stepping && !options_.sim_time) throw ConfigError("host '" + options_.process + "': external stepping needs simulated time");
+  for (const auto& ex : executors_) {
+    if (options_.external_stepping && !ex->spec().thread.empty()) {
+      throw ConfigError("executor '" + ex->name() + "': rt_priority/cpus need the executor's own thread, but this process is stepped by the simulator");
+    }
+  }
   for (size_t i = 0; i < executors_.size() && !options_.external_stepping; ++i) {
     Executor* ex = executors_[i].get();
     ManualClock* sim = options_.sim_time ? sim_clocks_[i].get() : nullptr;
     threads_.emplace_back([this, ex, sim, log] {
       try {
+        ApplyThreadPolicy(ex->spec().thread, "executor '" + ex->name() + "'");
         if (sim) ex->RunSimTime(*participant_, *sim);
         else ex->Run();
       } catch (const std::exception& e) {

@@ -2,8 +2,15 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <sched.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 
 #include "delta/runtime/liveness_monitor.hpp"
 #include "delta/runtime/topic.hpp"
@@ -129,6 +136,34 @@ TEST_F(MultiProcessTest, CliHelpAndUsageErrorsQuoteTheSameSynopsis) {
   auto [rc4, cmd] = RunCli({"cmd"});
   EXPECT_EQ(rc4, 2);
   EXPECT_THAT(cmd, HasSubstr("usage: delta cmd arm|disarm|takeoff"));
+}
+
+// SCHED_FIFO priority (field 40) and policy (field 41) of each thread of `pid`, from /proc.
+std::vector<std::pair<int, int>> ThreadSchedules(pid_t pid) {
+  std::vector<std::pair<int, int>> out;
+  for (const auto& t : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task")) {
+    std::ifstream f(t.path() / "stat");
+    std::string line;
+    std::getline(f, line);
+    std::istringstream rest(line.substr(line.rfind(')') + 2));  // fields from 3 on
+    std::vector<std::string> fields(std::istream_iterator<std::string>(rest), {});
+    if (fields.size() > 38) out.emplace_back(std::stoi(fields[37]), std::stoi(fields[38]));
+  }
+  return out;
+}
+
+TEST_F(MultiProcessTest, BringupRtPriorityRunsTheExecutorThreadSchedFifo) {
+  if (geteuid() != 0) GTEST_SKIP() << "SCHED_FIFO needs root here (CI runs as root)";
+  const std::string b = TempPath("rt.yaml");
+  std::ofstream(b) << "processes:\n  src:\n    components: [{type: demo_pose_source, name: rt_src}]\n"
+                      "    executors:\n      pub: {rate_hz: 100, rt_priority: 7, cpus: [0], members: [rt_src]}\n";
+  auto host = SpawnHost({"--bringup", b, "--process", "src"}, "rt_src");
+  runtime::Reader<msg::MocapPose> pose(p_, msg::topic::kDemoPose, QosClass::kStream);
+  msg::MocapPose m{};
+  ASSERT_TRUE(WaitFor([&] { return pose.TakeLatest(m); }, 10s)) << host->Log();
+  const auto threads = ThreadSchedules(host->pid());
+  const auto fifo = std::count(threads.begin(), threads.end(), std::pair<int, int>{7, SCHED_FIFO});
+  EXPECT_EQ(fifo, 1) << "exactly the executor's thread; the DDS and housekeeping threads keep the default";
 }
 
 TEST_F(MultiProcessTest, BadParameterFileFailsWithFileComponentAndKey) {

@@ -69,5 +69,21 @@ TEST(BringupTest, TriggerEveryNeedsATriggerAndAPositiveCount) {
               HasSubstr("processes.a.executors.e.every: must be in 1..1000, got 0"));
 }
 
+TEST(BringupTest, ExecutorThreadPolicyIsParsedAndItsRangesChecked) {
+  const std::string head = "processes:\n  a:\n    components: [x]\n    executors:\n      e: {rate_hz: 100, members: [x], ";
+  EXPECT_THAT(Error(head + "rt_priority: 0}\n"), HasSubstr("processes.a.executors.e.rt_priority: must be in 1..99 (SCHED_FIFO), got 0"));
+  EXPECT_THAT(Error(head + "rt_priority: 120}\n"), HasSubstr("got 120"));
+  EXPECT_THAT(Error(head + "cpus: 1}\n"), HasSubstr("processes.a.executors.e.cpus: must be a non-empty list of CPU numbers"));
+  EXPECT_THAT(Error(head + "cpus: [0, -1]}\n"), HasSubstr("processes.a.executors.e.cpus: CPU numbers are 0..1023, got -1"));
+  EXPECT_THAT(Error(head + "priority: 80}\n"), HasSubstr("priority"));
+  const auto p = (fs::temp_directory_path() / ("delta_bringup_ok_" + std::to_string(getpid()) + ".yaml")).string();
+  std::ofstream(p) << head << "rt_priority: 80, cpus: [1, 0]}\n";
+  const Bringup b = LoadBringup(p);
+  const auto& t = b.processes.at(0).executors.at(0).thread;
+  ASSERT_TRUE(t.rt_priority.has_value());
+  EXPECT_EQ(*t.rt_priority, 80);
+  EXPECT_EQ(t.cpus, (std::vector<int>{1, 0}));
+}
+
 }  // namespace
 }  // namespace delta::runtime

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "delta/runtime/thread_policy.hpp"
 #include "delta/runtime/time.hpp"
 
 namespace delta::runtime {
@@ -22,6 +23,7 @@ struct ExecutorConfig {
   uint32_t trigger_every = 1;        // run on every n-th trigger sample (e.g. 100 Hz control on a 200 Hz IMU chain)
   std::string mode = "chain";        // chain | let
   std::vector<std::string> members;  // "component" (all its steps) or "component.step"
+  ThreadPolicy thread;               // rt_priority (SCHED_FIFO), cpus
 };
 
 struct RestartPolicy {

@@ -22,6 +22,7 @@
 #include "delta/runtime/health.hpp"
 #include "delta/runtime/lockstep.hpp"
 #include "delta/runtime/stats.hpp"
+#include "delta/runtime/thread_policy.hpp"
 #include "delta/runtime/time.hpp"
 
 namespace delta::runtime {
@@ -41,6 +42,7 @@ struct ExecutorSpec {
   uint32_t trigger_every = 1;       // ... on every n-th sample of it
   OutputMode mode = OutputMode::kChain;
   std::vector<ExecutorMember> members;
+  ThreadPolicy thread;              // applied by the executor's thread before it first runs
 };
 
 struct ExecutorStatsSnapshot {
