@@ -200,7 +200,7 @@ AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::Vect
       }
     }
     if (!exact) g_qp = g;
-    qp = SolveSmallQp(H, g_qp, Aeq, beq, Ain, bin);
+    qp = exact ? SolveSmallQp(pd_check, g_qp, Aeq, beq, Ain, bin) : SolveSmallQp(H, g_qp, Aeq, beq, Ain, bin);
     const bool linearisation_feasible = qp.ok;
     // Infeasible or numerically degenerate linearisation: the relaxed QP (d = 0 is feasible).
     if (!qp.ok) qp = SolveRelaxed(H, g_qp, Aeq, beq, Ain, bin, 5 + 2 * nj);

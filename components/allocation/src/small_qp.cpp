@@ -24,18 +24,28 @@ using ConsVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxCons, 1>;
 // steps drop constraints whose multipliers would turn negative. Finite for strictly convex QPs.
 QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
                       const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int max_iterations) {
-  const int n = static_cast<int>(H.rows()), me = static_cast<int>(Aeq.rows()), mi = static_cast<int>(Ain.rows());
+  const Eigen::LLT<Eigen::MatrixXd> llt(H);
+  if (llt.info() != Eigen::Success) {
+    QpResult r;
+    r.reason = "Hessian is not positive definite";
+    return r;
+  }
+  return SolveSmallQp(llt, g, Aeq, beq, Ain, bin, max_iterations);
+}
+
+QpResult SolveSmallQp(const Eigen::LLT<Eigen::MatrixXd>& H_factor, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
+                      const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int max_iterations) {
+  const int n = static_cast<int>(H_factor.rows()), me = static_cast<int>(Aeq.rows()), mi = static_cast<int>(Ain.rows());
   QpResult r;
   if (n > kMaxVars || me + mi > kMaxCons) {
     r.reason = "problem larger than the solver's capacity";
     return r;
   }
-  Eigen::LLT<Mat> llt(H);
-  if (llt.info() != Eigen::Success) {
+  if (H_factor.info() != Eigen::Success) {
     r.reason = "Hessian is not positive definite";
     return r;
   }
-  const Mat Hinv = llt.solve(Mat::Identity(n, n));
+  const Mat Hinv = H_factor.solve(Mat::Identity(n, n));
   const double hscale = Hinv.norm();
   // All constraint normals in >= form, equalities first: column c, right-hand side b[c].
   ConsMat Nall(n, me + mi);

@@ -6,6 +6,7 @@
 // Cross-checked against NLopt SLSQP through the ground allocation tests.
 #include <string>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 namespace delta::alloc {
@@ -20,6 +21,10 @@ struct QpResult {
 };
 
 QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
+                      const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int max_iterations = 60);
+// The same with H given by its Cholesky factor (a caller that has just checked H for positive
+// definiteness need not factorise it twice).
+QpResult SolveSmallQp(const Eigen::LLT<Eigen::MatrixXd>& H_factor, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
                       const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int max_iterations = 60);
 
 }  // namespace delta::alloc
