@@ -95,7 +95,9 @@ ExecutorConfig ParseExecutor(const Ctx& c, const std::string& name, const YAML::
     if (!cpus.IsSequence() || cpus.size() == 0) throw ConfigError(c.At(cpus, where + ".cpus") + ": must be a non-empty list of CPU numbers");
     for (const auto& cpu : cpus) {
       const auto k = Get<int64_t>(c, cpu, where + ".cpus", -1);
-      if (k < 0 || k >= 1024) throw ConfigError(c.At(cpu, where + ".cpus") + ": CPU numbers are 0..1023, got " + std::to_string(k));
+      if (k < 0 || k > kMaxCpuIndex) {
+        throw ConfigError(c.At(cpu, where + ".cpus") + ": CPU numbers are 0.." + std::to_string(kMaxCpuIndex) + ", got " + std::to_string(k));
+      }
       e.thread.cpus.push_back(static_cast<int>(k));
     }
   }

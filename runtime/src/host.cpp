@@ -184,9 +184,8 @@ void Host::Start() {
   }
   if (options_.external_stepping && !options_.sim_time) throw ConfigError("host '" + options_.process + "': external stepping needs simulated time");
   for (const auto& ex : executors_) {
-    if (options_.external_stepping && !ex->spec().thread.empty()) {
-      throw ConfigError("executor '" + ex->name() + "': rt_priority/cpus need the executor's own thread, but this process is stepped by the simulator");
-    }
+    if (!options_.external_stepping || ex->spec().thread.empty()) continue;
+    throw ConfigError("executor '" + ex->name() + "': rt_priority/cpus need the executor's own thread, but this process is stepped by the simulator");
   }
   for (size_t i = 0; i < executors_.size() && !options_.external_stepping; ++i) {
     Executor* ex = executors_[i].get();

@@ -9,13 +9,15 @@
 
 namespace delta::runtime {
 
+static_assert(CPU_SETSIZE > kMaxCpuIndex);
+
 void ApplyThreadPolicy(const ThreadPolicy& p, const std::string& who) {
   if (!p.cpus.empty()) {
     cpu_set_t set;
     CPU_ZERO(&set);
     std::string list;
     for (int c : p.cpus) {
-      if (c < 0 || c >= CPU_SETSIZE) throw ConfigError(who + ": cpu " + std::to_string(c) + " is out of range 0.." + std::to_string(CPU_SETSIZE - 1));
+      if (c < 0 || c > kMaxCpuIndex) throw ConfigError(who + ": cpu " + std::to_string(c) + " is out of range 0.." + std::to_string(kMaxCpuIndex));
       CPU_SET(c, &set);
       if (!list.empty()) list += ',';
       list += std::to_string(c);

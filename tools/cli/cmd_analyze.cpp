@@ -5,9 +5,9 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
-#include "usage.hpp"
 #include "delta/analysis/analyses.hpp"
 #include "delta/runtime/error.hpp"
+#include "usage.hpp"
 
 namespace delta::tools {
 

@@ -17,10 +17,10 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
-#include "usage.hpp"
 #include "delta/runtime/error.hpp"
 #include "child.hpp"
 #include "delta/runtime/logging.hpp"
+#include "usage.hpp"
 
 namespace delta::tools {
 

@@ -5,10 +5,10 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
-#include "usage.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/liveness_monitor.hpp"
 #include "delta/runtime/logging.hpp"
+#include "usage.hpp"
 
 namespace delta::tools {
 

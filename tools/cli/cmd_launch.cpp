@@ -7,12 +7,12 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
-#include "usage.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/participant.hpp"
 #include "launcher.hpp"
 #include "systemd_units.hpp"
+#include "usage.hpp"
 
 namespace delta::tools {
 

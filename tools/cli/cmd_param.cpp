@@ -7,10 +7,10 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
-#include "usage.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"
+#include "usage.hpp"
 
 namespace delta::tools {
 

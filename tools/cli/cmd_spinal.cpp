@@ -3,9 +3,9 @@
 #include <string>
 
 #include "commands.hpp"
-#include "usage.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/spinal/md5.hpp"
+#include "usage.hpp"
 
 namespace delta::tools {
 

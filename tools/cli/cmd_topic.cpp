@@ -11,13 +11,13 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
-#include "usage.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/stats.hpp"
 #include "delta/runtime/topic.hpp"
 #include "message_printer.hpp"
 #include "type_dispatch.hpp"
+#include "usage.hpp"
 
 namespace delta::tools {
 

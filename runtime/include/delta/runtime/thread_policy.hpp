@@ -17,6 +17,7 @@ struct ThreadPolicy {
 };
 
 inline constexpr int kMinRtPriority = 1, kMaxRtPriority = 99;
+inline constexpr int kMaxCpuIndex = 1023;  // glibc cpu_set_t holds CPUs 0..1023
 
 // Applies `p` to the calling thread; throws ConfigError naming `who`, the request and the reason.
 void ApplyThreadPolicy(const ThreadPolicy& p, const std::string& who);
