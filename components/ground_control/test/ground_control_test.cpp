@@ -101,7 +101,9 @@ TEST(AllocationFrameTest, GravityAlignedAndContinuousThroughTheEulerSingularity)
     const Eigen::Matrix3d R_CB = AllocationFrame(R_WB, yaw, M_PI / 2, 0.0);
     const Eigen::Matrix3d R_WC = R_WB * R_CB.transpose();
     ASSERT_LT((R_WC - Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix()).norm(), 1e-12) << "pitch " << pitch;
-    if (pitch > 0) ASSERT_LT((R_CB - previous).norm(), 0.02) << "continuous at pitch " << pitch;
+    if (pitch > 0) {
+      ASSERT_LT((R_CB - previous).norm(), 0.02) << "continuous at pitch " << pitch;
+    }
     previous = R_CB;
   }
 }

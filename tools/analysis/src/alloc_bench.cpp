@@ -131,7 +131,10 @@ int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o)
     cases += table.str();
     cases += "]";
     m.Raw("cases", cases);
-    m.Raw("feasibility", "[" + holdable_json.str() + "]");
+    std::string feasibility = "[";
+    feasibility += holdable_json.str();
+    feasibility += "]";
+    m.Raw("feasibility", feasibility);
     m.Number("ground3_p99_us", ground3_p99);
     m.Number("ground3_speedup_vs_formulation_i", ground3_fast_mean > 0 ? ground3_full_mean / ground3_fast_mean : 0);
   }

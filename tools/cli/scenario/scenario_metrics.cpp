@@ -43,7 +43,11 @@ void Metrics::Put(const std::string& key, std::string json) {
 void Metrics::Set(const std::string& key, double v) { Put(key, Num(v)); }
 void Metrics::Set(const std::string& key, bool v) { Put(key, v ? "true" : "false"); }
 void Metrics::Set(const std::string& key, const std::string& v) { Put(key, Quote(v)); }
-void Metrics::Set(const std::string& key, const Eigen::Vector3d& v) { Put(key, "[" + Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + "]"); }
+void Metrics::Set(const std::string& key, const Eigen::Vector3d& v) {
+  std::string s = "[";
+  s += Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + "]";
+  Put(key, s);
+}
 void Metrics::Set(const std::string& key, const std::vector<double>& v) {
   std::string s = "[";
   for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + Num(v[i]);
