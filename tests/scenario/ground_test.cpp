@@ -54,12 +54,15 @@ TEST(RollStraightScenario, RollsAtAQuarterMetrePerSecondWithinTheRollErrorOfTheP
   EXPECT_LE(m.Number("max_constraint_violation"), 1e-6) << m.text();
 }
 
-// Lockstep: the same seed gives the same ground run, metric for metric and sample for sample.
-TEST(StandUpScenario, SameSeedGivesIdenticalMetricsAndProfile) {
+// Lockstep: the same seed gives the same ground run, metric for metric and sample for sample, also
+// with the stack inside the simulator's process (bringup/sim_ground_container.yaml) the second time.
+TEST(StandUpScenario, SameSeedGivesIdenticalMetricsAndProfileInEitherDeployment) {
   SeededRun runs[2];
   for (int run = 0; run < 2; ++run) {
     const std::string out = TempPath("stand_up_seed_" + std::to_string(run));
-    auto [rc, log] = RunCli({"scenario", "run", "stand_up", "--seed", "5", "--out", out}, 120s);
+    std::vector<std::string> args = {"scenario", "run", "stand_up", "--seed", "5", "--out", out};
+    if (run == 1) args.push_back("--container");
+    auto [rc, log] = RunCli(args, 120s);
     ASSERT_EQ(rc, 0) << log;
     runs[run] = ReadSeededRun(out, "stand_up.csv");
   }

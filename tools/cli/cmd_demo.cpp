@@ -133,7 +133,7 @@ int CmdDemo(int argc, char** argv) {
   double circle_energy = NAN;
   const bool flight_ok = WriteFlightSection(r, dds, out, 1, &circle_energy);
   log->info("flight scenarios: {}", flight_ok ? "all passed" : "FAILED (see the report)");
-  // The ground experiments and the air/ground energy comparison (bringup/sim_ground.yaml).
+  // The ground experiments and the air/ground energy comparison (bringup/sim_ground_container.yaml).
   const bool ground_ok = WriteGroundSection(r, dds, out, 1, circle_energy);
   log->info("ground scenarios: {}", ground_ok ? "all passed" : "FAILED (see the report)");
 

@@ -1,4 +1,4 @@
-// air_ground (lockstep, bringup/sim_ground.yaml): the paper's transport sequence end to end
+// air_ground (lockstep, bringup/sim_ground.yaml or sim_ground_container.yaml): the paper's transport sequence end to end
 // through the supervisor: take off, hover, land; arm, stand up, roll 2 m, stop, lie down, fly
 // (take off from lying, the ground allocator handing over to the flight allocator), hover, land.
 // Metrics: completed, mode_sequence (every flight state / ground mode the supervisor reported),
@@ -14,7 +14,7 @@
 namespace delta::tools {
 
 ScenarioResult RunAirGround(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
-  GroundRun g(dds, out, "air_ground", opt.seed);
+  GroundRun g(dds, out, "air_ground", opt);
   ScenarioSession& s = g.session;
   FlightRecorder& rec = g.recorder;
   ScenarioResult& r = g.result;

@@ -13,15 +13,16 @@ using report::Table;
 
 bool WriteGroundSection(std::ostream& r, const runtime::DdsConfig& dds, const std::string& out, unsigned seed, double circle_energy_per_m_J) {
   r << "\n## Ground experiments in the SIL twin\n\n"
-    << "Each is `delta scenario run <name>` in lockstep on `bringup/sim_ground.yaml`: the flight stack plus the ground "
-    << "allocator as a sixth process; the robot lies on its frames in the standard shape, is armed and `stand` hands the "
+    << "Each is `delta scenario run <name> --container` in lockstep: the flight stack plus the ground allocator, here "
+    << "inside the simulator's process (`bringup/sim_ground_container.yaml`; the same seed gives the same metrics with "
+    << "one process per component, `bringup/sim_ground.yaml`, as the scenario tests check); the robot lies on its frames in the standard shape, is armed and `stand` hands the "
     << "board to the ground allocator; `roll W_PITCH [W_YAW]`, `down` and `fly` follow, as `delta cmd` sends them. The "
     << "rolling runs have no position feedback, as in the paper. Power is the twin's momentum-theory rotor model on the "
     << "commanded thrusts; at the small thrusts of standing and rolling it is far below the paper's measured electrical "
     << "power (idle losses of real motors and ESCs are not modelled), so absolute watts are not comparable, ratios are.\n\n";
   bool all = true;
   auto run = [&](const std::string& name, bool linear = false) {
-    ScenarioResult res = RunScenario(name, dds, out + "/" + name + (linear ? "_linear" : ""), {seed, true, false, "", linear});
+    ScenarioResult res = RunScenario(name, dds, out + "/" + name + (linear ? "_linear" : ""), {seed, true, true, "", linear});
     all = all && res.passed;
     return res;
   };

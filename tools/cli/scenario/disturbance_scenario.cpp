@@ -1,4 +1,4 @@
-// disturbance (lockstep, bringup/sim_ground.yaml): standing vertically, two torque impulses on the
+// disturbance (lockstep, bringup/sim_ground.yaml or sim_ground_container.yaml): standing vertically, two torque impulses on the
 // baselink, about the CoG frame's roll axis (tipping the wheel sideways) at t = 14 s and about its
 // pitch axis (the wheel axis) at t = 18 s of simulated time, 4 N m for 0.1 s each (0.4 N m s, a
 // firm push by hand). Metrics: recovered (standing within 0.05 rad of the vertical again 3 s after
@@ -28,7 +28,7 @@ std::string Push(double t, const Eigen::Vector3d& torque) {
 
 ScenarioResult RunDisturbance(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
   // The robot stands up facing yaw 0 (it lies so in the twin): CoG x and y are the world's.
-  GroundRun g(dds, out, "disturbance", opt.seed, false,
+  GroundRun g(dds, out, "disturbance", opt,
               {{"\"--seconds\", \"600\"", "\"--seconds\", \"600\", " + Push(kRollPushAt, {kPush, 0, 0}) + ", " + Push(kPitchPushAt, {0, kPush, 0})}});
   ScenarioSession& s = g.session;
   FlightRecorder& rec = g.recorder;

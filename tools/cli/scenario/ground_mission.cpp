@@ -10,9 +10,9 @@
 
 namespace delta::tools {
 
-SessionOptions GroundSessionOptions(unsigned seed, bool linear_profile) {
-  SessionOptions so{seed, 900.0, {}, true, false, "", true};
-  so.replacements = {{"mode_supervisor.stand.profile:=min_jerk", std::string("mode_supervisor.stand.profile:=") + (linear_profile ? "linear" : "min_jerk")}};
+SessionOptions GroundSessionOptions(const ScenarioOptions& opt) {
+  SessionOptions so{opt.seed, 900.0, {}, true, opt.container, "", true};
+  so.replacements = {{"mode_supervisor.stand.profile:=min_jerk", std::string("mode_supervisor.stand.profile:=") + (opt.linear_profile ? "linear" : "min_jerk")}};
   return so;
 }
 
@@ -25,12 +25,12 @@ SessionOptions WithEdits(SessionOptions so, const std::vector<std::pair<std::str
 
 }  // namespace
 
-GroundRun::GroundRun(const runtime::DdsConfig& dds, const std::string& out_dir, const std::string& name, unsigned seed, bool linear_profile,
+GroundRun::GroundRun(const runtime::DdsConfig& dds, const std::string& out_dir, const std::string& name, const ScenarioOptions& opt,
                      const std::vector<std::pair<std::string, std::string>>& edits, const std::string& csv)
     : dir(out_dir),
       out(out_dir),
       csv_name(csv.empty() ? name : csv),
-      session(dds, WithEdits(GroundSessionOptions(seed, linear_profile), edits)),
+      session(dds, WithEdits(GroundSessionOptions(opt), edits)),
       recorder(session, out_dir + "/" + csv_name + ".csv") {
   result.name = name;
 }

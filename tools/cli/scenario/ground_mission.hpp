@@ -14,13 +14,14 @@
 
 namespace delta::tools {
 
-// The options every ground scenario starts its session with (lockstep, bringup/sim_ground.yaml).
-SessionOptions GroundSessionOptions(unsigned seed, bool linear_profile);
+// The options every ground scenario starts its session with: lockstep, bringup/sim_ground.yaml
+// (sim_ground_container.yaml with opt.container), the stand-up profile of opt.
+SessionOptions GroundSessionOptions(const ScenarioOptions& opt);
 
 // One ground scenario run: its output folder, the stack (lockstep, sim_ground.yaml, with
 // `edits` to the private bringup copy), the recorder writing OUT/<csv_name>.csv, the result.
 struct GroundRun {
-  GroundRun(const runtime::DdsConfig& dds, const std::string& out, const std::string& name, unsigned seed, bool linear_profile = false,
+  GroundRun(const runtime::DdsConfig& dds, const std::string& out, const std::string& name, const ScenarioOptions& opt,
             const std::vector<std::pair<std::string, std::string>>& edits = {}, const std::string& csv_name = "");
   // Halts the motors, adds the common metrics, plots OUT/<csv_name>.csv, writes metrics.json.
   void Finish();

@@ -1,4 +1,5 @@
-// Ground scenarios in lockstep (bringup/sim_ground.yaml: the flight stack plus the ground allocator).
+// Ground scenarios in lockstep (bringup/sim_ground.yaml: the flight stack plus the ground allocator;
+// sim_ground_container.yaml with --container).
 //   stand_up: lying on the ground in the standard shape, armed, `stand`: the baselink roll follows
 //             the stand-up profile 0 -> pi/2 in 5 s (min-jerk, or linear with --profile linear).
 #include <cmath>
@@ -14,7 +15,7 @@ namespace delta::tools {
 
 ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
   constexpr double kDuration = 5.0, kAfter = 6.0;
-  GroundRun g(dds, out, "stand_up", opt.seed, opt.linear_profile, {}, "stand_up_recorder");
+  GroundRun g(dds, out, "stand_up", opt, {}, "stand_up_recorder");
   ScenarioSession& s = g.session;
   FlightRecorder& rec = g.recorder;
   ScenarioResult& r = g.result;

@@ -1,4 +1,4 @@
-// Rolling scenarios in lockstep (bringup/sim_ground.yaml), as the paper's rolling experiments:
+// Rolling scenarios in lockstep (bringup/sim_ground.yaml or sim_ground_container.yaml), as the paper's rolling experiments:
 // stand up, then `roll PITCH_RATE [YAW_RATE]` with no position feedback.
 //   roll_straight: 0.65 rad/s about the wheel axis (0.26 m/s on the 0.405 m frames) for 10 s.
 //   roll_circle:   the same with the yaw rate of a CCW circle of 0.75 m radius, one lap.
@@ -58,7 +58,7 @@ ScenarioResult Finish(GroundRun& g, bool ok, const std::string& why) {
 }  // namespace
 
 ScenarioResult RunRollStraight(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
-  GroundRun g(dds, out, "roll_straight", opt.seed);
+  GroundRun g(dds, out, "roll_straight", opt);
   ScenarioSession& s = g.session;
   FlightRecorder& rec = g.recorder;
   ScenarioResult& r = g.result;
@@ -89,7 +89,7 @@ ScenarioResult RunRollStraight(const runtime::DdsConfig& dds, const std::string&
 
 ScenarioResult RunRollCircle(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
   constexpr double kRadius = 0.75;
-  GroundRun g(dds, out, "roll_circle", opt.seed);
+  GroundRun g(dds, out, "roll_circle", opt);
   ScenarioSession& s = g.session;
   FlightRecorder& rec = g.recorder;
   ScenarioResult& r = g.result;

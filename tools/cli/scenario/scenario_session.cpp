@@ -40,7 +40,8 @@ std::unique_ptr<PrivateBringup> SessionBringup(bool lockstep, bool container, bo
   const std::string tag = "scenario_" + std::to_string(getpid());
   const std::string link = "/tmp/delta_spinal_" + tag;
   if (lockstep) {
-    const std::string file = SourceDir() + (ground ? "/bringup/sim_ground.yaml" : container ? "/bringup/sim_container.yaml" : "/bringup/sim.yaml");
+    const std::string file = SourceDir() + (ground ? (container ? "/bringup/sim_ground_container.yaml" : "/bringup/sim_ground.yaml")
+                                                    : (container ? "/bringup/sim_container.yaml" : "/bringup/sim.yaml"));
     std::vector<std::pair<std::string, std::string>> edits = {{"/tmp/delta_spinal_sim", link}, OneMoreParty(file)};
     edits.insert(edits.end(), extra.begin(), extra.end());
     return std::make_unique<PrivateBringup>(file, edits, tag);

@@ -1,0 +1,30 @@
+# The flight stack plus the ground allocator in lockstep simulated time with all components inside
+# the simulator's process: sim_ground.yaml's components, executors and parameters, stepped by the
+# simulator itself as in sim_container.yaml (no DDS round trip or process wake-up per step). For
+# fast batch runs of the ground scenarios (`delta scenario run stand_up --container`); a run gives
+# the same metrics as sim_ground.yaml, which remains the one-process-per-component reference.
+deployment:
+  sim_time: true
+  hosts:
+    onboard: {address: 127.0.0.1}
+processes:
+  sim:
+    host: onboard
+    required: true
+    command: ["${bin}/delta_sim", "--link", "/tmp/delta_spinal_sim", "--speed", "0", "--lockstep", "0", "--seconds", "600",
+              "--host-bringup", "${bringup}", "--host-process", "stack"]
+  stack:
+    host: onboard
+    hosted_by: sim
+    overrides: ["spinal_bridge.device:=/tmp/delta_spinal_sim", "spinal_bridge.lockstep:=true", "mode_supervisor.stand.profile:=min_jerk"]
+    components:
+      - {type: spinal_bridge, name: spinal_bridge}
+      - {type: estimator, name: estimator}
+      - {type: flight_allocator, name: flight_allocator}
+      - {type: mode_supervisor, name: mode_supervisor}
+      - {type: ground_allocator, name: ground_allocator}
+    executors:
+      serial: {trigger: spinal_bridge.command, rate_hz: 400, members: [spinal_bridge]}
+      control: {trigger: flight_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [flight_allocator]}
+      supervise: {trigger: mode_supervisor.flight, period_ms: 30, members: [mode_supervisor]}
+      ground_control: {trigger: ground_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [ground_allocator]}
