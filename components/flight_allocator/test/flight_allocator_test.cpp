@@ -79,6 +79,44 @@ TEST_F(FlightAllocatorTest, ErrorsProduceCorrectiveForceAndTorque) {
   EXPECT_LT(rolled.target_wrench[3], -0.1) << "rolled positively: negative roll torque";
 }
 
+// The allocator must also run at 500 Hz (issue): its PID uses the activation's dt, so a constant
+// error held for the same time gives the same command at 100 and at 500 Hz.
+TEST(FlightAllocatorRateTest, SameCommandAt100And500HzForTheSameErrorHistory) {
+  auto run = [](std::chrono::milliseconds period) {
+    testing::TestRig rig;
+    auto& comp = rig.Add("flight_allocator", std::make_unique<FlightAllocatorComponent>());
+    auto exec = rig.MakeExecutor({&comp}, runtime::OutputMode::kChain, period);
+    runtime::Writer<msg::RobotState> state(rig.participant(), msg::topic::kRobotState, runtime::QosClass::kStream);
+    runtime::Writer<msg::PoseSetpoint> setpoint(rig.participant(), msg::topic::kSetpoint, runtime::QosClass::kCommand);
+    runtime::Reader<msg::AllocatorDiagnostics> diag(rig.participant(), msg::topic::kFlightDiagnostics, runtime::QosClass::kStream);
+    msg::PoseSetpoint sp{};
+    sp.position_valid = sp.yaw_valid = true;
+    sp.p_WC_m[2] = 1.0;
+    setpoint.Write(sp);
+    msg::RobotState s{};
+    s.valid = true;
+    s.p_WC_m[2] = 0.8;  // 0.2 m below the setpoint throughout
+    s.q_WC[0] = 1.0;
+    s.joint_count = 2;
+    s.joint_angle_rad[0] = s.joint_angle_rad[1] = 2.0943951;
+    s.gimbal_count = 3;
+    msg::AllocatorDiagnostics first{}, last{};
+    for (int64_t t = 10'000'000; t <= 510'000'000; t += std::chrono::nanoseconds(period).count()) {
+      s.header.stamp_ns = s.header.sample_stamp_ns = t;
+      state.Write(s);
+      exec->RunOnce(Time{t});
+      EXPECT_TRUE(diag.TakeLatest(last));
+      if (t == 10'000'000) first = last;
+    }
+    return std::pair{first.target_wrench[2], last.target_wrench[2]};
+  };
+  const auto [f100, z100] = run(10ms);
+  const auto [f500, z500] = run(2ms);
+  EXPECT_NEAR(f100, f500, 1e-9) << "the first activation (no integral yet) is the same";
+  EXPECT_GT(z100, f100 + 0.01) << "0.5 s of integral action adds lift";
+  EXPECT_NEAR(z500, z100, 1e-6 * z100) << "the integral over 0.5 s does not depend on the rate";
+}
+
 TEST_F(FlightAllocatorTest, StaleOrInvalidStateYieldsTheSafeCommand) {
   Setpoint(0.8);
   Run(Hover(), 10);
