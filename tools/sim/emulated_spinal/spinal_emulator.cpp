@@ -43,6 +43,7 @@ SpinalEmulator::SpinalEmulator(int motors) : motors_(motors) {
   link_.AddSubscriber<PwmInfo>("motor_info", [this](std::span<const uint8_t> p) {
     pwm_info_ = Deserialize<PwmInfo>(p);
     have_motor_info_ = pwm_info_.max_pwm > pwm_info_.min_pwm;
+    idle_thrust_N_ = IdleThrust();
   });
   link_.AddSubscriber<ServoControlCmd>("servo/target_states", [this](std::span<const uint8_t> p) {
     const auto c = Deserialize<ServoControlCmd>(p);
@@ -195,7 +196,7 @@ void SpinalEmulator::Mix(const BoardSensors& s) {
       const double pct = p[0] + x * (p[1] + x * (p[2] + x * (p[3] + x * p[4])));
       duty = std::clamp(pct / 100.0, static_cast<double>(pwm_info_.min_pwm), static_cast<double>(pwm_info_.max_pwm));
       // An armed motor never idles below min_pwm: smaller commands get the idle thrust.
-      t = std::max(t, IdleThrust() / vfactor);
+      t = std::max(t, idle_thrust_N_ / vfactor);
     }
     out_.thrust_N[i] = t;
     out_.duty[i] = duty;

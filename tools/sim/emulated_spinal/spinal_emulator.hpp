@@ -53,7 +53,8 @@ class SpinalEmulator {
   void UpdateAhrs(const BoardSensors& s);
   void Mix(const BoardSensors& s);
   // Thrust at the reference voltage for which the polynomial gives min_pwm (0.58 N for the
-  // original 6S fit): what an armed motor produces at its idle duty.
+  // original 6S fit): what an armed motor produces at its idle duty. Found by bisection when
+  // motor_info arrives (idle_thrust_N_), not in the 1 kHz mixer.
   double IdleThrust() const;
   spinal::BoardLink link_;
   uint16_t imu_id_ = 0, servo_id_ = 0, battery_id_ = 0, ack_id_ = 0, pwm_id_ = 0;
@@ -67,6 +68,7 @@ class SpinalEmulator {
   int motors_;
   bool have_uav_info_ = false, have_motor_info_ = false;
   spinal::PwmInfo pwm_info_;
+  double idle_thrust_N_ = 0.0;
   int64_t last_command_ns_ = -1;
   uint64_t tick_ = 0;
   std::vector<uint8_t> pending_;
