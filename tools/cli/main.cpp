@@ -4,10 +4,9 @@
 #include <string>
 
 #include "commands.hpp"
-#include "usage.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/host.hpp"
-
+#include "usage.hpp"
 
 int main(int argc, char** argv) {
   delta::runtime::BlockStopSignals();
