@@ -2,9 +2,6 @@
 
 #include <cmath>
 #include <limits>
-#include <vector>
-
-#include <Eigen/Cholesky>
 
 namespace delta::alloc {
 
@@ -16,86 +13,116 @@ using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVars, k
 using ConsMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVars, kMaxCons>;
 using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxVars, 1>;
 using ConsVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxCons, 1>;
-}  // namespace
+using IndexVec = Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMaxVars, 1>;
 
-// Goldfarb-Idnani dual active-set method (Math. Programming 27, 1983), dense form: constraints
-// are written n_j'x >= b_j (inequalities) or = b_j (equalities, added first and never dropped).
-// Starting from the unconstrained minimiser, the most violated constraint is added; partial
-// steps drop constraints whose multipliers would turn negative. Finite for strictly convex QPs.
-QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
-                      const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int max_iterations) {
-  const Eigen::LLT<Eigen::MatrixXd> llt(H);
-  if (llt.info() != Eigen::Success) {
-    QpResult r;
-    r.reason = "Hessian is not positive definite";
-    return r;
+// The factorisation Goldfarb and Idnani carry through the active-set changes: with H = L L' and
+// the active normals N (q columns), J = L^-T Q and R upper triangular such that J' N = [R; 0].
+// The first q columns of J span the active normals (in the metric of H), the others their null
+// space, so each step costs O(n^2) plane rotations instead of refactorising N' H^-1 N.
+class ActiveSetFactor {
+ public:
+  explicit ActiveSetFactor(const Eigen::Ref<const Eigen::MatrixXd>& L) : n_(static_cast<int>(L.rows())), J_(Mat::Identity(n_, n_)), R_(n_, n_), d_(n_) {
+    L.transpose().triangularView<Eigen::Upper>().solveInPlace(J_);
   }
-  return SolveSmallQp(llt, g, Aeq, beq, Ain, bin, max_iterations);
-}
+  int size() const { return q_; }
+  const Mat& J() const { return J_; }
+  // For the normal np of a candidate constraint: d = J' np, the primal direction z (np's
+  // component in the null space of the active normals) and the change r of the active
+  // multipliers per unit of the candidate's multiplier.
+  void Directions(const Vec& np, Vec& z, Vec& r) {
+    d_.noalias() = J_.transpose() * np;
+    z.noalias() = J_.rightCols(n_ - q_) * d_.tail(n_ - q_);
+    r = d_.head(q_);
+    R_.topLeftCorner(q_, q_).triangularView<Eigen::Upper>().solveInPlace(r);
+  }
+  // Appends the candidate whose d the last Directions call computed: rotations fold d's tail
+  // into its element q, which becomes R's new diagonal entry.
+  void Add() {
+    for (int i = n_ - 1; i > q_; --i) Rotate(i - 1, i, d_[i - 1], d_[i]);
+    R_.col(q_).head(q_ + 1) = d_.head(q_ + 1);
+    ++q_;
+  }
+  // Removes active constraint k: R loses column k, and rotations restore its triangular form.
+  void Drop(int k) {
+    for (int c = k; c + 1 < q_; ++c) R_.col(c).head(c + 2) = R_.col(c + 1).head(c + 2);
+    for (int j = k; j + 1 < q_; ++j) {
+      const double a = R_(j, j), b = R_(j + 1, j);
+      const double h = std::sqrt(a * a + b * b);
+      if (h == 0.0) continue;
+      const double c = a / h, s = b / h;
+      for (int l = j; l + 1 < q_; ++l) {
+        const double rj = R_(j, l), rk = R_(j + 1, l);
+        R_(j, l) = c * rj + s * rk;
+        R_(j + 1, l) = -s * rj + c * rk;
+      }
+      RotateColumns(j, j + 1, c, s);
+    }
+    --q_;
+  }
 
-QpResult SolveSmallQp(const Eigen::LLT<Eigen::MatrixXd>& H_factor, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
-                      const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int max_iterations) {
-  const int n = static_cast<int>(H_factor.rows()), me = static_cast<int>(Aeq.rows()), mi = static_cast<int>(Ain.rows());
+ private:
+  // Zeroes b = d_[j] against a = d_[i] by rotating columns i, j of J (d = J' np changes alike).
+  void Rotate(int i, int j, double a, double b) {
+    if (b == 0.0) return;
+    const double h = std::sqrt(a * a + b * b), c = a / h, s = b / h;
+    d_[i] = h;
+    d_[j] = 0.0;
+    RotateColumns(i, j, c, s);
+  }
+  void RotateColumns(int i, int j, double c, double s) {
+    for (int r = 0; r < n_; ++r) {
+      const double ji = J_(r, i), jj = J_(r, j);
+      J_(r, i) = c * ji + s * jj;
+      J_(r, j) = -s * ji + c * jj;
+    }
+  }
+
+  int n_, q_ = 0;
+  Mat J_, R_;
+  Vec d_;
+};
+
+// Goldfarb-Idnani dual active-set method (Math. Programming 27, 1983): constraints are written
+// n_j'x >= b_j (inequalities) or = b_j (equalities, added first and never dropped). Starting from
+// the unconstrained minimiser, the most violated constraint is added; partial steps drop
+// constraints whose multipliers would turn negative. Finite for strictly convex QPs.
+// L: the Cholesky factor in the lower triangle (the upper one is not read).
+QpResult SolveWithFactor(const Eigen::Ref<const Eigen::MatrixXd>& L, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
+                         const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int max_iterations) {
+  const int n = static_cast<int>(L.rows()), me = static_cast<int>(Aeq.rows()), mi = static_cast<int>(Ain.rows());
   QpResult r;
-  if (n > kMaxVars || me + mi > kMaxCons) {
-    r.reason = "problem larger than the solver's capacity";
-    return r;
-  }
-  if (H_factor.info() != Eigen::Success) {
-    r.reason = "Hessian is not positive definite";
-    return r;
-  }
-  const Mat Hinv = H_factor.solve(Mat::Identity(n, n));
-  const double hscale = Hinv.norm();
-  // All constraint normals in >= form, equalities first: column c, right-hand side b[c].
+  ActiveSetFactor f(L);
+  // trace(H^-1): the scale of z'np for a unit normal, for the relative dependence tests.
+  const double hscale = f.J().squaredNorm();
   ConsMat Nall(n, me + mi);
   ConsVec ball(me + mi);
   Nall.leftCols(me) = Aeq.transpose();
   ball.head(me) = beq;
   Nall.rightCols(mi) = -Ain.transpose();
   ball.tail(mi) = -bin;
-  Vec x = -Hinv * g;
-  std::vector<int> active;  // columns of Nall
-  std::vector<char> is_active(static_cast<size_t>(me + mi), 0);
-  std::vector<double> u;
-  active.reserve(static_cast<size_t>(n));
-  u.reserve(static_cast<size_t>(n));
-  Mat N(n, n), HN(n, n), M;
-  Vec z(n), rr(n), np(n);
+  Vec x = -(f.J() * (f.J().transpose() * g));
+  IndexVec active(n);  // columns of Nall, in the factor's order
+  Vec u(n), z(n), rr(n), np(n);
   ConsVec slack(mi);
-  Eigen::LLT<Mat> mllt(n);
-  auto directions = [&](const Vec& np) -> bool {
-    const int q = static_cast<int>(active.size());
-    if (q == 0) {
-      z.noalias() = Hinv * np;
-      rr.resize(0);
-      return true;
-    }
-    if (q > n) return false;
-    for (int k = 0; k < q; ++k) N.col(k) = Nall.col(active[static_cast<size_t>(k)]);
-    // Coefficient-based products: at these sizes Eigen's blocked GEMM spends its time packing.
-    HN.leftCols(q).noalias() = Hinv.lazyProduct(N.leftCols(q));
-    M.noalias() = N.leftCols(q).transpose().lazyProduct(HN.leftCols(q));
-    mllt.compute(M);
-    if (mllt.info() != Eigen::Success) return false;
-    rr = mllt.solve(HN.leftCols(q).transpose() * np);
-    z.noalias() = Hinv * (np - N.leftCols(q) * rr);
-    return true;
-  };
+  Eigen::Matrix<char, Eigen::Dynamic, 1, 0, kMaxCons, 1> is_active = Eigen::Matrix<char, Eigen::Dynamic, 1, 0, kMaxCons, 1>::Zero(me + mi);
   auto add = [&](int c, double multiplier) {
-    active.push_back(c);
-    is_active[static_cast<size_t>(c)] = 1;
-    u.push_back(multiplier);
+    active[f.size()] = c;
+    u[f.size()] = multiplier;
+    is_active[c] = 1;
+    f.Add();
   };
+  auto dependent = [&](double zn) { return std::abs(zn) < 1e-11 * (1.0 + np.squaredNorm() * hscale); };
   for (int k = 0; k < me; ++k) {
     np = Nall.col(k);
-    if (!directions(np) || std::abs(z.dot(np)) < 1e-12 * (1.0 + np.squaredNorm() * hscale)) {
+    f.Directions(np, z, rr);
+    const double zn = z.dot(np);
+    if (dependent(zn)) {
       r.reason = "equality constraints are linearly dependent";
       return r;
     }
-    const double t = -(np.dot(x) - ball[k]) / z.dot(np);
+    const double t = -(np.dot(x) - ball[k]) / zn;
     x += t * z;
-    for (size_t a = 0; a < u.size(); ++a) u[a] -= t * rr[static_cast<Eigen::Index>(a)];
+    u.head(f.size()) -= t * rr;
     add(k, t);
   }
   for (int it = 1; it <= max_iterations; ++it) {
@@ -105,7 +132,7 @@ QpResult SolveSmallQp(const Eigen::LLT<Eigen::MatrixXd>& H_factor, const Eigen::
     int p = -1;
     double worst = -1e-10;
     for (int j = 0; j < mi; ++j) {
-      if (!is_active[static_cast<size_t>(me + j)] && slack[j] < worst) {
+      if (!is_active[me + j] && slack[j] < worst) {
         worst = slack[j];
         p = me + j;
       }
@@ -115,7 +142,7 @@ QpResult SolveSmallQp(const Eigen::LLT<Eigen::MatrixXd>& H_factor, const Eigen::
       r.x = x;
       r.y_eq = Eigen::VectorXd::Zero(me);
       r.y_in = Eigen::VectorXd::Zero(mi);
-      for (size_t a = 0; a < active.size(); ++a) {
+      for (int a = 0; a < f.size(); ++a) {
         if (active[a] < me) r.y_eq[active[a]] = u[a];
         else r.y_in[active[a] - me] = u[a];
       }
@@ -123,24 +150,20 @@ QpResult SolveSmallQp(const Eigen::LLT<Eigen::MatrixXd>& H_factor, const Eigen::
     }
     np = Nall.col(p);
     double up = 0.0;
-    for (int inner = 0; inner <= n + mi + me; ++inner) {
-      if (!directions(np)) {
-        r.reason = "active set became degenerate";
-        return r;
-      }
+    for (int inner = 0; inner <= n + 1; ++inner) {
+      f.Directions(np, z, rr);
       double t1 = std::numeric_limits<double>::infinity();
       int drop = -1;
-      for (size_t a = 0; a < active.size(); ++a) {
+      for (int a = 0; a < f.size(); ++a) {
         if (active[a] < me) continue;  // equalities stay
-        const double ra = rr[static_cast<Eigen::Index>(a)];
-        if (ra > 1e-14 && u[a] / ra < t1) {
-          t1 = u[a] / ra;
-          drop = static_cast<int>(a);
+        if (rr[a] > 1e-14 && u[a] / rr[a] < t1) {
+          t1 = u[a] / rr[a];
+          drop = a;
         }
       }
       const double zn = z.dot(np);
-      // Relative test: a constraint (nearly) dependent on the active set gives no primal step.
-      const bool no_primal_step = std::abs(zn) < 1e-11 * (1.0 + np.squaredNorm() * hscale);
+      // A constraint (nearly) dependent on the active set gives no primal step.
+      const bool no_primal_step = dependent(zn);
       if (no_primal_step && drop < 0) {
         r.reason = "constraints are infeasible";
         r.x = x;
@@ -149,20 +172,54 @@ QpResult SolveSmallQp(const Eigen::LLT<Eigen::MatrixXd>& H_factor, const Eigen::
       const double t2 = no_primal_step ? std::numeric_limits<double>::infinity() : -(np.dot(x) - ball[p]) / zn;
       const double t = std::min(t1, t2);
       if (!no_primal_step) x += t * z;
-      for (size_t a = 0; a < u.size(); ++a) u[a] -= t * rr[static_cast<Eigen::Index>(a)];
+      u.head(f.size()) -= t * rr;
       up += t;
       if (t2 <= t1) {
         add(p, up);
         break;
       }
-      is_active[static_cast<size_t>(active[static_cast<size_t>(drop)])] = 0;
-      active.erase(active.begin() + drop);
-      u.erase(u.begin() + drop);
+      is_active[active[drop]] = 0;
+      for (int a = drop; a + 1 < f.size(); ++a) {
+        active[a] = active[a + 1];
+        u[a] = u[a + 1];
+      }
+      f.Drop(drop);
     }
   }
   r.reason = "active set did not settle in " + std::to_string(max_iterations) + " iterations";
   r.x = x;
   return r;
+}
+
+bool WithinCapacity(int n, int m, QpResult& r) {
+  if (n <= kMaxVars && m <= kMaxCons) return true;
+  r.reason = "problem larger than the solver's capacity";
+  return false;
+}
+
+}  // namespace
+
+QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
+                      const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int max_iterations) {
+  QpResult r;
+  if (!WithinCapacity(static_cast<int>(H.rows()), static_cast<int>(Aeq.rows() + Ain.rows()), r)) return r;
+  const Eigen::LLT<Mat> llt(H);
+  if (llt.info() != Eigen::Success) {
+    r.reason = "Hessian is not positive definite";
+    return r;
+  }
+  return SolveWithFactor(llt.matrixLLT(), g, Aeq, beq, Ain, bin, max_iterations);
+}
+
+QpResult SolveSmallQp(const Eigen::LLT<Eigen::MatrixXd>& H_factor, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
+                      const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int max_iterations) {
+  QpResult r;
+  if (!WithinCapacity(static_cast<int>(H_factor.rows()), static_cast<int>(Aeq.rows() + Ain.rows()), r)) return r;
+  if (H_factor.info() != Eigen::Success) {
+    r.reason = "Hessian is not positive definite";
+    return r;
+  }
+  return SolveWithFactor(H_factor.matrixLLT(), g, Aeq, beq, Ain, bin, max_iterations);
 }
 
 }  // namespace delta::alloc
