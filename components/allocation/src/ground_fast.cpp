@@ -4,36 +4,9 @@
 #include "delta/allocation/ground_allocation.hpp"
 #include "delta/allocation/small_qp.hpp"
 
-#include <Eigen/Cholesky>
-
 namespace delta::alloc {
 
 namespace {
-
-// Rows of the (ii) formulation as maps on rotor forces, split out of the problem's blocks.
-struct FastMaps {
-  std::vector<Eigen::Matrix3d> Lm;      // moment about the contact point
-  std::vector<Eigen::MatrixXd> T;       // joint torque: tau = sum T_i f_i + t0
-  std::vector<Eigen::Matrix<double, 5, 3>> Lf;  // friction and lift-off rows
-  Eigen::Vector3d cm;
-  Eigen::VectorXd t0;
-  Eigen::Matrix<double, 5, 1> cf;
-};
-
-FastMaps Split(const GroundProblem& p) {
-  FastMaps m;
-  const int nj = p.n_joints;
-  for (int i = 0; i < p.n; ++i) {
-    const auto& L = p.eq_sub.L[static_cast<size_t>(i)];
-    m.Lm.push_back(L.topRows(3));
-    m.T.push_back(-L.bottomRows(nj));
-    m.Lf.push_back(p.ineq_sub.L[static_cast<size_t>(i)]);
-  }
-  m.cm = p.eq_sub.c.head(3);
-  m.t0 = -p.eq_sub.c.tail(nj);
-  m.cf = p.ineq_sub.c;
-  return m;
-}
 
 // When the linearisation at a poor iterate is infeasible: the equalities become a quadratic
 // penalty and the first `n_soft` inequalities (friction, lift-off, joint torque) may keep at
@@ -42,130 +15,162 @@ FastMaps Split(const GroundProblem& p) {
 // links, three times a whole solve). The step then reduces the equality residual as far as the
 // limits allow; the penalty's implied multipliers keep the Lagrangian Hessian of the next
 // iteration.
-QpResult SolveRelaxed(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
-                      const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int n_soft) {
-  constexpr double kPenalty = 1e4;
-  const Eigen::MatrixXd Hp = H + kPenalty * Aeq.transpose() * Aeq;
-  const Eigen::VectorXd gp = g - kPenalty * Aeq.transpose() * beq;
-  Eigen::VectorXd b = bin;
-  b.head(n_soft) = b.head(n_soft).cwiseMax(0.0);
-  QpResult r = SolveSmallQp(Hp, gp, Eigen::MatrixXd(0, H.rows()), Eigen::VectorXd(0), Ain, b);
-  if (r.ok) r.y_eq = kPenalty * (beq - Aeq * r.x);
-  return r;
-}
+constexpr double kRelaxPenalty = 1e4;
 
 }  // namespace
+
+// Everything a solve needs, sized for one problem shape and kept between calls, so that a solve
+// at the control rate makes no heap allocation in its iterations.
+struct GroundSequentialSolver::Workspace {
+  int n = -1, nj = -1;
+  // rows(F) = c + G F on the stacked rotor forces F = [f_1; ...; f_n]: the moment about the
+  // contact point (3 rows, = 0), the joint torques (nj) and the friction and lift-off rows (5, <= 0).
+  Eigen::MatrixXd G, Jall, H, Hx, Htry, JtJ, AtA, Ain, Hp, no_equalities;
+  Eigen::VectorXd c, F, rows, sin_b, cos_b, lam, phi, lam_new, phi_new, g, g_qp, gp, Atb, bin, b_soft, weighted_rows, y_eq, y_in;
+  Eigen::Matrix3Xd fl, du, fp, fpp;  // unit force direction, its phi derivative, and both scaled by the thrust (fp, fpp: first and second)
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  QpResult qp;
+
+  int RowCount() const { return 3 + nj + 5; }
+  int InequalityCount() const { return 5 + 2 * nj + 4 * n; }
+  void Resize(int n_rotors, int n_joints) {
+    if (n_rotors == n && n_joints == nj) return;
+    n = n_rotors;
+    nj = n_joints;
+    const int nx = 2 * n, nr = RowCount(), n_in = InequalityCount();
+    G.resize(nr, 3 * n);
+    Jall.resize(nr, nx);
+    for (Eigen::MatrixXd* m : {&H, &Hx, &Htry, &JtJ, &AtA, &Hp}) m->resize(nx, nx);
+    no_equalities.resize(0, nx);
+    // The thrust and vectoring bounds' rows never change: set them once.
+    Ain = Eigen::MatrixXd::Zero(n_in, nx);
+    for (int i = 0, row = 5 + 2 * nj; i < n; ++i, row += 4) {
+      Ain(row, i) = -1.0;
+      Ain(row + 1, i) = 1.0;
+      Ain(row + 2, n + i) = -1.0;
+      Ain(row + 3, n + i) = 1.0;
+    }
+    c.resize(nr);
+    rows.resize(nr);
+    weighted_rows.resize(nr);
+    F.resize(3 * n);
+    for (Eigen::VectorXd* v : {&sin_b, &cos_b, &lam, &phi, &lam_new, &phi_new}) v->resize(n);
+    for (Eigen::VectorXd* v : {&g, &g_qp, &gp, &Atb}) v->resize(nx);
+    bin.resize(n_in);
+    b_soft.resize(n_in);
+    y_eq.resize(3);
+    y_in.resize(n_in);
+    for (Eigen::Matrix3Xd* m : {&fl, &du, &fp, &fpp}) m->resize(3, n);
+    llt = Eigen::LLT<Eigen::MatrixXd>(nx);
+  }
+};
+
+GroundSequentialSolver::GroundSequentialSolver() : w_(std::make_unique<Workspace>()) {}
+GroundSequentialSolver::~GroundSequentialSolver() = default;
+GroundSequentialSolver::GroundSequentialSolver(GroundSequentialSolver&&) noexcept = default;
+GroundSequentialSolver& GroundSequentialSolver::operator=(GroundSequentialSolver&&) noexcept = default;
 
 // SQP on (lambda, phi) with the exact Hessian of the Lagrangian (the constraints are bilinear in
 // lambda and trigonometric in phi, so their curvature is cheap), regularised per rotor to stay
 // positive definite, and one Goldfarb-Idnani QP per iteration. Full steps from a warm start; an
 // l1 merit backtracking guards steps from poor starts.
-AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0,
-                                       const GroundSequentialOptions& o) {
-  const int n = p.n, nj = p.n_joints, nx = 2 * n;
-  const FastMaps m = Split(p);
+AllocationResult GroundSequentialSolver::Solve(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0,
+                                               const GroundSequentialOptions& o) {
+  Workspace& w = *w_;
+  w.Resize(p.n, p.n_joints);
+  const int n = p.n, nj = p.n_joints;
+  // The (ii) rows as maps on the rotor forces (the joint torque row solved for tau).
+  for (int i = 0; i < n; ++i) {
+    const auto& Le = p.eq_sub.L[static_cast<size_t>(i)];
+    w.G.block(0, 3 * i, 3, 3) = Le.topRows(3);
+    w.G.block(3, 3 * i, nj, 3) = -Le.bottomRows(nj);
+    w.G.block(3 + nj, 3 * i, 5, 3) = p.ineq_sub.L[static_cast<size_t>(i)];
+  }
+  w.c << p.eq_sub.c.head(3), -p.eq_sub.c.tail(nj), p.ineq_sub.c;
   const double phi_lo = p.vertical ? 0.0 : p.g.phi_lower, phi_hi = p.vertical ? M_PI : p.g.phi_upper;
   // A rotor warm-started at zero thrust has no vectoring sensitivity (d f/d phi = 0), which can
   // make the first linearisation infeasible; starting it slightly above zero avoids that.
   constexpr double kIdleLift = 0.5;
-  Eigen::VectorXd lam = lambda0.cwiseMax(kIdleLift).cwiseMin(p.g.max_thrust_N), phi = phi0.cwiseMax(phi_lo).cwiseMin(phi_hi);
+  Eigen::VectorXd &lam = w.lam, &phi = w.phi, &lam_new = w.lam_new, &phi_new = w.phi_new;
+  lam = lambda0.cwiseMax(kIdleLift).cwiseMin(p.g.max_thrust_N);
+  phi = phi0.cwiseMax(phi_lo).cwiseMin(phi_hi);
   bool reseeded = false;
   double merit_violation = INFINITY;
   AllocationResult r;
   r.stage = Stage::kFast;
-  std::vector<Eigen::Vector3d> f(static_cast<size_t>(n)), fl(static_cast<size_t>(n)), fp(static_cast<size_t>(n)), fpp(static_cast<size_t>(n));
-  const int n_in = 5 + 2 * nj + 2 * n + 2 * n;
-  Eigen::MatrixXd H(nx, nx), Hexact(nx, nx), Hx(nx, nx), Hexact_try(nx, nx), JtJ(nx, nx), AtA(nx, nx), Aeq(3, nx), Ain(n_in, nx), Jt(nj, nx), Jf(5, nx);
-  Eigen::LLT<Eigen::MatrixXd> pd_check(nx);
-  Eigen::VectorXd lam_new, phi_new;
-  Eigen::VectorXd g(nx), g_qp(nx), beq(3), bin(n_in), tau(nj);
-  Eigen::Matrix<double, 5, 1> fr;
-  Eigen::Vector3d h;
-  QpResult qp;
+  const auto h = w.rows.head<3>();
+  const auto tau = w.rows.segment(3, nj);
+  const auto fr = w.rows.tail<5>();
+  const auto Aeq = w.Jall.topRows<3>();
+  const auto Jt = w.Jall.middleRows(3, nj);
+  Eigen::Vector3d beq;
+  QpResult& qp = w.qp;
   // u(phi) = [sin b, -sin phi cos b, cos phi cos b] and its derivatives from one sin/cos of phi.
-  Eigen::VectorXd sin_b(n), cos_b(n);
   for (int i = 0; i < n; ++i) {
-    sin_b[i] = std::sin(p.g.tilt_rad[i]);
-    cos_b[i] = std::cos(p.g.tilt_rad[i]);
+    w.sin_b[i] = std::sin(p.g.tilt_rad[i]);
+    w.cos_b[i] = std::cos(p.g.tilt_rad[i]);
   }
-  std::vector<Eigen::Vector3d> du(static_cast<size_t>(n));  // d u / d phi in {C}
   auto evaluate = [&](const Eigen::VectorXd& l, const Eigen::VectorXd& ph) {
     for (int i = 0; i < n; ++i) {
       const size_t s = static_cast<size_t>(i);
-      const double sp = std::sin(ph[i]), cp = std::cos(ph[i]);
+      const double sp = std::sin(ph[i]), cp = std::cos(ph[i]), cb = w.cos_b[i];
       const Eigen::Matrix3d& R = p.g.R[s];
-      fl[s] = R * Eigen::Vector3d(sin_b[i], -sp * cos_b[i], cp * cos_b[i]);
-      du[s] = R * Eigen::Vector3d(0.0, -cp * cos_b[i], -sp * cos_b[i]);
-      fp[s] = l[i] * du[s];
-      fpp[s] = l[i] * (R * Eigen::Vector3d(0.0, sp * cos_b[i], -cp * cos_b[i]));
-      f[s] = l[i] * fl[s];
+      w.fl.col(i) = R * Eigen::Vector3d(w.sin_b[i], -sp * cb, cp * cb);
+      w.du.col(i) = R * Eigen::Vector3d(0.0, -cp * cb, -sp * cb);
+      w.fp.col(i) = l[i] * w.du.col(i);
+      w.fpp.col(i) = l[i] * (R * Eigen::Vector3d(0.0, sp * cb, -cp * cb));
+      w.F.segment<3>(3 * i) = l[i] * w.fl.col(i);
     }
-    h = m.cm;
-    tau = m.t0;
-    fr = m.cf;
-    for (int i = 0; i < n; ++i) {
-      const size_t s = static_cast<size_t>(i);
-      h += m.Lm[s] * f[s];
-      tau += m.T[s] * f[s];
-      fr += m.Lf[s] * f[s];
-    }
+    w.rows = w.c;
+    w.rows.noalias() += w.G * w.F;
   };
   auto cost = [&](const Eigen::VectorXd& l, const Eigen::VectorXd& ph) {
     return p.weights.thrust * l.squaredNorm() + p.weights.torque * tau.squaredNorm() + p.weights.phi * (ph - p.phi_current).squaredNorm();
   };
   auto violation = [&]() {
-    double v = h.lpNorm<1>();
-    for (int k = 0; k < 5; ++k) v += std::max(0.0, fr[k]);
-    for (int j = 0; j < nj; ++j) v += std::max(0.0, std::abs(tau[j]) - p.tau_max);
-    return v;
+    return h.lpNorm<1>() + fr.cwiseMax(0.0).sum() + (tau.cwiseAbs().array() - p.tau_max).cwiseMax(0.0).sum();
   };
-  Eigen::VectorXd y_eq = Eigen::VectorXd::Zero(3), y_in = Eigen::VectorXd::Zero(n_in);
+  w.y_eq.setZero();
+  w.y_in.setZero();
   double last_cost = INFINITY;
   for (int it = 1; it <= o.max_iterations; ++it) {
     r.iterations = it;
     evaluate(lam, phi);
-    // Linearisation.
+    // Linearisation: column i of the rows' Jacobian in lambda_i, column n + i in phi_i.
     for (int i = 0; i < n; ++i) {
-      const size_t s = static_cast<size_t>(i);
-      Aeq.col(i) = m.Lm[s] * fl[s];
-      Aeq.col(n + i) = m.Lm[s] * fp[s];
-      Jt.col(i) = m.T[s] * fl[s];
-      Jt.col(n + i) = m.T[s] * fp[s];
-      Jf.col(i) = m.Lf[s] * fl[s];
-      Jf.col(n + i) = m.Lf[s] * fp[s];
+      w.Jall.col(i).noalias() = w.G.middleCols<3>(3 * i) * w.fl.col(i);
+      w.Jall.col(n + i).noalias() = w.G.middleCols<3>(3 * i) * w.fp.col(i);
     }
     beq = -h;
-    Ain.setZero();
-    Ain.topRows(5) = Jf;
-    bin.head(5) = -fr;
-    Ain.middleRows(5, nj) = Jt;
-    bin.segment(5, nj) = Eigen::VectorXd::Constant(nj, p.tau_max) - tau;
-    Ain.middleRows(5 + nj, nj) = -Jt;
-    bin.segment(5 + nj, nj) = Eigen::VectorXd::Constant(nj, p.tau_max) + tau;
-    int row = 5 + 2 * nj;
-    for (int i = 0; i < n; ++i) {
-      Ain(row, i) = -1.0;
-      bin[row++] = lam[i];
-      Ain(row, i) = 1.0;
-      bin[row++] = p.g.max_thrust_N[i] - lam[i];
-      Ain(row, n + i) = -1.0;
-      bin[row++] = phi[i] - phi_lo;
-      Ain(row, n + i) = 1.0;
-      bin[row++] = phi_hi - phi[i];
+    w.Ain.topRows<5>() = w.Jall.bottomRows<5>();
+    w.bin.head<5>() = -fr;
+    w.Ain.middleRows(5, nj) = Jt;
+    w.bin.segment(5, nj) = p.tau_max - tau.array();
+    w.Ain.middleRows(5 + nj, nj) = -Jt;
+    w.bin.segment(5 + nj, nj) = p.tau_max + tau.array();
+    for (int i = 0, row = 5 + 2 * nj; i < n; ++i, row += 4) {
+      w.bin[row] = lam[i];
+      w.bin[row + 1] = p.g.max_thrust_N[i] - lam[i];
+      w.bin[row + 2] = phi[i] - phi_lo;
+      w.bin[row + 3] = phi_hi - phi[i];
     }
     // Gradient and Hessian of the Lagrangian (multipliers of the previous QP).
-    g.head(n) = 2.0 * p.weights.thrust * lam;
-    g.tail(n) = 2.0 * p.weights.phi * (phi - p.phi_current);
-    g.noalias() += 2.0 * p.weights.torque * Jt.transpose() * tau;
-    H.setZero();
-    Hexact.setZero();
+    w.g.head(n) = 2.0 * p.weights.thrust * lam;
+    w.g.tail(n) = 2.0 * p.weights.phi * (phi - p.phi_current);
+    w.g.noalias() += 2.0 * p.weights.torque * Jt.transpose() * tau;
+    // Row weights of the Lagrangian's constraint terms: (weighted_rows . G_i) d2f_i gives the
+    // curvature of every row at once.
+    w.weighted_rows << -w.y_eq, w.y_in.segment(5, nj) - w.y_in.segment(5 + nj, nj) + 2.0 * p.weights.torque * tau, w.y_in.head<5>();
+    // Positive definite blocks plus the PSD Gauss-Newton torque term: a convex QP (H); the same
+    // with the exact blocks (Hx).
+    w.JtJ.noalias() = Jt.transpose().lazyProduct(Jt);
+    w.AtA.noalias() = Aeq.transpose().lazyProduct(Aeq);
+    w.H = 2.0 * p.weights.torque * w.JtJ;
+    w.Hx = w.H;
     for (int i = 0; i < n; ++i) {
-      const size_t s = static_cast<size_t>(i);
-      // Aggregate row weights on f_i: y_hat . d2f gives the curvature of every row at once.
-      Eigen::Vector3d yh = -m.Lm[s].transpose() * y_eq + m.Lf[s].transpose() * y_in.head(5) +
-                           m.T[s].transpose() * (y_in.segment(5, nj) - y_in.segment(5 + nj, nj) + 2.0 * p.weights.torque * tau);
-      const double a = yh.dot(du[s]);
-      const double b = yh.dot(fpp[s]);
+      const Eigen::Vector3d yh = w.G.middleCols<3>(3 * i).transpose() * w.weighted_rows;
+      const double a = yh.dot(w.du.col(i));
+      const double b = yh.dot(w.fpp.col(i));
       // Keep each rotor's block positive definite, so the QP is convex: floor the diagonal, then
       // shrink only the thrust-vectoring coupling. Flooring the eigenvalues instead inflated the
       // vectoring curvature of a rotor idling at zero thrust (whose coupling stays large), and
@@ -173,37 +178,54 @@ AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::Vect
       const double floor = 1e-3 * (p.weights.thrust + p.weights.phi);
       const double w11 = std::max(2.0 * p.weights.thrust, floor), w22 = std::max(2.0 * p.weights.phi + b, floor);
       const double limit = 0.9 * std::sqrt(w11 * w22);
-      H(i, i) = w11;
-      H(i, n + i) = H(n + i, i) = std::clamp(a, -limit, limit);
-      H(n + i, n + i) = w22;
-      Hexact(i, i) = 2.0 * p.weights.thrust;
-      Hexact(i, n + i) = Hexact(n + i, i) = a;
-      Hexact(n + i, n + i) = 2.0 * p.weights.phi + b;
+      w.H(i, i) += w11;
+      w.H(i, n + i) += std::clamp(a, -limit, limit);
+      w.H(n + i, i) += std::clamp(a, -limit, limit);
+      w.H(n + i, n + i) += w22;
+      w.Hx(i, i) += 2.0 * p.weights.thrust;
+      w.Hx(i, n + i) += a;
+      w.Hx(n + i, i) += a;
+      w.Hx(n + i, n + i) += 2.0 * p.weights.phi + b;
     }
-    // Positive definite blocks plus the PSD Gauss-Newton torque term: a convex QP.
-    JtJ.noalias() = Jt.transpose().lazyProduct(Jt);
-    AtA.noalias() = Aeq.transpose().lazyProduct(Aeq);
-    H += 2.0 * p.weights.torque * JtJ;
     // Better: the exact Lagrangian Hessian, made positive definite by an augmented-Lagrangian
     // term rho Aeq'Aeq that changes nothing on the equality-feasible set, so the QP step is the
     // exact Newton step whenever the Hessian reduced to the equalities' null space is positive
     // definite (then superlinear convergence, also for a rotor near zero thrust).
-    Hx = Hexact + 2.0 * p.weights.torque * JtJ;
-    bool exact = false;
+    w.Atb.noalias() = Aeq.transpose() * beq;
+    bool factored = false;
     for (double rho : {0.0, 10.0, 100.0, 1000.0}) {
-      Hexact_try = Hx + rho * AtA;
-      if (pd_check.compute(Hexact_try).info() == Eigen::Success) {
-        H = Hexact_try;
-        g_qp = g - rho * Aeq.transpose() * beq;
-        exact = true;
+      w.Htry = w.Hx + rho * w.AtA;
+      if (w.llt.compute(w.Htry).info() == Eigen::Success) {
+        w.H = w.Htry;
+        w.g_qp = w.g - rho * w.Atb;
+        factored = true;
         break;
       }
     }
-    if (!exact) g_qp = g;
-    qp = exact ? SolveSmallQp(pd_check, g_qp, Aeq, beq, Ain, bin) : SolveSmallQp(H, g_qp, Aeq, beq, Ain, bin);
+    if (!factored) {
+      w.g_qp = w.g;
+      factored = w.llt.compute(w.H).info() == Eigen::Success;
+    }
+    if (factored) {
+      SolveSmallQpFactored(w.llt.matrixLLT(), w.g_qp, Aeq, beq, w.Ain, w.bin, qp);
+    } else {
+      qp.ok = false;
+      qp.reason = "convexified Hessian is not positive definite";
+    }
     const bool linearisation_feasible = qp.ok;
     // Infeasible or numerically degenerate linearisation: the relaxed QP (d = 0 is feasible).
-    if (!qp.ok) qp = SolveRelaxed(H, g_qp, Aeq, beq, Ain, bin, 5 + 2 * nj);
+    if (!qp.ok) {
+      w.Hp = w.H + kRelaxPenalty * w.AtA;
+      w.gp = w.g_qp - kRelaxPenalty * w.Atb;
+      w.b_soft = w.bin;
+      w.b_soft.head(5 + 2 * nj) = w.b_soft.head(5 + 2 * nj).cwiseMax(0.0);
+      if (w.llt.compute(w.Hp).info() == Eigen::Success) {
+        SolveSmallQpFactored(w.llt.matrixLLT(), w.gp, w.no_equalities, Eigen::VectorXd(), w.Ain, w.b_soft, qp);
+        if (qp.ok) qp.y_eq = kRelaxPenalty * (beq - Aeq * qp.x);
+      } else {
+        qp.reason = "relaxed Hessian is not positive definite";
+      }
+    }
     if (!qp.ok) {
       r.reason = "QP failed at iteration " + std::to_string(it) + ": " + qp.reason;
       break;
@@ -227,14 +249,14 @@ AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::Vect
       // Stalled on an infeasible linearisation: rotors at zero thrust have no vectoring
       // sensitivity (d f / d phi = 0), so no step can use them (two idle rotors held a 2e-3 Nm
       // residual for 40 iterations). Lift them once, as at the start, and linearise again.
-      for (int i = 0; i < n; ++i) lam[i] = std::max(lam[i], kIdleLift);
+      lam = lam.cwiseMax(kIdleLift);
       reseeded = true;
       evaluate(lam, phi);
       merit_violation = violation();
     }
 
-    y_eq = qp.y_eq;
-    y_in = qp.y_in;
+    w.y_eq = qp.y_eq;
+    w.y_in = qp.y_in;
     // Converged when the constraints hold and the cost no longer moves (near a rotor at zero
     // thrust the SQP converges only linearly, so a step-size test would waste iterations).
     const double c_now = cost(lam, phi);
@@ -259,10 +281,16 @@ AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::Vect
   return r;
 }
 
+AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0,
+                                       const GroundSequentialOptions& o) {
+  GroundSequentialSolver solver;
+  return solver.Solve(p, lambda0, phi0, o);
+}
+
 GroundAllocator::GroundAllocator(int n) : slsqp_(n, GroundFormulation::kSubstitutedContactForce) {}
 
 AllocationResult GroundAllocator::Solve(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0) {
-  AllocationResult fast = SolveGroundSequential(p, lambda0, phi0);
+  AllocationResult fast = fast_.Solve(p, lambda0, phi0);
   if (fast.ok) {
     last_good_ = fast;
     return fast;

@@ -21,7 +21,7 @@ using IndexVec = Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMaxVars, 1>;
 // space, so each step costs O(n^2) plane rotations instead of refactorising N' H^-1 N.
 class ActiveSetFactor {
  public:
-  explicit ActiveSetFactor(const Eigen::Ref<const Eigen::MatrixXd>& L) : n_(static_cast<int>(L.rows())), J_(Mat::Identity(n_, n_)), R_(n_, n_), d_(n_) {
+  explicit ActiveSetFactor(ConstMatRef L) : n_(static_cast<int>(L.rows())), J_(Mat::Identity(n_, n_)), R_(n_, n_), d_(n_) {
     L.transpose().triangularView<Eigen::Upper>().solveInPlace(J_);
   }
   int size() const { return q_; }
@@ -86,11 +86,9 @@ class ActiveSetFactor {
 // n_j'x >= b_j (inequalities) or = b_j (equalities, added first and never dropped). Starting from
 // the unconstrained minimiser, the most violated constraint is added; partial steps drop
 // constraints whose multipliers would turn negative. Finite for strictly convex QPs.
-// L: the Cholesky factor in the lower triangle (the upper one is not read).
-QpResult SolveWithFactor(const Eigen::Ref<const Eigen::MatrixXd>& L, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
-                         const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int max_iterations) {
+void SolveWithFactor(ConstMatRef L, ConstVecRef g, ConstMatRef Aeq, ConstVecRef beq, ConstMatRef Ain, ConstVecRef bin, int max_iterations,
+                     QpResult& r) {
   const int n = static_cast<int>(L.rows()), me = static_cast<int>(Aeq.rows()), mi = static_cast<int>(Ain.rows());
-  QpResult r;
   ActiveSetFactor f(L);
   // trace(H^-1): the scale of z'np for a unit normal, for the relative dependence tests.
   const double hscale = f.J().squaredNorm();
@@ -118,7 +116,7 @@ QpResult SolveWithFactor(const Eigen::Ref<const Eigen::MatrixXd>& L, const Eigen
     const double zn = z.dot(np);
     if (dependent(zn)) {
       r.reason = "equality constraints are linearly dependent";
-      return r;
+      return;
     }
     const double t = -(np.dot(x) - ball[k]) / zn;
     x += t * z;
@@ -140,13 +138,13 @@ QpResult SolveWithFactor(const Eigen::Ref<const Eigen::MatrixXd>& L, const Eigen
     if (p < 0) {
       r.ok = true;
       r.x = x;
-      r.y_eq = Eigen::VectorXd::Zero(me);
-      r.y_in = Eigen::VectorXd::Zero(mi);
+      r.y_eq.setZero(me);
+      r.y_in.setZero(mi);
       for (int a = 0; a < f.size(); ++a) {
         if (active[a] < me) r.y_eq[active[a]] = u[a];
         else r.y_in[active[a] - me] = u[a];
       }
-      return r;
+      return;
     }
     np = Nall.col(p);
     double up = 0.0;
@@ -167,7 +165,7 @@ QpResult SolveWithFactor(const Eigen::Ref<const Eigen::MatrixXd>& L, const Eigen
       if (no_primal_step && drop < 0) {
         r.reason = "constraints are infeasible";
         r.x = x;
-        return r;
+        return;
       }
       const double t2 = no_primal_step ? std::numeric_limits<double>::infinity() : -(np.dot(x) - ball[p]) / zn;
       const double t = std::min(t1, t2);
@@ -188,7 +186,6 @@ QpResult SolveWithFactor(const Eigen::Ref<const Eigen::MatrixXd>& L, const Eigen
   }
   r.reason = "active set did not settle in " + std::to_string(max_iterations) + " iterations";
   r.x = x;
-  return r;
 }
 
 bool WithinCapacity(int n, int m, QpResult& r) {
@@ -199,8 +196,7 @@ bool WithinCapacity(int n, int m, QpResult& r) {
 
 }  // namespace
 
-QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
-                      const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int max_iterations) {
+QpResult SolveSmallQp(ConstMatRef H, ConstVecRef g, ConstMatRef Aeq, ConstVecRef beq, ConstMatRef Ain, ConstVecRef bin, int max_iterations) {
   QpResult r;
   if (!WithinCapacity(static_cast<int>(H.rows()), static_cast<int>(Aeq.rows() + Ain.rows()), r)) return r;
   const Eigen::LLT<Mat> llt(H);
@@ -208,18 +204,17 @@ QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const 
     r.reason = "Hessian is not positive definite";
     return r;
   }
-  return SolveWithFactor(llt.matrixLLT(), g, Aeq, beq, Ain, bin, max_iterations);
+  SolveWithFactor(llt.matrixLLT(), g, Aeq, beq, Ain, bin, max_iterations, r);
+  return r;
 }
 
-QpResult SolveSmallQp(const Eigen::LLT<Eigen::MatrixXd>& H_factor, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
-                      const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int max_iterations) {
-  QpResult r;
-  if (!WithinCapacity(static_cast<int>(H_factor.rows()), static_cast<int>(Aeq.rows() + Ain.rows()), r)) return r;
-  if (H_factor.info() != Eigen::Success) {
-    r.reason = "Hessian is not positive definite";
-    return r;
-  }
-  return SolveWithFactor(H_factor.matrixLLT(), g, Aeq, beq, Ain, bin, max_iterations);
+void SolveSmallQpFactored(ConstMatRef L, ConstVecRef g, ConstMatRef Aeq, ConstVecRef beq, ConstMatRef Ain, ConstVecRef bin, QpResult& out,
+                          int max_iterations) {
+  out.ok = false;
+  out.iterations = 0;
+  out.reason.clear();
+  if (!WithinCapacity(static_cast<int>(L.rows()), static_cast<int>(Aeq.rows() + Ain.rows()), out)) return;
+  SolveWithFactor(L, g, Aeq, beq, Ain, bin, max_iterations, out);
 }
 
 }  // namespace delta::alloc

@@ -72,6 +72,7 @@ int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o)
     std::normal_distribution<double> N(0, 1);
     std::uniform_real_distribution<double> U(0, 1);
     alloc::GroundSlsqp full(n, alloc::GroundFormulation::kFullContactForce), sub(n, alloc::GroundFormulation::kSubstitutedContactForce);
+    alloc::GroundSequentialSolver fast;
     Stats s_full, s_sub, s_fast;
     int poses = 0, unsolved = 0, fast_missed = 0;
     for (int t = 0; t < o.trials; ++t) {
@@ -95,7 +96,7 @@ int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o)
       const auto p = alloc::MakeGroundProblem(d, k, c, noise, phi_now, alloc::GroundWeights{}, true);
       const bool ok_full = Time(s_full, [&] { return full.Solve(p, prev.lambda, prev.phi); });
       const bool ok_sub = Time(s_sub, [&] { return sub.Solve(p, prev.lambda, prev.phi); });
-      const bool ok_fast = Time(s_fast, [&] { return alloc::SolveGroundSequential(p, prev.lambda, prev.phi); });
+      const bool ok_fast = Time(s_fast, [&] { return fast.Solve(p, prev.lambda, prev.phi); });
       // Trials no solver solves are (very likely) beyond the actuators; the fast solver's own
       // failures are those where an SLSQP formulation succeeded.
       unsolved += !ok_full && !ok_sub && !ok_fast;

@@ -32,6 +32,23 @@ struct GroundSequentialOptions {
   double tolerance = 1e-7;       // moment residual (Nm) and constraint violation accepted
 };
 
+// The fast solver with its workspace: sized on the first solve (and again if the problem's shape
+// changes), so that a solve at the control rate makes no heap allocation in its iterations.
+class GroundSequentialSolver {
+ public:
+  GroundSequentialSolver();
+  ~GroundSequentialSolver();
+  GroundSequentialSolver(GroundSequentialSolver&&) noexcept;
+  GroundSequentialSolver& operator=(GroundSequentialSolver&&) noexcept;
+  AllocationResult Solve(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0,
+                         const GroundSequentialOptions& o = {});
+
+ private:
+  struct Workspace;
+  std::unique_ptr<Workspace> w_;
+};
+
+// One solve with a workspace of its own (tests, analyses).
 AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0,
                                        const GroundSequentialOptions& o = {});
 
@@ -43,6 +60,7 @@ class GroundAllocator {
   void Reset() { last_good_.reset(); }
 
  private:
+  GroundSequentialSolver fast_;
   GroundSlsqp slsqp_;
   std::optional<AllocationResult> last_good_;
 };

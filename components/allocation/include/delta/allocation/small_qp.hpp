@@ -20,11 +20,15 @@ struct QpResult {
   std::string reason;
 };
 
-QpResult SolveSmallQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
-                      const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int max_iterations = 60);
-// The same with H given by its Cholesky factor (a caller that has just checked H for positive
-// definiteness need not factorise it twice).
-QpResult SolveSmallQp(const Eigen::LLT<Eigen::MatrixXd>& H_factor, const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
-                      const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int max_iterations = 60);
+using ConstMatRef = Eigen::Ref<const Eigen::MatrixXd>;
+using ConstVecRef = Eigen::Ref<const Eigen::VectorXd>;
+
+QpResult SolveSmallQp(ConstMatRef H, ConstVecRef g, ConstMatRef Aeq, ConstVecRef beq, ConstMatRef Ain, ConstVecRef bin,
+                      int max_iterations = 60);
+// The same with H given by its Cholesky factor L (H = L L', in the lower triangle; the upper one
+// is not read), written into `out`: a caller that has just factorised H to test it need not do
+// so twice, and one that reuses `out` makes no heap allocation once its vectors have their sizes.
+void SolveSmallQpFactored(ConstMatRef L, ConstVecRef g, ConstMatRef Aeq, ConstVecRef beq, ConstMatRef Ain, ConstVecRef bin, QpResult& out,
+                          int max_iterations = 60);
 
 }  // namespace delta::alloc
