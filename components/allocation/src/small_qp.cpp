@@ -10,7 +10,6 @@ namespace {
 // 37 variables, 71 constraints), so the solver works without heap allocation in its loop.
 constexpr int kMaxVars = 48, kMaxCons = 96;
 using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVars, kMaxVars>;
-using ConsMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVars, kMaxCons>;
 using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxVars, 1>;
 using ConsVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxCons, 1>;
 using IndexVec = Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMaxVars, 1>;
@@ -82,27 +81,87 @@ class ActiveSetFactor {
   Vec d_;
 };
 
-// Goldfarb-Idnani dual active-set method (Math. Programming 27, 1983): constraints are written
-// n_j'x >= b_j (inequalities) or = b_j (equalities, added first and never dropped). Starting from
-// the unconstrained minimiser, the most violated constraint is added; partial steps drop
-// constraints whose multipliers would turn negative. Finite for strictly convex QPs.
-void SolveWithFactor(ConstMatRef L, ConstVecRef g, ConstMatRef Aeq, ConstVecRef beq, ConstMatRef Ain, ConstVecRef bin, int max_iterations,
-                     QpResult& r) {
-  const int n = static_cast<int>(L.rows()), me = static_cast<int>(Aeq.rows()), mi = static_cast<int>(Ain.rows());
+// The constraints in the form n_c'x >= b_c (or = b_c), indexed c = 0.. over the equalities, the
+// general inequalities, the lower bounds and the upper bounds, read in place from the caller's
+// matrices: a bound's normal is a unit vector, and its slack costs one subtraction.
+class Constraints {
+ public:
+  Constraints(ConstMatRef Aeq, ConstVecRef beq, ConstMatRef Ain, ConstVecRef bin, ConstVecRef lower, ConstVecRef upper)
+      : Aeq_(Aeq), Ain_(Ain), beq_(beq), bin_(bin), lower_(lower), upper_(upper), me_(static_cast<int>(Aeq.rows())),
+        mi_(static_cast<int>(Ain.rows())), nb_(static_cast<int>(lower.size())) {}
+  int equalities() const { return me_; }
+  int count() const { return me_ + mi_ + 2 * nb_; }
+  void Normal(int c, Vec& np) const {
+    if (c < me_) {
+      np = Aeq_.row(c).transpose();
+    } else if (c < me_ + mi_) {
+      np = -Ain_.row(c - me_).transpose();
+    } else {
+      np.setZero();
+      np[Bound(c)] = c < me_ + mi_ + nb_ ? 1.0 : -1.0;
+    }
+  }
+  // n_c'x - b_c
+  double Residual(int c, const Vec& x) const {
+    if (c < me_) return Aeq_.row(c).dot(x) - beq_[c];
+    if (c < me_ + mi_) return bin_[c - me_] - Ain_.row(c - me_).dot(x);
+    const int i = Bound(c);
+    return c < me_ + mi_ + nb_ ? x[i] - lower_[i] : upper_[i] - x[i];
+  }
+  // The inactive inequality with the most negative residual below -tol, or -1.
+  template <class Active>
+  int MostViolated(const Vec& x, const Active& is_active, ConsVec& slack, double tol) const {
+    slack.head(mi_).noalias() = -(Ain_ * x);
+    slack.head(mi_) += bin_;
+    slack.segment(mi_, nb_) = x.head(nb_) - lower_;
+    slack.segment(mi_ + nb_, nb_) = upper_ - x.head(nb_);
+    int p = -1;
+    double worst = -tol;
+    for (int j = 0; j < mi_ + 2 * nb_; ++j) {
+      if (!is_active[me_ + j] && slack[j] < worst) {
+        worst = slack[j];
+        p = me_ + j;
+      }
+    }
+    return p;
+  }
+  // Scatters the active multipliers into the result's vectors.
+  template <class Index>
+  void Multipliers(const Index& active, const Vec& u, int q, QpResult& r) const {
+    r.y_eq.setZero(me_);
+    r.y_in.setZero(mi_);
+    r.y_lower.setZero(nb_);
+    r.y_upper.setZero(nb_);
+    for (int a = 0; a < q; ++a) {
+      const int c = active[a];
+      if (c < me_) r.y_eq[c] = u[a];
+      else if (c < me_ + mi_) r.y_in[c - me_] = u[a];
+      else if (c < me_ + mi_ + nb_) r.y_lower[Bound(c)] = u[a];
+      else r.y_upper[Bound(c)] = u[a];
+    }
+  }
+
+ private:
+  int Bound(int c) const { return (c - me_ - mi_) % nb_; }
+  ConstMatRef Aeq_, Ain_;
+  ConstVecRef beq_, bin_, lower_, upper_;
+  int me_, mi_, nb_;
+};
+
+// Goldfarb-Idnani dual active-set method (Math. Programming 27, 1983). Starting from the
+// unconstrained minimiser, the equalities are added (and never dropped), then the most violated
+// inequality at each iteration; partial steps drop constraints whose multipliers would turn
+// negative. Finite for strictly convex QPs.
+void SolveWithFactor(ConstMatRef L, ConstVecRef g, const Constraints& cons, int max_iterations, QpResult& r) {
+  const int n = static_cast<int>(L.rows()), me = cons.equalities();
   ActiveSetFactor f(L);
   // trace(H^-1): the scale of z'np for a unit normal, for the relative dependence tests.
   const double hscale = f.J().squaredNorm();
-  ConsMat Nall(n, me + mi);
-  ConsVec ball(me + mi);
-  Nall.leftCols(me) = Aeq.transpose();
-  ball.head(me) = beq;
-  Nall.rightCols(mi) = -Ain.transpose();
-  ball.tail(mi) = -bin;
   Vec x = -(f.J() * (f.J().transpose() * g));
-  IndexVec active(n);  // columns of Nall, in the factor's order
+  IndexVec active(n);  // constraint indices, in the factor's order
   Vec u(n), z(n), rr(n), np(n);
-  ConsVec slack(mi);
-  Eigen::Matrix<char, Eigen::Dynamic, 1, 0, kMaxCons, 1> is_active = Eigen::Matrix<char, Eigen::Dynamic, 1, 0, kMaxCons, 1>::Zero(me + mi);
+  ConsVec slack(cons.count() - me);
+  Eigen::Matrix<char, Eigen::Dynamic, 1, 0, kMaxCons, 1> is_active = Eigen::Matrix<char, Eigen::Dynamic, 1, 0, kMaxCons, 1>::Zero(cons.count());
   auto add = [&](int c, double multiplier) {
     active[f.size()] = c;
     u[f.size()] = multiplier;
@@ -111,42 +170,28 @@ void SolveWithFactor(ConstMatRef L, ConstVecRef g, ConstMatRef Aeq, ConstVecRef 
   };
   auto dependent = [&](double zn) { return std::abs(zn) < 1e-11 * (1.0 + np.squaredNorm() * hscale); };
   for (int k = 0; k < me; ++k) {
-    np = Nall.col(k);
+    cons.Normal(k, np);
     f.Directions(np, z, rr);
     const double zn = z.dot(np);
     if (dependent(zn)) {
       r.reason = "equality constraints are linearly dependent";
       return;
     }
-    const double t = -(np.dot(x) - ball[k]) / zn;
+    const double t = -cons.Residual(k, x) / zn;
     x += t * z;
     u.head(f.size()) -= t * rr;
     add(k, t);
   }
   for (int it = 1; it <= max_iterations; ++it) {
     r.iterations = it;
-    slack.noalias() = Nall.rightCols(mi).transpose() * x;
-    slack -= ball.tail(mi);
-    int p = -1;
-    double worst = -1e-10;
-    for (int j = 0; j < mi; ++j) {
-      if (!is_active[me + j] && slack[j] < worst) {
-        worst = slack[j];
-        p = me + j;
-      }
-    }
+    const int p = cons.MostViolated(x, is_active, slack, 1e-10);
     if (p < 0) {
       r.ok = true;
       r.x = x;
-      r.y_eq.setZero(me);
-      r.y_in.setZero(mi);
-      for (int a = 0; a < f.size(); ++a) {
-        if (active[a] < me) r.y_eq[active[a]] = u[a];
-        else r.y_in[active[a] - me] = u[a];
-      }
+      cons.Multipliers(active, u, f.size(), r);
       return;
     }
-    np = Nall.col(p);
+    cons.Normal(p, np);
     double up = 0.0;
     for (int inner = 0; inner <= n + 1; ++inner) {
       f.Directions(np, z, rr);
@@ -167,7 +212,7 @@ void SolveWithFactor(ConstMatRef L, ConstVecRef g, ConstMatRef Aeq, ConstVecRef 
         r.x = x;
         return;
       }
-      const double t2 = no_primal_step ? std::numeric_limits<double>::infinity() : -(np.dot(x) - ball[p]) / zn;
+      const double t2 = no_primal_step ? std::numeric_limits<double>::infinity() : -cons.Residual(p, x) / zn;
       const double t = std::min(t1, t2);
       if (!no_primal_step) x += t * z;
       u.head(f.size()) -= t * rr;
@@ -204,17 +249,22 @@ QpResult SolveSmallQp(ConstMatRef H, ConstVecRef g, ConstMatRef Aeq, ConstVecRef
     r.reason = "Hessian is not positive definite";
     return r;
   }
-  SolveWithFactor(llt.matrixLLT(), g, Aeq, beq, Ain, bin, max_iterations, r);
+  SolveWithFactor(llt.matrixLLT(), g, Constraints(Aeq, beq, Ain, bin, Vec(0), Vec(0)), max_iterations, r);
   return r;
 }
 
-void SolveSmallQpFactored(ConstMatRef L, ConstVecRef g, ConstMatRef Aeq, ConstVecRef beq, ConstMatRef Ain, ConstVecRef bin, QpResult& out,
-                          int max_iterations) {
+void SolveSmallQpFactored(ConstMatRef L, ConstVecRef g, ConstMatRef Aeq, ConstVecRef beq, ConstMatRef Ain, ConstVecRef bin, ConstVecRef lower,
+                          ConstVecRef upper, QpResult& out, int max_iterations) {
   out.ok = false;
   out.iterations = 0;
   out.reason.clear();
-  if (!WithinCapacity(static_cast<int>(L.rows()), static_cast<int>(Aeq.rows() + Ain.rows()), out)) return;
-  SolveWithFactor(L, g, Aeq, beq, Ain, bin, max_iterations, out);
+  const int n = static_cast<int>(L.rows()), nb = static_cast<int>(lower.size());
+  if (upper.size() != nb || (nb != 0 && nb != n)) {
+    out.reason = "bounds must be given for all " + std::to_string(n) + " variables or none";
+    return;
+  }
+  if (!WithinCapacity(n, static_cast<int>(Aeq.rows() + Ain.rows()) + 2 * nb, out)) return;
+  SolveWithFactor(L, g, Constraints(Aeq, beq, Ain, bin, lower, upper), max_iterations, out);
 }
 
 }  // namespace delta::alloc
