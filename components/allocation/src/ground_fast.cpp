@@ -31,6 +31,12 @@ struct GroundSequentialSolver::Workspace {
   Eigen::LLT<Eigen::MatrixXd> llt;
   QpResult qp;
 
+  // Sizes the workspace and stacks the problem's maps; once per solve.
+  void Prepare(const GroundProblem& p);
+  // One SQP run from (lambda0, phi0); bit i of `held`: rotor i is held at zero thrust.
+  AllocationResult Run(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0, const GroundSequentialOptions& o,
+                       unsigned held);
+
   int RowCount() const { return 3 + nj + 5; }
   int InequalityCount() const { return 5 + 2 * nj; }  // friction, lift-off, joint torque (the bounds apart)
   void Resize(int n_rotors, int n_joints) {
@@ -63,29 +69,38 @@ GroundSequentialSolver::~GroundSequentialSolver() = default;
 GroundSequentialSolver::GroundSequentialSolver(GroundSequentialSolver&&) noexcept = default;
 GroundSequentialSolver& GroundSequentialSolver::operator=(GroundSequentialSolver&&) noexcept = default;
 
+void GroundSequentialSolver::Workspace::Prepare(const GroundProblem& p) {
+  Resize(p.n, p.n_joints);
+  // The (ii) rows as maps on the rotor forces (the joint torque row solved for tau).
+  for (int i = 0; i < n; ++i) {
+    const auto& Le = p.eq_sub.L[static_cast<size_t>(i)];
+    G.block(0, 3 * i, 3, 3) = Le.topRows(3);
+    G.block(3, 3 * i, nj, 3) = -Le.bottomRows(nj);
+    G.block(3 + nj, 3 * i, 5, 3) = p.ineq_sub.L[static_cast<size_t>(i)];
+  }
+  c << p.eq_sub.c.head(3), -p.eq_sub.c.tail(nj), p.ineq_sub.c;
+  // u(phi) = [sin b, -sin phi cos b, cos phi cos b] and its derivatives from one sin/cos of phi.
+  sin_b = p.g.tilt_rad.array().sin();
+  cos_b = p.g.tilt_rad.array().cos();
+}
+
 // SQP on (lambda, phi) with the exact Hessian of the Lagrangian (the constraints are bilinear in
 // lambda and trigonometric in phi, so their curvature is cheap), regularised per rotor to stay
 // positive definite, and one Goldfarb-Idnani QP per iteration. Full steps from a warm start; an
 // l1 merit backtracking guards steps from poor starts.
-AllocationResult GroundSequentialSolver::Solve(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0,
-                                               const GroundSequentialOptions& o) {
-  Workspace& w = *w_;
-  w.Resize(p.n, p.n_joints);
-  const int n = p.n, nj = p.n_joints;
-  // The (ii) rows as maps on the rotor forces (the joint torque row solved for tau).
-  for (int i = 0; i < n; ++i) {
-    const auto& Le = p.eq_sub.L[static_cast<size_t>(i)];
-    w.G.block(0, 3 * i, 3, 3) = Le.topRows(3);
-    w.G.block(3, 3 * i, nj, 3) = -Le.bottomRows(nj);
-    w.G.block(3 + nj, 3 * i, 5, 3) = p.ineq_sub.L[static_cast<size_t>(i)];
-  }
-  w.c << p.eq_sub.c.head(3), -p.eq_sub.c.tail(nj), p.ineq_sub.c;
+AllocationResult GroundSequentialSolver::Workspace::Run(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0,
+                                                        const GroundSequentialOptions& o, unsigned held) {
+  Workspace& w = *this;
   const double phi_lo = p.vertical ? 0.0 : p.g.phi_lower, phi_hi = p.vertical ? M_PI : p.g.phi_upper;
   // A rotor warm-started at zero thrust has no vectoring sensitivity (d f/d phi = 0), which can
   // make the first linearisation infeasible; starting it slightly above zero avoids that.
   constexpr double kIdleLift = 0.5;
   Eigen::VectorXd &lam = w.lam, &phi = w.phi, &lam_new = w.lam_new, &phi_new = w.phi_new;
+  auto is_held = [held](int i) { return (held >> i) & 1u; };
   lam = lambda0.cwiseMax(kIdleLift).cwiseMin(p.g.max_thrust_N);
+  for (int i = 0; i < n; ++i) {
+    if (is_held(i)) lam[i] = 0.0;
+  }
   phi = phi0.cwiseMax(phi_lo).cwiseMin(phi_hi);
   bool reseeded = false;
   double merit_violation = INFINITY;
@@ -98,11 +113,6 @@ AllocationResult GroundSequentialSolver::Solve(const GroundProblem& p, const Eig
   const auto Jt = w.Jall.middleRows(3, nj);
   Eigen::Vector3d beq;
   QpResult& qp = w.qp;
-  // u(phi) = [sin b, -sin phi cos b, cos phi cos b] and its derivatives from one sin/cos of phi.
-  for (int i = 0; i < n; ++i) {
-    w.sin_b[i] = std::sin(p.g.tilt_rad[i]);
-    w.cos_b[i] = std::cos(p.g.tilt_rad[i]);
-  }
   auto evaluate = [&](const Eigen::VectorXd& l, const Eigen::VectorXd& ph) {
     for (int i = 0; i < n; ++i) {
       const size_t s = static_cast<size_t>(i);
@@ -144,6 +154,9 @@ AllocationResult GroundSequentialSolver::Solve(const GroundProblem& p, const Eig
     // Thrust and vectoring limits as bounds on the step.
     w.lower << -lam, phi_lo - phi.array();
     w.upper << p.g.max_thrust_N - lam, phi_hi - phi.array();
+    for (int i = 0; i < n; ++i) {
+      if (is_held(i)) w.upper[i] = w.lower[i];
+    }
     // Gradient and Hessian of the Lagrangian (multipliers of the previous QP).
     w.g.head(n) = 2.0 * p.weights.thrust * lam;
     w.g.tail(n) = 2.0 * p.weights.phi * (phi - p.phi_current);
@@ -251,7 +264,9 @@ AllocationResult GroundSequentialSolver::Solve(const GroundProblem& p, const Eig
       // Stalled on an infeasible linearisation: rotors at zero thrust have no vectoring
       // sensitivity (d f / d phi = 0), so no step can use them (two idle rotors held a 2e-3 Nm
       // residual for 40 iterations). Lift them once, as at the start, and linearise again.
-      lam = lam.cwiseMax(kIdleLift);
+      for (int i = 0; i < n; ++i) {
+        if (!is_held(i)) lam[i] = std::max(lam[i], kIdleLift);
+      }
       reseeded = true;
       evaluate(lam, phi);
       merit_violation = violation();
@@ -281,6 +296,48 @@ AllocationResult GroundSequentialSolver::Solve(const GroundProblem& p, const Eig
   }
   r.ok = r.reason.empty();
   return r;
+}
+
+// A run that does not converge is mostly one where a rotor fades towards zero thrust while its
+// angle still moves: the SQP then converges only linearly, or stalls at an infeasible point, on
+// a path that the warm start chose. Those rotors are then held at zero thrust for a second run
+// from the same start; its result stands only if it is a KKT point of the whole problem, i.e.
+// the held thrusts' bound multipliers say that no held rotor would lower the cost by thrusting.
+// If one would, that feasible result starts a third run on the whole problem. At most three runs
+// of max_iterations each: about 1 trial in 1000 of Appendix A's at 5-6 links needs them.
+AllocationResult GroundSequentialSolver::Solve(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0,
+                                               const GroundSequentialOptions& o) {
+  Workspace& w = *w_;
+  w.Prepare(p);
+  AllocationResult first = w.Run(p, lambda0, phi0, o, 0u);
+  if (first.ok) return first;
+  constexpr double kHoldBelowN = 1.0;  // the message below quotes it
+  unsigned held = 0;
+  for (int i = 0; i < p.n; ++i) {
+    if (first.lambda[i] < kHoldBelowN) held |= 1u << i;
+  }
+  if (held == 0) return first;
+  AllocationResult second = w.Run(p, lambda0, phi0, o, held);
+  second.iterations += first.iterations;
+  if (!second.ok) {
+    first.iterations = second.iterations;
+    first.reason += "; again with the rotors under 1 N held idle: " + second.reason;
+    return first;
+  }
+  const QpResult& qp = w.qp;
+  const double scale = 1.0 + std::max({qp.y_eq.cwiseAbs().maxCoeff(), qp.y_in.maxCoeff(), qp.y_lower.maxCoeff(), qp.y_upper.maxCoeff()});
+  for (int i = 0; i < p.n; ++i) {
+    if (((held >> i) & 1u) && qp.y_upper[i] - qp.y_lower[i] > 1e-6 * scale) {
+      // Not optimal, but feasible: a start from which the whole problem may converge.
+      AllocationResult third = w.Run(p, second.lambda, second.phi, o, 0u);
+      third.iterations += second.iterations;
+      if (third.ok) return third;
+      first.iterations = third.iterations;
+      first.reason += "; held idle, rotor " + std::to_string(i) + " would lower the cost by thrusting, and from there: " + third.reason;
+      return first;
+    }
+  }
+  return second;
 }
 
 AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0,

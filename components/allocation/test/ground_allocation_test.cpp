@@ -1,6 +1,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <random>
 
 #include "delta/allocation/ground_allocation.hpp"
@@ -68,28 +69,43 @@ TEST(GroundAllocationTest, ChainOutputsAlwaysRespectFrictionLiftOffAndLimits) {
   EXPECT_GE(fast, total * 3 / 4) << fast << " of " << total;
 }
 
-// Appendix A's trials (noisy feedback moment around a standing pose, warm-started from the
-// nominal solution): the fast solver converges in few iterations, also where a rotor fades to
+// Appendix A's trial: a standing pose near vertical at a random rolling phase, the solution of
+// its nominal problem (the warm start, as the previous command at 100 Hz) and a noisy feedback
+// moment. None when the nominal problem has no solution (the pose cannot be held).
+struct NoisyStandingTrial {
+  GroundProblem p;
+  AllocationResult prev;
+};
+std::optional<NoisyStandingTrial> MakeNoisyStandingTrial(const model::RobotDescription& d, std::mt19937& rng) {
+  std::normal_distribution<double> N(0, 1);
+  std::uniform_real_distribution<double> U(0, 1);
+  const int n = d.link_count();
+  model::Kinematics k(d);
+  const Eigen::VectorXd phi_now = Eigen::VectorXd::Constant(n, M_PI / 2);
+  ComputeKinematics(d, k, d.standard_joint_angles_rad, phi_now, M_PI / 2 + 0.05 * N(rng), 2.0 * M_PI * U(rng));
+  const auto c = model::ComputeContactPoint(d, k);
+  GroundAllocator warm(n);
+  NoisyStandingTrial t;
+  t.prev = warm.Solve(MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, GroundWeights{}, true), Eigen::VectorXd::Constant(n, 3.0),
+                      phi_now);
+  if (!t.prev.ok) return std::nullopt;
+  t.p = MakeGroundProblem(d, k, c, Eigen::Vector3d(0.3 * N(rng), 0.3 * N(rng), 0.2 * N(rng)), phi_now, GroundWeights{}, true);
+  return t;
+}
+
+// On those trials the fast solver converges in few iterations, also where a rotor fades to
 // zero thrust while its vectoring angle swings (a convexified Hessian once needed 25 iterations
 // there), and reaches an optimum at least as good as SLSQP's.
 TEST(GroundAllocationTest, FastSolverConvergesQuicklyOnNoisyStandingTrials) {
   const auto& d = Delta();
   std::mt19937 rng(7);
-  std::normal_distribution<double> N(0, 1);
-  std::uniform_real_distribution<double> U(0, 1);
   GroundSlsqp reference(3, GroundFormulation::kSubstitutedContactForce);
   int trials = 0, solvable = 0, ok = 0, slow = 0, iterations = 0, compared = 0, as_good = 0;
   while (trials < 200) {
-    model::Kinematics k(d);
-    const Eigen::VectorXd phi_now = Eigen::VectorXd::Constant(3, M_PI / 2);
-    ComputeKinematics(d, k, d.standard_joint_angles_rad, phi_now, M_PI / 2 + 0.05 * N(rng), 2.0 * M_PI * U(rng));
-    const auto c = model::ComputeContactPoint(d, k);
-    GroundAllocator warm(3);
-    const auto prev = warm.Solve(MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, GroundWeights{}, true),
-                                 Eigen::VectorXd::Constant(3, 3.0), phi_now);
-    if (!prev.ok) continue;
+    const auto trial = MakeNoisyStandingTrial(d, rng);
+    if (!trial) continue;
     ++trials;
-    const auto p = MakeGroundProblem(d, k, c, Eigen::Vector3d(0.3 * N(rng), 0.3 * N(rng), 0.2 * N(rng)), phi_now, GroundWeights{}, true);
+    const auto& [p, prev] = *trial;
     const auto r = SolveGroundSequential(p, prev.lambda, prev.phi);
     const auto s = reference.Solve(p, prev.lambda, prev.phi);
     // A noisy moment can be beyond the actuators; count what either solver shows solvable.
@@ -108,6 +124,40 @@ TEST(GroundAllocationTest, FastSolverConvergesQuicklyOnNoisyStandingTrials) {
   EXPECT_LE(static_cast<double>(iterations) / ok, 8.0);
   EXPECT_LE(slow, 4) << "trials over 20 iterations";
   EXPECT_GE(as_good, compared * 97 / 100) << as_good << " of " << compared;
+}
+
+// Longer chains, where rotors fade to zero thrust more often: the fast solver solves every trial
+// SLSQP solves, some only by its second run with the fading rotors held idle (it counts the
+// iterations of both runs, so those trials show more than one run's limit).
+TEST(GroundAllocationTest, FastSolverSolvesEveryTrialSlsqpSolvesOnFiveAndSixLinks) {
+  // Seeds whose 500 trials include such trials (about 1 in 1000 is one: 6 in 10,000 at 5 links).
+  for (auto [links, seed] : {std::pair{5, 49u}, std::pair{6, 56u}}) {
+    const auto d = model::MakeChainDescription(Delta(), links);
+    std::mt19937 rng(seed);
+    GroundSlsqp reference(links, GroundFormulation::kSubstitutedContactForce);
+    GroundSequentialSolver fast;
+    int trials = 0, solvable = 0, missed = 0, second_runs = 0, worse = 0;
+    while (trials < 500) {
+      const auto trial = MakeNoisyStandingTrial(d, rng);
+      if (!trial) continue;
+      ++trials;
+      const auto& [p, prev] = *trial;
+      const auto s = reference.Solve(p, prev.lambda, prev.phi);
+      const auto r = fast.Solve(p, prev.lambda, prev.phi);
+      if (!s.ok) continue;
+      ++solvable;
+      if (!r.ok) {
+        ++missed;
+        continue;
+      }
+      second_runs += r.iterations > GroundSequentialOptions{}.max_iterations ? 1 : 0;
+      const double mine = GroundCost(p, r.lambda, r.phi, r.tau_joint), theirs = GroundCost(p, s.lambda, s.phi, s.tau_joint);
+      worse += mine > theirs + 1e-4 * (1.0 + theirs) ? 1 : 0;
+    }
+    EXPECT_EQ(missed, 0) << links << " links, of " << solvable << " solvable";
+    EXPECT_GE(second_runs, 1) << links << " links: no trial needed the second run";
+    EXPECT_LE(worse, solvable / 50) << links << " links";
+  }
 }
 
 TEST(GroundAllocationTest, BothSlsqpFormulationsReachTheSameOptimum) {

@@ -4,7 +4,9 @@
 //  - SolveGroundSequential: the fast exact solver for formulation (ii): SQP on (lambda, phi) with
 //    the exact Lagrangian Hessian (per-rotor blocks floored to stay convex) and one small dense
 //    Goldfarb-Idnani QP per iteration (moment equalities; friction, lift-off, thrust, joint-torque
-//    and vectoring-range inequalities). Verified against the exact model before acceptance.
+//    and vectoring-range inequalities). Verified against the exact model before acceptance. A run
+//    that fails is repeated with the rotors it left under 1 N held idle (accepted only as a KKT
+//    point of the whole problem, else the start of a third run).
 //  - GroundAllocator: fallback chain fast -> SLSQP (ii) -> last good.
 #include <memory>
 #include <optional>
