@@ -20,16 +20,23 @@ using IndexVec = Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMaxVars, 1>;
 // space, so each step costs O(n^2) plane rotations instead of refactorising N' H^-1 N.
 class ActiveSetFactor {
  public:
-  explicit ActiveSetFactor(ConstMatRef L) : n_(static_cast<int>(L.rows())), J_(Mat::Identity(n_, n_)), R_(n_, n_), d_(n_) {
-    L.transpose().triangularView<Eigen::Upper>().solveInPlace(J_);
+  // J = L^-T by back substitution, column by column (upper triangular; row i of L' is column i
+  // of L, contiguous): a third of the time Eigen's blocked triangular solve took at these sizes.
+  explicit ActiveSetFactor(ConstMatRef L) : n_(static_cast<int>(L.rows())), J_(Mat::Zero(n_, n_)), R_(n_, n_), d_(n_) {
+    for (int k = 0; k < n_; ++k) {
+      J_(k, k) = 1.0 / L(k, k);
+      for (int i = k - 1; i >= 0; --i) J_(i, k) = -L.col(i).segment(i + 1, k - i).dot(J_.col(k).segment(i + 1, k - i)) / L(i, i);
+    }
   }
   int size() const { return q_; }
   const Mat& J() const { return J_; }
   // For the normal np of a candidate constraint: d = J' np, the primal direction z (np's
   // component in the null space of the active normals) and the change r of the active
   // multipliers per unit of the candidate's multiplier.
-  void Directions(const Vec& np, Vec& z, Vec& r) {
-    d_.noalias() = J_.transpose() * np;
+  // `unit` >= 0: np is sign * e_unit (a bound), and d is a row of J.
+  void Directions(const Vec& np, int unit, double sign, Vec& z, Vec& r) {
+    if (unit >= 0) d_ = sign * J_.row(unit).transpose();
+    else d_.noalias() = J_.transpose() * np;
     z.noalias() = J_.rightCols(n_ - q_) * d_.tail(n_ - q_);
     r = d_.head(q_);
     R_.topLeftCorner(q_, q_).triangularView<Eigen::Upper>().solveInPlace(r);
@@ -91,14 +98,19 @@ class Constraints {
         mi_(static_cast<int>(Ain.rows())), nb_(static_cast<int>(lower.size())) {}
   int equalities() const { return me_; }
   int count() const { return me_ + mi_ + 2 * nb_; }
-  void Normal(int c, Vec& np) const {
+  // Fills np; for a bound also its variable and sign (else unit = -1).
+  void Normal(int c, Vec& np, int& unit, double& sign) const {
+    unit = -1;
+    sign = 1.0;
     if (c < me_) {
       np = Aeq_.row(c).transpose();
     } else if (c < me_ + mi_) {
       np = -Ain_.row(c - me_).transpose();
     } else {
+      unit = Bound(c);
+      sign = c < me_ + mi_ + nb_ ? 1.0 : -1.0;
       np.setZero();
-      np[Bound(c)] = c < me_ + mi_ + nb_ ? 1.0 : -1.0;
+      np[unit] = sign;
     }
   }
   // n_c'x - b_c
@@ -169,9 +181,11 @@ void SolveWithFactor(ConstMatRef L, ConstVecRef g, const Constraints& cons, int 
     f.Add();
   };
   auto dependent = [&](double zn) { return std::abs(zn) < 1e-11 * (1.0 + np.squaredNorm() * hscale); };
+  int unit = -1;
+  double sign = 1.0;
   for (int k = 0; k < me; ++k) {
-    cons.Normal(k, np);
-    f.Directions(np, z, rr);
+    cons.Normal(k, np, unit, sign);
+    f.Directions(np, unit, sign, z, rr);
     const double zn = z.dot(np);
     if (dependent(zn)) {
       r.reason = "equality constraints are linearly dependent";
@@ -191,10 +205,10 @@ void SolveWithFactor(ConstMatRef L, ConstVecRef g, const Constraints& cons, int 
       cons.Multipliers(active, u, f.size(), r);
       return;
     }
-    cons.Normal(p, np);
+    cons.Normal(p, np, unit, sign);
     double up = 0.0;
     for (int inner = 0; inner <= n + 1; ++inner) {
-      f.Directions(np, z, rr);
+      f.Directions(np, unit, sign, z, rr);
       double t1 = std::numeric_limits<double>::infinity();
       int drop = -1;
       for (int a = 0; a < f.size(); ++a) {
