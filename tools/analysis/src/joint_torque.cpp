@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
+#include <random>
+#include <vector>
 
 #include "delta/allocation/ground_allocation.hpp"
 #include "delta/analysis/analyses.hpp"
@@ -15,17 +18,43 @@ namespace delta::analysis {
 
 namespace {
 
-// Smallest joint-torque bound for which the ground allocation is still solvable.
+// Smallest joint-torque bound for which the ground allocation is still solvable. SLSQP is local:
+// from one start it can keep a high-torque optimum and call every tighter bound unsolvable (one
+// shape read 9.76 N m from (5 N, pi/2) that other starts solve within 0.6-2 N m), so a bound
+// counts as solvable if the last solution or any of a few fixed starts (seeded, so the figure is
+// reproducible) solves it.
 double MinimalTorqueBound(alloc::GroundProblem p, alloc::GroundSlsqp& slsqp, const Eigen::VectorXd& l0, const Eigen::VectorXd& f0) {
-  double lo = 0.0, hi = 40.0;
-  p.tau_max = hi;
-  auto r = slsqp.Solve(p, l0, f0);
-  if (!r.ok) return NAN;
-  hi = r.tau_joint.cwiseAbs().maxCoeff();
+  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> starts{{l0, f0}};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(0, 1);
+  const double phi_lo = p.vertical ? 0.05 : -M_PI, phi_hi = p.vertical ? M_PI - 0.05 : M_PI;
+  for (int s = 0; s < 4; ++s) {
+    Eigen::VectorXd l(p.n), f(p.n);
+    for (int i = 0; i < p.n; ++i) {
+      l[i] = p.g.max_thrust_N[i] * U(rng);
+      f[i] = phi_lo + (phi_hi - phi_lo) * U(rng);
+    }
+    starts.emplace_back(l, f);
+  }
+  std::optional<alloc::AllocationResult> last;
+  auto solvable = [&]() {
+    if (last) {
+      auto t = slsqp.Solve(p, last->lambda, last->phi);
+      if (t.ok) return last = t, true;
+    }
+    for (const auto& [l, f] : starts) {
+      auto t = slsqp.Solve(p, l, f);
+      if (t.ok) return last = t, true;
+    }
+    return false;
+  };
+  double lo = 0.0;
+  p.tau_max = 40.0;
+  if (!solvable()) return NAN;
+  double hi = last->tau_joint.cwiseAbs().maxCoeff();
   for (int k = 0; k < 10 && hi - lo > 0.02; ++k) {
     p.tau_max = 0.5 * (lo + hi);
-    const auto t = slsqp.Solve(p, r.lambda, r.phi);
-    if (t.ok) hi = std::min(p.tau_max, t.tau_joint.cwiseAbs().maxCoeff() + 1e-9);
+    if (solvable()) hi = std::min(p.tau_max, last->tau_joint.cwiseAbs().maxCoeff() + 1e-9);
     else lo = p.tau_max;
   }
   return hi;

@@ -100,6 +100,7 @@ int RunTiltDesign(const model::RobotDescription& desc, const AnalysisOptions& o)
   m.Number("objective", f);
   m.Numbers("paper_theta_rad", paper);
   m.Number("tau_min_at_paper_theta_Nm", tau_min_paper);
+  if (n == 3) m.Number("objective_at_paper_theta", Objective(3, paper_theta.data(), nullptr, &c));
   m.Numbers("spin", {static_cast<double>(desc.links[0].rotor.spin), static_cast<double>(desc.links[1].rotor.spin),
                      static_cast<double>(desc.links[2].rotor.spin)});
   return 0;
