@@ -136,9 +136,11 @@ AllocationResult GroundSequentialSolver::Workspace::Run(const GroundProblem& p, 
   w.y_eq.setZero();
   w.y_in.setZero();
   double last_cost = INFINITY;
+  // The state is evaluated at (lam, phi) on entry to every iteration: here, then by the line
+  // search's accepted trial (or the re-seed).
+  evaluate(lam, phi);
   for (int it = 1; it <= o.max_iterations; ++it) {
     r.iterations = it;
-    evaluate(lam, phi);
     // Linearisation: column i of the rows' Jacobian in lambda_i, column n + i in phi_i.
     for (int i = 0; i < n; ++i) {
       w.Jall.col(i).noalias() = w.G.middleCols<3>(3 * i) * w.fl.col(i);
