@@ -1,9 +1,11 @@
 #pragma once
-// Dense convex QP for allocation-sized problems (<= ~20 variables, <= ~40 constraints):
-//   minimise 1/2 x'Hx + g'x  subject to  Aeq x = beq,  Ain x <= bin,   H positive definite.
-// Primal-dual active set: solve the KKT system of the equalities plus the working set; drop
-// the working constraint with the most negative multiplier, else add the most violated one.
-// Cross-checked against NLopt SLSQP through the ground allocation tests.
+// Dense strictly convex QP for allocation-sized problems (up to 48 variables, 96 constraints):
+//   minimise 1/2 x'Hx + g'x  subject to  Aeq x = beq,  Ain x <= bin,  [lower <= x <= upper],
+//   H positive definite.
+// Goldfarb-Idnani dual active set: from the unconstrained minimiser, add the most violated
+// constraint, dropping those whose multipliers would turn negative, with the factorisation of
+// the active set updated by plane rotations. Tested on the KKT conditions of random QPs, and
+// cross-checked against NLopt SLSQP through the ground allocation tests.
 #include <string>
 
 #include <Eigen/Cholesky>
