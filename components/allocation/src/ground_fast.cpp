@@ -25,10 +25,10 @@ struct GroundSequentialSolver::Workspace {
   int n = -1, nj = -1;
   // rows(F) = c + G F on the stacked rotor forces F = [f_1; ...; f_n]: the moment about the
   // contact point (3 rows, = 0), the joint torques (nj) and the friction and lift-off rows (5, <= 0).
-  Eigen::MatrixXd G, Jall, H, Hx, Htry, JtJ, AtA, Ain, Hp, no_equalities;
+  Eigen::MatrixXd G, Jall, H, Hx, H_ladder, Htry, JtJ, AtA, Ain, Hp, no_equalities;
   Eigen::VectorXd c, F, rows, sin_b, cos_b, lam, phi, lam_new, phi_new, g, g_qp, gp, Atb, bin, b_soft, lower, upper, weighted_rows, y_eq, y_in;
   Eigen::Matrix3Xd fl, du, fp, fpp;  // unit force direction, its phi derivative, and both scaled by the thrust (fp, fpp: first and second)
-  Eigen::LLT<Eigen::MatrixXd> llt;
+  Eigen::LLT<Eigen::MatrixXd> llt, llt_try;
   QpResult qp;
 
   // Sizes the workspace and stacks the problem's maps; once per solve.
@@ -46,7 +46,7 @@ struct GroundSequentialSolver::Workspace {
     const int nx = 2 * n, nr = RowCount(), n_in = InequalityCount();
     G.resize(nr, 3 * n);
     Jall.resize(nr, nx);
-    for (Eigen::MatrixXd* m : {&H, &Hx, &Htry, &JtJ, &AtA, &Hp}) m->resize(nx, nx);
+    for (Eigen::MatrixXd* m : {&H, &Hx, &H_ladder, &Htry, &JtJ, &AtA, &Hp}) m->resize(nx, nx);
     no_equalities.resize(0, nx);
     Ain.resize(n_in, nx);
     c.resize(nr);
@@ -61,6 +61,7 @@ struct GroundSequentialSolver::Workspace {
     y_in.resize(n_in);
     for (Eigen::Matrix3Xd* m : {&fl, &du, &fp, &fpp}) m->resize(3, n);
     llt = Eigen::LLT<Eigen::MatrixXd>(nx);
+    llt_try = Eigen::LLT<Eigen::MatrixXd>(nx);
   }
 };
 
@@ -200,32 +201,29 @@ AllocationResult GroundSequentialSolver::Workspace::Run(const GroundProblem& p, 
     // all do, and testing it first saves the other three factorisations (the exact Hessian stays
     // indefinite in 62 % of the iterations at 7 links, 35 % at 3).
     w.Atb.noalias() = Aeq.transpose() * beq;
-    bool factored = false;
+    const Eigen::LLT<Eigen::MatrixXd>* factor = nullptr;
     constexpr double kRhoLadder[] = {0.0, 10.0, 100.0, 1000.0};
-    w.Htry = w.Hx + kRhoLadder[3] * w.AtA;
-    if (w.llt.compute(w.Htry).info() == Eigen::Success) {
+    w.H_ladder = w.Hx + kRhoLadder[3] * w.AtA;
+    if (w.llt.compute(w.H_ladder).info() == Eigen::Success) {
+      // The smaller ones are tried in a second factor, so that rho = 1000's stays when none works.
+      factor = &w.llt;
       double rho = kRhoLadder[3];
       for (double smaller : {kRhoLadder[0], kRhoLadder[1], kRhoLadder[2]}) {
         w.Htry = w.Hx + smaller * w.AtA;
-        if (w.llt.compute(w.Htry).info() == Eigen::Success) {
+        if (w.llt_try.compute(w.Htry).info() == Eigen::Success) {
           rho = smaller;
+          factor = &w.llt_try;
           break;
         }
       }
-      if (rho == kRhoLadder[3]) {
-        w.Htry = w.Hx + rho * w.AtA;
-        w.llt.compute(w.Htry);
-      }
-      w.H = w.Htry;
+      w.H = factor == &w.llt ? w.H_ladder : w.Htry;
       w.g_qp = w.g - rho * w.Atb;
-      factored = true;
-    }
-    if (!factored) {
+    } else {
       w.g_qp = w.g;
-      factored = w.llt.compute(w.H).info() == Eigen::Success;
+      if (w.llt.compute(w.H).info() == Eigen::Success) factor = &w.llt;
     }
-    if (factored) {
-      SolveSmallQpFactored(w.llt.matrixLLT(), w.g_qp, Aeq, beq, w.Ain, w.bin, w.lower, w.upper, qp);
+    if (factor) {
+      SolveSmallQpFactored(factor->matrixLLT(), w.g_qp, Aeq, beq, w.Ain, w.bin, w.lower, w.upper, qp);
     } else {
       qp.ok = false;
       qp.reason = "convexified Hessian is not positive definite";
