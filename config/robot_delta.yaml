@@ -20,8 +20,14 @@ robot:
     stall_torque_Nm: 6.8
     rate_limit_radps: 0.1755
   vectoring:
-    lower_rad: -15.0             # multi-turn gimbals (URDF limits)
+    lower_rad: -15.0             # multi-turn gimbals (URDF limits): the mechanical range
     upper_rad: 15.0
+    # What the allocators may use, as the angle of the thrust about the link's axis modulo 2 pi
+    # (the command takes the representative nearest the gimbal's measured angle): in flight the
+    # thrust stays within 90 deg of the link's up axis (a flying robot never pushes itself down),
+    # on the ground the whole turn (the standing robot presses and pulls along its plane).
+    flight_range_rad: [-1.5707963, 1.5707963]
+    ground_range_rad: [-3.1415927, 3.1415927]
     rate_limit_radps: 12.5
     stall_torque_Nm: 3.0
   contact:

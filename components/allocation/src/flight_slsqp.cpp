@@ -1,4 +1,5 @@
 #include <cmath>
+#include <utility>
 
 #include <nlopt.hpp>
 
@@ -117,11 +118,22 @@ AllocationResult FlightSlsqp::Solve(const RotorGeometry& g, const Wrench& w, con
 
 FlightAllocator::FlightAllocator(int n) : slsqp_(n) {}
 
-void FlightAllocator::Reset() { last_good_.reset(); }
+void FlightAllocator::Reset() {
+  last_good_.reset();
+  seed_phi_.reset();
+}
+
+void FlightAllocator::SeedVectoring(const Eigen::VectorXd& phi) {
+  seed_phi_ = phi.unaryExpr([](double a) { return std::remainder(a, 2.0 * M_PI); });
+}
 
 AllocationResult FlightAllocator::Solve(const RotorGeometry& g, const Wrench& w) {
-  const Eigen::VectorXd* warm_l = last_good_ ? &last_good_->lambda : nullptr;
-  const Eigen::VectorXd* warm_p = last_good_ ? &last_good_->phi : nullptr;
+  // A seed gives the directions only; the thrusts of the seed are the zero-tilt solution's.
+  const std::optional<Eigen::VectorXd> seed = std::exchange(seed_phi_, std::nullopt);
+  std::optional<Eigen::VectorXd> seed_lambda;
+  if (seed) seed_lambda = SolveFlightLinear(g, w).lambda.cwiseMax(1e-3);
+  const Eigen::VectorXd* warm_l = seed ? &*seed_lambda : last_good_ ? &last_good_->lambda : nullptr;
+  const Eigen::VectorXd* warm_p = seed ? &*seed : last_good_ ? &last_good_->phi : nullptr;
   AllocationResult fast = SolveFlightSequential(g, w, warm_l, warm_p);
   if (fast.ok) {
     last_good_ = fast;

@@ -1,12 +1,14 @@
 #include "delta/flight_allocator/flight_allocator_component.hpp"
 
 #include <chrono>
+#include <cstdio>
 
 #include <Eigen/QR>
 
 #include "delta/components/allocation_messages.hpp"
 #include "delta/components/allocator_ports.hpp"
 #include "delta/components/state_shape.hpp"
+#include "delta/flight_allocator/flight_envelope.hpp"
 #include "delta/robot_model/wrench_map.hpp"
 
 namespace delta::flight {
@@ -36,7 +38,7 @@ void FlightAllocatorComponent::Declare(runtime::Declarations& d) {
   att_p_ = d.Parameter("gains.attitude.p", list(g.attitude.p), gain);
   att_i_ = d.Parameter("gains.attitude.i", list(g.attitude.i), gain);
   att_d_ = d.Parameter("gains.attitude.d", list(g.attitude.d), gain);
-  d.Step("allocate", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 10ms});
+  d.Step("allocate", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = kPeriod});
 }
 
 void FlightAllocatorComponent::LoadGains() {
@@ -57,6 +59,8 @@ void FlightAllocatorComponent::Configure() {
   kin_ = std::make_unique<model::Kinematics>(*desc_);
   kin_cmd_ = std::make_unique<model::Kinematics>(*desc_);
   allocator_ = std::make_unique<alloc::FlightAllocator>(desc_->link_count());
+  envelope_.mech_lower_rad = desc_->vectoring.lower_rad;
+  envelope_.mech_upper_rad = desc_->vectoring.upper_rad;
   LoadGains();
 }
 
@@ -74,41 +78,68 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   in.R_WC = Q(s.q_WC).toRotationMatrix();
   in.w_C = Eigen::Map<const Eigen::Vector3d>(s.w_WC_C_radps);
   FlightReference ref;
-  if (setpoint_->valid(ctx.now) && setpoint_->value().position_valid) {
+  const bool flying = setpoint_->valid(ctx.now) && setpoint_->value().position_valid;
+  if (flying) {
     const auto& sp = setpoint_->value();
     ref.p_W = Eigen::Map<const Eigen::Vector3d>(sp.p_WC_m);
     ref.v_W = Eigen::Map<const Eigen::Vector3d>(sp.v_WC_mps);
     ref.a_W = Eigen::Map<const Eigen::Vector3d>(sp.a_WC_mps2);
     ref.yaw = sp.yaw_valid ? sp.yaw_rad : 0.0;
-  } else if (setpoint_->valid(ctx.now)) {
-    // A setpoint without a position: the supervisor has the robot under ground control. Track the
-    // current pose without integrating, so that a hand-over back to flight starts from here and
-    // not from wound-up integrators or a reference left behind where the robot last flew.
-    hold_ = FlightReference{};
-    hold_->p_W = in.p_W;
-    hold_->yaw = std::atan2(in.R_WC(1, 0), in.R_WC(0, 0));
-    controller_.Reset();
-    ref = *hold_;
   } else {
-    if (!hold_) {
+    // Not in control (no flight setpoint: on the ground, ground modes, or no supervisor). Nothing
+    // is integrated, so that the floor's reaction never winds the integrators up; with a
+    // ground-mode setpoint the current pose is tracked, so that a hand-over back to flight starts
+    // from here; without any setpoint the first pose seen is held.
+    if (!hold_ || setpoint_->valid(ctx.now)) {
       hold_ = FlightReference{};
       hold_->p_W = in.p_W;
       hold_->yaw = std::atan2(in.R_WC(1, 0), in.R_WC(0, 0));
     }
+    controller_.Reset();
     ref = *hold_;
   }
+  // Taking control: start from zero integrators and from the branch the gimbals are on.
+  if (flying && !in_control_) {
+    controller_.Reset();
+    allocator_->SeedVectoring(phi);
+    last_phi_cmd_ = phi;
+  }
+  if (!flying) last_phi_cmd_ = phi;
+  in_control_ = flying;
+  const bool integrate = flying && !setpoint_->value().hold_integrators;
   const double dt = std::max(runtime::ToSeconds(ctx.dt), 1e-3);
-  const alloc::Wrench w = controller_.Update(gains_, in, ref, kin_->mass_kg, kin_->I_C, desc_->gravity_mps2, dt, true);
-  const alloc::RotorGeometry geometry = alloc::MakeRotorGeometry(*desc_, *kin_);
+  bool lift_bounded = false;
+  const alloc::Wrench w =
+      controller_.Update(gains_, in, ref, kin_->mass_kg, kin_->I_C, desc_->gravity_mps2, dt, integrate, envelope_.min_lift_fraction, &lift_bounded);
+  alloc::RotorGeometry geometry = alloc::MakeRotorGeometry(*desc_, *kin_);
+  geometry.phi_lower = desc_->vectoring.flight_lower_rad;
+  geometry.phi_upper = desc_->vectoring.flight_upper_rad;
   const auto solve_start = std::chrono::steady_clock::now();
-  const alloc::AllocationResult r = allocator_->Solve(geometry, w);
+  alloc::AllocationResult r = allocator_->Solve(geometry, w);
   const double solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - solve_start).count();
+  // The envelope: continuous vectoring at the gimbal rate, no rotor pushing the robot down.
+  // The gimbal turns at its rate limit between two commands; before the first there is no
+  // interval yet, and the declared period stands for it.
+  const double command_period_s = ctx.dt.count() > 0 ? runtime::ToSeconds(ctx.dt) : runtime::ToSeconds(kPeriod);
+  envelope_.max_vectoring_step_rad = desc_->vectoring.rate_limit_radps * command_period_s;
+  Eigen::VectorXd phi_cmd;
+  const unsigned step_mask = ContinueVectoring(r.phi, last_phi_cmd_, envelope_, phi_cmd);
+  r.phi = phi_cmd;
+  last_phi_cmd_ = phi_cmd;
+  model::ComputeKinematics(*desc_, *kin_cmd_, q, r.phi);
+  std::vector<Eigen::Vector3d> dir_W(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    dir_W[k] = in.R_WC * kin_cmd_->R_CL[k] * alloc::RotorGeometry::Dir(geometry.tilt_rad[i], r.phi[i]);
+  }
+  const unsigned down_mask = RemoveDownwardThrust(dir_W, envelope_.max_downward_thrust_N, r.lambda);
+  const std::string note = EnvelopeNote(lift_bounded, envelope_.min_lift_fraction, step_mask, envelope_.max_vectoring_step_rad, down_mask);
   msg::ActuatorCommand c;
   msg::AllocatorDiagnostics dg;
   components::ToMessages(r, delta_msg_ALLOC_FLIGHT, s.header.sample_stamp_ns, solve_us, "", c, dg);
+  std::snprintf(dg.envelope_note, sizeof dg.envelope_note, "%s", note.c_str());
   // Rotational columns of pinv(Q) at the commanded angles, for the board's own attitude terms
   // (kinematics at the commanded angles in a member: no per-tick copy of the model's buffers).
-  model::ComputeKinematics(*desc_, *kin_cmd_, q, r.phi);
   model::ComputeWrenchMap(*desc_, *kin_cmd_, Q_cmd_);
   const Eigen::MatrixXd pinv = Q_cmd_.completeOrthogonalDecomposition().pseudoInverse();
   for (int i = 0; i < n; ++i) {
@@ -122,7 +153,15 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
     dg.achieved_wrench[k] = achieved[k];
   }
   diagnostics_->Publish(dg);
-  return r.ok ? runtime::StepStatus::Ok() : runtime::StepStatus::Ok(std::string("allocation fallback: ") + alloc::StageName(r.stage) + ": " + r.reason);
+  // Said once per kind, not at 100 Hz.
+  if (flying && ctx.log && !note.empty() && note != last_note_) ctx.log->warn("flight envelope: {}", note);
+  last_note_ = note;
+  std::string status = r.ok ? "" : std::string("allocation fallback: ") + alloc::StageName(r.stage) + ": " + r.reason;
+  if (!note.empty()) {
+    status += status.empty() ? "envelope: " : "; envelope: ";
+    status += note;
+  }
+  return runtime::StepStatus::Ok(status);
 }
 
 }  // namespace delta::flight

@@ -1,5 +1,9 @@
 #include "delta/flight_allocator/flight_control.hpp"
 
+#include <limits>
+
+#include "delta/flight_allocator/flight_envelope.hpp"
+
 namespace delta::flight {
 
 FlightGains DefaultFlightGains() {
@@ -24,9 +28,12 @@ Eigen::Vector3d FlightController::AttitudeError(const Eigen::Matrix3d& R, double
 }
 
 Eigen::Matrix<double, 6, 1> FlightController::Update(const FlightGains& g, const FlightStateInput& s, const FlightReference& r,
-                                                    double mass, const Eigen::Matrix3d& I, double gravity, double dt, bool integrate) {
+                                                    double mass, const Eigen::Matrix3d& I, double gravity, double dt, bool integrate,
+                                                    double min_lift_fraction, bool* lift_bounded) {
   const Eigen::Vector3d e_p = r.p_W - s.p_W, e_v = r.v_W - s.v_W;
-  const Eigen::Vector3d acc = r.a_W + position_.Update(g.position, e_p, e_v, dt, integrate) + Eigen::Vector3d(0, 0, gravity);
+  Eigen::Vector3d acc = r.a_W + position_.Update(g.position, e_p, e_v, dt, integrate) + Eigen::Vector3d(0, 0, gravity);
+  const bool bounded = BoundVerticalAcceleration(acc, min_lift_fraction * gravity);
+  if (lift_bounded) *lift_bounded = bounded;
   const Eigen::Vector3d e_R = AttitudeError(s.R_WC, r.yaw);
   const Eigen::Vector3d alpha = attitude_.Update(g.attitude, e_R, -s.w_C, dt, integrate);
   Eigen::Matrix<double, 6, 1> w;

@@ -57,7 +57,16 @@ class FlightAllocatorTest : public ::testing::Test {
 
 TEST_F(FlightAllocatorTest, HoverAtTheSetpointCarriesTheWeightExactly) {
   Setpoint(0.8);
-  const auto d = Run(Hover(), 10);
+  // The gimbals are measured at zero: the first commands walk to the solution's angles at the
+  // gimbal rate limit (12.5 rad/s x 10 ms), and say so; then the wrench is met exactly.
+  const auto first = Run(Hover(), 10);
+  EXPECT_THAT(std::string(first.envelope_note), ::testing::HasSubstr("limited to 0.125 rad"));
+  msg::ActuatorCommand c1{};
+  ASSERT_TRUE(cmd_.TakeLatest(c1));
+  for (int i = 0; i < 3; ++i) EXPECT_LE(std::abs(c1.vectoring_rad[i]), 0.125 + 1e-12);
+  msg::AllocatorDiagnostics d{};
+  for (int64_t t = 20; t <= 100; t += 10) d = Run(Hover(), t);
+  EXPECT_STREQ(d.envelope_note, "");
   EXPECT_NEAR(d.target_wrench[2], 3.65 * 9.80665, 1e-6);
   EXPECT_NEAR(d.achieved_wrench[2], d.target_wrench[2], 1e-6);
   EXPECT_EQ(d.stage, delta_msg_STAGE_FAST);
@@ -65,6 +74,7 @@ TEST_F(FlightAllocatorTest, HoverAtTheSetpointCarriesTheWeightExactly) {
   ASSERT_TRUE(cmd_.TakeLatest(c));
   EXPECT_TRUE(c.solver_ok);
   EXPECT_EQ(c.allocator, delta_msg_ALLOC_FLIGHT);
+  for (int i = 0; i < 3; ++i) EXPECT_LE(std::abs(c.vectoring_rad[i]), M_PI / 2) << "within the flight range";
   EXPECT_TRUE(c.torque_allocation_inv_valid);
   double sum = 0;
   for (int i = 0; i < 3; ++i) sum += c.thrust_N[i];

@@ -7,7 +7,83 @@ namespace delta::supervisor {
 
 bool FlightStateMachine::motors_armed() const {
   return state_ == delta_msg_FS_ARM_ON || state_ == delta_msg_FS_TAKEOFF || state_ == delta_msg_FS_HOVER || state_ == delta_msg_FS_LAND ||
-         state_ == delta_msg_FS_FORCE_LANDING;
+         state_ == delta_msg_FS_STOP || state_ == delta_msg_FS_FORCE_LANDING;
+}
+
+bool FlightStateMachine::hold_integrators() const { return (state_ == delta_msg_FS_TAKEOFF && !airborne_) || state_ == delta_msg_FS_STOP; }
+
+double FlightStateMachine::thrust_scale() const {
+  if (state_ != delta_msg_FS_STOP) return 1.0;
+  return std::clamp(1.0 - (last_update_s_ - entered_s_) / p_.stop_ramp_s, 0.0, 1.0);
+}
+
+double FlightStateMachine::HeightAboveFloor(const SupervisorInputs& in) const {
+  if (std::isfinite(in.contact_z_m) && std::isfinite(floor_contact_z_)) return in.contact_z_m - floor_contact_z_;
+  return in.p_W.z() - floor_cog_z_;
+}
+
+void FlightStateMachine::StartLand(double t, const SupervisorInputs& in, const std::string& why) {
+  // From where the robot is (x, y, and z as the descent's start), the current yaw target kept.
+  target_.p = in.p_W;
+  hover_thrust_N_ = std::isfinite(in.thrust_N) && in.thrust_N > 0 ? in.thrust_N : NAN;
+  touchdown_.Reset();
+  Go(delta_msg_FS_LAND, t, why);
+  land_deadline_s_ = t + std::max(0.0, HeightAboveFloor(in)) / std::abs(p_.land_descend_vel_mps) + p_.land_timeout_s;
+}
+
+void FlightStateMachine::StartTakeoff(double t, const SupervisorInputs& in) {
+  // The floor is where the robot rests now: touchdown is measured against it.
+  floor_contact_z_ = in.contact_z_m;
+  floor_cog_z_ = in.p_W.z();
+  airborne_ = false;
+  const double climb_s = std::max(1.875 * p_.takeoff_height_m / p_.takeoff_climb_speed_mps, 0.5);  // peak of min-jerk: 1.875 h / T
+  climb_.emplace(in.p_W.z(), in.p_W.z() + p_.takeoff_height_m, climb_s, ground::StandUpShape::kMinimumJerk);
+  target_.p = in.p_W;
+  target_.yaw = in.yaw;
+  Go(delta_msg_FS_TAKEOFF, t, "takeoff requested");
+}
+
+void FlightStateMachine::UpdateTakeoff(double t, const SupervisorInputs& in) {
+  const auto z = climb_->At(t - entered_s_);
+  target_.p.z() = z.angle;
+  target_.v = Eigen::Vector3d(0, 0, z.rate);
+  target_.a = Eigen::Vector3d(0, 0, z.acceleration);
+  airborne_ = airborne_ || in.p_W.z() - floor_cog_z_ > p_.airborne_height_m;
+  const bool climbed = t - entered_s_ >= climb_->duration();
+  const bool conv = climbed && std::abs(in.p_W.z() - target_.p.z()) < p_.z_convergent_thresh_m &&
+                    (in.p_W - target_.p).head<2>().norm() < p_.xy_convergent_thresh_m;
+  if (conv && converged_since_ < 0) converged_since_ = t;
+  if (!conv) converged_since_ = -1;
+  if (conv && t - converged_since_ >= p_.hover_convergent_duration_s) Go(delta_msg_FS_HOVER, t, "takeoff height reached");
+}
+
+void FlightStateMachine::UpdateLand(double t, double dt, const SupervisorInputs& in) {
+  if (std::isnan(hover_thrust_N_) && std::isfinite(in.thrust_N) && in.thrust_N > 0) hover_thrust_N_ = in.thrust_N;
+  // Down at the landing speed, but never further below the robot than the lead: on the floor the
+  // error stays bounded instead of growing until the controller asks the rotors to pull down.
+  target_.p.z() = std::max(target_.p.z() + p_.land_descend_vel_mps * dt, in.p_W.z() - p_.land_lead_m);
+  target_.v = Eigen::Vector3d(0, 0, p_.land_descend_vel_mps);
+  target_.a.setZero();
+  TouchdownSignals sig;
+  sig.height_m = HeightAboveFloor(in);
+  sig.v_z_mps = in.v_W.z();
+  sig.imu_at_rest = in.imu_at_rest;
+  sig.thrust_ratio = std::isfinite(hover_thrust_N_) && std::isfinite(in.thrust_N) ? in.thrust_N / hover_thrust_N_ : 1.0;
+  std::string why;
+  if (touchdown_.Update(t, sig, &why)) {
+    Go(delta_msg_FS_STOP, t, why + "; thrust to idle");
+    return;
+  }
+  if (t < land_deadline_s_) return;
+  char b[200];
+  if (std::abs(in.v_W.z()) < p_.land_vel_convergent_thresh_mps && in.imu_at_rest) {
+    std::snprintf(b, sizeof b, "landing blocked: at rest %.3f m above the take-off floor after %.1f s; thrust to idle", sig.height_m, t - entered_s_);
+    Go(delta_msg_FS_STOP, t, b);
+  } else {
+    std::snprintf(b, sizeof b, "landing did not touch down within %.1f s (%.3f m above the floor, %.3f m/s): force landing", t - entered_s_, sig.height_m,
+                  in.v_W.z());
+    Go(delta_msg_FS_FORCE_LANDING, t, b);
+  }
 }
 
 void FlightStateMachine::Go(delta_msg_FlightState s, double t, std::string why) {
@@ -111,19 +187,18 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
   else if (flying && !in.allocator_alive) Go(delta_msg_FS_FORCE_LANDING, t, "failsafe: " + in.allocator_reason);
   // The operator's link died while it had control: nobody steers any more, land here.
   else if (state_ == delta_msg_FS_HOVER && teleop_active_ && t - teleop_stamp_s_ > p_.teleop_timeout_s) {
-    target_.p = in.p_W;
-    Go(delta_msg_FS_LAND, t, "failsafe: teleop lost while it had control, landing");
+    StartLand(t, in, "failsafe: teleop lost while it had control, landing");
   }
   // A low battery still flies under control: land where we are rather than drop.
   else if ((state_ == delta_msg_FS_HOVER || state_ == delta_msg_FS_TAKEOFF) && in.battery_low) {
-    target_.p = in.p_W;
-    Go(delta_msg_FS_LAND, t, "failsafe: battery low, landing");
+    StartLand(t, in, "failsafe: battery low, landing");
   }
   switch (req) {
     case Request::kNone: break;
     case Request::kArm:
       if (state_ != delta_msg_FS_ARM_OFF) return refuse("arm: already armed or flying");
       if (!in.estimator_healthy) return refuse("arm: estimator unhealthy (" + in.estimator_reason + ")");
+      if (!in.prearm_failure.empty()) return refuse("arm: pre-arm check failed: " + in.prearm_failure);
       Go(delta_msg_FS_START, t, "arm requested");
       break;
     case Request::kDisarm:
@@ -132,14 +207,11 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
       break;
     case Request::kTakeoff:
       if (state_ != delta_msg_FS_ARM_ON) return refuse("takeoff: arm first");
-      target_.p = in.p_W + Eigen::Vector3d(0, 0, p_.takeoff_height_m);
-      target_.yaw = in.yaw;
-      Go(delta_msg_FS_TAKEOFF, t, "takeoff requested");
+      StartTakeoff(t, in);
       break;
     case Request::kLand:
       if (state_ != delta_msg_FS_HOVER && state_ != delta_msg_FS_TAKEOFF) return refuse("land: not flying");
-      target_.p = in.p_W;
-      Go(delta_msg_FS_LAND, t, "land requested");
+      StartLand(t, in, "land requested");
       break;
     case Request::kForceLand:
       if (!motors_armed()) return refuse("force-land: motors not armed");
@@ -158,26 +230,17 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
     case delta_msg_FS_START:
       if (dt_state >= p_.arm_delay_s) Go(delta_msg_FS_ARM_ON, t, "board informed; motors armed");
       break;
-    case delta_msg_FS_TAKEOFF: {
-      const bool conv = std::abs(in.p_W.z() - target_.p.z()) < p_.z_convergent_thresh_m && (in.p_W - target_.p).head<2>().norm() < p_.xy_convergent_thresh_m;
-      if (conv && converged_since_ < 0) converged_since_ = t;
-      if (!conv) converged_since_ = -1;
-      if (conv && t - converged_since_ >= p_.hover_convergent_duration_s) Go(delta_msg_FS_HOVER, t, "takeoff height reached");
+    case delta_msg_FS_TAKEOFF:
+      UpdateTakeoff(t, in);
       break;
-    }
     case delta_msg_FS_HOVER:
       MoveReference(t, dt);
       break;
-    case delta_msg_FS_LAND: {
-      target_.p.z() += p_.land_descend_vel_mps * dt;
-      const bool still = std::abs(in.v_W.z()) < p_.land_vel_convergent_thresh_mps && dt_state > 1.0;
-      if (still && converged_since_ < 0) converged_since_ = t;
-      if (!still) converged_since_ = -1;
-      if (still && t - converged_since_ >= p_.land_check_duration_s) Go(delta_msg_FS_STOP, t, "landed");
+    case delta_msg_FS_LAND:
+      UpdateLand(t, dt, in);
       break;
-    }
     case delta_msg_FS_STOP:
-      Go(delta_msg_FS_ARM_OFF, t, "landed: motors stopped");
+      if (dt_state >= p_.stop_ramp_s) Go(delta_msg_FS_ARM_OFF, t, "landed: motors stopped");
       break;
     case delta_msg_FS_FORCE_LANDING:
     {

@@ -47,10 +47,13 @@ void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
   battery_ = &d.Input<msg::BatteryState>("battery", msg::topic::kBattery, msg::QosClass::kStream, {.required = false, .max_age = 1s});
   teleop_ = &d.Input<msg::TeleopCommand>("teleop", msg::topic::kTeleop, msg::QosClass::kCommand, {.required = false});
   ground_ = &d.Input<msg::ActuatorCommand>("ground", msg::topic::kGroundCommand, msg::QosClass::kStream, {.required = false, .max_age = 100ms});
+  // Published at 10 Hz by the bridge: three missed in a row and the board counts as unknown.
+  board_status_ = &d.Input<msg::BoardStatus>("board_status", msg::topic::kBoardStatus, msg::QosClass::kLatched, {.required = false, .max_age = 300ms});
   board_ = &d.Output<msg::ActuatorCommand>("board", msg::topic::kBoardCommand, msg::QosClass::kCommand);
   setpoint_ = &d.Output<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand);
   mode_ = &d.Output<msg::ModeState>("mode", msg::topic::kModeState, msg::QosClass::kLatched);
   takeoff_height_m_ = d.Parameter<double>("takeoff_height_m", 0.8, {.unit = "m", .min = 0.1, .max = 5.0, .description = "takeoff height above the start"});
+  climb_speed_mps_ = d.Parameter<double>("takeoff_climb_speed_mps", 0.4, {.unit = "m/s", .min = 0.05, .max = 2.0, .description = "peak speed of the minimum-jerk take-off climb"});
   goto_speed_mps_ = d.Parameter<double>("goto_speed_mps", 0.5, {.unit = "m/s", .min = 0.05, .max = 3.0, .description = "speed of the reference on goto"});
   // 3.5 V per cell of the original 6S pack under load.
   low_voltage_V_ = d.Parameter<double>("battery.low_voltage_V", 21.0, {.unit = "V", .min = 0.0, .max = 60.0, .description = "land below this voltage"});
@@ -73,6 +76,7 @@ void ModeSupervisorComponent::Configure() {
   SupervisorParams p;
   p.takeoff_height_m = takeoff_height_m_();
   p.goto_speed_mps = goto_speed_mps_();
+  p.takeoff_climb_speed_mps = climb_speed_mps_();
   sm_ = std::make_unique<FlightStateMachine>(p);
   desc_ = std::make_unique<model::RobotDescription>(model::LoadRobotDescription(robot_()));
   GroundParams g;
@@ -114,12 +118,54 @@ SupervisorInputs ModeSupervisorComponent::ReadInputs(const runtime::TickContext&
     in.allocator_alive = true;
   }
   in.imu_at_rest = imu_->valid(ctx.now) && ImuAtRest(imu_->value());
+  if (state_->valid(ctx.now) && state_->value().contact_valid) in.contact_z_m = state_->value().p_WContact_m[2];
+  if (flight_->valid(ctx.now)) {
+    const auto& f = flight_->value();
+    in.thrust_N = 0.0;
+    for (int i = 0; i < f.rotor_count; ++i) in.thrust_N += f.thrust_N[i];
+  }
   const double t = ctx.now.seconds();
   const bool low = battery_->valid(ctx.now) && battery_->value().voltage_valid && battery_->value().voltage_V < low_voltage_V_();
   if (!low) low_since_s_ = -1.0;
   else if (low_since_s_ < 0) low_since_s_ = t;
   in.battery_low = low && t - low_since_s_ >= low_duration_s_();
+  if (sm_->state() == delta_msg_FS_ARM_OFF) in.prearm_failure = FirstFailedPreArmCheck(PreArm(ctx, in));
   return in;
+}
+
+PreArmInputs ModeSupervisorComponent::PreArm(const runtime::TickContext& ctx, const SupervisorInputs& in) const {
+  PreArmInputs p;
+  p.estimator_healthy = in.estimator_healthy;
+  p.estimator_reason = in.estimator_reason;
+  p.board_status_fresh = board_status_->valid(ctx.now);
+  if (p.board_status_fresh) {
+    p.board_link_up = board_status_->value().link_up;
+    p.board_error = board_status_->value().last_error;
+  }
+  p.battery_fresh = battery_->valid(ctx.now);
+  if (p.battery_fresh) {
+    p.battery_voltage_valid = battery_->value().voltage_valid;
+    p.battery_V = battery_->value().voltage_V;
+  }
+  p.low_voltage_V = low_voltage_V_();
+  p.joints_expected = desc_->joint_count();
+  p.gimbals_expected = desc_->link_count();
+  if (state_->valid(ctx.now)) {
+    const auto& s = state_->value();
+    p.joints_rad.assign(s.joint_angle_rad, s.joint_angle_rad + s.joint_count);
+    p.gimbal_count = s.gimbal_count;
+  }
+  p.joint_lower_rad = desc_->joint.lower_rad;
+  p.joint_upper_rad = desc_->joint.upper_rad;
+  // The servos hold a commanded limit to within their resolution (4096 counts per turn, 2:1).
+  p.joint_tolerance_rad = 0.01;
+  p.allocator_fresh = flight_->valid(ctx.now);
+  if (p.allocator_fresh) {
+    const auto& f = flight_->value();
+    p.allocator_solving = f.solver_ok && f.stage != delta_msg_STAGE_NONE;
+    p.allocator_reason = std::string("stage ") + std::string(msg::EnumName(f.stage)) + (f.solver_ok ? "" : ", solver failed");
+  }
+  return p;
 }
 
 bool ModeSupervisorComponent::SetJointTargets(const msg::ModeCommand& r, std::string* error) {
@@ -246,14 +292,19 @@ void ModeSupervisorComponent::SuperviseGround(double t, const SupervisorInputs& 
 
 void ModeSupervisorComponent::PublishBoardCommand(const runtime::TickContext& ctx) {
   const auto fs = sm_->state();
-  const bool flying = fs == delta_msg_FS_TAKEOFF || fs == delta_msg_FS_HOVER || fs == delta_msg_FS_LAND;
+  // STOP: touched down, the flight allocator's thrust ramps to idle.
+  const bool flying = fs == delta_msg_FS_TAKEOFF || fs == delta_msg_FS_HOVER || fs == delta_msg_FS_LAND || fs == delta_msg_FS_STOP;
   // Idle-armed on the ground, the allocator's numbers in flight, nothing while force landing (the
   // stale stream makes the bridge send FORCE_LANDING), disarmed otherwise.
   if (fs == delta_msg_FS_FORCE_LANDING) return;
   msg::ActuatorCommand c{};
   const bool on_ground_control = gm_->mode() != delta_msg_GM_FLYING && ground_->has_value();
-  if (flying && flight_->has_value()) c = flight_->value();
-  else if (on_ground_control) c = ground_->value();
+  if (flying && flight_->has_value()) {
+    c = flight_->value();
+    for (int i = 0; i < c.rotor_count; ++i) c.thrust_N[i] *= sm_->thrust_scale();
+  } else if (on_ground_control) {
+    c = ground_->value();
+  }
   c.rotor_count = c.rotor_count ? c.rotor_count : static_cast<uint8_t>(desc_->link_count());
   c.armed = sm_->motors_armed();
   c.allocator = flying ? delta_msg_ALLOC_FLIGHT : (on_ground_control ? delta_msg_ALLOC_GROUND : delta_msg_ALLOC_SUPERVISOR_SAFE);
@@ -293,6 +344,8 @@ void ModeSupervisorComponent::HandleTeleop(const runtime::TickContext& ctx) {
 
 runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ctx) {
   const SupervisorInputs in = ReadInputs(ctx);
+  const auto state_before = sm_->state();
+  const auto ground_before = gm_->mode();
   const double t = ctx.now.seconds();
   bool handled = false;
   for (const auto& r : request_->received()) {
@@ -320,10 +373,13 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
   }
   HandleTeleop(ctx);
   if (!handled) sm_->Update(t, in, Request::kNone, nullptr);
+  // An allocator's failure count starts from zero when it takes control.
+  if (sm_->state() == delta_msg_FS_TAKEOFF && state_before != delta_msg_FS_TAKEOFF) failed_allocations_ = 0;
+  if (gm_->mode() == delta_msg_GM_STANDING && ground_before == delta_msg_GM_FLYING) failed_ground_allocations_ = 0;
   SuperviseGround(t, in, ctx);
   PublishBoardCommand(ctx);
   const auto fs = sm_->state();
-  const bool flying = fs == delta_msg_FS_TAKEOFF || fs == delta_msg_FS_HOVER || fs == delta_msg_FS_LAND;
+  const bool flying = fs == delta_msg_FS_TAKEOFF || fs == delta_msg_FS_HOVER || fs == delta_msg_FS_LAND || fs == delta_msg_FS_STOP;
   if (gm_->mode() != delta_msg_GM_FLYING && state_->has_value()) {
     const BaselinkReference ref = gm_->Update(t, MeasuredAttitude());
     msg::PoseSetpoint sp{};
@@ -347,6 +403,7 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
     }
     sp.yaw_valid = true;
     sp.yaw_rad = target.yaw;
+    sp.hold_integrators = sm_->hold_integrators();
     setpoint_->Publish(sp);
   }
   msg::ModeState m{};

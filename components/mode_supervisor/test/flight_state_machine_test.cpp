@@ -13,6 +13,15 @@ SupervisorInputs Healthy(double z = 0.0) {
   return in;
 }
 
+// The robot follows the reference exactly (a perfect controller), resting on the floor at z = 0.
+SupervisorInputs Tracking(const FlightStateMachine& sm, double thrust_N = 36.0) {
+  SupervisorInputs in = Healthy(std::max(0.0, sm.target().p.z()));
+  in.v_W = sm.target().p.z() > 0.0 ? sm.target().v : Eigen::Vector3d::Zero();
+  in.imu_at_rest = true;
+  in.thrust_N = thrust_N;
+  return in;
+}
+
 TEST(FlightStateMachineTest, ArmTakeoffHoverLandSequence) {
   FlightStateMachine sm;
   std::string err;
@@ -22,14 +31,83 @@ TEST(FlightStateMachineTest, ArmTakeoffHoverLandSequence) {
   EXPECT_EQ(sm.state(), delta_msg_FS_ARM_ON);
   ASSERT_TRUE(sm.Update(0.6, Healthy(), Request::kTakeoff, &err));
   EXPECT_EQ(sm.state(), delta_msg_FS_TAKEOFF);
-  EXPECT_DOUBLE_EQ(sm.target().p.z(), 0.8);
-  for (double t = 0.7; t < 2.0; t += 0.01) sm.Update(t, Healthy(0.8), Request::kNone, nullptr);
+  EXPECT_DOUBLE_EQ(sm.target().p.z(), 0.0) << "the climb starts where the robot is";
+  EXPECT_TRUE(sm.hold_integrators()) << "on the floor";
+  // Minimum-jerk climb: 1.875 h / v_peak = 3.75 s for 0.8 m at 0.4 m/s, never above 0.8 m.
+  double t = 0.6, peak_v = 0.0, max_z = 0.0;
+  for (; t < 10.0 && sm.state() == delta_msg_FS_TAKEOFF; t += 0.01) {
+    sm.Update(t, Tracking(sm), Request::kNone, nullptr);
+    peak_v = std::max(peak_v, sm.target().v.z());
+    max_z = std::max(max_z, sm.target().p.z());
+    if (sm.target().p.z() > 0.03) {
+      EXPECT_FALSE(sm.hold_integrators()) << "airborne: integrators run";
+    }
+  }
   EXPECT_EQ(sm.state(), delta_msg_FS_HOVER);
   EXPECT_EQ(sm.reason(), "takeoff height reached");
-  ASSERT_TRUE(sm.Update(2.0, Healthy(0.8), Request::kLand, &err));
-  for (double t = 2.0; t < 5.0; t += 0.01) sm.Update(t, Healthy(0.0), Request::kNone, nullptr);
+  EXPECT_NEAR(t - 0.6, 3.75 + 1.0, 0.05) << "climb, then 1 s converged";
+  EXPECT_NEAR(peak_v, 0.4, 1e-3);
+  EXPECT_LE(max_z, 0.8 + 1e-12);
+  ASSERT_TRUE(sm.Update(t, Tracking(sm), Request::kLand, &err));
+  EXPECT_EQ(sm.state(), delta_msg_FS_LAND);
+  // Down at 0.3 m/s; on the floor the thrust falls to 80 % of hover.
+  const double land_t = t;
+  for (; t < land_t + 10.0 && sm.state() == delta_msg_FS_LAND; t += 0.01) {
+    sm.Update(t, Tracking(sm, sm.target().p.z() > 0.0 ? 36.0 : 29.0), Request::kNone, nullptr);
+    EXPECT_GE(sm.target().p.z(), -0.15 - 1e-9) << "the reference never runs away below the floor";
+  }
+  EXPECT_EQ(sm.state(), delta_msg_FS_STOP);
+  EXPECT_NEAR(t - land_t, 0.8 / 0.3 + 0.3, 0.1);
+  EXPECT_EQ(sm.reason(), "touchdown: 0.000 m above the floor, 0.000 m/s, IMU at rest, thrust at 81 % of hover; thrust to idle");
+  EXPECT_TRUE(sm.hold_integrators());
+  EXPECT_TRUE(sm.motors_armed());
+  sm.Update(t + 0.5, Tracking(sm, 29.0), Request::kNone, nullptr);
+  EXPECT_NEAR(sm.thrust_scale(), 0.5, 0.02) << "ramping to idle over 1 s";
+  sm.Update(t + 1.01, Tracking(sm, 29.0), Request::kNone, nullptr);
   EXPECT_EQ(sm.state(), delta_msg_FS_ARM_OFF);
   EXPECT_EQ(sm.reason(), "landed: motors stopped");
+}
+
+TEST(FlightStateMachineTest, ALandingOnSomethingEndsInArmOffWithTheReason) {
+  FlightStateMachine sm;
+  sm.Update(0.0, Healthy(), Request::kArm, nullptr);
+  sm.Update(0.5, Healthy(), Request::kNone, nullptr);
+  sm.Update(0.6, Healthy(), Request::kTakeoff, nullptr);
+  double t = 0.6;
+  for (; t < 10.0 && sm.state() == delta_msg_FS_TAKEOFF; t += 0.01) sm.Update(t, Tracking(sm), Request::kNone, nullptr);
+  ASSERT_EQ(sm.state(), delta_msg_FS_HOVER);
+  sm.Update(t, Tracking(sm), Request::kLand, nullptr);
+  // Blocked 0.3 m above the floor (a box under it), at rest.
+  auto blocked = Healthy(0.3);
+  blocked.imu_at_rest = true;
+  blocked.thrust_N = 30.0;
+  const double land_t = t;
+  for (; t < land_t + 30.0 && sm.state() == delta_msg_FS_LAND; t += 0.01) sm.Update(t, blocked, Request::kNone, nullptr);
+  EXPECT_EQ(sm.state(), delta_msg_FS_STOP);
+  EXPECT_NEAR(t - land_t, 0.8 / 0.3 + 8.0, 0.05) << "the expected descent plus land_timeout_s";
+  EXPECT_EQ(sm.reason().rfind("landing blocked: at rest 0.300 m above the take-off floor", 0), 0u) << sm.reason();
+  // Not at rest (hovering there, sensors disagreeing): force landing instead.
+  FlightStateMachine sm2;
+  sm2.Update(0.0, Healthy(), Request::kArm, nullptr);
+  sm2.Update(0.5, Healthy(), Request::kNone, nullptr);
+  sm2.Update(0.6, Healthy(), Request::kTakeoff, nullptr);
+  for (t = 0.6; t < 10.0 && sm2.state() == delta_msg_FS_TAKEOFF; t += 0.01) sm2.Update(t, Tracking(sm2), Request::kNone, nullptr);
+  sm2.Update(t, Tracking(sm2), Request::kLand, nullptr);
+  auto hovering = Healthy(0.3);
+  hovering.v_W.z() = 0.2;
+  for (const double t0 = t; t < t0 + 30.0 && sm2.state() == delta_msg_FS_LAND; t += 0.01) sm2.Update(t, hovering, Request::kNone, nullptr);
+  EXPECT_EQ(sm2.state(), delta_msg_FS_FORCE_LANDING);
+  EXPECT_EQ(sm2.reason().rfind("landing did not touch down within", 0), 0u) << sm2.reason();
+}
+
+TEST(FlightStateMachineTest, ArmIsRefusedNamingTheFailedPreArmCheck) {
+  FlightStateMachine sm;
+  auto in = Healthy();
+  in.prearm_failure = "board: link down";
+  std::string err;
+  EXPECT_FALSE(sm.Update(0.0, in, Request::kArm, &err));
+  EXPECT_EQ(err, "arm: pre-arm check failed: board: link down");
+  EXPECT_EQ(sm.state(), delta_msg_FS_ARM_OFF);
 }
 
 TEST(FlightStateMachineTest, RefusesOutOfOrderRequestsWithAReason) {
@@ -98,10 +176,11 @@ TEST(FlightStateMachineTest, ForceLandingWithoutEstimatorHaltsOnlyOnceTheImuIsAt
 }
 
 
-// Hovering at 0.8 m from t = 2 s.
+// Hovering at 0.8 m from t = 6 s (the climb takes 3.75 s, then 1 s converged).
+constexpr double kHoverAt = 6.0;
 FlightStateMachine Hovering() {
   FlightStateMachine sm = TakingOff();
-  for (double t = 0.7; t < 2.0; t += 0.01) sm.Update(t, Healthy(0.8), Request::kNone, nullptr);
+  for (double t = 0.7; t < kHoverAt - 0.005; t += 0.01) sm.Update(t, Healthy(sm.target().p.z()), Request::kNone, nullptr);
   return sm;
 }
 
@@ -110,7 +189,7 @@ TEST(FlightStateMachineTest, GotoMovesTheReferenceAtTheGotoSpeedWithFeedForward)
   ASSERT_EQ(sm.state(), delta_msg_FS_HOVER);
   std::string err;
   ASSERT_TRUE(sm.Goto(Eigen::Vector3d(1.0, 0.0, 0.8), 0.5, &err)) << err;
-  double t = 2.0;
+  double t = kHoverAt;
   for (int k = 0; k < 100; ++k, t += 0.01) sm.Update(t, Healthy(0.8), Request::kNone, nullptr);
   EXPECT_NEAR(sm.target().p.x(), 0.5, 1e-9) << "1 s at 0.5 m/s";
   EXPECT_NEAR(sm.target().v.x(), 0.5, 1e-9);
@@ -139,10 +218,10 @@ TEST(FlightStateMachineTest, AStoppedTrajectoryIsHeldWithoutFeedForward) {
   s.v = Eigen::Vector3d(0.0, 0.3, 0.0);
   s.a = Eigen::Vector3d(-0.12, 0.0, 0.0);
   std::string err;
-  ASSERT_TRUE(sm.Track(2.0, s, &err)) << err;
-  sm.Update(2.1, Healthy(0.8), Request::kNone, nullptr);
+  ASSERT_TRUE(sm.Track(kHoverAt, s, &err)) << err;
+  sm.Update(kHoverAt + 0.1, Healthy(0.8), Request::kNone, nullptr);
   EXPECT_DOUBLE_EQ(sm.target().v.y(), 0.3) << "fresh sample: feed-forward kept";
-  sm.Update(2.3, Healthy(0.8), Request::kNone, nullptr);
+  sm.Update(kHoverAt + 0.3, Healthy(0.8), Request::kNone, nullptr);
   EXPECT_DOUBLE_EQ(sm.target().v.norm(), 0.0);
   EXPECT_DOUBLE_EQ(sm.target().a.norm(), 0.0);
   EXPECT_DOUBLE_EQ(sm.target().p.x(), 0.75) << "held where the stream stopped";
@@ -152,7 +231,7 @@ TEST(FlightStateMachineTest, LowBatteryLandsInsteadOfDropping) {
   FlightStateMachine sm = Hovering();
   auto in = Healthy(0.8);
   in.battery_low = true;
-  sm.Update(2.5, in, Request::kNone, nullptr);
+  sm.Update(kHoverAt + 0.5, in, Request::kNone, nullptr);
   EXPECT_EQ(sm.state(), delta_msg_FS_LAND);
   EXPECT_EQ(sm.reason(), "failsafe: battery low, landing");
 }
@@ -160,7 +239,7 @@ TEST(FlightStateMachineTest, LowBatteryLandsInsteadOfDropping) {
 TEST(FlightStateMachineTest, TeleopMovesTheReferenceAndItsLossLands) {
   FlightStateMachine sm = Hovering();
   std::string err;
-  double t = 2.0;
+  double t = kHoverAt;
   for (int k = 0; k < 100; ++k, t += 0.01) {
     ASSERT_TRUE(sm.Teleop(t, Eigen::Vector3d(0.2, 0, 0), 0.1, &err)) << err;
     sm.Update(t, Healthy(0.8), Request::kNone, nullptr);
@@ -179,11 +258,11 @@ TEST(FlightStateMachineTest, TeleopMovesTheReferenceAndItsLossLands) {
 
 TEST(FlightStateMachineTest, ReleasingTheDeadManStopsWithoutAFailsafe) {
   FlightStateMachine sm = Hovering();
-  ASSERT_TRUE(sm.Teleop(2.0, Eigen::Vector3d(0.2, 0, 0), 0.0, nullptr));
-  sm.Update(2.01, Healthy(0.8), Request::kNone, nullptr);
+  ASSERT_TRUE(sm.Teleop(kHoverAt, Eigen::Vector3d(0.2, 0, 0), 0.0, nullptr));
+  sm.Update(kHoverAt + 0.01, Healthy(0.8), Request::kNone, nullptr);
   sm.ReleaseTeleop();
   const double x = sm.target().p.x();
-  for (double t = 2.02; t < 4.0; t += 0.01) sm.Update(t, Healthy(0.8), Request::kNone, nullptr);
+  for (double t = kHoverAt + 0.02; t < kHoverAt + 2.0; t += 0.01) sm.Update(t, Healthy(0.8), Request::kNone, nullptr);
   EXPECT_EQ(sm.state(), delta_msg_FS_HOVER);
   EXPECT_DOUBLE_EQ(sm.target().p.x(), x);
   EXPECT_FALSE(sm.teleop_active());

@@ -159,6 +159,17 @@ RobotDescription LoadRobotDescription(const std::string& path) {
   d.vectoring.lower_rad = r.Number(v, "lower_rad", "robot.vectoring");
   d.vectoring.upper_rad = r.Number(v, "upper_rad", "robot.vectoring");
   if (!(d.vectoring.upper_rad > d.vectoring.lower_rad)) throw ConfigError(r.Where(v, "robot.vectoring") + ": upper_rad must exceed lower_rad");
+  auto allocator_range = [&](const std::string& key, double& lo, double& hi) {
+    const Eigen::VectorXd range = r.Vector(v, key, "robot.vectoring", 2);
+    lo = range[0];
+    hi = range[1];
+    // The description writes pi to 8 digits; 1e-6 absorbs that rounding.
+    if (!(hi > lo) || lo < -M_PI - 1e-6 || hi > M_PI + 1e-6) {
+      throw ConfigError(r.Where(v[key], "robot.vectoring." + key) + ": needs lower < upper within [-pi, pi] (angle modulo 2 pi)");
+    }
+  };
+  allocator_range("flight_range_rad", d.vectoring.flight_lower_rad, d.vectoring.flight_upper_rad);
+  allocator_range("ground_range_rad", d.vectoring.ground_lower_rad, d.vectoring.ground_upper_rad);
   d.vectoring.rate_limit_radps = r.Positive(v, "rate_limit_radps", "robot.vectoring");
   d.vectoring.stall_torque_Nm = r.Positive(v, "stall_torque_Nm", "robot.vectoring");
   d.friction_mu = r.Positive(r.Child(robot, "contact", "robot"), "friction_mu", "robot.contact");

@@ -58,10 +58,15 @@ class FlightAllocator {
   explicit FlightAllocator(int n_rotors);
   AllocationResult Solve(const RotorGeometry& g, const Wrench& w);
   void Reset();
+  // The next solve starts from these vectoring angles (modulo 2 pi; e.g. the measured ones when
+  // the allocator takes control) instead of its last result, so that it works on the branch the
+  // gimbals are on. Not a command: the last good result stays the fallback.
+  void SeedVectoring(const Eigen::VectorXd& phi);
 
  private:
   FlightSlsqp slsqp_;
   std::optional<AllocationResult> last_good_;
+  std::optional<Eigen::VectorXd> seed_phi_;
 };
 
 // Maps an angle to the equivalent closest to `reference` (continuity of the gimbal command).

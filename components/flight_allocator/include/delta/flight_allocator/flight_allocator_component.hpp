@@ -7,12 +7,17 @@
 //          zero thrust), diagnostics (delta/flight/diagnostics)
 // params:  robot_description, gains.position.{p,i,d}, gains.attitude.{p,i,d} (dynamic)
 // Without a setpoint it holds the position and yaw of its first valid state; with a setpoint that
-// carries no position (ground modes) it tracks the current pose with its integrators reset.
+// carries no position (ground modes) it tracks the current pose; in both its integrators stay at
+// zero (and while the setpoint says hold_integrators). The flight envelope (flight_envelope.hpp)
+// acts on every command: lift at least 10 % of the weight, vectoring on the branch the gimbals
+// are on and within the flight range of the description, stepped at the gimbal rate limit, no
+// rotor pushing down; what acted is in the diagnostics' envelope_note.
 #include <memory>
 #include <optional>
 
 #include "delta/allocation/flight_allocation.hpp"
 #include "delta/flight_allocator/flight_control.hpp"
+#include "delta/flight_allocator/flight_envelope.hpp"
 #include "delta/robot_model/kinematics.hpp"
 #include "delta/robot_model/wrench_map.hpp"
 #include "delta/runtime/component.hpp"
@@ -28,6 +33,7 @@ class FlightAllocatorComponent final : public runtime::Component {
  private:
   runtime::StepStatus Tick(const runtime::TickContext& ctx);
   void LoadGains();
+  static constexpr runtime::Duration kPeriod = std::chrono::milliseconds(10);
 
   runtime::InputPort<msg::RobotState>* state_ = nullptr;
   runtime::InputPort<msg::PoseSetpoint>* setpoint_ = nullptr;
@@ -43,6 +49,10 @@ class FlightAllocatorComponent final : public runtime::Component {
   FlightController controller_;
   FlightGains gains_;
   std::optional<FlightReference> hold_;
+  EnvelopeLimits envelope_;
+  bool in_control_ = false;           // a flight setpoint was valid on the previous tick
+  Eigen::VectorXd last_phi_cmd_;      // the vectoring command continues from here
+  std::string last_note_;
 };
 
 }  // namespace delta::flight

@@ -2,8 +2,10 @@
 // The paper's flight control law (section "Flight Control"), as a pure function of state,
 // reference and model: position PID -> force at the CoG, attitude PID -> torque, in the CoG frame,
 // with the current shape's mass and inertia:
-//   f_des = m R_WC^T (a_ff + PID(e_r) + g e_z)
+//   f_des = m R_WC^T (a_ff + PID(e_r) + g e_z), its world-vertical part at least min_lift_fraction g
 //   tau_des = I (PID(e_R) with e_w = w_des - w) + w x I w
+#include <limits>
+
 #include <Eigen/Geometry>
 
 #include "delta/flight_allocator/pid.hpp"
@@ -31,9 +33,12 @@ struct FlightStateInput {
 
 class FlightController {
  public:
-  // Target wrench [f; tau] in the CoG frame.
+  // Target wrench [f; tau] in the CoG frame. The world-vertical acceleration target is raised to
+  // min_lift_fraction g when the PID asks for less (`lift_bounded` says so): a multirotor cannot
+  // pull itself down, and asking it to makes the allocator turn the rotors over.
   Eigen::Matrix<double, 6, 1> Update(const FlightGains& g, const FlightStateInput& s, const FlightReference& r, double mass_kg,
-                                     const Eigen::Matrix3d& I_C, double gravity, double dt, bool integrate);
+                                     const Eigen::Matrix3d& I_C, double gravity, double dt, bool integrate,
+                                     double min_lift_fraction = -std::numeric_limits<double>::infinity(), bool* lift_bounded = nullptr);
   void Reset();
   // Attitude error of the CoG frame against R_des = Rz(yaw): vee(R_des^T R - R^T R_des) / 2
   // with the sign that a positive gain corrects.

@@ -2,13 +2,25 @@
 // The flight state machine of the original navigator, as a pure function of (state, inputs, time):
 // ARM_OFF -> START (board info sent) -> ARM_ON -> TAKEOFF -> HOVER -> LAND -> STOP -> ARM_OFF,
 // FORCE_LANDING from any flying state on a failsafe. Every transition records its reason.
+// ARM passes the pre-arm checks (pre_arm_checks.hpp) or is refused naming the one that failed.
+// TAKEOFF climbs on a minimum-jerk profile from the measured position to the take-off height
+// (peak speed takeoff_climb_speed_mps, with its feed-forward velocity and acceleration); the
+// controller's integrators are held until the robot is airborne_height_m above the floor.
 // In HOVER the reference moves by `goto` (straight line at goto_speed_mps, with the matching
 // feed-forward velocity) or follows a streamed trajectory (`Track`, held when the stream stops).
+// LAND descends at land_descend_vel_mps, the reference never more than land_lead_m below the
+// robot (no run-away error on the floor); touchdown (touchdown_detector.hpp) -> STOP, where the
+// thrust ramps to idle over stop_ramp_s with the integrators held, then ARM_OFF. A landing that
+// has not touched down land_timeout_s after the descent should have ended stops where it is if
+// the robot is at rest ("landing blocked"), else force-lands; either way it ends in ARM_OFF.
+#include <cmath>
 #include <optional>
 #include <string>
 
 #include <Eigen/Core>
 
+#include "delta/ground_control/stand_up_profile.hpp"
+#include "delta/mode_supervisor/touchdown_detector.hpp"
 #include "delta/msg/messages.hpp"
 
 namespace delta::supervisor {
@@ -26,6 +38,12 @@ struct SupervisorParams {
   double goto_speed_mps = 0.5;
   double track_timeout_s = 0.2;        // a trajectory stream this old is held (zero feed-forward)
   double teleop_timeout_s = 0.5;       // teleop with control silent this long -> LAND
+  double takeoff_climb_speed_mps = 0.4;  // peak speed of the minimum-jerk climb
+  double airborne_height_m = 0.02;     // integrators held below this height in TAKEOFF
+  double land_lead_m = 0.15;           // the descending reference stays within this of the robot
+  double stop_ramp_s = 1.0;            // thrust to idle after touchdown
+  double land_timeout_s = 8.0;         // beyond the descent's expected duration
+  TouchdownParams touchdown;
 };
 
 // Reference for the flight allocator, in world.
@@ -45,13 +63,16 @@ struct SupervisorInputs {
   // force landing the board's thrust floor is below the weight, so it means "on the ground".
   bool imu_at_rest = false;
   bool battery_low = false;            // below the low-voltage threshold for its duration
+  double contact_z_m = NAN;            // lowest point of the contact arcs in world (NaN: unknown)
+  double thrust_N = NAN;               // total thrust of the flight allocator's command
+  std::string prearm_failure;          // first failed pre-arm check; empty when all pass
 };
 
 enum class Request { kNone, kArm, kDisarm, kTakeoff, kLand, kForceLand, kHalt };
 
 class FlightStateMachine {
  public:
-  explicit FlightStateMachine(SupervisorParams p = {}) : p_(p) {}
+  explicit FlightStateMachine(SupervisorParams p = {}) : p_(p), touchdown_(p.touchdown) {}
   // Advances at time t_s; returns false (and sets `error`) when `request` is refused in this state.
   bool Update(double t_s, const SupervisorInputs& in, Request request, std::string* error);
   delta_msg_FlightState state() const { return state_; }
@@ -69,6 +90,12 @@ class FlightStateMachine {
   // Reference while flying (takeoff/hover/land), in world.
   const Setpoint& target() const { return target_; }
   bool motors_armed() const;
+  // The controller must not integrate (on the floor before lift-off, after touchdown).
+  bool hold_integrators() const;
+  // Share of the flight allocator's thrust sent to the board: 1, ramping to 0 in STOP.
+  double thrust_scale() const;
+  // Height of the contact arcs (or of the CoG when they are unknown) above the take-off floor.
+  double HeightAboveFloor(const SupervisorInputs& in) const;
 
  private:
   void Go(delta_msg_FlightState s, double t, std::string why);
@@ -82,7 +109,17 @@ class FlightStateMachine {
   bool teleop_active_ = false;
   double teleop_stamp_s_ = -1e9, teleop_yaw_rate_ = 0.0;
   void MoveReference(double t, double dt);
+  void StartTakeoff(double t, const SupervisorInputs& in);
+  void StartLand(double t, const SupervisorInputs& in, const std::string& why);
+  void UpdateTakeoff(double t, const SupervisorInputs& in);
+  void UpdateLand(double t, double dt, const SupervisorInputs& in);
   double last_update_s_ = 0.0;
+  std::optional<ground::StandUpProfile> climb_;   // z of the take-off reference over time
+  double floor_contact_z_ = NAN, floor_cog_z_ = 0.0;
+  bool airborne_ = false;
+  double hover_thrust_N_ = NAN;        // what held the robot in the air when LAND began
+  double land_deadline_s_ = 0.0;
+  TouchdownDetector touchdown_;
 };
 
 }  // namespace delta::supervisor

@@ -14,13 +14,15 @@
 //
 // inputs:  state (delta/robot_state), imu (delta/imu: touchdown while force landing), flight (delta/flight/command),
 //          request (delta/mode/command), trajectory (delta/trajectory: followed while hovering), battery (delta/battery),
-//          teleop (delta/teleop: velocity and yaw rate of the reference while the dead-man is held)
+//          teleop (delta/teleop: velocity and yaw rate of the reference while the dead-man is held),
+//          board_status (delta/spinal/status: pre-arm check of the board link)
 // outputs: board (delta/spinal/command), setpoint (delta/setpoint), mode (delta/mode/state)
 #include <memory>
 
 #include "delta/mode_supervisor/command_blend.hpp"
 #include "delta/mode_supervisor/flight_state_machine.hpp"
 #include "delta/mode_supervisor/ground_mode_machine.hpp"
+#include "delta/mode_supervisor/pre_arm_checks.hpp"
 #include "delta/robot_model/robot_description.hpp"
 #include "delta/runtime/component.hpp"
 
@@ -46,10 +48,12 @@ class ModeSupervisorComponent final : public runtime::Component {
   runtime::InputPort<msg::BatteryState>* battery_ = nullptr;
   runtime::InputPort<msg::TeleopCommand>* teleop_ = nullptr;
   runtime::InputPort<msg::ActuatorCommand>* ground_ = nullptr;
+  runtime::InputPort<msg::BoardStatus>* board_status_ = nullptr;
+  PreArmInputs PreArm(const runtime::TickContext& ctx, const SupervisorInputs& in) const;
   runtime::OutputPort<msg::ActuatorCommand>* board_ = nullptr;
   runtime::OutputPort<msg::PoseSetpoint>* setpoint_ = nullptr;
   runtime::OutputPort<msg::ModeState>* mode_ = nullptr;
-  runtime::Param<double> takeoff_height_m_, goto_speed_mps_, low_voltage_V_, low_duration_s_, teleop_speed_mps_, teleop_yaw_rate_radps_;
+  runtime::Param<double> takeoff_height_m_, climb_speed_mps_, goto_speed_mps_, low_voltage_V_, low_duration_s_, teleop_speed_mps_, teleop_yaw_rate_radps_;
   runtime::Param<std::string> robot_;
   std::unique_ptr<model::RobotDescription> desc_;
   std::unique_ptr<FlightStateMachine> sm_;

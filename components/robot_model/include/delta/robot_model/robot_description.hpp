@@ -51,7 +51,10 @@ struct JointSpec {
 };
 
 struct VectoringSpec {
-  double lower_rad = 0.0, upper_rad = 0.0;
+  double lower_rad = 0.0, upper_rad = 0.0;           // mechanical (multi-turn) range
+  // Ranges the allocators may use, of the angle modulo 2 pi (in [-pi, pi]).
+  double flight_lower_rad = 0.0, flight_upper_rad = 0.0;
+  double ground_lower_rad = 0.0, ground_upper_rad = 0.0;
   double rate_limit_radps = 0.0;
   double stall_torque_Nm = 0.0;
 };
