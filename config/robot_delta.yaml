@@ -13,6 +13,10 @@ robot:
   total_mass_kg: 3.65
   baselink: 2                    # 1-based link index carrying the flight controller
   standard_joint_angles_rad: [2.0943951, 2.0943951]   # both joints 120 deg: the frames form a circle
+  # `delta cmd joints NAME` (standard is the line above): the paper's aerial transformation shapes.
+  named_shapes_rad:
+    open: [0.0, 2.0943951]         # link 1 in line with link 2
+    square: [1.5707963, 1.5707963] # both joints 90 deg
   joint:
     axis: z
     lower_rad: -3.14159265

@@ -23,12 +23,21 @@ class SupervisorGatingTest : public ::testing::Test {
         flight_(p_, msg::topic::kFlightCommand, runtime::QosClass::kStream),
         ground_(p_, msg::topic::kGroundCommand, runtime::QosClass::kStream),
         request_(p_, msg::topic::kModeCommand, runtime::QosClass::kRequest),
+        status_(p_, msg::topic::kBoardStatus, runtime::QosClass::kLatched),
+        battery_(p_, msg::topic::kBattery, runtime::QosClass::kStream),
         board_(p_, msg::topic::kBoardCommand, runtime::QosClass::kCommand, {256}),
         mode_(p_, msg::topic::kModeState, runtime::QosClass::kLatched) {
     feeder_ = std::thread([this] {
       // A healthy robot on the ground, a flight allocator asking for 10 N and a ground allocator
-      // asking for 19 N on every rotor, both at 100 Hz.
+      // asking for 19 N on every rotor, both at 100 Hz; the board's link up, a charged battery.
       while (!stop_) {
+        msg::BoardStatus bs{};
+        bs.link_up = true;
+        status_.Write(bs);
+        msg::BatteryState b{};
+        b.voltage_valid = true;
+        b.voltage_V = 24.0;
+        battery_.Write(b);
         msg::RobotState s{};
         s.valid = true;
         s.health = delta_msg_EST_OK;
@@ -102,6 +111,8 @@ class SupervisorGatingTest : public ::testing::Test {
   runtime::Writer<msg::RobotState> state_;
   runtime::Writer<msg::ActuatorCommand> flight_, ground_;
   runtime::Writer<msg::ModeCommand> request_;
+  runtime::Writer<msg::BoardStatus> status_;
+  runtime::Writer<msg::BatteryState> battery_;
   runtime::Reader<msg::ActuatorCommand> board_;
   runtime::Reader<msg::ModeState> mode_;
   std::atomic<bool> stop_{false}, failing_{false};
@@ -125,6 +136,26 @@ TEST_F(SupervisorGatingTest, NoAllocatorReachesTheBoardUnlessItIsTheActiveOne) {
   auto [flying_thrust, flying_armed] = Observe(500ms);
   EXPECT_EQ(flying_thrust, 10.0) << "flying: the flight allocator's numbers, never the ground allocator's 19 N";
   EXPECT_TRUE(flying_armed);
+}
+
+// The reported case: the flight allocator failing on every tick on the ground must not be armed
+// (its failure count then tripped the failsafe the instant TAKEOFF began).
+TEST_F(SupervisorGatingTest, ArmIsRefusedWhileTheFlightAllocatorDoesNotSolve) {
+  ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_OFF)) << host_->Log();
+  failing_ = true;
+  std::this_thread::sleep_for(300ms);
+  msg::ModeState m{};
+  ASSERT_TRUE(WaitFor([&] {
+    Request(delta_msg_CMD_ARM);
+    std::this_thread::sleep_for(200ms);
+    return mode_.TakeLatest(m) && m.last_request_id == id_ && !m.last_request_accepted &&
+           std::string(m.last_request_error).find("allocator") != std::string::npos;
+  }, 5s)) << m.last_request_error << "\n" << host_->Log();
+  EXPECT_EQ(std::string(m.last_request_error),
+            "arm: pre-arm check failed: allocator: the flight allocator does not solve for the current shape (stage STAGE_LINEAR, solver failed)");
+  EXPECT_EQ(m.flight_state, delta_msg_FS_ARM_OFF);
+  failing_ = false;
+  EXPECT_TRUE(Arm()) << host_->Log();
 }
 
 // One failed solve is ridden out on the fallback stage; a run of them force-lands and says why.
@@ -161,6 +192,20 @@ TEST_F(SupervisorGatingTest, BadCommandsAreRefusedWithTheReason) {
   EXPECT_NE(log4.find("goto: only while hovering"), std::string::npos) << log4;
   auto [rc5, log5] = RunCli({"cmd", "joints", "1.0", "2.0"});
   EXPECT_EQ(rc5, 0) << "on the ground a shape change is allowed: " << log5;
+  // The README's own command: 2.0944 is 2pi/3 as printed (within 1e-4 rad of the limit).
+  auto [rc6, log6] = RunCli({"cmd", "joints", "0", "2.0944"});
+  EXPECT_EQ(rc6, 0) << log6;
+  auto [rc7, log7] = RunCli({"cmd", "joints", "0", "2.0946"});
+  EXPECT_EQ(rc7, 1) << log7;
+  EXPECT_NE(log7.find("joints: q2 = 2.0946 rad outside the joint limits [-3.1415927, 2.0943951] (within 0.0001 rad of a limit counts as the limit)"),
+            std::string::npos)
+      << log7;
+  auto [rc8, log8] = RunCli({"cmd", "joints", "standard"});
+  EXPECT_EQ(rc8, 0) << log8;
+  auto [rc9, log9] = RunCli({"cmd", "joints", "wheel"});
+  EXPECT_EQ(rc9, 2) << log9;
+  EXPECT_NE(log9.find("no shape 'wheel'"), std::string::npos) << log9;
+  EXPECT_NE(log9.find("named shapes: standard, open, square"), std::string::npos) << log9;
 }
 
 // STANDING: armed on the ground, `stand` hands the board to the ground allocator (19 N here, the

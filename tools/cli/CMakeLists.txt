@@ -15,6 +15,8 @@ add_executable(delta
   scenario/realtime_backend.cpp
   scenario/lockstep_backend.cpp
   scenario/flight_recorder.cpp
+  scenario/envelope_monitor.cpp
+  scenario/campaign.cpp
   scenario/flight_mission.cpp
   scenario/flight_scenarios.cpp
   scenario/failsafe_scenarios.cpp

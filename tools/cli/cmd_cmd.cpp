@@ -1,9 +1,10 @@
-// delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|stand|roll PITCH_RATE
+// delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|joints SHAPE|stand|roll PITCH_RATE
 // [YAW_RATE]|down|fly: a request to
 // the mode supervisor, answered through the latched mode state (accepted, or refused with the reason).
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +14,7 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "delta/robot_model/robot_description.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"
@@ -22,7 +24,7 @@ namespace delta::tools {
 
 int CmdCmd(int argc, char** argv) {
   auto flags = kDdsFlags;
-  flags.push_back("--timeout");
+  flags.insert(flags.end(), {"--timeout", "--robot"});
   Args a(argc, argv, 2, flags, {});
   runtime::ConfigureLogging(a.Get("--log-level", "warn"));
   const std::string usage = Usage("cmd");
@@ -44,7 +46,21 @@ int CmdCmd(int argc, char** argv) {
   const delta_msg_ModeCommandKind kind = found->second;
   // Numbers after the verb; how many a verb needs is the supervisor's to check (it knows the robot).
   std::vector<double> values;
-  for (size_t i = 1; i < a.positional().size(); ++i) {
+  bool named = false;
+  // `joints NAME`: a shape of the robot description (robot.named_shapes_rad).
+  if (kind == delta_msg_CMD_JOINTS && a.positional().size() == 2 && !a.positional()[1].empty() &&
+      (std::isalpha(static_cast<unsigned char>(a.positional()[1][0])) != 0)) {
+    const auto desc = model::LoadRobotDescription(a.Get("--robot", SourceDir() + "/config/robot_delta.yaml"));
+    const Eigen::VectorXd* q = desc.NamedShape(a.positional()[1]);
+    if (!q) {
+      std::string names;
+      for (const auto& s : desc.named_shapes_rad) names += (names.empty() ? "" : ", ") + s.first;
+      throw runtime::ConfigError("delta cmd joints: no shape '" + a.positional()[1] + "' in " + desc.source + " (named shapes: " + names + ")");
+    }
+    values.assign(q->data(), q->data() + q->size());
+    named = true;
+  }
+  for (size_t i = 1; i < a.positional().size() && !named; ++i) {
     const std::string& v = a.positional()[i];
     char* end = nullptr;
     const double d = std::strtod(v.c_str(), &end);

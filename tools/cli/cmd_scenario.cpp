@@ -1,24 +1,62 @@
 // delta scenario run <name> [--seed N] [--out DIR] [--lockstep]: one of the paper's experiments in
 // the SIL twin (tools/cli/scenario/), writing DIR/metrics.json (default results/<name>/), a CSV and
 // plots. --lockstep runs bringup/sim.yaml in simulated time: the same seed gives the same metrics.
+// delta scenario campaign <name> --seeds A-B [--jobs J]: the same over many seeds (campaign.hpp).
 #include <cstdio>
 
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
+#include "scenario/campaign.hpp"
 #include "scenario/scenario_result.hpp"
 #include "usage.hpp"
 
 namespace delta::tools {
 
+namespace {
+
+// delta scenario campaign NAME --seeds A-B [--jobs J] [--out DIR] [run flags]
+int Campaign(const Args& a, const std::string& name) {
+  if (!a.Has("--seeds")) throw runtime::ConfigError("scenario campaign: --seeds A-B (or A,B,C) is required\n" + Usage("scenario"));
+  if (a.Has("--seed")) throw runtime::ConfigError("scenario campaign: --seed is for 'scenario run'; a campaign takes --seeds A-B");
+  CampaignOptions o;
+  o.scenario = name;
+  o.seeds = ParseSeedList(a.Get("--seeds"), "--seeds");
+  o.out = a.Get("--out", "results/campaign/" + name);
+  const double jobs = a.GetDouble("--jobs", 1);
+  if (jobs != static_cast<int>(jobs)) throw runtime::ConfigError("--jobs must be an integer");
+  o.jobs = static_cast<int>(jobs);
+  const runtime::DdsConfig dds = DdsFromArgs(a, 30);
+  o.first_domain = dds.domain_id;
+  if (o.first_domain + o.jobs - 1 > 232) throw runtime::ConfigError("--domain " + std::to_string(o.first_domain) + " + --jobs exceeds DDS domain 232");
+  o.partition = dds.partition;
+  for (const char* f : {"--lockstep", "--container"}) {
+    if (a.Has(f)) o.run_flags.push_back(f);
+  }
+  for (const char* f : {"--bringup", "--profile"}) {
+    if (a.Has(f)) o.run_flags.insert(o.run_flags.end(), {f, a.Get(f)});
+  }
+  if (a.Has("--log-level")) o.run_flags.insert(o.run_flags.end(), {"--log-level", a.Get("--log-level")});
+  std::printf("campaign %s: %zu seeds, %d at a time, in %s\n", name.c_str(), o.seeds.size(), o.jobs, o.out.c_str());
+  const int failed = RunCampaign(o);
+  std::printf("campaign %s: %zu of %zu seeds succeeded; summary in %s/summary.md and summary.json\n", name.c_str(), o.seeds.size() - failed,
+              o.seeds.size(), o.out.c_str());
+  if (failed > 0) std::printf("FAILED: %d seed(s) failed; they are listed by reason in %s/summary.md\n", failed, o.out.c_str());
+  return failed > 0 ? 1 : 0;
+}
+
+}  // namespace
+
 int CmdScenario(int argc, char** argv) {
   auto flags = kDdsFlags;
-  flags.insert(flags.end(), {"--seed", "--out", "--bringup", "--profile"});
+  flags.insert(flags.end(), {"--seed", "--seeds", "--jobs", "--out", "--bringup", "--profile"});
   Args a(argc, argv, 2, flags, {"--lockstep", "--container"});
   runtime::ConfigureLogging(a.Get("--log-level", "info"));
   const auto& pos = a.positional();
+  if (pos.size() == 2 && pos[0] == "campaign") return Campaign(a, pos[1]);
   if (pos.size() != 2 || pos[0] != "run") throw runtime::ConfigError(Usage("scenario"));
+  if (a.Has("--seeds") || a.Has("--jobs")) throw runtime::ConfigError("--seeds and --jobs are for 'scenario campaign'");
   const std::string out = a.Get("--out", "results/" + pos[1]);
   const double seed = a.GetDouble("--seed", 1);
   if (seed < 0 || seed != static_cast<unsigned>(seed)) throw runtime::ConfigError("--seed must be a non-negative integer");

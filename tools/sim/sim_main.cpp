@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
     flags.insert(flags.end(), {"--robot", "--seed", "--link", "--speed", "--seconds", "--mocap-rate", "--mocap-latency-ms", "--objects",
                                "--disturbance", "--lockstep", "--inject-garbage-hz", "--mocap-dropout-s", "--host-bringup",
                                "--host-process"});
-    tools::Args a(argc, argv, 1, flags, {"--lockstep-all"});
+    tools::Args a(argc, argv, 1, flags, {"--lockstep-all", "--nominal"});
     runtime::ConfigureLogging(a.Get("--log-level"));
     auto log = runtime::MakeLogger("delta_sim");
     const std::string robot = a.Get("--robot", std::string(DELTA_SOURCE_DIR_DEFAULT) + "/config/robot_delta.yaml");
@@ -65,6 +65,9 @@ int main(int argc, char** argv) {
       mjcf.extra_worldbody_xml.assign(std::istreambuf_iterator<char>(f), {});
     }
     sim::Twin twin(desc, mjcf, {}, seed);
+    // The robot and start of this seed (twin/perturbation.hpp); --nominal keeps the description's.
+    const sim::Perturbation perturbation = a.Has("--nominal") ? sim::Perturbation::Nominal(desc.link_count()) : sim::Perturbation::Draw(seed, desc.link_count());
+    twin.Apply(perturbation);
     // --disturbance LINK,T,DURATION,FX,FY,FZ,TX,TY,TZ (1-based link, s, N, Nm; repeatable)
     for (const auto& spec : a.All("--disturbance")) {
       std::vector<double> v;
@@ -133,6 +136,7 @@ int main(int argc, char** argv) {
       log->info("lockstep with {} executor(s) in other processes and {} in this one", lockstep, stack ? stack->executors().size() : 0);
     }
     log->info("robot {} ({} links), seed {}, speed {}", desc.name, desc.link_count(), seed, speed);
+    log->info("seed {}: {}", seed, perturbation.Describe());
     uint8_t buf[4096];
     uint32_t seq = 0;
     bool was_armed = false;

@@ -179,18 +179,22 @@ bool ModeSupervisorComponent::SetJointTargets(const msg::ModeCommand& r, std::st
     *error = "joints: " + std::to_string(n) + " angles expected, got " + std::to_string(r.arg_count);
     return false;
   }
+  std::vector<double> q(r.args, r.args + n);
   for (int j = 0; j < n; ++j) {
-    const double q = r.args[j];
-    // The description gives limits to 8 digits (2pi/3 = 2.0943951); 1 urad absorbs that rounding.
-    constexpr double kLimitRounding = 1e-6;
-    if (!std::isfinite(q) || q < desc_->joint.lower_rad - kLimitRounding || q > desc_->joint.upper_rad + kLimitRounding) {
-      char buf[128];
-      std::snprintf(buf, sizeof buf, "joints: q%d = %g rad outside the joint limits [%g, %g]", j + 1, q, desc_->joint.lower_rad, desc_->joint.upper_rad);
+    // A decimal typed from a printed limit (2.0944 for 2pi/3) is the limit: within this of one,
+    // the input is taken as that limit (README); anything further out is refused.
+    double& qj = q[static_cast<size_t>(j)];
+    if (std::isfinite(qj) && qj > desc_->joint.upper_rad && qj <= desc_->joint.upper_rad + kJointLimitTolerance_rad) qj = desc_->joint.upper_rad;
+    if (std::isfinite(qj) && qj < desc_->joint.lower_rad && qj >= desc_->joint.lower_rad - kJointLimitTolerance_rad) qj = desc_->joint.lower_rad;
+    if (!std::isfinite(qj) || qj < desc_->joint.lower_rad || qj > desc_->joint.upper_rad) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "joints: q%d = %.9g rad outside the joint limits [%.9g, %.9g] (within %g rad of a limit counts as the limit)", j + 1,
+                    r.args[j], desc_->joint.lower_rad, desc_->joint.upper_rad, kJointLimitTolerance_rad);
       *error = buf;
       return false;
     }
   }
-  joint_targets_.assign(r.args, r.args + n);
+  joint_targets_ = q;
   return true;
 }
 

@@ -94,12 +94,25 @@ RigidBody ReadBody(const Reader& r, const YAML::Node& n, const std::string& path
 
 }  // namespace
 
+const Eigen::VectorXd* RobotDescription::NamedShape(const std::string& name) const {
+  for (const auto& [n, q] : named_shapes_rad) {
+    if (n == name) return &q;
+  }
+  return nullptr;
+}
+
 void ValidateRobotDescription(const RobotDescription& d) {
   const std::string f = d.source.empty() ? std::string("robot description") : d.source;
   if (d.link_count() < 3 || d.link_count() > 7) throw ConfigError(f + ": robot.links: 3 to 7 links supported, got " + std::to_string(d.link_count()));
   if (d.baselink < 0 || d.baselink >= d.link_count()) throw ConfigError(f + ": robot.baselink: must name one of the links (1.." + std::to_string(d.link_count()) + ")");
   if (d.standard_joint_angles_rad.size() != d.joint_count()) {
     throw ConfigError(f + ": robot.standard_joint_angles_rad: expected " + std::to_string(d.joint_count()) + " angles");
+  }
+  for (const auto& [name, q] : d.named_shapes_rad) {
+    if (q.size() != d.joint_count()) throw ConfigError(f + ": robot.named_shapes_rad." + name + ": expected " + std::to_string(d.joint_count()) + " angles");
+    if (q.minCoeff() < d.joint.lower_rad - 1e-7 || q.maxCoeff() > d.joint.upper_rad + 1e-7) {
+      throw ConfigError(f + ": robot.named_shapes_rad." + name + ": outside the joint limits");
+    }
   }
   double m = 0.0;
   for (const auto& l : d.links) {
@@ -211,6 +224,15 @@ RobotDescription LoadRobotDescription(const std::string& path) {
     d.links.push_back(std::move(l));
   }
   d.standard_joint_angles_rad = r.Vector(robot, "standard_joint_angles_rad", "robot", -1);
+  d.named_shapes_rad.emplace_back("standard", d.standard_joint_angles_rad);
+  if (const YAML::Node shapes = robot["named_shapes_rad"]) {
+    if (!shapes.IsMap()) throw ConfigError(r.Where(shapes, "robot.named_shapes_rad") + " must map names to joint angle lists");
+    for (const auto& kv : shapes) {
+      const std::string name = kv.first.as<std::string>();
+      if (name == "standard") throw ConfigError(r.Where(kv.first, "robot.named_shapes_rad") + ": 'standard' is standard_joint_angles_rad");
+      d.named_shapes_rad.emplace_back(name, r.Vector(shapes, name, "robot.named_shapes_rad", -1));
+    }
+  }
   if (d.imu.link < 0 || d.imu.link >= d.link_count()) throw ConfigError(r.Where(imu, "robot.imu.link") + ": no such link");
   ValidateRobotDescription(d);
   return d;
@@ -253,6 +275,7 @@ RobotDescription MakeChainDescription(const RobotDescription& base, int n) {
   d.total_mass_kg = total;
   d.imu.link = d.baselink;
   d.standard_joint_angles_rad = Eigen::VectorXd::Constant(n - 1, turn);
+  d.named_shapes_rad = {{"standard", d.standard_joint_angles_rad}};
   d.source = base.source + " (x" + std::to_string(n) + " module)";
   ValidateRobotDescription(d);
   return d;

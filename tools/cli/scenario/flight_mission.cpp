@@ -70,6 +70,16 @@ void CommonMetrics(ScenarioSession& s, const FlightRecorder& rec, Metrics& m) {
   m.Set("chain_latency_p99_us", bs.chain_latency_count ? bs.chain_latency_p99_us : NAN);
   m.Set("chain_hops_p50_us", rec.chain_hops_us(0.5));   // state, flight command, board command
   m.Set("chain_hops_p99_us", rec.chain_hops_us(0.99));
+  // The edges of the flight envelope (envelope_monitor.hpp).
+  const EnvelopeStats& e = rec.envelope();
+  m.Set("takeoffs", static_cast<double>(e.takeoffs));
+  m.Set("landings", static_cast<double>(e.landings));
+  m.Set("takeoff_overshoot_m", e.takeoff_overshoot_m);
+  m.Set("takeoff_time_s", e.takeoff_time_s);
+  m.Set("landing_time_s", e.landing_time_s);
+  m.Set("touchdown_to_disarm_s", e.touchdown_to_disarm_s);
+  m.Set("max_downward_thrust_N", e.max_downward_thrust_N);
+  m.Set("max_vectoring_step_rad", e.max_vectoring_step_rad);
   // On the ground: the friction pyramid and the other limits on every command sent.
   if (const auto& g = rec.ground_constraints(); g.samples > 0) {
     m.Set("ground_commands", static_cast<double>(g.samples));

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "delta/robot_model/rotor_power.hpp"
+#include "commands.hpp"
 #include "delta/runtime/error.hpp"
 
 namespace delta::tools {
@@ -21,7 +22,11 @@ double WrapPi(double a) { return std::remainder(a, 2.0 * M_PI); }
 
 }  // namespace
 
-FlightRecorder::FlightRecorder(ScenarioSession& s, const std::string& csv_path) : session_(s), csv_(csv_path) {
+// The supervisor's take-off height in every bringup the scenarios use (its default).
+constexpr double kTakeoffHeightM = 0.8;
+
+FlightRecorder::FlightRecorder(ScenarioSession& s, const std::string& csv_path)
+    : session_(s), desc_(model::LoadRobotDescription(SourceDir() + "/config/robot_delta.yaml")), envelope_(desc_, kTakeoffHeightM), csv_(csv_path) {
   if (!csv_) throw runtime::ConfigError("cannot write '" + csv_path + "'");
   csv_ << "t_s,recording,ref_x,ref_y,ref_z,x_m,y_m,z_m,err_x,err_y,err_z,roll_rad,pitch_rad,yaw_rad,ref_yaw,"
           "thrust1_N,thrust2_N,thrust3_N,phi1_rad,phi2_rad,phi3_rad,q1_rad,q2_rad,power_W\n";
@@ -29,6 +34,7 @@ FlightRecorder::FlightRecorder(ScenarioSession& s, const std::string& csv_path) 
 
 void FlightRecorder::Pump(double t) {
   const Inbox in = session_.TakeStreams();
+  envelope_.OnMode(t, session_.mode());
   if (in.mocap_samples > 0) last_mocap_s_ = t;
   auto hop = [](runtime::SampleWindow& w, const msg::Header& h) {
     if (h.sample_stamp_ns > 0 && h.stamp_ns >= h.sample_stamp_ns) w.Add(static_cast<double>(h.stamp_ns - h.sample_stamp_ns) * 1e-3);
@@ -46,6 +52,7 @@ void FlightRecorder::Pump(double t) {
     }
     have_cmd_ = true;
     last_cmd_ = c;
+    envelope_.OnBoardCommand(c);
     if (c.allocator == delta_msg_ALLOC_FLIGHT && c.header.sample_stamp_ns != last_board_stamp_) hop(hop_board_us_, c.header);
     last_board_stamp_ = c.header.sample_stamp_ns;
     double power = 0;
@@ -74,6 +81,7 @@ void FlightRecorder::Pump(double t) {
   }
   for (const auto& s : in.states) {
     hop(hop_state_us_, s.header);
+    envelope_.OnState(t, s);
     if (!s.valid) continue;
     const Eigen::Vector3d p(s.p_WC_m[0], s.p_WC_m[1], s.p_WC_m[2]);
     const Eigen::Vector3d e = p - ref_.p;

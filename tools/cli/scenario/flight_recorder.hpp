@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "delta/runtime/stats.hpp"
+#include "scenario/envelope_monitor.hpp"
 #include "scenario/scenario_session.hpp"
 
 namespace delta::tools {
@@ -61,9 +62,12 @@ class FlightRecorder {
   Eigen::Vector3d chain_hops_us(double q) const;
   const std::vector<HandOver>& handovers() const { return handovers_; }
   const GroundConstraintStats& ground_constraints() const { return ground_; }
+  const EnvelopeStats& envelope() const { return envelope_.stats(); }
 
  private:
   ScenarioSession& session_;
+  model::RobotDescription desc_;
+  EnvelopeMonitor envelope_;
   runtime::SampleWindow hop_state_us_{1 << 14}, hop_flight_us_{1 << 14}, hop_board_us_{1 << 14};
   int64_t last_board_stamp_ = 0;
   double last_mocap_s_ = -1.0;

@@ -39,6 +39,24 @@ Twin::Twin(const model::RobotDescription& d, const MjcfOptions& o, MotorModel mo
   gyro_adr_ = model_->sensor_adr[Id(mjOBJ_SENSOR, "gyro")];
   thrust_cmd_.assign(static_cast<size_t>(n), 0.0);
   thrust_.assign(static_cast<size_t>(n), 0.0);
+  perturbation_ = Perturbation::Nominal(n);
+  Reset();
+}
+
+void Twin::Apply(const Perturbation& p) {
+  if (static_cast<int>(p.thrust_gain.size()) != desc_.link_count()) throw std::runtime_error("twin: perturbation for another rotor count");
+  // Every body scaled: the shape's CoG stays where it was, the total mass moves.
+  double total = 0.0;
+  for (int b = 1; b < model_->nbody; ++b) {
+    model_->body_mass[b] *= p.mass_scale;
+    for (int k = 0; k < 3; ++k) model_->body_inertia[3 * b + k] *= p.mass_scale;
+    total += model_->body_mass[b];
+  }
+  // The whole robot's CoG moves by the offset when the baselink's own moves by offset x M / m_b.
+  const int base = Id(mjOBJ_BODY, LinkBodyName(desc_.baselink));
+  for (int k = 0; k < 3; ++k) model_->body_ipos[3 * base + k] += p.cog_offset_m[k] * total / model_->body_mass[base];
+  mj_setConst(model_, data_);
+  perturbation_ = p;
   Reset();
 }
 
@@ -55,6 +73,13 @@ int Twin::Id(mjtObj type, const std::string& name) const {
 
 void Twin::Reset() {
   mj_resetData(model_, data_);
+  data_->qpos[0] += perturbation_.start_xy.x();
+  data_->qpos[1] += perturbation_.start_xy.y();
+  const Eigen::Quaterniond yaw(Eigen::AngleAxisd(perturbation_.start_yaw_rad, Eigen::Vector3d::UnitZ()));
+  data_->qpos[3] = yaw.w();
+  data_->qpos[4] = yaw.x();
+  data_->qpos[5] = yaw.y();
+  data_->qpos[6] = yaw.z();
   std::vector<double> q(desc_.standard_joint_angles_rad.data(), desc_.standard_joint_angles_rad.data() + desc_.joint_count());
   SetShape(q, std::vector<double>(static_cast<size_t>(desc_.link_count()), 0.0));
   SetJointTargets(q);
@@ -110,7 +135,7 @@ void Twin::Step() {
   for (size_t i = 0; i < thrust_.size(); ++i) {
     const double target = thrust_cmd_[i];
     thrust_[i] += (target - thrust_[i]) * (dt / (motors_.time_constant_s + dt));
-    const double applied = thrust_[i] > 0.0 ? std::max(0.0, thrust_[i] + noise(rng_)) : 0.0;
+    const double applied = thrust_[i] > 0.0 ? std::max(0.0, perturbation_.thrust_gain[i] * thrust_[i] + noise(rng_)) : 0.0;
     data_->ctrl[thrust_act_[i]] = applied;
   }
   mj_step(model_, data_);

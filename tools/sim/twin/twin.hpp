@@ -12,6 +12,7 @@
 
 #include "delta/robot_model/robot_description.hpp"
 #include "twin/mjcf_builder.hpp"
+#include "twin/perturbation.hpp"
 
 namespace delta::sim {
 
@@ -28,8 +29,11 @@ class Twin {
   Twin(const Twin&) = delete;
   Twin& operator=(const Twin&) = delete;
 
-  // Standard shape, gimbals at zero, at rest at the configured height.
+  // Standard shape, gimbals at zero, at rest at the configured height (at the perturbation's
+  // start position and yaw).
   void Reset();
+  // Makes this twin the perturbed robot of a seed (perturbation.hpp) and resets it.
+  void Apply(const Perturbation& p);
   void SetThrustCommand(const std::vector<double>& thrust_N);   // clamped by ctrlrange (reported)
   void SetJointTargets(const std::vector<double>& q_rad);
   void SetGimbalTargets(const std::vector<double>& phi_rad);
@@ -62,6 +66,7 @@ class Twin {
   mjData* data_ = nullptr;
   std::mt19937 rng_;
   std::vector<double> thrust_cmd_, thrust_, joint_target_, gimbal_target_;
+  Perturbation perturbation_;
   std::vector<int> joint_qpos_, gimbal_qpos_, thrust_act_, joint_act_, gimbal_act_;
   int acc_adr_ = 0, gyro_adr_ = 0;
   struct Disturbance {

@@ -3,6 +3,7 @@
 // IMU pose. Loaded once, validated strictly; every consumer (model, allocators, simulator)
 // builds from it.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -77,6 +78,9 @@ struct RobotDescription {
   double friction_mu = 0.5;
   ImuSpec imu;
   Eigen::VectorXd standard_joint_angles_rad;
+  // Shapes a user asks for by name (`delta cmd joints standard`); "standard" is always one.
+  std::vector<std::pair<std::string, Eigen::VectorXd>> named_shapes_rad;
+  const Eigen::VectorXd* NamedShape(const std::string& name) const;
 
   int link_count() const { return static_cast<int>(links.size()); }
   int joint_count() const { return link_count() - 1; }
