@@ -36,6 +36,6 @@ delta_add_gtest(sil_tests LABEL unit
   LIBS delta_emulated_spinal delta_spinal_bridge delta_twin)
 
 delta_add_gtest(scenario_tests LABEL scenario TIMEOUT 200
-  SOURCES scenario/hover_test.cpp scenario/ground_test.cpp
+  SOURCES scenario/hover_test.cpp scenario/ground_test.cpp scenario/campaign_test.cpp
   LIBS delta_runtime delta_launch Eigen3::Eigen)
 add_dependencies(scenario_tests delta_host delta delta_sim)

@@ -152,7 +152,7 @@ TEST_F(SupervisorGatingTest, ArmIsRefusedWhileTheFlightAllocatorDoesNotSolve) {
            std::string(m.last_request_error).find("allocator") != std::string::npos;
   }, 5s)) << m.last_request_error << "\n" << host_->Log();
   EXPECT_EQ(std::string(m.last_request_error),
-            "arm: pre-arm check failed: allocator: the flight allocator does not solve for the current shape (stage STAGE_LINEAR, solver failed)");
+            "arm: pre-arm check failed: allocator: the flight allocator does not solve for this shape (stage STAGE_LINEAR, solver failed)");
   EXPECT_EQ(m.flight_state, delta_msg_FS_ARM_OFF);
   failing_ = false;
   EXPECT_TRUE(Arm()) << host_->Log();
@@ -197,7 +197,7 @@ TEST_F(SupervisorGatingTest, BadCommandsAreRefusedWithTheReason) {
   EXPECT_EQ(rc6, 0) << log6;
   auto [rc7, log7] = RunCli({"cmd", "joints", "0", "2.0946"});
   EXPECT_EQ(rc7, 1) << log7;
-  EXPECT_NE(log7.find("joints: q2 = 2.0946 rad outside the joint limits [-3.1415927, 2.0943951] (within 0.0001 rad of a limit counts as the limit)"),
+  EXPECT_NE(log7.find("joints: q2 = 2.0946 rad outside the joint limits [-3.14159265, 2.0943951] (within 0.0001 rad of a limit counts as the limit)"),
             std::string::npos)
       << log7;
   auto [rc8, log8] = RunCli({"cmd", "joints", "standard"});

@@ -85,7 +85,7 @@ class FlyingStack {
 // `delta scenario run hover` as a user runs it: the metrics file says it flew and landed.
 TEST(HoverScenario, ArmTakeoffHoverTwentySecondsAndLand) {
   const std::string out = TempPath("hover");
-  auto [rc, log] = RunCli({"scenario", "run", "hover", "--out", out}, 150s);
+  auto [rc, log] = RunCli({"scenario", "run", "hover", "--nominal", "--out", out}, 150s);
   ASSERT_EQ(rc, 0) << log;
   const MetricsFile m(out + "/metrics.json");
   EXPECT_TRUE(m.Flag("landed")) << m.text();
@@ -102,10 +102,11 @@ TEST(HoverScenario, ArmTakeoffHoverTwentySecondsAndLand) {
 }
 
 // The paper's circle experiment, in lockstep simulated time (reproducible, immune to a busy
-// machine); targets are the paper's RMS errors on every axis.
+// machine), on the nominal (calibrated) robot as the paper's; targets are the paper's RMS errors
+// on every axis. The perturbed robots of the seed campaigns are reported apart.
 TEST(CircleScenario, TracksTheCcwCircleNoWorseThanThePaper) {
   const std::string out = TempPath("circle");
-  auto [rc, log] = RunCli({"scenario", "run", "circle", "--lockstep", "--out", out}, 170s);
+  auto [rc, log] = RunCli({"scenario", "run", "circle", "--lockstep", "--nominal", "--out", out}, 170s);
   ASSERT_EQ(rc, 0) << log;
   const MetricsFile m(out + "/metrics.json");
   const Eigen::Vector3d pos = m.Vector("pos_rms_m"), att = m.Vector("att_rms_rad");

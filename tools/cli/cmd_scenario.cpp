@@ -31,7 +31,7 @@ int Campaign(const Args& a, const std::string& name) {
   o.first_domain = dds.domain_id;
   if (o.first_domain + o.jobs - 1 > 232) throw runtime::ConfigError("--domain " + std::to_string(o.first_domain) + " + --jobs exceeds DDS domain 232");
   o.partition = dds.partition;
-  for (const char* f : {"--lockstep", "--container"}) {
+  for (const char* f : {"--lockstep", "--container", "--nominal"}) {
     if (a.Has(f)) o.run_flags.push_back(f);
   }
   for (const char* f : {"--bringup", "--profile"}) {
@@ -51,7 +51,7 @@ int Campaign(const Args& a, const std::string& name) {
 int CmdScenario(int argc, char** argv) {
   auto flags = kDdsFlags;
   flags.insert(flags.end(), {"--seed", "--seeds", "--jobs", "--out", "--bringup", "--profile"});
-  Args a(argc, argv, 2, flags, {"--lockstep", "--container"});
+  Args a(argc, argv, 2, flags, {"--lockstep", "--container", "--nominal"});
   runtime::ConfigureLogging(a.Get("--log-level", "info"));
   const auto& pos = a.positional();
   if (pos.size() == 2 && pos[0] == "campaign") return Campaign(a, pos[1]);
@@ -65,7 +65,8 @@ int CmdScenario(int argc, char** argv) {
   const std::string profile = a.Get("--profile", "min_jerk");
   if (profile != "min_jerk" && profile != "linear") throw runtime::ConfigError("--profile must be min_jerk or linear, got '" + profile + "'");
   const ScenarioResult r =
-      RunScenario(pos[1], DdsFromArgs(a, 23), out, {static_cast<unsigned>(seed), lockstep, a.Has("--container"), a.Get("--bringup", ""), profile == "linear"});
+      RunScenario(pos[1], DdsFromArgs(a, 23), out,
+                  {static_cast<unsigned>(seed), lockstep, a.Has("--container"), a.Get("--bringup", ""), profile == "linear", a.Has("--nominal")});
   std::printf("%s\n", r.summary.c_str());
   if (!r.passed) std::printf("FAILED: %s\n", r.failure.c_str());
   std::printf("wrote %s/metrics.json\n", out.c_str());

@@ -21,7 +21,7 @@ inline constexpr std::array kVerbUsages{
     VerbUsage{"param", "param get COMPONENT NAME | set COMPONENT NAME VALUE | dump [COMPONENT] | describe COMPONENT"},
     VerbUsage{"bench", "bench dds [--samples N] [--seconds S]"},
     VerbUsage{"demo", "demo [--out DIR]"},
-    VerbUsage{"scenario", "scenario run NAME [--seed N] [--out DIR] [--lockstep [--container] | --bringup FILE] [--profile min_jerk|linear]\n"
+    VerbUsage{"scenario", "scenario run NAME [--seed N] [--out DIR] [--lockstep [--container] | --bringup FILE] [--profile min_jerk|linear] [--nominal]\n"
                           "         | campaign NAME --seeds A-B|A,B,C [--jobs J] [--out DIR] [the run flags]"},
     VerbUsage{"cmd", "cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|joints standard|open|square|stand|roll PITCH_RATE [YAW_RATE]|down|fly|locomotion|manipulation"},
     VerbUsage{"spinal", "spinal messages"},

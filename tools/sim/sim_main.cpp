@@ -65,8 +65,9 @@ int main(int argc, char** argv) {
       mjcf.extra_worldbody_xml.assign(std::istreambuf_iterator<char>(f), {});
     }
     sim::Twin twin(desc, mjcf, {}, seed);
-    // The robot and start of this seed (twin/perturbation.hpp); --nominal keeps the description's.
-    const sim::Perturbation perturbation = a.Has("--nominal") ? sim::Perturbation::Nominal(desc.link_count()) : sim::Perturbation::Draw(seed, desc.link_count());
+    // The robot and start of this seed (twin/perturbation.hpp); --nominal (or DELTA_SIM_NOMINAL,
+    // set by scenario runners) keeps the description's.
+    const sim::Perturbation perturbation = a.Has("--nominal") || std::getenv("DELTA_SIM_NOMINAL") != nullptr ? sim::Perturbation::Nominal(desc.link_count()) : sim::Perturbation::Draw(seed, desc.link_count());
     twin.Apply(perturbation);
     // --disturbance LINK,T,DURATION,FX,FY,FZ,TX,TY,TZ (1-based link, s, N, Nm; repeatable)
     for (const auto& spec : a.All("--disturbance")) {

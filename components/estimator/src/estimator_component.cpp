@@ -24,6 +24,7 @@ void EstimatorComponent::Declare(runtime::Declarations& d) {
   imu_timeout_s_ = d.Parameter<double>("imu_timeout_s", 0.5, {.unit = "s", .min = 0.01, .max = 5.0, .description = "unhealthy without IMU this long"});
   gain_p_ = d.Parameter<double>("gains.position", 0.25, {.min = 0.0, .max = 1.0, .description = "share of the position innovation per mocap sample"});
   gain_v_ = d.Parameter<double>("gains.velocity", 20.0, {.unit = "1/s^2", .min = 0.0, .max = 100.0, .description = "velocity correction"});
+  gain_bias_ = d.Parameter<double>("gains.accel_bias", 5.0, {.unit = "1/s^3", .min = 0.0, .max = 100.0, .description = "accelerometer bias correction"});
   gain_att_ = d.Parameter<double>("gains.attitude", 0.02, {.min = 0.0, .max = 1.0, .description = "share of the attitude innovation per mocap sample"});
   // On every IMU sample; the period is only a watchdog (IMU timeout detection), well above the IMU
   // period so that it never races the next sample.
@@ -33,7 +34,7 @@ void EstimatorComponent::Declare(runtime::Declarations& d) {
 void EstimatorComponent::Configure() {
   desc_ = std::make_unique<model::RobotDescription>(model::LoadRobotDescription(robot_()));
   kin_ = std::make_unique<model::Kinematics>(*desc_);
-  filter_ = std::make_unique<PoseFilter>(PoseFilterGains{gain_p_(), gain_v_(), gain_att_(), desc_->gravity_mps2});
+  filter_ = std::make_unique<PoseFilter>(PoseFilterGains{gain_p_(), gain_v_(), gain_bias_(), gain_att_(), desc_->gravity_mps2});
   q_ = desc_->standard_joint_angles_rad;
   phi_ = Eigen::VectorXd::Zero(desc_->link_count());
 }

@@ -11,7 +11,7 @@ constexpr int64_t kHistoryNs = 500'000'000;
 void PoseFilter::Apply(int64_t dt_ns, const Eigen::Vector3d& acc, const Eigen::Vector3d& gyro, PoseEstimate& x) const {
   const double dt = static_cast<double>(dt_ns) * 1e-9;
   if (dt <= 0) return;
-  const Eigen::Vector3d a_W = x.q_WB * acc - Eigen::Vector3d(0, 0, g_.gravity);
+  const Eigen::Vector3d a_W = x.q_WB * (acc - x.acc_bias_B) - Eigen::Vector3d(0, 0, g_.gravity);
   x.p_W += x.v_W * dt + 0.5 * a_W * dt * dt;
   x.v_W += a_W * dt;
   const double angle = gyro.norm() * dt;
@@ -48,6 +48,8 @@ void PoseFilter::Correct(int64_t t_ns, const Eigen::Vector3d& p, const Eigen::Qu
   last_correction_ns_ = t_ns;
   x.p_W += g_.position * innovation_p_;
   x.v_W += g_.velocity * since * innovation_p_;
+  // A reading too high makes the prediction run ahead of the measurement: the bias grows.
+  x.acc_bias_B -= g_.accel_bias * since * (x.q_WB.conjugate() * innovation_p_);
   const Eigen::Quaterniond dq = x.q_WB.conjugate() * q.normalized();
   const Eigen::AngleAxisd aa(dq);
   innovation_att_ = std::abs(aa.angle());

@@ -53,7 +53,7 @@ void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
   setpoint_ = &d.Output<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand);
   mode_ = &d.Output<msg::ModeState>("mode", msg::topic::kModeState, msg::QosClass::kLatched);
   takeoff_height_m_ = d.Parameter<double>("takeoff_height_m", 0.8, {.unit = "m", .min = 0.1, .max = 5.0, .description = "takeoff height above the start"});
-  climb_speed_mps_ = d.Parameter<double>("takeoff_climb_speed_mps", 0.4, {.unit = "m/s", .min = 0.05, .max = 2.0, .description = "peak speed of the minimum-jerk take-off climb"});
+  climb_speed_mps_ = d.Parameter<double>("takeoff_climb_speed_mps", 0.2, {.unit = "m/s", .min = 0.05, .max = 2.0, .description = "peak speed of the minimum-jerk take-off climb"});
   goto_speed_mps_ = d.Parameter<double>("goto_speed_mps", 0.5, {.unit = "m/s", .min = 0.05, .max = 3.0, .description = "speed of the reference on goto"});
   // 3.5 V per cell of the original 6S pack under load.
   low_voltage_V_ = d.Parameter<double>("battery.low_voltage_V", 21.0, {.unit = "V", .min = 0.0, .max = 60.0, .description = "land below this voltage"});

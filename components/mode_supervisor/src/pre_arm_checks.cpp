@@ -28,7 +28,7 @@ std::string FirstFailedPreArmCheck(const PreArmInputs& in) {
     }
   }
   if (!in.allocator_fresh) return "allocator: no fresh flight allocator command";
-  if (!in.allocator_solving) return "allocator: the flight allocator does not solve for the current shape (" + in.allocator_reason + ")";
+  if (!in.allocator_solving) return "allocator: the flight allocator does not solve for this shape (" + in.allocator_reason + ")";
   return "";
 }
 

@@ -33,9 +33,9 @@ TEST(FlightStateMachineTest, ArmTakeoffHoverLandSequence) {
   EXPECT_EQ(sm.state(), delta_msg_FS_TAKEOFF);
   EXPECT_DOUBLE_EQ(sm.target().p.z(), 0.0) << "the climb starts where the robot is";
   EXPECT_TRUE(sm.hold_integrators()) << "on the floor";
-  // Minimum-jerk climb: 1.875 h / v_peak = 3.75 s for 0.8 m at 0.4 m/s, never above 0.8 m.
+  // Minimum-jerk climb: 1.875 h / v_peak = 7.5 s for 0.8 m at 0.2 m/s, never above 0.8 m.
   double t = 0.6, peak_v = 0.0, max_z = 0.0;
-  for (; t < 10.0 && sm.state() == delta_msg_FS_TAKEOFF; t += 0.01) {
+  for (; t < 15.0 && sm.state() == delta_msg_FS_TAKEOFF; t += 0.01) {
     sm.Update(t, Tracking(sm), Request::kNone, nullptr);
     peak_v = std::max(peak_v, sm.target().v.z());
     max_z = std::max(max_z, sm.target().p.z());
@@ -45,8 +45,8 @@ TEST(FlightStateMachineTest, ArmTakeoffHoverLandSequence) {
   }
   EXPECT_EQ(sm.state(), delta_msg_FS_HOVER);
   EXPECT_EQ(sm.reason(), "takeoff height reached");
-  EXPECT_NEAR(t - 0.6, 3.75 + 1.0, 0.05) << "climb, then 1 s converged";
-  EXPECT_NEAR(peak_v, 0.4, 1e-3);
+  EXPECT_NEAR(t - 0.6, 7.5 + 1.0, 0.05) << "climb, then 1 s converged";
+  EXPECT_NEAR(peak_v, 0.2, 1e-3);
   EXPECT_LE(max_z, 0.8 + 1e-12);
   ASSERT_TRUE(sm.Update(t, Tracking(sm), Request::kLand, &err));
   EXPECT_EQ(sm.state(), delta_msg_FS_LAND);
@@ -74,7 +74,7 @@ TEST(FlightStateMachineTest, ALandingOnSomethingEndsInArmOffWithTheReason) {
   sm.Update(0.5, Healthy(), Request::kNone, nullptr);
   sm.Update(0.6, Healthy(), Request::kTakeoff, nullptr);
   double t = 0.6;
-  for (; t < 10.0 && sm.state() == delta_msg_FS_TAKEOFF; t += 0.01) sm.Update(t, Tracking(sm), Request::kNone, nullptr);
+  for (; t < 15.0 && sm.state() == delta_msg_FS_TAKEOFF; t += 0.01) sm.Update(t, Tracking(sm), Request::kNone, nullptr);
   ASSERT_EQ(sm.state(), delta_msg_FS_HOVER);
   sm.Update(t, Tracking(sm), Request::kLand, nullptr);
   // Blocked 0.3 m above the floor (a box under it), at rest.
@@ -91,7 +91,7 @@ TEST(FlightStateMachineTest, ALandingOnSomethingEndsInArmOffWithTheReason) {
   sm2.Update(0.0, Healthy(), Request::kArm, nullptr);
   sm2.Update(0.5, Healthy(), Request::kNone, nullptr);
   sm2.Update(0.6, Healthy(), Request::kTakeoff, nullptr);
-  for (t = 0.6; t < 10.0 && sm2.state() == delta_msg_FS_TAKEOFF; t += 0.01) sm2.Update(t, Tracking(sm2), Request::kNone, nullptr);
+  for (t = 0.6; t < 15.0 && sm2.state() == delta_msg_FS_TAKEOFF; t += 0.01) sm2.Update(t, Tracking(sm2), Request::kNone, nullptr);
   sm2.Update(t, Tracking(sm2), Request::kLand, nullptr);
   auto hovering = Healthy(0.3);
   hovering.v_W.z() = 0.2;
@@ -176,8 +176,8 @@ TEST(FlightStateMachineTest, ForceLandingWithoutEstimatorHaltsOnlyOnceTheImuIsAt
 }
 
 
-// Hovering at 0.8 m from t = 6 s (the climb takes 3.75 s, then 1 s converged).
-constexpr double kHoverAt = 6.0;
+// Hovering at 0.8 m from t = 10 s (the climb takes 7.5 s, then 1 s converged).
+constexpr double kHoverAt = 10.0;
 FlightStateMachine Hovering() {
   FlightStateMachine sm = TakingOff();
   for (double t = 0.7; t < kHoverAt - 0.005; t += 0.01) sm.Update(t, Healthy(sm.target().p.z()), Request::kNone, nullptr);

@@ -41,7 +41,7 @@ TEST(PreArmChecksTest, EachCheckRefusesWithItsName) {
       {"servos: 0 joint and 0 gimbal states, the description has 2 and 3", [](PreArmInputs& p) { p.joints_rad.clear(), p.gimbal_count = 0; }},
       {"servos: q2 = 2.2 rad outside the joint limits [-3.141593, 2.094395]", [](PreArmInputs& p) { p.joints_rad[1] = 2.2; }},
       {"allocator: no fresh flight allocator command", [](PreArmInputs& p) { p.allocator_fresh = false; }},
-      {"allocator: the flight allocator does not solve for the current shape (stage SLSQP, solver failed)",
+      {"allocator: the flight allocator does not solve for this shape (stage SLSQP, solver failed)",
        [](PreArmInputs& p) { p.allocator_solving = false, p.allocator_reason = "stage SLSQP, solver failed"; }},
   };
   for (const auto& c : cases) {

@@ -27,7 +27,7 @@ bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const st
     << "the real-time figure is the one to compare with hardware.\n\n";
   bool all = true;
   auto run = [&](const std::string& name, bool lockstep) {
-    ScenarioResult res = RunScenario(name, dds, out + "/" + name, {seed, lockstep, lockstep, "", false});
+    ScenarioResult res = RunScenario(name, dds, out + "/" + name, {seed, lockstep, lockstep, "", false, true});
     all = all && res.passed;
     r << "### " << name << (lockstep ? " (lockstep, `bringup/sim_container.yaml`)" : " (real time, `bringup/sil_flight.yaml`)")
       << (res.passed ? "" : " — **FAILED: " + res.failure + "**") << "\n\n";

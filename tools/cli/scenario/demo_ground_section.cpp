@@ -22,7 +22,7 @@ bool WriteGroundSection(std::ostream& r, const runtime::DdsConfig& dds, const st
     << "power (idle losses of real motors and ESCs are not modelled), so absolute watts are not comparable, ratios are.\n\n";
   bool all = true;
   auto run = [&](const std::string& name, bool linear = false) {
-    ScenarioResult res = RunScenario(name, dds, out + "/" + name + (linear ? "_linear" : ""), {seed, true, true, "", linear});
+    ScenarioResult res = RunScenario(name, dds, out + "/" + name + (linear ? "_linear" : ""), {seed, true, true, "", linear, true});
     all = all && res.passed;
     return res;
   };

@@ -15,7 +15,7 @@ ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& ou
   std::filesystem::create_directories(out);
   ScenarioResult r;
   r.name = "failsafe_mocap_loss";
-  ScenarioSession s(dds, {opt.seed, opt.lockstep ? 600.0 : 60.0, {"DELTA_SIM_MOCAP_DROPOUT_S=12"}, opt.lockstep, opt.container, opt.bringup});
+  ScenarioSession s(dds, {opt.seed, opt.lockstep ? 600.0 : 60.0, TwinEnvironment(opt, {"DELTA_SIM_MOCAP_DROPOUT_S=12"}), opt.lockstep, opt.container, opt.bringup});
   FlightRecorder rec(s, out + "/failsafe_mocap_loss.csv");
   std::string why;
   Eigen::Vector3d from;

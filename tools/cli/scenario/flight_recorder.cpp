@@ -29,7 +29,7 @@ FlightRecorder::FlightRecorder(ScenarioSession& s, const std::string& csv_path)
     : session_(s), desc_(model::LoadRobotDescription(SourceDir() + "/config/robot_delta.yaml")), envelope_(desc_, kTakeoffHeightM), csv_(csv_path) {
   if (!csv_) throw runtime::ConfigError("cannot write '" + csv_path + "'");
   csv_ << "t_s,recording,ref_x,ref_y,ref_z,x_m,y_m,z_m,err_x,err_y,err_z,roll_rad,pitch_rad,yaw_rad,ref_yaw,"
-          "thrust1_N,thrust2_N,thrust3_N,phi1_rad,phi2_rad,phi3_rad,q1_rad,q2_rad,power_W\n";
+          "thrust1_N,thrust2_N,thrust3_N,phi1_rad,phi2_rad,phi3_rad,q1_rad,q2_rad,power_W,vx_mps,vy_mps,vz_mps,flight_state\n";
 }
 
 void FlightRecorder::Pump(double t) {
@@ -103,7 +103,7 @@ void FlightRecorder::Pump(double t) {
     for (int i = 0; i < 3; ++i) csv_ << "," << last_cmd_.thrust_N[i];
     for (int i = 0; i < 3; ++i) csv_ << "," << s.gimbal_angle_rad[i];
     for (int j = 0; j < 2; ++j) csv_ << "," << s.joint_angle_rad[j];
-    csv_ << "," << power << "\n";
+    csv_ << "," << power << "," << s.v_WC_mps[0] << "," << s.v_WC_mps[1] << "," << s.v_WC_mps[2] << "," << static_cast<int>(session_.mode().flight_state) << "\n";
   }
 }
 

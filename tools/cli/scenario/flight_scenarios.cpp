@@ -20,7 +20,7 @@ constexpr double kMaxThrustN = 26.5;  // per rotor, config/robot_delta.yaml
 
 struct FlightRun {
   FlightRun(const runtime::DdsConfig& dds, const std::string& out, const std::string& name, const ScenarioOptions& opt, double duration_s)
-      : dir(out), session(dds, {opt.seed, opt.lockstep ? 10 * duration_s : duration_s, {}, opt.lockstep, opt.container, opt.bringup}), recorder(session, out + "/" + name + ".csv") {
+      : dir(out), session(dds, {opt.seed, opt.lockstep ? 10 * duration_s : duration_s, TwinEnvironment(opt), opt.lockstep, opt.container, opt.bringup}), recorder(session, out + "/" + name + ".csv") {
     result.name = name;
   }
   // Finishes: common metrics, metrics.json, plots; `failure` empty means the mission completed.

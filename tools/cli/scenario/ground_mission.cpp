@@ -11,7 +11,7 @@
 namespace delta::tools {
 
 SessionOptions GroundSessionOptions(const ScenarioOptions& opt) {
-  SessionOptions so{opt.seed, 900.0, {}, true, opt.container, "", true};
+  SessionOptions so{opt.seed, 900.0, TwinEnvironment(opt), true, opt.container, "", true};
   so.replacements = {{"mode_supervisor.stand.profile:=min_jerk", std::string("mode_supervisor.stand.profile:=") + (opt.linear_profile ? "linear" : "min_jerk")}};
   return so;
 }

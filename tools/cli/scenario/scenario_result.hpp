@@ -2,6 +2,7 @@
 // What a scenario run returns: its metrics (also in DIR/metrics.json), whether it met its own
 // pass condition, and a one-line summary for the console.
 #include <string>
+#include <vector>
 
 #include "scenario/scenario_metrics.hpp"
 #include "delta/runtime/dds_config.hpp"
@@ -22,7 +23,16 @@ struct ScenarioOptions {
   bool container = false;  // lockstep with all components in one process (bringup/sim_container.yaml)
   std::string bringup;     // real time: a bringup file other than bringup/sil_flight.yaml
   bool linear_profile = false;  // stand_up: linear interpolation instead of min-jerk
+  // The twin as the robot description says (no per-seed mass, CoG, motor or start-pose spread:
+  // twin/perturbation.hpp), as the paper's calibrated robot; the sensor noise still follows the seed.
+  bool nominal = false;
 };
+
+// The environment that tells the twin what the options ask of it (DELTA_SIM_NOMINAL).
+inline std::vector<std::string> TwinEnvironment(const ScenarioOptions& opt, std::vector<std::string> more = {}) {
+  if (opt.nominal) more.push_back("DELTA_SIM_NOMINAL=1");
+  return more;
+}
 
 // Flight scenarios (flight_scenarios.cpp): hover, circle, aerial_transform.
 ScenarioResult RunHover(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);

@@ -30,7 +30,7 @@ class EstimatorComponent final : public runtime::Component {
   runtime::OutputPort<msg::RobotState>* state_ = nullptr;
   runtime::OutputPort<msg::EstimatorDiagnostics>* diagnostics_ = nullptr;
   runtime::Param<std::string> robot_;
-  runtime::Param<double> mocap_latency_s_, mocap_timeout_s_, imu_timeout_s_, gain_p_, gain_v_, gain_att_;
+  runtime::Param<double> mocap_latency_s_, mocap_timeout_s_, imu_timeout_s_, gain_p_, gain_v_, gain_bias_, gain_att_;
   std::unique_ptr<model::RobotDescription> desc_;
   std::unique_ptr<model::Kinematics> kin_;
   std::unique_ptr<PoseFilter> filter_;

@@ -2,8 +2,8 @@
 // Baselink pose filter: IMU strapdown prediction (gyro -> attitude, specific force -> velocity ->
 // position) corrected by delayed motion-capture poses. The correction is applied at the
 // measurement's time: the filter keeps a short history of states and IMU samples, rewinds to the
-// measurement, corrects with fixed gains (a steady-state observer) and replays the IMU samples
-// since. Pure: time is an argument.
+// measurement, corrects with fixed gains (a steady-state observer: position, velocity and the
+// accelerometer's bias) and replays the IMU samples since. Pure: time is an argument.
 #include <cstdint>
 #include <deque>
 
@@ -14,6 +14,10 @@ namespace delta::estimation {
 struct PoseFilterGains {
   double position = 0.25;   // fraction of the position innovation applied per mocap sample
   double velocity = 20.0;   // 1/s^2 per metre of innovation, times the time since the last sample
+  // 1/s^3 per metre of innovation, times the time since the last sample: the accelerometer bias.
+  // Without it a constant bias b leaves the velocity off by b x position / velocity gain (0.1 m/s
+  // for the twin's 0.07 m/s^2: the robot seemed to climb while resting on the floor).
+  double accel_bias = 5.0;
   double attitude = 0.1;    // fraction of the attitude innovation per sample
   double gravity = 9.80665;
 };
@@ -22,6 +26,7 @@ struct PoseEstimate {
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero(), v_W = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
   Eigen::Vector3d w_B = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acc_bias_B = Eigen::Vector3d::Zero();   // estimated accelerometer bias
 };
 
 class PoseFilter {

@@ -38,7 +38,7 @@ struct SupervisorParams {
   double goto_speed_mps = 0.5;
   double track_timeout_s = 0.2;        // a trajectory stream this old is held (zero feed-forward)
   double teleop_timeout_s = 0.5;       // teleop with control silent this long -> LAND
-  double takeoff_climb_speed_mps = 0.4;  // peak speed of the minimum-jerk climb
+  double takeoff_climb_speed_mps = 0.2;  // peak speed of the minimum-jerk climb
   double airborne_height_m = 0.02;     // integrators held below this height in TAKEOFF
   double land_lead_m = 0.15;           // the descending reference stays within this of the robot
   double stop_ramp_s = 1.0;            // thrust to idle after touchdown
