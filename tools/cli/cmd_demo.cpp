@@ -11,7 +11,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "cli_args.hpp"
 #include "commands.hpp"
@@ -137,6 +140,25 @@ int CmdDemo(int argc, char** argv) {
   const bool ground_ok = WriteGroundSection(r, dds, out, 1, circle_energy);
   log->info("ground scenarios: {}", ground_ok ? "all passed" : "FAILED (see the report)");
 
+  // Seed campaigns: the same missions on robots and starts the controller was not tuned on.
+  r << "\n## Seed campaigns\n\nEach seed draws the start pose, mass, CoG and motor spread of the twin (README, Seeds and campaigns); "
+    << "`delta scenario campaign NAME --seeds A-B --container`. Per-seed outputs in `campaign/NAME/seed-N/`.\n\n";
+  bool campaigns_ok = true;
+  for (const auto& [name, seeds] : std::vector<std::pair<std::string, std::string>>{{"hover", "2-7"}, {"air_ground", "2-4"}}) {
+    const std::string dir = out + "/campaign/" + name;
+    const std::string cmd = BinDir() + "/delta scenario campaign " + name + " --seeds " + seeds + " --container --jobs 2 --out " + dir + " --domain " +
+                            std::to_string(dds.domain_id) + (dds.partition.empty() ? "" : " --partition " + dds.partition) + " > " + dir + ".log 2>&1";
+    fs::create_directories(dir);
+    const int crc = std::system(cmd.c_str());
+    campaigns_ok = campaigns_ok && crc == 0;
+    std::ifstream summary(dir + "/summary.md");
+    std::string line;
+    // The summary's own title becomes a sub-heading of this section.
+    while (std::getline(summary, line)) r << (line.rfind("# ", 0) == 0 ? "##" + line : line.rfind("## ", 0) == 0 ? "#" + line : line) << "\n";
+    r << "\n";
+  }
+  log->info("seed campaigns: {}", campaigns_ok ? "all seeds passed" : "FAILED (see the report)");
+
   // The model and allocation analyses, so that the report shows the mathematical core too.
   r << "\n## Model and allocation analyses\n\nEach runs as `delta analyze <name>`; full metrics in the sub-folders.\n\n";
   for (const std::string name : {"tilt", "joint-torque", "payload", "ee-force", "alloc-bench"}) {
@@ -150,10 +172,10 @@ int CmdDemo(int argc, char** argv) {
   }
   log->info("wrote {}/report.md: pose {:.1f} Hz, echo {:.1f} Hz, hop median {:.0f} us p99 {:.0f} us", out, pose_hz, echo_hz,
             latency_us.Quantile(0.5), latency_us.Quantile(0.99));
-  const bool ok = launch_rc == 0 && n_echo > 0 && delivered > 0.9 && flight_ok && ground_ok;
+  const bool ok = launch_rc == 0 && n_echo > 0 && delivered > 0.9 && flight_ok && ground_ok && campaigns_ok;
   if (!ok)
-    log->error("demo failed: launcher exit {}, {} echoes for {} poses, flight scenarios passed: {}, ground scenarios passed: {}", launch_rc, n_echo,
-               n_pose, flight_ok, ground_ok);
+    log->error("demo failed: launcher exit {}, {} echoes for {} poses, flight scenarios passed: {}, ground scenarios passed: {}, campaigns passed: {}",
+               launch_rc, n_echo, n_pose, flight_ok, ground_ok, campaigns_ok);
   return ok ? 0 : 1;
 }
 

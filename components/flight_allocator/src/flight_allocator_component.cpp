@@ -104,7 +104,10 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
     allocator_->SeedVectoring(phi);
     last_phi_cmd_ = phi;
   }
-  if (!flying) last_phi_cmd_ = phi;
+  if (!flying) {
+    last_phi_cmd_ = phi;
+    recovering_ = 0;
+  }
   in_control_ = flying;
   const bool integrate = flying && !setpoint_->value().hold_integrators;
   const double dt = std::max(runtime::ToSeconds(ctx.dt), 1e-3);
@@ -133,7 +136,11 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
     dir_W[k] = in.R_WC * kin_cmd_->R_CL[k] * alloc::RotorGeometry::Dir(geometry.tilt_rad[i], r.phi[i]);
   }
   const unsigned down_mask = RemoveDownwardThrust(dir_W, envelope_.max_downward_thrust_N, r.lambda);
-  const std::string note = EnvelopeNote(lift_bounded, envelope_.min_lift_fraction, step_mask, envelope_.max_vectoring_step_rad, down_mask);
+  recovering_ |= down_mask;
+  if (last_thrust_cmd_.size() != r.lambda.size()) last_thrust_cmd_ = Eigen::VectorXd::Zero(r.lambda.size());
+  const unsigned returning = ReturnCutThrust(last_thrust_cmd_, envelope_.thrust_return_step_N, recovering_, r.lambda);
+  last_thrust_cmd_ = r.lambda;
+  const std::string note = EnvelopeNote(lift_bounded, envelope_.min_lift_fraction, step_mask, envelope_.max_vectoring_step_rad, down_mask, returning);
   msg::ActuatorCommand c;
   msg::AllocatorDiagnostics dg;
   components::ToMessages(r, delta_msg_ALLOC_FLIGHT, s.header.sample_stamp_ns, solve_us, "", c, dg);

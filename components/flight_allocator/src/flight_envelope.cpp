@@ -42,6 +42,21 @@ unsigned RemoveDownwardThrust(const std::vector<Eigen::Vector3d>& dir_W, double 
   return mask;
 }
 
+unsigned ReturnCutThrust(const Eigen::VectorXd& previous, double step_N, unsigned& recovering, Eigen::VectorXd& lambda) {
+  unsigned held = 0;
+  for (Eigen::Index i = 0; i < lambda.size(); ++i) {
+    const unsigned bit = 1u << i;
+    if (!(recovering & bit)) continue;
+    if (lambda[i] > previous[i] + step_N) {
+      lambda[i] = previous[i] + step_N;
+      held |= bit;
+    } else {
+      recovering &= ~bit;
+    }
+  }
+  return held;
+}
+
 double MaxDownwardThrust(const std::vector<Eigen::Vector3d>& dir_W, const Eigen::VectorXd& lambda) {
   double worst = 0.0;
   for (Eigen::Index i = 0; i < lambda.size(); ++i) worst = std::max(worst, -lambda[i] * dir_W[static_cast<size_t>(i)].z());
@@ -62,7 +77,8 @@ std::string Rotors(unsigned mask) {
 
 }  // namespace
 
-std::string EnvelopeNote(bool lift_bounded, double min_lift_fraction, unsigned step_mask, double max_step, unsigned down_mask) {
+std::string EnvelopeNote(bool lift_bounded, double min_lift_fraction, unsigned step_mask, double max_step, unsigned down_mask,
+                         unsigned returning_mask) {
   std::string note;
   auto add = [&](const std::string& part) {
     if (!note.empty()) note += "; ";
@@ -81,6 +97,12 @@ std::string EnvelopeNote(bool lift_bounded, double min_lift_fraction, unsigned s
     std::string part = "downward thrust of rotor(s) ";
     part += Rotors(down_mask);
     part += " removed";
+    add(part);
+  }
+  if (returning_mask) {
+    std::string part = "thrust of rotor(s) ";
+    part += Rotors(returning_mask);
+    part += " returning after a cut";
     add(part);
   }
   return note;

@@ -83,3 +83,28 @@ TEST(FlightEnvelopeTest, DownwardThrustIsRemovedAndReported) {
 
 }  // namespace
 }  // namespace delta::flight
+
+namespace delta::flight {
+namespace {
+
+TEST(FlightEnvelopeTest, ACutRotorReturnsStepByStep) {
+  unsigned recovering = 0b010;
+  Eigen::VectorXd previous(3), lambda(3);
+  previous << 10.0, 0.0, 10.0;
+  lambda << 10.5, 12.0, 9.0;  // rotor 2's gimbal has turned up: the solver wants 12 N at once
+  EXPECT_EQ(ReturnCutThrust(previous, 1.0, recovering, lambda), 0b010u);
+  EXPECT_DOUBLE_EQ(lambda[1], 1.0);
+  EXPECT_DOUBLE_EQ(lambda[0], 10.5) << "rotors not cut are untouched";
+  for (int k = 0; k < 20 && recovering; ++k) {
+    previous = lambda;
+    lambda[1] = 12.0;
+    ReturnCutThrust(previous, 1.0, recovering, lambda);
+    EXPECT_LE(lambda[1] - previous[1], 1.0 + 1e-12);
+  }
+  EXPECT_EQ(recovering, 0u);
+  EXPECT_DOUBLE_EQ(lambda[1], 12.0);
+  EXPECT_EQ(EnvelopeNote(false, 0.1, 0, 0.125, 0, 0b010), "thrust of rotor(s) 2 returning after a cut");
+}
+
+}  // namespace
+}  // namespace delta::flight

@@ -91,6 +91,7 @@ bool GroundModeMachine::Down(double t, const Eigen::Matrix3d& R_WB, std::string*
   down_spin_ = -ref_.rpy.y();
   profile_ = ground::StandUpProfile(M_PI / 2, 0.0, p_.stand_duration_s, p_.stand_shape);
   t0_ = last_t_ = t;
+  rest_from_s_ = 1e18;
   mode_ = delta_msg_GM_DOWN;
   reason_ = "down requested";
   return true;
@@ -108,6 +109,16 @@ bool GroundModeMachine::Fly(const Eigen::Matrix3d& R_WB, std::string* error) {
   mode_ = delta_msg_GM_FLYING;
   reason_ = "fly requested";
   return true;
+}
+
+double GroundModeMachine::thrust_scale(double t) const {
+  if (mode_ != delta_msg_GM_DOWN) return 1.0;
+  const double from = std::min(rest_from_s_, t0_ + profile_.duration());
+  return std::clamp(1.0 - (t - from) / p_.rest_ramp_s, 0.0, 1.0);
+}
+
+void GroundModeMachine::Rest(double t) {
+  if (mode_ == delta_msg_GM_DOWN) rest_from_s_ = std::min(rest_from_s_, t);
 }
 
 void GroundModeMachine::Abort(const std::string& why) {

@@ -7,6 +7,8 @@
 
 #include <Eigen/Geometry>
 
+#include "delta/ground_control/allocation_frame.hpp"
+
 namespace delta::supervisor {
 
 using namespace std::chrono_literals;
@@ -274,7 +276,14 @@ bool ModeSupervisorComponent::HandleGroundRequest(double t, const SupervisorInpu
 }
 
 void ModeSupervisorComponent::SuperviseGround(double t, const SupervisorInputs& in, const runtime::TickContext& ctx) {
-  if (ground_->valid(ctx.now) && ground_->updated()) failed_ground_allocations_ = ground_->value().solver_ok ? 0 : failed_ground_allocations_ + 1;
+  // Resting at the end of DOWN the frames carry the robot and the allocator's thrust is not sent:
+  // its failures there (a lying robot is not its problem) are no reason to stop.
+  // Near the end of DOWN the robot may tip onto its frames faster than the profile: failures
+  // there start the rest at once instead of stopping the motors.
+  const bool nearly_down = gm_->mode() == delta_msg_GM_DOWN && state_->has_value() && ground::PlaneTilt(MeasuredAttitude()) < kNearlyLyingRad;
+  if (nearly_down && ground_->valid(ctx.now) && !ground_->value().solver_ok) gm_->Rest(t);
+  const bool resting = gm_->mode() == delta_msg_GM_DOWN && (gm_->thrust_scale(t) < 1.0 || nearly_down);
+  if (ground_->valid(ctx.now) && ground_->updated()) failed_ground_allocations_ = ground_->value().solver_ok || resting ? 0 : failed_ground_allocations_ + 1;
   if (gm_->mode() == delta_msg_GM_FLYING) return;
   // On the ground the safe action is to stop the motors: the frames carry the robot.
   std::string why;
@@ -308,6 +317,7 @@ void ModeSupervisorComponent::PublishBoardCommand(const runtime::TickContext& ct
     for (int i = 0; i < c.rotor_count; ++i) c.thrust_N[i] *= sm_->thrust_scale();
   } else if (on_ground_control) {
     c = ground_->value();
+    for (int i = 0; i < c.rotor_count; ++i) c.thrust_N[i] *= gm_->thrust_scale(ctx.now.seconds());
   }
   c.rotor_count = c.rotor_count ? c.rotor_count : static_cast<uint8_t>(desc_->link_count());
   c.armed = sm_->motors_armed();

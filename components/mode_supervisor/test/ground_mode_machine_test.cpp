@@ -133,9 +133,7 @@ TEST(CommandBlendTest, HandOverRampsFromTheLastCommandAndStoppingIsImmediate) {
     b.Apply(t, f);
     max_step = std::max(max_step, std::abs(f.thrust_N[0] - previous));
     previous = f.thrust_N[0];
-    if (t < 0.3) {
-      EXPECT_TRUE(std::abs(f.vectoring_rad[0]) > 2.9) << "3.0 -> -3.0 the short way, through pi";
-    }
+    EXPECT_EQ(f.vectoring_rad[0], -3.0) << "the flight allocator's vectoring stands (it continues from the gimbals itself)";
   }
   EXPECT_EQ(previous, 12.0);
   EXPECT_LT(max_step, 8.0 * 0.01 / 0.3 + 1e-9) << "8 N over 0.3 s in 10 ms steps";
@@ -148,8 +146,35 @@ TEST(CommandBlendTest, HandOverRampsFromTheLastCommandAndStoppingIsImmediate) {
   b.Apply(0.61, g2);
   EXPECT_NEAR(g2.thrust_N[0], 0.0, 1e-9);
   auto g3 = Command(delta_msg_ALLOC_GROUND, 9.0, 0.0);
-  b.Apply(0.76, g3);
-  EXPECT_NEAR(g3.thrust_N[0], 4.5, 1e-9);
+  for (int k = 1; k <= 15; ++k) {
+    g3 = Command(delta_msg_ALLOC_GROUND, 9.0, 0.0);
+    b.Apply(0.61 + 0.01 * k, g3);
+  }
+  EXPECT_NEAR(g3.thrust_N[0], 4.5, 1e-9) << "half-way through the 0.3 s blend";
+  // Into the ground allocator the vectoring blends too, the short way round.
+  CommandBlend to_ground(0.3);
+  auto f3 = Command(delta_msg_ALLOC_FLIGHT, 5.0, 3.0);
+  to_ground.Apply(0.0, f3);
+  for (double t = 0.01; t < 0.29; t += 0.01) {
+    auto g4 = Command(delta_msg_ALLOC_GROUND, 5.0, -3.0);
+    to_ground.Apply(t, g4);
+    EXPECT_GT(std::abs(g4.vectoring_rad[0]), 2.9) << "3.0 -> -3.0 the short way, through pi";
+  }
+  // A source that brings a rotor in late (0 -> 15 N in one command) is followed at 1.5 N per
+  // command, also past the end of the blend, until caught up.
+  CommandBlend late(0.3);
+  auto g5 = Command(delta_msg_ALLOC_GROUND, 0.0, 0.0);
+  g5.armed = true;
+  late.Apply(0.0, g5);
+  double prev = 0.0, worst = 0.0, t = 0.01;
+  for (; t < 1.0; t += 0.01) {
+    auto f4 = Command(delta_msg_ALLOC_FLIGHT, t < 0.2 ? 0.0 : 15.0, 0.0);
+    late.Apply(t, f4);
+    worst = std::max(worst, std::abs(f4.thrust_N[0] - prev));
+    prev = f4.thrust_N[0];
+  }
+  EXPECT_LE(worst, 1.5 + 1e-9);
+  EXPECT_EQ(prev, 15.0) << "caught up";
   // Disarmed before: nothing to blend from.
   CommandBlend fresh(0.3);
   auto off = Command(delta_msg_ALLOC_SUPERVISOR_SAFE, 0.0, 0.0);

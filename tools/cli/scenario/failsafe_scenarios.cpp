@@ -70,7 +70,9 @@ ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& ou
   return r;
 }
 
-ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
+namespace {
+
+ScenarioResult Dispatch(const std::string& name, const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
   if (name == "hover") return RunHover(dds, out, opt);
   if (name == "circle") return RunCircle(dds, out, opt);
   if (name == "aerial_transform") return RunAerialTransform(dds, out, opt);
@@ -81,6 +83,17 @@ ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dd
   if (name == "air_ground") return RunAirGround(dds, out, opt);
   if (name == "disturbance") return RunDisturbance(dds, out, opt);
   throw runtime::ConfigError("unknown scenario '" + name + "' (available: " + std::string(kScenarioNames) + ")");
+}
+
+}  // namespace
+
+ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
+  ScenarioResult r = Dispatch(name, dds, out, opt);
+  // Every scenario's metrics say whether its mission completed and why not (campaigns read them).
+  if (r.metrics.Raw("completed").empty()) r.metrics.Set("completed", r.passed);
+  if (!r.passed && r.metrics.Raw("failure").empty()) r.metrics.Set("failure", r.failure.empty() ? std::string("not passed (no reason given)") : r.failure);
+  r.metrics.WriteJson(out + "/metrics.json");
+  return r;
 }
 
 }  // namespace delta::tools

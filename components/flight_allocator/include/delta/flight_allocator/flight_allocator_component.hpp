@@ -11,7 +11,8 @@
 // zero (and while the setpoint says hold_integrators). The flight envelope (flight_envelope.hpp)
 // acts on every command: lift at least 10 % of the weight, vectoring on the branch the gimbals
 // are on and within the flight range of the description, stepped at the gimbal rate limit, no
-// rotor pushing down; what acted is in the diagnostics' envelope_note.
+// rotor pushing down (its thrust then returns at 1 N per command); what acted is in the
+// diagnostics' envelope_note.
 #include <memory>
 #include <optional>
 
@@ -52,6 +53,8 @@ class FlightAllocatorComponent final : public runtime::Component {
   EnvelopeLimits envelope_;
   bool in_control_ = false;           // a flight setpoint was valid on the previous tick
   Eigen::VectorXd last_phi_cmd_;      // the vectoring command continues from here
+  Eigen::VectorXd last_thrust_cmd_;
+  unsigned recovering_ = 0;           // rotors whose thrust returns after a downward cut
   std::string last_note_;
 };
 

@@ -16,6 +16,7 @@ struct EnvelopeLimits {
   double min_lift_fraction = 0.1;
   double max_vectoring_step_rad = 0.125;   // gimbal rate limit x command period
   double max_downward_thrust_N = 0.5;      // per rotor, world -z component
+  double thrust_return_step_N = 1.0;       // a cut rotor's thrust returns at most this per command
   double mech_lower_rad = -15.0, mech_upper_rad = 15.0;  // the gimbals' multi-turn range
 };
 
@@ -33,11 +34,17 @@ unsigned ContinueVectoring(const Eigen::VectorXd& solved, const Eigen::VectorXd&
 // dir_W[i], world frame) points down by more than the bound. Returns the mask of rotors cut.
 unsigned RemoveDownwardThrust(const std::vector<Eigen::Vector3d>& dir_W, double max_down_N, Eigen::VectorXd& lambda);
 
+// A rotor cut for pushing down (bit in `recovering`) comes back at most `step_N` per command, not
+// at once when its gimbal has turned past horizontal; the bit clears when it has caught up.
+// Returns the mask of rotors held back this time.
+unsigned ReturnCutThrust(const Eigen::VectorXd& previous, double step_N, unsigned& recovering, Eigen::VectorXd& lambda);
+
 // Largest downward world component of any rotor's force, N (0 when none points down).
 double MaxDownwardThrust(const std::vector<Eigen::Vector3d>& dir_W, const Eigen::VectorXd& lambda);
 
 // "vertical force target raised to 10 % of the weight; vectoring step of rotors 1 limited to
 // 0.125 rad", or empty when nothing acted.
-std::string EnvelopeNote(bool lift_bounded, double min_lift_fraction, unsigned step_mask, double max_step, unsigned down_mask);
+std::string EnvelopeNote(bool lift_bounded, double min_lift_fraction, unsigned step_mask, double max_step, unsigned down_mask,
+                         unsigned returning_mask = 0);
 
 }  // namespace delta::flight

@@ -30,6 +30,9 @@ struct GroundParams {
   double standing_converged_rad = 0.2;     // standing_baselink_roll_converged_thresh
   double pitch_update_thresh_rad = 0.2;    // rolling_pitch_update_thresh
   double lying_thresh_rad = 0.1;           // the plane this close to horizontal counts as lying
+  // DOWN: once its profile has ended the thrust ramps to idle over this time and the frames take
+  // the robot (a robot lighter than its description was held a few degrees up by the thrust).
+  double rest_ramp_s = 1.0;
 };
 
 struct BaselinkReference {
@@ -53,11 +56,18 @@ class GroundModeMachine {
 
   delta_msg_GroundMode mode() const { return mode_; }
   const std::string& reason() const { return reason_; }
+
+  // Share of the ground allocator's thrust sent to the board: 1, ramping to 0 at the end of DOWN.
+  double thrust_scale(double t) const;
+  // DOWN: the thrust ramps to idle from now (if not already), e.g. when the robot tips onto its
+  // frames before the profile has ended.
+  void Rest(double t);
   bool lying(const Eigen::Matrix3d& R_WB) const;
   // Rotation of the measured attitude away from the reference, in the reference CoG frame.
   static Eigen::Vector3d AttitudeError(const Eigen::Matrix3d& R_WB, const BaselinkReference& ref);
 
  private:
+  double rest_from_s_ = 1e18;   // DOWN: when the thrust began to ramp to idle (if before the profile's end)
   bool Standing(double t, const Eigen::Matrix3d& R_WB) const;
   GroundParams p_;
   delta_msg_GroundMode mode_ = delta_msg_GM_FLYING;

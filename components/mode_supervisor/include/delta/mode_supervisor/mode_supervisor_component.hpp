@@ -62,6 +62,7 @@ class ModeSupervisorComponent final : public runtime::Component {
   // Consecutive allocator results from a fallback stage; 10 (0.1 s at 100 Hz) force-land.
   static constexpr int kMaxFailedAllocations = 10;
   static constexpr double kJointLimitTolerance_rad = 1e-4;
+  static constexpr double kNearlyLyingRad = 0.35;  // DOWN: the frames are about to take the robot
   int failed_allocations_ = 0, failed_ground_allocations_ = 0;
   std::string trajectory_error_, teleop_error_;
   void HandleTeleop(const runtime::TickContext& ctx);
