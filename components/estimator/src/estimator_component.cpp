@@ -24,7 +24,7 @@ void EstimatorComponent::Declare(runtime::Declarations& d) {
   imu_timeout_s_ = d.Parameter<double>("imu_timeout_s", 0.5, {.unit = "s", .min = 0.01, .max = 5.0, .description = "unhealthy without IMU this long"});
   gain_p_ = d.Parameter<double>("gains.position", 0.25, {.min = 0.0, .max = 1.0, .description = "share of the position innovation per mocap sample"});
   gain_v_ = d.Parameter<double>("gains.velocity", 20.0, {.unit = "1/s^2", .min = 0.0, .max = 100.0, .description = "velocity correction"});
-  gain_bias_ = d.Parameter<double>("gains.accel_bias", 5.0, {.unit = "1/s^3", .min = 0.0, .max = 100.0, .description = "accelerometer bias correction"});
+  gain_bias_ = d.Parameter<double>("gains.accel_bias", 20.0, {.unit = "1/s^3", .min = 0.0, .max = 100.0, .description = "accelerometer bias correction"});
   gain_att_ = d.Parameter<double>("gains.attitude", 0.02, {.min = 0.0, .max = 1.0, .description = "share of the attitude innovation per mocap sample"});
   // On every IMU sample; the period is only a watchdog (IMU timeout detection), well above the IMU
   // period so that it never races the next sample.

@@ -17,7 +17,7 @@ struct PoseFilterGains {
   // 1/s^3 per metre of innovation, times the time since the last sample: the accelerometer bias.
   // Without it a constant bias b leaves the velocity off by b x position / velocity gain (0.1 m/s
   // for the twin's 0.07 m/s^2: the robot seemed to climb while resting on the floor).
-  double accel_bias = 5.0;
+  double accel_bias = 20.0;
   double attitude = 0.1;    // fraction of the attitude innovation per sample
   double gravity = 9.80665;
 };
