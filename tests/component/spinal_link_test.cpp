@@ -70,6 +70,56 @@ TEST_F(SpinalLinkTest, CommandsArmTheBoardAndAStaleStreamForcesALanding) {
   std::this_thread::sleep_for(1s);
   EXPECT_THAT(bridge->Log(), HasSubstr("FORCE_LANDING sent"));
   EXPECT_THAT(board->Log(), HasSubstr("FORCE_LANDING"));
+  // A force-landing board is armed: the status must not say otherwise.
+  runtime::Reader<msg::BoardStatus> status(p_, msg::topic::kBoardStatus, runtime::QosClass::kLatched);
+  msg::BoardStatus st{};
+  ASSERT_TRUE(WaitFor([&] { return status.TakeLatest(st); }, 2s));
+  EXPECT_TRUE(st.force_landing);
+  EXPECT_TRUE(st.armed) << "FORCE_LANDING's ack is not a disarm";
+  EXPECT_TRUE(st.arm_state_known);
+}
+
+// Issue 19's first drill at the link level: the bridge dies while the board is armed, the board
+// force-lands on its own, a new bridge starts with the supervisor saying disarmed. The new bridge
+// does not know the board's state, says so, and sends ARM_OFF until the board acknowledges it.
+TEST_F(SpinalLinkTest, ARestartedBridgeDisarmsTheBoardItFindsArmed) {
+  auto board = StartBoard("board_restart");
+  ASSERT_TRUE(WaitFor([&] { return access(link_.c_str(), F_OK) == 0; }, 5s));
+  runtime::Writer<msg::ActuatorCommand> cmd(p_, msg::topic::kBoardCommand, runtime::QosClass::kCommand);
+  runtime::Reader<msg::ImuSample> imu(p_, msg::topic::kImu, runtime::QosClass::kStream);
+  runtime::Reader<msg::BoardStatus> status(p_, msg::topic::kBoardStatus, runtime::QosClass::kLatched);
+  msg::ActuatorCommand c{};
+  c.armed = true;
+  c.rotor_count = 3;
+  for (int i = 0; i < 3; ++i) c.thrust_N[i] = 6.0;
+  {
+    auto bridge = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_}, "bridge_first");
+    ASSERT_TRUE(WaitFor([&] { msg::ImuSample s; return imu.TakeLatest(s); }, 10s)) << bridge->Log();
+    for (int k = 0; k < 50; ++k) {
+      cmd.Write(c);
+      std::this_thread::sleep_for(20ms);
+    }
+    ASSERT_THAT(board->Log(), HasSubstr("board: ARMED"));
+    bridge->Signal(SIGKILL);
+    bridge->Wait(3s);
+  }
+  // The board's own 500 ms failsafe: still armed, landing at its force-landing thrust.
+  ASSERT_TRUE(WaitFor([&] { return board->Log().find("FORCE_LANDING") != std::string::npos; }, 3s)) << board->Log();
+  auto bridge2 = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_}, "bridge_second");
+  ASSERT_TRUE(WaitFor([&] { msg::ImuSample s; return imu.TakeLatest(s); }, 10s)) << bridge2->Log();
+  msg::BoardStatus st{};
+  c.armed = false;
+  for (int i = 0; i < 3; ++i) c.thrust_N[i] = 0.0;
+  bool saw_unknown = false;
+  const bool disarmed = WaitFor([&] {
+    cmd.Write(c);
+    std::this_thread::sleep_for(20ms);
+    if (!status.TakeLatest(st)) return false;
+    saw_unknown = saw_unknown || (st.link_up && !st.arm_state_known);
+    return st.arm_state_known && !st.armed;
+  }, 5s);
+  EXPECT_TRUE(disarmed) << "known " << st.arm_state_known << " armed " << st.armed << "\n" << bridge2->Log();
+  EXPECT_THAT(board->Log(), HasSubstr("board: DISARMED"));
 }
 
 TEST_F(SpinalLinkTest, LineNoiseIsSkippedAndTheStreamKeepsItsRate) {

@@ -142,8 +142,13 @@ void SpinalBridgeComponent::Configure() {
   host_->Subscribe("flight_config_ack", [this](const AnnouncedTopic&, std::span<const uint8_t> p) {
     const uint8_t cmd = Deserialize<UInt8>(p).data;
     std::lock_guard l(mu_);
+    // A force-landing board is still armed (it descends at its landing thrust): only ARM_OFF's
+    // ack says disarmed. Taking FORCE_LANDING's for one left the board armed at 3 x 5 N on the
+    // floor while the host reported it disarmed (no ARM_OFF was ever sent).
     if (cmd == FlightConfigCmd::kArmOn) board_armed_ = true;
-    if (cmd == FlightConfigCmd::kArmOff || cmd == FlightConfigCmd::kForceLanding) board_armed_ = false;
+    if (cmd == FlightConfigCmd::kArmOff) board_armed_ = false;
+    if (cmd == FlightConfigCmd::kArmOn || cmd == FlightConfigCmd::kArmOff) board_arm_known_ = true;
+    if (cmd == FlightConfigCmd::kForceLanding) board_armed_ = board_arm_known_ = true;
     board_landing_ = cmd == FlightConfigCmd::kForceLanding;
     last_ack_ = cmd;
     ack_valid_ = true;
@@ -217,7 +222,8 @@ void SpinalBridgeComponent::IoLoop() {
         was_open = false;
         std::lock_guard l(mu_);
         connected_ = false;
-        board_armed_ = false;
+        // Whatever the board does now is not known until it acknowledges again.
+        board_arm_known_ = false;
       }
       if (now - last_attempt < static_cast<int64_t>(reconnect_s_() * 1e9)) {
         std::this_thread::sleep_for(10ms);
@@ -283,10 +289,11 @@ void SpinalBridgeComponent::SendCommand(const msg::ActuatorCommand& c, const run
   const bool fresh = c.header.sample_stamp_ns != last_chain_stamp_ns_;
   last_chain_stamp_ns_ = c.header.sample_stamp_ns;
   if (from_chain && fresh && c.header.sample_stamp_ns > 0 && c.header.sample_stamp_ns <= ctx.now.ns) chain_latency_us_.Add(static_cast<double>(ctx.now.ns - c.header.sample_stamp_ns) * 1e-3);
-  bool armed;
+  bool armed, known;
   {
     std::lock_guard l(mu_);
     armed = board_armed_;
+    known = board_arm_known_;
   }
   // Frames are built on the I/O thread (it owns the negotiated topic table).
   auto publish = [this](auto make) {
@@ -306,7 +313,11 @@ void SpinalBridgeComponent::SendCommand(const msg::ActuatorCommand& c, const run
     publish([&](RosserialHost& h) { return h.Publish("uav_info", uav); });
     publish([&](RosserialHost& h) { return h.Publish("motor_info", pwm); });
     publish([&](RosserialHost& h) { return h.Publish("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOn}); });
-  } else if (!c.armed && armed) {
+  } else if (!c.armed && (armed || !known) && ctx.now.ns - last_arm_off_ns_ >= kArmOffRepeatNs) {
+    // Disarmed is a level, not an edge: while the supervisor says disarmed and the board has not
+    // acknowledged ARM_OFF (after a start or a restart of this bridge, or armed), ARM_OFF is sent
+    // again at 2 Hz; a disarmed Spinal just acknowledges it.
+    last_arm_off_ns_ = ctx.now.ns;
     publish([&](RosserialHost& h) { return h.Publish("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOff}); });
   }
   FourAxisCommand f;
@@ -436,6 +447,7 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
     std::lock_guard l(mu_);
     st.link_up = connected_;
     st.armed = board_armed_;
+    st.arm_state_known = board_arm_known_;
     st.force_landing = board_landing_;
     st.last_ack = last_ack_;
     st.ack_valid = ack_valid_;

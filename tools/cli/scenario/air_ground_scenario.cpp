@@ -41,7 +41,7 @@ ScenarioResult RunAirGround(const runtime::DdsConfig& dds, const std::string& ou
     step = "land";
     if (!s.Request(delta_msg_CMD_LAND, {}, &why)) return false;
     if (!wait_flight(delta_msg_FS_ARM_OFF, 25.0)) return why = "not landed (ARM_OFF) within 25 s", false;
-    return true;
+    return s.WaitBoardDisarmed(2.0, &why, pump);
   };
   auto arm = [&] {
     step = "arm";

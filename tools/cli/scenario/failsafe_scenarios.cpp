@@ -43,7 +43,7 @@ ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& ou
   bool board_disarmed = false;
   s.RunFor(stopped ? 3.0 : 0.0, [&](double) {
     const auto bs = s.board_status();
-    board_disarmed = bs.ack_valid && !bs.armed;
+    board_disarmed = bs.arm_state_known && !bs.armed;  // ARM_OFF acknowledged, not a FORCE_LANDING ack
     return !board_disarmed;
   });
   const double last_mocap = rec.last_mocap_s();

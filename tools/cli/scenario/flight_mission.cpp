@@ -37,7 +37,7 @@ bool Land(ScenarioSession& s, FlightRecorder& rec, std::string* why) {
     *why = "not landed (ARM_OFF) within 25 s: " + std::string(s.mode().last_transition_reason);
     return false;
   }
-  return true;
+  return s.WaitBoardDisarmed(2.0, why, [&](double t) { rec.Pump(t); });
 }
 
 void Hold(ScenarioSession& s, FlightRecorder& rec, double seconds) {

@@ -142,6 +142,20 @@ bool ScenarioSession::WaitMode(delta_msg_FlightState want, double timeout_s, con
   return false;
 }
 
+bool ScenarioSession::WaitBoardDisarmed(double timeout_s, std::string* why, const std::function<void(double)>& each) {
+  for (const double until = Since() + timeout_s; Since() < until;) {
+    Poll();
+    if (each) each(Since());
+    if (inbox_.status.arm_state_known && !inbox_.status.armed) return true;
+    backend_->Wait();
+  }
+  if (why) {
+    *why = std::string("board not confirmed disarmed ") + std::to_string(timeout_s).substr(0, 3) + " s after the supervisor's ARM_OFF (status: " +
+           (inbox_.status.arm_state_known ? (inbox_.status.armed ? "armed" : "disarmed") : "arm state unknown") + ")";
+  }
+  return false;
+}
+
 void ScenarioSession::RunFor(double seconds, const std::function<bool(double)>& each) {
   for (const double until = Since() + seconds; Since() < until;) {
     Poll();

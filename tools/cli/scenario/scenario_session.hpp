@@ -45,6 +45,9 @@ class ScenarioSession {
   bool Request(delta_msg_ModeCommandKind k, const std::vector<double>& args = {}, std::string* error = nullptr);
   // Polls until the flight state is `want`, calling `each(t)` every 10 ms.
   bool WaitMode(delta_msg_FlightState want, double timeout_s, const std::function<void(double)>& each = {});
+  // Waits until the bridge reports the board's ARM_OFF acknowledged (arm state known, not armed);
+  // false with what the status said otherwise. The host saying disarmed is not enough.
+  bool WaitBoardDisarmed(double timeout_s, std::string* why, const std::function<void(double)>& each = {});
   // Calls `each(t)` every 10 ms for `seconds`; stops early when `each` returns false.
   void RunFor(double seconds, const std::function<bool(double)>& each);
   void StreamTrajectory(const msg::PoseSetpoint& s) { backend_->Send(s); }

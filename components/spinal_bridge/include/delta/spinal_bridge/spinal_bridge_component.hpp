@@ -76,7 +76,10 @@ class SpinalBridgeComponent final : public runtime::Component {
   std::deque<msg::ServoStates> servo_in_;
   std::deque<msg::BatteryState> battery_in_;
   std::vector<std::vector<uint8_t>> outbox_;
-  bool board_armed_ = false;                // from flight_config_ack
+  bool board_armed_ = false;                // from flight_config_ack (FORCE_LANDING: still armed)
+  bool board_arm_known_ = false;            // an ack since this bridge (re)connected
+  int64_t last_arm_off_ns_ = -1'000'000'000'000;
+  static constexpr int64_t kArmOffRepeatNs = 500'000'000;
   bool connected_ = false;
   LinkCounters counters_;
   std::atomic<bool> stop_{false};
