@@ -1,5 +1,6 @@
 #include "delta/flight_allocator/flight_allocator_component.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -121,9 +122,10 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   alloc::AllocationResult r = allocator_->Solve(geometry, w);
   const double solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - solve_start).count();
   // The envelope: continuous vectoring at the gimbal rate, no rotor pushing the robot down.
-  // The gimbal turns at its rate limit between two commands; before the first there is no
-  // interval yet, and the declared period stands for it.
-  const double command_period_s = ctx.dt.count() > 0 ? runtime::ToSeconds(ctx.dt) : runtime::ToSeconds(kPeriod);
+  // The gimbal turns at its rate limit between two commands: over the interval since the last
+  // one, at most the declared period (a late tick does not license a larger step; before the
+  // first command there is no interval and the period stands for it).
+  const double command_period_s = ctx.dt.count() > 0 ? std::min(runtime::ToSeconds(ctx.dt), runtime::ToSeconds(kPeriod)) : runtime::ToSeconds(kPeriod);
   envelope_.max_vectoring_step_rad = desc_->vectoring.rate_limit_radps * command_period_s;
   Eigen::VectorXd phi_cmd;
   const unsigned step_mask = ContinueVectoring(r.phi, last_phi_cmd_, envelope_, phi_cmd);
