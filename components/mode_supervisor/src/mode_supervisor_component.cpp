@@ -131,7 +131,6 @@ SupervisorInputs ModeSupervisorComponent::ReadInputs(const runtime::TickContext&
   if (!low) low_since_s_ = -1.0;
   else if (low_since_s_ < 0) low_since_s_ = t;
   in.battery_low = low && t - low_since_s_ >= low_duration_s_();
-  if (sm_->state() == delta_msg_FS_ARM_OFF) in.prearm_failure = FirstFailedPreArmCheck(PreArm(ctx, in));
   return in;
 }
 
@@ -365,7 +364,13 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
   for (const auto& r : request_->received()) {
     std::string error;
     last_request_id_ = r.request_id;
-    last_accepted_ = HandleRequest(t, in, r, &error);
+    // The pre-arm checks are read only by ARM: evaluated for it, not on every tick.
+    SupervisorInputs with_checks;
+    if (r.kind == delta_msg_CMD_ARM) {
+      with_checks = in;
+      with_checks.prearm_failure = FirstFailedPreArmCheck(PreArm(ctx, in));
+    }
+    last_accepted_ = HandleRequest(t, r.kind == delta_msg_CMD_ARM ? with_checks : in, r, &error);
     if (last_accepted_) ground_failsafe_ = false;
     last_error_ = error;
     if (ctx.log && !last_accepted_) ctx.log->warn("request {} ({}) refused: {}", r.request_id, msg::EnumName(r.kind), error);
