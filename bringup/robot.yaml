@@ -16,6 +16,12 @@
 # executor): bridge and supervisor, the safety path, above estimator and allocators. Pin them
 # with `cpus: [N]` on an onboard PC with spare cores. (In the SIL twin on a 2-vCPU VM neither
 # changed the chain latency measurably, so the sim bringups leave them out.)
+# Every onboard process restarts on failure (0.5 s, at most 5 times in 30 s): a restarted bridge
+# resumes the supervisor's command stream once the board has announced its topics (or keeps the
+# board disarmed), a restarted supervisor that finds the board armed force-lands and disarms at
+# rest. Stopping the launcher (Ctrl-C, SIGTERM, --duration, a required process out of restarts)
+# lands or force-lands and disarms the robot through the supervisor before any process is
+# stopped (a second Ctrl-C stops at once). The SIL bringups use the same policies (a test checks).
 deployment:
   hosts:
     onboard: {address: 192.168.1.10}
@@ -32,6 +38,7 @@ processes:
   estimator:
     host: onboard
     depends_on: [bridge]
+    restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}
     params: [../config/robot.yaml]
     components: [{type: estimator, name: estimator}]
     executors:
@@ -39,6 +46,7 @@ processes:
   flight:
     host: onboard
     depends_on: [estimator]
+    restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}
     params: [../config/robot.yaml]
     components: [{type: flight_allocator, name: flight_allocator}]
     executors:
@@ -47,6 +55,7 @@ processes:
     host: onboard
     depends_on: [flight]
     required: true
+    restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}
     params: [../config/robot.yaml]
     components: [{type: mode_supervisor, name: mode_supervisor}]
     executors:
@@ -54,6 +63,7 @@ processes:
   ground:
     host: onboard
     depends_on: [estimator]
+    restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}
     params: [../config/robot.yaml]
     components: [{type: ground_allocator, name: ground_allocator}]
     executors:

@@ -18,6 +18,7 @@ processes:
     host: onboard
     depends_on: [sim]
     required: true
+    restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}
     overrides: ["spinal_bridge.device:=/tmp/delta_spinal_flight"]
     components: [{type: spinal_bridge, name: spinal_bridge}]
     executors:
@@ -25,10 +26,12 @@ processes:
   estimator:
     host: onboard
     depends_on: [bridge]
+    restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}
     components: [{type: estimator, name: estimator}]
   flight:
     host: onboard
     depends_on: [estimator]
+    restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}
     components: [{type: flight_allocator, name: flight_allocator}]
     executors:
       control: {trigger: flight_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [flight_allocator]}
@@ -36,12 +39,14 @@ processes:
     host: onboard
     depends_on: [flight]
     required: true
+    restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}
     components: [{type: mode_supervisor, name: mode_supervisor}]
     executors:
       supervise: {trigger: mode_supervisor.flight, period_ms: 30, members: [mode_supervisor]}
   ground:
     host: onboard
     depends_on: [estimator]
+    restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}
     components: [{type: ground_allocator, name: ground_allocator}]
     executors:
       control: {trigger: ground_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [ground_allocator]}

@@ -16,6 +16,7 @@ processes:
     host: onboard
     depends_on: [sim]
     required: true
+    restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}
     overrides: ["spinal_bridge.device:=/tmp/delta_spinal_flight"]
     components: [{type: spinal_bridge, name: spinal_bridge}]
     executors:
@@ -24,6 +25,7 @@ processes:
     host: onboard
     depends_on: [bridge]
     required: true
+    restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}
     components:
       - {type: estimator, name: estimator}
       - {type: flight_allocator, name: flight_allocator}

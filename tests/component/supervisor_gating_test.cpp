@@ -14,10 +14,13 @@ namespace {
 
 using namespace std::chrono_literals;
 
+enum class FakeBoard { kDisarmed, kUnknown, kArmed, kForceLanding };
+
 class SupervisorGatingTest : public ::testing::Test {
  protected:
-  SupervisorGatingTest()
-      : host_(SpawnHost({"--component", "mode_supervisor:mode_supervisor"}, "gating_supervisor")),
+  explicit SupervisorGatingTest(FakeBoard initial = FakeBoard::kDisarmed)
+      : fake_board_(initial),
+        host_(SpawnHost({"--component", "mode_supervisor:mode_supervisor"}, "gating_supervisor")),
         p_(TestDds(), {"gating", ""}),
         state_(p_, msg::topic::kRobotState, runtime::QosClass::kStream),
         flight_(p_, msg::topic::kFlightCommand, runtime::QosClass::kStream),
@@ -33,6 +36,10 @@ class SupervisorGatingTest : public ::testing::Test {
       while (!stop_) {
         msg::BoardStatus bs{};
         bs.link_up = true;
+        const FakeBoard fb = fake_board_.load();
+        bs.arm_state_known = fb != FakeBoard::kUnknown;
+        bs.armed = fb == FakeBoard::kArmed || fb == FakeBoard::kForceLanding;
+        bs.force_landing = fb == FakeBoard::kForceLanding;
         status_.Write(bs);
         msg::BatteryState b{};
         b.voltage_valid = true;
@@ -106,6 +113,8 @@ class SupervisorGatingTest : public ::testing::Test {
     return {max_thrust, armed};
   }
 
+  // What the fed board status says (the bridge's report of the board's acknowledgements).
+  std::atomic<FakeBoard> fake_board_;
   std::unique_ptr<ChildProcess> host_;
   runtime::Participant p_;
   runtime::Writer<msg::RobotState> state_;
@@ -259,6 +268,65 @@ TEST_F(SupervisorGatingTest, GroundRequestsOutOfOrderOrRangeAreRefusedWithTheRea
   EXPECT_NE(log5.find("in MANIPULATION"), std::string::npos) << log5;
   auto [rc6, log6] = RunCli({"cmd", "roll"});
   EXPECT_EQ(rc6, 2) << "roll needs its rate: " << log6;
+}
+
+}  // namespace
+}  // namespace delta::testing
+
+namespace delta::testing {
+namespace {
+
+// The board force-landing (its failsafe, or the bridge's on a stale stream) ignores thrust
+// commands: a supervisor still in TAKEOFF would disagree with it. It follows.
+TEST_F(SupervisorGatingTest, ABoardForceLandingInFlightIsFollowed) {
+  ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_OFF)) << host_->Log();
+  ASSERT_TRUE(Arm()) << host_->Log();
+  Request(delta_msg_CMD_TAKEOFF);
+  ASSERT_TRUE(WaitMode(delta_msg_FS_TAKEOFF)) << host_->Log();
+  fake_board_ = FakeBoard::kForceLanding;
+  msg::ModeState m{};
+  ASSERT_TRUE(WaitMode(delta_msg_FS_FORCE_LANDING, &m)) << host_->Log();
+  EXPECT_STREQ(m.last_transition_reason, "failsafe: the board is force landing (its own failsafe or the bridge's); following it");
+  EXPECT_EQ(m.board_arm, delta_msg_BOARD_FORCE_LANDING);
+}
+
+// Until the bridge has seen ARM_OFF acknowledged, ARM_OFF is only what the supervisor commands:
+// the mode state says so and ARM is refused naming the board.
+TEST_F(SupervisorGatingTest, ArmOffIsNotShownAsSafeWhileTheBoardStateIsUnknown) {
+  fake_board_ = FakeBoard::kUnknown;
+  msg::ModeState m{};
+  ASSERT_TRUE(WaitFor([&] { return mode_.TakeLatest(m) && m.board_arm == delta_msg_BOARD_UNKNOWN; }, 5s)) << host_->Log();
+  EXPECT_EQ(m.flight_state, delta_msg_FS_ARM_OFF);
+  EXPECT_NE(std::string(m.last_transition_reason).find("board not confirmed disarmed (BOARD_UNKNOWN)"), std::string::npos) << m.last_transition_reason;
+  ASSERT_TRUE(WaitFor([&] {
+    Request(delta_msg_CMD_ARM);
+    std::this_thread::sleep_for(200ms);
+    return mode_.TakeLatest(m) && m.last_request_id == id_ && !m.last_request_accepted;
+  }, 5s)) << host_->Log();
+  EXPECT_EQ(std::string(m.last_request_error),
+            "arm: pre-arm check failed: board: arm state unknown (no ARM_OFF acknowledged since the bridge started; it is re-sent at 2 Hz)");
+  fake_board_ = FakeBoard::kDisarmed;
+  ASSERT_TRUE(WaitFor([&] { return mode_.TakeLatest(m) && m.board_arm == delta_msg_BOARD_DISARMED; }, 5s));
+  EXPECT_EQ(std::string(m.last_transition_reason).find("board not confirmed"), std::string::npos) << m.last_transition_reason;
+  EXPECT_TRUE(Arm()) << host_->Log();
+}
+
+class SupervisorRestartTest : public SupervisorGatingTest {
+ public:
+  SupervisorRestartTest() : SupervisorGatingTest(FakeBoard::kForceLanding) {}
+};
+
+// A supervisor (re)started while the board is armed (its predecessor died in flight): it must
+// not command "disarmed" (the robot would drop); it force-lands and disarms only at rest (no IMU
+// at rest here: it keeps force landing and sends nothing).
+TEST_F(SupervisorRestartTest, ASupervisorStartingOverAnArmedBoardForceLandsInsteadOfDisarming) {
+  msg::ModeState m{};
+  ASSERT_TRUE(WaitMode(delta_msg_FS_FORCE_LANDING, &m)) << host_->Log();
+  EXPECT_STREQ(m.last_transition_reason, "board found force landing at supervisor start-up: force landing, disarm at rest");
+  auto [thrust, armed] = Observe(1000ms);
+  EXPECT_EQ(thrust, -1.0) << "no board command at all while force landing (armed " << armed << ")";
+  mode_.TakeLatest(m);
+  EXPECT_EQ(m.flight_state, delta_msg_FS_FORCE_LANDING);
 }
 
 }  // namespace

@@ -33,6 +33,36 @@ TEST(BringupTest, ProjectBringupFilesLoad) {
   }
 }
 
+// What is tested in the twin is what flies: each component process of the real-time SIL
+// bringups restarts as the robot.yaml process hosting the same component does.
+TEST(BringupTest, SilBringupsRestartAsTheRobotDoes) {
+  const Bringup robot = LoadBringup(testing::SourceDir() + "/bringup/robot.yaml");
+  auto robot_policy = [&](const std::string& type) -> const RestartPolicy* {
+    for (const auto& p : robot.processes) {
+      for (const auto& c : p.components) {
+        if (c.type == type) return &p.restart;
+      }
+    }
+    return nullptr;
+  };
+  for (const char* file : {"sil_flight.yaml", "sil_flight_colocated.yaml"}) {
+    const Bringup sil = LoadBringup(testing::SourceDir() + "/bringup/" + file);
+    int checked = 0;
+    for (const auto& p : sil.processes) {
+      for (const auto& c : p.components) {
+        const RestartPolicy* want = robot_policy(c.type);
+        ASSERT_NE(want, nullptr) << file << ": component type " << c.type << " is not in robot.yaml";
+        EXPECT_EQ(p.restart.policy, want->policy) << file << " process " << p.name;
+        EXPECT_EQ(p.restart.delay_s, want->delay_s) << file << " process " << p.name;
+        EXPECT_EQ(p.restart.max_restarts, want->max_restarts) << file << " process " << p.name;
+        EXPECT_EQ(p.restart.window_s, want->window_s) << file << " process " << p.name;
+        ++checked;
+      }
+    }
+    EXPECT_GE(checked, 4) << file;
+  }
+}
+
 TEST(BringupTest, UnknownKeyIsNamed) {
   EXPECT_THAT(Error("processes:\n  a:\n    components: [x]\n    restrat: {policy: always}\n"),
               HasSubstr(":4: processes.a.restrat: unknown key"));

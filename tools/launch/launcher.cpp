@@ -12,6 +12,7 @@
 #include <set>
 
 #include "child.hpp"
+#include "safe_stop.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/liveness_monitor.hpp"
 #include "delta/runtime/logging.hpp"
@@ -29,8 +30,12 @@ struct Supervised {
   bool finished = false;                  // ended and will not be restarted
   std::optional<Clock::time_point> restart_at;
   std::deque<Clock::time_point> restarts;  // within the policy window
+  int restart_count = 0;                  // over the launch, told to the process (DELTA_RESTART_COUNT)
+  std::optional<Clock::time_point> exited_at;
   int last_code = 0;
 };
+
+double Seconds(Clock::time_point t) { return std::chrono::duration<double>(t.time_since_epoch()).count(); }
 
 std::vector<std::string> Argv(const runtime::Bringup& b, const runtime::ProcessConfig& p, const LaunchOptions& o) {
   std::vector<std::string> argv;
@@ -91,6 +96,17 @@ int Launch(const runtime::Bringup& bringup, const LaunchOptions& o) {
     return s;
   };
 
+  // The supervisor among this host's processes (hosted ones included): the safe stop goes through it.
+  std::string supervisor_name;
+  for (const auto& p : bringup.processes) {
+    if (!o.all_local && p.host != o.host) continue;
+    for (const auto& c : p.components) {
+      if (c.type == "mode_supervisor") supervisor_name = c.name;
+    }
+  }
+  std::unique_ptr<SafeStop> safe_stop;
+  if (!supervisor_name.empty()) safe_stop = std::make_unique<SafeStop>(participant, SafeStopOptions{});
+
   std::vector<Supervised*> start_order;
   int exit_code = 0;
   bool stopping = false;
@@ -98,40 +114,26 @@ int Launch(const runtime::Bringup& bringup, const LaunchOptions& o) {
   std::map<const Supervised*, Clock::time_point> waiting_since;
 
   auto start = [&](Supervised& s) {
-    s.child = std::make_unique<Child>(s.cfg->name, Argv(bringup, *s.cfg, o), env);
+    std::vector<std::string> child_env = env;
+    if (s.started_once) {
+      // A restarted process learns that it is one, and since when its predecessor is gone (the
+      // bridge reports the board's time without commands; steady_clock is CLOCK_MONOTONIC).
+      child_env.push_back("DELTA_RESTART_COUNT=" + std::to_string(++s.restart_count));
+      if (s.exited_at) {
+        child_env.push_back("DELTA_PREVIOUS_EXIT_NS=" +
+                            std::to_string(std::chrono::duration_cast<std::chrono::nanoseconds>(s.exited_at->time_since_epoch()).count()));
+      }
+    }
+    s.child = std::make_unique<Child>(s.cfg->name, Argv(bringup, *s.cfg, o), child_env);
     log->info("started '{}' (pid {})", s.cfg->name, s.child->pid());
     if (!s.started_once) start_order.push_back(&s);
     s.started_once = true;
     s.restart_at.reset();
   };
 
-  while (!stopping) {
-    monitor.Poll();
-    const auto now = Clock::now();
-    // Start processes whose dependencies are ready.
-    for (auto& s : procs) {
-      if (s.started_once) continue;
-      bool deps_ready = true;
-      std::string blocking;
-      for (const auto& d : s.cfg->depends_on) {
-        const auto& dep = bringup.Process(d);
-        if (!ready(dep)) {
-          deps_ready = false;
-          blocking = d + " (" + (dep.command.empty() ? "not ready: " + not_ready_list(dep) : std::string("not started")) + ")";
-        }
-      }
-      if (deps_ready) {
-        start(s);
-        continue;
-      }
-      auto [it, fresh] = waiting_since.emplace(&s, now);
-      if (std::chrono::duration<double>(now - it->second).count() > s.cfg->ready_timeout_s) {
-        log->error("'{}' waited {:.1f} s for {}; stopping", s.cfg->name, s.cfg->ready_timeout_s, blocking);
-        exit_code = 3;
-        stopping = true;
-      }
-    }
-    // Reap, restart, give up.
+  // Reaps exited processes, restarts them per policy, gives up; a required process that failed
+  // for good starts the shutdown (the safe stop keeps reaping and restarting meanwhile).
+  auto reap = [&](Clock::time_point now) {
     for (auto& s : procs) {
       if (!s.child || s.finished) {
         if (s.restart_at && now >= *s.restart_at) start(s);
@@ -140,6 +142,7 @@ int Launch(const runtime::Bringup& bringup, const LaunchOptions& o) {
       auto code = s.child->Poll();
       if (!code) continue;
       s.last_code = *code;
+      s.exited_at = now;
       s.child.reset();
       const auto& r = s.cfg->restart;
       const bool failed = *code != 0;
@@ -169,7 +172,38 @@ int Launch(const runtime::Bringup& bringup, const LaunchOptions& o) {
         stopping = true;
       }
     }
+  };
+
+  while (!stopping) {
+    monitor.Poll();
+    if (safe_stop) safe_stop->Poll();
+    const auto now = Clock::now();
+    // Start processes whose dependencies are ready.
+    for (auto& s : procs) {
+      if (s.started_once) continue;
+      bool deps_ready = true;
+      std::string blocking;
+      for (const auto& d : s.cfg->depends_on) {
+        const auto& dep = bringup.Process(d);
+        if (!ready(dep)) {
+          deps_ready = false;
+          blocking = d + " (" + (dep.command.empty() ? "not ready: " + not_ready_list(dep) : std::string("not started")) + ")";
+        }
+      }
+      if (deps_ready) {
+        start(s);
+        continue;
+      }
+      auto [it, fresh] = waiting_since.emplace(&s, now);
+      if (std::chrono::duration<double>(now - it->second).count() > s.cfg->ready_timeout_s) {
+        log->error("'{}' waited {:.1f} s for {}; stopping", s.cfg->name, s.cfg->ready_timeout_s, blocking);
+        exit_code = 3;
+        stopping = true;
+      }
+    }
+    reap(now);
     if (std::all_of(procs.begin(), procs.end(), [](const Supervised& s) { return s.finished; })) {
+      safe_stop.reset();  // nothing left running to land with
       const bool any_failed = std::any_of(procs.begin(), procs.end(), [](const Supervised& s) { return s.last_code != 0; });
       if (any_failed && exit_code == 0) exit_code = 1;
       break;
@@ -181,6 +215,26 @@ int Launch(const runtime::Bringup& bringup, const LaunchOptions& o) {
     if (int sig = WaitSignal(20)) {
       log->info("received signal {}; shutting down", sig);
       break;
+    }
+  }
+  // Never stop the processes under an armed robot: land (or force-land) and disarm first,
+  // through the supervisor and the bridge, within a bound; processes keep being restarted
+  // meanwhile. A second SIGINT/SIGTERM stops at once.
+  if (safe_stop) {
+    safe_stop->Poll();
+    if (safe_stop->NeedsSafeStop()) {
+      safe_stop->Begin(Seconds(Clock::now()), monitor.IsAlive(supervisor_name), log);
+      while (true) {
+        monitor.Poll();
+        reap(Clock::now());
+        if (safe_stop->Step(Seconds(Clock::now()), monitor.IsAlive(supervisor_name))) break;
+        if (int sig = WaitSignal(20)) {
+          log->error("received signal {} during the safe stop; stopping now, the board is not confirmed disarmed", sig);
+          break;
+        }
+      }
+      if (safe_stop->safe()) log->info("safe stop: {}", safe_stop->outcome());
+      else if (!safe_stop->outcome().empty()) log->error("safe stop: {}", safe_stop->outcome());
     }
   }
   // Reverse start order: SIGTERM, then SIGKILL after the process's timeout.

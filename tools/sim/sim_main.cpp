@@ -85,6 +85,7 @@ int main(int argc, char** argv) {
     sim::SpinalEmulator board(desc.link_count());
     runtime::Participant participant(tools::DdsFromArgs(a), {"delta_sim", ""});
     runtime::Writer<msg::MocapPose> mocap_out(participant, msg::topic::kMocapPose, msg::QosClass::kStream);
+    runtime::Writer<msg::SimTruth> truth_out(participant, msg::topic::kSimTruth, msg::QosClass::kStream);
     const auto pty = spinal_bridge::OpenPty();
     fcntl(pty.master, F_SETFL, fcntl(pty.master, F_GETFL) | O_NONBLOCK);
     const std::string link = a.Get("--link");
@@ -199,6 +200,22 @@ int main(int argc, char** argv) {
         const auto th = twin.Thrusts();
         log->info("t={:.1f} s base z={:.3f} m thrust=[{:.1f} {:.1f} {:.1f}] N{}", twin.time(), twin.BasePosition().z(), th[0], th[1], th[2],
                   o.armed ? " armed" : "");
+      }
+      // Ground truth at 100 Hz for drills and tests; not in lockstep (the parties would have to
+      // count it, and lockstep runs check their own records).
+      if (!master && std::fmod(twin.time() + 1e-9, 0.01) < 1e-3) {
+        msg::SimTruth t{};
+        t.header.stamp_ns = t.header.sample_stamp_ns = now_ns;
+        t.t_s = twin.time();
+        const Eigen::Vector3d p = twin.BasePosition(), v = twin.BaseVelocity();
+        for (int k = 0; k < 3; ++k) t.p_WB_m[k] = p[k], t.v_WB_mps[k] = v[k];
+        t.floor_contacts = static_cast<uint16_t>(twin.FloorContacts());
+        t.board_armed = o.armed;
+        t.board_force_landing = o.force_landing;
+        const auto th = twin.Thrusts();
+        t.rotor_count = static_cast<uint8_t>(std::min<size_t>(th.size(), 8));
+        for (size_t i = 0; i < t.rotor_count; ++i) t.thrust_N[i] = th[i];
+        truth_out.Write(t);
       }
       sim::MocapSample m;
       if (mocap.Update(twin.time(), twin.BasePosition(), Eigen::Quaterniond(twin.BaseRotation()), m) && twin.time() < mocap_dropout_s) {

@@ -98,6 +98,13 @@ void FlightStateMachine::Go(delta_msg_FlightState s, double t, std::string why) 
   target_.a.setZero();
 }
 
+bool FlightStateMachine::AdoptArmedBoard(double t, delta_msg_BoardArmState board) {
+  if (state_ != delta_msg_FS_ARM_OFF || (board != delta_msg_BOARD_ARMED && board != delta_msg_BOARD_FORCE_LANDING)) return false;
+  Go(delta_msg_FS_FORCE_LANDING, t,
+     std::string("board found ") + (board == delta_msg_BOARD_ARMED ? "armed" : "force landing") + " at supervisor start-up: force landing, disarm at rest");
+  return true;
+}
+
 bool FlightStateMachine::Teleop(double t, const Eigen::Vector3d& v_W, double yaw_rate, std::string* error) {
   if (state_ != delta_msg_FS_HOVER) {
     if (error) *error = "teleop: only while hovering";
@@ -185,6 +192,11 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
   // Failsafes first: they win over any request.
   if (flying && !in.estimator_healthy) Go(delta_msg_FS_FORCE_LANDING, t, "failsafe: estimator unhealthy (" + in.estimator_reason + ")");
   else if (flying && !in.allocator_alive) Go(delta_msg_FS_FORCE_LANDING, t, "failsafe: " + in.allocator_reason);
+  else if ((flying || state_ == delta_msg_FS_STOP) && in.board_arm == delta_msg_BOARD_FORCE_LANDING) {
+    Go(delta_msg_FS_FORCE_LANDING, t, "failsafe: the board is force landing (its own failsafe or the bridge's); following it");
+  } else if ((state_ == delta_msg_FS_ARM_ON || state_ == delta_msg_FS_START) && in.board_arm == delta_msg_BOARD_FORCE_LANDING) {
+    Go(delta_msg_FS_ARM_OFF, t, "failsafe: the board is force landing on the ground: motors stopped");
+  }
   // The operator's link died while it had control: nobody steers any more, land here.
   else if (state_ == delta_msg_FS_HOVER && teleop_active_ && t - teleop_stamp_s_ > p_.teleop_timeout_s) {
     StartLand(t, in, "failsafe: teleop lost while it had control, landing");
@@ -197,8 +209,9 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
     case Request::kNone: break;
     case Request::kArm:
       if (state_ != delta_msg_FS_ARM_OFF) return refuse("arm: already armed or flying");
-      if (!in.estimator_healthy) return refuse("arm: estimator unhealthy (" + in.estimator_reason + ")");
+      // The pre-arm checks name the board before the estimator (a refused IMU topic starves both).
       if (!in.prearm_failure.empty()) return refuse("arm: pre-arm check failed: " + in.prearm_failure);
+      if (!in.estimator_healthy) return refuse("arm: estimator unhealthy (" + in.estimator_reason + ")");
       Go(delta_msg_FS_START, t, "arm requested");
       break;
     case Request::kDisarm:
@@ -246,7 +259,7 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
     {
       // The board ramps the thrust down itself; once at rest, stop. Without a healthy estimator
       // (mocap lost: its velocity drifts on the IMU alone) the IMU's own reading decides.
-      const bool still = in.estimator_healthy ? std::abs(in.v_W.z()) < p_.land_vel_convergent_thresh_mps : in.imu_at_rest;
+      const bool still = in.imu_at_rest && (!in.estimator_healthy || std::abs(in.v_W.z()) < p_.land_vel_convergent_thresh_mps);
       if (still && converged_since_ < 0) converged_since_ = t;
       if (!still) converged_since_ = -1;
       if (dt_state > p_.force_landing_to_halt_s && still && t - converged_since_ >= p_.land_check_duration_s)

@@ -119,6 +119,7 @@ SupervisorInputs ModeSupervisorComponent::ReadInputs(const runtime::TickContext&
   } else {
     in.allocator_alive = true;
   }
+  in.board_arm = BoardArmFrom(board_status_->valid(ctx.now), board_status_->value());
   in.imu_at_rest = imu_->valid(ctx.now) && ImuAtRest(imu_->value());
   if (state_->valid(ctx.now) && state_->value().contact_valid) in.contact_z_m = state_->value().p_WContact_m[2];
   if (flight_->valid(ctx.now)) {
@@ -142,7 +143,9 @@ PreArmInputs ModeSupervisorComponent::PreArm(const runtime::TickContext& ctx, co
   if (p.board_status_fresh) {
     p.board_link_up = board_status_->value().link_up;
     p.board_error = board_status_->value().last_error;
+    p.board_refused_topics = static_cast<int>(board_status_->value().refused_topics);
   }
+  p.board_arm = in.board_arm;
   p.battery_fresh = battery_->valid(ctx.now);
   if (p.battery_fresh) {
     p.battery_voltage_valid = battery_->value().voltage_valid;
@@ -355,8 +358,25 @@ void ModeSupervisorComponent::HandleTeleop(const runtime::TickContext& ctx) {
   teleop_error_ = error;
 }
 
+bool ModeSupervisorComponent::BoardKnownAtStartUp(const runtime::TickContext& ctx, const SupervisorInputs& in) {
+  if (board_adopted_) return true;
+  if (!ticked_) first_tick_ = ctx.now;
+  ticked_ = true;
+  // Commanding "disarmed" to a board a dead predecessor left flying would drop the robot: learn
+  // the board's state first (the bridge's status comes at 10 Hz), for at most kStartUpWait.
+  if (board_status_->valid(ctx.now)) {
+    board_adopted_ = true;
+    if (sm_->AdoptArmedBoard(ctx.now.seconds(), in.board_arm) && ctx.log) ctx.log->warn("{}", sm_->reason());
+  } else if (ctx.now - first_tick_ >= kStartUpWait) {
+    board_adopted_ = true;
+    if (ctx.log) ctx.log->info("no board status within {} ms of start-up: commanding disarmed", kStartUpWait.count());
+  }
+  return board_adopted_;
+}
+
 runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ctx) {
   const SupervisorInputs in = ReadInputs(ctx);
+  const bool board_known = BoardKnownAtStartUp(ctx, in);
   const auto state_before = sm_->state();
   const auto ground_before = gm_->mode();
   const double t = ctx.now.seconds();
@@ -396,7 +416,7 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
   if (sm_->state() == delta_msg_FS_TAKEOFF && state_before != delta_msg_FS_TAKEOFF) failed_allocations_ = 0;
   if (gm_->mode() == delta_msg_GM_STANDING && ground_before == delta_msg_GM_FLYING) failed_ground_allocations_ = 0;
   SuperviseGround(t, in, ctx);
-  PublishBoardCommand(ctx);
+  if (board_known) PublishBoardCommand(ctx);
   const auto fs = sm_->state();
   const bool flying = fs == delta_msg_FS_TAKEOFF || fs == delta_msg_FS_HOVER || fs == delta_msg_FS_LAND || fs == delta_msg_FS_STOP;
   if (gm_->mode() != delta_msg_GM_FLYING && state_->has_value()) {
@@ -434,12 +454,17 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
   // A ground failsafe halts the motors; its reason stays visible until the next transition.
   const bool ground_reason = gm_->mode() != delta_msg_GM_FLYING || (ground_failsafe_ && fs == delta_msg_FS_ARM_OFF);
   const std::string& reason = gm_->mode() != delta_msg_GM_FLYING ? gm_->reason() : ground_reason ? ground_failsafe_reason_ : sm_->reason();
-  std::snprintf(m.last_transition_reason, sizeof m.last_transition_reason, "%s", reason.c_str());
+  m.board_arm = in.board_arm;
+  // ARM_OFF is only what the supervisor commands: until the board has acknowledged it, say so.
+  const std::string shown = fs == delta_msg_FS_ARM_OFF && in.board_arm != delta_msg_BOARD_DISARMED
+                                ? reason + "; board not confirmed disarmed (" + std::string(msg::EnumName(in.board_arm)) + ")"
+                                : reason;
+  std::snprintf(m.last_transition_reason, sizeof m.last_transition_reason, "%s", shown.c_str());
   m.last_request_id = last_request_id_;
   m.last_request_accepted = last_accepted_;
   std::snprintf(m.last_request_error, sizeof m.last_request_error, "%s", last_error_.c_str());
   mode_->Publish(m);
-  return runtime::StepStatus::Ok(std::string(msg::EnumName(fs)) + ": " + sm_->reason());
+  return runtime::StepStatus::Ok(std::string(msg::EnumName(fs)) + " (" + std::string(msg::EnumName(in.board_arm)) + "): " + sm_->reason());
 }
 
 }  // namespace delta::supervisor

@@ -6,10 +6,19 @@ namespace delta::supervisor {
 
 std::string FirstFailedPreArmCheck(const PreArmInputs& in) {
   char b[200];
-  if (!in.estimator_healthy) return "estimator: unhealthy (" + in.estimator_reason + ")";
   if (!in.board_status_fresh) return "board: no status from the Spinal bridge";
   if (!in.board_link_up) return "board: link down" + (in.board_error.empty() ? std::string() : " (" + in.board_error + ")");
+  if (in.board_refused_topics > 0) {
+    return "board: " + std::to_string(in.board_refused_topics) + " topic(s) refused in negotiation; " + in.board_error;
+  }
   if (!in.board_error.empty()) return "board: " + in.board_error;
+  switch (in.board_arm) {
+    case delta_msg_BOARD_UNKNOWN: return "board: arm state unknown (no ARM_OFF acknowledged since the bridge started; it is re-sent at 2 Hz)";
+    case delta_msg_BOARD_ARMED: return "board: still armed (ARM_OFF not acknowledged)";
+    case delta_msg_BOARD_FORCE_LANDING: return "board: force landing (ARM_OFF not acknowledged)";
+    case delta_msg_BOARD_DISARMED: break;
+  }
+  if (!in.estimator_healthy) return "estimator: unhealthy (" + in.estimator_reason + ")";
   if (!in.battery_fresh || !in.battery_voltage_valid) return "battery: no voltage reading from the board";
   if (in.battery_V < in.low_voltage_V) {
     std::snprintf(b, sizeof b, "battery: %.2f V below the low-voltage threshold %.2f V", in.battery_V, in.low_voltage_V);

@@ -11,6 +11,7 @@ RosserialHost::RosserialHost(ErrorSink errors) : errors_(std::move(errors)) { fr
 std::vector<uint8_t> RosserialHost::SyncQuery() {
   ++stats_.negotiations;
   topics_.clear();
+  refusals_.clear();
   auto f = spinal::EncodeFrame(spinal::kTopicPublisher, {});
   ++stats_.frames_out;
   stats_.bytes_out += f.size();
@@ -46,7 +47,9 @@ void RosserialHost::OnTopicInfo(const Frame& f, bool board_publishes) {
     info = spinal::Deserialize<spinal::TopicInfo>(f.payload);
   } catch (const spinal::DecodeError& e) {
     ++stats_.decode_errors;
-    errors_(std::string("negotiation: malformed TopicInfo: ") + e.what());
+    const std::string why = std::string("negotiation: malformed TopicInfo: ") + e.what();
+    refusals_["(malformed TopicInfo)"] = why;
+    errors_(why);
     return;
   }
   // The md5 selects the firmware generation; an unknown type or md5 is refused, never guessed.
@@ -60,10 +63,13 @@ void RosserialHost::OnTopicInfo(const Frame& f, bool board_publishes) {
   }
   if (!match) {
     ++stats_.refused_topics;
-    errors_("negotiation: topic '" + info.topic_name + "' (" + info.message_type + "): md5 mismatch, expected " +
-            (expected.empty() ? std::string("a known type") : expected) + ", received " + info.md5sum + "; topic refused");
+    const std::string why = "negotiation: topic '" + info.topic_name + "' (" + info.message_type + "): md5 mismatch, expected " +
+                            (expected.empty() ? std::string("a known type") : expected) + ", received " + info.md5sum + "; topic refused";
+    refusals_[info.topic_name] = why;
+    errors_(why);
     return;
   }
+  refusals_.erase(info.topic_name);
   AnnouncedTopic t;
   t.id = info.topic_id;
   t.name = info.topic_name;

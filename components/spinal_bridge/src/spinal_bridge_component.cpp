@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 
 #include <chrono>
@@ -82,6 +83,13 @@ void SpinalBridgeComponent::Configure() {
   if (polynomial_().size() != 5) throw runtime::ConfigError("spinal_bridge: motor.polynomial needs 5 coefficients");
   if (!(max_pwm_() > min_pwm_())) throw runtime::ConfigError("spinal_bridge: motor.max_pwm must exceed motor.min_pwm");
   auto log = runtime::MakeLogger("spinal_bridge");
+  // Set by `delta launch` on a restart: how often, and when the previous process ended (the
+  // board has been without commands since then).
+  const char* restarts = std::getenv("DELTA_RESTART_COUNT");
+  const char* previous_exit = std::getenv("DELTA_PREVIOUS_EXIT_NS");
+  restarts_ = restarts ? static_cast<uint32_t>(std::strtoul(restarts, nullptr, 10)) : 0;
+  gap_from_ns_ = previous_exit ? std::strtoll(previous_exit, nullptr, 10) : MonotonicNs();
+  if (restarts_ > 0) log->warn("restart {} of this bridge: the board's arm state is unknown until it acknowledges a command", restarts_);
   host_ = std::make_unique<RosserialHost>([log](const std::string& e) { log->warn("{}", e); });
   host_->Subscribe("imu", [this](const AnnouncedTopic& t, std::span<const uint8_t> p) {
     msg::ImuSample s{};
@@ -295,7 +303,7 @@ void SpinalBridgeComponent::SendCommand(const msg::ActuatorCommand& c, const run
     armed = board_armed_;
     known = board_arm_known_;
   }
-  // Frames are built on the I/O thread (it owns the negotiated topic table).
+  // Frames are built here, under host_mu_ (the I/O thread renegotiates the topic table).
   auto publish = [this](auto make) {
     std::lock_guard h(host_mu_);
     auto f = make(*host_);
@@ -369,6 +377,8 @@ void SpinalBridgeComponent::SendCommand(const msg::ActuatorCommand& c, const run
 }
 
 runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx) {
+  if (!ticked_) first_tick_ = ctx.now;
+  ticked_ = true;
   if (lockstep_() && !ls_pending_.empty()) {
     // The time reply carries simulated time, so that the board's stamps are reproducible too.
     const Ros1Time sim_time{static_cast<uint32_t>(ctx.now.ns / 1'000'000'000), static_cast<uint32_t>(ctx.now.ns % 1'000'000'000)};
@@ -419,6 +429,12 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
       }
       if (negotiated) {
         SendCommand(command_->value(), ctx);
+        if (command_gap_s_ < 0) {
+          // Lockstep measures in simulated time from the first step (reproducible); real time
+          // from the previous process's exit, the span the board actually went without.
+          command_gap_s_ = lockstep_() ? runtime::ToSeconds(ctx.now - first_tick_) : static_cast<double>(MonotonicNs() - gap_from_ns_) * 1e-9;
+          if (ctx.log && restarts_ > 0) ctx.log->warn("command stream resumed after restart {}: the board went {:.3f} s without commands", restarts_, command_gap_s_);
+        }
         waiting_for_board_logged_ = false;
       } else if (!waiting_for_board_logged_) {
         waiting_for_board_logged_ = true;
@@ -440,10 +456,15 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
     msg::BoardStatus st{};
     st.header.sample_stamp_ns = ctx.now.ns;
     spinal::DecoderStats ds;
+    std::string refusal;
     {
       std::lock_guard h(host_mu_);
       ds = host_->decoder_stats();
+      st.refused_topics = static_cast<uint32_t>(host_->refusals().size());
+      if (!host_->refusals().empty()) refusal = host_->refusals().begin()->second;
     }
+    st.bridge_restarts = restarts_;
+    st.command_gap_s = command_gap_s_;
     std::lock_guard l(mu_);
     st.link_up = connected_;
     st.armed = board_armed_;
@@ -461,7 +482,8 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
     st.chain_latency_p50_us = chain_latency_us_.Quantile(0.5);
     st.chain_latency_p99_us = chain_latency_us_.Quantile(0.99);
     st.chain_latency_max_us = chain_latency_us_.max();
-    std::snprintf(st.last_error, sizeof st.last_error, "%s", attitude_error_.c_str());
+    // A refused topic first: it keeps the board from being armed at all.
+    std::snprintf(st.last_error, sizeof st.last_error, "%s", (refusal.empty() ? attitude_error_ : refusal).c_str());
     status_->Publish(st);
   }
   if (lockstep_()) {

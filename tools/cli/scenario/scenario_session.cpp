@@ -100,14 +100,17 @@ bool ScenarioSession::WaitReady(double timeout_s, double settle_s, std::string* 
   // Wall-clock bound: in lockstep, simulated time only starts once every party has joined.
   while (wall_seconds() < timeout_s) {
     Poll();
-    if (inbox_.state.valid && inbox_.state.health == delta_msg_EST_OK && backend_->SupervisorMatched()) {
+    // Ready includes the board confirmed disarmed: ARM is refused until then.
+    if (inbox_.state.valid && inbox_.state.health == delta_msg_EST_OK && backend_->SupervisorMatched() && inbox_.mode.board_arm == delta_msg_BOARD_DISARMED) {
       RunFor(settle_s, [](double) { return true; });
       return true;
     }
     backend_->Wait();
   }
   if (why) {
-    *why = !backend_->SupervisorMatched() ? "no mode supervisor matched" : std::string("estimator not healthy: ") + inbox_.state.health_reason;
+    *why = !backend_->SupervisorMatched() ? "no mode supervisor matched"
+           : inbox_.state.health != delta_msg_EST_OK ? std::string("estimator not healthy: ") + inbox_.state.health_reason
+                                                     : "board not confirmed disarmed (" + std::string(msg::EnumName(inbox_.mode.board_arm)) + ")";
   }
   return false;
 }

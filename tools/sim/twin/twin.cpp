@@ -143,6 +143,16 @@ void Twin::Step() {
 
 Eigen::Vector3d Twin::BasePosition() const { return Eigen::Vector3d(data_->qpos[0], data_->qpos[1], data_->qpos[2]); }
 
+// The free joint's first three velocities are the baselink's linear velocity in world.
+Eigen::Vector3d Twin::BaseVelocity() const { return Eigen::Vector3d(data_->qvel[0], data_->qvel[1], data_->qvel[2]); }
+
+int Twin::FloorContacts() const {
+  const int ground = mj_name2id(model_, mjOBJ_GEOM, "ground");
+  int n = 0;
+  for (int i = 0; i < data_->ncon; ++i) n += data_->contact[i].geom1 == ground || data_->contact[i].geom2 == ground;
+  return n;
+}
+
 Eigen::Matrix3d Twin::BaseRotation() const {
   const Eigen::Quaterniond q(data_->qpos[3], data_->qpos[4], data_->qpos[5], data_->qpos[6]);
   return q.normalized().toRotationMatrix();

@@ -53,6 +53,8 @@ class Twin {
   std::vector<double> JointAngles() const;
   std::vector<double> GimbalAngles() const;
   std::vector<double> Thrusts() const { return thrust_; }
+  int FloorContacts() const;            // contacts between the robot and the ground plane now
+  Eigen::Vector3d BaseVelocity() const; // baselink linear velocity in world
   double MotorPower_W() const;          // electrical power estimate from thrust
   const mjModel* model() const { return model_; }
   mjData* data() { return data_; }

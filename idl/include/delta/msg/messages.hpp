@@ -22,6 +22,7 @@ using EndEffectorTarget = delta_msg_EndEffectorTarget;
 using AllocatorDiagnostics = delta_msg_AllocatorDiagnostics;
 using ComponentStatus = delta_msg_ComponentStatus;
 using ExecutorStats = delta_msg_ExecutorStats;
+using SimTruth = delta_msg_SimTruth;
 using SimClock = delta_msg_SimClock;
 using LockstepAck = delta_msg_LockstepAck;
 using ParamRequest = delta_msg_ParamRequest;

@@ -13,6 +13,9 @@
 // thrust ramps to idle over stop_ramp_s with the integrators held, then ARM_OFF. A landing that
 // has not touched down land_timeout_s after the descent should have ended stops where it is if
 // the robot is at rest ("landing blocked"), else force-lands; either way it ends in ARM_OFF.
+// FORCE_LANDING ends in ARM_OFF once the IMU reads rest (and, with a healthy estimator, the
+// velocity agrees) for land_check_duration_s: descending on the board's thrust ramp the IMU
+// reads the thrust deficit, so rest means on the floor.
 #include <cmath>
 #include <optional>
 #include <string>
@@ -66,6 +69,11 @@ struct SupervisorInputs {
   double contact_z_m = NAN;            // lowest point of the contact arcs in world (NaN: unknown)
   double thrust_N = NAN;               // total thrust of the flight allocator's command
   std::string prearm_failure;          // first failed pre-arm check; empty when all pass
+  // What the bridge says of the board. FORCE_LANDING (the board's own failsafe, or the bridge's
+  // on a stale stream) is followed: in flight the supervisor force-lands too, on the ground it
+  // stops the motors; a force-landing board ignores thrust commands, so anything else would be
+  // the host disagreeing with the board.
+  delta_msg_BoardArmState board_arm = delta_msg_BOARD_UNKNOWN;
 };
 
 enum class Request { kNone, kArm, kDisarm, kTakeoff, kLand, kForceLand, kHalt };
@@ -87,6 +95,9 @@ class FlightStateMachine {
   // The operator let go of the dead-man: the reference stops where it is.
   void ReleaseTeleop();
   bool teleop_active() const { return teleop_active_; }
+  // A supervisor (re)started while the board is armed (its predecessor died in flight): nobody
+  // holds the robot; force-land from ARM_OFF and disarm once at rest. False in any other state.
+  bool AdoptArmedBoard(double t_s, delta_msg_BoardArmState board);
   // Reference while flying (takeoff/hover/land), in world.
   const Setpoint& target() const { return target_; }
   bool motors_armed() const;

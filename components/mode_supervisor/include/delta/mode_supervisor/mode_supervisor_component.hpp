@@ -4,6 +4,9 @@
 // flying, publishes the position reference and the latched mode state with the reason of the
 // last transition. Failsafes: estimator unhealthy or the allocator's command stale while flying
 // -> FORCE_LANDING (the command stream to the board stops, so the bridge and the board land);
+// the board force landing (its failsafe or the bridge's) -> FORCE_LANDING in flight, motors
+// stopped on the ground; at start-up no board command until the board's arm state is known, and
+// a board found armed (a predecessor died) is force-landed and disarmed at rest;
 // battery below battery.low_voltage_V for battery.low_duration_s -> LAND; teleop silent for 0.5 s
 // while it has control (dead-man held while hovering) -> LAND.
 // Requests: arm, disarm, takeoff, land, force-land, halt, goto x y z [yaw] (hovering), joints
@@ -17,8 +20,10 @@
 //          teleop (delta/teleop: velocity and yaw rate of the reference while the dead-man is held),
 //          board_status (delta/spinal/status: pre-arm check of the board link)
 // outputs: board (delta/spinal/command), setpoint (delta/setpoint), mode (delta/mode/state)
+#include <chrono>
 #include <memory>
 
+#include "delta/mode_supervisor/board_arm_state.hpp"
 #include "delta/mode_supervisor/command_blend.hpp"
 #include "delta/mode_supervisor/flight_state_machine.hpp"
 #include "delta/mode_supervisor/ground_mode_machine.hpp"
@@ -78,6 +83,11 @@ class ModeSupervisorComponent final : public runtime::Component {
   std::string ground_failsafe_reason_;
   runtime::Param<double> stand_duration_s_, max_pitch_rate_, max_yaw_rate_, handover_s_;
   runtime::Param<std::string> stand_profile_;
+  // Start-up: no board command until the board's state is known (bridge status) or this long.
+  bool BoardKnownAtStartUp(const runtime::TickContext& ctx, const SupervisorInputs& in);
+  static constexpr std::chrono::milliseconds kStartUpWait{1000};
+  bool board_adopted_ = false, ticked_ = false;
+  runtime::Time first_tick_{};
   uint32_t last_request_id_ = 0;
   bool last_accepted_ = true;
   std::string last_error_;

@@ -70,6 +70,9 @@ class RosserialHost {
   const AnnouncedTopic* FindPublisher(const std::string& name) const;
   const AnnouncedTopic* FindSubscriber(const std::string& name) const;
   const HostStats& stats() const { return stats_; }
+  // Topics refused in the current negotiation (name -> why, with the expected and received md5);
+  // cleared by SyncQuery, an entry dropped when the board re-announces that topic acceptably.
+  const std::map<std::string, std::string>& refusals() const { return refusals_; }
   const spinal::DecoderStats& decoder_stats() const { return decoder_.stats(); }
 
  private:
@@ -80,6 +83,7 @@ class RosserialHost {
   std::vector<spinal::Frame> frames_;
   std::map<uint16_t, AnnouncedTopic> topics_;
   std::map<std::string, Handler> handlers_;
+  std::map<std::string, std::string> refusals_;
   int64_t last_time_request_ns_ = -1;
   HostStats stats_;
 };

@@ -91,6 +91,11 @@ class SpinalBridgeComponent final : public runtime::Component {
   int64_t ctx_now_ns_ = 0, last_attitude_ns_ = -1'000'000'000;
   runtime::SampleWindow chain_latency_us_{1000};
   int64_t last_chain_stamp_ns_ = 0;
+  uint32_t restarts_ = 0;                   // DELTA_RESTART_COUNT from the launcher
+  int64_t gap_from_ns_ = 0;                 // monotonic: the previous process's exit, or our start
+  double command_gap_s_ = -1.0;             // until the first command frame
+  bool ticked_ = false;
+  runtime::Time first_tick_{};
   std::string attitude_error_;              // last gains/TAM value that did not fit int16 x 1000
 };
 
