@@ -17,6 +17,7 @@ add_executable(delta
   scenario/flight_recorder.cpp
   scenario/envelope_monitor.cpp
   scenario/campaign.cpp
+  scenario/drill_scenario.cpp
   scenario/flight_mission.cpp
   scenario/flight_scenarios.cpp
   scenario/failsafe_scenarios.cpp

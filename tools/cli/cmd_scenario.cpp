@@ -34,7 +34,7 @@ int Campaign(const Args& a, const std::string& name) {
   for (const char* f : {"--lockstep", "--container", "--nominal"}) {
     if (a.Has(f)) o.run_flags.push_back(f);
   }
-  for (const char* f : {"--bringup", "--profile"}) {
+  for (const char* f : {"--bringup", "--profile", "--drill"}) {
     if (a.Has(f)) o.run_flags.insert(o.run_flags.end(), {f, a.Get(f)});
   }
   if (a.Has("--log-level")) o.run_flags.insert(o.run_flags.end(), {"--log-level", a.Get("--log-level")});
@@ -50,7 +50,7 @@ int Campaign(const Args& a, const std::string& name) {
 
 int CmdScenario(int argc, char** argv) {
   auto flags = kDdsFlags;
-  flags.insert(flags.end(), {"--seed", "--seeds", "--jobs", "--out", "--bringup", "--profile"});
+  flags.insert(flags.end(), {"--seed", "--seeds", "--jobs", "--out", "--bringup", "--profile", "--drill"});
   Args a(argc, argv, 2, flags, {"--lockstep", "--container", "--nominal"});
   runtime::ConfigureLogging(a.Get("--log-level", "info"));
   const auto& pos = a.positional();
@@ -64,9 +64,11 @@ int CmdScenario(int argc, char** argv) {
   if (lockstep && a.Has("--bringup")) throw runtime::ConfigError("--bringup is for real-time runs; lockstep uses bringup/sim.yaml (or sim_container.yaml)");
   const std::string profile = a.Get("--profile", "min_jerk");
   if (profile != "min_jerk" && profile != "linear") throw runtime::ConfigError("--profile must be min_jerk or linear, got '" + profile + "'");
-  const ScenarioResult r =
-      RunScenario(pos[1], DdsFromArgs(a, 23), out,
-                  {static_cast<unsigned>(seed), lockstep, a.Has("--container"), a.Get("--bringup", ""), profile == "linear", a.Has("--nominal")});
+  if (pos[1] == "drill" && !a.Has("--drill")) throw runtime::ConfigError("scenario drill: --drill PROCESS:FAULT:PHASE is required (e.g. bridge:kill:hover)");
+  if (pos[1] != "drill" && a.Has("--drill")) throw runtime::ConfigError("--drill is for 'scenario run drill'");
+  ScenarioOptions so{static_cast<unsigned>(seed), lockstep, a.Has("--container"), a.Get("--bringup", ""), profile == "linear", a.Has("--nominal")};
+  so.drill = a.Get("--drill", "");
+  const ScenarioResult r = RunScenario(pos[1], DdsFromArgs(a, 23), out, so);
   std::printf("%s\n", r.summary.c_str());
   if (!r.passed) std::printf("FAILED: %s\n", r.failure.c_str());
   std::printf("wrote %s/metrics.json\n", out.c_str());

@@ -417,6 +417,11 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
   if (gm_->mode() == delta_msg_GM_STANDING && ground_before == delta_msg_GM_FLYING) failed_ground_allocations_ = 0;
   SuperviseGround(t, in, ctx);
   if (board_known) PublishBoardCommand(ctx);
+  // Every transition in the log, failsafes as warnings (a user reading the log after a drill).
+  if (ctx.log && sm_->state() != state_before) {
+    const bool bad = sm_->state() == delta_msg_FS_FORCE_LANDING || sm_->reason().rfind("failsafe", 0) == 0;
+    ctx.log->log(bad ? spdlog::level::warn : spdlog::level::info, "{} -> {}: {}", msg::EnumName(state_before), msg::EnumName(sm_->state()), sm_->reason());
+  }
   const auto fs = sm_->state();
   const bool flying = fs == delta_msg_FS_TAKEOFF || fs == delta_msg_FS_HOVER || fs == delta_msg_FS_LAND || fs == delta_msg_FS_STOP;
   if (gm_->mode() != delta_msg_GM_FLYING && state_->has_value()) {

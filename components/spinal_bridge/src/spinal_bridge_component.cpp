@@ -442,14 +442,28 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
       }
     }
   } else if (commanding_) {
-    // The supervisor's stream stopped: land now instead of waiting for the board's failsafe.
+    // The supervisor's stream stopped: land now instead of waiting for the board's failsafe
+    // (not needed when it was commanding disarmed and the board has acknowledged that).
     commanding_ = false;
+    bool disarmed;
+    {
+      std::lock_guard l(mu_);
+      disarmed = board_arm_known_ && !board_armed_;
+    }
+    if (disarmed && command_->has_value() && !command_->value().armed) {
+      if (ctx.log) ctx.log->info("board command stream stopped (> 200 ms) with the board disarmed");
+      return FinishTick(ctx);
+    }
     std::lock_guard h(host_mu_);
     auto f = host_->Publish("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kForceLanding});
     std::lock_guard l(mu_);
     if (f) outbox_.push_back(std::move(*f));
     if (ctx.log) ctx.log->error("board command stream stale (> 200 ms): FORCE_LANDING sent");
   }
+  return FinishTick(ctx);
+}
+
+runtime::StepStatus SpinalBridgeComponent::FinishTick(const runtime::TickContext& ctx) {
   const std::string summary = LinkSummary(ctx.now);
   if (ctx.now.ns - last_status_ns_ >= 100'000'000) {
     last_status_ns_ = ctx.now.ns;

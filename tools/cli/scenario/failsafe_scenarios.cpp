@@ -82,6 +82,7 @@ ScenarioResult Dispatch(const std::string& name, const runtime::DdsConfig& dds, 
   if (name == "roll_circle") return RunRollCircle(dds, out, opt);
   if (name == "air_ground") return RunAirGround(dds, out, opt);
   if (name == "disturbance") return RunDisturbance(dds, out, opt);
+  if (name == "drill") return RunDrill(dds, out, opt);
   throw runtime::ConfigError("unknown scenario '" + name + "' (available: " + std::string(kScenarioNames) + ")");
 }
 

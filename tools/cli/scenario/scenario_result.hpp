@@ -26,6 +26,7 @@ struct ScenarioOptions {
   // The twin as the robot description says (no per-seed mass, CoG, motor or start-pose spread:
   // twin/perturbation.hpp), as the paper's calibrated robot; the sensor noise still follows the seed.
   bool nominal = false;
+  std::string drill;       // drill: PROCESS:FAULT:PHASE (drill_table.hpp)
 };
 
 // The environment that tells the twin what the options ask of it (DELTA_SIM_NOMINAL).
@@ -49,6 +50,8 @@ ScenarioResult RunRollCircle(const runtime::DdsConfig& dds, const std::string& o
 ScenarioResult RunDisturbance(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // air_ground_scenario.cpp: flight, ground and back.
 ScenarioResult RunAirGround(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
+// drill_scenario.cpp: one cell of the fault-drill matrix (real time).
+ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // By name; throws runtime::ConfigError naming the available ones for an unknown name.
 ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 

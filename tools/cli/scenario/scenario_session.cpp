@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -165,6 +166,31 @@ void ScenarioSession::RunFor(double seconds, const std::function<bool(double)>& 
     if (!each(Since())) return;
     backend_->Wait();
   }
+}
+
+pid_t ScenarioSession::StackProcess(const std::string& name) const {
+  namespace fs = std::filesystem;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string pid = e.path().filename().string();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string line;
+    if (!std::getline(stat, line)) continue;
+    // pid (comm) state ppid ...: comm may hold spaces, so parse after its closing parenthesis.
+    std::istringstream rest(line.substr(line.rfind(')') + 1));
+    std::string state;
+    pid_t ppid = -1;
+    rest >> state >> ppid;
+    if (ppid != stack_ || state == "Z") continue;
+    std::ifstream cmd(e.path() / "cmdline");
+    std::vector<std::string> argv;
+    for (std::string a; std::getline(cmd, a, '\0');) argv.push_back(a);
+    for (size_t i = 0; i + 1 < argv.size(); ++i) {
+      if (argv[i] == "--process" && argv[i + 1] == name) return static_cast<pid_t>(std::stoi(pid));
+    }
+    if (name == "sim" && !argv.empty() && fs::path(argv[0]).filename() == "delta_sim") return static_cast<pid_t>(std::stoi(pid));
+  }
+  return -1;
 }
 
 std::vector<double> ScenarioSession::joints() {

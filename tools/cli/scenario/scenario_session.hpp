@@ -58,6 +58,9 @@ class ScenarioSession {
   // Streams since the last call (for the recorder); each sample is handed out once.
   Inbox TakeStreams();
   unsigned seed() const { return seed_; }
+  // Pid of the stack's process NAME (a child of the launcher: `delta_host ... --process NAME`, or
+  // the simulator for "sim"); -1 when it is not running (fault drills).
+  pid_t StackProcess(const std::string& name) const;
   bool lockstep() const { return backend_->simulated_time(); }
   double wall_seconds() const;
   // Wall seconds of the mission itself (without the stack's start-up).

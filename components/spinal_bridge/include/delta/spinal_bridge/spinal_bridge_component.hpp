@@ -42,6 +42,8 @@ class SpinalBridgeComponent final : public runtime::Component {
 
  private:
   runtime::StepStatus Tick(const runtime::TickContext& ctx);
+  // The tick's second half: the 10 Hz status and the frames queued for the serial port.
+  runtime::StepStatus FinishTick(const runtime::TickContext& ctx);
   void IoLoop();
   void Queue(std::vector<uint8_t> frame);
   void SendCommand(const msg::ActuatorCommand& c, const runtime::TickContext& ctx);

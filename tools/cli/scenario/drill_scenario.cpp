@@ -1,0 +1,218 @@
+// drill: one cell of the fault-drill matrix (README "Fault drills"). In real time
+// (bringup/sil_flight.yaml, robot.yaml's restart policies) the stack is brought to PHASE, then
+// PROCESS is killed (SIGKILL; the launcher restarts it) or hung for 1 s (SIGSTOP, SIGCONT). The
+// expected outcome is the drill table's (drill_table.hpp); the run checks it against the twin's
+// ground truth (delta/sim/truth): the robot ends disarmed on the floor or back under control
+// (then lands or halts normally), the board and the host agree on the arm state at the end, and
+// no rotor pushes above idle for more than 2 s after the touchdown.
+#include <signal.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <thread>
+
+#include "delta/runtime/topic.hpp"
+#include "scenario/drill_table.hpp"
+#include "scenario/flight_mission.hpp"
+#include "scenario/ground_mission.hpp"
+#include "scenario/scenario_result.hpp"
+
+namespace delta::tools {
+
+namespace {
+
+// An armed motor's idle duty makes 0.58 N (the original 6S fit): anything above 1 N is thrust.
+constexpr double kIdleThrustN = 1.0;
+constexpr double kMaxThrustAfterTouchdownS = 2.0;
+constexpr double kHangS = 1.0;
+
+struct TruthLog {
+  runtime::Reader<msg::SimTruth> reader;
+  msg::SimTruth last{};
+  bool seen = false;
+  double on_floor_since_s = -1;  // start of the current stretch on the floor at rest (truth time)
+  double last_thrust_s = -1;     // last truth sample with a rotor above idle
+  void Pump() {
+    std::vector<runtime::Received<msg::SimTruth>> got;
+    reader.Take(got, 1024);
+    for (const auto& r : got) {
+      const auto& t = r.value;
+      double th = 0;
+      for (int i = 0; i < t.rotor_count; ++i) th = std::max(th, t.thrust_N[i]);
+      if (th > kIdleThrustN) last_thrust_s = t.t_s;
+      const double speed = std::hypot(t.v_WB_mps[0], t.v_WB_mps[1], t.v_WB_mps[2]);
+      const bool resting = t.floor_contacts > 0 && speed < 0.3;
+      if (!resting) on_floor_since_s = -1;
+      else if (on_floor_since_s < 0) on_floor_since_s = t.t_s;
+      last = t;
+      seen = true;
+    }
+  }
+};
+
+bool InFlight(delta_msg_FlightState s) { return s == delta_msg_FS_TAKEOFF || s == delta_msg_FS_HOVER || s == delta_msg_FS_LAND; }
+
+// Brings the stack to the drill's phase; false with the reason.
+bool ReachPhase(ScenarioSession& s, FlightRecorder& rec, DrillPhase phase, std::string* why) {
+  auto pump = [&](double t) { rec.Pump(t); };
+  Eigen::Vector3d from;
+  double yaw = 0;
+  switch (phase) {
+    case DrillPhase::kTakeoff:
+      if (!s.WaitReady(30.0, 1.5, why) || !s.Request(delta_msg_CMD_ARM, {}, why)) return false;
+      if (!s.WaitMode(delta_msg_FS_ARM_ON, 5.0, pump)) return *why = "not ARM_ON within 5 s", false;
+      if (!s.Request(delta_msg_CMD_TAKEOFF, {}, why)) return false;
+      s.RunFor(3.0, [&](double t) { return pump(t), true; });  // mid-climb (7.5 s to 0.8 m)
+      break;
+    case DrillPhase::kHover:
+      if (!TakeOff(s, rec, &from, &yaw, why)) return false;
+      s.RunFor(2.0, [&](double t) { return pump(t), true; });
+      break;
+    case DrillPhase::kLand:
+      if (!TakeOff(s, rec, &from, &yaw, why)) return false;
+      s.RunFor(1.0, [&](double t) { return pump(t), true; });
+      if (!s.Request(delta_msg_CMD_LAND, {}, why)) return false;
+      s.RunFor(1.0, [&](double t) { return pump(t), true; });  // 0.3 m down
+      break;
+    case DrillPhase::kStanding:
+      if (!ArmAndStand(s, rec, why)) return false;
+      s.RunFor(1.0, [&](double t) { return pump(t), true; });
+      break;
+    case DrillPhase::kRolling:
+      if (!ArmAndStand(s, rec, why) || !s.Request(delta_msg_CMD_ROLL, {0.6}, why)) return false;
+      s.RunFor(2.0, [&](double t) { return pump(t), true; });
+      break;
+  }
+  const auto fs = s.mode().flight_state;
+  const bool there = IsGroundPhase(phase) ? fs == delta_msg_FS_ARM_ON : InFlight(fs);
+  if (!there) *why = "not in the drill's phase before the fault: " + std::string(msg::EnumName(fs)) + " (" + s.mode().last_transition_reason + ")";
+  return there;
+}
+
+}  // namespace
+
+ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
+  const DrillCell cell = ParseDrillCell(opt.drill);
+  const DrillExpectation expect = ExpectedOutcome(cell);
+  std::filesystem::create_directories(out);
+  ScenarioResult r;
+  r.name = "drill";
+  if (opt.lockstep) throw runtime::ConfigError("drill: real time only (a killed lockstep party would stop the simulated clock)");
+  ScenarioSession s(dds, {opt.seed, 120.0, TwinEnvironment(opt), false, false, opt.bringup});
+  runtime::Participant truth_participant(dds, {"delta-drill", ""});
+  TruthLog truth{runtime::Reader<msg::SimTruth>(truth_participant, msg::topic::kSimTruth, msg::QosClass::kStream)};
+  FlightRecorder rec(s, out + "/drill.csv");
+  auto pump = [&](double t) {
+    rec.Pump(t);
+    truth.Pump();
+  };
+  std::string why;
+  const bool reached = ReachPhase(s, rec, cell.phase, &why);
+  auto& m = r.metrics;
+  m.Set("scenario", "drill");
+  m.Set("drill", DrillName(cell));
+  m.Set("expected", std::string(OutcomeName(expect.outcome)));
+  double reaction = NAN, disarmed_after = NAN, thrust_after_touchdown = NAN;
+  std::string outcome = "not reached", reason;
+  bool agree = false, on_floor = false;
+  if (reached) {
+    truth.Pump();
+    const pid_t pid = s.StackProcess(std::string(DrillProcessName(cell.process)));
+    if (pid <= 0) throw std::runtime_error("drill: process '" + std::string(DrillProcessName(cell.process)) + "' not found under the launcher");
+    const auto fs_before = s.mode().flight_state;
+    const auto gm_before = s.mode().ground_mode;
+    const double t_fault = s.Since();
+    const double truth_fault = truth.last.t_s;
+    kill(pid, cell.fault == DrillFault::kKill ? SIGKILL : SIGSTOP);
+    bool resumed = cell.fault == DrillFault::kKill;
+    // A failsafe acted: the supervisor force-landed, the board force-landed (a stale stream, its
+    // own failsafe), or on the ground the motors were stopped without a request.
+    bool failsafe = false;
+    auto failsafe_now = [&] {
+      const auto fs = s.mode().flight_state;
+      return fs == delta_msg_FS_FORCE_LANDING || truth.last.board_force_landing || (IsGroundPhase(cell.phase) && fs == delta_msg_FS_ARM_OFF);
+    };
+    double controlled_since = -1;
+    bool settled = false;
+    s.RunFor(30.0, [&](double t) {
+      pump(t);
+      if (!resumed && t - t_fault >= kHangS) {
+        kill(pid, SIGCONT);
+        resumed = true;
+      }
+      if (!failsafe && failsafe_now()) {
+        failsafe = true;
+        reaction = t - t_fault;
+      }
+      if (std::isnan(disarmed_after) && truth.seen && !truth.last.board_armed) disarmed_after = t - t_fault;
+      if (!resumed) return true;
+      const auto& ms = s.mode();
+      // Disarmed as the supervisor says and as the board is.
+      if (ms.flight_state == delta_msg_FS_ARM_OFF && ms.board_arm == delta_msg_BOARD_DISARMED && !truth.last.board_armed) return settled = true, false;
+      // Under control for 3 s: the phase's state (or a landing going on normally), the board armed.
+      const bool controlled = !failsafe && truth.last.board_armed && ms.board_arm == delta_msg_BOARD_ARMED &&
+                              (ms.flight_state == fs_before || (cell.phase == DrillPhase::kLand && ms.flight_state == delta_msg_FS_STOP)) &&
+                              ms.ground_mode == gm_before;
+      if (!controlled) controlled_since = -1;
+      else if (controlled_since < 0) controlled_since = t;
+      return !(controlled_since > 0 && t - controlled_since >= 3.0 && (settled = true));
+    });
+    if (settled) outcome = failsafe ? "safe" : "continues";
+    else outcome = "neither disarmed nor under control 30 s after the fault";
+    (void)fs_before;
+    reason = s.mode().last_transition_reason;
+    // A mission that went on ends as a mission does: landed, or halted on its frames.
+    if (outcome == "continues" && s.mode().flight_state != delta_msg_FS_ARM_OFF) {
+      std::string end;
+      const bool ok = IsGroundPhase(cell.phase) ? s.Request(delta_msg_CMD_HALT, {}, &end) && s.WaitMode(delta_msg_FS_ARM_OFF, 5.0, pump)
+                                                : Land(s, rec, &end);
+      if (!ok) outcome = "continued, then did not end disarmed: " + end;
+    }
+    // Agreement at the end: given the board's ARM_OFF ack a moment to arrive.
+    s.RunFor(3.0, [&](double t) {
+      pump(t);
+      const auto& ms = s.mode();
+      agree = truth.seen && ms.flight_state == delta_msg_FS_ARM_OFF && ms.board_arm == delta_msg_BOARD_DISARMED && !truth.last.board_armed;
+      return !agree;
+    });
+    truth.Pump();
+    on_floor = truth.on_floor_since_s >= 0;
+    // Touchdown: the start of the final stretch at rest on the floor, or the fault on the ground.
+    const double touchdown = IsGroundPhase(cell.phase) ? std::max(truth_fault, 0.0) : truth.on_floor_since_s;
+    if (on_floor) thrust_after_touchdown = truth.last_thrust_s < touchdown ? 0.0 : truth.last_thrust_s - touchdown;
+    const auto& st = s.board_status();
+    m.Set("bridge_restarts", static_cast<double>(st.bridge_restarts));
+    m.Set("command_gap_s", st.command_gap_s);
+  }
+  m.Set("reached_phase", reached);
+  m.Set("outcome", outcome);
+  m.Set("reaction_s", reaction);
+  m.Set("board_disarmed_after_s", disarmed_after);
+  m.Set("thrust_above_idle_after_touchdown_s", thrust_after_touchdown);
+  m.Set("host_and_board_agree", agree);
+  m.Set("on_floor", on_floor);
+  m.Set("reason", reason);
+  CommonMetrics(s, rec, m);
+  rec.FlushCsv();
+  m.Set("plotted", PlotScenario(out, "drill"));
+  const std::string expected_outcome(OutcomeName(expect.outcome));
+  if (!reached) r.failure = "phase not reached: " + why;
+  else if (outcome != expected_outcome) r.failure = "outcome '" + outcome + "', expected '" + expected_outcome + "' (" + reason + ")";
+  else if (!agree) r.failure = "host and board disagree at the end (" + reason + ")";
+  else if (!on_floor) r.failure = "not at rest on the floor at the end";
+  else if (!(thrust_after_touchdown <= kMaxThrustAfterTouchdownS)) r.failure = "thrust above idle " + std::to_string(thrust_after_touchdown) + " s after touchdown";
+  else if (!(reaction <= expect.max_reaction_s) && expect.outcome == DrillOutcome::kSafe) {
+    r.failure = "reaction " + std::to_string(reaction) + " s, expected within " + std::to_string(expect.max_reaction_s) + " s";
+  }
+  r.passed = r.failure.empty();
+  char b[320];
+  std::snprintf(b, sizeof b, "drill %s: %s (expected %s), reaction %.3f s, board disarmed %.2f s after the fault, thrust %.2f s after touchdown, agree %s: %s",
+                DrillName(cell).c_str(), outcome.c_str(), expected_outcome.c_str(), reaction, disarmed_after, thrust_after_touchdown, agree ? "yes" : "no",
+                reason.c_str());
+  r.summary = b;
+  m.WriteJson(out + "/metrics.json");
+  return r;
+}
+
+}  // namespace delta::tools
