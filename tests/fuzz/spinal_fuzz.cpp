@@ -14,12 +14,8 @@ namespace {
 
 template <class... T>
 void TryAll(std::span<const uint8_t> payload) {
-  auto one = [&]<class M>() {
-    try {
-      (void)delta::spinal::Deserialize<M>(payload);
-    } catch (const delta::spinal::DecodeError&) {
-    }
-  };
+  // Errors are expected; what must not happen is a crash, a hang or an out-of-bounds read.
+  auto one = [&]<class M>() { (void)delta::spinal::TryDeserialize<M>(payload, nullptr); };
   (one.template operator()<T>(), ...);
 }
 

@@ -6,6 +6,13 @@ namespace delta::estimation {
 
 namespace {
 constexpr int64_t kHistoryNs = 500'000'000;
+// IMU silent this long (40 samples at 200 Hz): the strapdown has nothing to integrate. The
+// filter then follows the mocap (velocity from its differences, bias left alone) and restarts
+// the integration at the next IMU sample instead of integrating the whole gap in one step. Both
+// had corrupted the estimate after a bridge restart: the bias absorbed the fall the IMU did not
+// see, the velocity swung +0.34 / -0.15 m/s for 5 s on a robot resting on the floor.
+constexpr int64_t kImuGapNs = 200'000'000;
+constexpr double kGapVelocityBlend = 0.2;  // per mocap sample: 1 mm noise -> ~0.05 m/s
 }
 
 void PoseFilter::Apply(int64_t dt_ns, const Eigen::Vector3d& acc, const Eigen::Vector3d& gyro, PoseEstimate& x) const {
@@ -21,6 +28,12 @@ void PoseFilter::Apply(int64_t dt_ns, const Eigen::Vector3d& acc, const Eigen::V
 
 void PoseFilter::Predict(int64_t t_ns, const Eigen::Vector3d& acc, const Eigen::Vector3d& gyro) {
   if (!initialised_) return;
+  if (t_ns - t_ns_ > kImuGapNs) {
+    history_.clear();
+    t_ns_ = t_ns;
+    x_.w_B = gyro;
+    return;
+  }
   history_.push_back({t_ns, acc, gyro, x_});
   Apply(t_ns - t_ns_, acc, gyro, x_);
   t_ns_ = std::max(t_ns_, t_ns);
@@ -35,6 +48,17 @@ void PoseFilter::Correct(int64_t t_ns, const Eigen::Vector3d& p, const Eigen::Qu
     t_ns_ = t_ns;
     last_correction_ns_ = t_ns;
     initialised_ = true;
+    return;
+  }
+  if (t_ns - t_ns_ > kImuGapNs) {
+    const double dt = static_cast<double>(t_ns - last_correction_ns_) * 1e-9;
+    if (dt > 0 && dt < 0.1) x_.v_W += kGapVelocityBlend * ((p - x_.p_W) / dt - x_.v_W);
+    x_.p_W = p;
+    x_.q_WB = q.normalized();
+    innovation_p_.setZero();
+    innovation_att_ = 0.0;
+    last_correction_ns_ = t_ns;
+    history_.clear();
     return;
   }
   // Rewind to the last IMU sample at or before the measurement.

@@ -57,5 +57,32 @@ TEST(PoseFilterTest, TracksAttitudeFromGyroBetweenMocapSamples) {
   EXPECT_NEAR(aa.angle(), 0.5, 1e-9) << "0.5 rad/s for 1 s";
 }
 
+// A bridge restart: the IMU stops for 1 s while the robot drops 0.4 m onto the floor (mocap
+// keeps coming), then the IMU returns with the robot at rest. The bias must not absorb the fall,
+// and the velocity must read rest soon after, not swing for seconds.
+TEST(PoseFilterTest, AnImuGapIsBridgedByMocapWithoutCorruptingTheBias) {
+  const double g = 9.80665;
+  PoseFilter f;
+  const Eigen::Quaterniond level = Eigen::Quaterniond::Identity();
+  auto z_at = [&](double t) { return t < 1.0 ? 0.8 : (t < 1.4 ? 0.8 - 0.4 * (t - 1.0) / 0.4 : 0.4); };
+  f.Correct(0, Eigen::Vector3d(0, 0, z_at(0)), level);
+  const int64_t dt_imu = 5'000'000, dt_mocap = 8'333'333;
+  int64_t next_mocap = dt_mocap;
+  double max_v_after = 0;
+  for (int64_t t = dt_imu; t <= 4'000'000'000; t += dt_imu) {
+    const double ts = static_cast<double>(t) * 1e-9;
+    const bool imu = ts < 0.9 || ts > 1.9;
+    if (imu) f.Predict(t, Eigen::Vector3d(0, 0, g), Eigen::Vector3d::Zero());
+    while (next_mocap <= t) {
+      f.Correct(next_mocap, Eigen::Vector3d(0, 0, z_at(static_cast<double>(next_mocap) * 1e-9)), level);
+      next_mocap += dt_mocap;
+    }
+    if (ts > 2.2) max_v_after = std::max(max_v_after, f.estimate().v_W.norm());
+  }
+  EXPECT_LT(f.estimate().acc_bias_B.norm(), 0.05) << f.estimate().acc_bias_B.transpose();
+  EXPECT_LT(max_v_after, 0.05);
+  EXPECT_NEAR(f.estimate().p_W.z(), 0.4, 0.01);
+}
+
 }  // namespace
 }  // namespace delta::estimation

@@ -259,8 +259,14 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
     {
       // The board ramps the thrust down itself; once at rest, stop. Without a healthy estimator
       // (mocap lost: its velocity drifts on the IMU alone) the IMU's own reading decides.
-      const bool still = in.imu_at_rest && (!in.estimator_healthy || std::abs(in.v_W.z()) < p_.land_vel_convergent_thresh_mps);
-      if (still && converged_since_ < 0) converged_since_ = t;
+      // The position, not the filter's velocity: after an IMU gap (a bridge restart) the velocity
+      // state swung for seconds on a robot resting on the floor, and kept the thrust on.
+      bool still = in.imu_at_rest;
+      if (still && converged_since_ < 0) {
+        converged_since_ = t;
+        still_from_z_ = in.p_W.z();
+      }
+      if (still && in.estimator_healthy && std::abs(in.p_W.z() - still_from_z_) > p_.force_landing_still_m) still = false;
       if (!still) converged_since_ = -1;
       if (dt_state > p_.force_landing_to_halt_s && still && t - converged_since_ >= p_.land_check_duration_s)
         Go(delta_msg_FS_ARM_OFF, t, in.estimator_healthy ? "force landing finished: at rest" : "force landing finished: at rest (IMU)");

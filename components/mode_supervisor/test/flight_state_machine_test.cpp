@@ -176,6 +176,32 @@ TEST(FlightStateMachineTest, ForceLandingWithoutEstimatorHaltsOnlyOnceTheImuIsAt
 }
 
 
+// After an IMU gap the estimator's velocity swings on a robot resting on the floor: the force
+// landing ends on the IMU at rest with the CoG not moving, whatever that velocity says; while
+// the CoG still sinks (on the board's ramp) it does not.
+TEST(FlightStateMachineTest, ForceLandingEndsOnTheImuAtRestAndAStillCogNotOnTheVelocity) {
+  FlightStateMachine sm = TakingOff();
+  auto in = Healthy(0.3);
+  in.allocator_alive = false;
+  in.allocator_reason = "flight allocator command stale";
+  double t = 0.7;
+  sm.Update(t, in, Request::kNone, nullptr);
+  ASSERT_EQ(sm.state(), delta_msg_FS_FORCE_LANDING);
+  in.imu_at_rest = true;
+  for (; t < 3.0; t += 0.01) {
+    in.p_W.z() = std::max(0.0, in.p_W.z() - 0.001);  // sinking 0.1 m/s, IMU reading rest
+    sm.Update(t, in, Request::kNone, nullptr);
+  }
+  EXPECT_EQ(sm.state(), delta_msg_FS_FORCE_LANDING) << "the IMU at rest, but the CoG sinking";
+  const double rest_from = t;
+  for (; t < rest_from + 1.0; t += 0.01) {
+    in.v_W.z() = 0.3 * std::sin(3.0 * t);  // the velocity state swinging
+    sm.Update(t, in, Request::kNone, nullptr);
+  }
+  EXPECT_EQ(sm.state(), delta_msg_FS_ARM_OFF);
+  EXPECT_EQ(sm.reason(), "force landing finished: at rest");
+}
+
 // Hovering at 0.8 m from t = 10 s (the climb takes 7.5 s, then 1 s converged).
 constexpr double kHoverAt = 10.0;
 FlightStateMachine Hovering() {

@@ -177,7 +177,9 @@ ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, c
       return !agree;
     });
     truth.Pump();
-    on_floor = truth.on_floor_since_s >= 0;
+    // On the floor: at rest there after a flight; on the ground the frames may still roll on.
+    on_floor = IsGroundPhase(cell.phase) ? truth.last.floor_contacts > 0 : truth.on_floor_since_s >= 0;
+    m.Set("end_speed_mps", std::hypot(truth.last.v_WB_mps[0], truth.last.v_WB_mps[1], truth.last.v_WB_mps[2]));
     // Touchdown: the start of the final stretch at rest on the floor, or the fault on the ground.
     const double touchdown = IsGroundPhase(cell.phase) ? std::max(truth_fault, 0.0) : truth.on_floor_since_s;
     if (on_floor) thrust_after_touchdown = truth.last_thrust_s < touchdown ? 0.0 : truth.last_thrust_s - touchdown;
@@ -200,7 +202,7 @@ ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, c
   if (!reached) r.failure = "phase not reached: " + why;
   else if (outcome != expected_outcome) r.failure = "outcome '" + outcome + "', expected '" + expected_outcome + "' (" + reason + ")";
   else if (!agree) r.failure = "host and board disagree at the end (" + reason + ")";
-  else if (!on_floor) r.failure = "not at rest on the floor at the end";
+  else if (!on_floor) r.failure = IsGroundPhase(cell.phase) ? "not on the floor at the end" : "not at rest on the floor at the end";
   else if (!(thrust_after_touchdown <= kMaxThrustAfterTouchdownS)) r.failure = "thrust above idle " + std::to_string(thrust_after_touchdown) + " s after touchdown";
   else if (!(reaction <= expect.max_reaction_s) && expect.outcome == DrillOutcome::kSafe) {
     r.failure = "reaction " + std::to_string(reaction) + " s, expected within " + std::to_string(expect.max_reaction_s) + " s";

@@ -3,7 +3,9 @@
 // position) corrected by delayed motion-capture poses. The correction is applied at the
 // measurement's time: the filter keeps a short history of states and IMU samples, rewinds to the
 // measurement, corrects with fixed gains (a steady-state observer: position, velocity and the
-// accelerometer's bias) and replays the IMU samples since. Pure: time is an argument.
+// accelerometer's bias) and replays the IMU samples since. Without IMU for 0.2 s it follows the
+// mocap alone (bias kept) and restarts the integration when the IMU returns. Pure: time is an
+// argument.
 #include <cstdint>
 #include <deque>
 

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -69,6 +70,9 @@ class Ros1Writer {
   std::vector<uint8_t>& out_;
 };
 
+// Reads fields in order; the first failure (short payload, corrupt count) is recorded and every
+// later read yields zeros, so that decoding garbage costs no exception per field (the fuzzer and
+// a noisy line); Deserialize throws it once at the end.
 class Ros1Reader {
  public:
   Ros1Reader(std::span<const uint8_t> in, std::string_view type) : in_(in), type_(type) {}
@@ -82,7 +86,7 @@ class Ros1Reader {
   template <class T>
   void Get(T& v) {
     if constexpr (std::is_arithmetic_v<T>) {
-      Need(sizeof(T));
+      if (!Need(sizeof(T))) return;
       std::memcpy(&v, in_.data() + pos_, sizeof(T));
       pos_ += sizeof(T);
     } else if constexpr (std::is_same_v<T, Ros1Time>) {
@@ -91,7 +95,7 @@ class Ros1Reader {
     } else if constexpr (std::is_same_v<T, std::string>) {
       uint32_t n = 0;
       Get(n);
-      Need(n);
+      if (!Need(n)) return;
       v.assign(reinterpret_cast<const char*>(in_.data() + pos_), n);
       pos_ += n;
     } else if constexpr (Ros1Message<T>) {
@@ -105,6 +109,8 @@ class Ros1Reader {
 
   size_t remaining() const { return in_.size() - pos_; }
   size_t position() const { return pos_; }
+  bool failed() const { return !error_.empty(); }
+  const std::string& error() const { return error_; }
 
  private:
   template <class E, size_t N>
@@ -117,20 +123,25 @@ class Ros1Reader {
     Get(n);
     // Every element takes at least one byte: a count beyond the payload is corrupt, and must not
     // become a huge allocation.
-    if (n > remaining()) Fail("array count " + std::to_string(n) + " exceeds the " + std::to_string(remaining()) + " bytes left");
+    if (n > remaining()) return Fail("array count " + std::to_string(n) + " exceeds the " + std::to_string(remaining()) + " bytes left");
     a.resize(n);
     for (auto& e : a) Get(e);
   }
-  void Need(size_t n) {
+  bool Need(size_t n) {
+    if (failed()) return false;
     if (n > remaining()) Fail("needs " + std::to_string(n) + " bytes, " + std::to_string(remaining()) + " left");
+    return !failed();
   }
-  [[noreturn]] void Fail(const std::string& what) const {
-    throw DecodeError(std::string(type_) + ": field '" + (field_ ? field_ : "?") + "' at byte " + std::to_string(pos_) + ": " + what);
+  void Fail(const std::string& what) {
+    if (failed()) return;
+    error_ = std::string(type_) + ": field '" + (field_ ? field_ : "?") + "' at byte " + std::to_string(pos_) + ": " + what;
+    pos_ = in_.size();  // nothing more is read
   }
   std::span<const uint8_t> in_;
   std::string_view type_;
   size_t pos_ = 0;
   const char* field_ = nullptr;
+  std::string error_;
 };
 
 template <Ros1Message T>
@@ -141,17 +152,34 @@ std::vector<uint8_t> Serialize(const T& m) {
   return out;
 }
 
-// Throws DecodeError when the payload is short, or longer than the type's serialization.
+// std::nullopt with the reason in `error` when the payload is short, or longer than the type's
+// serialization; no exception (decoding garbage is the normal case for the fuzzer).
 template <Ros1Message T>
-T Deserialize(std::span<const uint8_t> payload) {
+std::optional<T> TryDeserialize(std::span<const uint8_t> payload, std::string* error) {
   T m{};
   Ros1Reader r(payload, T::kType);
   T::Visit(m, r);
+  if (r.failed()) {
+    if (error) *error = r.error();
+    return std::nullopt;
+  }
   if (r.remaining() != 0) {
-    throw DecodeError(std::string(T::kType) + ": " + std::to_string(r.remaining()) + " trailing bytes after the last field (payload of " +
-                      std::to_string(payload.size()) + " bytes)");
+    if (error) {
+      *error = std::string(T::kType) + ": " + std::to_string(r.remaining()) + " trailing bytes after the last field (payload of " +
+               std::to_string(payload.size()) + " bytes)";
+    }
+    return std::nullopt;
   }
   return m;
+}
+
+// Throws DecodeError when the payload is short, or longer than the type's serialization.
+template <Ros1Message T>
+T Deserialize(std::span<const uint8_t> payload) {
+  std::string error;
+  auto m = TryDeserialize<T>(payload, &error);
+  if (!m) throw DecodeError(error);
+  return std::move(*m);
 }
 
 }  // namespace delta::spinal
