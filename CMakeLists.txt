@@ -12,6 +12,20 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 add_compile_options(-Wall -Wextra -Wpedantic $<$<COMPILE_LANGUAGE:CXX>:-Wno-missing-field-initializers>)
 
+# Sanitizer builds (./delta sanitize): DELTA_SANITIZE=address,undefined or thread. Every report
+# is an error (no recovery), so that a test run is clean or fails. -O1 -g1 as the sanitizers'
+# documentation advises (line tables are enough for their stacks). UBSan's alignment, null and
+# vptr checks are left out: on this Eigen-heavy code they made a translation unit compile 6x
+# slower (115 s against 19 s for ground_fast.cpp), and ASan reports null dereferences itself.
+set(DELTA_SANITIZE "" CACHE STRING "sanitizers for the whole build: address,undefined | thread | empty")
+if(DELTA_SANITIZE)
+  add_compile_options(-fsanitize=${DELTA_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g1)
+  if(DELTA_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize=alignment,null,vptr)
+  endif()
+  add_link_options(-fsanitize=${DELTA_SANITIZE})
+endif()
+
 find_package(CycloneDDS REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)

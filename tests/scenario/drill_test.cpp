@@ -41,5 +41,32 @@ INSTANTIATE_TEST_SUITE_P(Matrix, FaultDrill, ::testing::ValuesIn(tools::AllDrill
   return n;
 });
 
+// The bridge as sil_flight.yaml shipped it before the drills (required, no restart policy),
+// killed in HOVER: the launcher shuts down, but first its safe stop starts the bridge once more,
+// lands through it and disarms (it had stopped every process in flight, the board left alone).
+TEST(FaultDrillAsShipped, ARequiredBridgeWithoutRestartsKilledInHoverStillEndsDisarmed) {
+  const std::string out = TempPath("drill_no_restart");
+  auto [rc, log] = RunCli({"scenario", "run", "drill", "--drill", "bridge:kill:hover", "--no-restart", "--seed", "4101", "--out", out}, 150s);
+  const MetricsFile m(out + "/metrics.json");
+  EXPECT_EQ(rc, 0) << log.substr(log.size() > 6000 ? log.size() - 6000 : 0);
+  EXPECT_NE(log.find("safe stop: starting 'bridge' once more"), std::string::npos) << log.substr(log.size() > 6000 ? log.size() - 6000 : 0);
+  EXPECT_TRUE(m.Flag("host_and_board_agree")) << m.text();
+  EXPECT_LE(m.Number("thrust_above_idle_after_touchdown_s"), 2.0) << m.text();
+}
+
+// Stopping the launcher (SIGTERM, as Ctrl-C or systemd) while hovering lands the robot through
+// the supervisor and stops the processes only once the board has acknowledged ARM_OFF (the twin's
+// truth: disarmed before the simulator went away).
+TEST(LauncherSafeStop, SigtermWhileHoveringLandsAndDisarmsBeforeTheStackStops) {
+  const std::string out = TempPath("safe_stop");
+  auto [rc, log] = RunCli({"scenario", "run", "safe_stop", "--seed", "4100", "--out", out}, 150s);
+  const MetricsFile m(out + "/metrics.json");
+  EXPECT_EQ(rc, 0) << log.substr(log.size() > 6000 ? log.size() - 6000 : 0);
+  EXPECT_LE(m.Number("land_after_signal_s"), 0.5) << m.text();
+  EXPECT_TRUE(m.Flag("board_disarmed_before_exit")) << m.text();
+  EXPECT_EQ(m.Number("launcher_exit_code"), 0.0) << m.text();
+  EXPECT_LT(m.Number("board_disarmed_after_signal_s"), m.Number("launcher_exit_after_signal_s")) << m.text();
+}
+
 }  // namespace
 }  // namespace delta::testing

@@ -10,6 +10,7 @@ add_executable(delta
   cmd_spinal.cpp
   cmd_cmd.cpp
   cmd_scenario.cpp
+  bench_fuzz.cpp
   scenario/scenario_metrics.cpp
   scenario/scenario_session.cpp
   scenario/realtime_backend.cpp
@@ -18,6 +19,8 @@ add_executable(delta
   scenario/envelope_monitor.cpp
   scenario/campaign.cpp
   scenario/drill_scenario.cpp
+  scenario/drill_matrix.cpp
+  scenario/safe_stop_scenario.cpp
   scenario/flight_mission.cpp
   scenario/flight_scenarios.cpp
   scenario/failsafe_scenarios.cpp

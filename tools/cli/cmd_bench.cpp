@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "bench_fuzz.hpp"
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "delta/runtime/error.hpp"
@@ -119,9 +120,10 @@ Latency Ddsperf(int domain, const std::string& mode, double seconds, const std::
 
 int CmdBench(int argc, char** argv) {
   auto flags = kDdsFlags;
-  flags.insert(flags.end(), {"--samples", "--seconds"});
+  flags.insert(flags.end(), {"--samples", "--seconds", "--runs", "--seed", "--corpus", "--out"});
   Args a(argc, argv, 2, flags, {});
   runtime::ConfigureLogging(a.Get("--log-level", "warn"));
+  if (!a.positional().empty() && a.positional()[0] == "fuzz") return BenchFuzz(a);
   if (a.positional().empty() || a.positional()[0] != "dds") throw runtime::ConfigError(Usage("bench"));
   const auto dds = DdsFromArgs(a, 91);
   const long samples = static_cast<long>(a.GetDouble("--samples", 20000));

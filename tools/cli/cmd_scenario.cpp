@@ -9,6 +9,7 @@
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "scenario/campaign.hpp"
+#include "scenario/drill_matrix.hpp"
 #include "scenario/scenario_result.hpp"
 #include "usage.hpp"
 
@@ -51,10 +52,19 @@ int Campaign(const Args& a, const std::string& name) {
 int CmdScenario(int argc, char** argv) {
   auto flags = kDdsFlags;
   flags.insert(flags.end(), {"--seed", "--seeds", "--jobs", "--out", "--bringup", "--profile", "--drill"});
-  Args a(argc, argv, 2, flags, {"--lockstep", "--container", "--nominal"});
+  Args a(argc, argv, 2, flags, {"--lockstep", "--container", "--nominal", "--no-restart"});
   runtime::ConfigureLogging(a.Get("--log-level", "info"));
   const auto& pos = a.positional();
   if (pos.size() == 2 && pos[0] == "campaign") return Campaign(a, pos[1]);
+  if (pos.size() == 1 && pos[0] == "drills") {
+    DrillMatrixOptions d;
+    d.out = a.Get("--out", d.out);
+    d.first_seed = static_cast<unsigned>(a.GetDouble("--seed", d.first_seed));
+    const auto dds = DdsFromArgs(a, d.domain);
+    d.domain = dds.domain_id;
+    d.partition = dds.partition;
+    return RunDrillMatrix(d) == 0 ? 0 : 1;
+  }
   if (pos.size() != 2 || pos[0] != "run") throw runtime::ConfigError(Usage("scenario"));
   if (a.Has("--seeds") || a.Has("--jobs")) throw runtime::ConfigError("--seeds and --jobs are for 'scenario campaign'");
   const std::string out = a.Get("--out", "results/" + pos[1]);
@@ -68,6 +78,8 @@ int CmdScenario(int argc, char** argv) {
   if (pos[1] != "drill" && a.Has("--drill")) throw runtime::ConfigError("--drill is for 'scenario run drill'");
   ScenarioOptions so{static_cast<unsigned>(seed), lockstep, a.Has("--container"), a.Get("--bringup", ""), profile == "linear", a.Has("--nominal")};
   so.drill = a.Get("--drill", "");
+  so.drill_no_restart = a.Has("--no-restart");
+  if (so.drill_no_restart && pos[1] != "drill") throw runtime::ConfigError("--no-restart is for 'scenario run drill'");
   const ScenarioResult r = RunScenario(pos[1], DdsFromArgs(a, 23), out, so);
   std::printf("%s\n", r.summary.c_str());
   if (!r.passed) std::printf("FAILED: %s\n", r.failure.c_str());

@@ -223,6 +223,16 @@ int Launch(const runtime::Bringup& bringup, const LaunchOptions& o) {
   if (safe_stop) {
     safe_stop->Poll();
     if (safe_stop->NeedsSafeStop()) {
+      // The landing needs the whole chain: a process that failed and used up its restarts (the
+      // bridge, say) gets one more start for it; an abandoned armed board is worse than a
+      // broken restart budget.
+      for (auto& s : procs) {
+        if (s.finished && s.last_code != 0 && !s.child) {
+          log->warn("safe stop: starting '{}' once more (it failed with code {}) to land and disarm through it", s.cfg->name, s.last_code);
+          s.finished = false;
+          start(s);
+        }
+      }
       safe_stop->Begin(Seconds(Clock::now()), monitor.IsAlive(supervisor_name), log);
       while (true) {
         monitor.Poll();

@@ -18,6 +18,11 @@ PrivateBringup::PrivateBringup(const std::string& original, const std::vector<st
   path_ = (src.parent_path() / ("." + tag + "_" + src.filename().string())).string();
   std::string text = ss.str();
   for (const auto& [replace, with] : replacements) {
+    // An edit that finds nothing would run the original (a shared pty link, a restart policy
+    // left in): say which, instead of running something else than was asked.
+    if (replace.empty() || text.find(replace) == std::string::npos) {
+      throw std::runtime_error("bringup '" + original + "': the private copy's edit found no '" + replace + "'");
+    }
     for (auto at = text.find(replace); !replace.empty() && at != std::string::npos; at = text.find(replace, at + with.size()))
       text.replace(at, replace.size(), with);
   }

@@ -11,7 +11,8 @@ namespace delta::tools {
 
 class PrivateBringup {
  public:
-  // Throws std::runtime_error naming the file when `original` cannot be read or the copy written.
+  // Throws std::runtime_error naming the file when `original` cannot be read, an edit finds
+  // nothing to replace, or the copy cannot be written.
   PrivateBringup(const std::string& original, const std::string& replace, const std::string& with, const std::string& tag)
       : PrivateBringup(original, {{replace, with}}, tag) {}
   // Every (replace, with) pair applied in order.

@@ -60,8 +60,11 @@ struct GroundSequentialSolver::Workspace {
     y_eq.resize(3);
     y_in.resize(n_in);
     for (Eigen::Matrix3Xd* m : {&fl, &du, &fp, &fpp}) m->resize(3, n);
-    llt = Eigen::LLT<Eigen::MatrixXd>(nx);
-    llt_try = Eigen::LLT<Eigen::MatrixXd>(nx);
+    // Factor an identity to size the factors: LLT(size) leaves its ComputationInfo uninitialised
+    // and a move-assignment of it reads that (UBSan: invalid enum load).
+    const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(nx, nx);
+    llt.compute(identity);
+    llt_try.compute(identity);
   }
 };
 

@@ -14,6 +14,7 @@
 
 #include "delta/runtime/topic.hpp"
 #include "scenario/drill_table.hpp"
+#include "scenario/truth_log.hpp"
 #include "scenario/flight_mission.hpp"
 #include "scenario/ground_mission.hpp"
 #include "scenario/scenario_result.hpp"
@@ -22,34 +23,8 @@ namespace delta::tools {
 
 namespace {
 
-// An armed motor's idle duty makes 0.58 N (the original 6S fit): anything above 1 N is thrust.
-constexpr double kIdleThrustN = 1.0;
 constexpr double kMaxThrustAfterTouchdownS = 2.0;
 constexpr double kHangS = 1.0;
-
-struct TruthLog {
-  runtime::Reader<msg::SimTruth> reader;
-  msg::SimTruth last{};
-  bool seen = false;
-  double on_floor_since_s = -1;  // start of the current stretch on the floor at rest (truth time)
-  double last_thrust_s = -1;     // last truth sample with a rotor above idle
-  void Pump() {
-    std::vector<runtime::Received<msg::SimTruth>> got;
-    reader.Take(got, 1024);
-    for (const auto& r : got) {
-      const auto& t = r.value;
-      double th = 0;
-      for (int i = 0; i < t.rotor_count; ++i) th = std::max(th, t.thrust_N[i]);
-      if (th > kIdleThrustN) last_thrust_s = t.t_s;
-      const double speed = std::hypot(t.v_WB_mps[0], t.v_WB_mps[1], t.v_WB_mps[2]);
-      const bool resting = t.floor_contacts > 0 && speed < 0.3;
-      if (!resting) on_floor_since_s = -1;
-      else if (on_floor_since_s < 0) on_floor_since_s = t.t_s;
-      last = t;
-      seen = true;
-    }
-  }
-};
 
 bool InFlight(delta_msg_FlightState s) { return s == delta_msg_FS_TAKEOFF || s == delta_msg_FS_HOVER || s == delta_msg_FS_LAND; }
 
@@ -99,9 +74,17 @@ ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, c
   ScenarioResult r;
   r.name = "drill";
   if (opt.lockstep) throw runtime::ConfigError("drill: real time only (a killed lockstep party would stop the simulated clock)");
-  ScenarioSession s(dds, {opt.seed, 120.0, TwinEnvironment(opt), false, false, opt.bringup});
+  SessionOptions so{opt.seed, 120.0, TwinEnvironment(opt), false, false, opt.bringup};
+  if (opt.drill_no_restart) {
+    // As sil_flight.yaml shipped before the drills: the process required, without restarts; the
+    // launcher then shuts down, and its safe stop must still land and disarm.
+    if (cell.process != DrillProcess::kBridge) throw runtime::ConfigError("--no-restart: only for the bridge (the required process of sil_flight.yaml)");
+    so.replacements.push_back({"    required: true\n    restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}\n    overrides: [\"spinal_bridge.device",
+                               "    required: true\n    overrides: [\"spinal_bridge.device"});
+  }
+  ScenarioSession s(dds, so);
   runtime::Participant truth_participant(dds, {"delta-drill", ""});
-  TruthLog truth{runtime::Reader<msg::SimTruth>(truth_participant, msg::topic::kSimTruth, msg::QosClass::kStream)};
+  TruthLog truth(truth_participant);
   FlightRecorder rec(s, out + "/drill.csv");
   auto pump = [&](double t) {
     rec.Pump(t);
@@ -200,7 +183,10 @@ ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, c
   m.Set("plotted", PlotScenario(out, "drill"));
   const std::string expected_outcome(OutcomeName(expect.outcome));
   if (!reached) r.failure = "phase not reached: " + why;
-  else if (outcome != expected_outcome) r.failure = "outcome '" + outcome + "', expected '" + expected_outcome + "' (" + reason + ")";
+  // Without restarts the launcher's safe stop starts the bridge again at once: whether the
+  // estimator's 0.5 s IMU timeout fires first (force landing) or the landing it requests comes
+  // first (continues, then landed) is a race either way of which ends safe.
+  else if (opt.drill_no_restart ? outcome != "safe" && outcome != "continues" : outcome != expected_outcome) r.failure = "outcome '" + outcome + "', expected '" + expected_outcome + "' (" + reason + ")";
   else if (!agree) r.failure = "host and board disagree at the end (" + reason + ")";
   else if (!on_floor) r.failure = IsGroundPhase(cell.phase) ? "not on the floor at the end" : "not at rest on the floor at the end";
   else if (!(thrust_after_touchdown <= kMaxThrustAfterTouchdownS)) r.failure = "thrust above idle " + std::to_string(thrust_after_touchdown) + " s after touchdown";

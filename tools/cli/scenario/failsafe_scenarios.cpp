@@ -83,6 +83,7 @@ ScenarioResult Dispatch(const std::string& name, const runtime::DdsConfig& dds, 
   if (name == "air_ground") return RunAirGround(dds, out, opt);
   if (name == "disturbance") return RunDisturbance(dds, out, opt);
   if (name == "drill") return RunDrill(dds, out, opt);
+  if (name == "safe_stop") return RunSafeStop(dds, out, opt);
   throw runtime::ConfigError("unknown scenario '" + name + "' (available: " + std::string(kScenarioNames) + ")");
 }
 

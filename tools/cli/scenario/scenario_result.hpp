@@ -27,6 +27,7 @@ struct ScenarioOptions {
   // twin/perturbation.hpp), as the paper's calibrated robot; the sensor noise still follows the seed.
   bool nominal = false;
   std::string drill;       // drill: PROCESS:FAULT:PHASE (drill_table.hpp)
+  bool drill_no_restart = false;  // drill: the bridge required and without restarts
 };
 
 // The environment that tells the twin what the options ask of it (DELTA_SIM_NOMINAL).
@@ -52,6 +53,8 @@ ScenarioResult RunDisturbance(const runtime::DdsConfig& dds, const std::string& 
 ScenarioResult RunAirGround(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // drill_scenario.cpp: one cell of the fault-drill matrix (real time).
 ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
+// safe_stop_scenario.cpp: the launcher stopped while hovering lands before it stops.
+ScenarioResult RunSafeStop(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // By name; throws runtime::ConfigError naming the available ones for an unknown name.
 ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 

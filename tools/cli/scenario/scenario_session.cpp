@@ -48,8 +48,9 @@ std::unique_ptr<PrivateBringup> SessionBringup(bool lockstep, bool container, bo
     return std::make_unique<PrivateBringup>(file, edits, tag);
   }
   // A user's real-time bringup must use the twin link /tmp/delta_spinal_flight, as sil_flight.yaml does.
-  return std::make_unique<PrivateBringup>(realtime_file.empty() ? SourceDir() + "/bringup/sil_flight.yaml" : realtime_file, "/tmp/delta_spinal_flight",
-                                          link, tag);
+  std::vector<std::pair<std::string, std::string>> edits = {{"/tmp/delta_spinal_flight", link}};
+  edits.insert(edits.end(), extra.begin(), extra.end());
+  return std::make_unique<PrivateBringup>(realtime_file.empty() ? SourceDir() + "/bringup/sil_flight.yaml" : realtime_file, edits, tag);
 }
 
 std::vector<std::string> LaunchArgs(const std::string& bringup, double duration_s, const runtime::DdsConfig& dds) {
@@ -166,6 +167,19 @@ void ScenarioSession::RunFor(double seconds, const std::function<bool(double)>& 
     if (!each(Since())) return;
     backend_->Wait();
   }
+}
+
+void ScenarioSession::SignalStack(int sig) const {
+  if (stack_ > 0) kill(stack_, sig);
+}
+
+std::optional<int> ScenarioSession::StackExit() {
+  if (stack_exit_) return stack_exit_;
+  int st = 0;
+  if (stack_ <= 0 || waitpid(stack_, &st, WNOHANG) != stack_) return std::nullopt;
+  stack_exit_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  stack_ = -1;
+  return stack_exit_;
 }
 
 pid_t ScenarioSession::StackProcess(const std::string& name) const {

@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,10 @@ class ScenarioSession {
   // Pid of the stack's process NAME (a child of the launcher: `delta_host ... --process NAME`, or
   // the simulator for "sim"); -1 when it is not running (fault drills).
   pid_t StackProcess(const std::string& name) const;
+  // Signals the launcher itself (the safe-stop scenario); StackExit: its exit code once it has
+  // exited (reaped here), std::nullopt while it runs.
+  void SignalStack(int sig) const;
+  std::optional<int> StackExit();
   bool lockstep() const { return backend_->simulated_time(); }
   double wall_seconds() const;
   // Wall seconds of the mission itself (without the stack's start-up).
@@ -72,6 +77,7 @@ class ScenarioSession {
   std::unique_ptr<SessionBackend> backend_;
   std::unique_ptr<PrivateBringup> bringup_;
   pid_t stack_ = -1;
+  std::optional<int> stack_exit_;
   std::chrono::steady_clock::time_point wall0_;
   Inbox inbox_;
   uint32_t request_id_ = 0;
