@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <stdexcept>
 #include <thread>
 
 #include "delta/components/register_all.hpp"
@@ -35,7 +36,11 @@ bool WaitUntil(F f, std::chrono::milliseconds timeout) {
 // The board at 1 kHz on the master side of a pty.
 class BoardThread {
  public:
-  BoardThread() : pty_(spinal_bridge::OpenPty()) {
+  // `wrong_md5_topic`: announced with a wrong md5 (a board with other message definitions).
+  explicit BoardThread(const std::string& wrong_md5_topic = "") : pty_(spinal_bridge::OpenPty()) {
+    if (!wrong_md5_topic.empty() && !board_.AnnounceMd5(wrong_md5_topic, "0123456789abcdef0123456789abcdef")) {
+      throw std::runtime_error("no board topic " + wrong_md5_topic);
+    }
     fcntl(pty_.master, F_SETFL, fcntl(pty_.master, F_GETFL) | O_NONBLOCK);
     thread_ = std::thread([this] { Run(); });
   }
@@ -77,16 +82,20 @@ class BoardThread {
   std::thread thread_;
 };
 
-TEST(BridgeInProcessTest, ArmsForceLandsAndDisarmsTheBoardAcrossItsThreads) {
-  BoardThread board;
-  runtime::ComponentRegistry registry;
-  components::RegisterAll(registry);
+runtime::HostOptions BridgeOn(const BoardThread& board) {
   runtime::HostOptions o;
   o.process = "bridge_in_process";
   o.components = {{"spinal_bridge", "bridge"}};
   o.overrides = {"bridge.device:=" + board.device(), "bridge.reconnect_period_s:=0.1"};
+  return o;
+}
+
+TEST(BridgeInProcessTest, ArmsForceLandsAndDisarmsTheBoardAcrossItsThreads) {
+  BoardThread board;
+  runtime::ComponentRegistry registry;
+  components::RegisterAll(registry);
   const auto dds = testing::TestDds();
-  runtime::Host host(o, registry, dds);
+  runtime::Host host(BridgeOn(board), registry, dds);
   host.Start();
   runtime::Participant p(dds, {"bridge_in_process_test", ""});
   runtime::Reader<msg::ImuSample> imu(p, msg::topic::kImu, runtime::QosClass::kStream);
@@ -119,6 +128,28 @@ TEST(BridgeInProcessTest, ArmsForceLandsAndDisarmsTheBoardAcrossItsThreads) {
   EXPECT_TRUE(st.link_up);
   EXPECT_EQ(st.refused_topics, 0u);
   EXPECT_GE(st.command_gap_s, 0.0) << "the first command went out";
+  host.RequestStop();
+  host.Join();
+}
+
+// A board that announces its IMU with another md5: the refusal is in the status for the user
+// (and the supervisor's pre-arm check), not only in the bridge's log; the link itself is up.
+TEST(BridgeInProcessTest, ANegotiationRefusalIsInTheStatusWithTopicAndBothMd5s) {
+  BoardThread board("imu");
+  runtime::ComponentRegistry registry;
+  components::RegisterAll(registry);
+  const auto dds = testing::TestDds();
+  runtime::Host host(BridgeOn(board), registry, dds);
+  host.Start();
+  runtime::Participant p(dds, {"bridge_in_process_test", ""});
+  runtime::Reader<msg::BoardStatus> status(p, msg::topic::kBoardStatus, runtime::QosClass::kLatched);
+  msg::BoardStatus st{};
+  ASSERT_TRUE(WaitUntil([&] { return status.TakeLatest(st) && st.refused_topics > 0; }, 10s)) << "refused_topics " << st.refused_topics;
+  const std::string error = st.last_error;
+  EXPECT_EQ(st.refused_topics, 1u);
+  EXPECT_NE(error.find("topic 'imu' (spinal/Imu): md5 mismatch, expected "), std::string::npos) << error;
+  EXPECT_NE(error.find("received 0123456789abcdef0123456789abcdef; topic refused"), std::string::npos) << error;
+  EXPECT_TRUE(WaitUntil([&] { return status.TakeLatest(st) && st.link_up; }, 5s)) << "the other topics negotiated: the link is up";
   host.RequestStop();
   host.Join();
 }

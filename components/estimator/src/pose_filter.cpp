@@ -32,6 +32,10 @@ void PoseFilter::Predict(int64_t t_ns, const Eigen::Vector3d& acc, const Eigen::
     history_.clear();
     t_ns_ = t_ns;
     x_.w_B = gyro;
+    // The state is as old as the gap (the estimator itself may have been hung): take the next
+    // mocap sample as it is instead of correcting towards it with the observer's gains (a 0.8 m
+    // innovation made 1.2 m/s on a robot resting on the floor).
+    resync_ = true;
     return;
   }
   history_.push_back({t_ns, acc, gyro, x_});
@@ -47,12 +51,26 @@ void PoseFilter::Correct(int64_t t_ns, const Eigen::Vector3d& p, const Eigen::Qu
     x_.v_W.setZero();
     t_ns_ = t_ns;
     last_correction_ns_ = t_ns;
+    last_mocap_p_ = p;
     initialised_ = true;
     return;
   }
+  const double since_mocap = static_cast<double>(t_ns - last_correction_ns_) * 1e-9;
+  const Eigen::Vector3d mocap_velocity = since_mocap > 0 && since_mocap < 0.1 ? Eigen::Vector3d((p - last_mocap_p_) / since_mocap) : Eigen::Vector3d::Zero();
+  last_mocap_p_ = p;
+  if (resync_) {
+    resync_ = false;
+    x_.p_W = p;
+    x_.q_WB = q.normalized();
+    x_.v_W = mocap_velocity;
+    innovation_p_.setZero();
+    innovation_att_ = 0.0;
+    last_correction_ns_ = t_ns;
+    history_.clear();
+    return;
+  }
   if (t_ns - t_ns_ > kImuGapNs) {
-    const double dt = static_cast<double>(t_ns - last_correction_ns_) * 1e-9;
-    if (dt > 0 && dt < 0.1) x_.v_W += kGapVelocityBlend * ((p - x_.p_W) / dt - x_.v_W);
+    if (since_mocap > 0 && since_mocap < 0.1) x_.v_W += kGapVelocityBlend * (mocap_velocity - x_.v_W);
     x_.p_W = p;
     x_.q_WB = q.normalized();
     innovation_p_.setZero();

@@ -84,5 +84,34 @@ TEST(PoseFilterTest, AnImuGapIsBridgedByMocapWithoutCorruptingTheBias) {
   EXPECT_NEAR(f.estimate().p_W.z(), 0.4, 0.01);
 }
 
+// The estimator's own process hung for 1 s while the robot dropped 0.8 m (neither IMU nor mocap
+// processed): when it resumes, the first IMU sample comes before the first mocap one; the state
+// must jump to the measurement, not be pulled towards it with the observer's gains.
+TEST(PoseFilterTest, AfterItsOwnHangTheFilterResyncsToMocapInsteadOfSwinging) {
+  const double g = 9.80665;
+  PoseFilter f;
+  const Eigen::Quaterniond level = Eigen::Quaterniond::Identity();
+  f.Correct(0, Eigen::Vector3d(0, 0, 0.8), level);
+  const int64_t dt_imu = 5'000'000, dt_mocap = 8'333'333;
+  int64_t next_mocap = dt_mocap;
+  double max_v_after = 0;
+  for (int64_t t = dt_imu; t <= 4'000'000'000; t += dt_imu) {
+    const double ts = static_cast<double>(t) * 1e-9;
+    const bool hung = ts > 1.0 && ts < 2.0;
+    const double z = ts <= 1.0 ? 0.8 : 0.0;  // it fell while hung
+    if (hung) continue;
+    if (ts >= 2.0 && next_mocap < t - dt_mocap) next_mocap = t - dt_mocap;  // the backlog is dropped (keep-last)
+    f.Predict(t, Eigen::Vector3d(0, 0, g), Eigen::Vector3d::Zero());
+    while (next_mocap <= t) {
+      f.Correct(next_mocap, Eigen::Vector3d(0, 0, z), level);
+      next_mocap += dt_mocap;
+    }
+    if (ts > 2.1) max_v_after = std::max(max_v_after, f.estimate().v_W.norm());
+  }
+  EXPECT_LT(max_v_after, 0.05);
+  EXPECT_LT(f.estimate().acc_bias_B.norm(), 0.05) << f.estimate().acc_bias_B.transpose();
+  EXPECT_NEAR(f.estimate().p_W.z(), 0.0, 0.01);
+}
+
 }  // namespace
 }  // namespace delta::estimation

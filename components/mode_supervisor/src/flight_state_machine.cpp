@@ -88,6 +88,7 @@ void FlightStateMachine::UpdateLand(double t, double dt, const SupervisorInputs&
 
 void FlightStateMachine::Go(delta_msg_FlightState s, double t, std::string why) {
   state_ = s;
+  adopted_ = false;
   entered_s_ = t;
   converged_since_ = -1.0;
   reason_ = std::move(why);
@@ -98,10 +99,18 @@ void FlightStateMachine::Go(delta_msg_FlightState s, double t, std::string why) 
   target_.a.setZero();
 }
 
-bool FlightStateMachine::AdoptArmedBoard(double t, delta_msg_BoardArmState board) {
+bool FlightStateMachine::AdoptArmedBoard(double t, delta_msg_BoardArmState board, bool on_frames) {
   if (state_ != delta_msg_FS_ARM_OFF || (board != delta_msg_BOARD_ARMED && board != delta_msg_BOARD_FORCE_LANDING)) return false;
+  if (on_frames) {
+    Go(delta_msg_FS_ARM_OFF, t, std::string("board found ") + (board == delta_msg_BOARD_ARMED ? "armed" : "force landing") +
+                                    " at supervisor start-up, the robot on its frames: motors stopped");
+    return true;
+  }
   Go(delta_msg_FS_FORCE_LANDING, t,
      std::string("board found ") + (board == delta_msg_BOARD_ARMED ? "armed" : "force landing") + " at supervisor start-up: force landing, disarm at rest");
+  // The board has been landing since the predecessor died (its stream went stale 200 ms after):
+  // the rest check alone decides, without the minimum time in FORCE_LANDING.
+  adopted_ = true;
   return true;
 }
 
@@ -268,7 +277,7 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
       }
       if (still && in.estimator_healthy && std::abs(in.p_W.z() - still_from_z_) > p_.force_landing_still_m) still = false;
       if (!still) converged_since_ = -1;
-      if (dt_state > p_.force_landing_to_halt_s && still && t - converged_since_ >= p_.land_check_duration_s)
+      if ((adopted_ || dt_state > p_.force_landing_to_halt_s) && still && t - converged_since_ >= p_.land_check_duration_s)
         Go(delta_msg_FS_ARM_OFF, t, in.estimator_healthy ? "force landing finished: at rest" : "force landing finished: at rest (IMU)");
       break;
     }

@@ -366,7 +366,9 @@ bool ModeSupervisorComponent::BoardKnownAtStartUp(const runtime::TickContext& ct
   // the board's state first (the bridge's status comes at 10 Hz), for at most kStartUpWait.
   if (board_status_->valid(ctx.now)) {
     board_adopted_ = true;
-    if (sm_->AdoptArmedBoard(ctx.now.seconds(), in.board_arm) && ctx.log) ctx.log->warn("{}", sm_->reason());
+    // Standing or rolling (the link plane within ~45 deg of vertical): no flight looks like that.
+    const bool on_frames = in.estimator_healthy && state_->has_value() && ground::PlaneTilt(MeasuredAttitude()) > kOnFramesTiltRad;
+    if (sm_->AdoptArmedBoard(ctx.now.seconds(), in.board_arm, on_frames) && ctx.log) ctx.log->warn("{}", sm_->reason());
   } else if (ctx.now - first_tick_ >= kStartUpWait) {
     board_adopted_ = true;
     if (ctx.log) ctx.log->info("no board status within {} ms of start-up: commanding disarmed", kStartUpWait.count());

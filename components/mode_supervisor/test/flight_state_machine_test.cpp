@@ -202,6 +202,29 @@ TEST(FlightStateMachineTest, ForceLandingEndsOnTheImuAtRestAndAStillCogNotOnTheV
   EXPECT_EQ(sm.reason(), "force landing finished: at rest");
 }
 
+// A supervisor restarted over an armed board: in the air it force-lands (the board is already
+// descending) and disarms on the rest check alone; on its frames it stops the motors at once.
+TEST(FlightStateMachineTest, AnArmedBoardFoundAtStartUpIsForceLandedInTheAirAndStoppedOnItsFrames) {
+  FlightStateMachine air;
+  ASSERT_TRUE(air.AdoptArmedBoard(5.0, delta_msg_BOARD_FORCE_LANDING, false));
+  EXPECT_EQ(air.state(), delta_msg_FS_FORCE_LANDING);
+  EXPECT_TRUE(air.motors_armed()) << "no disarm command while it may be in the air";
+  auto in = Healthy(0.05);
+  in.imu_at_rest = true;
+  double t = 5.0;
+  for (; t < 5.45; t += 0.01) air.Update(t, in, Request::kNone, nullptr);
+  EXPECT_EQ(air.state(), delta_msg_FS_FORCE_LANDING) << "at rest for less than 0.5 s";
+  for (; t < 5.6; t += 0.01) air.Update(t, in, Request::kNone, nullptr);
+  EXPECT_EQ(air.state(), delta_msg_FS_ARM_OFF) << "adopted: no 1 s minimum in FORCE_LANDING";
+  FlightStateMachine frames;
+  ASSERT_TRUE(frames.AdoptArmedBoard(5.0, delta_msg_BOARD_ARMED, true));
+  EXPECT_EQ(frames.state(), delta_msg_FS_ARM_OFF);
+  EXPECT_EQ(frames.reason(), "board found armed at supervisor start-up, the robot on its frames: motors stopped");
+  FlightStateMachine disarmed;
+  EXPECT_FALSE(disarmed.AdoptArmedBoard(5.0, delta_msg_BOARD_DISARMED, false));
+  EXPECT_FALSE(disarmed.AdoptArmedBoard(5.0, delta_msg_BOARD_UNKNOWN, false)) << "unknown: the bridge's ARM_OFF level decides";
+}
+
 // Hovering at 0.8 m from t = 10 s (the climb takes 7.5 s, then 1 s converged).
 constexpr double kHoverAt = 10.0;
 FlightStateMachine Hovering() {

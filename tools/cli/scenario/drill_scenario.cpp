@@ -146,7 +146,12 @@ ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, c
     (void)fs_before;
     reason = s.mode().last_transition_reason;
     // A mission that went on ends as a mission does: landed, or halted on its frames.
+    // On the ground the motors stop at the fault (safe) or at the halt that ends a mission that
+    // went on: the thrust is measured from there.
+    double ground_stop = truth_fault;
     if (outcome == "continues" && s.mode().flight_state != delta_msg_FS_ARM_OFF) {
+      truth.Pump();
+      ground_stop = truth.last.t_s;
       std::string end;
       const bool ok = IsGroundPhase(cell.phase) ? s.Request(delta_msg_CMD_HALT, {}, &end) && s.WaitMode(delta_msg_FS_ARM_OFF, 5.0, pump)
                                                 : Land(s, rec, &end);
@@ -161,10 +166,10 @@ ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, c
     });
     truth.Pump();
     // On the floor: at rest there after a flight; on the ground the frames may still roll on.
-    on_floor = IsGroundPhase(cell.phase) ? truth.last.floor_contacts > 0 : truth.on_floor_since_s >= 0;
+    on_floor = IsGroundPhase(cell.phase) ? truth.last_contact_s >= 0 && truth.last.t_s - truth.last_contact_s < 0.5 : truth.on_floor_since_s >= 0;
     m.Set("end_speed_mps", std::hypot(truth.last.v_WB_mps[0], truth.last.v_WB_mps[1], truth.last.v_WB_mps[2]));
-    // Touchdown: the start of the final stretch at rest on the floor, or the fault on the ground.
-    const double touchdown = IsGroundPhase(cell.phase) ? std::max(truth_fault, 0.0) : truth.on_floor_since_s;
+    // Touchdown: the start of the final stretch at rest on the floor; on the ground the stop.
+    const double touchdown = IsGroundPhase(cell.phase) ? std::max(ground_stop, 0.0) : truth.on_floor_since_s;
     if (on_floor) thrust_after_touchdown = truth.last_thrust_s < touchdown ? 0.0 : truth.last_thrust_s - touchdown;
     const auto& st = s.board_status();
     m.Set("bridge_restarts", static_cast<double>(st.bridge_restarts));

@@ -21,6 +21,7 @@ struct TruthLog {
   bool seen = false;
   double on_floor_since_s = -1;  // start of the current stretch on the floor at rest (truth time)
   double last_thrust_s = -1;     // last truth sample with a rotor above idle
+  double last_contact_s = -1;    // last truth sample touching the floor (a rolling frame may hop)
   void Pump() {
     std::vector<runtime::Received<msg::SimTruth>> got;
     reader.Take(got, 1024);
@@ -29,6 +30,7 @@ struct TruthLog {
       double th = 0;
       for (int i = 0; i < t.rotor_count; ++i) th = std::max(th, t.thrust_N[i]);
       if (th > kIdleThrustN) last_thrust_s = t.t_s;
+      if (t.floor_contacts > 0) last_contact_s = t.t_s;
       const double speed = std::hypot(t.v_WB_mps[0], t.v_WB_mps[1], t.v_WB_mps[2]);
       const bool resting = t.floor_contacts > 0 && speed < 0.3;
       if (!resting) on_floor_since_s = -1;

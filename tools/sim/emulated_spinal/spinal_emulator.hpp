@@ -47,6 +47,8 @@ class SpinalEmulator {
   std::vector<uint8_t> Step(int64_t now_ns, const BoardSensors& s);
   const BoardOutputs& outputs() const { return out_; }
   bool configured() const { return link_.configured(); }
+  // Fault injection: the board announces `topic` with a wrong md5 (spinal::BoardLink::AnnounceMd5).
+  bool AnnounceMd5(const std::string& topic, const std::string& md5) { return link_.AnnounceMd5(topic, md5); }
 
  private:
   void OnFlightConfig(const spinal::FlightConfigCmd& c, int64_t now_ns);

@@ -55,6 +55,8 @@ class PoseFilter {
   int64_t t_ns_ = 0;
   int64_t last_correction_ns_ = 0;
   bool initialised_ = false;
+  bool resync_ = false;            // the IMU returned after a gap: the next mocap sample resets the state
+  Eigen::Vector3d last_mocap_p_ = Eigen::Vector3d::Zero();
   std::deque<Sample> history_;   // IMU samples of the last 0.5 s
   Eigen::Vector3d innovation_p_ = Eigen::Vector3d::Zero();
   double innovation_att_ = 0.0;

@@ -96,9 +96,11 @@ class FlightStateMachine {
   // The operator let go of the dead-man: the reference stops where it is.
   void ReleaseTeleop();
   bool teleop_active() const { return teleop_active_; }
-  // A supervisor (re)started while the board is armed (its predecessor died in flight): nobody
-  // holds the robot; force-land from ARM_OFF and disarm once at rest. False in any other state.
-  bool AdoptArmedBoard(double t_s, delta_msg_BoardArmState board);
+  // A supervisor (re)started while the board is armed (its predecessor died): nobody holds the
+  // robot. In the air force-land from ARM_OFF and disarm once at rest; standing or rolling on its
+  // frames (`on_frames`: the link plane far from level, which no flight reaches) stop the motors
+  // at once, as the ground failsafes do. False in any state but ARM_OFF.
+  bool AdoptArmedBoard(double t_s, delta_msg_BoardArmState board, bool on_frames);
   // Reference while flying (takeoff/hover/land), in world.
   const Setpoint& target() const { return target_; }
   bool motors_armed() const;
@@ -132,6 +134,7 @@ class FlightStateMachine {
   double hover_thrust_N_ = NAN;        // what held the robot in the air when LAND began
   double land_deadline_s_ = 0.0;
   double still_from_z_ = 0.0;          // FORCE_LANDING: CoG height when the IMU came to rest
+  bool adopted_ = false;               // FORCE_LANDING adopted at start-up (AdoptArmedBoard)
   TouchdownDetector touchdown_;
 };
 

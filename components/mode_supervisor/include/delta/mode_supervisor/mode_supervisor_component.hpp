@@ -86,6 +86,7 @@ class ModeSupervisorComponent final : public runtime::Component {
   // Start-up: no board command until the board's state is known (bridge status) or this long.
   bool BoardKnownAtStartUp(const runtime::TickContext& ctx, const SupervisorInputs& in);
   static constexpr std::chrono::milliseconds kStartUpWait{1000};
+  static constexpr double kOnFramesTiltRad = 0.8;
   bool board_adopted_ = false, ticked_ = false;
   runtime::Time first_tick_{};
   uint32_t last_request_id_ = 0;

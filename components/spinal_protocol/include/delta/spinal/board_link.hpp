@@ -45,6 +45,16 @@ class BoardLink {
     return EncodeMessage(id, m);
   }
   bool configured() const { return configured_; }
+  // Fault injection (tests): announce `topic` with this md5 instead of its type's, as a board
+  // with other message definitions would; false when the board has no such topic.
+  bool AnnounceMd5(const std::string& topic, const std::string& md5) {
+    for (auto* list : {&publishers_, &subscribers_}) {
+      for (auto& t : *list) {
+        if (t.topic_name == topic) return t.md5sum = md5, true;
+      }
+    }
+    return false;
+  }
   // Board clock: host time from the last time reply plus the ticks since (as Spinal's now()).
   Ros1Time Now(int64_t now_ns) const;
   uint64_t dropped_unknown() const { return dropped_unknown_; }
