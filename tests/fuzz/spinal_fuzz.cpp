@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "delta/spinal/frame.hpp"
@@ -14,8 +15,11 @@ namespace {
 
 template <class... T>
 void TryAll(std::span<const uint8_t> payload) {
-  // Errors are expected; what must not happen is a crash, a hang or an out-of-bounds read.
-  auto one = [&]<class M>() { (void)delta::spinal::TryDeserialize<M>(payload, nullptr); };
+  // Errors are expected; what must not happen is a crash, a hang or an out-of-bounds read. One
+  // payload in eight also composes the error text (the rest skip it: 6x the executions).
+  std::string error;
+  std::string* describe = payload.size() % 8 == 0 ? &error : nullptr;
+  auto one = [&]<class M>() { (void)delta::spinal::TryDeserialize<M>(payload, describe); };
   (one.template operator()<T>(), ...);
 }
 

@@ -75,7 +75,9 @@ class Ros1Writer {
 // a noisy line); Deserialize throws it once at the end.
 class Ros1Reader {
  public:
-  Ros1Reader(std::span<const uint8_t> in, std::string_view type) : in_(in), type_(type) {}
+  // `describe`: compose the error text on failure (false: only record that it failed, for callers
+  // that do not read it: decoding garbage at fuzzing rates).
+  Ros1Reader(std::span<const uint8_t> in, std::string_view type, bool describe = true) : in_(in), type_(type), describe_(describe) {}
 
   template <class T>
   void operator()(const char* name, T& v) {
@@ -109,7 +111,7 @@ class Ros1Reader {
 
   size_t remaining() const { return in_.size() - pos_; }
   size_t position() const { return pos_; }
-  bool failed() const { return !error_.empty(); }
+  bool failed() const { return failed_; }
   const std::string& error() const { return error_; }
 
  private:
@@ -123,24 +125,27 @@ class Ros1Reader {
     Get(n);
     // Every element takes at least one byte: a count beyond the payload is corrupt, and must not
     // become a huge allocation.
-    if (n > remaining()) return Fail("array count " + std::to_string(n) + " exceeds the " + std::to_string(remaining()) + " bytes left");
+    if (n > remaining()) return Fail([&] { return "array count " + std::to_string(n) + " exceeds the " + std::to_string(remaining()) + " bytes left"; });
     a.resize(n);
     for (auto& e : a) Get(e);
   }
   bool Need(size_t n) {
     if (failed()) return false;
-    if (n > remaining()) Fail("needs " + std::to_string(n) + " bytes, " + std::to_string(remaining()) + " left");
+    if (n > remaining()) Fail([&] { return "needs " + std::to_string(n) + " bytes, " + std::to_string(remaining()) + " left"; });
     return !failed();
   }
-  void Fail(const std::string& what) {
+  template <class What>
+  void Fail(What what) {
     if (failed()) return;
-    error_ = std::string(type_) + ": field '" + (field_ ? field_ : "?") + "' at byte " + std::to_string(pos_) + ": " + what;
+    failed_ = true;
+    if (describe_) error_ = std::string(type_) + ": field '" + (field_ ? field_ : "?") + "' at byte " + std::to_string(pos_) + ": " + what();
     pos_ = in_.size();  // nothing more is read
   }
   std::span<const uint8_t> in_;
   std::string_view type_;
   size_t pos_ = 0;
   const char* field_ = nullptr;
+  bool describe_ = true, failed_ = false;
   std::string error_;
 };
 
@@ -157,7 +162,7 @@ std::vector<uint8_t> Serialize(const T& m) {
 template <Ros1Message T>
 std::optional<T> TryDeserialize(std::span<const uint8_t> payload, std::string* error) {
   T m{};
-  Ros1Reader r(payload, T::kType);
+  Ros1Reader r(payload, T::kType, error != nullptr);
   T::Visit(m, r);
   if (r.failed()) {
     if (error) *error = r.error();
