@@ -37,8 +37,10 @@ int BenchFuzz(const Args& a) {
                                          "-runs=" + std::to_string(static_cast<long long>(runs)),
                                          "-seed=" + std::to_string(static_cast<long long>(seed)),
                                          "-max_len=2048",
-                                         "-timeout=10",
-                                         "-report_slow_units=1",
+                                         // Wall-clock limits: on a loaded machine (a build beside it) ASan's
+                                         // quarantine alone stalled a 3 ms input for 11 s.
+                                         "-timeout=60",
+                                         "-report_slow_units=10",
                                          "-print_final_stats=1",
                                          "-artifact_prefix=" + (out / "").string(),
                                          (out / "corpus").string(),
