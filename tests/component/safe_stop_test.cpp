@@ -30,10 +30,13 @@ class SafeStopTest : public ::testing::Test {
     st.armed = board == delta_msg_BOARD_ARMED || board == delta_msg_BOARD_FORCE_LANDING;
     status_.Write(st);
   }
-  // The next request the safe stop sent, within 2 s.
-  bool NextRequest(delta_msg_ModeCommandKind* kind) {
+  // The next request the safe stop sent, within 2 s (stepping it meanwhile, when given).
+  bool NextRequest(delta_msg_ModeCommandKind* kind, tools::SafeStop* stepping = nullptr) {
     msg::ModeCommand c{};
-    const bool got = WaitFor([&] { return requests_.TakeLatest(c); }, 2s);
+    const bool got = WaitFor([&] {
+      if (stepping) stepping->Step(Now(), true);
+      return requests_.TakeLatest(c);
+    }, 2s);
     *kind = c.kind;
     return got;
   }
@@ -74,7 +77,7 @@ TEST_F(SafeStopTest, ALandingThatDoesNotEndInTimeIsForceLandedThenGivenUpAndSaid
   EXPECT_EQ(kind, delta_msg_CMD_LAND);
   Publish(delta_msg_FS_LAND, delta_msg_BOARD_ARMED);
   EXPECT_FALSE(StepUntilDone(stop, 200ms));
-  ASSERT_TRUE(NextRequest(&kind)) << "no FORCE_LAND after the landing timeout";
+  ASSERT_TRUE(NextRequest(&kind, &stop)) << "no FORCE_LAND after the landing timeout";
   EXPECT_EQ(kind, delta_msg_CMD_FORCE_LAND);
   ASSERT_TRUE(StepUntilDone(stop, 2s));
   EXPECT_FALSE(stop.safe());

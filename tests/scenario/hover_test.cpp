@@ -166,16 +166,24 @@ TEST_P(ComponentDeathScenario, KillingAComponentInHoverForceLandsAndDisarms) {
   RecordProperty(std::string(GetParam().process) + "_death_reaction_s", std::to_string(reaction_s));
   const auto off = WaitState(stack.mode, delta_msg_FS_ARM_OFF, 20s);
   EXPECT_EQ(off.flight_state, delta_msg_FS_ARM_OFF) << off.last_transition_reason << "\n" << stack.launch.Log();
-  EXPECT_STREQ(off.last_transition_reason, GetParam().finish);
+  // ARM_OFF is what the supervisor commands; until the board acknowledges it the state says so.
+  msg::ModeState confirmed = off;
+  WaitFor([&] {
+    stack.mode.TakeLatest(confirmed);
+    return confirmed.board_arm == delta_msg_BOARD_DISARMED;
+  }, 3s);
+  EXPECT_EQ(confirmed.board_arm, delta_msg_BOARD_DISARMED) << confirmed.last_transition_reason;
+  // "(IMU)" is appended when the restarted estimator is not healthy yet at touchdown.
+  EXPECT_EQ(std::string(confirmed.last_transition_reason).rfind(GetParam().finish, 0), 0u) << confirmed.last_transition_reason;
 }
 
 INSTANTIATE_TEST_SUITE_P(
     All, ComponentDeathScenario,
     ::testing::Values(DeathCase{"flight", "failsafe: flight allocator command stale", "force landing finished: at rest"},
                       // The allocator's robot-state input (100 ms) goes stale before the supervisor's (500 ms);
-                      // without the estimator there is no velocity: touchdown is the IMU at rest.
+                      // the estimator is restarted (robot.yaml's policy), usually healthy again by touchdown.
                       DeathCase{"estimator", "failsafe: flight allocator publishes its safe value (its inputs are stale or it failed)",
-                               "force landing finished: at rest (IMU)"}),
+                               "force landing finished: at rest"}),
     [](const auto& info) { return std::string(info.param.process); });
 
 }  // namespace

@@ -268,14 +268,14 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
     {
       // The board ramps the thrust down itself; once at rest, stop. Without a healthy estimator
       // (mocap lost: its velocity drifts on the IMU alone) the IMU's own reading decides.
-      // The position, not the filter's velocity: after an IMU gap (a bridge restart) the velocity
-      // state swung for seconds on a robot resting on the floor, and kept the thrust on.
-      bool still = in.imu_at_rest;
-      if (still && converged_since_ < 0) {
-        converged_since_ = t;
-        still_from_z_ = in.p_W.z();
-      }
-      if (still && in.estimator_healthy && std::abs(in.p_W.z() - still_from_z_) > p_.force_landing_still_m) still = false;
+      // The IMU alone: with no command the board descends on its thrust ramp (the bridge's
+      // FORCE_LANDING, or its own failsafe), below the weight after ~0.2 s, so an IMU reading
+      // rest for 0.5 s (after 1 s in FORCE_LANDING) is on the floor. The estimator is no judge
+      // here: after an IMU gap (a bridge hang or restart) its velocity swung by up to 2.7 m/s
+      // and its position drifted 10 cm for seconds on a robot resting on the floor, which kept
+      // the board at its landing thrust for 2.4 s.
+      const bool still = in.imu_at_rest;
+      if (still && converged_since_ < 0) converged_since_ = t;
       if (!still) converged_since_ = -1;
       if ((adopted_ || dt_state > p_.force_landing_to_halt_s) && still && t - converged_since_ >= p_.land_check_duration_s)
         Go(delta_msg_FS_ARM_OFF, t, in.estimator_healthy ? "force landing finished: at rest" : "force landing finished: at rest (IMU)");

@@ -176,10 +176,10 @@ TEST(FlightStateMachineTest, ForceLandingWithoutEstimatorHaltsOnlyOnceTheImuIsAt
 }
 
 
-// After an IMU gap the estimator's velocity swings on a robot resting on the floor: the force
-// landing ends on the IMU at rest with the CoG not moving, whatever that velocity says; while
-// the CoG still sinks (on the board's ramp) it does not.
-TEST(FlightStateMachineTest, ForceLandingEndsOnTheImuAtRestAndAStillCogNotOnTheVelocity) {
+// After an IMU gap the estimator's velocity and position swing on a robot resting on the floor:
+// the force landing ends on the IMU at rest, whatever the estimate says; while the IMU reads the
+// board's thrust deficit (descending) it does not.
+TEST(FlightStateMachineTest, ForceLandingEndsOnTheImuAtRestNotOnTheEstimate) {
   FlightStateMachine sm = TakingOff();
   auto in = Healthy(0.3);
   in.allocator_alive = false;
@@ -187,15 +187,17 @@ TEST(FlightStateMachineTest, ForceLandingEndsOnTheImuAtRestAndAStillCogNotOnTheV
   double t = 0.7;
   sm.Update(t, in, Request::kNone, nullptr);
   ASSERT_EQ(sm.state(), delta_msg_FS_FORCE_LANDING);
-  in.imu_at_rest = true;
+  in.imu_at_rest = false;  // descending on the ramp: the IMU reads the deficit
   for (; t < 3.0; t += 0.01) {
-    in.p_W.z() = std::max(0.0, in.p_W.z() - 0.001);  // sinking 0.1 m/s, IMU reading rest
+    in.v_W.z() = 0.0;      // an estimate that happens to look still must not end it
     sm.Update(t, in, Request::kNone, nullptr);
   }
-  EXPECT_EQ(sm.state(), delta_msg_FS_FORCE_LANDING) << "the IMU at rest, but the CoG sinking";
+  EXPECT_EQ(sm.state(), delta_msg_FS_FORCE_LANDING);
+  in.imu_at_rest = true;
   const double rest_from = t;
-  for (; t < rest_from + 1.0; t += 0.01) {
-    in.v_W.z() = 0.3 * std::sin(3.0 * t);  // the velocity state swinging
+  for (; t < rest_from + 0.7; t += 0.01) {
+    in.v_W.z() = 0.7 * std::sin(3.0 * t);  // the velocity state swinging
+    in.p_W.z() = 0.05 * std::sin(2.0 * t);  // and the position drifting
     sm.Update(t, in, Request::kNone, nullptr);
   }
   EXPECT_EQ(sm.state(), delta_msg_FS_ARM_OFF);

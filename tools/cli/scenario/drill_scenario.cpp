@@ -195,7 +195,7 @@ ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, c
   else if (!agree) r.failure = "host and board disagree at the end (" + reason + ")";
   else if (!on_floor) r.failure = IsGroundPhase(cell.phase) ? "not on the floor at the end" : "not at rest on the floor at the end";
   else if (!(thrust_after_touchdown <= kMaxThrustAfterTouchdownS)) r.failure = "thrust above idle " + std::to_string(thrust_after_touchdown) + " s after touchdown";
-  else if (!(reaction <= expect.max_reaction_s) && expect.outcome == DrillOutcome::kSafe) {
+  else if (outcome == "safe" && !(reaction <= expect.max_reaction_s)) {
     r.failure = "reaction " + std::to_string(reaction) + " s, expected within " + std::to_string(expect.max_reaction_s) + " s";
   }
   r.passed = r.failure.empty();

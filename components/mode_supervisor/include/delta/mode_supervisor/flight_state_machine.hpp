@@ -13,9 +13,9 @@
 // thrust ramps to idle over stop_ramp_s with the integrators held, then ARM_OFF. A landing that
 // has not touched down land_timeout_s after the descent should have ended stops where it is if
 // the robot is at rest ("landing blocked"), else force-lands; either way it ends in ARM_OFF.
-// FORCE_LANDING ends in ARM_OFF once the IMU reads rest (and, with a healthy estimator, the CoG
-// has not moved) for land_check_duration_s: descending on the board's thrust ramp the IMU reads
-// the thrust deficit, so rest means on the floor.
+// FORCE_LANDING ends in ARM_OFF once the IMU reads rest for land_check_duration_s (after
+// force_landing_to_halt_s): descending on the board's thrust ramp the IMU reads the thrust
+// deficit, so rest means on the floor.
 #include <cmath>
 #include <optional>
 #include <string>
@@ -38,7 +38,6 @@ struct SupervisorParams {
   double land_vel_convergent_thresh_mps = 0.05;
   double arm_delay_s = 0.3;            // START: give the board its uav/motor info first
   double force_landing_to_halt_s = 1.0;
-  double force_landing_still_m = 0.02;  // FORCE_LANDING: the CoG moved no more than this while at rest
   double goto_speed_mps = 0.5;
   double track_timeout_s = 0.2;        // a trajectory stream this old is held (zero feed-forward)
   double teleop_timeout_s = 0.5;       // teleop with control silent this long -> LAND
@@ -133,7 +132,6 @@ class FlightStateMachine {
   bool airborne_ = false;
   double hover_thrust_N_ = NAN;        // what held the robot in the air when LAND began
   double land_deadline_s_ = 0.0;
-  double still_from_z_ = 0.0;          // FORCE_LANDING: CoG height when the IMU came to rest
   bool adopted_ = false;               // FORCE_LANDING adopted at start-up (AdoptArmedBoard)
   TouchdownDetector touchdown_;
 };
