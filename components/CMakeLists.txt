@@ -1,16 +1,14 @@
-# Headers shared by components (no library of their own).
+# Headers shared by the component adapters (no library of their own).
 add_library(delta_component_support INTERFACE)
 target_include_directories(delta_component_support INTERFACE include)
 
+# The pure libraries (lib/), then the components that adapt them to ports and parameters.
+add_subdirectory(lib)
 add_subdirectory(demo)
-add_subdirectory(robot_model)
-add_subdirectory(allocation)
-add_subdirectory(spinal_protocol)
 add_subdirectory(spinal_bridge)
 add_subdirectory(flight_allocator)
 add_subdirectory(estimator)
 add_subdirectory(mode_supervisor)
-add_subdirectory(ground_control)
 add_subdirectory(ground_allocator)
 
 # Every component type a host process can instantiate.

@@ -18,4 +18,4 @@ add_library(delta_runtime STATIC
   src/thread_policy.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_config.cpp)
 target_include_directories(delta_runtime PUBLIC include)
-target_link_libraries(delta_runtime PUBLIC delta_msgs CycloneDDS::ddsc yaml-cpp spdlog::spdlog Threads::Threads)
+target_link_libraries(delta_runtime PUBLIC delta_core delta_msgs CycloneDDS::ddsc yaml-cpp spdlog::spdlog Threads::Threads)

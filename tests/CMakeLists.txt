@@ -6,6 +6,7 @@ target_link_libraries(delta_test_support PUBLIC delta_runtime GTest::gtest GTest
 
 add_subdirectory(runtime)
 add_subdirectory(component)
+add_subdirectory(lint)
 
 # libFuzzer target for the Spinal decoder, built with clang when it is available (the project
 # itself builds with the default compiler); a short smoke run is a unit test.
@@ -13,14 +14,14 @@ find_program(DELTA_CLANGXX NAMES clang++-14 clang++)
 if(DELTA_CLANGXX)
   set(FUZZ_BIN ${CMAKE_BINARY_DIR}/bin/spinal_fuzz)
   set(FUZZ_SRC ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/spinal_fuzz.cpp
-               ${CMAKE_SOURCE_DIR}/components/spinal_protocol/src/frame.cpp)
+               ${CMAKE_SOURCE_DIR}/components/lib/spinal/src/frame.cpp)
   add_custom_command(OUTPUT ${FUZZ_BIN}
     COMMAND ${DELTA_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined
-            -I${CMAKE_SOURCE_DIR}/components/spinal_protocol/include ${FUZZ_SRC} -o ${FUZZ_BIN}
-    DEPENDS ${FUZZ_SRC} ${CMAKE_SOURCE_DIR}/components/spinal_protocol/include/delta/spinal/frame.hpp
-            ${CMAKE_SOURCE_DIR}/components/spinal_protocol/include/delta/spinal/ros1_codec.hpp
-            ${CMAKE_SOURCE_DIR}/components/spinal_protocol/include/delta/spinal/spinal_msgs.hpp
-            ${CMAKE_SOURCE_DIR}/components/spinal_protocol/include/delta/spinal/ros_msgs.hpp
+            -I${CMAKE_SOURCE_DIR}/components/lib/spinal/include ${FUZZ_SRC} -o ${FUZZ_BIN}
+    DEPENDS ${FUZZ_SRC} ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/frame.hpp
+            ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/ros1_codec.hpp
+            ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/spinal_msgs.hpp
+            ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/ros_msgs.hpp
     COMMENT "Building the libFuzzer target spinal_fuzz with ${DELTA_CLANGXX}")
   add_custom_target(spinal_fuzz ALL DEPENDS ${FUZZ_BIN})
   add_test(NAME unit.SpinalFuzzSmoke

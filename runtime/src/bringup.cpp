@@ -8,7 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "delta/runtime/error.hpp"
-#include "delta/runtime/yaml_file.hpp"
+#include "delta/core/yaml_file.hpp"
 
 namespace delta::runtime {
 
@@ -184,7 +184,7 @@ const ProcessConfig& Bringup::Process(const std::string& name) const {
 }
 
 Bringup LoadBringup(const std::string& path) {
-  const YAML::Node root = runtime::LoadYamlFile(path, "bringup file");
+  const YAML::Node root = core::LoadYamlFile(path, "bringup file");
   Ctx c{path};
   CheckKeys(c, root, "(top level)", {"deployment", "processes"});
   const std::string base = fs::path(path).parent_path().string();

@@ -3,7 +3,7 @@
 #include <sstream>
 
 #include "delta/runtime/error.hpp"
-#include "delta/runtime/yaml_file.hpp"
+#include "delta/core/yaml_file.hpp"
 
 namespace delta::runtime {
 
@@ -122,7 +122,7 @@ void Flatten(const YAML::Node& n, const std::string& prefix, const std::string& 
 }  // namespace
 
 void ParameterSources::AddFile(const std::string& path) {
-  const YAML::Node root = runtime::LoadYamlFile(path, "parameter file");
+  const YAML::Node root = core::LoadYamlFile(path, "parameter file");
   if (root.IsNull()) return;
   if (!root.IsMap()) throw ConfigError(path + ": top level must be a map of component names");
   for (auto it = root.begin(); it != root.end(); ++it) {

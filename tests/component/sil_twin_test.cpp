@@ -41,10 +41,10 @@ TEST(SilTwinTest, SimulatedSensorsReachDdsAndCommandsLiftTheRobot) {
   const auto desc = model::LoadRobotDescription(SourceDir() + "/config/robot_delta.yaml");
   model::Kinematics k(desc);
   ComputeKinematics(desc, k, desc.standard_joint_angles_rad, Eigen::VectorXd::Zero(3));
-  alloc::Wrench w;
+  allocation::Wrench w;
   w << 0, 0, 1.3 * k.mass_kg * desc.gravity_mps2, 0, 0, 0;
-  alloc::FlightAllocator allocator(3);
-  const auto a = allocator.Solve(alloc::MakeRotorGeometry(desc, k), w);
+  allocation::FlightAllocator allocator(3);
+  const auto a = allocator.Solve(model::MakeRotorGeometry(desc, k), w);
   ASSERT_TRUE(a.ok) << a.reason;
   msg::ActuatorCommand c{};
   c.armed = true;

@@ -32,7 +32,9 @@ TEST_P(FaultDrill, EndsAsTheTableSaysDisarmedOnTheFloorWithHostAndBoardAgreeing)
   EXPECT_TRUE(m.Flag("host_and_board_agree")) << m.text();
   EXPECT_TRUE(m.Flag("on_floor")) << m.text();
   EXPECT_LE(m.Number("thrust_above_idle_after_touchdown_s"), 2.0) << m.text();
-  if (expected.outcome == tools::DrillOutcome::kSafe) EXPECT_LE(m.Number("reaction_s"), expected.max_reaction_s) << m.text();
+  if (expected.outcome == tools::DrillOutcome::kSafe) {
+    EXPECT_LE(m.Number("reaction_s"), expected.max_reaction_s) << m.text();
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Matrix, FaultDrill, ::testing::ValuesIn(tools::AllDrillCells()), [](const auto& info) {

@@ -5,7 +5,7 @@
 
 #include <Eigen/Geometry>
 
-#include "delta/robot_model/kinematics.hpp"
+#include "delta/model/kinematics.hpp"
 #include "test_domain.hpp"
 #include "twin/twin.hpp"
 

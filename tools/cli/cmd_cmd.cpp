@@ -14,7 +14,7 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
-#include "delta/robot_model/robot_description.hpp"
+#include "delta/model/robot_description.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"

@@ -5,9 +5,9 @@
 
 #include <cstdio>
 
-#include "delta/robot_model/contact.hpp"
+#include "delta/model/contact.hpp"
 
-namespace delta::estimation {
+namespace delta::estimator {
 
 using namespace std::chrono_literals;
 
@@ -34,7 +34,7 @@ void EstimatorComponent::Declare(runtime::Declarations& d) {
 void EstimatorComponent::Configure() {
   desc_ = std::make_unique<model::RobotDescription>(model::LoadRobotDescription(robot_()));
   kin_ = std::make_unique<model::Kinematics>(*desc_);
-  filter_ = std::make_unique<PoseFilter>(PoseFilterGains{gain_p_(), gain_v_(), gain_bias_(), gain_att_(), desc_->gravity_mps2});
+  filter_ = std::make_unique<estimation::PoseFilter>(estimation::PoseFilterGains{gain_p_(), gain_v_(), gain_bias_(), gain_att_(), desc_->gravity_mps2});
   q_ = desc_->standard_joint_angles_rad;
   phi_ = Eigen::VectorXd::Zero(desc_->link_count());
 }
@@ -141,4 +141,4 @@ runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
   return why.empty() ? runtime::StepStatus::Ok() : runtime::StepStatus::Ok("unhealthy: " + why);
 }
 
-}  // namespace delta::estimation
+}  // namespace delta::estimator

@@ -4,7 +4,7 @@
 #include "delta/estimator/estimator_component.hpp"
 #include "test_rig.hpp"
 
-namespace delta::estimation {
+namespace delta::estimator {
 namespace {
 
 using namespace std::chrono_literals;
@@ -98,4 +98,4 @@ TEST(EstimatorComponentTest, PublishesInnovationsPerMocapCorrection) {
 }
 
 }  // namespace
-}  // namespace delta::estimation
+}  // namespace delta::estimator

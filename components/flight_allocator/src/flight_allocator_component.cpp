@@ -9,10 +9,10 @@
 #include "delta/components/allocation_messages.hpp"
 #include "delta/components/allocator_ports.hpp"
 #include "delta/components/state_shape.hpp"
-#include "delta/flight_allocator/flight_envelope.hpp"
-#include "delta/robot_model/wrench_map.hpp"
+#include "delta/control/flight_envelope.hpp"
+#include "delta/model/wrench_map.hpp"
 
-namespace delta::flight {
+namespace delta::flight_allocator {
 
 using namespace std::chrono_literals;
 
@@ -30,7 +30,7 @@ void FlightAllocatorComponent::Declare(runtime::Declarations& d) {
   command_ = ports.command;
   diagnostics_ = ports.diagnostics;
   robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML"});
-  const FlightGains g = DefaultFlightGains();
+  const control::FlightGains g = control::DefaultFlightGains();
   auto list = [](const Eigen::Vector3d& v) { return std::vector<double>{v.x(), v.y(), v.z()}; };
   const runtime::ParamOptions<std::vector<double>> gain{.min = 0.0, .max = 1000.0, .description = "PID gains x, y, z (or roll, pitch, yaw)", .dynamic = true};
   pos_p_ = d.Parameter("gains.position.p", list(g.position.p), gain);
@@ -46,7 +46,7 @@ void FlightAllocatorComponent::LoadGains() {
   for (const auto* p : {&pos_p_, &pos_i_, &pos_d_, &att_p_, &att_i_, &att_d_}) {
     if ((*p)().size() != 3) throw runtime::ConfigError("flight_allocator: every gain list needs 3 values (x, y, z)");
   }
-  gains_ = DefaultFlightGains();
+  gains_ = control::DefaultFlightGains();
   gains_.position.p = V3(pos_p_());
   gains_.position.i = V3(pos_i_());
   gains_.position.d = V3(pos_d_());
@@ -59,7 +59,7 @@ void FlightAllocatorComponent::Configure() {
   desc_ = std::make_unique<model::RobotDescription>(model::LoadRobotDescription(robot_()));
   kin_ = std::make_unique<model::Kinematics>(*desc_);
   kin_cmd_ = std::make_unique<model::Kinematics>(*desc_);
-  allocator_ = std::make_unique<alloc::FlightAllocator>(desc_->link_count());
+  allocator_ = std::make_unique<allocation::FlightAllocator>(desc_->link_count());
   envelope_.mech_lower_rad = desc_->vectoring.lower_rad;
   envelope_.mech_upper_rad = desc_->vectoring.upper_rad;
   LoadGains();
@@ -73,12 +73,12 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   if (const std::string why = components::ShapeFromState(*desc_, s, q, phi); !why.empty()) return runtime::StepStatus::Error(why);
   const int n = desc_->link_count();
   model::ComputeKinematics(*desc_, *kin_, q, phi);
-  FlightStateInput in;
+  control::FlightStateInput in;
   in.p_W = Eigen::Map<const Eigen::Vector3d>(s.p_WC_m);
   in.v_W = Eigen::Map<const Eigen::Vector3d>(s.v_WC_mps);
   in.R_WC = Q(s.q_WC).toRotationMatrix();
   in.w_C = Eigen::Map<const Eigen::Vector3d>(s.w_WC_C_radps);
-  FlightReference ref;
+  control::FlightReference ref;
   const bool flying = setpoint_->valid(ctx.now) && setpoint_->value().position_valid;
   if (flying) {
     const auto& sp = setpoint_->value();
@@ -92,7 +92,7 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
     // ground-mode setpoint the current pose is tracked, so that a hand-over back to flight starts
     // from here; without any setpoint the first pose seen is held.
     if (!hold_ || setpoint_->valid(ctx.now)) {
-      hold_ = FlightReference{};
+      hold_ = control::FlightReference{};
       hold_->p_W = in.p_W;
       hold_->yaw = std::atan2(in.R_WC(1, 0), in.R_WC(0, 0));
     }
@@ -113,13 +113,13 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   const bool integrate = flying && !setpoint_->value().hold_integrators;
   const double dt = std::max(runtime::ToSeconds(ctx.dt), 1e-3);
   bool lift_bounded = false;
-  const alloc::Wrench w =
+  const allocation::Wrench w =
       controller_.Update(gains_, in, ref, kin_->mass_kg, kin_->I_C, desc_->gravity_mps2, dt, integrate, envelope_.min_lift_fraction, &lift_bounded);
-  alloc::RotorGeometry geometry = alloc::MakeRotorGeometry(*desc_, *kin_);
+  model::RotorGeometry geometry = model::MakeRotorGeometry(*desc_, *kin_);
   geometry.phi_lower = desc_->vectoring.flight_lower_rad;
   geometry.phi_upper = desc_->vectoring.flight_upper_rad;
   const auto solve_start = std::chrono::steady_clock::now();
-  alloc::AllocationResult r = allocator_->Solve(geometry, w);
+  allocation::AllocationResult r = allocator_->Solve(geometry, w);
   const double solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - solve_start).count();
   // The envelope: continuous vectoring at the gimbal rate, no rotor pushing the robot down.
   // The gimbal turns at its rate limit between two commands: over the interval since the last
@@ -128,21 +128,21 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   const double command_period_s = ctx.dt.count() > 0 ? std::min(runtime::ToSeconds(ctx.dt), runtime::ToSeconds(kPeriod)) : runtime::ToSeconds(kPeriod);
   envelope_.max_vectoring_step_rad = desc_->vectoring.rate_limit_radps * command_period_s;
   Eigen::VectorXd phi_cmd;
-  const unsigned step_mask = ContinueVectoring(r.phi, last_phi_cmd_, envelope_, phi_cmd);
+  const unsigned step_mask = control::ContinueVectoring(r.phi, last_phi_cmd_, envelope_, phi_cmd);
   r.phi = phi_cmd;
   last_phi_cmd_ = phi_cmd;
   model::ComputeKinematics(*desc_, *kin_cmd_, q, r.phi);
   std::vector<Eigen::Vector3d> dir_W(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     const size_t k = static_cast<size_t>(i);
-    dir_W[k] = in.R_WC * kin_cmd_->R_CL[k] * alloc::RotorGeometry::Dir(geometry.tilt_rad[i], r.phi[i]);
+    dir_W[k] = in.R_WC * kin_cmd_->R_CL[k] * model::RotorGeometry::Dir(geometry.tilt_rad[i], r.phi[i]);
   }
-  const unsigned down_mask = RemoveDownwardThrust(dir_W, envelope_.max_downward_thrust_N, r.lambda);
+  const unsigned down_mask = control::RemoveDownwardThrust(dir_W, envelope_.max_downward_thrust_N, r.lambda);
   recovering_ |= down_mask;
   if (last_thrust_cmd_.size() != r.lambda.size()) last_thrust_cmd_ = Eigen::VectorXd::Zero(r.lambda.size());
-  const unsigned returning = ReturnCutThrust(last_thrust_cmd_, envelope_.thrust_return_step_N, recovering_, r.lambda);
+  const unsigned returning = control::ReturnCutThrust(last_thrust_cmd_, envelope_.thrust_return_step_N, recovering_, r.lambda);
   last_thrust_cmd_ = r.lambda;
-  const std::string note = EnvelopeNote(lift_bounded, envelope_.min_lift_fraction, step_mask, envelope_.max_vectoring_step_rad, down_mask, returning);
+  const std::string note = control::EnvelopeNote(lift_bounded, envelope_.min_lift_fraction, step_mask, envelope_.max_vectoring_step_rad, down_mask, returning);
   msg::ActuatorCommand c;
   msg::AllocatorDiagnostics dg;
   components::ToMessages(r, delta_msg_ALLOC_FLIGHT, s.header.sample_stamp_ns, solve_us, "", c, dg);
@@ -156,7 +156,7 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   }
   c.torque_allocation_inv_valid = true;
   command_->Publish(c);
-  const auto achieved = alloc::WrenchAtCog(geometry, r.lambda, r.phi);
+  const auto achieved = model::WrenchAtCog(geometry, r.lambda, r.phi);
   for (int k = 0; k < 6; ++k) {
     dg.target_wrench[k] = w[k];
     dg.achieved_wrench[k] = achieved[k];
@@ -165,7 +165,7 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   // Said once per kind, not at 100 Hz.
   if (flying && ctx.log && !note.empty() && note != last_note_) ctx.log->warn("flight envelope: {}", note);
   last_note_ = note;
-  std::string status = r.ok ? "" : std::string("allocation fallback: ") + alloc::StageName(r.stage) + ": " + r.reason;
+  std::string status = r.ok ? "" : std::string("allocation fallback: ") + allocation::StageName(r.stage) + ": " + r.reason;
   if (!note.empty()) {
     status += status.empty() ? "envelope: " : "; envelope: ";
     status += note;
@@ -173,4 +173,4 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   return runtime::StepStatus::Ok(status);
 }
 
-}  // namespace delta::flight
+}  // namespace delta::flight_allocator

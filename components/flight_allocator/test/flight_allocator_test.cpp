@@ -6,7 +6,7 @@
 #include "delta/flight_allocator/flight_allocator_component.hpp"
 #include "test_rig.hpp"
 
-namespace delta::flight {
+namespace delta::flight_allocator {
 namespace {
 
 using namespace std::chrono_literals;
@@ -148,4 +148,4 @@ TEST_F(FlightAllocatorTest, StaleOrInvalidStateYieldsTheSafeCommand) {
 }
 
 }  // namespace
-}  // namespace delta::flight
+}  // namespace delta::flight_allocator

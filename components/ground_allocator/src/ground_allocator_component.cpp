@@ -10,10 +10,10 @@
 #include "delta/components/allocation_messages.hpp"
 #include "delta/components/allocator_ports.hpp"
 #include "delta/components/state_shape.hpp"
-#include "delta/ground_control/allocation_frame.hpp"
-#include "delta/robot_model/contact.hpp"
+#include "delta/control/allocation_frame.hpp"
+#include "delta/model/contact.hpp"
 
-namespace delta::ground {
+namespace delta::ground_allocator {
 
 using namespace std::chrono_literals;
 
@@ -50,7 +50,7 @@ void GroundAllocatorComponent::LoadGains() {
   for (const auto* p : {&att_p_, &att_i_, &att_d_}) {
     if ((*p)().size() != 3) throw runtime::ConfigError("ground_allocator: every gain list needs 3 values (roll, pitch, yaw)");
   }
-  gains_ = flight::PidGains{};
+  gains_ = control::PidGains{};
   gains_.p = V3(att_p_());
   gains_.i = V3(att_i_());
   gains_.d = V3(att_d_());
@@ -61,11 +61,11 @@ void GroundAllocatorComponent::LoadGains() {
 void GroundAllocatorComponent::Configure() {
   desc_ = std::make_unique<model::RobotDescription>(model::LoadRobotDescription(robot_()));
   kin_ = std::make_unique<model::Kinematics>(*desc_);
-  allocator_ = std::make_unique<alloc::GroundAllocator>(desc_->link_count());
+  allocator_ = std::make_unique<allocation::GroundAllocator>(desc_->link_count());
   if (vertical_hysteresis_() >= vertical_threshold_()) {
     throw runtime::ConfigError("ground_allocator: vertical.hysteresis_rad must be below vertical.threshold_rad");
   }
-  vertical_ = std::make_unique<VectoringStateSwitch>(VectoringStateParams{vertical_threshold_(), vertical_hysteresis_()});
+  vertical_ = std::make_unique<control::VectoringStateSwitch>(control::VectoringStateParams{vertical_threshold_(), vertical_hysteresis_()});
   LoadGains();
 }
 
@@ -91,7 +91,7 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   const Eigen::Matrix3d R_CB_des = model::RotationFromRpy(rpy_des.x(), rpy_des.y(), 0.0);
   const Eigen::Matrix3d R_WB = Eigen::Quaterniond(s.q_WB[0], s.q_WB[1], s.q_WB[2], s.q_WB[3]).normalized().toRotationMatrix();
   const Eigen::Matrix3d R_WC_des = R_WB * R_CB_des.transpose();
-  GroundAttitudeReference ref;
+  control::GroundAttitudeReference ref;
   ref.yaw = rpy_des.z();
   // Roll about the baselink x axis (unchanged by R_CB's roll), pitch about the CoG y, yaw about z.
   ref.w_C = R_CB_des * Eigen::Vector3d(rate.x(), 0, 0) + Eigen::Vector3d(0, rate.y(), rate.z());
@@ -100,21 +100,21 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   const double dt = std::max(runtime::ToSeconds(ctx.dt), 1e-3);
   const Eigen::Vector3d alpha_Cdes = controller_.AngularAcceleration(gains_, R_WC_des, w_Cdes, ref, dt, true);
   // Allocation in the CoG frame of the measured attitude (see allocation_frame.hpp).
-  model::ComputeKinematics(*desc_, *kin_, q, phi, AllocationFrame(R_WB, rpy_des.z(), rpy_des.x(), rate.x()));
+  model::ComputeKinematics(*desc_, *kin_, q, phi, control::AllocationFrame(R_WB, rpy_des.z(), rpy_des.x(), rate.x()));
   const model::ContactPoint contact = model::ComputeContactPoint(*desc_, *kin_);
   if (!contact.valid) return runtime::StepStatus::Error("no ground contact point for this shape (the frames do not reach below the CoG)");
   const Eigen::Matrix3d R_meas_des = kin_->R_CB * R_CB_des.transpose();
-  const Eigen::Matrix3d I_cp = InertiaAboutContact(kin_->I_C, kin_->mass_kg, contact.p_C);
-  const Eigen::Vector3d tau_des = PivotTorque(I_cp, R_meas_des * alpha_Cdes, R_meas_des * w_Cdes);
+  const Eigen::Matrix3d I_cp = control::InertiaAboutContact(kin_->I_C, kin_->mass_kg, contact.p_C);
+  const Eigen::Vector3d tau_des = control::PivotTorque(I_cp, R_meas_des * alpha_Cdes, R_meas_des * w_Cdes);
   // On the link plane's tilt (the baselink roll at zero pitch), free of the Euler singularity.
-  const bool vertical = vertical_->Update(PlaneTilt(R_WB)) == VectoringState::kVertical;
-  const alloc::GroundProblem problem =
-      alloc::MakeGroundProblem(*desc_, *kin_, contact, tau_des, phi, alloc::GroundWeights{w_thrust_(), w_torque_(), w_phi_()}, vertical);
+  const bool vertical = vertical_->Update(control::PlaneTilt(R_WB)) == control::VectoringState::kVertical;
+  const allocation::GroundProblem problem =
+      allocation::MakeGroundProblem(*desc_, *kin_, contact, tau_des, phi, allocation::GroundWeights{w_thrust_(), w_torque_(), w_phi_()}, vertical);
   if (last_lambda_.size() != n) last_lambda_ = Eigen::VectorXd::Constant(n, kin_->mass_kg * desc_->gravity_mps2 / (2.0 * n));
   const auto t0 = std::chrono::steady_clock::now();
-  const alloc::AllocationResult r = allocator_->Solve(problem, last_lambda_, phi);
+  const allocation::AllocationResult r = allocator_->Solve(problem, last_lambda_, phi);
   const double solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-  const alloc::GroundCheck check = alloc::CheckGroundSolution(problem, r.lambda, r.phi);
+  const allocation::GroundCheck check = allocation::CheckGroundSolution(problem, r.lambda, r.phi);
   if (r.ok) last_lambda_ = r.lambda;
   msg::ActuatorCommand c;
   msg::AllocatorDiagnostics dg;
@@ -127,7 +127,7 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   dg.max_violation = check.max_violation;
   diagnostics_->Publish(dg);
   return r.ok ? runtime::StepStatus::Ok(vertical ? "VERTICAL_STATE" : "STANDING_STATE")
-              : runtime::StepStatus::Ok(std::string("allocation fallback: ") + alloc::StageName(r.stage) + ": " + r.reason);
+              : runtime::StepStatus::Ok(std::string("allocation fallback: ") + allocation::StageName(r.stage) + ": " + r.reason);
 }
 
-}  // namespace delta::ground
+}  // namespace delta::ground_allocator

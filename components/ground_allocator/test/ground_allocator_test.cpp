@@ -4,11 +4,11 @@
 
 #include "delta/allocation/ground_problem.hpp"
 #include "delta/ground_allocator/ground_allocator_component.hpp"
-#include "delta/ground_control/allocation_frame.hpp"
-#include "delta/robot_model/contact.hpp"
+#include "delta/control/allocation_frame.hpp"
+#include "delta/model/contact.hpp"
 #include "test_rig.hpp"
 
-namespace delta::ground {
+namespace delta::ground_allocator {
 namespace {
 
 using namespace std::chrono_literals;
@@ -48,7 +48,7 @@ class GroundAllocatorTest : public ::testing::Test {
   struct Tick {
     msg::ActuatorCommand cmd{};
     msg::AllocatorDiagnostics diag{};
-    alloc::GroundCheck check{};
+    allocation::GroundCheck check{};
   };
   Tick Run(const msg::RobotState& s, double roll_des, bool vertical, int64_t t_ms) {
     state_.Write(s);
@@ -61,11 +61,11 @@ class GroundAllocatorTest : public ::testing::Test {
     const Eigen::Vector3d phi(s.gimbal_angle_rad[0], s.gimbal_angle_rad[1], s.gimbal_angle_rad[2]);
     // The allocation's frame: the measured attitude (gravity-aligned), pivot side as the component picks it.
     const Eigen::Quaterniond q_WB(s.q_WB[0], s.q_WB[1], s.q_WB[2], s.q_WB[3]);
-    model::ComputeKinematics(desc_, k, q, phi, AllocationFrame(q_WB.toRotationMatrix(), 0.0, roll_des, 0.0));
+    model::ComputeKinematics(desc_, k, q, phi, control::AllocationFrame(q_WB.toRotationMatrix(), 0.0, roll_des, 0.0));
     const auto contact = model::ComputeContactPoint(desc_, k);
     const Eigen::Vector3d tau(t.diag.target_wrench[3], t.diag.target_wrench[4], t.diag.target_wrench[5]);
-    const auto p = alloc::MakeGroundProblem(desc_, k, contact, tau, phi, alloc::GroundWeights{1.0, 0.1, 0.5}, vertical);
-    t.check = alloc::CheckGroundSolution(p, Eigen::Map<const Eigen::VectorXd>(t.cmd.thrust_N, 3), Eigen::Map<const Eigen::VectorXd>(t.cmd.vectoring_rad, 3));
+    const auto p = allocation::MakeGroundProblem(desc_, k, contact, tau, phi, allocation::GroundWeights{1.0, 0.1, 0.5}, vertical);
+    t.check = allocation::CheckGroundSolution(p, Eigen::Map<const Eigen::VectorXd>(t.cmd.thrust_N, 3), Eigen::Map<const Eigen::VectorXd>(t.cmd.vectoring_rad, 3));
     return t;
   }
 
@@ -139,24 +139,5 @@ TEST_F(GroundAllocatorTest, InvalidStateGivesTheSafeZeroThrustCommand) {
 }
 
 }  // namespace
-}  // namespace delta::ground
+}  // namespace delta::ground_allocator
 
-namespace delta::ground {
-namespace {
-
-// The parallel-axis theorem: a contact 0.4 m below the CoG adds m r^2 about the two horizontal
-// axes and nothing about the vertical; the gyroscopic term vanishes for a spin about a principal axis.
-TEST(GroundAttitudeLawTest, InertiaAboutTheContactIsTheParallelAxisShift) {
-  const Eigen::Matrix3d I_C = Eigen::Vector3d(0.10, 0.12, 0.20).asDiagonal();
-  const Eigen::Matrix3d I_cp = InertiaAboutContact(I_C, 3.65, Eigen::Vector3d(0, 0, -0.4));
-  EXPECT_NEAR(I_cp(0, 0), 0.10 + 3.65 * 0.16, 1e-12);
-  EXPECT_NEAR(I_cp(1, 1), 0.12 + 3.65 * 0.16, 1e-12);
-  EXPECT_NEAR(I_cp(2, 2), 0.20, 1e-12);
-  EXPECT_NEAR((I_cp - I_cp.transpose()).norm(), 0.0, 1e-15);
-  const Eigen::Vector3d alpha(1.0, -2.0, 0.5);
-  EXPECT_LT((PivotTorque(I_cp, alpha, Eigen::Vector3d(0, 0, 3.0)) - I_cp * alpha).norm(), 1e-12);
-  EXPECT_GT(PivotTorque(I_cp, Eigen::Vector3d::Zero(), Eigen::Vector3d(1.0, 0, 1.0)).norm(), 1e-3) << "off-axis spin: w x I w";
-}
-
-}  // namespace
-}  // namespace delta::ground

@@ -7,23 +7,23 @@
 
 #include <Eigen/Geometry>
 
-#include "delta/ground_control/allocation_frame.hpp"
+#include "delta/control/allocation_frame.hpp"
 
-namespace delta::supervisor {
+namespace delta::mode_supervisor {
 
 using namespace std::chrono_literals;
 
 namespace {
 
-Request FromCommand(delta_msg_ModeCommandKind k) {
+supervision::Request FromCommand(delta_msg_ModeCommandKind k) {
   switch (k) {
-    case delta_msg_CMD_ARM: return Request::kArm;
-    case delta_msg_CMD_DISARM: return Request::kDisarm;
-    case delta_msg_CMD_TAKEOFF: return Request::kTakeoff;
-    case delta_msg_CMD_LAND: return Request::kLand;
-    case delta_msg_CMD_FORCE_LAND: return Request::kForceLand;
-    case delta_msg_CMD_HALT: return Request::kHalt;
-    default: return Request::kNone;
+    case delta_msg_CMD_ARM: return supervision::Request::kArm;
+    case delta_msg_CMD_DISARM: return supervision::Request::kDisarm;
+    case delta_msg_CMD_TAKEOFF: return supervision::Request::kTakeoff;
+    case delta_msg_CMD_LAND: return supervision::Request::kLand;
+    case delta_msg_CMD_FORCE_LAND: return supervision::Request::kForceLand;
+    case delta_msg_CMD_HALT: return supervision::Request::kHalt;
+    default: return supervision::Request::kNone;
   }
 }
 
@@ -75,19 +75,19 @@ void ModeSupervisorComponent::Configure() {
   if (stand_profile_() != "min_jerk" && stand_profile_() != "linear") {
     throw runtime::ConfigError("mode_supervisor: stand.profile must be min_jerk or linear, got '" + stand_profile_() + "'");
   }
-  SupervisorParams p;
+  supervision::SupervisorParams p;
   p.takeoff_height_m = takeoff_height_m_();
   p.goto_speed_mps = goto_speed_mps_();
   p.takeoff_climb_speed_mps = climb_speed_mps_();
-  sm_ = std::make_unique<FlightStateMachine>(p);
+  sm_ = std::make_unique<supervision::FlightStateMachine>(p);
   desc_ = std::make_unique<model::RobotDescription>(model::LoadRobotDescription(robot_()));
-  GroundParams g;
+  supervision::GroundParams g;
   g.stand_duration_s = stand_duration_s_();
-  g.stand_shape = stand_profile_() == "linear" ? ground::StandUpShape::kLinear : ground::StandUpShape::kMinimumJerk;
+  g.stand_shape = stand_profile_() == "linear" ? control::StandUpShape::kLinear : control::StandUpShape::kMinimumJerk;
   g.max_pitch_rate_radps = max_pitch_rate_();
   g.max_yaw_rate_radps = max_yaw_rate_();
-  gm_ = std::make_unique<GroundModeMachine>(g);
-  blend_ = std::make_unique<CommandBlend>(handover_s_());
+  gm_ = std::make_unique<supervision::GroundModeMachine>(g);
+  blend_ = std::make_unique<supervision::CommandBlend>(handover_s_());
 }
 
 Eigen::Matrix3d ModeSupervisorComponent::MeasuredAttitude() const {
@@ -95,8 +95,8 @@ Eigen::Matrix3d ModeSupervisorComponent::MeasuredAttitude() const {
   return Eigen::Quaterniond(s.q_WB[0], s.q_WB[1], s.q_WB[2], s.q_WB[3]).normalized().toRotationMatrix();
 }
 
-SupervisorInputs ModeSupervisorComponent::ReadInputs(const runtime::TickContext& ctx) {
-  SupervisorInputs in;
+supervision::SupervisorInputs ModeSupervisorComponent::ReadInputs(const runtime::TickContext& ctx) {
+  supervision::SupervisorInputs in;
   if (state_->valid(ctx.now)) {
     const auto& s = state_->value();
     in.estimator_healthy = s.valid && s.health == delta_msg_EST_OK;
@@ -119,7 +119,7 @@ SupervisorInputs ModeSupervisorComponent::ReadInputs(const runtime::TickContext&
   } else {
     in.allocator_alive = true;
   }
-  in.board_arm = BoardArmFrom(board_status_->valid(ctx.now), board_status_->value());
+  in.board_arm = supervision::BoardArmFrom(board_status_->valid(ctx.now), board_status_->value());
   in.imu_at_rest = imu_->valid(ctx.now) && ImuAtRest(imu_->value());
   if (state_->valid(ctx.now) && state_->value().contact_valid) in.contact_z_m = state_->value().p_WContact_m[2];
   if (flight_->valid(ctx.now)) {
@@ -135,8 +135,8 @@ SupervisorInputs ModeSupervisorComponent::ReadInputs(const runtime::TickContext&
   return in;
 }
 
-PreArmInputs ModeSupervisorComponent::PreArm(const runtime::TickContext& ctx, const SupervisorInputs& in) const {
-  PreArmInputs p;
+supervision::PreArmInputs ModeSupervisorComponent::PreArm(const runtime::TickContext& ctx, const supervision::SupervisorInputs& in) const {
+  supervision::PreArmInputs p;
   p.estimator_healthy = in.estimator_healthy;
   p.estimator_reason = in.estimator_reason;
   p.board_status_fresh = board_status_->valid(ctx.now);
@@ -202,7 +202,7 @@ bool ModeSupervisorComponent::SetJointTargets(const msg::ModeCommand& r, std::st
   return true;
 }
 
-bool ModeSupervisorComponent::HandleRequest(double t, const SupervisorInputs& in, const msg::ModeCommand& r, std::string* error) {
+bool ModeSupervisorComponent::HandleRequest(double t, const supervision::SupervisorInputs& in, const msg::ModeCommand& r, std::string* error) {
   switch (r.kind) {
     case delta_msg_CMD_GOTO:
       if (r.arg_count != 3 && r.arg_count != 4) {
@@ -231,19 +231,19 @@ bool ModeSupervisorComponent::HandleRequest(double t, const SupervisorInputs& in
     default:
       break;
   }
-  const Request req = FromCommand(r.kind);
-  if (gm_->mode() != delta_msg_GM_FLYING && (req == Request::kTakeoff || req == Request::kLand)) {
+  const supervision::Request req = FromCommand(r.kind);
+  if (gm_->mode() != delta_msg_GM_FLYING && (req == supervision::Request::kTakeoff || req == supervision::Request::kLand)) {
     *error = std::string(msg::EnumName(r.kind)) + ": in the ground mode " + std::string(msg::EnumName(gm_->mode())) + "; down, then fly";
     return false;
   }
-  if (req == Request::kNone) {
+  if (req == supervision::Request::kNone) {
     *error = std::string(msg::EnumName(r.kind)) + ": not handled by the flight supervisor yet";
     return false;
   }
   return sm_->Update(t, in, req, error);
 }
 
-bool ModeSupervisorComponent::HandleGroundRequest(double t, const SupervisorInputs& in, const msg::ModeCommand& r, std::string* error) {
+bool ModeSupervisorComponent::HandleGroundRequest(double t, const supervision::SupervisorInputs& in, const msg::ModeCommand& r, std::string* error) {
   // "CMD_STAND" -> "stand", as the user typed it.
   std::string verb(msg::EnumName(r.kind).substr(4));
   std::transform(verb.begin(), verb.end(), verb.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
@@ -270,19 +270,19 @@ bool ModeSupervisorComponent::HandleGroundRequest(double t, const SupervisorInpu
     case delta_msg_CMD_FLY:
       if (!gm_->Fly(R_WB, error)) return false;
       // Lying in ARM_ON: the flight state machine takes off; the board command blends over.
-      return sm_->Update(t, in, Request::kTakeoff, error);
+      return sm_->Update(t, in, supervision::Request::kTakeoff, error);
     default:
       *error = verb + ": not a ground request";
       return false;
   }
 }
 
-void ModeSupervisorComponent::SuperviseGround(double t, const SupervisorInputs& in, const runtime::TickContext& ctx) {
+void ModeSupervisorComponent::SuperviseGround(double t, const supervision::SupervisorInputs& in, const runtime::TickContext& ctx) {
   // Resting at the end of DOWN the frames carry the robot and the allocator's thrust is not sent:
   // its failures there (a lying robot is not its problem) are no reason to stop.
   // Near the end of DOWN the robot may tip onto its frames faster than the profile: failures
   // there start the rest at once instead of stopping the motors.
-  const bool nearly_down = gm_->mode() == delta_msg_GM_DOWN && state_->has_value() && ground::PlaneTilt(MeasuredAttitude()) < kNearlyLyingRad;
+  const bool nearly_down = gm_->mode() == delta_msg_GM_DOWN && state_->has_value() && control::PlaneTilt(MeasuredAttitude()) < kNearlyLyingRad;
   if (nearly_down && ground_->valid(ctx.now) && !ground_->value().solver_ok) gm_->Rest(t);
   const bool resting = gm_->mode() == delta_msg_GM_DOWN && (gm_->thrust_scale(t) < 1.0 || nearly_down);
   if (ground_->valid(ctx.now) && ground_->updated()) failed_ground_allocations_ = ground_->value().solver_ok || resting ? 0 : failed_ground_allocations_ + 1;
@@ -297,7 +297,7 @@ void ModeSupervisorComponent::SuperviseGround(double t, const SupervisorInputs& 
   }
   if (sm_->state() != delta_msg_FS_ARM_ON) why = "left ARM_ON (" + sm_->reason() + ")";
   if (!why.empty()) {
-    if (sm_->state() == delta_msg_FS_ARM_ON) sm_->Update(t, in, Request::kHalt, nullptr);
+    if (sm_->state() == delta_msg_FS_ARM_ON) sm_->Update(t, in, supervision::Request::kHalt, nullptr);
     gm_->Abort(why);
     ground_failsafe_ = true;
     ground_failsafe_reason_ = why;
@@ -358,7 +358,7 @@ void ModeSupervisorComponent::HandleTeleop(const runtime::TickContext& ctx) {
   teleop_error_ = error;
 }
 
-bool ModeSupervisorComponent::BoardKnownAtStartUp(const runtime::TickContext& ctx, const SupervisorInputs& in) {
+bool ModeSupervisorComponent::BoardKnownAtStartUp(const runtime::TickContext& ctx, const supervision::SupervisorInputs& in) {
   if (board_adopted_) return true;
   if (!ticked_) first_tick_ = ctx.now;
   ticked_ = true;
@@ -367,7 +367,7 @@ bool ModeSupervisorComponent::BoardKnownAtStartUp(const runtime::TickContext& ct
   if (board_status_->valid(ctx.now)) {
     board_adopted_ = true;
     // Standing or rolling (the link plane within ~45 deg of vertical): no flight looks like that.
-    const bool on_frames = in.estimator_healthy && state_->has_value() && ground::PlaneTilt(MeasuredAttitude()) > kOnFramesTiltRad;
+    const bool on_frames = in.estimator_healthy && state_->has_value() && control::PlaneTilt(MeasuredAttitude()) > kOnFramesTiltRad;
     if (sm_->AdoptArmedBoard(ctx.now.seconds(), in.board_arm, on_frames) && ctx.log) ctx.log->warn("{}", sm_->reason());
   } else if (ctx.now - first_tick_ >= kStartUpWait) {
     board_adopted_ = true;
@@ -377,7 +377,7 @@ bool ModeSupervisorComponent::BoardKnownAtStartUp(const runtime::TickContext& ct
 }
 
 runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ctx) {
-  const SupervisorInputs in = ReadInputs(ctx);
+  const supervision::SupervisorInputs in = ReadInputs(ctx);
   const bool board_known = BoardKnownAtStartUp(ctx, in);
   const auto state_before = sm_->state();
   const auto ground_before = gm_->mode();
@@ -387,20 +387,20 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
     std::string error;
     last_request_id_ = r.request_id;
     // The pre-arm checks are read only by ARM: evaluated for it, not on every tick.
-    SupervisorInputs with_checks;
+    supervision::SupervisorInputs with_checks;
     if (r.kind == delta_msg_CMD_ARM) {
       with_checks = in;
-      with_checks.prearm_failure = FirstFailedPreArmCheck(PreArm(ctx, in));
+      with_checks.prearm_failure = supervision::FirstFailedPreArmCheck(PreArm(ctx, in));
     }
     last_accepted_ = HandleRequest(t, r.kind == delta_msg_CMD_ARM ? with_checks : in, r, &error);
     if (last_accepted_) ground_failsafe_ = false;
     last_error_ = error;
     if (ctx.log && !last_accepted_) ctx.log->warn("request {} ({}) refused: {}", r.request_id, msg::EnumName(r.kind), error);
-    handled = handled || FromCommand(r.kind) != Request::kNone;
+    handled = handled || FromCommand(r.kind) != supervision::Request::kNone;
   }
   if (trajectory_->valid(ctx.now) && trajectory_->updated()) {
     const auto& tr = trajectory_->value();
-    Setpoint s;
+    supervision::Setpoint s;
     s.p = Eigen::Vector3d(tr.p_WC_m[0], tr.p_WC_m[1], tr.p_WC_m[2]);
     s.v = Eigen::Vector3d(tr.v_WC_mps[0], tr.v_WC_mps[1], tr.v_WC_mps[2]);
     s.a = Eigen::Vector3d(tr.a_WC_mps2[0], tr.a_WC_mps2[1], tr.a_WC_mps2[2]);
@@ -413,7 +413,7 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
     trajectory_error_ = error;
   }
   HandleTeleop(ctx);
-  if (!handled) sm_->Update(t, in, Request::kNone, nullptr);
+  if (!handled) sm_->Update(t, in, supervision::Request::kNone, nullptr);
   // An allocator's failure count starts from zero when it takes control.
   if (sm_->state() == delta_msg_FS_TAKEOFF && state_before != delta_msg_FS_TAKEOFF) failed_allocations_ = 0;
   if (gm_->mode() == delta_msg_GM_STANDING && ground_before == delta_msg_GM_FLYING) failed_ground_allocations_ = 0;
@@ -427,7 +427,7 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
   const auto fs = sm_->state();
   const bool flying = fs == delta_msg_FS_TAKEOFF || fs == delta_msg_FS_HOVER || fs == delta_msg_FS_LAND || fs == delta_msg_FS_STOP;
   if (gm_->mode() != delta_msg_GM_FLYING && state_->has_value()) {
-    const BaselinkReference ref = gm_->Update(t, MeasuredAttitude());
+    const supervision::BaselinkReference ref = gm_->Update(t, MeasuredAttitude());
     msg::PoseSetpoint sp{};
     sp.header.sample_stamp_ns = ctx.now.ns;
     sp.baselink_rpy_valid = true;
@@ -438,7 +438,7 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
     }
     setpoint_->Publish(sp);
   } else if (flying) {
-    const Setpoint& target = sm_->target();
+    const supervision::Setpoint& target = sm_->target();
     msg::PoseSetpoint sp{};
     sp.header.sample_stamp_ns = ctx.now.ns;
     sp.position_valid = true;
@@ -474,4 +474,4 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
   return runtime::StepStatus::Ok(std::string(msg::EnumName(fs)) + " (" + std::string(msg::EnumName(in.board_arm)) + "): " + sm_->reason());
 }
 
-}  // namespace delta::supervisor
+}  // namespace delta::mode_supervisor

@@ -43,7 +43,7 @@ constexpr int kRepeats = 3;
 
 template <class F>
 bool Time(Stats& s, F&& solve) {
-  alloc::AllocationResult r;
+  allocation::AllocationResult r;
   double us = INFINITY;
   for (int k = 0; k < kRepeats; ++k) {
     const auto t0 = Clock::now();
@@ -71,8 +71,8 @@ int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o)
     std::mt19937 rng(o.seed + static_cast<unsigned>(n));
     std::normal_distribution<double> N(0, 1);
     std::uniform_real_distribution<double> U(0, 1);
-    alloc::GroundSlsqp full(n, alloc::GroundFormulation::kFullContactForce), sub(n, alloc::GroundFormulation::kSubstitutedContactForce);
-    alloc::GroundSequentialSolver fast;
+    allocation::GroundSlsqp full(n, allocation::GroundFormulation::kFullContactForce), sub(n, allocation::GroundFormulation::kSubstitutedContactForce);
+    allocation::GroundSequentialSolver fast;
     Stats s_full, s_sub, s_fast;
     int poses = 0, unsolved = 0, fast_missed = 0;
     for (int t = 0; t < o.trials; ++t) {
@@ -83,17 +83,17 @@ int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o)
       model::Kinematics k(d);
       const Eigen::VectorXd phi_now = Eigen::VectorXd::Constant(n, M_PI / 2);
       model::ContactPoint c;
-      alloc::AllocationResult prev;
+      allocation::AllocationResult prev;
       do {
         ++poses;
         ComputeKinematics(d, k, d.standard_joint_angles_rad, phi_now, M_PI / 2 + 0.05 * N(rng), 2.0 * M_PI * U(rng));
         c = model::ComputeContactPoint(d, k);
-        const auto nominal = alloc::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, alloc::GroundWeights{}, true);
-        alloc::GroundAllocator warm(n);
+        const auto nominal = allocation::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, allocation::GroundWeights{}, true);
+        allocation::GroundAllocator warm(n);
         prev = warm.Solve(nominal, Eigen::VectorXd::Constant(n, 3.0), phi_now);
       } while (!prev.ok && poses < 100 * o.trials);
       const Eigen::Vector3d noise(0.3 * N(rng), 0.3 * N(rng), 0.2 * N(rng));
-      const auto p = alloc::MakeGroundProblem(d, k, c, noise, phi_now, alloc::GroundWeights{}, true);
+      const auto p = allocation::MakeGroundProblem(d, k, c, noise, phi_now, allocation::GroundWeights{}, true);
       const bool ok_full = Time(s_full, [&] { return full.Solve(p, prev.lambda, prev.phi); });
       const bool ok_sub = Time(s_sub, [&] { return sub.Solve(p, prev.lambda, prev.phi); });
       const bool ok_fast = Time(s_fast, [&] { return fast.Solve(p, prev.lambda, prev.phi); });

@@ -14,7 +14,7 @@ namespace delta::analysis {
 
 int RunEndEffectorForce(const model::RobotDescription& d, const AnalysisOptions& o) {
   const int n = d.link_count();
-  alloc::GroundSlsqp slsqp(n, alloc::GroundFormulation::kFullContactForce);
+  allocation::GroundSlsqp slsqp(n, allocation::GroundFormulation::kFullContactForce);
   std::ofstream csv(o.out_dir + "/ee_force.csv");
   csv << "axis,q1,q2,pitch,ee_x_m,ee_y_m,ee_z_m,max_force_N\n";
   double best[2] = {0, 0};
@@ -34,8 +34,8 @@ int RunEndEffectorForce(const model::RobotDescription& d, const AnalysisOptions&
                                       k.p_CL_C[static_cast<size_t>(n - 1)];
           if (tip.z() < c.p_C.z() + 0.05) continue;  // the tip must be off the ground
           auto feasible = [&](double force) {
-            alloc::ExternalForce e{n - 1, tip, -force * Eigen::Vector3d::Unit(axis)};  // reaction of the push
-            const auto p = alloc::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, alloc::GroundWeights{}, true, {e});
+            allocation::ExternalForce e{n - 1, tip, -force * Eigen::Vector3d::Unit(axis)};  // reaction of the push
+            const auto p = allocation::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, allocation::GroundWeights{}, true, {e});
             return slsqp.Solve(p, Eigen::VectorXd::Constant(n, 6.0), phi_now).ok;
           };
           if (!feasible(0.0)) continue;

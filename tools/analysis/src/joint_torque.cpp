@@ -12,7 +12,7 @@
 #include "delta/allocation/ground_allocation.hpp"
 #include "delta/analysis/analyses.hpp"
 #include "delta/analysis/metrics_writer.hpp"
-#include "delta/robot_model/joint_torque.hpp"
+#include "delta/model/joint_torque.hpp"
 
 namespace delta::analysis {
 
@@ -23,7 +23,7 @@ namespace {
 // shape read 9.76 N m from (5 N, pi/2) that other starts solve within 0.6-2 N m), so a bound
 // counts as solvable if the last solution or any of a few fixed starts (seeded, so the figure is
 // reproducible) solves it.
-double MinimalTorqueBound(alloc::GroundProblem p, alloc::GroundSlsqp& slsqp, const Eigen::VectorXd& l0, const Eigen::VectorXd& f0) {
+double MinimalTorqueBound(allocation::GroundProblem p, allocation::GroundSlsqp& slsqp, const Eigen::VectorXd& l0, const Eigen::VectorXd& f0) {
   std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> starts{{l0, f0}};
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(0, 1);
@@ -36,7 +36,7 @@ double MinimalTorqueBound(alloc::GroundProblem p, alloc::GroundSlsqp& slsqp, con
     }
     starts.emplace_back(l, f);
   }
-  std::optional<alloc::AllocationResult> last;
+  std::optional<allocation::AllocationResult> last;
   auto solvable = [&]() {
     if (last) {
       auto t = slsqp.Solve(p, last->lambda, last->phi);
@@ -66,8 +66,8 @@ int RunJointTorque(const model::RobotDescription& d, const AnalysisOptions& o) {
   const int n = d.link_count();
   std::ofstream csv(o.out_dir + "/joint_torque.csv");
   csv << "mode,q1,q2,roll,pitch,required_Nm\n";
-  alloc::FlightAllocator flight(n);
-  alloc::GroundSlsqp ground(n, alloc::GroundFormulation::kSubstitutedContactForce);
+  allocation::FlightAllocator flight(n);
+  allocation::GroundSlsqp ground(n, allocation::GroundFormulation::kSubstitutedContactForce);
   double flight_max = 0, ground_max = 0;
   int flight_solved = 0, flight_total = 0, ground_solved = 0, ground_total = 0;
   const double qmax = d.joint.upper_rad;
@@ -81,8 +81,8 @@ int RunJointTorque(const model::RobotDescription& d, const AnalysisOptions& o) {
       for (double roll : {0.0, 0.4, 0.8, 1.2, M_PI / 2}) {
         for (double pitch : {0.0, 0.5, 1.0}) {
           ComputeKinematics(d, k, q, Eigen::VectorXd::Zero(n), roll, pitch);
-          const auto g = alloc::MakeRotorGeometry(d, k);
-          alloc::Wrench w;
+          const auto g = model::MakeRotorGeometry(d, k);
+          allocation::Wrench w;
           w << 0, 0, k.mass_kg * d.gravity_mps2, 0, 0, 0;
           flight.Reset();
           const auto r = flight.Solve(g, w);
@@ -103,7 +103,7 @@ int RunJointTorque(const model::RobotDescription& d, const AnalysisOptions& o) {
           const Eigen::VectorXd phi_now = Eigen::VectorXd::Constant(n, M_PI / 2);
           ComputeKinematics(d, k, q, phi_now, roll, pitch);
           const auto c = model::ComputeContactPoint(d, k);
-          auto p = alloc::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, alloc::GroundWeights{}, roll > 1.37);
+          auto p = allocation::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, allocation::GroundWeights{}, roll > 1.37);
           ++ground_total;
           const double tau = MinimalTorqueBound(p, ground, Eigen::VectorXd::Constant(n, 5.0), phi_now);
           if (!std::isfinite(tau)) continue;

@@ -11,7 +11,7 @@
 #include "delta/allocation/flight_allocation.hpp"
 #include "delta/analysis/analyses.hpp"
 #include "delta/analysis/metrics_writer.hpp"
-#include "delta/robot_model/joint_torque.hpp"
+#include "delta/model/joint_torque.hpp"
 
 namespace delta::analysis {
 
@@ -25,7 +25,7 @@ struct GraspCheck {
 // The squeeze force is the smallest that holds the object by friction (with a 10 % margin): the
 // paper optimises it jointly; with three rotors the flight wrench already fixes (lambda, phi), so
 // the squeeze is the only freedom left and its minimum is the natural choice.
-GraspCheck CheckGrasp(const model::RobotDescription& d, model::Kinematics& k, alloc::FlightAllocator& alloc, double m_obj,
+GraspCheck CheckGrasp(const model::RobotDescription& d, model::Kinematics& k, allocation::FlightAllocator& alloc, double m_obj,
                       double grasp_mu) {
   const int n = d.link_count();
   const Eigen::Vector3d c1 = k.p_CL_C[0];
@@ -35,10 +35,10 @@ GraspCheck CheckGrasp(const model::RobotDescription& d, model::Kinematics& k, al
   const double squeeze = 1.1 * m_obj * g / (2.0 * grasp_mu);
   const Eigen::Vector3d f1 = -squeeze * e - 0.5 * m_obj * g * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d f2 = squeeze * e - 0.5 * m_obj * g * Eigen::Vector3d::UnitZ();
-  alloc::Wrench w;
+  allocation::Wrench w;
   w.head<3>() = Eigen::Vector3d(0, 0, k.mass_kg * g) - f1 - f2;
   w.tail<3>() = -(c1.cross(f1) + c2.cross(f2));
-  const auto geometry = alloc::MakeRotorGeometry(d, k);
+  const auto geometry = model::MakeRotorGeometry(d, k);
   alloc.Reset();
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = alloc.Solve(geometry, w);
@@ -62,7 +62,7 @@ struct PayloadSweep {
 
 PayloadSweep Sweep(const model::RobotDescription& d, double grasp_mu, std::ofstream* csv) {
   const int n = d.link_count();
-  alloc::FlightAllocator alloc(n);
+  allocation::FlightAllocator alloc(n);
   PayloadSweep out;
   double time_sum = 0.0;
   int solves = 0;

@@ -9,7 +9,7 @@
 
 #include "delta/analysis/analyses.hpp"
 #include "delta/analysis/metrics_writer.hpp"
-#include "delta/robot_model/kinematics.hpp"
+#include "delta/model/kinematics.hpp"
 
 namespace delta::analysis {
 

@@ -17,7 +17,7 @@
 
 #include "child.hpp"
 #include "commands.hpp"
-#include "delta/robot_model/robot_description.hpp"
+#include "delta/model/robot_description.hpp"
 #include "delta/runtime/error.hpp"
 
 namespace delta::tools {

@@ -9,8 +9,8 @@
 #include <Eigen/Core>
 
 #include "delta/msg/messages.hpp"
-#include "delta/robot_model/kinematics.hpp"
-#include "delta/robot_model/robot_description.hpp"
+#include "delta/model/kinematics.hpp"
+#include "delta/model/robot_description.hpp"
 
 namespace delta::tools {
 

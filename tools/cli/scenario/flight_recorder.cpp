@@ -4,7 +4,7 @@
 
 #include <Eigen/Geometry>
 
-#include "delta/robot_model/rotor_power.hpp"
+#include "delta/model/rotor_power.hpp"
 #include "commands.hpp"
 #include "delta/runtime/error.hpp"
 

@@ -5,7 +5,7 @@
 
 #include <Eigen/Geometry>
 
-#include "delta/ground_control/allocation_frame.hpp"
+#include "delta/control/allocation_frame.hpp"
 #include "scenario/flight_mission.hpp"
 
 namespace delta::tools {
@@ -44,7 +44,7 @@ void GroundRun::Finish() {
 }
 
 double PlaneTilt(const msg::RobotState& st) {
-  return ground::PlaneTilt(Eigen::Quaterniond(st.q_WB[0], st.q_WB[1], st.q_WB[2], st.q_WB[3]).normalized().toRotationMatrix());
+  return control::PlaneTilt(Eigen::Quaterniond(st.q_WB[0], st.q_WB[1], st.q_WB[2], st.q_WB[3]).normalized().toRotationMatrix());
 }
 
 bool ArmAndStand(ScenarioSession& s, FlightRecorder& rec, std::string* why) {

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <fstream>
 
-#include "delta/ground_control/stand_up_profile.hpp"
+#include "delta/control/stand_up_profile.hpp"
 #include "scenario/flight_mission.hpp"
 #include "scenario/ground_mission.hpp"
 #include "scenario/scenario_result.hpp"
@@ -37,7 +37,7 @@ ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out,
   const double roll0 = s.robot_state().rpy_WB_rad[0];
   if (!s.Request(delta_msg_CMD_STAND, {}, &why)) return fail(why);
   const double t0 = s.Since();
-  const ground::StandUpProfile profile(roll0, M_PI / 2, kDuration, opt.linear_profile ? ground::StandUpShape::kLinear : ground::StandUpShape::kMinimumJerk);
+  const control::StandUpProfile profile(roll0, M_PI / 2, kDuration, opt.linear_profile ? control::StandUpShape::kLinear : control::StandUpShape::kMinimumJerk);
   std::vector<std::pair<double, double>> trace;  // (t since stand, roll)
   s.RunFor(kDuration + kAfter, [&](double t) {
     rec.Pump(t);

@@ -5,7 +5,7 @@
 // actuator per rotor on its tilted site, convex-mesh contact arcs, IMU site, ground plane.
 #include <string>
 
-#include "delta/robot_model/robot_description.hpp"
+#include "delta/model/robot_description.hpp"
 
 namespace delta::sim {
 

@@ -1,6 +1,6 @@
 #include "twin/twin.hpp"
 
-#include "delta/robot_model/rotor_power.hpp"
+#include "delta/model/rotor_power.hpp"
 
 #include <algorithm>
 #include <cmath>

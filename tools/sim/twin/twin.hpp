@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <mujoco/mujoco.h>
 
-#include "delta/robot_model/robot_description.hpp"
+#include "delta/model/robot_description.hpp"
 #include "twin/mjcf_builder.hpp"
 #include "twin/perturbation.hpp"
 

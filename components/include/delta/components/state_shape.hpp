@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 
 #include "delta/msg/messages.hpp"
-#include "delta/robot_model/robot_description.hpp"
+#include "delta/model/robot_description.hpp"
 
 namespace delta::components {
 

@@ -1,12 +1,13 @@
 #pragma once
 // Error types of the runtime. Bad input (configuration, parameters, DDS failures) becomes a
-// typed exception whose message says what failed and where; bugs abort via DELTA_DEMAND.
-#include <cstdio>
-#include <cstdlib>
+// typed exception whose message says what failed and where; bugs abort via DELTA_DEMAND
+// (delta/core/error.hpp).
 #include <stdexcept>
 #include <string>
 
 #include <dds/dds.h>
+
+#include "delta/core/error.hpp"
 
 namespace delta::runtime {
 
@@ -21,11 +22,8 @@ class DdsError : public std::runtime_error {
   dds_return_t code_;
 };
 
-// Invalid configuration: YAML files, parameters, bringup files, command lines.
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// Invalid configuration: the one class of every layer (delta/core/error.hpp).
+using ConfigError = core::ConfigError;
 
 // Throws DdsError when a DDS call returned a negative code; returns the value otherwise.
 inline dds_return_t CheckDds(dds_return_t rc, const std::string& what) {
@@ -34,12 +32,3 @@ inline dds_return_t CheckDds(dds_return_t rc, const std::string& what) {
 }
 
 }  // namespace delta::runtime
-
-// Developer invariant, always on: a violation is a bug, never bad input.
-#define DELTA_DEMAND(cond)                                                              \
-  do {                                                                                  \
-    if (!(cond)) {                                                                      \
-      std::fprintf(stderr, "%s:%d: DELTA_DEMAND(%s) failed\n", __FILE__, __LINE__, #cond); \
-      std::abort();                                                                     \
-    }                                                                                   \
-  } while (0)

@@ -10,11 +10,11 @@
 // Health: UNHEALTHY with the reason when mocap or IMU stop for longer than their timeouts.
 #include <memory>
 
-#include "delta/estimator/pose_filter.hpp"
-#include "delta/robot_model/kinematics.hpp"
+#include "delta/estimation/pose_filter.hpp"
+#include "delta/model/kinematics.hpp"
 #include "delta/runtime/component.hpp"
 
-namespace delta::estimation {
+namespace delta::estimator {
 
 class EstimatorComponent final : public runtime::Component {
  public:
@@ -33,7 +33,7 @@ class EstimatorComponent final : public runtime::Component {
   runtime::Param<double> mocap_latency_s_, mocap_timeout_s_, imu_timeout_s_, gain_p_, gain_v_, gain_bias_, gain_att_;
   std::unique_ptr<model::RobotDescription> desc_;
   std::unique_ptr<model::Kinematics> kin_;
-  std::unique_ptr<PoseFilter> filter_;
+  std::unique_ptr<estimation::PoseFilter> filter_;
   Eigen::VectorXd q_, phi_;
   runtime::Time last_mocap_{}, last_imu_{};
   bool seen_mocap_ = false, seen_imu_ = false;
@@ -41,4 +41,4 @@ class EstimatorComponent final : public runtime::Component {
   uint32_t mocap_samples_ = 0, imu_samples_ = 0;
 };
 
-}  // namespace delta::estimation
+}  // namespace delta::estimator

@@ -17,13 +17,13 @@
 #include <optional>
 
 #include "delta/allocation/flight_allocation.hpp"
-#include "delta/flight_allocator/flight_control.hpp"
-#include "delta/flight_allocator/flight_envelope.hpp"
-#include "delta/robot_model/kinematics.hpp"
-#include "delta/robot_model/wrench_map.hpp"
+#include "delta/control/flight_control.hpp"
+#include "delta/control/flight_envelope.hpp"
+#include "delta/model/kinematics.hpp"
+#include "delta/model/wrench_map.hpp"
 #include "delta/runtime/component.hpp"
 
-namespace delta::flight {
+namespace delta::flight_allocator {
 
 class FlightAllocatorComponent final : public runtime::Component {
  public:
@@ -46,11 +46,11 @@ class FlightAllocatorComponent final : public runtime::Component {
   std::unique_ptr<model::RobotDescription> desc_;
   std::unique_ptr<model::Kinematics> kin_, kin_cmd_;  // measured angles; commanded angles
   model::WrenchMap Q_cmd_;
-  std::unique_ptr<alloc::FlightAllocator> allocator_;
-  FlightController controller_;
-  FlightGains gains_;
-  std::optional<FlightReference> hold_;
-  EnvelopeLimits envelope_;
+  std::unique_ptr<allocation::FlightAllocator> allocator_;
+  control::FlightController controller_;
+  control::FlightGains gains_;
+  std::optional<control::FlightReference> hold_;
+  control::EnvelopeLimits envelope_;
   bool in_control_ = false;           // a flight setpoint was valid on the previous tick
   Eigen::VectorXd last_phi_cmd_;      // the vectoring command continues from here
   Eigen::VectorXd last_thrust_cmd_;
@@ -58,4 +58,4 @@ class FlightAllocatorComponent final : public runtime::Component {
   std::string last_note_;
 };
 
-}  // namespace delta::flight
+}  // namespace delta::flight_allocator

@@ -18,12 +18,12 @@
 #include <optional>
 
 #include "delta/allocation/ground_allocation.hpp"
-#include "delta/ground_allocator/ground_attitude_control.hpp"
-#include "delta/ground_control/vectoring_state.hpp"
-#include "delta/robot_model/kinematics.hpp"
+#include "delta/control/ground_attitude_control.hpp"
+#include "delta/control/vectoring_state.hpp"
+#include "delta/model/kinematics.hpp"
 #include "delta/runtime/component.hpp"
 
-namespace delta::ground {
+namespace delta::ground_allocator {
 
 class GroundAllocatorComponent final : public runtime::Component {
  public:
@@ -45,12 +45,12 @@ class GroundAllocatorComponent final : public runtime::Component {
 
   std::unique_ptr<model::RobotDescription> desc_;
   std::unique_ptr<model::Kinematics> kin_;
-  std::unique_ptr<alloc::GroundAllocator> allocator_;
-  std::unique_ptr<VectoringStateSwitch> vertical_;
-  GroundAttitudeController controller_;
-  flight::PidGains gains_;
+  std::unique_ptr<allocation::GroundAllocator> allocator_;
+  std::unique_ptr<control::VectoringStateSwitch> vertical_;
+  control::GroundAttitudeController controller_;
+  control::PidGains gains_;
   std::optional<Eigen::Vector3d> hold_rpy_;
   Eigen::VectorXd last_lambda_;
 };
 
-}  // namespace delta::ground
+}  // namespace delta::ground_allocator

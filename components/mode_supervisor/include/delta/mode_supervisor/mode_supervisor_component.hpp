@@ -23,15 +23,15 @@
 #include <chrono>
 #include <memory>
 
-#include "delta/mode_supervisor/board_arm_state.hpp"
-#include "delta/mode_supervisor/command_blend.hpp"
-#include "delta/mode_supervisor/flight_state_machine.hpp"
-#include "delta/mode_supervisor/ground_mode_machine.hpp"
-#include "delta/mode_supervisor/pre_arm_checks.hpp"
-#include "delta/robot_model/robot_description.hpp"
+#include "delta/supervision/board_arm_state.hpp"
+#include "delta/supervision/command_blend.hpp"
+#include "delta/supervision/flight_state_machine.hpp"
+#include "delta/supervision/ground_mode_machine.hpp"
+#include "delta/supervision/pre_arm_checks.hpp"
+#include "delta/model/robot_description.hpp"
 #include "delta/runtime/component.hpp"
 
-namespace delta::supervisor {
+namespace delta::mode_supervisor {
 
 class ModeSupervisorComponent final : public runtime::Component {
  public:
@@ -40,9 +40,9 @@ class ModeSupervisorComponent final : public runtime::Component {
 
  private:
   runtime::StepStatus Tick(const runtime::TickContext& ctx);
-  SupervisorInputs ReadInputs(const runtime::TickContext& ctx);
+  supervision::SupervisorInputs ReadInputs(const runtime::TickContext& ctx);
   // Handles one request; false and `error` when refused.
-  bool HandleRequest(double t, const SupervisorInputs& in, const msg::ModeCommand& r, std::string* error);
+  bool HandleRequest(double t, const supervision::SupervisorInputs& in, const msg::ModeCommand& r, std::string* error);
   bool SetJointTargets(const msg::ModeCommand& r, std::string* error);
   void PublishBoardCommand(const runtime::TickContext& ctx);
   runtime::InputPort<msg::RobotState>* state_ = nullptr;
@@ -54,14 +54,14 @@ class ModeSupervisorComponent final : public runtime::Component {
   runtime::InputPort<msg::TeleopCommand>* teleop_ = nullptr;
   runtime::InputPort<msg::ActuatorCommand>* ground_ = nullptr;
   runtime::InputPort<msg::BoardStatus>* board_status_ = nullptr;
-  PreArmInputs PreArm(const runtime::TickContext& ctx, const SupervisorInputs& in) const;
+  supervision::PreArmInputs PreArm(const runtime::TickContext& ctx, const supervision::SupervisorInputs& in) const;
   runtime::OutputPort<msg::ActuatorCommand>* board_ = nullptr;
   runtime::OutputPort<msg::PoseSetpoint>* setpoint_ = nullptr;
   runtime::OutputPort<msg::ModeState>* mode_ = nullptr;
   runtime::Param<double> takeoff_height_m_, climb_speed_mps_, goto_speed_mps_, low_voltage_V_, low_duration_s_, teleop_speed_mps_, teleop_yaw_rate_radps_;
   runtime::Param<std::string> robot_;
   std::unique_ptr<model::RobotDescription> desc_;
-  std::unique_ptr<FlightStateMachine> sm_;
+  std::unique_ptr<supervision::FlightStateMachine> sm_;
   std::vector<double> joint_targets_;  // empty: joints stay where they are
   double low_since_s_ = -1.0;
   // Consecutive allocator results from a fallback stage; 10 (0.1 s at 100 Hz) force-land.
@@ -73,18 +73,18 @@ class ModeSupervisorComponent final : public runtime::Component {
   void HandleTeleop(const runtime::TickContext& ctx);
   // Ground modes: the ground allocator's command to the board and the baselink reference of the
   // ground mode machine; a hand-over between allocators is blended (no thrust jump).
-  bool HandleGroundRequest(double t, const SupervisorInputs& in, const msg::ModeCommand& r, std::string* error);
-  void SuperviseGround(double t, const SupervisorInputs& in, const runtime::TickContext& ctx);
+  bool HandleGroundRequest(double t, const supervision::SupervisorInputs& in, const msg::ModeCommand& r, std::string* error);
+  void SuperviseGround(double t, const supervision::SupervisorInputs& in, const runtime::TickContext& ctx);
   Eigen::Matrix3d MeasuredAttitude() const;
-  std::unique_ptr<GroundModeMachine> gm_;
-  std::unique_ptr<CommandBlend> blend_;
+  std::unique_ptr<supervision::GroundModeMachine> gm_;
+  std::unique_ptr<supervision::CommandBlend> blend_;
   bool ground_failsafe_ = false;
   delta_msg_MotionMode motion_mode_ = delta_msg_MM_LOCOMOTION;
   std::string ground_failsafe_reason_;
   runtime::Param<double> stand_duration_s_, max_pitch_rate_, max_yaw_rate_, handover_s_;
   runtime::Param<std::string> stand_profile_;
   // Start-up: no board command until the board's state is known (bridge status) or this long.
-  bool BoardKnownAtStartUp(const runtime::TickContext& ctx, const SupervisorInputs& in);
+  bool BoardKnownAtStartUp(const runtime::TickContext& ctx, const supervision::SupervisorInputs& in);
   static constexpr std::chrono::milliseconds kStartUpWait{1000};
   static constexpr double kOnFramesTiltRad = 0.8;
   bool board_adopted_ = false, ticked_ = false;
@@ -94,4 +94,4 @@ class ModeSupervisorComponent final : public runtime::Component {
   std::string last_error_;
 };
 
-}  // namespace delta::supervisor
+}  // namespace delta::mode_supervisor

@@ -3,7 +3,7 @@
 // prints a summary; they are tools (they time things), not tests.
 #include <string>
 
-#include "delta/robot_model/robot_description.hpp"
+#include "delta/model/robot_description.hpp"
 
 namespace delta::analysis {
 

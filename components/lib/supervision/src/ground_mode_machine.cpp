@@ -1,0 +1,167 @@
+#include "delta/supervision/ground_mode_machine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <Eigen/Geometry>
+
+#include "delta/control/allocation_frame.hpp"
+#include "delta/msg/reflect.hpp"
+#include "delta/model/kinematics.hpp"
+
+namespace delta::supervision {
+
+namespace {
+
+Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+Eigen::Matrix3d Rx(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
+
+Eigen::Matrix3d FromRpy(const Eigen::Vector3d& rpy) { return model::RotationFromRpy(rpy.x(), rpy.y(), rpy.z()); }
+
+std::string Fmt(const char* f, double a, double b) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, f, a, b);
+  return buf;
+}
+
+}  // namespace
+
+GroundModeMachine::GroundModeMachine(GroundParams p) : p_(p) {}
+
+bool GroundModeMachine::lying(const Eigen::Matrix3d& R_WB) const { return control::PlaneTilt(R_WB) < p_.lying_thresh_rad; }
+
+Eigen::Vector3d GroundModeMachine::AttitudeError(const Eigen::Matrix3d& R_WB, const BaselinkReference& ref) {
+  const Eigen::Matrix3d E = Rz(ref.rpy.z()).transpose() * R_WB * FromRpy(ref.rpy).transpose() * Rz(ref.rpy.z());
+  const Eigen::AngleAxisd aa(E);
+  return aa.angle() * aa.axis();
+}
+
+bool GroundModeMachine::Standing(double t, const Eigen::Matrix3d& R_WB) const {
+  return mode_ == delta_msg_GM_STANDING && t - t0_ >= profile_.duration() && std::abs(control::PlaneTilt(R_WB) - M_PI / 2) < p_.standing_converged_rad;
+}
+
+bool GroundModeMachine::Stand(double t, const Eigen::Matrix3d& R_WB, std::string* error) {
+  if (mode_ != delta_msg_GM_FLYING && !(mode_ == delta_msg_GM_DOWN && lying(R_WB))) {
+    *error = std::string("stand: only lying on the ground (now ") + std::string(msg::EnumName(mode_)) + ")";
+    return false;
+  }
+  const Eigen::Vector3d rpy = model::RpyFromRotation(R_WB);
+  profile_ = control::StandUpProfile(rpy.x(), M_PI / 2, p_.stand_duration_s, p_.stand_shape);
+  t0_ = last_t_ = t;
+  ref_ = BaselinkReference{};
+  ref_.rpy = Eigen::Vector3d(rpy.x(), 0.0, rpy.z());
+  mode_ = delta_msg_GM_STANDING;
+  reason_ = "stand requested";
+  return true;
+}
+
+bool GroundModeMachine::Roll(double t, double pitch_rate, double yaw_rate, const Eigen::Matrix3d& R_WB, std::string* error) {
+  if (!std::isfinite(pitch_rate) || std::abs(pitch_rate) > p_.max_pitch_rate_radps) {
+    *error = Fmt("roll: pitch rate %g rad/s outside +-%g rad/s", pitch_rate, p_.max_pitch_rate_radps);
+    return false;
+  }
+  if (!std::isfinite(yaw_rate) || std::abs(yaw_rate) > p_.max_yaw_rate_radps) {
+    *error = Fmt("roll: yaw rate %g rad/s outside +-%g rad/s", yaw_rate, p_.max_yaw_rate_radps);
+    return false;
+  }
+  if (mode_ != delta_msg_GM_ROLLING && !Standing(t, R_WB)) {
+    *error = mode_ == delta_msg_GM_STANDING ? Fmt("roll: not standing yet (link plane at %.3f rad, stand-up %.1f s in)", control::PlaneTilt(R_WB), t - t0_)
+                                            : std::string("roll: stand first (now ") + std::string(msg::EnumName(mode_)) + ")";
+    return false;
+  }
+  ref_.rpy.x() = M_PI / 2;
+  ref_.rate.setZero();
+  ref_.acc.setZero();
+  pitch_rate_ = pitch_rate;
+  yaw_rate_ = yaw_rate;
+  last_t_ = t;
+  mode_ = delta_msg_GM_ROLLING;
+  reason_ = Fmt("rolling at %g rad/s pitch, %g rad/s yaw", pitch_rate, yaw_rate);
+  return true;
+}
+
+bool GroundModeMachine::Down(double t, const Eigen::Matrix3d& R_WB, std::string* error) {
+  if (mode_ != delta_msg_GM_ROLLING && !Standing(t, R_WB)) {
+    *error = std::string("down: only standing or rolling (now ") + std::string(msg::EnumName(mode_)) + ")";
+    return false;
+  }
+  // Rz(yaw) Ry(pitch) Rx(pi/2) = Rz(yaw) Rx(pi/2) Rz(-pitch): tilt about the heading's x, keep the spin.
+  down_yaw_ = ref_.rpy.z();
+  down_spin_ = -ref_.rpy.y();
+  profile_ = control::StandUpProfile(M_PI / 2, 0.0, p_.stand_duration_s, p_.stand_shape);
+  t0_ = last_t_ = t;
+  rest_from_s_ = 1e18;
+  mode_ = delta_msg_GM_DOWN;
+  reason_ = "down requested";
+  return true;
+}
+
+bool GroundModeMachine::Fly(const Eigen::Matrix3d& R_WB, std::string* error) {
+  if (mode_ == delta_msg_GM_FLYING) {
+    *error = "fly: already flying (no ground mode)";
+    return false;
+  }
+  if (mode_ != delta_msg_GM_DOWN || !lying(R_WB)) {
+    *error = Fmt("fly: lie down first (link plane at %.3f rad from horizontal, limit %.3f)", control::PlaneTilt(R_WB), p_.lying_thresh_rad);
+    return false;
+  }
+  mode_ = delta_msg_GM_FLYING;
+  reason_ = "fly requested";
+  return true;
+}
+
+double GroundModeMachine::thrust_scale(double t) const {
+  if (mode_ != delta_msg_GM_DOWN) return 1.0;
+  const double from = std::min(rest_from_s_, t0_ + profile_.duration());
+  return std::clamp(1.0 - (t - from) / p_.rest_ramp_s, 0.0, 1.0);
+}
+
+void GroundModeMachine::Rest(double t) {
+  if (mode_ == delta_msg_GM_DOWN) rest_from_s_ = std::min(rest_from_s_, t);
+}
+
+void GroundModeMachine::Abort(const std::string& why) {
+  mode_ = delta_msg_GM_FLYING;
+  reason_ = why;
+}
+
+BaselinkReference GroundModeMachine::Update(double t, const Eigen::Matrix3d& R_WB) {
+  const double dt = std::max(0.0, t - last_t_);
+  last_t_ = t;
+  switch (mode_) {
+    case delta_msg_GM_STANDING: {
+      const auto s = profile_.At(t - t0_);
+      ref_.rpy.x() = s.angle;
+      ref_.rate = Eigen::Vector3d(s.rate, 0, 0);
+      ref_.acc = Eigen::Vector3d(s.acceleration, 0, 0);
+      break;
+    }
+    case delta_msg_GM_ROLLING: {
+      // The targets run ahead only while the wheel keeps up, so that a stalled robot is not
+      // handed an ever larger error.
+      const bool keeping_up = std::abs(AttitudeError(R_WB, ref_).y()) < p_.pitch_update_thresh_rad;
+      if (keeping_up) {
+        ref_.rpy.y() += pitch_rate_ * dt;
+        ref_.rpy.z() += yaw_rate_ * dt;
+      }
+      ref_.rate = keeping_up ? Eigen::Vector3d(0, pitch_rate_, yaw_rate_) : Eigen::Vector3d::Zero();
+      ref_.acc.setZero();
+      break;
+    }
+    case delta_msg_GM_DOWN: {
+      // No feed-forward rates: the tilt-back rotation has no Euler-rate form that stays regular
+      // at every in-plane angle; feedback alone follows the slow profile.
+      const double tilt = profile_.At(t - t0_).angle;
+      ref_.rpy = model::RpyFromRotation(Rz(down_yaw_) * Rx(tilt) * Rz(down_spin_));
+      ref_.rate.setZero();
+      ref_.acc.setZero();
+      break;
+    }
+    default:
+      break;
+  }
+  return ref_;
+}
+
+}  // namespace delta::supervision
