@@ -36,9 +36,9 @@ TEST_P(SeedCampaign, EverySeedEndsOnTheGroundDisarmedWithinTheEnvelope) {
   const std::string summary = Read(out + "/summary.md");
   EXPECT_EQ(rc, 0) << log << "\n" << summary;
   EXPECT_NE(summary.find("succeeded 5 of 5 (100.0 %)"), std::string::npos) << summary;
-  const std::string json = Read(out + "/summary.json");
-  EXPECT_NE(json.find("\"success_rate\": 1"), std::string::npos) << json;
-  EXPECT_NE(json.find("\"failures\": []"), std::string::npos) << json;
+  const MetricsFile json(out + "/summary.json");
+  EXPECT_EQ(json.Number("success_rate"), 1.0) << json.text();
+  EXPECT_TRUE(json.json().contains("failures") && json.json()["failures"].empty()) << json.text();
 }
 
 INSTANTIATE_TEST_SUITE_P(Missions, SeedCampaign,

@@ -28,7 +28,7 @@ TEST_P(FaultDrill, EndsAsTheTableSaysDisarmedOnTheFloorWithHostAndBoardAgreeing)
   const MetricsFile m(out + "/metrics.json");
   const auto expected = tools::ExpectedOutcome(cell);
   EXPECT_EQ(rc, 0) << "seed " << seed << "\n" << log.substr(log.size() > 6000 ? log.size() - 6000 : 0);
-  EXPECT_NE(m.text().find("\"outcome\": \"" + std::string(tools::OutcomeName(expected.outcome)) + "\""), std::string::npos) << m.text();
+  EXPECT_EQ(m.Text("outcome"), tools::OutcomeName(expected.outcome)) << m.text();
   EXPECT_TRUE(m.Flag("host_and_board_agree")) << m.text();
   EXPECT_TRUE(m.Flag("on_floor")) << m.text();
   EXPECT_LE(m.Number("thrust_above_idle_after_touchdown_s"), 2.0) << m.text();

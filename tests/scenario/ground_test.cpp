@@ -66,8 +66,8 @@ TEST(StandUpScenario, SameSeedGivesIdenticalMetricsAndProfileInEitherDeployment)
     ASSERT_EQ(rc, 0) << log;
     runs[run] = ReadSeededRun(out, "stand_up.csv");
   }
-  EXPECT_NE(runs[0].simulated_metrics.find("\"seed\": 5"), std::string::npos) << runs[0].simulated_metrics;
-  EXPECT_EQ(runs[0].simulated_metrics, runs[1].simulated_metrics);
+  EXPECT_EQ(runs[0].simulated_metrics.value("seed", -1), 5) << runs[0].simulated_metrics.dump(2);
+  EXPECT_EQ(runs[0].simulated_metrics, runs[1].simulated_metrics) << nlohmann::json::diff(runs[0].simulated_metrics, runs[1].simulated_metrics).dump(2);
   EXPECT_GT(runs[0].csv.size(), 10000u);
   EXPECT_TRUE(runs[0].csv == runs[1].csv) << "the stand-up profiles differ";
 }

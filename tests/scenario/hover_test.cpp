@@ -131,9 +131,9 @@ TEST(LockstepScenario, SameSeedGivesIdenticalMetricsAndTrajectoryInEitherDeploym
     ASSERT_EQ(rc, 0) << log;
     runs[run] = ReadSeededRun(out, "hover.csv");
   }
-  EXPECT_NE(runs[0].simulated_metrics.find("\"seed\": 7"), std::string::npos) << runs[0].simulated_metrics;
-  EXPECT_NE(runs[0].simulated_metrics.find("\"landed\": true"), std::string::npos) << runs[0].simulated_metrics;
-  EXPECT_EQ(runs[0].simulated_metrics, runs[1].simulated_metrics);
+  EXPECT_EQ(runs[0].simulated_metrics.value("seed", -1), 7) << runs[0].simulated_metrics.dump(2);
+  EXPECT_EQ(runs[0].simulated_metrics.value("landed", false), true) << runs[0].simulated_metrics.dump(2);
+  EXPECT_EQ(runs[0].simulated_metrics, runs[1].simulated_metrics) << nlohmann::json::diff(runs[0].simulated_metrics, runs[1].simulated_metrics).dump(2);
   EXPECT_GT(runs[0].csv.size(), 10000u);
   EXPECT_TRUE(runs[0].csv == runs[1].csv) << "trajectories differ";
 }

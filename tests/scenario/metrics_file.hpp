@@ -1,13 +1,13 @@
 #pragma once
-// Reads a scenario's metrics.json (flat object of numbers, booleans, strings and 3-vectors) for
-// assertions; a missing key or a null value reads as NaN, so that the assertion fails visibly.
+// Reads a scenario's metrics.json (nlohmann-json) for assertions; a missing file or key, or a
+// null, reads as NaN (false for a flag), so that the assertion fails visibly and text() shows why.
 #include <cmath>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 namespace delta::testing {
 
@@ -18,42 +18,64 @@ class MetricsFile {
     std::stringstream ss;
     ss << f.rdbuf();
     text_ = ss.str();
+    json_ = nlohmann::json::parse(text_, nullptr, /*allow_exceptions=*/false);
+    if (json_.is_discarded()) text_ = path + ": not a JSON file:\n" + text_;
   }
   const std::string& text() const { return text_; }
+  const nlohmann::json& json() const { return json_; }
   double Number(const std::string& key) const {
-    std::smatch m;
-    if (!std::regex_search(text_, m, std::regex("\"" + key + "\": (-?[0-9.eE+-]+)"))) return NAN;
-    return std::stod(m[1]);
+    const auto* v = Find(key);
+    return v && v->is_number() ? v->get<double>() : NAN;
+  }
+  std::string Text(const std::string& key) const {
+    const auto* v = Find(key);
+    return v && v->is_string() ? v->get<std::string>() : "";
   }
   Eigen::Vector3d Vector(const std::string& key) const {
-    std::smatch m;
-    const std::string num = "(-?[0-9.eE+-]+|null)";
-    if (!std::regex_search(text_, m, std::regex("\"" + key + "\": \\[" + num + ", " + num + ", " + num + "\\]"))) return Eigen::Vector3d::Constant(NAN);
-    Eigen::Vector3d v;
-    for (int k = 0; k < 3; ++k) v[k] = m[k + 1] == "null" ? NAN : std::stod(m[k + 1]);
-    return v;
+    Eigen::Vector3d out = Eigen::Vector3d::Constant(NAN);
+    const auto* v = Find(key);
+    if (!v || !v->is_array() || v->size() != 3) return out;
+    for (size_t k = 0; k < 3; ++k) out[static_cast<int>(k)] = (*v)[k].is_number() ? (*v)[k].get<double>() : NAN;
+    return out;
   }
-  bool Flag(const std::string& key) const { return text_.find("\"" + key + "\": true") != std::string::npos; }
+  bool Flag(const std::string& key) const {
+    const auto* v = Find(key);
+    return v && v->is_boolean() && v->get<bool>();
+  }
 
  private:
+  const nlohmann::json* Find(const std::string& key) const {
+    if (!json_.is_object()) return nullptr;
+    const auto it = json_.find(key);
+    return it == json_.end() ? nullptr : &*it;
+  }
   std::string text_;
+  nlohmann::json json_;
 };
 
-// Two runs of one lockstep scenario with the same seed: the metrics without the wall-clock figures
-// (which differ by nature) and the CSV, text for text.
+// The figures of a run that do not depend on the machine: everything but wall-clock time, the
+// real-time factor and the allocation's solve times (which differ by nature).
+inline nlohmann::json SimulatedMetrics(const nlohmann::json& metrics) {
+  nlohmann::json out = nlohmann::json::object();
+  if (!metrics.is_object()) return out;
+  for (const auto& [k, v] : metrics.items()) {
+    if (k.find("wall") == std::string::npos && k.find("real_time") == std::string::npos && k.find("allocation_") == std::string::npos) out[k] = v;
+  }
+  return out;
+}
+
+// Two runs of one lockstep scenario with the same seed: the simulated metrics (parsed, numbers
+// exactly equal) and the CSV, text for text.
 struct SeededRun {
-  std::string simulated_metrics, csv;
+  nlohmann::json simulated_metrics;
+  std::string csv;
 };
 
 inline SeededRun ReadSeededRun(const std::string& out, const std::string& csv_name) {
-  std::ifstream m(out + "/metrics.json"), c(out + "/" + csv_name);
-  std::stringstream ms, cs;
-  for (std::string line; std::getline(m, line);) {
-    if (line.find("wall") == std::string::npos && line.find("real_time") == std::string::npos && line.find("allocation_") == std::string::npos)
-      ms << line << "\n";
-  }
+  std::ifstream c(out + "/" + csv_name);
+  std::stringstream cs;
   cs << c.rdbuf();
-  return {ms.str(), cs.str()};
+  return {SimulatedMetrics(MetricsFile(out + "/metrics.json").json()), cs.str()};
 }
 
 }  // namespace delta::testing

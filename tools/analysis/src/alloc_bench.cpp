@@ -63,7 +63,7 @@ bool Time(Stats& s, F&& solve) {
 int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o) {
   std::ofstream csv(o.out_dir + "/alloc_bench.csv");
   csv << "links,solver,success_rate,mean_iterations,mean_us,p99_us\n";
-  std::ostringstream table, holdable_json;
+  nlohmann::ordered_json cases = nlohmann::ordered_json::array(), feasibility = nlohmann::ordered_json::array();
   double ground3_p99 = 0, ground3_full_mean = 0, ground3_fast_mean = 0;
   std::printf("%-6s %-22s %8s %8s %10s %10s\n", "links", "solver", "success", "iter", "mean_us", "p99_us");
   for (int n = 3; n <= 7; ++n) {
@@ -107,16 +107,22 @@ int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o)
     const double fast_on_solvable = solvable > 0 ? 1.0 - static_cast<double>(fast_missed) / solvable : 0.0;
     std::printf("%-6d holdable poses %.1f%%, trials no solver solves %d, fast solver on the others %.2f%% (%d missed)\n", n, 100 * holdable,
                 unsolved, 100 * fast_on_solvable, fast_missed);
-    holdable_json << (holdable_json.tellp() > 0 ? ", " : "") << "{\"links\": " << n << ", \"holdable_fraction\": " << holdable
-                  << ", \"unsolved_trials\": " << unsolved << ", \"fast_missed\": " << fast_missed
-                  << ", \"fast_success_on_solvable\": " << fast_on_solvable << "}";
+    feasibility.push_back({{"links", n},
+                           {"holdable_fraction", Rounded(holdable, 6)},
+                           {"unsolved_trials", unsolved},
+                           {"fast_missed", fast_missed},
+                           {"fast_success_on_solvable", Rounded(fast_on_solvable, 6)}});
     for (auto [name, s] : {std::pair<const char*, Stats*>{"(i) slsqp", &s_full}, {"(ii) slsqp", &s_sub}, {"fast sequential", &s_fast}}) {
       const double rate = static_cast<double>(s->success) / std::max(1, s->trials);
       const double iters = s->success ? s->iterations / s->success : 0;
       std::printf("%-6d %-22s %7.1f%% %8.1f %10.1f %10.1f\n", n, name, 100 * rate, iters, s->Mean(), s->Quantile(0.99));
       csv << n << "," << name << "," << rate << "," << iters << "," << s->Mean() << "," << s->Quantile(0.99) << "\n";
-      table << (table.tellp() > 0 ? ", " : "") << "{\"links\": " << n << ", \"solver\": \"" << name << "\", \"success_rate\": " << rate
-            << ", \"mean_iterations\": " << iters << ", \"mean_us\": " << s->Mean() << ", \"p99_us\": " << s->Quantile(0.99) << "}";
+      cases.push_back({{"links", n},
+                       {"solver", name},
+                       {"success_rate", Rounded(rate, 6)},
+                       {"mean_iterations", Rounded(iters, 6)},
+                       {"mean_us", Rounded(s->Mean(), 6)},
+                       {"p99_us", Rounded(s->Quantile(0.99), 6)}});
     }
     if (n == 3) {
       ground3_p99 = s_fast.Quantile(0.99);
@@ -128,14 +134,8 @@ int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o)
     MetricsWriter m(o.out_dir + "/metrics.json");
     m.Number("seed", o.seed);
     m.Number("trials", o.trials);
-    std::string cases = "[";
-    cases += table.str();
-    cases += "]";
-    m.Raw("cases", cases);
-    std::string feasibility = "[";
-    feasibility += holdable_json.str();
-    feasibility += "]";
-    m.Raw("feasibility", feasibility);
+    m.Value("cases", cases);
+    m.Value("feasibility", feasibility);
     m.Number("ground3_p99_us", ground3_p99);
     m.Number("ground3_speedup_vs_formulation_i", ground3_fast_mean > 0 ? ground3_full_mean / ground3_fast_mean : 0);
   }

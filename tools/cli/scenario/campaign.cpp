@@ -13,7 +13,7 @@
 #include <regex>
 #include <set>
 
-#include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include "child.hpp"
 #include "commands.hpp"
@@ -57,34 +57,24 @@ SeedOutcome ReadOutcome(unsigned seed, int code, const std::string& dir, const E
   o.seed = seed;
   o.exit_code = code;
   const std::string path = dir + "/metrics.json";
-  YAML::Node m;
+  nlohmann::json m;
   try {
-    m = YAML::LoadFile(path);
+    std::ifstream f(path);
+    if (!f) throw std::runtime_error("cannot read it");
+    m = nlohmann::json::parse(f);
   } catch (const std::exception& e) {
     o.reason = "no metrics (" + path + ": " + e.what() + "), exit code " + std::to_string(code);
     return o;
   }
-  for (const auto& kv : m) {
-    const std::string key = kv.first.as<std::string>();
-    const YAML::Node& v = kv.second;
-    auto number = [](const YAML::Node& n, double& out) {
-      if (!n.IsScalar() || n.Tag() == "!") return false;  // quoted: a string
-      try {
-        out = n.as<double>();
-        return true;
-      } catch (const YAML::Exception&) {
-        return false;
-      }
-    };
-    double x = 0;
-    if (v.IsScalar() && v.as<std::string>() != "true" && v.as<std::string>() != "false" && number(v, x)) o.numbers[key] = x;
-    if (v.IsSequence() && v.size() == 3) {
+  for (const auto& [key, v] : m.items()) {
+    if (v.is_number()) o.numbers[key] = v.get<double>();
+    if (v.is_array() && v.size() == 3) {
       for (size_t i = 0; i < 3; ++i) {
-        if (number(v[i], x)) o.numbers[key + "[" + std::to_string(i) + "]"] = x;
+        if (v[i].is_number()) o.numbers[key + "[" + std::to_string(i) + "]"] = v[i].get<double>();
       }
     }
   }
-  const bool completed = m["completed"] && m["completed"].as<std::string>() == "true";
+  const bool completed = m.value("completed", false);
   char b[160];
   auto over = [&](const char* key, double limit) {
     const auto it = o.numbers.find(key);
@@ -92,7 +82,7 @@ SeedOutcome ReadOutcome(unsigned seed, int code, const std::string& dir, const E
     std::snprintf(b, sizeof b, "%s %.4g above its limit %.4g", key, it->second, limit);
     return true;
   };
-  if (!completed) o.reason = m["failure"] ? m["failure"].as<std::string>() : "not completed (no failure given)";
+  if (!completed) o.reason = m.contains("failure") ? m["failure"].get<std::string>() : "not completed (no failure given)";
   else if (code != 0) o.reason = "completed but exit code " + std::to_string(code);
   else if (over("takeoff_overshoot_m", c.max_takeoff_overshoot_m) || over("max_downward_thrust_N", c.max_downward_thrust_N) ||
            over("max_vectoring_step_rad", c.max_vectoring_step_rad)) o.reason = b;
@@ -132,34 +122,22 @@ void WriteSummary(const CampaignOptions& opt, const std::vector<SeedOutcome>& ou
     }
   }
   const double rate = outcomes.empty() ? 0.0 : static_cast<double>(ok) / static_cast<double>(outcomes.size());
-  YAML::Emitter j;
-  j << YAML::DoubleQuoted << YAML::Flow << YAML::BeginMap;
-  j << YAML::Key << "scenario" << YAML::Value << opt.scenario;
-  j << YAML::Key << "flags" << YAML::Value << YAML::BeginSeq;
-  for (const auto& f : opt.run_flags) j << f;
-  j << YAML::EndSeq;
-  j << YAML::Key << "seeds" << YAML::Value << static_cast<unsigned>(outcomes.size());
-  j << YAML::Key << "succeeded" << YAML::Value << static_cast<unsigned>(ok);
-  j << YAML::Key << "success_rate" << YAML::Value << rate;
-  j << YAML::Key << "criteria" << YAML::Value << YAML::BeginMap << YAML::Key << "max_takeoff_overshoot_m" << YAML::Value << c.max_takeoff_overshoot_m
-    << YAML::Key << "max_downward_thrust_N" << YAML::Value << c.max_downward_thrust_N << YAML::Key << "max_vectoring_step_rad" << YAML::Value
-    << c.max_vectoring_step_rad << YAML::EndMap;
-  j << YAML::Key << "failures" << YAML::Value << YAML::BeginSeq;
-  for (const auto& [k, seeds] : failures) {
-    j << YAML::BeginMap << YAML::Key << "reason" << YAML::Value << k << YAML::Key << "example" << YAML::Value << example[k] << YAML::Key << "seeds"
-      << YAML::Value << YAML::BeginSeq;
-    for (unsigned s : seeds) j << s;
-    j << YAML::EndSeq << YAML::EndMap;
-  }
-  j << YAML::EndSeq;
-  j << YAML::Key << "metrics" << YAML::Value << YAML::BeginMap;
+  nlohmann::ordered_json j;
+  j["scenario"] = opt.scenario;
+  j["flags"] = opt.run_flags;
+  j["seeds"] = outcomes.size();
+  j["succeeded"] = ok;
+  j["success_rate"] = rate;
+  j["criteria"] = {{"max_takeoff_overshoot_m", c.max_takeoff_overshoot_m},
+                   {"max_downward_thrust_N", c.max_downward_thrust_N},
+                   {"max_vectoring_step_rad", c.max_vectoring_step_rad}};
+  j["failures"] = nlohmann::ordered_json::array();
+  for (const auto& [k, seeds] : failures) j["failures"].push_back({{"reason", k}, {"example", example[k]}, {"seeds", seeds}});
+  j["metrics"] = nlohmann::ordered_json::object();
   for (const auto& [k, v] : values) {
-    j << YAML::Key << k << YAML::Value << YAML::BeginMap << YAML::Key << "p50" << YAML::Value << Quantile(v, 0.5) << YAML::Key << "p95" << YAML::Value
-      << Quantile(v, 0.95) << YAML::Key << "max" << YAML::Value << *std::max_element(v.begin(), v.end()) << YAML::Key << "n" << YAML::Value
-      << static_cast<unsigned>(v.size()) << YAML::EndMap;
+    j["metrics"][k] = {{"p50", Quantile(v, 0.5)}, {"p95", Quantile(v, 0.95)}, {"max", *std::max_element(v.begin(), v.end())}, {"n", v.size()}};
   }
-  j << YAML::EndMap << YAML::EndMap;
-  std::ofstream(opt.out + "/summary.json") << j.c_str() << "\n";
+  std::ofstream(opt.out + "/summary.json") << j.dump(2) << "\n";
   std::ofstream md(opt.out + "/summary.md");
   char b[256];
   std::snprintf(b, sizeof b, "# Campaign: %s over %zu seeds\n\nsucceeded %zu of %zu (%.1f %%)", opt.scenario.c_str(), outcomes.size(), ok,

@@ -13,10 +13,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "child.hpp"
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
 #include "scenario/drill_table.hpp"
 
@@ -26,28 +27,24 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Read(const std::string& path) {
+// The run's metrics; an empty object when the run left none (it failed before writing them).
+nlohmann::json ReadMetrics(const std::string& path) {
   std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
+  const auto j = nlohmann::json::parse(f, nullptr, /*allow_exceptions=*/false);
+  return j.is_object() ? j : nlohmann::json::object();
 }
 
-std::string Field(const std::string& json, const std::string& key) {
-  std::smatch m;
-  if (std::regex_search(json, m, std::regex("\"" + key + "\": (\"[^\"]*\"|[^,}\\n]+)"))) {
-    std::string v = m[1].str();
-    if (!v.empty() && v.front() == '"') v = v.substr(1, v.size() - 2);
-    return v;
-  }
-  return "";
+std::string Field(const nlohmann::json& m, const std::string& key) {
+  const auto it = m.find(key);
+  if (it == m.end() || it->is_null()) return "";
+  return it->is_string() ? it->get<std::string>() : it->dump();
 }
 
-std::string Seconds(const std::string& json, const std::string& key) {
-  const std::string v = Field(json, key);
-  if (v.empty() || v == "null") return "-";
+std::string Seconds(const nlohmann::json& m, const std::string& key) {
+  const auto it = m.find(key);
+  if (it == m.end() || !it->is_number()) return "-";
   char b[32];
-  std::snprintf(b, sizeof b, "%.2f", std::stod(v));
+  std::snprintf(b, sizeof b, "%.2f", it->get<double>());
   return b;
 }
 
@@ -76,7 +73,7 @@ int RunDrillMatrix(const DrillMatrixOptions& o) {
     int st = 0;
     waitpid(pid, &st, 0);
     const bool ok = WIFEXITED(st) && WEXITSTATUS(st) == 0;
-    const std::string json = Read(dir + "/metrics.json");
+    const nlohmann::json json = ReadMetrics(dir + "/metrics.json");
     const auto expect = ExpectedOutcome(cell);
     md << "| " << DrillProcessName(cell.process) << " | " << DrillFaultName(cell.fault) << " | " << DrillPhaseName(cell.phase) << " | "
        << OutcomeName(expect.outcome) << " | " << (ok ? "" : "**FAILED** ") << Field(json, "outcome") << " | " << Seconds(json, "reaction_s") << " | "

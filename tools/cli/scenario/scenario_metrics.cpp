@@ -1,8 +1,8 @@
 #include "scenario/scenario_metrics.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
-#include <sstream>
 
 #include "delta/runtime/error.hpp"
 
@@ -10,85 +10,53 @@ namespace delta::tools {
 
 namespace {
 
-// JSON has no NaN: a metric that could not be measured is null.
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream o;
-  o.precision(6);
-  o << v;
-  return o.str();
-}
-
-std::string Quote(const std::string& s) {
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') q += '\\';
-    q += c;
-  }
-  return q + "\"";
+// Six significant digits, as the metrics have always been written: more would be noise, and the
+// same value reads back as the same number. JSON has no NaN: a metric that could not be measured
+// is null.
+nlohmann::ordered_json Num(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return std::strtod(text, nullptr);
 }
 
 }  // namespace
 
-void Metrics::Put(const std::string& key, std::string json) {
-  for (auto& [k, v] : items_) {
-    if (k == key) {
-      v = std::move(json);
-      return;
-    }
-  }
-  items_.emplace_back(key, std::move(json));
-}
-
-void Metrics::Set(const std::string& key, double v) { Put(key, Num(v)); }
-void Metrics::Set(const std::string& key, bool v) { Put(key, v ? "true" : "false"); }
-void Metrics::Set(const std::string& key, const std::string& v) { Put(key, Quote(v)); }
-void Metrics::Set(const std::string& key, const Eigen::Vector3d& v) {
-  std::string s = "[";
-  s += Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + "]";
-  Put(key, s);
-}
+void Metrics::Set(const std::string& key, double v) { json_[key] = Num(v); }
+void Metrics::Set(const std::string& key, bool v) { json_[key] = v; }
+void Metrics::Set(const std::string& key, const std::string& v) { json_[key] = v; }
+void Metrics::Set(const std::string& key, const Eigen::Vector3d& v) { json_[key] = {Num(v.x()), Num(v.y()), Num(v.z())}; }
 void Metrics::Set(const std::string& key, const std::vector<double>& v) {
-  std::string s = "[";
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + Num(v[i]);
-  Put(key, s + "]");
+  auto a = nlohmann::ordered_json::array();
+  for (double x : v) a.push_back(Num(x));
+  json_[key] = std::move(a);
 }
-
-void Metrics::Set(const std::string& key, const std::vector<std::string>& v) {
-  std::string s = "[";
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + Quote(v[i]);
-  Put(key, s + "]");
-}
+void Metrics::Set(const std::string& key, const std::vector<std::string>& v) { json_[key] = v; }
 
 std::string Metrics::Raw(const std::string& key) const {
-  for (const auto& [k, v] : items_) {
-    if (k == key) return v;
-  }
-  return "";
+  const auto it = json_.find(key);
+  return it == json_.end() ? "" : it->dump();
 }
 
 double Metrics::Number(const std::string& key) const {
-  const std::string r = Raw(key);
-  char* end = nullptr;
-  const double d = std::strtod(r.c_str(), &end);
-  return r.empty() || *end != '\0' ? NAN : d;
+  const auto it = json_.find(key);
+  return it == json_.end() || !it->is_number() ? NAN : it->get<double>();
 }
 
 Eigen::Vector3d Metrics::Vector(const std::string& key) const {
-  std::string r = Raw(key);
   Eigen::Vector3d v = Eigen::Vector3d::Constant(NAN);
-  if (r.size() < 2 || r.front() != '[') return v;
-  std::stringstream ss(r.substr(1, r.size() - 2));
-  std::string item;
-  for (int k = 0; k < 3 && std::getline(ss, item, ','); ++k) v[k] = item.find("null") != std::string::npos ? NAN : std::stod(item);
+  const auto it = json_.find(key);
+  if (it == json_.end() || !it->is_array()) return v;
+  for (size_t k = 0; k < 3 && k < it->size(); ++k) v[k] = (*it)[k].is_number() ? (*it)[k].get<double>() : NAN;
   return v;
 }
 
-std::string Metrics::Json() const {
-  std::string s = "{\n";
-  for (size_t i = 0; i < items_.size(); ++i) s += "  " + Quote(items_[i].first) + ": " + items_[i].second + (i + 1 < items_.size() ? ",\n" : "\n");
-  return s + "}\n";
+bool Metrics::Flag(const std::string& key) const {
+  const auto it = json_.find(key);
+  return it != json_.end() && it->is_boolean() && it->get<bool>();
 }
+
+std::string Metrics::Json() const { return json_.dump(2) + "\n"; }
 
 void Metrics::WriteJson(const std::string& path) const {
   std::ofstream f(path);

@@ -1,11 +1,12 @@
 #pragma once
 // The metrics of one scenario run, in insertion order, written as DIR/metrics.json and read back
-// by the demo report and the scenario tests.
+// by the demo report and the scenario tests. nlohmann-json writes it (strings escaped as JSON
+// says: a failure reason may quote a log line).
 #include <string>
-#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 namespace delta::tools {
 
@@ -22,13 +23,12 @@ class Metrics {
   std::string Raw(const std::string& key) const;
   double Number(const std::string& key) const;   // NaN when absent or not a number
   Eigen::Vector3d Vector(const std::string& key) const;
-  bool Flag(const std::string& key) const { return Raw(key) == "true"; }
+  bool Flag(const std::string& key) const;  // false when absent or not a boolean
   std::string Json() const;
   void WriteJson(const std::string& path) const;
 
  private:
-  void Put(const std::string& key, std::string json);
-  std::vector<std::pair<std::string, std::string>> items_;
+  nlohmann::ordered_json json_ = nlohmann::ordered_json::object();
 };
 
 }  // namespace delta::tools
