@@ -7,19 +7,24 @@ namespace delta::components::demo {
 using namespace std::chrono_literals;
 
 void BenchPong::Declare(runtime::Declarations& d) {
-  in_ = &d.Input<msg::MocapPose>("ping", msg::topic::kBenchPing, msg::QosClass::kStream, {.required = false, .queue = 4});
+  in_ =
+      &d.Input<msg::MocapPose>("ping", msg::topic::kBenchPing, msg::QosClass::kStream, {.required = false, .queue = 4});
   out_ = &d.Output<msg::MocapPose>("pong", msg::topic::kBenchPong, msg::QosClass::kStream);
-  d.Step("answer", [this](const runtime::TickContext&) {
-    for (const auto& p : in_->received()) out_->Publish(p);
-    return runtime::StepStatus::Ok();
-  }, {.trigger_input = "ping"});
+  d.Step("answer",
+         [this](const runtime::TickContext&) {
+           for (const auto& p : in_->received()) out_->Publish(p);
+           return runtime::StepStatus::Ok();
+         },
+         {.trigger_input = "ping"});
 }
 
 void BenchPing::Declare(runtime::Declarations& d) {
-  in_ = &d.Input<msg::MocapPose>("pong", msg::topic::kBenchPong, msg::QosClass::kStream, {.required = false, .queue = 4});
+  in_ =
+      &d.Input<msg::MocapPose>("pong", msg::topic::kBenchPong, msg::QosClass::kStream, {.required = false, .queue = 4});
   out_ = &d.Output<msg::MocapPose>("ping", msg::topic::kBenchPing, msg::QosClass::kStream);
   samples_ = d.Parameter<int64_t>("samples", 10000, {.min = 1.0, .max = 1e7, .description = "round trips to measure"});
-  output_file_ = d.Parameter<std::string>("output_file", "", {.description = "where to write the round trips (ns, one per line)"});
+  output_file_ =
+      d.Parameter<std::string>("output_file", "", {.description = "where to write the round trips (ns, one per line)"});
   // The trigger is the answer; the period is the timeout that restarts the exchange after a loss.
   d.Step("ping", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 20ms, .trigger_input = "pong"});
 }

@@ -8,9 +8,11 @@ using namespace std::chrono_literals;
 
 void PoseSource::Declare(runtime::Declarations& d) {
   out_ = &d.Output<msg::MocapPose>("pose", msg::topic::kDemoPose, msg::QosClass::kStream);
-  radius_m_ = d.Parameter<double>("radius_m", 0.75, {.unit = "m", .min = 0.0, .max = 10.0, .description = "circle radius"});
-  rate_radps_ = d.Parameter<double>("angular_rate_radps", 0.5,
-                                    {.unit = "rad/s", .min = -10.0, .max = 10.0, .description = "angular rate", .dynamic = true});
+  radius_m_ =
+      d.Parameter<double>("radius_m", 0.75, {.unit = "m", .min = 0.0, .max = 10.0, .description = "circle radius"});
+  rate_radps_ =
+      d.Parameter<double>("angular_rate_radps", 0.5,
+                          {.unit = "rad/s", .min = -10.0, .max = 10.0, .description = "angular rate", .dynamic = true});
   height_m_ = d.Parameter<double>("height_m", 0.8, {.unit = "m", .min = 0.0, .max = 5.0, .description = "height"});
   d.Step("publish", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 10ms});
 }

@@ -4,11 +4,16 @@ namespace delta::msg {
 
 std::string_view QosClassName(QosClass c) {
   switch (c) {
-    case QosClass::kStream: return "stream";
-    case QosClass::kCommand: return "command";
-    case QosClass::kRequest: return "request";
-    case QosClass::kLatched: return "latched";
-    case QosClass::kHeartbeat: return "heartbeat";
+    case QosClass::kStream:
+      return "stream";
+    case QosClass::kCommand:
+      return "command";
+    case QosClass::kRequest:
+      return "request";
+    case QosClass::kLatched:
+      return "latched";
+    case QosClass::kHeartbeat:
+      return "heartbeat";
   }
   return "?";
 }

@@ -1,14 +1,13 @@
 #include "delta/runtime/bringup.hpp"
 
 #include <algorithm>
-
 #include <filesystem>
 #include <set>
 
 #include <yaml-cpp/yaml.h>
 
-#include "delta/runtime/error.hpp"
 #include "delta/core/yaml_file.hpp"
+#include "delta/runtime/error.hpp"
 
 namespace delta::runtime {
 
@@ -78,38 +77,45 @@ ExecutorConfig ParseExecutor(const Ctx& c, const std::string& name, const YAML::
   if (n["every"]) {
     if (e.trigger.empty()) throw ConfigError(c.At(n["every"], where + ".every") + ": only with a trigger");
     const auto every = Get<int64_t>(c, n["every"], where + ".every", 1);
-    if (every < 1 || every > 1000) throw ConfigError(c.At(n["every"], where + ".every") + ": must be in 1..1000, got " + std::to_string(every));
+    if (every < 1 || every > 1000)
+      throw ConfigError(c.At(n["every"], where + ".every") + ": must be in 1..1000, got " + std::to_string(every));
     e.trigger_every = static_cast<uint32_t>(every);
   }
   e.mode = Get<std::string>(c, n["mode"], where + ".mode", "chain");
-  if (e.mode != "chain" && e.mode != "let") throw ConfigError(c.At(n["mode"], where + ".mode") + ": must be chain or let, got '" + e.mode + "'");
+  if (e.mode != "chain" && e.mode != "let")
+    throw ConfigError(c.At(n["mode"], where + ".mode") + ": must be chain or let, got '" + e.mode + "'");
   if (n["rt_priority"]) {
     const auto prio = Get<int64_t>(c, n["rt_priority"], where + ".rt_priority", 0);
     if (prio < kMinRtPriority || prio > kMaxRtPriority) {
-      throw ConfigError(c.At(n["rt_priority"], where + ".rt_priority") + ": must be in " + std::to_string(kMinRtPriority) + ".." +
-                        std::to_string(kMaxRtPriority) + " (SCHED_FIFO), got " + std::to_string(prio));
+      throw ConfigError(c.At(n["rt_priority"], where + ".rt_priority") + ": must be in " +
+                        std::to_string(kMinRtPriority) + ".." + std::to_string(kMaxRtPriority) + " (SCHED_FIFO), got " +
+                        std::to_string(prio));
     }
     e.thread.rt_priority = static_cast<int>(prio);
   }
   if (auto cpus = n["cpus"]) {
-    if (!cpus.IsSequence() || cpus.size() == 0) throw ConfigError(c.At(cpus, where + ".cpus") + ": must be a non-empty list of CPU numbers");
+    if (!cpus.IsSequence() || cpus.size() == 0)
+      throw ConfigError(c.At(cpus, where + ".cpus") + ": must be a non-empty list of CPU numbers");
     for (const auto& cpu : cpus) {
       const auto k = Get<int64_t>(c, cpu, where + ".cpus", -1);
       if (k < 0 || k > kMaxCpuIndex) {
-        throw ConfigError(c.At(cpu, where + ".cpus") + ": CPU numbers are 0.." + std::to_string(kMaxCpuIndex) + ", got " + std::to_string(k));
+        throw ConfigError(c.At(cpu, where + ".cpus") + ": CPU numbers are 0.." + std::to_string(kMaxCpuIndex) +
+                          ", got " + std::to_string(k));
       }
       e.thread.cpus.push_back(static_cast<int>(k));
     }
   }
   e.members = Strings(c, n["members"], where + ".members");
-  if (e.members.empty()) throw ConfigError(c.At(n, where) + ": members must list at least one component or component.step");
+  if (e.members.empty())
+    throw ConfigError(c.At(n, where) + ": members must list at least one component or component.step");
   return e;
 }
 
 ProcessConfig ParseProcess(const Ctx& c, const std::string& base, const std::string& name, const YAML::Node& n) {
   const std::string where = "processes." + name;
-  CheckKeys(c, n, where, {"host", "required", "restart", "stop", "depends_on", "params", "overrides",
-                          "components", "executors", "command", "ready_timeout_s", "hosted_by"});
+  CheckKeys(c, n, where,
+            {"host", "required", "restart", "stop", "depends_on", "params", "overrides", "components", "executors",
+             "command", "ready_timeout_s", "hosted_by"});
   ProcessConfig p;
   p.name = name;
   p.host = Get<std::string>(c, n["host"], where + ".host", "onboard");
@@ -118,7 +124,8 @@ ProcessConfig ParseProcess(const Ctx& c, const std::string& base, const std::str
     CheckKeys(c, r, where + ".restart", {"policy", "delay_s", "max_restarts", "window_s"});
     p.restart.policy = Get<std::string>(c, r["policy"], where + ".restart.policy", "no");
     if (p.restart.policy != "no" && p.restart.policy != "on-failure" && p.restart.policy != "always") {
-      throw ConfigError(c.At(r["policy"], where + ".restart.policy") + ": must be no, on-failure or always, got '" + p.restart.policy + "'");
+      throw ConfigError(c.At(r["policy"], where + ".restart.policy") + ": must be no, on-failure or always, got '" +
+                        p.restart.policy + "'");
     }
     p.restart.delay_s = Get<double>(c, r["delay_s"], where + ".restart.delay_s", 1.0);
     p.restart.max_restarts = Get<int>(c, r["max_restarts"], where + ".restart.max_restarts", 3);
@@ -150,7 +157,8 @@ ProcessConfig ParseProcess(const Ctx& c, const std::string& base, const std::str
         ci.name = Get<std::string>(c, e["name"], where + ".components[].name", ci.type);
       }
       if (ci.type.empty()) throw ConfigError(c.At(e, where + ".components[]") + ": type missing");
-      if (!names.insert(ci.name).second) throw ConfigError(c.At(e, where + ".components[]") + ": component name '" + ci.name + "' used twice");
+      if (!names.insert(ci.name).second)
+        throw ConfigError(c.At(e, where + ".components[]") + ": component name '" + ci.name + "' used twice");
       p.components.push_back(ci);
     }
   }
@@ -164,7 +172,8 @@ ProcessConfig ParseProcess(const Ctx& c, const std::string& base, const std::str
   if (p.command.empty() == p.components.empty()) {
     throw ConfigError(c.At(n, where) + ": give either components or command");
   }
-  if (!p.hosted_by.empty() && p.components.empty()) throw ConfigError(c.At(n, where) + ": hosted_by is for a process of components");
+  if (!p.hosted_by.empty() && p.components.empty())
+    throw ConfigError(c.At(n, where) + ": hosted_by is for a process of components");
   return p;
 }
 
@@ -216,13 +225,17 @@ Bringup LoadBringup(const std::string& path) {
       throw ConfigError(path + ": processes." + p.name + ".host: '" + p.host + "' is not in deployment.hosts");
     }
     for (const auto& d : p.depends_on) {
-      if (!names.count(d)) throw ConfigError(path + ": processes." + p.name + ".depends_on: no process named '" + d + "'");
-      if (d == p.name) throw ConfigError(path + ": processes." + p.name + ".depends_on: a process cannot depend on itself");
+      if (!names.count(d))
+        throw ConfigError(path + ": processes." + p.name + ".depends_on: no process named '" + d + "'");
+      if (d == p.name)
+        throw ConfigError(path + ": processes." + p.name + ".depends_on: a process cannot depend on itself");
     }
     if (!p.hosted_by.empty()) {
-      const auto host = std::find_if(b.processes.begin(), b.processes.end(), [&](const ProcessConfig& q) { return q.name == p.hosted_by; });
+      const auto host = std::find_if(b.processes.begin(), b.processes.end(),
+                                     [&](const ProcessConfig& q) { return q.name == p.hosted_by; });
       if (host == b.processes.end() || host->command.empty()) {
-        throw ConfigError(path + ": processes." + p.name + ".hosted_by: '" + p.hosted_by + "' is not a command process of this file");
+        throw ConfigError(path + ": processes." + p.name + ".hosted_by: '" + p.hosted_by +
+                          "' is not a command process of this file");
       }
     }
   }

@@ -44,8 +44,7 @@ int ParseDomain(const std::string& text, const std::string& what) {
 
 }  // namespace
 
-DdsConfig ResolveDdsConfig(int domain_id, const std::string& config_file,
-                           const std::string& partition) {
+DdsConfig ResolveDdsConfig(int domain_id, const std::string& config_file, const std::string& partition) {
   DdsConfig c;
   if (domain_id >= 0) {
     c.domain_id = ParseDomain(std::to_string(domain_id), "--domain");

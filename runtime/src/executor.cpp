@@ -2,13 +2,12 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <thread>
 
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/lockstep.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"
-
-#include <thread>
 
 namespace delta::runtime {
 
@@ -42,8 +41,10 @@ Executor::Executor(ExecutorSpec spec, const Clock& clock, bool sim_time)
   }
   last_tick_.resize(spec_.members.size());
   member_ticks_.resize(spec_.members.size(), 0);
-  guard_ = CheckDds(dds_create_guardcondition(DDS_CYCLONEDDS_HANDLE), "creating guard condition of executor '" + spec_.name + "'");
-  run_guard_ = CheckDds(dds_create_guardcondition(DDS_CYCLONEDDS_HANDLE), "creating run guard of executor '" + spec_.name + "'");
+  guard_ = CheckDds(dds_create_guardcondition(DDS_CYCLONEDDS_HANDLE),
+                    "creating guard condition of executor '" + spec_.name + "'");
+  run_guard_ =
+      CheckDds(dds_create_guardcondition(DDS_CYCLONEDDS_HANDLE), "creating run guard of executor '" + spec_.name + "'");
 }
 
 Executor::~Executor() {
@@ -111,8 +112,8 @@ bool Executor::CheckRequiredInputs(ExecutorMember& m, Time t) {
       why = "waiting for required input '" + in->name() + "' on '" + in->topic() + "'";
       m.health->Set(delta_msg_COMP_STARTING, why);
     } else {
-      why = "required input '" + in->name() + "' on '" + in->topic() + "' is stale: age " +
-            FormatSeconds(in->age(t)) + " > max_age " + FormatSeconds(*in->options().max_age);
+      why = "required input '" + in->name() + "' on '" + in->topic() + "' is stale: age " + FormatSeconds(in->age(t)) +
+            " > max_age " + FormatSeconds(*in->options().max_age);
       m.health->Set(delta_msg_COMP_DEGRADED, why);
     }
     return false;
@@ -202,7 +203,8 @@ bool Executor::TriggerDue(Time t) {
 }
 
 void Executor::Run() {
-  dds_entity_t ws = CheckDds(dds_create_waitset(DDS_CYCLONEDDS_HANDLE), "creating waitset of executor '" + spec_.name + "'");
+  dds_entity_t ws =
+      CheckDds(dds_create_waitset(DDS_CYCLONEDDS_HANDLE), "creating waitset of executor '" + spec_.name + "'");
   Entity ws_owner(ws);
   CheckDds(dds_waitset_attach(ws, guard_, 0), "attaching guard condition");
   CheckDds(dds_waitset_attach(ws, run_guard_, 2), "attaching run guard");
@@ -262,14 +264,17 @@ LockstepWake Executor::Wake(const std::optional<Time>& next_periodic) const {
 void Executor::RunSimTime(Participant& p, ManualClock& clock) {
   Reader<msg::SimClock> clock_reader(p, msg::topic::kSimClock, QosClass::kRequest, ReaderOptions{256});
   Writer<msg::LockstepAck> ack_writer(p, msg::topic::kLockstepAck, QosClass::kRequest);
-  dds_entity_t ws = CheckDds(dds_create_waitset(DDS_CYCLONEDDS_HANDLE), "creating waitset of executor '" + spec_.name + "'");
+  dds_entity_t ws =
+      CheckDds(dds_create_waitset(DDS_CYCLONEDDS_HANDLE), "creating waitset of executor '" + spec_.name + "'");
   Entity ws_owner(ws);
   CheckDds(dds_waitset_attach(ws, guard_, 0), "attaching guard condition");
-  Entity clock_cond(CheckDds(dds_create_readcondition(clock_reader.handle(), DDS_ANY_STATE), "creating read condition"));
+  Entity clock_cond(
+      CheckDds(dds_create_readcondition(clock_reader.handle(), DDS_ANY_STATE), "creating read condition"));
   CheckDds(dds_waitset_attach(ws, clock_cond.get(), 1), "attaching sim clock");
   // Once the master targets steps, only those with work for this executor arrive here.
   Reader<msg::SimClock> own_clock_reader(p, LockstepClockTopic(spec_.name), QosClass::kRequest, ReaderOptions{256});
-  Entity own_clock_cond(CheckDds(dds_create_readcondition(own_clock_reader.handle(), DDS_ANY_STATE), "creating read condition"));
+  Entity own_clock_cond(
+      CheckDds(dds_create_readcondition(own_clock_reader.handle(), DDS_ANY_STATE), "creating read condition"));
   CheckDds(dds_waitset_attach(ws, own_clock_cond.get(), 2), "attaching own sim clock");
   std::vector<Received<msg::SimClock>> steps;
   auto ack = std::make_unique<msg::LockstepAck>();
@@ -303,8 +308,9 @@ void Executor::ProcessStep(const msg::SimClock& step, ManualClock& clock, msg::L
       while (in->Pull() < want && !stop_.load()) {
         if (std::chrono::steady_clock::now() > deadline) {
           ++input_timeouts_;
-          sim_log_->warn("step {}: input '{}' on '{}' has {} of {} samples after {} ms; the run is not reproducible", step.step, in->name(),
-                         in->topic(), in->Pull(), want, std::chrono::duration_cast<std::chrono::milliseconds>(kLockstepInputTimeout).count());
+          sim_log_->warn("step {}: input '{}' on '{}' has {} of {} samples after {} ms; the run is not reproducible",
+                         step.step, in->name(), in->topic(), in->Pull(), want,
+                         std::chrono::duration_cast<std::chrono::milliseconds>(kLockstepInputTimeout).count());
           break;
         }
         std::this_thread::sleep_for(std::chrono::microseconds(20));
@@ -330,11 +336,13 @@ void Executor::ProcessStep(const msg::SimClock& step, ManualClock& clock, msg::L
     }
   }
   if (spec_.period) {
-    if (!sim_next_) sim_next_ = Time{((t.ns + spec_.period->count() - 1) / spec_.period->count()) * spec_.period->count()};
+    if (!sim_next_)
+      sim_next_ = Time{((t.ns + spec_.period->count() - 1) / spec_.period->count()) * spec_.period->count()};
     if (spec_.trigger) {
       // As in real time, the period of a triggered executor is a watchdog: it runs only when
       // no trigger came for a whole period.
-      if (triggered) sim_next_ = t + *spec_.period;
+      if (triggered)
+        sim_next_ = t + *spec_.period;
       else if (*sim_next_ <= t) {
         run(t);
         sim_next_ = t + *spec_.period;

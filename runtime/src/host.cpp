@@ -1,10 +1,10 @@
 #include "delta/runtime/host.hpp"
 
-#include <signal.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <set>
+
+#include <signal.h>
+#include <unistd.h>
 
 #include "delta/runtime/logging.hpp"
 
@@ -25,8 +25,7 @@ std::pair<std::string, std::string> SplitDot(const std::string& s) {
 
 }  // namespace
 
-Host::Host(const HostOptions& options, const ComponentRegistry& registry, const DdsConfig& dds)
-    : options_(options) {
+Host::Host(const HostOptions& options, const ComponentRegistry& registry, const DdsConfig& dds) : options_(options) {
   if (options_.components.empty()) throw ConfigError("process '" + options_.process + "': no components to host");
   ParameterSources sources;
   for (const auto& f : options_.param_files) sources.AddFile(f);
@@ -34,7 +33,8 @@ Host::Host(const HostOptions& options, const ComponentRegistry& registry, const 
 
   std::set<std::string> names;
   for (const auto& ci : options_.components) {
-    if (!names.insert(ci.name).second) throw ConfigError("process '" + options_.process + "': component name '" + ci.name + "' used twice");
+    if (!names.insert(ci.name).second)
+      throw ConfigError("process '" + options_.process + "': component name '" + ci.name + "' used twice");
     auto hc = std::make_unique<HostedComponent>();
     hc->record.name = ci.name;
     hc->record.type = ci.type;
@@ -51,7 +51,9 @@ Host::Host(const HostOptions& options, const ComponentRegistry& registry, const 
   for (const auto& [key, raw] : sources.Wildcard()) {
     bool used = false;
     for (const auto& hc : components_) used = used || hc->record.params.Find(key);
-    if (!used) throw ConfigError(raw.origin + ": '/**' parameter '" + key + "' is declared by no component of process '" + options_.process + "'");
+    if (!used)
+      throw ConfigError(raw.origin + ": '/**' parameter '" + key + "' is declared by no component of process '" +
+                        options_.process + "'");
   }
   for (const auto& comp : sources.Components()) {
     if (!names.count(comp)) {
@@ -106,7 +108,8 @@ void Host::BuildExecutors(const std::vector<ExecutorConfig>& configs) {
         if (&hc->record == m.component) {
           if (hc->executor && hc->executor != ex.get()) {
             throw ConfigError("executor '" + ex->name() + "': component '" + hc->record.name +
-                              "' already runs in executor '" + hc->executor->name() + "' (all steps of a component share one executor)");
+                              "' already runs in executor '" + hc->executor->name() +
+                              "' (all steps of a component share one executor)");
           }
           hc->executor = ex.get();
         }
@@ -127,7 +130,8 @@ void Host::BuildExecutors(const std::vector<ExecutorConfig>& configs) {
       bool found = false;
       for (const auto& s : hc.record.steps) {
         if (!step.empty() && s.name != step) continue;
-        if (!assigned.insert(&s).second) throw ConfigError(where + ": step '" + cname + "." + s.name + "' is already in an executor");
+        if (!assigned.insert(&s).second)
+          throw ConfigError(where + ": step '" + cname + "." + s.name + "' is already in an executor");
         spec.members.push_back(ExecutorMember{&hc.record, &s, &hc.health});
         found = true;
       }
@@ -139,7 +143,9 @@ void Host::BuildExecutors(const std::vector<ExecutorConfig>& configs) {
       for (auto& in : hc.record.inputs) {
         if (in->name() == input) spec.trigger = in.get();
       }
-      if (!spec.trigger) throw ConfigError(where + ": trigger '" + cfg.trigger + "': component '" + cname + "' has no input '" + input + "'");
+      if (!spec.trigger)
+        throw ConfigError(where + ": trigger '" + cfg.trigger + "': component '" + cname + "' has no input '" + input +
+                          "'");
       spec.trigger_every = cfg.trigger_every;
     }
     make(std::move(spec));
@@ -155,7 +161,8 @@ void Host::BuildExecutors(const std::vector<ExecutorConfig>& configs) {
         if (!s.activation.trigger_input.empty() && in->name() == s.activation.trigger_input) spec.trigger = in.get();
       }
       if (!s.activation.trigger_input.empty() && !spec.trigger) {
-        throw ConfigError("component '" + hc->record.name + "': step '" + s.name + "' triggers on unknown input '" + s.activation.trigger_input + "'");
+        throw ConfigError("component '" + hc->record.name + "': step '" + s.name + "' triggers on unknown input '" +
+                          s.activation.trigger_input + "'");
       }
       spec.members.push_back(ExecutorMember{&hc->record, &s, &hc->health});
       make(std::move(spec));
@@ -182,10 +189,13 @@ void Host::Start() {
       if (hc->executor) hc->record.component->SetRunRequester(hc->executor);
     }
   }
-  if (options_.external_stepping && !options_.sim_time) throw ConfigError("host '" + options_.process + "': external stepping needs simulated time");
+  if (options_.external_stepping && !options_.sim_time)
+    throw ConfigError("host '" + options_.process + "': external stepping needs simulated time");
   for (const auto& ex : executors_) {
     if (!options_.external_stepping || ex->spec().thread.empty()) continue;
-    throw ConfigError("executor '" + ex->name() + "': rt_priority/cpus need the executor's own thread, but this process is stepped by the simulator");
+    throw ConfigError(
+        "executor '" + ex->name() +
+        "': rt_priority/cpus need the executor's own thread, but this process is stepped by the simulator");
   }
   for (size_t i = 0; i < executors_.size() && !options_.external_stepping; ++i) {
     Executor* ex = executors_[i].get();
@@ -193,8 +203,10 @@ void Host::Start() {
     threads_.emplace_back([this, ex, sim, log] {
       try {
         ApplyThreadPolicy(ex->spec().thread, "executor '" + ex->name() + "'");
-        if (sim) ex->RunSimTime(*participant_, *sim);
-        else ex->Run();
+        if (sim)
+          ex->RunSimTime(*participant_, *sim);
+        else
+          ex->Run();
       } catch (const std::exception& e) {
         log->error("executor '{}' stopped: {}", ex->name(), e.what());
         failed_.store(true);
@@ -222,7 +234,8 @@ void Host::Join() {
   threads_.clear();
 }
 
-void Host::PublishHeartbeats(Writer<msg::ComponentStatus>& w, delta_msg_ComponentState override_state, bool use_override) {
+void Host::PublishHeartbeats(Writer<msg::ComponentStatus>& w, delta_msg_ComponentState override_state,
+                             bool use_override) {
   const Time now = steady_.Now();
   for (auto& hc : components_) {
     const auto h = hc->health.Get();
@@ -339,7 +352,8 @@ void Host::Housekeeping() {
         next_stats = now + std::chrono::seconds(1);
       }
       const Time wake = std::min(next_hb, next_stats);
-      CheckDds(dds_waitset_wait(ws, nullptr, 0, std::max<int64_t>(0, (wake - steady_.Now()).count())), "housekeeping wait");
+      CheckDds(dds_waitset_wait(ws, nullptr, 0, std::max<int64_t>(0, (wake - steady_.Now()).count())),
+               "housekeeping wait");
       reqs.clear();
       preq.Take(reqs, 64);
       for (const auto& r : reqs) ServeParams(r.value, presp);

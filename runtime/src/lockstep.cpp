@@ -1,11 +1,11 @@
 #include "delta/runtime/lockstep.hpp"
 
-#include "delta/runtime/executor.hpp"
-
 #include <cctype>
 #include <cstdio>
 #include <stdexcept>
 #include <thread>
+
+#include "delta/runtime/executor.hpp"
 
 namespace delta::runtime {
 
@@ -82,7 +82,8 @@ bool LockstepMaster::Targeting() {
   // Only once every executor's own clock reader is matched: a step sent before would be lost.
   for (auto& [name, party] : parties_) {
     if (party.local) continue;
-    if (!party.clock) party.clock = std::make_unique<Writer<msg::SimClock>>(participant_, LockstepClockTopic(name), QosClass::kRequest);
+    if (!party.clock)
+      party.clock = std::make_unique<Writer<msg::SimClock>>(participant_, LockstepClockTopic(name), QosClass::kRequest);
     if (party.clock->matched() == 0) return false;
   }
   targeting_ = true;
@@ -116,8 +117,10 @@ bool LockstepMaster::Step(Time t, std::chrono::milliseconds timeout, const std::
   local_due_.clear();
   for (auto& [name, party] : parties_) {
     // Local executors get every step until they told when they next have work, as remote ones do.
-    if (party.local && (!targeted || !party.seen || party.wake.Due(t, total))) local_due_.push_back(&party);
-    else if (!party.local && targeted && party.wake.Due(t, total)) due_.push_back(&party);
+    if (party.local && (!targeted || !party.seen || party.wake.Due(t, total)))
+      local_due_.push_back(&party);
+    else if (!party.local && targeted && party.wake.Due(t, total))
+      due_.push_back(&party);
   }
   if (targeted && due_.empty() && local_due_.empty()) return true;
   ++stats_.steps_with_work;
@@ -156,8 +159,8 @@ bool LockstepMaster::Step(Time t, std::chrono::milliseconds timeout, const std::
       std::string seen;
       for (const auto& [name, party] : parties_) seen += " " + name + "@" + std::to_string(party.last_ack);
       throw std::runtime_error("lockstep step " + std::to_string(step_) + ": " + std::to_string(done) + " of " +
-                               std::to_string(c.expected_acks) + " executors acknowledged; last acks:" +
-                               (seen.empty() ? std::string(" none") : seen));
+                               std::to_string(c.expected_acks) +
+                               " executors acknowledged; last acks:" + (seen.empty() ? std::string(" none") : seen));
     }
     // In slices, so that a cancellation is seen within 50 ms.
     const auto slice = std::min<std::chrono::nanoseconds>(deadline - now, std::chrono::milliseconds(50));

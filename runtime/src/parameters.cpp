@@ -2,20 +2,27 @@
 
 #include <sstream>
 
-#include "delta/runtime/error.hpp"
 #include "delta/core/yaml_file.hpp"
+#include "delta/runtime/error.hpp"
 
 namespace delta::runtime {
 
 std::string_view ParamTypeName(ParamType t) {
   switch (t) {
-    case ParamType::kBool: return "bool";
-    case ParamType::kInt: return "int";
-    case ParamType::kDouble: return "double";
-    case ParamType::kString: return "string";
-    case ParamType::kDoubleList: return "double list";
-    case ParamType::kIntList: return "int list";
-    case ParamType::kStringList: return "string list";
+    case ParamType::kBool:
+      return "bool";
+    case ParamType::kInt:
+      return "int";
+    case ParamType::kDouble:
+      return "double";
+    case ParamType::kString:
+      return "string";
+    case ParamType::kDoubleList:
+      return "double list";
+    case ParamType::kIntList:
+      return "int list";
+    case ParamType::kStringList:
+      return "string list";
   }
   return "?";
 }
@@ -56,9 +63,15 @@ void CheckNumber(const ParamSpec& s, double v, const std::string& where) {
   if ((s.min && v < *s.min) || (s.max && v > *s.max)) {
     std::ostringstream os;
     os << where << ": value " << v << (s.unit.empty() ? "" : " " + s.unit) << " out of range [";
-    if (s.min) os << *s.min; else os << "-inf";
+    if (s.min)
+      os << *s.min;
+    else
+      os << "-inf";
     os << ", ";
-    if (s.max) os << *s.max; else os << "inf";
+    if (s.max)
+      os << *s.max;
+    else
+      os << "inf";
     os << "]";
     throw ConfigError(os.str());
   }
@@ -68,13 +81,20 @@ void CheckNumber(const ParamSpec& s, double v, const std::string& where) {
 
 ParamValue ParseParamValue(const ParamSpec& spec, const YAML::Node& node, const std::string& where) {
   switch (spec.type) {
-    case ParamType::kBool: return Convert<bool>(node, spec, where);
-    case ParamType::kInt: return Convert<int64_t>(node, spec, where);
-    case ParamType::kDouble: return Convert<double>(node, spec, where);
-    case ParamType::kString: return Convert<std::string>(node, spec, where);
-    case ParamType::kDoubleList: return ConvertList<double>(node, spec, where);
-    case ParamType::kIntList: return ConvertList<int64_t>(node, spec, where);
-    case ParamType::kStringList: return ConvertList<std::string>(node, spec, where);
+    case ParamType::kBool:
+      return Convert<bool>(node, spec, where);
+    case ParamType::kInt:
+      return Convert<int64_t>(node, spec, where);
+    case ParamType::kDouble:
+      return Convert<double>(node, spec, where);
+    case ParamType::kString:
+      return Convert<std::string>(node, spec, where);
+    case ParamType::kDoubleList:
+      return ConvertList<double>(node, spec, where);
+    case ParamType::kIntList:
+      return ConvertList<int64_t>(node, spec, where);
+    case ParamType::kStringList:
+      return ConvertList<std::string>(node, spec, where);
   }
   throw ConfigError(where + ": unsupported type");
 }
@@ -85,8 +105,7 @@ void CheckParamRange(const ParamSpec& spec, const ParamValue& v, const std::stri
         using X = std::decay_t<decltype(x)>;
         if constexpr (std::is_same_v<X, int64_t> || std::is_same_v<X, double>) {
           CheckNumber(spec, static_cast<double>(x), where);
-        } else if constexpr (std::is_same_v<X, std::vector<int64_t>> ||
-                             std::is_same_v<X, std::vector<double>>) {
+        } else if constexpr (std::is_same_v<X, std::vector<int64_t>> || std::is_same_v<X, std::vector<double>>) {
           for (size_t i = 0; i < x.size(); ++i) {
             CheckNumber(spec, static_cast<double>(x[i]), where + "[" + std::to_string(i) + "]");
           }
@@ -193,8 +212,7 @@ const ParamValue* ParameterSet::Declare(ParamSpec spec) {
   if (Find(spec.name)) {
     throw ConfigError("component '" + component_ + "': parameter '" + spec.name + "' declared twice");
   }
-  CheckParamRange(spec, spec.default_value,
-                  "component '" + component_ + "': default of parameter '" + spec.name + "'");
+  CheckParamRange(spec, spec.default_value, "component '" + component_ + "': default of parameter '" + spec.name + "'");
   auto& slot = values_[spec.name];
   slot = spec.default_value;
   schema_.push_back(std::move(spec));
@@ -208,8 +226,7 @@ const ParamSpec* ParameterSet::Find(const std::string& name) const {
   return nullptr;
 }
 
-void ParameterSet::Bind(const std::map<std::string, RawParam>& own,
-                        const std::map<std::string, RawParam>& wildcard) {
+void ParameterSet::Bind(const std::map<std::string, RawParam>& own, const std::map<std::string, RawParam>& wildcard) {
   auto apply = [&](const std::string& key, const RawParam& raw) {
     const ParamSpec* spec = Find(key);
     const std::string where = raw.origin + ": component '" + component_ + "': parameter '" + key + "'";
@@ -241,7 +258,8 @@ ParamValue ParameterSet::Parse(const std::string& name, const std::string& yaml_
   const ParamSpec* spec = Find(name);
   const std::string where = "component '" + component_ + "': parameter '" + name + "'";
   if (!spec) throw ConfigError(where + " is not declared");
-  if (!spec->dynamic) throw ConfigError(where + " is read-only (not dynamic); change it in the parameter file and restart");
+  if (!spec->dynamic)
+    throw ConfigError(where + " is read-only (not dynamic); change it in the parameter file and restart");
   YAML::Node n;
   try {
     n = YAML::Load(yaml_text);

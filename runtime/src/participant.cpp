@@ -1,9 +1,9 @@
 #include "delta/runtime/participant.hpp"
 
-#include <unistd.h>
-
 #include <map>
 #include <mutex>
+
+#include <unistd.h>
 
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/qos.hpp"
@@ -50,8 +50,7 @@ std::shared_ptr<void> AcquireDomain(const DdsConfig& c) {
 
 }  // namespace
 
-Participant::Participant(const DdsConfig& config, ParticipantIdentity id)
-    : config_(config), id_(std::move(id)) {
+Participant::Participant(const DdsConfig& config, ParticipantIdentity id) : config_(config), id_(std::move(id)) {
   if (id_.host.empty()) id_.host = HostName();
   domain_ = AcquireDomain(config_);
   QosPtr qos(dds_create_qos());
@@ -59,12 +58,12 @@ Participant::Participant(const DdsConfig& config, ParticipantIdentity id)
   dds_qset_entity_name(qos.get(), name.c_str());
   const std::string user = "name=" + id_.name + ";host=" + id_.host + ";pid=" + std::to_string(getpid());
   dds_qset_userdata(qos.get(), user.data(), user.size());
-  participant_ = Entity(CheckDds(
-      dds_create_participant(static_cast<dds_domainid_t>(config_.domain_id), qos.get(), nullptr),
-      "creating participant '" + name + "' on domain " + std::to_string(config_.domain_id)));
+  participant_ =
+      Entity(CheckDds(dds_create_participant(static_cast<dds_domainid_t>(config_.domain_id), qos.get(), nullptr),
+                      "creating participant '" + name + "' on domain " + std::to_string(config_.domain_id)));
   auto part = PartitionQos(config_.partition);
-  publisher_ = Entity(CheckDds(dds_create_publisher(participant_.get(), part.get(), nullptr),
-                               "creating publisher for '" + name + "'"));
+  publisher_ = Entity(
+      CheckDds(dds_create_publisher(participant_.get(), part.get(), nullptr), "creating publisher for '" + name + "'"));
   subscriber_ = Entity(CheckDds(dds_create_subscriber(participant_.get(), part.get(), nullptr),
                                 "creating subscriber for '" + name + "'"));
 }
@@ -75,9 +74,7 @@ Participant::~Participant() {
   participant_ = Entity();
 }
 
-std::string Participant::entity_name() const {
-  return id_.name + "@" + id_.host + ":" + std::to_string(getpid());
-}
+std::string Participant::entity_name() const { return id_.name + "@" + id_.host + ":" + std::to_string(getpid()); }
 
 dds_entity_t Participant::Topic(const std::string& name, const dds_topic_descriptor_t* desc) {
   // dds_create_topic returns the existing topic when called again with the same type.

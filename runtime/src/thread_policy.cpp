@@ -1,9 +1,9 @@
 #include "delta/runtime/thread_policy.hpp"
 
+#include <cstring>
+
 #include <pthread.h>
 #include <sched.h>
-
-#include <cstring>
 
 #include "delta/runtime/error.hpp"
 
@@ -17,19 +17,22 @@ void ApplyThreadPolicy(const ThreadPolicy& p, const std::string& who) {
     CPU_ZERO(&set);
     std::string list;
     for (int c : p.cpus) {
-      if (c < 0 || c > kMaxCpuIndex) throw ConfigError(who + ": cpu " + std::to_string(c) + " is out of range 0.." + std::to_string(kMaxCpuIndex));
+      if (c < 0 || c > kMaxCpuIndex)
+        throw ConfigError(who + ": cpu " + std::to_string(c) + " is out of range 0.." + std::to_string(kMaxCpuIndex));
       CPU_SET(c, &set);
       if (!list.empty()) list += ',';
       list += std::to_string(c);
     }
     if (const int e = pthread_setaffinity_np(pthread_self(), sizeof set, &set); e != 0) {
-      throw ConfigError(who + ": cannot run on cpus [" + list + "]: " + std::strerror(e) + " (is every listed CPU online?)");
+      throw ConfigError(who + ": cannot run on cpus [" + list + "]: " + std::strerror(e) +
+                        " (is every listed CPU online?)");
     }
   }
   if (p.rt_priority) {
     const int prio = *p.rt_priority;
     if (prio < kMinRtPriority || prio > kMaxRtPriority) {
-      throw ConfigError(who + ": rt_priority " + std::to_string(prio) + " is outside " + std::to_string(kMinRtPriority) + ".." + std::to_string(kMaxRtPriority));
+      throw ConfigError(who + ": rt_priority " + std::to_string(prio) + " is outside " +
+                        std::to_string(kMinRtPriority) + ".." + std::to_string(kMaxRtPriority));
     }
     sched_param sp{};
     sp.sched_priority = prio;

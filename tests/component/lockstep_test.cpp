@@ -1,8 +1,9 @@
+#include "delta/runtime/lockstep.hpp"
+
 #include <gtest/gtest.h>
 
 #include "delta/components/register_all.hpp"
 #include "delta/runtime/host.hpp"
-#include "delta/runtime/lockstep.hpp"
 #include "host_fixture.hpp"
 
 namespace delta::testing {
@@ -21,7 +22,8 @@ Trace RunLockstep(const std::string& tag, runtime::LockstepOptions options = {})
   runtime::Participant p(TestDds(), {"master", ""});
   runtime::Reader<msg::MocapPose> echo(p, msg::topic::kDemoEcho, runtime::QosClass::kStream, {64});
   runtime::LockstepMaster master(p, 2, options);
-  auto src = SpawnHost({"--sim-time", "--component", "demo_pose_source:src", "-p", "src.angular_rate_radps:=3.0"}, tag + "_src");
+  auto src = SpawnHost({"--sim-time", "--component", "demo_pose_source:src", "-p", "src.angular_rate_radps:=3.0"},
+                       tag + "_src");
   auto relay = SpawnHost({"--sim-time", "--component", "demo_pose_echo:relay"}, tag + "_relay");
   EXPECT_TRUE(master.WaitForExecutors(10s)) << src->Log() << relay->Log();
   std::this_thread::sleep_for(200ms);  // let the relay's input reader match the source's writer
@@ -56,7 +58,8 @@ Trace RunLockstepWithLocalRelay(const std::string& tag) {
   runtime::Participant p(TestDds(), {"master", ""});
   runtime::Reader<msg::MocapPose> echo(p, msg::topic::kDemoEcho, runtime::QosClass::kStream, {64});
   runtime::LockstepMaster master(p, 1);
-  auto src = SpawnHost({"--sim-time", "--component", "demo_pose_source:src", "-p", "src.angular_rate_radps:=3.0"}, tag + "_src");
+  auto src = SpawnHost({"--sim-time", "--component", "demo_pose_source:src", "-p", "src.angular_rate_radps:=3.0"},
+                       tag + "_src");
   runtime::ComponentRegistry registry;
   components::RegisterAll(registry);
   runtime::HostOptions o;
@@ -90,7 +93,8 @@ TEST(LockstepTest, ExecutorSteppedInTheMastersProcessGivesTheSameOutputs) {
   ASSERT_GE(reference.x.size(), 25u);
   EXPECT_EQ(local.x, reference.x);
   EXPECT_EQ(local.stamps, reference.stamps);
-  EXPECT_LT(local.stats.executor_steps, reference.stats.executor_steps / 3) << "the local relay is stepped only when it has work";
+  EXPECT_LT(local.stats.executor_steps, reference.stats.executor_steps / 3)
+      << "the local relay is stepped only when it has work";
 }
 
 // Sending each step only to the executors with work in it must not change a single output.

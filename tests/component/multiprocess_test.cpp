@@ -1,16 +1,15 @@
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-#include <signal.h>
-
-#include <sched.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sched.h>
+#include <signal.h>
+#include <unistd.h>
 
 #include "delta/runtime/liveness_monitor.hpp"
 #include "delta/runtime/topic.hpp"
@@ -20,8 +19,8 @@ namespace delta::testing {
 namespace {
 
 using namespace std::chrono_literals;
-using ::testing::HasSubstr;
 using runtime::QosClass;
+using ::testing::HasSubstr;
 
 class MultiProcessTest : public ::testing::Test {
  protected:
@@ -33,7 +32,13 @@ TEST_F(MultiProcessTest, DeclaredOutputsFlowThroughAComponentInAnotherProcess) {
   auto src = SpawnHost({"--component", "demo_pose_source:src"}, "flow_src");
   auto relay = SpawnHost({"--component", "demo_pose_echo:relay"}, "flow_relay");
   std::vector<runtime::Received<msg::MocapPose>> got;
-  ASSERT_TRUE(WaitFor([&] { echo.Take(got, 64); return got.size() >= 20; }, 10s)) << src->Log() << relay->Log();
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        echo.Take(got, 64);
+        return got.size() >= 20;
+      },
+      10s))
+      << src->Log() << relay->Log();
   // The relay keeps the source's sample stamp and the source's circle (radius 0.75 m default).
   const auto& m = got.back().value;
   EXPECT_TRUE(m.tracking_valid);
@@ -45,44 +50,88 @@ TEST_F(MultiProcessTest, StoppedProcessIsSeenAsDeadWithinHalfASecondAndAliveAfte
   // A hung loop (alive but silent): its heartbeats stop, so the liveness monitor declares it dead.
   runtime::LivenessMonitor mon(p_);
   auto src = SpawnHost({"--component", "demo_pose_source:stopped"}, "stop_src");
-  ASSERT_TRUE(WaitFor([&] { mon.Poll(); return mon.IsAlive("stopped"); }, 10s)) << src->Log();
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        mon.Poll();
+        return mon.IsAlive("stopped");
+      },
+      10s))
+      << src->Log();
   src->Signal(SIGSTOP);
   const auto t0 = std::chrono::steady_clock::now();
-  ASSERT_TRUE(WaitFor([&] { mon.Poll(); return !mon.IsAlive("stopped"); }, 3s));
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        mon.Poll();
+        return !mon.IsAlive("stopped");
+      },
+      3s));
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 500ms);
   src->Signal(SIGCONT);
-  EXPECT_TRUE(WaitFor([&] { mon.Poll(); return mon.IsAlive("stopped"); }, 3s)) << "heartbeats resume after SIGCONT";
+  EXPECT_TRUE(WaitFor(
+      [&] {
+        mon.Poll();
+        return mon.IsAlive("stopped");
+      },
+      3s))
+      << "heartbeats resume after SIGCONT";
 }
 
 TEST_F(MultiProcessTest, KillNineIsSeenAsDeadComponentWithinHalfASecond) {
   runtime::LivenessMonitor mon(p_);
   auto src = SpawnHost({"--component", "demo_pose_source:victim"}, "kill_src");
-  ASSERT_TRUE(WaitFor([&] { mon.Poll(); return mon.IsAlive("victim"); }, 10s)) << src->Log();
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        mon.Poll();
+        return mon.IsAlive("victim");
+      },
+      10s))
+      << src->Log();
   const auto t0 = std::chrono::steady_clock::now();
   src->Signal(SIGKILL);
-  ASSERT_TRUE(WaitFor([&] { mon.Poll(); return !mon.IsAlive("victim"); }, 3s));
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        mon.Poll();
+        return !mon.IsAlive("victim");
+      },
+      3s));
   const auto dt = std::chrono::steady_clock::now() - t0;
   EXPECT_LT(dt, 500ms) << std::chrono::duration<double>(dt).count() << " s";
-  RecordProperty("kill9_detect_ms", static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(dt).count()));
+  RecordProperty("kill9_detect_ms",
+                 static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(dt).count()));
 }
 
 TEST_F(MultiProcessTest, SigtermShutsDownCleanlyAndPeersSeeItAtOnce) {
   runtime::LivenessMonitor mon(p_);
   auto src = SpawnHost({"--component", "demo_pose_source:polite"}, "term_src");
-  ASSERT_TRUE(WaitFor([&] { mon.Poll(); return mon.IsAlive("polite"); }, 10s));
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        mon.Poll();
+        return mon.IsAlive("polite");
+      },
+      10s));
   const auto t0 = std::chrono::steady_clock::now();
   src->Signal(SIGTERM);
   auto rc = src->Wait(5s);
   ASSERT_TRUE(rc.has_value());
   EXPECT_EQ(*rc, 0) << src->Log();
-  ASSERT_TRUE(WaitFor([&] { mon.Poll(); return !mon.IsAlive("polite"); }, 1s));
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        mon.Poll();
+        return !mon.IsAlive("polite");
+      },
+      1s));
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 500ms);
 }
 
 TEST_F(MultiProcessTest, ParametersAreSetOverDdsAndReadOnlyOnesRefused) {
   auto src = SpawnHost({"--component", "demo_pose_source:src"}, "param_src");
   runtime::LivenessMonitor mon(p_);
-  ASSERT_TRUE(WaitFor([&] { mon.Poll(); return mon.IsAlive("src"); }, 10s));
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        mon.Poll();
+        return mon.IsAlive("src");
+      },
+      10s));
   auto [rc_set, out_set] = RunCli({"param", "set", "src", "angular_rate_radps", "2.5"});
   EXPECT_EQ(rc_set, 0) << out_set;
   EXPECT_THAT(out_set, HasSubstr("src.angular_rate_radps := 2.5"));
@@ -118,14 +167,16 @@ TEST_F(MultiProcessTest, CliEchoPrintsFieldNamesAndComponentListShowsHosts) {
   const auto at = hz.find("average rate: ");
   ASSERT_NE(at, std::string::npos) << hz;
   const double rate = std::stod(hz.substr(at + 14));
-  EXPECT_NEAR(rate, 100.0, 5.0) << "the source publishes at its 10 ms default period; windows start at the first sample";
+  EXPECT_NEAR(rate, 100.0, 5.0)
+      << "the source publishes at its 10 ms default period; windows start at the first sample";
   EXPECT_THAT(hz, ::testing::Not(HasSubstr("no new messages"))) << "discovery is not reported as a silent window";
 }
 
 TEST_F(MultiProcessTest, CliHelpAndUsageErrorsQuoteTheSameSynopsis) {
   auto [rc, help] = RunCli({"help"});
   EXPECT_EQ(rc, 0);
-  for (const char* s : {"scenario run NAME", "roll_circle", "air_ground", "ee-force", "goto X Y Z", "--emit-systemd"}) EXPECT_THAT(help, HasSubstr(s));
+  for (const char* s : {"scenario run NAME", "roll_circle", "air_ground", "ee-force", "goto X Y Z", "--emit-systemd"})
+    EXPECT_THAT(help, HasSubstr(s));
   auto [rc2, scen] = RunCli({"scenario", "run"});
   EXPECT_EQ(rc2, 2);
   EXPECT_THAT(scen, HasSubstr("usage: delta scenario run NAME"));

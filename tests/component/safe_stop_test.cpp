@@ -1,14 +1,15 @@
 // The launcher's safe stop against a fake supervisor and bridge over loopback DDS: what it asks
 // for in each state, when it is done, and its bounds (short ones here).
-#include <gtest/gtest.h>
+#include "safe_stop.hpp"
 
 #include <chrono>
 #include <thread>
 
+#include <gtest/gtest.h>
+
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"
 #include "host_fixture.hpp"
-#include "safe_stop.hpp"
 
 namespace delta::testing {
 namespace {
@@ -33,10 +34,12 @@ class SafeStopTest : public ::testing::Test {
   // The next request the safe stop sent, within 2 s (stepping it meanwhile, when given).
   bool NextRequest(delta_msg_ModeCommandKind* kind, tools::SafeStop* stepping = nullptr) {
     msg::ModeCommand c{};
-    const bool got = WaitFor([&] {
-      if (stepping) stepping->Step(Now(), true);
-      return requests_.TakeLatest(c);
-    }, 2s);
+    const bool got = WaitFor(
+        [&] {
+          if (stepping) stepping->Step(Now(), true);
+          return requests_.TakeLatest(c);
+        },
+        2s);
     *kind = c.kind;
     return got;
   }

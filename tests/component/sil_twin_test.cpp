@@ -1,14 +1,13 @@
 // delta_sim (MuJoCo + emulated Spinal board) and the Spinal bridge in separate processes: sensor
 // data of the simulated robot reach DDS, and actuator commands on DDS move the robot.
-#include <gtest/gtest.h>
-
 #include <array>
 #include <map>
 
+#include <Eigen/Core>
+#include <gtest/gtest.h>
+
 #include "delta/allocation/flight_allocation.hpp"
 #include "delta/runtime/topic.hpp"
-#include <Eigen/Core>
-
 #include "host_fixture.hpp"
 
 namespace delta::testing {
@@ -18,8 +17,8 @@ using namespace std::chrono_literals;
 
 TEST(SilTwinTest, SimulatedSensorsReachDdsAndCommandsLiftTheRobot) {
   const std::string link = TempPath("sim_pty");
-  ChildProcess sim({BinDir() + "/delta_sim", "--link", link, "--speed", "1", "--seconds", "30", "--domain", std::to_string(TestDomainId()),
-                    "--partition", TestDds().partition},
+  ChildProcess sim({BinDir() + "/delta_sim", "--link", link, "--speed", "1", "--seconds", "30", "--domain",
+                    std::to_string(TestDomainId()), "--partition", TestDds().partition},
                    TempPath("sim.log"));
   ASSERT_TRUE(WaitFor([&] { return access(link.c_str(), F_OK) == 0; }, 10s)) << sim.Log();
   auto bridge = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link}, "sil_bridge");
@@ -31,7 +30,8 @@ TEST(SilTwinTest, SimulatedSensorsReachDdsAndCommandsLiftTheRobot) {
   ASSERT_TRUE(WaitFor([&] { return imu.TakeLatest(s); }, 10s)) << bridge->Log();
   std::this_thread::sleep_for(1s);  // let it settle on the ground
   ASSERT_TRUE(imu.TakeLatest(s));
-  EXPECT_NEAR(Eigen::Vector3d(s.acc_mps2[0], s.acc_mps2[1], s.acc_mps2[2]).norm(), 9.81, 0.5) << "at rest the IMU reads gravity";
+  EXPECT_NEAR(Eigen::Vector3d(s.acc_mps2[0], s.acc_mps2[1], s.acc_mps2[2]).norm(), 9.81, 0.5)
+      << "at rest the IMU reads gravity";
   std::vector<runtime::Received<msg::MocapPose>> poses;
   mocap.Take(poses, 64);
   ASSERT_FALSE(poses.empty()) << "mocap on DDS";
@@ -60,7 +60,9 @@ TEST(SilTwinTest, SimulatedSensorsReachDdsAndCommandsLiftTheRobot) {
   poses.clear();
   mocap.Take(poses, 64);
   ASSERT_FALSE(poses.empty());
-  EXPECT_GT(poses.back().value.p_WB_m[2], z0 + 0.3) << "the commanded thrust lifted the simulated robot" << "\n" << sim.Log();
+  EXPECT_GT(poses.back().value.p_WB_m[2], z0 + 0.3) << "the commanded thrust lifted the simulated robot"
+                                                    << "\n"
+                                                    << sim.Log();
 }
 
 }  // namespace
@@ -79,11 +81,13 @@ ImuTrace RunLockstepTwin(const std::string& tag, unsigned seed) {
   const std::string link = TempPath(tag + "_pty");
   runtime::Participant p(TestDds(), {"observer", ""});
   runtime::Reader<msg::ImuSample> imu(p, msg::topic::kImu, runtime::QosClass::kStream, {2048});
-  ChildProcess sim({BinDir() + "/delta_sim", "--link", link, "--lockstep", "1", "--speed", "0", "--seconds", "3", "--seed", std::to_string(seed),
-                    "--domain", std::to_string(TestDomainId()), "--partition", TestDds().partition},
-                   TempPath(tag + "_sim.log"));
+  ChildProcess sim(
+      {BinDir() + "/delta_sim", "--link", link, "--lockstep", "1", "--speed", "0", "--seconds", "3", "--seed",
+       std::to_string(seed), "--domain", std::to_string(TestDomainId()), "--partition", TestDds().partition},
+      TempPath(tag + "_sim.log"));
   EXPECT_TRUE(WaitFor([&] { return access(link.c_str(), F_OK) == 0; }, 10s));
-  auto bridge = SpawnHost({"--sim-time", "--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link, "-p", "bridge.lockstep:=true"},
+  auto bridge = SpawnHost({"--sim-time", "--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link, "-p",
+                           "bridge.lockstep:=true"},
                           tag + "_bridge");
   EXPECT_TRUE(sim.Wait(60s).has_value()) << sim.Log();
   std::this_thread::sleep_for(200ms);
@@ -92,7 +96,8 @@ ImuTrace RunLockstepTwin(const std::string& tag, unsigned seed) {
   ImuTrace t;
   for (const auto& r : got) {
     const auto& s = r.value;
-    t.by_stamp[s.header.stamp_ns] = {s.acc_mps2[0], s.acc_mps2[1], s.acc_mps2[2], s.gyro_radps[0], s.gyro_radps[1], s.gyro_radps[2]};
+    t.by_stamp[s.header.stamp_ns] = {s.acc_mps2[0],   s.acc_mps2[1],   s.acc_mps2[2],
+                                     s.gyro_radps[0], s.gyro_radps[1], s.gyro_radps[2]};
   }
   t.sim_log = sim.Log();
   return t;
@@ -126,8 +131,16 @@ TEST(SilTwinTest, BringupFileBringsSensorAndBoardDataOntoDds) {
   runtime::Reader<msg::BatteryState> battery(p, msg::topic::kBattery, runtime::QosClass::kStream);
   runtime::Reader<msg::BoardStatus> status(p, msg::topic::kBoardStatus, runtime::QosClass::kLatched);
   runtime::Reader<msg::MocapPose> mocap(p, msg::topic::kMocapPose, runtime::QosClass::kStream);
-  std::vector<std::string> argv = {BinDir() + "/delta", "launch", SourceDir() + "/bringup/sil.yaml", "--all-local", "--duration", "6",
-                                   "--domain", std::to_string(TestDomainId()), "--partition", TestDds().partition};
+  std::vector<std::string> argv = {BinDir() + "/delta",
+                                   "launch",
+                                   SourceDir() + "/bringup/sil.yaml",
+                                   "--all-local",
+                                   "--duration",
+                                   "6",
+                                   "--domain",
+                                   std::to_string(TestDomainId()),
+                                   "--partition",
+                                   TestDds().partition};
   ChildProcess launch(argv, TempPath("sil_launch.log"));
   msg::ServoStates sv{};
   msg::BatteryState bat{};

@@ -15,7 +15,8 @@ using ::testing::HasSubstr;
 class SpinalLinkTest : public ::testing::Test {
  protected:
   std::unique_ptr<ChildProcess> StartBoard(const std::string& tag) {
-    return std::make_unique<ChildProcess>(std::vector<std::string>{BinDir() + "/delta_spinal_emulator", "--link", link_}, TempPath(tag + ".log"));
+    return std::make_unique<ChildProcess>(
+        std::vector<std::string>{BinDir() + "/delta_spinal_emulator", "--link", link_}, TempPath(tag + ".log"));
   }
   size_t ImuWithin(runtime::Reader<msg::ImuSample>& r, std::chrono::milliseconds window) {
     std::vector<runtime::Received<msg::ImuSample>> got;
@@ -34,7 +35,9 @@ TEST_F(SpinalLinkTest, ImuReachesDdsAt200HzAndTheBridgeReconnectsWhenTheBoardRet
   auto board = StartBoard("board1");
   ASSERT_TRUE(WaitFor([&] { return access(link_.c_str(), F_OK) == 0; }, 5s));
   runtime::Reader<msg::ImuSample> imu(p_, msg::topic::kImu, runtime::QosClass::kStream, {64});
-  auto bridge = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_, "-p", "bridge.reconnect_period_s:=0.2"}, "bridge");
+  auto bridge = SpawnHost(
+      {"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_, "-p", "bridge.reconnect_period_s:=0.2"},
+      "bridge");
   ASSERT_TRUE(WaitFor([&] { return ImuWithin(imu, 100ms) > 0; }, 10s)) << bridge->Log();
   const size_t n = ImuWithin(imu, 1000ms);
   EXPECT_GE(n, 160u) << "IMU at 200 Hz";
@@ -54,7 +57,13 @@ TEST_F(SpinalLinkTest, CommandsArmTheBoardAndAStaleStreamForcesALanding) {
   auto bridge = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_}, "bridge_arm");
   runtime::Writer<msg::ActuatorCommand> cmd(p_, msg::topic::kBoardCommand, runtime::QosClass::kCommand);
   runtime::Reader<msg::ImuSample> imu(p_, msg::topic::kImu, runtime::QosClass::kStream);
-  ASSERT_TRUE(WaitFor([&] { msg::ImuSample s; return imu.TakeLatest(s); }, 10s)) << bridge->Log();
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        msg::ImuSample s;
+        return imu.TakeLatest(s);
+      },
+      10s))
+      << bridge->Log();
   msg::ActuatorCommand c{};
   c.armed = true;
   c.rotor_count = 3;
@@ -94,7 +103,13 @@ TEST_F(SpinalLinkTest, ARestartedBridgeDisarmsTheBoardItFindsArmed) {
   for (int i = 0; i < 3; ++i) c.thrust_N[i] = 6.0;
   {
     auto bridge = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_}, "bridge_first");
-    ASSERT_TRUE(WaitFor([&] { msg::ImuSample s; return imu.TakeLatest(s); }, 10s)) << bridge->Log();
+    ASSERT_TRUE(WaitFor(
+        [&] {
+          msg::ImuSample s;
+          return imu.TakeLatest(s);
+        },
+        10s))
+        << bridge->Log();
     for (int k = 0; k < 50; ++k) {
       cmd.Write(c);
       std::this_thread::sleep_for(20ms);
@@ -106,25 +121,33 @@ TEST_F(SpinalLinkTest, ARestartedBridgeDisarmsTheBoardItFindsArmed) {
   // The board's own 500 ms failsafe: still armed, landing at its force-landing thrust.
   ASSERT_TRUE(WaitFor([&] { return board->Log().find("FORCE_LANDING") != std::string::npos; }, 3s)) << board->Log();
   auto bridge2 = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_}, "bridge_second");
-  ASSERT_TRUE(WaitFor([&] { msg::ImuSample s; return imu.TakeLatest(s); }, 10s)) << bridge2->Log();
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        msg::ImuSample s;
+        return imu.TakeLatest(s);
+      },
+      10s))
+      << bridge2->Log();
   msg::BoardStatus st{};
   c.armed = false;
   for (int i = 0; i < 3; ++i) c.thrust_N[i] = 0.0;
   bool saw_unknown = false;
-  const bool disarmed = WaitFor([&] {
-    cmd.Write(c);
-    std::this_thread::sleep_for(20ms);
-    if (!status.TakeLatest(st)) return false;
-    saw_unknown = saw_unknown || (st.link_up && !st.arm_state_known);
-    return st.arm_state_known && !st.armed;
-  }, 5s);
+  const bool disarmed = WaitFor(
+      [&] {
+        cmd.Write(c);
+        std::this_thread::sleep_for(20ms);
+        if (!status.TakeLatest(st)) return false;
+        saw_unknown = saw_unknown || (st.link_up && !st.arm_state_known);
+        return st.arm_state_known && !st.armed;
+      },
+      5s);
   EXPECT_TRUE(disarmed) << "known " << st.arm_state_known << " armed " << st.armed << "\n" << bridge2->Log();
   EXPECT_THAT(board->Log(), HasSubstr("board: DISARMED"));
 }
 
 TEST_F(SpinalLinkTest, LineNoiseIsSkippedAndTheStreamKeepsItsRate) {
-  ChildProcess sim({BinDir() + "/delta_sim", "--link", link_, "--speed", "1", "--seconds", "20", "--inject-garbage-hz", "50", "--domain",
-                    std::to_string(TestDomainId()), "--partition", TestDds().partition},
+  ChildProcess sim({BinDir() + "/delta_sim", "--link", link_, "--speed", "1", "--seconds", "20", "--inject-garbage-hz",
+                    "50", "--domain", std::to_string(TestDomainId()), "--partition", TestDds().partition},
                    TempPath("noisy_sim.log"));
   ASSERT_TRUE(WaitFor([&] { return access(link_.c_str(), F_OK) == 0; }, 10s));
   runtime::Reader<msg::ImuSample> imu(p_, msg::topic::kImu, runtime::QosClass::kStream, {64});

@@ -1,10 +1,10 @@
 // The supervisor is the only path to the board: a mode_supervisor in its own delta_host process,
 // fed over DDS by a fake estimator and fake allocators from this process.
-#include <gtest/gtest.h>
-
 #include <atomic>
 #include <cmath>
 #include <thread>
+
+#include <gtest/gtest.h>
 
 #include "delta/runtime/topic.hpp"
 #include "host_fixture.hpp"
@@ -154,14 +154,19 @@ TEST_F(SupervisorGatingTest, ArmIsRefusedWhileTheFlightAllocatorDoesNotSolve) {
   failing_ = true;
   std::this_thread::sleep_for(300ms);
   msg::ModeState m{};
-  ASSERT_TRUE(WaitFor([&] {
-    Request(delta_msg_CMD_ARM);
-    std::this_thread::sleep_for(200ms);
-    return mode_.TakeLatest(m) && m.last_request_id == id_ && !m.last_request_accepted &&
-           std::string(m.last_request_error).find("allocator") != std::string::npos;
-  }, 5s)) << m.last_request_error << "\n" << host_->Log();
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        Request(delta_msg_CMD_ARM);
+        std::this_thread::sleep_for(200ms);
+        return mode_.TakeLatest(m) && m.last_request_id == id_ && !m.last_request_accepted &&
+               std::string(m.last_request_error).find("allocator") != std::string::npos;
+      },
+      5s))
+      << m.last_request_error << "\n"
+      << host_->Log();
   EXPECT_EQ(std::string(m.last_request_error),
-            "arm: pre-arm check failed: allocator: the flight allocator does not solve for this shape (stage STAGE_LINEAR, solver failed)");
+            "arm: pre-arm check failed: allocator: the flight allocator does not solve for this shape (stage "
+            "STAGE_LINEAR, solver failed)");
   EXPECT_EQ(m.flight_state, delta_msg_FS_ARM_OFF);
   failing_ = false;
   EXPECT_TRUE(Arm()) << host_->Log();
@@ -177,7 +182,8 @@ TEST_F(SupervisorGatingTest, RepeatedAllocationFailuresForceALanding) {
   std::this_thread::sleep_for(300ms);
   msg::ModeState m{};
   ASSERT_TRUE(WaitFor([&] { return mode_.TakeLatest(m); }, 1s));
-  EXPECT_EQ(m.flight_state, delta_msg_FS_TAKEOFF) << "a short run of fallbacks is tolerated: " << m.last_transition_reason;
+  EXPECT_EQ(m.flight_state, delta_msg_FS_TAKEOFF)
+      << "a short run of fallbacks is tolerated: " << m.last_transition_reason;
   failing_ = true;
   ASSERT_TRUE(WaitMode(delta_msg_FS_FORCE_LANDING, &m)) << host_->Log();
   EXPECT_STREQ(m.last_transition_reason, "failsafe: flight allocation failed 10 times in a row");
@@ -206,7 +212,8 @@ TEST_F(SupervisorGatingTest, BadCommandsAreRefusedWithTheReason) {
   EXPECT_EQ(rc6, 0) << log6;
   auto [rc7, log7] = RunCli({"cmd", "joints", "0", "2.0946"});
   EXPECT_EQ(rc7, 1) << log7;
-  EXPECT_NE(log7.find("joints: q2 = 2.0946 rad outside the joint limits [-3.14159265, 2.0943951] (within 0.0001 rad of a limit counts as the limit)"),
+  EXPECT_NE(log7.find("joints: q2 = 2.0946 rad outside the joint limits [-3.14159265, 2.0943951] (within 0.0001 rad of "
+                      "a limit counts as the limit)"),
             std::string::npos)
       << log7;
   auto [rc8, log8] = RunCli({"cmd", "joints", "standard"});
@@ -226,7 +233,8 @@ TEST_F(SupervisorGatingTest, StandHandsTheBoardToTheGroundAllocatorAndStopsWhenI
   ASSERT_TRUE(Arm()) << host_->Log();
   Request(delta_msg_CMD_STAND);
   msg::ModeState m{};
-  ASSERT_TRUE(WaitFor([&] { return mode_.TakeLatest(m) && m.ground_mode == delta_msg_GM_STANDING; }, 5s)) << host_->Log();
+  ASSERT_TRUE(WaitFor([&] { return mode_.TakeLatest(m) && m.ground_mode == delta_msg_GM_STANDING; }, 5s))
+      << host_->Log();
   EXPECT_EQ(m.active_allocator, delta_msg_ALLOC_GROUND);
   auto [thrust, armed] = Observe(400ms);
   EXPECT_EQ(thrust, 19.0) << "the ground allocator's numbers reach the board";
@@ -286,7 +294,8 @@ TEST_F(SupervisorGatingTest, ABoardForceLandingInFlightIsFollowed) {
   fake_board_ = FakeBoard::kForceLanding;
   msg::ModeState m{};
   ASSERT_TRUE(WaitMode(delta_msg_FS_FORCE_LANDING, &m)) << host_->Log();
-  EXPECT_STREQ(m.last_transition_reason, "failsafe: the board is force landing (its own failsafe or the bridge's); following it");
+  EXPECT_STREQ(m.last_transition_reason,
+               "failsafe: the board is force landing (its own failsafe or the bridge's); following it");
   EXPECT_EQ(m.board_arm, delta_msg_BOARD_FORCE_LANDING);
 }
 
@@ -295,19 +304,27 @@ TEST_F(SupervisorGatingTest, ABoardForceLandingInFlightIsFollowed) {
 TEST_F(SupervisorGatingTest, ArmOffIsNotShownAsSafeWhileTheBoardStateIsUnknown) {
   fake_board_ = FakeBoard::kUnknown;
   msg::ModeState m{};
-  ASSERT_TRUE(WaitFor([&] { return mode_.TakeLatest(m) && m.board_arm == delta_msg_BOARD_UNKNOWN; }, 5s)) << host_->Log();
+  ASSERT_TRUE(WaitFor([&] { return mode_.TakeLatest(m) && m.board_arm == delta_msg_BOARD_UNKNOWN; }, 5s))
+      << host_->Log();
   EXPECT_EQ(m.flight_state, delta_msg_FS_ARM_OFF);
-  EXPECT_NE(std::string(m.last_transition_reason).find("board not confirmed disarmed (BOARD_UNKNOWN)"), std::string::npos) << m.last_transition_reason;
-  ASSERT_TRUE(WaitFor([&] {
-    Request(delta_msg_CMD_ARM);
-    std::this_thread::sleep_for(200ms);
-    return mode_.TakeLatest(m) && m.last_request_id == id_ && !m.last_request_accepted;
-  }, 5s)) << host_->Log();
+  EXPECT_NE(std::string(m.last_transition_reason).find("board not confirmed disarmed (BOARD_UNKNOWN)"),
+            std::string::npos)
+      << m.last_transition_reason;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        Request(delta_msg_CMD_ARM);
+        std::this_thread::sleep_for(200ms);
+        return mode_.TakeLatest(m) && m.last_request_id == id_ && !m.last_request_accepted;
+      },
+      5s))
+      << host_->Log();
   EXPECT_EQ(std::string(m.last_request_error),
-            "arm: pre-arm check failed: board: arm state unknown (no ARM_OFF acknowledged since the bridge started; it is re-sent at 2 Hz)");
+            "arm: pre-arm check failed: board: arm state unknown (no ARM_OFF acknowledged since the bridge started; it "
+            "is re-sent at 2 Hz)");
   fake_board_ = FakeBoard::kDisarmed;
   ASSERT_TRUE(WaitFor([&] { return mode_.TakeLatest(m) && m.board_arm == delta_msg_BOARD_DISARMED; }, 5s));
-  EXPECT_EQ(std::string(m.last_transition_reason).find("board not confirmed"), std::string::npos) << m.last_transition_reason;
+  EXPECT_EQ(std::string(m.last_transition_reason).find("board not confirmed"), std::string::npos)
+      << m.last_transition_reason;
   EXPECT_TRUE(Arm()) << host_->Log();
 }
 
@@ -322,7 +339,8 @@ class SupervisorRestartTest : public SupervisorGatingTest {
 TEST_F(SupervisorRestartTest, ASupervisorStartingOverAnArmedBoardForceLandsInsteadOfDisarming) {
   msg::ModeState m{};
   ASSERT_TRUE(WaitMode(delta_msg_FS_FORCE_LANDING, &m)) << host_->Log();
-  EXPECT_STREQ(m.last_transition_reason, "board found force landing at supervisor start-up: force landing, disarm at rest");
+  EXPECT_STREQ(m.last_transition_reason,
+               "board found force landing at supervisor start-up: force landing, disarm at rest");
   auto [thrust, armed] = Observe(1000ms);
   EXPECT_EQ(thrust, -1.0) << "no board command at all while force landing (armed " << armed << ")";
   mode_.TakeLatest(m);

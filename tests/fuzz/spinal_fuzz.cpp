@@ -41,9 +41,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // The raw input as a payload of every type, too.
   frames.push_back(Frame{0, std::vector<uint8_t>(data, data + size)});
   for (const auto& f : frames) {
-    TryAll<FourAxisCommand, ImuDelta, ImuMaster, RollPitchYawTerms, TorqueAllocationMatrixInv, DesireCoordDelta, DesireCoordMaster, PwmInfo,
-           UavInfo, FlightConfigCmd, ServoStates, ServoControlCmd, ServoTorqueCmd, ServoTorqueStates, Pwms, Header, Time, Vector3Stamped,
-           TopicInfo, Log>(f.payload);
+    TryAll<FourAxisCommand, ImuDelta, ImuMaster, RollPitchYawTerms, TorqueAllocationMatrixInv, DesireCoordDelta,
+           DesireCoordMaster, PwmInfo, UavInfo, FlightConfigCmd, ServoStates, ServoControlCmd, ServoTorqueCmd,
+           ServoTorqueStates, Pwms, Header, Time, Vector3Stamped, TopicInfo, Log>(f.payload);
   }
   return 0;
 }

@@ -1,10 +1,11 @@
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
+#include "delta/runtime/bringup.hpp"
 
 #include <filesystem>
 #include <fstream>
 
-#include "delta/runtime/bringup.hpp"
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include "delta/runtime/error.hpp"
 #include "test_domain.hpp"
 
@@ -91,20 +92,26 @@ TEST(BringupTest, ExecutorNeedsPeriodOrTrigger) {
               HasSubstr("processes.a.executors.e: needs period_ms, rate_hz or trigger"));
 }
 
-
 TEST(BringupTest, TriggerEveryNeedsATriggerAndAPositiveCount) {
-  EXPECT_THAT(Error("processes:\n  a:\n    components: [x]\n    executors:\n      e: {rate_hz: 100, every: 2, members: [x]}\n"),
-              HasSubstr("processes.a.executors.e.every: only with a trigger"));
-  EXPECT_THAT(Error("processes:\n  a:\n    components: [x]\n    executors:\n      e: {trigger: x.in, every: 0, members: [x]}\n"),
-              HasSubstr("processes.a.executors.e.every: must be in 1..1000, got 0"));
+  EXPECT_THAT(
+      Error("processes:\n  a:\n    components: [x]\n    executors:\n      e: {rate_hz: 100, every: 2, members: [x]}\n"),
+      HasSubstr("processes.a.executors.e.every: only with a trigger"));
+  EXPECT_THAT(
+      Error(
+          "processes:\n  a:\n    components: [x]\n    executors:\n      e: {trigger: x.in, every: 0, members: [x]}\n"),
+      HasSubstr("processes.a.executors.e.every: must be in 1..1000, got 0"));
 }
 
 TEST(BringupTest, ExecutorThreadPolicyIsParsedAndItsRangesChecked) {
-  const std::string head = "processes:\n  a:\n    components: [x]\n    executors:\n      e: {rate_hz: 100, members: [x], ";
-  EXPECT_THAT(Error(head + "rt_priority: 0}\n"), HasSubstr("processes.a.executors.e.rt_priority: must be in 1..99 (SCHED_FIFO), got 0"));
+  const std::string head =
+      "processes:\n  a:\n    components: [x]\n    executors:\n      e: {rate_hz: 100, members: [x], ";
+  EXPECT_THAT(Error(head + "rt_priority: 0}\n"),
+              HasSubstr("processes.a.executors.e.rt_priority: must be in 1..99 (SCHED_FIFO), got 0"));
   EXPECT_THAT(Error(head + "rt_priority: 120}\n"), HasSubstr("got 120"));
-  EXPECT_THAT(Error(head + "cpus: 1}\n"), HasSubstr("processes.a.executors.e.cpus: must be a non-empty list of CPU numbers"));
-  EXPECT_THAT(Error(head + "cpus: [0, -1]}\n"), HasSubstr("processes.a.executors.e.cpus: CPU numbers are 0..1023, got -1"));
+  EXPECT_THAT(Error(head + "cpus: 1}\n"),
+              HasSubstr("processes.a.executors.e.cpus: must be a non-empty list of CPU numbers"));
+  EXPECT_THAT(Error(head + "cpus: [0, -1]}\n"),
+              HasSubstr("processes.a.executors.e.cpus: CPU numbers are 0..1023, got -1"));
   EXPECT_THAT(Error(head + "priority: 80}\n"), HasSubstr("priority"));
   const auto p = (fs::temp_directory_path() / ("delta_bringup_ok_" + std::to_string(getpid()) + ".yaml")).string();
   std::ofstream(p) << head << "rt_priority: 80, cpus: [1, 0]}\n";

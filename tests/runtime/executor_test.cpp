@@ -1,20 +1,21 @@
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
+#include "delta/runtime/executor.hpp"
 
 #include <atomic>
 #include <functional>
 #include <thread>
 
-#include "delta/runtime/executor.hpp"
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include "test_rig.hpp"
 
 namespace delta::runtime {
 namespace {
 
 using namespace std::chrono_literals;
-using testing::TestRig;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
+using testing::TestRig;
 
 constexpr std::string_view kA = "delta/test/a";
 constexpr std::string_view kB = "delta/test/b";
@@ -25,14 +26,16 @@ class Counter final : public Component {
   explicit Counter(std::vector<std::string>* log) : log_(log) {}
   void Declare(Declarations& d) override {
     out_ = &d.Output<msg::MocapPose>("a", kA, QosClass::kStream);
-    d.Step("count", [this](const TickContext& c) {
-      log_->push_back("counter@" + std::to_string(c.now.ns));
-      msg::MocapPose p{};
-      p.p_WB_m[0] = static_cast<double>(c.tick);
-      p.tracking_valid = true;
-      out_->Publish(p);
-      return StepStatus::Ok();
-    }, {.period = 10ms});
+    d.Step("count",
+           [this](const TickContext& c) {
+             log_->push_back("counter@" + std::to_string(c.now.ns));
+             msg::MocapPose p{};
+             p.p_WB_m[0] = static_cast<double>(c.tick);
+             p.tracking_valid = true;
+             out_->Publish(p);
+             return StepStatus::Ok();
+           },
+           {.period = 10ms});
   }
   OutputPort<msg::MocapPose>* out_ = nullptr;
   std::vector<std::string>* log_;
@@ -49,13 +52,15 @@ class Relay final : public Component {
     msg::MocapPose safe{};
     safe.p_WB_m[0] = -1.0;
     out_->SetSafeValue(safe);
-    d.Step("relay", [this](const TickContext& c) {
-      const double seen = in_->has_value() ? in_->value().p_WB_m[0] : 0.0;
-      log_->push_back("relay@" + std::to_string(c.now.ns) + " saw " + std::to_string(static_cast<int>(seen)));
-      if (fail_) return StepStatus::Error("injected failure");
-      if (in_->has_value()) out_->Publish(in_->value());
-      return StepStatus::Ok();
-    }, {.period = 10ms});
+    d.Step("relay",
+           [this](const TickContext& c) {
+             const double seen = in_->has_value() ? in_->value().p_WB_m[0] : 0.0;
+             log_->push_back("relay@" + std::to_string(c.now.ns) + " saw " + std::to_string(static_cast<int>(seen)));
+             if (fail_) return StepStatus::Error("injected failure");
+             if (in_->has_value()) out_->Publish(in_->value());
+             return StepStatus::Ok();
+           },
+           {.period = 10ms});
   }
   InputPort<msg::MocapPose>* in_ = nullptr;
   OutputPort<msg::MocapPose>* out_ = nullptr;
@@ -202,7 +207,6 @@ TEST(ExecutorTest, PostedWorkRunsBeforeTheNextTick) {
   EXPECT_THAT(log, ElementsAre("posted", "counter@10000000"));
 }
 
-
 // 100 Hz control on a 200 Hz sensor chain: every second trigger sample runs the members.
 TEST(ExecutorTest, TriggerEveryNRunsOnEveryNthSample) {
   TestRig rig;
@@ -229,10 +233,12 @@ TEST(ExecutorTest, TriggerEveryNRunsOnEveryNthSample) {
 class TickCounter final : public Component {
  public:
   void Declare(Declarations& d) override {
-    d.Step("count", [this](const TickContext&) {
-      ticks.fetch_add(1);
-      return StepStatus::Ok();
-    }, {.period = 10ms});
+    d.Step("count",
+           [this](const TickContext&) {
+             ticks.fetch_add(1);
+             return StepStatus::Ok();
+           },
+           {.period = 10ms});
   }
   std::atomic<int> ticks{0};
 };

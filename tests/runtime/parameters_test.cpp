@@ -1,11 +1,12 @@
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
+#include "delta/runtime/parameters.hpp"
 
 #include <filesystem>
 #include <fstream>
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include "delta/runtime/error.hpp"
-#include "delta/runtime/parameters.hpp"
 
 namespace delta::runtime {
 namespace {
@@ -24,10 +25,19 @@ class ParametersTest : public ::testing::Test {
   }
   ParameterSet Schema() {
     ParameterSet s("allocator");
-    s.Declare({.name = "rate_hz", .type = ParamType::kDouble, .default_value = 100.0, .unit = "Hz", .min = 1.0, .max = 1000.0,
-               .description = "rate", .dynamic = false});
-    s.Declare({.name = "gains.kp", .type = ParamType::kDoubleList, .default_value = std::vector<double>{1, 1, 1},
-               .min = 0.0, .dynamic = true});
+    s.Declare({.name = "rate_hz",
+               .type = ParamType::kDouble,
+               .default_value = 100.0,
+               .unit = "Hz",
+               .min = 1.0,
+               .max = 1000.0,
+               .description = "rate",
+               .dynamic = false});
+    s.Declare({.name = "gains.kp",
+               .type = ParamType::kDoubleList,
+               .default_value = std::vector<double>{1, 1, 1},
+               .min = 0.0,
+               .dynamic = true});
     s.Declare({.name = "max_iterations", .type = ParamType::kInt, .default_value = int64_t{50}, .min = 1.0});
     return s;
   }
@@ -46,7 +56,9 @@ class ParametersTest : public ::testing::Test {
 
 TEST_F(ParametersTest, LoadsRos2LayoutWithNestedKeysAndWildcard) {
   ParameterSources src;
-  src.AddFile(Write("a.yaml", "/**:\n  ros__parameters:\n    rate_hz: 200.0\nallocator:\n  ros__parameters:\n    gains:\n      kp: [1.5, 2.0, 0.5]\n"));
+  src.AddFile(Write("a.yaml",
+                    "/**:\n  ros__parameters:\n    rate_hz: 200.0\nallocator:\n  ros__parameters:\n    gains:\n      "
+                    "kp: [1.5, 2.0, 0.5]\n"));
   auto s = Schema();
   s.Bind(src.For("allocator"), src.Wildcard());
   EXPECT_EQ(s.As<double>("rate_hz"), 200.0);
@@ -89,10 +101,16 @@ TEST_F(ParametersTest, OutOfRangeIsAnErrorWithRangeAndUnit) {
 
 TEST_F(ParametersTest, MissingRosParametersLevelIsRejected) {
   ParameterSources src;
-  EXPECT_THAT([&] {
-    try { src.AddFile(Write("bad.yaml", "allocator:\n  rate_hz: 3\n")); } catch (const ConfigError& e) { return std::string(e.what()); }
-    return std::string();
-  }(), HasSubstr("bad.yaml:1: component 'allocator' must contain 'ros__parameters:'"));
+  EXPECT_THAT(
+      [&] {
+        try {
+          src.AddFile(Write("bad.yaml", "allocator:\n  rate_hz: 3\n"));
+        } catch (const ConfigError& e) {
+          return std::string(e.what());
+        }
+        return std::string();
+      }(),
+      HasSubstr("bad.yaml:1: component 'allocator' must contain 'ros__parameters:'"));
 }
 
 TEST_F(ParametersTest, MalformedOverrideIsRejected) {
@@ -117,7 +135,8 @@ TEST_F(ParametersTest, RuntimeSetRefusesReadOnlyAndValidatesDynamic) {
 
 TEST_F(ParametersTest, DumpUsesRos2Layout) {
   auto s = Schema();
-  EXPECT_EQ(s.Dump(), "allocator:\n  ros__parameters:\n    rate_hz: 100\n    gains.kp: [1, 1, 1]\n    max_iterations: 50\n");
+  EXPECT_EQ(s.Dump(),
+            "allocator:\n  ros__parameters:\n    rate_hz: 100\n    gains.kp: [1, 1, 1]\n    max_iterations: 50\n");
 }
 
 TEST_F(ParametersTest, DefaultOutOfRangeIsADeclarationError) {

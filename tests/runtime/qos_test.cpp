@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include <thread>
+
+#include <gtest/gtest.h>
 
 #include "delta/runtime/topic.hpp"
 #include "test_domain.hpp"

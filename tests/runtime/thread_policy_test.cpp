@@ -1,13 +1,14 @@
+#include "delta/runtime/thread_policy.hpp"
+
+#include <thread>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <pthread.h>
 #include <sched.h>
 #include <unistd.h>
 
-#include <thread>
-
 #include "delta/runtime/error.hpp"
-#include "delta/runtime/thread_policy.hpp"
 
 namespace delta::runtime {
 namespace {

@@ -3,13 +3,13 @@
 // flight envelope; the campaign tool groups failures and refuses bad seed lists; and the landing
 // that failed at 7b1c6e1 (hover, seed 102: the gimbals turned by pi on the floor and pressed the
 // robot down at ~57 N) now completes.
-#include <gtest/gtest.h>
-
 #include <fstream>
 #include <sstream>
 
-#include "metrics_file.hpp"
+#include <gtest/gtest.h>
+
 #include "../component/host_fixture.hpp"
+#include "metrics_file.hpp"
 
 namespace delta::testing {
 namespace {
@@ -32,7 +32,8 @@ class SeedCampaign : public ::testing::TestWithParam<CampaignCase> {};
 
 TEST_P(SeedCampaign, EverySeedEndsOnTheGroundDisarmedWithinTheEnvelope) {
   const std::string out = TempPath(std::string("campaign_") + GetParam().scenario);
-  auto [rc, log] = RunCli({"scenario", "campaign", GetParam().scenario, "--seeds", GetParam().seeds, "--container", "--out", out}, 190s);
+  auto [rc, log] = RunCli(
+      {"scenario", "campaign", GetParam().scenario, "--seeds", GetParam().seeds, "--container", "--out", out}, 190s);
   const std::string summary = Read(out + "/summary.md");
   EXPECT_EQ(rc, 0) << log << "\n" << summary;
   EXPECT_NE(summary.find("succeeded 5 of 5 (100.0 %)"), std::string::npos) << summary;
@@ -43,14 +44,17 @@ TEST_P(SeedCampaign, EverySeedEndsOnTheGroundDisarmedWithinTheEnvelope) {
 
 INSTANTIATE_TEST_SUITE_P(Missions, SeedCampaign,
                          ::testing::Values(CampaignCase{"hover", "1001-1005"}, CampaignCase{"circle", "1011-1015"},
-                                           CampaignCase{"aerial_transform", "1021-1025"}, CampaignCase{"failsafe_mocap_loss", "1031-1035"},
-                                           CampaignCase{"air_ground", "1041-1045"}, CampaignCase{"stand_up", "1051-1055"}),
+                                           CampaignCase{"aerial_transform", "1021-1025"},
+                                           CampaignCase{"failsafe_mocap_loss", "1031-1035"},
+                                           CampaignCase{"air_ground", "1041-1045"},
+                                           CampaignCase{"stand_up", "1051-1055"}),
                          [](const auto& info) { return std::string(info.param.scenario); });
 
 // The failing case found with the campaign tool at 7b1c6e1, replayed on the same robot and noise.
 TEST(LandingRegression, HoverSeed102TouchesDownRampsToIdleAndDisarms) {
   const std::string out = TempPath("hover_102");
-  auto [rc, log] = RunCli({"scenario", "run", "hover", "--seed", "102", "--container", "--nominal", "--out", out}, 150s);
+  auto [rc, log] =
+      RunCli({"scenario", "run", "hover", "--seed", "102", "--container", "--nominal", "--out", out}, 150s);
   ASSERT_EQ(rc, 0) << log;
   const MetricsFile m(out + "/metrics.json");
   EXPECT_TRUE(m.Flag("completed")) << m.text();
@@ -82,7 +86,9 @@ TEST(CampaignTool, FailuresAreGroupedBySeedAndExitNonZero) {
   const std::string out = TempPath("campaign_failing");
   auto [rc, log] = RunCli({"scenario", "campaign", "no_such_mission", "--seeds", "4,7", "--out", out}, 60s);
   EXPECT_EQ(rc, 1) << log;
-  EXPECT_NE(log.find("FAILED: 2 seed(s) failed; they are listed by reason in " + out + "/summary.md"), std::string::npos) << log;
+  EXPECT_NE(log.find("FAILED: 2 seed(s) failed; they are listed by reason in " + out + "/summary.md"),
+            std::string::npos)
+      << log;
   const std::string summary = Read(out + "/summary.md");
   EXPECT_NE(summary.find("succeeded 0 of 2"), std::string::npos) << summary;
   EXPECT_NE(summary.find("| 4 7 |"), std::string::npos) << "one reason, both seeds\n" << summary;

@@ -6,9 +6,9 @@
 // failsafe within the table's reaction time.
 #include <gtest/gtest.h>
 
+#include "../component/host_fixture.hpp"
 #include "metrics_file.hpp"
 #include "scenario/drill_table.hpp"
-#include "../component/host_fixture.hpp"
 
 namespace delta::testing {
 namespace {
@@ -21,10 +21,13 @@ class FaultDrill : public ::testing::TestWithParam<DrillCell> {};
 TEST_P(FaultDrill, EndsAsTheTableSaysDisarmedOnTheFloorWithHostAndBoardAgreeing) {
   const DrillCell cell = GetParam();
   const auto cells = tools::AllDrillCells();
-  const auto index = std::find_if(cells.begin(), cells.end(), [&](const DrillCell& c) { return tools::DrillName(c) == tools::DrillName(cell); }) - cells.begin();
+  const auto index = std::find_if(cells.begin(), cells.end(),
+                                  [&](const DrillCell& c) { return tools::DrillName(c) == tools::DrillName(cell); }) -
+                     cells.begin();
   const std::string seed = std::to_string(4000 + index);  // a seed of its own, not one the missions were tuned on
   const std::string out = TempPath("drill_" + std::to_string(index));
-  auto [rc, log] = RunCli({"scenario", "run", "drill", "--drill", tools::DrillName(cell), "--seed", seed, "--out", out}, 150s);
+  auto [rc, log] =
+      RunCli({"scenario", "run", "drill", "--drill", tools::DrillName(cell), "--seed", seed, "--out", out}, 150s);
   const MetricsFile m(out + "/metrics.json");
   const auto expected = tools::ExpectedOutcome(cell);
   EXPECT_EQ(rc, 0) << "seed " << seed << "\n" << log.substr(log.size() > 6000 ? log.size() - 6000 : 0);
@@ -48,10 +51,13 @@ INSTANTIATE_TEST_SUITE_P(Matrix, FaultDrill, ::testing::ValuesIn(tools::AllDrill
 // lands through it and disarms (it had stopped every process in flight, the board left alone).
 TEST(FaultDrillAsShipped, ARequiredBridgeWithoutRestartsKilledInHoverStillEndsDisarmed) {
   const std::string out = TempPath("drill_no_restart");
-  auto [rc, log] = RunCli({"scenario", "run", "drill", "--drill", "bridge:kill:hover", "--no-restart", "--seed", "4101", "--out", out}, 150s);
+  auto [rc, log] = RunCli(
+      {"scenario", "run", "drill", "--drill", "bridge:kill:hover", "--no-restart", "--seed", "4101", "--out", out},
+      150s);
   const MetricsFile m(out + "/metrics.json");
   EXPECT_EQ(rc, 0) << log.substr(log.size() > 6000 ? log.size() - 6000 : 0);
-  EXPECT_NE(log.find("safe stop: starting 'bridge' once more"), std::string::npos) << log.substr(log.size() > 6000 ? log.size() - 6000 : 0);
+  EXPECT_NE(log.find("safe stop: starting 'bridge' once more"), std::string::npos)
+      << log.substr(log.size() > 6000 ? log.size() - 6000 : 0);
   EXPECT_TRUE(m.Flag("host_and_board_agree")) << m.text();
   EXPECT_LE(m.Number("thrust_above_idle_after_touchdown_s"), 2.0) << m.text();
 }

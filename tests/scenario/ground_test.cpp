@@ -1,11 +1,11 @@
 // Ground scenarios in lockstep: the flight stack plus the ground allocator in the SIL twin,
 // driven through the supervisor as a user would.
-#include <gtest/gtest.h>
-
 #include <cmath>
 
-#include "metrics_file.hpp"
+#include <gtest/gtest.h>
+
 #include "../component/host_fixture.hpp"
+#include "metrics_file.hpp"
 
 namespace delta::testing {
 namespace {
@@ -28,7 +28,9 @@ TEST(StandUpScenario, StandsWithBothProfilesAndMinimumJerkLagsLess) {
     EXPECT_LT(m.Number("max_thrust_N"), 26.5) << m.text();
     EXPECT_LT(m.Number("allocation_fallbacks"), 5.0) << "the exact solver serves (almost) every tick\n" << m.text();
     EXPECT_GT(m.Number("ground_commands"), 500.0) << m.text();
-    EXPECT_LE(m.Number("max_friction_ratio"), m.Number("friction_mu") + 1e-6) << "inside the friction pyramid on every command\n" << m.text();
+    EXPECT_LE(m.Number("max_friction_ratio"), m.Number("friction_mu") + 1e-6)
+        << "inside the friction pyramid on every command\n"
+        << m.text();
     EXPECT_LE(m.Number("max_constraint_violation"), 1e-6) << m.text();
     delay[k] = m.Number("max_delay_s");
     RecordProperty(std::string("max_delay_s_") + profiles[k], std::to_string(delay[k]));
@@ -67,7 +69,8 @@ TEST(StandUpScenario, SameSeedGivesIdenticalMetricsAndProfileInEitherDeployment)
     runs[run] = ReadSeededRun(out, "stand_up.csv");
   }
   EXPECT_EQ(runs[0].simulated_metrics.value("seed", -1), 5) << runs[0].simulated_metrics.dump(2);
-  EXPECT_EQ(runs[0].simulated_metrics, runs[1].simulated_metrics) << nlohmann::json::diff(runs[0].simulated_metrics, runs[1].simulated_metrics).dump(2);
+  EXPECT_EQ(runs[0].simulated_metrics, runs[1].simulated_metrics)
+      << nlohmann::json::diff(runs[0].simulated_metrics, runs[1].simulated_metrics).dump(2);
   EXPECT_GT(runs[0].csv.size(), 10000u);
   EXPECT_TRUE(runs[0].csv == runs[1].csv) << "the stand-up profiles differ";
 }
@@ -93,8 +96,11 @@ TEST(AirGroundScenario, FliesLandsStandsRollsLiesDownAndFliesAgain) {
   ASSERT_EQ(rc, 0) << log;
   const MetricsFile m(out + "/metrics.json");
   EXPECT_TRUE(m.Flag("completed")) << m.text();
-  for (const char* mode : {"GM_STANDING", "GM_ROLLING", "GM_DOWN", "FS_HOVER"}) EXPECT_NE(m.text().find(mode), std::string::npos) << mode;
-  EXPECT_NE(m.text().find("ALLOC_GROUND -> ALLOC_FLIGHT"), std::string::npos) << "the take-off from lying is a hand-over\n" << m.text();
+  for (const char* mode : {"GM_STANDING", "GM_ROLLING", "GM_DOWN", "FS_HOVER"})
+    EXPECT_NE(m.text().find(mode), std::string::npos) << mode;
+  EXPECT_NE(m.text().find("ALLOC_GROUND -> ALLOC_FLIGHT"), std::string::npos)
+      << "the take-off from lying is a hand-over\n"
+      << m.text();
   EXPECT_LT(m.Number("max_thrust_jump_max_N"), 2.0) << m.text();
   EXPECT_GE(m.Number("rolled_m"), 2.0) << m.text();
 }

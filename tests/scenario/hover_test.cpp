@@ -1,26 +1,26 @@
 // Scenario: the flight stack in the SIL twin, five processes from a bringup file, driven through
 // the supervisor exactly as a user would: arm, take off to 0.8 m, hover, land.
-#include <gtest/gtest.h>
-#include <signal.h>
-
 #include <array>
 #include <cmath>
 #include <fstream>
 #include <regex>
 #include <sstream>
 
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include "../component/host_fixture.hpp"
 #include "delta/runtime/topic.hpp"
 #include "metrics_file.hpp"
 #include "private_bringup.hpp"
-#include "../component/host_fixture.hpp"
 
 namespace delta::testing {
 namespace {
 
 using namespace std::chrono_literals;
 
-
-msg::ModeState WaitState(runtime::Reader<msg::ModeState>& r, delta_msg_FlightState want, std::chrono::milliseconds timeout) {
+msg::ModeState WaitState(runtime::Reader<msg::ModeState>& r, delta_msg_FlightState want,
+                         std::chrono::milliseconds timeout) {
   msg::ModeState s{};
   WaitFor([&] { return r.TakeLatest(s) && s.flight_state == want; }, timeout);
   return s;
@@ -30,9 +30,10 @@ msg::ModeState WaitState(runtime::Reader<msg::ModeState>& r, delta_msg_FlightSta
 class FlyingStack {
  public:
   FlyingStack()
-      : bringup_(SourceDir() + "/bringup/sil_flight.yaml", "/tmp/delta_spinal_flight", TempPath("flight_pty"), "test_" + std::to_string(getpid())),
-        launch({BinDir() + "/delta", "launch", bringup_.path(), "--all-local", "--duration", "60", "--domain", std::to_string(TestDomainId()),
-                "--partition", TestDds().partition},
+      : bringup_(SourceDir() + "/bringup/sil_flight.yaml", "/tmp/delta_spinal_flight", TempPath("flight_pty"),
+                 "test_" + std::to_string(getpid())),
+        launch({BinDir() + "/delta", "launch", bringup_.path(), "--all-local", "--duration", "60", "--domain",
+                std::to_string(TestDomainId()), "--partition", TestDds().partition},
                TempPath("hover_launch.log")),
         p_(TestDds(), {"scenario", ""}),
         state(p_, msg::topic::kRobotState, runtime::QosClass::kStream),
@@ -51,7 +52,8 @@ class FlyingStack {
   // Waits for the stack, records the start position on the ground, arms and takes off to HOVER.
   void ArmAndTakeOff() {
     msg::RobotState s{};
-    ASSERT_TRUE(WaitFor([&] { return state.TakeLatest(s) && s.valid && s.health == delta_msg_EST_OK; }, 20s)) << launch.Log();
+    ASSERT_TRUE(WaitFor([&] { return state.TakeLatest(s) && s.valid && s.health == delta_msg_EST_OK; }, 20s))
+        << launch.Log();
     ASSERT_TRUE(WaitFor([&] { return cmd_.matched() > 0; }, 10s));
     std::this_thread::sleep_for(1500ms);  // the twin starts 0.6 m up and settles on the ground first
     ASSERT_TRUE(WaitFor([&] { return state.TakeLatest(s); }, 2s));
@@ -127,13 +129,15 @@ TEST(LockstepScenario, SameSeedGivesIdenticalMetricsAndTrajectoryInEitherDeploym
   SeededRun runs[2];
   for (int run = 0; run < 2; ++run) {
     const std::string out = TempPath("hover_lockstep_" + std::to_string(run));
-    auto [rc, log] = RunCli({"scenario", "run", "hover", run == 0 ? "--lockstep" : "--container", "--seed", "7", "--out", out}, 150s);
+    auto [rc, log] = RunCli(
+        {"scenario", "run", "hover", run == 0 ? "--lockstep" : "--container", "--seed", "7", "--out", out}, 150s);
     ASSERT_EQ(rc, 0) << log;
     runs[run] = ReadSeededRun(out, "hover.csv");
   }
   EXPECT_EQ(runs[0].simulated_metrics.value("seed", -1), 7) << runs[0].simulated_metrics.dump(2);
   EXPECT_EQ(runs[0].simulated_metrics.value("landed", false), true) << runs[0].simulated_metrics.dump(2);
-  EXPECT_EQ(runs[0].simulated_metrics, runs[1].simulated_metrics) << nlohmann::json::diff(runs[0].simulated_metrics, runs[1].simulated_metrics).dump(2);
+  EXPECT_EQ(runs[0].simulated_metrics, runs[1].simulated_metrics)
+      << nlohmann::json::diff(runs[0].simulated_metrics, runs[1].simulated_metrics).dump(2);
   EXPECT_GT(runs[0].csv.size(), 10000u);
   EXPECT_TRUE(runs[0].csv == runs[1].csv) << "trajectories differ";
 }
@@ -142,8 +146,8 @@ TEST(LockstepScenario, SameSeedGivesIdenticalMetricsAndTrajectoryInEitherDeploym
 // must notice (its input goes stale), force-land, and stop the motors on the ground.
 struct DeathCase {
   const char* process;
-  const char* reaction;   // FORCE_LANDING reason
-  const char* finish;     // ARM_OFF reason
+  const char* reaction;  // FORCE_LANDING reason
+  const char* finish;    // ARM_OFF reason
 };
 
 void PrintTo(const DeathCase& c, std::ostream* os) { *os << c.process; }
@@ -155,35 +159,43 @@ TEST_P(ComponentDeathScenario, KillingAComponentInHoverForceLandsAndDisarms) {
   ASSERT_NO_FATAL_FAILURE(stack.ArmAndTakeOff());
   std::smatch m;
   const std::string log = stack.launch.Log();
-  ASSERT_TRUE(std::regex_search(log, m, std::regex(std::string("started '") + GetParam().process + "' \\(pid ([0-9]+)\\)"))) << log;
+  ASSERT_TRUE(
+      std::regex_search(log, m, std::regex(std::string("started '") + GetParam().process + "' \\(pid ([0-9]+)\\)")))
+      << log;
   const auto killed_at = std::chrono::steady_clock::now();
   ASSERT_EQ(kill(static_cast<pid_t>(std::stoi(m[1])), SIGKILL), 0);
   const auto landing = WaitState(stack.mode, delta_msg_FS_FORCE_LANDING, 2s);
   const double reaction_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count();
   ASSERT_EQ(landing.flight_state, delta_msg_FS_FORCE_LANDING) << landing.last_transition_reason;
   EXPECT_STREQ(landing.last_transition_reason, GetParam().reaction);
-  EXPECT_LT(reaction_s, 0.7) << "stale inputs are detected within their max_age (100 ms command, 500 ms state), before the board's 500 ms failsafe matters";
+  EXPECT_LT(reaction_s, 0.7) << "stale inputs are detected within their max_age (100 ms command, 500 ms state), before "
+                                "the board's 500 ms failsafe matters";
   RecordProperty(std::string(GetParam().process) + "_death_reaction_s", std::to_string(reaction_s));
   const auto off = WaitState(stack.mode, delta_msg_FS_ARM_OFF, 20s);
   EXPECT_EQ(off.flight_state, delta_msg_FS_ARM_OFF) << off.last_transition_reason << "\n" << stack.launch.Log();
   // ARM_OFF is what the supervisor commands; until the board acknowledges it the state says so.
   msg::ModeState confirmed = off;
-  WaitFor([&] {
-    stack.mode.TakeLatest(confirmed);
-    return confirmed.board_arm == delta_msg_BOARD_DISARMED;
-  }, 3s);
+  WaitFor(
+      [&] {
+        stack.mode.TakeLatest(confirmed);
+        return confirmed.board_arm == delta_msg_BOARD_DISARMED;
+      },
+      3s);
   EXPECT_EQ(confirmed.board_arm, delta_msg_BOARD_DISARMED) << confirmed.last_transition_reason;
   // "(IMU)" is appended when the restarted estimator is not healthy yet at touchdown.
-  EXPECT_EQ(std::string(confirmed.last_transition_reason).rfind(GetParam().finish, 0), 0u) << confirmed.last_transition_reason;
+  EXPECT_EQ(std::string(confirmed.last_transition_reason).rfind(GetParam().finish, 0), 0u)
+      << confirmed.last_transition_reason;
 }
 
 INSTANTIATE_TEST_SUITE_P(
     All, ComponentDeathScenario,
-    ::testing::Values(DeathCase{"flight", "failsafe: flight allocator command stale", "force landing finished: at rest"},
-                      // The allocator's robot-state input (100 ms) goes stale before the supervisor's (500 ms);
-                      // the estimator is restarted (robot.yaml's policy), usually healthy again by touchdown.
-                      DeathCase{"estimator", "failsafe: flight allocator publishes its safe value (its inputs are stale or it failed)",
-                               "force landing finished: at rest"}),
+    ::testing::Values(
+        DeathCase{"flight", "failsafe: flight allocator command stale", "force landing finished: at rest"},
+        // The allocator's robot-state input (100 ms) goes stale before the supervisor's (500 ms);
+        // the estimator is restarted (robot.yaml's policy), usually healthy again by touchdown.
+        DeathCase{"estimator",
+                  "failsafe: flight allocator publishes its safe value (its inputs are stale or it failed)",
+                  "force landing finished: at rest"}),
     [](const auto& info) { return std::string(info.param.process); });
 
 }  // namespace

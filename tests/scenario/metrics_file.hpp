@@ -59,7 +59,9 @@ inline nlohmann::json SimulatedMetrics(const nlohmann::json& metrics) {
   nlohmann::json out = nlohmann::json::object();
   if (!metrics.is_object()) return out;
   for (const auto& [k, v] : metrics.items()) {
-    if (k.find("wall") == std::string::npos && k.find("real_time") == std::string::npos && k.find("allocation_") == std::string::npos) out[k] = v;
+    if (k.find("wall") == std::string::npos && k.find("real_time") == std::string::npos &&
+        k.find("allocation_") == std::string::npos)
+      out[k] = v;
   }
   return out;
 }

@@ -3,14 +3,14 @@
 // thread: the bridge's threads are exercised where ThreadSanitizer sees them all (./delta
 // sanitize runs this under TSan). IMU reaches DDS, an armed stream arms the board, a stale one
 // force-lands it, a disarmed one disarms it and the status says so.
-#include <fcntl.h>
-#include <gtest/gtest.h>
-#include <unistd.h>
-
 #include <atomic>
 #include <chrono>
 #include <stdexcept>
 #include <thread>
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "delta/components/register_all.hpp"
 #include "delta/runtime/host.hpp"
@@ -58,7 +58,8 @@ class BoardThread {
     uint8_t buf[4096];
     const auto t0 = std::chrono::steady_clock::now();
     while (!stop_) {
-      const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count();
+      const int64_t now =
+          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count();
       std::vector<uint8_t> out;
       for (ssize_t n; (n = read(pty_.master, buf, sizeof buf)) > 0;) {
         const auto reply = board_.OnBytes(std::span<const uint8_t>(buf, static_cast<size_t>(n)), now);
@@ -124,7 +125,8 @@ TEST(BridgeInProcessTest, ArmsForceLandsAndDisarmsTheBoardAcrossItsThreads) {
   stream(c, 1000ms);
   EXPECT_FALSE(board.armed());
   msg::BoardStatus st{};
-  ASSERT_TRUE(WaitUntil([&] { return status.TakeLatest(st) && st.arm_state_known && !st.armed; }, 2s)) << "status: armed " << st.armed;
+  ASSERT_TRUE(WaitUntil([&] { return status.TakeLatest(st) && st.arm_state_known && !st.armed; }, 2s))
+      << "status: armed " << st.armed;
   EXPECT_TRUE(st.link_up);
   EXPECT_EQ(st.refused_topics, 0u);
   EXPECT_GE(st.command_gap_s, 0.0) << "the first command went out";
@@ -144,12 +146,14 @@ TEST(BridgeInProcessTest, ANegotiationRefusalIsInTheStatusWithTopicAndBothMd5s) 
   runtime::Participant p(dds, {"bridge_in_process_test", ""});
   runtime::Reader<msg::BoardStatus> status(p, msg::topic::kBoardStatus, runtime::QosClass::kLatched);
   msg::BoardStatus st{};
-  ASSERT_TRUE(WaitUntil([&] { return status.TakeLatest(st) && st.refused_topics > 0; }, 10s)) << "refused_topics " << st.refused_topics;
+  ASSERT_TRUE(WaitUntil([&] { return status.TakeLatest(st) && st.refused_topics > 0; }, 10s))
+      << "refused_topics " << st.refused_topics;
   const std::string error = st.last_error;
   EXPECT_EQ(st.refused_topics, 1u);
   EXPECT_NE(error.find("topic 'imu' (spinal/Imu): md5 mismatch, expected "), std::string::npos) << error;
   EXPECT_NE(error.find("received 0123456789abcdef0123456789abcdef; topic refused"), std::string::npos) << error;
-  EXPECT_TRUE(WaitUntil([&] { return status.TakeLatest(st) && st.link_up; }, 5s)) << "the other topics negotiated: the link is up";
+  EXPECT_TRUE(WaitUntil([&] { return status.TakeLatest(st) && st.link_up; }, 5s))
+      << "the other topics negotiated: the link is up";
   host.RequestStop();
   host.Join();
 }

@@ -1,12 +1,13 @@
 // The emulated board against the bridge's protocol logic, in process, on simulated time.
-#include <gtest/gtest.h>
+#include "emulated_spinal/spinal_emulator.hpp"
 
 #include <utility>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "delta/spinal/ros_msgs.hpp"
 #include "delta/spinal_bridge/rosserial_host.hpp"
-#include "emulated_spinal/spinal_emulator.hpp"
 
 namespace delta::sim {
 namespace {
@@ -16,8 +17,12 @@ using namespace delta::spinal;
 class EmulatorTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    host_.Subscribe("imu", [&](const spinal_bridge::AnnouncedTopic&, std::span<const uint8_t> p) { imu_.push_back(Deserialize<ImuDelta>(p)); });
-    host_.Subscribe("flight_config_ack", [&](const spinal_bridge::AnnouncedTopic&, std::span<const uint8_t> p) { acks_.push_back(Deserialize<UInt8>(p).data); });
+    host_.Subscribe("imu", [&](const spinal_bridge::AnnouncedTopic&, std::span<const uint8_t> p) {
+      imu_.push_back(Deserialize<ImuDelta>(p));
+    });
+    host_.Subscribe("flight_config_ack", [&](const spinal_bridge::AnnouncedTopic&, std::span<const uint8_t> p) {
+      acks_.push_back(Deserialize<UInt8>(p).data);
+    });
     ToBoard(host_.SyncQuery());
     Run(10);
   }
@@ -32,7 +37,9 @@ class EmulatorTest : public ::testing::Test {
     ToBoard(*f);
   }
   // The original 6S motor fit (original-platform.md section 1.4).
-  static MotorInfo OriginalMotor() { return MotorInfo{25.2f, 26.5f, {53.289280f, 29.914980f, -17.370407f, 6.7802379f, -0.95246872f}}; }
+  static MotorInfo OriginalMotor() {
+    return MotorInfo{25.2f, 26.5f, {53.289280f, 29.914980f, -17.370407f, 6.7802379f, -0.95246872f}};
+  }
   // The bridge's arming sequence: uav_info, motor_info (with `motors`), ARM_ON.
   void Arm(std::vector<MotorInfo> motors) {
     Send("uav_info", UavInfo{3, UavInfo::kDrone, 2});
@@ -70,7 +77,8 @@ TEST_F(EmulatorTest, ArmingIsRefusedBeforeUavAndMotorInfoAndAcceptedAfter) {
   Run(5);
   EXPECT_FALSE(board_.outputs().armed);
   Send("uav_info", UavInfo{3, UavInfo::kDrone, 2});
-  Send("motor_info", PwmInfo{0.55f, 0.9f, 0.0f, 5.0f, 1, {MotorInfo{25.2f, 26.5f, {53.3f, 29.9f, -17.4f, 6.78f, -0.95f}}}});
+  Send("motor_info",
+       PwmInfo{0.55f, 0.9f, 0.0f, 5.0f, 1, {MotorInfo{25.2f, 26.5f, {53.3f, 29.9f, -17.4f, 6.78f, -0.95f}}}});
   Send("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOn});
   Run(5);
   EXPECT_TRUE(board_.outputs().armed);
@@ -102,7 +110,10 @@ TEST_F(EmulatorTest, ConvertsThrustToDutyWithTheVoltageCompensatedPolynomial) {
   Run(2);
   const auto& o = board_.outputs();
   const double x = 1.0;  // 10 N / 10
-  EXPECT_NEAR(o.duty[0], (53.289280 + 29.914980 * x - 17.370407 * x * x + 6.7802379 * x * x * x - 0.95246872 * x * x * x * x) / 100.0, 1e-5);
+  EXPECT_NEAR(
+      o.duty[0],
+      (53.289280 + 29.914980 * x - 17.370407 * x * x + 6.7802379 * x * x * x - 0.95246872 * x * x * x * x) / 100.0,
+      1e-5);
   EXPECT_NEAR(o.duty[1], 0.898, 0.002) << "26.5 N at 25.2 V is the top of the polynomial (reference: ~89.8 %)";
   EXPECT_NEAR(o.thrust_N[2], 26.5, 1e-4) << "40 N commanded: the board's thrust limit applies";
   EXPECT_NEAR(o.duty[2], o.duty[1], 1e-9);
@@ -114,7 +125,8 @@ TEST_F(EmulatorTest, ConvertsThrustToDutyWithTheVoltageCompensatedPolynomial) {
 TEST_F(EmulatorTest, BoardAttitudeTermsOpposeRotationThroughTheAllocationInverse) {
   Arm({});
   Send("rpy/gain", RollPitchYawTerms{{RollPitchYawTerm{0, 0, 2000, 0, 0, 0, 0}}});  // roll D = 2.0
-  Send("torque_allocation_matrix_inv", TorqueAllocationMatrixInv{{Vector3Int16{1000, 0, 0}, Vector3Int16{-1000, 0, 0}, Vector3Int16{0, 0, 0}}});
+  Send("torque_allocation_matrix_inv",
+       TorqueAllocationMatrixInv{{Vector3Int16{1000, 0, 0}, Vector3Int16{-1000, 0, 0}, Vector3Int16{0, 0, 0}}});
   Send("four_axes/command", FourAxisCommand{{0, 0, 0}, {10.0f, 10.0f, 10.0f}});
   sensors_.gyro_radps = Eigen::Vector3d(0.5, 0, 0);  // rolling positively
   Run(1);
@@ -125,7 +137,8 @@ TEST_F(EmulatorTest, BoardAttitudeTermsOpposeRotationThroughTheAllocationInverse
 }
 
 TEST_F(EmulatorTest, ComplementaryFilterConvergesToTheMeasuredGravity) {
-  sensors_.acc_mps2 = Eigen::Vector3d(0, 9.80665 * std::sin(0.3), 9.80665 * std::cos(0.3));  // rolled by 0.3 rad, at rest
+  sensors_.acc_mps2 =
+      Eigen::Vector3d(0, 9.80665 * std::sin(0.3), 9.80665 * std::cos(0.3));  // rolled by 0.3 rad, at rest
   Run(20000);
   const Eigen::Vector3d g = board_.outputs().gravity_body;
   EXPECT_NEAR(std::atan2(g.y(), g.z()), 0.3, 1e-3);
@@ -144,7 +157,9 @@ TEST_F(EmulatorTest, ArmedMotorsNeverProduceLessThanTheIdleThrustOfMinPwm) {
   Run(2);
   const auto& o = board_.outputs();
   // The polynomial reaches 55 % at x = 0.0592 (0.592 N): commands below get that thrust.
-  const auto pct = [](double x) { return 53.289280 + x * (29.914980 + x * (-17.370407 + x * (6.7802379 + x * -0.95246872))); };
+  const auto pct = [](double x) {
+    return 53.289280 + x * (29.914980 + x * (-17.370407 + x * (6.7802379 + x * -0.95246872)));
+  };
   EXPECT_NEAR(pct(o.thrust_N[0] / 10.0), 55.0, 1e-4);  // float coefficients on the wire
   EXPECT_NEAR(o.thrust_N[0], 0.592, 0.002);
   EXPECT_DOUBLE_EQ(o.thrust_N[1], o.thrust_N[0]);

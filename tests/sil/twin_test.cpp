@@ -1,13 +1,13 @@
 // The MuJoCo twin generated from the robot description, against the model library and physics.
-#include <gtest/gtest.h>
+#include "twin/twin.hpp"
 
 #include <random>
 
 #include <Eigen/Geometry>
+#include <gtest/gtest.h>
 
 #include "delta/model/kinematics.hpp"
 #include "test_domain.hpp"
-#include "twin/twin.hpp"
 
 namespace delta::sim {
 namespace {
@@ -26,16 +26,20 @@ TEST(TwinTest, KinematicsAgreeWithTheModelLibraryForRandomShapes) {
   for (int t = 0; t < 50; ++t) {
     const std::vector<double> q = {Q(rng), Q(rng)}, phi = {P(rng), P(rng), P(rng)};
     twin.SetShape(q, phi);
-    ComputeKinematics(d, k, Eigen::Map<const Eigen::VectorXd>(q.data(), 2), Eigen::Map<const Eigen::VectorXd>(phi.data(), 3));
+    ComputeKinematics(d, k, Eigen::Map<const Eigen::VectorXd>(q.data(), 2),
+                      Eigen::Map<const Eigen::VectorXd>(phi.data(), 3));
     for (int i = 0; i < 3; ++i) {
-      const Eigen::Vector3d p_model = k.X_BL[static_cast<size_t>(i)] * Eigen::Vector3d(d.links[static_cast<size_t>(i)].rotor.x_m, 0, 0);
+      const Eigen::Vector3d p_model =
+          k.X_BL[static_cast<size_t>(i)] * Eigen::Vector3d(d.links[static_cast<size_t>(i)].rotor.x_m, 0, 0);
       EXPECT_LT((twin.SiteInBase(RotorSiteName(i)) - p_model).norm(), 1e-9) << "shape " << t << " rotor " << i;
       // Thrust axis: the site's z axis in the baselink frame against R_BL u(phi).
       const int sid = mj_name2id(twin.model(), mjOBJ_SITE, RotorSiteName(i).c_str());
-      const Eigen::Matrix3d R_site = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(twin.data()->site_xmat + 9 * sid);
+      const Eigen::Matrix3d R_site =
+          Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(twin.data()->site_xmat + 9 * sid);
       const Eigen::Vector3d u_twin = twin.BaseRotation().transpose() * R_site.col(2);
-      const Eigen::Vector3d u_model = k.X_BL[static_cast<size_t>(i)].linear() *
-                                      model::RotorDirectionInLink(d.links[static_cast<size_t>(i)].rotor.tilt_rad, phi[static_cast<size_t>(i)]);
+      const Eigen::Vector3d u_model =
+          k.X_BL[static_cast<size_t>(i)].linear() *
+          model::RotorDirectionInLink(d.links[static_cast<size_t>(i)].rotor.tilt_rad, phi[static_cast<size_t>(i)]);
       EXPECT_LT((u_twin - u_model).norm(), 1e-9);
     }
   }
@@ -113,7 +117,9 @@ namespace {
 
 TEST(TwinTest, ScenarioObjectsJoinTheGeneratedModel) {
   MjcfOptions o;
-  o.extra_worldbody_xml = "    <body name=\"box\" pos=\"1 0 0.1\"><freejoint/><geom type=\"box\" size=\"0.1 0.1 0.1\" mass=\"0.5\"/></body>\n";
+  o.extra_worldbody_xml =
+      "    <body name=\"box\" pos=\"1 0 0.1\"><freejoint/><geom type=\"box\" size=\"0.1 0.1 0.1\" "
+      "mass=\"0.5\"/></body>\n";
   Twin twin(Delta(), o);
   EXPECT_GE(mj_name2id(twin.model(), mjOBJ_BODY, "box"), 0);
 }

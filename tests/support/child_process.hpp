@@ -1,12 +1,12 @@
 #pragma once
 // A child process for multi-process tests: spawned with fork/exec, output to a log file,
 // killed (SIGTERM or SIGKILL) and reaped on destruction.
-#include <sys/types.h>
-
 #include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <sys/types.h>
 
 namespace delta::testing {
 

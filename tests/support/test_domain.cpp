@@ -1,11 +1,11 @@
 #include "test_domain.hpp"
 
+#include <cstdlib>
+#include <stdexcept>
+
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
-
-#include <cstdlib>
-#include <stdexcept>
 
 namespace delta::testing {
 

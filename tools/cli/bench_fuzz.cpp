@@ -2,9 +2,7 @@
 // (tests/fuzz/spinal_fuzz.cpp, ASan + UBSan) over the checked-in corpus for --runs executions.
 // New coverage goes to results/fuzz/corpus (not the source tree); a crash, timeout or slow input
 // goes to results/fuzz/ and is listed: add it to tests/data/spinal_corpus with the fix.
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include "bench_fuzz.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -13,7 +11,10 @@
 #include <regex>
 #include <sstream>
 
-#include "bench_fuzz.hpp"
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "child.hpp"
 #include "commands.hpp"
 #include "delta/runtime/error.hpp"
@@ -25,27 +26,24 @@ namespace fs = std::filesystem;
 int BenchFuzz(const Args& a) {
   const double runs = a.GetDouble("--runs", 1'000'000);
   const double seed = a.GetDouble("--seed", 1);
-  if (runs < 1 || runs != static_cast<long long>(runs)) throw runtime::ConfigError("bench fuzz: --runs must be a positive integer");
+  if (runs < 1 || runs != static_cast<long long>(runs))
+    throw runtime::ConfigError("bench fuzz: --runs must be a positive integer");
   const std::string fuzzer = BinDir() + "/spinal_fuzz";
-  if (!fs::exists(fuzzer)) throw runtime::ConfigError("bench fuzz: " + fuzzer + " not built (it needs clang++; ./delta setup installs it)");
+  if (!fs::exists(fuzzer))
+    throw runtime::ConfigError("bench fuzz: " + fuzzer + " not built (it needs clang++; ./delta setup installs it)");
   const std::string corpus = a.Get("--corpus", SourceDir() + "/tests/data/spinal_corpus");
   if (!fs::is_directory(corpus)) throw runtime::ConfigError("bench fuzz: corpus '" + corpus + "' is not a directory");
   const fs::path out = a.Get("--out", "results/fuzz");
   fs::create_directories(out / "corpus");
   const std::string log = (out / "fuzz.log").string();
-  const std::vector<std::string> argv = {fuzzer,
-                                         "-runs=" + std::to_string(static_cast<long long>(runs)),
-                                         "-seed=" + std::to_string(static_cast<long long>(seed)),
-                                         "-max_len=2048",
+  const std::vector<std::string> argv = {fuzzer, "-runs=" + std::to_string(static_cast<long long>(runs)),
+                                         "-seed=" + std::to_string(static_cast<long long>(seed)), "-max_len=2048",
                                          // Wall-clock limits: on a loaded machine (a build beside it) ASan's
                                          // quarantine alone stalled a 3 ms input for 11 s.
-                                         "-timeout=60",
-                                         "-report_slow_units=10",
-                                         "-print_final_stats=1",
-                                         "-artifact_prefix=" + (out / "").string(),
-                                         (out / "corpus").string(),
-                                         corpus};
-  std::printf("fuzzing %s: %.0f executions, seed %.0f, corpus %s (log %s)\n", fuzzer.c_str(), runs, seed, corpus.c_str(), log.c_str());
+                                         "-timeout=60", "-report_slow_units=10", "-print_final_stats=1",
+                                         "-artifact_prefix=" + (out / "").string(), (out / "corpus").string(), corpus};
+  std::printf("fuzzing %s: %.0f executions, seed %.0f, corpus %s (log %s)\n", fuzzer.c_str(), runs, seed,
+              corpus.c_str(), log.c_str());
   std::fflush(stdout);
   const auto t0 = std::chrono::steady_clock::now();
   const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -66,7 +64,9 @@ int BenchFuzz(const Args& a) {
   std::vector<std::string> found;
   for (const auto& e : fs::directory_iterator(out)) {
     const std::string n = e.path().filename().string();
-    if (n.rfind("crash-", 0) == 0 || n.rfind("timeout-", 0) == 0 || n.rfind("slow-unit-", 0) == 0 || n.rfind("oom-", 0) == 0) found.push_back(e.path().string());
+    if (n.rfind("crash-", 0) == 0 || n.rfind("timeout-", 0) == 0 || n.rfind("slow-unit-", 0) == 0 ||
+        n.rfind("oom-", 0) == 0)
+      found.push_back(e.path().string());
   }
   const bool clean = WIFEXITED(status) && WEXITSTATUS(status) == 0 && found.empty();
   std::printf("fuzz_executions=%.0f\n", stat("number_of_executed_units"));
@@ -76,7 +76,9 @@ int BenchFuzz(const Args& a) {
   std::printf("fuzz_wall_s=%.1f\n", wall);
   std::printf("fuzz_findings=%zu\n", found.size());
   for (const auto& f : found) std::printf("  %s  (add it to tests/data/spinal_corpus with the fix)\n", f.c_str());
-  if (!clean) std::printf("FAILED: the fuzzer %s; see %s\n", found.empty() ? "exited abnormally" : "found inputs that crash, hang or are slow", log.c_str());
+  if (!clean)
+    std::printf("FAILED: the fuzzer %s; see %s\n",
+                found.empty() ? "exited abnormally" : "found inputs that crash, hang or are slow", log.c_str());
   return clean ? 0 : 1;
 }
 

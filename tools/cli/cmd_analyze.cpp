@@ -22,15 +22,24 @@ int CmdAnalyze(int argc, char** argv) {
   std::filesystem::create_directories(o.out_dir);
   const auto robot = model::LoadRobotDescription(a.Get("--robot", SourceDir() + "/config/robot_delta.yaml"));
   int rc = 0;
-  if (name == "alloc-bench") rc = analysis::RunAllocBench(robot, o);
-  else if (name == "tilt") rc = analysis::RunTiltDesign(robot, o);
-  else if (name == "joint-torque") rc = analysis::RunJointTorque(robot, o);
-  else if (name == "payload") rc = analysis::RunPayload(robot, o);
-  else if (name == "ee-force") rc = analysis::RunEndEffectorForce(robot, o);
-  else throw runtime::ConfigError("unknown analysis '" + name + "' (available: tilt, joint-torque, payload, ee-force, alloc-bench)");
+  if (name == "alloc-bench")
+    rc = analysis::RunAllocBench(robot, o);
+  else if (name == "tilt")
+    rc = analysis::RunTiltDesign(robot, o);
+  else if (name == "joint-torque")
+    rc = analysis::RunJointTorque(robot, o);
+  else if (name == "payload")
+    rc = analysis::RunPayload(robot, o);
+  else if (name == "ee-force")
+    rc = analysis::RunEndEffectorForce(robot, o);
+  else
+    throw runtime::ConfigError("unknown analysis '" + name +
+                               "' (available: tilt, joint-torque, payload, ee-force, alloc-bench)");
   std::printf("wrote %s/metrics.json\n", o.out_dir.c_str());
-  const std::string plot = "/usr/bin/python3 " + SourceDir() + "/tools/analysis/plot_analysis.py " + name + " " + o.out_dir;
-  if (name != "tilt" && std::system(plot.c_str()) != 0) std::fprintf(stderr, "delta analyze: plotting failed (is python3-matplotlib installed?)\n");
+  const std::string plot =
+      "/usr/bin/python3 " + SourceDir() + "/tools/analysis/plot_analysis.py " + name + " " + o.out_dir;
+  if (name != "tilt" && std::system(plot.c_str()) != 0)
+    std::fprintf(stderr, "delta analyze: plotting failed (is python3-matplotlib installed?)\n");
   return rc;
 }
 

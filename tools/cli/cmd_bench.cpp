@@ -1,11 +1,6 @@
 // delta bench dds: one-way latency of a typed writer->reader hop through the runtime's executors
 // across two processes, against ddsperf ping/pong with the same Cyclone configuration, in the
 // same run. One-way = round trip / 2 for both (ddsperf's own convention).
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,11 +10,16 @@
 #include <sstream>
 #include <thread>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "bench_fuzz.hpp"
+#include "child.hpp"
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "delta/runtime/error.hpp"
-#include "child.hpp"
 #include "delta/runtime/logging.hpp"
 #include "usage.hpp"
 
@@ -68,7 +68,8 @@ Latency RuntimeHop(const std::string& bin, int domain, long samples, const std::
   const std::string rtt_file = tmp + "/rtt.txt";
   fs::remove(rtt_file);
   const std::string d = std::to_string(domain);
-  Proc pong = Spawn({bin + "/delta_host", "--component", "bench_pong:pong", "--domain", d, "--log-level", "warn"}, tmp + "/pong.log", {});
+  Proc pong = Spawn({bin + "/delta_host", "--component", "bench_pong:pong", "--domain", d, "--log-level", "warn"},
+                    tmp + "/pong.log", {});
   Proc ping = Spawn({bin + "/delta_host", "--component", "bench_ping:ping", "--domain", d, "--log-level", "warn", "-p",
                      "ping.samples:=" + std::to_string(samples), "-p", "ping.output_file:=" + rtt_file},
                     tmp + "/ping.log", {});
@@ -89,12 +90,14 @@ Latency RuntimeHop(const std::string& bin, int domain, long samples, const std::
   return {Quantile(one_way, 0.5), Quantile(one_way, 0.99), one_way.size()};
 }
 
-Latency Ddsperf(int domain, const std::string& mode, double seconds, const std::string& xml_file, const std::string& tmp) {
+Latency Ddsperf(int domain, const std::string& mode, double seconds, const std::string& xml_file,
+                const std::string& tmp) {
   const std::vector<std::string> env = {"CYCLONEDDS_URI=file://" + xml_file};
   const std::string d = std::to_string(domain);
   const std::string dur = std::to_string(static_cast<int>(seconds) + 2);
   Proc pong = Spawn({"ddsperf", "-D", dur, "-i", d, "pong", mode}, tmp + "/ddsperf_pong.log", env);
-  Proc ping = Spawn({"ddsperf", "-D", std::to_string(static_cast<int>(seconds)), "-i", d, "ping", mode}, tmp + "/ddsperf_ping.log", env);
+  Proc ping = Spawn({"ddsperf", "-D", std::to_string(static_cast<int>(seconds)), "-i", d, "ping", mode},
+                    tmp + "/ddsperf_ping.log", env);
   int st;
   waitpid(ping.pid, &st, 0);
   Stop(pong);
@@ -132,13 +135,17 @@ int CmdBench(int argc, char** argv) {
   fs::create_directories(tmp);
   const std::string xml = tmp + "/cyclonedds.xml";
   std::ofstream(xml) << dds.xml;
-  std::printf("config: %s, domain %d, %ld round trips (runtime), %.0f s (ddsperf)\n", dds.source.c_str(), dds.domain_id, samples, seconds);
+  std::printf("config: %s, domain %d, %ld round trips (runtime), %.0f s (ddsperf)\n", dds.source.c_str(), dds.domain_id,
+              samples, seconds);
   const Latency rt = RuntimeHop(BinDir(), dds.domain_id, samples, tmp);
-  std::printf("runtime executors (waitset, 2 processes): one-way median %.1f us  p99 %.1f us  (%zu samples)\n", rt.median_us, rt.p99_us, rt.samples);
+  std::printf("runtime executors (waitset, 2 processes): one-way median %.1f us  p99 %.1f us  (%zu samples)\n",
+              rt.median_us, rt.p99_us, rt.samples);
   const Latency ws = Ddsperf(dds.domain_id, "waitset", seconds, xml, tmp);
-  std::printf("ddsperf ping/pong waitset:                one-way median %.1f us  p99 %.1f us  (%zu windows)\n", ws.median_us, ws.p99_us, ws.samples);
+  std::printf("ddsperf ping/pong waitset:                one-way median %.1f us  p99 %.1f us  (%zu windows)\n",
+              ws.median_us, ws.p99_us, ws.samples);
   const Latency ls = Ddsperf(dds.domain_id, "listener", seconds, xml, tmp);
-  std::printf("ddsperf ping/pong listener (default):     one-way median %.1f us  p99 %.1f us  (%zu windows)\n", ls.median_us, ls.p99_us, ls.samples);
+  std::printf("ddsperf ping/pong listener (default):     one-way median %.1f us  p99 %.1f us  (%zu windows)\n",
+              ls.median_us, ls.p99_us, ls.samples);
   std::printf("dds_hop_ratio_vs_listener=%.3f\n", rt.median_us / ls.median_us);
   std::printf("dds_hop_p99_ratio_vs_waitset=%.3f\n", rt.p99_us / ws.p99_us);
   // Baseline: ddsperf in waitset mode, the same wake-up mechanism as the executors.

@@ -1,8 +1,6 @@
-// delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|joints SHAPE|stand|roll PITCH_RATE
-// [YAW_RATE]|down|fly: a request to
-// the mode supervisor, answered through the latched mode state (accepted, or refused with the reason).
-#include <unistd.h>
-
+// delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|joints SHAPE|stand|roll
+// PITCH_RATE [YAW_RATE]|down|fly: a request to the mode supervisor, answered through the latched mode state (accepted,
+// or refused with the reason).
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -11,6 +9,8 @@
 #include <thread>
 #include <utility>
 #include <vector>
+
+#include <unistd.h>
 
 #include "cli_args.hpp"
 #include "commands.hpp"
@@ -32,11 +32,20 @@ int CmdCmd(int argc, char** argv) {
   const std::string verb = a.positional()[0];
   // One table for parsing and for the error message.
   static const std::vector<std::pair<std::string, delta_msg_ModeCommandKind>> kVerbs = {
-      {"arm", delta_msg_CMD_ARM},       {"disarm", delta_msg_CMD_DISARM},   {"takeoff", delta_msg_CMD_TAKEOFF},
-      {"land", delta_msg_CMD_LAND},     {"force-land", delta_msg_CMD_FORCE_LAND}, {"halt", delta_msg_CMD_HALT},
-      {"goto", delta_msg_CMD_GOTO},     {"joints", delta_msg_CMD_JOINTS},   {"stand", delta_msg_CMD_STAND},
-      {"roll", delta_msg_CMD_ROLL},     {"down", delta_msg_CMD_DOWN},       {"fly", delta_msg_CMD_FLY},
-      {"locomotion", delta_msg_CMD_LOCOMOTION}, {"manipulation", delta_msg_CMD_MANIPULATION}};
+      {"arm", delta_msg_CMD_ARM},
+      {"disarm", delta_msg_CMD_DISARM},
+      {"takeoff", delta_msg_CMD_TAKEOFF},
+      {"land", delta_msg_CMD_LAND},
+      {"force-land", delta_msg_CMD_FORCE_LAND},
+      {"halt", delta_msg_CMD_HALT},
+      {"goto", delta_msg_CMD_GOTO},
+      {"joints", delta_msg_CMD_JOINTS},
+      {"stand", delta_msg_CMD_STAND},
+      {"roll", delta_msg_CMD_ROLL},
+      {"down", delta_msg_CMD_DOWN},
+      {"fly", delta_msg_CMD_FLY},
+      {"locomotion", delta_msg_CMD_LOCOMOTION},
+      {"manipulation", delta_msg_CMD_MANIPULATION}};
   const auto found = std::find_if(kVerbs.begin(), kVerbs.end(), [&](const auto& v) { return v.first == verb; });
   if (found == kVerbs.end()) {
     std::string names;
@@ -55,7 +64,8 @@ int CmdCmd(int argc, char** argv) {
     if (!q) {
       std::string names;
       for (const auto& s : desc.named_shapes_rad) names += (names.empty() ? "" : ", ") + s.first;
-      throw runtime::ConfigError("delta cmd joints: no shape '" + a.positional()[1] + "' in " + desc.source + " (named shapes: " + names + ")");
+      throw runtime::ConfigError("delta cmd joints: no shape '" + a.positional()[1] + "' in " + desc.source +
+                                 " (named shapes: " + names + ")");
     }
     values.assign(q->data(), q->data() + q->size());
     named = true;
@@ -64,12 +74,17 @@ int CmdCmd(int argc, char** argv) {
     const std::string& v = a.positional()[i];
     char* end = nullptr;
     const double d = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end != '\0') throw runtime::ConfigError("delta cmd " + verb + ": argument " + std::to_string(i) + " '" + v + "' is not a number");
+    if (v.empty() || *end != '\0')
+      throw runtime::ConfigError("delta cmd " + verb + ": argument " + std::to_string(i) + " '" + v +
+                                 "' is not a number");
     values.push_back(d);
   }
-  if (values.size() > std::size(msg::ModeCommand{}.args)) throw runtime::ConfigError("delta cmd " + verb + ": at most 8 values");
+  if (values.size() > std::size(msg::ModeCommand{}.args))
+    throw runtime::ConfigError("delta cmd " + verb + ": at most 8 values");
   const bool takes_values = kind == delta_msg_CMD_GOTO || kind == delta_msg_CMD_JOINTS || kind == delta_msg_CMD_ROLL;
-  if (takes_values == values.empty()) throw runtime::ConfigError(std::string("delta cmd ") + verb + (takes_values ? ": values missing; " : ": takes no values; ") + usage);
+  if (takes_values == values.empty())
+    throw runtime::ConfigError(std::string("delta cmd ") + verb +
+                               (takes_values ? ": values missing; " : ": takes no values; ") + usage);
   runtime::Participant p(DdsFromArgs(a), {"delta-cli", ""});
   runtime::Writer<msg::ModeCommand> w(p, msg::topic::kModeCommand, msg::QosClass::kRequest);
   runtime::Reader<msg::ModeState> state(p, msg::topic::kModeState, msg::QosClass::kLatched);
@@ -95,8 +110,9 @@ int CmdCmd(int argc, char** argv) {
         std::fprintf(stderr, "delta cmd %s: refused: %s\n", verb.c_str(), s.last_request_error);
         return 1;
       }
-      std::printf("%s accepted; flight state %s, ground mode %s (%s)\n", verb.c_str(), std::string(msg::EnumName(s.flight_state)).c_str(),
-                  std::string(msg::EnumName(s.ground_mode)).c_str(), s.last_transition_reason);
+      std::printf("%s accepted; flight state %s, ground mode %s (%s)\n", verb.c_str(),
+                  std::string(msg::EnumName(s.flight_state)).c_str(), std::string(msg::EnumName(s.ground_mode)).c_str(),
+                  s.last_transition_reason);
       return 0;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

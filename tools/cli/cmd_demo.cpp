@@ -2,10 +2,6 @@
 // paper's flight experiments and a failsafe (demo_flight_section.cpp), the ground experiments and the
 // air/ground energy comparison (demo_ground_section.cpp) in the SIL twin, and the
 // design analyses; writes results/demo/report.md with metrics next to the paper's and plots.
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,18 +12,21 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Geometry>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "child.hpp"
 #include "cli_args.hpp"
 #include "commands.hpp"
-#include "scenario/demo_flight_section.hpp"
-#include "scenario/demo_ground_section.hpp"
-#include "child.hpp"
-#include <Eigen/Geometry>
-
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/liveness_monitor.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/stats.hpp"
 #include "delta/runtime/topic.hpp"
+#include "scenario/demo_flight_section.hpp"
+#include "scenario/demo_ground_section.hpp"
 
 namespace delta::tools {
 
@@ -49,8 +48,11 @@ int CmdDemo(int argc, char** argv) {
   fs::create_directories(out);
   const auto dds = DdsFromArgs(a, 17);
   const std::string bringup = SourceDir() + "/bringup/demo.yaml";
-  log->info("NOTE: ground control (standing, rolling) is not implemented yet; this demo runs the runtime exchange ({}), the "
-            "hover, circle and aerial_transform flight missions and the mocap-loss failsafe in the SIL twin, and the design analyses", bringup);
+  log->info(
+      "NOTE: ground control (standing, rolling) is not implemented yet; this demo runs the runtime exchange ({}), the "
+      "hover, circle and aerial_transform flight missions and the mocap-loss failsafe in the SIL twin, and the design "
+      "analyses",
+      bringup);
 
   runtime::Participant p(dds, {"delta-demo", ""});
   runtime::Reader<msg::MocapPose> pose(p, msg::topic::kDemoPose, msg::QosClass::kStream, {64});
@@ -99,27 +101,37 @@ int CmdDemo(int argc, char** argv) {
   const int launch_rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
   csv.close();
   const double secs = static_cast<double>(last_ns[0] - first_ns[0]) * 1e-9;
-  auto rate = [&](int k, size_t n) { return n > 1 ? static_cast<double>(n - 1) / (static_cast<double>(last_ns[k] - first_ns[k]) * 1e-9) : 0.0; };
+  auto rate = [&](int k, size_t n) {
+    return n > 1 ? static_cast<double>(n - 1) / (static_cast<double>(last_ns[k] - first_ns[k]) * 1e-9) : 0.0;
+  };
   const double pose_hz = rate(0, n_pose);
   const double echo_hz = rate(1, n_echo);
   const double delivered = n_pose ? static_cast<double>(n_echo) / static_cast<double>(n_pose) : 0.0;
   std::ofstream m(out + "/metrics.json");
-  m << "{\n  \"kind\": \"runtime_demo\",\n  \"note\": \"two-process DDS exchange; flight scenarios in their own folders\",\n"
+  m << "{\n  \"kind\": \"runtime_demo\",\n  \"note\": \"two-process DDS exchange; flight scenarios in their own "
+       "folders\",\n"
     << "  \"seconds\": " << secs << ",\n  \"pose_rate_hz\": " << pose_hz << ",\n  \"echo_rate_hz\": " << echo_hz
     << ",\n  \"echo_delivery_ratio\": " << delivered << ",\n  \"hop_latency_median_us\": " << latency_us.Quantile(0.5)
-    << ",\n  \"hop_latency_p99_us\": " << latency_us.Quantile(0.99) << ",\n  \"hop_latency_max_us\": " << latency_us.max()
-    << ",\n  \"components_seen\": " << monitor.components().size() << ",\n  \"launcher_exit_code\": " << launch_rc << "\n}\n";
+    << ",\n  \"hop_latency_p99_us\": " << latency_us.Quantile(0.99)
+    << ",\n  \"hop_latency_max_us\": " << latency_us.max()
+    << ",\n  \"components_seen\": " << monitor.components().size() << ",\n  \"launcher_exit_code\": " << launch_rc
+    << "\n}\n";
   m.close();
   const std::string plot = "/usr/bin/python3 " + SourceDir() + "/tools/analysis/plot_demo.py " + out;
   const bool plotted = std::system(plot.c_str()) == 0;
   std::ofstream r(out + "/report.md");
   r << "# DELTA demo report\n\n"
-    << "**Scope.** Implemented so far: the runtime, the model and allocation, the SIL twin with the Spinal bridge, the flight "
-    << "stack (estimator, flight allocator, supervisor) flying the paper's hover, circle and aerial-transformation experiments, "
-    << "and the ground stack (ground allocator, ground modes of the supervisor) standing up, withstanding pushes, rolling "
-    << "straight and on a circle, and going from the air to the ground and back, with the air/ground energy comparison; "
+    << "**Scope.** Implemented so far: the runtime, the model and allocation, the SIL twin with the Spinal bridge, the "
+       "flight "
+    << "stack (estimator, flight allocator, supervisor) flying the paper's hover, circle and aerial-transformation "
+       "experiments, "
+    << "and the ground stack (ground allocator, ground modes of the supervisor) standing up, withstanding pushes, "
+       "rolling "
+    << "straight and on a circle, and going from the air to the ground and back, with the air/ground energy "
+       "comparison; "
     << "manipulation (whole-body IK, joystick) comes later. First, the runtime end to end: "
-    << "`" << bringup << "` launched by `delta launch --all-local` as two processes (`source`: a pose source at 100 Hz; "
+    << "`" << bringup
+    << "` launched by `delta launch --all-local` as two processes (`source`: a pose source at 100 Hz; "
     << "`echo`: a trigger-activated executor republishing every pose), observed over DDS from a third process "
     << "with the loopback-only configuration (domain " << dds.domain_id << ").\n\n"
     << "| metric | value |\n|---|---|\n"
@@ -129,8 +141,10 @@ int CmdDemo(int argc, char** argv) {
     << "| same, p99 | " << latency_us.Quantile(0.99) << " us |\n"
     << "| components seen by heartbeat | " << monitor.components().size() << " |\n"
     << "| launcher exit code | " << launch_rc << " |\n\n";
-  if (plotted) r << "![path](path.png)\n\n![latency](latency.png)\n";
-  else r << "(plots not generated: python3-matplotlib missing)\n";
+  if (plotted)
+    r << "![path](path.png)\n\n![latency](latency.png)\n";
+  else
+    r << "(plots not generated: python3-matplotlib missing)\n";
   // The paper's flight experiments and the mocap-loss failsafe, each a scenario run of the flight
   // stack (bringup/sil_flight.yaml: five processes) driven through the supervisor.
   double circle_energy = NAN;
@@ -141,41 +155,48 @@ int CmdDemo(int argc, char** argv) {
   log->info("ground scenarios: {}", ground_ok ? "all passed" : "FAILED (see the report)");
 
   // Seed campaigns: the same missions on robots and starts the controller was not tuned on.
-  r << "\n## Seed campaigns\n\nEach seed draws the start pose, mass, CoG and motor spread of the twin (README, Seeds and campaigns); "
+  r << "\n## Seed campaigns\n\nEach seed draws the start pose, mass, CoG and motor spread of the twin (README, Seeds "
+       "and campaigns); "
     << "`delta scenario campaign NAME --seeds A-B --container`. Per-seed outputs in `campaign/NAME/seed-N/`.\n\n";
   bool campaigns_ok = true;
-  for (const auto& [name, seeds] : std::vector<std::pair<std::string, std::string>>{{"hover", "2-7"}, {"air_ground", "2-4"}}) {
+  for (const auto& [name, seeds] :
+       std::vector<std::pair<std::string, std::string>>{{"hover", "2-7"}, {"air_ground", "2-4"}}) {
     const std::string dir = out + "/campaign/" + name;
-    const std::string cmd = BinDir() + "/delta scenario campaign " + name + " --seeds " + seeds + " --container --jobs 2 --out " + dir + " --domain " +
-                            std::to_string(dds.domain_id) + (dds.partition.empty() ? "" : " --partition " + dds.partition) + " > " + dir + ".log 2>&1";
+    const std::string cmd = BinDir() + "/delta scenario campaign " + name + " --seeds " + seeds +
+                            " --container --jobs 2 --out " + dir + " --domain " + std::to_string(dds.domain_id) +
+                            (dds.partition.empty() ? "" : " --partition " + dds.partition) + " > " + dir + ".log 2>&1";
     fs::create_directories(dir);
     const int crc = std::system(cmd.c_str());
     campaigns_ok = campaigns_ok && crc == 0;
     std::ifstream summary(dir + "/summary.md");
     std::string line;
     // The summary's own title becomes a sub-heading of this section.
-    while (std::getline(summary, line)) r << (line.rfind("# ", 0) == 0 ? "##" + line : line.rfind("## ", 0) == 0 ? "#" + line : line) << "\n";
+    while (std::getline(summary, line))
+      r << (line.rfind("# ", 0) == 0 ? "##" + line : line.rfind("## ", 0) == 0 ? "#" + line : line) << "\n";
     r << "\n";
   }
   log->info("seed campaigns: {}", campaigns_ok ? "all seeds passed" : "FAILED (see the report)");
 
   // The model and allocation analyses, so that the report shows the mathematical core too.
-  r << "\n## Model and allocation analyses\n\nEach runs as `delta analyze <name>`; full metrics in the sub-folders.\n\n";
+  r << "\n## Model and allocation analyses\n\nEach runs as `delta analyze <name>`; full metrics in the "
+       "sub-folders.\n\n";
   for (const std::string name : {"tilt", "joint-torque", "payload", "ee-force", "alloc-bench"}) {
     const std::string dir = out + "/analyze/" + name;
-    const std::string cmd = BinDir() + "/delta analyze " + name + " --out " + dir + (name == "alloc-bench" ? " --trials 300" : "") +
-                            " > " + dir + ".log 2>&1";
+    const std::string cmd = BinDir() + "/delta analyze " + name + " --out " + dir +
+                            (name == "alloc-bench" ? " --trials 300" : "") + " > " + dir + ".log 2>&1";
     fs::create_directories(dir);
     const int arc = std::system(cmd.c_str());
     std::ifstream logf(dir + ".log");
     r << "### " << name << (arc == 0 ? "" : " (FAILED)") << "\n\n```\n" << logf.rdbuf() << "```\n\n";
   }
-  log->info("wrote {}/report.md: pose {:.1f} Hz, echo {:.1f} Hz, hop median {:.0f} us p99 {:.0f} us", out, pose_hz, echo_hz,
-            latency_us.Quantile(0.5), latency_us.Quantile(0.99));
+  log->info("wrote {}/report.md: pose {:.1f} Hz, echo {:.1f} Hz, hop median {:.0f} us p99 {:.0f} us", out, pose_hz,
+            echo_hz, latency_us.Quantile(0.5), latency_us.Quantile(0.99));
   const bool ok = launch_rc == 0 && n_echo > 0 && delivered > 0.9 && flight_ok && ground_ok && campaigns_ok;
   if (!ok)
-    log->error("demo failed: launcher exit {}, {} echoes for {} poses, flight scenarios passed: {}, ground scenarios passed: {}, campaigns passed: {}",
-               launch_rc, n_echo, n_pose, flight_ok, ground_ok, campaigns_ok);
+    log->error(
+        "demo failed: launcher exit {}, {} echoes for {} poses, flight scenarios passed: {}, ground scenarios passed: "
+        "{}, campaigns passed: {}",
+        launch_rc, n_echo, n_pose, flight_ok, ground_ok, campaigns_ok);
   return ok ? 0 : 1;
 }
 

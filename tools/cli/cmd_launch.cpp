@@ -1,9 +1,9 @@
 // delta launch BRINGUP.yaml [--host NAME | --all-local] [--duration S] [--emit-systemd DIR]
-#include <unistd.h>
-
 #include <climits>
 #include <cstdio>
 #include <filesystem>
+
+#include <unistd.h>
 
 #include "cli_args.hpp"
 #include "commands.hpp"

@@ -1,9 +1,9 @@
 // delta param get COMPONENT NAME | set COMPONENT NAME VALUE | dump [COMPONENT] | describe COMPONENT
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <thread>
+
+#include <unistd.h>
 
 #include "cli_args.hpp"
 #include "commands.hpp"
@@ -64,7 +64,8 @@ int CmdParam(int argc, char** argv) {
   // Wait for the hosts' parameter services to be matched before asking.
   while (w.matched() == 0 && elapsed() < timeout) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   if (w.matched() == 0) {
-    std::fprintf(stderr, "delta param: no parameter service on domain %d within %.1f s\n", p.config().domain_id, timeout);
+    std::fprintf(stderr, "delta param: no parameter service on domain %d within %.1f s\n", p.config().domain_id,
+                 timeout);
     return 1;
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // let every host's reader match
@@ -91,7 +92,8 @@ int CmdParam(int argc, char** argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   if (answers == 0) {
-    std::fprintf(stderr, "delta param %s: component '%s' did not answer within %.1f s\n", op.c_str(), req->component, timeout);
+    std::fprintf(stderr, "delta param %s: component '%s' did not answer within %.1f s\n", op.c_str(), req->component,
+                 timeout);
     return 1;
   }
   return failures ? 1 : 0;

@@ -19,8 +19,10 @@ namespace {
 
 // delta scenario campaign NAME --seeds A-B [--jobs J] [--out DIR] [run flags]
 int Campaign(const Args& a, const std::string& name) {
-  if (!a.Has("--seeds")) throw runtime::ConfigError("scenario campaign: --seeds A-B (or A,B,C) is required\n" + Usage("scenario"));
-  if (a.Has("--seed")) throw runtime::ConfigError("scenario campaign: --seed is for 'scenario run'; a campaign takes --seeds A-B");
+  if (!a.Has("--seeds"))
+    throw runtime::ConfigError("scenario campaign: --seeds A-B (or A,B,C) is required\n" + Usage("scenario"));
+  if (a.Has("--seed"))
+    throw runtime::ConfigError("scenario campaign: --seed is for 'scenario run'; a campaign takes --seeds A-B");
   CampaignOptions o;
   o.scenario = name;
   o.seeds = ParseSeedList(a.Get("--seeds"), "--seeds");
@@ -30,7 +32,8 @@ int Campaign(const Args& a, const std::string& name) {
   o.jobs = static_cast<int>(jobs);
   const runtime::DdsConfig dds = DdsFromArgs(a, 30);
   o.first_domain = dds.domain_id;
-  if (o.first_domain + o.jobs - 1 > 232) throw runtime::ConfigError("--domain " + std::to_string(o.first_domain) + " + --jobs exceeds DDS domain 232");
+  if (o.first_domain + o.jobs - 1 > 232)
+    throw runtime::ConfigError("--domain " + std::to_string(o.first_domain) + " + --jobs exceeds DDS domain 232");
   o.partition = dds.partition;
   for (const char* f : {"--lockstep", "--container", "--nominal"}) {
     if (a.Has(f)) o.run_flags.push_back(f);
@@ -41,9 +44,10 @@ int Campaign(const Args& a, const std::string& name) {
   if (a.Has("--log-level")) o.run_flags.insert(o.run_flags.end(), {"--log-level", a.Get("--log-level")});
   std::printf("campaign %s: %zu seeds, %d at a time, in %s\n", name.c_str(), o.seeds.size(), o.jobs, o.out.c_str());
   const int failed = RunCampaign(o);
-  std::printf("campaign %s: %zu of %zu seeds succeeded; summary in %s/summary.md and summary.json\n", name.c_str(), o.seeds.size() - failed,
-              o.seeds.size(), o.out.c_str());
-  if (failed > 0) std::printf("FAILED: %d seed(s) failed; they are listed by reason in %s/summary.md\n", failed, o.out.c_str());
+  std::printf("campaign %s: %zu of %zu seeds succeeded; summary in %s/summary.md and summary.json\n", name.c_str(),
+              o.seeds.size() - failed, o.seeds.size(), o.out.c_str());
+  if (failed > 0)
+    std::printf("FAILED: %d seed(s) failed; they are listed by reason in %s/summary.md\n", failed, o.out.c_str());
   return failed > 0 ? 1 : 0;
 }
 
@@ -69,14 +73,20 @@ int CmdScenario(int argc, char** argv) {
   if (a.Has("--seeds") || a.Has("--jobs")) throw runtime::ConfigError("--seeds and --jobs are for 'scenario campaign'");
   const std::string out = a.Get("--out", "results/" + pos[1]);
   const double seed = a.GetDouble("--seed", 1);
-  if (seed < 0 || seed != static_cast<unsigned>(seed)) throw runtime::ConfigError("--seed must be a non-negative integer");
+  if (seed < 0 || seed != static_cast<unsigned>(seed))
+    throw runtime::ConfigError("--seed must be a non-negative integer");
   const bool lockstep = a.Has("--lockstep") || a.Has("--container");
-  if (lockstep && a.Has("--bringup")) throw runtime::ConfigError("--bringup is for real-time runs; lockstep uses bringup/sim.yaml (or sim_container.yaml)");
+  if (lockstep && a.Has("--bringup"))
+    throw runtime::ConfigError(
+        "--bringup is for real-time runs; lockstep uses bringup/sim.yaml (or sim_container.yaml)");
   const std::string profile = a.Get("--profile", "min_jerk");
-  if (profile != "min_jerk" && profile != "linear") throw runtime::ConfigError("--profile must be min_jerk or linear, got '" + profile + "'");
-  if (pos[1] == "drill" && !a.Has("--drill")) throw runtime::ConfigError("scenario drill: --drill PROCESS:FAULT:PHASE is required (e.g. bridge:kill:hover)");
+  if (profile != "min_jerk" && profile != "linear")
+    throw runtime::ConfigError("--profile must be min_jerk or linear, got '" + profile + "'");
+  if (pos[1] == "drill" && !a.Has("--drill"))
+    throw runtime::ConfigError("scenario drill: --drill PROCESS:FAULT:PHASE is required (e.g. bridge:kill:hover)");
   if (pos[1] != "drill" && a.Has("--drill")) throw runtime::ConfigError("--drill is for 'scenario run drill'");
-  ScenarioOptions so{static_cast<unsigned>(seed), lockstep, a.Has("--container"), a.Get("--bringup", ""), profile == "linear", a.Has("--nominal")};
+  ScenarioOptions so{static_cast<unsigned>(seed), lockstep,          a.Has("--container"), a.Get("--bringup", ""),
+                     profile == "linear",         a.Has("--nominal")};
   so.drill = a.Get("--drill", "");
   so.drill_no_restart = a.Has("--no-restart");
   if (so.drill_no_restart && pos[1] != "drill") throw runtime::ConfigError("--no-restart is for 'scenario run drill'");

@@ -1,6 +1,4 @@
 // delta topic list | echo TOPIC | hz TOPIC
-#include <signal.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +6,8 @@
 #include <set>
 #include <thread>
 #include <vector>
+
+#include <signal.h>
 
 #include "cli_args.hpp"
 #include "commands.hpp"
@@ -67,9 +67,7 @@ std::string TypeOf(runtime::Participant& p, const std::string& topic, msg::QosCl
 
 // Request/latched topics keep their reliability in tools so
 // that they match (a best-effort reader would also match, but would miss latched history).
-msg::QosClass ToolReaderClass(msg::QosClass c) {
-  return c == msg::QosClass::kCommand ? msg::QosClass::kStream : c;
-}
+msg::QosClass ToolReaderClass(msg::QosClass c) { return c == msg::QosClass::kCommand ? msg::QosClass::kStream : c; }
 
 bool Interrupted() {
   sigset_t set;
@@ -80,13 +78,15 @@ bool Interrupted() {
 int List(const Args& a) {
   runtime::Participant p(DdsFromArgs(a), {"delta-cli", ""});
   std::map<std::string, std::pair<std::string, int>> topics;
-  for (const auto& e : DiscoverPublications(p, std::chrono::milliseconds(static_cast<int>(a.GetDouble("--wait", 1.0) * 1000)))) {
+  for (const auto& e :
+       DiscoverPublications(p, std::chrono::milliseconds(static_cast<int>(a.GetDouble("--wait", 1.0) * 1000)))) {
     if (e.topic.rfind("DCPS", 0) == 0) continue;
     auto& t = topics[e.topic];
     t.first = e.type;
     ++t.second;
   }
-  for (const auto& [name, t] : topics) std::printf("%s  [%s]  %d publisher(s)\n", name.c_str(), t.first.c_str(), t.second);
+  for (const auto& [name, t] : topics)
+    std::printf("%s  [%s]  %d publisher(s)\n", name.c_str(), t.first.c_str(), t.second);
   if (topics.empty()) std::printf("(no publications on domain %d)\n", p.config().domain_id);
   return 0;
 }
@@ -105,7 +105,8 @@ int Echo(const Args& a, const std::string& topic) {
         const auto t0 = Clock::now();
         while (!Interrupted() && (count == 0 || printed < count)) {
           if (timeout > 0 && std::chrono::duration<double>(Clock::now() - t0).count() > timeout) {
-            std::fprintf(stderr, "delta topic echo: no%s sample on '%s' within %.1f s\n", printed ? " further" : "", topic.c_str(), timeout);
+            std::fprintf(stderr, "delta topic echo: no%s sample on '%s' within %.1f s\n", printed ? " further" : "",
+                         topic.c_str(), timeout);
             rc = printed ? 0 : 1;
             break;
           }
@@ -162,9 +163,11 @@ int Hz(const Args& a, const std::string& topic) {
         const double secs = std::chrono::duration<double>(now - window_start).count();
         if (n_window > 1) {
           const double med = gaps.Quantile(0.5);
-          std::printf("average rate: %.2f Hz  median period: %.3f ms  jitter p99-p1: %.3f ms  max gap: %.3f ms  (%ld msgs in %.2f s)\n",
-                      static_cast<double>(gaps.total()) / secs, med * 1e3, (gaps.Quantile(0.99) - gaps.Quantile(0.01)) * 1e3,
-                      gaps.max() * 1e3, n_window, secs);
+          std::printf(
+              "average rate: %.2f Hz  median period: %.3f ms  jitter p99-p1: %.3f ms  max gap: %.3f ms  (%ld msgs in "
+              "%.2f s)\n",
+              static_cast<double>(gaps.total()) / secs, med * 1e3, (gaps.Quantile(0.99) - gaps.Quantile(0.01)) * 1e3,
+              gaps.max() * 1e3, n_window, secs);
         } else {
           std::printf("no new messages on '%s' in %.2f s\n", topic.c_str(), secs);
         }

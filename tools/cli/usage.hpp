@@ -8,7 +8,8 @@
 namespace delta::tools {
 
 inline constexpr std::string_view kScenarioNames =
-    "hover|circle|aerial_transform|failsafe_mocap_loss|stand_up|roll_straight|roll_circle|air_ground|disturbance|drill|safe_stop";
+    "hover|circle|aerial_transform|failsafe_mocap_loss|stand_up|roll_straight|roll_circle|air_ground|disturbance|drill|"
+    "safe_stop";
 
 struct VerbUsage {
   std::string_view verb, synopsis;
@@ -19,13 +20,20 @@ inline constexpr std::array kVerbUsages{
     VerbUsage{"topic", "topic list | echo TOPIC [--count N] [--timeout S] | hz TOPIC [--window S]"},
     VerbUsage{"component", "component list [--wait S]"},
     VerbUsage{"param", "param get COMPONENT NAME | set COMPONENT NAME VALUE | dump [COMPONENT] | describe COMPONENT"},
-    VerbUsage{"bench", "bench dds [--samples N] [--seconds S] | bench fuzz [--runs N] [--seed S] [--corpus DIR] [--out DIR]"},
+    VerbUsage{"bench",
+              "bench dds [--samples N] [--seconds S] | bench fuzz [--runs N] [--seed S] [--corpus DIR] [--out DIR]"},
     VerbUsage{"demo", "demo [--out DIR]"},
-    VerbUsage{"scenario", "scenario run NAME [--seed N] [--out DIR] [--lockstep [--container] | --bringup FILE] [--profile min_jerk|linear] [--nominal]\n"
-                          "         | run drill --drill PROCESS:FAULT:PHASE [--seed N] (kill|hang of bridge|estimator|flight|ground|supervisor in takeoff|hover|land|standing|rolling)\n"
-                          "         | drills [--seed FIRST] [--out DIR]   (the whole fault-drill matrix, one cell after the other)\n"
-                          "         | campaign NAME --seeds A-B|A,B,C [--jobs J] [--out DIR] [the run flags]"},
-    VerbUsage{"cmd", "cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|joints standard|open|square|stand|roll PITCH_RATE [YAW_RATE]|down|fly|locomotion|manipulation"},
+    VerbUsage{
+        "scenario",
+        "scenario run NAME [--seed N] [--out DIR] [--lockstep [--container] | --bringup FILE] [--profile "
+        "min_jerk|linear] [--nominal]\n"
+        "         | run drill --drill PROCESS:FAULT:PHASE [--seed N] (kill|hang of "
+        "bridge|estimator|flight|ground|supervisor in takeoff|hover|land|standing|rolling)\n"
+        "         | drills [--seed FIRST] [--out DIR]   (the whole fault-drill matrix, one cell after the other)\n"
+        "         | campaign NAME --seeds A-B|A,B,C [--jobs J] [--out DIR] [the run flags]"},
+    VerbUsage{"cmd",
+              "cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|joints "
+              "standard|open|square|stand|roll PITCH_RATE [YAW_RATE]|down|fly|locomotion|manipulation"},
     VerbUsage{"spinal", "spinal messages"},
     VerbUsage{"analyze", "analyze tilt|joint-torque|payload|ee-force|alloc-bench [--out DIR] [--seed N] [--trials N]"},
 };

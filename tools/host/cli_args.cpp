@@ -72,7 +72,8 @@ runtime::DdsConfig DdsFromArgs(const Args& a, int fallback_domain, const std::st
     if (v.empty() || *end != '\0' || d < 0) throw runtime::ConfigError("--domain: '" + v + "' is not a domain id");
     domain = static_cast<int>(d);
   }
-  return runtime::ResolveDdsConfig(domain, a.Get("--dds-config", fallback_config), a.Get("--partition", fallback_partition));
+  return runtime::ResolveDdsConfig(domain, a.Get("--dds-config", fallback_config),
+                                   a.Get("--partition", fallback_partition));
 }
 
 }  // namespace delta::tools

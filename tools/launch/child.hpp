@@ -1,12 +1,12 @@
 #pragma once
 // One supervised child process of the launcher: spawned with its stdout/stderr on a pipe whose
 // lines are echoed with a "[name] " prefix by a reader thread.
-#include <sys/types.h>
-
 #include <optional>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <sys/types.h>
 
 namespace delta::tools {
 

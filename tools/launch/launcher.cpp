@@ -1,8 +1,5 @@
 #include "launcher.hpp"
 
-#include <signal.h>
-#include <time.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -11,11 +8,14 @@
 #include <memory>
 #include <set>
 
+#include <signal.h>
+#include <time.h>
+
 #include "child.hpp"
-#include "safe_stop.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/liveness_monitor.hpp"
 #include "delta/runtime/logging.hpp"
+#include "safe_stop.hpp"
 
 namespace delta::tools {
 
@@ -27,10 +27,10 @@ struct Supervised {
   const runtime::ProcessConfig* cfg = nullptr;
   std::unique_ptr<Child> child;
   bool started_once = false;
-  bool finished = false;                  // ended and will not be restarted
+  bool finished = false;  // ended and will not be restarted
   std::optional<Clock::time_point> restart_at;
   std::deque<Clock::time_point> restarts;  // within the policy window
-  int restart_count = 0;                  // over the launch, told to the process (DELTA_RESTART_COUNT)
+  int restart_count = 0;                   // over the launch, told to the process (DELTA_RESTART_COUNT)
   std::optional<Clock::time_point> exited_at;
   int last_code = 0;
 };
@@ -69,7 +69,8 @@ int Launch(const runtime::Bringup& bringup, const LaunchOptions& o) {
     if ((o.all_local || p.host == o.host) && p.hosted_by.empty()) procs.push_back(Supervised{&p});
   }
   if (procs.empty()) {
-    throw runtime::ConfigError(bringup.path + ": no process for host '" + o.host + "' (use --all-local to run every host here)");
+    throw runtime::ConfigError(bringup.path + ": no process for host '" + o.host +
+                               "' (use --all-local to run every host here)");
   }
   std::set<std::string> local;
   for (const auto& s : procs) local.insert(s.cfg->name);
@@ -86,7 +87,8 @@ int Launch(const runtime::Bringup& bringup, const LaunchOptions& o) {
       }
       return true;  // on another host: its heartbeats are all we could see, it has none
     }
-    return std::all_of(p.components.begin(), p.components.end(), [&](const auto& c) { return monitor.IsAlive(c.name); });
+    return std::all_of(p.components.begin(), p.components.end(),
+                       [&](const auto& c) { return monitor.IsAlive(c.name); });
   };
   auto not_ready_list = [&](const runtime::ProcessConfig& p) {
     std::string s;
@@ -120,8 +122,10 @@ int Launch(const runtime::Bringup& bringup, const LaunchOptions& o) {
       // bridge reports the board's time without commands; steady_clock is CLOCK_MONOTONIC).
       child_env.push_back("DELTA_RESTART_COUNT=" + std::to_string(++s.restart_count));
       if (s.exited_at) {
-        child_env.push_back("DELTA_PREVIOUS_EXIT_NS=" +
-                            std::to_string(std::chrono::duration_cast<std::chrono::nanoseconds>(s.exited_at->time_since_epoch()).count()));
+        child_env.push_back(
+            "DELTA_PREVIOUS_EXIT_NS=" +
+            std::to_string(
+                std::chrono::duration_cast<std::chrono::nanoseconds>(s.exited_at->time_since_epoch()).count()));
       }
     }
     s.child = std::make_unique<Child>(s.cfg->name, Argv(bringup, *s.cfg, o), child_env);
@@ -159,8 +163,8 @@ int Launch(const runtime::Bringup& bringup, const LaunchOptions& o) {
       }
       s.finished = true;
       if (wants) {
-        log->error("'{}' exited with code {} and has used its {} restarts within {:.0f} s; giving up", s.cfg->name, *code,
-                   r.max_restarts, r.window_s);
+        log->error("'{}' exited with code {} and has used its {} restarts within {:.0f} s; giving up", s.cfg->name,
+                   *code, r.max_restarts, r.window_s);
       } else if (failed) {
         log->error("'{}' exited with code {}", s.cfg->name, *code);
       } else {
@@ -187,7 +191,8 @@ int Launch(const runtime::Bringup& bringup, const LaunchOptions& o) {
         const auto& dep = bringup.Process(d);
         if (!ready(dep)) {
           deps_ready = false;
-          blocking = d + " (" + (dep.command.empty() ? "not ready: " + not_ready_list(dep) : std::string("not started")) + ")";
+          blocking =
+              d + " (" + (dep.command.empty() ? "not ready: " + not_ready_list(dep) : std::string("not started")) + ")";
         }
       }
       if (deps_ready) {
@@ -204,7 +209,8 @@ int Launch(const runtime::Bringup& bringup, const LaunchOptions& o) {
     reap(now);
     if (std::all_of(procs.begin(), procs.end(), [](const Supervised& s) { return s.finished; })) {
       safe_stop.reset();  // nothing left running to land with
-      const bool any_failed = std::any_of(procs.begin(), procs.end(), [](const Supervised& s) { return s.last_code != 0; });
+      const bool any_failed =
+          std::any_of(procs.begin(), procs.end(), [](const Supervised& s) { return s.last_code != 0; });
       if (any_failed && exit_code == 0) exit_code = 1;
       break;
     }
@@ -228,7 +234,8 @@ int Launch(const runtime::Bringup& bringup, const LaunchOptions& o) {
       // broken restart budget.
       for (auto& s : procs) {
         if (s.finished && s.last_code != 0 && !s.child) {
-          log->warn("safe stop: starting '{}' once more (it failed with code {}) to land and disarm through it", s.cfg->name, s.last_code);
+          log->warn("safe stop: starting '{}' once more (it failed with code {}) to land and disarm through it",
+                    s.cfg->name, s.last_code);
           s.finished = false;
           start(s);
         }
@@ -243,8 +250,10 @@ int Launch(const runtime::Bringup& bringup, const LaunchOptions& o) {
           break;
         }
       }
-      if (safe_stop->safe()) log->info("safe stop: {}", safe_stop->outcome());
-      else if (!safe_stop->outcome().empty()) log->error("safe stop: {}", safe_stop->outcome());
+      if (safe_stop->safe())
+        log->info("safe stop: {}", safe_stop->outcome());
+      else if (!safe_stop->outcome().empty())
+        log->error("safe stop: {}", safe_stop->outcome());
     }
   }
   // Reverse start order: SIGTERM, then SIGKILL after the process's timeout.
@@ -252,7 +261,8 @@ int Launch(const runtime::Bringup& bringup, const LaunchOptions& o) {
     Supervised& s = **it;
     if (!s.child) continue;
     s.child->Signal(SIGTERM);
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s.cfg->sigterm_timeout_s));
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(s.cfg->sigterm_timeout_s));
     while (!s.child->Poll() && Clock::now() < deadline) WaitSignal(10);
     if (!s.child->Poll()) {
       log->warn("'{}' ignored SIGTERM for {:.1f} s; sending SIGKILL", s.cfg->name, s.cfg->sigterm_timeout_s);

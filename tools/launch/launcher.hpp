@@ -17,12 +17,12 @@
 namespace delta::tools {
 
 struct LaunchOptions {
-  std::string host;               // run the processes of this host ("" = all with all_local)
+  std::string host;  // run the processes of this host ("" = all with all_local)
   bool all_local = false;
   std::optional<double> duration_s;
-  std::string bin_dir;            // where delta_host lives; substituted for ${bin} in commands
+  std::string bin_dir;                  // where delta_host lives; substituted for ${bin} in commands
   std::vector<std::string> pass_flags;  // forwarded to delta_host (--domain, --log-level, ...)
-  runtime::DdsConfig dds;         // for the launcher's own participant (readiness)
+  runtime::DdsConfig dds;               // for the launcher's own participant (readiness)
 };
 
 int Launch(const runtime::Bringup& bringup, const LaunchOptions& options);

@@ -8,7 +8,8 @@
 
 namespace delta::tools {
 
-PrivateBringup::PrivateBringup(const std::string& original, const std::vector<std::pair<std::string, std::string>>& replacements,
+PrivateBringup::PrivateBringup(const std::string& original,
+                               const std::vector<std::pair<std::string, std::string>>& replacements,
                                const std::string& tag) {
   std::ifstream in(original);
   if (!in) throw std::runtime_error("bringup '" + original + "': cannot be read");
@@ -23,7 +24,8 @@ PrivateBringup::PrivateBringup(const std::string& original, const std::vector<st
     if (replace.empty() || text.find(replace) == std::string::npos) {
       throw std::runtime_error("bringup '" + original + "': the private copy's edit found no '" + replace + "'");
     }
-    for (auto at = text.find(replace); !replace.empty() && at != std::string::npos; at = text.find(replace, at + with.size()))
+    for (auto at = text.find(replace); !replace.empty() && at != std::string::npos;
+         at = text.find(replace, at + with.size()))
       text.replace(at, replace.size(), with);
   }
   std::ofstream out(path_);

@@ -13,10 +13,12 @@ class PrivateBringup {
  public:
   // Throws std::runtime_error naming the file when `original` cannot be read, an edit finds
   // nothing to replace, or the copy cannot be written.
-  PrivateBringup(const std::string& original, const std::string& replace, const std::string& with, const std::string& tag)
+  PrivateBringup(const std::string& original, const std::string& replace, const std::string& with,
+                 const std::string& tag)
       : PrivateBringup(original, {{replace, with}}, tag) {}
   // Every (replace, with) pair applied in order.
-  PrivateBringup(const std::string& original, const std::vector<std::pair<std::string, std::string>>& replacements, const std::string& tag);
+  PrivateBringup(const std::string& original, const std::vector<std::pair<std::string, std::string>>& replacements,
+                 const std::string& tag);
   ~PrivateBringup();
   PrivateBringup(const PrivateBringup&) = delete;
   PrivateBringup& operator=(const PrivateBringup&) = delete;

@@ -35,7 +35,9 @@ void SafeStop::Request(delta_msg_ModeCommandKind k) {
   c.kind = k;
   std::snprintf(c.source, sizeof c.source, "launch (safe stop)");
   request_out_.Write(c);
-  if (log_) log_->warn("safe stop: {} requested (supervisor in {}, board {})", msg::EnumName(k), msg::EnumName(mode_->flight_state), msg::EnumName(mode_->board_arm));
+  if (log_)
+    log_->warn("safe stop: {} requested (supervisor in {}, board {})", msg::EnumName(k),
+               msg::EnumName(mode_->flight_state), msg::EnumName(mode_->board_arm));
 }
 
 void SafeStop::Begin(double now_s, bool supervisor_alive, const std::shared_ptr<spdlog::logger>& log) {
@@ -44,14 +46,22 @@ void SafeStop::Begin(double now_s, bool supervisor_alive, const std::shared_ptr<
   phase_since_s_ = now_s;
   if (!supervisor_alive) {
     phase_ = Phase::kNoSupervisor;
-    if (log_) log_->error("safe stop: the supervisor is not running; nobody can disarm the board: the bridge's FORCE_LANDING and the board's failsafe act, waiting {:.0f} s with the bridge up", o_.no_supervisor_wait_s);
+    if (log_)
+      log_->error(
+          "safe stop: the supervisor is not running; nobody can disarm the board: the bridge's FORCE_LANDING and the "
+          "board's failsafe act, waiting {:.0f} s with the bridge up",
+          o_.no_supervisor_wait_s);
     return;
   }
   phase_ = Phase::kLanding;
   const auto fs = mode_->flight_state;
-  if (Flying(fs)) Request(delta_msg_CMD_LAND);
-  else if (fs == delta_msg_FS_ARM_ON || fs == delta_msg_FS_START) Request(delta_msg_CMD_HALT);
-  else if (log_) log_->warn("safe stop: waiting for the supervisor ({}, board {}) to end disarmed", msg::EnumName(fs), msg::EnumName(mode_->board_arm));
+  if (Flying(fs))
+    Request(delta_msg_CMD_LAND);
+  else if (fs == delta_msg_FS_ARM_ON || fs == delta_msg_FS_START)
+    Request(delta_msg_CMD_HALT);
+  else if (log_)
+    log_->warn("safe stop: waiting for the supervisor ({}, board {}) to end disarmed", msg::EnumName(fs),
+               msg::EnumName(mode_->board_arm));
 }
 
 bool SafeStop::Step(double now_s, bool supervisor_alive) {
@@ -68,7 +78,8 @@ bool SafeStop::Step(double now_s, bool supervisor_alive) {
   // No link to the board (it, or the simulator behind it, is gone): nothing can be commanded.
   if (status_ && !status_->link_up) {
     if (link_down_since_s_ < 0) link_down_since_s_ = now_s;
-    if (now_s - link_down_since_s_ > kLinkDownGiveUpS) return finish(false, "board link down: the board is left to its own failsafe");
+    if (now_s - link_down_since_s_ > kLinkDownGiveUpS)
+      return finish(false, "board link down: the board is left to its own failsafe");
   } else {
     link_down_since_s_ = -1;
   }
@@ -84,7 +95,8 @@ bool SafeStop::Step(double now_s, bool supervisor_alive) {
         return false;
       }
       if (in_phase < o_.no_supervisor_wait_s) return false;
-      return finish(false, "supervisor not running: the board was left to the bridge's FORCE_LANDING and its own failsafe");
+      return finish(false,
+                    "supervisor not running: the board was left to the bridge's FORCE_LANDING and its own failsafe");
     case Phase::kLanding:
       if (!supervisor_alive) {
         phase_ = Phase::kNoSupervisor;
@@ -98,13 +110,13 @@ bool SafeStop::Step(double now_s, bool supervisor_alive) {
         phase_since_s_ = now_s;
         return false;
       }
-      std::snprintf(b, sizeof b, "not confirmed safe after %.0f s: supervisor in %s, board %s", in_phase, std::string(msg::EnumName(fs)).c_str(),
-                    std::string(msg::EnumName(mode_->board_arm)).c_str());
+      std::snprintf(b, sizeof b, "not confirmed safe after %.0f s: supervisor in %s, board %s", in_phase,
+                    std::string(msg::EnumName(fs)).c_str(), std::string(msg::EnumName(mode_->board_arm)).c_str());
       return finish(false, b);
     case Phase::kForceLanding:
       if (in_phase < o_.force_land_timeout_s) return false;
-      std::snprintf(b, sizeof b, "not confirmed safe %.0f s after FORCE_LAND: supervisor in %s, board %s", in_phase, std::string(msg::EnumName(fs)).c_str(),
-                    std::string(msg::EnumName(mode_->board_arm)).c_str());
+      std::snprintf(b, sizeof b, "not confirmed safe %.0f s after FORCE_LAND: supervisor in %s, board %s", in_phase,
+                    std::string(msg::EnumName(fs)).c_str(), std::string(msg::EnumName(mode_->board_arm)).c_str());
       return finish(false, b);
   }
   return true;

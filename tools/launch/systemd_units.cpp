@@ -19,7 +19,8 @@ void AppendWord(std::string& to, const std::string& word) {
 
 }  // namespace
 
-int EmitSystemdUnits(const runtime::Bringup& b, const std::string& host, const std::string& dir, const std::string& bin_dir) {
+int EmitSystemdUnits(const runtime::Bringup& b, const std::string& host, const std::string& dir,
+                     const std::string& bin_dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw runtime::ConfigError("--emit-systemd: cannot create '" + dir + "': " + ec.message());

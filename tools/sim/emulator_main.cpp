@@ -1,15 +1,15 @@
 // delta_spinal_emulator: the emulated Spinal board alone, on a pty, at 1 kHz real time with a
 // robot at rest (until delta_sim drives it with physics). Prints the pty path to connect to.
 //   delta_spinal_emulator [--seconds S] [--link PATH]   (PATH: a symlink to the pty, e.g. /tmp/spinal)
-#include <fcntl.h>
-#include <signal.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <string>
 #include <thread>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
 
 #include "delta/spinal_bridge/serial_port.hpp"
 #include "emulated_spinal/spinal_emulator.hpp"
@@ -23,8 +23,10 @@ int main(int argc, char** argv) {
   double seconds = 1e9;
   std::string link;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--link")) link = argv[i + 1];
+    if (!std::strcmp(argv[i], "--seconds"))
+      seconds = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--link"))
+      link = argv[i + 1];
     else {
       std::fprintf(stderr, "delta_spinal_emulator: unknown flag %s\n", argv[i]);
       return 2;
@@ -63,7 +65,8 @@ int main(int argc, char** argv) {
     // State changes on stdout, for logs and tests.
     const bool armed = board.outputs().armed, landing = board.outputs().force_landing;
     if (armed != was_armed || landing != was_landing) {
-      std::printf("board: %s%s (t=%.3f s)\n", armed ? "ARMED" : "DISARMED", landing ? ", FORCE_LANDING" : "", ns * 1e-9);
+      std::printf("board: %s%s (t=%.3f s)\n", armed ? "ARMED" : "DISARMED", landing ? ", FORCE_LANDING" : "",
+                  ns * 1e-9);
       std::fflush(stdout);
       was_armed = armed;
       was_landing = landing;

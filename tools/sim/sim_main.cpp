@@ -2,19 +2,19 @@
 // description, the emulated Spinal board behind a pty (connect the bridge to the printed path or
 // to --link), motion capture published on DDS. Real-time pacing by --speed (1 = real time,
 // 0 = as fast as possible); the achieved real-time factor is reported at the end.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <thread>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
-
-#include <chrono>
-#include <cstdio>
-#include <cmath>
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
-#include <cstring>
-#include <random>
-#include <thread>
 
 #include "cli_args.hpp"
 #include "delta/components/register_all.hpp"
@@ -40,9 +40,9 @@ int main(int argc, char** argv) {
   signal(SIGTERM, OnSignal);
   try {
     auto flags = tools::kDdsFlags;
-    flags.insert(flags.end(), {"--robot", "--seed", "--link", "--speed", "--seconds", "--mocap-rate", "--mocap-latency-ms", "--objects",
-                               "--disturbance", "--lockstep", "--inject-garbage-hz", "--mocap-dropout-s", "--host-bringup",
-                               "--host-process"});
+    flags.insert(flags.end(), {"--robot", "--seed", "--link", "--speed", "--seconds", "--mocap-rate",
+                               "--mocap-latency-ms", "--objects", "--disturbance", "--lockstep", "--inject-garbage-hz",
+                               "--mocap-dropout-s", "--host-bringup", "--host-process"});
     tools::Args a(argc, argv, 1, flags, {"--lockstep-all", "--nominal"});
     runtime::ConfigureLogging(a.Get("--log-level"));
     auto log = runtime::MakeLogger("delta_sim");
@@ -67,7 +67,9 @@ int main(int argc, char** argv) {
     sim::Twin twin(desc, mjcf, {}, seed);
     // The robot and start of this seed (twin/perturbation.hpp); --nominal (or DELTA_SIM_NOMINAL,
     // set by scenario runners) keeps the description's.
-    const sim::Perturbation perturbation = a.Has("--nominal") || std::getenv("DELTA_SIM_NOMINAL") != nullptr ? sim::Perturbation::Nominal(desc.link_count()) : sim::Perturbation::Draw(seed, desc.link_count());
+    const sim::Perturbation perturbation = a.Has("--nominal") || std::getenv("DELTA_SIM_NOMINAL") != nullptr
+                                               ? sim::Perturbation::Nominal(desc.link_count())
+                                               : sim::Perturbation::Draw(seed, desc.link_count());
     twin.Apply(perturbation);
     // --disturbance LINK,T,DURATION,FX,FY,FZ,TX,TY,TZ (1-based link, s, N, Nm; repeatable)
     for (const auto& spec : a.All("--disturbance")) {
@@ -75,13 +77,16 @@ int main(int argc, char** argv) {
       std::stringstream ss(spec);
       for (std::string item; std::getline(ss, item, ',');) v.push_back(std::stod(item));
       if (v.size() != 9 || v[0] < 1 || v[0] > desc.link_count()) {
-        throw runtime::ConfigError("--disturbance '" + spec + "': expected LINK,T,DURATION,FX,FY,FZ,TX,TY,TZ with LINK in 1.." +
+        throw runtime::ConfigError("--disturbance '" + spec +
+                                   "': expected LINK,T,DURATION,FX,FY,FZ,TX,TY,TZ with LINK in 1.." +
                                    std::to_string(desc.link_count()));
       }
-      twin.AddDisturbance(static_cast<int>(v[0]) - 1, v[1], v[2], Eigen::Vector3d(v[3], v[4], v[5]), Eigen::Vector3d(v[6], v[7], v[8]));
+      twin.AddDisturbance(static_cast<int>(v[0]) - 1, v[1], v[2], Eigen::Vector3d(v[3], v[4], v[5]),
+                          Eigen::Vector3d(v[6], v[7], v[8]));
     }
     sim::ImuModel imu(rng, {});
-    sim::MocapModel mocap(rng, a.GetDouble("--mocap-rate", 120.0), a.GetDouble("--mocap-latency-ms", 10.0) * 1e-3, 0.001, 0.002);
+    sim::MocapModel mocap(rng, a.GetDouble("--mocap-rate", 120.0), a.GetDouble("--mocap-latency-ms", 10.0) * 1e-3,
+                          0.001, 0.002);
     sim::SpinalEmulator board(desc.link_count());
     runtime::Participant participant(tools::DdsFromArgs(a), {"delta_sim", ""});
     runtime::Writer<msg::MocapPose> mocap_out(participant, msg::topic::kMocapPose, msg::QosClass::kStream);
@@ -91,7 +96,8 @@ int main(int argc, char** argv) {
     const std::string link = a.Get("--link");
     if (!link.empty()) {
       unlink(link.c_str());
-      if (symlink(pty.slave_path.c_str(), link.c_str()) != 0) throw runtime::ConfigError("--link " + link + ": " + std::strerror(errno));
+      if (symlink(pty.slave_path.c_str(), link.c_str()) != 0)
+        throw runtime::ConfigError("--link " + link + ": " + std::strerror(errno));
     }
     std::printf("pty: %s\n", pty.slave_path.c_str());
     std::fflush(stdout);
@@ -110,14 +116,16 @@ int main(int argc, char** argv) {
     if (a.Has("--host-process")) {
       if (!a.Has("--host-bringup")) throw runtime::ConfigError("--host-process needs --host-bringup FILE");
       const auto bringup = runtime::LoadBringup(a.Get("--host-bringup"));
-      if (!bringup.sim_time) throw runtime::ConfigError("--host-process: '" + bringup.path + "' is not a simulated-time bringup");
+      if (!bringup.sim_time)
+        throw runtime::ConfigError("--host-process: '" + bringup.path + "' is not a simulated-time bringup");
       runtime::HostOptions ho = runtime::HostOptionsFor(bringup, bringup.Process(a.Get("--host-process")));
       ho.external_stepping = true;
       static runtime::ComponentRegistry registry;
       components::RegisterAll(registry);
       stack = std::make_unique<runtime::Host>(ho, registry, tools::DdsFromArgs(a));
     }
-    if ((lockstep > 0 || stack) && link.empty()) throw runtime::ConfigError("--lockstep needs --link (the serial channel is named after it)");
+    if ((lockstep > 0 || stack) && link.empty())
+      throw runtime::ConfigError("--lockstep needs --link (the serial channel is named after it)");
     std::unique_ptr<runtime::LockstepMaster> master;
     const std::string to_host = "serial:" + link + ":to_host", to_board = "serial:" + link + ":to_board";
     uint64_t read_from_host = 0;
@@ -125,17 +133,21 @@ int main(int argc, char** argv) {
       // --lockstep-all: every executor processes every step (the reference the targeted
       // protocol must reproduce exactly; slower).
       const bool all = a.Has("--lockstep-all") || std::getenv("DELTA_LOCKSTEP_ALL") != nullptr;
-      master = std::make_unique<runtime::LockstepMaster>(participant, static_cast<uint32_t>(lockstep), runtime::LockstepOptions{!all});
+      master = std::make_unique<runtime::LockstepMaster>(participant, static_cast<uint32_t>(lockstep),
+                                                         runtime::LockstepOptions{!all});
       if (stack) {
-        for (size_t i = 0; i < stack->executors().size(); ++i) master->AddLocal(*stack->executors()[i], stack->sim_clock(i));
+        for (size_t i = 0; i < stack->executors().size(); ++i)
+          master->AddLocal(*stack->executors()[i], stack->sim_clock(i));
         stack->Start();  // heartbeats and parameters; the executors are stepped here
       }
-      if (!master->WaitForExecutors(std::chrono::seconds(30))) throw std::runtime_error("lockstep: executors did not join within 30 s");
+      if (!master->WaitForExecutors(std::chrono::seconds(30)))
+        throw std::runtime_error("lockstep: executors did not join within 30 s");
       // Every executor has joined the clock, but their data readers may not all have discovered
       // the writers yet (a restarted bridge is discovered afresh); a best-effort sample written
       // before the match is lost and its count never reached. Let discovery settle first.
       std::this_thread::sleep_for(std::chrono::seconds(1));
-      log->info("lockstep with {} executor(s) in other processes and {} in this one", lockstep, stack ? stack->executors().size() : 0);
+      log->info("lockstep with {} executor(s) in other processes and {} in this one", lockstep,
+                stack ? stack->executors().size() : 0);
     }
     log->info("robot {} ({} links), seed {}, speed {}", desc.name, desc.link_count(), seed, speed);
     log->info("seed {}: {}", seed, perturbation.Describe());
@@ -160,7 +172,8 @@ int main(int argc, char** argv) {
             std::this_thread::sleep_for(std::chrono::microseconds(20));
           }
         }
-        if (read_from_host < want) log->error("lockstep: {} of {} serial bytes from the bridge arrived", read_from_host, want);
+        if (read_from_host < want)
+          log->error("lockstep: {} of {} serial bytes from the bridge arrived", read_from_host, want);
         to_send = board.OnBytes(got, now_ns);
       } else {
         for (;;) {
@@ -198,8 +211,8 @@ int main(int argc, char** argv) {
       twin.Step();
       if (std::fmod(twin.time() + 1e-9, 1.0) < 1e-3) {
         const auto th = twin.Thrusts();
-        log->info("t={:.1f} s base z={:.3f} m thrust=[{:.1f} {:.1f} {:.1f}] N{}", twin.time(), twin.BasePosition().z(), th[0], th[1], th[2],
-                  o.armed ? " armed" : "");
+        log->info("t={:.1f} s base z={:.3f} m thrust=[{:.1f} {:.1f} {:.1f}] N{}", twin.time(), twin.BasePosition().z(),
+                  th[0], th[1], th[2], o.armed ? " armed" : "");
       }
       // Ground truth at 100 Hz for drills and tests; not in lockstep (the parties would have to
       // count it, and lockstep runs check their own records).
@@ -218,7 +231,8 @@ int main(int argc, char** argv) {
         truth_out.Write(t);
       }
       sim::MocapSample m;
-      if (mocap.Update(twin.time(), twin.BasePosition(), Eigen::Quaterniond(twin.BaseRotation()), m) && twin.time() < mocap_dropout_s) {
+      if (mocap.Update(twin.time(), twin.BasePosition(), Eigen::Quaterniond(twin.BaseRotation()), m) &&
+          twin.time() < mocap_dropout_s) {
         msg::MocapPose pose{};
         pose.header.seq = ++seq;
         pose.header.stamp_ns = static_cast<int64_t>(std::llround(twin.time() * 1e9));
@@ -232,12 +246,13 @@ int main(int argc, char** argv) {
         mocap_out.Write(pose);
         if (master) master->CountOwnWrite(std::string(msg::topic::kMocapPose));
       }
-      if (master && !master->Step(runtime::Time{static_cast<int64_t>(std::llround(twin.time() * 1e9))}, std::chrono::milliseconds(5000),
-                                  [] { return g_stop != 0; })) {
+      if (master && !master->Step(runtime::Time{static_cast<int64_t>(std::llround(twin.time() * 1e9))},
+                                  std::chrono::milliseconds(5000), [] { return g_stop != 0; })) {
         break;  // stopped while the executors were finishing the step
       }
       if (speed > 0 && !master) {
-        const auto due = wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(twin.time() / speed));
+        const auto due = wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                     std::chrono::duration<double>(twin.time() / speed));
         std::this_thread::sleep_until(due);
       }
     }
@@ -246,11 +261,13 @@ int main(int argc, char** argv) {
       stack->RequestStop();
       stack->Join();
     }
-    std::printf("sim_seconds=%.3f wall_seconds=%.3f real_time_factor=%.2f\n", twin.time(), wall, wall > 0 ? twin.time() / wall : 0.0);
+    std::printf("sim_seconds=%.3f wall_seconds=%.3f real_time_factor=%.2f\n", twin.time(), wall,
+                wall > 0 ? twin.time() / wall : 0.0);
     if (master) {
       const auto& st = master->stats();
-      std::printf("lockstep_steps=%llu steps_with_work=%llu executor_steps=%llu (%.2f per step)\n", static_cast<unsigned long long>(st.steps),
-                  static_cast<unsigned long long>(st.steps_with_work), static_cast<unsigned long long>(st.executor_steps),
+      std::printf("lockstep_steps=%llu steps_with_work=%llu executor_steps=%llu (%.2f per step)\n",
+                  static_cast<unsigned long long>(st.steps), static_cast<unsigned long long>(st.steps_with_work),
+                  static_cast<unsigned long long>(st.executor_steps),
                   st.steps ? static_cast<double>(st.executor_steps) / static_cast<double>(st.steps) : 0.0);
     }
     if (!link.empty()) unlink(link.c_str());

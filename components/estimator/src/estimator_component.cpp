@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <cstdio>
 
 #include "delta/model/contact.hpp"
@@ -13,28 +12,46 @@ using namespace std::chrono_literals;
 
 void EstimatorComponent::Declare(runtime::Declarations& d) {
   imu_ = &d.Input<msg::ImuSample>("imu", msg::topic::kImu, msg::QosClass::kStream, {.required = false, .queue = 32});
-  mocap_ = &d.Input<msg::MocapPose>("mocap", msg::topic::kMocapPose, msg::QosClass::kStream, {.required = false, .queue = 8});
+  mocap_ = &d.Input<msg::MocapPose>("mocap", msg::topic::kMocapPose, msg::QosClass::kStream,
+                                    {.required = false, .queue = 8});
   servos_ = &d.Input<msg::ServoStates>("servos", msg::topic::kServoStates, msg::QosClass::kStream, {.required = false});
-  setpoint_ = &d.Input<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand, {.required = false, .max_age = 1s});
+  setpoint_ = &d.Input<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand,
+                                          {.required = false, .max_age = 1s});
   state_ = &d.Output<msg::RobotState>("state", msg::topic::kRobotState, msg::QosClass::kStream);
-  diagnostics_ = &d.Output<msg::EstimatorDiagnostics>("diagnostics", msg::topic::kEstimatorDiagnostics, msg::QosClass::kStream);
-  robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML"});
-  mocap_latency_s_ = d.Parameter<double>("mocap_latency_s", 0.010, {.unit = "s", .min = 0.0, .max = 0.4, .description = "motion capture latency (measured per system)"});
-  mocap_timeout_s_ = d.Parameter<double>("mocap_timeout_s", 0.5, {.unit = "s", .min = 0.05, .max = 5.0, .description = "unhealthy without mocap this long"});
-  imu_timeout_s_ = d.Parameter<double>("imu_timeout_s", 0.5, {.unit = "s", .min = 0.01, .max = 5.0, .description = "unhealthy without IMU this long"});
-  gain_p_ = d.Parameter<double>("gains.position", 0.25, {.min = 0.0, .max = 1.0, .description = "share of the position innovation per mocap sample"});
-  gain_v_ = d.Parameter<double>("gains.velocity", 20.0, {.unit = "1/s^2", .min = 0.0, .max = 100.0, .description = "velocity correction"});
-  gain_bias_ = d.Parameter<double>("gains.accel_bias", 20.0, {.unit = "1/s^3", .min = 0.0, .max = 100.0, .description = "accelerometer bias correction"});
-  gain_att_ = d.Parameter<double>("gains.attitude", 0.02, {.min = 0.0, .max = 1.0, .description = "share of the attitude innovation per mocap sample"});
+  diagnostics_ =
+      &d.Output<msg::EstimatorDiagnostics>("diagnostics", msg::topic::kEstimatorDiagnostics, msg::QosClass::kStream);
+  robot_ =
+      d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML"});
+  mocap_latency_s_ = d.Parameter<double>(
+      "mocap_latency_s", 0.010,
+      {.unit = "s", .min = 0.0, .max = 0.4, .description = "motion capture latency (measured per system)"});
+  mocap_timeout_s_ =
+      d.Parameter<double>("mocap_timeout_s", 0.5,
+                          {.unit = "s", .min = 0.05, .max = 5.0, .description = "unhealthy without mocap this long"});
+  imu_timeout_s_ = d.Parameter<double>(
+      "imu_timeout_s", 0.5, {.unit = "s", .min = 0.01, .max = 5.0, .description = "unhealthy without IMU this long"});
+  gain_p_ =
+      d.Parameter<double>("gains.position", 0.25,
+                          {.min = 0.0, .max = 1.0, .description = "share of the position innovation per mocap sample"});
+  gain_v_ = d.Parameter<double>("gains.velocity", 20.0,
+                                {.unit = "1/s^2", .min = 0.0, .max = 100.0, .description = "velocity correction"});
+  gain_bias_ =
+      d.Parameter<double>("gains.accel_bias", 20.0,
+                          {.unit = "1/s^3", .min = 0.0, .max = 100.0, .description = "accelerometer bias correction"});
+  gain_att_ =
+      d.Parameter<double>("gains.attitude", 0.02,
+                          {.min = 0.0, .max = 1.0, .description = "share of the attitude innovation per mocap sample"});
   // On every IMU sample; the period is only a watchdog (IMU timeout detection), well above the IMU
   // period so that it never races the next sample.
-  d.Step("estimate", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 25ms, .trigger_input = "imu"});
+  d.Step("estimate", [this](const runtime::TickContext& c) { return Tick(c); },
+         {.period = 25ms, .trigger_input = "imu"});
 }
 
 void EstimatorComponent::Configure() {
   desc_ = std::make_unique<model::RobotDescription>(model::LoadRobotDescription(robot_()));
   kin_ = std::make_unique<model::Kinematics>(*desc_);
-  filter_ = std::make_unique<estimation::PoseFilter>(estimation::PoseFilterGains{gain_p_(), gain_v_(), gain_bias_(), gain_att_(), desc_->gravity_mps2});
+  filter_ = std::make_unique<estimation::PoseFilter>(
+      estimation::PoseFilterGains{gain_p_(), gain_v_(), gain_bias_(), gain_att_(), desc_->gravity_mps2});
   q_ = desc_->standard_joint_angles_rad;
   phi_ = Eigen::VectorXd::Zero(desc_->link_count());
 }
@@ -57,7 +74,8 @@ runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
     ++imu_samples_;
     last_imu_ = ctx.now;
     last_imu_stamp_ns_ = s.header.sample_stamp_ns ? s.header.sample_stamp_ns : ctx.now.ns;
-    filter_->Predict(s.header.sample_stamp_ns ? s.header.sample_stamp_ns : ctx.now.ns, Eigen::Vector3d(s.acc_mps2[0], s.acc_mps2[1], s.acc_mps2[2]),
+    filter_->Predict(s.header.sample_stamp_ns ? s.header.sample_stamp_ns : ctx.now.ns,
+                     Eigen::Vector3d(s.acc_mps2[0], s.acc_mps2[1], s.acc_mps2[2]),
                      Eigen::Vector3d(s.gyro_radps[0], s.gyro_radps[1], s.gyro_radps[2]));
   }
   if (servos_->has_value()) {
@@ -79,8 +97,10 @@ runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
   // the bridge can measure IMU-to-command latency.
   st.header.sample_stamp_ns = seen_imu_ ? last_imu_stamp_ns_ : ctx.now.ns;
   std::string why;
-  if (!seen_imu_ || ctx.now - last_imu_ > runtime::FromSeconds(imu_timeout_s_())) why = seen_imu_ ? "IMU timeout" : "no IMU yet";
-  if (!seen_mocap_ || ctx.now - last_mocap_ > runtime::FromSeconds(mocap_timeout_s_())) why += std::string(why.empty() ? "" : ", ") + (seen_mocap_ ? "mocap timeout" : "no mocap yet");
+  if (!seen_imu_ || ctx.now - last_imu_ > runtime::FromSeconds(imu_timeout_s_()))
+    why = seen_imu_ ? "IMU timeout" : "no IMU yet";
+  if (!seen_mocap_ || ctx.now - last_mocap_ > runtime::FromSeconds(mocap_timeout_s_()))
+    why += std::string(why.empty() ? "" : ", ") + (seen_mocap_ ? "mocap timeout" : "no mocap yet");
   st.valid = filter_->initialised() && why.empty();
   st.health = why.empty() ? delta_msg_EST_OK : delta_msg_EST_UNHEALTHY;
   std::snprintf(st.health_reason, sizeof st.health_reason, "%s", why.c_str());

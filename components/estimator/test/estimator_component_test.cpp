@@ -1,7 +1,8 @@
+#include "delta/estimator/estimator_component.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "delta/estimator/estimator_component.hpp"
 #include "test_rig.hpp"
 
 namespace delta::estimator {
@@ -66,8 +67,8 @@ TEST(EstimatorComponentTest, PublishesInnovationsPerMocapCorrection) {
   auto exec = rig.MakeExecutor({&comp}, runtime::OutputMode::kChain, 5ms);
   runtime::Writer<msg::ImuSample> imu(rig.participant(), msg::topic::kImu, runtime::QosClass::kStream);
   runtime::Writer<msg::MocapPose> mocap(rig.participant(), msg::topic::kMocapPose, runtime::QosClass::kStream);
-  runtime::Reader<msg::EstimatorDiagnostics> diag(rig.participant(), msg::topic::kEstimatorDiagnostics, runtime::QosClass::kStream,
-                                                   {256});
+  runtime::Reader<msg::EstimatorDiagnostics> diag(rig.participant(), msg::topic::kEstimatorDiagnostics,
+                                                  runtime::QosClass::kStream, {256});
   std::vector<runtime::Received<msg::EstimatorDiagnostics>> got;
   auto step = [&](int k, double x) {
     msg::ImuSample s{};

@@ -24,15 +24,18 @@ Eigen::Quaterniond Q(const double* wxyz) { return Eigen::Quaterniond(wxyz[0], wx
 }  // namespace
 
 void FlightAllocatorComponent::Declare(runtime::Declarations& d) {
-  const auto ports = components::DeclareAllocatorPorts(d, delta_msg_ALLOC_FLIGHT, msg::topic::kFlightCommand, msg::topic::kFlightDiagnostics);
+  const auto ports = components::DeclareAllocatorPorts(d, delta_msg_ALLOC_FLIGHT, msg::topic::kFlightCommand,
+                                                       msg::topic::kFlightDiagnostics);
   state_ = ports.state;
   setpoint_ = ports.setpoint;
   command_ = ports.command;
   diagnostics_ = ports.diagnostics;
-  robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML"});
+  robot_ =
+      d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML"});
   const control::FlightGains g = control::DefaultFlightGains();
   auto list = [](const Eigen::Vector3d& v) { return std::vector<double>{v.x(), v.y(), v.z()}; };
-  const runtime::ParamOptions<std::vector<double>> gain{.min = 0.0, .max = 1000.0, .description = "PID gains x, y, z (or roll, pitch, yaw)", .dynamic = true};
+  const runtime::ParamOptions<std::vector<double>> gain{
+      .min = 0.0, .max = 1000.0, .description = "PID gains x, y, z (or roll, pitch, yaw)", .dynamic = true};
   pos_p_ = d.Parameter("gains.position.p", list(g.position.p), gain);
   pos_i_ = d.Parameter("gains.position.i", list(g.position.i), gain);
   pos_d_ = d.Parameter("gains.position.d", list(g.position.d), gain);
@@ -70,7 +73,8 @@ void FlightAllocatorComponent::OnParameterChanged(const std::string&) { LoadGain
 runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& ctx) {
   const msg::RobotState& s = state_->value();
   Eigen::VectorXd q, phi;
-  if (const std::string why = components::ShapeFromState(*desc_, s, q, phi); !why.empty()) return runtime::StepStatus::Error(why);
+  if (const std::string why = components::ShapeFromState(*desc_, s, q, phi); !why.empty())
+    return runtime::StepStatus::Error(why);
   const int n = desc_->link_count();
   model::ComputeKinematics(*desc_, *kin_, q, phi);
   control::FlightStateInput in;
@@ -113,19 +117,21 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   const bool integrate = flying && !setpoint_->value().hold_integrators;
   const double dt = std::max(runtime::ToSeconds(ctx.dt), 1e-3);
   bool lift_bounded = false;
-  const allocation::Wrench w =
-      controller_.Update(gains_, in, ref, kin_->mass_kg, kin_->I_C, desc_->gravity_mps2, dt, integrate, envelope_.min_lift_fraction, &lift_bounded);
+  const allocation::Wrench w = controller_.Update(gains_, in, ref, kin_->mass_kg, kin_->I_C, desc_->gravity_mps2, dt,
+                                                  integrate, envelope_.min_lift_fraction, &lift_bounded);
   model::RotorGeometry geometry = model::MakeRotorGeometry(*desc_, *kin_);
   geometry.phi_lower = desc_->vectoring.flight_lower_rad;
   geometry.phi_upper = desc_->vectoring.flight_upper_rad;
   const auto solve_start = std::chrono::steady_clock::now();
   allocation::AllocationResult r = allocator_->Solve(geometry, w);
-  const double solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - solve_start).count();
+  const double solve_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - solve_start).count();
   // The envelope: continuous vectoring at the gimbal rate, no rotor pushing the robot down.
   // The gimbal turns at its rate limit between two commands: over the interval since the last
   // one, at most the declared period (a late tick does not license a larger step; before the
   // first command there is no interval and the period stands for it).
-  const double command_period_s = ctx.dt.count() > 0 ? std::min(runtime::ToSeconds(ctx.dt), runtime::ToSeconds(kPeriod)) : runtime::ToSeconds(kPeriod);
+  const double command_period_s = ctx.dt.count() > 0 ? std::min(runtime::ToSeconds(ctx.dt), runtime::ToSeconds(kPeriod))
+                                                     : runtime::ToSeconds(kPeriod);
   envelope_.max_vectoring_step_rad = desc_->vectoring.rate_limit_radps * command_period_s;
   Eigen::VectorXd phi_cmd;
   const unsigned step_mask = control::ContinueVectoring(r.phi, last_phi_cmd_, envelope_, phi_cmd);
@@ -140,9 +146,11 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   const unsigned down_mask = control::RemoveDownwardThrust(dir_W, envelope_.max_downward_thrust_N, r.lambda);
   recovering_ |= down_mask;
   if (last_thrust_cmd_.size() != r.lambda.size()) last_thrust_cmd_ = Eigen::VectorXd::Zero(r.lambda.size());
-  const unsigned returning = control::ReturnCutThrust(last_thrust_cmd_, envelope_.thrust_return_step_N, recovering_, r.lambda);
+  const unsigned returning =
+      control::ReturnCutThrust(last_thrust_cmd_, envelope_.thrust_return_step_N, recovering_, r.lambda);
   last_thrust_cmd_ = r.lambda;
-  const std::string note = control::EnvelopeNote(lift_bounded, envelope_.min_lift_fraction, step_mask, envelope_.max_vectoring_step_rad, down_mask, returning);
+  const std::string note = control::EnvelopeNote(lift_bounded, envelope_.min_lift_fraction, step_mask,
+                                                 envelope_.max_vectoring_step_rad, down_mask, returning);
   msg::ActuatorCommand c;
   msg::AllocatorDiagnostics dg;
   components::ToMessages(r, delta_msg_ALLOC_FLIGHT, s.header.sample_stamp_ns, solve_us, "", c, dg);
@@ -165,7 +173,8 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   // Said once per kind, not at 100 Hz.
   if (flying && ctx.log && !note.empty() && note != last_note_) ctx.log->warn("flight envelope: {}", note);
   last_note_ = note;
-  std::string status = r.ok ? "" : std::string("allocation fallback: ") + allocation::StageName(r.stage) + ": " + r.reason;
+  std::string status =
+      r.ok ? "" : std::string("allocation fallback: ") + allocation::StageName(r.stage) + ": " + r.reason;
   if (!note.empty()) {
     status += status.empty() ? "envelope: " : "; envelope: ";
     status += note;

@@ -1,7 +1,6 @@
+#include <Eigen/Geometry>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include <Eigen/Geometry>
 
 #include "delta/flight_allocator/flight_allocator_component.hpp"
 #include "test_rig.hpp"
@@ -51,8 +50,10 @@ class FlightAllocatorTest : public ::testing::Test {
   std::unique_ptr<runtime::Executor> exec_;
   runtime::Writer<msg::RobotState> state_{rig_.participant(), msg::topic::kRobotState, runtime::QosClass::kStream};
   runtime::Writer<msg::PoseSetpoint> setpoint_{rig_.participant(), msg::topic::kSetpoint, runtime::QosClass::kCommand};
-  runtime::Reader<msg::AllocatorDiagnostics> diag_{rig_.participant(), msg::topic::kFlightDiagnostics, runtime::QosClass::kStream};
-  runtime::Reader<msg::ActuatorCommand> cmd_{rig_.participant(), msg::topic::kFlightCommand, runtime::QosClass::kStream};
+  runtime::Reader<msg::AllocatorDiagnostics> diag_{rig_.participant(), msg::topic::kFlightDiagnostics,
+                                                   runtime::QosClass::kStream};
+  runtime::Reader<msg::ActuatorCommand> cmd_{rig_.participant(), msg::topic::kFlightCommand,
+                                             runtime::QosClass::kStream};
 };
 
 TEST_F(FlightAllocatorTest, HoverAtTheSetpointCarriesTheWeightExactly) {
@@ -98,7 +99,8 @@ TEST(FlightAllocatorRateTest, SameCommandAt100And500HzForTheSameErrorHistory) {
     auto exec = rig.MakeExecutor({&comp}, runtime::OutputMode::kChain, period);
     runtime::Writer<msg::RobotState> state(rig.participant(), msg::topic::kRobotState, runtime::QosClass::kStream);
     runtime::Writer<msg::PoseSetpoint> setpoint(rig.participant(), msg::topic::kSetpoint, runtime::QosClass::kCommand);
-    runtime::Reader<msg::AllocatorDiagnostics> diag(rig.participant(), msg::topic::kFlightDiagnostics, runtime::QosClass::kStream);
+    runtime::Reader<msg::AllocatorDiagnostics> diag(rig.participant(), msg::topic::kFlightDiagnostics,
+                                                    runtime::QosClass::kStream);
     msg::PoseSetpoint sp{};
     sp.position_valid = sp.yaw_valid = true;
     sp.p_WC_m[2] = 1.0;

@@ -24,13 +24,16 @@ Eigen::Vector3d V3(const std::vector<double>& v) { return Eigen::Vector3d(v[0], 
 }  // namespace
 
 void GroundAllocatorComponent::Declare(runtime::Declarations& d) {
-  const auto ports = components::DeclareAllocatorPorts(d, delta_msg_ALLOC_GROUND, msg::topic::kGroundCommand, msg::topic::kGroundDiagnostics);
+  const auto ports = components::DeclareAllocatorPorts(d, delta_msg_ALLOC_GROUND, msg::topic::kGroundCommand,
+                                                       msg::topic::kGroundDiagnostics);
   state_ = ports.state;
   setpoint_ = ports.setpoint;
   command_ = ports.command;
   diagnostics_ = ports.diagnostics;
-  robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML"});
-  const runtime::ParamOptions<std::vector<double>> gain{.min = 0.0, .max = 1000.0, .description = "attitude PID gains roll, pitch, yaw", .dynamic = true};
+  robot_ =
+      d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML"});
+  const runtime::ParamOptions<std::vector<double>> gain{
+      .min = 0.0, .max = 1000.0, .description = "attitude PID gains roll, pitch, yaw", .dynamic = true};
   // The original platform's standing_controller (original-platform.md section 1.5) for roll and
   // pitch. Yaw 8/0/4 instead of its 2/0/1: steering while rolling (roll_circle), 2/0/1 left a
   // periodic yaw error of +-0.6 rad as the rotors pass the contact and a path error of 0.45 m in
@@ -38,17 +41,23 @@ void GroundAllocatorComponent::Declare(runtime::Declarations& d) {
   att_p_ = d.Parameter("gains.attitude.p", std::vector<double>{5.0, 6.0, 8.0}, gain);
   att_i_ = d.Parameter("gains.attitude.i", std::vector<double>{0.1, 0.0, 0.0}, gain);
   att_d_ = d.Parameter("gains.attitude.d", std::vector<double>{8.0, 4.0, 4.0}, gain);
-  w_thrust_ = d.Parameter<double>("weights.thrust", 1.0, {.min = 0.0, .max = 100.0, .description = "cost weight of sum lambda^2"});
-  w_torque_ = d.Parameter<double>("weights.torque", 6.0, {.min = 0.0, .max = 100.0, .description = "cost weight of sum tau_joint^2"});
-  w_phi_ = d.Parameter<double>("weights.phi", 3.0, {.min = 0.0, .max = 100.0, .description = "cost weight of the vectoring change"});
-  vertical_threshold_ = d.Parameter<double>("vertical.threshold_rad", 0.2, {.unit = "rad", .min = 0.01, .max = 1.0, .description = "phi_alpha"});
-  vertical_hysteresis_ = d.Parameter<double>("vertical.hysteresis_rad", 0.02, {.unit = "rad", .min = 0.0, .max = 0.5, .description = "switch-back margin"});
+  w_thrust_ = d.Parameter<double>("weights.thrust", 1.0,
+                                  {.min = 0.0, .max = 100.0, .description = "cost weight of sum lambda^2"});
+  w_torque_ = d.Parameter<double>("weights.torque", 6.0,
+                                  {.min = 0.0, .max = 100.0, .description = "cost weight of sum tau_joint^2"});
+  w_phi_ = d.Parameter<double>("weights.phi", 3.0,
+                               {.min = 0.0, .max = 100.0, .description = "cost weight of the vectoring change"});
+  vertical_threshold_ = d.Parameter<double>("vertical.threshold_rad", 0.2,
+                                            {.unit = "rad", .min = 0.01, .max = 1.0, .description = "phi_alpha"});
+  vertical_hysteresis_ = d.Parameter<double>(
+      "vertical.hysteresis_rad", 0.02, {.unit = "rad", .min = 0.0, .max = 0.5, .description = "switch-back margin"});
   d.Step("allocate", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 10ms});
 }
 
 void GroundAllocatorComponent::LoadGains() {
   for (const auto* p : {&att_p_, &att_i_, &att_d_}) {
-    if ((*p)().size() != 3) throw runtime::ConfigError("ground_allocator: every gain list needs 3 values (roll, pitch, yaw)");
+    if ((*p)().size() != 3)
+      throw runtime::ConfigError("ground_allocator: every gain list needs 3 values (roll, pitch, yaw)");
   }
   gains_ = control::PidGains{};
   gains_.p = V3(att_p_());
@@ -65,7 +74,8 @@ void GroundAllocatorComponent::Configure() {
   if (vertical_hysteresis_() >= vertical_threshold_()) {
     throw runtime::ConfigError("ground_allocator: vertical.hysteresis_rad must be below vertical.threshold_rad");
   }
-  vertical_ = std::make_unique<control::VectoringStateSwitch>(control::VectoringStateParams{vertical_threshold_(), vertical_hysteresis_()});
+  vertical_ = std::make_unique<control::VectoringStateSwitch>(
+      control::VectoringStateParams{vertical_threshold_(), vertical_hysteresis_()});
   LoadGains();
 }
 
@@ -74,7 +84,8 @@ void GroundAllocatorComponent::OnParameterChanged(const std::string&) { LoadGain
 runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& ctx) {
   const msg::RobotState& s = state_->value();
   Eigen::VectorXd q, phi;
-  if (const std::string why = components::ShapeFromState(*desc_, s, q, phi); !why.empty()) return runtime::StepStatus::Error(why);
+  if (const std::string why = components::ShapeFromState(*desc_, s, q, phi); !why.empty())
+    return runtime::StepStatus::Error(why);
   const int n = desc_->link_count();
   // Baselink attitude target (and feed-forward) from the setpoint, else held from the first state.
   Eigen::Vector3d rpy_des, rate = Eigen::Vector3d::Zero(), acc = Eigen::Vector3d::Zero();
@@ -89,28 +100,32 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   }
   // Attitude error in the commanded CoG frame (level when the baselink is on target).
   const Eigen::Matrix3d R_CB_des = model::RotationFromRpy(rpy_des.x(), rpy_des.y(), 0.0);
-  const Eigen::Matrix3d R_WB = Eigen::Quaterniond(s.q_WB[0], s.q_WB[1], s.q_WB[2], s.q_WB[3]).normalized().toRotationMatrix();
+  const Eigen::Matrix3d R_WB =
+      Eigen::Quaterniond(s.q_WB[0], s.q_WB[1], s.q_WB[2], s.q_WB[3]).normalized().toRotationMatrix();
   const Eigen::Matrix3d R_WC_des = R_WB * R_CB_des.transpose();
   control::GroundAttitudeReference ref;
   ref.yaw = rpy_des.z();
   // Roll about the baselink x axis (unchanged by R_CB's roll), pitch about the CoG y, yaw about z.
   ref.w_C = R_CB_des * Eigen::Vector3d(rate.x(), 0, 0) + Eigen::Vector3d(0, rate.y(), rate.z());
   ref.wdot_C = R_CB_des * Eigen::Vector3d(acc.x(), 0, 0) + Eigen::Vector3d(0, acc.y(), acc.z());
-  const Eigen::Vector3d w_Cdes = Eigen::Map<const Eigen::Vector3d>(s.w_WC_C_radps);  // the estimator's frame: the commanded one
+  const Eigen::Vector3d w_Cdes =
+      Eigen::Map<const Eigen::Vector3d>(s.w_WC_C_radps);  // the estimator's frame: the commanded one
   const double dt = std::max(runtime::ToSeconds(ctx.dt), 1e-3);
   const Eigen::Vector3d alpha_Cdes = controller_.AngularAcceleration(gains_, R_WC_des, w_Cdes, ref, dt, true);
   // Allocation in the CoG frame of the measured attitude (see allocation_frame.hpp).
   model::ComputeKinematics(*desc_, *kin_, q, phi, control::AllocationFrame(R_WB, rpy_des.z(), rpy_des.x(), rate.x()));
   const model::ContactPoint contact = model::ComputeContactPoint(*desc_, *kin_);
-  if (!contact.valid) return runtime::StepStatus::Error("no ground contact point for this shape (the frames do not reach below the CoG)");
+  if (!contact.valid)
+    return runtime::StepStatus::Error("no ground contact point for this shape (the frames do not reach below the CoG)");
   const Eigen::Matrix3d R_meas_des = kin_->R_CB * R_CB_des.transpose();
   const Eigen::Matrix3d I_cp = control::InertiaAboutContact(kin_->I_C, kin_->mass_kg, contact.p_C);
   const Eigen::Vector3d tau_des = control::PivotTorque(I_cp, R_meas_des * alpha_Cdes, R_meas_des * w_Cdes);
   // On the link plane's tilt (the baselink roll at zero pitch), free of the Euler singularity.
   const bool vertical = vertical_->Update(control::PlaneTilt(R_WB)) == control::VectoringState::kVertical;
-  const allocation::GroundProblem problem =
-      allocation::MakeGroundProblem(*desc_, *kin_, contact, tau_des, phi, allocation::GroundWeights{w_thrust_(), w_torque_(), w_phi_()}, vertical);
-  if (last_lambda_.size() != n) last_lambda_ = Eigen::VectorXd::Constant(n, kin_->mass_kg * desc_->gravity_mps2 / (2.0 * n));
+  const allocation::GroundProblem problem = allocation::MakeGroundProblem(
+      *desc_, *kin_, contact, tau_des, phi, allocation::GroundWeights{w_thrust_(), w_torque_(), w_phi_()}, vertical);
+  if (last_lambda_.size() != n)
+    last_lambda_ = Eigen::VectorXd::Constant(n, kin_->mass_kg * desc_->gravity_mps2 / (2.0 * n));
   const auto t0 = std::chrono::steady_clock::now();
   const allocation::AllocationResult r = allocator_->Solve(problem, last_lambda_, phi);
   const double solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
@@ -118,7 +133,8 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   if (r.ok) last_lambda_ = r.lambda;
   msg::ActuatorCommand c;
   msg::AllocatorDiagnostics dg;
-  components::ToMessages(r, delta_msg_ALLOC_GROUND, s.header.sample_stamp_ns, solve_us, vertical ? "[VERTICAL] " : "[STANDING] ", c, dg);
+  components::ToMessages(r, delta_msg_ALLOC_GROUND, s.header.sample_stamp_ns, solve_us,
+                         vertical ? "[VERTICAL] " : "[STANDING] ", c, dg);
   command_->Publish(c);
   for (int k = 0; k < 3; ++k) dg.target_wrench[3 + k] = tau_des[k];
   dg.residual_norm = check.moment_residual;  // against the exact model, with the implied contact force
@@ -127,7 +143,8 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   dg.max_violation = check.max_violation;
   diagnostics_->Publish(dg);
   return r.ok ? runtime::StepStatus::Ok(vertical ? "VERTICAL_STATE" : "STANDING_STATE")
-              : runtime::StepStatus::Ok(std::string("allocation fallback: ") + allocation::StageName(r.stage) + ": " + r.reason);
+              : runtime::StepStatus::Ok(std::string("allocation fallback: ") + allocation::StageName(r.stage) + ": " +
+                                        r.reason);
 }
 
 }  // namespace delta::ground_allocator

@@ -1,10 +1,9 @@
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include <Eigen/Geometry>
-
 #include "delta/allocation/ground_problem.hpp"
-#include "delta/ground_allocator/ground_allocator_component.hpp"
 #include "delta/control/allocation_frame.hpp"
+#include "delta/ground_allocator/ground_allocator_component.hpp"
 #include "delta/model/contact.hpp"
 #include "test_rig.hpp"
 
@@ -25,7 +24,8 @@ class GroundAllocatorTest : public ::testing::Test {
   msg::RobotState Standing(double roll, double pitch, const Eigen::Vector3d& phi) {
     msg::RobotState s{};
     s.valid = true;
-    const Eigen::Quaterniond q(Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
     s.q_WB[0] = q.w();
     s.q_WB[1] = q.x();
     s.q_WB[2] = q.y();
@@ -64,8 +64,10 @@ class GroundAllocatorTest : public ::testing::Test {
     model::ComputeKinematics(desc_, k, q, phi, control::AllocationFrame(q_WB.toRotationMatrix(), 0.0, roll_des, 0.0));
     const auto contact = model::ComputeContactPoint(desc_, k);
     const Eigen::Vector3d tau(t.diag.target_wrench[3], t.diag.target_wrench[4], t.diag.target_wrench[5]);
-    const auto p = allocation::MakeGroundProblem(desc_, k, contact, tau, phi, allocation::GroundWeights{1.0, 0.1, 0.5}, vertical);
-    t.check = allocation::CheckGroundSolution(p, Eigen::Map<const Eigen::VectorXd>(t.cmd.thrust_N, 3), Eigen::Map<const Eigen::VectorXd>(t.cmd.vectoring_rad, 3));
+    const auto p =
+        allocation::MakeGroundProblem(desc_, k, contact, tau, phi, allocation::GroundWeights{1.0, 0.1, 0.5}, vertical);
+    t.check = allocation::CheckGroundSolution(p, Eigen::Map<const Eigen::VectorXd>(t.cmd.thrust_N, 3),
+                                              Eigen::Map<const Eigen::VectorXd>(t.cmd.vectoring_rad, 3));
     return t;
   }
 
@@ -75,8 +77,10 @@ class GroundAllocatorTest : public ::testing::Test {
   model::RobotDescription desc_;
   runtime::Writer<msg::RobotState> state_{rig_.participant(), msg::topic::kRobotState, runtime::QosClass::kStream};
   runtime::Writer<msg::PoseSetpoint> setpoint_{rig_.participant(), msg::topic::kSetpoint, runtime::QosClass::kCommand};
-  runtime::Reader<msg::AllocatorDiagnostics> diag_{rig_.participant(), msg::topic::kGroundDiagnostics, runtime::QosClass::kStream};
-  runtime::Reader<msg::ActuatorCommand> cmd_{rig_.participant(), msg::topic::kGroundCommand, runtime::QosClass::kStream};
+  runtime::Reader<msg::AllocatorDiagnostics> diag_{rig_.participant(), msg::topic::kGroundDiagnostics,
+                                                   runtime::QosClass::kStream};
+  runtime::Reader<msg::ActuatorCommand> cmd_{rig_.participant(), msg::topic::kGroundCommand,
+                                             runtime::QosClass::kStream};
 };
 
 // Standing vertically on target: the moment is met, the contact force stays in the friction
@@ -90,9 +94,9 @@ TEST_F(GroundAllocatorTest, StandingVerticalIsHeldInsideTheFrictionPyramid) {
   EXPECT_LT(t.check.moment_residual, 1e-6);
   EXPECT_LE(t.check.max_violation, 1e-6);
   EXPECT_LE(t.check.friction_ratio, desc_.friction_mu + 1e-6);
-  std::printf("standing vertical: thrust [%.2f %.2f %.2f] N, phi [%.3f %.3f %.3f] rad, friction ratio %.3f, stage %s\n", t.cmd.thrust_N[0],
-              t.cmd.thrust_N[1], t.cmd.thrust_N[2], t.cmd.vectoring_rad[0], t.cmd.vectoring_rad[1], t.cmd.vectoring_rad[2], t.check.friction_ratio,
-              t.diag.stage_reason);
+  std::printf("standing vertical: thrust [%.2f %.2f %.2f] N, phi [%.3f %.3f %.3f] rad, friction ratio %.3f, stage %s\n",
+              t.cmd.thrust_N[0], t.cmd.thrust_N[1], t.cmd.thrust_N[2], t.cmd.vectoring_rad[0], t.cmd.vectoring_rad[1],
+              t.cmd.vectoring_rad[2], t.check.friction_ratio, t.diag.stage_reason);
   for (int i = 0; i < 3; ++i) {
     EXPECT_GE(t.cmd.thrust_N[i], 0.0);
     EXPECT_LE(t.cmd.thrust_N[i], 26.5);
@@ -112,7 +116,8 @@ TEST_F(GroundAllocatorTest, EveryAcceptedOutputRespectsFrictionAndLiftOffOverASw
       const bool vertical = std::abs(M_PI / 2 - std::abs(roll)) < 0.2;
       const Tick t = Run(Standing(roll, pitch, Eigen::Vector3d::Constant(M_PI / 2)), M_PI / 2, vertical, t_ms += 10);
       ++total;
-      for (int i = 0; i < 3; ++i) ASSERT_TRUE(std::isfinite(t.cmd.thrust_N[i]) && std::isfinite(t.cmd.vectoring_rad[i]));
+      for (int i = 0; i < 3; ++i)
+        ASSERT_TRUE(std::isfinite(t.cmd.thrust_N[i]) && std::isfinite(t.cmd.vectoring_rad[i]));
       if (!t.cmd.solver_ok) continue;
       ++accepted;
       EXPECT_LE(t.check.friction_ratio, desc_.friction_mu + 1e-6) << "roll " << roll << " pitch " << pitch;
@@ -140,4 +145,3 @@ TEST_F(GroundAllocatorTest, InvalidStateGivesTheSafeZeroThrustCommand) {
 
 }  // namespace
 }  // namespace delta::ground_allocator
-

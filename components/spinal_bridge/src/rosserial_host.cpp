@@ -63,8 +63,9 @@ void RosserialHost::OnTopicInfo(const Frame& f, bool board_publishes) {
   }
   if (!match) {
     ++stats_.refused_topics;
-    const std::string why = "negotiation: topic '" + info.topic_name + "' (" + info.message_type + "): md5 mismatch, expected " +
-                            (expected.empty() ? std::string("a known type") : expected) + ", received " + info.md5sum + "; topic refused";
+    const std::string why = "negotiation: topic '" + info.topic_name + "' (" + info.message_type +
+                            "): md5 mismatch, expected " + (expected.empty() ? std::string("a known type") : expected) +
+                            ", received " + info.md5sum + "; topic refused";
     refusals_[info.topic_name] = why;
     errors_(why);
     return;
@@ -81,7 +82,8 @@ void RosserialHost::OnTopicInfo(const Frame& f, bool board_publishes) {
   topics_[t.id] = t;
 }
 
-std::vector<uint8_t> RosserialHost::OnBytes(std::span<const uint8_t> bytes, int64_t now_ns, const spinal::Ros1Time& wall) {
+std::vector<uint8_t> RosserialHost::OnBytes(std::span<const uint8_t> bytes, int64_t now_ns,
+                                            const spinal::Ros1Time& wall) {
   std::vector<uint8_t> reply;
   frames_.clear();
   decoder_.Feed(bytes, frames_, now_ns);

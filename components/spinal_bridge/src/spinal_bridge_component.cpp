@@ -1,18 +1,17 @@
 #include "delta/spinal_bridge/spinal_bridge_component.hpp"
 
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <thread>
+
 #include <sys/eventfd.h>
 #include <unistd.h>
 
-#include <cerrno>
-#include <cstdlib>
-#include <cstring>
-
-#include <chrono>
-#include <thread>
-
 #include "delta/runtime/logging.hpp"
-#include "delta/spinal/ros_msgs.hpp"
 #include "delta/spinal/fixed_point.hpp"
+#include "delta/spinal/ros_msgs.hpp"
 #include "delta/spinal/servo_codec.hpp"
 #include "delta/spinal/spinal_msgs.hpp"
 
@@ -27,7 +26,8 @@ constexpr size_t kMaxQueued = 64;  // per stream; older samples are dropped (and
 
 int64_t MonotonicNs() {
   // The I/O thread ages partial frames and detects link loss on wall time: it is real I/O.
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 template <class T>
@@ -65,17 +65,31 @@ void SpinalBridgeComponent::Declare(runtime::Declarations& d) {
   battery_ = &d.Output<msg::BatteryState>("battery", msg::topic::kBattery, msg::QosClass::kStream);
   status_ = &d.Output<msg::BoardStatus>("status", msg::topic::kBoardStatus, msg::QosClass::kLatched);
   device_ = d.Parameter<std::string>("device", "/dev/ttyACM0", {.description = "serial device (or pty) of the board"});
-  baud_ = d.Parameter<int64_t>("baud", 921600, {.unit = "baud", .min = 115200.0, .max = 1000000.0, .description = "serial speed"});
-  reconnect_s_ = d.Parameter<double>("reconnect_period_s", 0.5, {.unit = "s", .min = 0.05, .max = 10.0, .description = "retry period of a lost device"});
-  max_thrust_N_ = d.Parameter<double>("motor.max_thrust_N", 26.5, {.unit = "N", .min = 1.0, .max = 100.0, .description = "motor_info max thrust"});
+  baud_ = d.Parameter<int64_t>("baud", 921600,
+                               {.unit = "baud", .min = 115200.0, .max = 1000000.0, .description = "serial speed"});
+  reconnect_s_ =
+      d.Parameter<double>("reconnect_period_s", 0.5,
+                          {.unit = "s", .min = 0.05, .max = 10.0, .description = "retry period of a lost device"});
+  max_thrust_N_ = d.Parameter<double>("motor.max_thrust_N", 26.5,
+                                      {.unit = "N", .min = 1.0, .max = 100.0, .description = "motor_info max thrust"});
   min_pwm_ = d.Parameter<double>("motor.min_pwm", 0.55, {.min = 0.0, .max = 1.0, .description = "duty at zero thrust"});
   max_pwm_ = d.Parameter<double>("motor.max_pwm", 0.9, {.min = 0.0, .max = 1.0, .description = "duty limit"});
-  force_landing_thrust_N_ = d.Parameter<double>("motor.force_landing_thrust_N", 5.0, {.unit = "N", .min = 0.0, .max = 50.0, .description = "board force-landing floor"});
-  voltage_V_ = d.Parameter<double>("motor.reference_voltage_V", 25.2, {.unit = "V", .min = 5.0, .max = 60.0, .description = "voltage of the PWM polynomial"});
-  polynomial_ = d.Parameter<std::vector<double>>("motor.polynomial", {53.289280, 29.914980, -17.370407, 6.7802379, -0.95246872},
-                                                 {.description = "pwm[%] = sum p_k (thrust/10)^k (9-inch props, 6S)"});
-  lockstep_ = d.Parameter<bool>("lockstep", false, {.description = "serial I/O in the step, counted in the lockstep acks (simulated time)"});
-  device_wait_s_ = d.Parameter<double>("device_wait_s", 5.0, {.unit = "s", .min = 0.0, .max = 120.0, .description = "lockstep: how long to wait for the serial device to appear"});
+  force_landing_thrust_N_ =
+      d.Parameter<double>("motor.force_landing_thrust_N", 5.0,
+                          {.unit = "N", .min = 0.0, .max = 50.0, .description = "board force-landing floor"});
+  voltage_V_ =
+      d.Parameter<double>("motor.reference_voltage_V", 25.2,
+                          {.unit = "V", .min = 5.0, .max = 60.0, .description = "voltage of the PWM polynomial"});
+  polynomial_ =
+      d.Parameter<std::vector<double>>("motor.polynomial", {53.289280, 29.914980, -17.370407, 6.7802379, -0.95246872},
+                                       {.description = "pwm[%] = sum p_k (thrust/10)^k (9-inch props, 6S)"});
+  lockstep_ = d.Parameter<bool>(
+      "lockstep", false, {.description = "serial I/O in the step, counted in the lockstep acks (simulated time)"});
+  device_wait_s_ = d.Parameter<double>("device_wait_s", 5.0,
+                                       {.unit = "s",
+                                        .min = 0.0,
+                                        .max = 120.0,
+                                        .description = "lockstep: how long to wait for the serial device to appear"});
   d.Step("bridge", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 2500us});
 }
 
@@ -89,7 +103,8 @@ void SpinalBridgeComponent::Configure() {
   const char* previous_exit = std::getenv("DELTA_PREVIOUS_EXIT_NS");
   restarts_ = restarts ? static_cast<uint32_t>(std::strtoul(restarts, nullptr, 10)) : 0;
   gap_from_ns_ = previous_exit ? std::strtoll(previous_exit, nullptr, 10) : MonotonicNs();
-  if (restarts_ > 0) log->warn("restart {} of this bridge: the board's arm state is unknown until it acknowledges a command", restarts_);
+  if (restarts_ > 0)
+    log->warn("restart {} of this bridge: the board's arm state is unknown until it acknowledges a command", restarts_);
   host_ = std::make_unique<RosserialHost>([log](const std::string& e) { log->warn("{}", e); });
   host_->Subscribe("imu", [this](const AnnouncedTopic& t, std::span<const uint8_t> p) {
     msg::ImuSample s{};
@@ -167,12 +182,17 @@ void SpinalBridgeComponent::Configure() {
     std::string error;
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(device_wait_s_());
     bool opened = false, said = false;
-    while (!(opened = ls_port_.Open(device_(), static_cast<int>(baud_()), &error)) && std::chrono::steady_clock::now() < until) {
-      if (!said) runtime::MakeLogger("spinal_bridge")->info("waiting up to {} s for serial device '{}'", device_wait_s_(), device_());
+    while (!(opened = ls_port_.Open(device_(), static_cast<int>(baud_()), &error)) &&
+           std::chrono::steady_clock::now() < until) {
+      if (!said)
+        runtime::MakeLogger("spinal_bridge")
+            ->info("waiting up to {} s for serial device '{}'", device_wait_s_(), device_());
       said = true;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    if (!opened) throw runtime::ConfigError("spinal_bridge (lockstep): " + error + " (waited " + std::to_string(device_wait_s_()) + " s)");
+    if (!opened)
+      throw runtime::ConfigError("spinal_bridge (lockstep): " + error + " (waited " + std::to_string(device_wait_s_()) +
+                                 " s)");
     LockstepWrite(host_->SyncQuery());
     return;
   }
@@ -203,7 +223,9 @@ void SpinalBridgeComponent::LockstepWait(const std::map<std::string, uint64_t>& 
     ls_pending_.insert(ls_pending_.end(), buf, buf + n);
     ls_in_ += static_cast<uint64_t>(n);
   }
-  if (ls_in_ < want) runtime::MakeLogger("spinal_bridge")->error("lockstep: {} of {} serial bytes arrived; the run is not reproducible", ls_in_, want);
+  if (ls_in_ < want)
+    runtime::MakeLogger("spinal_bridge")
+        ->error("lockstep: {} of {} serial bytes arrived; the run is not reproducible", ls_in_, want);
 }
 
 void SpinalBridgeComponent::AddLockstepCounts(std::map<std::string, uint64_t>& written) const {
@@ -296,7 +318,8 @@ void SpinalBridgeComponent::SendCommand(const msg::ActuatorCommand& c, const run
   // A repeated command (the supervisor's watchdog re-sending the last one) is not a new measurement.
   const bool fresh = c.header.sample_stamp_ns != last_chain_stamp_ns_;
   last_chain_stamp_ns_ = c.header.sample_stamp_ns;
-  if (from_chain && fresh && c.header.sample_stamp_ns > 0 && c.header.sample_stamp_ns <= ctx.now.ns) chain_latency_us_.Add(static_cast<double>(ctx.now.ns - c.header.sample_stamp_ns) * 1e-3);
+  if (from_chain && fresh && c.header.sample_stamp_ns > 0 && c.header.sample_stamp_ns <= ctx.now.ns)
+    chain_latency_us_.Add(static_cast<double>(ctx.now.ns - c.header.sample_stamp_ns) * 1e-3);
   bool armed, known;
   {
     std::lock_guard l(mu_);
@@ -313,8 +336,12 @@ void SpinalBridgeComponent::SendCommand(const msg::ActuatorCommand& c, const run
   if (c.armed && !armed) {
     // The firmware arms only after uav_info and motor_info; ARM_ON is repeated until acknowledged.
     const auto uav = UavInfo{c.rotor_count, UavInfo::kDrone, 2};
-    PwmInfo pwm{static_cast<float>(min_pwm_()), static_cast<float>(max_pwm_()), 0.0f, static_cast<float>(force_landing_thrust_N_()),
-                MotorInfo::kPolynominalMode, {}};
+    PwmInfo pwm{static_cast<float>(min_pwm_()),
+                static_cast<float>(max_pwm_()),
+                0.0f,
+                static_cast<float>(force_landing_thrust_N_()),
+                MotorInfo::kPolynominalMode,
+                {}};
     MotorInfo mi{static_cast<float>(voltage_V_()), static_cast<float>(max_thrust_N_()), {}};
     for (size_t k = 0; k < 5; ++k) mi.polynominal[k] = static_cast<float>(polynomial_()[k]);
     pwm.motor_info.push_back(mi);
@@ -326,7 +353,8 @@ void SpinalBridgeComponent::SendCommand(const msg::ActuatorCommand& c, const run
     // acknowledged ARM_OFF (after a start or a restart of this bridge, or armed), ARM_OFF is sent
     // again at 2 Hz; a disarmed Spinal just acknowledges it.
     last_arm_off_ns_ = ctx.now.ns;
-    publish([&](RosserialHost& h) { return h.Publish("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOff}); });
+    publish(
+        [&](RosserialHost& h) { return h.Publish("flight_config_cmd", FlightConfigCmd{FlightConfigCmd::kArmOff}); });
   }
   FourAxisCommand f;
   for (int i = 0; i < c.rotor_count; ++i) f.base_thrust.push_back(c.armed ? static_cast<float>(c.thrust_N[i]) : 0.0f);
@@ -362,7 +390,8 @@ void SpinalBridgeComponent::SendCommand(const msg::ActuatorCommand& c, const run
         Vector3Int16 row;
         int16_t* axes[3] = {&row.x, &row.y, &row.z};
         for (int k = 0; k < 3 && ok; ++k) {
-          const auto v = ToMilli(c.torque_allocation_inv[3 * i + k], "torque_allocation_inv[" + std::to_string(i) + "][" + std::to_string(k) + "]", &error);
+          const auto v = ToMilli(c.torque_allocation_inv[3 * i + k],
+                                 "torque_allocation_inv[" + std::to_string(i) + "][" + std::to_string(k) + "]", &error);
           ok = v.has_value();
           if (ok) *axes[k] = *v;
         }
@@ -381,7 +410,8 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
   ticked_ = true;
   if (lockstep_() && !ls_pending_.empty()) {
     // The time reply carries simulated time, so that the board's stamps are reproducible too.
-    const Ros1Time sim_time{static_cast<uint32_t>(ctx.now.ns / 1'000'000'000), static_cast<uint32_t>(ctx.now.ns % 1'000'000'000)};
+    const Ros1Time sim_time{static_cast<uint32_t>(ctx.now.ns / 1'000'000'000),
+                            static_cast<uint32_t>(ctx.now.ns % 1'000'000'000)};
     std::vector<uint8_t> reply;
     {
       std::lock_guard h(host_mu_);
@@ -432,8 +462,11 @@ runtime::StepStatus SpinalBridgeComponent::Tick(const runtime::TickContext& ctx)
         if (command_gap_s_ < 0) {
           // Lockstep measures in simulated time from the first step (reproducible); real time
           // from the previous process's exit, the span the board actually went without.
-          command_gap_s_ = lockstep_() ? runtime::ToSeconds(ctx.now - first_tick_) : static_cast<double>(MonotonicNs() - gap_from_ns_) * 1e-9;
-          if (ctx.log && restarts_ > 0) ctx.log->warn("command stream resumed after restart {}: the board went {:.3f} s without commands", restarts_, command_gap_s_);
+          command_gap_s_ = lockstep_() ? runtime::ToSeconds(ctx.now - first_tick_)
+                                       : static_cast<double>(MonotonicNs() - gap_from_ns_) * 1e-9;
+          if (ctx.log && restarts_ > 0)
+            ctx.log->warn("command stream resumed after restart {}: the board went {:.3f} s without commands",
+                          restarts_, command_gap_s_);
         }
         waiting_for_board_logged_ = false;
       } else if (!waiting_for_board_logged_) {
@@ -543,9 +576,11 @@ std::string SpinalBridgeComponent::LinkSummary(runtime::Time now) {
     ds = host_->decoder_stats();
   }
   char buf[200];
-  std::snprintf(buf, sizeof buf, "%s rx %.1f kB/s (%.0f%%) tx %.1f kB/s (%.0f%%) frames %llu crc_err %llu reconnects %llu dropped %llu",
-                connected ? "linked" : "no link", rx_Bps_ * 1e-3, 100.0 * rx_Bps_ / line_Bps, tx_Bps_ * 1e-3, 100.0 * tx_Bps_ / line_Bps,
-                static_cast<unsigned long long>(ds.frames), static_cast<unsigned long long>(ds.header_checksum_errors + ds.body_checksum_errors),
+  std::snprintf(buf, sizeof buf,
+                "%s rx %.1f kB/s (%.0f%%) tx %.1f kB/s (%.0f%%) frames %llu crc_err %llu reconnects %llu dropped %llu",
+                connected ? "linked" : "no link", rx_Bps_ * 1e-3, 100.0 * rx_Bps_ / line_Bps, tx_Bps_ * 1e-3,
+                100.0 * tx_Bps_ / line_Bps, static_cast<unsigned long long>(ds.frames),
+                static_cast<unsigned long long>(ds.header_checksum_errors + ds.body_checksum_errors),
                 static_cast<unsigned long long>(c.reconnects), static_cast<unsigned long long>(c.dropped_samples));
   return attitude_error_.empty() ? std::string(buf) : std::string(buf) + "; " + attitude_error_;
 }

@@ -1,9 +1,10 @@
+#include "delta/spinal_bridge/rosserial_host.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "delta/spinal/ros_msgs.hpp"
 #include "delta/spinal/spinal_msgs.hpp"
-#include "delta/spinal_bridge/rosserial_host.hpp"
 
 namespace delta::spinal_bridge {
 namespace {
@@ -25,13 +26,18 @@ class MockBoard {
       if (f.topic != kTopicPublisher) continue;
       Append(out, EncodeMessage(kTopicTime, Time{}));
       Append(out, EncodeMessage(kTopicPublisher, TopicInfo{150, "imu", "spinal/Imu", imu_md5, 1024}));
-      Append(out, EncodeMessage(kTopicPublisher, TopicInfo{151, "servo/states", "spinal/ServoStates", Md5Of<ServoStates>(), 1024}));
-      Append(out, EncodeMessage(kTopicSubscriber, TopicInfo{100, "four_axes/command", "spinal/FourAxisCommand", Md5Of<FourAxisCommand>(), 512}));
-      Append(out, EncodeMessage(kTopicSubscriber, TopicInfo{101, "flight_config_cmd", "spinal/FlightConfigCmd", Md5Of<FlightConfigCmd>(), 512}));
+      Append(out, EncodeMessage(kTopicPublisher,
+                                TopicInfo{151, "servo/states", "spinal/ServoStates", Md5Of<ServoStates>(), 1024}));
+      Append(out, EncodeMessage(kTopicSubscriber, TopicInfo{100, "four_axes/command", "spinal/FourAxisCommand",
+                                                            Md5Of<FourAxisCommand>(), 512}));
+      Append(out, EncodeMessage(kTopicSubscriber, TopicInfo{101, "flight_config_cmd", "spinal/FlightConfigCmd",
+                                                            Md5Of<FlightConfigCmd>(), 512}));
     }
     return out;
   }
-  static void Append(std::vector<uint8_t>& out, const std::vector<uint8_t>& f) { out.insert(out.end(), f.begin(), f.end()); }
+  static void Append(std::vector<uint8_t>& out, const std::vector<uint8_t>& f) {
+    out.insert(out.end(), f.begin(), f.end());
+  }
   std::vector<Frame> received;
 
  private:
@@ -71,15 +77,17 @@ TEST_F(RosserialHostTest, RefusesAnMd5MismatchNamingTopicExpectedAndReceived) {
   Negotiate();
   EXPECT_EQ(host_.FindPublisher("imu"), nullptr);
   ASSERT_EQ(errors_.size(), 1u);
-  EXPECT_THAT(errors_[0], HasSubstr("topic 'imu' (spinal/Imu): md5 mismatch, expected 68b769ca85e5d9c44dbce51dc60e4be7 or "
-                                    "ae078a6cf2a27bba55c15c4ea83c6817, received 0123456789abcdef0123456789abcdef"));
+  EXPECT_THAT(errors_[0],
+              HasSubstr("topic 'imu' (spinal/Imu): md5 mismatch, expected 68b769ca85e5d9c44dbce51dc60e4be7 or "
+                        "ae078a6cf2a27bba55c15c4ea83c6817, received 0123456789abcdef0123456789abcdef"));
   EXPECT_EQ(host_.stats().refused_topics, 1u);
 }
 
 TEST_F(RosserialHostTest, DeliversBoardDataAndSurvivesGarbage) {
   Negotiate();
   std::vector<ImuDelta> got;
-  host_.Subscribe("imu", [&](const AnnouncedTopic&, std::span<const uint8_t> p) { got.push_back(Deserialize<ImuDelta>(p)); });
+  host_.Subscribe("imu",
+                  [&](const AnnouncedTopic&, std::span<const uint8_t> p) { got.push_back(Deserialize<ImuDelta>(p)); });
   std::vector<uint8_t> stream = {0x00, 0xFF, 0x12};
   ImuDelta imu;
   imu.acc_data = {0, 0, 9.75f};

@@ -1,9 +1,10 @@
+#include "delta/spinal_bridge/serial_port.hpp"
+
 #include <gtest/gtest.h>
 #include <sys/eventfd.h>
 #include <unistd.h>
 
 #include "delta/spinal/frame.hpp"
-#include "delta/spinal_bridge/serial_port.hpp"
 
 namespace delta::spinal_bridge {
 namespace {

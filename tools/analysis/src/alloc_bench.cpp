@@ -71,7 +71,8 @@ int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o)
     std::mt19937 rng(o.seed + static_cast<unsigned>(n));
     std::normal_distribution<double> N(0, 1);
     std::uniform_real_distribution<double> U(0, 1);
-    allocation::GroundSlsqp full(n, allocation::GroundFormulation::kFullContactForce), sub(n, allocation::GroundFormulation::kSubstitutedContactForce);
+    allocation::GroundSlsqp full(n, allocation::GroundFormulation::kFullContactForce),
+        sub(n, allocation::GroundFormulation::kSubstitutedContactForce);
     allocation::GroundSequentialSolver fast;
     Stats s_full, s_sub, s_fast;
     int poses = 0, unsolved = 0, fast_missed = 0;
@@ -88,7 +89,8 @@ int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o)
         ++poses;
         ComputeKinematics(d, k, d.standard_joint_angles_rad, phi_now, M_PI / 2 + 0.05 * N(rng), 2.0 * M_PI * U(rng));
         c = model::ComputeContactPoint(d, k);
-        const auto nominal = allocation::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, allocation::GroundWeights{}, true);
+        const auto nominal =
+            allocation::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, allocation::GroundWeights{}, true);
         allocation::GroundAllocator warm(n);
         prev = warm.Solve(nominal, Eigen::VectorXd::Constant(n, 3.0), phi_now);
       } while (!prev.ok && poses < 100 * o.trials);
@@ -105,14 +107,16 @@ int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o)
     const double holdable = static_cast<double>(o.trials) / std::max(1, poses);
     const int solvable = o.trials - unsolved;
     const double fast_on_solvable = solvable > 0 ? 1.0 - static_cast<double>(fast_missed) / solvable : 0.0;
-    std::printf("%-6d holdable poses %.1f%%, trials no solver solves %d, fast solver on the others %.2f%% (%d missed)\n", n, 100 * holdable,
-                unsolved, 100 * fast_on_solvable, fast_missed);
+    std::printf(
+        "%-6d holdable poses %.1f%%, trials no solver solves %d, fast solver on the others %.2f%% (%d missed)\n", n,
+        100 * holdable, unsolved, 100 * fast_on_solvable, fast_missed);
     feasibility.push_back({{"links", n},
                            {"holdable_fraction", Rounded(holdable, 6)},
                            {"unsolved_trials", unsolved},
                            {"fast_missed", fast_missed},
                            {"fast_success_on_solvable", Rounded(fast_on_solvable, 6)}});
-    for (auto [name, s] : {std::pair<const char*, Stats*>{"(i) slsqp", &s_full}, {"(ii) slsqp", &s_sub}, {"fast sequential", &s_fast}}) {
+    for (auto [name, s] :
+         {std::pair<const char*, Stats*>{"(i) slsqp", &s_full}, {"(ii) slsqp", &s_sub}, {"fast sequential", &s_fast}}) {
       const double rate = static_cast<double>(s->success) / std::max(1, s->trials);
       const double iters = s->success ? s->iterations / s->success : 0;
       std::printf("%-6d %-22s %7.1f%% %8.1f %10.1f %10.1f\n", n, name, 100 * rate, iters, s->Mean(), s->Quantile(0.99));
@@ -139,7 +143,8 @@ int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o)
     m.Number("ground3_p99_us", ground3_p99);
     m.Number("ground3_speedup_vs_formulation_i", ground3_fast_mean > 0 ? ground3_full_mean / ground3_fast_mean : 0);
   }
-  std::printf("ground3_speedup_vs_formulation_i=%.2f\n", ground3_fast_mean > 0 ? ground3_full_mean / ground3_fast_mean : 0);
+  std::printf("ground3_speedup_vs_formulation_i=%.2f\n",
+              ground3_fast_mean > 0 ? ground3_full_mean / ground3_fast_mean : 0);
   std::printf("ground3_p99_us=%.1f\n", ground3_p99);
   return 0;
 }

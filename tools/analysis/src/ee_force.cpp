@@ -30,12 +30,14 @@ int RunEndEffectorForce(const model::RobotDescription& d, const AnalysisOptions&
           model::Kinematics k(d);
           ComputeKinematics(d, k, q, phi_now, M_PI / 2, pitch);
           const auto c = model::ComputeContactPoint(d, k);
-          const Eigen::Vector3d tip = k.R_CL[static_cast<size_t>(n - 1)] * Eigen::Vector3d(d.links.back().length_m, 0, 0) +
-                                      k.p_CL_C[static_cast<size_t>(n - 1)];
+          const Eigen::Vector3d tip =
+              k.R_CL[static_cast<size_t>(n - 1)] * Eigen::Vector3d(d.links.back().length_m, 0, 0) +
+              k.p_CL_C[static_cast<size_t>(n - 1)];
           if (tip.z() < c.p_C.z() + 0.05) continue;  // the tip must be off the ground
           auto feasible = [&](double force) {
             allocation::ExternalForce e{n - 1, tip, -force * Eigen::Vector3d::Unit(axis)};  // reaction of the push
-            const auto p = allocation::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, allocation::GroundWeights{}, true, {e});
+            const auto p = allocation::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now,
+                                                         allocation::GroundWeights{}, true, {e});
             return slsqp.Solve(p, Eigen::VectorXd::Constant(n, 6.0), phi_now).ok;
           };
           if (!feasible(0.0)) continue;
@@ -45,8 +47,8 @@ int RunEndEffectorForce(const model::RobotDescription& d, const AnalysisOptions&
             (feasible(mid) ? lo : hi) = mid;
           }
           best[axis] = std::max(best[axis], lo);
-          csv << (axis ? "y" : "x") << "," << q[0] << "," << q[n - 2] << "," << pitch << "," << tip.x() << "," << tip.y() << ","
-              << tip.z() << "," << lo << "\n";
+          csv << (axis ? "y" : "x") << "," << q[0] << "," << q[n - 2] << "," << pitch << "," << tip.x() << ","
+              << tip.y() << "," << tip.z() << "," << lo << "\n";
         }
       }
     }

@@ -2,6 +2,8 @@
 // joint torque needed over a sweep of shapes and attitudes, in flight (minimum-thrust hover,
 // no contact) and on the ground (contact at c0 only; the joint-torque bound is tightened by
 // bisection until the allocation becomes infeasible, per configuration).
+#include "delta/model/joint_torque.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -12,7 +14,6 @@
 #include "delta/allocation/ground_allocation.hpp"
 #include "delta/analysis/analyses.hpp"
 #include "delta/analysis/metrics_writer.hpp"
-#include "delta/model/joint_torque.hpp"
 
 namespace delta::analysis {
 
@@ -23,7 +24,8 @@ namespace {
 // shape read 9.76 N m from (5 N, pi/2) that other starts solve within 0.6-2 N m), so a bound
 // counts as solvable if the last solution or any of a few fixed starts (seeded, so the figure is
 // reproducible) solves it.
-double MinimalTorqueBound(allocation::GroundProblem p, allocation::GroundSlsqp& slsqp, const Eigen::VectorXd& l0, const Eigen::VectorXd& f0) {
+double MinimalTorqueBound(allocation::GroundProblem p, allocation::GroundSlsqp& slsqp, const Eigen::VectorXd& l0,
+                          const Eigen::VectorXd& f0) {
   std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> starts{{l0, f0}};
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(0, 1);
@@ -54,8 +56,10 @@ double MinimalTorqueBound(allocation::GroundProblem p, allocation::GroundSlsqp& 
   double hi = last->tau_joint.cwiseAbs().maxCoeff();
   for (int k = 0; k < 10 && hi - lo > 0.02; ++k) {
     p.tau_max = 0.5 * (lo + hi);
-    if (solvable()) hi = std::min(p.tau_max, last->tau_joint.cwiseAbs().maxCoeff() + 1e-9);
-    else lo = p.tau_max;
+    if (solvable())
+      hi = std::min(p.tau_max, last->tau_joint.cwiseAbs().maxCoeff() + 1e-9);
+    else
+      lo = p.tau_max;
   }
   return hi;
 }
@@ -103,7 +107,8 @@ int RunJointTorque(const model::RobotDescription& d, const AnalysisOptions& o) {
           const Eigen::VectorXd phi_now = Eigen::VectorXd::Constant(n, M_PI / 2);
           ComputeKinematics(d, k, q, phi_now, roll, pitch);
           const auto c = model::ComputeContactPoint(d, k);
-          auto p = allocation::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, allocation::GroundWeights{}, roll > 1.37);
+          auto p = allocation::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, allocation::GroundWeights{},
+                                                 roll > 1.37);
           ++ground_total;
           const double tau = MinimalTorqueBound(p, ground, Eigen::VectorXd::Constant(n, 5.0), phi_now);
           if (!std::isfinite(tau)) continue;
@@ -114,8 +119,10 @@ int RunJointTorque(const model::RobotDescription& d, const AnalysisOptions& o) {
       }
     }
   }
-  std::printf("flight_required_Nm=%.2f (paper 5.4; %d of %d configurations solved)\n", flight_max, flight_solved, flight_total);
-  std::printf("ground_required_Nm=%.2f (paper 7.2; %d of %d configurations solved)\n", ground_max, ground_solved, ground_total);
+  std::printf("flight_required_Nm=%.2f (paper 5.4; %d of %d configurations solved)\n", flight_max, flight_solved,
+              flight_total);
+  std::printf("ground_required_Nm=%.2f (paper 7.2; %d of %d configurations solved)\n", ground_max, ground_solved,
+              ground_total);
   MetricsWriter m(o.out_dir + "/metrics.json");
   m.Number("flight_required_Nm", flight_max);
   m.Number("ground_required_Nm", ground_max);

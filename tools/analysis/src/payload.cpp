@@ -25,11 +25,12 @@ struct GraspCheck {
 // The squeeze force is the smallest that holds the object by friction (with a 10 % margin): the
 // paper optimises it jointly; with three rotors the flight wrench already fixes (lambda, phi), so
 // the squeeze is the only freedom left and its minimum is the natural choice.
-GraspCheck CheckGrasp(const model::RobotDescription& d, model::Kinematics& k, allocation::FlightAllocator& alloc, double m_obj,
-                      double grasp_mu) {
+GraspCheck CheckGrasp(const model::RobotDescription& d, model::Kinematics& k, allocation::FlightAllocator& alloc,
+                      double m_obj, double grasp_mu) {
   const int n = d.link_count();
   const Eigen::Vector3d c1 = k.p_CL_C[0];
-  const Eigen::Vector3d c2 = k.R_CL[static_cast<size_t>(n - 1)] * Eigen::Vector3d(d.links.back().length_m, 0, 0) + k.p_CL_C[static_cast<size_t>(n - 1)];
+  const Eigen::Vector3d c2 = k.R_CL[static_cast<size_t>(n - 1)] * Eigen::Vector3d(d.links.back().length_m, 0, 0) +
+                             k.p_CL_C[static_cast<size_t>(n - 1)];
   const Eigen::Vector3d e = (c2 - c1).normalized();
   const double g = d.gravity_mps2;
   const double squeeze = 1.1 * m_obj * g / (2.0 * grasp_mu);
@@ -70,7 +71,8 @@ PayloadSweep Sweep(const model::RobotDescription& d, double grasp_mu, std::ofstr
     const double q = 1.9 * s / 40.0;
     model::Kinematics k(d);
     ComputeKinematics(d, k, Eigen::VectorXd::Constant(n - 1, q), Eigen::VectorXd::Zero(n));
-    const Eigen::Vector3d c2 = k.R_CL[static_cast<size_t>(n - 1)] * Eigen::Vector3d(d.links.back().length_m, 0, 0) + k.p_CL_C[static_cast<size_t>(n - 1)];
+    const Eigen::Vector3d c2 = k.R_CL[static_cast<size_t>(n - 1)] * Eigen::Vector3d(d.links.back().length_m, 0, 0) +
+                               k.p_CL_C[static_cast<size_t>(n - 1)];
     const double width = (c2 - k.p_CL_C[0]).norm();
     double lo = 0.0, hi = 6.0;
     if (CheckGrasp(d, k, alloc, 1e-3, grasp_mu).feasible) {
@@ -105,8 +107,10 @@ int RunPayload(const model::RobotDescription& d, const AnalysisOptions& o) {
   // default, and mu = 1 is reported beside it as the sensitivity.
   const PayloadSweep a = Sweep(d, d.friction_mu, &csv);
   const PayloadSweep b = Sweep(d, 1.0, nullptr);
-  std::printf("max_payload_kg=%.3f at joints %.3f rad, grasp mu %.2f (paper about 1.42)\n", a.best_kg, a.best_q, d.friction_mu);
-  std::printf("max_payload_kg_mu1=%.3f at joints %.3f rad, grasp mu 1.0\nmean_solve_ms=%.4f (paper 0.2413)\n", b.best_kg, b.best_q, a.mean_ms);
+  std::printf("max_payload_kg=%.3f at joints %.3f rad, grasp mu %.2f (paper about 1.42)\n", a.best_kg, a.best_q,
+              d.friction_mu);
+  std::printf("max_payload_kg_mu1=%.3f at joints %.3f rad, grasp mu 1.0\nmean_solve_ms=%.4f (paper 0.2413)\n",
+              b.best_kg, b.best_q, a.mean_ms);
   MetricsWriter m(o.out_dir + "/metrics.json");
   m.Number("max_payload_kg", a.best_kg);
   m.Number("at_joint_rad", a.best_q);

@@ -91,7 +91,8 @@ int RunTiltDesign(const model::RobotDescription& desc, const AnalysisOptions& o)
   for (const auto& l : desc.links) design.push_back(l.rotor.tilt_rad);
   std::printf("theta_opt_rad = [");
   for (int i = 0; i < n; ++i) std::printf("%s%.4f", i ? ", " : "", x[static_cast<size_t>(i)]);
-  std::printf("]  (paper [-0.0728, 0.179, -0.0802])\ntau_min_Nm = %.3f  objective = %.4f  (nlopt code %d)\n", tau_min, f, static_cast<int>(code));
+  std::printf("]  (paper [-0.0728, 0.179, -0.0802])\ntau_min_Nm = %.3f  objective = %.4f  (nlopt code %d)\n", tau_min,
+              f, static_cast<int>(code));
   std::printf("tau_min_Nm at the paper's tilts = %.3f\n", tau_min_paper);
   MetricsWriter m(o.out_dir + "/metrics.json");
   m.Number("seed", o.seed);

@@ -1,18 +1,16 @@
 // The design analyses end to end on the library entry points (the CLI adds only the plots):
 // each writes a metrics.json whose figures must hold the properties below. No timing is
 // asserted (the figures that are times are reported, not tested).
-#include <gtest/gtest.h>
-
-#include <unistd.h>
+#include "delta/analysis/analyses.hpp"
 
 #include <cmath>
 #include <filesystem>
-
 #include <fstream>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
-#include "delta/analysis/analyses.hpp"
 #include "delta/analysis/metrics_writer.hpp"
 #include "test_domain.hpp"
 
@@ -25,8 +23,10 @@ const model::RobotDescription& Delta() {
 }
 
 // A fresh output directory per run; the metrics it wrote, parsed (nlohmann-json).
-nlohmann::json RunInFreshDir(int (*run)(const model::RobotDescription&, const AnalysisOptions&), const std::string& name, AnalysisOptions o = {}) {
-  const auto dir = std::filesystem::temp_directory_path() / ("delta_analysis_test_" + name + "_" + std::to_string(::getpid()));
+nlohmann::json RunInFreshDir(int (*run)(const model::RobotDescription&, const AnalysisOptions&),
+                             const std::string& name, AnalysisOptions o = {}) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("delta_analysis_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   o.out_dir = dir.string();
@@ -95,7 +95,8 @@ TEST(AnalysesTest, AllocBenchReportsEveryCaseAndTheFastSolverSolvesTheSolvableTr
 // round trip (the hand-made writer before nlohmann-json wrote them raw and broke the file); a
 // number keeps 10 significant digits, one that is not finite is null.
 TEST(MetricsWriterTest, QuotedTextAndNonFiniteNumbersGiveAValidFileThatReadsBack) {
-  const auto path = std::filesystem::temp_directory_path() / ("delta_metrics_writer_" + std::to_string(::getpid()) + ".json");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("delta_metrics_writer_" + std::to_string(::getpid()) + ".json");
   const std::string reason = "bridge said \"link down\" at C:\\port\n\ttwice";
   {
     MetricsWriter m(path.string());

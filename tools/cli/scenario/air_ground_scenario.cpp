@@ -1,8 +1,8 @@
-// air_ground (lockstep, bringup/sim_ground.yaml or sim_ground_container.yaml): the paper's transport sequence end to end
-// through the supervisor: take off, hover, land; arm, stand up, roll 2 m, stop, lie down, fly
-// (take off from lying, the ground allocator handing over to the flight allocator), hover, land.
-// Metrics: completed, mode_sequence (every flight state / ground mode the supervisor reported),
-// the hand-overs to an allocator with the largest thrust step after each (max_thrust_jump_N).
+// air_ground (lockstep, bringup/sim_ground.yaml or sim_ground_container.yaml): the paper's transport sequence end to
+// end through the supervisor: take off, hover, land; arm, stand up, roll 2 m, stop, lie down, fly (take off from lying,
+// the ground allocator handing over to the flight allocator), hover, land. Metrics: completed, mode_sequence (every
+// flight state / ground mode the supervisor reported), the hand-overs to an allocator with the largest thrust step
+// after each (max_thrust_jump_N).
 #include <cmath>
 #include <cstdio>
 
@@ -22,7 +22,8 @@ ScenarioResult RunAirGround(const runtime::DdsConfig& dds, const std::string& ou
   auto pump = [&](double t) {
     rec.Pump(t);
     const auto& m = s.mode();
-    const std::string name(m.ground_mode != delta_msg_GM_FLYING ? msg::EnumName(m.ground_mode) : msg::EnumName(m.flight_state));
+    const std::string name(m.ground_mode != delta_msg_GM_FLYING ? msg::EnumName(m.ground_mode)
+                                                                : msg::EnumName(m.flight_state));
     if (modes.empty() || modes.back() != name) modes.push_back(name);
   };
   auto run = [&](double seconds, const std::function<bool()>& until = {}) {
@@ -36,7 +37,8 @@ ScenarioResult RunAirGround(const runtime::DdsConfig& dds, const std::string& ou
   auto fly_and_land = [&](delta_msg_ModeCommandKind start) {
     step = start == delta_msg_CMD_FLY ? "fly from lying" : "take off";
     if (!s.Request(start, {}, &why)) return false;
-    if (!wait_flight(delta_msg_FS_HOVER, 25.0)) return why = "not HOVER within 25 s (" + std::string(s.mode().last_transition_reason) + ")", false;
+    if (!wait_flight(delta_msg_FS_HOVER, 25.0))
+      return why = "not HOVER within 25 s (" + std::string(s.mode().last_transition_reason) + ")", false;
     run(3.0);
     step = "land";
     if (!s.Request(delta_msg_CMD_LAND, {}, &why)) return false;
@@ -63,7 +65,9 @@ ScenarioResult RunAirGround(const runtime::DdsConfig& dds, const std::string& ou
     step = "roll";
     if (!s.Request(delta_msg_CMD_ROLL, {0.65, 0.0}, &why)) return false;
     const Eigen::Vector2d p0(s.robot_state().p_WC_m[0], s.robot_state().p_WC_m[1]);
-    auto from_start = [&] { return (Eigen::Vector2d(s.robot_state().p_WC_m[0], s.robot_state().p_WC_m[1]) - p0).norm(); };
+    auto from_start = [&] {
+      return (Eigen::Vector2d(s.robot_state().p_WC_m[0], s.robot_state().p_WC_m[1]) - p0).norm();
+    };
     run(15.0, [&] { return from_start() >= 2.0; });
     rolled = from_start();
     if (rolled < 2.0) return why = "rolled only " + std::to_string(rolled) + " m in 15 s", false;
@@ -72,7 +76,9 @@ ScenarioResult RunAirGround(const runtime::DdsConfig& dds, const std::string& ou
     step = "down";
     if (!s.Request(delta_msg_CMD_DOWN, {}, &why)) return false;
     run(6.5);
-    if (PlaneTilt(s.robot_state()) > 0.1) return why = "not lying 6.5 s after down (plane at " + std::to_string(PlaneTilt(s.robot_state())) + " rad)", false;
+    if (PlaneTilt(s.robot_state()) > 0.1)
+      return why = "not lying 6.5 s after down (plane at " + std::to_string(PlaneTilt(s.robot_state())) + " rad)",
+             false;
     return fly_and_land(delta_msg_CMD_FLY);
   }();
   std::vector<double> jumps;
@@ -82,8 +88,8 @@ ScenarioResult RunAirGround(const runtime::DdsConfig& dds, const std::string& ou
     jumps.push_back(h.max_step_N);
     max_jump = std::max(max_jump, h.max_step_N);
     char b[120];
-    std::snprintf(b, sizeof b, "%s -> %s at %.2f s: %.2f N", std::string(msg::EnumName(h.from)).c_str(), std::string(msg::EnumName(h.to)).c_str(), h.t_s,
-                  h.max_step_N);
+    std::snprintf(b, sizeof b, "%s -> %s at %.2f s: %.2f N", std::string(msg::EnumName(h.from)).c_str(),
+                  std::string(msg::EnumName(h.to)).c_str(), h.t_s, h.max_step_N);
     handovers.push_back(b);
   }
   auto& m = r.metrics;
@@ -99,8 +105,8 @@ ScenarioResult RunAirGround(const runtime::DdsConfig& dds, const std::string& ou
   r.passed = completed;
   r.failure = completed ? "" : step + ": " + why;
   char b[200];
-  std::snprintf(b, sizeof b, "air_ground: %s, %zu modes, %zu hand-overs, largest thrust step %.2f N, rolled %.2f m", completed ? "completed" : "FAILED",
-                modes.size(), handovers.size(), max_jump, rolled);
+  std::snprintf(b, sizeof b, "air_ground: %s, %zu modes, %zu hand-overs, largest thrust step %.2f N, rolled %.2f m",
+                completed ? "completed" : "FAILED", modes.size(), handovers.size(), max_jump, rolled);
   r.summary = b;
   return r;
 }

@@ -1,9 +1,5 @@
 #include "scenario/campaign.hpp"
 
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,7 +9,10 @@
 #include <regex>
 #include <set>
 
+#include <fcntl.h>
 #include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "child.hpp"
 #include "commands.hpp"
@@ -28,15 +27,15 @@ struct SeedOutcome {
   unsigned seed = 0;
   int exit_code = -1;
   bool ok = false;
-  std::string reason;                       // why not ok
-  std::map<std::string, double> numbers;    // numeric metrics (vectors as key[i])
+  std::string reason;                     // why not ok
+  std::map<std::string, double> numbers;  // numeric metrics (vectors as key[i])
 };
 
 // The envelope every mission must stay in (the pass criteria), besides completing.
 struct EnvelopeCriteria {
   double max_takeoff_overshoot_m = 0.05;
   double max_downward_thrust_N = 0.5;
-  double max_vectoring_step_rad = 0.0;      // gimbal rate limit x the allocator's 10 ms period
+  double max_vectoring_step_rad = 0.0;  // gimbal rate limit x the allocator's 10 ms period
 };
 
 unsigned ParseSeed(const std::string& s, const std::string& flag, const std::string& text) {
@@ -82,10 +81,14 @@ SeedOutcome ReadOutcome(unsigned seed, int code, const std::string& dir, const E
     std::snprintf(b, sizeof b, "%s %.4g above its limit %.4g", key, it->second, limit);
     return true;
   };
-  if (!completed) o.reason = m.contains("failure") ? m["failure"].get<std::string>() : "not completed (no failure given)";
-  else if (code != 0) o.reason = "completed but exit code " + std::to_string(code);
-  else if (over("takeoff_overshoot_m", c.max_takeoff_overshoot_m) || over("max_downward_thrust_N", c.max_downward_thrust_N) ||
-           over("max_vectoring_step_rad", c.max_vectoring_step_rad)) o.reason = b;
+  if (!completed)
+    o.reason = m.contains("failure") ? m["failure"].get<std::string>() : "not completed (no failure given)";
+  else if (code != 0)
+    o.reason = "completed but exit code " + std::to_string(code);
+  else if (over("takeoff_overshoot_m", c.max_takeoff_overshoot_m) ||
+           over("max_downward_thrust_N", c.max_downward_thrust_N) ||
+           over("max_vectoring_step_rad", c.max_vectoring_step_rad))
+    o.reason = b;
   o.ok = o.reason.empty();
   return o;
 }
@@ -111,7 +114,8 @@ void WriteSummary(const CampaignOptions& opt, const std::vector<SeedOutcome>& ou
   std::map<std::string, std::vector<double>> values;
   size_t ok = 0;
   for (const auto& o : outcomes) {
-    if (o.ok) ++ok;
+    if (o.ok)
+      ++ok;
     else {
       const std::string k = ReasonClass(o.reason);
       failures[k].push_back(o.seed);
@@ -132,21 +136,26 @@ void WriteSummary(const CampaignOptions& opt, const std::vector<SeedOutcome>& ou
                    {"max_downward_thrust_N", c.max_downward_thrust_N},
                    {"max_vectoring_step_rad", c.max_vectoring_step_rad}};
   j["failures"] = nlohmann::ordered_json::array();
-  for (const auto& [k, seeds] : failures) j["failures"].push_back({{"reason", k}, {"example", example[k]}, {"seeds", seeds}});
+  for (const auto& [k, seeds] : failures)
+    j["failures"].push_back({{"reason", k}, {"example", example[k]}, {"seeds", seeds}});
   j["metrics"] = nlohmann::ordered_json::object();
   for (const auto& [k, v] : values) {
-    j["metrics"][k] = {{"p50", Quantile(v, 0.5)}, {"p95", Quantile(v, 0.95)}, {"max", *std::max_element(v.begin(), v.end())}, {"n", v.size()}};
+    j["metrics"][k] = {{"p50", Quantile(v, 0.5)},
+                       {"p95", Quantile(v, 0.95)},
+                       {"max", *std::max_element(v.begin(), v.end())},
+                       {"n", v.size()}};
   }
   std::ofstream(opt.out + "/summary.json") << j.dump(2) << "\n";
   std::ofstream md(opt.out + "/summary.md");
   char b[256];
-  std::snprintf(b, sizeof b, "# Campaign: %s over %zu seeds\n\nsucceeded %zu of %zu (%.1f %%)", opt.scenario.c_str(), outcomes.size(), ok,
-                outcomes.size(), 100.0 * rate);
+  std::snprintf(b, sizeof b, "# Campaign: %s over %zu seeds\n\nsucceeded %zu of %zu (%.1f %%)", opt.scenario.c_str(),
+                outcomes.size(), ok, outcomes.size(), 100.0 * rate);
   md << b << "; flags:";
   for (const auto& f : opt.run_flags) md << " " << f;
-  md << "\n\nA seed succeeds when the mission completed and stayed in the envelope (take-off overshoot <= " << c.max_takeoff_overshoot_m
-     << " m, downward rotor thrust <= " << c.max_downward_thrust_N << " N, vectoring step <= " << c.max_vectoring_step_rad
-     << " rad). Rerun one: `delta scenario run " << opt.scenario;
+  md << "\n\nA seed succeeds when the mission completed and stayed in the envelope (take-off overshoot <= "
+     << c.max_takeoff_overshoot_m << " m, downward rotor thrust <= " << c.max_downward_thrust_N
+     << " N, vectoring step <= " << c.max_vectoring_step_rad << " rad). Rerun one: `delta scenario run "
+     << opt.scenario;
   for (const auto& f : opt.run_flags) md << " " << f;
   md << " --seed N`; its output is in seed-N/.\n\n";
   if (!failures.empty()) {
@@ -156,8 +165,8 @@ void WriteSummary(const CampaignOptions& opt, const std::vector<SeedOutcome>& ou
   }
   md << "## Metrics\n\n| metric | p50 | p95 | max | n |\n|---|---|---|---|---|\n";
   for (const auto& [k, v] : values) {
-    std::snprintf(b, sizeof b, "| %s | %.4g | %.4g | %.4g | %zu |\n", k.c_str(), Quantile(v, 0.5), Quantile(v, 0.95), *std::max_element(v.begin(), v.end()),
-                  v.size());
+    std::snprintf(b, sizeof b, "| %s | %.4g | %.4g | %.4g | %zu |\n", k.c_str(), Quantile(v, 0.5), Quantile(v, 0.95),
+                  *std::max_element(v.begin(), v.end()), v.size());
     md << b;
   }
 }
@@ -169,7 +178,9 @@ std::vector<unsigned> ParseSeedList(const std::string& text, const std::string& 
   std::vector<unsigned> seeds;
   if (const size_t dash = text.find('-'); dash != std::string::npos) {
     const unsigned a = ParseSeed(text.substr(0, dash), flag, text), b = ParseSeed(text.substr(dash + 1), flag, text);
-    if (b < a) throw runtime::ConfigError(flag + " '" + text + "': the range is empty (" + std::to_string(b) + " < " + std::to_string(a) + ")");
+    if (b < a)
+      throw runtime::ConfigError(flag + " '" + text + "': the range is empty (" + std::to_string(b) + " < " +
+                                 std::to_string(a) + ")");
     if (b - a >= 100000) throw runtime::ConfigError(flag + " '" + text + "': more than 100000 seeds");
     for (unsigned s = a; s <= b; ++s) seeds.push_back(s);
     return seeds;
@@ -178,8 +189,10 @@ std::vector<unsigned> ParseSeedList(const std::string& text, const std::string& 
   size_t start = 0;
   for (;;) {
     const size_t comma = text.find(',', start);
-    const unsigned s = ParseSeed(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start), flag, text);
-    if (!seen.insert(s).second) throw runtime::ConfigError(flag + " '" + text + "': seed " + std::to_string(s) + " is listed twice");
+    const unsigned s =
+        ParseSeed(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start), flag, text);
+    if (!seen.insert(s).second)
+      throw runtime::ConfigError(flag + " '" + text + "': seed " + std::to_string(s) + " is listed twice");
     seeds.push_back(s);
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -188,7 +201,8 @@ std::vector<unsigned> ParseSeedList(const std::string& text, const std::string& 
 }
 
 int RunCampaign(const CampaignOptions& opt) {
-  if (opt.jobs < 1 || opt.jobs > 16) throw runtime::ConfigError("--jobs must be within 1..16, got " + std::to_string(opt.jobs));
+  if (opt.jobs < 1 || opt.jobs > 16)
+    throw runtime::ConfigError("--jobs must be within 1..16, got " + std::to_string(opt.jobs));
   std::filesystem::create_directories(opt.out);
   const auto desc = model::LoadRobotDescription(SourceDir() + "/config/robot_delta.yaml");
   EnvelopeCriteria criteria;
@@ -222,8 +236,9 @@ int RunCampaign(const CampaignOptions& opt) {
       slot_busy[static_cast<size_t>(slot)] = true;
       const std::string dir = opt.out + "/seed-" + std::to_string(seed);
       std::filesystem::create_directories(dir);
-      std::vector<std::string> argv = {BinDir() + "/delta", "scenario", "run", opt.scenario, "--seed", std::to_string(seed), "--out", dir,
-                                       "--domain", std::to_string(opt.first_domain + slot)};
+      std::vector<std::string> argv = {
+          BinDir() + "/delta",  "scenario", "run", opt.scenario, "--seed",
+          std::to_string(seed), "--out",    dir,   "--domain",   std::to_string(opt.first_domain + slot)};
       if (!opt.partition.empty()) argv.insert(argv.end(), {"--partition", opt.partition});
       argv.insert(argv.end(), opt.run_flags.begin(), opt.run_flags.end());
       const int fd = open((dir + "/run.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -235,7 +250,8 @@ int RunCampaign(const CampaignOptions& opt) {
     }
     finish_one();
   }
-  std::sort(outcomes.begin(), outcomes.end(), [](const SeedOutcome& a, const SeedOutcome& b) { return a.seed < b.seed; });
+  std::sort(outcomes.begin(), outcomes.end(),
+            [](const SeedOutcome& a, const SeedOutcome& b) { return a.seed < b.seed; });
   WriteSummary(opt, outcomes, criteria);
   return static_cast<int>(std::count_if(outcomes.begin(), outcomes.end(), [](const SeedOutcome& o) { return !o.ok; }));
 }

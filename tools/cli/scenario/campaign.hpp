@@ -17,7 +17,7 @@ struct CampaignOptions {
   std::string out;
   std::vector<std::string> run_flags;  // passed to every run: --lockstep, --container, --profile ...
   int jobs = 1;
-  int first_domain = 30;               // run k of the jobs in flight uses first_domain + k
+  int first_domain = 30;  // run k of the jobs in flight uses first_domain + k
   std::string partition;
 };
 

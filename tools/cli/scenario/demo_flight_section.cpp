@@ -12,24 +12,35 @@ using report::Row;
 using report::Table;
 using report::V;
 
-bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const std::string& out, unsigned seed, double* circle_energy_per_m_J) {
+bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const std::string& out, unsigned seed,
+                        double* circle_energy_per_m_J) {
   r << "\n## Flight experiments in the SIL twin\n\n"
     << "Each mission is `delta scenario run <name>`: the flight stack launched as five processes (simulator with the "
-    << "emulated Spinal board behind a pty, bridge, estimator, flight allocator, supervisor) on its own DDS domain, driven "
-    << "through `delta/mode/command` and `delta/trajectory` exactly as `delta cmd` and a user's script would. Errors are the "
-    << "estimator's CoG state against the reference; power is the momentum-theory rotor model of the twin applied to the "
-    << "commanded thrusts (the paper estimated it on the real motors from thrust, voltage and PWM). Hover runs in real time, "
-    << "so that its control-chain latency is a real one; the others run in lockstep simulated time, so that their numbers "
-    << "are reproducible: the same seed gives the same metrics (`delta scenario run NAME --lockstep --seed N`). Here they "
-    << "run with the stack inside the simulator's process (`--container`, `bringup/sim_container.yaml`), which gives the "
-    << "same metrics as the five processes of `bringup/sim.yaml` (test `LockstepScenario`) at about four times the speed. "
-    << "In lockstep each hop of the control chain takes one 1 ms simulation step by construction, so its chain latency is 4 ms; "
+    << "emulated Spinal board behind a pty, bridge, estimator, flight allocator, supervisor) on its own DDS domain, "
+       "driven "
+    << "through `delta/mode/command` and `delta/trajectory` exactly as `delta cmd` and a user's script would. Errors "
+       "are the "
+    << "estimator's CoG state against the reference; power is the momentum-theory rotor model of the twin applied to "
+       "the "
+    << "commanded thrusts (the paper estimated it on the real motors from thrust, voltage and PWM). Hover runs in real "
+       "time, "
+    << "so that its control-chain latency is a real one; the others run in lockstep simulated time, so that their "
+       "numbers "
+    << "are reproducible: the same seed gives the same metrics (`delta scenario run NAME --lockstep --seed N`). Here "
+       "they "
+    << "run with the stack inside the simulator's process (`--container`, `bringup/sim_container.yaml`), which gives "
+       "the "
+    << "same metrics as the five processes of `bringup/sim.yaml` (test `LockstepScenario`) at about four times the "
+       "speed. "
+    << "In lockstep each hop of the control chain takes one 1 ms simulation step by construction, so its chain latency "
+       "is 4 ms; "
     << "the real-time figure is the one to compare with hardware.\n\n";
   bool all = true;
   auto run = [&](const std::string& name, bool lockstep) {
     ScenarioResult res = RunScenario(name, dds, out + "/" + name, {seed, lockstep, lockstep, "", false, true});
     all = all && res.passed;
-    r << "### " << name << (lockstep ? " (lockstep, `bringup/sim_container.yaml`)" : " (real time, `bringup/sil_flight.yaml`)")
+    r << "### " << name
+      << (lockstep ? " (lockstep, `bringup/sim_container.yaml`)" : " (real time, `bringup/sil_flight.yaml`)")
       << (res.passed ? "" : " — **FAILED: " + res.failure + "**") << "\n\n";
     return res;
   };
@@ -71,9 +82,12 @@ bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const st
   }
   {
     const auto f = run("failsafe_mocap_loss", true);
-    r << "The twin stops sending mocap 12 s into the mission. Expected: estimator unhealthy after 0.5 s, supervisor FORCE_LANDING, "
-      << "bridge sends FORCE_LANDING to the board before the board's own 500 ms failsafe, touchdown on the IMU, motors disarmed.\n\n"
-      << f.summary << "\n\n```\n" << f.metrics.Json() << "```\n";
+    r << "The twin stops sending mocap 12 s into the mission. Expected: estimator unhealthy after 0.5 s, supervisor "
+         "FORCE_LANDING, "
+      << "bridge sends FORCE_LANDING to the board before the board's own 500 ms failsafe, touchdown on the IMU, motors "
+         "disarmed.\n\n"
+      << f.summary << "\n\n```\n"
+      << f.metrics.Json() << "```\n";
   }
   return all;
 }

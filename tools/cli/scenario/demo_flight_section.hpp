@@ -10,6 +10,7 @@ namespace delta::tools {
 
 // Runs the scenarios into OUT/<name>/ and appends the section to `report`; true when all passed.
 // `circle_energy_per_m_J`: the circle flight's energy per metre (for the air/ground comparison).
-bool WriteFlightSection(std::ostream& report, const runtime::DdsConfig& dds, const std::string& out, unsigned seed, double* circle_energy_per_m_J);
+bool WriteFlightSection(std::ostream& report, const runtime::DdsConfig& dds, const std::string& out, unsigned seed,
+                        double* circle_energy_per_m_J);
 
 }  // namespace delta::tools

@@ -11,18 +11,24 @@ using report::N;
 using report::Row;
 using report::Table;
 
-bool WriteGroundSection(std::ostream& r, const runtime::DdsConfig& dds, const std::string& out, unsigned seed, double circle_energy_per_m_J) {
+bool WriteGroundSection(std::ostream& r, const runtime::DdsConfig& dds, const std::string& out, unsigned seed,
+                        double circle_energy_per_m_J) {
   r << "\n## Ground experiments in the SIL twin\n\n"
     << "Each is `delta scenario run <name> --container` in lockstep: the flight stack plus the ground allocator, here "
     << "inside the simulator's process (`bringup/sim_ground_container.yaml`; the same seed gives the same metrics with "
-    << "one process per component, `bringup/sim_ground.yaml`, as the scenario tests check); the robot lies on its frames in the standard shape, is armed and `stand` hands the "
+    << "one process per component, `bringup/sim_ground.yaml`, as the scenario tests check); the robot lies on its "
+       "frames in the standard shape, is armed and `stand` hands the "
     << "board to the ground allocator; `roll W_PITCH [W_YAW]`, `down` and `fly` follow, as `delta cmd` sends them. The "
-    << "rolling runs have no position feedback, as in the paper. Power is the twin's momentum-theory rotor model on the "
-    << "commanded thrusts; at the small thrusts of standing and rolling it is far below the paper's measured electrical "
-    << "power (idle losses of real motors and ESCs are not modelled), so absolute watts are not comparable, ratios are.\n\n";
+    << "rolling runs have no position feedback, as in the paper. Power is the twin's momentum-theory rotor model on "
+       "the "
+    << "commanded thrusts; at the small thrusts of standing and rolling it is far below the paper's measured "
+       "electrical "
+    << "power (idle losses of real motors and ESCs are not modelled), so absolute watts are not comparable, ratios "
+       "are.\n\n";
   bool all = true;
   auto run = [&](const std::string& name, bool linear = false) {
-    ScenarioResult res = RunScenario(name, dds, out + "/" + name + (linear ? "_linear" : ""), {seed, true, true, "", linear, true});
+    ScenarioResult res =
+        RunScenario(name, dds, out + "/" + name + (linear ? "_linear" : ""), {seed, true, true, "", linear, true});
     all = all && res.passed;
     return res;
   };
@@ -41,9 +47,12 @@ bool WriteGroundSection(std::ostream& r, const runtime::DdsConfig& dds, const st
     Table(r, {{"stood (min-jerk / linear)", a.Raw("stood") + " / " + b.Raw("stood"), "yes / yes"},
               {"max delay, min-jerk [s]", N(a.Number("max_delay_s")), "~1"},
               {"max delay, linear [s]", N(b.Number("max_delay_s")), "up to 3"},
-              {"overshoot min-jerk / linear [rad]", N(a.Number("overshoot_rad")) + " / " + N(b.Number("overshoot_rad")), "-"},
-              {"settle after the profile, min-jerk / linear [s]", N(a.Number("settle_s")) + " / " + N(b.Number("settle_s")), "-"},
-              {"max thrust min-jerk / linear [N]", N(a.Number("max_thrust_N")) + " / " + N(b.Number("max_thrust_N")), "-"}});
+              {"overshoot min-jerk / linear [rad]", N(a.Number("overshoot_rad")) + " / " + N(b.Number("overshoot_rad")),
+               "-"},
+              {"settle after the profile, min-jerk / linear [s]",
+               N(a.Number("settle_s")) + " / " + N(b.Number("settle_s")), "-"},
+              {"max thrust min-jerk / linear [N]", N(a.Number("max_thrust_N")) + " / " + N(b.Number("max_thrust_N")),
+               "-"}});
     report::Timing(r, a);
     r << "![stand_up](stand_up/stand_up_profile.png) ![stand_up linear](stand_up_linear/stand_up_profile.png)\n\n";
   }
@@ -52,7 +61,8 @@ bool WriteGroundSection(std::ostream& r, const runtime::DdsConfig& dds, const st
     heading("disturbance", {&d});
     const auto& m = d.metrics;
     Table(r, {{"recovered", m.Raw("recovered"), "yes"},
-              {"max roll / pitch error [rad]", N(m.Number("max_roll_err_rad")) + " / " + N(m.Number("max_pitch_err_rad")), "-"},
+              {"max roll / pitch error [rad]",
+               N(m.Number("max_roll_err_rad")) + " / " + N(m.Number("max_pitch_err_rad")), "-"},
               {"mean power at rest [W]", N(m.Number("mean_power_rest_W")), "~100"},
               {"mean power disturbed [W]", N(m.Number("mean_power_W")), "~300 (large disturbance)"}});
     report::Timing(r, m);
@@ -103,8 +113,9 @@ bool WriteGroundSection(std::ostream& r, const runtime::DdsConfig& dds, const st
             {"circle rolling [J/m]", N(rolling_energy), "1428"},
             {"air_to_ground_energy_ratio", N(ratio), "3.8"}});
   std::ofstream e(out + "/energy.json");
-  e << "{\n  \"circle_flight_energy_per_m_J\": " << circle_energy_per_m_J << ",\n  \"circle_rolling_energy_per_m_J\": " << rolling_energy
-    << ",\n  \"air_to_ground_energy_ratio\": " << ratio << "\n}\n";
+  e << "{\n  \"circle_flight_energy_per_m_J\": " << circle_energy_per_m_J
+    << ",\n  \"circle_rolling_energy_per_m_J\": " << rolling_energy << ",\n  \"air_to_ground_energy_ratio\": " << ratio
+    << "\n}\n";
   return all;
 }
 

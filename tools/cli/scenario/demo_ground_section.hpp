@@ -11,6 +11,7 @@ namespace delta::tools {
 
 // Runs the scenarios into OUT/<name>/ and appends the section; true when all passed.
 // `circle_energy_per_m_J`: the circle flight's energy per metre from the flight section.
-bool WriteGroundSection(std::ostream& report, const runtime::DdsConfig& dds, const std::string& out, unsigned seed, double circle_energy_per_m_J);
+bool WriteGroundSection(std::ostream& report, const runtime::DdsConfig& dds, const std::string& out, unsigned seed,
+                        double circle_energy_per_m_J);
 
 }  // namespace delta::tools

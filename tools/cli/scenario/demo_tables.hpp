@@ -36,10 +36,12 @@ inline void Table(std::ostream& r, const std::vector<Row>& rows) {
 }
 
 inline void Timing(std::ostream& r, const Metrics& m) {
-  r << "Timing: " << N(m.Number("wall_seconds"), "%.1f") << " s wall, real-time factor " << N(m.Number("real_time_factor"))
-    << "; allocation p99 " << N(m.Number("allocation_p99_us"), "%.0f") << " us (mean " << N(m.Number("allocation_mean_us"), "%.0f")
-    << " us, " << N(m.Number("allocation_fallbacks"), "%.0f") << " fallbacks); IMU-to-board-command chain latency p50 "
-    << N(m.Number("chain_latency_p50_us"), "%.0f") << " us, p99 " << N(m.Number("chain_latency_p99_us"), "%.0f") << " us.\n\n";
+  r << "Timing: " << N(m.Number("wall_seconds"), "%.1f") << " s wall, real-time factor "
+    << N(m.Number("real_time_factor")) << "; allocation p99 " << N(m.Number("allocation_p99_us"), "%.0f")
+    << " us (mean " << N(m.Number("allocation_mean_us"), "%.0f") << " us, "
+    << N(m.Number("allocation_fallbacks"), "%.0f") << " fallbacks); IMU-to-board-command chain latency p50 "
+    << N(m.Number("chain_latency_p50_us"), "%.0f") << " us, p99 " << N(m.Number("chain_latency_p99_us"), "%.0f")
+    << " us.\n\n";
 }
 
 }  // namespace delta::tools::report

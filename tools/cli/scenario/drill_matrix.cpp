@@ -4,10 +4,6 @@
 // figures, and DIR/<cell>/ per run; exits 1 when any cell did not end as the table says.
 #include "scenario/drill_matrix.hpp"
 
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,9 +11,12 @@
 #include <fstream>
 #include <sstream>
 
-#include "child.hpp"
+#include <fcntl.h>
 #include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include "child.hpp"
 #include "commands.hpp"
 #include "scenario/drill_table.hpp"
 
@@ -53,7 +52,8 @@ std::string Seconds(const nlohmann::json& m, const std::string& key) {
 int RunDrillMatrix(const DrillMatrixOptions& o) {
   fs::create_directories(o.out);
   std::ostringstream md;
-  md << "| process | fault | phase | expected | outcome | reaction s | board disarmed after s | thrust after touchdown s | restarts | agree | seed |\n"
+  md << "| process | fault | phase | expected | outcome | reaction s | board disarmed after s | thrust after touchdown "
+        "s | restarts | agree | seed |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|\n";
   int failed = 0, k = 0;
   std::vector<std::string> failures;
@@ -63,8 +63,18 @@ int RunDrillMatrix(const DrillMatrixOptions& o) {
     std::replace(dir_name.begin(), dir_name.end(), ':', '_');
     const std::string dir = o.out + "/" + dir_name;
     fs::create_directories(dir);
-    std::vector<std::string> argv = {BinDir() + "/delta", "scenario", "run", "drill", "--drill", DrillName(cell), "--seed", std::to_string(seed), "--out",
-                                     dir, "--domain", std::to_string(o.domain)};
+    std::vector<std::string> argv = {BinDir() + "/delta",
+                                     "scenario",
+                                     "run",
+                                     "drill",
+                                     "--drill",
+                                     DrillName(cell),
+                                     "--seed",
+                                     std::to_string(seed),
+                                     "--out",
+                                     dir,
+                                     "--domain",
+                                     std::to_string(o.domain)};
     if (!o.partition.empty()) argv.insert(argv.end(), {"--partition", o.partition});
     const int fd = open((dir + "/run.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0) throw std::runtime_error("scenario drills: cannot write " + dir + "/run.log");
@@ -75,10 +85,12 @@ int RunDrillMatrix(const DrillMatrixOptions& o) {
     const bool ok = WIFEXITED(st) && WEXITSTATUS(st) == 0;
     const nlohmann::json json = ReadMetrics(dir + "/metrics.json");
     const auto expect = ExpectedOutcome(cell);
-    md << "| " << DrillProcessName(cell.process) << " | " << DrillFaultName(cell.fault) << " | " << DrillPhaseName(cell.phase) << " | "
-       << OutcomeName(expect.outcome) << " | " << (ok ? "" : "**FAILED** ") << Field(json, "outcome") << " | " << Seconds(json, "reaction_s") << " | "
-       << Seconds(json, "board_disarmed_after_s") << " | " << Seconds(json, "thrust_above_idle_after_touchdown_s") << " | "
-       << Field(json, "bridge_restarts") << " | " << (Field(json, "host_and_board_agree") == "true" ? "yes" : "no") << " | " << seed << " |\n";
+    md << "| " << DrillProcessName(cell.process) << " | " << DrillFaultName(cell.fault) << " | "
+       << DrillPhaseName(cell.phase) << " | " << OutcomeName(expect.outcome) << " | " << (ok ? "" : "**FAILED** ")
+       << Field(json, "outcome") << " | " << Seconds(json, "reaction_s") << " | "
+       << Seconds(json, "board_disarmed_after_s") << " | " << Seconds(json, "thrust_above_idle_after_touchdown_s")
+       << " | " << Field(json, "bridge_restarts") << " | "
+       << (Field(json, "host_and_board_agree") == "true" ? "yes" : "no") << " | " << seed << " |\n";
     std::printf("%-28s %s (%s)\n", DrillName(cell).c_str(), ok ? "ok" : "FAILED", Field(json, "outcome").c_str());
     std::fflush(stdout);
     if (!ok) {

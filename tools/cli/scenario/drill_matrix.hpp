@@ -6,7 +6,7 @@ namespace delta::tools {
 
 struct DrillMatrixOptions {
   std::string out = "results/drills";
-  unsigned first_seed = 4000;   // cell k runs on first_seed + k (as the drill tests do)
+  unsigned first_seed = 4000;  // cell k runs on first_seed + k (as the drill tests do)
   int domain = 24;
   std::string partition;
 };

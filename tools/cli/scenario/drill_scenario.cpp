@@ -5,19 +5,19 @@
 // ground truth (delta/sim/truth): the robot ends disarmed on the floor or back under control
 // (then lands or halts normally), the board and the host agree on the arm state at the end, and
 // no rotor pushes above idle for more than 2 s after the touchdown.
-#include <signal.h>
-
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <thread>
 
+#include <signal.h>
+
 #include "delta/runtime/topic.hpp"
 #include "scenario/drill_table.hpp"
-#include "scenario/truth_log.hpp"
 #include "scenario/flight_mission.hpp"
 #include "scenario/ground_mission.hpp"
 #include "scenario/scenario_result.hpp"
+#include "scenario/truth_log.hpp"
 
 namespace delta::tools {
 
@@ -26,7 +26,9 @@ namespace {
 constexpr double kMaxThrustAfterTouchdownS = 2.0;
 constexpr double kHangS = 1.0;
 
-bool InFlight(delta_msg_FlightState s) { return s == delta_msg_FS_TAKEOFF || s == delta_msg_FS_HOVER || s == delta_msg_FS_LAND; }
+bool InFlight(delta_msg_FlightState s) {
+  return s == delta_msg_FS_TAKEOFF || s == delta_msg_FS_HOVER || s == delta_msg_FS_LAND;
+}
 
 // Brings the stack to the drill's phase; false with the reason.
 bool ReachPhase(ScenarioSession& s, FlightRecorder& rec, DrillPhase phase, std::string* why) {
@@ -61,7 +63,9 @@ bool ReachPhase(ScenarioSession& s, FlightRecorder& rec, DrillPhase phase, std::
   }
   const auto fs = s.mode().flight_state;
   const bool there = IsGroundPhase(phase) ? fs == delta_msg_FS_ARM_ON : InFlight(fs);
-  if (!there) *why = "not in the drill's phase before the fault: " + std::string(msg::EnumName(fs)) + " (" + s.mode().last_transition_reason + ")";
+  if (!there)
+    *why = "not in the drill's phase before the fault: " + std::string(msg::EnumName(fs)) + " (" +
+           s.mode().last_transition_reason + ")";
   return there;
 }
 
@@ -73,14 +77,18 @@ ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, c
   std::filesystem::create_directories(out);
   ScenarioResult r;
   r.name = "drill";
-  if (opt.lockstep) throw runtime::ConfigError("drill: real time only (a killed lockstep party would stop the simulated clock)");
+  if (opt.lockstep)
+    throw runtime::ConfigError("drill: real time only (a killed lockstep party would stop the simulated clock)");
   SessionOptions so{opt.seed, 120.0, TwinEnvironment(opt), false, false, opt.bringup};
   if (opt.drill_no_restart) {
     // As sil_flight.yaml shipped before the drills: the process required, without restarts; the
     // launcher then shuts down, and its safe stop must still land and disarm.
-    if (cell.process != DrillProcess::kBridge) throw runtime::ConfigError("--no-restart: only for the bridge (the required process of sil_flight.yaml)");
-    so.replacements.push_back({"    required: true\n    restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}\n    overrides: [\"spinal_bridge.device",
-                               "    required: true\n    overrides: [\"spinal_bridge.device"});
+    if (cell.process != DrillProcess::kBridge)
+      throw runtime::ConfigError("--no-restart: only for the bridge (the required process of sil_flight.yaml)");
+    so.replacements.push_back(
+        {"    required: true\n    restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}\n    "
+         "overrides: [\"spinal_bridge.device",
+         "    required: true\n    overrides: [\"spinal_bridge.device"});
   }
   ScenarioSession s(dds, so);
   runtime::Participant truth_participant(dds, {"delta-drill", ""});
@@ -102,7 +110,9 @@ ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, c
   if (reached) {
     truth.Pump();
     const pid_t pid = s.StackProcess(std::string(DrillProcessName(cell.process)));
-    if (pid <= 0) throw std::runtime_error("drill: process '" + std::string(DrillProcessName(cell.process)) + "' not found under the launcher");
+    if (pid <= 0)
+      throw std::runtime_error("drill: process '" + std::string(DrillProcessName(cell.process)) +
+                               "' not found under the launcher");
     const auto fs_before = s.mode().flight_state;
     const auto gm_before = s.mode().ground_mode;
     const double t_fault = s.Since();
@@ -114,7 +124,8 @@ ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, c
     bool failsafe = false;
     auto failsafe_now = [&] {
       const auto fs = s.mode().flight_state;
-      return fs == delta_msg_FS_FORCE_LANDING || truth.last.board_force_landing || (IsGroundPhase(cell.phase) && fs == delta_msg_FS_ARM_OFF);
+      return fs == delta_msg_FS_FORCE_LANDING || truth.last.board_force_landing ||
+             (IsGroundPhase(cell.phase) && fs == delta_msg_FS_ARM_OFF);
     };
     double controlled_since = -1;
     bool settled = false;
@@ -132,17 +143,24 @@ ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, c
       if (!resumed) return true;
       const auto& ms = s.mode();
       // Disarmed as the supervisor says and as the board is.
-      if (ms.flight_state == delta_msg_FS_ARM_OFF && ms.board_arm == delta_msg_BOARD_DISARMED && !truth.last.board_armed) return settled = true, false;
+      if (ms.flight_state == delta_msg_FS_ARM_OFF && ms.board_arm == delta_msg_BOARD_DISARMED &&
+          !truth.last.board_armed)
+        return settled = true, false;
       // Under control for 3 s: the phase's state (or a landing going on normally), the board armed.
-      const bool controlled = !failsafe && truth.last.board_armed && ms.board_arm == delta_msg_BOARD_ARMED &&
-                              (ms.flight_state == fs_before || (cell.phase == DrillPhase::kLand && ms.flight_state == delta_msg_FS_STOP)) &&
-                              ms.ground_mode == gm_before;
-      if (!controlled) controlled_since = -1;
-      else if (controlled_since < 0) controlled_since = t;
+      const bool controlled =
+          !failsafe && truth.last.board_armed && ms.board_arm == delta_msg_BOARD_ARMED &&
+          (ms.flight_state == fs_before || (cell.phase == DrillPhase::kLand && ms.flight_state == delta_msg_FS_STOP)) &&
+          ms.ground_mode == gm_before;
+      if (!controlled)
+        controlled_since = -1;
+      else if (controlled_since < 0)
+        controlled_since = t;
       return !(controlled_since > 0 && t - controlled_since >= 3.0 && (settled = true));
     });
-    if (settled) outcome = failsafe ? "safe" : "continues";
-    else outcome = "neither disarmed nor under control 30 s after the fault";
+    if (settled)
+      outcome = failsafe ? "safe" : "continues";
+    else
+      outcome = "neither disarmed nor under control 30 s after the fault";
     (void)fs_before;
     reason = s.mode().last_transition_reason;
     // A mission that went on ends as a mission does: landed, or halted on its frames.
@@ -153,20 +171,23 @@ ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, c
       truth.Pump();
       ground_stop = truth.last.t_s;
       std::string end;
-      const bool ok = IsGroundPhase(cell.phase) ? s.Request(delta_msg_CMD_HALT, {}, &end) && s.WaitMode(delta_msg_FS_ARM_OFF, 5.0, pump)
-                                                : Land(s, rec, &end);
+      const bool ok = IsGroundPhase(cell.phase)
+                          ? s.Request(delta_msg_CMD_HALT, {}, &end) && s.WaitMode(delta_msg_FS_ARM_OFF, 5.0, pump)
+                          : Land(s, rec, &end);
       if (!ok) outcome = "continued, then did not end disarmed: " + end;
     }
     // Agreement at the end: given the board's ARM_OFF ack a moment to arrive.
     s.RunFor(3.0, [&](double t) {
       pump(t);
       const auto& ms = s.mode();
-      agree = truth.seen && ms.flight_state == delta_msg_FS_ARM_OFF && ms.board_arm == delta_msg_BOARD_DISARMED && !truth.last.board_armed;
+      agree = truth.seen && ms.flight_state == delta_msg_FS_ARM_OFF && ms.board_arm == delta_msg_BOARD_DISARMED &&
+              !truth.last.board_armed;
       return !agree;
     });
     truth.Pump();
     // On the floor: at rest there after a flight; on the ground the frames may still roll on.
-    on_floor = IsGroundPhase(cell.phase) ? truth.last_contact_s >= 0 && truth.last.t_s - truth.last_contact_s < 0.5 : truth.on_floor_since_s >= 0;
+    on_floor = IsGroundPhase(cell.phase) ? truth.last_contact_s >= 0 && truth.last.t_s - truth.last_contact_s < 0.5
+                                         : truth.on_floor_since_s >= 0;
     m.Set("end_speed_mps", std::hypot(truth.last.v_WB_mps[0], truth.last.v_WB_mps[1], truth.last.v_WB_mps[2]));
     // Touchdown: the start of the final stretch at rest on the floor; on the ground the stop.
     const double touchdown = IsGroundPhase(cell.phase) ? std::max(ground_stop, 0.0) : truth.on_floor_since_s;
@@ -191,18 +212,25 @@ ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, c
   // Without restarts the launcher's safe stop starts the bridge again at once: whether the
   // estimator's 0.5 s IMU timeout fires first (force landing) or the landing it requests comes
   // first (continues, then landed) is a race either way of which ends safe.
-  else if (opt.drill_no_restart ? outcome != "safe" && outcome != "continues" : outcome != expected_outcome) r.failure = "outcome '" + outcome + "', expected '" + expected_outcome + "' (" + reason + ")";
-  else if (!agree) r.failure = "host and board disagree at the end (" + reason + ")";
-  else if (!on_floor) r.failure = IsGroundPhase(cell.phase) ? "not on the floor at the end" : "not at rest on the floor at the end";
-  else if (!(thrust_after_touchdown <= kMaxThrustAfterTouchdownS)) r.failure = "thrust above idle " + std::to_string(thrust_after_touchdown) + " s after touchdown";
+  else if (opt.drill_no_restart ? outcome != "safe" && outcome != "continues" : outcome != expected_outcome)
+    r.failure = "outcome '" + outcome + "', expected '" + expected_outcome + "' (" + reason + ")";
+  else if (!agree)
+    r.failure = "host and board disagree at the end (" + reason + ")";
+  else if (!on_floor)
+    r.failure = IsGroundPhase(cell.phase) ? "not on the floor at the end" : "not at rest on the floor at the end";
+  else if (!(thrust_after_touchdown <= kMaxThrustAfterTouchdownS))
+    r.failure = "thrust above idle " + std::to_string(thrust_after_touchdown) + " s after touchdown";
   else if (outcome == "safe" && !(reaction <= expect.max_reaction_s)) {
-    r.failure = "reaction " + std::to_string(reaction) + " s, expected within " + std::to_string(expect.max_reaction_s) + " s";
+    r.failure =
+        "reaction " + std::to_string(reaction) + " s, expected within " + std::to_string(expect.max_reaction_s) + " s";
   }
   r.passed = r.failure.empty();
   char b[320];
-  std::snprintf(b, sizeof b, "drill %s: %s (expected %s), reaction %.3f s, board disarmed %.2f s after the fault, thrust %.2f s after touchdown, agree %s: %s",
-                DrillName(cell).c_str(), outcome.c_str(), expected_outcome.c_str(), reaction, disarmed_after, thrust_after_touchdown, agree ? "yes" : "no",
-                reason.c_str());
+  std::snprintf(b, sizeof b,
+                "drill %s: %s (expected %s), reaction %.3f s, board disarmed %.2f s after the fault, thrust %.2f s "
+                "after touchdown, agree %s: %s",
+                DrillName(cell).c_str(), outcome.c_str(), expected_outcome.c_str(), reaction, disarmed_after,
+                thrust_after_touchdown, agree ? "yes" : "no", reason.c_str());
   r.summary = b;
   m.WriteJson(out + "/metrics.json");
   return r;

@@ -24,14 +24,16 @@ struct DrillCell {
 
 struct DrillExpectation {
   DrillOutcome outcome;
-  double max_reaction_s;   // fault -> first failsafe action (supervisor or board)
-  std::string_view why;    // the mechanism, for the table
+  double max_reaction_s;  // fault -> first failsafe action (supervisor or board)
+  std::string_view why;   // the mechanism, for the table
 };
 
-inline constexpr DrillProcess kDrillProcesses[] = {DrillProcess::kBridge, DrillProcess::kEstimator, DrillProcess::kFlight, DrillProcess::kGround,
+inline constexpr DrillProcess kDrillProcesses[] = {DrillProcess::kBridge, DrillProcess::kEstimator,
+                                                   DrillProcess::kFlight, DrillProcess::kGround,
                                                    DrillProcess::kSupervisor};
 inline constexpr DrillFault kDrillFaults[] = {DrillFault::kKill, DrillFault::kHang};
-inline constexpr DrillPhase kDrillPhases[] = {DrillPhase::kTakeoff, DrillPhase::kHover, DrillPhase::kLand, DrillPhase::kStanding, DrillPhase::kRolling};
+inline constexpr DrillPhase kDrillPhases[] = {DrillPhase::kTakeoff, DrillPhase::kHover, DrillPhase::kLand,
+                                              DrillPhase::kStanding, DrillPhase::kRolling};
 
 // The process names of bringup/sil_flight.yaml (and robot.yaml).
 inline std::string_view DrillProcessName(DrillProcess p) {
@@ -47,7 +49,8 @@ inline std::string_view OutcomeName(DrillOutcome o) { return o == DrillOutcome::
 inline bool IsGroundPhase(DrillPhase p) { return p == DrillPhase::kStanding || p == DrillPhase::kRolling; }
 
 inline std::string DrillName(const DrillCell& c) {
-  return std::string(DrillProcessName(c.process)) + ":" + std::string(DrillFaultName(c.fault)) + ":" + std::string(DrillPhaseName(c.phase));
+  return std::string(DrillProcessName(c.process)) + ":" + std::string(DrillFaultName(c.fault)) + ":" +
+         std::string(DrillPhaseName(c.phase));
 }
 
 // "PROCESS:FAULT:PHASE", e.g. "bridge:kill:hover"; ConfigError naming the bad part otherwise.
@@ -75,20 +78,25 @@ inline DrillExpectation ExpectedOutcome(const DrillCell& c) {
   switch (c.process) {
     case DrillProcess::kBridge:
       return {DrillOutcome::kSafe, 0.75,
-              ground ? "IMU stops: estimator unhealthy, ground failsafe stops the motors; the board's 500 ms failsafe; the returning bridge sends ARM_OFF"
-                     : "IMU stops: estimator unhealthy, FORCE_LANDING; the board's 500 ms failsafe lands; the returning bridge disarms at rest"};
+              ground ? "IMU stops: estimator unhealthy, ground failsafe stops the motors; the board's 500 ms failsafe; "
+                       "the returning bridge sends ARM_OFF"
+                     : "IMU stops: estimator unhealthy, FORCE_LANDING; the board's 500 ms failsafe lands; the "
+                       "returning bridge disarms at rest"};
     case DrillProcess::kEstimator:
       return {DrillOutcome::kSafe, 0.25,
-              ground ? "state stale: the ground allocator's safe value, motors stopped" : "state stale: the flight allocator's safe value, FORCE_LANDING"};
+              ground ? "state stale: the ground allocator's safe value, motors stopped"
+                     : "state stale: the flight allocator's safe value, FORCE_LANDING"};
     case DrillProcess::kFlight:
-      if (ground) return {DrillOutcome::kContinues, 0.0, "not in the ground chain: restarted, the robot keeps standing/rolling"};
+      if (ground)
+        return {DrillOutcome::kContinues, 0.0, "not in the ground chain: restarted, the robot keeps standing/rolling"};
       return {DrillOutcome::kSafe, 0.25, "flight command stale (100 ms): FORCE_LANDING"};
     case DrillProcess::kGround:
       if (!ground) return {DrillOutcome::kContinues, 0.0, "not in the flight chain: restarted, the flight goes on"};
       return {DrillOutcome::kSafe, 0.25, "ground command stale (100 ms): motors stopped"};
     case DrillProcess::kSupervisor:
       return {DrillOutcome::kSafe, 0.4,
-              "board command stale (200 ms): the bridge sends FORCE_LANDING; the supervisor (back, or restarted over the armed board) follows and disarms at rest"};
+              "board command stale (200 ms): the bridge sends FORCE_LANDING; the supervisor (back, or restarted over "
+              "the armed board) follows and disarms at rest"};
   }
   return {DrillOutcome::kSafe, 0.0, ""};
 }

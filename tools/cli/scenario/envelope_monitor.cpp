@@ -66,7 +66,9 @@ void EnvelopeMonitor::OnState(double t, const msg::RobotState& s) {
 void EnvelopeMonitor::OnBoardCommand(const msg::ActuatorCommand& c) {
   const bool flight = c.armed && c.allocator == delta_msg_ALLOC_FLIGHT && Flying(state_);
   if (flight && have_cmd_ && last_cmd_.armed && last_cmd_.allocator == delta_msg_ALLOC_FLIGHT) {
-    for (int i = 0; i < c.rotor_count; ++i) stats_.max_vectoring_step_rad = std::max(stats_.max_vectoring_step_rad, std::abs(c.vectoring_rad[i] - last_cmd_.vectoring_rad[i]));
+    for (int i = 0; i < c.rotor_count; ++i)
+      stats_.max_vectoring_step_rad =
+          std::max(stats_.max_vectoring_step_rad, std::abs(c.vectoring_rad[i] - last_cmd_.vectoring_rad[i]));
   }
   const int n = desc_.link_count();
   if (flight && have_state_ && last_state_.joint_count == desc_.joint_count() && c.rotor_count == n) {
@@ -74,10 +76,13 @@ void EnvelopeMonitor::OnBoardCommand(const msg::ActuatorCommand& c) {
     const Eigen::VectorXd phi = Eigen::Map<const Eigen::VectorXd>(c.vectoring_rad, n);
     model::ComputeKinematics(desc_, *kin_, q, phi);
     const Eigen::Matrix3d R_WC =
-        Eigen::Quaterniond(last_state_.q_WC[0], last_state_.q_WC[1], last_state_.q_WC[2], last_state_.q_WC[3]).normalized().toRotationMatrix();
+        Eigen::Quaterniond(last_state_.q_WC[0], last_state_.q_WC[1], last_state_.q_WC[2], last_state_.q_WC[3])
+            .normalized()
+            .toRotationMatrix();
     for (int i = 0; i < n; ++i) {
       const size_t k = static_cast<size_t>(i);
-      const Eigen::Vector3d dir = R_WC * kin_->R_CL[k] * model::RotorDirectionInLink(desc_.links[k].rotor.tilt_rad, phi[i]);
+      const Eigen::Vector3d dir =
+          R_WC * kin_->R_CL[k] * model::RotorDirectionInLink(desc_.links[k].rotor.tilt_rad, phi[i]);
       stats_.max_downward_thrust_N = std::max(stats_.max_downward_thrust_N, -c.thrust_N[i] * dir.z());
     }
   }

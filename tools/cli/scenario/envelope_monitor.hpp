@@ -8,19 +8,19 @@
 
 #include <Eigen/Core>
 
-#include "delta/msg/messages.hpp"
 #include "delta/model/kinematics.hpp"
 #include "delta/model/robot_description.hpp"
+#include "delta/msg/messages.hpp"
 
 namespace delta::tools {
 
 struct EnvelopeStats {
   int takeoffs = 0, landings = 0;
-  double takeoff_overshoot_m = NAN;   // max(CoG z - take-off target) from TAKEOFF to 3 s into HOVER
-  double takeoff_time_s = NAN;        // TAKEOFF to within 0.05 m of the take-off height
-  double landing_time_s = NAN;        // LAND to touchdown (STOP)
-  double touchdown_to_disarm_s = NAN; // STOP to ARM_OFF
-  double max_downward_thrust_N = 0.0; // while the flight allocator drives the board
+  double takeoff_overshoot_m = NAN;    // max(CoG z - take-off target) from TAKEOFF to 3 s into HOVER
+  double takeoff_time_s = NAN;         // TAKEOFF to within 0.05 m of the take-off height
+  double landing_time_s = NAN;         // LAND to touchdown (STOP)
+  double touchdown_to_disarm_s = NAN;  // STOP to ARM_OFF
+  double max_downward_thrust_N = 0.0;  // while the flight allocator drives the board
   double max_vectoring_step_rad = 0.0;
 };
 

@@ -15,7 +15,8 @@ ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& ou
   std::filesystem::create_directories(out);
   ScenarioResult r;
   r.name = "failsafe_mocap_loss";
-  ScenarioSession s(dds, {opt.seed, opt.lockstep ? 600.0 : 60.0, TwinEnvironment(opt, {"DELTA_SIM_MOCAP_DROPOUT_S=12"}), opt.lockstep, opt.container, opt.bringup});
+  ScenarioSession s(dds, {opt.seed, opt.lockstep ? 600.0 : 60.0, TwinEnvironment(opt, {"DELTA_SIM_MOCAP_DROPOUT_S=12"}),
+                          opt.lockstep, opt.container, opt.bringup});
   FlightRecorder rec(s, out + "/failsafe_mocap_loss.csv");
   std::string why;
   Eigen::Vector3d from;
@@ -64,7 +65,9 @@ ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& ou
   r.passed = hovered && landed && reaction < 1.0;
   r.failure = !hovered ? why : (!landed ? "not landed: " + reason : (reaction < 1.0 ? "" : "reaction slower than 1 s"));
   char b[256];
-  std::snprintf(b, sizeof b, "failsafe_mocap_loss: hovered %s, reaction %.3f s (supervisor FORCE_LANDING), board force landing %.3f s after the last mocap sample, landed %s (%s)",
+  std::snprintf(b, sizeof b,
+                "failsafe_mocap_loss: hovered %s, reaction %.3f s (supervisor FORCE_LANDING), board force landing %.3f "
+                "s after the last mocap sample, landed %s (%s)",
                 hovered ? "true" : "false", reaction, board, landed ? "true" : "false", reason.c_str());
   r.summary = b;
   return r;
@@ -72,7 +75,8 @@ ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& ou
 
 namespace {
 
-ScenarioResult Dispatch(const std::string& name, const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
+ScenarioResult Dispatch(const std::string& name, const runtime::DdsConfig& dds, const std::string& out,
+                        const ScenarioOptions& opt) {
   if (name == "hover") return RunHover(dds, out, opt);
   if (name == "circle") return RunCircle(dds, out, opt);
   if (name == "aerial_transform") return RunAerialTransform(dds, out, opt);
@@ -89,11 +93,13 @@ ScenarioResult Dispatch(const std::string& name, const runtime::DdsConfig& dds, 
 
 }  // namespace
 
-ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
+ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dds, const std::string& out,
+                           const ScenarioOptions& opt) {
   ScenarioResult r = Dispatch(name, dds, out, opt);
   // Every scenario's metrics say whether its mission completed and why not (campaigns read them).
   if (r.metrics.Raw("completed").empty()) r.metrics.Set("completed", r.passed);
-  if (!r.passed && r.metrics.Raw("failure").empty()) r.metrics.Set("failure", r.failure.empty() ? std::string("not passed (no reason given)") : r.failure);
+  if (!r.passed && r.metrics.Raw("failure").empty())
+    r.metrics.Set("failure", r.failure.empty() ? std::string("not passed (no reason given)") : r.failure);
   r.metrics.WriteJson(out + "/metrics.json");
   return r;
 }

@@ -68,7 +68,7 @@ void CommonMetrics(ScenarioSession& s, const FlightRecorder& rec, Metrics& m) {
   m.Set("chain_latency_samples", static_cast<double>(bs.chain_latency_count));
   m.Set("chain_latency_p50_us", bs.chain_latency_count ? bs.chain_latency_p50_us : NAN);
   m.Set("chain_latency_p99_us", bs.chain_latency_count ? bs.chain_latency_p99_us : NAN);
-  m.Set("chain_hops_p50_us", rec.chain_hops_us(0.5));   // state, flight command, board command
+  m.Set("chain_hops_p50_us", rec.chain_hops_us(0.5));  // state, flight command, board command
   m.Set("chain_hops_p99_us", rec.chain_hops_us(0.99));
   // The edges of the flight envelope (envelope_monitor.hpp).
   const EnvelopeStats& e = rec.envelope();
@@ -100,7 +100,8 @@ void FlightMetrics(const std::string& scenario, bool landed, const TrackingStats
 }
 
 bool PlotScenario(const std::string& out, const std::string& name) {
-  const std::string cmd = "/usr/bin/python3 " + SourceDir() + "/tools/analysis/plot_scenario.py " + out + " " + name + " > /dev/null 2>&1";
+  const std::string cmd =
+      "/usr/bin/python3 " + SourceDir() + "/tools/analysis/plot_scenario.py " + out + " " + name + " > /dev/null 2>&1";
   return std::system(cmd.c_str()) == 0;
 }
 

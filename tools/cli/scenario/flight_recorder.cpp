@@ -4,8 +4,8 @@
 
 #include <Eigen/Geometry>
 
-#include "delta/model/rotor_power.hpp"
 #include "commands.hpp"
+#include "delta/model/rotor_power.hpp"
 #include "delta/runtime/error.hpp"
 
 namespace delta::tools {
@@ -14,7 +14,8 @@ namespace {
 
 // Roll, pitch, yaw (ZYX) of the CoG frame.
 Eigen::Vector3d Rpy(const double* q_wxyz) {
-  const Eigen::Matrix3d R = Eigen::Quaterniond(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]).normalized().toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::Quaterniond(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]).normalized().toRotationMatrix();
   return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0))};
 }
 
@@ -26,10 +27,14 @@ double WrapPi(double a) { return std::remainder(a, 2.0 * M_PI); }
 constexpr double kTakeoffHeightM = 0.8;
 
 FlightRecorder::FlightRecorder(ScenarioSession& s, const std::string& csv_path)
-    : session_(s), desc_(model::LoadRobotDescription(SourceDir() + "/config/robot_delta.yaml")), envelope_(desc_, kTakeoffHeightM), csv_(csv_path) {
+    : session_(s),
+      desc_(model::LoadRobotDescription(SourceDir() + "/config/robot_delta.yaml")),
+      envelope_(desc_, kTakeoffHeightM),
+      csv_(csv_path) {
   if (!csv_) throw runtime::ConfigError("cannot write '" + csv_path + "'");
   csv_ << "t_s,recording,ref_x,ref_y,ref_z,x_m,y_m,z_m,err_x,err_y,err_z,roll_rad,pitch_rad,yaw_rad,ref_yaw,"
-          "thrust1_N,thrust2_N,thrust3_N,phi1_rad,phi2_rad,phi3_rad,q1_rad,q2_rad,power_W,vx_mps,vy_mps,vz_mps,flight_state\n";
+          "thrust1_N,thrust2_N,thrust3_N,phi1_rad,phi2_rad,phi3_rad,q1_rad,q2_rad,power_W,vx_mps,vy_mps,vz_mps,flight_"
+          "state\n";
 }
 
 void FlightRecorder::Pump(double t) {
@@ -37,11 +42,13 @@ void FlightRecorder::Pump(double t) {
   envelope_.OnMode(t, session_.mode());
   if (in.mocap_samples > 0) last_mocap_s_ = t;
   auto hop = [](runtime::SampleWindow& w, const msg::Header& h) {
-    if (h.sample_stamp_ns > 0 && h.stamp_ns >= h.sample_stamp_ns) w.Add(static_cast<double>(h.stamp_ns - h.sample_stamp_ns) * 1e-3);
+    if (h.sample_stamp_ns > 0 && h.stamp_ns >= h.sample_stamp_ns)
+      w.Add(static_cast<double>(h.stamp_ns - h.sample_stamp_ns) * 1e-3);
   };
   for (const auto& f : in.flight) hop(hop_flight_us_, f.header);
   for (const auto& c : in.board) {
-    if (have_cmd_ && c.allocator != last_cmd_.allocator && (c.allocator == delta_msg_ALLOC_FLIGHT || c.allocator == delta_msg_ALLOC_GROUND)) {
+    if (have_cmd_ && c.allocator != last_cmd_.allocator &&
+        (c.allocator == delta_msg_ALLOC_FLIGHT || c.allocator == delta_msg_ALLOC_GROUND)) {
       handovers_.push_back({last_cmd_.allocator, c.allocator, t, 0.0});
     }
     if (have_cmd_ && !handovers_.empty() && t - handovers_.back().t_s <= 1.0) {
@@ -53,7 +60,8 @@ void FlightRecorder::Pump(double t) {
     have_cmd_ = true;
     last_cmd_ = c;
     envelope_.OnBoardCommand(c);
-    if (c.allocator == delta_msg_ALLOC_FLIGHT && c.header.sample_stamp_ns != last_board_stamp_) hop(hop_board_us_, c.header);
+    if (c.allocator == delta_msg_ALLOC_FLIGHT && c.header.sample_stamp_ns != last_board_stamp_)
+      hop(hop_board_us_, c.header);
     last_board_stamp_ = c.header.sample_stamp_ns;
     double power = 0;
     for (int i = 0; i < c.rotor_count; ++i) {
@@ -97,13 +105,16 @@ void FlightRecorder::Pump(double t) {
       t_last_ = t;
     }
     double power = 0;
-    for (int i = 0; i < last_cmd_.rotor_count; ++i) power += last_cmd_.armed ? model::RotorPower_W(last_cmd_.thrust_N[i]) : 0.0;
-    csv_ << t << "," << recording_ << "," << ref_.p.x() << "," << ref_.p.y() << "," << ref_.p.z() << "," << p.x() << "," << p.y() << "," << p.z()
-         << "," << e.x() << "," << e.y() << "," << e.z() << "," << rpy.x() << "," << rpy.y() << "," << rpy.z() << "," << ref_.yaw;
+    for (int i = 0; i < last_cmd_.rotor_count; ++i)
+      power += last_cmd_.armed ? model::RotorPower_W(last_cmd_.thrust_N[i]) : 0.0;
+    csv_ << t << "," << recording_ << "," << ref_.p.x() << "," << ref_.p.y() << "," << ref_.p.z() << "," << p.x() << ","
+         << p.y() << "," << p.z() << "," << e.x() << "," << e.y() << "," << e.z() << "," << rpy.x() << "," << rpy.y()
+         << "," << rpy.z() << "," << ref_.yaw;
     for (int i = 0; i < 3; ++i) csv_ << "," << last_cmd_.thrust_N[i];
     for (int i = 0; i < 3; ++i) csv_ << "," << s.gimbal_angle_rad[i];
     for (int j = 0; j < 2; ++j) csv_ << "," << s.joint_angle_rad[j];
-    csv_ << "," << power << "," << s.v_WC_mps[0] << "," << s.v_WC_mps[1] << "," << s.v_WC_mps[2] << "," << static_cast<int>(session_.mode().flight_state) << "\n";
+    csv_ << "," << power << "," << s.v_WC_mps[0] << "," << s.v_WC_mps[1] << "," << s.v_WC_mps[2] << ","
+         << static_cast<int>(session_.mode().flight_state) << "\n";
   }
 }
 

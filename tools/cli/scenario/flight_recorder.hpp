@@ -22,9 +22,9 @@ struct Reference {
 struct TrackingStats {
   Eigen::Vector3d pos_rms = Eigen::Vector3d::Constant(NAN), pos_max = Eigen::Vector3d::Constant(NAN);
   Eigen::Vector3d att_rms = Eigen::Vector3d::Constant(NAN), att_max = Eigen::Vector3d::Constant(NAN);
-  double max_thrust_N = 0.0;     // while recording
-  double max_thrust_run_N = 0.0; // over the whole run (take-off included)
-  double mean_power_W = NAN;     // while recording
+  double max_thrust_N = 0.0;      // while recording
+  double max_thrust_run_N = 0.0;  // over the whole run (take-off included)
+  double mean_power_W = NAN;      // while recording
   double recorded_s = 0.0;
   size_t samples = 0;
 };
@@ -56,7 +56,7 @@ class FlightRecorder {
   void FlushCsv() { csv_.flush(); }
   double allocation_p99_us() const { return solve_us_.total() ? solve_us_.Quantile(0.99) : NAN; }
   double allocation_mean_us() const { return solve_us_.total() ? solve_us_.mean() : NAN; }
-  size_t fallbacks() const { return fallbacks_; }   // active allocator's results not from the exact solver
+  size_t fallbacks() const { return fallbacks_; }  // active allocator's results not from the exact solver
   // Where the chain latency goes: IMU stamp -> publication of the state (estimator), of the flight
   // command (allocator) and of the board command (supervisor), p50 and p99 in us.
   Eigen::Vector3d chain_hops_us(double q) const;

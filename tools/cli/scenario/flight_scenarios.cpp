@@ -19,8 +19,12 @@ namespace {
 constexpr double kMaxThrustN = 26.5;  // per rotor, config/robot_delta.yaml
 
 struct FlightRun {
-  FlightRun(const runtime::DdsConfig& dds, const std::string& out, const std::string& name, const ScenarioOptions& opt, double duration_s)
-      : dir(out), session(dds, {opt.seed, opt.lockstep ? 10 * duration_s : duration_s, TwinEnvironment(opt), opt.lockstep, opt.container, opt.bringup}), recorder(session, out + "/" + name + ".csv") {
+  FlightRun(const runtime::DdsConfig& dds, const std::string& out, const std::string& name, const ScenarioOptions& opt,
+            double duration_s)
+      : dir(out),
+        session(dds, {opt.seed, opt.lockstep ? 10 * duration_s : duration_s, TwinEnvironment(opt), opt.lockstep,
+                      opt.container, opt.bringup}),
+        recorder(session, out + "/" + name + ".csv") {
     result.name = name;
   }
   // Finishes: common metrics, metrics.json, plots; `failure` empty means the mission completed.
@@ -79,7 +83,8 @@ ScenarioResult RunHover(const runtime::DdsConfig& dds, const std::string& out, c
   m.Set("max_thrust_N", t.max_thrust_run_N);
   m.Set("hover_seconds", t.recorded_s);
   run.result.passed = landed;
-  run.result.summary = "hover: landed " + std::string(landed ? "true" : "false") + ", pos_rms_m " + Vec(t.pos_rms) + ", att_rms_rad " + Vec(t.att_rms);
+  run.result.summary = "hover: landed " + std::string(landed ? "true" : "false") + ", pos_rms_m " + Vec(t.pos_rms) +
+                       ", att_rms_rad " + Vec(t.att_rms);
   return run.Finish(out, landed ? "" : why);
 }
 
@@ -113,7 +118,8 @@ ScenarioResult RunCircle(const runtime::DdsConfig& dds, const std::string& out, 
     const Eigen::Vector3d radial(std::cos(th), std::sin(th), 0), tangent(-std::sin(th), std::cos(th), 0);
     msg::PoseSetpoint sp{};
     sp.position_valid = true;
-    const Eigen::Vector3d p = centre + kRadius * radial, v = kRadius * rate * tangent, a = kRadius * acc * tangent - kRadius * rate * rate * radial;
+    const Eigen::Vector3d p = centre + kRadius * radial, v = kRadius * rate * tangent,
+                          a = kRadius * acc * tangent - kRadius * rate * rate * radial;
     for (int k = 0; k < 3; ++k) {
       sp.p_WC_m[k] = p[k];
       sp.v_WC_mps[k] = v[k];
@@ -139,8 +145,8 @@ ScenarioResult RunCircle(const runtime::DdsConfig& dds, const std::string& out, 
   m.Set("distance_m", distance);
   m.Set("energy_per_m_J", t.mean_power_W * t.recorded_s / distance);
   run.result.passed = landed && t.samples > 0;
-  run.result.summary = "circle: pos_rms_m " + Vec(t.pos_rms) + " (paper [0.0466, 0.0478, 0.0209]), att_rms_rad " + Vec(t.att_rms) +
-                       " (paper [0.0154, 0.00057, 0.0411])";
+  run.result.summary = "circle: pos_rms_m " + Vec(t.pos_rms) + " (paper [0.0466, 0.0478, 0.0209]), att_rms_rad " +
+                       Vec(t.att_rms) + " (paper [0.0154, 0.00057, 0.0411])";
   return run.Finish(out, landed ? "" : why);
 }
 
@@ -172,8 +178,9 @@ ScenarioResult RunAerialTransform(const runtime::DdsConfig& dds, const std::stri
   m.Set("thrust_margin_frac", 1.0 - t.max_thrust_N / kMaxThrustN);
   m.Set("transform_seconds", t.recorded_s);
   run.result.passed = landed && reached && restored;
-  run.result.summary = "aerial_transform: pos_rms_m " + Vec(t.pos_rms) + " (paper [0.00971, 0.0171, 0.0179]), max thrust " +
-                       std::to_string(t.max_thrust_N) + " N of 26.5 N (paper ~23 N)";
+  run.result.summary = "aerial_transform: pos_rms_m " + Vec(t.pos_rms) +
+                       " (paper [0.00971, 0.0171, 0.0179]), max thrust " + std::to_string(t.max_thrust_N) +
+                       " N of 26.5 N (paper ~23 N)";
   return run.Finish(out, landed ? (reached && restored ? "" : "a shape was not reached within 25 s") : why);
 }
 

@@ -12,7 +12,8 @@ namespace delta::tools {
 
 SessionOptions GroundSessionOptions(const ScenarioOptions& opt) {
   SessionOptions so{opt.seed, 900.0, TwinEnvironment(opt), true, opt.container, "", true};
-  so.replacements = {{"mode_supervisor.stand.profile:=min_jerk", std::string("mode_supervisor.stand.profile:=") + (opt.linear_profile ? "linear" : "min_jerk")}};
+  so.replacements = {{"mode_supervisor.stand.profile:=min_jerk",
+                      std::string("mode_supervisor.stand.profile:=") + (opt.linear_profile ? "linear" : "min_jerk")}};
   return so;
 }
 
@@ -25,8 +26,9 @@ SessionOptions WithEdits(SessionOptions so, const std::vector<std::pair<std::str
 
 }  // namespace
 
-GroundRun::GroundRun(const runtime::DdsConfig& dds, const std::string& out_dir, const std::string& name, const ScenarioOptions& opt,
-                     const std::vector<std::pair<std::string, std::string>>& edits, const std::string& csv)
+GroundRun::GroundRun(const runtime::DdsConfig& dds, const std::string& out_dir, const std::string& name,
+                     const ScenarioOptions& opt, const std::vector<std::pair<std::string, std::string>>& edits,
+                     const std::string& csv)
     : dir(out_dir),
       out(out_dir),
       csv_name(csv.empty() ? name : csv),
@@ -44,7 +46,8 @@ void GroundRun::Finish() {
 }
 
 double PlaneTilt(const msg::RobotState& st) {
-  return control::PlaneTilt(Eigen::Quaterniond(st.q_WB[0], st.q_WB[1], st.q_WB[2], st.q_WB[3]).normalized().toRotationMatrix());
+  return control::PlaneTilt(
+      Eigen::Quaterniond(st.q_WB[0], st.q_WB[1], st.q_WB[2], st.q_WB[3]).normalized().toRotationMatrix());
 }
 
 bool ArmAndStand(ScenarioSession& s, FlightRecorder& rec, std::string* why) {
@@ -64,7 +67,8 @@ bool ArmAndStand(ScenarioSession& s, FlightRecorder& rec, std::string* why) {
   });
   const double tilt = PlaneTilt(s.robot_state());
   if (!ok || std::abs(tilt - M_PI / 2) > 0.2) {
-    *why = std::string("did not stand up (link plane at ") + std::to_string(tilt) + " rad; " + s.mode().last_transition_reason + ")";
+    *why = std::string("did not stand up (link plane at ") + std::to_string(tilt) + " rad; " +
+           s.mode().last_transition_reason + ")";
     return false;
   }
   return true;

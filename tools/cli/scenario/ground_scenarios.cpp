@@ -37,7 +37,9 @@ ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out,
   const double roll0 = s.robot_state().rpy_WB_rad[0];
   if (!s.Request(delta_msg_CMD_STAND, {}, &why)) return fail(why);
   const double t0 = s.Since();
-  const control::StandUpProfile profile(roll0, M_PI / 2, kDuration, opt.linear_profile ? control::StandUpShape::kLinear : control::StandUpShape::kMinimumJerk);
+  const control::StandUpProfile profile(
+      roll0, M_PI / 2, kDuration,
+      opt.linear_profile ? control::StandUpShape::kLinear : control::StandUpShape::kMinimumJerk);
   std::vector<std::pair<double, double>> trace;  // (t since stand, roll)
   s.RunFor(kDuration + kAfter, [&](double t) {
     rec.Pump(t);
@@ -90,9 +92,13 @@ ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out,
   m.Set("profile_plotted", PlotScenario(out, "stand_up"));
   g.Finish();
   r.passed = stood;
-  r.failure = stood ? "" : std::string("did not stand: final roll ") + std::to_string(final_roll) + " rad (" + s.mode().last_transition_reason + ")";
+  r.failure = stood ? ""
+                    : std::string("did not stand: final roll ") + std::to_string(final_roll) + " rad (" +
+                          s.mode().last_transition_reason + ")";
   char b[200];
-  std::snprintf(b, sizeof b, "stand_up (%s): stood %s, max_delay_s %.2f (paper ~1 s min-jerk, up to 3 s linear), overshoot %.3f rad, final roll %.3f rad",
+  std::snprintf(b, sizeof b,
+                "stand_up (%s): stood %s, max_delay_s %.2f (paper ~1 s min-jerk, up to 3 s linear), overshoot %.3f "
+                "rad, final roll %.3f rad",
                 opt.linear_profile ? "linear" : "min_jerk", stood ? "true" : "false", max_delay, overshoot, final_roll);
   r.summary = b;
   return r;

@@ -15,15 +15,20 @@ class MissionComponent final : public runtime::Component {
   explicit MissionComponent(LockstepBackend* b) : backend_(b) {}
   void Declare(runtime::Declarations& d) override {
     mode_ = &d.Input<msg::ModeState>("mode", msg::topic::kModeState, msg::QosClass::kLatched, {.required = false});
-    status_ = &d.Input<msg::BoardStatus>("status", msg::topic::kBoardStatus, msg::QosClass::kLatched, {.required = false});
-    state_ = &d.Input<msg::RobotState>("state", msg::topic::kRobotState, msg::QosClass::kStream, {.required = false, .queue = 64});
-    board_ = &d.Input<msg::ActuatorCommand>("board", msg::topic::kBoardCommand, msg::QosClass::kCommand, {.required = false, .queue = 64});
-    flight_ = &d.Input<msg::ActuatorCommand>("flight", msg::topic::kFlightCommand, msg::QosClass::kStream, {.required = false, .queue = 64});
+    status_ =
+        &d.Input<msg::BoardStatus>("status", msg::topic::kBoardStatus, msg::QosClass::kLatched, {.required = false});
+    state_ = &d.Input<msg::RobotState>("state", msg::topic::kRobotState, msg::QosClass::kStream,
+                                       {.required = false, .queue = 64});
+    board_ = &d.Input<msg::ActuatorCommand>("board", msg::topic::kBoardCommand, msg::QosClass::kCommand,
+                                            {.required = false, .queue = 64});
+    flight_ = &d.Input<msg::ActuatorCommand>("flight", msg::topic::kFlightCommand, msg::QosClass::kStream,
+                                             {.required = false, .queue = 64});
     diag_ = &d.Input<msg::AllocatorDiagnostics>("diagnostics", msg::topic::kFlightDiagnostics, msg::QosClass::kStream,
                                                 {.required = false, .queue = 64});
-    ground_diag_ = &d.Input<msg::AllocatorDiagnostics>("ground_diagnostics", msg::topic::kGroundDiagnostics, msg::QosClass::kStream,
-                                                       {.required = false, .queue = 64});
-    mocap_ = &d.Input<msg::MocapPose>("mocap", msg::topic::kMocapPose, msg::QosClass::kStream, {.required = false, .queue = 64});
+    ground_diag_ = &d.Input<msg::AllocatorDiagnostics>("ground_diagnostics", msg::topic::kGroundDiagnostics,
+                                                       msg::QosClass::kStream, {.required = false, .queue = 64});
+    mocap_ = &d.Input<msg::MocapPose>("mocap", msg::topic::kMocapPose, msg::QosClass::kStream,
+                                      {.required = false, .queue = 64});
     request_ = &d.Output<msg::ModeCommand>("request", msg::topic::kModeCommand, msg::QosClass::kRequest);
     trajectory_ = &d.Output<msg::PoseSetpoint>("trajectory", msg::topic::kTrajectory, msg::QosClass::kStream);
     d.Step("mission", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 10ms});
@@ -65,11 +70,14 @@ class MissionComponent final : public runtime::Component {
 
 LockstepBackend::LockstepBackend(const runtime::DdsConfig& dds) {
   runtime::ComponentRegistry registry;
-  registry.Register("scenario_mission", [this] {
-    auto m = std::make_unique<MissionComponent>(this);
-    mission_ = m.get();
-    return m;
-  }, "the scenario script as a lockstep party");
+  registry.Register(
+      "scenario_mission",
+      [this] {
+        auto m = std::make_unique<MissionComponent>(this);
+        mission_ = m.get();
+        return m;
+      },
+      "the scenario script as a lockstep party");
   runtime::HostOptions o;
   o.process = "scenario";
   o.components = {{"scenario_mission", "mission"}};
@@ -90,7 +98,8 @@ void LockstepBackend::Release() {
   cv_.notify_all();
 }
 
-void LockstepBackend::OnTick(double now_s, const Inbox& arrived, std::vector<msg::ModeCommand>* cmds, std::vector<msg::PoseSetpoint>* traj) {
+void LockstepBackend::OnTick(double now_s, const Inbox& arrived, std::vector<msg::ModeCommand>* cmds,
+                             std::vector<msg::PoseSetpoint>* traj) {
   std::unique_lock l(mu_);
   if (!first_tick_) first_tick_ = std::chrono::steady_clock::now();
   now_s_ = now_s;
@@ -120,7 +129,8 @@ void LockstepBackend::Wait() {
   script_turn_ = false;
   cv_.notify_all();
   if (!cv_.wait_for(l, 10s, [&] { return script_turn_ || released_; })) {
-    throw std::runtime_error("lockstep stalled: no tick of simulated time for 10 s (is the simulator running with this party counted?)");
+    throw std::runtime_error(
+        "lockstep stalled: no tick of simulated time for 10 s (is the simulator running with this party counted?)");
   }
 }
 

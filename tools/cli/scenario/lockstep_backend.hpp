@@ -36,7 +36,8 @@ class LockstepBackend final : public SessionBackend {
  private:
   friend class MissionComponent;
   // Called on the executor thread by the mission tick.
-  void OnTick(double now_s, const Inbox& arrived, std::vector<msg::ModeCommand>* cmds, std::vector<msg::PoseSetpoint>* traj);
+  void OnTick(double now_s, const Inbox& arrived, std::vector<msg::ModeCommand>* cmds,
+              std::vector<msg::PoseSetpoint>* traj);
 
   std::mutex mu_;
   std::condition_variable cv_;

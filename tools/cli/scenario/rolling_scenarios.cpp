@@ -1,5 +1,5 @@
-// Rolling scenarios in lockstep (bringup/sim_ground.yaml or sim_ground_container.yaml), as the paper's rolling experiments:
-// stand up, then `roll PITCH_RATE [YAW_RATE]` with no position feedback.
+// Rolling scenarios in lockstep (bringup/sim_ground.yaml or sim_ground_container.yaml), as the paper's rolling
+// experiments: stand up, then `roll PITCH_RATE [YAW_RATE]` with no position feedback.
 //   roll_straight: 0.65 rad/s about the wheel axis (0.26 m/s on the 0.405 m frames) for 10 s.
 //   roll_circle:   the same with the yaw rate of a CCW circle of 0.75 m radius, one lap.
 #include <cmath>
@@ -18,12 +18,12 @@ namespace {
 
 constexpr double kArcRadius = 0.405;
 constexpr double kPitchRate = 0.65;
-constexpr double kSettle = 1.0;   // s of rolling before measuring: the wheel accelerates
+constexpr double kSettle = 1.0;  // s of rolling before measuring: the wheel accelerates
 
 // Stands, rolls at (pitch_rate, yaw_rate) for `seconds`, calling `each(t, state)` while measuring.
 template <class Each>
-bool StandAndRoll(ScenarioSession& s, FlightRecorder& rec, RollingMeter& meter, double pitch_rate, double yaw_rate, double seconds, std::string* why,
-                  Each each) {
+bool StandAndRoll(ScenarioSession& s, FlightRecorder& rec, RollingMeter& meter, double pitch_rate, double yaw_rate,
+                  double seconds, std::string* why, Each each) {
   if (!ArmAndStand(s, rec, why)) return false;
   if (!s.Request(delta_msg_CMD_ROLL, {pitch_rate, yaw_rate}, why)) return false;
   const double t0 = s.Since();
@@ -65,13 +65,15 @@ ScenarioResult RunRollStraight(const runtime::DdsConfig& dds, const std::string&
   RollingMeter meter;
   std::vector<Eigen::Vector2d> path;
   std::string why;
-  const bool ok = StandAndRoll(s, rec, meter, kPitchRate, 0.0, 11.0, &why,
-                               [&](double, const msg::RobotState& st) { path.emplace_back(st.p_WC_m[0], st.p_WC_m[1]); });
+  const bool ok = StandAndRoll(s, rec, meter, kPitchRate, 0.0, 11.0, &why, [&](double, const msg::RobotState& st) {
+    path.emplace_back(st.p_WC_m[0], st.p_WC_m[1]);
+  });
   // Straightness without position feedback: the largest distance of the path from its chord.
   double off_line = 0.0;
   if (path.size() > 1 && (path.back() - path.front()).norm() > 1e-6) {
     const Eigen::Vector2d d = (path.back() - path.front()).normalized();
-    for (const auto& p : path) off_line = std::max(off_line, std::abs(d.x() * (p - path.front()).y() - d.y() * (p - path.front()).x()));
+    for (const auto& p : path)
+      off_line = std::max(off_line, std::abs(d.x() * (p - path.front()).y() - d.y() * (p - path.front()).x()));
   }
   r.metrics.Set("off_line_max_m", off_line);
   RollingMetrics(meter, kArcRadius, rec.Stats(), r.metrics);
@@ -79,10 +81,14 @@ ScenarioResult RunRollStraight(const runtime::DdsConfig& dds, const std::string&
   r.metrics.Set("commanded_speed_mps", kPitchRate * kArcRadius);
   const double speed = meter.speed_mps(), err = rec.Stats().att_rms.x();
   r.passed = ok && speed >= 0.25 && err <= 0.1;
-  if (ok && !r.passed) why = "targets missed: speed " + std::to_string(speed) + " m/s (>= 0.25), roll error rms " + std::to_string(err) + " rad (<= 0.1)";
+  if (ok && !r.passed)
+    why = "targets missed: speed " + std::to_string(speed) + " m/s (>= 0.25), roll error rms " + std::to_string(err) +
+          " rad (<= 0.1)";
   char b[240];
-  std::snprintf(b, sizeof b, "roll_straight: %s, speed %.3f m/s (paper 0.25), roll error rms %.3f rad (paper ~0.1), %.0f J/m, slip %.3f",
-                ok ? "completed" : "FAILED", speed, err, r.metrics.Number("energy_per_m_J"), r.metrics.Number("slip_ratio"));
+  std::snprintf(
+      b, sizeof b,
+      "roll_straight: %s, speed %.3f m/s (paper 0.25), roll error rms %.3f rad (paper ~0.1), %.0f J/m, slip %.3f",
+      ok ? "completed" : "FAILED", speed, err, r.metrics.Number("energy_per_m_J"), r.metrics.Number("slip_ratio"));
   r.summary = b;
   return Finish(g, ok, why);
 }
@@ -98,22 +104,25 @@ ScenarioResult RunRollCircle(const runtime::DdsConfig& dds, const std::string& o
   const double lap_s = 2.0 * M_PI / yaw_rate;
   // The reference circle: through the first measured point, tangent to the wheel's heading there
   // (horizontal, across the axle; the sign from the first motion), centre on its left (CCW).
-  Eigen::Vector2d p0 = Eigen::Vector2d::Constant(NAN), heading = Eigen::Vector2d::Zero(), centre = Eigen::Vector2d::Constant(NAN);
+  Eigen::Vector2d p0 = Eigen::Vector2d::Constant(NAN), heading = Eigen::Vector2d::Zero(),
+                  centre = Eigen::Vector2d::Constant(NAN);
   std::vector<Eigen::Vector2d> path;
   std::string why;
-  const bool ok = StandAndRoll(s, rec, meter, kPitchRate, yaw_rate, kSettle + lap_s, &why, [&](double, const msg::RobotState& st) {
-    const Eigen::Vector2d p(st.p_WC_m[0], st.p_WC_m[1]);
-    if (std::isnan(p0.x())) {
-      p0 = p;
-      const Eigen::Vector3d axle = Eigen::Quaterniond(st.q_WB[0], st.q_WB[1], st.q_WB[2], st.q_WB[3]).normalized() * Eigen::Vector3d::UnitZ();
-      heading = Eigen::Vector2d(-axle.y(), axle.x()).normalized();
-    }
-    if (std::isnan(centre.x()) && (p - p0).norm() > 0.05) {
-      if (heading.dot(p - p0) < 0) heading = -heading;
-      centre = p0 + kRadius * Eigen::Vector2d(-heading.y(), heading.x());
-    }
-    path.push_back(p);
-  });
+  const bool ok =
+      StandAndRoll(s, rec, meter, kPitchRate, yaw_rate, kSettle + lap_s, &why, [&](double, const msg::RobotState& st) {
+        const Eigen::Vector2d p(st.p_WC_m[0], st.p_WC_m[1]);
+        if (std::isnan(p0.x())) {
+          p0 = p;
+          const Eigen::Vector3d axle = Eigen::Quaterniond(st.q_WB[0], st.q_WB[1], st.q_WB[2], st.q_WB[3]).normalized() *
+                                       Eigen::Vector3d::UnitZ();
+          heading = Eigen::Vector2d(-axle.y(), axle.x()).normalized();
+        }
+        if (std::isnan(centre.x()) && (p - p0).norm() > 0.05) {
+          if (heading.dot(p - p0) < 0) heading = -heading;
+          centre = p0 + kRadius * Eigen::Vector2d(-heading.y(), heading.x());
+        }
+        path.push_back(p);
+      });
   double path_err_max = NAN;
   if (!std::isnan(centre.x())) {
     path_err_max = 0.0;
@@ -126,9 +135,11 @@ ScenarioResult RunRollCircle(const runtime::DdsConfig& dds, const std::string& o
   r.passed = ok && path_err_max <= 0.2;
   if (ok && !r.passed) why = "target missed: path error max " + std::to_string(path_err_max) + " m (<= 0.2)";
   char b[240];
-  std::snprintf(b, sizeof b, "roll_circle: %s, path error max %.3f m (paper <= 0.2), roll error max %.3f rad (paper <= 0.4), %.0f W (paper ~284), %.0f J/m (paper 1428)",
-                ok ? "completed" : "FAILED", path_err_max, r.metrics.Number("roll_err_max_rad"), r.metrics.Number("mean_power_W"),
-                r.metrics.Number("energy_per_m_J"));
+  std::snprintf(b, sizeof b,
+                "roll_circle: %s, path error max %.3f m (paper <= 0.2), roll error max %.3f rad (paper <= 0.4), %.0f W "
+                "(paper ~284), %.0f J/m (paper 1428)",
+                ok ? "completed" : "FAILED", path_err_max, r.metrics.Number("roll_err_max_rad"),
+                r.metrics.Number("mean_power_W"), r.metrics.Number("energy_per_m_J"));
   r.summary = b;
   return Finish(g, ok, why);
 }

@@ -4,10 +4,10 @@
 // truth (the board disarmed before the simulator went away), the supervisor's LAND within 0.5 s
 // of the signal, and the launcher's exit code 0. Metrics: land_after_signal_s,
 // board_disarmed_after_signal_s, launcher_exit_after_signal_s, launcher_exit_code.
-#include <signal.h>
-
 #include <cmath>
 #include <filesystem>
+
+#include <signal.h>
 
 #include "scenario/flight_mission.hpp"
 #include "scenario/scenario_result.hpp"
@@ -19,7 +19,8 @@ ScenarioResult RunSafeStop(const runtime::DdsConfig& dds, const std::string& out
   std::filesystem::create_directories(out);
   ScenarioResult r;
   r.name = "safe_stop";
-  if (opt.lockstep) throw runtime::ConfigError("safe_stop: real time only (the launcher's stop is a wall-clock sequence)");
+  if (opt.lockstep)
+    throw runtime::ConfigError("safe_stop: real time only (the launcher's stop is a wall-clock sequence)");
   ScenarioSession s(dds, {opt.seed, 120.0, TwinEnvironment(opt), false, false, opt.bringup});
   runtime::Participant truth_participant(dds, {"delta-safe-stop", ""});
   TruthLog truth(truth_participant);
@@ -61,14 +62,20 @@ ScenarioResult RunSafeStop(const runtime::DdsConfig& dds, const std::string& out
   m.Set("board_disarmed_before_exit", disarmed_before_exit);
   rec.FlushCsv();
   m.Set("plotted", PlotScenario(out, "safe_stop"));
-  if (!hovered) r.failure = why;
-  else if (!(land_after <= 0.5)) r.failure = "no LAND within 0.5 s of SIGTERM";
-  else if (!disarmed_before_exit) r.failure = "the launcher stopped the stack before the board was disarmed";
-  else if (exit_code != 0) r.failure = "launcher exit code " + std::to_string(exit_code);
+  if (!hovered)
+    r.failure = why;
+  else if (!(land_after <= 0.5))
+    r.failure = "no LAND within 0.5 s of SIGTERM";
+  else if (!disarmed_before_exit)
+    r.failure = "the launcher stopped the stack before the board was disarmed";
+  else if (exit_code != 0)
+    r.failure = "launcher exit code " + std::to_string(exit_code);
   r.passed = r.failure.empty();
   char b[256];
-  std::snprintf(b, sizeof b, "safe_stop: LAND %.2f s after SIGTERM, board disarmed after %.2f s, launcher exited after %.2f s with %d", land_after,
-                disarmed_after, exit_after, exit_code);
+  std::snprintf(
+      b, sizeof b,
+      "safe_stop: LAND %.2f s after SIGTERM, board disarmed after %.2f s, launcher exited after %.2f s with %d",
+      land_after, disarmed_after, exit_after, exit_code);
   r.summary = b;
   m.WriteJson(out + "/metrics.json");
   return r;

@@ -25,7 +25,9 @@ nlohmann::ordered_json Num(double v) {
 void Metrics::Set(const std::string& key, double v) { json_[key] = Num(v); }
 void Metrics::Set(const std::string& key, bool v) { json_[key] = v; }
 void Metrics::Set(const std::string& key, const std::string& v) { json_[key] = v; }
-void Metrics::Set(const std::string& key, const Eigen::Vector3d& v) { json_[key] = {Num(v.x()), Num(v.y()), Num(v.z())}; }
+void Metrics::Set(const std::string& key, const Eigen::Vector3d& v) {
+  json_[key] = {Num(v.x()), Num(v.y()), Num(v.z())};
+}
 void Metrics::Set(const std::string& key, const std::vector<double>& v) {
   auto a = nlohmann::ordered_json::array();
   for (double x : v) a.push_back(Num(x));

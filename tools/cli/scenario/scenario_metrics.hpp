@@ -21,7 +21,7 @@ class Metrics {
   void Set(const std::string& key, const std::vector<double>& v);
   // The JSON text of the value stored under `key`; empty when absent.
   std::string Raw(const std::string& key) const;
-  double Number(const std::string& key) const;   // NaN when absent or not a number
+  double Number(const std::string& key) const;  // NaN when absent or not a number
   Eigen::Vector3d Vector(const std::string& key) const;
   bool Flag(const std::string& key) const;  // false when absent or not a boolean
   std::string Json() const;

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "scenario/scenario_metrics.hpp"
 #include "delta/runtime/dds_config.hpp"
+#include "scenario/scenario_metrics.hpp"
 
 namespace delta::tools {
 
@@ -13,20 +13,20 @@ struct ScenarioResult {
   std::string name;
   Metrics metrics;
   bool passed = false;
-  std::string failure;   // why not passed (empty when passed)
+  std::string failure;  // why not passed (empty when passed)
   std::string summary;
 };
 
 struct ScenarioOptions {
   unsigned seed = 1;
-  bool lockstep = false;   // bringup/sim.yaml in lockstep simulated time (reproducible) instead of real time
-  bool container = false;  // lockstep with all components in one process (bringup/sim_container.yaml)
-  std::string bringup;     // real time: a bringup file other than bringup/sil_flight.yaml
+  bool lockstep = false;        // bringup/sim.yaml in lockstep simulated time (reproducible) instead of real time
+  bool container = false;       // lockstep with all components in one process (bringup/sim_container.yaml)
+  std::string bringup;          // real time: a bringup file other than bringup/sil_flight.yaml
   bool linear_profile = false;  // stand_up: linear interpolation instead of min-jerk
   // The twin as the robot description says (no per-seed mass, CoG, motor or start-pose spread:
   // twin/perturbation.hpp), as the paper's calibrated robot; the sensor noise still follows the seed.
   bool nominal = false;
-  std::string drill;       // drill: PROCESS:FAULT:PHASE (drill_table.hpp)
+  std::string drill;              // drill: PROCESS:FAULT:PHASE (drill_table.hpp)
   bool drill_no_restart = false;  // drill: the bridge required and without restarts
 };
 
@@ -56,6 +56,7 @@ ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, c
 // safe_stop_scenario.cpp: the launcher stopped while hovering lands before it stops.
 ScenarioResult RunSafeStop(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // By name; throws runtime::ConfigError naming the available ones for an unknown name.
-ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
+ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dds, const std::string& out,
+                           const ScenarioOptions& opt);
 
 }  // namespace delta::tools

@@ -1,15 +1,15 @@
 #include "scenario/scenario_session.hpp"
 
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "child.hpp"
 #include "commands.hpp"
@@ -36,13 +36,15 @@ std::pair<std::string, std::string> OneMoreParty(const std::string& file) {
   return {m[0].str(), "\"--lockstep\", \"" + std::to_string(std::stoi(m[1].str()) + 1) + "\""};
 }
 
-std::unique_ptr<PrivateBringup> SessionBringup(bool lockstep, bool container, bool ground, const std::string& realtime_file,
+std::unique_ptr<PrivateBringup> SessionBringup(bool lockstep, bool container, bool ground,
+                                               const std::string& realtime_file,
                                                const std::vector<std::pair<std::string, std::string>>& extra) {
   const std::string tag = "scenario_" + std::to_string(getpid());
   const std::string link = "/tmp/delta_spinal_" + tag;
   if (lockstep) {
-    const std::string file = SourceDir() + (ground ? (container ? "/bringup/sim_ground_container.yaml" : "/bringup/sim_ground.yaml")
-                                                    : (container ? "/bringup/sim_container.yaml" : "/bringup/sim.yaml"));
+    const std::string file =
+        SourceDir() + (ground ? (container ? "/bringup/sim_ground_container.yaml" : "/bringup/sim_ground.yaml")
+                              : (container ? "/bringup/sim_container.yaml" : "/bringup/sim.yaml"));
     std::vector<std::pair<std::string, std::string>> edits = {{"/tmp/delta_spinal_sim", link}, OneMoreParty(file)};
     edits.insert(edits.end(), extra.begin(), extra.end());
     return std::make_unique<PrivateBringup>(file, edits, tag);
@@ -50,12 +52,19 @@ std::unique_ptr<PrivateBringup> SessionBringup(bool lockstep, bool container, bo
   // A user's real-time bringup must use the twin link /tmp/delta_spinal_flight, as sil_flight.yaml does.
   std::vector<std::pair<std::string, std::string>> edits = {{"/tmp/delta_spinal_flight", link}};
   edits.insert(edits.end(), extra.begin(), extra.end());
-  return std::make_unique<PrivateBringup>(realtime_file.empty() ? SourceDir() + "/bringup/sil_flight.yaml" : realtime_file, edits, tag);
+  return std::make_unique<PrivateBringup>(
+      realtime_file.empty() ? SourceDir() + "/bringup/sil_flight.yaml" : realtime_file, edits, tag);
 }
 
 std::vector<std::string> LaunchArgs(const std::string& bringup, double duration_s, const runtime::DdsConfig& dds) {
-  std::vector<std::string> a = {BinDir() + "/delta", "launch", bringup, "--all-local", "--duration", std::to_string(duration_s),
-                                "--domain", std::to_string(dds.domain_id)};
+  std::vector<std::string> a = {BinDir() + "/delta",
+                                "launch",
+                                bringup,
+                                "--all-local",
+                                "--duration",
+                                std::to_string(duration_s),
+                                "--domain",
+                                std::to_string(dds.domain_id)};
   if (!dds.partition.empty()) a.insert(a.end(), {"--partition", dds.partition});
   return a;
 }
@@ -64,8 +73,10 @@ std::vector<std::string> LaunchArgs(const std::string& bringup, double duration_
 
 ScenarioSession::ScenarioSession(const runtime::DdsConfig& dds, const SessionOptions& o) : seed_(o.seed) {
   // The lockstep party must exist before the simulator starts counting its executors.
-  if (o.lockstep) backend_ = std::make_unique<LockstepBackend>(dds);
-  else backend_ = std::make_unique<RealtimeBackend>(dds);
+  if (o.lockstep)
+    backend_ = std::make_unique<LockstepBackend>(dds);
+  else
+    backend_ = std::make_unique<RealtimeBackend>(dds);
   bringup_ = SessionBringup(o.lockstep, o.container, o.ground, o.bringup, o.replacements);
   std::vector<std::string> env = {"DELTA_SIM_SEED=" + std::to_string(o.seed)};
   env.insert(env.end(), o.env.begin(), o.env.end());
@@ -84,7 +95,9 @@ ScenarioSession::~ScenarioSession() {
 
 double ScenarioSession::Since() { return backend_->Now(); }
 
-double ScenarioSession::wall_seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count(); }
+double ScenarioSession::wall_seconds() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
+}
 
 Inbox ScenarioSession::TakeStreams() {
   Poll();
@@ -103,7 +116,8 @@ bool ScenarioSession::WaitReady(double timeout_s, double settle_s, std::string* 
   while (wall_seconds() < timeout_s) {
     Poll();
     // Ready includes the board confirmed disarmed: ARM is refused until then.
-    if (inbox_.state.valid && inbox_.state.health == delta_msg_EST_OK && backend_->SupervisorMatched() && inbox_.mode.board_arm == delta_msg_BOARD_DISARMED) {
+    if (inbox_.state.valid && inbox_.state.health == delta_msg_EST_OK && backend_->SupervisorMatched() &&
+        inbox_.mode.board_arm == delta_msg_BOARD_DISARMED) {
       RunFor(settle_s, [](double) { return true; });
       return true;
     }
@@ -111,8 +125,9 @@ bool ScenarioSession::WaitReady(double timeout_s, double settle_s, std::string* 
   }
   if (why) {
     *why = !backend_->SupervisorMatched() ? "no mode supervisor matched"
-           : inbox_.state.health != delta_msg_EST_OK ? std::string("estimator not healthy: ") + inbox_.state.health_reason
-                                                     : "board not confirmed disarmed (" + std::string(msg::EnumName(inbox_.mode.board_arm)) + ")";
+           : inbox_.state.health != delta_msg_EST_OK
+               ? std::string("estimator not healthy: ") + inbox_.state.health_reason
+               : "board not confirmed disarmed (" + std::string(msg::EnumName(inbox_.mode.board_arm)) + ")";
   }
   return false;
 }
@@ -155,7 +170,8 @@ bool ScenarioSession::WaitBoardDisarmed(double timeout_s, std::string* why, cons
     backend_->Wait();
   }
   if (why) {
-    *why = std::string("board not confirmed disarmed ") + std::to_string(timeout_s).substr(0, 3) + " s after the supervisor's ARM_OFF (status: " +
+    *why = std::string("board not confirmed disarmed ") + std::to_string(timeout_s).substr(0, 3) +
+           " s after the supervisor's ARM_OFF (status: " +
            (inbox_.status.arm_state_known ? (inbox_.status.armed ? "armed" : "disarmed") : "arm state unknown") + ")";
   }
   return false;
@@ -202,7 +218,8 @@ pid_t ScenarioSession::StackProcess(const std::string& name) const {
     for (size_t i = 0; i + 1 < argv.size(); ++i) {
       if (argv[i] == "--process" && argv[i + 1] == name) return static_cast<pid_t>(std::stoi(pid));
     }
-    if (name == "sim" && !argv.empty() && fs::path(argv[0]).filename() == "delta_sim") return static_cast<pid_t>(std::stoi(pid));
+    if (name == "sim" && !argv.empty() && fs::path(argv[0]).filename() == "delta_sim")
+      return static_cast<pid_t>(std::stoi(pid));
   }
   return -1;
 }

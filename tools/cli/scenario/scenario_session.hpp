@@ -4,8 +4,6 @@
 // answered through the latched mode state, a trajectory stream, the board status. Real time
 // (bringup/sil_flight.yaml) or lockstep (bringup/sim.yaml, the script a lockstep party: the same
 // seed gives the same run). The stack is stopped (SIGTERM, then waited for) when the session ends.
-#include <sys/types.h>
-
 #include <functional>
 #include <memory>
 #include <optional>
@@ -13,6 +11,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <sys/types.h>
 
 #include "private_bringup.hpp"
 #include "scenario/session_backend.hpp"
@@ -21,12 +20,12 @@ namespace delta::tools {
 
 struct SessionOptions {
   unsigned seed = 1;
-  double duration_s = 120.0;          // the launcher stops the stack after this long regardless (wall)
-  std::vector<std::string> env;       // extra environment for the stack (failure injection)
+  double duration_s = 120.0;     // the launcher stops the stack after this long regardless (wall)
+  std::vector<std::string> env;  // extra environment for the stack (failure injection)
   bool lockstep = false;
-  bool container = false;             // lockstep: all components in one process (sim_container.yaml)
-  std::string bringup;                // real time: this file instead of bringup/sil_flight.yaml
-  bool ground = false;                // lockstep with the ground allocator (bringup/sim_ground.yaml)
+  bool container = false;  // lockstep: all components in one process (sim_container.yaml)
+  std::string bringup;     // real time: this file instead of bringup/sil_flight.yaml
+  bool ground = false;     // lockstep with the ground allocator (bringup/sim_ground.yaml)
   std::vector<std::pair<std::string, std::string>> replacements;  // further edits of the private bringup copy
 };
 
@@ -52,10 +51,19 @@ class ScenarioSession {
   // Calls `each(t)` every 10 ms for `seconds`; stops early when `each` returns false.
   void RunFor(double seconds, const std::function<bool(double)>& each);
   void StreamTrajectory(const msg::PoseSetpoint& s) { backend_->Send(s); }
-  std::vector<double> joints();         // latest estimated joint angles
-  const msg::RobotState& robot_state() { Poll(); return inbox_.state; }
-  const msg::ModeState& mode() { Poll(); return inbox_.mode; }
-  const msg::BoardStatus& board_status() { Poll(); return inbox_.status; }
+  std::vector<double> joints();  // latest estimated joint angles
+  const msg::RobotState& robot_state() {
+    Poll();
+    return inbox_.state;
+  }
+  const msg::ModeState& mode() {
+    Poll();
+    return inbox_.mode;
+  }
+  const msg::BoardStatus& board_status() {
+    Poll();
+    return inbox_.status;
+  }
   // Streams since the last call (for the recorder); each sample is handed out once.
   Inbox TakeStreams();
   unsigned seed() const { return seed_; }

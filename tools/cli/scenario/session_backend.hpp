@@ -41,9 +41,9 @@ struct Inbox {
 class SessionBackend {
  public:
   virtual ~SessionBackend() = default;
-  virtual double Now() = 0;                 // mission clock, s (wall or simulated)
-  virtual void Wait() = 0;                  // until the next 10 ms tick
-  virtual void Collect(Inbox& in) = 0;      // appends what arrived, updates the latest values
+  virtual double Now() = 0;             // mission clock, s (wall or simulated)
+  virtual void Wait() = 0;              // until the next 10 ms tick
+  virtual void Collect(Inbox& in) = 0;  // appends what arrived, updates the latest values
   virtual void Send(const msg::ModeCommand& c) = 0;
   virtual void Send(const msg::PoseSetpoint& s) = 0;
   virtual bool SupervisorMatched() = 0;

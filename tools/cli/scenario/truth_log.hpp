@@ -33,8 +33,10 @@ struct TruthLog {
       if (t.floor_contacts > 0) last_contact_s = t.t_s;
       const double speed = std::hypot(t.v_WB_mps[0], t.v_WB_mps[1], t.v_WB_mps[2]);
       const bool resting = t.floor_contacts > 0 && speed < 0.3;
-      if (!resting) on_floor_since_s = -1;
-      else if (on_floor_since_s < 0) on_floor_since_s = t.t_s;
+      if (!resting)
+        on_floor_since_s = -1;
+      else if (on_floor_since_s < 0)
+        on_floor_since_s = t.t_s;
       last = t;
       seen = true;
     }

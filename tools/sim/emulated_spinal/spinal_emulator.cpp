@@ -36,10 +36,11 @@ SpinalEmulator::SpinalEmulator(int motors) : motors_(motors) {
       for (size_t i = 0; i < base_thrust_.size() && i < c.base_thrust.size(); ++i) base_thrust_[i] = c.base_thrust[i];
     }
   });
-  link_.AddSubscriber<FlightConfigCmd>("flight_config_cmd", [this](std::span<const uint8_t> p) { OnFlightConfig(Deserialize<FlightConfigCmd>(p), now_ns_); });
-  link_.AddSubscriber<UavInfo>("uav_info", [this](std::span<const uint8_t> p) {
-    have_uav_info_ = Deserialize<UavInfo>(p).motor_num > 0;
+  link_.AddSubscriber<FlightConfigCmd>("flight_config_cmd", [this](std::span<const uint8_t> p) {
+    OnFlightConfig(Deserialize<FlightConfigCmd>(p), now_ns_);
   });
+  link_.AddSubscriber<UavInfo>(
+      "uav_info", [this](std::span<const uint8_t> p) { have_uav_info_ = Deserialize<UavInfo>(p).motor_num > 0; });
   link_.AddSubscriber<PwmInfo>("motor_info", [this](std::span<const uint8_t> p) {
     pwm_info_ = Deserialize<PwmInfo>(p);
     have_motor_info_ = pwm_info_.max_pwm > pwm_info_.min_pwm;
@@ -60,13 +61,15 @@ SpinalEmulator::SpinalEmulator(int motors) : motors_(motors) {
       }
     }
   });
-  link_.AddSubscriber<DesireCoordDelta>("desire_coordinate", [this](std::span<const uint8_t> p) { desire_ = Deserialize<DesireCoordDelta>(p); });
+  link_.AddSubscriber<DesireCoordDelta>(
+      "desire_coordinate", [this](std::span<const uint8_t> p) { desire_ = Deserialize<DesireCoordDelta>(p); });
   link_.AddSubscriber<RollPitchYawTerms>("rpy/gain", [this](std::span<const uint8_t> p) {
     const auto g = Deserialize<RollPitchYawTerms>(p);
     if (!g.motors.empty()) gains_ = g.motors[0];  // one element: torque gains through the TAM inverse
   });
-  link_.AddSubscriber<TorqueAllocationMatrixInv>("torque_allocation_matrix_inv",
-                                                 [this](std::span<const uint8_t> p) { tam_inv_ = Deserialize<TorqueAllocationMatrixInv>(p).rows; });
+  link_.AddSubscriber<TorqueAllocationMatrixInv>("torque_allocation_matrix_inv", [this](std::span<const uint8_t> p) {
+    tam_inv_ = Deserialize<TorqueAllocationMatrixInv>(p).rows;
+  });
 }
 
 void SpinalEmulator::OnFlightConfig(const FlightConfigCmd& c, int64_t) {
@@ -142,8 +145,10 @@ std::vector<uint8_t> SpinalEmulator::Step(int64_t now_ns, const BoardSensors& s)
   if (tick_ % 20 == 0) {
     ServoStates st;
     st.stamp = link_.Now(now_ns);
-    for (size_t g = 0; g < s.gimbal_rad.size(); ++g) st.servos.push_back({static_cast<uint8_t>(2 * g), spinal::GimbalServoCodec().ToRaw(s.gimbal_rad[g]), 35, 0, 0});
-    for (size_t j = 0; j < s.joint_rad.size(); ++j) st.servos.push_back({static_cast<uint8_t>(2 * j + 1), spinal::JointServoCodec().ToRaw(s.joint_rad[j]), 35, 0, 0});
+    for (size_t g = 0; g < s.gimbal_rad.size(); ++g)
+      st.servos.push_back({static_cast<uint8_t>(2 * g), spinal::GimbalServoCodec().ToRaw(s.gimbal_rad[g]), 35, 0, 0});
+    for (size_t j = 0; j < s.joint_rad.size(); ++j)
+      st.servos.push_back({static_cast<uint8_t>(2 * j + 1), spinal::JointServoCodec().ToRaw(s.joint_rad[j]), 35, 0, 0});
     Append(out, link_.Publish(servo_id_, st));
   }
   if (tick_ % 100 == 0) {
@@ -168,24 +173,28 @@ void SpinalEmulator::UpdateAhrs(const BoardSensors& s) {
 void SpinalEmulator::Mix(const BoardSensors& s) {
   const size_t n = base_thrust_.size();
   // Virtual frame = R(desire) * body: attitude errors are taken there (targets are zero).
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(desire_.yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(desire_.pitch, Eigen::Vector3d::UnitY()) *
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(desire_.yaw, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(desire_.pitch, Eigen::Vector3d::UnitY()) *
                              Eigen::AngleAxisd(desire_.roll, Eigen::Vector3d::UnitX()))
                                 .toRotationMatrix();
   const Eigen::Vector3d gv = R * out_.gravity_body;
   const Eigen::Vector3d w = R * s.gyro_radps;
   const double roll = std::atan2(gv.y(), gv.z()), pitch = std::atan2(-gv.x(), std::hypot(gv.y(), gv.z()));
-  if (out_.armed && !out_.force_landing && (std::abs(roll) > kMaxTiltRad || std::abs(pitch) > kMaxTiltRad)) out_.force_landing = true;
+  if (out_.armed && !out_.force_landing && (std::abs(roll) > kMaxTiltRad || std::abs(pitch) > kMaxTiltRad))
+    out_.force_landing = true;
   const Eigen::Vector3d e(-roll, -pitch, 0.0);
   if (integrate_) integral_ += kDt * e;
-  const Eigen::Vector3d torque(gains_.roll_p * 1e-3 * e.x() + gains_.roll_i * 1e-3 * integral_.x() - gains_.roll_d * 1e-3 * w.x(),
-                               gains_.pitch_p * 1e-3 * e.y() + gains_.pitch_i * 1e-3 * integral_.y() - gains_.pitch_d * 1e-3 * w.y(),
-                               -gains_.yaw_d * 1e-3 * w.z());
+  const Eigen::Vector3d torque(
+      gains_.roll_p * 1e-3 * e.x() + gains_.roll_i * 1e-3 * integral_.x() - gains_.roll_d * 1e-3 * w.x(),
+      gains_.pitch_p * 1e-3 * e.y() + gains_.pitch_i * 1e-3 * integral_.y() - gains_.pitch_d * 1e-3 * w.y(),
+      -gains_.yaw_d * 1e-3 * w.z());
   // The board's thrust limit falls with the battery voltage: the polynomial was fitted at V_ref.
   const double vref = pwm_info_.motor_info.empty() ? 25.2 : pwm_info_.motor_info[0].voltage;
   const double vfactor = std::pow(vref / std::max(1.0, s.battery_V), 1.5);
   for (size_t i = 0; i < n; ++i) {
     double t = base_thrust_[i];
-    if (out_.armed && i < tam_inv_.size()) t += 1e-3 * (tam_inv_[i].x * torque.x() + tam_inv_[i].y * torque.y() + tam_inv_[i].z * torque.z());
+    if (out_.armed && i < tam_inv_.size())
+      t += 1e-3 * (tam_inv_[i].x * torque.x() + tam_inv_[i].y * torque.y() + tam_inv_[i].z * torque.z());
     t = out_.armed ? std::max(0.0, t) : 0.0;
     double duty = 0.5;
     if (out_.armed && !pwm_info_.motor_info.empty()) {
@@ -206,7 +215,10 @@ void SpinalEmulator::Mix(const BoardSensors& s) {
 double SpinalEmulator::IdleThrust() const {
   if (pwm_info_.motor_info.empty()) return 0.0;
   const auto& m = pwm_info_.motor_info[0];
-  const auto pct = [&](double x) { return m.polynominal[0] + x * (m.polynominal[1] + x * (m.polynominal[2] + x * (m.polynominal[3] + x * m.polynominal[4]))); };
+  const auto pct = [&](double x) {
+    return m.polynominal[0] +
+           x * (m.polynominal[1] + x * (m.polynominal[2] + x * (m.polynominal[3] + x * m.polynominal[4])));
+  };
   const double target = 100.0 * pwm_info_.min_pwm;
   double lo = 0.0, hi = m.max_thrust / 10.0;
   if (pct(lo) >= target) return 0.0;

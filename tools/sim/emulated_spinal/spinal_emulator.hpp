@@ -15,8 +15,8 @@
 #include <Eigen/Core>
 
 #include "delta/spinal/board_link.hpp"
-#include "delta/spinal/spinal_msgs.hpp"
 #include "delta/spinal/servo_codec.hpp"
+#include "delta/spinal/spinal_msgs.hpp"
 
 namespace delta::sim {
 
@@ -32,10 +32,10 @@ struct BoardSensors {
 struct BoardOutputs {
   bool armed = false;
   bool force_landing = false;
-  std::vector<double> thrust_N;          // per motor, after the board's attitude terms and saturation
-  std::vector<double> duty;              // PWM duty per motor (0.5 = idle)
-  Eigen::Vector3d gravity_body{0, 0, 1}; // AHRS estimate
-  std::vector<double> joint_target_rad;  // servo targets as received
+  std::vector<double> thrust_N;           // per motor, after the board's attitude terms and saturation
+  std::vector<double> duty;               // PWM duty per motor (0.5 = idle)
+  Eigen::Vector3d gravity_body{0, 0, 1};  // AHRS estimate
+  std::vector<double> joint_target_rad;   // servo targets as received
   std::vector<double> gimbal_target_rad;
 };
 
@@ -61,7 +61,7 @@ class SpinalEmulator {
   spinal::BoardLink link_;
   uint16_t imu_id_ = 0, servo_id_ = 0, battery_id_ = 0, ack_id_ = 0, pwm_id_ = 0;
   std::vector<double> base_thrust_;
-  spinal::RollPitchYawTerm gains_{};        // x1000
+  spinal::RollPitchYawTerm gains_{};           // x1000
   std::vector<spinal::Vector3Int16> tam_inv_;  // per motor, x1000
   spinal::DesireCoordDelta desire_{};
   bool integrate_ = false;

@@ -60,7 +60,8 @@ std::string ArcMesh(const model::LinkSpec& l, const MjcfOptions& o) {
     const double a = l.arc.start_rad + (l.arc.end_rad - l.arc.start_rad) * k / facets;
     for (double r : {l.arc.radius_m, l.arc.radius_m - o.arc_depth_m}) {
       for (double z : {-0.5 * o.arc_width_m, 0.5 * o.arc_width_m}) {
-        os << (l.arc.center_m.x() - r * std::cos(a)) << " " << (l.arc.center_m.y() - r * std::sin(a)) << " " << z << " ";
+        os << (l.arc.center_m.x() - r * std::cos(a)) << " " << (l.arc.center_m.y() - r * std::sin(a)) << " " << z
+           << " ";
       }
     }
   }
@@ -75,12 +76,14 @@ std::string BuildMjcf(const model::RobotDescription& d, const MjcfOptions& o) {
   x.precision(17);
   x << "<mujoco model=\"" << d.name << "\">\n"
     << "  <compiler angle=\"radian\" autolimits=\"true\"/>\n"
-    << "  <option timestep=\"" << o.timestep_s << "\" integrator=\"implicit\" cone=\"elliptic\" impratio=\"10\" gravity=\"0 0 "
-    << -d.gravity_mps2 << "\"/>\n"
+    << "  <option timestep=\"" << o.timestep_s
+    << "\" integrator=\"implicit\" cone=\"elliptic\" impratio=\"10\" gravity=\"0 0 " << -d.gravity_mps2 << "\"/>\n"
     << "  <size nconmax=\"50\" njmax=\"200\"/>\n  <asset>\n";
-  for (int i = 0; i < n; ++i) x << "    <mesh name=\"arc" << i + 1 << "\" vertex=\"" << ArcMesh(d.links[static_cast<size_t>(i)], o) << "\"/>\n";
+  for (int i = 0; i < n; ++i)
+    x << "    <mesh name=\"arc" << i + 1 << "\" vertex=\"" << ArcMesh(d.links[static_cast<size_t>(i)], o) << "\"/>\n";
   x << o.extra_asset_xml << "  </asset>\n  <worldbody>\n"
-    << "    <geom name=\"ground\" type=\"plane\" size=\"50 50 0.1\" friction=\"" << o.ground_friction << " 0.005 0.0001\"/>\n"
+    << "    <geom name=\"ground\" type=\"plane\" size=\"50 50 0.1\" friction=\"" << o.ground_friction
+    << " 0.005 0.0001\"/>\n"
     << o.extra_worldbody_xml;
   // One link body: inertial, arc geom, gimbal child with the rotor site; children appended by caller.
   auto link_open = [&](int i, const std::string& pos, const std::string& joint_xml, int indent) {
@@ -88,14 +91,17 @@ std::string BuildMjcf(const model::RobotDescription& d, const MjcfOptions& o) {
     const std::string pad(static_cast<size_t>(indent), ' ');
     const Inertial in = Combine(l);
     x << pad << "<body name=\"" << LinkBodyName(i) << "\" pos=\"" << pos << "\">\n" << joint_xml;
-    x << pad << "  <inertial pos=\"" << V(in.c) << "\" mass=\"" << in.m << "\" fullinertia=\"" << FullInertia(in.I) << "\"/>\n";
-    x << pad << "  <geom type=\"mesh\" mesh=\"arc" << i + 1 << "\" condim=\"3\" friction=\"" << o.ground_friction << " 0.005 0.0001\"/>\n";
+    x << pad << "  <inertial pos=\"" << V(in.c) << "\" mass=\"" << in.m << "\" fullinertia=\"" << FullInertia(in.I)
+      << "\"/>\n";
+    x << pad << "  <geom type=\"mesh\" mesh=\"arc" << i + 1 << "\" condim=\"3\" friction=\"" << o.ground_friction
+      << " 0.005 0.0001\"/>\n";
     x << pad << "  <body name=\"gimbal_body" << i + 1 << "\" pos=\"" << l.rotor.x_m << " 0 0\">\n";
     x << pad << "    <joint name=\"" << GimbalJointName(i) << "\" type=\"hinge\" axis=\"1 0 0\" damping=\"0.1\"/>\n";
-    x << pad << "    <inertial pos=\"" << V(l.gimbal.com_m - Eigen::Vector3d(l.rotor.x_m, 0, 0)) << "\" mass=\"" << l.gimbal.mass_kg
-      << "\" fullinertia=\"" << FullInertia(l.gimbal.inertia_kgm2) << "\"/>\n";
+    x << pad << "    <inertial pos=\"" << V(l.gimbal.com_m - Eigen::Vector3d(l.rotor.x_m, 0, 0)) << "\" mass=\""
+      << l.gimbal.mass_kg << "\" fullinertia=\"" << FullInertia(l.gimbal.inertia_kgm2) << "\"/>\n";
     const Eigen::Quaterniond q(Eigen::AngleAxisd(l.rotor.tilt_rad, Eigen::Vector3d::UnitY()));
-    x << pad << "    <site name=\"" << RotorSiteName(i) << "\" quat=\"" << q.w() << " " << q.x() << " " << q.y() << " " << q.z() << "\" size=\"0.01\"/>\n";
+    x << pad << "    <site name=\"" << RotorSiteName(i) << "\" quat=\"" << q.w() << " " << q.x() << " " << q.y() << " "
+      << q.z() << "\" size=\"0.01\"/>\n";
     x << pad << "  </body>\n";
   };
   const Eigen::Vector3d imu_pos = d.imu.position_m;
@@ -107,8 +113,9 @@ std::string BuildMjcf(const model::RobotDescription& d, const MjcfOptions& o) {
   for (int i = b + 1; i < n; ++i, ++depth) {
     const auto& parent = d.links[static_cast<size_t>(i - 1)];
     link_open(i, std::to_string(parent.length_m) + " 0 0",
-              "      <joint name=\"" + JointName(i - 1) + "\" type=\"hinge\" axis=\"0 0 1\" range=\"" + std::to_string(d.joint.lower_rad) + " " +
-                  std::to_string(d.joint.upper_rad) + "\" damping=\"0.9\" frictionloss=\"0.05\"/>\n",
+              "      <joint name=\"" + JointName(i - 1) + "\" type=\"hinge\" axis=\"0 0 1\" range=\"" +
+                  std::to_string(d.joint.lower_rad) + " " + std::to_string(d.joint.upper_rad) +
+                  "\" damping=\"0.9\" frictionloss=\"0.05\"/>\n",
               6 + 2 * depth);
   }
   for (int k = 0; k < depth; ++k) x << "      </body>\n";
@@ -119,24 +126,24 @@ std::string BuildMjcf(const model::RobotDescription& d, const MjcfOptions& o) {
     const auto& l = d.links[static_cast<size_t>(i)];
     link_open(i, std::to_string(-l.length_m) + " 0 0",
               "      <joint name=\"" + JointName(i) + "\" type=\"hinge\" pos=\"" + std::to_string(l.length_m) +
-                  " 0 0\" axis=\"0 0 -1\" range=\"" + std::to_string(d.joint.lower_rad) + " " + std::to_string(d.joint.upper_rad) +
-                  "\" damping=\"0.9\" frictionloss=\"0.05\"/>\n",
+                  " 0 0\" axis=\"0 0 -1\" range=\"" + std::to_string(d.joint.lower_rad) + " " +
+                  std::to_string(d.joint.upper_rad) + "\" damping=\"0.9\" frictionloss=\"0.05\"/>\n",
               6 + 2 * depth);
   }
   for (int k = 0; k < depth; ++k) x << "      </body>\n";
   x << "    </body>\n  </worldbody>\n  <actuator>\n";
   for (int i = 0; i < n; ++i) {
     const auto& r = d.links[static_cast<size_t>(i)].rotor;
-    x << "    <general name=\"thrust" << i + 1 << "\" site=\"" << RotorSiteName(i) << "\" gear=\"0 0 1 0 0 " << r.sigma()
-      << "\" ctrlrange=\"0 " << r.max_thrust_N << "\"/>\n";
+    x << "    <general name=\"thrust" << i + 1 << "\" site=\"" << RotorSiteName(i) << "\" gear=\"0 0 1 0 0 "
+      << r.sigma() << "\" ctrlrange=\"0 " << r.max_thrust_N << "\"/>\n";
   }
   for (int j = 0; j < d.joint_count(); ++j) {
-    x << "    <position name=\"servo_" << JointName(j) << "\" joint=\"" << JointName(j) << "\" kp=\"60\" forcerange=\"" << -d.joint.stall_torque_Nm
-      << " " << d.joint.stall_torque_Nm << "\"/>\n";
+    x << "    <position name=\"servo_" << JointName(j) << "\" joint=\"" << JointName(j) << "\" kp=\"60\" forcerange=\""
+      << -d.joint.stall_torque_Nm << " " << d.joint.stall_torque_Nm << "\"/>\n";
   }
   for (int i = 0; i < n; ++i) {
-    x << "    <position name=\"servo_" << GimbalJointName(i) << "\" joint=\"" << GimbalJointName(i) << "\" kp=\"8\" forcerange=\""
-      << -d.vectoring.stall_torque_Nm << " " << d.vectoring.stall_torque_Nm << "\"/>\n";
+    x << "    <position name=\"servo_" << GimbalJointName(i) << "\" joint=\"" << GimbalJointName(i)
+      << "\" kp=\"8\" forcerange=\"" << -d.vectoring.stall_torque_Nm << " " << d.vectoring.stall_torque_Nm << "\"/>\n";
   }
   x << "  </actuator>\n  <sensor>\n"
     << "    <accelerometer name=\"acc\" site=\"" << kImuSite << "\"/>\n"

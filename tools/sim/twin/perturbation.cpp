@@ -27,8 +27,10 @@ Perturbation Perturbation::Draw(unsigned seed, int rotors, const PerturbationRan
 
 std::string Perturbation::Describe() const {
   char b[256];
-  std::snprintf(b, sizeof b, "start (%.3f, %.3f) m yaw %.3f rad, mass x%.4f, CoG offset (%.1f, %.1f, %.1f) mm, thrust gains", start_xy.x(), start_xy.y(),
-                start_yaw_rad, mass_scale, 1e3 * cog_offset_m.x(), 1e3 * cog_offset_m.y(), 1e3 * cog_offset_m.z());
+  std::snprintf(b, sizeof b,
+                "start (%.3f, %.3f) m yaw %.3f rad, mass x%.4f, CoG offset (%.1f, %.1f, %.1f) mm, thrust gains",
+                start_xy.x(), start_xy.y(), start_yaw_rad, mass_scale, 1e3 * cog_offset_m.x(), 1e3 * cog_offset_m.y(),
+                1e3 * cog_offset_m.z());
   std::string s = b;
   for (double g : thrust_gain) {
     std::snprintf(b, sizeof b, " %.4f", g);

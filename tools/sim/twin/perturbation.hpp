@@ -12,7 +12,7 @@
 namespace delta::sim {
 
 struct PerturbationRanges {
-  double position_m = 0.5;       // start x, y uniform in +-this
+  double position_m = 0.5;  // start x, y uniform in +-this
   double mass_frac = 0.05;
   double cog_m = 0.005;
   double thrust_frac = 0.03;
@@ -22,8 +22,8 @@ struct Perturbation {
   Eigen::Vector2d start_xy = Eigen::Vector2d::Zero();
   double start_yaw_rad = 0.0;
   double mass_scale = 1.0;
-  Eigen::Vector3d cog_offset_m = Eigen::Vector3d::Zero();   // of the whole robot, baselink frame
-  std::vector<double> thrust_gain;                          // per rotor, applied = gain x commanded
+  Eigen::Vector3d cog_offset_m = Eigen::Vector3d::Zero();  // of the whole robot, baselink frame
+  std::vector<double> thrust_gain;                         // per rotor, applied = gain x commanded
 
   static Perturbation Nominal(int rotors);
   static Perturbation Draw(unsigned seed, int rotors, const PerturbationRanges& r = {});

@@ -33,7 +33,7 @@ class ImuModel {
 };
 
 struct MocapSample {
-  double t_s = 0;                 // measurement time
+  double t_s = 0;  // measurement time
   Eigen::Vector3d p;
   Eigen::Quaterniond q;
 };
@@ -47,7 +47,8 @@ class MocapModel {
   bool Update(double t, const Eigen::Vector3d& p, const Eigen::Quaterniond& q, MocapSample& out) {
     if (t + 1e-12 >= next_) {
       std::normal_distribution<double> dp(0, pos_std_), da(0, att_std_);
-      const Eigen::Quaterniond dq(Eigen::AngleAxisd(da(rng_), Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(da(rng_), Eigen::Vector3d::UnitY()) *
+      const Eigen::Quaterniond dq(Eigen::AngleAxisd(da(rng_), Eigen::Vector3d::UnitX()) *
+                                  Eigen::AngleAxisd(da(rng_), Eigen::Vector3d::UnitY()) *
                                   Eigen::AngleAxisd(da(rng_), Eigen::Vector3d::UnitZ()));
       queue_.push_back({t, p + Eigen::Vector3d(dp(rng_), dp(rng_), dp(rng_)), (q * dq).normalized()});
       next_ += period_;

@@ -1,13 +1,13 @@
 #include "twin/twin.hpp"
 
-#include "delta/model/rotor_power.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
+
+#include "delta/model/rotor_power.hpp"
 
 namespace delta::sim {
 
@@ -17,7 +17,8 @@ Twin::Twin(const model::RobotDescription& d, const MjcfOptions& o, MotorModel mo
   mjVFS vfs;
   mj_defaultVFS(&vfs);
   const char* name = "delta_twin.xml";
-  if (mj_makeEmptyFileVFS(&vfs, name, static_cast<int>(xml.size())) != 0) throw std::runtime_error("MuJoCo VFS: cannot allocate the model file");
+  if (mj_makeEmptyFileVFS(&vfs, name, static_cast<int>(xml.size())) != 0)
+    throw std::runtime_error("MuJoCo VFS: cannot allocate the model file");
   const int idx = mj_findFileVFS(&vfs, name);
   std::memcpy(vfs.filedata[idx], xml.data(), xml.size());
   char error[1024] = {0};
@@ -44,7 +45,8 @@ Twin::Twin(const model::RobotDescription& d, const MjcfOptions& o, MotorModel mo
 }
 
 void Twin::Apply(const Perturbation& p) {
-  if (static_cast<int>(p.thrust_gain.size()) != desc_.link_count()) throw std::runtime_error("twin: perturbation for another rotor count");
+  if (static_cast<int>(p.thrust_gain.size()) != desc_.link_count())
+    throw std::runtime_error("twin: perturbation for another rotor count");
   // Every body scaled: the shape's CoG stays where it was, the total mass moves.
   double total = 0.0;
   for (int b = 1; b < model_->nbody; ++b) {
@@ -80,7 +82,8 @@ void Twin::Reset() {
   data_->qpos[4] = yaw.x();
   data_->qpos[5] = yaw.y();
   data_->qpos[6] = yaw.z();
-  std::vector<double> q(desc_.standard_joint_angles_rad.data(), desc_.standard_joint_angles_rad.data() + desc_.joint_count());
+  std::vector<double> q(desc_.standard_joint_angles_rad.data(),
+                        desc_.standard_joint_angles_rad.data() + desc_.joint_count());
   SetShape(q, std::vector<double>(static_cast<size_t>(desc_.link_count()), 0.0));
   SetJointTargets(q);
   SetGimbalTargets(std::vector<double>(static_cast<size_t>(desc_.link_count()), 0.0));
@@ -112,16 +115,21 @@ void Twin::SetJointTargets(const std::vector<double>& q) {
 
 void Twin::SetGimbalTargets(const std::vector<double>& phi) { gimbal_target_.assign(phi.begin(), phi.end()); }
 
-void Twin::AddDisturbance(int link, double t_s, double duration_s, const Eigen::Vector3d& f, const Eigen::Vector3d& tau) {
+void Twin::AddDisturbance(int link, double t_s, double duration_s, const Eigen::Vector3d& f,
+                          const Eigen::Vector3d& tau) {
   disturbances_.push_back({Id(mjOBJ_BODY, LinkBodyName(link)), t_s, duration_s, f, tau});
 }
 
 void Twin::Step() {
   const double dt = model_->opt.timestep;
   // Servo set-points move at most at the servos' rate limits.
-  auto slew = [dt](double& ctrl, double target, double rate) { ctrl += std::clamp(target - ctrl, -rate * dt, rate * dt); };
-  for (size_t j = 0; j < joint_act_.size() && j < joint_target_.size(); ++j) slew(data_->ctrl[joint_act_[j]], joint_target_[j], desc_.joint.rate_limit_radps);
-  for (size_t i = 0; i < gimbal_act_.size() && i < gimbal_target_.size(); ++i) slew(data_->ctrl[gimbal_act_[i]], gimbal_target_[i], desc_.vectoring.rate_limit_radps);
+  auto slew = [dt](double& ctrl, double target, double rate) {
+    ctrl += std::clamp(target - ctrl, -rate * dt, rate * dt);
+  };
+  for (size_t j = 0; j < joint_act_.size() && j < joint_target_.size(); ++j)
+    slew(data_->ctrl[joint_act_[j]], joint_target_[j], desc_.joint.rate_limit_radps);
+  for (size_t i = 0; i < gimbal_act_.size() && i < gimbal_target_.size(); ++i)
+    slew(data_->ctrl[gimbal_act_[i]], gimbal_target_[i], desc_.vectoring.rate_limit_radps);
   // Cleared first, then summed: several disturbances may act on one body, at different times.
   for (const auto& d : disturbances_) std::fill_n(data_->xfrc_applied + 6 * d.body, 6, 0.0);
   for (const auto& d : disturbances_) {
@@ -135,7 +143,8 @@ void Twin::Step() {
   for (size_t i = 0; i < thrust_.size(); ++i) {
     const double target = thrust_cmd_[i];
     thrust_[i] += (target - thrust_[i]) * (dt / (motors_.time_constant_s + dt));
-    const double applied = thrust_[i] > 0.0 ? std::max(0.0, perturbation_.thrust_gain[i] * thrust_[i] + noise(rng_)) : 0.0;
+    const double applied =
+        thrust_[i] > 0.0 ? std::max(0.0, perturbation_.thrust_gain[i] * thrust_[i] + noise(rng_)) : 0.0;
     data_->ctrl[thrust_act_[i]] = applied;
   }
   mj_step(model_, data_);

@@ -17,8 +17,8 @@
 namespace delta::sim {
 
 struct MotorModel {
-  double time_constant_s = 0.02;    // first-order lag of thrust
-  double noise_std_N = 0.05;        // per step
+  double time_constant_s = 0.02;  // first-order lag of thrust
+  double noise_std_N = 0.05;      // per step
 };
 
 class Twin {
@@ -34,7 +34,7 @@ class Twin {
   void Reset();
   // Makes this twin the perturbed robot of a seed (perturbation.hpp) and resets it.
   void Apply(const Perturbation& p);
-  void SetThrustCommand(const std::vector<double>& thrust_N);   // clamped by ctrlrange (reported)
+  void SetThrustCommand(const std::vector<double>& thrust_N);  // clamped by ctrlrange (reported)
   void SetJointTargets(const std::vector<double>& q_rad);
   void SetGimbalTargets(const std::vector<double>& phi_rad);
   // Joint angles set directly (kinematics only, for tests).
@@ -42,20 +42,21 @@ class Twin {
   void Step();
   // Disturbance: an external force and torque (world frame, at the link's frame origin) held for
   // `duration_s` from simulated time `t_s`; several may be queued.
-  void AddDisturbance(int link, double t_s, double duration_s, const Eigen::Vector3d& force_N, const Eigen::Vector3d& torque_Nm);
+  void AddDisturbance(int link, double t_s, double duration_s, const Eigen::Vector3d& force_N,
+                      const Eigen::Vector3d& torque_Nm);
 
   double time() const { return data_->time; }
   Eigen::Vector3d BasePosition() const;
   Eigen::Matrix3d BaseRotation() const;
-  Eigen::Vector3d SiteInBase(const std::string& site) const;   // site position in the baselink frame
+  Eigen::Vector3d SiteInBase(const std::string& site) const;  // site position in the baselink frame
   Eigen::Vector3d ImuAccel() const;
   Eigen::Vector3d ImuGyro() const;
   std::vector<double> JointAngles() const;
   std::vector<double> GimbalAngles() const;
   std::vector<double> Thrusts() const { return thrust_; }
-  int FloorContacts() const;            // contacts between the robot and the ground plane now
-  Eigen::Vector3d BaseVelocity() const; // baselink linear velocity in world
-  double MotorPower_W() const;          // electrical power estimate from thrust
+  int FloorContacts() const;             // contacts between the robot and the ground plane now
+  Eigen::Vector3d BaseVelocity() const;  // baselink linear velocity in world
+  double MotorPower_W() const;           // electrical power estimate from thrust
   const mjModel* model() const { return model_; }
   mjData* data() { return data_; }
   std::vector<double> StateVector() const;  // qpos, qvel, act, time: for bit-exactness checks

@@ -10,8 +10,9 @@
 
 namespace delta::components {
 
-inline void ToMessages(const allocation::AllocationResult& r, delta_msg_AllocatorId id, int64_t sample_stamp_ns, double solve_time_us,
-                       const std::string& reason_prefix, msg::ActuatorCommand& c, msg::AllocatorDiagnostics& dg) {
+inline void ToMessages(const allocation::AllocationResult& r, delta_msg_AllocatorId id, int64_t sample_stamp_ns,
+                       double solve_time_us, const std::string& reason_prefix, msg::ActuatorCommand& c,
+                       msg::AllocatorDiagnostics& dg) {
   const int n = static_cast<int>(r.lambda.size());
   c = msg::ActuatorCommand{};
   c.header.sample_stamp_ns = sample_stamp_ns;

@@ -16,12 +16,14 @@ struct AllocatorPorts {
   runtime::OutputPort<msg::AllocatorDiagnostics>* diagnostics = nullptr;
 };
 
-inline AllocatorPorts DeclareAllocatorPorts(runtime::Declarations& d, delta_msg_AllocatorId id, std::string_view command_topic,
-                                            std::string_view diagnostics_topic) {
+inline AllocatorPorts DeclareAllocatorPorts(runtime::Declarations& d, delta_msg_AllocatorId id,
+                                            std::string_view command_topic, std::string_view diagnostics_topic) {
   using namespace std::chrono_literals;
   AllocatorPorts p;
-  p.state = &d.Input<msg::RobotState>("state", msg::topic::kRobotState, msg::QosClass::kStream, {.required = true, .max_age = 100ms});
-  p.setpoint = &d.Input<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand, {.required = false, .max_age = 1s});
+  p.state = &d.Input<msg::RobotState>("state", msg::topic::kRobotState, msg::QosClass::kStream,
+                                      {.required = true, .max_age = 100ms});
+  p.setpoint = &d.Input<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand,
+                                           {.required = false, .max_age = 1s});
   p.command = &d.Output<msg::ActuatorCommand>("command", command_topic, msg::QosClass::kStream);
   p.diagnostics = &d.Output<msg::AllocatorDiagnostics>("diagnostics", diagnostics_topic, msg::QosClass::kStream);
   msg::ActuatorCommand safe{};

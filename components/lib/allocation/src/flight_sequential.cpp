@@ -8,11 +8,16 @@ namespace delta::allocation {
 
 const char* StageName(Stage s) {
   switch (s) {
-    case Stage::kNone: return "none";
-    case Stage::kFast: return "fast";
-    case Stage::kSlsqp: return "slsqp";
-    case Stage::kLinear: return "linear";
-    case Stage::kLastGood: return "last_good";
+    case Stage::kNone:
+      return "none";
+    case Stage::kFast:
+      return "fast";
+    case Stage::kSlsqp:
+      return "slsqp";
+    case Stage::kLinear:
+      return "linear";
+    case Stage::kLastGood:
+      return "last_good";
   }
   return "?";
 }
@@ -22,7 +27,8 @@ double Unwrap(double angle, double reference) { return reference + std::remainde
 namespace {
 
 // Converts per-rotor plane vectors v_i = lambda_i cos(b_i) (-sin phi_i, cos phi_i) back.
-void FromPlaneVectors(const model::RotorGeometry& g, const Eigen::VectorXd& v, const Eigen::VectorXd* ref_phi, AllocationResult& r) {
+void FromPlaneVectors(const model::RotorGeometry& g, const Eigen::VectorXd& v, const Eigen::VectorXd* ref_phi,
+                      AllocationResult& r) {
   r.lambda.resize(g.n);
   r.phi.resize(g.n);
   for (int i = 0; i < g.n; ++i) {
@@ -36,7 +42,8 @@ void FromPlaneVectors(const model::RotorGeometry& g, const Eigen::VectorXd& v, c
 
 // G maps the stacked plane vectors to the wrench at the CoG when |v_i| is replaced by n_i.v_i.
 // The tilt term uses n_i (unit direction of the current iterate); with zero_tilt it is dropped.
-void BuildMap(const model::RotorGeometry& g, const Eigen::VectorXd& v, bool zero_tilt, Eigen::Matrix<double, 6, Eigen::Dynamic>& G) {
+void BuildMap(const model::RotorGeometry& g, const Eigen::VectorXd& v, bool zero_tilt,
+              Eigen::Matrix<double, 6, Eigen::Dynamic>& G) {
   G.resize(6, 2 * g.n);
   for (int i = 0; i < g.n; ++i) {
     const size_t s = static_cast<size_t>(i);
@@ -56,7 +63,8 @@ void BuildMap(const model::RotorGeometry& g, const Eigen::VectorXd& v, bool zero
 }
 
 // Weighted least-norm solution of G v = w: minimises sum |v_i|^2 / cos^2 b_i = sum lambda_i^2.
-Eigen::VectorXd LeastNorm(const model::RotorGeometry& g, const Eigen::Matrix<double, 6, Eigen::Dynamic>& G, const Wrench& w) {
+Eigen::VectorXd LeastNorm(const model::RotorGeometry& g, const Eigen::Matrix<double, 6, Eigen::Dynamic>& G,
+                          const Wrench& w) {
   Eigen::VectorXd winv(2 * g.n);
   for (int i = 0; i < g.n; ++i) winv[2 * i] = winv[2 * i + 1] = std::pow(std::cos(g.tilt_rad[i]), 2);
   const Eigen::MatrixXd GW = G * winv.asDiagonal();
@@ -78,8 +86,9 @@ AllocationResult SolveFlightLinear(const model::RotorGeometry& g, const Wrench& 
   return r;
 }
 
-AllocationResult SolveFlightSequential(const model::RotorGeometry& g, const Wrench& w, const Eigen::VectorXd* warm_lambda,
-                                       const Eigen::VectorXd* warm_phi, const SequentialOptions& o) {
+AllocationResult SolveFlightSequential(const model::RotorGeometry& g, const Wrench& w,
+                                       const Eigen::VectorXd* warm_lambda, const Eigen::VectorXd* warm_phi,
+                                       const SequentialOptions& o) {
   AllocationResult r;
   r.stage = Stage::kFast;
   Eigen::VectorXd v(2 * g.n);

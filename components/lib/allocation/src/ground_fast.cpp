@@ -26,16 +26,18 @@ struct GroundSequentialSolver::Workspace {
   // rows(F) = c + G F on the stacked rotor forces F = [f_1; ...; f_n]: the moment about the
   // contact point (3 rows, = 0), the joint torques (nj) and the friction and lift-off rows (5, <= 0).
   Eigen::MatrixXd G, Jall, H, Hx, H_ladder, Htry, JtJ, AtA, Ain, Hp, no_equalities;
-  Eigen::VectorXd c, F, rows, sin_b, cos_b, lam, phi, lam_new, phi_new, g, g_qp, gp, Atb, bin, b_soft, lower, upper, weighted_rows, y_eq, y_in;
-  Eigen::Matrix3Xd fl, du, fp, fpp;  // unit force direction, its phi derivative, and both scaled by the thrust (fp, fpp: first and second)
+  Eigen::VectorXd c, F, rows, sin_b, cos_b, lam, phi, lam_new, phi_new, g, g_qp, gp, Atb, bin, b_soft, lower, upper,
+      weighted_rows, y_eq, y_in;
+  Eigen::Matrix3Xd fl, du, fp,
+      fpp;  // unit force direction, its phi derivative, and both scaled by the thrust (fp, fpp: first and second)
   Eigen::LLT<Eigen::MatrixXd> llt, llt_try;
   QpResult qp;
 
   // Sizes the workspace and stacks the problem's maps; once per solve.
   void Prepare(const GroundProblem& p);
   // One SQP run from (lambda0, phi0); bit i of `held`: rotor i is held at zero thrust.
-  AllocationResult Run(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0, const GroundSequentialOptions& o,
-                       unsigned held);
+  AllocationResult Run(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0,
+                       const GroundSequentialOptions& o, unsigned held);
 
   int RowCount() const { return 3 + nj + 5; }
   int InequalityCount() const { return 5 + 2 * nj; }  // friction, lift-off, joint torque (the bounds apart)
@@ -92,8 +94,9 @@ void GroundSequentialSolver::Workspace::Prepare(const GroundProblem& p) {
 // lambda and trigonometric in phi, so their curvature is cheap), regularised per rotor to stay
 // positive definite, and one Goldfarb-Idnani QP per iteration. Full steps from a warm start; an
 // l1 merit backtracking guards steps from poor starts.
-AllocationResult GroundSequentialSolver::Workspace::Run(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0,
-                                                        const GroundSequentialOptions& o, unsigned held) {
+AllocationResult GroundSequentialSolver::Workspace::Run(const GroundProblem& p, const Eigen::VectorXd& lambda0,
+                                                        const Eigen::VectorXd& phi0, const GroundSequentialOptions& o,
+                                                        unsigned held) {
   Workspace& w = *this;
   const double phi_lo = p.vertical ? 0.0 : p.g.phi_lower, phi_hi = p.vertical ? M_PI : p.g.phi_upper;
   // A rotor warm-started at zero thrust has no vectoring sensitivity (d f/d phi = 0), which can
@@ -132,7 +135,8 @@ AllocationResult GroundSequentialSolver::Workspace::Run(const GroundProblem& p, 
     w.rows.noalias() += w.G * w.F;
   };
   auto cost = [&](const Eigen::VectorXd& l, const Eigen::VectorXd& ph) {
-    return p.weights.thrust * l.squaredNorm() + p.weights.torque * tau.squaredNorm() + p.weights.phi * (ph - p.phi_current).squaredNorm();
+    return p.weights.thrust * l.squaredNorm() + p.weights.torque * tau.squaredNorm() +
+           p.weights.phi * (ph - p.phi_current).squaredNorm();
   };
   auto violation = [&]() {
     return h.lpNorm<1>() + fr.cwiseMax(0.0).sum() + (tau.cwiseAbs().array() - p.tau_max).cwiseMax(0.0).sum();
@@ -169,7 +173,8 @@ AllocationResult GroundSequentialSolver::Workspace::Run(const GroundProblem& p, 
     w.g.noalias() += 2.0 * p.weights.torque * Jt.transpose() * tau;
     // Row weights of the Lagrangian's constraint terms: (weighted_rows . G_i) d2f_i gives the
     // curvature of every row at once.
-    w.weighted_rows << -w.y_eq, w.y_in.segment(5, nj) - w.y_in.segment(5 + nj, nj) + 2.0 * p.weights.torque * tau, w.y_in.head<5>();
+    w.weighted_rows << -w.y_eq, w.y_in.segment(5, nj) - w.y_in.segment(5 + nj, nj) + 2.0 * p.weights.torque * tau,
+        w.y_in.head<5>();
     // Positive definite blocks plus the PSD Gauss-Newton torque term: a convex QP (H); the same
     // with the exact blocks (Hx).
     w.JtJ.noalias() = Jt.transpose().lazyProduct(Jt);
@@ -238,7 +243,8 @@ AllocationResult GroundSequentialSolver::Workspace::Run(const GroundProblem& p, 
       w.gp = w.g_qp - kRelaxPenalty * w.Atb;
       w.b_soft = w.bin.cwiseMax(0.0);
       if (w.llt.compute(w.Hp).info() == Eigen::Success) {
-        SolveSmallQpFactored(w.llt.matrixLLT(), w.gp, w.no_equalities, Eigen::VectorXd(), w.Ain, w.b_soft, w.lower, w.upper, qp);
+        SolveSmallQpFactored(w.llt.matrixLLT(), w.gp, w.no_equalities, Eigen::VectorXd(), w.Ain, w.b_soft, w.lower,
+                             w.upper, qp);
         if (qp.ok) qp.y_eq = kRelaxPenalty * (beq - Aeq * qp.x);
       } else {
         qp.reason = "relaxed Hessian is not positive definite";
@@ -250,7 +256,8 @@ AllocationResult GroundSequentialSolver::Workspace::Run(const GroundProblem& p, 
     }
     const Eigen::VectorXd& d = qp.x;
     // l1 merit backtracking (penalty above the largest multiplier).
-    const double rho = 0.1 + 1.1 * std::max({qp.y_eq.cwiseAbs().maxCoeff(), qp.y_in.maxCoeff(), qp.y_lower.maxCoeff(), qp.y_upper.maxCoeff()});
+    const double rho = 0.1 + 1.1 * std::max({qp.y_eq.cwiseAbs().maxCoeff(), qp.y_in.maxCoeff(), qp.y_lower.maxCoeff(),
+                                             qp.y_upper.maxCoeff()});
     const double merit0 = cost(lam, phi) + rho * violation();
     double step = 1.0;
     for (int ls = 0; ls < 6; ++ls, step *= 0.5) {
@@ -280,7 +287,9 @@ AllocationResult GroundSequentialSolver::Workspace::Run(const GroundProblem& p, 
     // Converged when the constraints hold and the cost no longer moves (near a rotor at zero
     // thrust the SQP converges only linearly, so a step-size test would waste iterations).
     const double c_now = cost(lam, phi);
-    if (violation() < 1e-9 && (step * d.norm() < 1e-7 * (1.0 + lam.norm()) || std::abs(c_now - last_cost) < 1e-9 * (1.0 + c_now))) break;
+    if (violation() < 1e-9 &&
+        (step * d.norm() < 1e-7 * (1.0 + lam.norm()) || std::abs(c_now - last_cost) < 1e-9 * (1.0 + c_now)))
+      break;
     last_cost = c_now;
   }
   r.lambda = lam;
@@ -308,8 +317,8 @@ AllocationResult GroundSequentialSolver::Workspace::Run(const GroundProblem& p, 
 // the held thrusts' bound multipliers say that no held rotor would lower the cost by thrusting.
 // If one would, that feasible result starts a third run on the whole problem. At most three runs
 // of max_iterations each: about 1 trial in 1000 of Appendix A's at 5-6 links needs them.
-AllocationResult GroundSequentialSolver::Solve(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0,
-                                               const GroundSequentialOptions& o) {
+AllocationResult GroundSequentialSolver::Solve(const GroundProblem& p, const Eigen::VectorXd& lambda0,
+                                               const Eigen::VectorXd& phi0, const GroundSequentialOptions& o) {
   Workspace& w = *w_;
   w.Prepare(p);
   AllocationResult first = w.Run(p, lambda0, phi0, o, 0u);
@@ -328,7 +337,8 @@ AllocationResult GroundSequentialSolver::Solve(const GroundProblem& p, const Eig
     return first;
   }
   const QpResult& qp = w.qp;
-  const double scale = 1.0 + std::max({qp.y_eq.cwiseAbs().maxCoeff(), qp.y_in.maxCoeff(), qp.y_lower.maxCoeff(), qp.y_upper.maxCoeff()});
+  const double scale =
+      1.0 + std::max({qp.y_eq.cwiseAbs().maxCoeff(), qp.y_in.maxCoeff(), qp.y_lower.maxCoeff(), qp.y_upper.maxCoeff()});
   for (int i = 0; i < p.n; ++i) {
     if (((held >> i) & 1u) && qp.y_upper[i] - qp.y_lower[i] > 1e-6 * scale) {
       // Not optimal, but feasible: a start from which the whole problem may converge.
@@ -336,22 +346,24 @@ AllocationResult GroundSequentialSolver::Solve(const GroundProblem& p, const Eig
       third.iterations += second.iterations;
       if (third.ok) return third;
       first.iterations = third.iterations;
-      first.reason += "; held idle, rotor " + std::to_string(i) + " would lower the cost by thrusting, and from there: " + third.reason;
+      first.reason += "; held idle, rotor " + std::to_string(i) +
+                      " would lower the cost by thrusting, and from there: " + third.reason;
       return first;
     }
   }
   return second;
 }
 
-AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0,
-                                       const GroundSequentialOptions& o) {
+AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::VectorXd& lambda0,
+                                       const Eigen::VectorXd& phi0, const GroundSequentialOptions& o) {
   GroundSequentialSolver solver;
   return solver.Solve(p, lambda0, phi0, o);
 }
 
 GroundAllocator::GroundAllocator(int n) : slsqp_(n, GroundFormulation::kSubstitutedContactForce) {}
 
-AllocationResult GroundAllocator::Solve(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0) {
+AllocationResult GroundAllocator::Solve(const GroundProblem& p, const Eigen::VectorXd& lambda0,
+                                        const Eigen::VectorXd& phi0) {
   AllocationResult fast = fast_.Solve(p, lambda0, phi0);
   if (fast.ok) {
     last_good_ = fast;
@@ -371,7 +383,8 @@ AllocationResult GroundAllocator::Solve(const GroundProblem& p, const Eigen::Vec
   r.stage = Stage::kLastGood;
   r.ok = false;
   r.infeasible = sq.infeasible;
-  r.reason = "fast: " + fast.reason + "; " + sq.reason + (last_good_ ? "; holding the last good command" : "; no good command yet");
+  r.reason = "fast: " + fast.reason + "; " + sq.reason +
+             (last_good_ ? "; holding the last good command" : "; no good command yet");
   return r;
 }
 

@@ -29,9 +29,10 @@ Eigen::Matrix<double, 5, 3> FrictionRows(double mu) {
 
 }  // namespace
 
-GroundProblem MakeGroundProblem(const model::RobotDescription& d, const model::Kinematics& k, const model::ContactPoint& contact,
-                                const Eigen::Vector3d& tau_des, const Eigen::VectorXd& phi_current, const GroundWeights& w,
-                                bool vertical, const std::vector<ExternalForce>& external) {
+GroundProblem MakeGroundProblem(const model::RobotDescription& d, const model::Kinematics& k,
+                                const model::ContactPoint& contact, const Eigen::Vector3d& tau_des,
+                                const Eigen::VectorXd& phi_current, const GroundWeights& w, bool vertical,
+                                const std::vector<ExternalForce>& external) {
   GroundProblem p;
   p.g = model::MakeRotorGeometry(d, k, contact.p_C);
   p.n = d.link_count();
@@ -98,11 +99,13 @@ GroundProblem MakeGroundProblem(const model::RobotDescription& d, const model::K
   return p;
 }
 
-Eigen::Vector3d SubstitutedContactForce(const GroundProblem& p, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi) {
+Eigen::Vector3d SubstitutedContactForce(const GroundProblem& p, const Eigen::VectorXd& lambda,
+                                        const Eigen::VectorXd& phi) {
   return Eigen::Vector3d(0, 0, p.mass_kg * p.gravity) - p.external_force - model::TotalForce(p.g, lambda, phi);
 }
 
-Eigen::VectorXd JointTorques(const GroundProblem& p, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi, const Eigen::Vector3d& fc) {
+Eigen::VectorXd JointTorques(const GroundProblem& p, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi,
+                             const Eigen::Vector3d& fc) {
   Eigen::VectorXd tau = p.tau_gravity + p.Kc * fc;
   for (int i = 0; i < p.n; ++i) {
     const size_t s = static_cast<size_t>(i);
@@ -111,7 +114,8 @@ Eigen::VectorXd JointTorques(const GroundProblem& p, const Eigen::VectorXd& lamb
   return tau;
 }
 
-double GroundCost(const GroundProblem& p, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi, const Eigen::VectorXd& tau) {
+double GroundCost(const GroundProblem& p, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi,
+                  const Eigen::VectorXd& tau) {
   return p.weights.thrust * lambda.squaredNorm() + p.weights.torque * tau.squaredNorm() +
          p.weights.phi * (phi - p.phi_current).squaredNorm();
 }

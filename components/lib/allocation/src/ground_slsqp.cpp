@@ -104,8 +104,10 @@ AllocationResult GroundSlsqp::Solve(const GroundProblem& p, const Eigen::VectorX
   // call (cheap compared with the solve); constraints point at this call's blocks.
   nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(s.nv));
   opt.set_min_objective(&Impl::Cost, &s);
-  opt.add_equality_mconstraint(&Impl::EqCb, &s, std::vector<double>(static_cast<size_t>(s.Eq().rows()), o.constraint_tol));
-  opt.add_inequality_mconstraint(&Impl::IneqCb, &s, std::vector<double>(static_cast<size_t>(s.Ineq().rows()), o.constraint_tol));
+  opt.add_equality_mconstraint(&Impl::EqCb, &s,
+                               std::vector<double>(static_cast<size_t>(s.Eq().rows()), o.constraint_tol));
+  opt.add_inequality_mconstraint(&Impl::IneqCb, &s,
+                                 std::vector<double>(static_cast<size_t>(s.Ineq().rows()), o.constraint_tol));
   std::vector<double> lo(static_cast<size_t>(s.nv)), hi(static_cast<size_t>(s.nv)), x(static_cast<size_t>(s.nv), 0.0);
   const double phi_lo = p.vertical ? p.vertical_margin_rad : p.g.phi_lower;
   const double phi_hi = p.vertical ? M_PI - p.vertical_margin_rad : p.g.phi_upper;
@@ -117,7 +119,8 @@ AllocationResult GroundSlsqp::Solve(const GroundProblem& p, const Eigen::VectorX
     x[static_cast<size_t>(i)] = std::clamp(lambda0[i], 0.0, p.g.max_thrust_N[i]);
     x[static_cast<size_t>(s.n + i)] = std::clamp(phi0[i], phi_lo, phi_hi);
   }
-  Eigen::VectorXd l0 = Eigen::Map<Eigen::VectorXd>(x.data(), s.n), f0 = Eigen::Map<Eigen::VectorXd>(x.data() + s.n, s.n);
+  Eigen::VectorXd l0 = Eigen::Map<Eigen::VectorXd>(x.data(), s.n),
+                  f0 = Eigen::Map<Eigen::VectorXd>(x.data() + s.n, s.n);
   const Eigen::Vector3d fc0 = SubstitutedContactForce(p, l0, f0);
   const Eigen::VectorXd tau0 = JointTorques(p, l0, f0, fc0);
   for (int j = 0; j < s.nj; ++j) {
@@ -150,7 +153,8 @@ AllocationResult GroundSlsqp::Solve(const GroundProblem& p, const Eigen::VectorX
   r.lambda = Eigen::Map<Eigen::VectorXd>(x.data(), s.n);
   r.phi = Eigen::Map<Eigen::VectorXd>(x.data() + s.n, s.n);
   r.tau_joint = Eigen::Map<Eigen::VectorXd>(x.data() + 2 * s.n, s.nj);
-  r.contact_force = s.full() ? Eigen::Vector3d(Eigen::Map<Eigen::Vector3d>(x.data() + 2 * s.n + s.nj)) : SubstitutedContactForce(p, r.lambda, r.phi);
+  r.contact_force = s.full() ? Eigen::Vector3d(Eigen::Map<Eigen::Vector3d>(x.data() + 2 * s.n + s.nj))
+                             : SubstitutedContactForce(p, r.lambda, r.phi);
   r.iterations = s.evaluations;
   const GroundCheck c = CheckGroundSolution(p, r.lambda, r.phi);
   r.residual = c.moment_residual;
@@ -162,8 +166,9 @@ AllocationResult GroundSlsqp::Solve(const GroundProblem& p, const Eigen::VectorX
     r.reason = "slsqp produced a non-finite iterate";
   } else if (c.moment_residual > 1e-6 || c.max_violation > 1e-6) {
     r.infeasible = true;
-    r.reason = "slsqp " + (error.empty() ? "code " + std::to_string(static_cast<int>(code)) : error) + ": moment residual " +
-               std::to_string(c.moment_residual) + " Nm, constraint violation " + std::to_string(c.max_violation);
+    r.reason = "slsqp " + (error.empty() ? "code " + std::to_string(static_cast<int>(code)) : error) +
+               ": moment residual " + std::to_string(c.moment_residual) + " Nm, constraint violation " +
+               std::to_string(c.max_violation);
   } else {
     r.ok = true;
   }

@@ -25,7 +25,8 @@ class ActiveSetFactor {
   explicit ActiveSetFactor(ConstMatRef L) : n_(static_cast<int>(L.rows())), J_(Mat::Zero(n_, n_)), R_(n_, n_), d_(n_) {
     for (int k = 0; k < n_; ++k) {
       J_(k, k) = 1.0 / L(k, k);
-      for (int i = k - 1; i >= 0; --i) J_(i, k) = -L.col(i).segment(i + 1, k - i).dot(J_.col(k).segment(i + 1, k - i)) / L(i, i);
+      for (int i = k - 1; i >= 0; --i)
+        J_(i, k) = -L.col(i).segment(i + 1, k - i).dot(J_.col(k).segment(i + 1, k - i)) / L(i, i);
     }
   }
   int size() const { return q_; }
@@ -35,8 +36,10 @@ class ActiveSetFactor {
   // multipliers per unit of the candidate's multiplier.
   // `unit` >= 0: np is sign * e_unit (a bound), and d is a row of J.
   void Directions(const Vec& np, int unit, double sign, Vec& z, Vec& r) {
-    if (unit >= 0) d_ = sign * J_.row(unit).transpose();
-    else d_.noalias() = J_.transpose() * np;
+    if (unit >= 0)
+      d_ = sign * J_.row(unit).transpose();
+    else
+      d_.noalias() = J_.transpose() * np;
     z.noalias() = J_.rightCols(n_ - q_) * d_.tail(n_ - q_);
     r = d_.head(q_);
     R_.topLeftCorner(q_, q_).triangularView<Eigen::Upper>().solveInPlace(r);
@@ -94,8 +97,15 @@ class ActiveSetFactor {
 class Constraints {
  public:
   Constraints(ConstMatRef Aeq, ConstVecRef beq, ConstMatRef Ain, ConstVecRef bin, ConstVecRef lower, ConstVecRef upper)
-      : Aeq_(Aeq), Ain_(Ain), beq_(beq), bin_(bin), lower_(lower), upper_(upper), me_(static_cast<int>(Aeq.rows())),
-        mi_(static_cast<int>(Ain.rows())), nb_(static_cast<int>(lower.size())) {}
+      : Aeq_(Aeq),
+        Ain_(Ain),
+        beq_(beq),
+        bin_(bin),
+        lower_(lower),
+        upper_(upper),
+        me_(static_cast<int>(Aeq.rows())),
+        mi_(static_cast<int>(Ain.rows())),
+        nb_(static_cast<int>(lower.size())) {}
   int equalities() const { return me_; }
   int count() const { return me_ + mi_ + 2 * nb_; }
   // Fills np; for a bound also its variable and sign (else unit = -1).
@@ -146,10 +156,14 @@ class Constraints {
     r.y_upper.setZero(nb_);
     for (int a = 0; a < q; ++a) {
       const int c = active[a];
-      if (c < me_) r.y_eq[c] = u[a];
-      else if (c < me_ + mi_) r.y_in[c - me_] = u[a];
-      else if (c < me_ + mi_ + nb_) r.y_lower[Bound(c)] = u[a];
-      else r.y_upper[Bound(c)] = u[a];
+      if (c < me_)
+        r.y_eq[c] = u[a];
+      else if (c < me_ + mi_)
+        r.y_in[c - me_] = u[a];
+      else if (c < me_ + mi_ + nb_)
+        r.y_lower[Bound(c)] = u[a];
+      else
+        r.y_upper[Bound(c)] = u[a];
     }
   }
 
@@ -173,7 +187,8 @@ void SolveWithFactor(ConstMatRef L, ConstVecRef g, const Constraints& cons, int 
   IndexVec active(n);  // constraint indices, in the factor's order
   Vec u(n), z(n), rr(n), np(n);
   ConsVec slack(cons.count() - me);
-  Eigen::Matrix<char, Eigen::Dynamic, 1, 0, kMaxCons, 1> is_active = Eigen::Matrix<char, Eigen::Dynamic, 1, 0, kMaxCons, 1>::Zero(cons.count());
+  Eigen::Matrix<char, Eigen::Dynamic, 1, 0, kMaxCons, 1> is_active =
+      Eigen::Matrix<char, Eigen::Dynamic, 1, 0, kMaxCons, 1>::Zero(cons.count());
   auto add = [&](int c, double multiplier) {
     active[f.size()] = c;
     u[f.size()] = multiplier;
@@ -255,7 +270,8 @@ bool WithinCapacity(int n, int m, QpResult& r) {
 
 }  // namespace
 
-QpResult SolveSmallQp(ConstMatRef H, ConstVecRef g, ConstMatRef Aeq, ConstVecRef beq, ConstMatRef Ain, ConstVecRef bin, int max_iterations) {
+QpResult SolveSmallQp(ConstMatRef H, ConstVecRef g, ConstMatRef Aeq, ConstVecRef beq, ConstMatRef Ain, ConstVecRef bin,
+                      int max_iterations) {
   QpResult r;
   if (!WithinCapacity(static_cast<int>(H.rows()), static_cast<int>(Aeq.rows() + Ain.rows()), r)) return r;
   const Eigen::LLT<Mat> llt(H);
@@ -267,8 +283,8 @@ QpResult SolveSmallQp(ConstMatRef H, ConstVecRef g, ConstMatRef Aeq, ConstVecRef
   return r;
 }
 
-void SolveSmallQpFactored(ConstMatRef L, ConstVecRef g, ConstMatRef Aeq, ConstVecRef beq, ConstMatRef Ain, ConstVecRef bin, ConstVecRef lower,
-                          ConstVecRef upper, QpResult& out, int max_iterations) {
+void SolveSmallQpFactored(ConstMatRef L, ConstVecRef g, ConstMatRef Aeq, ConstVecRef beq, ConstMatRef Ain,
+                          ConstVecRef bin, ConstVecRef lower, ConstVecRef upper, QpResult& out, int max_iterations) {
   out.ok = false;
   out.iterations = 0;
   out.reason.clear();

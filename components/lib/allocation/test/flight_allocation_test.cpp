@@ -1,9 +1,10 @@
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
+#include "delta/allocation/flight_allocation.hpp"
 
 #include <random>
 
-#include "delta/allocation/flight_allocation.hpp"
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include "test_domain.hpp"
 
 namespace delta::allocation {

@@ -1,10 +1,11 @@
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
+#include "delta/allocation/ground_allocation.hpp"
 
 #include <optional>
 #include <random>
 
-#include "delta/allocation/ground_allocation.hpp"
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include "test_domain.hpp"
 
 namespace delta::allocation {
@@ -17,7 +18,8 @@ const model::RobotDescription& Delta() {
 
 // A standing-up / rolling pose whose target moment is feasible by construction: it is the moment
 // of random thrusts and angles (within limits) that satisfy friction, lift-off and joint limits.
-GroundProblem RandomGroundCase(const model::RobotDescription& d, std::mt19937& rng, bool vertical, Eigen::VectorXd* phi_now) {
+GroundProblem RandomGroundCase(const model::RobotDescription& d, std::mt19937& rng, bool vertical,
+                               Eigen::VectorXd* phi_now) {
   std::uniform_real_distribution<double> U(0, 1);
   std::normal_distribution<double> N(0, 1);
   for (;;) {
@@ -86,10 +88,11 @@ std::optional<NoisyStandingTrial> MakeNoisyStandingTrial(const model::RobotDescr
   const auto c = model::ComputeContactPoint(d, k);
   GroundAllocator warm(n);
   NoisyStandingTrial t;
-  t.prev = warm.Solve(MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, GroundWeights{}, true), Eigen::VectorXd::Constant(n, 3.0),
-                      phi_now);
+  t.prev = warm.Solve(MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, GroundWeights{}, true),
+                      Eigen::VectorXd::Constant(n, 3.0), phi_now);
   if (!t.prev.ok) return std::nullopt;
-  t.p = MakeGroundProblem(d, k, c, Eigen::Vector3d(0.3 * N(rng), 0.3 * N(rng), 0.2 * N(rng)), phi_now, GroundWeights{}, true);
+  t.p = MakeGroundProblem(d, k, c, Eigen::Vector3d(0.3 * N(rng), 0.3 * N(rng), 0.2 * N(rng)), phi_now, GroundWeights{},
+                          true);
   return t;
 }
 
@@ -116,7 +119,8 @@ TEST(GroundAllocationTest, FastSolverConvergesQuicklyOnNoisyStandingTrials) {
     slow += r.iterations > 20 ? 1 : 0;
     if (!s.ok) continue;
     ++compared;
-    const double mine = GroundCost(p, r.lambda, r.phi, r.tau_joint), theirs = GroundCost(p, s.lambda, s.phi, s.tau_joint);
+    const double mine = GroundCost(p, r.lambda, r.phi, r.tau_joint),
+                 theirs = GroundCost(p, s.lambda, s.phi, s.tau_joint);
     as_good += mine <= theirs + 1e-4 * (1.0 + theirs) ? 1 : 0;
   }
   EXPECT_GE(solvable, 190);
@@ -151,7 +155,8 @@ TEST(GroundAllocationTest, FastSolverSolvesEveryTrialSlsqpSolvesOnFiveAndSixLink
         continue;
       }
       second_runs += r.iterations > GroundSequentialOptions{}.max_iterations ? 1 : 0;
-      const double mine = GroundCost(p, r.lambda, r.phi, r.tau_joint), theirs = GroundCost(p, s.lambda, s.phi, s.tau_joint);
+      const double mine = GroundCost(p, r.lambda, r.phi, r.tau_joint),
+                   theirs = GroundCost(p, s.lambda, s.phi, s.tau_joint);
       worse += mine > theirs + 1e-4 * (1.0 + theirs) ? 1 : 0;
     }
     EXPECT_EQ(missed, 0) << links << " links, of " << solvable << " solvable";

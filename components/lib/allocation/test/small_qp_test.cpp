@@ -1,9 +1,9 @@
-#include <gtest/gtest.h>
+#include "delta/allocation/small_qp.hpp"
 
 #include <algorithm>
 #include <random>
 
-#include "delta/allocation/small_qp.hpp"
+#include <gtest/gtest.h>
 
 namespace delta::allocation {
 namespace {
@@ -32,7 +32,8 @@ TEST(SmallQpTest, MatchesClosedFormSimplexProjection) {
     // min 1/2 |x - a|^2  s.t.  sum x = 1, x >= 0
     const Eigen::MatrixXd H = Eigen::MatrixXd::Identity(n, n);
     const Eigen::MatrixXd Aeq = Eigen::MatrixXd::Ones(1, n);
-    const auto r = SolveSmallQp(H, -a, Aeq, Eigen::VectorXd::Ones(1), -Eigen::MatrixXd::Identity(n, n), Eigen::VectorXd::Zero(n));
+    const auto r =
+        SolveSmallQp(H, -a, Aeq, Eigen::VectorXd::Ones(1), -Eigen::MatrixXd::Identity(n, n), Eigen::VectorXd::Zero(n));
     ASSERT_TRUE(r.ok) << r.reason;
     EXPECT_LT((r.x - ProjectOntoSimplex(a)).norm(), 1e-10) << t;
   }
@@ -120,8 +121,8 @@ TEST(SmallQpTest, RandomBoundedQpsFromTheFactorSatisfyTheKktConditions) {
 TEST(SmallQpTest, BoundsOfTheWrongSizeAreRefused) {
   const Eigen::MatrixXd L = Eigen::MatrixXd::Identity(3, 3);
   QpResult r;
-  SolveSmallQpFactored(L, Eigen::VectorXd::Zero(3), Eigen::MatrixXd(0, 3), Eigen::VectorXd(0), Eigen::MatrixXd(0, 3), Eigen::VectorXd(0),
-                       Eigen::VectorXd::Zero(2), Eigen::VectorXd::Ones(2), r);
+  SolveSmallQpFactored(L, Eigen::VectorXd::Zero(3), Eigen::MatrixXd(0, 3), Eigen::VectorXd(0), Eigen::MatrixXd(0, 3),
+                       Eigen::VectorXd(0), Eigen::VectorXd::Zero(2), Eigen::VectorXd::Ones(2), r);
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.reason, "bounds must be given for all 3 variables or none");
 }
@@ -130,7 +131,8 @@ TEST(SmallQpTest, ReportsInfeasibleConstraints) {
   const Eigen::MatrixXd H = Eigen::MatrixXd::Identity(2, 2);
   Eigen::MatrixXd Ain(2, 2);
   Ain << 1, 0, -1, 0;  // x0 <= -1 and x0 >= 1
-  const auto r = SolveSmallQp(H, Eigen::VectorXd::Zero(2), Eigen::MatrixXd(0, 2), Eigen::VectorXd(0), Ain, Eigen::Vector2d(-1, -1));
+  const auto r = SolveSmallQp(H, Eigen::VectorXd::Zero(2), Eigen::MatrixXd(0, 2), Eigen::VectorXd(0), Ain,
+                              Eigen::Vector2d(-1, -1));
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.reason, "constraints are infeasible");
 }

@@ -22,10 +22,11 @@ double PivotRoll(double measured_roll_rad, double commanded_roll_rad, double com
 
 double PlaneTilt(const Eigen::Matrix3d& R_WB) { return std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0)); }
 
-Eigen::Matrix3d AllocationFrame(const Eigen::Matrix3d& R_WB, double commanded_yaw_rad, double commanded_roll_rad, double commanded_rate_radps,
-                                double flat_rad) {
+Eigen::Matrix3d AllocationFrame(const Eigen::Matrix3d& R_WB, double commanded_yaw_rad, double commanded_roll_rad,
+                                double commanded_rate_radps, double flat_rad) {
   // R_WB(2,2) is the vertical component of the link-plane normal: +-1 lying flat.
-  if (std::abs(R_WB(2, 2)) < std::cos(flat_rad)) return Eigen::AngleAxisd(-commanded_yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_WB;
+  if (std::abs(R_WB(2, 2)) < std::cos(flat_rad))
+    return Eigen::AngleAxisd(-commanded_yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_WB;
   // Flat: the baselink x axis is horizontal, far from the Euler singularity.
   const Eigen::Vector3d rpy = model::RpyFromRotation(R_WB);
   return model::RotationFromRpy(PivotRoll(rpy.x(), commanded_roll_rad, commanded_rate_radps, flat_rad), rpy.y(), 0.0);

@@ -27,9 +27,10 @@ Eigen::Vector3d FlightController::AttitudeError(const Eigen::Matrix3d& R, double
   return -0.5 * Eigen::Vector3d(E(2, 1), E(0, 2), E(1, 0));
 }
 
-Eigen::Matrix<double, 6, 1> FlightController::Update(const FlightGains& g, const FlightStateInput& s, const FlightReference& r,
-                                                    double mass, const Eigen::Matrix3d& I, double gravity, double dt, bool integrate,
-                                                    double min_lift_fraction, bool* lift_bounded) {
+Eigen::Matrix<double, 6, 1> FlightController::Update(const FlightGains& g, const FlightStateInput& s,
+                                                     const FlightReference& r, double mass, const Eigen::Matrix3d& I,
+                                                     double gravity, double dt, bool integrate,
+                                                     double min_lift_fraction, bool* lift_bounded) {
   const Eigen::Vector3d e_p = r.p_W - s.p_W, e_v = r.v_W - s.v_W;
   Eigen::Vector3d acc = r.a_W + position_.Update(g.position, e_p, e_v, dt, integrate) + Eigen::Vector3d(0, 0, gravity);
   const bool bounded = BoundVerticalAcceleration(acc, min_lift_fraction * gravity);

@@ -12,7 +12,8 @@ bool BoundVerticalAcceleration(Eigen::Vector3d& acc_W, double floor_mps2) {
   return true;
 }
 
-unsigned ContinueVectoring(const Eigen::VectorXd& solved, const Eigen::VectorXd& previous, const EnvelopeLimits& lim, Eigen::VectorXd& out) {
+unsigned ContinueVectoring(const Eigen::VectorXd& solved, const Eigen::VectorXd& previous, const EnvelopeLimits& lim,
+                           Eigen::VectorXd& out) {
   out.resize(solved.size());
   unsigned mask = 0;
   for (Eigen::Index i = 0; i < solved.size(); ++i) {
@@ -42,7 +43,8 @@ unsigned RemoveDownwardThrust(const std::vector<Eigen::Vector3d>& dir_W, double 
   return mask;
 }
 
-unsigned ReturnCutThrust(const Eigen::VectorXd& previous, double step_N, unsigned& recovering, Eigen::VectorXd& lambda) {
+unsigned ReturnCutThrust(const Eigen::VectorXd& previous, double step_N, unsigned& recovering,
+                         Eigen::VectorXd& lambda) {
   unsigned held = 0;
   for (Eigen::Index i = 0; i < lambda.size(); ++i) {
     const unsigned bit = 1u << i;
@@ -59,7 +61,8 @@ unsigned ReturnCutThrust(const Eigen::VectorXd& previous, double step_N, unsigne
 
 double MaxDownwardThrust(const std::vector<Eigen::Vector3d>& dir_W, const Eigen::VectorXd& lambda) {
   double worst = 0.0;
-  for (Eigen::Index i = 0; i < lambda.size(); ++i) worst = std::max(worst, -lambda[i] * dir_W[static_cast<size_t>(i)].z());
+  for (Eigen::Index i = 0; i < lambda.size(); ++i)
+    worst = std::max(worst, -lambda[i] * dir_W[static_cast<size_t>(i)].z());
   return worst;
 }
 
@@ -77,8 +80,8 @@ std::string Rotors(unsigned mask) {
 
 }  // namespace
 
-std::string EnvelopeNote(bool lift_bounded, double min_lift_fraction, unsigned step_mask, double max_step, unsigned down_mask,
-                         unsigned returning_mask) {
+std::string EnvelopeNote(bool lift_bounded, double min_lift_fraction, unsigned step_mask, double max_step,
+                         unsigned down_mask, unsigned returning_mask) {
   std::string note;
   auto add = [&](const std::string& part) {
     if (!note.empty()) note += "; ";
@@ -90,7 +93,8 @@ std::string EnvelopeNote(bool lift_bounded, double min_lift_fraction, unsigned s
     add(b);
   }
   if (step_mask) {
-    std::snprintf(b, sizeof b, "vectoring step of rotor(s) %s limited to %.3f rad", Rotors(step_mask).c_str(), max_step);
+    std::snprintf(b, sizeof b, "vectoring step of rotor(s) %s limited to %.3f rad", Rotors(step_mask).c_str(),
+                  max_step);
     add(b);
   }
   if (down_mask) {

@@ -4,8 +4,10 @@
 
 namespace delta::control {
 
-Eigen::Vector3d GroundAttitudeController::AngularAcceleration(const control::PidGains& g, const Eigen::Matrix3d& R_WC, const Eigen::Vector3d& w_C,
-                                                              const GroundAttitudeReference& r, double dt, bool integrate) {
+Eigen::Vector3d GroundAttitudeController::AngularAcceleration(const control::PidGains& g, const Eigen::Matrix3d& R_WC,
+                                                              const Eigen::Vector3d& w_C,
+                                                              const GroundAttitudeReference& r, double dt,
+                                                              bool integrate) {
   const Eigen::Vector3d e_R = control::FlightController::AttitudeError(R_WC, r.yaw);
   return pid_.Update(g, e_R, r.w_C - w_C, dt, integrate) + r.wdot_C;
 }

@@ -8,8 +8,10 @@ namespace delta::control {
 
 StandUpProfile::StandUpProfile(double from_rad, double to_rad, double duration_s, StandUpShape shape)
     : from_(from_rad), delta_(to_rad - from_rad), duration_(duration_s), shape_(shape) {
-  if (!std::isfinite(duration_s) || duration_s <= 0.0) throw std::invalid_argument("stand-up profile: duration must be > 0 s, got " + std::to_string(duration_s));
-  if (!std::isfinite(from_rad) || !std::isfinite(to_rad)) throw std::invalid_argument("stand-up profile: angles must be finite");
+  if (!std::isfinite(duration_s) || duration_s <= 0.0)
+    throw std::invalid_argument("stand-up profile: duration must be > 0 s, got " + std::to_string(duration_s));
+  if (!std::isfinite(from_rad) || !std::isfinite(to_rad))
+    throw std::invalid_argument("stand-up profile: angles must be finite");
 }
 
 ProfileSample StandUpProfile::At(double t) const {

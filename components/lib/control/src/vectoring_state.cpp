@@ -13,8 +13,10 @@ VectoringStateSwitch::VectoringStateSwitch(VectoringStateParams p) : p_(p) {
 
 VectoringState VectoringStateSwitch::Update(double roll) {
   const double from_vertical = std::abs(M_PI / 2.0 - std::abs(roll));
-  if (state_ == VectoringState::kStanding && from_vertical < p_.threshold_rad) state_ = VectoringState::kVertical;
-  else if (state_ == VectoringState::kVertical && from_vertical > p_.threshold_rad + p_.hysteresis_rad) state_ = VectoringState::kStanding;
+  if (state_ == VectoringState::kStanding && from_vertical < p_.threshold_rad)
+    state_ = VectoringState::kVertical;
+  else if (state_ == VectoringState::kVertical && from_vertical > p_.threshold_rad + p_.hysteresis_rad)
+    state_ = VectoringState::kStanding;
   return state_;
 }
 

@@ -1,9 +1,10 @@
-#include <gtest/gtest.h>
+#include "delta/control/flight_envelope.hpp"
 
 #include <cmath>
 
+#include <gtest/gtest.h>
+
 #include "delta/control/flight_control.hpp"
-#include "delta/control/flight_envelope.hpp"
 
 namespace delta::control {
 namespace {
@@ -15,12 +16,14 @@ TEST(FlightEnvelopeTest, VerticalTargetNeverBelowItsFloor) {
   FlightReference r;
   r.p_W = Eigen::Vector3d(0, 0, -3.0);  // a reference far below the floor (the landing defect)
   bool bounded = false;
-  const auto w = c.Update(DefaultFlightGains(), s, r, 3.6, Eigen::Matrix3d::Identity() * 0.1, 9.81, 0.01, true, 0.1, &bounded);
+  const auto w =
+      c.Update(DefaultFlightGains(), s, r, 3.6, Eigen::Matrix3d::Identity() * 0.1, 9.81, 0.01, true, 0.1, &bounded);
   EXPECT_TRUE(bounded);
   EXPECT_NEAR(w[2], 0.1 * 3.6 * 9.81, 1e-9);  // level: the CoG-frame z is the world's
   // Without the floor the same controller asks the rotors to pull down.
   FlightController unbounded;
-  const auto w2 = unbounded.Update(DefaultFlightGains(), s, r, 3.6, Eigen::Matrix3d::Identity() * 0.1, 9.81, 0.01, true);
+  const auto w2 =
+      unbounded.Update(DefaultFlightGains(), s, r, 3.6, Eigen::Matrix3d::Identity() * 0.1, 9.81, 0.01, true);
   EXPECT_LT(w2[2], 0.0);
   // A reference above: the floor does not act.
   r.p_W.z() = 0.5;
@@ -67,7 +70,8 @@ TEST(FlightEnvelopeTest, NearTheEndOfTheMechanicalRangeTheOtherTurnIsTaken) {
 }
 
 TEST(FlightEnvelopeTest, DownwardThrustIsRemovedAndReported) {
-  std::vector<Eigen::Vector3d> dir = {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0.6, -0.8), Eigen::Vector3d(1, 0, -0.01)};
+  std::vector<Eigen::Vector3d> dir = {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0.6, -0.8),
+                                      Eigen::Vector3d(1, 0, -0.01)};
   Eigen::VectorXd lambda(3);
   lambda << 10.0, 10.0, 10.0;
   EXPECT_NEAR(MaxDownwardThrust(dir, lambda), 8.0, 1e-12);
@@ -77,7 +81,8 @@ TEST(FlightEnvelopeTest, DownwardThrustIsRemovedAndReported) {
   EXPECT_EQ(lambda[1], 0.0);
   EXPECT_EQ(lambda[0], 10.0);
   EXPECT_EQ(lambda[2], 10.0);
-  EXPECT_EQ(EnvelopeNote(true, 0.1, 0, 0.125, mask), "vertical force target raised to 10 % of the weight; downward thrust of rotor(s) 2 removed");
+  EXPECT_EQ(EnvelopeNote(true, 0.1, 0, 0.125, mask),
+            "vertical force target raised to 10 % of the weight; downward thrust of rotor(s) 2 removed");
   EXPECT_EQ(EnvelopeNote(false, 0.1, 0, 0.125, 0), "");
 }
 

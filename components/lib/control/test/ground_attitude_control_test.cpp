@@ -1,8 +1,7 @@
-#include <gtest/gtest.h>
+#include "delta/control/ground_attitude_control.hpp"
 
 #include <Eigen/Core>
-
-#include "delta/control/ground_attitude_control.hpp"
+#include <gtest/gtest.h>
 
 namespace delta::control {
 namespace {
@@ -18,7 +17,8 @@ TEST(GroundAttitudeLawTest, InertiaAboutTheContactIsTheParallelAxisShift) {
   EXPECT_NEAR((I_cp - I_cp.transpose()).norm(), 0.0, 1e-15);
   const Eigen::Vector3d alpha(1.0, -2.0, 0.5);
   EXPECT_LT((PivotTorque(I_cp, alpha, Eigen::Vector3d(0, 0, 3.0)) - I_cp * alpha).norm(), 1e-12);
-  EXPECT_GT(PivotTorque(I_cp, Eigen::Vector3d::Zero(), Eigen::Vector3d(1.0, 0, 1.0)).norm(), 1e-3) << "off-axis spin: w x I w";
+  EXPECT_GT(PivotTorque(I_cp, Eigen::Vector3d::Zero(), Eigen::Vector3d(1.0, 0, 1.0)).norm(), 1e-3)
+      << "off-axis spin: w x I w";
 }
 
 }  // namespace

@@ -1,9 +1,8 @@
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
+#include <gtest/gtest.h>
 
 #include "delta/control/allocation_frame.hpp"
 #include "delta/control/stand_up_profile.hpp"
@@ -78,8 +77,8 @@ TEST(VectoringStateTest, ZeroHysteresisIsThePapersRuleAndBadParametersAreRefused
 
 TEST(PivotRollTest, MeasuredRollUnlessLyingFlatThenTheCommandedSide) {
   using delta::control::PivotRoll;
-  EXPECT_DOUBLE_EQ(PivotRoll(0.4, 0.9, 0.5), 0.4);     // tilted: the real attitude
-  EXPECT_DOUBLE_EQ(PivotRoll(-0.4, 0.9, 0.5), -0.4);   // even against the command
+  EXPECT_DOUBLE_EQ(PivotRoll(0.4, 0.9, 0.5), 0.4);      // tilted: the real attitude
+  EXPECT_DOUBLE_EQ(PivotRoll(-0.4, 0.9, 0.5), -0.4);    // even against the command
   EXPECT_DOUBLE_EQ(PivotRoll(-0.001, 0.3, 0.0), 0.02);  // flat: toward the commanded roll
   EXPECT_DOUBLE_EQ(PivotRoll(0.001, -0.3, 0.0), -0.02);
   EXPECT_DOUBLE_EQ(PivotRoll(-0.001, -0.001, 0.2), 0.02);  // commanded roll flat too: its rate
@@ -95,12 +94,14 @@ TEST(AllocationFrameTest, GravityAlignedAndContinuousThroughTheEulerSingularity)
   const double yaw = 0.3;
   Eigen::Matrix3d previous = Eigen::Matrix3d::Zero();
   for (double pitch = 0.0; pitch <= 2.0 * M_PI + 1e-9; pitch += 0.01) {
-    const Eigen::Matrix3d R_WB = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                                  Eigen::AngleAxisd(M_PI / 2 - 0.1, Eigen::Vector3d::UnitX()))
-                                     .toRotationMatrix();
+    const Eigen::Matrix3d R_WB =
+        (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(M_PI / 2 - 0.1, Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     const Eigen::Matrix3d R_CB = AllocationFrame(R_WB, yaw, M_PI / 2, 0.0);
     const Eigen::Matrix3d R_WC = R_WB * R_CB.transpose();
-    ASSERT_LT((R_WC - Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix()).norm(), 1e-12) << "pitch " << pitch;
+    ASSERT_LT((R_WC - Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix()).norm(), 1e-12)
+        << "pitch " << pitch;
     if (pitch > 0) {
       ASSERT_LT((R_CB - previous).norm(), 0.02) << "continuous at pitch " << pitch;
     }

@@ -13,7 +13,7 @@ constexpr int64_t kHistoryNs = 500'000'000;
 // see, the velocity swung +0.34 / -0.15 m/s for 5 s on a robot resting on the floor.
 constexpr int64_t kImuGapNs = 200'000'000;
 constexpr double kGapVelocityBlend = 0.2;  // per mocap sample: 1 mm noise -> ~0.05 m/s
-}
+}  // namespace
 
 void PoseFilter::Apply(int64_t dt_ns, const Eigen::Vector3d& acc, const Eigen::Vector3d& gyro, PoseEstimate& x) const {
   const double dt = static_cast<double>(dt_ns) * 1e-9;
@@ -56,7 +56,9 @@ void PoseFilter::Correct(int64_t t_ns, const Eigen::Vector3d& p, const Eigen::Qu
     return;
   }
   const double since_mocap = static_cast<double>(t_ns - last_correction_ns_) * 1e-9;
-  const Eigen::Vector3d mocap_velocity = since_mocap > 0 && since_mocap < 0.1 ? Eigen::Vector3d((p - last_mocap_p_) / since_mocap) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d mocap_velocity = since_mocap > 0 && since_mocap < 0.1
+                                             ? Eigen::Vector3d((p - last_mocap_p_) / since_mocap)
+                                             : Eigen::Vector3d::Zero();
   last_mocap_p_ = p;
   if (resync_) {
     resync_ = false;

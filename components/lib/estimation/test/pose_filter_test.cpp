@@ -1,8 +1,8 @@
-#include <gtest/gtest.h>
+#include "delta/estimation/pose_filter.hpp"
 
 #include <random>
 
-#include "delta/estimation/pose_filter.hpp"
+#include <gtest/gtest.h>
 
 namespace delta::estimation {
 namespace {
@@ -24,7 +24,8 @@ double RunCircle(double latency_s, double assumed_latency_s, unsigned seed) {
   for (int64_t t = dt_imu; t <= 20'000'000'000; t += dt_imu) {
     const double ts = static_cast<double>(t) * 1e-9;
     const Eigen::Vector3d a_W(-r * w * w * std::cos(w * ts), -r * w * w * std::sin(w * ts), 0.0);
-    const Eigen::Vector3d acc_B = rot(ts).conjugate() * (a_W + Eigen::Vector3d(0, 0, g)) + Eigen::Vector3d(n_acc(rng), n_acc(rng), n_acc(rng));
+    const Eigen::Vector3d acc_B =
+        rot(ts).conjugate() * (a_W + Eigen::Vector3d(0, 0, g)) + Eigen::Vector3d(n_acc(rng), n_acc(rng), n_acc(rng));
     const Eigen::Vector3d gyro_B = Eigen::Vector3d(0, 0, w) + Eigen::Vector3d(n_gyro(rng), n_gyro(rng), n_gyro(rng));
     f.Predict(t, acc_B, gyro_B);
     // Mocap samples measured at t_m arrive at t_m + latency.

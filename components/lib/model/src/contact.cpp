@@ -7,7 +7,8 @@ namespace delta::model {
 Eigen::Vector3d ArcPoint(const RobotDescription& d, const Kinematics& k, int link, double angle) {
   const auto& arc = d.links[static_cast<size_t>(link)].arc;
   // The arc frame is the link frame rotated by pi about z: (cos a, sin a) -> (-cos a, -sin a).
-  const Eigen::Vector3d p_L(arc.center_m.x() - arc.radius_m * std::cos(angle), arc.center_m.y() - arc.radius_m * std::sin(angle), 0.0);
+  const Eigen::Vector3d p_L(arc.center_m.x() - arc.radius_m * std::cos(angle),
+                            arc.center_m.y() - arc.radius_m * std::sin(angle), 0.0);
   return k.R_CL[static_cast<size_t>(link)] * p_L + k.p_CL_C[static_cast<size_t>(link)];
 }
 

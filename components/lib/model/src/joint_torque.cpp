@@ -37,8 +37,8 @@ Eigen::Matrix<double, 3, Eigen::Dynamic> RotationJacobian(const RobotDescription
   return J;
 }
 
-void ComputeJointTorqueMap(const RobotDescription& d, const Kinematics& k, int contact_link, const Eigen::Vector3d& p_contact_C,
-                           JointTorqueMap& map) {
+void ComputeJointTorqueMap(const RobotDescription& d, const Kinematics& k, int contact_link,
+                           const Eigen::Vector3d& p_contact_C, JointTorqueMap& map) {
   const int n = d.link_count();
   const int nj = d.joint_count();
   map.gravity_Nm = Eigen::VectorXd::Zero(nj);

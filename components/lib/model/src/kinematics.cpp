@@ -10,7 +10,8 @@ namespace {
 
 void CheckSize(const char* what, Eigen::Index got, Eigen::Index expected) {
   if (got != expected) {
-    throw std::invalid_argument(std::string(what) + ": expected size " + std::to_string(expected) + ", got " + std::to_string(got));
+    throw std::invalid_argument(std::string(what) + ": expected size " + std::to_string(expected) + ", got " +
+                                std::to_string(got));
   }
 }
 
@@ -61,13 +62,16 @@ Eigen::Matrix3d RotationFromRpy(double roll, double pitch, double yaw) {
 }
 
 Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R) {
-  return Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0)));
+  return Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
+                         std::atan2(R(1, 0), R(0, 0)));
 }
 
 void ComputeKinematics(const RobotDescription& d, Kinematics& k, const Eigen::VectorXd& q, const Eigen::VectorXd& phi,
                        double roll_des, double pitch_des) {
-  ComputeKinematics(d, k, q, phi,
-                    (Eigen::AngleAxisd(pitch_des, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(roll_des, Eigen::Vector3d::UnitX())).toRotationMatrix());
+  ComputeKinematics(
+      d, k, q, phi,
+      (Eigen::AngleAxisd(pitch_des, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(roll_des, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix());
   k.roll_des = roll_des;
   k.pitch_des = pitch_des;
 }
@@ -131,7 +135,8 @@ void ComputeKinematics(const RobotDescription& d, Kinematics& k, const Eigen::Ve
     const Eigen::Vector3d p = k.R_CB * (k.X_BL[static_cast<size_t>(i)] * body.com_m - k.p_BCo_B);
     k.p_CBodyCom_C[idx] = p;
     // Parallel-axis theorem: I + m (|p|^2 E - p p^T).
-    k.I_C += R_CLi * body.inertia_kgm2 * R_CLi.transpose() + body.mass_kg * (p.squaredNorm() * Eigen::Matrix3d::Identity() - p * p.transpose());
+    k.I_C += R_CLi * body.inertia_kgm2 * R_CLi.transpose() +
+             body.mass_kg * (p.squaredNorm() * Eigen::Matrix3d::Identity() - p * p.transpose());
   });
   for (int i = 0; i < n; ++i) {
     const size_t s = static_cast<size_t>(i);

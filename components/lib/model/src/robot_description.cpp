@@ -50,7 +50,8 @@ class Reader {
   Eigen::VectorXd Vector(const YAML::Node& n, const std::string& key, const std::string& path, int size) const {
     const YAML::Node c = Child(n, key, path);
     if (!c.IsSequence() || (size >= 0 && static_cast<int>(c.size()) != size)) {
-      throw ConfigError(Where(c, Join(path, key)) + ": expected a list of " + (size >= 0 ? std::to_string(size) : std::string("numbers")));
+      throw ConfigError(Where(c, Join(path, key)) + ": expected a list of " +
+                        (size >= 0 ? std::to_string(size) : std::string("numbers")));
     }
     Eigen::VectorXd v(static_cast<Eigen::Index>(c.size()));
     for (size_t i = 0; i < c.size(); ++i) {
@@ -87,7 +88,8 @@ RigidBody ReadBody(const Reader& r, const YAML::Node& n, const std::string& path
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(b.inertia_kgm2);
   if (es.eigenvalues().minCoeff() <= 0.0) {
     throw ConfigError(r.Where(n["inertia_kgm2"], Reader::Join(path, "inertia_kgm2")) +
-                      ": inertia is not positive definite (smallest eigenvalue " + std::to_string(es.eigenvalues().minCoeff()) + ")");
+                      ": inertia is not positive definite (smallest eigenvalue " +
+                      std::to_string(es.eigenvalues().minCoeff()) + ")");
   }
   return b;
 }
@@ -103,13 +105,17 @@ const Eigen::VectorXd* RobotDescription::NamedShape(const std::string& name) con
 
 void ValidateRobotDescription(const RobotDescription& d) {
   const std::string f = d.source.empty() ? std::string("robot description") : d.source;
-  if (d.link_count() < 3 || d.link_count() > 7) throw ConfigError(f + ": robot.links: 3 to 7 links supported, got " + std::to_string(d.link_count()));
-  if (d.baselink < 0 || d.baselink >= d.link_count()) throw ConfigError(f + ": robot.baselink: must name one of the links (1.." + std::to_string(d.link_count()) + ")");
+  if (d.link_count() < 3 || d.link_count() > 7)
+    throw ConfigError(f + ": robot.links: 3 to 7 links supported, got " + std::to_string(d.link_count()));
+  if (d.baselink < 0 || d.baselink >= d.link_count())
+    throw ConfigError(f + ": robot.baselink: must name one of the links (1.." + std::to_string(d.link_count()) + ")");
   if (d.standard_joint_angles_rad.size() != d.joint_count()) {
     throw ConfigError(f + ": robot.standard_joint_angles_rad: expected " + std::to_string(d.joint_count()) + " angles");
   }
   for (const auto& [name, q] : d.named_shapes_rad) {
-    if (q.size() != d.joint_count()) throw ConfigError(f + ": robot.named_shapes_rad." + name + ": expected " + std::to_string(d.joint_count()) + " angles");
+    if (q.size() != d.joint_count())
+      throw ConfigError(f + ": robot.named_shapes_rad." + name + ": expected " + std::to_string(d.joint_count()) +
+                        " angles");
     if (q.minCoeff() < d.joint.lower_rad - 1e-7 || q.maxCoeff() > d.joint.upper_rad + 1e-7) {
       throw ConfigError(f + ": robot.named_shapes_rad." + name + ": outside the joint limits");
     }
@@ -120,7 +126,8 @@ void ValidateRobotDescription(const RobotDescription& d) {
     for (const auto& b : l.extra_bodies) m += b.mass_kg;
   }
   if (std::abs(m - d.total_mass_kg) > 1e-3) {
-    throw ConfigError(f + ": robot.total_mass_kg: " + std::to_string(d.total_mass_kg) + " kg but the bodies sum to " + std::to_string(m) + " kg");
+    throw ConfigError(f + ": robot.total_mass_kg: " + std::to_string(d.total_mass_kg) + " kg but the bodies sum to " +
+                      std::to_string(m) + " kg");
   }
   // In the standard shape every arc must share one centre and radius and the spans must add to
   // a full turn: then the frames form one circle and the robot rolls like a wheel.
@@ -134,10 +141,12 @@ void ValidateRobotDescription(const RobotDescription& d) {
     if (i == 0) first_centre = c;
     const std::string key = f + ": robot.links[" + std::to_string(i) + "].arc";
     if ((c - first_centre).norm() > 2e-3) {
-      throw ConfigError(key + ": in the standard shape its centre is " + std::to_string((c - first_centre).norm() * 1e3) +
+      throw ConfigError(key + ": in the standard shape its centre is " +
+                        std::to_string((c - first_centre).norm() * 1e3) +
                         " mm from link 1's: the frames do not close into a circle");
     }
-    if (std::abs(l.arc.radius_m - d.links[0].arc.radius_m) > 1e-6) throw ConfigError(key + ".radius_m: all arcs must have the same radius");
+    if (std::abs(l.arc.radius_m - d.links[0].arc.radius_m) > 1e-6)
+      throw ConfigError(key + ".radius_m: all arcs must have the same radius");
     if (!(l.arc.end_rad > l.arc.start_rad)) throw ConfigError(key + ": end_rad must be greater than start_rad");
     span += l.arc.end_rad - l.arc.start_rad;
     o += R * Eigen::Vector2d(l.length_m, 0.0);
@@ -162,23 +171,27 @@ RobotDescription LoadRobotDescription(const std::string& path) {
   d.total_mass_kg = r.Positive(robot, "total_mass_kg", "robot");
   d.baselink = r.Integer(robot, "baselink", "robot") - 1;
   const YAML::Node j = r.Child(robot, "joint", "robot");
-  if (r.Child(j, "axis", "robot.joint").as<std::string>() != "z") throw ConfigError(r.Where(j["axis"], "robot.joint.axis") + ": only 'z' (in-plane folding) is supported");
+  if (r.Child(j, "axis", "robot.joint").as<std::string>() != "z")
+    throw ConfigError(r.Where(j["axis"], "robot.joint.axis") + ": only 'z' (in-plane folding) is supported");
   d.joint.lower_rad = r.Number(j, "lower_rad", "robot.joint");
   d.joint.upper_rad = r.Number(j, "upper_rad", "robot.joint");
-  if (!(d.joint.upper_rad > d.joint.lower_rad)) throw ConfigError(r.Where(j, "robot.joint") + ": upper_rad must exceed lower_rad");
+  if (!(d.joint.upper_rad > d.joint.lower_rad))
+    throw ConfigError(r.Where(j, "robot.joint") + ": upper_rad must exceed lower_rad");
   d.joint.stall_torque_Nm = r.Positive(j, "stall_torque_Nm", "robot.joint");
   d.joint.rate_limit_radps = r.Positive(j, "rate_limit_radps", "robot.joint");
   const YAML::Node v = r.Child(robot, "vectoring", "robot");
   d.vectoring.lower_rad = r.Number(v, "lower_rad", "robot.vectoring");
   d.vectoring.upper_rad = r.Number(v, "upper_rad", "robot.vectoring");
-  if (!(d.vectoring.upper_rad > d.vectoring.lower_rad)) throw ConfigError(r.Where(v, "robot.vectoring") + ": upper_rad must exceed lower_rad");
+  if (!(d.vectoring.upper_rad > d.vectoring.lower_rad))
+    throw ConfigError(r.Where(v, "robot.vectoring") + ": upper_rad must exceed lower_rad");
   auto allocator_range = [&](const std::string& key, double& lo, double& hi) {
     const Eigen::VectorXd range = r.Vector(v, key, "robot.vectoring", 2);
     lo = range[0];
     hi = range[1];
     // The description writes pi to 8 digits; 1e-6 absorbs that rounding.
     if (!(hi > lo) || lo < -M_PI - 1e-6 || hi > M_PI + 1e-6) {
-      throw ConfigError(r.Where(v[key], "robot.vectoring." + key) + ": needs lower < upper within [-pi, pi] (angle modulo 2 pi)");
+      throw ConfigError(r.Where(v[key], "robot.vectoring." + key) +
+                        ": needs lower < upper within [-pi, pi] (angle modulo 2 pi)");
     }
   };
   allocator_range("flight_range_rad", d.vectoring.flight_lower_rad, d.vectoring.flight_upper_rad);
@@ -202,17 +215,22 @@ RobotDescription LoadRobotDescription(const std::string& path) {
     l.gimbal = ReadBody(r, r.Child(n, "gimbal", p), p + ".gimbal", l.name + "_gimbal");
     if (n["extra_bodies"]) {
       for (size_t k = 0; k < n["extra_bodies"].size(); ++k) {
-        l.extra_bodies.push_back(ReadBody(r, n["extra_bodies"][k], p + ".extra_bodies[" + std::to_string(k) + "]", "extra"));
+        l.extra_bodies.push_back(
+            ReadBody(r, n["extra_bodies"][k], p + ".extra_bodies[" + std::to_string(k) + "]", "extra"));
       }
     }
     const YAML::Node ro = r.Child(n, "rotor", p);
     const std::string rp = p + ".rotor";
     l.rotor.x_m = r.Number(ro, "x_m", rp);
-    if (l.rotor.x_m < 0 || l.rotor.x_m > l.length_m) throw ConfigError(r.Where(ro["x_m"], rp + ".x_m") + ": must lie on the link (0.." + std::to_string(l.length_m) + " m)");
+    if (l.rotor.x_m < 0 || l.rotor.x_m > l.length_m)
+      throw ConfigError(r.Where(ro["x_m"], rp + ".x_m") + ": must lie on the link (0.." + std::to_string(l.length_m) +
+                        " m)");
     l.rotor.tilt_rad = r.Number(ro, "tilt_rad", rp);
-    if (std::abs(l.rotor.tilt_rad) >= M_PI / 2) throw ConfigError(r.Where(ro["tilt_rad"], rp + ".tilt_rad") + ": |tilt| must be below pi/2");
+    if (std::abs(l.rotor.tilt_rad) >= M_PI / 2)
+      throw ConfigError(r.Where(ro["tilt_rad"], rp + ".tilt_rad") + ": |tilt| must be below pi/2");
     l.rotor.spin = r.Integer(ro, "spin", rp);
-    if (l.rotor.spin != 1 && l.rotor.spin != -1) throw ConfigError(r.Where(ro["spin"], rp + ".spin") + ": must be +1 or -1");
+    if (l.rotor.spin != 1 && l.rotor.spin != -1)
+      throw ConfigError(r.Where(ro["spin"], rp + ".spin") + ": must be +1 or -1");
     l.rotor.max_thrust_N = r.Positive(ro, "max_thrust_N", rp);
     l.rotor.drag_ratio_m = r.Number(ro, "drag_ratio_m", rp);
     const YAML::Node a = r.Child(n, "arc", p);
@@ -226,14 +244,17 @@ RobotDescription LoadRobotDescription(const std::string& path) {
   d.standard_joint_angles_rad = r.Vector(robot, "standard_joint_angles_rad", "robot", -1);
   d.named_shapes_rad.emplace_back("standard", d.standard_joint_angles_rad);
   if (const YAML::Node shapes = robot["named_shapes_rad"]) {
-    if (!shapes.IsMap()) throw ConfigError(r.Where(shapes, "robot.named_shapes_rad") + " must map names to joint angle lists");
+    if (!shapes.IsMap())
+      throw ConfigError(r.Where(shapes, "robot.named_shapes_rad") + " must map names to joint angle lists");
     for (const auto& kv : shapes) {
       const std::string name = kv.first.as<std::string>();
-      if (name == "standard") throw ConfigError(r.Where(kv.first, "robot.named_shapes_rad") + ": 'standard' is standard_joint_angles_rad");
+      if (name == "standard")
+        throw ConfigError(r.Where(kv.first, "robot.named_shapes_rad") + ": 'standard' is standard_joint_angles_rad");
       d.named_shapes_rad.emplace_back(name, r.Vector(shapes, name, "robot.named_shapes_rad", -1));
     }
   }
-  if (d.imu.link < 0 || d.imu.link >= d.link_count()) throw ConfigError(r.Where(imu, "robot.imu.link") + ": no such link");
+  if (d.imu.link < 0 || d.imu.link >= d.link_count())
+    throw ConfigError(r.Where(imu, "robot.imu.link") + ": no such link");
   ValidateRobotDescription(d);
   return d;
 }

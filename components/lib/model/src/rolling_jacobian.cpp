@@ -16,9 +16,12 @@ Eigen::Vector3d ArcCentre(const RobotDescription& d, const Kinematics& k, int li
 RollingJacobian ComputeRollingJacobian(const RobotDescription& d, const Kinematics& k, const ContactPoint& c, int link,
                                        const Eigen::Vector3d& p_C) {
   if (!c.valid) throw std::invalid_argument("rolling Jacobian: no valid contact point");
-  if (c.degenerate) throw std::invalid_argument("rolling Jacobian: the contacting arc lies flat (its plane is horizontal), it cannot roll");
+  if (c.degenerate)
+    throw std::invalid_argument(
+        "rolling Jacobian: the contacting arc lies flat (its plane is horizontal), it cannot roll");
   if (link < 0 || link >= d.link_count()) {
-    throw std::invalid_argument("rolling Jacobian: link " + std::to_string(link) + " out of range 0.." + std::to_string(d.link_count() - 1));
+    throw std::invalid_argument("rolling Jacobian: link " + std::to_string(link) + " out of range 0.." +
+                                std::to_string(d.link_count() - 1));
   }
   RollingJacobian r;
   r.contact_link = c.link;

@@ -9,9 +9,12 @@ using model::Skew;
 }  // namespace
 
 Eigen::Vector3d RotorGeometry::Dir(double tilt, double phi) { return model::RotorDirectionInLink(tilt, phi); }
-Eigen::Vector3d RotorGeometry::DirDerivative(double tilt, double phi) { return model::RotorDirectionDerivative(tilt, phi); }
+Eigen::Vector3d RotorGeometry::DirDerivative(double tilt, double phi) {
+  return model::RotorDirectionDerivative(tilt, phi);
+}
 
-RotorGeometry MakeRotorGeometry(const model::RobotDescription& d, const model::Kinematics& k, const Eigen::Vector3d& p_ref_C) {
+RotorGeometry MakeRotorGeometry(const model::RobotDescription& d, const model::Kinematics& k,
+                                const Eigen::Vector3d& p_ref_C) {
   RotorGeometry g;
   g.n = d.link_count();
   g.tilt_rad.resize(g.n);
@@ -32,11 +35,13 @@ RotorGeometry MakeRotorGeometry(const model::RobotDescription& d, const model::K
 
 Eigen::Vector3d TotalForce(const RotorGeometry& g, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi) {
   Eigen::Vector3d f = Eigen::Vector3d::Zero();
-  for (int i = 0; i < g.n; ++i) f += lambda[i] * (g.R[static_cast<size_t>(i)] * RotorGeometry::Dir(g.tilt_rad[i], phi[i]));
+  for (int i = 0; i < g.n; ++i)
+    f += lambda[i] * (g.R[static_cast<size_t>(i)] * RotorGeometry::Dir(g.tilt_rad[i], phi[i]));
   return f;
 }
 
-Eigen::Matrix<double, 6, 1> WrenchAtCog(const RotorGeometry& g, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi) {
+Eigen::Matrix<double, 6, 1> WrenchAtCog(const RotorGeometry& g, const Eigen::VectorXd& lambda,
+                                        const Eigen::VectorXd& phi) {
   Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
   for (int i = 0; i < g.n; ++i) {
     const size_t s = static_cast<size_t>(i);
@@ -47,7 +52,8 @@ Eigen::Matrix<double, 6, 1> WrenchAtCog(const RotorGeometry& g, const Eigen::Vec
   return w;
 }
 
-Eigen::Vector3d MomentAboutReference(const RotorGeometry& g, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi) {
+Eigen::Vector3d MomentAboutReference(const RotorGeometry& g, const Eigen::VectorXd& lambda,
+                                     const Eigen::VectorXd& phi) {
   Eigen::Vector3d m = Eigen::Vector3d::Zero();
   for (int i = 0; i < g.n; ++i) {
     const size_t s = static_cast<size_t>(i);

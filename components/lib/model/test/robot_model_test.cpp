@@ -1,16 +1,15 @@
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
 #include <random>
 
 #include <Eigen/Eigenvalues>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
+#include "delta/core/error.hpp"
 #include "delta/model/contact.hpp"
 #include "delta/model/joint_torque.hpp"
 #include "delta/model/wrench_map.hpp"
-#include "delta/core/error.hpp"
 #include "test_domain.hpp"
 
 namespace delta::model {
@@ -53,9 +52,11 @@ TEST(RobotDescriptionTest, LoadsThePaperRobot) {
 }
 
 TEST(RobotDescriptionTest, ErrorsNameTheKey) {
-  EXPECT_THAT(LoadError("max_thrust_N: 26.5, drag_ratio_m: -0.0156}\n      arc: {center_m: [0.23025", "drag_ratio_m: -0.0156}\n      arc: {center_m: [0.23025"),
+  EXPECT_THAT(LoadError("max_thrust_N: 26.5, drag_ratio_m: -0.0156}\n      arc: {center_m: [0.23025",
+                        "drag_ratio_m: -0.0156}\n      arc: {center_m: [0.23025"),
               HasSubstr("missing key 'robot.links[0].rotor.max_thrust_N'"));
-  EXPECT_THAT(LoadError("mass_kg: 0.68898892", "mass_kg: -0.68898892"), HasSubstr("robot.links[2].body.mass_kg: must be > 0"));
+  EXPECT_THAT(LoadError("mass_kg: 0.68898892", "mass_kg: -0.68898892"),
+              HasSubstr("robot.links[2].body.mass_kg: must be > 0"));
   EXPECT_THAT(LoadError("0.00346166, 0.02400775", "-0.00346166, 0.02400775"),
               HasSubstr("robot.links[2].body.inertia_kgm2: inertia is not positive definite"));
   EXPECT_THAT(LoadError("spin: -1", "spin: 2"), HasSubstr("robot.links[1].rotor.spin: must be +1 or -1"));
@@ -71,7 +72,8 @@ TEST(KinematicsTest, StandardShapeClosesTheFramesIntoOneCircle) {
   // Every arc's centre coincides; each arc's points lie 0.405 m from it.
   const Eigen::Vector3d c0 = ArcPoint(d, k, 0, M_PI / 2) + k.R_CL[0] * Eigen::Vector3d(0, d.links[0].arc.radius_m, 0);
   for (int i = 0; i < 3; ++i) {
-    for (double a : {0.5236, 1.2, 2.0, 2.618}) EXPECT_NEAR((ArcPoint(d, k, i, a) - c0).norm(), 0.405, 2e-4) << i << " " << a;
+    for (double a : {0.5236, 1.2, 2.0, 2.618})
+      EXPECT_NEAR((ArcPoint(d, k, i, a) - c0).norm(), 0.405, 2e-4) << i << " " << a;
   }
   // Rotors on a circle of 0.164 m around the wheel centre, 120 deg apart (hand-derived:
   // sqrt(0.06025^2 + 0.15228^2) = 0.16377 m).
@@ -177,7 +179,8 @@ TEST_F(DerivativeTest, GravityJointTorqueIsTheGradientOfPotentialEnergy) {
     ComputeKinematics(d, kk, q, Eigen::VectorXd::Zero(3), roll, pitch);
     // Heights relative to the (held) baselink, along the CoG frame's vertical.
     double v = 0.0;
-    for (size_t b = 0; b < kk.body_link.size(); ++b) v += kk.body_mass_kg[b] * d.gravity_mps2 * (kk.p_CBodyCom_C[b] + kk.R_CB * kk.p_BCo_B).z();
+    for (size_t b = 0; b < kk.body_link.size(); ++b)
+      v += kk.body_mass_kg[b] * d.gravity_mps2 * (kk.p_CBodyCom_C[b] + kk.R_CB * kk.p_BCo_B).z();
     return v;
   };
   for (int trial = 0; trial < 20; ++trial) {
@@ -191,7 +194,8 @@ TEST_F(DerivativeTest, GravityJointTorqueIsTheGradientOfPotentialEnergy) {
       qp[j] += h;
       qm[j] -= h;
       // With the baselink held, tau_j = dV/dq_j (the actuator holds the weight).
-      EXPECT_NEAR(map.gravity_Nm[j], (potential(qp, roll, pitch) - potential(qm, roll, pitch)) / (2 * h), 1e-6) << trial;
+      EXPECT_NEAR(map.gravity_Nm[j], (potential(qp, roll, pitch) - potential(qm, roll, pitch)) / (2 * h), 1e-6)
+          << trial;
     }
   }
 }
@@ -215,7 +219,8 @@ TEST_F(DerivativeTest, ThrustAndContactTorquesFollowVirtualWork) {
       // Rotor displacement relative to the held baselink, in {C} axes.
       for (int i = 0; i < 3; ++i) {
         const size_t s = static_cast<size_t>(i);
-        const Eigen::Vector3d dp = ((kp.p_CRotor_C[s] + kp.R_CB * kp.p_BCo_B) - (km.p_CRotor_C[s] + km.R_CB * km.p_BCo_B)) / (2 * h);
+        const Eigen::Vector3d dp =
+            ((kp.p_CRotor_C[s] + kp.R_CB * kp.p_BCo_B) - (km.p_CRotor_C[s] + km.R_CB * km.p_BCo_B)) / (2 * h);
         // Angular displacement of the rotor's link: from the change of its rotation.
         const Eigen::Matrix3d dR = (kp.R_CL[s] - km.R_CL[s]) / (2 * h);
         const Eigen::Matrix3d W = dR * k.R_CL[s].transpose();
@@ -252,7 +257,8 @@ TEST_F(DerivativeTest, ContactPointIsTheLowestArcPointAgainstDenseSampling) {
     double sampled = 1e9;
     for (int i = 0; i < 3; ++i) {
       const auto& arc = d.links[static_cast<size_t>(i)].arc;
-      for (int s = 0; s <= 20000; ++s) sampled = std::min(sampled, ArcPoint(d, k, i, arc.start_rad + (arc.end_rad - arc.start_rad) * s / 20000.0).z());
+      for (int s = 0; s <= 20000; ++s)
+        sampled = std::min(sampled, ArcPoint(d, k, i, arc.start_rad + (arc.end_rad - arc.start_rad) * s / 20000.0).z());
     }
     EXPECT_LE(c.p_C.z(), sampled + 1e-12) << "analytic must not be above any sample";
     EXPECT_NEAR(c.p_C.z(), sampled, 1e-6);

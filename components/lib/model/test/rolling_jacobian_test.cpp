@@ -1,8 +1,8 @@
-#include <gtest/gtest.h>
+#include "delta/model/rolling_jacobian.hpp"
 
 #include <Eigen/Geometry>
+#include <gtest/gtest.h>
 
-#include "delta/model/rolling_jacobian.hpp"
 #include "test_domain.hpp"
 
 namespace delta::model {
@@ -15,7 +15,8 @@ const RobotDescription& Delta() {
 
 // Standing shapes (link plane vertical) seen in the paper's ground manipulation, one per row:
 // q1, q2, pitch of the CoG frame.
-const double kShapes[][3] = {{2 * M_PI / 3, 2 * M_PI / 3, 0.0}, {M_PI / 2, 2.0, 0.3}, {1.2, 1.6, -0.5}, {0.3, 2.4, 1.0}};
+const double kShapes[][3] = {
+    {2 * M_PI / 3, 2 * M_PI / 3, 0.0}, {M_PI / 2, 2.0, 0.3}, {1.2, 1.6, -0.5}, {0.3, 2.4, 1.0}};
 
 struct Standing {
   Kinematics k;
@@ -54,7 +55,8 @@ TEST(RollingJacobianTest, ThetaColumnMatchesAnExactNoSlipRoll) {
     const RollingJacobian J = ComputeRollingJacobian(d, st.k, st.c, d.link_count() - 1, st.tip);
     const double h = 1e-6;
     const Eigen::Vector3d fd = (Rolled(d, st, st.tip, h) - Rolled(d, st, st.tip, -h)) / (2 * h);
-    EXPECT_LT((J.J_theta - fd).norm(), 1e-7) << s[0] << " " << s[1] << " fd " << fd.transpose() << " J " << J.J_theta.transpose();
+    EXPECT_LT((J.J_theta - fd).norm(), 1e-7)
+        << s[0] << " " << s[1] << " fd " << fd.transpose() << " J " << J.J_theta.transpose();
     // The arc centre travels horizontally at the frame radius per radian (the paper's r dtheta).
     const RollingJacobian Jo = ComputeRollingJacobian(d, st.k, st.c, st.c.link, ArcCentre(d, st.k, st.c.link));
     EXPECT_NEAR(Jo.J_theta.norm(), d.links[st.c.link].arc.radius_m, 1e-9);

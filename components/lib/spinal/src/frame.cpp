@@ -6,7 +6,8 @@
 namespace delta::spinal {
 
 std::vector<uint8_t> EncodeFrame(uint16_t topic, std::span<const uint8_t> payload) {
-  if (payload.size() > 0xFFFF) throw std::length_error("rosserial frame payload of " + std::to_string(payload.size()) + " bytes exceeds 65535");
+  if (payload.size() > 0xFFFF)
+    throw std::length_error("rosserial frame payload of " + std::to_string(payload.size()) + " bytes exceeds 65535");
   const auto len = static_cast<uint16_t>(payload.size());
   std::vector<uint8_t> f;
   f.reserve(payload.size() + kFrameOverhead);

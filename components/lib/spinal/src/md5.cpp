@@ -1,11 +1,11 @@
 #include "delta/spinal/md5.hpp"
 
-#include <openssl/evp.h>
-
 #include <cstdio>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+
+#include <openssl/evp.h>
 
 #include "delta/spinal/ros_msgs.hpp"
 #include "delta/spinal/spinal_msgs.hpp"
@@ -24,27 +24,50 @@ MessageTypeInfo Info() {
 }
 
 bool IsBuiltin(std::string_view base) {
-  static const std::set<std::string_view> kBuiltins = {"bool", "int8", "uint8", "int16", "uint16", "int32", "uint32", "int64", "uint64",
-                                                       "float32", "float64", "string", "time", "duration", "char", "byte"};
+  static const std::set<std::string_view> kBuiltins = {"bool",   "int8",     "uint8",  "int16",   "uint16",  "int32",
+                                                       "uint32", "int64",    "uint64", "float32", "float64", "string",
+                                                       "time",   "duration", "char",   "byte"};
   return kBuiltins.count(base) > 0;
 }
 
 }  // namespace
 
 const std::vector<MessageTypeInfo>& AllMessageTypes() {
-  static const std::vector<MessageTypeInfo> kAll = {
-      Info<FourAxisCommand>(), Info<ImuDelta>(), Info<ImuMaster>(), Info<RollPitchYawTerm>(), Info<RollPitchYawTerms>(),
-      Info<TorqueAllocationMatrixInv>(), Info<Vector3Int16>(), Info<DesireCoordDelta>(), Info<DesireCoordMaster>(), Info<PwmInfo>(),
-      Info<MotorInfo>(), Info<UavInfo>(), Info<FlightConfigCmd>(), Info<ServoState>(), Info<ServoStates>(), Info<ServoControlCmd>(),
-      Info<ServoTorqueCmd>(), Info<ServoTorqueStates>(), Info<Pwms>(), Info<Header>(), Info<UInt8>(), Info<Float32>(), Info<Time>(),
-      Info<Vector3>(), Info<Vector3Stamped>(), Info<TopicInfo>(), Info<Log>()};
+  static const std::vector<MessageTypeInfo> kAll = {Info<FourAxisCommand>(),
+                                                    Info<ImuDelta>(),
+                                                    Info<ImuMaster>(),
+                                                    Info<RollPitchYawTerm>(),
+                                                    Info<RollPitchYawTerms>(),
+                                                    Info<TorqueAllocationMatrixInv>(),
+                                                    Info<Vector3Int16>(),
+                                                    Info<DesireCoordDelta>(),
+                                                    Info<DesireCoordMaster>(),
+                                                    Info<PwmInfo>(),
+                                                    Info<MotorInfo>(),
+                                                    Info<UavInfo>(),
+                                                    Info<FlightConfigCmd>(),
+                                                    Info<ServoState>(),
+                                                    Info<ServoStates>(),
+                                                    Info<ServoControlCmd>(),
+                                                    Info<ServoTorqueCmd>(),
+                                                    Info<ServoTorqueStates>(),
+                                                    Info<Pwms>(),
+                                                    Info<Header>(),
+                                                    Info<UInt8>(),
+                                                    Info<Float32>(),
+                                                    Info<Time>(),
+                                                    Info<Vector3>(),
+                                                    Info<Vector3Stamped>(),
+                                                    Info<TopicInfo>(),
+                                                    Info<Log>()};
   return kAll;
 }
 
 std::string Md5Hex(std::string_view text) {
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int len = 0;
-  if (EVP_Digest(text.data(), text.size(), digest, &len, EVP_md5(), nullptr) != 1) throw std::runtime_error("EVP_Digest(md5) failed");
+  if (EVP_Digest(text.data(), text.size(), digest, &len, EVP_md5(), nullptr) != 1)
+    throw std::runtime_error("EVP_Digest(md5) failed");
   std::string hex;
   char b[3];
   for (unsigned int i = 0; i < len; ++i) {

@@ -1,9 +1,10 @@
 // Example frames: ../shared/reference/spinal-messages.md section 6.7.
-#include <gtest/gtest.h>
+#include "delta/spinal/frame.hpp"
 
 #include <random>
 
-#include "delta/spinal/frame.hpp"
+#include <gtest/gtest.h>
+
 #include "delta/spinal/ros_msgs.hpp"
 #include "delta/spinal/spinal_msgs.hpp"
 
@@ -13,7 +14,8 @@ namespace {
 std::vector<uint8_t> Bytes(std::string hex) {
   std::vector<uint8_t> b;
   std::erase(hex, ' ');
-  for (size_t i = 0; i + 1 < hex.size(); i += 2) b.push_back(static_cast<uint8_t>(std::stoi(hex.substr(i, 2), nullptr, 16)));
+  for (size_t i = 0; i + 1 < hex.size(); i += 2)
+    b.push_back(static_cast<uint8_t>(std::stoi(hex.substr(i, 2), nullptr, 16)));
   return b;
 }
 
@@ -21,10 +23,12 @@ TEST(FrameTest, EncodesTheReferenceFrames) {
   EXPECT_EQ(EncodeFrame(kTopicPublisher, {}), Bytes("ff fe 00 00 ff 00 00 ff"));
   EXPECT_EQ(EncodeFrame(kTopicTxStop, {}), Bytes("ff fe 00 00 ff 0b 00 f4"));
   EXPECT_EQ(EncodeMessage(kTopicTime, Time{}), Bytes("ff fe 08 00 f7 0a 00 00 00 00 00 00 00 00 00 f5"));
-  EXPECT_EQ(EncodeMessage(kTopicTime, Time{Ros1Time{1700000000, 123456789}}), Bytes("ff fe 08 00 f7 0a 00 00 f1 53 65 15 cd 5b 07 08"));
+  EXPECT_EQ(EncodeMessage(kTopicTime, Time{Ros1Time{1700000000, 123456789}}),
+            Bytes("ff fe 08 00 f7 0a 00 00 f1 53 65 15 cd 5b 07 08"));
   EXPECT_EQ(EncodeMessage(100, FlightConfigCmd{160}), Bytes("ff fe 01 00 fe 64 00 a0 fb"));
   EXPECT_EQ(EncodeMessage(kTopicLog, Log{2, "hello"}), Bytes("ff fe 0a 00 f5 07 00 02 05 00 00 00 68 65 6c 6c 6f dd"));
-  const auto info = EncodeMessage(kTopicPublisher, TopicInfo{150, "imu", "spinal/Imu", "ae078a6cf2a27bba55c15c4ea83c6817", 1024});
+  const auto info =
+      EncodeMessage(kTopicPublisher, TopicInfo{150, "imu", "spinal/Imu", "ae078a6cf2a27bba55c15c4ea83c6817", 1024});
   ASSERT_EQ(info.size(), 63u + 8u);
   EXPECT_EQ(std::vector<uint8_t>(info.begin(), info.begin() + 7), Bytes("ff fe 3f 00 c0 00 00"));
   EXPECT_EQ(info.back(), 0xf2);
@@ -32,7 +36,8 @@ TEST(FrameTest, EncodesTheReferenceFrames) {
 
 std::vector<uint8_t> Stream() {
   std::vector<uint8_t> s;
-  for (const auto& f : {EncodeMessage(kTopicLog, Log{2, "hello"}), EncodeMessage(150, ServoStates{{1, 2}, {ServoState{0, 2048, 35, 10, 0}}}),
+  for (const auto& f : {EncodeMessage(kTopicLog, Log{2, "hello"}),
+                        EncodeMessage(150, ServoStates{{1, 2}, {ServoState{0, 2048, 35, 10, 0}}}),
                         EncodeFrame(kTopicPublisher, {}), EncodeMessage(kTopicTime, Time{Ros1Time{5, 6}})}) {
     s.insert(s.end(), f.begin(), f.end());
   }
@@ -70,7 +75,9 @@ TEST(FrameTest, ResynchronisesAfterGarbageAndCorruptFrames) {
   auto bad_header = EncodeFrame(kTopicTime, std::vector<uint8_t>(8, 0));
   bad_header[4] ^= 0x01;
   const auto good = EncodeMessage(kTopicLog, Log{2, "hello"});
-  for (const std::vector<uint8_t>* part : std::initializer_list<const std::vector<uint8_t>*>{&bad_body, &bad_header, &good}) s.insert(s.end(), part->begin(), part->end());
+  for (const std::vector<uint8_t>* part :
+       std::initializer_list<const std::vector<uint8_t>*>{&bad_body, &bad_header, &good})
+    s.insert(s.end(), part->begin(), part->end());
   FrameDecoder d;
   std::vector<Frame> out;
   d.Feed(s, out);

@@ -31,7 +31,8 @@ void CommandBlend::Apply(double t_s, msg::ActuatorCommand& c) {
       // the ground's they pointed a thrusting rotor at the floor). Into the ground allocator,
       // vectoring goes along the shorter way round.
       if (c.allocator != delta_msg_ALLOC_FLIGHT) {
-        c.vectoring_rad[i] = from_.vectoring_rad[i] + s * std::remainder(c.vectoring_rad[i] - from_.vectoring_rad[i], 2.0 * M_PI);
+        c.vectoring_rad[i] =
+            from_.vectoring_rad[i] + s * std::remainder(c.vectoring_rad[i] - from_.vectoring_rad[i], 2.0 * M_PI);
       }
     }
   }

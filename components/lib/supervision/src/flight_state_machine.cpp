@@ -6,11 +6,13 @@
 namespace delta::supervision {
 
 bool FlightStateMachine::motors_armed() const {
-  return state_ == delta_msg_FS_ARM_ON || state_ == delta_msg_FS_TAKEOFF || state_ == delta_msg_FS_HOVER || state_ == delta_msg_FS_LAND ||
-         state_ == delta_msg_FS_STOP || state_ == delta_msg_FS_FORCE_LANDING;
+  return state_ == delta_msg_FS_ARM_ON || state_ == delta_msg_FS_TAKEOFF || state_ == delta_msg_FS_HOVER ||
+         state_ == delta_msg_FS_LAND || state_ == delta_msg_FS_STOP || state_ == delta_msg_FS_FORCE_LANDING;
 }
 
-bool FlightStateMachine::hold_integrators() const { return (state_ == delta_msg_FS_TAKEOFF && !airborne_) || state_ == delta_msg_FS_STOP; }
+bool FlightStateMachine::hold_integrators() const {
+  return (state_ == delta_msg_FS_TAKEOFF && !airborne_) || state_ == delta_msg_FS_STOP;
+}
 
 double FlightStateMachine::thrust_scale() const {
   if (state_ != delta_msg_FS_STOP) return 1.0;
@@ -36,7 +38,8 @@ void FlightStateMachine::StartTakeoff(double t, const SupervisorInputs& in) {
   floor_contact_z_ = in.contact_z_m;
   floor_cog_z_ = in.p_W.z();
   airborne_ = false;
-  const double climb_s = std::max(1.875 * p_.takeoff_height_m / p_.takeoff_climb_speed_mps, 0.5);  // peak of min-jerk: 1.875 h / T
+  const double climb_s =
+      std::max(1.875 * p_.takeoff_height_m / p_.takeoff_climb_speed_mps, 0.5);  // peak of min-jerk: 1.875 h / T
   climb_.emplace(in.p_W.z(), in.p_W.z() + p_.takeoff_height_m, climb_s, control::StandUpShape::kMinimumJerk);
   target_.p = in.p_W;
   target_.yaw = in.yaw;
@@ -54,7 +57,8 @@ void FlightStateMachine::UpdateTakeoff(double t, const SupervisorInputs& in) {
                     (in.p_W - target_.p).head<2>().norm() < p_.xy_convergent_thresh_m;
   if (conv && converged_since_ < 0) converged_since_ = t;
   if (!conv) converged_since_ = -1;
-  if (conv && t - converged_since_ >= p_.hover_convergent_duration_s) Go(delta_msg_FS_HOVER, t, "takeoff height reached");
+  if (conv && t - converged_since_ >= p_.hover_convergent_duration_s)
+    Go(delta_msg_FS_HOVER, t, "takeoff height reached");
 }
 
 void FlightStateMachine::UpdateLand(double t, double dt, const SupervisorInputs& in) {
@@ -77,11 +81,13 @@ void FlightStateMachine::UpdateLand(double t, double dt, const SupervisorInputs&
   if (t < land_deadline_s_) return;
   char b[200];
   if (std::abs(in.v_W.z()) < p_.land_vel_convergent_thresh_mps && in.imu_at_rest) {
-    std::snprintf(b, sizeof b, "landing blocked: at rest %.3f m above the take-off floor after %.1f s; thrust to idle", sig.height_m, t - entered_s_);
+    std::snprintf(b, sizeof b, "landing blocked: at rest %.3f m above the take-off floor after %.1f s; thrust to idle",
+                  sig.height_m, t - entered_s_);
     Go(delta_msg_FS_STOP, t, b);
   } else {
-    std::snprintf(b, sizeof b, "landing did not touch down within %.1f s (%.3f m above the floor, %.3f m/s): force landing", t - entered_s_, sig.height_m,
-                  in.v_W.z());
+    std::snprintf(b, sizeof b,
+                  "landing did not touch down within %.1f s (%.3f m above the floor, %.3f m/s): force landing",
+                  t - entered_s_, sig.height_m, in.v_W.z());
     Go(delta_msg_FS_FORCE_LANDING, t, b);
   }
 }
@@ -100,14 +106,17 @@ void FlightStateMachine::Go(delta_msg_FlightState s, double t, std::string why) 
 }
 
 bool FlightStateMachine::AdoptArmedBoard(double t, delta_msg_BoardArmState board, bool on_frames) {
-  if (state_ != delta_msg_FS_ARM_OFF || (board != delta_msg_BOARD_ARMED && board != delta_msg_BOARD_FORCE_LANDING)) return false;
+  if (state_ != delta_msg_FS_ARM_OFF || (board != delta_msg_BOARD_ARMED && board != delta_msg_BOARD_FORCE_LANDING))
+    return false;
   if (on_frames) {
-    Go(delta_msg_FS_ARM_OFF, t, std::string("board found ") + (board == delta_msg_BOARD_ARMED ? "armed" : "force landing") +
-                                    " at supervisor start-up, the robot on its frames: motors stopped");
+    Go(delta_msg_FS_ARM_OFF, t,
+       std::string("board found ") + (board == delta_msg_BOARD_ARMED ? "armed" : "force landing") +
+           " at supervisor start-up, the robot on its frames: motors stopped");
     return true;
   }
   Go(delta_msg_FS_FORCE_LANDING, t,
-     std::string("board found ") + (board == delta_msg_BOARD_ARMED ? "armed" : "force landing") + " at supervisor start-up: force landing, disarm at rest");
+     std::string("board found ") + (board == delta_msg_BOARD_ARMED ? "armed" : "force landing") +
+         " at supervisor start-up: force landing, disarm at rest");
   // The board has been landing since the predecessor died (its stream went stale 200 ms after):
   // the rest check alone decides, without the minimum time in FORCE_LANDING.
   adopted_ = true;
@@ -199,11 +208,15 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
   };
   const bool flying = state_ == delta_msg_FS_TAKEOFF || state_ == delta_msg_FS_HOVER || state_ == delta_msg_FS_LAND;
   // Failsafes first: they win over any request.
-  if (flying && !in.estimator_healthy) Go(delta_msg_FS_FORCE_LANDING, t, "failsafe: estimator unhealthy (" + in.estimator_reason + ")");
-  else if (flying && !in.allocator_alive) Go(delta_msg_FS_FORCE_LANDING, t, "failsafe: " + in.allocator_reason);
+  if (flying && !in.estimator_healthy)
+    Go(delta_msg_FS_FORCE_LANDING, t, "failsafe: estimator unhealthy (" + in.estimator_reason + ")");
+  else if (flying && !in.allocator_alive)
+    Go(delta_msg_FS_FORCE_LANDING, t, "failsafe: " + in.allocator_reason);
   else if ((flying || state_ == delta_msg_FS_STOP) && in.board_arm == delta_msg_BOARD_FORCE_LANDING) {
-    Go(delta_msg_FS_FORCE_LANDING, t, "failsafe: the board is force landing (its own failsafe or the bridge's); following it");
-  } else if ((state_ == delta_msg_FS_ARM_ON || state_ == delta_msg_FS_START) && in.board_arm == delta_msg_BOARD_FORCE_LANDING) {
+    Go(delta_msg_FS_FORCE_LANDING, t,
+       "failsafe: the board is force landing (its own failsafe or the bridge's); following it");
+  } else if ((state_ == delta_msg_FS_ARM_ON || state_ == delta_msg_FS_START) &&
+             in.board_arm == delta_msg_BOARD_FORCE_LANDING) {
     Go(delta_msg_FS_ARM_OFF, t, "failsafe: the board is force landing on the ground: motors stopped");
   }
   // The operator's link died while it had control: nobody steers any more, land here.
@@ -215,7 +228,8 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
     StartLand(t, in, "failsafe: battery low, landing");
   }
   switch (req) {
-    case Request::kNone: break;
+    case Request::kNone:
+      break;
     case Request::kArm:
       if (state_ != delta_msg_FS_ARM_OFF) return refuse("arm: already armed or flying");
       // The pre-arm checks name the board before the estimator (a refused IMU topic starves both).
@@ -264,8 +278,7 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
     case delta_msg_FS_STOP:
       if (dt_state >= p_.stop_ramp_s) Go(delta_msg_FS_ARM_OFF, t, "landed: motors stopped");
       break;
-    case delta_msg_FS_FORCE_LANDING:
-    {
+    case delta_msg_FS_FORCE_LANDING: {
       // The board ramps the thrust down itself; once at rest, stop. Without a healthy estimator
       // (mocap lost: its velocity drifts on the IMU alone) the IMU's own reading decides.
       // The IMU alone: with no command the board descends on its thrust ramp (the bridge's
@@ -277,8 +290,10 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
       const bool still = in.imu_at_rest;
       if (still && converged_since_ < 0) converged_since_ = t;
       if (!still) converged_since_ = -1;
-      if ((adopted_ || dt_state > p_.force_landing_to_halt_s) && still && t - converged_since_ >= p_.land_check_duration_s)
-        Go(delta_msg_FS_ARM_OFF, t, in.estimator_healthy ? "force landing finished: at rest" : "force landing finished: at rest (IMU)");
+      if ((adopted_ || dt_state > p_.force_landing_to_halt_s) && still &&
+          t - converged_since_ >= p_.land_check_duration_s)
+        Go(delta_msg_FS_ARM_OFF, t,
+           in.estimator_healthy ? "force landing finished: at rest" : "force landing finished: at rest (IMU)");
       break;
     }
     default:

@@ -7,8 +7,8 @@
 #include <Eigen/Geometry>
 
 #include "delta/control/allocation_frame.hpp"
-#include "delta/msg/reflect.hpp"
 #include "delta/model/kinematics.hpp"
+#include "delta/msg/reflect.hpp"
 
 namespace delta::supervision {
 
@@ -29,7 +29,9 @@ std::string Fmt(const char* f, double a, double b) {
 
 GroundModeMachine::GroundModeMachine(GroundParams p) : p_(p) {}
 
-bool GroundModeMachine::lying(const Eigen::Matrix3d& R_WB) const { return control::PlaneTilt(R_WB) < p_.lying_thresh_rad; }
+bool GroundModeMachine::lying(const Eigen::Matrix3d& R_WB) const {
+  return control::PlaneTilt(R_WB) < p_.lying_thresh_rad;
+}
 
 Eigen::Vector3d GroundModeMachine::AttitudeError(const Eigen::Matrix3d& R_WB, const BaselinkReference& ref) {
   const Eigen::Matrix3d E = Rz(ref.rpy.z()).transpose() * R_WB * FromRpy(ref.rpy).transpose() * Rz(ref.rpy.z());
@@ -38,7 +40,8 @@ Eigen::Vector3d GroundModeMachine::AttitudeError(const Eigen::Matrix3d& R_WB, co
 }
 
 bool GroundModeMachine::Standing(double t, const Eigen::Matrix3d& R_WB) const {
-  return mode_ == delta_msg_GM_STANDING && t - t0_ >= profile_.duration() && std::abs(control::PlaneTilt(R_WB) - M_PI / 2) < p_.standing_converged_rad;
+  return mode_ == delta_msg_GM_STANDING && t - t0_ >= profile_.duration() &&
+         std::abs(control::PlaneTilt(R_WB) - M_PI / 2) < p_.standing_converged_rad;
 }
 
 bool GroundModeMachine::Stand(double t, const Eigen::Matrix3d& R_WB, std::string* error) {
@@ -56,7 +59,8 @@ bool GroundModeMachine::Stand(double t, const Eigen::Matrix3d& R_WB, std::string
   return true;
 }
 
-bool GroundModeMachine::Roll(double t, double pitch_rate, double yaw_rate, const Eigen::Matrix3d& R_WB, std::string* error) {
+bool GroundModeMachine::Roll(double t, double pitch_rate, double yaw_rate, const Eigen::Matrix3d& R_WB,
+                             std::string* error) {
   if (!std::isfinite(pitch_rate) || std::abs(pitch_rate) > p_.max_pitch_rate_radps) {
     *error = Fmt("roll: pitch rate %g rad/s outside +-%g rad/s", pitch_rate, p_.max_pitch_rate_radps);
     return false;
@@ -66,8 +70,10 @@ bool GroundModeMachine::Roll(double t, double pitch_rate, double yaw_rate, const
     return false;
   }
   if (mode_ != delta_msg_GM_ROLLING && !Standing(t, R_WB)) {
-    *error = mode_ == delta_msg_GM_STANDING ? Fmt("roll: not standing yet (link plane at %.3f rad, stand-up %.1f s in)", control::PlaneTilt(R_WB), t - t0_)
-                                            : std::string("roll: stand first (now ") + std::string(msg::EnumName(mode_)) + ")";
+    *error = mode_ == delta_msg_GM_STANDING
+                 ? Fmt("roll: not standing yet (link plane at %.3f rad, stand-up %.1f s in)", control::PlaneTilt(R_WB),
+                       t - t0_)
+                 : std::string("roll: stand first (now ") + std::string(msg::EnumName(mode_)) + ")";
     return false;
   }
   ref_.rpy.x() = M_PI / 2;
@@ -103,7 +109,8 @@ bool GroundModeMachine::Fly(const Eigen::Matrix3d& R_WB, std::string* error) {
     return false;
   }
   if (mode_ != delta_msg_GM_DOWN || !lying(R_WB)) {
-    *error = Fmt("fly: lie down first (link plane at %.3f rad from horizontal, limit %.3f)", control::PlaneTilt(R_WB), p_.lying_thresh_rad);
+    *error = Fmt("fly: lie down first (link plane at %.3f rad from horizontal, limit %.3f)", control::PlaneTilt(R_WB),
+                 p_.lying_thresh_rad);
     return false;
   }
   mode_ = delta_msg_GM_FLYING;

@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include "delta/supervision/flight_state_machine.hpp"
+
+#include <gtest/gtest.h>
 
 namespace delta::supervision {
 namespace {
@@ -58,7 +58,8 @@ TEST(FlightStateMachineTest, ArmTakeoffHoverLandSequence) {
   }
   EXPECT_EQ(sm.state(), delta_msg_FS_STOP);
   EXPECT_NEAR(t - land_t, 0.8 / 0.3 + 0.3, 0.1);
-  EXPECT_EQ(sm.reason(), "touchdown: 0.000 m above the floor, 0.000 m/s, IMU at rest, thrust at 81 % of hover; thrust to idle");
+  EXPECT_EQ(sm.reason(),
+            "touchdown: 0.000 m above the floor, 0.000 m/s, IMU at rest, thrust at 81 % of hover; thrust to idle");
   EXPECT_TRUE(sm.hold_integrators());
   EXPECT_TRUE(sm.motors_armed());
   sm.Update(t + 0.5, Tracking(sm, 29.0), Request::kNone, nullptr);
@@ -82,7 +83,8 @@ TEST(FlightStateMachineTest, ALandingOnSomethingEndsInArmOffWithTheReason) {
   blocked.imu_at_rest = true;
   blocked.thrust_N = 30.0;
   const double land_t = t;
-  for (; t < land_t + 30.0 && sm.state() == delta_msg_FS_LAND; t += 0.01) sm.Update(t, blocked, Request::kNone, nullptr);
+  for (; t < land_t + 30.0 && sm.state() == delta_msg_FS_LAND; t += 0.01)
+    sm.Update(t, blocked, Request::kNone, nullptr);
   EXPECT_EQ(sm.state(), delta_msg_FS_STOP);
   EXPECT_NEAR(t - land_t, 0.8 / 0.3 + 8.0, 0.05) << "the expected descent plus land_timeout_s";
   EXPECT_EQ(sm.reason().rfind("landing blocked: at rest 0.300 m above the take-off floor", 0), 0u) << sm.reason();
@@ -91,11 +93,13 @@ TEST(FlightStateMachineTest, ALandingOnSomethingEndsInArmOffWithTheReason) {
   sm2.Update(0.0, Healthy(), Request::kArm, nullptr);
   sm2.Update(0.5, Healthy(), Request::kNone, nullptr);
   sm2.Update(0.6, Healthy(), Request::kTakeoff, nullptr);
-  for (t = 0.6; t < 15.0 && sm2.state() == delta_msg_FS_TAKEOFF; t += 0.01) sm2.Update(t, Tracking(sm2), Request::kNone, nullptr);
+  for (t = 0.6; t < 15.0 && sm2.state() == delta_msg_FS_TAKEOFF; t += 0.01)
+    sm2.Update(t, Tracking(sm2), Request::kNone, nullptr);
   sm2.Update(t, Tracking(sm2), Request::kLand, nullptr);
   auto hovering = Healthy(0.3);
   hovering.v_W.z() = 0.2;
-  for (const double t0 = t; t < t0 + 30.0 && sm2.state() == delta_msg_FS_LAND; t += 0.01) sm2.Update(t, hovering, Request::kNone, nullptr);
+  for (const double t0 = t; t < t0 + 30.0 && sm2.state() == delta_msg_FS_LAND; t += 0.01)
+    sm2.Update(t, hovering, Request::kNone, nullptr);
   EXPECT_EQ(sm2.state(), delta_msg_FS_FORCE_LANDING);
   EXPECT_EQ(sm2.reason().rfind("landing did not touch down within", 0), 0u) << sm2.reason();
 }
@@ -150,10 +154,11 @@ TEST_P(FailsafeTest, FlyingFailuresForceALandingAndSayWhy) {
   EXPECT_EQ(sm.reason(), GetParam().reason);
 }
 
-INSTANTIATE_TEST_SUITE_P(All, FailsafeTest,
-                         ::testing::Values(FailsafeCase{"estimator", false, true, "failsafe: estimator unhealthy (mocap timeout)"},
-                                           FailsafeCase{"allocator", true, false, "failsafe: flight allocator command stale"}),
-                         [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(
+    All, FailsafeTest,
+    ::testing::Values(FailsafeCase{"estimator", false, true, "failsafe: estimator unhealthy (mocap timeout)"},
+                      FailsafeCase{"allocator", true, false, "failsafe: flight allocator command stale"}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 // Mocap lost: the estimator's velocity is not to be trusted, so only the IMU at rest ends the
 // force landing, and only after it has stayed at rest for the land check duration.
@@ -175,7 +180,6 @@ TEST(FlightStateMachineTest, ForceLandingWithoutEstimatorHaltsOnlyOnceTheImuIsAt
   EXPECT_EQ(sm.reason(), "force landing finished: at rest (IMU)");
 }
 
-
 // After an IMU gap the estimator's velocity and position swing on a robot resting on the floor:
 // the force landing ends on the IMU at rest, whatever the estimate says; while the IMU reads the
 // board's thrust deficit (descending) it does not.
@@ -189,14 +193,14 @@ TEST(FlightStateMachineTest, ForceLandingEndsOnTheImuAtRestNotOnTheEstimate) {
   ASSERT_EQ(sm.state(), delta_msg_FS_FORCE_LANDING);
   in.imu_at_rest = false;  // descending on the ramp: the IMU reads the deficit
   for (; t < 3.0; t += 0.01) {
-    in.v_W.z() = 0.0;      // an estimate that happens to look still must not end it
+    in.v_W.z() = 0.0;  // an estimate that happens to look still must not end it
     sm.Update(t, in, Request::kNone, nullptr);
   }
   EXPECT_EQ(sm.state(), delta_msg_FS_FORCE_LANDING);
   in.imu_at_rest = true;
   const double rest_from = t;
   for (; t < rest_from + 0.7; t += 0.01) {
-    in.v_W.z() = 0.7 * std::sin(3.0 * t);  // the velocity state swinging
+    in.v_W.z() = 0.7 * std::sin(3.0 * t);   // the velocity state swinging
     in.p_W.z() = 0.05 * std::sin(2.0 * t);  // and the position drifting
     sm.Update(t, in, Request::kNone, nullptr);
   }
@@ -224,14 +228,16 @@ TEST(FlightStateMachineTest, AnArmedBoardFoundAtStartUpIsForceLandedInTheAirAndS
   EXPECT_EQ(frames.reason(), "board found armed at supervisor start-up, the robot on its frames: motors stopped");
   FlightStateMachine disarmed;
   EXPECT_FALSE(disarmed.AdoptArmedBoard(5.0, delta_msg_BOARD_DISARMED, false));
-  EXPECT_FALSE(disarmed.AdoptArmedBoard(5.0, delta_msg_BOARD_UNKNOWN, false)) << "unknown: the bridge's ARM_OFF level decides";
+  EXPECT_FALSE(disarmed.AdoptArmedBoard(5.0, delta_msg_BOARD_UNKNOWN, false))
+      << "unknown: the bridge's ARM_OFF level decides";
 }
 
 // Hovering at 0.8 m from t = 10 s (the climb takes 7.5 s, then 1 s converged).
 constexpr double kHoverAt = 10.0;
 FlightStateMachine Hovering() {
   FlightStateMachine sm = TakingOff();
-  for (double t = 0.7; t < kHoverAt - 0.005; t += 0.01) sm.Update(t, Healthy(sm.target().p.z()), Request::kNone, nullptr);
+  for (double t = 0.7; t < kHoverAt - 0.005; t += 0.01)
+    sm.Update(t, Healthy(sm.target().p.z()), Request::kNone, nullptr);
   return sm;
 }
 

@@ -1,12 +1,12 @@
 // The ground modes and their baselink references, on an injected clock and attitudes.
-#include <gtest/gtest.h>
+#include "delta/supervision/ground_mode_machine.hpp"
 
 #include <cmath>
 
 #include <Eigen/Geometry>
+#include <gtest/gtest.h>
 
 #include "delta/control/allocation_frame.hpp"
-#include "delta/supervision/ground_mode_machine.hpp"
 
 namespace delta::supervision {
 namespace {
@@ -63,7 +63,8 @@ TEST_F(GroundModeTest, RollingAdvancesPitchAndYawByTheirRatesWhileTheWheelKeepsU
   EXPECT_GT(ref_.rpy.y() - p0, 4 * M_PI);
   // A wheel that stalls (0.3 rad behind) stops the targets.
   const BaselinkReference before = ref_;
-  const Eigen::Matrix3d stalled = FromReference(before) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d stalled =
+      FromReference(before) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   EXPECT_GT(std::abs(GroundModeMachine::AttitudeError(stalled, before).y()), 0.2);
   ref_ = g_.Update(t_ + 0.01, stalled);
   EXPECT_DOUBLE_EQ(ref_.rpy.y(), before.rpy.y());
@@ -133,7 +134,8 @@ TEST(CommandBlendTest, HandOverRampsFromTheLastCommandAndStoppingIsImmediate) {
     b.Apply(t, f);
     max_step = std::max(max_step, std::abs(f.thrust_N[0] - previous));
     previous = f.thrust_N[0];
-    EXPECT_EQ(f.vectoring_rad[0], -3.0) << "the flight allocator's vectoring stands (it continues from the gimbals itself)";
+    EXPECT_EQ(f.vectoring_rad[0], -3.0)
+        << "the flight allocator's vectoring stands (it continues from the gimbals itself)";
   }
   EXPECT_EQ(previous, 12.0);
   EXPECT_LT(max_step, 8.0 * 0.01 / 0.3 + 1e-9) << "8 N over 0.3 s in 10 ms steps";

@@ -1,7 +1,8 @@
-#include <gtest/gtest.h>
+#include "delta/supervision/pre_arm_checks.hpp"
+
 #include <cmath>
 
-#include "delta/supervision/pre_arm_checks.hpp"
+#include <gtest/gtest.h>
 
 namespace delta::supervision {
 namespace {
@@ -33,18 +34,23 @@ TEST(PreArmChecksTest, EachCheckRefusesWithItsName) {
     void (*spoil)(PreArmInputs&);
   };
   const Case cases[] = {
-      {"estimator: unhealthy (mocap timeout)", [](PreArmInputs& p) { p.estimator_healthy = false, p.estimator_reason = "mocap timeout"; }},
+      {"estimator: unhealthy (mocap timeout)",
+       [](PreArmInputs& p) { p.estimator_healthy = false, p.estimator_reason = "mocap timeout"; }},
       {"board: no status from the Spinal bridge", [](PreArmInputs& p) { p.board_status_fresh = false; }},
       {"board: link down", [](PreArmInputs& p) { p.board_link_up = false; }},
-      {"board: topic 'imu' refused: md5 mismatch", [](PreArmInputs& p) { p.board_error = "topic 'imu' refused: md5 mismatch"; }},
+      {"board: topic 'imu' refused: md5 mismatch",
+       [](PreArmInputs& p) { p.board_error = "topic 'imu' refused: md5 mismatch"; }},
       {"board: arm state unknown (no ARM_OFF acknowledged since the bridge started; it is re-sent at 2 Hz)",
        [](PreArmInputs& p) { p.board_arm = delta_msg_BOARD_UNKNOWN; }},
       {"board: still armed (ARM_OFF not acknowledged)", [](PreArmInputs& p) { p.board_arm = delta_msg_BOARD_ARMED; }},
-      {"board: force landing (ARM_OFF not acknowledged)", [](PreArmInputs& p) { p.board_arm = delta_msg_BOARD_FORCE_LANDING; }},
+      {"board: force landing (ARM_OFF not acknowledged)",
+       [](PreArmInputs& p) { p.board_arm = delta_msg_BOARD_FORCE_LANDING; }},
       {"battery: no voltage reading from the board", [](PreArmInputs& p) { p.battery_fresh = false; }},
       {"battery: 20.40 V below the low-voltage threshold 21.00 V", [](PreArmInputs& p) { p.battery_V = 20.4; }},
-      {"servos: 0 joint and 0 gimbal states, the description has 2 and 3", [](PreArmInputs& p) { p.joints_rad.clear(), p.gimbal_count = 0; }},
-      {"servos: q2 = 2.2 rad outside the joint limits [-3.141593, 2.094395]", [](PreArmInputs& p) { p.joints_rad[1] = 2.2; }},
+      {"servos: 0 joint and 0 gimbal states, the description has 2 and 3",
+       [](PreArmInputs& p) { p.joints_rad.clear(), p.gimbal_count = 0; }},
+      {"servos: q2 = 2.2 rad outside the joint limits [-3.141593, 2.094395]",
+       [](PreArmInputs& p) { p.joints_rad[1] = 2.2; }},
       {"allocator: no fresh flight allocator command", [](PreArmInputs& p) { p.allocator_fresh = false; }},
       {"allocator: the flight allocator does not solve for this shape (stage SLSQP, solver failed)",
        [](PreArmInputs& p) { p.allocator_solving = false, p.allocator_reason = "stage SLSQP, solver failed"; }},
@@ -63,7 +69,9 @@ TEST(PreArmChecksTest, ARefusedTopicIsNamedBeforeTheEstimatorItStarves) {
   p.estimator_reason = "no IMU yet";
   p.board_refused_topics = 1;
   p.board_error = "negotiation: topic 'imu' (spinal/Imu): md5 mismatch, expected a, received b; topic refused";
-  EXPECT_EQ(FirstFailedPreArmCheck(p), "board: 1 topic(s) refused in negotiation; negotiation: topic 'imu' (spinal/Imu): md5 mismatch, expected a, received b; topic refused");
+  EXPECT_EQ(FirstFailedPreArmCheck(p),
+            "board: 1 topic(s) refused in negotiation; negotiation: topic 'imu' (spinal/Imu): md5 mismatch, expected "
+            "a, received b; topic refused");
 }
 
 TEST(PreArmChecksTest, AJointAtItsLimitWithinTheServoResolutionPasses) {

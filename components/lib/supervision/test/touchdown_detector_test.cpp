@@ -1,8 +1,7 @@
-#include <gtest/gtest.h>
+#include "delta/supervision/touchdown_detector.hpp"
 
 #include <gmock/gmock.h>
-
-#include "delta/supervision/touchdown_detector.hpp"
+#include <gtest/gtest.h>
 
 namespace delta::supervision {
 namespace {

@@ -27,9 +27,9 @@ struct ExecutorConfig {
 };
 
 struct RestartPolicy {
-  std::string policy = "no";         // no | on-failure | always
+  std::string policy = "no";  // no | on-failure | always
   double delay_s = 1.0;
-  int max_restarts = 3;              // within window_s
+  int max_restarts = 3;  // within window_s
   double window_s = 60.0;
 };
 
@@ -40,7 +40,7 @@ struct ProcessConfig {
   RestartPolicy restart;
   double sigterm_timeout_s = 3.0;
   std::vector<std::string> depends_on;
-  std::vector<std::string> params;   // resolved paths
+  std::vector<std::string> params;  // resolved paths
   std::vector<std::string> overrides;
   std::vector<ComponentInstance> components;
   std::vector<ExecutorConfig> executors;
@@ -59,7 +59,7 @@ struct Bringup {
   std::string path;
   std::optional<int> domain_id;
   std::string partition;
-  std::string dds_config;            // resolved path or ""
+  std::string dds_config;  // resolved path or ""
   bool sim_time = false;
   std::map<std::string, std::string> hosts;  // name -> address
   std::vector<ProcessConfig> processes;      // in file order

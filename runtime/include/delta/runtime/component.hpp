@@ -134,13 +134,20 @@ class Declarations {
  private:
   template <class T>
   static constexpr ParamType TypeOf() {
-    if constexpr (std::is_same_v<T, bool>) return ParamType::kBool;
-    else if constexpr (std::is_same_v<T, int64_t>) return ParamType::kInt;
-    else if constexpr (std::is_same_v<T, double>) return ParamType::kDouble;
-    else if constexpr (std::is_same_v<T, std::string>) return ParamType::kString;
-    else if constexpr (std::is_same_v<T, std::vector<double>>) return ParamType::kDoubleList;
-    else if constexpr (std::is_same_v<T, std::vector<int64_t>>) return ParamType::kIntList;
-    else return ParamType::kStringList;
+    if constexpr (std::is_same_v<T, bool>)
+      return ParamType::kBool;
+    else if constexpr (std::is_same_v<T, int64_t>)
+      return ParamType::kInt;
+    else if constexpr (std::is_same_v<T, double>)
+      return ParamType::kDouble;
+    else if constexpr (std::is_same_v<T, std::string>)
+      return ParamType::kString;
+    else if constexpr (std::is_same_v<T, std::vector<double>>)
+      return ParamType::kDoubleList;
+    else if constexpr (std::is_same_v<T, std::vector<int64_t>>)
+      return ParamType::kIntList;
+    else
+      return ParamType::kStringList;
   }
   void CheckNewPort(const std::string& name) {
     for (const auto& p : r_.inputs) {

@@ -8,9 +8,9 @@ namespace delta::runtime {
 
 struct DdsConfig {
   int domain_id = 0;
-  std::string xml;          // Cyclone configuration XML given to dds_create_domain
-  std::string source;       // where xml came from (file path or "built-in loopback default")
-  std::string partition;    // DDS partition on every publisher/subscriber ("" = default)
+  std::string xml;        // Cyclone configuration XML given to dds_create_domain
+  std::string source;     // where xml came from (file path or "built-in loopback default")
+  std::string partition;  // DDS partition on every publisher/subscriber ("" = default)
 };
 
 // The embedded copy of config/cyclonedds.xml.
@@ -20,7 +20,6 @@ const std::string& DefaultCycloneXml();
 // (DELTA_DOMAIN_ID, DELTA_DDS_CONFIG, DELTA_PARTITION), then the defaults.
 // domain_id < 0 and empty strings mean "not given". Throws ConfigError on an unreadable file
 // or an out-of-range domain id.
-DdsConfig ResolveDdsConfig(int domain_id = -1, const std::string& config_file = "",
-                           const std::string& partition = "");
+DdsConfig ResolveDdsConfig(int domain_id = -1, const std::string& config_file = "", const std::string& partition = "");
 
 }  // namespace delta::runtime

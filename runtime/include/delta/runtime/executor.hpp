@@ -36,13 +36,13 @@ struct ExecutorMember {
 };
 
 struct ExecutorSpec {
-  std::string name;                 // "<process>/<executor>"
-  std::optional<Duration> period;   // periodic activation ...
-  InputPortBase* trigger = nullptr; // ... or activation by new data on this input
-  uint32_t trigger_every = 1;       // ... on every n-th sample of it
+  std::string name;                  // "<process>/<executor>"
+  std::optional<Duration> period;    // periodic activation ...
+  InputPortBase* trigger = nullptr;  // ... or activation by new data on this input
+  uint32_t trigger_every = 1;        // ... on every n-th sample of it
   OutputMode mode = OutputMode::kChain;
   std::vector<ExecutorMember> members;
-  ThreadPolicy thread;              // applied by the executor's thread before it first runs
+  ThreadPolicy thread;  // applied by the executor's thread before it first runs
 };
 
 struct ExecutorStatsSnapshot {
@@ -109,9 +109,9 @@ class Executor final : public RunRequester {
   std::optional<Time> sim_next_;
   uint32_t ack_seq_ = 0, input_timeouts_ = 0;
   std::shared_ptr<spdlog::logger> sim_log_;
-  std::vector<ComponentRecord*> components_;     // distinct, in member order
+  std::vector<ComponentRecord*> components_;  // distinct, in member order
   std::vector<dds_instance_handle_t> own_writers_;
-  std::vector<std::optional<Time>> last_tick_;   // per member
+  std::vector<std::optional<Time>> last_tick_;  // per member
   std::vector<uint64_t> member_ticks_;
   std::atomic<bool> stop_{false};
   dds_entity_t guard_ = 0;
@@ -119,7 +119,7 @@ class Executor final : public RunRequester {
   std::atomic<bool> run_requested_{false};
   // Resets the run request; true if one was pending.
   bool TakeRunRequest();
-  mutable std::mutex mu_;                        // stats_, posted_
+  mutable std::mutex mu_;  // stats_, posted_
   std::vector<std::function<void()>> posted_;
   ExecutorStatsSnapshot counters_;
   SampleWindow durations_us_{1024};

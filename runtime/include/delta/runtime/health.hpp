@@ -21,9 +21,18 @@ class ComponentHealth {
     s_.state = s;
     if (s_.message != message) s_.message.assign(message);
   }
-  void CountTick() { std::lock_guard l(mu_); ++s_.ticks; }
-  void CountError() { std::lock_guard l(mu_); ++s_.errors; }
-  Snapshot Get() const { std::lock_guard l(mu_); return s_; }
+  void CountTick() {
+    std::lock_guard l(mu_);
+    ++s_.ticks;
+  }
+  void CountError() {
+    std::lock_guard l(mu_);
+    ++s_.errors;
+  }
+  Snapshot Get() const {
+    std::lock_guard l(mu_);
+    return s_;
+  }
 
  private:
   mutable std::mutex mu_;

@@ -16,9 +16,9 @@
 namespace delta::runtime {
 
 struct HostOptions {
-  std::string process;                       // process name (participant, heartbeats)
+  std::string process;  // process name (participant, heartbeats)
   std::vector<ComponentInstance> components;
-  std::vector<ExecutorConfig> executors;     // steps not listed get a default executor each
+  std::vector<ExecutorConfig> executors;  // steps not listed get a default executor each
   std::vector<std::string> param_files;
   std::vector<std::string> overrides;
   bool sim_time = false;
@@ -72,7 +72,7 @@ class Host {
   std::atomic<bool> stop_{false};
   std::atomic<bool> failed_{false};
   dds_entity_t guard_ = 0;
-  std::mutex param_mu_;   // ParameterSet values: written on executor threads, read here
+  std::mutex param_mu_;  // ParameterSet values: written on executor threads, read here
 };
 
 // Blocks SIGINT/SIGTERM in the calling thread and every thread created afterwards (DDS threads

@@ -1,7 +1,7 @@
 #pragma once
 // Watches component heartbeats (published every kHeartbeatPeriod): who is alive (a heartbeat
-// within kHeartbeatLease and not STOPPING), their last reported state, and who died. Used by the supervisor, the launcher (readiness)
-// and `delta component list`.
+// within kHeartbeatLease and not STOPPING), their last reported state, and who died. Used by the supervisor, the
+// launcher (readiness) and `delta component list`.
 #include <map>
 #include <string>
 #include <vector>
@@ -13,8 +13,8 @@ namespace delta::runtime {
 
 struct ComponentView {
   msg::ComponentStatus last{};
-  Time received_at{};   // monitor clock
-  bool stopped = false; // announced its shutdown
+  Time received_at{};    // monitor clock
+  bool stopped = false;  // announced its shutdown
   bool alive = false;
 };
 

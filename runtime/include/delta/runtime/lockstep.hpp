@@ -84,8 +84,8 @@ struct LockstepOptions {
 // Counts of the run so far, for reports: clock samples sent versus steps.
 struct LockstepStats {
   uint64_t steps = 0;
-  uint64_t steps_with_work = 0;   // steps sent to at least one executor
-  uint64_t executor_steps = 0;    // clock samples sent (sum over executors)
+  uint64_t steps_with_work = 0;  // steps sent to at least one executor
+  uint64_t executor_steps = 0;   // clock samples sent (sum over executors)
 };
 
 class LockstepMaster {
@@ -97,7 +97,8 @@ class LockstepMaster {
   // acknowledged it. Throws std::runtime_error naming the executors seen so far when `timeout`
   // (wall) expires; returns false (step not complete) as soon as `cancelled` says so (shutdown
   // while waiting).
-  bool Step(Time t, std::chrono::milliseconds timeout = std::chrono::milliseconds(5000), const std::function<bool()>& cancelled = {});
+  bool Step(Time t, std::chrono::milliseconds timeout = std::chrono::milliseconds(5000),
+            const std::function<bool()>& cancelled = {});
   // An executor of the simulator's own process, stepped on the caller's thread inside Step()
   // (no DDS round trip); not counted in `expected_acks`. `clock` is the executor's ManualClock.
   void AddLocal(Executor& executor, ManualClock& clock);
@@ -111,11 +112,11 @@ class LockstepMaster {
  private:
   struct Party {
     uint64_t last_ack = 0;
-    bool seen = false;                                 // has acknowledged a step
+    bool seen = false;  // has acknowledged a step
     TopicCounts written;
     LockstepWake wake;
-    std::unique_ptr<Writer<msg::SimClock>> clock;      // remote, once targeting
-    Executor* local = nullptr;                         // in this process
+    std::unique_ptr<Writer<msg::SimClock>> clock;  // remote, once targeting
+    Executor* local = nullptr;                     // in this process
     ManualClock* local_clock = nullptr;
   };
   bool Targeting();

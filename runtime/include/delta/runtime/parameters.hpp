@@ -17,18 +17,18 @@ namespace delta::runtime {
 enum class ParamType { kBool, kInt, kDouble, kString, kDoubleList, kIntList, kStringList };
 std::string_view ParamTypeName(ParamType t);
 
-using ParamValue = std::variant<bool, int64_t, double, std::string, std::vector<double>,
-                                std::vector<int64_t>, std::vector<std::string>>;
+using ParamValue = std::variant<bool, int64_t, double, std::string, std::vector<double>, std::vector<int64_t>,
+                                std::vector<std::string>>;
 
 struct ParamSpec {
-  std::string name;         // dotted name within the component
+  std::string name;  // dotted name within the component
   ParamType type = ParamType::kDouble;
   ParamValue default_value;
   std::string unit;
   std::optional<double> min;  // numeric range, applied to every element of lists
   std::optional<double> max;
   std::string description;
-  bool dynamic = false;       // may change while running (applied between ticks)
+  bool dynamic = false;  // may change while running (applied between ticks)
 };
 
 // Converts a YAML node to a value of the declared type; throws ConfigError with `where`
@@ -41,7 +41,7 @@ std::string FormatParamValue(const ParamValue& v);  // YAML flow text
 // One raw value from a file or override, with its origin for error messages.
 struct RawParam {
   YAML::Node node;
-  std::string origin;   // "path:line" or "override 'x.y:=v'"
+  std::string origin;  // "path:line" or "override 'x.y:=v'"
 };
 
 // Parameter values gathered from files and overrides, before binding to schemas.
@@ -79,7 +79,9 @@ class ParameterSet {
 
   const ParamValue& Get(const std::string& name) const;
   template <class T>
-  const T& As(const std::string& name) const { return std::get<T>(Get(name)); }
+  const T& As(const std::string& name) const {
+    return std::get<T>(Get(name));
+  }
   // Validates and stores a new value (SET at runtime); throws ConfigError if read-only, unknown,
   // mistyped or out of range. Returns the parsed value.
   ParamValue Parse(const std::string& name, const std::string& yaml_text) const;

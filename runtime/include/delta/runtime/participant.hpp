@@ -28,8 +28,8 @@ class Entity {
 };
 
 struct ParticipantIdentity {
-  std::string name;     // process or tool name, e.g. "flight_core" or "delta-cli"
-  std::string host;     // defaults to gethostname()
+  std::string name;  // process or tool name, e.g. "flight_core" or "delta-cli"
+  std::string host;  // defaults to gethostname()
 };
 
 class Participant {

@@ -19,9 +19,9 @@ namespace delta::runtime {
 inline constexpr int kSimTimeExtraDepth = 64;
 
 struct InputOptions {
-  bool required = true;               // the step does not run without a valid sample
-  std::optional<Duration> max_age;    // older samples are invalid (checked by the executor)
-  size_t queue = 1;                   // samples kept per tick; >1 for request/command topics
+  bool required = true;             // the step does not run without a valid sample
+  std::optional<Duration> max_age;  // older samples are invalid (checked by the executor)
+  size_t queue = 1;                 // samples kept per tick; >1 for request/command topics
 };
 
 // Decides which received samples a tick may see. In simulated time a sample is visible only if
@@ -70,9 +70,7 @@ class InputPortBase {
   Time received_at() const { return received_at_; }
   Duration age(Time now) const { return now - received_at_; }
   // Has a sample and it is not older than max_age.
-  bool valid(Time now) const {
-    return has_value_ && (!options_.max_age || age(now) <= *options_.max_age);
-  }
+  bool valid(Time now) const { return has_value_ && (!options_.max_age || age(now) <= *options_.max_age); }
 
  protected:
   std::string name_, topic_;
@@ -197,8 +195,8 @@ class OutputPort final : public OutputPortBase {
   // Queues a sample for publication at the end of the step (chain) or period (LET).
   void Publish(const T& sample) {
     if (pending_.size() == kMaxPerTick) {
-      throw std::length_error("output '" + name_ + "' on '" + topic_ + "': more than " +
-                              std::to_string(kMaxPerTick) + " samples in one tick");
+      throw std::length_error("output '" + name_ + "' on '" + topic_ + "': more than " + std::to_string(kMaxPerTick) +
+                              " samples in one tick");
     }
     pending_.push_back(sample);
   }

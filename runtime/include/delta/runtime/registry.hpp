@@ -25,7 +25,8 @@ class ComponentRegistry {
   }
   template <class T>
   void Register(const std::string& type, std::string description) {
-    Register(type, [] { return std::make_unique<T>(); }, std::move(description));
+    Register(
+        type, [] { return std::make_unique<T>(); }, std::move(description));
   }
   std::unique_ptr<Component> Create(const std::string& type) const {
     auto it = entries_.find(type);

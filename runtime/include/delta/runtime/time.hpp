@@ -31,9 +31,7 @@ class Clock {
 class SteadyClock final : public Clock {
  public:
   Time Now() const override {
-    return Time{std::chrono::duration_cast<Duration>(
-                    std::chrono::steady_clock::now().time_since_epoch())
-                    .count()};
+    return Time{std::chrono::duration_cast<Duration>(std::chrono::steady_clock::now().time_since_epoch()).count()};
   }
 };
 

@@ -19,12 +19,10 @@ class Writer {
   Writer(Participant& p, std::string_view topic, QosClass c) : topic_(topic) {
     auto qos = WriterQos(c);
     dds_entity_t t = p.Topic(topic_, msg::MsgTraits<T>::descriptor());
-    writer_ = Entity(CheckDds(dds_create_writer(p.publisher(), t, qos.get(), nullptr),
-                              "creating writer on '" + topic_ + "'"));
+    writer_ = Entity(
+        CheckDds(dds_create_writer(p.publisher(), t, qos.get(), nullptr), "creating writer on '" + topic_ + "'"));
   }
-  void Write(const T& sample) const {
-    CheckDds(dds_write(writer_.get(), &sample), "writing '" + topic_ + "'");
-  }
+  void Write(const T& sample) const { CheckDds(dds_write(writer_.get(), &sample), "writing '" + topic_ + "'"); }
   // Number of matched readers (0 until discovery completed).
   uint32_t matched() const {
     dds_publication_matched_status_t st{};
@@ -51,12 +49,11 @@ template <class T>
 class Reader {
  public:
   Reader() = default;
-  Reader(Participant& p, std::string_view topic, QosClass c, const ReaderOptions& o = {})
-      : topic_(topic) {
+  Reader(Participant& p, std::string_view topic, QosClass c, const ReaderOptions& o = {}) : topic_(topic) {
     auto qos = ReaderQos(c, o);
     dds_entity_t t = p.Topic(topic_, msg::MsgTraits<T>::descriptor());
-    reader_ = Entity(CheckDds(dds_create_reader(p.subscriber(), t, qos.get(), nullptr),
-                              "creating reader on '" + topic_ + "'"));
+    reader_ = Entity(
+        CheckDds(dds_create_reader(p.subscriber(), t, qos.get(), nullptr), "creating reader on '" + topic_ + "'"));
   }
   // Appends up to `max` valid samples to `out`; returns how many were appended.
   size_t Take(std::vector<Received<T>>& out, size_t max) const {

@@ -51,10 +51,10 @@ class FlightAllocatorComponent final : public runtime::Component {
   control::FlightGains gains_;
   std::optional<control::FlightReference> hold_;
   control::EnvelopeLimits envelope_;
-  bool in_control_ = false;           // a flight setpoint was valid on the previous tick
-  Eigen::VectorXd last_phi_cmd_;      // the vectoring command continues from here
+  bool in_control_ = false;       // a flight setpoint was valid on the previous tick
+  Eigen::VectorXd last_phi_cmd_;  // the vectoring command continues from here
   Eigen::VectorXd last_thrust_cmd_;
-  unsigned recovering_ = 0;           // rotors whose thrust returns after a downward cut
+  unsigned recovering_ = 0;  // rotors whose thrust returns after a downward cut
   std::string last_note_;
 };
 

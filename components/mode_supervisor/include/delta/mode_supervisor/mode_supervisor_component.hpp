@@ -16,20 +16,20 @@
 // refused in MANIPULATION). Ground failsafes stop the motors (the frames carry the robot).
 //
 // inputs:  state (delta/robot_state), imu (delta/imu: touchdown while force landing), flight (delta/flight/command),
-//          request (delta/mode/command), trajectory (delta/trajectory: followed while hovering), battery (delta/battery),
-//          teleop (delta/teleop: velocity and yaw rate of the reference while the dead-man is held),
+//          request (delta/mode/command), trajectory (delta/trajectory: followed while hovering), battery
+//          (delta/battery), teleop (delta/teleop: velocity and yaw rate of the reference while the dead-man is held),
 //          board_status (delta/spinal/status: pre-arm check of the board link)
 // outputs: board (delta/spinal/command), setpoint (delta/setpoint), mode (delta/mode/state)
 #include <chrono>
 #include <memory>
 
+#include "delta/model/robot_description.hpp"
+#include "delta/runtime/component.hpp"
 #include "delta/supervision/board_arm_state.hpp"
 #include "delta/supervision/command_blend.hpp"
 #include "delta/supervision/flight_state_machine.hpp"
 #include "delta/supervision/ground_mode_machine.hpp"
 #include "delta/supervision/pre_arm_checks.hpp"
-#include "delta/model/robot_description.hpp"
-#include "delta/runtime/component.hpp"
 
 namespace delta::mode_supervisor {
 
@@ -58,7 +58,8 @@ class ModeSupervisorComponent final : public runtime::Component {
   runtime::OutputPort<msg::ActuatorCommand>* board_ = nullptr;
   runtime::OutputPort<msg::PoseSetpoint>* setpoint_ = nullptr;
   runtime::OutputPort<msg::ModeState>* mode_ = nullptr;
-  runtime::Param<double> takeoff_height_m_, climb_speed_mps_, goto_speed_mps_, low_voltage_V_, low_duration_s_, teleop_speed_mps_, teleop_yaw_rate_radps_;
+  runtime::Param<double> takeoff_height_m_, climb_speed_mps_, goto_speed_mps_, low_voltage_V_, low_duration_s_,
+      teleop_speed_mps_, teleop_yaw_rate_radps_;
   runtime::Param<std::string> robot_;
   std::unique_ptr<model::RobotDescription> desc_;
   std::unique_ptr<supervision::FlightStateMachine> sm_;
@@ -73,7 +74,8 @@ class ModeSupervisorComponent final : public runtime::Component {
   void HandleTeleop(const runtime::TickContext& ctx);
   // Ground modes: the ground allocator's command to the board and the baselink reference of the
   // ground mode machine; a hand-over between allocators is blended (no thrust jump).
-  bool HandleGroundRequest(double t, const supervision::SupervisorInputs& in, const msg::ModeCommand& r, std::string* error);
+  bool HandleGroundRequest(double t, const supervision::SupervisorInputs& in, const msg::ModeCommand& r,
+                           std::string* error);
   void SuperviseGround(double t, const supervision::SupervisorInputs& in, const runtime::TickContext& ctx);
   Eigen::Matrix3d MeasuredAttitude() const;
   std::unique_ptr<supervision::GroundModeMachine> gm_;

@@ -19,7 +19,7 @@ namespace delta::spinal_bridge {
 struct AnnouncedTopic {
   uint16_t id = 0;
   std::string name, type, md5;
-  std::string variant;      // firmware generation selected by the md5 ("" if unique)
+  std::string variant;  // firmware generation selected by the md5 ("" if unique)
   bool board_publishes = false;
   int32_t buffer_size = 0;
 };
@@ -27,15 +27,15 @@ struct AnnouncedTopic {
 struct HostStats {
   uint64_t frames_in = 0, frames_out = 0, bytes_out = 0;
   uint64_t time_requests = 0;
-  uint64_t refused_topics = 0;     // md5 or type unknown
-  uint64_t decode_errors = 0;      // payloads that did not match the announced type
-  uint64_t unknown_ids = 0;        // data on ids the board never announced
+  uint64_t refused_topics = 0;  // md5 or type unknown
+  uint64_t decode_errors = 0;   // payloads that did not match the announced type
+  uint64_t unknown_ids = 0;     // data on ids the board never announced
   uint64_t negotiations = 0;
 };
 
 class RosserialHost {
  public:
-  using Clock = std::function<spinal::Ros1Time()>;        // wall time sent to the board
+  using Clock = std::function<spinal::Ros1Time()>;  // wall time sent to the board
   using Handler = std::function<void(const AnnouncedTopic&, std::span<const uint8_t>)>;
   using ErrorSink = std::function<void(const std::string&)>;
 
@@ -55,8 +55,8 @@ class RosserialHost {
     const AnnouncedTopic* t = FindSubscriber(topic);
     if (!t) return Refuse("publish '" + topic + "': the board announced no subscriber with that name");
     if (t->type != T::kType || t->md5 != spinal::Md5Of<T>()) {
-      return Refuse("publish '" + topic + "': board expects " + t->type + " (md5 " + t->md5 + "), we have " + std::string(T::kType) +
-                    " (md5 " + spinal::Md5Of<T>() + ")");
+      return Refuse("publish '" + topic + "': board expects " + t->type + " (md5 " + t->md5 + "), we have " +
+                    std::string(T::kType) + " (md5 " + spinal::Md5Of<T>() + ")");
     }
     auto frame = spinal::EncodeMessage(t->id, msg);
     ++stats_.frames_out;

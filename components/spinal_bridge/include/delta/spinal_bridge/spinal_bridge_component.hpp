@@ -60,45 +60,46 @@ class SpinalBridgeComponent final : public runtime::Component {
   bool ack_valid_ = false, board_landing_ = false;
   runtime::Param<std::string> device_;
   runtime::Param<int64_t> baud_;
-  runtime::Param<double> reconnect_s_, max_thrust_N_, min_pwm_, max_pwm_, force_landing_thrust_N_, voltage_V_, device_wait_s_;
+  runtime::Param<double> reconnect_s_, max_thrust_N_, min_pwm_, max_pwm_, force_landing_thrust_N_, voltage_V_,
+      device_wait_s_;
   runtime::Param<std::vector<double>> polynomial_;
   runtime::Param<bool> lockstep_;
-  SerialPort ls_port_;                      // lockstep mode: used on the executor thread only
+  SerialPort ls_port_;  // lockstep mode: used on the executor thread only
   std::vector<uint8_t> ls_pending_;
   uint64_t ls_in_ = 0, ls_out_ = 0;
-  int io_wake_fd_ = -1;       // eventfd: a frame is waiting in outbox_ (real time)
+  int io_wake_fd_ = -1;  // eventfd: a frame is waiting in outbox_ (real time)
   void WakeIo();
   int64_t rx_stamp_ns_ = 0;  // receipt time of the bytes being parsed (guarded by host_mu_)
   void LockstepWrite(const std::vector<uint8_t>& bytes);
 
   std::unique_ptr<RosserialHost> host_;
-  std::mutex host_mu_;                      // guards host_; taken before mu_ (its handlers take mu_)
-  std::mutex mu_;                           // guards the queues and the link state
+  std::mutex host_mu_;  // guards host_; taken before mu_ (its handlers take mu_)
+  std::mutex mu_;       // guards the queues and the link state
   std::deque<msg::ImuSample> imu_in_;
   std::deque<msg::ServoStates> servo_in_;
   std::deque<msg::BatteryState> battery_in_;
   std::vector<std::vector<uint8_t>> outbox_;
-  bool board_armed_ = false;                // from flight_config_ack (FORCE_LANDING: still armed)
-  bool board_arm_known_ = false;            // an ack since this bridge (re)connected
+  bool board_armed_ = false;      // from flight_config_ack (FORCE_LANDING: still armed)
+  bool board_arm_known_ = false;  // an ack since this bridge (re)connected
   int64_t last_arm_off_ns_ = -1'000'000'000'000;
   static constexpr int64_t kArmOffRepeatNs = 500'000'000;
   bool connected_ = false;
   LinkCounters counters_;
   std::atomic<bool> stop_{false};
   std::thread io_;
-  bool commanding_ = false;                 // a fresh command stream is being forwarded
-  runtime::Time window_start_{};            // utilisation window (executor thread only)
+  bool commanding_ = false;       // a fresh command stream is being forwarded
+  runtime::Time window_start_{};  // utilisation window (executor thread only)
   uint64_t window_in_ = 0, window_out_ = 0;
   double rx_Bps_ = 0, tx_Bps_ = 0;
   int64_t ctx_now_ns_ = 0, last_attitude_ns_ = -1'000'000'000;
   runtime::SampleWindow chain_latency_us_{1000};
   int64_t last_chain_stamp_ns_ = 0;
-  uint32_t restarts_ = 0;                   // DELTA_RESTART_COUNT from the launcher
-  int64_t gap_from_ns_ = 0;                 // monotonic: the previous process's exit, or our start
-  double command_gap_s_ = -1.0;             // until the first command frame
+  uint32_t restarts_ = 0;        // DELTA_RESTART_COUNT from the launcher
+  int64_t gap_from_ns_ = 0;      // monotonic: the previous process's exit, or our start
+  double command_gap_s_ = -1.0;  // until the first command frame
   bool ticked_ = false;
   runtime::Time first_tick_{};
-  std::string attitude_error_;              // last gains/TAM value that did not fit int16 x 1000
+  std::string attitude_error_;  // last gains/TAM value that did not fit int16 x 1000
 };
 
 }  // namespace delta::spinal_bridge

@@ -23,13 +23,14 @@ using Wrench = Eigen::Matrix<double, 6, 1>;
 
 struct SequentialOptions {
   int max_iterations = 30;
-  double tolerance = 1e-10;      // on the wrench residual, N and Nm
+  double tolerance = 1e-10;  // on the wrench residual, N and Nm
 };
 
 // `warm_phi` (size n) seeds the vectoring directions and the branch; nullptr = cold start from
 // the zero-tilt solution.
-AllocationResult SolveFlightSequential(const model::RotorGeometry& g, const Wrench& w, const Eigen::VectorXd* warm_lambda,
-                                       const Eigen::VectorXd* warm_phi, const SequentialOptions& o = {});
+AllocationResult SolveFlightSequential(const model::RotorGeometry& g, const Wrench& w,
+                                       const Eigen::VectorXd* warm_lambda, const Eigen::VectorXd* warm_phi,
+                                       const SequentialOptions& o = {});
 
 AllocationResult SolveFlightLinear(const model::RotorGeometry& g, const Wrench& w);
 
@@ -37,15 +38,15 @@ struct SlsqpOptions {
   double xtol_rel = 1e-10;
   double constraint_tol = 1e-9;
   int max_evaluations = 500;
-  double max_time_s = 0.005;     // safety cap only; hitting it is reported as a failure
+  double max_time_s = 0.005;  // safety cap only; hitting it is reported as a failure
 };
 
 class FlightSlsqp {
  public:
   explicit FlightSlsqp(int n_rotors);
   ~FlightSlsqp();
-  AllocationResult Solve(const model::RotorGeometry& g, const Wrench& w, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0,
-                         const SlsqpOptions& o = {});
+  AllocationResult Solve(const model::RotorGeometry& g, const Wrench& w, const Eigen::VectorXd& lambda0,
+                         const Eigen::VectorXd& phi0, const SlsqpOptions& o = {});
 
  private:
   struct Impl;

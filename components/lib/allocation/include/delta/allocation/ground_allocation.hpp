@@ -31,7 +31,7 @@ class GroundSlsqp {
 
 struct GroundSequentialOptions {
   int max_iterations = 60;
-  double tolerance = 1e-7;       // moment residual (Nm) and constraint violation accepted
+  double tolerance = 1e-7;  // moment residual (Nm) and constraint violation accepted
 };
 
 // The fast solver with its workspace: sized on the first solve (and again if the problem's shape
@@ -51,8 +51,8 @@ class GroundSequentialSolver {
 };
 
 // One solve with a workspace of its own (tests, analyses).
-AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0,
-                                       const GroundSequentialOptions& o = {});
+AllocationResult SolveGroundSequential(const GroundProblem& p, const Eigen::VectorXd& lambda0,
+                                       const Eigen::VectorXd& phi0, const GroundSequentialOptions& o = {});
 
 class GroundAllocator {
  public:

@@ -12,8 +12,8 @@
 
 #include <Eigen/Core>
 
-#include "delta/model/rotor_geometry.hpp"
 #include "delta/model/contact.hpp"
+#include "delta/model/rotor_geometry.hpp"
 
 namespace delta::allocation {
 
@@ -41,13 +41,13 @@ struct GroundWeights {
 };
 
 struct GroundProblem {
-  model::RotorGeometry g;                       // moments about the CoG (M_cog) and the contact point (M)
+  model::RotorGeometry g;  // moments about the CoG (M_cog) and the contact point (M)
   int n = 0, n_joints = 0;
   Eigen::Vector3d p_contact_C = Eigen::Vector3d::Zero();
   double mass_kg = 0.0, gravity = 9.80665, mu = 0.5;
   double tau_max = 0.0;
-  double lift_margin_N = 0.1;            // f_c,z >= margin: strictly no lift-off
-  bool vertical = false;                 // 0 < phi_i < pi (outward-facing rotors when standing)
+  double lift_margin_N = 0.1;  // f_c,z >= margin: strictly no lift-off
+  bool vertical = false;       // 0 < phi_i < pi (outward-facing rotors when standing)
   double vertical_margin_rad = 1e-3;
   Eigen::Vector3d tau_des = Eigen::Vector3d::Zero();  // I(PID + ff) + w x I w, about the CoG
   Eigen::VectorXd phi_current;
@@ -67,24 +67,28 @@ struct GroundProblem {
 };
 
 // Builds the problem for the current shape; `contact` from model::ComputeContactPoint.
-GroundProblem MakeGroundProblem(const model::RobotDescription& d, const model::Kinematics& k, const model::ContactPoint& contact,
-                                const Eigen::Vector3d& tau_des, const Eigen::VectorXd& phi_current, const GroundWeights& w,
-                                bool vertical, const std::vector<ExternalForce>& external = {});
+GroundProblem MakeGroundProblem(const model::RobotDescription& d, const model::Kinematics& k,
+                                const model::ContactPoint& contact, const Eigen::Vector3d& tau_des,
+                                const Eigen::VectorXd& phi_current, const GroundWeights& w, bool vertical,
+                                const std::vector<ExternalForce>& external = {});
 
 // Contact force implied by (ii) for given thrusts: m g e_z - sum f_i.
-Eigen::Vector3d SubstitutedContactForce(const GroundProblem& p, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi);
+Eigen::Vector3d SubstitutedContactForce(const GroundProblem& p, const Eigen::VectorXd& lambda,
+                                        const Eigen::VectorXd& phi);
 // Joint torques implied by the joint equation for (lambda, phi, f_c).
-Eigen::VectorXd JointTorques(const GroundProblem& p, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi, const Eigen::Vector3d& fc);
+Eigen::VectorXd JointTorques(const GroundProblem& p, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi,
+                             const Eigen::Vector3d& fc);
 
 // Exact check of a candidate in the (ii) sense: moment residual about the CoG with the implied
 // contact force, and the largest violation of friction, lift-off, thrust, torque and range limits.
 struct GroundCheck {
   double moment_residual = 0.0;
   double max_violation = 0.0;
-  double friction_ratio = 0.0;   // max(|f_x|, |f_y|) / f_z of the implied contact force
+  double friction_ratio = 0.0;  // max(|f_x|, |f_y|) / f_z of the implied contact force
 };
 GroundCheck CheckGroundSolution(const GroundProblem& p, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi);
 
-double GroundCost(const GroundProblem& p, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi, const Eigen::VectorXd& tau);
+double GroundCost(const GroundProblem& p, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi,
+                  const Eigen::VectorXd& tau);
 
 }  // namespace delta::allocation

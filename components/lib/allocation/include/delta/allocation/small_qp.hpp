@@ -33,7 +33,8 @@ QpResult SolveSmallQp(ConstMatRef H, ConstVecRef g, ConstMatRef Aeq, ConstVecRef
 // into `out`: a caller that has just factorised H to test it need not do so twice, and one that
 // reuses `out` makes no heap allocation once its vectors have their sizes. Bounds cost far less
 // than the same rows in Ain (no product to find their slack).
-void SolveSmallQpFactored(ConstMatRef L, ConstVecRef g, ConstMatRef Aeq, ConstVecRef beq, ConstMatRef Ain, ConstVecRef bin, ConstVecRef lower,
-                          ConstVecRef upper, QpResult& out, int max_iterations = 60);
+void SolveSmallQpFactored(ConstMatRef L, ConstVecRef g, ConstMatRef Aeq, ConstVecRef beq, ConstMatRef Ain,
+                          ConstVecRef bin, ConstVecRef lower, ConstVecRef upper, QpResult& out,
+                          int max_iterations = 60);
 
 }  // namespace delta::allocation

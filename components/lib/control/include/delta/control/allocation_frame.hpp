@@ -17,14 +17,15 @@
 namespace delta::control {
 
 // The baselink roll used lying flat (|measured| < flat_rad), else the measured roll.
-double PivotRoll(double measured_roll_rad, double commanded_roll_rad, double commanded_rate_radps, double flat_rad = 0.02);
+double PivotRoll(double measured_roll_rad, double commanded_roll_rad, double commanded_rate_radps,
+                 double flat_rad = 0.02);
 
 // The link plane's tilt from horizontal (0 lying face down, pi/2 standing), Euler-free: the
 // vertical component of the plane normal (baselink z), which rolling leaves unchanged.
 double PlaneTilt(const Eigen::Matrix3d& R_WB);
 
 // R_CB of the allocation frame for the measured baselink attitude R_WB.
-Eigen::Matrix3d AllocationFrame(const Eigen::Matrix3d& R_WB, double commanded_yaw_rad, double commanded_roll_rad, double commanded_rate_radps,
-                                double flat_rad = 0.02);
+Eigen::Matrix3d AllocationFrame(const Eigen::Matrix3d& R_WB, double commanded_yaw_rad, double commanded_roll_rad,
+                                double commanded_rate_radps, double flat_rad = 0.02);
 
 }  // namespace delta::control

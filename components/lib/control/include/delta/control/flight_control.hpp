@@ -13,8 +13,8 @@
 namespace delta::control {
 
 struct FlightGains {
-  PidGains position;   // world xyz
-  PidGains attitude;   // CoG-frame roll, pitch, yaw
+  PidGains position;  // world xyz
+  PidGains attitude;  // CoG-frame roll, pitch, yaw
 };
 
 // Defaults from the original platform's RollingControl.yaml (real robot).
@@ -36,9 +36,11 @@ class FlightController {
   // Target wrench [f; tau] in the CoG frame. The world-vertical acceleration target is raised to
   // min_lift_fraction g when the PID asks for less (`lift_bounded` says so): a multirotor cannot
   // pull itself down, and asking it to makes the allocator turn the rotors over.
-  Eigen::Matrix<double, 6, 1> Update(const FlightGains& g, const FlightStateInput& s, const FlightReference& r, double mass_kg,
-                                     const Eigen::Matrix3d& I_C, double gravity, double dt, bool integrate,
-                                     double min_lift_fraction = -std::numeric_limits<double>::infinity(), bool* lift_bounded = nullptr);
+  Eigen::Matrix<double, 6, 1> Update(const FlightGains& g, const FlightStateInput& s, const FlightReference& r,
+                                     double mass_kg, const Eigen::Matrix3d& I_C, double gravity, double dt,
+                                     bool integrate,
+                                     double min_lift_fraction = -std::numeric_limits<double>::infinity(),
+                                     bool* lift_bounded = nullptr);
   void Reset();
   // Attitude error of the CoG frame against R_des = Rz(yaw): vee(R_des^T R - R^T R_des) / 2
   // with the sign that a positive gain corrects.

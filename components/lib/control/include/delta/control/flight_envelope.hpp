@@ -14,9 +14,9 @@ struct EnvelopeLimits {
   // Floor of the world-vertical acceleration the thrust must produce, as a fraction of g: the
   // force target never asks for less lift than this share of the weight.
   double min_lift_fraction = 0.1;
-  double max_vectoring_step_rad = 0.125;   // gimbal rate limit x command period
-  double max_downward_thrust_N = 0.5;      // per rotor, world -z component
-  double thrust_return_step_N = 1.0;       // a cut rotor's thrust returns at most this per command
+  double max_vectoring_step_rad = 0.125;                 // gimbal rate limit x command period
+  double max_downward_thrust_N = 0.5;                    // per rotor, world -z component
+  double thrust_return_step_N = 1.0;                     // a cut rotor's thrust returns at most this per command
   double mech_lower_rad = -15.0, mech_upper_rad = 15.0;  // the gimbals' multi-turn range
 };
 
@@ -28,7 +28,8 @@ bool BoundVerticalAcceleration(Eigen::Vector3d& acc_W, double floor_mps2);
 // when the allocator takes control): each solved angle, taken modulo 2 pi, becomes the
 // representative nearest `previous` inside the mechanical range, and then moves at most
 // `max_step` towards it. Returns the mask of rotors whose step was limited.
-unsigned ContinueVectoring(const Eigen::VectorXd& solved, const Eigen::VectorXd& previous, const EnvelopeLimits& lim, Eigen::VectorXd& out);
+unsigned ContinueVectoring(const Eigen::VectorXd& solved, const Eigen::VectorXd& previous, const EnvelopeLimits& lim,
+                           Eigen::VectorXd& out);
 
 // Zeroes the thrust of every rotor whose commanded force (lambda_i along the unit direction
 // dir_W[i], world frame) points down by more than the bound. Returns the mask of rotors cut.
@@ -44,7 +45,7 @@ double MaxDownwardThrust(const std::vector<Eigen::Vector3d>& dir_W, const Eigen:
 
 // "vertical force target raised to 10 % of the weight; vectoring step of rotors 1 limited to
 // 0.125 rad", or empty when nothing acted.
-std::string EnvelopeNote(bool lift_bounded, double min_lift_fraction, unsigned step_mask, double max_step, unsigned down_mask,
-                         unsigned returning_mask = 0);
+std::string EnvelopeNote(bool lift_bounded, double min_lift_fraction, unsigned step_mask, double max_step,
+                         unsigned down_mask, unsigned returning_mask = 0);
 
 }  // namespace delta::control

@@ -18,15 +18,16 @@ namespace delta::control {
 
 struct GroundAttitudeReference {
   double yaw = 0.0;
-  Eigen::Vector3d w_C = Eigen::Vector3d::Zero();      // feed-forward angular velocity, CoG frame
-  Eigen::Vector3d wdot_C = Eigen::Vector3d::Zero();   // feed-forward angular acceleration
+  Eigen::Vector3d w_C = Eigen::Vector3d::Zero();     // feed-forward angular velocity, CoG frame
+  Eigen::Vector3d wdot_C = Eigen::Vector3d::Zero();  // feed-forward angular acceleration
 };
 
 class GroundAttitudeController {
  public:
   // Commanded angular acceleration in the commanded CoG frame (R_WC: that frame's attitude).
-  Eigen::Vector3d AngularAcceleration(const control::PidGains& g, const Eigen::Matrix3d& R_WC, const Eigen::Vector3d& w_C,
-                                      const GroundAttitudeReference& r, double dt, bool integrate);
+  Eigen::Vector3d AngularAcceleration(const control::PidGains& g, const Eigen::Matrix3d& R_WC,
+                                      const Eigen::Vector3d& w_C, const GroundAttitudeReference& r, double dt,
+                                      bool integrate);
   void Reset() { pid_.Reset(); }
 
  private:

@@ -15,7 +15,8 @@ class Pid3 {
  public:
   // u = P e + I int(e) + D de, each axis clamped; `integrate` false freezes the integral (e.g. on
   // the ground before take-off).
-  Eigen::Vector3d Update(const PidGains& g, const Eigen::Vector3d& e, const Eigen::Vector3d& de, double dt, bool integrate = true) {
+  Eigen::Vector3d Update(const PidGains& g, const Eigen::Vector3d& e, const Eigen::Vector3d& de, double dt,
+                         bool integrate = true) {
     if (integrate) integral_ = (integral_ + e * dt).cwiseMax(-g.i_limit).cwiseMin(g.i_limit);
     const Eigen::Vector3d u = g.p.cwiseProduct(e) + g.i.cwiseProduct(integral_) + g.d.cwiseProduct(de);
     return u.cwiseMax(-g.out_limit).cwiseMin(g.out_limit);

@@ -10,7 +10,7 @@ namespace delta::control {
 enum class StandUpShape { kMinimumJerk, kLinear };
 
 struct ProfileSample {
-  double angle = 0.0, rate = 0.0, acceleration = 0.0;   // rad, rad/s, rad/s^2
+  double angle = 0.0, rate = 0.0, acceleration = 0.0;  // rad, rad/s, rad/s^2
 };
 
 class StandUpProfile {

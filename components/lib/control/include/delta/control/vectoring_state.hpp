@@ -10,7 +10,7 @@ namespace delta::control {
 enum class VectoringState { kStanding, kVertical };
 
 struct VectoringStateParams {
-  double threshold_rad = 0.2;     // phi_alpha
+  double threshold_rad = 0.2;  // phi_alpha
   double hysteresis_rad = 0.02;
 };
 

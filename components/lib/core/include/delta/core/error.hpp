@@ -16,10 +16,10 @@ class ConfigError : public std::runtime_error {
 }  // namespace delta::core
 
 // Developer invariant, always on: a violation is a bug, never bad input.
-#define DELTA_DEMAND(cond)                                                              \
-  do {                                                                                  \
-    if (!(cond)) {                                                                      \
+#define DELTA_DEMAND(cond)                                                                 \
+  do {                                                                                     \
+    if (!(cond)) {                                                                         \
       std::fprintf(stderr, "%s:%d: DELTA_DEMAND(%s) failed\n", __FILE__, __LINE__, #cond); \
-      std::abort();                                                                     \
-    }                                                                                   \
+      std::abort();                                                                        \
+    }                                                                                      \
   } while (0)

@@ -14,13 +14,13 @@
 namespace delta::estimation {
 
 struct PoseFilterGains {
-  double position = 0.25;   // fraction of the position innovation applied per mocap sample
-  double velocity = 20.0;   // 1/s^2 per metre of innovation, times the time since the last sample
+  double position = 0.25;  // fraction of the position innovation applied per mocap sample
+  double velocity = 20.0;  // 1/s^2 per metre of innovation, times the time since the last sample
   // 1/s^3 per metre of innovation, times the time since the last sample: the accelerometer bias.
   // Without it a constant bias b leaves the velocity off by b x position / velocity gain (0.1 m/s
   // for the twin's 0.07 m/s^2: the robot seemed to climb while resting on the floor).
   double accel_bias = 20.0;
-  double attitude = 0.1;    // fraction of the attitude innovation per sample
+  double attitude = 0.1;  // fraction of the attitude innovation per sample
   double gravity = 9.80665;
 };
 
@@ -28,7 +28,7 @@ struct PoseEstimate {
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero(), v_W = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
   Eigen::Vector3d w_B = Eigen::Vector3d::Zero();
-  Eigen::Vector3d acc_bias_B = Eigen::Vector3d::Zero();   // estimated accelerometer bias
+  Eigen::Vector3d acc_bias_B = Eigen::Vector3d::Zero();  // estimated accelerometer bias
 };
 
 class PoseFilter {
@@ -55,9 +55,9 @@ class PoseFilter {
   int64_t t_ns_ = 0;
   int64_t last_correction_ns_ = 0;
   bool initialised_ = false;
-  bool resync_ = false;            // the IMU returned after a gap: the next mocap sample resets the state
+  bool resync_ = false;  // the IMU returned after a gap: the next mocap sample resets the state
   Eigen::Vector3d last_mocap_p_ = Eigen::Vector3d::Zero();
-  std::deque<Sample> history_;   // IMU samples of the last 0.5 s
+  std::deque<Sample> history_;  // IMU samples of the last 0.5 s
   Eigen::Vector3d innovation_p_ = Eigen::Vector3d::Zero();
   double innovation_att_ = 0.0;
 };

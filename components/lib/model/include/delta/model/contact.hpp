@@ -9,10 +9,10 @@ namespace delta::model {
 
 struct ContactPoint {
   bool valid = false;
-  int link = -1;                  // 0-based link whose arc is lowest
-  double arc_angle_rad = 0.0;     // position on that arc (ArcSpec convention)
+  int link = -1;                                  // 0-based link whose arc is lowest
+  double arc_angle_rad = 0.0;                     // position on that arc (ArcSpec convention)
   Eigen::Vector3d p_C = Eigen::Vector3d::Zero();  // in the CoG frame
-  bool degenerate = false;        // the arc plane is horizontal: every point is equally low
+  bool degenerate = false;                        // the arc plane is horizontal: every point is equally low
 };
 
 ContactPoint ComputeContactPoint(const RobotDescription& d, const Kinematics& k);

@@ -17,14 +17,14 @@ Eigen::Matrix<double, 3, Eigen::Dynamic> PointJacobian(const RobotDescription& d
 Eigen::Matrix<double, 3, Eigen::Dynamic> RotationJacobian(const RobotDescription& d, const Kinematics& k, int link);
 
 struct JointTorqueMap {
-  Eigen::VectorXd gravity_Nm;       // N-1
-  Eigen::MatrixXd per_thrust;       // (N-1) x N, Nm per N of thrust
-  Eigen::MatrixXd d_per_thrust;     // column i: d(per_thrust col i)/d phi_i
-  Eigen::MatrixXd per_contact;      // (N-1) x 3, Nm per N of contact force (CoG frame)
+  Eigen::VectorXd gravity_Nm;    // N-1
+  Eigen::MatrixXd per_thrust;    // (N-1) x N, Nm per N of thrust
+  Eigen::MatrixXd d_per_thrust;  // column i: d(per_thrust col i)/d phi_i
+  Eigen::MatrixXd per_contact;   // (N-1) x 3, Nm per N of contact force (CoG frame)
 };
 
 // `contact_link` < 0: no contact force term (zero columns).
-void ComputeJointTorqueMap(const RobotDescription& d, const Kinematics& k, int contact_link, const Eigen::Vector3d& p_contact_C,
-                           JointTorqueMap& map);
+void ComputeJointTorqueMap(const RobotDescription& d, const Kinematics& k, int contact_link,
+                           const Eigen::Vector3d& p_contact_C, JointTorqueMap& map);
 
 }  // namespace delta::model

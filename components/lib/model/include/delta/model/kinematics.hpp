@@ -16,9 +16,9 @@ struct Kinematics {
   explicit Kinematics(const RobotDescription& d);
 
   // Inputs of the last ComputeKinematics call.
-  Eigen::VectorXd q;        // joint angles (N-1)
-  Eigen::VectorXd phi;      // vectoring angles (N)
-  double roll_des = 0.0, pitch_des = 0.0;   // NaN when the frame was given as R_CB
+  Eigen::VectorXd q;                       // joint angles (N-1)
+  Eigen::VectorXd phi;                     // vectoring angles (N)
+  double roll_des = 0.0, pitch_des = 0.0;  // NaN when the frame was given as R_CB
 
   // Link frames in {B}.
   std::vector<Eigen::Isometry3d> X_BL;
@@ -27,15 +27,15 @@ struct Kinematics {
   Eigen::Matrix3d R_CB = Eigen::Matrix3d::Identity();
 
   // In the CoG frame {C} (origin at the CoG).
-  std::vector<Eigen::Matrix3d> R_CL;                  // link orientations
-  std::vector<Eigen::Vector3d> p_CL_C;                // link origins
-  std::vector<Eigen::Vector3d> p_CRotor_C;            // rotor (gimbal axis) positions
-  std::vector<Eigen::Vector3d> u_C;                   // unit thrust directions
-  std::vector<Eigen::Vector3d> du_dphi_C;             // d u_C / d phi_i
-  Eigen::Matrix3d I_C = Eigen::Matrix3d::Zero();      // inertia about the CoG, {C} axes
-  std::vector<Eigen::Vector3d> p_CBodyCom_C;          // every rigid body's CoM (segments)
+  std::vector<Eigen::Matrix3d> R_CL;              // link orientations
+  std::vector<Eigen::Vector3d> p_CL_C;            // link origins
+  std::vector<Eigen::Vector3d> p_CRotor_C;        // rotor (gimbal axis) positions
+  std::vector<Eigen::Vector3d> u_C;               // unit thrust directions
+  std::vector<Eigen::Vector3d> du_dphi_C;         // d u_C / d phi_i
+  Eigen::Matrix3d I_C = Eigen::Matrix3d::Zero();  // inertia about the CoG, {C} axes
+  std::vector<Eigen::Vector3d> p_CBodyCom_C;      // every rigid body's CoM (segments)
   std::vector<double> body_mass_kg;
-  std::vector<int> body_link;                         // link each body belongs to
+  std::vector<int> body_link;  // link each body belongs to
 };
 
 // Thrust direction of a rotor in its link frame: u = [sin b, -sin(phi) cos b, cos(phi) cos b].

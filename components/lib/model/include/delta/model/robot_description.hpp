@@ -13,16 +13,16 @@ namespace delta::model {
 struct RigidBody {
   std::string name;
   double mass_kg = 0.0;
-  Eigen::Vector3d com_m = Eigen::Vector3d::Zero();     // in the link frame
+  Eigen::Vector3d com_m = Eigen::Vector3d::Zero();         // in the link frame
   Eigen::Matrix3d inertia_kgm2 = Eigen::Matrix3d::Zero();  // about the CoM, link axes
 };
 
 struct RotorSpec {
-  double x_m = 0.0;            // gimbal axis position along the link x axis
-  double tilt_rad = 0.0;       // fixed tilt beta about y between gimbal and rotor
-  int spin = 1;                // +1 / -1
+  double x_m = 0.0;       // gimbal axis position along the link x axis
+  double tilt_rad = 0.0;  // fixed tilt beta about y between gimbal and rotor
+  int spin = 1;           // +1 / -1
   double max_thrust_N = 0.0;
-  double drag_ratio_m = 0.0;   // m_f_rate: drag moment = drag_ratio_m * spin * thrust along u
+  double drag_ratio_m = 0.0;  // m_f_rate: drag moment = drag_ratio_m * spin * thrust along u
   double sigma() const { return drag_ratio_m * spin; }
 };
 
@@ -37,7 +37,7 @@ struct ArcSpec {
 
 struct LinkSpec {
   std::string name;
-  double length_m = 0.0;       // next joint (or end) along x
+  double length_m = 0.0;  // next joint (or end) along x
   RigidBody body;
   RigidBody gimbal;
   std::vector<RigidBody> extra_bodies;
@@ -52,7 +52,7 @@ struct JointSpec {
 };
 
 struct VectoringSpec {
-  double lower_rad = 0.0, upper_rad = 0.0;           // mechanical (multi-turn) range
+  double lower_rad = 0.0, upper_rad = 0.0;  // mechanical (multi-turn) range
   // Ranges the allocators may use, of the angle modulo 2 pi (in [-pi, pi]).
   double flight_lower_rad = 0.0, flight_upper_rad = 0.0;
   double ground_lower_rad = 0.0, ground_upper_rad = 0.0;
@@ -61,17 +61,17 @@ struct VectoringSpec {
 };
 
 struct ImuSpec {
-  int link = 0;                // 0-based
+  int link = 0;  // 0-based
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();
 };
 
 struct RobotDescription {
   std::string name;
-  std::string source;          // file it was loaded from
+  std::string source;  // file it was loaded from
   double gravity_mps2 = 9.80665;
   double total_mass_kg = 0.0;
-  int baselink = 0;            // 0-based
+  int baselink = 0;  // 0-based
   std::vector<LinkSpec> links;
   JointSpec joint;
   VectoringSpec vectoring;

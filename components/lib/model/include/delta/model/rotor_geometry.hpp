@@ -13,9 +13,9 @@ namespace delta::model {
 
 struct RotorGeometry {
   int n = 0;
-  std::vector<Eigen::Matrix3d> R;     // R_CL_i
-  std::vector<Eigen::Matrix3d> M;     // moment map about the reference point
-  std::vector<Eigen::Matrix3d> M_cog; // moment map about the CoG
+  std::vector<Eigen::Matrix3d> R;      // R_CL_i
+  std::vector<Eigen::Matrix3d> M;      // moment map about the reference point
+  std::vector<Eigen::Matrix3d> M_cog;  // moment map about the CoG
   Eigen::VectorXd tilt_rad, max_thrust_N;
   double phi_lower = -M_PI, phi_upper = M_PI;
 
@@ -29,7 +29,8 @@ RotorGeometry MakeRotorGeometry(const model::RobotDescription& d, const model::K
                                 const Eigen::Vector3d& p_ref_C = Eigen::Vector3d::Zero());
 
 // Wrench about the CoG (force; moment about the CoG) and moment about the reference point.
-Eigen::Matrix<double, 6, 1> WrenchAtCog(const RotorGeometry& g, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi);
+Eigen::Matrix<double, 6, 1> WrenchAtCog(const RotorGeometry& g, const Eigen::VectorXd& lambda,
+                                        const Eigen::VectorXd& phi);
 Eigen::Vector3d MomentAboutReference(const RotorGeometry& g, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi);
 Eigen::Vector3d TotalForce(const RotorGeometry& g, const Eigen::VectorXd& lambda, const Eigen::VectorXd& phi);
 

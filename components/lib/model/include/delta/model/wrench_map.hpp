@@ -19,6 +19,7 @@ void ComputeWrenchMap(const RobotDescription& d, const Kinematics& k, WrenchMap&
 void ComputeWrenchMapDerivative(const RobotDescription& d, const Kinematics& k, WrenchMap& dQ);
 // Moments of unit thrusts about point `p_C` (3 x N): (p_i - p) x u_i + sigma_i u_i, and d/dphi.
 void ComputeMomentMapAbout(const RobotDescription& d, const Kinematics& k, const Eigen::Vector3d& p_C,
-                           Eigen::Matrix<double, 3, Eigen::Dynamic>& M, Eigen::Matrix<double, 3, Eigen::Dynamic>* dM = nullptr);
+                           Eigen::Matrix<double, 3, Eigen::Dynamic>& M,
+                           Eigen::Matrix<double, 3, Eigen::Dynamic>* dM = nullptr);
 
 }  // namespace delta::model

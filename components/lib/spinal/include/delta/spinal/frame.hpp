@@ -32,11 +32,11 @@ std::vector<uint8_t> EncodeMessage(uint16_t topic, const T& m) {
 struct DecoderStats {
   uint64_t frames = 0;
   uint64_t bytes = 0;
-  uint64_t garbage_bytes = 0;            // bytes outside any frame
+  uint64_t garbage_bytes = 0;  // bytes outside any frame
   uint64_t header_checksum_errors = 0;
   uint64_t body_checksum_errors = 0;
-  uint64_t oversize = 0;                 // announced length above the limit
-  uint64_t timeouts = 0;                 // partial frames abandoned
+  uint64_t oversize = 0;  // announced length above the limit
+  uint64_t timeouts = 0;  // partial frames abandoned
 };
 
 class FrameDecoder {

@@ -12,7 +12,7 @@ namespace delta::spinal {
 
 struct MessageTypeInfo {
   std::string_view type;
-  std::string_view variant;     // "" or the firmware generation (Imu, DesireCoord)
+  std::string_view variant;  // "" or the firmware generation (Imu, DesireCoord)
   std::string_view definition;
 };
 

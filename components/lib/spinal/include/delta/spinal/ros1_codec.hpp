@@ -29,14 +29,19 @@ class DecodeError : public std::runtime_error {
 };
 
 template <class T>
-concept Ros1Message = requires { T::kType; T::kDefinition; };
+concept Ros1Message = requires {
+  T::kType;
+  T::kDefinition;
+};
 
 class Ros1Writer {
  public:
   explicit Ros1Writer(std::vector<uint8_t>& out) : out_(out) {}
 
   template <class T>
-  void operator()(const char*, const T& v) { Put(v); }
+  void operator()(const char*, const T& v) {
+    Put(v);
+  }
 
   template <class T>
   void Put(const T& v) {
@@ -77,7 +82,8 @@ class Ros1Reader {
  public:
   // `describe`: compose the error text on failure (false: only record that it failed, for callers
   // that do not read it: decoding garbage at fuzzing rates).
-  Ros1Reader(std::span<const uint8_t> in, std::string_view type, bool describe = true) : in_(in), type_(type), describe_(describe) {}
+  Ros1Reader(std::span<const uint8_t> in, std::string_view type, bool describe = true)
+      : in_(in), type_(type), describe_(describe) {}
 
   template <class T>
   void operator()(const char* name, T& v) {
@@ -125,20 +131,26 @@ class Ros1Reader {
     Get(n);
     // Every element takes at least one byte: a count beyond the payload is corrupt, and must not
     // become a huge allocation.
-    if (n > remaining()) return Fail([&] { return "array count " + std::to_string(n) + " exceeds the " + std::to_string(remaining()) + " bytes left"; });
+    if (n > remaining())
+      return Fail([&] {
+        return "array count " + std::to_string(n) + " exceeds the " + std::to_string(remaining()) + " bytes left";
+      });
     a.resize(n);
     for (auto& e : a) Get(e);
   }
   bool Need(size_t n) {
     if (failed()) return false;
-    if (n > remaining()) Fail([&] { return "needs " + std::to_string(n) + " bytes, " + std::to_string(remaining()) + " left"; });
+    if (n > remaining())
+      Fail([&] { return "needs " + std::to_string(n) + " bytes, " + std::to_string(remaining()) + " left"; });
     return !failed();
   }
   template <class What>
   void Fail(What what) {
     if (failed()) return;
     failed_ = true;
-    if (describe_) error_ = std::string(type_) + ": field '" + (field_ ? field_ : "?") + "' at byte " + std::to_string(pos_) + ": " + what();
+    if (describe_)
+      error_ = std::string(type_) + ": field '" + (field_ ? field_ : "?") + "' at byte " + std::to_string(pos_) + ": " +
+               what();
     pos_ = in_.size();  // nothing more is read
   }
   std::span<const uint8_t> in_;
@@ -170,8 +182,8 @@ std::optional<T> TryDeserialize(std::span<const uint8_t> payload, std::string* e
   }
   if (r.remaining() != 0) {
     if (error) {
-      *error = std::string(T::kType) + ": " + std::to_string(r.remaining()) + " trailing bytes after the last field (payload of " +
-               std::to_string(payload.size()) + " bytes)";
+      *error = std::string(T::kType) + ": " + std::to_string(r.remaining()) +
+               " trailing bytes after the last field (payload of " + std::to_string(payload.size()) + " bytes)";
     }
     return std::nullopt;
   }

@@ -11,7 +11,9 @@ struct ServoCodec {
   int zero = 2047;
   int sign = 1;
   double ToRad(int raw) const { return scale_rad_per_count * sign * (raw - zero); }
-  int16_t ToRaw(double rad) const { return static_cast<int16_t>(std::lround(rad / (scale_rad_per_count * sign)) + zero); }
+  int16_t ToRaw(double rad) const {
+    return static_cast<int16_t>(std::lround(rad / (scale_rad_per_count * sign)) + zero);
+  }
 };
 
 // The DELTA servo table: joints (ids 1, 3) and gimbals (ids 0, 2, 4), config/20240722/Servo.yaml.

@@ -23,8 +23,8 @@
 #include <Eigen/Core>
 
 #include "delta/control/stand_up_profile.hpp"
-#include "delta/supervision/touchdown_detector.hpp"
 #include "delta/msg/messages.hpp"
+#include "delta/supervision/touchdown_detector.hpp"
 
 namespace delta::supervision {
 
@@ -36,16 +36,16 @@ struct SupervisorParams {
   double land_descend_vel_mps = -0.3;
   double land_check_duration_s = 0.5;
   double land_vel_convergent_thresh_mps = 0.05;
-  double arm_delay_s = 0.3;            // START: give the board its uav/motor info first
+  double arm_delay_s = 0.3;  // START: give the board its uav/motor info first
   double force_landing_to_halt_s = 1.0;
   double goto_speed_mps = 0.5;
-  double track_timeout_s = 0.2;        // a trajectory stream this old is held (zero feed-forward)
-  double teleop_timeout_s = 0.5;       // teleop with control silent this long -> LAND
+  double track_timeout_s = 0.2;          // a trajectory stream this old is held (zero feed-forward)
+  double teleop_timeout_s = 0.5;         // teleop with control silent this long -> LAND
   double takeoff_climb_speed_mps = 0.2;  // peak speed of the minimum-jerk climb
-  double airborne_height_m = 0.02;     // integrators held below this height in TAKEOFF
-  double land_lead_m = 0.15;           // the descending reference stays within this of the robot
-  double stop_ramp_s = 1.0;            // thrust to idle after touchdown
-  double land_timeout_s = 8.0;         // beyond the descent's expected duration
+  double airborne_height_m = 0.02;       // integrators held below this height in TAKEOFF
+  double land_lead_m = 0.15;             // the descending reference stays within this of the robot
+  double stop_ramp_s = 1.0;              // thrust to idle after touchdown
+  double land_timeout_s = 8.0;           // beyond the descent's expected duration
   TouchdownParams touchdown;
 };
 
@@ -58,17 +58,17 @@ struct Setpoint {
 struct SupervisorInputs {
   bool estimator_healthy = false;
   std::string estimator_reason;
-  bool allocator_alive = false;        // flight command fresh, not a safe value, not failing repeatedly
+  bool allocator_alive = false;  // flight command fresh, not a safe value, not failing repeatedly
   std::string allocator_reason = "flight allocator command stale";  // why not alive
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero(), v_W = Eigen::Vector3d::Zero();
-  double yaw = 0.0;                    // of the CoG frame: takeoff keeps it
+  double yaw = 0.0;  // of the CoG frame: takeoff keeps it
   // The IMU reads gravity and no rotation. Alone it cannot tell hovering from resting; during a
   // force landing the board's thrust floor is below the weight, so it means "on the ground".
   bool imu_at_rest = false;
-  bool battery_low = false;            // below the low-voltage threshold for its duration
-  double contact_z_m = NAN;            // lowest point of the contact arcs in world (NaN: unknown)
-  double thrust_N = NAN;               // total thrust of the flight allocator's command
-  std::string prearm_failure;          // first failed pre-arm check; empty when all pass
+  bool battery_low = false;    // below the low-voltage threshold for its duration
+  double contact_z_m = NAN;    // lowest point of the contact arcs in world (NaN: unknown)
+  double thrust_N = NAN;       // total thrust of the flight allocator's command
+  std::string prearm_failure;  // first failed pre-arm check; empty when all pass
   // What the bridge says of the board. FORCE_LANDING (the board's own failsafe, or the bridge's
   // on a stale stream) is followed: in flight the supervisor force-lands too, on the ground it
   // stops the motors; a force-landing board ignores thrust commands, so anything else would be
@@ -127,12 +127,12 @@ class FlightStateMachine {
   void UpdateTakeoff(double t, const SupervisorInputs& in);
   void UpdateLand(double t, double dt, const SupervisorInputs& in);
   double last_update_s_ = 0.0;
-  std::optional<control::StandUpProfile> climb_;   // z of the take-off reference over time
+  std::optional<control::StandUpProfile> climb_;  // z of the take-off reference over time
   double floor_contact_z_ = NAN, floor_cog_z_ = 0.0;
   bool airborne_ = false;
-  double hover_thrust_N_ = NAN;        // what held the robot in the air when LAND began
+  double hover_thrust_N_ = NAN;  // what held the robot in the air when LAND began
   double land_deadline_s_ = 0.0;
-  bool adopted_ = false;               // FORCE_LANDING adopted at start-up (AdoptArmedBoard)
+  bool adopted_ = false;  // FORCE_LANDING adopted at start-up (AdoptArmedBoard)
   TouchdownDetector touchdown_;
 };
 

@@ -25,20 +25,20 @@ namespace delta::supervision {
 struct GroundParams {
   double stand_duration_s = 5.0;
   control::StandUpShape stand_shape = control::StandUpShape::kMinimumJerk;
-  double max_pitch_rate_radps = 1.0;       // rolling_max_pitch_ang_vel
-  double max_yaw_rate_radps = 1.0;         // rolling_max_yaw_ang_vel
-  double standing_converged_rad = 0.2;     // standing_baselink_roll_converged_thresh
-  double pitch_update_thresh_rad = 0.2;    // rolling_pitch_update_thresh
-  double lying_thresh_rad = 0.1;           // the plane this close to horizontal counts as lying
+  double max_pitch_rate_radps = 1.0;     // rolling_max_pitch_ang_vel
+  double max_yaw_rate_radps = 1.0;       // rolling_max_yaw_ang_vel
+  double standing_converged_rad = 0.2;   // standing_baselink_roll_converged_thresh
+  double pitch_update_thresh_rad = 0.2;  // rolling_pitch_update_thresh
+  double lying_thresh_rad = 0.1;         // the plane this close to horizontal counts as lying
   // DOWN: once its profile has ended the thrust ramps to idle over this time and the frames take
   // the robot (a robot lighter than its description was held a few degrees up by the thrust).
   double rest_ramp_s = 1.0;
 };
 
 struct BaselinkReference {
-  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();    // roll, pitch, yaw (ZYX) of the desired baselink
-  Eigen::Vector3d rate = Eigen::Vector3d::Zero();   // their rates (feed-forward)
-  Eigen::Vector3d acc = Eigen::Vector3d::Zero();    // their accelerations
+  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();   // roll, pitch, yaw (ZYX) of the desired baselink
+  Eigen::Vector3d rate = Eigen::Vector3d::Zero();  // their rates (feed-forward)
+  Eigen::Vector3d acc = Eigen::Vector3d::Zero();   // their accelerations
 };
 
 class GroundModeMachine {
@@ -67,7 +67,7 @@ class GroundModeMachine {
   static Eigen::Vector3d AttitudeError(const Eigen::Matrix3d& R_WB, const BaselinkReference& ref);
 
  private:
-  double rest_from_s_ = 1e18;   // DOWN: when the thrust began to ramp to idle (if before the profile's end)
+  double rest_from_s_ = 1e18;  // DOWN: when the thrust began to ramp to idle (if before the profile's end)
   bool Standing(double t, const Eigen::Matrix3d& R_WB) const;
   GroundParams p_;
   delta_msg_GroundMode mode_ = delta_msg_GM_FLYING;

@@ -20,17 +20,17 @@ struct PreArmInputs {
   bool estimator_healthy = false;
   std::string estimator_reason;
   bool board_status_fresh = false, board_link_up = false;
-  std::string board_error;            // the bridge's last_error (a refused topic, ...)
+  std::string board_error;  // the bridge's last_error (a refused topic, ...)
   int board_refused_topics = 0;
   delta_msg_BoardArmState board_arm = delta_msg_BOARD_UNKNOWN;
   bool battery_fresh = false, battery_voltage_valid = false;
   double battery_V = 0.0, low_voltage_V = 0.0;
   int joints_expected = 0, gimbals_expected = 0;
-  std::vector<double> joints_rad;     // as the robot state reports them
+  std::vector<double> joints_rad;  // as the robot state reports them
   int gimbal_count = 0;
   double joint_lower_rad = 0.0, joint_upper_rad = 0.0, joint_tolerance_rad = 0.0;
   bool allocator_fresh = false, allocator_solving = false;
-  std::string allocator_reason;       // why not solving (stage and reason)
+  std::string allocator_reason;  // why not solving (stage and reason)
 };
 
 // Empty when every check passes, else "<check>: <what failed>".

@@ -21,10 +21,10 @@ struct TouchdownParams {
 };
 
 struct TouchdownSignals {
-  double height_m = 1e9;          // contact arcs above the take-off floor
+  double height_m = 1e9;  // contact arcs above the take-off floor
   double v_z_mps = 0.0;
   bool imu_at_rest = false;
-  double thrust_ratio = 1.0;      // commanded thrust / thrust that held the robot in the air
+  double thrust_ratio = 1.0;  // commanded thrust / thrust that held the robot in the air
 };
 
 class TouchdownDetector {
