@@ -37,8 +37,8 @@ delta_add_gtest(sil_tests LABEL unit
   LIBS delta_emulated_spinal delta_spinal_bridge delta_twin delta_components)
 
 delta_add_gtest(scenario_tests LABEL scenario TIMEOUT 200
-  SOURCES scenario/hover_test.cpp scenario/ground_test.cpp scenario/campaign_test.cpp
-  LIBS delta_runtime delta_launch Eigen3::Eigen nlohmann_json::nlohmann_json)
+  SOURCES scenario/hover_test.cpp scenario/ground_test.cpp scenario/campaign_test.cpp scenario/golden_test.cpp
+  LIBS delta_runtime delta_launch Eigen3::Eigen nlohmann_json::nlohmann_json OpenSSL::Crypto)
 add_dependencies(scenario_tests delta_host delta delta_sim)
 
 # The fault-drill matrix: 50 real-time runs of about 20 s each, alone on the machine.

@@ -1,6 +1,7 @@
 #pragma once
 // Reads a scenario's metrics.json (nlohmann-json) for assertions; a missing file or key, or a
 // null, reads as NaN (false for a flag), so that the assertion fails visibly and text() shows why.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -54,14 +55,17 @@ class MetricsFile {
 };
 
 // The figures of a run that do not depend on the machine: everything but wall-clock time, the
-// real-time factor and the allocation's solve times (which differ by nature).
+// real-time factor, the allocation's solve times, start-up and the control chain's latencies
+// (which differ by nature). The same rule as tools/analysis/compare_runs.py's MACHINE.
 inline nlohmann::json SimulatedMetrics(const nlohmann::json& metrics) {
+  static const char* const kMachine[] = {"wall", "real_time", "allocation_", "startup", "chain_latency", "chain_hops"};
   nlohmann::json out = nlohmann::json::object();
   if (!metrics.is_object()) return out;
   for (const auto& [k, v] : metrics.items()) {
-    if (k.find("wall") == std::string::npos && k.find("real_time") == std::string::npos &&
-        k.find("allocation_") == std::string::npos)
+    if (std::none_of(std::begin(kMachine), std::end(kMachine),
+                     [&](const char* s) { return k.find(s) != std::string::npos; })) {
       out[k] = v;
+    }
   }
   return out;
 }
