@@ -128,7 +128,7 @@ int CmdBench(int argc, char** argv) {
   runtime::ConfigureLogging(a.Get("--log-level", "warn"));
   if (!a.positional().empty() && a.positional()[0] == "fuzz") return BenchFuzz(a);
   if (a.positional().empty() || a.positional()[0] != "dds") throw runtime::ConfigError(Usage("bench"));
-  const auto dds = DdsFromArgs(a, 91);
+  const auto dds = DdsFromArgs(a);
   const long samples = static_cast<long>(a.GetDouble("--samples", 20000));
   const double seconds = a.GetDouble("--seconds", 8);
   const std::string tmp = (fs::temp_directory_path() / ("delta_bench_" + std::to_string(getpid()))).string();

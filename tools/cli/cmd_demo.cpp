@@ -46,13 +46,11 @@ int CmdDemo(int argc, char** argv) {
   const std::string out = a.Get("--out", "results/demo");
   const double seconds = a.GetDouble("--seconds", 10.0);
   fs::create_directories(out);
-  const auto dds = DdsFromArgs(a, 17);
+  const auto dds = DdsFromArgs(a);
   const std::string bringup = SourceDir() + "/bringup/demo.yaml";
-  log->info(
-      "NOTE: ground control (standing, rolling) is not implemented yet; this demo runs the runtime exchange ({}), the "
-      "hover, circle and aerial_transform flight missions and the mocap-loss failsafe in the SIL twin, and the design "
-      "analyses",
-      bringup);
+  log->info("demo: the runtime exchange ({}), the flight and ground missions and the failsafe in the SIL twin, the "
+            "air/ground energy comparison and the design analyses; report in {}/report.md",
+            bringup, out);
 
   runtime::Participant p(dds, {"delta-demo", ""});
   runtime::Reader<msg::MocapPose> pose(p, msg::topic::kDemoPose, msg::QosClass::kStream, {64});

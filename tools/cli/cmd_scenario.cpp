@@ -30,7 +30,7 @@ int Campaign(const Args& a, const std::string& name) {
   const double jobs = a.GetDouble("--jobs", 1);
   if (jobs != static_cast<int>(jobs)) throw runtime::ConfigError("--jobs must be an integer");
   o.jobs = static_cast<int>(jobs);
-  const runtime::DdsConfig dds = DdsFromArgs(a, 30);
+  const runtime::DdsConfig dds = DdsFromArgs(a);
   o.first_domain = dds.domain_id;
   if (o.first_domain + o.jobs - 1 > 232)
     throw runtime::ConfigError("--domain " + std::to_string(o.first_domain) + " + --jobs exceeds DDS domain 232");
@@ -64,7 +64,7 @@ int CmdScenario(int argc, char** argv) {
     DrillMatrixOptions d;
     d.out = a.Get("--out", d.out);
     d.first_seed = static_cast<unsigned>(a.GetDouble("--seed", d.first_seed));
-    const auto dds = DdsFromArgs(a, d.domain);
+    const auto dds = DdsFromArgs(a);
     d.domain = dds.domain_id;
     d.partition = dds.partition;
     return RunDrillMatrix(d) == 0 ? 0 : 1;
@@ -90,7 +90,7 @@ int CmdScenario(int argc, char** argv) {
   so.drill = a.Get("--drill", "");
   so.drill_no_restart = a.Has("--no-restart");
   if (so.drill_no_restart && pos[1] != "drill") throw runtime::ConfigError("--no-restart is for 'scenario run drill'");
-  const ScenarioResult r = RunScenario(pos[1], DdsFromArgs(a, 23), out, so);
+  const ScenarioResult r = RunScenario(pos[1], DdsFromArgs(a), out, so);
   std::printf("%s\n", r.summary.c_str());
   if (!r.passed) std::printf("FAILED: %s\n", r.failure.c_str());
   std::printf("wrote %s/metrics.json\n", out.c_str());

@@ -29,7 +29,10 @@ class Args {
 // Flags every DDS-using command accepts.
 inline const std::vector<std::string> kDdsFlags = {"--domain", "--dds-config", "--partition", "--log-level"};
 
-// Flags win over the fallbacks (e.g. from a bringup file), which win over environment/defaults.
+// The one domain rule of every verb: --domain, then the fallback (a bringup file's domain_id; no
+// verb has a default of its own), then DELTA_DOMAIN_ID, then 0; the same order for the
+// configuration file and the partition. A scenario and `delta topic echo` with the same (or no)
+// flags and environment meet on one domain.
 runtime::DdsConfig DdsFromArgs(const Args& a, int fallback_domain = -1, const std::string& fallback_config = "",
                                const std::string& fallback_partition = "");
 
