@@ -9,6 +9,7 @@
 #include "delta/allocation/flight_allocation.hpp"
 #include "delta/runtime/topic.hpp"
 #include "host_fixture.hpp"
+#include "robot_fixture.hpp"
 
 namespace delta::testing {
 namespace {
@@ -38,7 +39,7 @@ TEST(SilTwinTest, SimulatedSensorsReachDdsAndCommandsLiftTheRobot) {
   const double z0 = poses.back().value.p_WB_m[2];
   // Arm and command, open loop, the allocation of a pure upward force of 1.3 m g at the CoG
   // (equal thrusts would flip the robot: its CoG is off the rotors' centroid).
-  const auto desc = model::LoadRobotDescription(SourceDir() + "/config/robot_delta.yaml");
+  const auto& desc = ::delta::testing::DeltaRobot();
   model::Kinematics k(desc);
   ComputeKinematics(desc, k, desc.standard_joint_angles_rad, Eigen::VectorXd::Zero(3));
   allocation::Wrench w;

@@ -7,18 +7,14 @@
 #include <gtest/gtest.h>
 
 #include "delta/model/kinematics.hpp"
+#include "robot_fixture.hpp"
 #include "test_domain.hpp"
 
 namespace delta::sim {
 namespace {
 
-const model::RobotDescription& Delta() {
-  static const auto d = model::LoadRobotDescription(testing::SourceDir() + "/config/robot_delta.yaml");
-  return d;
-}
-
 TEST(TwinTest, KinematicsAgreeWithTheModelLibraryForRandomShapes) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   Twin twin(d);
   model::Kinematics k(d);
   std::mt19937 rng(11);
@@ -48,7 +44,7 @@ TEST(TwinTest, KinematicsAgreeWithTheModelLibraryForRandomShapes) {
 TEST(TwinTest, FreeFallMatchesGravity) {
   MjcfOptions o;
   o.initial_height_m = 5.0;
-  Twin twin(Delta(), o);
+  Twin twin(::delta::testing::DeltaRobot(), o);
   const double z0 = twin.BasePosition().z();
   for (int i = 0; i < 500; ++i) twin.Step();
   const double t = twin.time();
@@ -58,7 +54,7 @@ TEST(TwinTest, FreeFallMatchesGravity) {
 
 TEST(TwinTest, SameSeedGivesBitIdenticalRuns) {
   auto run = [](unsigned seed) {
-    Twin twin(Delta(), {}, {}, seed);
+    Twin twin(::delta::testing::DeltaRobot(), {}, {}, seed);
     twin.SetThrustCommand({14.0, 14.5, 13.5});
     for (int i = 0; i < 1500; ++i) twin.Step();
     return twin.StateVector();
@@ -69,7 +65,7 @@ TEST(TwinTest, SameSeedGivesBitIdenticalRuns) {
 }
 
 TEST(TwinTest, StandardShapeStandsOnItsFramesAndRollsWithoutSlip) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   // A 4 cm wide rim, so that the wheel stands without control (the default thin rim does not).
   MjcfOptions o;
   o.arc_width_m = 0.04;
@@ -120,18 +116,19 @@ TEST(TwinTest, ScenarioObjectsJoinTheGeneratedModel) {
   o.extra_worldbody_xml =
       "    <body name=\"box\" pos=\"1 0 0.1\"><freejoint/><geom type=\"box\" size=\"0.1 0.1 0.1\" "
       "mass=\"0.5\"/></body>\n";
-  Twin twin(Delta(), o);
+  Twin twin(::delta::testing::DeltaRobot(), o);
   EXPECT_GE(mj_name2id(twin.model(), mjOBJ_BODY, "box"), 0);
 }
 
 TEST(TwinTest, AnImpulseDisturbanceMovesTheRobotByItsMomentum) {
   MjcfOptions o;
   o.initial_height_m = 50.0;  // in the air: no contact, so momentum is exact
-  Twin twin(Delta(), o);
-  twin.AddDisturbance(Delta().baselink, 0.1, 0.1, Eigen::Vector3d(36.5, 0, 0), Eigen::Vector3d::Zero());
+  Twin twin(::delta::testing::DeltaRobot(), o);
+  twin.AddDisturbance(::delta::testing::DeltaRobot().baselink, 0.1, 0.1, Eigen::Vector3d(36.5, 0, 0),
+                      Eigen::Vector3d::Zero());
   for (int i = 0; i < 300; ++i) twin.Step();
   // 36.5 N for 0.1 s on 3.65 kg: 1 m/s along x (linear momentum of the whole free body).
-  const int root = mj_name2id(twin.model(), mjOBJ_BODY, LinkBodyName(Delta().baselink).c_str());
+  const int root = mj_name2id(twin.model(), mjOBJ_BODY, LinkBodyName(::delta::testing::DeltaRobot().baselink).c_str());
   mj_subtreeVel(twin.model(), twin.data());
   EXPECT_NEAR(twin.data()->subtree_linvel[3 * root], 1.0, 0.01);
 }
@@ -141,11 +138,13 @@ TEST(TwinTest, AnImpulseDisturbanceMovesTheRobotByItsMomentum) {
 TEST(TwinTest, SeveralDisturbancesOnOneBodyAddUp) {
   MjcfOptions o;
   o.initial_height_m = 50.0;
-  Twin twin(Delta(), o);
-  twin.AddDisturbance(Delta().baselink, 0.1, 0.1, Eigen::Vector3d(36.5, 0, 0), Eigen::Vector3d::Zero());
-  twin.AddDisturbance(Delta().baselink, 0.3, 0.1, Eigen::Vector3d(0, 36.5, 0), Eigen::Vector3d::Zero());
+  Twin twin(::delta::testing::DeltaRobot(), o);
+  twin.AddDisturbance(::delta::testing::DeltaRobot().baselink, 0.1, 0.1, Eigen::Vector3d(36.5, 0, 0),
+                      Eigen::Vector3d::Zero());
+  twin.AddDisturbance(::delta::testing::DeltaRobot().baselink, 0.3, 0.1, Eigen::Vector3d(0, 36.5, 0),
+                      Eigen::Vector3d::Zero());
   for (int i = 0; i < 500; ++i) twin.Step();
-  const int root = mj_name2id(twin.model(), mjOBJ_BODY, LinkBodyName(Delta().baselink).c_str());
+  const int root = mj_name2id(twin.model(), mjOBJ_BODY, LinkBodyName(::delta::testing::DeltaRobot().baselink).c_str());
   mj_subtreeVel(twin.model(), twin.data());
   EXPECT_NEAR(twin.data()->subtree_linvel[3 * root], 1.0, 0.01);
   EXPECT_NEAR(twin.data()->subtree_linvel[3 * root + 1], 1.0, 0.01);

@@ -48,9 +48,10 @@ int CmdDemo(int argc, char** argv) {
   fs::create_directories(out);
   const auto dds = DdsFromArgs(a);
   const std::string bringup = SourceDir() + "/bringup/demo.yaml";
-  log->info("demo: the runtime exchange ({}), the flight and ground missions and the failsafe in the SIL twin, the "
-            "air/ground energy comparison and the design analyses; report in {}/report.md",
-            bringup, out);
+  log->info(
+      "demo: the runtime exchange ({}), the flight and ground missions and the failsafe in the SIL twin, the "
+      "air/ground energy comparison and the design analyses; report in {}/report.md",
+      bringup, out);
 
   runtime::Participant p(dds, {"delta-demo", ""});
   runtime::Reader<msg::MocapPose> pose(p, msg::topic::kDemoPose, msg::QosClass::kStream, {64});

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "robot_fixture.hpp"
 #include "test_rig.hpp"
 
 namespace delta::estimator {
@@ -39,7 +40,7 @@ TEST(EstimatorComponentTest, PublishesTheCogStateAndTurnsUnhealthyWithoutMocap) 
   EXPECT_TRUE(st.valid) << st.health_reason;
   EXPECT_EQ(st.health, delta_msg_EST_OK);
   // CoG = baselink origin + its offset in the standard shape (the model's p_BCo_B).
-  const auto desc = model::LoadRobotDescription(::delta::testing::SourceDir() + "/config/robot_delta.yaml");
+  const auto& desc = ::delta::testing::DeltaRobot();
   model::Kinematics k(desc);
   ComputeKinematics(desc, k, desc.standard_joint_angles_rad, Eigen::VectorXd::Zero(3));
   EXPECT_NEAR(st.p_WC_m[0], 1.0 + k.p_BCo_B.x(), 1e-3);

@@ -5,6 +5,7 @@
 #include "delta/control/allocation_frame.hpp"
 #include "delta/ground_allocator/ground_allocator_component.hpp"
 #include "delta/model/contact.hpp"
+#include "robot_fixture.hpp"
 #include "test_rig.hpp"
 
 namespace delta::ground_allocator {
@@ -18,7 +19,7 @@ class GroundAllocatorTest : public ::testing::Test {
   void SetUp() override {
     comp_ = &rig_.Add("ground_allocator", std::make_unique<GroundAllocatorComponent>());
     exec_ = rig_.MakeExecutor({comp_}, runtime::OutputMode::kChain, 10ms);
-    desc_ = model::LoadRobotDescription(::delta::testing::SourceDir() + "/config/robot_delta.yaml");
+    desc_ = ::delta::testing::DeltaRobot();
   }
   // Standing on the frames in the standard shape, baselink at (roll, pitch), at rest.
   msg::RobotState Standing(double roll, double pitch, const Eigen::Vector3d& phi) {

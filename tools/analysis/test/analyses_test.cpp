@@ -12,15 +12,11 @@
 #include <unistd.h>
 
 #include "delta/analysis/metrics_writer.hpp"
+#include "robot_fixture.hpp"
 #include "test_domain.hpp"
 
 namespace delta::analysis {
 namespace {
-
-const model::RobotDescription& Delta() {
-  static const auto d = model::LoadRobotDescription(testing::SourceDir() + "/config/robot_delta.yaml");
-  return d;
-}
 
 // A fresh output directory per run; the metrics it wrote, parsed (nlohmann-json).
 nlohmann::json RunInFreshDir(int (*run)(const model::RobotDescription&, const AnalysisOptions&),
@@ -30,7 +26,7 @@ nlohmann::json RunInFreshDir(int (*run)(const model::RobotDescription&, const An
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   o.out_dir = dir.string();
-  EXPECT_EQ(run(Delta(), o), 0) << name;
+  EXPECT_EQ(run(::delta::testing::DeltaRobot(), o), 0) << name;
   std::ifstream f(dir / "metrics.json");
   const nlohmann::json metrics = nlohmann::json::parse(f);
   f.close();

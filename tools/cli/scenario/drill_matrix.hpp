@@ -7,7 +7,7 @@ namespace delta::tools {
 struct DrillMatrixOptions {
   std::string out = "results/drills";
   unsigned first_seed = 4000;  // cell k runs on first_seed + k (as the drill tests do)
-  int domain = 0;  // the one domain rule: --domain, then DELTA_DOMAIN_ID, then 0
+  int domain = 0;              // the one domain rule: --domain, then DELTA_DOMAIN_ID, then 0
   std::string partition;
 };
 

@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "robot_fixture.hpp"
 #include "test_domain.hpp"
 
 namespace delta::allocation {
@@ -12,16 +13,12 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const model::RobotDescription& Delta() {
-  static const auto d = model::LoadRobotDescription(testing::SourceDir() + "/config/robot_delta.yaml");
-  return d;
-}
-
 // The three-link robot in its standard (flight) joint angles, at rest.
 struct StandardShape {
-  StandardShape() : k(Delta()) {
-    ComputeKinematics(Delta(), k, Delta().standard_joint_angles_rad, Eigen::VectorXd::Zero(3));
-    g = model::MakeRotorGeometry(Delta(), k);
+  StandardShape() : k(::delta::testing::DeltaRobot()) {
+    ComputeKinematics(::delta::testing::DeltaRobot(), k, ::delta::testing::DeltaRobot().standard_joint_angles_rad,
+                      Eigen::VectorXd::Zero(3));
+    g = model::MakeRotorGeometry(::delta::testing::DeltaRobot(), k);
   }
   model::Kinematics k;
   model::RotorGeometry g;
@@ -53,7 +50,7 @@ TEST(FlightAllocationTest, FastSolverMeetsRandomFeasibleWrenchesExactly) {
   std::mt19937 rng(7);
   int ok = 0;
   for (int t = 0; t < 500; ++t) {
-    const Case c = RandomFeasible(Delta(), rng);
+    const Case c = RandomFeasible(::delta::testing::DeltaRobot(), rng);
     const auto r = SolveFlightSequential(c.g, c.w, nullptr, nullptr);
     if (!r.ok) continue;
     ++ok;
@@ -69,7 +66,7 @@ TEST(FlightAllocationTest, SlsqpMeetsRandomFeasibleWrenchesAndBounds) {
   FlightSlsqp slsqp(3);
   int ok = 0;
   for (int t = 0; t < 300; ++t) {
-    const Case c = RandomFeasible(Delta(), rng);
+    const Case c = RandomFeasible(::delta::testing::DeltaRobot(), rng);
     const auto lin = SolveFlightLinear(c.g, c.w);
     const auto r = slsqp.Solve(c.g, c.w, lin.lambda, lin.phi);
     if (!r.ok) continue;
@@ -82,7 +79,7 @@ TEST(FlightAllocationTest, SlsqpMeetsRandomFeasibleWrenchesAndBounds) {
 }
 
 TEST(FlightAllocationTest, SolversAgreeAroundHover) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   const StandardShape shape;
   const auto& k = shape.k;
   const model::RotorGeometry& g = shape.g;
@@ -121,7 +118,7 @@ TEST(FlightAllocationTest, InfeasibleTargetIsReportedNotClamped) {
 }
 
 TEST(FlightAllocationTest, ChainWarmStartsAndHoldsLastGoodOnFailure) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   const StandardShape shape;
   const auto& k = shape.k;
   const model::RotorGeometry& g = shape.g;
@@ -142,7 +139,7 @@ TEST(FlightAllocationTest, ChainWarmStartsAndHoldsLastGoodOnFailure) {
 }
 
 TEST(FlightAllocationTest, SevenLinkChainIsAllocatedWithMinimumThrust) {
-  const auto d = model::MakeChainDescription(Delta(), 7);
+  const auto d = model::MakeChainDescription(::delta::testing::DeltaRobot(), 7);
   model::Kinematics k(d);
   ComputeKinematics(d, k, d.standard_joint_angles_rad, Eigen::VectorXd::Zero(7));
   const model::RotorGeometry g = model::MakeRotorGeometry(d, k);

@@ -6,15 +6,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "robot_fixture.hpp"
 #include "test_domain.hpp"
 
 namespace delta::allocation {
 namespace {
-
-const model::RobotDescription& Delta() {
-  static const auto d = model::LoadRobotDescription(testing::SourceDir() + "/config/robot_delta.yaml");
-  return d;
-}
 
 // A standing-up / rolling pose whose target moment is feasible by construction: it is the moment
 // of random thrusts and angles (within limits) that satisfy friction, lift-off and joint limits.
@@ -48,7 +44,7 @@ TEST(GroundAllocationTest, ChainOutputsAlwaysRespectFrictionLiftOffAndLimits) {
   for (bool vertical : {false, true}) {
     for (int t = 0; t < 300; ++t) {
       Eigen::VectorXd phi_now;
-      const auto p = RandomGroundCase(Delta(), rng, vertical, &phi_now);
+      const auto p = RandomGroundCase(::delta::testing::DeltaRobot(), rng, vertical, &phi_now);
       GroundAllocator chain(3);
       const auto r = chain.Solve(p, Eigen::VectorXd::Constant(3, 8.0), phi_now);
       ++total;
@@ -100,7 +96,7 @@ std::optional<NoisyStandingTrial> MakeNoisyStandingTrial(const model::RobotDescr
 // zero thrust while its vectoring angle swings (a convexified Hessian once needed 25 iterations
 // there), and reaches an optimum at least as good as SLSQP's.
 TEST(GroundAllocationTest, FastSolverConvergesQuicklyOnNoisyStandingTrials) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   std::mt19937 rng(7);
   GroundSlsqp reference(3, GroundFormulation::kSubstitutedContactForce);
   int trials = 0, solvable = 0, ok = 0, slow = 0, iterations = 0, compared = 0, as_good = 0;
@@ -136,7 +132,7 @@ TEST(GroundAllocationTest, FastSolverConvergesQuicklyOnNoisyStandingTrials) {
 TEST(GroundAllocationTest, FastSolverSolvesEveryTrialSlsqpSolvesOnFiveAndSixLinks) {
   // Seeds whose 500 trials include such trials (about 1 in 1000 is one: 6 in 10,000 at 5 links).
   for (auto [links, seed] : {std::pair{5, 49u}, std::pair{6, 56u}}) {
-    const auto d = model::MakeChainDescription(Delta(), links);
+    const auto d = model::MakeChainDescription(::delta::testing::DeltaRobot(), links);
     std::mt19937 rng(seed);
     GroundSlsqp reference(links, GroundFormulation::kSubstitutedContactForce);
     GroundSequentialSolver fast;
@@ -171,7 +167,7 @@ TEST(GroundAllocationTest, BothSlsqpFormulationsReachTheSameOptimum) {
   int compared = 0, agreed = 0;
   for (int t = 0; t < 200; ++t) {
     Eigen::VectorXd phi_now;
-    const auto p = RandomGroundCase(Delta(), rng, t % 2 == 0, &phi_now);
+    const auto p = RandomGroundCase(::delta::testing::DeltaRobot(), rng, t % 2 == 0, &phi_now);
     const auto fast = SolveGroundSequential(p, Eigen::VectorXd::Constant(3, 8.0), phi_now);
     if (!fast.ok) continue;
     const SlsqpOptions tight{1e-12, 1e-10, 2000, 0.5};
@@ -191,7 +187,7 @@ TEST(GroundAllocationTest, BothSlsqpFormulationsReachTheSameOptimum) {
 }
 
 TEST(GroundAllocationTest, ImpossibleMomentIsReportedAsAFailureWithReason) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   model::Kinematics k(d);
   const Eigen::VectorXd phi = Eigen::VectorXd::Constant(3, M_PI / 2);
   ComputeKinematics(d, k, d.standard_joint_angles_rad, phi, M_PI / 2, 0.0);

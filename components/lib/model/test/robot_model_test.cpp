@@ -10,6 +10,7 @@
 #include "delta/model/contact.hpp"
 #include "delta/model/joint_torque.hpp"
 #include "delta/model/wrench_map.hpp"
+#include "robot_fixture.hpp"
 #include "test_domain.hpp"
 
 namespace delta::model {
@@ -17,12 +18,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const RobotDescription& Delta() {
-  static const RobotDescription d = LoadRobotDescription(testing::SourceDir() + "/config/robot_delta.yaml");
-  return d;
-}
-
-Eigen::VectorXd Standard() { return Delta().standard_joint_angles_rad; }
+Eigen::VectorXd Standard() { return ::delta::testing::DeltaRobot().standard_joint_angles_rad; }
 
 std::string LoadError(const std::string& from, const std::string& to) {
   std::ifstream in(testing::SourceDir() + "/config/robot_delta.yaml");
@@ -43,7 +39,7 @@ std::string LoadError(const std::string& from, const std::string& to) {
 }
 
 TEST(RobotDescriptionTest, LoadsThePaperRobot) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   EXPECT_EQ(d.link_count(), 3);
   EXPECT_EQ(d.baselink, 1);
   Kinematics k(d);
@@ -66,7 +62,7 @@ TEST(RobotDescriptionTest, ErrorsNameTheKey) {
 }
 
 TEST(KinematicsTest, StandardShapeClosesTheFramesIntoOneCircle) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   Kinematics k(d);
   ComputeKinematics(d, k, Standard(), Eigen::VectorXd::Zero(3));
   // Every arc's centre coincides; each arc's points lie 0.405 m from it.
@@ -83,7 +79,7 @@ TEST(KinematicsTest, StandardShapeClosesTheFramesIntoOneCircle) {
 }
 
 TEST(KinematicsTest, MassIsInvariantAndCogFrameOnlyRotatesInertia) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   Kinematics k0(d), k1(d), k2(d);
   ComputeKinematics(d, k0, Standard(), Eigen::VectorXd::Zero(3));
   ComputeKinematics(d, k1, Eigen::Vector2d(0.0, 2.0943951), Eigen::VectorXd::Zero(3));
@@ -100,7 +96,7 @@ TEST(KinematicsTest, MassIsInvariantAndCogFrameOnlyRotatesInertia) {
 TEST(WrenchMapTest, SymmetricHoverColumnsMatchHandDerivedValues) {
   // Zero tilt, zero vectoring, standard shape: every thrust is along +z of {C} and its moment is
   // p_i x e_z + sigma_i e_z.
-  RobotDescription d = Delta();
+  RobotDescription d = ::delta::testing::DeltaRobot();
   for (auto& l : d.links) l.rotor.tilt_rad = 0.0;
   Kinematics k(d);
   ComputeKinematics(d, k, Standard(), Eigen::VectorXd::Zero(3));
@@ -127,7 +123,7 @@ class DerivativeTest : public ::testing::Test {
 };
 
 TEST_F(DerivativeTest, WrenchMapDerivativeMatchesFiniteDifferences) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   Kinematics k(d), kp(d), km(d);
   WrenchMap Q, dQ, Qp, Qm;
   for (int trial = 0; trial < 20; ++trial) {
@@ -157,7 +153,7 @@ TEST_F(DerivativeTest, WrenchMapDerivativeMatchesFiniteDifferences) {
 // The gimbal's centre of mass sits off its axis, so turning a gimbal half a turn moves the CoG
 // by twice that offset (perpendicular to the link axis) times the gimbal's share of the mass.
 TEST_F(DerivativeTest, TurningAGimbalMovesTheCogByItsOffAxisMass) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   Kinematics a(d), b(d);
   const Eigen::VectorXd q = d.standard_joint_angles_rad;
   Eigen::VectorXd phi = Eigen::VectorXd::Zero(3);
@@ -171,7 +167,7 @@ TEST_F(DerivativeTest, TurningAGimbalMovesTheCogByItsOffAxisMass) {
 }
 
 TEST_F(DerivativeTest, GravityJointTorqueIsTheGradientOfPotentialEnergy) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   Kinematics k(d);
   JointTorqueMap map;
   auto potential = [&](const Eigen::VectorXd& q, double roll, double pitch) {
@@ -201,7 +197,7 @@ TEST_F(DerivativeTest, GravityJointTorqueIsTheGradientOfPotentialEnergy) {
 }
 
 TEST_F(DerivativeTest, ThrustAndContactTorquesFollowVirtualWork) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   Kinematics k(d), kp(d), km(d);
   JointTorqueMap map;
   for (int trial = 0; trial < 20; ++trial) {
@@ -246,7 +242,7 @@ TEST_F(DerivativeTest, ThrustAndContactTorquesFollowVirtualWork) {
 }
 
 TEST_F(DerivativeTest, ContactPointIsTheLowestArcPointAgainstDenseSampling) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   Kinematics k(d);
   for (int trial = 0; trial < 200; ++trial) {
     const Eigen::VectorXd q = Random(2, 0.0, 2.0944);
@@ -266,7 +262,7 @@ TEST_F(DerivativeTest, ContactPointIsTheLowestArcPointAgainstDenseSampling) {
 }
 
 TEST(ContactTest, StandingWheelTouchesDirectlyBelowItsCentre) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   Kinematics k(d);
   ComputeKinematics(d, k, Standard(), Eigen::VectorXd::Zero(3), M_PI / 2, 0.4);
   const ContactPoint c = ComputeContactPoint(d, k);
@@ -279,7 +275,7 @@ TEST(ContactTest, StandingWheelTouchesDirectlyBelowItsCentre) {
 
 TEST(ChainTest, SevenLinkModuleChainClosesAndScales) {
   for (int n = 3; n <= 7; ++n) {
-    const auto d = MakeChainDescription(Delta(), n);
+    const auto d = MakeChainDescription(::delta::testing::DeltaRobot(), n);
     EXPECT_EQ(d.link_count(), n);
     Kinematics k(d);
     ComputeKinematics(d, k, d.standard_joint_angles_rad, Eigen::VectorXd::Zero(n));

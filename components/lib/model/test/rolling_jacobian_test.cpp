@@ -3,15 +3,11 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "robot_fixture.hpp"
 #include "test_domain.hpp"
 
 namespace delta::model {
 namespace {
-
-const RobotDescription& Delta() {
-  static const RobotDescription d = LoadRobotDescription(testing::SourceDir() + "/config/robot_delta.yaml");
-  return d;
-}
 
 // Standing shapes (link plane vertical) seen in the paper's ground manipulation, one per row:
 // q1, q2, pitch of the CoG frame.
@@ -25,7 +21,7 @@ struct Standing {
 };
 
 Standing Stand(const double* s) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   Standing st{Kinematics(d), {}, {}};
   Eigen::VectorXd q(2);
   q << s[0], s[1];
@@ -47,7 +43,7 @@ Eigen::Vector3d Rolled(const RobotDescription& d, const Standing& st, const Eige
 }
 
 TEST(RollingJacobianTest, ThetaColumnMatchesAnExactNoSlipRoll) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   for (const auto& s : kShapes) {
     const Standing st = Stand(s);
     ASSERT_TRUE(st.c.valid);
@@ -67,7 +63,7 @@ TEST(RollingJacobianTest, ThetaColumnMatchesAnExactNoSlipRoll) {
 }
 
 TEST(RollingJacobianTest, JointColumnsHoldTheContactingLink) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   const int last = d.link_count() - 1;
   for (const auto& s : kShapes) {
     const Standing st = Stand(s);
@@ -100,7 +96,7 @@ TEST(RollingJacobianTest, JointColumnsHoldTheContactingLink) {
 // real geometry (joints moved with the contacting link held, then an exact no-slip roll) brings
 // the tip to a nearby in-plane target up to second-order terms.
 TEST(RollingJacobianTest, PseudoInverseStepReachesANearbyTargetToFirstOrder) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   const int last = d.link_count() - 1;
   const double* s = kShapes[1];
   const Standing st = Stand(s);
@@ -127,7 +123,7 @@ TEST(RollingJacobianTest, PseudoInverseStepReachesANearbyTargetToFirstOrder) {
 }
 
 TEST(RollingJacobianTest, RefusesAFlatArcAndABadLink) {
-  const auto& d = Delta();
+  const auto& d = ::delta::testing::DeltaRobot();
   Kinematics k(d);
   ComputeKinematics(d, k, d.standard_joint_angles_rad, Eigen::VectorXd::Zero(3));
   const ContactPoint flat = ComputeContactPoint(d, k);
