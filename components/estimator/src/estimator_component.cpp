@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "delta/model/contact.hpp"
+#include "delta/estimation/cog_state.hpp"
 
 namespace delta::estimator {
 
@@ -50,6 +50,7 @@ void EstimatorComponent::Declare(runtime::Declarations& d) {
 void EstimatorComponent::Configure() {
   desc_ = std::make_unique<model::RobotDescription>(model::LoadRobotDescription(robot_()));
   kin_ = std::make_unique<model::Kinematics>(*desc_);
+  kin_gravity_ = std::make_unique<model::Kinematics>(*desc_);
   filter_ = std::make_unique<estimation::PoseFilter>(
       estimation::PoseFilterGains{gain_p_(), gain_v_(), gain_bias_(), gain_att_(), desc_->gravity_mps2});
   q_ = desc_->standard_joint_angles_rad;
@@ -105,28 +106,25 @@ runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
   st.health = why.empty() ? delta_msg_EST_OK : delta_msg_EST_UNHEALTHY;
   std::snprintf(st.health_reason, sizeof st.health_reason, "%s", why.c_str());
   const auto& x = filter_->estimate();
-  const Eigen::Matrix3d R_WB = x.q_WB.toRotationMatrix();
-  const Eigen::Matrix3d R_WC = R_WB * kin_->R_CB.transpose();
-  const Eigen::Vector3d p_WC = x.p_W + R_WB * kin_->p_BCo_B;
-  const Eigen::Vector3d v_WC = x.v_W + R_WB * x.w_B.cross(kin_->p_BCo_B);
-  const Eigen::Quaterniond q_WC(R_WC);
+  const estimation::CogState cog = estimation::CogStateFromBaselink(x, *kin_);
   for (int k = 0; k < 3; ++k) {
-    st.p_WC_m[k] = p_WC[k];
-    st.v_WC_mps[k] = v_WC[k];
-    st.w_WC_C_radps[k] = (kin_->R_CB * x.w_B)[k];
+    st.p_WC_m[k] = cog.p_WC[k];
+    st.v_WC_mps[k] = cog.v_WC[k];
+    st.w_WC_C_radps[k] = cog.w_C[k];
     st.position_std_m[k] = 0.001 + std::abs(filter_->last_position_innovation()[k]);
     st.attitude_std_rad[k] = 0.002 + filter_->last_attitude_innovation();
   }
-  st.q_WC[0] = q_WC.w();
-  st.q_WC[1] = q_WC.x();
-  st.q_WC[2] = q_WC.y();
-  st.q_WC[3] = q_WC.z();
+  st.q_WC[0] = cog.q_WC.w();
+  st.q_WC[1] = cog.q_WC.x();
+  st.q_WC[2] = cog.q_WC.y();
+  st.q_WC[3] = cog.q_WC.z();
   st.q_WB[0] = x.q_WB.w();
   st.q_WB[1] = x.q_WB.x();
   st.q_WB[2] = x.q_WB.y();
   st.q_WB[3] = x.q_WB.z();
   // ZYX roll, pitch, yaw by atan2: Eigen's eulerAngles() keeps its first angle in [0, pi] and
   // flips the set (roll 0.13 read as -3.01 with yaw pi), which the VERTICAL/STANDING switch reads.
+  const Eigen::Matrix3d R_WB = x.q_WB.toRotationMatrix();
   const Eigen::Vector3d rpy = model::RpyFromRotation(R_WB);
   for (int k = 0; k < 3; ++k) st.rpy_WB_rad[k] = rpy[k];
   st.joint_count = static_cast<uint8_t>(q_.size());
@@ -134,15 +132,11 @@ runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
   st.gimbal_count = static_cast<uint8_t>(phi_.size());
   for (int i = 0; i < phi_.size(); ++i) st.gimbal_angle_rad[i] = phi_[i];
   // The contact point in the gravity-aligned CoG frame of the current attitude.
-  model::Kinematics kg = *kin_;
-  model::ComputeKinematics(*desc_, kg, q_, phi_, rpy.x(), rpy.y());
-  const auto c = model::ComputeContactPoint(*desc_, kg);
-  st.contact_valid = c.valid;
-  const Eigen::Matrix3d R_WCg = R_WB * kg.R_CB.transpose();
-  const Eigen::Vector3d p_contact = p_WC + R_WCg * c.p_C;
-  for (int k = 0; k < 3; ++k) st.p_WContact_m[k] = p_contact[k];
-  st.contact_link = static_cast<uint8_t>(std::max(0, c.link));
-  st.contact_arc_angle_rad = c.arc_angle_rad;
+  const estimation::WorldContact c = estimation::ContactInWorld(*desc_, *kin_gravity_, q_, phi_, R_WB, cog.p_WC);
+  st.contact_valid = c.point.valid;
+  for (int k = 0; k < 3; ++k) st.p_WContact_m[k] = c.p_W[k];
+  st.contact_link = static_cast<uint8_t>(std::max(0, c.point.link));
+  st.contact_arc_angle_rad = c.point.arc_angle_rad;
   state_->Publish(st);
   if (corrected) {
     msg::EstimatorDiagnostics dg{};

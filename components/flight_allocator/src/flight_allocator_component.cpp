@@ -4,8 +4,6 @@
 #include <chrono>
 #include <cstdio>
 
-#include <Eigen/QR>
-
 #include "delta/components/allocation_messages.hpp"
 #include "delta/components/allocator_ports.hpp"
 #include "delta/components/state_shape.hpp"
@@ -158,9 +156,9 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   // Rotational columns of pinv(Q) at the commanded angles, for the board's own attitude terms
   // (kinematics at the commanded angles in a member: no per-tick copy of the model's buffers).
   model::ComputeWrenchMap(*desc_, *kin_cmd_, Q_cmd_);
-  const Eigen::MatrixXd pinv = Q_cmd_.completeOrthogonalDecomposition().pseudoInverse();
+  const auto torque_inv = model::TorqueAllocationInverse(Q_cmd_);
   for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < 3; ++k) c.torque_allocation_inv[3 * i + k] = pinv(i, 3 + k);
+    for (int k = 0; k < 3; ++k) c.torque_allocation_inv[3 * i + k] = torque_inv(i, k);
   }
   c.torque_allocation_inv_valid = true;
   command_->Publish(c);

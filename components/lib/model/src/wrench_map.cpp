@@ -1,6 +1,7 @@
 #include "delta/model/wrench_map.hpp"
 
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 
 namespace delta::model {
 
@@ -32,6 +33,11 @@ void ComputeWrenchMapDerivative(const RobotDescription& d, const Kinematics& k, 
   Eigen::Matrix<double, 3, Eigen::Dynamic> M, dM;
   ComputeMomentMapAbout(d, k, Eigen::Vector3d::Zero(), M, &dM);
   for (int i = 0; i < n; ++i) dQ.col(i) << k.du_dphi_C[static_cast<size_t>(i)], dM.col(i);
+}
+
+Eigen::Matrix<double, Eigen::Dynamic, 3> TorqueAllocationInverse(const WrenchMap& Q) {
+  const Eigen::MatrixXd pinv = Q.completeOrthogonalDecomposition().pseudoInverse();
+  return pinv.rightCols<3>();
 }
 
 }  // namespace delta::model

@@ -32,7 +32,8 @@ class EstimatorComponent final : public runtime::Component {
   runtime::Param<std::string> robot_;
   runtime::Param<double> mocap_latency_s_, mocap_timeout_s_, imu_timeout_s_, gain_p_, gain_v_, gain_bias_, gain_att_;
   std::unique_ptr<model::RobotDescription> desc_;
-  std::unique_ptr<model::Kinematics> kin_;
+  std::unique_ptr<model::Kinematics> kin_;          // at the commanded roll and pitch (the controllers' CoG frame)
+  std::unique_ptr<model::Kinematics> kin_gravity_;  // at the measured roll and pitch (the contact point)
   std::unique_ptr<estimation::PoseFilter> filter_;
   Eigen::VectorXd q_, phi_;
   runtime::Time last_mocap_{}, last_imu_{};

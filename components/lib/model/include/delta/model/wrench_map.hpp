@@ -22,4 +22,8 @@ void ComputeMomentMapAbout(const RobotDescription& d, const Kinematics& k, const
                            Eigen::Matrix<double, 3, Eigen::Dynamic>& M,
                            Eigen::Matrix<double, 3, Eigen::Dynamic>* dM = nullptr);
 
+// The rotational columns of pinv(Q) (N x 3): thrust per rotor for a unit torque about the CoG,
+// what the board's own attitude loop multiplies its torque by (torque_allocation_inv).
+Eigen::Matrix<double, Eigen::Dynamic, 3> TorqueAllocationInverse(const WrenchMap& Q);
+
 }  // namespace delta::model
