@@ -23,7 +23,18 @@ if(DELTA_CLANGXX)
             ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/spinal_msgs.hpp
             ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/ros_msgs.hpp
     COMMENT "Building the libFuzzer target spinal_fuzz with ${DELTA_CLANGXX}")
-  add_custom_target(spinal_fuzz ALL DEPENDS ${FUZZ_BIN})
+  # The same target without sanitizers, 8x faster, for long runs (delta bench fuzz --fast replays
+  # what it finds through the sanitizer build).
+  set(FUZZ_FAST_BIN ${CMAKE_BINARY_DIR}/bin/spinal_fuzz_fast)
+  add_custom_command(OUTPUT ${FUZZ_FAST_BIN}
+    COMMAND ${DELTA_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer
+            -I${CMAKE_SOURCE_DIR}/components/lib/spinal/include ${FUZZ_SRC} -o ${FUZZ_FAST_BIN}
+    DEPENDS ${FUZZ_SRC} ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/frame.hpp
+            ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/ros1_codec.hpp
+            ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/spinal_msgs.hpp
+            ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/ros_msgs.hpp
+    COMMENT "Building the libFuzzer target spinal_fuzz_fast (no sanitizers) with ${DELTA_CLANGXX}")
+  add_custom_target(spinal_fuzz ALL DEPENDS ${FUZZ_BIN} ${FUZZ_FAST_BIN})
   add_test(NAME unit.SpinalFuzzSmoke
     COMMAND sh -c "rm -rf \"$0\" && mkdir -p \"$0\" && \"$1\" -seed=1 -runs=30000 -max_len=2048 \"$0\" \"$2\""
             ${CMAKE_BINARY_DIR}/fuzz_work ${FUZZ_BIN} ${CMAKE_CURRENT_SOURCE_DIR}/data/spinal_corpus)

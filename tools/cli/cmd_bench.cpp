@@ -124,7 +124,7 @@ Latency Ddsperf(int domain, const std::string& mode, double seconds, const std::
 int CmdBench(int argc, char** argv) {
   auto flags = kDdsFlags;
   flags.insert(flags.end(), {"--samples", "--seconds", "--runs", "--seed", "--corpus", "--out"});
-  Args a(argc, argv, 2, flags, {});
+  Args a(argc, argv, 2, flags, {"--fast"});
   runtime::ConfigureLogging(a.Get("--log-level", "warn"));
   if (!a.positional().empty() && a.positional()[0] == "fuzz") return BenchFuzz(a);
   if (a.positional().empty() || a.positional()[0] != "dds") throw runtime::ConfigError(Usage("bench"));

@@ -20,8 +20,9 @@ inline constexpr std::array kVerbUsages{
     VerbUsage{"topic", "topic list | echo TOPIC [--count N] [--timeout S] | hz TOPIC [--window S]"},
     VerbUsage{"component", "component list [--wait S]"},
     VerbUsage{"param", "param get COMPONENT NAME | set COMPONENT NAME VALUE | dump [COMPONENT] | describe COMPONENT"},
-    VerbUsage{"bench",
-              "bench dds [--samples N] [--seconds S] | bench fuzz [--runs N] [--seed S] [--corpus DIR] [--out DIR]"},
+    VerbUsage{
+        "bench",
+        "bench dds [--samples N] [--seconds S] | bench fuzz [--runs N] [--seed S] [--corpus DIR] [--out DIR] [--fast]"},
     VerbUsage{"demo", "demo [--out DIR]"},
     VerbUsage{
         "scenario",
