@@ -88,7 +88,7 @@ TEST_F(SpinalLinkTest, CommandsArmTheBoardAndAStaleStreamForcesALanding) {
   EXPECT_TRUE(st.arm_state_known);
 }
 
-// Issue 19's first drill at the link level: the bridge dies while the board is armed, the board
+// The first fault drill (README "Fault drills") at the link level: the bridge dies while the board is armed, the board
 // force-lands on its own, a new bridge starts with the supervisor saying disarmed. The new bridge
 // does not know the board's state, says so, and sends ARM_OFF until the board acknowledges it.
 TEST_F(SpinalLinkTest, ARestartedBridgeDisarmsTheBoardItFindsArmed) {

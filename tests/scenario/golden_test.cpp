@@ -1,5 +1,5 @@
-// Same seed, same numbers, across changes of the code that are meant to change nothing (the
-// renovation of issue 15, a refactoring, a dependency swap): two lockstep missions, a flight
+// Same seed, same numbers, across changes of the code that are meant to change nothing (a
+// renovation of the layout, a refactoring, a dependency swap): two lockstep missions, a flight
 // (hover) and a ground one (stand_up), against their recorded simulated metrics and CSV digests
 // (tests/data/golden/, recorded with tools/analysis/record_golden.py). A real fix that changes a
 // number re-records the file in a commit of its own that says which number and why.

@@ -1,4 +1,5 @@
-// Example frames: ../shared/reference/spinal-messages.md section 6.7.
+// Example frames as rosserial_python (protocol v2) writes them: sync 0xff 0xfe, length and its
+// checksum, topic id, payload, checksum.
 #include "delta/spinal/frame.hpp"
 
 #include <random>

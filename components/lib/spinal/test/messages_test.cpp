@@ -1,5 +1,5 @@
-// Golden values: ../shared/reference/spinal-messages.md (samples serialized with genpy, md5sums
-// with genmsg). Our serializer and our md5 computation must reproduce them.
+// Golden values: samples of the spinal messages serialized with genpy, md5sums computed by
+// genmsg (ROS 1 Noetic). Our serializer and our md5 computation must reproduce them.
 #include <map>
 
 #include <gmock/gmock.h>

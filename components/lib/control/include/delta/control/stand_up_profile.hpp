@@ -3,7 +3,8 @@
 // `duration` by the minimum-jerk trajectory, with its rate and acceleration as feed-forward, or by
 // linear interpolation for comparison. The paper's 11th-order minimum-jerk polynomial with
 // position/rate/acceleration fixed at both ends is the classic quintic (its higher coefficients
-// vanish; ../shared/reference/sim-and-allocation.md section 4), so the closed form is used:
+// vanish: the boundary conditions fix six coefficients and the minimum of the jerk integral sets
+// the rest to zero), so the closed form is used:
 //   s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5,  tau = t / T.
 namespace delta::control {
 

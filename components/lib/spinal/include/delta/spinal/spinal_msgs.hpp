@@ -1,6 +1,6 @@
 #pragma once
 // The spinal/* messages that cross the serial link (definitions as in jsk_aerial_robot's
-// aerial_robot_nerve/spinal/msg; see ../shared/reference/spinal-messages.md). kDefinition is the
+// aerial_robot_nerve/spinal/msg of the jsk_aerial_robot repository). kDefinition is the
 // .msg text in genmsg's normalised form (constants first), from which the md5sum is computed.
 // Imu and DesireCoord exist in two firmware generations with the same type name.
 #include <array>

@@ -1,5 +1,5 @@
 #pragma once
-// Hand-over between allocators without a jump in commanded thrust (issue 6): when the board
+// Hand-over between allocators without a jump in commanded thrust: when the board
 // command's source changes to an allocator (flight <-> ground, or from idling armed on the
 // ground), thrusts go linearly from the last command sent to the new allocator's over
 // `duration_s`, and so do the vectoring angles into the ground allocator (the flight allocator's
