@@ -291,5 +291,15 @@ TEST(ExecutorTest, RequestedRunWakesATriggeredExecutorWithoutTriggerData) {
   EXPECT_THAT(log[0], HasSubstr("saw 0"));
 }
 
+// A control law's interval: the measured one, and on the first tick (none yet) the declared period.
+TEST(TickContextTest, IntervalIsTheMeasuredOneAndThePeriodOnTheFirstTick) {
+  TickContext first;
+  first.dt = Duration{0};
+  EXPECT_DOUBLE_EQ(first.IntervalS(std::chrono::milliseconds(10)), 0.010);
+  TickContext late;
+  late.dt = std::chrono::milliseconds(37);
+  EXPECT_DOUBLE_EQ(late.IntervalS(std::chrono::milliseconds(10)), 0.037) << "a late tick is not shortened";
+}
+
 }  // namespace
 }  // namespace delta::runtime

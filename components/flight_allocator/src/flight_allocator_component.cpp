@@ -113,7 +113,7 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   }
   in_control_ = flying;
   const bool integrate = flying && !setpoint_->value().hold_integrators;
-  const double dt = std::max(runtime::ToSeconds(ctx.dt), 1e-3);
+  const double dt = ctx.IntervalS(kPeriod);
   bool lift_bounded = false;
   const allocation::Wrench w = controller_.Update(gains_, in, ref, kin_->mass_kg, kin_->I_C, desc_->gravity_mps2, dt,
                                                   integrate, envelope_.min_lift_fraction, &lift_bounded);

@@ -31,6 +31,12 @@ struct TickContext {
   Duration dt;        // since the previous tick of this step (0 on the first)
   uint64_t tick = 0;  // 1-based count of this step's ticks
   spdlog::logger* log = nullptr;
+
+  // The interval since the previous tick, in seconds, for a control law. On the first tick there
+  // is none and `first` (the step's declared period) stands for it, by rule rather than by a
+  // floor: the executor's clock is monotonic (an interval is never negative) and a late tick is
+  // counted as an overrun in its statistics, not hidden here.
+  double IntervalS(Duration first) const { return ToSeconds(dt.count() > 0 ? dt : first); }
 };
 
 // How a step is activated when no bringup executor says otherwise.

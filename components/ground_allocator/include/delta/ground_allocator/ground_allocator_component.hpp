@@ -34,6 +34,7 @@ class GroundAllocatorComponent final : public runtime::Component {
  private:
   runtime::StepStatus Tick(const runtime::TickContext& ctx);
   void LoadGains();
+  static constexpr runtime::Duration kPeriod = std::chrono::milliseconds(10);
 
   runtime::InputPort<msg::RobotState>* state_ = nullptr;
   runtime::InputPort<msg::PoseSetpoint>* setpoint_ = nullptr;
