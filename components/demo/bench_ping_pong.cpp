@@ -7,9 +7,8 @@ namespace delta::components::demo {
 using namespace std::chrono_literals;
 
 void BenchPong::Declare(runtime::Declarations& d) {
-  in_ =
-      &d.Input<msg::MocapPose>("ping", msg::topic::kBenchPing, msg::QosClass::kStream, {.required = false, .queue = 4});
-  out_ = &d.Output<msg::MocapPose>("pong", msg::topic::kBenchPong, msg::QosClass::kStream);
+  in_ = &d.Input<msg::MocapPose>("ping", msg::topic::kBenchPing, {.required = false, .queue = 4});
+  out_ = &d.Output<msg::MocapPose>("pong", msg::topic::kBenchPong);
   d.Step("answer",
          [this](const runtime::TickContext&) {
            for (const auto& p : in_->received()) out_->Publish(p);
@@ -19,9 +18,8 @@ void BenchPong::Declare(runtime::Declarations& d) {
 }
 
 void BenchPing::Declare(runtime::Declarations& d) {
-  in_ =
-      &d.Input<msg::MocapPose>("pong", msg::topic::kBenchPong, msg::QosClass::kStream, {.required = false, .queue = 4});
-  out_ = &d.Output<msg::MocapPose>("ping", msg::topic::kBenchPing, msg::QosClass::kStream);
+  in_ = &d.Input<msg::MocapPose>("pong", msg::topic::kBenchPong, {.required = false, .queue = 4});
+  out_ = &d.Output<msg::MocapPose>("ping", msg::topic::kBenchPing);
   samples_ = d.Parameter<int64_t>("samples", 10000, {.min = 1.0, .max = 1e7, .description = "round trips to measure"});
   output_file_ =
       d.Parameter<std::string>("output_file", "", {.description = "where to write the round trips (ns, one per line)"});

@@ -5,9 +5,8 @@ namespace delta::components::demo {
 using namespace std::chrono_literals;
 
 void PoseEcho::Declare(runtime::Declarations& d) {
-  in_ = &d.Input<msg::MocapPose>("pose", msg::topic::kDemoPose, msg::QosClass::kStream,
-                                 {.required = true, .max_age = 100ms});
-  out_ = &d.Output<msg::MocapPose>("echo", msg::topic::kDemoEcho, msg::QosClass::kStream);
+  in_ = &d.Input<msg::MocapPose>("pose", msg::topic::kDemoPose, {.required = true, .max_age = 100ms});
+  out_ = &d.Output<msg::MocapPose>("echo", msg::topic::kDemoEcho);
   msg::MocapPose safe{};
   safe.tracking_valid = false;
   out_->SetSafeValue(safe);

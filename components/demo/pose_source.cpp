@@ -7,7 +7,7 @@ namespace delta::components::demo {
 using namespace std::chrono_literals;
 
 void PoseSource::Declare(runtime::Declarations& d) {
-  out_ = &d.Output<msg::MocapPose>("pose", msg::topic::kDemoPose, msg::QosClass::kStream);
+  out_ = &d.Output<msg::MocapPose>("pose", msg::topic::kDemoPose);
   radius_m_ =
       d.Parameter<double>("radius_m", 0.75, {.unit = "m", .min = 0.0, .max = 10.0, .description = "circle radius"});
   rate_radps_ =

@@ -17,15 +17,15 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using testing::TestRig;
 
-constexpr std::string_view kA = "delta/test/a";
-constexpr std::string_view kB = "delta/test/b";
+constexpr std::string_view kA = msg::topic::kDemoPose;  // registered topics: a port takes its QoS from the registry
+constexpr std::string_view kB = msg::topic::kDemoEcho;
 
 // Publishes its tick count as position x on topic a.
 class Counter final : public Component {
  public:
   explicit Counter(std::vector<std::string>* log) : log_(log) {}
   void Declare(Declarations& d) override {
-    out_ = &d.Output<msg::MocapPose>("a", kA, QosClass::kStream);
+    out_ = &d.Output<msg::MocapPose>("a", kA);
     d.Step("count",
            [this](const TickContext& c) {
              log_->push_back("counter@" + std::to_string(c.now.ns));
@@ -47,8 +47,8 @@ class Relay final : public Component {
   Relay(std::vector<std::string>* log, bool required, std::optional<Duration> max_age = std::nullopt, bool fail = false)
       : log_(log), required_(required), max_age_(max_age), fail_(fail) {}
   void Declare(Declarations& d) override {
-    in_ = &d.Input<msg::MocapPose>("a", kA, QosClass::kStream, {.required = required_, .max_age = max_age_});
-    out_ = &d.Output<msg::MocapPose>("b", kB, QosClass::kStream);
+    in_ = &d.Input<msg::MocapPose>("a", kA, {.required = required_, .max_age = max_age_});
+    out_ = &d.Output<msg::MocapPose>("b", kB);
     msg::MocapPose safe{};
     safe.p_WB_m[0] = -1.0;
     out_->SetSafeValue(safe);
@@ -146,7 +146,7 @@ TEST(ExecutorTest, MissingRequiredInputSkipsStepPublishesSafeValueAndSaysWhy) {
   EXPECT_EQ(TakeB(b, &got), -1.0);
   EXPECT_TRUE(got);
   EXPECT_EQ(relay.health.Get().state, delta_msg_COMP_STARTING);
-  EXPECT_THAT(relay.health.Get().message, HasSubstr("waiting for required input 'a' on 'delta/test/a'"));
+  EXPECT_THAT(relay.health.Get().message, HasSubstr("waiting for required input 'a' on 'delta/demo/pose'"));
 }
 
 TEST(ExecutorTest, StaleRequiredInputDegradesWithAgeInMessage) {
@@ -299,6 +299,25 @@ TEST(TickContextTest, IntervalIsTheMeasuredOneAndThePeriodOnTheFirstTick) {
   TickContext late;
   late.dt = std::chrono::milliseconds(37);
   EXPECT_DOUBLE_EQ(late.IntervalS(std::chrono::milliseconds(10)), 0.037) << "a late tick is not shortened";
+}
+
+// A port takes its QoS from the topic registry; a topic the registry does not know is an error
+// that names the component, the port and the topic (there is no QoS to guess).
+TEST(PortDeclarationTest, QosComesFromTheRegistryAndAnUnknownTopicIsRefused) {
+  ComponentRecord r;
+  r.name = "probe";
+  Declarations d(r);
+  auto& in = d.Input<msg::ModeState>("mode", msg::topic::kModeState);
+  EXPECT_EQ(in.qos(), QosClass::kLatched);
+  auto& out = d.Output<msg::ActuatorCommand>("cmd", msg::topic::kBoardCommand);
+  EXPECT_EQ(out.qos(), QosClass::kCommand);
+  try {
+    d.Input<msg::MocapPose>("x", "delta/not/registered");
+    FAIL() << "an unregistered topic was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(),
+                HasSubstr("component 'probe': input 'x': topic 'delta/not/registered' is not in the topic registry"));
+  }
 }
 
 }  // namespace

@@ -11,15 +11,12 @@ namespace delta::estimator {
 using namespace std::chrono_literals;
 
 void EstimatorComponent::Declare(runtime::Declarations& d) {
-  imu_ = &d.Input<msg::ImuSample>("imu", msg::topic::kImu, msg::QosClass::kStream, {.required = false, .queue = 32});
-  mocap_ = &d.Input<msg::MocapPose>("mocap", msg::topic::kMocapPose, msg::QosClass::kStream,
-                                    {.required = false, .queue = 8});
-  servos_ = &d.Input<msg::ServoStates>("servos", msg::topic::kServoStates, msg::QosClass::kStream, {.required = false});
-  setpoint_ = &d.Input<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand,
-                                          {.required = false, .max_age = 1s});
-  state_ = &d.Output<msg::RobotState>("state", msg::topic::kRobotState, msg::QosClass::kStream);
-  diagnostics_ =
-      &d.Output<msg::EstimatorDiagnostics>("diagnostics", msg::topic::kEstimatorDiagnostics, msg::QosClass::kStream);
+  imu_ = &d.Input<msg::ImuSample>("imu", msg::topic::kImu, {.required = false, .queue = 32});
+  mocap_ = &d.Input<msg::MocapPose>("mocap", msg::topic::kMocapPose, {.required = false, .queue = 8});
+  servos_ = &d.Input<msg::ServoStates>("servos", msg::topic::kServoStates, {.required = false});
+  setpoint_ = &d.Input<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, {.required = false, .max_age = 1s});
+  state_ = &d.Output<msg::RobotState>("state", msg::topic::kRobotState);
+  diagnostics_ = &d.Output<msg::EstimatorDiagnostics>("diagnostics", msg::topic::kEstimatorDiagnostics);
   robot_ =
       d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT, {.description = "robot description YAML"});
   mocap_latency_s_ = d.Parameter<double>(

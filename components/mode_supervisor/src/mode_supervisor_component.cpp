@@ -49,27 +49,21 @@ double YawOf(const double* q_wxyz) {
 }  // namespace
 
 void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
-  state_ = &d.Input<msg::RobotState>("state", msg::topic::kRobotState, msg::QosClass::kStream,
-                                     {.required = false, .max_age = 500ms});
-  imu_ =
-      &d.Input<msg::ImuSample>("imu", msg::topic::kImu, msg::QosClass::kStream, {.required = false, .max_age = 100ms});
-  flight_ = &d.Input<msg::ActuatorCommand>("flight", msg::topic::kFlightCommand, msg::QosClass::kStream,
-                                           {.required = false, .max_age = 100ms});
-  request_ = &d.Input<msg::ModeCommand>("request", msg::topic::kModeCommand, msg::QosClass::kRequest,
-                                        {.required = false, .queue = 8});
-  trajectory_ = &d.Input<msg::PoseSetpoint>("trajectory", msg::topic::kTrajectory, msg::QosClass::kStream,
-                                            {.required = false, .max_age = 200ms});
-  battery_ = &d.Input<msg::BatteryState>("battery", msg::topic::kBattery, msg::QosClass::kStream,
-                                         {.required = false, .max_age = 1s});
-  teleop_ = &d.Input<msg::TeleopCommand>("teleop", msg::topic::kTeleop, msg::QosClass::kCommand, {.required = false});
-  ground_ = &d.Input<msg::ActuatorCommand>("ground", msg::topic::kGroundCommand, msg::QosClass::kStream,
-                                           {.required = false, .max_age = 100ms});
+  state_ = &d.Input<msg::RobotState>("state", msg::topic::kRobotState, {.required = false, .max_age = 500ms});
+  imu_ = &d.Input<msg::ImuSample>("imu", msg::topic::kImu, {.required = false, .max_age = 100ms});
+  flight_ = &d.Input<msg::ActuatorCommand>("flight", msg::topic::kFlightCommand, {.required = false, .max_age = 100ms});
+  request_ = &d.Input<msg::ModeCommand>("request", msg::topic::kModeCommand, {.required = false, .queue = 8});
+  trajectory_ =
+      &d.Input<msg::PoseSetpoint>("trajectory", msg::topic::kTrajectory, {.required = false, .max_age = 200ms});
+  battery_ = &d.Input<msg::BatteryState>("battery", msg::topic::kBattery, {.required = false, .max_age = 1s});
+  teleop_ = &d.Input<msg::TeleopCommand>("teleop", msg::topic::kTeleop, {.required = false});
+  ground_ = &d.Input<msg::ActuatorCommand>("ground", msg::topic::kGroundCommand, {.required = false, .max_age = 100ms});
   // Published at 10 Hz by the bridge: three missed in a row and the board counts as unknown.
-  board_status_ = &d.Input<msg::BoardStatus>("board_status", msg::topic::kBoardStatus, msg::QosClass::kLatched,
-                                             {.required = false, .max_age = 300ms});
-  board_ = &d.Output<msg::ActuatorCommand>("board", msg::topic::kBoardCommand, msg::QosClass::kCommand);
-  setpoint_ = &d.Output<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand);
-  mode_ = &d.Output<msg::ModeState>("mode", msg::topic::kModeState, msg::QosClass::kLatched);
+  board_status_ =
+      &d.Input<msg::BoardStatus>("board_status", msg::topic::kBoardStatus, {.required = false, .max_age = 300ms});
+  board_ = &d.Output<msg::ActuatorCommand>("board", msg::topic::kBoardCommand);
+  setpoint_ = &d.Output<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint);
+  mode_ = &d.Output<msg::ModeState>("mode", msg::topic::kModeState);
   takeoff_height_m_ = d.Parameter<double>(
       "takeoff_height_m", 0.8, {.unit = "m", .min = 0.1, .max = 5.0, .description = "takeoff height above the start"});
   climb_speed_mps_ = d.Parameter<double>(

@@ -58,12 +58,12 @@ void SpinalBridgeComponent::WakeIo() {
 }
 
 void SpinalBridgeComponent::Declare(runtime::Declarations& d) {
-  command_ = &d.Input<msg::ActuatorCommand>("command", msg::topic::kBoardCommand, msg::QosClass::kCommand,
-                                            {.required = false, .max_age = 200ms});
-  imu_ = &d.Output<msg::ImuSample>("imu", msg::topic::kImu, msg::QosClass::kStream);
-  servos_ = &d.Output<msg::ServoStates>("servo_states", msg::topic::kServoStates, msg::QosClass::kStream);
-  battery_ = &d.Output<msg::BatteryState>("battery", msg::topic::kBattery, msg::QosClass::kStream);
-  status_ = &d.Output<msg::BoardStatus>("status", msg::topic::kBoardStatus, msg::QosClass::kLatched);
+  command_ =
+      &d.Input<msg::ActuatorCommand>("command", msg::topic::kBoardCommand, {.required = false, .max_age = 200ms});
+  imu_ = &d.Output<msg::ImuSample>("imu", msg::topic::kImu);
+  servos_ = &d.Output<msg::ServoStates>("servo_states", msg::topic::kServoStates);
+  battery_ = &d.Output<msg::BatteryState>("battery", msg::topic::kBattery);
+  status_ = &d.Output<msg::BoardStatus>("status", msg::topic::kBoardStatus);
   device_ = d.Parameter<std::string>("device", "/dev/ttyACM0", {.description = "serial device (or pty) of the board"});
   baud_ = d.Parameter<int64_t>("baud", 921600,
                                {.unit = "baud", .min = 115200.0, .max = 1000000.0, .description = "serial speed"});

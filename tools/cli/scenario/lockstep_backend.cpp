@@ -14,23 +14,18 @@ class MissionComponent final : public runtime::Component {
  public:
   explicit MissionComponent(LockstepBackend* b) : backend_(b) {}
   void Declare(runtime::Declarations& d) override {
-    mode_ = &d.Input<msg::ModeState>("mode", msg::topic::kModeState, msg::QosClass::kLatched, {.required = false});
-    status_ =
-        &d.Input<msg::BoardStatus>("status", msg::topic::kBoardStatus, msg::QosClass::kLatched, {.required = false});
-    state_ = &d.Input<msg::RobotState>("state", msg::topic::kRobotState, msg::QosClass::kStream,
-                                       {.required = false, .queue = 64});
-    board_ = &d.Input<msg::ActuatorCommand>("board", msg::topic::kBoardCommand, msg::QosClass::kCommand,
-                                            {.required = false, .queue = 64});
-    flight_ = &d.Input<msg::ActuatorCommand>("flight", msg::topic::kFlightCommand, msg::QosClass::kStream,
-                                             {.required = false, .queue = 64});
-    diag_ = &d.Input<msg::AllocatorDiagnostics>("diagnostics", msg::topic::kFlightDiagnostics, msg::QosClass::kStream,
+    mode_ = &d.Input<msg::ModeState>("mode", msg::topic::kModeState, {.required = false});
+    status_ = &d.Input<msg::BoardStatus>("status", msg::topic::kBoardStatus, {.required = false});
+    state_ = &d.Input<msg::RobotState>("state", msg::topic::kRobotState, {.required = false, .queue = 64});
+    board_ = &d.Input<msg::ActuatorCommand>("board", msg::topic::kBoardCommand, {.required = false, .queue = 64});
+    flight_ = &d.Input<msg::ActuatorCommand>("flight", msg::topic::kFlightCommand, {.required = false, .queue = 64});
+    diag_ = &d.Input<msg::AllocatorDiagnostics>("diagnostics", msg::topic::kFlightDiagnostics,
                                                 {.required = false, .queue = 64});
     ground_diag_ = &d.Input<msg::AllocatorDiagnostics>("ground_diagnostics", msg::topic::kGroundDiagnostics,
-                                                       msg::QosClass::kStream, {.required = false, .queue = 64});
-    mocap_ = &d.Input<msg::MocapPose>("mocap", msg::topic::kMocapPose, msg::QosClass::kStream,
-                                      {.required = false, .queue = 64});
-    request_ = &d.Output<msg::ModeCommand>("request", msg::topic::kModeCommand, msg::QosClass::kRequest);
-    trajectory_ = &d.Output<msg::PoseSetpoint>("trajectory", msg::topic::kTrajectory, msg::QosClass::kStream);
+                                                       {.required = false, .queue = 64});
+    mocap_ = &d.Input<msg::MocapPose>("mocap", msg::topic::kMocapPose, {.required = false, .queue = 64});
+    request_ = &d.Output<msg::ModeCommand>("request", msg::topic::kModeCommand);
+    trajectory_ = &d.Output<msg::PoseSetpoint>("trajectory", msg::topic::kTrajectory);
     d.Step("mission", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 10ms});
   }
   uint32_t matched() const { return request_->matched(); }

@@ -20,12 +20,10 @@ inline AllocatorPorts DeclareAllocatorPorts(runtime::Declarations& d, delta_msg_
                                             std::string_view command_topic, std::string_view diagnostics_topic) {
   using namespace std::chrono_literals;
   AllocatorPorts p;
-  p.state = &d.Input<msg::RobotState>("state", msg::topic::kRobotState, msg::QosClass::kStream,
-                                      {.required = true, .max_age = 100ms});
-  p.setpoint = &d.Input<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, msg::QosClass::kCommand,
-                                           {.required = false, .max_age = 1s});
-  p.command = &d.Output<msg::ActuatorCommand>("command", command_topic, msg::QosClass::kStream);
-  p.diagnostics = &d.Output<msg::AllocatorDiagnostics>("diagnostics", diagnostics_topic, msg::QosClass::kStream);
+  p.state = &d.Input<msg::RobotState>("state", msg::topic::kRobotState, {.required = true, .max_age = 100ms});
+  p.setpoint = &d.Input<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint, {.required = false, .max_age = 1s});
+  p.command = &d.Output<msg::ActuatorCommand>("command", command_topic);
+  p.diagnostics = &d.Output<msg::AllocatorDiagnostics>("diagnostics", diagnostics_topic);
   msg::ActuatorCommand safe{};
   safe.allocator = id;
   safe.solver_ok = false;

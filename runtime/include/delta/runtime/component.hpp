@@ -90,8 +90,9 @@ class Declarations {
   explicit Declarations(ComponentRecord& r) : r_(r) {}
 
   template <class T>
-  InputPort<T>& Input(const std::string& name, std::string_view topic, QosClass qos, InputOptions o = {}) {
+  InputPort<T>& Input(const std::string& name, std::string_view topic, InputOptions o = {}) {
     CheckNewPort(name);
+    const QosClass qos = RegisteredQos("input", name, topic);
     if (o.max_age && o.max_age->count() <= 0) {
       throw ConfigError("component '" + r_.name + "': input '" + name + "': max_age must be positive");
     }
@@ -103,8 +104,9 @@ class Declarations {
   }
 
   template <class T>
-  OutputPort<T>& Output(const std::string& name, std::string_view topic, QosClass qos) {
+  OutputPort<T>& Output(const std::string& name, std::string_view topic) {
     CheckNewPort(name);
+    const QosClass qos = RegisteredQos("output", name, topic);
     auto p = std::make_unique<OutputPort<T>>(name, std::string(topic), qos);
     auto& ref = *p;
     r_.outputs.push_back(std::move(p));
@@ -154,6 +156,16 @@ class Declarations {
       return ParamType::kIntList;
     else
       return ParamType::kStringList;
+  }
+  // A port's QoS is its topic's, from the topic registry (idl/src/topics.cpp): one fact in one
+  // place, so that two ports on one topic cannot disagree.
+  QosClass RegisteredQos(const char* kind, const std::string& name, std::string_view topic) const {
+    const msg::TopicInfo* info = msg::FindTopic(topic);
+    if (!info) {
+      throw ConfigError("component '" + r_.name + "': " + kind + " '" + name + "': topic '" + std::string(topic) +
+                        "' is not in the topic registry (idl/src/topics.cpp)");
+    }
+    return info->qos;
   }
   void CheckNewPort(const std::string& name) {
     for (const auto& p : r_.inputs) {
