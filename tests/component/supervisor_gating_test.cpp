@@ -310,11 +310,14 @@ TEST_F(SupervisorGatingTest, ArmOffIsNotShownAsSafeWhileTheBoardStateIsUnknown) 
   EXPECT_NE(std::string(m.last_transition_reason).find("board not confirmed disarmed (BOARD_UNKNOWN)"),
             std::string::npos)
       << m.last_transition_reason;
+  // BOARD_UNKNOWN is also what the supervisor shows before the fake board's first status has
+  // reached it ("no status from the Spinal bridge"): ask again until the status is the reason.
   ASSERT_TRUE(WaitFor(
       [&] {
         Request(delta_msg_CMD_ARM);
         std::this_thread::sleep_for(200ms);
-        return mode_.TakeLatest(m) && m.last_request_id == id_ && !m.last_request_accepted;
+        return mode_.TakeLatest(m) && m.last_request_id == id_ && !m.last_request_accepted &&
+               std::string(m.last_request_error).find("no status from the Spinal bridge") == std::string::npos;
       },
       5s))
       << host_->Log();
