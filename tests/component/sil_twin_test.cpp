@@ -1,6 +1,7 @@
 // delta_sim (MuJoCo + emulated Spinal board) and the Spinal bridge in separate processes: sensor
 // data of the simulated robot reach DDS, and actuator commands on DDS move the robot.
 #include <array>
+#include <csignal>
 #include <map>
 
 #include <Eigen/Core>
@@ -137,7 +138,7 @@ TEST(SilTwinTest, BringupFileBringsSensorAndBoardDataOntoDds) {
                                    SourceDir() + "/bringup/sil.yaml",
                                    "--all-local",
                                    "--duration",
-                                   "6",
+                                   "60",
                                    "--domain",
                                    std::to_string(TestDomainId()),
                                    "--partition",
@@ -162,6 +163,9 @@ TEST(SilTwinTest, BringupFileBringsSensorAndBoardDataOntoDds) {
   imu.Take(got, 256);
   EXPECT_FALSE(got.empty());
   EXPECT_GT(st.rx_Bps, 5000.0) << "link utilisation reported";
+  // --duration is only a cap: under ASan the twin and the bridge take more than the 6 s it was
+  // to bring the first servo states (CI of a clean clone); the launcher stops on SIGTERM.
+  launch.Signal(SIGTERM);
   EXPECT_TRUE(launch.Wait(20s).has_value());
 }
 
