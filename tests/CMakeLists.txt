@@ -15,13 +15,13 @@ if(DELTA_CLANGXX)
   set(FUZZ_BIN ${CMAKE_BINARY_DIR}/bin/spinal_fuzz)
   set(FUZZ_SRC ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/spinal_fuzz.cpp
                ${CMAKE_SOURCE_DIR}/components/lib/spinal/src/frame.cpp)
+  set(SPINAL_INC ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal)
+  set(FUZZ_DEPS ${FUZZ_SRC} ${SPINAL_INC}/frame.hpp ${SPINAL_INC}/ros1_codec.hpp ${SPINAL_INC}/spinal_msgs.hpp
+                ${SPINAL_INC}/ros_msgs.hpp)
   add_custom_command(OUTPUT ${FUZZ_BIN}
     COMMAND ${DELTA_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined
             -I${CMAKE_SOURCE_DIR}/components/lib/spinal/include ${FUZZ_SRC} -o ${FUZZ_BIN}
-    DEPENDS ${FUZZ_SRC} ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/frame.hpp
-            ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/ros1_codec.hpp
-            ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/spinal_msgs.hpp
-            ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/ros_msgs.hpp
+    DEPENDS ${FUZZ_DEPS}
     COMMENT "Building the libFuzzer target spinal_fuzz with ${DELTA_CLANGXX}")
   # The same target without sanitizers, 8x faster, for long runs (delta bench fuzz --fast replays
   # what it finds through the sanitizer build).
@@ -29,10 +29,7 @@ if(DELTA_CLANGXX)
   add_custom_command(OUTPUT ${FUZZ_FAST_BIN}
     COMMAND ${DELTA_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer
             -I${CMAKE_SOURCE_DIR}/components/lib/spinal/include ${FUZZ_SRC} -o ${FUZZ_FAST_BIN}
-    DEPENDS ${FUZZ_SRC} ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/frame.hpp
-            ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/ros1_codec.hpp
-            ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/spinal_msgs.hpp
-            ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal/ros_msgs.hpp
+    DEPENDS ${FUZZ_DEPS}
     COMMENT "Building the libFuzzer target spinal_fuzz_fast (no sanitizers) with ${DELTA_CLANGXX}")
   add_custom_target(spinal_fuzz ALL DEPENDS ${FUZZ_BIN} ${FUZZ_FAST_BIN})
   add_test(NAME unit.SpinalFuzzSmoke

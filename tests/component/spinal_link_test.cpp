@@ -27,6 +27,25 @@ class SpinalLinkTest : public ::testing::Test {
     }
     return got.size();
   }
+  std::unique_ptr<ChildProcess> StartBridge(const std::string& tag) {
+    return SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_}, tag);
+  }
+  static bool ImuArrives(runtime::Reader<msg::ImuSample>& r) {
+    return WaitFor(
+        [&] {
+          msg::ImuSample s;
+          return r.TakeLatest(s);
+        },
+        10s);
+  }
+  // Armed, every rotor at `thrust_N` (0: the disarm command).
+  static msg::ActuatorCommand Command(bool armed, double thrust_N) {
+    msg::ActuatorCommand c{};
+    c.armed = armed;
+    c.rotor_count = 3;
+    for (int i = 0; i < 3; ++i) c.thrust_N[i] = thrust_N;
+    return c;
+  }
   std::string link_ = TempPath("spinal_pty");
   runtime::Participant p_{TestDds(), {"test", ""}};
 };
@@ -54,20 +73,11 @@ TEST_F(SpinalLinkTest, ImuReachesDdsAt200HzAndTheBridgeReconnectsWhenTheBoardRet
 TEST_F(SpinalLinkTest, CommandsArmTheBoardAndAStaleStreamForcesALanding) {
   auto board = StartBoard("board_arm");
   ASSERT_TRUE(WaitFor([&] { return access(link_.c_str(), F_OK) == 0; }, 5s));
-  auto bridge = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_}, "bridge_arm");
+  auto bridge = StartBridge("bridge_arm");
   runtime::Writer<msg::ActuatorCommand> cmd(p_, msg::topic::kBoardCommand, runtime::QosClass::kCommand);
   runtime::Reader<msg::ImuSample> imu(p_, msg::topic::kImu, runtime::QosClass::kStream);
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        msg::ImuSample s;
-        return imu.TakeLatest(s);
-      },
-      10s))
-      << bridge->Log();
-  msg::ActuatorCommand c{};
-  c.armed = true;
-  c.rotor_count = 3;
-  for (int i = 0; i < 3; ++i) c.thrust_N[i] = 6.0;
+  ASSERT_TRUE(ImuArrives(imu)) << bridge->Log();
+  msg::ActuatorCommand c = Command(true, 6.0);
   for (int k = 0; k < 50; ++k) {
     cmd.Write(c);
     std::this_thread::sleep_for(20ms);
@@ -97,19 +107,10 @@ TEST_F(SpinalLinkTest, ARestartedBridgeDisarmsTheBoardItFindsArmed) {
   runtime::Writer<msg::ActuatorCommand> cmd(p_, msg::topic::kBoardCommand, runtime::QosClass::kCommand);
   runtime::Reader<msg::ImuSample> imu(p_, msg::topic::kImu, runtime::QosClass::kStream);
   runtime::Reader<msg::BoardStatus> status(p_, msg::topic::kBoardStatus, runtime::QosClass::kLatched);
-  msg::ActuatorCommand c{};
-  c.armed = true;
-  c.rotor_count = 3;
-  for (int i = 0; i < 3; ++i) c.thrust_N[i] = 6.0;
+  msg::ActuatorCommand c = Command(true, 6.0);
   {
-    auto bridge = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_}, "bridge_first");
-    ASSERT_TRUE(WaitFor(
-        [&] {
-          msg::ImuSample s;
-          return imu.TakeLatest(s);
-        },
-        10s))
-        << bridge->Log();
+    auto bridge = StartBridge("bridge_first");
+    ASSERT_TRUE(ImuArrives(imu)) << bridge->Log();
     for (int k = 0; k < 50; ++k) {
       cmd.Write(c);
       std::this_thread::sleep_for(20ms);
@@ -120,17 +121,10 @@ TEST_F(SpinalLinkTest, ARestartedBridgeDisarmsTheBoardItFindsArmed) {
   }
   // The board's own 500 ms failsafe: still armed, landing at its force-landing thrust.
   ASSERT_TRUE(WaitFor([&] { return board->Log().find("FORCE_LANDING") != std::string::npos; }, 3s)) << board->Log();
-  auto bridge2 = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_}, "bridge_second");
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        msg::ImuSample s;
-        return imu.TakeLatest(s);
-      },
-      10s))
-      << bridge2->Log();
+  auto bridge2 = StartBridge("bridge_second");
+  ASSERT_TRUE(ImuArrives(imu)) << bridge2->Log();
   msg::BoardStatus st{};
-  c.armed = false;
-  for (int i = 0; i < 3; ++i) c.thrust_N[i] = 0.0;
+  c = Command(false, 0.0);
   bool saw_unknown = false;
   const bool disarmed = WaitFor(
       [&] {
@@ -152,7 +146,7 @@ TEST_F(SpinalLinkTest, LineNoiseIsSkippedAndTheStreamKeepsItsRate) {
   ASSERT_TRUE(WaitFor([&] { return access(link_.c_str(), F_OK) == 0; }, 10s));
   runtime::Reader<msg::ImuSample> imu(p_, msg::topic::kImu, runtime::QosClass::kStream, {64});
   runtime::Reader<msg::BoardStatus> status(p_, msg::topic::kBoardStatus, runtime::QosClass::kLatched);
-  auto bridge = SpawnHost({"--component", "spinal_bridge:bridge", "-p", "bridge.device:=" + link_}, "noisy_bridge");
+  auto bridge = StartBridge("noisy_bridge");
   ASSERT_TRUE(WaitFor([&] { return ImuWithin(imu, 100ms) > 0; }, 10s)) << bridge->Log();
   const size_t n = ImuWithin(imu, 2000ms);
   EXPECT_GE(n, 2 * 160u) << "50 bursts of garbage per second cost at most a few frames";

@@ -1,7 +1,5 @@
 #include "delta/estimation/cog_state.hpp"
 
-#include "delta/model/kinematics.hpp"
-
 namespace delta::estimation {
 
 CogState CogStateFromBaselink(const PoseEstimate& x, const model::Kinematics& k) {
