@@ -1,6 +1,13 @@
-# Spinal bridge: the host side of the board's rosserial link (pure protocol logic here; the
-# serial port and DDS adapter come with the bridge component).
-add_library(delta_spinal_bridge STATIC src/rosserial_host.cpp src/serial_port.cpp src/spinal_bridge_component.cpp)
+# Spinal bridge: the host side of the board's rosserial link (RosserialHost: pure protocol logic;
+# SpinalLink: the serial device and its I/O) and the component that puts it on DDS.
+add_library(delta_spinal_bridge STATIC
+  src/board_decoding.cpp
+  src/command_frames.cpp
+  src/link_report.cpp
+  src/rosserial_host.cpp
+  src/serial_port.cpp
+  src/spinal_bridge_component.cpp
+  src/spinal_link.cpp)
 target_include_directories(delta_spinal_bridge PUBLIC include)
 target_link_libraries(delta_spinal_bridge PUBLIC delta_spinal delta_runtime)
 

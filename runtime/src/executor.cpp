@@ -317,7 +317,9 @@ void Executor::ProcessStep(const msg::SimClock& step, ManualClock& clock, msg::L
       }
     }
   }
-  for (auto* c : components_) c->component->LockstepWait(expected.all());
+  for (auto* c : components_) {
+    for (auto* io : c->external_io) io->LockstepWait(expected.all());
+  }
   uint32_t ticks = 0;
   auto run = [&](Time at) {
     clock.Set(at);
@@ -357,7 +359,9 @@ void Executor::ProcessStep(const msg::SimClock& step, ManualClock& clock, msg::L
     for (auto& o : c->outputs) mine.Add(o->topic(), o->written());
   }
   std::map<std::string, uint64_t> extra;
-  for (auto* c : components_) c->component->AddLockstepCounts(extra);
+  for (auto* c : components_) {
+    for (const auto* io : c->external_io) io->AddLockstepCounts(extra);
+  }
   for (const auto& [k, v] : extra) mine.Add(k, v);
   ack = msg::LockstepAck{};
   std::snprintf(ack.executor, sizeof ack.executor, "%s", spec_.name.c_str());

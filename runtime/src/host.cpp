@@ -186,7 +186,7 @@ void Host::Start() {
   auto log = MakeLogger(options_.process);
   if (!options_.sim_time) {
     for (auto& hc : components_) {
-      if (hc->executor) hc->record.component->SetRunRequester(hc->executor);
+      for (auto* io : hc->record.external_io) io->SetRunRequester(hc->executor);
     }
   }
   if (options_.external_stepping && !options_.sim_time)
@@ -222,7 +222,9 @@ void Host::Start() {
 void Host::RequestStop() {
   if (stop_.exchange(true)) return;
   // Before the executors go: a component's I/O thread may still ask for a run.
-  for (auto& hc : components_) hc->record.component->SetRunRequester(nullptr);
+  for (auto& hc : components_) {
+    for (auto* io : hc->record.external_io) io->SetRunRequester(nullptr);
+  }
   for (auto& ex : executors_) ex->Stop();
   if (guard_ > 0) dds_set_guardcondition(guard_, true);
 }

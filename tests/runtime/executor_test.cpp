@@ -230,9 +230,17 @@ TEST(ExecutorTest, TriggerEveryNRunsOnEveryNthSample) {
 }
 
 // Counts its ticks (read from another thread).
+// I/O outside DDS that only asks for runs (no lockstep channels).
+class WakingIo final : public ExternalIo {
+ public:
+  void LockstepWait(const std::map<std::string, uint64_t>&) override {}
+  void AddLockstepCounts(std::map<std::string, uint64_t>&) const override {}
+};
+
 class TickCounter final : public Component {
  public:
   void Declare(Declarations& d) override {
+    d.ExternalIo(io);
     d.Step("count",
            [this](const TickContext&) {
              ticks.fetch_add(1);
@@ -241,6 +249,7 @@ class TickCounter final : public Component {
            {.period = 10ms});
   }
   std::atomic<int> ticks{0};
+  WakingIo io;
 };
 
 bool WaitFor(const std::function<bool()>& done) {
@@ -260,17 +269,18 @@ TEST(ExecutorTest, RequestedRunHappensOutOfScheduleAndLeavesThePeriodAlone) {
   for (auto& st : c.record.steps) spec.members.push_back({&c.record, &st, &c.health});
   SteadyClock clock;
   Executor ex(std::move(spec), clock);
-  c.record.component->SetRunRequester(&ex);
+  ASSERT_EQ(c.record.external_io.size(), 1u) << "the declared I/O is in the component's record";
+  c.record.external_io[0]->SetRunRequester(&ex);
   std::thread loop([&] { ex.Run(); });
   ASSERT_TRUE(WaitFor([&] { return counter->ticks.load() == 1; })) << "the first activation is at start";
-  c.record.component->RequestRun();
+  counter->io.RequestRun();
   EXPECT_TRUE(WaitFor([&] { return counter->ticks.load() == 2; })) << "a requested run, 30 s before the next period";
-  c.record.component->RequestRun();
+  counter->io.RequestRun();
   EXPECT_TRUE(WaitFor([&] { return counter->ticks.load() == 3; }));
   std::this_thread::sleep_for(50ms);
   EXPECT_EQ(counter->ticks.load(), 3) << "requests do not repeat, and the period is still 30 s away";
-  c.record.component->SetRunRequester(nullptr);
-  c.record.component->RequestRun();  // unhosted: nothing happens
+  c.record.external_io[0]->SetRunRequester(nullptr);
+  counter->io.RequestRun();  // unhosted: nothing happens
   ex.Stop();
   loop.join();
   EXPECT_EQ(counter->ticks.load(), 3);

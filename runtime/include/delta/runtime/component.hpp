@@ -2,9 +2,7 @@
 // The component model. A component declares its inputs, outputs, parameters and steps in
 // Declare(); it never touches DDS, threads or clocks. The runtime samples inputs, calls steps
 // with the tick time and writes outputs.
-#include <atomic>
 #include <functional>
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -12,6 +10,7 @@
 
 #include <spdlog/logger.h>
 
+#include "delta/runtime/external_io.hpp"
 #include "delta/runtime/parameters.hpp"
 #include "delta/runtime/ports.hpp"
 
@@ -75,6 +74,7 @@ struct ComponentRecord {
   std::vector<StepSpec> steps;
   ParameterSet params;
   std::shared_ptr<spdlog::logger> logger;  // named after the instance; null in bare test rigs
+  std::vector<ExternalIo*> external_io;    // owned by the component
 };
 
 template <class T>
@@ -137,6 +137,9 @@ class Declarations {
     r_.steps.push_back(StepSpec{name, std::move(fn), std::move(a)});
   }
 
+  // I/O outside DDS that the component owns and the runtime drives (see external_io.hpp).
+  void ExternalIo(runtime::ExternalIo& io) { r_.external_io.push_back(&io); }
+
   const std::string& instance_name() const { return r_.name; }
 
  private:
@@ -178,38 +181,15 @@ class Declarations {
   ComponentRecord& r_;
 };
 
-// Implemented by the executor that runs a component's steps (real time).
-class RunRequester {
- public:
-  virtual ~RunRequester() = default;
-  virtual void RequestRun() = 0;
-};
-
 class Component {
  public:
   virtual ~Component() = default;
-  // For components with I/O outside DDS (the serial bridge's reader thread): run this
-  // component's executor now rather than at its next activation, e.g. because a sensor frame
-  // arrived. Thread-safe; does nothing before the component is hosted, after the host stops,
-  // and in simulated time (where such I/O happens inside the step).
-  void RequestRun() const {
-    if (RunRequester* r = run_requester_.load(std::memory_order_acquire)) r->RequestRun();
-  }
-  void SetRunRequester(RunRequester* r) { run_requester_.store(r, std::memory_order_release); }
   // Declares ports, parameters and steps. Called once, before parameters are bound.
   virtual void Declare(Declarations& d) = 0;
   // Called after parameters are bound and validated; throw ConfigError for cross-field rules.
   virtual void Configure() {}
   // Called between ticks after a dynamic parameter changed.
   virtual void OnParameterChanged(const std::string& /*name*/) {}
-  // Simulated time only, for components with I/O outside DDS (the serial bridge): before the
-  // ticks of a lockstep step, wait until the data the step's SimClock announces (`expected`,
-  // per channel name) has arrived; and report what the component itself wrote.
-  virtual void LockstepWait(const std::map<std::string, uint64_t>& /*expected*/) {}
-  virtual void AddLockstepCounts(std::map<std::string, uint64_t>& /*written*/) const {}
-
- private:
-  std::atomic<RunRequester*> run_requester_{nullptr};
 };
 
 }  // namespace delta::runtime
