@@ -1,5 +1,6 @@
 # Supervision: the flight state machine, the ground mode machine, the command blend, touchdown
-# detection, the pre-arm checks, the board's arm state. They speak the IDL's data types (the
+# detection, the pre-arm checks, the board's arm state, and the core that decides the board
+# command from them (Supervisor). They speak the IDL's data types (the
 # mode and board enums, the state messages) but never DDS, the runtime or a clock: time is an
 # argument.
 add_library(delta_supervision STATIC
@@ -7,10 +8,13 @@ add_library(delta_supervision STATIC
   src/ground_mode_machine.cpp
   src/command_blend.cpp
   src/touchdown_detector.cpp
-  src/pre_arm_checks.cpp)
+  src/pre_arm_checks.cpp
+  src/supervisor.cpp
+  src/supervisor_outputs.cpp
+  src/supervisor_requests.cpp)
 target_include_directories(delta_supervision PUBLIC include)
 target_link_libraries(delta_supervision PUBLIC delta_msgs delta_control delta_model Eigen3::Eigen)
 
 delta_add_gtest(supervision_tests LABEL unit
-  SOURCES test/flight_state_machine_test.cpp test/ground_mode_machine_test.cpp test/touchdown_detector_test.cpp test/pre_arm_checks_test.cpp
+  SOURCES test/flight_state_machine_test.cpp test/ground_mode_machine_test.cpp test/touchdown_detector_test.cpp test/pre_arm_checks_test.cpp test/supervisor_test.cpp
   LIBS delta_supervision)

@@ -1,0 +1,287 @@
+// The supervisor's core on a manual clock (10 ms ticks, as the component runs it) against a
+// board-link double: what reaches the board, and when, to the tick.
+#include "delta/supervision/supervisor.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "robot_fixture.hpp"
+
+namespace delta::supervision {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr int64_t kTickNs = 10'000'000;
+constexpr int64_t kMs = 1'000'000;
+
+// One input as its port holds it: the last sample, when it came, how old it may be.
+template <class T>
+struct Stream {
+  std::optional<T> value;
+  int64_t received_ns = 0, max_age_ns = 0;  // 0: no maximum age
+  bool updated = false;
+  void Send(const T& v, int64_t now_ns) {
+    value = v;
+    received_ns = now_ns;
+    updated = true;
+  }
+  Latest<T> At(int64_t now_ns) {
+    Latest<T> l{value, value && (max_age_ns == 0 || now_ns - received_ns <= max_age_ns), updated};
+    updated = false;
+    return l;
+  }
+};
+
+// The bridge and the board behind it, reduced to the arm state the bridge reports: every
+// command is acknowledged at once; a stream that stops for 200 ms while armed makes the bridge
+// send FORCE_LANDING (the board descends, still armed).
+struct BoardDouble {
+  bool armed = false, known = true, landing = false;
+  int64_t last_command_ns = -1;
+  int commands = 0;
+  void Take(const std::optional<msg::ActuatorCommand>& c, int64_t now_ns) {
+    if (c) {
+      ++commands;
+      last_command_ns = now_ns;
+      if (c->armed != armed || !known) landing = false;
+      armed = c->armed || (armed && landing);
+      known = true;
+    } else if (armed && last_command_ns >= 0 && now_ns - last_command_ns > 200 * kMs) {
+      landing = true;
+    }
+  }
+  msg::BoardStatus Status() const {
+    msg::BoardStatus s{};
+    s.link_up = true;
+    s.armed = armed;
+    s.arm_state_known = known;
+    s.force_landing = landing;
+    return s;
+  }
+};
+
+// The robot lying still on the floor in its standard shape, with every producer alive; a test
+// switches producers off or changes the robot's pose.
+class SupervisorRig {
+ public:
+  SupervisorRig() : sup_(SupervisorConfig{}, testing::DeltaRobot()) {
+    state_.max_age_ns = 500 * kMs;
+    imu_.max_age_ns = 100 * kMs;
+    flight_.max_age_ns = ground_.max_age_ns = 100 * kMs;
+    battery_.max_age_ns = 1000 * kMs;
+    board_status_.max_age_ns = 300 * kMs;
+    const auto& d = testing::DeltaRobot();
+    robot_.valid = true;
+    robot_.health = delta_msg_EST_OK;
+    robot_.q_WB[0] = robot_.q_WC[0] = 1.0;
+    robot_.joint_count = static_cast<uint8_t>(d.joint_count());
+    for (int j = 0; j < d.joint_count(); ++j) robot_.joint_angle_rad[j] = d.standard_joint_angles_rad[j];
+    robot_.gimbal_count = static_cast<uint8_t>(d.link_count());
+  }
+
+  SupervisorOutput Tick(std::vector<msg::ModeCommand> requests = {}) {
+    if (estimator_on) state_.Send(robot_, now_ns);
+    imu_.Send(ImuAtRest(), now_ns);
+    if (allocators_on) {
+      flight_.Send(AllocatorCommand(delta_msg_ALLOC_FLIGHT), now_ns);
+      ground_.Send(AllocatorCommand(delta_msg_ALLOC_GROUND), now_ns);
+    }
+    msg::BatteryState b{};
+    b.voltage_V = 24.0;
+    b.voltage_valid = true;
+    battery_.Send(b, now_ns);
+    if (bridge_on && now_ns % (100 * kMs) == 0) board_status_.Send(board.Status(), now_ns);
+    SupervisorFrame f;
+    f.now_ns = now_ns;
+    f.state = state_.At(now_ns);
+    f.imu = imu_.At(now_ns);
+    f.flight = flight_.At(now_ns);
+    f.ground = ground_.At(now_ns);
+    f.trajectory = trajectory_.At(now_ns);
+    f.battery = battery_.At(now_ns);
+    f.teleop = teleop_.At(now_ns);
+    f.board_status = board_status_.At(now_ns);
+    f.requests = std::move(requests);
+    SupervisorOutput out = sup_.Step(f);
+    board.Take(out.board, now_ns);
+    now_ns += kTickNs;
+    return out;
+  }
+  SupervisorOutput Request(delta_msg_ModeCommandKind kind) {
+    msg::ModeCommand r{};
+    r.kind = kind;
+    r.request_id = ++request_id_;
+    return Tick({r});
+  }
+  // Ticks until `done` holds for an output (at most `limit` ticks); the number of ticks taken.
+  int TickUntil(const std::function<bool(const SupervisorOutput&)>& done, int limit = 1000) {
+    for (int k = 1; k <= limit; ++k) {
+      if (done(Tick())) return k;
+    }
+    return -1;
+  }
+  // Link plane vertical, as when standing or rolling on the frames.
+  void StandOnFrames() {
+    robot_.q_WB[0] = robot_.q_WC[0] = std::sqrt(0.5);
+    robot_.q_WB[1] = robot_.q_WC[1] = std::sqrt(0.5);
+  }
+  Supervisor& sup() { return sup_; }
+
+  BoardDouble board;
+  int64_t now_ns = 0;
+  bool estimator_on = true, allocators_on = true, bridge_on = true;
+
+ private:
+  static msg::ImuSample ImuAtRest() {
+    msg::ImuSample m{};
+    m.acc_mps2[2] = 9.80665;
+    m.acc_valid = m.gyro_valid = true;
+    return m;
+  }
+  msg::ActuatorCommand AllocatorCommand(delta_msg_AllocatorId who) const {
+    msg::ActuatorCommand c{};
+    c.allocator = who;
+    c.stage = delta_msg_STAGE_FAST;
+    c.solver_ok = true;
+    c.rotor_count = 3;
+    for (int i = 0; i < 3; ++i) c.thrust_N[i] = 10.0;
+    c.header.sample_stamp_ns = now_ns;
+    return c;
+  }
+
+  Supervisor sup_;
+  msg::RobotState robot_{};
+  Stream<msg::RobotState> state_;
+  Stream<msg::ImuSample> imu_;
+  Stream<msg::ActuatorCommand> flight_, ground_;
+  Stream<msg::PoseSetpoint> trajectory_;
+  Stream<msg::BatteryState> battery_;
+  Stream<msg::TeleopCommand> teleop_;
+  Stream<msg::BoardStatus> board_status_;
+  uint32_t request_id_ = 0;
+};
+
+TEST(SupervisorTest, WithoutBoardStatusTheFirstCommandIsDisarmedAfterExactlyOneSecond) {
+  SupervisorRig rig;
+  rig.bridge_on = false;
+  EXPECT_EQ(rig.TickUntil([](const SupervisorOutput& o) { return o.board.has_value(); }), 101)
+      << "ticks at 0 .. 990 ms hold the board command; the tick at 1000 ms sends it";
+  EXPECT_EQ(rig.board.commands, 1);
+  EXPECT_FALSE(rig.board.armed);
+}
+
+TEST(SupervisorTest, WithBoardStatusTheFirstTickCommands) {
+  SupervisorRig rig;
+  const SupervisorOutput out = rig.Tick();
+  ASSERT_TRUE(out.board.has_value());
+  EXPECT_FALSE(out.board->armed);
+  EXPECT_EQ(out.board->allocator, delta_msg_ALLOC_SUPERVISOR_SAFE);
+  EXPECT_EQ(out.mode.flight_state, delta_msg_FS_ARM_OFF);
+}
+
+TEST(SupervisorTest, ArmIsRefusedUntilTheBoardHasAcknowledgedDisarmedThenArmsAfterTheBoardInfoDelay) {
+  SupervisorRig rig;
+  rig.board.known = false;  // a bridge that has just (re)started
+  SupervisorOutput out = rig.Request(delta_msg_CMD_ARM);
+  EXPECT_FALSE(out.mode.last_request_accepted);
+  EXPECT_THAT(out.mode.last_request_error, HasSubstr("board"));
+  EXPECT_THAT(out.mode.last_transition_reason, HasSubstr("board not confirmed disarmed (BOARD_UNKNOWN)"));
+  // The disarmed command of that tick is acknowledged; the next status (at 100 ms) says so.
+  while (rig.now_ns <= 100 * kMs) rig.Tick();
+  out = rig.Request(delta_msg_CMD_ARM);
+  EXPECT_TRUE(out.mode.last_request_accepted) << out.mode.last_request_error;
+  EXPECT_EQ(out.mode.flight_state, delta_msg_FS_START);
+  ASSERT_TRUE(out.board.has_value());
+  EXPECT_FALSE(out.board->armed) << "START: the board gets its info before the motors arm";
+  const int ticks = rig.TickUntil([](const SupervisorOutput& o) { return o.board && o.board->armed; });
+  EXPECT_EQ(ticks, 30) << "arm_delay_s = 0.3 s at 10 ms";
+  EXPECT_TRUE(rig.board.armed);
+}
+
+TEST(SupervisorTest, ABoardFoundArmedInTheAirIsForceLandedAndDisarmedAfterHalfASecondAtRest) {
+  SupervisorRig rig;
+  rig.board.armed = true;  // a predecessor died in flight
+  SupervisorOutput out = rig.Tick();
+  EXPECT_EQ(out.mode.flight_state, delta_msg_FS_FORCE_LANDING);
+  EXPECT_FALSE(out.board.has_value()) << "force landing: the stream stops, the bridge and the board land";
+  ASSERT_FALSE(out.log.empty());
+  EXPECT_THAT(out.log.front().text, HasSubstr("board found armed at supervisor start-up"));
+  // The IMU reads rest throughout: the rest check decides alone (land_check_duration_s).
+  const int ticks =
+      rig.TickUntil([](const SupervisorOutput& o) { return o.mode.flight_state == delta_msg_FS_ARM_OFF; });
+  EXPECT_EQ(ticks, 50) << "at rest from the adoption at 0 ms: ARM_OFF in the tick at 500 ms";
+  out = rig.Tick();
+  ASSERT_TRUE(out.board.has_value());
+  EXPECT_FALSE(out.board->armed);
+  EXPECT_FALSE(rig.board.armed);
+}
+
+TEST(SupervisorTest, ABoardFoundArmedOnTheFramesStopsTheMotorsAtOnce) {
+  SupervisorRig rig;
+  rig.board.armed = true;
+  rig.StandOnFrames();
+  const SupervisorOutput out = rig.Tick();
+  EXPECT_EQ(out.mode.flight_state, delta_msg_FS_ARM_OFF);
+  EXPECT_THAT(out.mode.last_transition_reason, HasSubstr("on its frames: motors stopped"));
+  ASSERT_TRUE(out.board.has_value());
+  EXPECT_FALSE(out.board->armed);
+  EXPECT_FALSE(rig.board.armed);
+}
+
+// Armed on the floor (ARM_ON), then the state machine's failsafes.
+class ArmedRig : public SupervisorRig {
+ public:
+  ArmedRig() {
+    Request(delta_msg_CMD_ARM);
+    TickUntil([](const SupervisorOutput& o) { return o.mode.flight_state == delta_msg_FS_ARM_ON; });
+  }
+};
+
+TEST(SupervisorTest, AStaleRobotStateOnTheGroundStopsTheMotorsOnTheFirstTickPastItsMaximumAge) {
+  ArmedRig rig;
+  ASSERT_EQ(rig.sup().flight_state(), delta_msg_FS_ARM_ON);
+  rig.StandOnFrames();
+  SupervisorOutput out = rig.Request(delta_msg_CMD_STAND);
+  ASSERT_TRUE(out.mode.last_request_accepted) << out.mode.last_request_error;
+  EXPECT_EQ(out.mode.ground_mode, delta_msg_GM_STANDING);
+  rig.estimator_on = false;  // the last state was the one of the STAND tick
+  const int ticks =
+      rig.TickUntil([](const SupervisorOutput& o) { return o.mode.flight_state == delta_msg_FS_ARM_OFF; });
+  EXPECT_EQ(ticks, 51) << "max age 500 ms: 510 ms after the last state is the first tick with it stale";
+  out = rig.Tick();
+  EXPECT_THAT(out.mode.last_transition_reason, HasSubstr("estimator unhealthy (robot state stale)"));
+  ASSERT_TRUE(out.board.has_value());
+  EXPECT_FALSE(out.board->armed);
+}
+
+TEST(SupervisorTest, AStaleGroundAllocatorWhileStandingStopsTheMotorsWithTheReason) {
+  ArmedRig rig;
+  rig.StandOnFrames();
+  rig.Request(delta_msg_CMD_STAND);
+  rig.allocators_on = false;
+  const int ticks =
+      rig.TickUntil([](const SupervisorOutput& o) { return o.mode.flight_state == delta_msg_FS_ARM_OFF; });
+  EXPECT_EQ(ticks, 11) << "max age 100 ms: 110 ms after the STAND tick's command is the first tick with it stale";
+  const SupervisorOutput out = rig.Tick();
+  EXPECT_THAT(out.mode.last_transition_reason, HasSubstr("ground allocator command stale, motors stopped"));
+  EXPECT_FALSE(rig.board.armed);
+}
+
+TEST(SupervisorTest, TheSameFramesGiveTheSameDecisions) {
+  auto run = [] {
+    ArmedRig rig;
+    rig.StandOnFrames();
+    rig.Request(delta_msg_CMD_STAND);
+    std::vector<double> thrusts;
+    for (int k = 0; k < 200; ++k) {
+      const auto out = rig.Tick();
+      thrusts.push_back(out.board ? out.board->thrust_N[0] : -1.0);
+    }
+    return thrusts;
+  };
+  EXPECT_EQ(run(), run());
+}
+
+}  // namespace
+}  // namespace delta::supervision
