@@ -34,7 +34,7 @@ processes:
     params: [../config/robot.yaml]
     components: [{type: spinal_bridge, name: spinal_bridge}]
     executors:
-      serial: {trigger: spinal_bridge.command, rate_hz: 400, rt_priority: 80, members: [spinal_bridge]}
+      serial: {rt_priority: 80, members: [spinal_bridge]}
   estimator:
     host: onboard
     depends_on: [bridge]
@@ -42,7 +42,7 @@ processes:
     params: [../config/robot.yaml]
     components: [{type: estimator, name: estimator}]
     executors:
-      estimate: {trigger: estimator.imu, period_ms: 25, rt_priority: 70, members: [estimator]}
+      estimate: {rt_priority: 70, members: [estimator]}
   flight:
     host: onboard
     depends_on: [estimator]
@@ -50,7 +50,7 @@ processes:
     params: [../config/robot.yaml]
     components: [{type: flight_allocator, name: flight_allocator}]
     executors:
-      control: {trigger: flight_allocator.state, every: 2, rate_hz: 20, mode: chain, rt_priority: 65, members: [flight_allocator]}
+      control: {rt_priority: 65, members: [flight_allocator]}
   supervisor:
     host: onboard
     depends_on: [flight]
@@ -59,7 +59,7 @@ processes:
     params: [../config/robot.yaml]
     components: [{type: mode_supervisor, name: mode_supervisor}]
     executors:
-      supervise: {trigger: mode_supervisor.flight, period_ms: 30, rt_priority: 75, members: [mode_supervisor]}
+      supervise: {rt_priority: 75, members: [mode_supervisor]}
   ground:
     host: onboard
     depends_on: [estimator]
@@ -67,4 +67,4 @@ processes:
     params: [../config/robot.yaml]
     components: [{type: ground_allocator, name: ground_allocator}]
     executors:
-      control: {trigger: ground_allocator.state, every: 2, rate_hz: 20, mode: chain, rt_priority: 65, members: [ground_allocator]}
+      control: {rt_priority: 65, members: [ground_allocator]}

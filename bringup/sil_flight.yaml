@@ -2,9 +2,10 @@
 # supervisor + ground allocator, each its own process. Fly it with `delta cmd arm`, `delta cmd
 # takeoff`, `delta cmd land`; on the ground `delta cmd arm`, `stand`, `roll 0.6 [0.3]`, `down`, `fly`.
 # The control chain is event-driven: IMU (200 Hz, bridge) -> estimator -> every 2nd state ->
-# flight allocator (100 Hz) -> supervisor -> bridge, each triggered by its upstream sample; the
-# rates are watchdogs that keep failsafes running when the upstream stops (set well above the
-# upstream period, so that a watchdog tick never races the next sample).
+# flight allocator (100 Hz) -> supervisor -> bridge, each triggered by its upstream sample, with a
+# watchdog that keeps failsafes running when the upstream stops. The components declare that
+# activation; an executor here groups members and sets threads, and may override it by name
+# (trigger, every, watchdog_ms; period_ms or rate_hz for a periodic executor).
 deployment:
   hosts:
     onboard: {address: 127.0.0.1}
@@ -22,7 +23,7 @@ processes:
     overrides: ["spinal_bridge.device:=/tmp/delta_spinal_flight"]
     components: [{type: spinal_bridge, name: spinal_bridge}]
     executors:
-      serial: {trigger: spinal_bridge.command, rate_hz: 400, members: [spinal_bridge]}
+      serial: {members: [spinal_bridge]}
   estimator:
     host: onboard
     depends_on: [bridge]
@@ -34,7 +35,7 @@ processes:
     restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}
     components: [{type: flight_allocator, name: flight_allocator}]
     executors:
-      control: {trigger: flight_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [flight_allocator]}
+      control: {members: [flight_allocator]}
   supervisor:
     host: onboard
     depends_on: [flight]
@@ -42,11 +43,11 @@ processes:
     restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}
     components: [{type: mode_supervisor, name: mode_supervisor}]
     executors:
-      supervise: {trigger: mode_supervisor.flight, period_ms: 30, members: [mode_supervisor]}
+      supervise: {members: [mode_supervisor]}
   ground:
     host: onboard
     depends_on: [estimator]
     restart: {policy: on-failure, delay_s: 0.5, max_restarts: 5, window_s: 30}
     components: [{type: ground_allocator, name: ground_allocator}]
     executors:
-      control: {trigger: ground_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [ground_allocator]}
+      control: {members: [ground_allocator]}

@@ -20,7 +20,7 @@ processes:
     overrides: ["spinal_bridge.device:=/tmp/delta_spinal_flight"]
     components: [{type: spinal_bridge, name: spinal_bridge}]
     executors:
-      serial: {trigger: spinal_bridge.command, rate_hz: 400, members: [spinal_bridge]}
+      serial: {members: [spinal_bridge]}
   control:
     host: onboard
     depends_on: [bridge]
@@ -31,6 +31,6 @@ processes:
       - {type: flight_allocator, name: flight_allocator}
       - {type: mode_supervisor, name: mode_supervisor}
     executors:
-      estimate: {trigger: estimator.imu, period_ms: 25, members: [estimator]}
-      control: {trigger: flight_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [flight_allocator]}
-      supervise: {trigger: mode_supervisor.flight, period_ms: 30, members: [mode_supervisor]}
+      estimate: {members: [estimator]}
+      control: {members: [flight_allocator]}
+      supervise: {members: [mode_supervisor]}

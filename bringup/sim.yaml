@@ -21,7 +21,7 @@ processes:
     overrides: ["spinal_bridge.device:=/tmp/delta_spinal_sim", "spinal_bridge.lockstep:=true"]
     components: [{type: spinal_bridge, name: spinal_bridge}]
     executors:
-      serial: {trigger: spinal_bridge.command, rate_hz: 400, members: [spinal_bridge]}
+      serial: {members: [spinal_bridge]}
   estimator:
     host: onboard
     depends_on: [bridge]
@@ -31,11 +31,11 @@ processes:
     depends_on: [estimator]
     components: [{type: flight_allocator, name: flight_allocator}]
     executors:
-      control: {trigger: flight_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [flight_allocator]}
+      control: {members: [flight_allocator]}
   supervisor:
     host: onboard
     depends_on: [flight]
     required: true
     components: [{type: mode_supervisor, name: mode_supervisor}]
     executors:
-      supervise: {trigger: mode_supervisor.flight, period_ms: 30, members: [mode_supervisor]}
+      supervise: {members: [mode_supervisor]}

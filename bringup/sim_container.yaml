@@ -25,6 +25,6 @@ processes:
       - {type: flight_allocator, name: flight_allocator}
       - {type: mode_supervisor, name: mode_supervisor}
     executors:
-      serial: {trigger: spinal_bridge.command, rate_hz: 400, members: [spinal_bridge]}
-      control: {trigger: flight_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [flight_allocator]}
-      supervise: {trigger: mode_supervisor.flight, period_ms: 30, members: [mode_supervisor]}
+      serial: {members: [spinal_bridge]}
+      control: {members: [flight_allocator]}
+      supervise: {members: [mode_supervisor]}

@@ -24,7 +24,7 @@ processes:
       - {type: mode_supervisor, name: mode_supervisor}
       - {type: ground_allocator, name: ground_allocator}
     executors:
-      serial: {trigger: spinal_bridge.command, rate_hz: 400, members: [spinal_bridge]}
-      control: {trigger: flight_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [flight_allocator]}
-      supervise: {trigger: mode_supervisor.flight, period_ms: 30, members: [mode_supervisor]}
-      ground_control: {trigger: ground_allocator.state, every: 2, rate_hz: 20, mode: chain, members: [ground_allocator]}
+      serial: {members: [spinal_bridge]}
+      control: {members: [flight_allocator]}
+      supervise: {members: [mode_supervisor]}
+      ground_control: {members: [ground_allocator]}

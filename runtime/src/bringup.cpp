@@ -58,24 +58,26 @@ std::string Resolve(const std::string& base_dir, const std::string& p) {
 }
 
 ExecutorConfig ParseExecutor(const Ctx& c, const std::string& name, const YAML::Node& n, const std::string& where) {
-  CheckKeys(c, n, where, {"period_ms", "rate_hz", "trigger", "every", "mode", "members", "rt_priority", "cpus"});
+  CheckKeys(c, n, where,
+            {"period_ms", "rate_hz", "watchdog_ms", "trigger", "every", "mode", "members", "rt_priority", "cpus"});
   ExecutorConfig e;
   e.name = name;
   if (n["period_ms"] && n["rate_hz"]) throw ConfigError(c.At(n, where) + ": give period_ms or rate_hz, not both");
-  if (n["period_ms"]) {
-    double ms = Get<double>(c, n["period_ms"], where + ".period_ms", 0);
-    if (ms <= 0) throw ConfigError(c.At(n["period_ms"], where + ".period_ms") + ": must be > 0");
-    e.period = FromSeconds(ms * 1e-3);
+  auto positive = [&](const char* key) {
+    const double v = Get<double>(c, n[key], where + "." + key, 0);
+    if (v <= 0) throw ConfigError(c.At(n[key], where + "." + key) + ": must be > 0");
+    return v;
+  };
+  if (n["period_ms"]) e.period = FromSeconds(positive("period_ms") * 1e-3);
+  if (n["rate_hz"]) e.period = FromSeconds(1.0 / positive("rate_hz"));
+  if (n["watchdog_ms"]) e.watchdog = FromSeconds(positive("watchdog_ms") * 1e-3);
+  if (n["trigger"]) e.trigger = Get<std::string>(c, n["trigger"], where + ".trigger", "");
+  if (e.period && (e.trigger || e.watchdog)) {
+    throw ConfigError(c.At(n, where) +
+                      ": period_ms/rate_hz make a periodic executor; with a trigger the period is a watchdog "
+                      "(watchdog_ms)");
   }
-  if (n["rate_hz"]) {
-    double hz = Get<double>(c, n["rate_hz"], where + ".rate_hz", 0);
-    if (hz <= 0) throw ConfigError(c.At(n["rate_hz"], where + ".rate_hz") + ": must be > 0");
-    e.period = FromSeconds(1.0 / hz);
-  }
-  e.trigger = Get<std::string>(c, n["trigger"], where + ".trigger", "");
-  if (!e.period && e.trigger.empty()) throw ConfigError(c.At(n, where) + ": needs period_ms, rate_hz or trigger");
   if (n["every"]) {
-    if (e.trigger.empty()) throw ConfigError(c.At(n["every"], where + ".every") + ": only with a trigger");
     const auto every = Get<int64_t>(c, n["every"], where + ".every", 1);
     if (every < 1 || every > 1000)
       throw ConfigError(c.At(n["every"], where + ".every") + ": must be in 1..1000, got " + std::to_string(every));

@@ -23,6 +23,78 @@ std::pair<std::string, std::string> SplitDot(const std::string& s) {
   return {s.substr(0, dot), s.substr(dot + 1)};
 }
 
+// An executor's activation: what its members declare, with the bringup's overrides applied.
+struct ResolvedActivation {
+  Activation activation;
+  const ComponentRecord* trigger_owner = nullptr;  // whose input activation.trigger_input names
+};
+
+std::string Describe(const Activation& a) {
+  std::string d = a.trigger_input.empty() ? "period" : "trigger '" + a.trigger_input + "'";
+  if (a.trigger_every > 1) d += " every " + std::to_string(a.trigger_every);
+  if (a.period) d += (a.trigger_input.empty() ? " " : ", watchdog ") + std::to_string(a.period->count() / 1000) + " us";
+  return d;
+}
+
+ResolvedActivation ResolveActivation(const ExecutorConfig& cfg, const std::vector<ExecutorMember>& members,
+                                     const std::string& where) {
+  ResolvedActivation r{members.front().step->activation, members.front().component};
+  const bool overridden = cfg.period.has_value() || cfg.trigger.has_value();
+  for (const auto& m : members) {
+    const bool same =
+        m.step->activation == r.activation && (r.activation.trigger_input.empty() || m.component == r.trigger_owner);
+    if (!same && !overridden) {
+      throw ConfigError(where + ": its members declare different activations ('" + members.front().component->name +
+                        "." + members.front().step->name + "': " + Describe(r.activation) + "; '" + m.component->name +
+                        "." + m.step->name + "': " + Describe(m.step->activation) +
+                        "); give the executor's trigger (and watchdog_ms) or period_ms");
+    }
+  }
+  if (cfg.period) {
+    r.activation = Activation{cfg.period, "", 1};
+    r.trigger_owner = nullptr;
+  }
+  if (cfg.trigger) {
+    const auto [cname, input] = SplitDot(*cfg.trigger);
+    const ComponentRecord* owner = nullptr;
+    for (const auto& m : members) {
+      if (m.component->name == cname) owner = m.component;
+    }
+    if (!owner) {
+      throw ConfigError(where + ": trigger '" + *cfg.trigger + "': component '" + cname +
+                        "' is not a member of this executor");
+    }
+    // A declared watchdog stays unless the bringup names its own.
+    const auto watchdog = r.activation.trigger_input.empty() ? std::nullopt : r.activation.period;
+    r.activation = Activation{watchdog, input, r.activation.trigger_input.empty() ? 1 : r.activation.trigger_every};
+    r.trigger_owner = owner;
+  }
+  if (cfg.watchdog) {
+    if (r.activation.trigger_input.empty())
+      throw ConfigError(where + ": watchdog_ms needs a trigger (declared by the members or given here)");
+    r.activation.period = cfg.watchdog;
+  }
+  if (cfg.trigger_every) {
+    if (r.activation.trigger_input.empty())
+      throw ConfigError(where + ": every needs a trigger (declared by the members or given here)");
+    r.activation.trigger_every = *cfg.trigger_every;
+  }
+  return r;
+}
+
+void ApplyActivation(const ResolvedActivation& r, ExecutorSpec& spec, const std::string& where) {
+  spec.period = r.activation.period;
+  spec.trigger_every = r.activation.trigger_every;
+  if (r.activation.trigger_input.empty()) return;
+  for (const auto& in : r.trigger_owner->inputs) {
+    if (in->name() == r.activation.trigger_input) spec.trigger = in.get();
+  }
+  if (!spec.trigger) {
+    throw ConfigError(where + ": trigger '" + r.trigger_owner->name + "." + r.activation.trigger_input +
+                      "': component '" + r.trigger_owner->name + "' has no input '" + r.activation.trigger_input + "'");
+  }
+}
+
 }  // namespace
 
 Host::Host(const HostOptions& options, const ComponentRegistry& registry, const DdsConfig& dds) : options_(options) {
@@ -121,7 +193,6 @@ void Host::BuildExecutors(const std::vector<ExecutorConfig>& configs) {
     const std::string where = "executor '" + cfg.name + "'";
     ExecutorSpec spec;
     spec.name = options_.process + "/" + cfg.name;
-    spec.period = cfg.period;
     spec.mode = cfg.mode == "let" ? OutputMode::kLet : OutputMode::kChain;
     spec.thread = cfg.thread;
     for (const auto& member : cfg.members) {
@@ -137,17 +208,7 @@ void Host::BuildExecutors(const std::vector<ExecutorConfig>& configs) {
       }
       if (!found) throw ConfigError(where + ": component '" + cname + "' has no step '" + step + "'");
     }
-    if (!cfg.trigger.empty()) {
-      auto [cname, input] = SplitDot(cfg.trigger);
-      auto& hc = find_component(cname, where + " trigger");
-      for (auto& in : hc.record.inputs) {
-        if (in->name() == input) spec.trigger = in.get();
-      }
-      if (!spec.trigger)
-        throw ConfigError(where + ": trigger '" + cfg.trigger + "': component '" + cname + "' has no input '" + input +
-                          "'");
-      spec.trigger_every = cfg.trigger_every;
-    }
+    ApplyActivation(ResolveActivation(cfg, spec.members, where), spec, where);
     make(std::move(spec));
   }
   // Steps not placed by the bringup get one executor each, with the step's declared activation.
@@ -156,15 +217,9 @@ void Host::BuildExecutors(const std::vector<ExecutorConfig>& configs) {
       if (assigned.count(&s)) continue;
       ExecutorSpec spec;
       spec.name = options_.process + "/" + hc->record.name + "." + s.name;
-      spec.period = s.activation.period;
-      for (auto& in : hc->record.inputs) {
-        if (!s.activation.trigger_input.empty() && in->name() == s.activation.trigger_input) spec.trigger = in.get();
-      }
-      if (!s.activation.trigger_input.empty() && !spec.trigger) {
-        throw ConfigError("component '" + hc->record.name + "': step '" + s.name + "' triggers on unknown input '" +
-                          s.activation.trigger_input + "'");
-      }
       spec.members.push_back(ExecutorMember{&hc->record, &s, &hc->health});
+      ApplyActivation(ResolvedActivation{s.activation, &hc->record}, spec,
+                      "component '" + hc->record.name + "': step '" + s.name + "'");
       make(std::move(spec));
     }
   }

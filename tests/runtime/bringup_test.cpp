@@ -87,19 +87,19 @@ TEST(BringupTest, HostedProcessNeedsACommandProcessToHostIt) {
   EXPECT_EQ(Error("processes:\n  sim:\n    command: [true]\n  b:\n    components: [y]\n    hosted_by: sim\n"), "");
 }
 
-TEST(BringupTest, ExecutorNeedsPeriodOrTrigger) {
-  EXPECT_THAT(Error("processes:\n  a:\n    components: [x]\n    executors:\n      e: {members: [x]}\n"),
-              HasSubstr("processes.a.executors.e: needs period_ms, rate_hz or trigger"));
-}
-
-TEST(BringupTest, TriggerEveryNeedsATriggerAndAPositiveCount) {
+// The activation comes from the members (activation_test.cpp); here only what the file alone
+// can tell is wrong.
+TEST(BringupTest, ATriggeredExecutorHasAWatchdogNotARate) {
   EXPECT_THAT(
-      Error("processes:\n  a:\n    components: [x]\n    executors:\n      e: {rate_hz: 100, every: 2, members: [x]}\n"),
-      HasSubstr("processes.a.executors.e.every: only with a trigger"));
+      Error("processes:\n  a:\n    components: [x]\n    executors:\n      e: {trigger: x.in, rate_hz: 400, members: "
+            "[x]}\n"),
+      HasSubstr("processes.a.executors.e: period_ms/rate_hz make a periodic executor; with a trigger the period is a "
+                "watchdog (watchdog_ms)"));
   EXPECT_THAT(
       Error(
           "processes:\n  a:\n    components: [x]\n    executors:\n      e: {trigger: x.in, every: 0, members: [x]}\n"),
       HasSubstr("processes.a.executors.e.every: must be in 1..1000, got 0"));
+  EXPECT_EQ(Error("processes:\n  a:\n    components: [x]\n    executors:\n      e: {members: [x]}\n"), "");
 }
 
 TEST(BringupTest, ExecutorThreadPolicyIsParsedAndItsRangesChecked) {

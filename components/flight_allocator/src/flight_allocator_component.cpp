@@ -40,7 +40,8 @@ void FlightAllocatorComponent::Declare(runtime::Declarations& d) {
   att_p_ = d.Parameter("gains.attitude.p", list(g.attitude.p), gain);
   att_i_ = d.Parameter("gains.attitude.i", list(g.attitude.i), gain);
   att_d_ = d.Parameter("gains.attitude.d", list(g.attitude.d), gain);
-  d.Step("allocate", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = kPeriod});
+  d.Step("allocate", [this](const runtime::TickContext& c) { return Tick(c); },
+         {.period = kWatchdog, .trigger_input = "state", .trigger_every = 2});
 }
 
 void FlightAllocatorComponent::LoadGains() {
@@ -113,7 +114,7 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   }
   in_control_ = flying;
   const bool integrate = flying && !setpoint_->value().hold_integrators;
-  const double dt = ctx.IntervalS(kPeriod);
+  const double dt = ctx.IntervalS(kControlPeriod);
   bool lift_bounded = false;
   const allocation::Wrench w = controller_.Update(gains_, in, ref, kin_->mass_kg, kin_->I_C, desc_->gravity_mps2, dt,
                                                   integrate, envelope_.min_lift_fraction, &lift_bounded);
@@ -128,8 +129,9 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   // The gimbal turns at its rate limit between two commands: over the interval since the last
   // one, at most the declared period (a late tick does not license a larger step; before the
   // first command there is no interval and the period stands for it).
-  const double command_period_s = ctx.dt.count() > 0 ? std::min(runtime::ToSeconds(ctx.dt), runtime::ToSeconds(kPeriod))
-                                                     : runtime::ToSeconds(kPeriod);
+  const double command_period_s = ctx.dt.count() > 0
+                                      ? std::min(runtime::ToSeconds(ctx.dt), runtime::ToSeconds(kControlPeriod))
+                                      : runtime::ToSeconds(kControlPeriod);
   envelope_.max_vectoring_step_rad = desc_->vectoring.rate_limit_radps * command_period_s;
   Eigen::VectorXd phi_cmd;
   const unsigned step_mask = control::ContinueVectoring(r.phi, last_phi_cmd_, envelope_, phi_cmd);

@@ -51,7 +51,8 @@ void GroundAllocatorComponent::Declare(runtime::Declarations& d) {
                                             {.unit = "rad", .min = 0.01, .max = 1.0, .description = "phi_alpha"});
   vertical_hysteresis_ = d.Parameter<double>(
       "vertical.hysteresis_rad", 0.02, {.unit = "rad", .min = 0.0, .max = 0.5, .description = "switch-back margin"});
-  d.Step("allocate", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = kPeriod});
+  d.Step("allocate", [this](const runtime::TickContext& c) { return Tick(c); },
+         {.period = kWatchdog, .trigger_input = "state", .trigger_every = 2});
 }
 
 void GroundAllocatorComponent::LoadGains() {
@@ -110,7 +111,7 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   ref.wdot_C = R_CB_des * Eigen::Vector3d(acc.x(), 0, 0) + Eigen::Vector3d(0, acc.y(), acc.z());
   const Eigen::Vector3d w_Cdes =
       Eigen::Map<const Eigen::Vector3d>(s.w_WC_C_radps);  // the estimator's frame: the commanded one
-  const double dt = ctx.IntervalS(kPeriod);
+  const double dt = ctx.IntervalS(kControlPeriod);
   const Eigen::Vector3d alpha_Cdes = controller_.AngularAcceleration(gains_, R_WC_des, w_Cdes, ref, dt, true);
   // Allocation in the CoG frame of the measured attitude (see allocation_frame.hpp).
   model::ComputeKinematics(*desc_, *kin_, q, phi, control::AllocationFrame(R_WB, rpy_des.z(), rpy_des.x(), rate.x()));

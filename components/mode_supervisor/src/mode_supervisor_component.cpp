@@ -66,7 +66,10 @@ void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
       "handover_s", 0.3, {.unit = "s", .min = 0.0, .max = 5.0, .description = "thrust blend between allocators"});
   robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT,
                                     {.description = "robot description YAML (joint count and limits)"});
-  d.Step("supervise", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 10ms});
+  // On each flight allocator command (the control chain), and every 30 ms without one: the
+  // failsafes run when the allocator stops.
+  d.Step("supervise", [this](const runtime::TickContext& c) { return Tick(c); },
+         {.period = 30ms, .trigger_input = "flight"});
 }
 
 void ModeSupervisorComponent::Configure() {

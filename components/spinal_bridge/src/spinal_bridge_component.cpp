@@ -55,7 +55,10 @@ void SpinalBridgeComponent::Declare(runtime::Declarations& d) {
                                         .max = 120.0,
                                         .description = "lockstep: how long to wait for the serial device to appear"});
   d.ExternalIo(link_);
-  d.Step("bridge", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 2500us});
+  // On each supervisor command (it goes out at once), and at 400 Hz without one: the decoded
+  // board data is published and the stale-command failsafe runs when the supervisor stops.
+  d.Step("bridge", [this](const runtime::TickContext& c) { return Tick(c); },
+         {.period = 2500us, .trigger_input = "command"});
 }
 
 void SpinalBridgeComponent::Configure() {

@@ -16,14 +16,17 @@ struct ComponentInstance {
   std::string name;
 };
 
+// An executor of the bringup: which steps run together and on which thread. Their activation is
+// the one the members declare; each field below, when set, overrides that part of it.
 struct ExecutorConfig {
   std::string name;
-  std::optional<Duration> period;
-  std::string trigger;               // "component.input"
-  uint32_t trigger_every = 1;        // run on every n-th trigger sample (e.g. 100 Hz control on a 200 Hz IMU chain)
-  std::string mode = "chain";        // chain | let
-  std::vector<std::string> members;  // "component" (all its steps) or "component.step"
-  ThreadPolicy thread;               // rt_priority (SCHED_FIFO), cpus
+  std::optional<Duration> period;         // period_ms / rate_hz: periodic, without a trigger
+  std::optional<Duration> watchdog;       // watchdog_ms: with a trigger
+  std::optional<std::string> trigger;     // "component.input"
+  std::optional<uint32_t> trigger_every;  // run on every n-th trigger sample (100 Hz control on a 200 Hz chain)
+  std::string mode = "chain";             // chain | let
+  std::vector<std::string> members;       // "component" (all its steps) or "component.step"
+  ThreadPolicy thread;                    // rt_priority (SCHED_FIFO), cpus
 };
 
 struct RestartPolicy {

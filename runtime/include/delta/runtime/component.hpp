@@ -38,10 +38,15 @@ struct TickContext {
   double IntervalS(Duration first) const { return ToSeconds(dt.count() > 0 ? dt : first); }
 };
 
-// How a step is activated when no bringup executor says otherwise.
+// How a step is activated: declared once, by the component; a bringup executor takes it from its
+// members and may override it by name (trigger, every, watchdog_ms, period_ms/rate_hz).
 struct Activation {
+  // Alone: the step's period. With a trigger: a watchdog (the step also runs when no trigger
+  // sample came for a whole period, so that failsafes run when the upstream stops).
   std::optional<Duration> period;
-  std::string trigger_input;  // name of one of the component's inputs
+  std::string trigger_input;   // name of one of the component's inputs
+  uint32_t trigger_every = 1;  // with a trigger: run on every n-th sample of it
+  friend bool operator==(const Activation&, const Activation&) = default;
 };
 
 struct StepSpec {
@@ -133,6 +138,10 @@ class Declarations {
     }
     if (!a.period && a.trigger_input.empty()) {
       throw ConfigError("component '" + r_.name + "': step '" + name + "' needs a period or a trigger input");
+    }
+    if (a.trigger_every < 1 || (a.trigger_every > 1 && a.trigger_input.empty())) {
+      throw ConfigError("component '" + r_.name + "': step '" + name +
+                        "': trigger_every needs a trigger input and >= 1");
     }
     r_.steps.push_back(StepSpec{name, std::move(fn), std::move(a)});
   }

@@ -34,7 +34,11 @@ class FlightAllocatorComponent final : public runtime::Component {
  private:
   runtime::StepStatus Tick(const runtime::TickContext& ctx);
   void LoadGains();
-  static constexpr runtime::Duration kPeriod = std::chrono::milliseconds(10);
+  // Every second robot state of the 200 Hz IMU chain: control at 100 Hz. The watchdog keeps the
+  // safe value going when the estimator stops (well above the period, so that it never races the
+  // next sample).
+  static constexpr runtime::Duration kControlPeriod = std::chrono::milliseconds(10);
+  static constexpr runtime::Duration kWatchdog = std::chrono::milliseconds(50);
 
   runtime::InputPort<msg::RobotState>* state_ = nullptr;
   runtime::InputPort<msg::PoseSetpoint>* setpoint_ = nullptr;
