@@ -6,6 +6,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include "delta/runtime/command_claims.hpp"
 #include "delta/runtime/logging.hpp"
 
 namespace delta::runtime {
@@ -132,19 +133,8 @@ Host::Host(const HostOptions& options, const ComponentRegistry& registry, const 
       MakeLogger(options_.process)->debug("parameters for '{}' ignored: not a component of this process", comp);
     }
   }
-  // One writer per command topic (interface claiming): two components commanding the same
-  // actuator topic is a configuration error.
-  std::map<std::string, std::string> claims;
-  for (const auto& hc : components_) {
-    for (const auto& o : hc->record.outputs) {
-      if (o->qos() != QosClass::kCommand) continue;
-      auto [it, fresh] = claims.emplace(o->topic(), hc->record.name);
-      if (!fresh) {
-        throw ConfigError("process '" + options_.process + "': command topic '" + o->topic() + "' written by both '" +
-                          it->second + "' and '" + hc->record.name + "' (one writer per command topic)");
-      }
-    }
-  }
+  CommandTopicClaims claims("process '" + options_.process + "'");
+  for (const auto& hc : components_) claims.Claim(hc->record.name, hc->record);
   participant_ = std::make_unique<Participant>(dds, ParticipantIdentity{options_.process, ""});
   for (auto& hc : components_) {
     for (auto& in : hc->record.inputs) in->Attach(*participant_, options_.sim_time);

@@ -6,6 +6,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "delta/components/register_all.hpp"
+#include "delta/runtime/command_claims.hpp"
 #include "delta/runtime/error.hpp"
 #include "test_domain.hpp"
 
@@ -61,6 +63,31 @@ TEST(BringupTest, SilBringupsRestartAsTheRobotDoes) {
       }
     }
     EXPECT_GE(checked, 4) << file;
+  }
+}
+
+// Each host sees only its own components: two processes commanding one topic are found when the
+// file is loaded (delta launch), before anything starts.
+TEST(BringupTest, OneWriterPerCommandTopicAcrossAllProcesses) {
+  ComponentRegistry registry;
+  components::RegisterAll(registry);
+  for (const auto& e : fs::directory_iterator(testing::SourceDir() + "/bringup")) {
+    if (e.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(CheckCommandWriters(LoadBringup(e.path().string()), registry)) << e.path();
+  }
+  const auto p = (fs::temp_directory_path() / ("delta_two_writers_" + std::to_string(getpid()) + ".yaml")).string();
+  std::ofstream(p) << "processes:\n"
+                      "  a:\n    components: [{type: mode_supervisor, name: supervisor}]\n"
+                      "  b:\n    components: [{type: ground_allocator, name: ground}, "
+                      "{type: mode_supervisor, name: backup}]\n";
+  const Bringup b = LoadBringup(p);
+  try {
+    CheckCommandWriters(b, registry);
+    ADD_FAILURE() << "two supervisors commanding the board were accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bringup '" + p +
+                                    "': command topic 'delta/spinal/command' written by both "
+                                    "'a/supervisor' and 'b/backup' (one writer per command topic)"));
   }
 }
 

@@ -33,5 +33,5 @@ add_executable(delta
   scenario/demo_ground_section.cpp
   message_printer.cpp)
 target_include_directories(delta PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(delta PRIVATE delta_cli_common delta_launch delta_runtime delta_analysis delta_spinal delta_model delta_control nlohmann_json::nlohmann_json)
+target_link_libraries(delta PRIVATE delta_cli_common delta_launch delta_runtime delta_components delta_analysis delta_spinal delta_model delta_control nlohmann_json::nlohmann_json)
 target_compile_definitions(delta PRIVATE DELTA_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")

@@ -7,6 +7,8 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "delta/components/register_all.hpp"
+#include "delta/runtime/command_claims.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/participant.hpp"
@@ -30,6 +32,13 @@ int CmdLaunch(int argc, char** argv) {
   runtime::ConfigureLogging(a.Get("--log-level"));
   if (a.positional().size() != 1) throw runtime::ConfigError(Usage("launch"));
   const auto bringup = runtime::LoadBringup(a.positional()[0]);
+  {
+    // Each host checks its own processes' writers; only the whole file shows two processes
+    // commanding one topic.
+    runtime::ComponentRegistry registry;
+    components::RegisterAll(registry);
+    runtime::CheckCommandWriters(bringup, registry);
+  }
   LaunchOptions o;
   o.bin_dir = BinDir();
   o.all_local = a.Has("--all-local");
