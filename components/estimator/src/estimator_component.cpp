@@ -102,6 +102,28 @@ runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
   st.valid = filter_->initialised() && why.empty();
   st.health = why.empty() ? delta_msg_EST_OK : delta_msg_EST_UNHEALTHY;
   std::snprintf(st.health_reason, sizeof st.health_reason, "%s", why.c_str());
+  FillState(st);
+  state_->Publish(st);
+  if (corrected) {
+    msg::EstimatorDiagnostics dg{};
+    dg.header.sample_stamp_ns = st.header.sample_stamp_ns;
+    for (int k = 0; k < 3; ++k) {
+      dg.position_innovation_m[k] = filter_->last_position_innovation()[k];
+      dg.position_std_m[k] = st.position_std_m[k];
+      dg.attitude_std_rad[k] = st.attitude_std_rad[k];
+    }
+    dg.attitude_innovation_rad = filter_->last_attitude_innovation();
+    dg.mocap_latency_s = mocap_latency_s_();
+    dg.mocap_samples = mocap_samples_;
+    dg.imu_samples = imu_samples_;
+    diagnostics_->Publish(dg);
+  }
+  return runtime::StepStatus::Ok(Status(ctx, why));
+}
+
+// The filter's estimate as the robot state: the CoG frame, the baselink attitude, the shape and
+// the contact point.
+void EstimatorComponent::FillState(msg::RobotState& st) {
   const auto& x = filter_->estimate();
   const estimation::CogState cog = estimation::CogStateFromBaselink(x, *kin_);
   for (int k = 0; k < 3; ++k) {
@@ -134,22 +156,22 @@ runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
   for (int k = 0; k < 3; ++k) st.p_WContact_m[k] = c.p_W[k];
   st.contact_link = static_cast<uint8_t>(std::max(0, c.point.link));
   st.contact_arc_angle_rad = c.point.arc_angle_rad;
-  state_->Publish(st);
-  if (corrected) {
-    msg::EstimatorDiagnostics dg{};
-    dg.header.sample_stamp_ns = st.header.sample_stamp_ns;
-    for (int k = 0; k < 3; ++k) {
-      dg.position_innovation_m[k] = filter_->last_position_innovation()[k];
-      dg.position_std_m[k] = st.position_std_m[k];
-      dg.attitude_std_rad[k] = st.attitude_std_rad[k];
-    }
-    dg.attitude_innovation_rad = filter_->last_attitude_innovation();
-    dg.mocap_latency_s = mocap_latency_s_();
-    dg.mocap_samples = mocap_samples_;
-    dg.imu_samples = imu_samples_;
-    diagnostics_->Publish(dg);
+}
+
+std::string EstimatorComponent::Status(const runtime::TickContext& ctx, const std::string& unhealthy) {
+  // The filter's anomalies, each kind said in the log when it first happens and counted here.
+  const estimation::FilterAnomalies& a = filter_->anomalies();
+  if (ctx.log && a.imu_not_after_previous > reported_.imu_not_after_previous && reported_.imu_not_after_previous == 0)
+    ctx.log->warn("IMU sample stamped at or before the previous one: not integrated (counted in the status)");
+  if (ctx.log && a.imu_gaps > reported_.imu_gaps)
+    ctx.log->warn("IMU gap of more than 200 ms: integration restarted, the next mocap sample taken as it is");
+  reported_ = a;
+  std::string s = unhealthy.empty() ? "" : "unhealthy: " + unhealthy;
+  if (a.imu_not_after_previous > 0 || a.imu_gaps > 0) {
+    s += (s.empty() ? "" : "; ") + std::to_string(a.imu_not_after_previous) +
+         " IMU sample(s) not after the previous, " + std::to_string(a.imu_gaps) + " IMU gap(s)";
   }
-  return why.empty() ? runtime::StepStatus::Ok() : runtime::StepStatus::Ok("unhealthy: " + why);
+  return s;
 }
 
 }  // namespace delta::estimator

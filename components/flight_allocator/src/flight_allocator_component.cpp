@@ -74,7 +74,6 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   Eigen::VectorXd q, phi;
   if (const std::string why = components::ShapeFromState(*desc_, s, q, phi); !why.empty())
     return runtime::StepStatus::Error(why);
-  const int n = desc_->link_count();
   model::ComputeKinematics(*desc_, *kin_, q, phi);
   control::FlightStateInput in;
   in.p_W = Eigen::Map<const Eigen::Vector3d>(s.p_WC_m);
@@ -82,6 +81,39 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   in.R_WC = Q(s.q_WC).toRotationMatrix();
   in.w_C = Eigen::Map<const Eigen::Vector3d>(s.w_WC_C_radps);
   control::FlightReference ref;
+  const bool flying = TakeReference(ctx, in, phi, ref);
+  const bool integrate = flying && !setpoint_->value().hold_integrators;
+  const double dt = ctx.IntervalS(kControlPeriod);
+  bool lift_bounded = false;
+  const allocation::Wrench w = controller_.Update(gains_, in, ref, kin_->mass_kg, kin_->I_C, desc_->gravity_mps2, dt,
+                                                  integrate, envelope_.min_lift_fraction, &lift_bounded);
+  model::RotorGeometry geometry = model::MakeRotorGeometry(*desc_, *kin_);
+  geometry.phi_lower = desc_->vectoring.flight_lower_rad;
+  geometry.phi_upper = desc_->vectoring.flight_upper_rad;
+  const auto solve_start = std::chrono::steady_clock::now();
+  allocation::AllocationResult r = allocator_->Solve(geometry, w);
+  const double solve_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - solve_start).count();
+  const std::string note = ApplyEnvelope(ctx, geometry, in.R_WC, q, lift_bounded, r);
+  PublishCommand(s, geometry, w, r, solve_us, note);
+  // Said once per kind, not at 100 Hz.
+  if (flying && ctx.log && !note.empty() && note != last_note_) ctx.log->warn("flight envelope: {}", note);
+  last_note_ = note;
+  std::string status =
+      r.ok ? "" : std::string("allocation fallback: ") + allocation::StageName(r.stage) + ": " + r.reason;
+  if (!note.empty()) {
+    status += status.empty() ? "envelope: " : "; envelope: ";
+    status += note;
+  }
+  if (late_intervals_ > 0) {
+    status += (status.empty() ? "" : "; ") + std::to_string(late_intervals_) +
+              " late interval(s): gimbal step bounded by the control period";
+  }
+  return runtime::StepStatus::Ok(status);
+}
+
+bool FlightAllocatorComponent::TakeReference(const runtime::TickContext& ctx, const control::FlightStateInput& in,
+                                             const Eigen::VectorXd& phi, control::FlightReference& ref) {
   const bool flying = setpoint_->valid(ctx.now) && setpoint_->value().position_valid;
   if (flying) {
     const auto& sp = setpoint_->value();
@@ -113,35 +145,36 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
     recovering_ = 0;
   }
   in_control_ = flying;
-  const bool integrate = flying && !setpoint_->value().hold_integrators;
-  const double dt = ctx.IntervalS(kControlPeriod);
-  bool lift_bounded = false;
-  const allocation::Wrench w = controller_.Update(gains_, in, ref, kin_->mass_kg, kin_->I_C, desc_->gravity_mps2, dt,
-                                                  integrate, envelope_.min_lift_fraction, &lift_bounded);
-  model::RotorGeometry geometry = model::MakeRotorGeometry(*desc_, *kin_);
-  geometry.phi_lower = desc_->vectoring.flight_lower_rad;
-  geometry.phi_upper = desc_->vectoring.flight_upper_rad;
-  const auto solve_start = std::chrono::steady_clock::now();
-  allocation::AllocationResult r = allocator_->Solve(geometry, w);
-  const double solve_us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - solve_start).count();
+  return flying;
+}
+
+std::string FlightAllocatorComponent::ApplyEnvelope(const runtime::TickContext& ctx,
+                                                    const model::RotorGeometry& geometry, const Eigen::Matrix3d& R_WC,
+                                                    const Eigen::VectorXd& q, bool lift_bounded,
+                                                    allocation::AllocationResult& r) {
   // The envelope: continuous vectoring at the gimbal rate, no rotor pushing the robot down.
   // The gimbal turns at its rate limit between two commands: over the interval since the last
-  // one, at most the declared period (a late tick does not license a larger step; before the
-  // first command there is no interval and the period stands for it).
-  const double command_period_s = ctx.dt.count() > 0
-                                      ? std::min(runtime::ToSeconds(ctx.dt), runtime::ToSeconds(kControlPeriod))
-                                      : runtime::ToSeconds(kControlPeriod);
-  envelope_.max_vectoring_step_rad = desc_->vectoring.rate_limit_radps * command_period_s;
+  // one, at most the control period (a late tick does not license a larger step, and is counted
+  // in the status; before the first command there is no interval and the period stands for it).
+  const double interval_s = ctx.IntervalS(kControlPeriod);
+  if (interval_s > runtime::ToSeconds(kControlPeriod)) {
+    if (late_intervals_++ == 0 && ctx.log) {
+      ctx.log->warn("control interval {:.1f} ms (period {} ms): the gimbal step is bounded by the period",
+                    interval_s * 1e3, std::chrono::duration_cast<std::chrono::milliseconds>(kControlPeriod).count());
+    }
+  }
+  envelope_.max_vectoring_step_rad =
+      desc_->vectoring.rate_limit_radps * std::min(interval_s, runtime::ToSeconds(kControlPeriod));
   Eigen::VectorXd phi_cmd;
   const unsigned step_mask = control::ContinueVectoring(r.phi, last_phi_cmd_, envelope_, phi_cmd);
   r.phi = phi_cmd;
   last_phi_cmd_ = phi_cmd;
   model::ComputeKinematics(*desc_, *kin_cmd_, q, r.phi);
+  const int n = desc_->link_count();
   std::vector<Eigen::Vector3d> dir_W(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     const size_t k = static_cast<size_t>(i);
-    dir_W[k] = in.R_WC * kin_cmd_->R_CL[k] * model::RotorGeometry::Dir(geometry.tilt_rad[i], r.phi[i]);
+    dir_W[k] = R_WC * kin_cmd_->R_CL[k] * model::RotorGeometry::Dir(geometry.tilt_rad[i], r.phi[i]);
   }
   const unsigned down_mask = control::RemoveDownwardThrust(dir_W, envelope_.max_downward_thrust_N, r.lambda);
   recovering_ |= down_mask;
@@ -149,8 +182,13 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   const unsigned returning =
       control::ReturnCutThrust(last_thrust_cmd_, envelope_.thrust_return_step_N, recovering_, r.lambda);
   last_thrust_cmd_ = r.lambda;
-  const std::string note = control::EnvelopeNote(lift_bounded, envelope_.min_lift_fraction, step_mask,
-                                                 envelope_.max_vectoring_step_rad, down_mask, returning);
+  return control::EnvelopeNote(lift_bounded, envelope_.min_lift_fraction, step_mask, envelope_.max_vectoring_step_rad,
+                               down_mask, returning);
+}
+
+void FlightAllocatorComponent::PublishCommand(const msg::RobotState& s, const model::RotorGeometry& geometry,
+                                              const allocation::Wrench& w, const allocation::AllocationResult& r,
+                                              double solve_us, const std::string& note) {
   msg::ActuatorCommand c;
   msg::AllocatorDiagnostics dg;
   components::ToMessages(r, delta_msg_ALLOC_FLIGHT, s.header.sample_stamp_ns, solve_us, "", c, dg);
@@ -159,7 +197,7 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   // (kinematics at the commanded angles in a member: no per-tick copy of the model's buffers).
   model::ComputeWrenchMap(*desc_, *kin_cmd_, Q_cmd_);
   const auto torque_inv = model::TorqueAllocationInverse(Q_cmd_);
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < desc_->link_count(); ++i) {
     for (int k = 0; k < 3; ++k) c.torque_allocation_inv[3 * i + k] = torque_inv(i, k);
   }
   c.torque_allocation_inv_valid = true;
@@ -170,16 +208,6 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
     dg.achieved_wrench[k] = achieved[k];
   }
   diagnostics_->Publish(dg);
-  // Said once per kind, not at 100 Hz.
-  if (flying && ctx.log && !note.empty() && note != last_note_) ctx.log->warn("flight envelope: {}", note);
-  last_note_ = note;
-  std::string status =
-      r.ok ? "" : std::string("allocation fallback: ") + allocation::StageName(r.stage) + ": " + r.reason;
-  if (!note.empty()) {
-    status += status.empty() ? "envelope: " : "; envelope: ";
-    status += note;
-  }
-  return runtime::StepStatus::Ok(status);
 }
 
 }  // namespace delta::flight_allocator

@@ -29,6 +29,7 @@ void PoseFilter::Apply(int64_t dt_ns, const Eigen::Vector3d& acc, const Eigen::V
 void PoseFilter::Predict(int64_t t_ns, const Eigen::Vector3d& acc, const Eigen::Vector3d& gyro) {
   if (!initialised_) return;
   if (t_ns - t_ns_ > kImuGapNs) {
+    ++anomalies_.imu_gaps;
     history_.clear();
     t_ns_ = t_ns;
     x_.w_B = gyro;
@@ -38,6 +39,7 @@ void PoseFilter::Predict(int64_t t_ns, const Eigen::Vector3d& acc, const Eigen::
     resync_ = true;
     return;
   }
+  if (t_ns <= t_ns_) ++anomalies_.imu_not_after_previous;
   history_.push_back({t_ns, acc, gyro, x_});
   Apply(t_ns - t_ns_, acc, gyro, x_);
   t_ns_ = std::max(t_ns_, t_ns);

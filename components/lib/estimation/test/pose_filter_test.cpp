@@ -114,5 +114,19 @@ TEST(PoseFilterTest, AfterItsOwnHangTheFilterResyncsToMocapInsteadOfSwinging) {
   EXPECT_NEAR(f.estimate().p_W.z(), 0.0, 0.01);
 }
 
+TEST(PoseFilterTest, SamplesItCannotUseAreCounted) {
+  PoseFilter f;
+  f.Correct(0, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+  const Eigen::Vector3d g(0, 0, 9.80665), w = Eigen::Vector3d::Zero();
+  f.Predict(5'000'000, g, w);
+  f.Predict(10'000'000, g, w);
+  EXPECT_EQ(f.anomalies().imu_not_after_previous, 0u);
+  f.Predict(10'000'000, g, w);
+  f.Predict(8'000'000, g, w);
+  EXPECT_EQ(f.anomalies().imu_not_after_previous, 2u) << "a repeated and an older stamp";
+  f.Predict(400'000'000, g, w);
+  EXPECT_EQ(f.anomalies().imu_gaps, 1u);
+}
+
 }  // namespace
 }  // namespace delta::estimation

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "delta/core/interval.hpp"
+
 namespace delta::supervision {
 
 bool FlightStateMachine::motors_armed() const {
@@ -259,9 +261,14 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
   }
   const double dt_state = t - entered_s_;
   // Ramps use the real step (the supervisor may be triggered by the allocator), bounded so that a
-  // pause does not become a jump.
-  const double dt = std::clamp(t - last_update_s_, 0.0, 0.05);
+  // pause does not become a jump; a bounded step is reported.
+  interval_problem_ =
+      updated_ ? core::ImplausibleInterval(t - last_update_s_, kMaxStepS, "flight state machine") : std::string();
+  if (!interval_problem_.empty())
+    interval_problem_ += t < last_update_s_ ? ": taken as zero" : ": the reference moved as in 0.05 s";
+  const double dt = std::clamp(t - last_update_s_, 0.0, kMaxStepS);
   last_update_s_ = t;
+  updated_ = true;
   switch (state_) {
     case delta_msg_FS_START:
       if (dt_state >= p_.arm_delay_s) Go(delta_msg_FS_ARM_ON, t, "board informed; motors armed");

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "delta/control/allocation_frame.hpp"
+#include "delta/core/interval.hpp"
 #include "delta/model/kinematics.hpp"
 #include "delta/msg/reflect.hpp"
 
@@ -134,6 +135,8 @@ void GroundModeMachine::Abort(const std::string& why) {
 }
 
 BaselinkReference GroundModeMachine::Update(double t, const Eigen::Matrix3d& R_WB) {
+  interval_problem_ = core::ImplausibleInterval(t - last_t_, kMaxStepS, "ground mode machine");
+  if (!interval_problem_.empty()) interval_problem_ += t < last_t_ ? ": taken as zero" : ": integrated as it is";
   const double dt = std::max(0.0, t - last_t_);
   last_t_ = t;
   switch (mode_) {

@@ -56,6 +56,7 @@ SupervisorOutput Supervisor::Step(const SupervisorFrame& frame) {
   FollowTrajectory(k);
   HandleTeleop(k);
   if (!handled) sm_.Update(t, k.in, Request::kNone, nullptr);
+  if (!sm_.interval_problem().empty()) k.Log(LogLine::Level::kWarn, sm_.interval_problem());
   // An allocator's failure count starts from zero when it takes control.
   if (sm_.state() == delta_msg_FS_TAKEOFF && state_before != delta_msg_FS_TAKEOFF) failed_allocations_ = 0;
   if (gm_.mode() == delta_msg_GM_STANDING && ground_before == delta_msg_GM_FLYING) failed_ground_allocations_ = 0;
@@ -69,6 +70,8 @@ SupervisorOutput Supervisor::Step(const SupervisorFrame& frame) {
                                                                    sm_.reason());
   }
   out.setpoint = Setpoint(k);
+  if (out.setpoint && out.setpoint->baselink_rpy_valid && !gm_.interval_problem().empty())
+    k.Log(LogLine::Level::kWarn, gm_.interval_problem());
   out.mode = ModeState(k);
   out.status = std::string(msg::EnumName(sm_.state())) + " (" + std::string(msg::EnumName(k.in.board_arm)) +
                "): " + sm_.reason();

@@ -325,5 +325,20 @@ TEST(FlightStateMachineTest, ReleasingTheDeadManStopsWithoutAFailsafe) {
   EXPECT_FALSE(sm.teleop_active());
 }
 
+TEST(FlightStateMachineTest, AStallOrABackwardsClockIsReportedWithWhatTheReferenceDid) {
+  FlightStateMachine sm;
+  sm.Update(5.0, Healthy(), Request::kNone, nullptr);
+  EXPECT_EQ(sm.interval_problem(), "") << "the first update has no previous one";
+  sm.Update(5.01, Healthy(), Request::kNone, nullptr);
+  sm.Update(5.01, Healthy(), Request::kNone, nullptr);
+  EXPECT_EQ(sm.interval_problem(), "") << "two updates in one tick";
+  sm.Update(5.31, Healthy(), Request::kNone, nullptr);
+  EXPECT_EQ(sm.interval_problem(),
+            "flight state machine: 0.300 s since the previous update (more than 0.050 s): the reference moved as in "
+            "0.05 s");
+  sm.Update(5.30, Healthy(), Request::kNone, nullptr);
+  EXPECT_EQ(sm.interval_problem(), "flight state machine: time went back by 0.010000 s: taken as zero");
+}
+
 }  // namespace
 }  // namespace delta::supervision

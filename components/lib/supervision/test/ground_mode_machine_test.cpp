@@ -186,5 +186,20 @@ TEST(CommandBlendTest, HandOverRampsFromTheLastCommandAndStoppingIsImmediate) {
   EXPECT_EQ(f2.thrust_N[0], 12.0);
 }
 
+// A stalled or backwards clock is reported, not hidden (the reference rule stays: a negative
+// interval counts as zero, a long one is integrated).
+TEST_F(GroundModeTest, AnImplausibleIntervalIsReported) {
+  ASSERT_TRUE(g_.Stand(0.0, Attitude(0.0, 0.0, 0.4), &error_));
+  g_.Update(0.01, Attitude(0.0));
+  EXPECT_EQ(g_.interval_problem(), "");
+  g_.Update(0.51, Attitude(0.1));
+  EXPECT_EQ(g_.interval_problem(),
+            "ground mode machine: 0.500 s since the previous update (more than 0.100 s): integrated as it is");
+  g_.Update(0.50, Attitude(0.1));
+  EXPECT_EQ(g_.interval_problem(), "ground mode machine: time went back by 0.010000 s: taken as zero");
+  g_.Update(0.52, Attitude(0.1));
+  EXPECT_EQ(g_.interval_problem(), "");
+}
+
 }  // namespace
 }  // namespace delta::supervision

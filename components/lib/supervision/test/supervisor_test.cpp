@@ -283,5 +283,16 @@ TEST(SupervisorTest, TheSameFramesGiveTheSameDecisions) {
   EXPECT_EQ(run(), run());
 }
 
+TEST(SupervisorTest, AStalledTickIsInTheLog) {
+  SupervisorRig rig;
+  rig.Tick();
+  rig.now_ns += 300 * kMs;  // the supervisor did not run for 0.31 s
+  const SupervisorOutput out = rig.Tick();
+  bool said = false;
+  for (const auto& l : out.log)
+    said = said || l.text.rfind("flight state machine: 0.310 s since the previous update", 0) == 0;
+  EXPECT_TRUE(said);
+}
+
 }  // namespace
 }  // namespace delta::supervision

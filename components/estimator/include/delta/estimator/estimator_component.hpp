@@ -23,6 +23,9 @@ class EstimatorComponent final : public runtime::Component {
 
  private:
   runtime::StepStatus Tick(const runtime::TickContext& ctx);
+  void FillState(msg::RobotState& st);
+  // The step's status line: unhealthy (why), and the filter's anomalies (each kind logged once).
+  std::string Status(const runtime::TickContext& ctx, const std::string& unhealthy);
   runtime::InputPort<msg::ImuSample>* imu_ = nullptr;
   runtime::InputPort<msg::MocapPose>* mocap_ = nullptr;
   runtime::InputPort<msg::ServoStates>* servos_ = nullptr;
@@ -40,6 +43,7 @@ class EstimatorComponent final : public runtime::Component {
   bool seen_mocap_ = false, seen_imu_ = false;
   int64_t last_imu_stamp_ns_ = 0;
   uint32_t mocap_samples_ = 0, imu_samples_ = 0;
+  estimation::FilterAnomalies reported_;
 };
 
 }  // namespace delta::estimator

@@ -33,6 +33,15 @@ class FlightAllocatorComponent final : public runtime::Component {
 
  private:
   runtime::StepStatus Tick(const runtime::TickContext& ctx);
+  // The setpoint's reference when flying (returns true), else the held pose; resets on hand-overs.
+  bool TakeReference(const runtime::TickContext& ctx, const control::FlightStateInput& in, const Eigen::VectorXd& phi,
+                     control::FlightReference& ref);
+  // The flight envelope on the allocation `r`; returns what acted (EnvelopeNote).
+  std::string ApplyEnvelope(const runtime::TickContext& ctx, const model::RotorGeometry& geometry,
+                            const Eigen::Matrix3d& R_WC, const Eigen::VectorXd& q, bool lift_bounded,
+                            allocation::AllocationResult& r);
+  void PublishCommand(const msg::RobotState& s, const model::RotorGeometry& geometry, const allocation::Wrench& w,
+                      const allocation::AllocationResult& r, double solve_us, const std::string& note);
   void LoadGains();
   // Every second robot state of the 200 Hz IMU chain: control at 100 Hz. The watchdog keeps the
   // safe value going when the estimator stops (well above the period, so that it never races the
@@ -60,6 +69,7 @@ class FlightAllocatorComponent final : public runtime::Component {
   Eigen::VectorXd last_thrust_cmd_;
   unsigned recovering_ = 0;  // rotors whose thrust returns after a downward cut
   std::string last_note_;
+  uint64_t late_intervals_ = 0;  // ticks later than the control period
 };
 
 }  // namespace delta::flight_allocator

@@ -31,6 +31,12 @@ struct PoseEstimate {
   Eigen::Vector3d acc_bias_B = Eigen::Vector3d::Zero();  // estimated accelerometer bias
 };
 
+// Samples the filter could not use as they came, counted (the estimator reports them).
+struct FilterAnomalies {
+  uint64_t imu_not_after_previous = 0;  // stamped at or before the previous IMU sample: not integrated
+  uint64_t imu_gaps = 0;                // more than 200 ms after the previous: integration restarted
+};
+
 class PoseFilter {
  public:
   explicit PoseFilter(PoseFilterGains g = {}) : g_(g) {}
@@ -42,6 +48,7 @@ class PoseFilter {
   const PoseEstimate& estimate() const { return x_; }
   const Eigen::Vector3d& last_position_innovation() const { return innovation_p_; }
   double last_attitude_innovation() const { return innovation_att_; }
+  const FilterAnomalies& anomalies() const { return anomalies_; }
 
  private:
   struct Sample {
@@ -60,6 +67,7 @@ class PoseFilter {
   std::deque<Sample> history_;  // IMU samples of the last 0.5 s
   Eigen::Vector3d innovation_p_ = Eigen::Vector3d::Zero();
   double innovation_att_ = 0.0;
+  FilterAnomalies anomalies_;
 };
 
 }  // namespace delta::estimation

@@ -95,6 +95,9 @@ class FlightStateMachine {
   // The operator let go of the dead-man: the reference stops where it is.
   void ReleaseTeleop();
   bool teleop_active() const { return teleop_active_; }
+  // What was implausible about the last Update's interval since the one before ("" if nothing):
+  // the reference moved at most kMaxStepS then (core/interval.hpp).
+  const std::string& interval_problem() const { return interval_problem_; }
   // A supervisor (re)started while the board is armed (its predecessor died): nobody holds the
   // robot. In the air force-land from ARM_OFF and disarm once at rest; standing or rolling on its
   // frames (`on_frames`: the link plane far from level, which no flight reaches) stop the motors
@@ -120,6 +123,9 @@ class FlightStateMachine {
   std::optional<Eigen::Vector3d> goal_;
   double track_stamp_s_ = -1e9;
   bool teleop_active_ = false;
+  static constexpr double kMaxStepS = 0.05;  // a pause does not become a jump of the reference
+  bool updated_ = false;
+  std::string interval_problem_;
   double teleop_stamp_s_ = -1e9, teleop_yaw_rate_ = 0.0;
   void MoveReference(double t, double dt);
   void StartTakeoff(double t, const SupervisorInputs& in);

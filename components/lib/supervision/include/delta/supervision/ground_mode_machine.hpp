@@ -63,6 +63,9 @@ class GroundModeMachine {
   // frames before the profile has ended.
   void Rest(double t);
   bool lying(const Eigen::Matrix3d& R_WB) const;
+  // What was implausible about the last Update's interval ("" if nothing): a negative one counts
+  // as zero, a long one is integrated as it is (the reference then jumps; core/interval.hpp).
+  const std::string& interval_problem() const { return interval_problem_; }
   // Rotation of the measured attitude away from the reference, in the reference CoG frame.
   static Eigen::Vector3d AttitudeError(const Eigen::Matrix3d& R_WB, const BaselinkReference& ref);
 
@@ -79,6 +82,8 @@ class GroundModeMachine {
   // taken when lying down started.
   double down_yaw_ = 0.0, down_spin_ = 0.0;
   double pitch_rate_ = 0.0, yaw_rate_ = 0.0;
+  static constexpr double kMaxStepS = 0.1;  // three missed supervisor ticks
+  std::string interval_problem_;
 };
 
 }  // namespace delta::supervision
