@@ -2,7 +2,9 @@
 # sil_flight.yaml, but the simulator steps physics only when every executor has acknowledged the
 # previous step (runtime/include/delta/runtime/lockstep.hpp), so a run is reproducible for a seed
 # and runs as fast as the machine allows. The scenario runner joins as the sixth lockstep party
-# (`delta scenario run NAME --lockstep`, which raises `--lockstep 4` to 5).
+# (`delta scenario run NAME --lockstep`). The simulator waits for ${lockstep_parties}, which
+# `delta launch` computes from the executors of the processes below (4) plus
+# --extra-lockstep-parties (the scenario runner passes 1).
 deployment:
   sim_time: true
   hosts:
@@ -11,7 +13,7 @@ processes:
   sim:
     host: onboard
     required: true
-    command: ["${bin}/delta_sim", "--link", "/tmp/delta_spinal_sim", "--speed", "0", "--lockstep", "4", "--seconds", "600"]
+    command: ["${bin}/delta_sim", "--link", "/tmp/delta_spinal_sim", "--speed", "0", "--lockstep", "${lockstep_parties}", "--seconds", "600"]
   bridge:
     host: onboard
     depends_on: [sim]

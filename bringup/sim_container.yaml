@@ -4,7 +4,7 @@
 # no process wake-up per step, and the DDS hops between components are in-process deliveries.
 # For fast batch runs (`delta scenario run NAME --container`); a run gives the same metrics as
 # sim.yaml, which remains the one-process-per-component reference. Only the scenario script is
-# a lockstep party in another process (`--lockstep 0`, raised to 1 by the scenario runner).
+# a lockstep party in another process (${lockstep_parties} is 0 here, plus the runner's 1).
 deployment:
   sim_time: true
   hosts:
@@ -13,7 +13,7 @@ processes:
   sim:
     host: onboard
     required: true
-    command: ["${bin}/delta_sim", "--link", "/tmp/delta_spinal_sim", "--speed", "0", "--lockstep", "0", "--seconds", "600",
+    command: ["${bin}/delta_sim", "--link", "/tmp/delta_spinal_sim", "--speed", "0", "--lockstep", "${lockstep_parties}", "--seconds", "600",
               "--host-bringup", "${bringup}", "--host-process", "stack"]
   stack:
     host: onboard

@@ -3,19 +3,9 @@
 # simulator itself as in sim_container.yaml (no DDS round trip or process wake-up per step). For
 # fast batch runs of the ground scenarios (`delta scenario run stand_up --container`); a run gives
 # the same metrics as sim_ground.yaml, which remains the one-process-per-component reference.
-deployment:
-  sim_time: true
-  hosts:
-    onboard: {address: 127.0.0.1}
+include: sim_container.yaml
 processes:
-  sim:
-    host: onboard
-    required: true
-    command: ["${bin}/delta_sim", "--link", "/tmp/delta_spinal_sim", "--speed", "0", "--lockstep", "0", "--seconds", "600",
-              "--host-bringup", "${bringup}", "--host-process", "stack"]
   stack:
-    host: onboard
-    hosted_by: sim
     overrides: ["spinal_bridge.device:=/tmp/delta_spinal_sim", "spinal_bridge.lockstep:=true", "mode_supervisor.stand.profile:=min_jerk"]
     components:
       - {type: spinal_bridge, name: spinal_bridge}
@@ -24,7 +14,4 @@ processes:
       - {type: mode_supervisor, name: mode_supervisor}
       - {type: ground_allocator, name: ground_allocator}
     executors:
-      serial: {members: [spinal_bridge]}
-      control: {members: [flight_allocator]}
-      supervise: {members: [mode_supervisor]}
       ground_control: {members: [ground_allocator]}

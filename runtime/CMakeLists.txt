@@ -7,6 +7,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DI
 add_library(delta_runtime STATIC
   src/bringup.cpp
   src/command_claims.cpp
+  src/lockstep_parties.cpp
   src/dds_config.cpp
   src/executor.cpp
   src/host.cpp

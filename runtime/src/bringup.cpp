@@ -181,11 +181,64 @@ ProcessConfig ParseProcess(const Ctx& c, const std::string& base, const std::str
 
 }  // namespace
 
-std::string ExpandCommandArg(std::string arg, const std::string& bin_dir, const std::string& bringup_path) {
-  for (size_t p; (p = arg.find("${bin}")) != std::string::npos;) arg.replace(p, 6, bin_dir);
-  for (size_t p; (p = arg.find("${bringup}")) != std::string::npos;) arg.replace(p, 10, bringup_path);
-  return arg;
+std::string ExpandCommandArg(std::string arg, const std::string& bin_dir, const std::string& bringup_path,
+                             const std::map<std::string, std::string>& variables) {
+  std::map<std::string, std::string> all = variables;
+  all["bin"] = bin_dir;
+  all["bringup"] = bringup_path;
+  std::string out;
+  for (size_t from = 0;;) {
+    const size_t open = arg.find("${", from);
+    if (open == std::string::npos) return out + arg.substr(from);
+    const size_t close = arg.find('}', open);
+    const std::string name = arg.substr(open + 2, close == std::string::npos ? std::string::npos : close - open - 2);
+    const auto it = all.find(name);
+    if (close == std::string::npos || it == all.end()) {
+      std::string known;
+      for (const auto& [k, v] : all) known += (known.empty() ? "" : ", ") + k;
+      throw ConfigError(bringup_path + ": command argument '" + arg + "': unknown variable '${" + name +
+                        "}' (known here: " + known + ")");
+    }
+    out += arg.substr(from, open - from) + it->second;
+    from = close + 1;
+  }
 }
+
+namespace {
+
+// `over` on top of `base`: maps merge key by key, anything else replaces, null removes the key.
+YAML::Node Merge(const YAML::Node& base, const YAML::Node& over) {
+  if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (auto it = over.begin(); it != over.end(); ++it) {
+    const auto key = it->first.as<std::string>();
+    if (it->second.IsNull())
+      out.remove(key);
+    else
+      out[key] = out[key] ? Merge(out[key], it->second) : YAML::Clone(it->second);
+  }
+  return out;
+}
+
+YAML::Node LoadWithIncludes(const std::string& path, int depth) {
+  YAML::Node root = core::LoadYamlFile(path, "bringup file");
+  const YAML::Node include = root.IsMap() ? root["include"] : YAML::Node();
+  if (!include) return root;
+  if (!include.IsScalar())
+    throw ConfigError(path + ":" + std::to_string(include.Mark().line + 1) + ": include: must be a file name");
+  if (depth >= 8) throw ConfigError(path + ": include: more than 8 levels (a cycle?)");
+  const std::string base = Resolve(fs::path(path).parent_path().string(), include.as<std::string>());
+  if (fs::path(base).parent_path() != fs::path(path).parent_path()) {
+    // Relative paths inside resolve against the including file: a base elsewhere would change them.
+    throw ConfigError(path + ": include: '" + include.as<std::string>() + "' must be in the same folder");
+  }
+  root.remove("include");
+  return Merge(LoadWithIncludes(base, depth + 1), root);
+}
+
+}  // namespace
+
+YAML::Node LoadBringupYaml(const std::string& path) { return LoadWithIncludes(path, 0); }
 
 const ProcessConfig& Bringup::Process(const std::string& name) const {
   for (const auto& p : processes) {
@@ -195,7 +248,7 @@ const ProcessConfig& Bringup::Process(const std::string& name) const {
 }
 
 Bringup LoadBringup(const std::string& path) {
-  const YAML::Node root = core::LoadYamlFile(path, "bringup file");
+  const YAML::Node root = LoadBringupYaml(path);
   Ctx c{path};
   CheckKeys(c, root, "(top level)", {"deployment", "processes"});
   const std::string base = fs::path(path).parent_path().string();

@@ -9,6 +9,7 @@
 #include "delta/components/register_all.hpp"
 #include "delta/runtime/command_claims.hpp"
 #include "delta/runtime/error.hpp"
+#include "delta/runtime/lockstep_parties.hpp"
 #include "test_domain.hpp"
 
 namespace delta::runtime {
@@ -88,6 +89,54 @@ TEST(BringupTest, OneWriterPerCommandTopicAcrossAllProcesses) {
     EXPECT_THAT(e.what(), HasSubstr("bringup '" + p +
                                     "': command topic 'delta/spinal/command' written by both "
                                     "'a/supervisor' and 'b/backup' (one writer per command topic)"));
+  }
+}
+
+std::string WriteFile(const std::string& name, const std::string& text) {
+  const auto p = (fs::temp_directory_path() / (name + "_" + std::to_string(getpid()) + ".yaml")).string();
+  std::ofstream(p) << text;
+  return p;
+}
+
+// The ground and container variants are their base plus a difference.
+TEST(BringupTest, AnIncludedFileIsTheBaseAndThisFileTheDifference) {
+  const std::string base = WriteFile("delta_base",
+                                     "deployment: {sim_time: true}\nprocesses:\n"
+                                     "  a:\n    overrides: [\"x.k:=1\"]\n    components: [{type: t, name: x}]\n"
+                                     "  b:\n    components: [{type: t, name: y}]\n");
+  const std::string over = WriteFile("delta_over", "include: " + fs::path(base).filename().string() +
+                                                       "\nprocesses:\n  a:\n    overrides: [\"x.k:=2\"]\n  b: ~\n"
+                                                       "  c:\n    components: [{type: t, name: z}]\n");
+  const Bringup b = LoadBringup(over);
+  EXPECT_TRUE(b.sim_time) << "kept from the base";
+  ASSERT_EQ(b.processes.size(), 2u) << "b removed, c added";
+  EXPECT_EQ(b.Process("a").overrides, (std::vector<std::string>{"x.k:=2"})) << "a list replaces";
+  EXPECT_EQ(b.Process("a").components.at(0).name, "x") << "a map merges";
+  EXPECT_EQ(b.Process("c").components.at(0).name, "z");
+  const std::string cycle = WriteFile("delta_cycle", "include: delta_cycle_" + std::to_string(getpid()) + ".yaml\n");
+  EXPECT_THAT(Error("include: " + fs::path(cycle).filename().string() + "\n"), HasSubstr("more than 8 levels"));
+  EXPECT_THAT(Error("include: ../elsewhere.yaml\n"), HasSubstr("must be in the same folder"));
+  EXPECT_THAT(Error("include: delta_missing.yaml\n"), HasSubstr("delta_missing.yaml"));
+}
+
+// Nobody counts parties by hand: the simulator's --lockstep is computed from the executors.
+TEST(BringupTest, LockstepPartiesAreTheExecutorsOfTheFilesOwnProcesses) {
+  ComponentRegistry registry;
+  components::RegisterAll(registry);
+  auto parties = [&](const std::string& f) {
+    return LockstepParties(LoadBringup(testing::SourceDir() + "/bringup/" + f), registry);
+  };
+  EXPECT_EQ(parties("sim.yaml"), 4) << "bridge, estimator, flight allocator, supervisor";
+  EXPECT_EQ(parties("sim_ground.yaml"), 5) << "and the ground allocator";
+  EXPECT_EQ(parties("sim_container.yaml"), 0) << "all inside the simulator";
+  EXPECT_EQ(parties("sim_ground_container.yaml"), 0);
+  EXPECT_EQ(ExpandCommandArg("${lockstep_parties}", "/bin", "f.yaml", {{"lockstep_parties", "5"}}), "5");
+  try {
+    ExpandCommandArg("--n=${lockstep_partys}", "/bin", "f.yaml", {{"lockstep_parties", "5"}});
+    ADD_FAILURE() << "a misspelt variable was expanded";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("f.yaml: command argument '--n=${lockstep_partys}': unknown variable "
+                                    "'${lockstep_partys}' (known here: bin, bringup, lockstep_parties)"));
   }
 }
 

@@ -10,6 +10,7 @@
 #include "delta/components/register_all.hpp"
 #include "delta/runtime/command_claims.hpp"
 #include "delta/runtime/error.hpp"
+#include "delta/runtime/lockstep_parties.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/participant.hpp"
 #include "launcher.hpp"
@@ -27,19 +28,24 @@ std::string BinDir() {
 
 int CmdLaunch(int argc, char** argv) {
   auto flags = kDdsFlags;
-  flags.insert(flags.end(), {"--host", "--duration", "--emit-systemd"});
+  flags.insert(flags.end(), {"--host", "--duration", "--emit-systemd", "--extra-lockstep-parties"});
   Args a(argc, argv, 2, flags, {"--all-local"});
   runtime::ConfigureLogging(a.Get("--log-level"));
   if (a.positional().size() != 1) throw runtime::ConfigError(Usage("launch"));
   const auto bringup = runtime::LoadBringup(a.positional()[0]);
+  LaunchOptions o;
   {
     // Each host checks its own processes' writers; only the whole file shows two processes
     // commanding one topic.
     runtime::ComponentRegistry registry;
     components::RegisterAll(registry);
     runtime::CheckCommandWriters(bringup, registry);
+    // The simulator waits for the stack's executors and for parties outside the file (the
+    // scenario script).
+    const int extra = static_cast<int>(a.GetDouble("--extra-lockstep-parties", 0));
+    if (extra < 0) throw runtime::ConfigError("--extra-lockstep-parties must be >= 0, got " + std::to_string(extra));
+    o.variables["lockstep_parties"] = std::to_string(runtime::LockstepParties(bringup, registry) + extra);
   }
-  LaunchOptions o;
   o.bin_dir = BinDir();
   o.all_local = a.Has("--all-local");
   o.host = a.Get("--host", o.all_local ? "" : runtime::HostName());

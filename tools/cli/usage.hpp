@@ -16,7 +16,9 @@ struct VerbUsage {
 };
 
 inline constexpr std::array kVerbUsages{
-    VerbUsage{"launch", "launch BRINGUP.yaml [--host NAME | --all-local] [--duration S] [--emit-systemd DIR]"},
+    VerbUsage{"launch",
+              "launch BRINGUP.yaml [--host NAME | --all-local] [--duration S] [--emit-systemd DIR] "
+              "[--extra-lockstep-parties N]"},
     VerbUsage{"topic", "topic list | echo TOPIC [--count N] [--timeout S] | hz TOPIC [--window S]"},
     VerbUsage{"component", "component list [--wait S]"},
     VerbUsage{"param", "param get COMPONENT NAME | set COMPONENT NAME VALUE | dump [COMPONENT] | describe COMPONENT"},

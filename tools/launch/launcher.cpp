@@ -40,7 +40,7 @@ double Seconds(Clock::time_point t) { return std::chrono::duration<double>(t.tim
 std::vector<std::string> Argv(const runtime::Bringup& b, const runtime::ProcessConfig& p, const LaunchOptions& o) {
   std::vector<std::string> argv;
   if (!p.command.empty()) {
-    for (const auto& a : p.command) argv.push_back(runtime::ExpandCommandArg(a, o.bin_dir, b.path));
+    for (const auto& a : p.command) argv.push_back(runtime::ExpandCommandArg(a, o.bin_dir, b.path, o.variables));
     return argv;
   }
   argv = {o.bin_dir + "/delta_host", "--bringup", b.path, "--process", p.name};

@@ -7,6 +7,7 @@
 // Exit codes: 0 stopped by signal/duration or all processes ended cleanly; 1 a required
 // process failed (or gave up restarting); 2 configuration error; 3 a dependency never became
 // ready.
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,8 @@ struct LaunchOptions {
   std::string bin_dir;                  // where delta_host lives; substituted for ${bin} in commands
   std::vector<std::string> pass_flags;  // forwarded to delta_host (--domain, --log-level, ...)
   runtime::DdsConfig dds;               // for the launcher's own participant (readiness)
+  // ${name} in the bringup's commands (beside ${bin} and ${bringup}): lockstep_parties.
+  std::map<std::string, std::string> variables;
 };
 
 int Launch(const runtime::Bringup& bringup, const LaunchOptions& options);

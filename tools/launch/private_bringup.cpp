@@ -6,6 +6,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <yaml-cpp/yaml.h>
+
+#include "delta/runtime/bringup.hpp"
+
 namespace delta::tools {
 
 PrivateBringup::PrivateBringup(const std::string& original,
@@ -18,6 +22,13 @@ PrivateBringup::PrivateBringup(const std::string& original,
   const std::filesystem::path src(original);
   path_ = (src.parent_path() / ("." + tag + "_" + src.filename().string())).string();
   std::string text = ss.str();
+  // A file that includes another is edited as the whole it stands for: the strings to replace
+  // (the twin's link) are usually in the included file.
+  if (const YAML::Node raw = YAML::Load(text); raw.IsMap() && raw["include"]) {
+    YAML::Emitter e;
+    e << runtime::LoadBringupYaml(original);
+    text = "# " + original + " with its includes merged\n" + std::string(e.c_str()) + "\n";
+  }
   for (const auto& [replace, with] : replacements) {
     // An edit that finds nothing would run the original (a shared pty link, a restart policy
     // left in): say which, instead of running something else than was asked.

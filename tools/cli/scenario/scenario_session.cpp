@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include <signal.h>
@@ -21,21 +20,9 @@ namespace delta::tools {
 
 namespace {
 
-// Real time: sil_flight.yaml. Lockstep: sim.yaml with the scenario as the fifth executor the
-// simulator waits for.
-// The lockstep bringup's simulator counts its executors (`"--lockstep", "N"`); the script is one more.
-std::pair<std::string, std::string> OneMoreParty(const std::string& file) {
-  std::ifstream in(file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::smatch m;
-  const std::string text = ss.str();
-  if (!std::regex_search(text, m, std::regex("\"--lockstep\", \"([0-9]+)\""))) {
-    throw runtime::ConfigError("lockstep bringup '" + file + "': no \"--lockstep\", \"N\" in the simulator's command");
-  }
-  return {m[0].str(), "\"--lockstep\", \"" + std::to_string(std::stoi(m[1].str()) + 1) + "\""};
-}
-
+// Real time: sil_flight.yaml. Lockstep: sim.yaml (or its ground and container variants), whose
+// simulator waits for ${lockstep_parties}: the stack's executors, and the scenario script
+// (`delta launch --extra-lockstep-parties 1`).
 std::unique_ptr<PrivateBringup> SessionBringup(bool lockstep, bool container, bool ground,
                                                const std::string& realtime_file,
                                                const std::vector<std::pair<std::string, std::string>>& extra) {
@@ -45,7 +32,7 @@ std::unique_ptr<PrivateBringup> SessionBringup(bool lockstep, bool container, bo
     const std::string file =
         SourceDir() + (ground ? (container ? "/bringup/sim_ground_container.yaml" : "/bringup/sim_ground.yaml")
                               : (container ? "/bringup/sim_container.yaml" : "/bringup/sim.yaml"));
-    std::vector<std::pair<std::string, std::string>> edits = {{"/tmp/delta_spinal_sim", link}, OneMoreParty(file)};
+    std::vector<std::pair<std::string, std::string>> edits = {{"/tmp/delta_spinal_sim", link}};
     edits.insert(edits.end(), extra.begin(), extra.end());
     return std::make_unique<PrivateBringup>(file, edits, tag);
   }
@@ -56,7 +43,8 @@ std::unique_ptr<PrivateBringup> SessionBringup(bool lockstep, bool container, bo
       realtime_file.empty() ? SourceDir() + "/bringup/sil_flight.yaml" : realtime_file, edits, tag);
 }
 
-std::vector<std::string> LaunchArgs(const std::string& bringup, double duration_s, const runtime::DdsConfig& dds) {
+std::vector<std::string> LaunchArgs(const std::string& bringup, double duration_s, bool lockstep,
+                                    const runtime::DdsConfig& dds) {
   std::vector<std::string> a = {BinDir() + "/delta",
                                 "launch",
                                 bringup,
@@ -66,6 +54,7 @@ std::vector<std::string> LaunchArgs(const std::string& bringup, double duration_
                                 "--domain",
                                 std::to_string(dds.domain_id)};
   if (!dds.partition.empty()) a.insert(a.end(), {"--partition", dds.partition});
+  if (lockstep) a.insert(a.end(), {"--extra-lockstep-parties", "1"});
   return a;
 }
 
@@ -80,7 +69,7 @@ ScenarioSession::ScenarioSession(const runtime::DdsConfig& dds, const SessionOpt
   bringup_ = SessionBringup(o.lockstep, o.container, o.ground, o.bringup, o.replacements);
   std::vector<std::string> env = {"DELTA_SIM_SEED=" + std::to_string(o.seed)};
   env.insert(env.end(), o.env.begin(), o.env.end());
-  stack_ = SpawnProcess(LaunchArgs(bringup_->path(), o.duration_s, dds), env, -1);
+  stack_ = SpawnProcess(LaunchArgs(bringup_->path(), o.duration_s, o.lockstep, dds), env, -1);
   wall0_ = std::chrono::steady_clock::now();
 }
 

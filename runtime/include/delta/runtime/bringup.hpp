@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
 #include "delta/runtime/thread_policy.hpp"
 #include "delta/runtime/time.hpp"
 
@@ -54,9 +56,16 @@ struct ProcessConfig {
   std::string hosted_by;
 };
 
-// A command argument of the file with ${bin} (the build's bin folder) and ${bringup} (the file
-// itself, for a process hosting another's components) expanded.
-std::string ExpandCommandArg(std::string arg, const std::string& bin_dir, const std::string& bringup_path);
+// A command argument of the file with ${bin} (the build's bin folder), ${bringup} (the file
+// itself, for a process hosting another's components) and the launcher's `variables` (e.g.
+// ${lockstep_parties}) expanded; any other ${...} is a ConfigError naming it.
+std::string ExpandCommandArg(std::string arg, const std::string& bin_dir, const std::string& bringup_path,
+                             const std::map<std::string, std::string>& variables = {});
+
+// The file's YAML with its `include:` chain merged: the included file first, then this one on
+// top (maps merge key by key, anything else replaces, a null value removes the key). Relative
+// paths in either resolve against this file's folder. Throws ConfigError naming the file.
+YAML::Node LoadBringupYaml(const std::string& path);
 
 struct Bringup {
   std::string path;
