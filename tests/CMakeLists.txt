@@ -46,12 +46,11 @@ delta_add_gtest(sil_tests LABEL unit
 
 delta_add_gtest(scenario_tests LABEL scenario TIMEOUT 200
   SOURCES scenario/hover_test.cpp scenario/ground_test.cpp scenario/campaign_test.cpp scenario/golden_test.cpp
-  LIBS delta_runtime delta_launch Eigen3::Eigen nlohmann_json::nlohmann_json OpenSSL::Crypto)
+  LIBS delta_scenario delta_runtime delta_launch Eigen3::Eigen nlohmann_json::nlohmann_json OpenSSL::Crypto)
 add_dependencies(scenario_tests delta_host delta delta_sim)
 
 # The fault-drill matrix: 50 real-time runs of about 20 s each, alone on the machine.
 delta_add_gtest(drill_tests LABEL scenario TIMEOUT 200
   SOURCES scenario/drill_test.cpp
-  LIBS delta_runtime Eigen3::Eigen nlohmann_json::nlohmann_json)
-target_include_directories(drill_tests PRIVATE ${CMAKE_SOURCE_DIR}/tools/cli)
+  LIBS delta_scenario delta_runtime Eigen3::Eigen nlohmann_json::nlohmann_json)
 add_dependencies(drill_tests delta_host delta delta_sim)

@@ -1,4 +1,4 @@
-// The fault-drill matrix (tools/cli/scenario/drill_table.hpp, README "Fault drills"): each
+// The fault-drill matrix (tools/scenario/drill_table.hpp, README "Fault drills"): each
 // onboard process killed (SIGKILL, restarted by robot.yaml's policy) or hung for 1 s
 // (SIGSTOP/SIGCONT) in take-off, hover, landing, standing and rolling, in real time on its own
 // seed. Every cell ends as the table says, disarmed on the floor with the board and the host

@@ -14,6 +14,7 @@
 
 #include "../component/host_fixture.hpp"
 #include "metrics_file.hpp"
+#include "scenario/scenario_result.hpp"
 
 namespace delta::testing {
 namespace {
@@ -47,12 +48,17 @@ TEST_P(GoldenRun, SameSeedGivesTheRecordedMetricsAndTrajectory) {
                     "tools/analysis/record_golden.py";
   }
   const std::string out = TempPath(std::string("golden_") + GetParam());
-  std::vector<std::string> args = {
-      "scenario", "run", golden["scenario"].get<std::string>(), "--seed", std::to_string(golden["seed"].get<int>()),
-      "--out",    out};
-  for (const auto& f : golden["flags"]) args.push_back(f.get<std::string>());
-  auto [rc, log] = RunCli(args, 150s);
-  ASSERT_EQ(rc, 0) << log;
+  // The scenario engine as a library, in this process (the stack it starts is separate processes).
+  tools::ScenarioOptions o;
+  o.seed = golden["seed"].get<unsigned>();
+  for (const auto& f : golden["flags"]) {
+    const std::string flag = f.get<std::string>();
+    ASSERT_TRUE(flag == "--lockstep" || flag == "--container") << "a recorded flag this test does not know: " << flag;
+    o.lockstep = true;
+    o.container = o.container || flag == "--container";
+  }
+  const tools::ScenarioResult r = tools::RunScenario(golden["scenario"].get<std::string>(), TestDds(), out, o);
+  ASSERT_TRUE(r.passed) << r.failure;
   const nlohmann::json metrics = SimulatedMetrics(MetricsFile(out + "/metrics.json").json());
   EXPECT_EQ(metrics, golden["metrics"]) << "differences (RFC 6902, recorded -> now):\n"
                                         << nlohmann::json::diff(golden["metrics"], metrics).dump(2);

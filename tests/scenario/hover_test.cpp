@@ -13,6 +13,7 @@
 #include "delta/runtime/topic.hpp"
 #include "metrics_file.hpp"
 #include "private_bringup.hpp"
+#include "scenario/scenario_result.hpp"
 
 namespace delta::testing {
 namespace {
@@ -129,9 +130,12 @@ TEST(LockstepScenario, SameSeedGivesIdenticalMetricsAndTrajectoryInEitherDeploym
   SeededRun runs[2];
   for (int run = 0; run < 2; ++run) {
     const std::string out = TempPath("hover_lockstep_" + std::to_string(run));
-    auto [rc, log] = RunCli(
-        {"scenario", "run", "hover", run == 0 ? "--lockstep" : "--container", "--seed", "7", "--out", out}, 150s);
-    ASSERT_EQ(rc, 0) << log;
+    tools::ScenarioOptions o;
+    o.seed = 7;
+    o.lockstep = true;
+    o.container = run == 1;
+    const tools::ScenarioResult r = tools::RunScenario("hover", TestDds(), out, o);
+    ASSERT_TRUE(r.passed) << r.failure;
     runs[run] = ReadSeededRun(out, "hover.csv");
   }
   EXPECT_EQ(runs[0].simulated_metrics.value("seed", -1), 7) << runs[0].simulated_metrics.dump(2);

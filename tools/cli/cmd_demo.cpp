@@ -32,11 +32,6 @@ namespace delta::tools {
 
 namespace fs = std::filesystem;
 
-std::string SourceDir() {
-  const char* env = std::getenv("DELTA_SOURCE_DIR");
-  return env ? env : DELTA_SOURCE_DIR_DEFAULT;
-}
-
 int CmdDemo(int argc, char** argv) {
   auto flags = kDdsFlags;
   flags.insert(flags.end(), {"--out", "--seconds"});

@@ -19,13 +19,6 @@
 
 namespace delta::tools {
 
-std::string BinDir() {
-  char buf[PATH_MAX] = {0};
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  return std::filesystem::path(std::string(buf, static_cast<size_t>(n))).parent_path().string();
-}
-
 int CmdLaunch(int argc, char** argv) {
   auto flags = kDdsFlags;
   flags.insert(flags.end(), {"--host", "--duration", "--emit-systemd", "--extra-lockstep-parties"});

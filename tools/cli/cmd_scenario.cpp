@@ -1,5 +1,5 @@
 // delta scenario run <name> [--seed N] [--out DIR] [--lockstep]: one of the paper's experiments in
-// the SIL twin (tools/cli/scenario/), writing DIR/metrics.json (default results/<name>/), a CSV and
+// the SIL twin (tools/scenario/), writing DIR/metrics.json (default results/<name>/), a CSV and
 // plots. --lockstep runs bringup/sim.yaml in simulated time: the same seed gives the same metrics.
 // delta scenario campaign <name> --seeds A-B [--jobs J]: the same over many seeds (campaign.hpp).
 #include <cstdio>

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "delta/runtime/dds_config.hpp"
+#include "tool_paths.hpp"
 
 namespace delta::tools {
 
@@ -18,8 +19,4 @@ int CmdAnalyze(int argc, char** argv);
 int CmdSpinal(int argc, char** argv);
 int CmdCmd(int argc, char** argv);
 int CmdScenario(int argc, char** argv);
-// Directory of the running executable (the build's bin/), for sibling binaries.
-std::string BinDir();
-// Source tree (bringup/, config/), baked in at build time; DELTA_SOURCE_DIR overrides.
-std::string SourceDir();
 }  // namespace delta::tools

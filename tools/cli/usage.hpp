@@ -5,11 +5,9 @@
 #include <string>
 #include <string_view>
 
-namespace delta::tools {
+#include "scenario/scenario_names.hpp"
 
-inline constexpr std::string_view kScenarioNames =
-    "hover|circle|aerial_transform|failsafe_mocap_loss|stand_up|roll_straight|roll_circle|air_ground|disturbance|drill|"
-    "safe_stop";
+namespace delta::tools {
 
 struct VerbUsage {
   std::string_view verb, synopsis;

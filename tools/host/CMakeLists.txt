@@ -1,5 +1,6 @@
-add_library(delta_cli_common STATIC cli_args.cpp)
+add_library(delta_cli_common STATIC cli_args.cpp tool_paths.cpp)
 target_include_directories(delta_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(delta_cli_common PRIVATE DELTA_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")
 target_link_libraries(delta_cli_common PUBLIC delta_runtime)
 
 add_executable(delta_host main.cpp)

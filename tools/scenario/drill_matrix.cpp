@@ -17,8 +17,8 @@
 #include <unistd.h>
 
 #include "child.hpp"
-#include "commands.hpp"
 #include "scenario/drill_table.hpp"
+#include "tool_paths.hpp"
 
 namespace delta::tools {
 

@@ -11,10 +11,10 @@
 #include <unistd.h>
 
 #include "child.hpp"
-#include "commands.hpp"
 #include "delta/runtime/error.hpp"
 #include "scenario/lockstep_backend.hpp"
 #include "scenario/realtime_backend.hpp"
+#include "tool_paths.hpp"
 
 namespace delta::tools {
 

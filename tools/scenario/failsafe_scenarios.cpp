@@ -6,8 +6,8 @@
 #include <filesystem>
 
 #include "scenario/flight_mission.hpp"
+#include "scenario/scenario_names.hpp"
 #include "scenario/scenario_result.hpp"
-#include "usage.hpp"
 
 namespace delta::tools {
 

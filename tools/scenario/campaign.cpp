@@ -15,9 +15,9 @@
 #include <unistd.h>
 
 #include "child.hpp"
-#include "commands.hpp"
 #include "delta/model/robot_description.hpp"
 #include "delta/runtime/error.hpp"
+#include "tool_paths.hpp"
 
 namespace delta::tools {
 

@@ -4,7 +4,7 @@
 
 #include <Eigen/Geometry>
 
-#include "commands.hpp"
+#include "tool_paths.hpp"
 
 namespace delta::tools {
 

@@ -4,9 +4,9 @@
 
 #include <Eigen/Geometry>
 
-#include "commands.hpp"
 #include "delta/model/rotor_power.hpp"
 #include "delta/runtime/error.hpp"
+#include "tool_paths.hpp"
 
 namespace delta::tools {
 

@@ -1,0 +1,28 @@
+# The scenario engine: the paper's experiments in the SIL twin (missions, recorders, metrics,
+# campaigns, fault drills, the demo's sections), as a library that the CLI (`delta scenario`,
+# `delta demo`) and the scenario tests both call.
+add_library(delta_scenario STATIC
+  air_ground_scenario.cpp
+  campaign.cpp
+  demo_flight_section.cpp
+  demo_ground_section.cpp
+  disturbance_scenario.cpp
+  drill_matrix.cpp
+  drill_scenario.cpp
+  envelope_monitor.cpp
+  failsafe_scenarios.cpp
+  flight_mission.cpp
+  flight_recorder.cpp
+  flight_scenarios.cpp
+  ground_mission.cpp
+  ground_scenarios.cpp
+  lockstep_backend.cpp
+  realtime_backend.cpp
+  rolling_scenarios.cpp
+  safe_stop_scenario.cpp
+  scenario_metrics.cpp
+  scenario_session.cpp
+)
+target_include_directories(delta_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(delta_scenario PUBLIC delta_cli_common delta_launch delta_runtime delta_analysis delta_spinal
+  delta_model delta_control nlohmann_json::nlohmann_json)
