@@ -301,6 +301,36 @@ void Executor::ProcessStep(const msg::SimClock& step, ManualClock& clock, msg::L
   // Everything written before this step must be here before any tick of it runs; otherwise
   // the result would depend on delivery timing across processes.
   const TopicCounts expected = TopicCounts::FromMsg(step.written, step.written_count);
+  AwaitStepInputs(step, expected);
+  const uint32_t ticks = RunDueTicks(t, clock);
+  clock.Set(t);
+  TopicCounts mine;
+  for (auto* c : components_) {
+    for (auto& o : c->outputs) mine.Add(o->topic(), o->written());
+  }
+  std::map<std::string, uint64_t> extra;
+  for (auto* c : components_) {
+    for (const auto* io : c->external_io) io->AddLockstepCounts(extra);
+  }
+  for (const auto& [k, v] : extra) mine.Add(k, v);
+  ack = msg::LockstepAck{};
+  std::snprintf(ack.executor, sizeof ack.executor, "%s", spec_.name.c_str());
+  ack.header.stamp_ns = t.ns;
+  ack.header.sample_stamp_ns = t.ns;
+  ack.header.seq = ++ack_seq_;
+  ack.step = step.step;
+  ack.time_ns = t.ns;
+  ack.ticks_run = ticks;
+  ack.input_timeouts = input_timeouts_;
+  mine.ToMsg(ack.written, ack.written_count);
+  const LockstepWake wake = Wake(sim_next_);
+  ack.next_due_ns = wake.next_due.ns;
+  std::snprintf(ack.wake_topic, sizeof ack.wake_topic, "%s", wake.topic.c_str());
+  ack.wake_at_count = wake.at_count;
+}
+
+// Waits until every input and external I/O has what the step announces (bounded, counted).
+void Executor::AwaitStepInputs(const msg::SimClock& step, const TopicCounts& expected) {
   for (auto* c : components_) {
     for (auto& in : c->inputs) {
       const uint64_t want = expected.Get(in->topic());
@@ -320,6 +350,10 @@ void Executor::ProcessStep(const msg::SimClock& step, ManualClock& clock, msg::L
   for (auto* c : components_) {
     for (auto* io : c->external_io) io->LockstepWait(expected.all());
   }
+}
+
+// The ticks due at step time t: the trigger's, then the periodic ones up to t; how many ran.
+uint32_t Executor::RunDueTicks(Time t, ManualClock& clock) {
   uint32_t ticks = 0;
   auto run = [&](Time at) {
     clock.Set(at);
@@ -353,30 +387,7 @@ void Executor::ProcessStep(const msg::SimClock& step, ManualClock& clock, msg::L
       for (; *sim_next_ <= t; *sim_next_ = *sim_next_ + *spec_.period) run(*sim_next_);
     }
   }
-  clock.Set(t);
-  TopicCounts mine;
-  for (auto* c : components_) {
-    for (auto& o : c->outputs) mine.Add(o->topic(), o->written());
-  }
-  std::map<std::string, uint64_t> extra;
-  for (auto* c : components_) {
-    for (const auto* io : c->external_io) io->AddLockstepCounts(extra);
-  }
-  for (const auto& [k, v] : extra) mine.Add(k, v);
-  ack = msg::LockstepAck{};
-  std::snprintf(ack.executor, sizeof ack.executor, "%s", spec_.name.c_str());
-  ack.header.stamp_ns = t.ns;
-  ack.header.sample_stamp_ns = t.ns;
-  ack.header.seq = ++ack_seq_;
-  ack.step = step.step;
-  ack.time_ns = t.ns;
-  ack.ticks_run = ticks;
-  ack.input_timeouts = input_timeouts_;
-  mine.ToMsg(ack.written, ack.written_count);
-  const LockstepWake wake = Wake(sim_next_);
-  ack.next_due_ns = wake.next_due.ns;
-  std::snprintf(ack.wake_topic, sizeof ack.wake_topic, "%s", wake.topic.c_str());
-  ack.wake_at_count = wake.at_count;
+  return ticks;
 }
 
 }  // namespace delta::runtime

@@ -160,16 +160,9 @@ void ValidateRobotDescription(const RobotDescription& d) {
   }
 }
 
-RobotDescription LoadRobotDescription(const std::string& path) {
-  const YAML::Node root = core::LoadYamlFile(path, "robot description");
-  const Reader r(path);
-  RobotDescription d;
-  d.source = path;
-  const YAML::Node robot = r.Child(root, "robot", "");
-  d.name = r.Child(robot, "name", "robot").as<std::string>();
-  d.gravity_mps2 = r.Positive(robot, "gravity_mps2", "robot");
-  d.total_mass_kg = r.Positive(robot, "total_mass_kg", "robot");
-  d.baselink = r.Integer(robot, "baselink", "robot") - 1;
+namespace {
+
+void ReadJoint(const Reader& r, const YAML::Node& robot, RobotDescription& d) {
   const YAML::Node j = r.Child(robot, "joint", "robot");
   if (r.Child(j, "axis", "robot.joint").as<std::string>() != "z")
     throw ConfigError(r.Where(j["axis"], "robot.joint.axis") + ": only 'z' (in-plane folding) is supported");
@@ -179,6 +172,9 @@ RobotDescription LoadRobotDescription(const std::string& path) {
     throw ConfigError(r.Where(j, "robot.joint") + ": upper_rad must exceed lower_rad");
   d.joint.stall_torque_Nm = r.Positive(j, "stall_torque_Nm", "robot.joint");
   d.joint.rate_limit_radps = r.Positive(j, "rate_limit_radps", "robot.joint");
+}
+
+void ReadVectoring(const Reader& r, const YAML::Node& robot, RobotDescription& d) {
   const YAML::Node v = r.Child(robot, "vectoring", "robot");
   d.vectoring.lower_rad = r.Number(v, "lower_rad", "robot.vectoring");
   d.vectoring.upper_rad = r.Number(v, "upper_rad", "robot.vectoring");
@@ -198,51 +194,45 @@ RobotDescription LoadRobotDescription(const std::string& path) {
   allocator_range("ground_range_rad", d.vectoring.ground_lower_rad, d.vectoring.ground_upper_rad);
   d.vectoring.rate_limit_radps = r.Positive(v, "rate_limit_radps", "robot.vectoring");
   d.vectoring.stall_torque_Nm = r.Positive(v, "stall_torque_Nm", "robot.vectoring");
-  d.friction_mu = r.Positive(r.Child(robot, "contact", "robot"), "friction_mu", "robot.contact");
-  const YAML::Node imu = r.Child(robot, "imu", "robot");
-  d.imu.link = r.Integer(imu, "link", "robot.imu") - 1;
-  d.imu.position_m = r.Vector(imu, "position_m", "robot.imu", 3);
-  d.imu.rpy_rad = r.Vector(imu, "rpy_rad", "robot.imu", 3);
-  const YAML::Node links = r.Child(robot, "links", "robot");
-  if (!links.IsSequence()) throw ConfigError(r.Where(links, "robot.links") + " must be a list");
-  for (size_t i = 0; i < links.size(); ++i) {
-    const std::string p = "robot.links[" + std::to_string(i) + "]";
-    const YAML::Node n = links[i];
-    LinkSpec l;
-    l.name = r.Child(n, "name", p).as<std::string>();
-    l.length_m = r.Positive(n, "length_m", p);
-    l.body = ReadBody(r, r.Child(n, "body", p), p + ".body", l.name);
-    l.gimbal = ReadBody(r, r.Child(n, "gimbal", p), p + ".gimbal", l.name + "_gimbal");
-    if (n["extra_bodies"]) {
-      for (size_t k = 0; k < n["extra_bodies"].size(); ++k) {
-        l.extra_bodies.push_back(
-            ReadBody(r, n["extra_bodies"][k], p + ".extra_bodies[" + std::to_string(k) + "]", "extra"));
-      }
+}
+
+// robot.links[i] (`p`): body, gimbal, extra bodies, rotor and contact arc.
+LinkSpec ReadLink(const Reader& r, const YAML::Node& n, const std::string& p) {
+  LinkSpec l;
+  l.name = r.Child(n, "name", p).as<std::string>();
+  l.length_m = r.Positive(n, "length_m", p);
+  l.body = ReadBody(r, r.Child(n, "body", p), p + ".body", l.name);
+  l.gimbal = ReadBody(r, r.Child(n, "gimbal", p), p + ".gimbal", l.name + "_gimbal");
+  if (n["extra_bodies"]) {
+    for (size_t k = 0; k < n["extra_bodies"].size(); ++k) {
+      l.extra_bodies.push_back(
+          ReadBody(r, n["extra_bodies"][k], p + ".extra_bodies[" + std::to_string(k) + "]", "extra"));
     }
-    const YAML::Node ro = r.Child(n, "rotor", p);
-    const std::string rp = p + ".rotor";
-    l.rotor.x_m = r.Number(ro, "x_m", rp);
-    if (l.rotor.x_m < 0 || l.rotor.x_m > l.length_m)
-      throw ConfigError(r.Where(ro["x_m"], rp + ".x_m") + ": must lie on the link (0.." + std::to_string(l.length_m) +
-                        " m)");
-    l.rotor.tilt_rad = r.Number(ro, "tilt_rad", rp);
-    if (std::abs(l.rotor.tilt_rad) >= M_PI / 2)
-      throw ConfigError(r.Where(ro["tilt_rad"], rp + ".tilt_rad") + ": |tilt| must be below pi/2");
-    l.rotor.spin = r.Integer(ro, "spin", rp);
-    if (l.rotor.spin != 1 && l.rotor.spin != -1)
-      throw ConfigError(r.Where(ro["spin"], rp + ".spin") + ": must be +1 or -1");
-    l.rotor.max_thrust_N = r.Positive(ro, "max_thrust_N", rp);
-    l.rotor.drag_ratio_m = r.Number(ro, "drag_ratio_m", rp);
-    const YAML::Node a = r.Child(n, "arc", p);
-    const std::string ap = p + ".arc";
-    l.arc.center_m = r.Vector(a, "center_m", ap, 2);
-    l.arc.radius_m = r.Positive(a, "radius_m", ap);
-    l.arc.start_rad = r.Number(a, "start_rad", ap);
-    l.arc.end_rad = r.Number(a, "end_rad", ap);
-    d.links.push_back(std::move(l));
   }
-  d.standard_joint_angles_rad = r.Vector(robot, "standard_joint_angles_rad", "robot", -1);
-  d.named_shapes_rad.emplace_back("standard", d.standard_joint_angles_rad);
+  const YAML::Node ro = r.Child(n, "rotor", p);
+  const std::string rp = p + ".rotor";
+  l.rotor.x_m = r.Number(ro, "x_m", rp);
+  if (l.rotor.x_m < 0 || l.rotor.x_m > l.length_m)
+    throw ConfigError(r.Where(ro["x_m"], rp + ".x_m") + ": must lie on the link (0.." + std::to_string(l.length_m) +
+                      " m)");
+  l.rotor.tilt_rad = r.Number(ro, "tilt_rad", rp);
+  if (std::abs(l.rotor.tilt_rad) >= M_PI / 2)
+    throw ConfigError(r.Where(ro["tilt_rad"], rp + ".tilt_rad") + ": |tilt| must be below pi/2");
+  l.rotor.spin = r.Integer(ro, "spin", rp);
+  if (l.rotor.spin != 1 && l.rotor.spin != -1)
+    throw ConfigError(r.Where(ro["spin"], rp + ".spin") + ": must be +1 or -1");
+  l.rotor.max_thrust_N = r.Positive(ro, "max_thrust_N", rp);
+  l.rotor.drag_ratio_m = r.Number(ro, "drag_ratio_m", rp);
+  const YAML::Node a = r.Child(n, "arc", p);
+  const std::string ap = p + ".arc";
+  l.arc.center_m = r.Vector(a, "center_m", ap, 2);
+  l.arc.radius_m = r.Positive(a, "radius_m", ap);
+  l.arc.start_rad = r.Number(a, "start_rad", ap);
+  l.arc.end_rad = r.Number(a, "end_rad", ap);
+  return l;
+}
+
+void ReadNamedShapes(const Reader& r, const YAML::Node& robot, RobotDescription& d) {
   if (const YAML::Node shapes = robot["named_shapes_rad"]) {
     if (!shapes.IsMap())
       throw ConfigError(r.Where(shapes, "robot.named_shapes_rad") + " must map names to joint angle lists");
@@ -253,6 +243,37 @@ RobotDescription LoadRobotDescription(const std::string& path) {
       d.named_shapes_rad.emplace_back(name, r.Vector(shapes, name, "robot.named_shapes_rad", -1));
     }
   }
+}
+
+}  // namespace
+
+RobotDescription LoadRobotDescription(const std::string& path) {
+  const YAML::Node root = core::LoadYamlFile(path, "robot description");
+  const Reader r(path);
+  RobotDescription d;
+  d.source = path;
+  const YAML::Node robot = r.Child(root, "robot", "");
+  d.name = r.Child(robot, "name", "robot").as<std::string>();
+  d.gravity_mps2 = r.Positive(robot, "gravity_mps2", "robot");
+  d.total_mass_kg = r.Positive(robot, "total_mass_kg", "robot");
+  d.baselink = r.Integer(robot, "baselink", "robot") - 1;
+  ReadJoint(r, robot, d);
+  ReadVectoring(r, robot, d);
+  d.friction_mu = r.Positive(r.Child(robot, "contact", "robot"), "friction_mu", "robot.contact");
+  const YAML::Node imu = r.Child(robot, "imu", "robot");
+  d.imu.link = r.Integer(imu, "link", "robot.imu") - 1;
+  d.imu.position_m = r.Vector(imu, "position_m", "robot.imu", 3);
+  d.imu.rpy_rad = r.Vector(imu, "rpy_rad", "robot.imu", 3);
+  const YAML::Node links = r.Child(robot, "links", "robot");
+  if (!links.IsSequence()) throw ConfigError(r.Where(links, "robot.links") + " must be a list");
+  for (size_t i = 0; i < links.size(); ++i) {
+    const std::string p = "robot.links[" + std::to_string(i) + "]";
+    const YAML::Node n = links[i];
+    d.links.push_back(ReadLink(r, n, p));
+  }
+  d.standard_joint_angles_rad = r.Vector(robot, "standard_joint_angles_rad", "robot", -1);
+  d.named_shapes_rad.emplace_back("standard", d.standard_joint_angles_rad);
+  ReadNamedShapes(r, robot, d);
   if (d.imu.link < 0 || d.imu.link >= d.link_count())
     throw ConfigError(r.Where(imu, "robot.imu.link") + ": no such link");
   ValidateRobotDescription(d);

@@ -204,12 +204,16 @@ void FlightStateMachine::MoveReference(double t, double dt) {
 }
 
 bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request req, std::string* error) {
-  auto refuse = [&](const std::string& why) {
-    if (error) *error = why;
-    return false;
-  };
+  // Flying as the tick found it: a failsafe of this tick does not make a disarm acceptable.
   const bool flying = state_ == delta_msg_FS_TAKEOFF || state_ == delta_msg_FS_HOVER || state_ == delta_msg_FS_LAND;
-  // Failsafes first: they win over any request.
+  ApplyFailsafes(t, in, flying);
+  if (!ApplyRequest(t, in, req, flying, error)) return false;
+  Advance(t, in);
+  return true;
+}
+
+// Failsafes first: they win over any request.
+void FlightStateMachine::ApplyFailsafes(double t, const SupervisorInputs& in, bool flying) {
   if (flying && !in.estimator_healthy)
     Go(delta_msg_FS_FORCE_LANDING, t, "failsafe: estimator unhealthy (" + in.estimator_reason + ")");
   else if (flying && !in.allocator_alive)
@@ -229,6 +233,14 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
   else if ((state_ == delta_msg_FS_HOVER || state_ == delta_msg_FS_TAKEOFF) && in.battery_low) {
     StartLand(t, in, "failsafe: battery low, landing");
   }
+}
+
+bool FlightStateMachine::ApplyRequest(double t, const SupervisorInputs& in, Request req, bool flying,
+                                      std::string* error) {
+  auto refuse = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
   switch (req) {
     case Request::kNone:
       break;
@@ -259,6 +271,10 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
       Go(delta_msg_FS_ARM_OFF, t, "halt requested: motors stopped");
       break;
   }
+  return true;
+}
+
+void FlightStateMachine::Advance(double t, const SupervisorInputs& in) {
   const double dt_state = t - entered_s_;
   // Ramps use the real step (the supervisor may be triggered by the allocator), bounded so that a
   // pause does not become a jump; a bounded step is reported.
@@ -306,7 +322,6 @@ bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request re
     default:
       break;
   }
-  return true;
 }
 
 }  // namespace delta::supervision

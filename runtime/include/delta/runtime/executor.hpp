@@ -88,6 +88,8 @@ class Executor final : public RunRequester {
   Time NextActivation(Time scheduled, Time end);
 
  private:
+  void AwaitStepInputs(const msg::SimClock& step, const TopicCounts& expected);
+  uint32_t RunDueTicks(Time t, ManualClock& clock);
   void RunMember(ExecutorMember& m, Time t);
   bool CheckRequiredInputs(ExecutorMember& m, Time t);
   SampleGate Gate(Time t) const;

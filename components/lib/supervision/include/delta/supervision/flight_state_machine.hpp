@@ -114,6 +114,11 @@ class FlightStateMachine {
   double HeightAboveFloor(const SupervisorInputs& in) const;
 
  private:
+  void ApplyFailsafes(double t, const SupervisorInputs& in, bool flying);
+  // false (and `error`) when `req` is refused in this state.
+  bool ApplyRequest(double t, const SupervisorInputs& in, Request req, bool flying, std::string* error);
+  // The state's own progress: timers, references, landing and touchdown.
+  void Advance(double t, const SupervisorInputs& in);
   void Go(delta_msg_FlightState s, double t, std::string why);
   SupervisorParams p_;
   delta_msg_FlightState state_ = delta_msg_FS_ARM_OFF;
