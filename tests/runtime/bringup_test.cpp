@@ -10,6 +10,7 @@
 #include "delta/runtime/command_claims.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/lockstep_parties.hpp"
+#include "private_bringup.hpp"
 #include "test_domain.hpp"
 
 namespace delta::runtime {
@@ -117,6 +118,28 @@ TEST(BringupTest, AnIncludedFileIsTheBaseAndThisFileTheDifference) {
   EXPECT_THAT(Error("include: " + fs::path(cycle).filename().string() + "\n"), HasSubstr("more than 8 levels"));
   EXPECT_THAT(Error("include: ../elsewhere.yaml\n"), HasSubstr("must be in the same folder"));
   EXPECT_THAT(Error("include: delta_missing.yaml\n"), HasSubstr("delta_missing.yaml"));
+}
+
+// A scenario's private copy edits the whole chain: the link path is in the included file.
+TEST(BringupTest, APrivateCopyEditsTheFilesItIncludes) {
+  const std::string tag = "t" + std::to_string(getpid());
+  const fs::path dir = fs::temp_directory_path();
+  std::ofstream(dir / (tag + "_base.yaml"))
+      << "processes:\n  sim:\n    command: [\"sim\", \"--link\", \"/tmp/link_a\"]\n";
+  std::ofstream(dir / (tag + "_over.yaml")) << "# the overlay\ninclude: " << tag << "_base.yaml\nprocesses:\n"
+                                            << "  other:\n    command: [\"true\"]\n";
+  std::vector<std::string> copies;
+  {
+    const tools::PrivateBringup copy((dir / (tag + "_over.yaml")).string(), {{"/tmp/link_a", "/tmp/link_b"}}, "p");
+    const Bringup b = LoadBringup(copy.path());
+    EXPECT_EQ(b.Process("sim").command, (std::vector<std::string>{"sim", "--link", "/tmp/link_b"}));
+    EXPECT_EQ(b.processes.size(), 2u);
+    EXPECT_TRUE(fs::exists(dir / (".p_" + tag + "_base.yaml"))) << "the included file's copy";
+  }
+  EXPECT_FALSE(fs::exists(dir / (".p_" + tag + "_base.yaml"))) << "removed with the copy";
+  EXPECT_FALSE(fs::exists(dir / (".p_" + tag + "_over.yaml")));
+  EXPECT_THROW(tools::PrivateBringup((dir / (tag + "_over.yaml")).string(), {{"/tmp/nowhere", "x"}}, "q"),
+               std::runtime_error);
 }
 
 // Nobody counts parties by hand: the simulator's --lockstep is computed from the executors.

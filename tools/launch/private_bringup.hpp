@@ -1,6 +1,7 @@
 #pragma once
-// A private copy of a bringup file with one string (typically the twin's pty link path) replaced,
-// so that several copies of the same stack can run side by side (tests, scenarios). The copy sits
+// A private copy of a bringup file (and of the files it includes) with strings (typically the
+// twin's pty link path) replaced, so that several copies of the same stack can run side by side
+// (tests, scenarios). The copy sits
 // beside the original, because relative params/config paths resolve against the file's folder,
 // and is removed on destruction. Names starting with "." in bringup/ are git-ignored.
 #include <string>
@@ -22,10 +23,10 @@ class PrivateBringup {
   ~PrivateBringup();
   PrivateBringup(const PrivateBringup&) = delete;
   PrivateBringup& operator=(const PrivateBringup&) = delete;
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return paths_.front(); }
 
  private:
-  std::string path_;
+  std::vector<std::string> paths_;  // the copy, then the copies of the files it includes
 };
 
 }  // namespace delta::tools
