@@ -22,15 +22,10 @@
 
 namespace delta::tools {
 
-int CmdCmd(int argc, char** argv) {
-  auto flags = kDdsFlags;
-  flags.insert(flags.end(), {"--timeout", "--robot"});
-  Args a(argc, argv, 2, flags, {});
-  runtime::ConfigureLogging(a.Get("--log-level", "warn"));
-  const std::string usage = Usage("cmd");
-  if (a.positional().empty()) throw runtime::ConfigError(usage);
-  const std::string verb = a.positional()[0];
-  // One table for parsing and for the error message.
+namespace {
+
+// One table for parsing and for the error message.
+delta_msg_ModeCommandKind KindOf(const std::string& verb) {
   static const std::vector<std::pair<std::string, delta_msg_ModeCommandKind>> kVerbs = {
       {"arm", delta_msg_CMD_ARM},
       {"disarm", delta_msg_CMD_DISARM},
@@ -52,32 +47,40 @@ int CmdCmd(int argc, char** argv) {
     for (const auto& v : kVerbs) names += (names.empty() ? "" : ", ") + v.first;
     throw runtime::ConfigError("unknown command '" + verb + "' (" + names + ")");
   }
-  const delta_msg_ModeCommandKind kind = found->second;
-  // Numbers after the verb; how many a verb needs is the supervisor's to check (it knows the robot).
-  std::vector<double> values;
-  bool named = false;
-  // `joints NAME`: a shape of the robot description (robot.named_shapes_rad).
-  if (kind == delta_msg_CMD_JOINTS && a.positional().size() == 2 && !a.positional()[1].empty() &&
-      (std::isalpha(static_cast<unsigned char>(a.positional()[1][0])) != 0)) {
-    const auto desc = model::LoadRobotDescription(a.Get("--robot", SourceDir() + "/config/robot_delta.yaml"));
-    const Eigen::VectorXd* q = desc.NamedShape(a.positional()[1]);
-    if (!q) {
-      std::string names;
-      for (const auto& s : desc.named_shapes_rad) names += (names.empty() ? "" : ", ") + s.first;
-      throw runtime::ConfigError("delta cmd joints: no shape '" + a.positional()[1] + "' in " + desc.source +
-                                 " (named shapes: " + names + ")");
-    }
-    values.assign(q->data(), q->data() + q->size());
-    named = true;
+  return found->second;
+}
+
+// `joints NAME`: a shape of the robot description (robot.named_shapes_rad).
+std::vector<double> NamedShape(const Args& a, const std::string& name) {
+  const auto desc = model::LoadRobotDescription(a.Get("--robot", SourceDir() + "/config/robot_delta.yaml"));
+  const Eigen::VectorXd* q = desc.NamedShape(name);
+  if (!q) {
+    std::string names;
+    for (const auto& s : desc.named_shapes_rad) names += (names.empty() ? "" : ", ") + s.first;
+    throw runtime::ConfigError("delta cmd joints: no shape '" + name + "' in " + desc.source +
+                               " (named shapes: " + names + ")");
   }
-  for (size_t i = 1; i < a.positional().size() && !named; ++i) {
-    const std::string& v = a.positional()[i];
-    char* end = nullptr;
-    const double d = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end != '\0')
-      throw runtime::ConfigError("delta cmd " + verb + ": argument " + std::to_string(i) + " '" + v +
-                                 "' is not a number");
-    values.push_back(d);
+  return std::vector<double>(q->data(), q->data() + q->size());
+}
+
+// Numbers after the verb; how many a verb needs is the supervisor's to check (it knows the robot).
+std::vector<double> ValuesOf(const Args& a, const std::string& verb, delta_msg_ModeCommandKind kind,
+                             const std::string& usage) {
+  const auto& pos = a.positional();
+  std::vector<double> values;
+  if (kind == delta_msg_CMD_JOINTS && pos.size() == 2 && !pos[1].empty() &&
+      std::isalpha(static_cast<unsigned char>(pos[1][0])) != 0) {
+    values = NamedShape(a, pos[1]);
+  } else {
+    for (size_t i = 1; i < pos.size(); ++i) {
+      const std::string& v = pos[i];
+      char* end = nullptr;
+      const double d = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0')
+        throw runtime::ConfigError("delta cmd " + verb + ": argument " + std::to_string(i) + " '" + v +
+                                   "' is not a number");
+      values.push_back(d);
+    }
   }
   if (values.size() > std::size(msg::ModeCommand{}.args))
     throw runtime::ConfigError("delta cmd " + verb + ": at most 8 values");
@@ -85,6 +88,12 @@ int CmdCmd(int argc, char** argv) {
   if (takes_values == values.empty())
     throw runtime::ConfigError(std::string("delta cmd ") + verb +
                                (takes_values ? ": values missing; " : ": takes no values; ") + usage);
+  return values;
+}
+
+// Sends the request and waits for the supervisor's answer in its latched mode state.
+int SendAndAwait(const Args& a, const std::string& verb, delta_msg_ModeCommandKind kind,
+                 const std::vector<double>& values) {
   runtime::Participant p(DdsFromArgs(a), {"delta-cli", ""});
   runtime::Writer<msg::ModeCommand> w(p, msg::topic::kModeCommand, msg::QosClass::kRequest);
   runtime::Reader<msg::ModeState> state(p, msg::topic::kModeState, msg::QosClass::kLatched);
@@ -119,6 +128,20 @@ int CmdCmd(int argc, char** argv) {
   }
   std::fprintf(stderr, "delta cmd %s: no answer within %.1f s\n", verb.c_str(), timeout);
   return 1;
+}
+
+}  // namespace
+
+int CmdCmd(int argc, char** argv) {
+  auto flags = kDdsFlags;
+  flags.insert(flags.end(), {"--timeout", "--robot"});
+  Args a(argc, argv, 2, flags, {});
+  runtime::ConfigureLogging(a.Get("--log-level", "warn"));
+  const std::string usage = Usage("cmd");
+  if (a.positional().empty()) throw runtime::ConfigError(usage);
+  const std::string verb = a.positional()[0];
+  const delta_msg_ModeCommandKind kind = KindOf(verb);
+  return SendAndAwait(a, verb, kind, ValuesOf(a, verb, kind, usage));
 }
 
 }  // namespace delta::tools
