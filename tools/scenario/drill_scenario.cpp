@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <thread>
 
 #include <signal.h>
@@ -69,14 +70,123 @@ bool ReachPhase(ScenarioSession& s, FlightRecorder& rec, DrillPhase phase, std::
   return there;
 }
 
-}  // namespace
+// What a drill saw after its fault.
+struct DrillObservation {
+  double reaction_s = NAN, disarmed_after_s = NAN, thrust_after_touchdown_s = NAN;
+  std::string outcome = "not reached", reason;
+  bool agree = false, on_floor = false;
+};
 
-ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
-  const DrillCell cell = ParseDrillCell(opt.drill);
-  const DrillExpectation expect = ExpectedOutcome(cell);
-  std::filesystem::create_directories(out);
-  ScenarioResult r;
-  r.name = "drill";
+// The stack's run from the fault until it is disarmed or back under control for 3 s (at most
+// 30 s): the outcome, the reaction and when the board disarmed.
+void ObserveAfterFault(ScenarioSession& s, TruthLog& truth, const std::function<void(double)>& pump,
+                       const DrillCell& cell, pid_t pid, DrillObservation& o) {
+  const auto fs_before = s.mode().flight_state;
+  const auto gm_before = s.mode().ground_mode;
+  const double t_fault = s.Since();
+  kill(pid, cell.fault == DrillFault::kKill ? SIGKILL : SIGSTOP);
+  bool resumed = cell.fault == DrillFault::kKill;
+  // A failsafe acted: the supervisor force-landed, the board force-landed (a stale stream, its
+  // own failsafe), or on the ground the motors were stopped without a request.
+  bool failsafe = false;
+  auto failsafe_now = [&] {
+    const auto fs = s.mode().flight_state;
+    return fs == delta_msg_FS_FORCE_LANDING || truth.last.board_force_landing ||
+           (IsGroundPhase(cell.phase) && fs == delta_msg_FS_ARM_OFF);
+  };
+  double controlled_since = -1;
+  bool settled = false;
+  s.RunFor(30.0, [&](double t) {
+    pump(t);
+    if (!resumed && t - t_fault >= kHangS) {
+      kill(pid, SIGCONT);
+      resumed = true;
+    }
+    if (!failsafe && failsafe_now()) {
+      failsafe = true;
+      o.reaction_s = t - t_fault;
+    }
+    if (std::isnan(o.disarmed_after_s) && truth.seen && !truth.last.board_armed) o.disarmed_after_s = t - t_fault;
+    if (!resumed) return true;
+    const auto& ms = s.mode();
+    // Disarmed as the supervisor says and as the board is.
+    if (ms.flight_state == delta_msg_FS_ARM_OFF && ms.board_arm == delta_msg_BOARD_DISARMED && !truth.last.board_armed)
+      return settled = true, false;
+    // Under control for 3 s: the phase's state (or a landing going on normally), the board armed.
+    const bool controlled =
+        !failsafe && truth.last.board_armed && ms.board_arm == delta_msg_BOARD_ARMED &&
+        (ms.flight_state == fs_before || (cell.phase == DrillPhase::kLand && ms.flight_state == delta_msg_FS_STOP)) &&
+        ms.ground_mode == gm_before;
+    if (!controlled)
+      controlled_since = -1;
+    else if (controlled_since < 0)
+      controlled_since = t;
+    return !(controlled_since > 0 && t - controlled_since >= 3.0 && (settled = true));
+  });
+  if (settled)
+    o.outcome = failsafe ? "safe" : "continues";
+  else
+    o.outcome = "neither disarmed nor under control 30 s after the fault";
+  o.reason = s.mode().last_transition_reason;
+}
+
+// A mission that went on ends as a mission does (landed, or halted on its frames); then host and
+// board must agree, the robot be on the floor and the thrust back at idle.
+void CheckTheEnd(ScenarioSession& s, FlightRecorder& rec, TruthLog& truth, const std::function<void(double)>& pump,
+                 const DrillCell& cell, double truth_fault, DrillObservation& o, Metrics& m) {
+  // On the ground the motors stop at the fault (safe) or at the halt that ends a mission that
+  // went on: the thrust is measured from there.
+  double ground_stop = truth_fault;
+  if (o.outcome == "continues" && s.mode().flight_state != delta_msg_FS_ARM_OFF) {
+    truth.Pump();
+    ground_stop = truth.last.t_s;
+    std::string end;
+    const bool ok = IsGroundPhase(cell.phase)
+                        ? s.Request(delta_msg_CMD_HALT, {}, &end) && s.WaitMode(delta_msg_FS_ARM_OFF, 5.0, pump)
+                        : Land(s, rec, &end);
+    if (!ok) o.outcome = "continued, then did not end disarmed: " + end;
+  }
+  // Agreement at the end: given the board's ARM_OFF ack a moment to arrive.
+  s.RunFor(3.0, [&](double t) {
+    pump(t);
+    const auto& ms = s.mode();
+    o.agree = truth.seen && ms.flight_state == delta_msg_FS_ARM_OFF && ms.board_arm == delta_msg_BOARD_DISARMED &&
+              !truth.last.board_armed;
+    return !o.agree;
+  });
+  truth.Pump();
+  // On the floor: at rest there after a flight; on the ground the frames may still roll on.
+  o.on_floor = IsGroundPhase(cell.phase) ? truth.last_contact_s >= 0 && truth.last.t_s - truth.last_contact_s < 0.5
+                                         : truth.on_floor_since_s >= 0;
+  m.Set("end_speed_mps", std::hypot(truth.last.v_WB_mps[0], truth.last.v_WB_mps[1], truth.last.v_WB_mps[2]));
+  // Touchdown: the start of the final stretch at rest on the floor; on the ground the stop.
+  const double touchdown = IsGroundPhase(cell.phase) ? std::max(ground_stop, 0.0) : truth.on_floor_since_s;
+  if (o.on_floor) o.thrust_after_touchdown_s = truth.last_thrust_s < touchdown ? 0.0 : truth.last_thrust_s - touchdown;
+}
+
+// "" when the drill ended as its table says.
+std::string DrillFailure(const DrillObservation& o, bool reached, const std::string& why, const DrillCell& cell,
+                         const DrillExpectation& expect, bool no_restart) {
+  const std::string expected_outcome(OutcomeName(expect.outcome));
+  if (!reached) return "phase not reached: " + why;
+  // Without restarts the launcher's safe stop starts the bridge again at once: whether the
+  // estimator's 0.5 s IMU timeout fires first (force landing) or the landing it requests comes
+  // first (continues, then landed) is a race either way of which ends safe.
+  if (no_restart ? o.outcome != "safe" && o.outcome != "continues" : o.outcome != expected_outcome)
+    return "outcome '" + o.outcome + "', expected '" + expected_outcome + "' (" + o.reason + ")";
+  if (!o.agree) return "host and board disagree at the end (" + o.reason + ")";
+  if (!o.on_floor)
+    return IsGroundPhase(cell.phase) ? "not on the floor at the end" : "not at rest on the floor at the end";
+  if (!(o.thrust_after_touchdown_s <= kMaxThrustAfterTouchdownS))
+    return "thrust above idle " + std::to_string(o.thrust_after_touchdown_s) + " s after touchdown";
+  if (o.outcome == "safe" && !(o.reaction_s <= expect.max_reaction_s)) {
+    return "reaction " + std::to_string(o.reaction_s) + " s, expected within " + std::to_string(expect.max_reaction_s) +
+           " s";
+  }
+  return "";
+}
+
+SessionOptions DrillSession(const ScenarioOptions& opt, const DrillCell& cell) {
   if (opt.lockstep)
     throw runtime::ConfigError("drill: real time only (a killed lockstep party would stop the simulated clock)");
   SessionOptions so{opt.seed, 120.0, TwinEnvironment(opt), false, false, opt.bringup};
@@ -90,11 +200,22 @@ ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, c
          "overrides: [\"spinal_bridge.device",
          "    required: true\n    overrides: [\"spinal_bridge.device"});
   }
-  ScenarioSession s(dds, so);
+  return so;
+}
+
+}  // namespace
+
+ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
+  const DrillCell cell = ParseDrillCell(opt.drill);
+  const DrillExpectation expect = ExpectedOutcome(cell);
+  std::filesystem::create_directories(out);
+  ScenarioResult r;
+  r.name = "drill";
+  ScenarioSession s(dds, DrillSession(opt, cell));
   runtime::Participant truth_participant(dds, {"delta-drill", ""});
   TruthLog truth(truth_participant);
   FlightRecorder rec(s, out + "/drill.csv");
-  auto pump = [&](double t) {
+  const std::function<void(double)> pump = [&](double t) {
     rec.Pump(t);
     truth.Pump();
   };
@@ -104,133 +225,39 @@ ScenarioResult RunDrill(const runtime::DdsConfig& dds, const std::string& out, c
   m.Set("scenario", "drill");
   m.Set("drill", DrillName(cell));
   m.Set("expected", std::string(OutcomeName(expect.outcome)));
-  double reaction = NAN, disarmed_after = NAN, thrust_after_touchdown = NAN;
-  std::string outcome = "not reached", reason;
-  bool agree = false, on_floor = false;
+  DrillObservation o;
   if (reached) {
     truth.Pump();
     const pid_t pid = s.StackProcess(std::string(DrillProcessName(cell.process)));
     if (pid <= 0)
       throw std::runtime_error("drill: process '" + std::string(DrillProcessName(cell.process)) +
                                "' not found under the launcher");
-    const auto fs_before = s.mode().flight_state;
-    const auto gm_before = s.mode().ground_mode;
-    const double t_fault = s.Since();
     const double truth_fault = truth.last.t_s;
-    kill(pid, cell.fault == DrillFault::kKill ? SIGKILL : SIGSTOP);
-    bool resumed = cell.fault == DrillFault::kKill;
-    // A failsafe acted: the supervisor force-landed, the board force-landed (a stale stream, its
-    // own failsafe), or on the ground the motors were stopped without a request.
-    bool failsafe = false;
-    auto failsafe_now = [&] {
-      const auto fs = s.mode().flight_state;
-      return fs == delta_msg_FS_FORCE_LANDING || truth.last.board_force_landing ||
-             (IsGroundPhase(cell.phase) && fs == delta_msg_FS_ARM_OFF);
-    };
-    double controlled_since = -1;
-    bool settled = false;
-    s.RunFor(30.0, [&](double t) {
-      pump(t);
-      if (!resumed && t - t_fault >= kHangS) {
-        kill(pid, SIGCONT);
-        resumed = true;
-      }
-      if (!failsafe && failsafe_now()) {
-        failsafe = true;
-        reaction = t - t_fault;
-      }
-      if (std::isnan(disarmed_after) && truth.seen && !truth.last.board_armed) disarmed_after = t - t_fault;
-      if (!resumed) return true;
-      const auto& ms = s.mode();
-      // Disarmed as the supervisor says and as the board is.
-      if (ms.flight_state == delta_msg_FS_ARM_OFF && ms.board_arm == delta_msg_BOARD_DISARMED &&
-          !truth.last.board_armed)
-        return settled = true, false;
-      // Under control for 3 s: the phase's state (or a landing going on normally), the board armed.
-      const bool controlled =
-          !failsafe && truth.last.board_armed && ms.board_arm == delta_msg_BOARD_ARMED &&
-          (ms.flight_state == fs_before || (cell.phase == DrillPhase::kLand && ms.flight_state == delta_msg_FS_STOP)) &&
-          ms.ground_mode == gm_before;
-      if (!controlled)
-        controlled_since = -1;
-      else if (controlled_since < 0)
-        controlled_since = t;
-      return !(controlled_since > 0 && t - controlled_since >= 3.0 && (settled = true));
-    });
-    if (settled)
-      outcome = failsafe ? "safe" : "continues";
-    else
-      outcome = "neither disarmed nor under control 30 s after the fault";
-    (void)fs_before;
-    reason = s.mode().last_transition_reason;
-    // A mission that went on ends as a mission does: landed, or halted on its frames.
-    // On the ground the motors stop at the fault (safe) or at the halt that ends a mission that
-    // went on: the thrust is measured from there.
-    double ground_stop = truth_fault;
-    if (outcome == "continues" && s.mode().flight_state != delta_msg_FS_ARM_OFF) {
-      truth.Pump();
-      ground_stop = truth.last.t_s;
-      std::string end;
-      const bool ok = IsGroundPhase(cell.phase)
-                          ? s.Request(delta_msg_CMD_HALT, {}, &end) && s.WaitMode(delta_msg_FS_ARM_OFF, 5.0, pump)
-                          : Land(s, rec, &end);
-      if (!ok) outcome = "continued, then did not end disarmed: " + end;
-    }
-    // Agreement at the end: given the board's ARM_OFF ack a moment to arrive.
-    s.RunFor(3.0, [&](double t) {
-      pump(t);
-      const auto& ms = s.mode();
-      agree = truth.seen && ms.flight_state == delta_msg_FS_ARM_OFF && ms.board_arm == delta_msg_BOARD_DISARMED &&
-              !truth.last.board_armed;
-      return !agree;
-    });
-    truth.Pump();
-    // On the floor: at rest there after a flight; on the ground the frames may still roll on.
-    on_floor = IsGroundPhase(cell.phase) ? truth.last_contact_s >= 0 && truth.last.t_s - truth.last_contact_s < 0.5
-                                         : truth.on_floor_since_s >= 0;
-    m.Set("end_speed_mps", std::hypot(truth.last.v_WB_mps[0], truth.last.v_WB_mps[1], truth.last.v_WB_mps[2]));
-    // Touchdown: the start of the final stretch at rest on the floor; on the ground the stop.
-    const double touchdown = IsGroundPhase(cell.phase) ? std::max(ground_stop, 0.0) : truth.on_floor_since_s;
-    if (on_floor) thrust_after_touchdown = truth.last_thrust_s < touchdown ? 0.0 : truth.last_thrust_s - touchdown;
+    ObserveAfterFault(s, truth, pump, cell, pid, o);
+    CheckTheEnd(s, rec, truth, pump, cell, truth_fault, o, m);
     const auto& st = s.board_status();
     m.Set("bridge_restarts", static_cast<double>(st.bridge_restarts));
     m.Set("command_gap_s", st.command_gap_s);
   }
   m.Set("reached_phase", reached);
-  m.Set("outcome", outcome);
-  m.Set("reaction_s", reaction);
-  m.Set("board_disarmed_after_s", disarmed_after);
-  m.Set("thrust_above_idle_after_touchdown_s", thrust_after_touchdown);
-  m.Set("host_and_board_agree", agree);
-  m.Set("on_floor", on_floor);
-  m.Set("reason", reason);
+  m.Set("outcome", o.outcome);
+  m.Set("reaction_s", o.reaction_s);
+  m.Set("board_disarmed_after_s", o.disarmed_after_s);
+  m.Set("thrust_above_idle_after_touchdown_s", o.thrust_after_touchdown_s);
+  m.Set("host_and_board_agree", o.agree);
+  m.Set("on_floor", o.on_floor);
+  m.Set("reason", o.reason);
   CommonMetrics(s, rec, m);
   rec.FlushCsv();
   m.Set("plotted", PlotScenario(out, "drill"));
-  const std::string expected_outcome(OutcomeName(expect.outcome));
-  if (!reached) r.failure = "phase not reached: " + why;
-  // Without restarts the launcher's safe stop starts the bridge again at once: whether the
-  // estimator's 0.5 s IMU timeout fires first (force landing) or the landing it requests comes
-  // first (continues, then landed) is a race either way of which ends safe.
-  else if (opt.drill_no_restart ? outcome != "safe" && outcome != "continues" : outcome != expected_outcome)
-    r.failure = "outcome '" + outcome + "', expected '" + expected_outcome + "' (" + reason + ")";
-  else if (!agree)
-    r.failure = "host and board disagree at the end (" + reason + ")";
-  else if (!on_floor)
-    r.failure = IsGroundPhase(cell.phase) ? "not on the floor at the end" : "not at rest on the floor at the end";
-  else if (!(thrust_after_touchdown <= kMaxThrustAfterTouchdownS))
-    r.failure = "thrust above idle " + std::to_string(thrust_after_touchdown) + " s after touchdown";
-  else if (outcome == "safe" && !(reaction <= expect.max_reaction_s)) {
-    r.failure =
-        "reaction " + std::to_string(reaction) + " s, expected within " + std::to_string(expect.max_reaction_s) + " s";
-  }
+  r.failure = DrillFailure(o, reached, why, cell, expect, opt.drill_no_restart);
   r.passed = r.failure.empty();
   char b[320];
   std::snprintf(b, sizeof b,
                 "drill %s: %s (expected %s), reaction %.3f s, board disarmed %.2f s after the fault, thrust %.2f s "
                 "after touchdown, agree %s: %s",
-                DrillName(cell).c_str(), outcome.c_str(), expected_outcome.c_str(), reaction, disarmed_after,
-                thrust_after_touchdown, agree ? "yes" : "no", reason.c_str());
+                DrillName(cell).c_str(), o.outcome.c_str(), std::string(OutcomeName(expect.outcome)).c_str(),
+                o.reaction_s, o.disarmed_after_s, o.thrust_after_touchdown_s, o.agree ? "yes" : "no", o.reason.c_str());
   r.summary = b;
   m.WriteJson(out + "/metrics.json");
   return r;
