@@ -1,6 +1,9 @@
 #include "scenario/demo_ground_section.hpp"
 
+#include <cmath>
 #include <fstream>
+
+#include <nlohmann/json.hpp>
 
 #include "scenario/demo_tables.hpp"
 #include "scenario/scenario_result.hpp"
@@ -10,6 +13,125 @@ namespace delta::tools {
 using report::N;
 using report::Row;
 using report::Table;
+
+namespace {
+
+// One ground scenario after the other into the report; `all` is whether every one passed.
+struct GroundReport {
+  std::ostream& r;
+  const runtime::DdsConfig& dds;
+  const std::string& out;
+  unsigned seed;
+  bool all = true;
+
+  ScenarioResult Run(const std::string& name, bool linear = false) {
+    ScenarioResult res =
+        RunScenario(name, dds, out + "/" + name + (linear ? "_linear" : ""), {seed, true, true, "", linear, true});
+    all = all && res.passed;
+    return res;
+  }
+  void Heading(const std::string& title, const std::vector<const ScenarioResult*>& runs) {
+    r << "### " << title;
+    for (const auto* res : runs) {
+      if (!res->passed) r << " — **" << res->name << " FAILED: " << res->failure << "**";
+    }
+    r << "\n\n";
+  }
+};
+
+void WriteStandUp(GroundReport& g) {
+  std::ostream& r = g.r;
+  const auto mj = g.Run("stand_up");
+  const auto lin = g.Run("stand_up", true);
+  g.Heading("stand_up (minimum-jerk and linear profiles)", {&mj, &lin});
+  const auto &a = mj.metrics, &b = lin.metrics;
+  Table(
+      r,
+      {{"stood (min-jerk / linear)", a.Raw("stood") + " / " + b.Raw("stood"), "yes / yes"},
+       {"max delay, min-jerk [s]", N(a.Number("max_delay_s")), "~1"},
+       {"max delay, linear [s]", N(b.Number("max_delay_s")), "up to 3"},
+       {"overshoot min-jerk / linear [rad]", N(a.Number("overshoot_rad")) + " / " + N(b.Number("overshoot_rad")), "-"},
+       {"settle after the profile, min-jerk / linear [s]", N(a.Number("settle_s")) + " / " + N(b.Number("settle_s")),
+        "-"},
+       {"max thrust min-jerk / linear [N]", N(a.Number("max_thrust_N")) + " / " + N(b.Number("max_thrust_N")), "-"}});
+  report::Timing(r, a);
+  r << "![stand_up](stand_up/stand_up_profile.png) ![stand_up linear](stand_up_linear/stand_up_profile.png)\n\n";
+}
+
+void WriteDisturbance(GroundReport& g) {
+  std::ostream& r = g.r;
+  const auto d = g.Run("disturbance");
+  g.Heading("disturbance", {&d});
+  const auto& m = d.metrics;
+  Table(r, {{"recovered", m.Raw("recovered"), "yes"},
+            {"max roll / pitch error [rad]", N(m.Number("max_roll_err_rad")) + " / " + N(m.Number("max_pitch_err_rad")),
+             "-"},
+            {"mean power at rest [W]", N(m.Number("mean_power_rest_W")), "~100"},
+            {"mean power disturbed [W]", N(m.Number("mean_power_W")), "~300 (large disturbance)"}});
+  report::Timing(r, m);
+  r << "![disturbance](disturbance/disturbance.png)\n\n";
+}
+
+void WriteRollStraight(GroundReport& g) {
+  std::ostream& r = g.r;
+  const auto s = g.Run("roll_straight");
+  g.Heading("roll_straight", {&s});
+  const auto& m = s.metrics;
+  Table(r, {{"speed [m/s]", N(m.Number("speed_mps")), "0.25"},
+            {"roll error RMS [rad]", N(m.Number("roll_err_rms_rad")), "~0.1"},
+            {"distance [m]", N(m.Number("distance_m")), "-"},
+            {"largest distance from the straight line [m]", N(m.Number("off_line_max_m")), "-"},
+            {"energy per metre [J/m]", N(m.Number("energy_per_m_J")), "-"},
+            {"slip ratio", N(m.Number("slip_ratio")), "-"}});
+  report::Timing(r, m);
+  r << "![roll_straight](roll_straight/roll_straight.png)\n\n";
+}
+
+// Returns the rolling energy per metre, for the comparison with flight.
+double WriteRollCircle(GroundReport& g) {
+  std::ostream& r = g.r;
+  double rolling_energy = NAN;
+  const auto c = g.Run("roll_circle");
+  g.Heading("roll_circle", {&c});
+  const auto& m = c.metrics;
+  rolling_energy = m.Number("energy_per_m_J");
+  Table(r, {{"path error max [m]", N(m.Number("path_err_max_m")), "<= 0.2"},
+            {"roll error max [rad]", N(m.Number("roll_err_max_rad")), "<= 0.4"},
+            {"mean power [W]", N(m.Number("mean_power_W")), "~284"},
+            {"energy per metre [J/m]", N(m.Number("energy_per_m_J")), "1428"}});
+  report::Timing(r, m);
+  r << "![roll_circle](roll_circle/roll_circle.png)\n\n";
+  return rolling_energy;
+}
+
+void WriteAirGround(GroundReport& g) {
+  std::ostream& r = g.r;
+  const auto a = g.Run("air_ground");
+  g.Heading("air_ground", {&a});
+  const auto& m = a.metrics;
+  Table(r, {{"completed", m.Raw("completed"), "-"},
+            {"mode sequence", m.Raw("mode_sequence"), "-"},
+            {"hand-overs (largest thrust step in the second after)", m.Raw("handovers"), "no jump"}});
+  report::Timing(r, m);
+  r << "![air_ground](air_ground/air_ground.png)\n\n";
+}
+
+// The paper's energy comparison: circle flight against circle rolling, per metre.
+bool WriteEnergyComparison(std::ostream& r, const std::string& out, double circle_energy_per_m_J,
+                           double rolling_energy) {
+  const double ratio = circle_energy_per_m_J / rolling_energy;
+  r << "### Energy: flying against rolling\n\n";
+  Table(r, {{"circle flight [J/m]", N(circle_energy_per_m_J), "5438"},
+            {"circle rolling [J/m]", N(rolling_energy), "1428"},
+            {"air_to_ground_energy_ratio", N(ratio), "3.8"}});
+  const nlohmann::json e = {{"circle_flight_energy_per_m_J", circle_energy_per_m_J},
+                            {"circle_rolling_energy_per_m_J", rolling_energy},
+                            {"air_to_ground_energy_ratio", ratio}};
+  std::ofstream(out + "/energy.json") << e.dump(2) << "\n";
+  return ratio >= 3.8;
+}
+
+}  // namespace
 
 bool WriteGroundSection(std::ostream& r, const runtime::DdsConfig& dds, const std::string& out, unsigned seed,
                         double circle_energy_per_m_J) {
@@ -25,98 +147,14 @@ bool WriteGroundSection(std::ostream& r, const runtime::DdsConfig& dds, const st
        "electrical "
     << "power (idle losses of real motors and ESCs are not modelled), so absolute watts are not comparable, ratios "
        "are.\n\n";
-  bool all = true;
-  auto run = [&](const std::string& name, bool linear = false) {
-    ScenarioResult res =
-        RunScenario(name, dds, out + "/" + name + (linear ? "_linear" : ""), {seed, true, true, "", linear, true});
-    all = all && res.passed;
-    return res;
-  };
-  auto heading = [&](const std::string& title, const std::vector<const ScenarioResult*>& runs) {
-    r << "### " << title;
-    for (const auto* res : runs) {
-      if (!res->passed) r << " — **" << res->name << " FAILED: " << res->failure << "**";
-    }
-    r << "\n\n";
-  };
-  {
-    const auto mj = run("stand_up");
-    const auto lin = run("stand_up", true);
-    heading("stand_up (minimum-jerk and linear profiles)", {&mj, &lin});
-    const auto &a = mj.metrics, &b = lin.metrics;
-    Table(r, {{"stood (min-jerk / linear)", a.Raw("stood") + " / " + b.Raw("stood"), "yes / yes"},
-              {"max delay, min-jerk [s]", N(a.Number("max_delay_s")), "~1"},
-              {"max delay, linear [s]", N(b.Number("max_delay_s")), "up to 3"},
-              {"overshoot min-jerk / linear [rad]", N(a.Number("overshoot_rad")) + " / " + N(b.Number("overshoot_rad")),
-               "-"},
-              {"settle after the profile, min-jerk / linear [s]",
-               N(a.Number("settle_s")) + " / " + N(b.Number("settle_s")), "-"},
-              {"max thrust min-jerk / linear [N]", N(a.Number("max_thrust_N")) + " / " + N(b.Number("max_thrust_N")),
-               "-"}});
-    report::Timing(r, a);
-    r << "![stand_up](stand_up/stand_up_profile.png) ![stand_up linear](stand_up_linear/stand_up_profile.png)\n\n";
-  }
-  {
-    const auto d = run("disturbance");
-    heading("disturbance", {&d});
-    const auto& m = d.metrics;
-    Table(r, {{"recovered", m.Raw("recovered"), "yes"},
-              {"max roll / pitch error [rad]",
-               N(m.Number("max_roll_err_rad")) + " / " + N(m.Number("max_pitch_err_rad")), "-"},
-              {"mean power at rest [W]", N(m.Number("mean_power_rest_W")), "~100"},
-              {"mean power disturbed [W]", N(m.Number("mean_power_W")), "~300 (large disturbance)"}});
-    report::Timing(r, m);
-    r << "![disturbance](disturbance/disturbance.png)\n\n";
-  }
-  double rolling_energy = NAN;
-  {
-    const auto s = run("roll_straight");
-    heading("roll_straight", {&s});
-    const auto& m = s.metrics;
-    Table(r, {{"speed [m/s]", N(m.Number("speed_mps")), "0.25"},
-              {"roll error RMS [rad]", N(m.Number("roll_err_rms_rad")), "~0.1"},
-              {"distance [m]", N(m.Number("distance_m")), "-"},
-              {"largest distance from the straight line [m]", N(m.Number("off_line_max_m")), "-"},
-              {"energy per metre [J/m]", N(m.Number("energy_per_m_J")), "-"},
-              {"slip ratio", N(m.Number("slip_ratio")), "-"}});
-    report::Timing(r, m);
-    r << "![roll_straight](roll_straight/roll_straight.png)\n\n";
-  }
-  {
-    const auto c = run("roll_circle");
-    heading("roll_circle", {&c});
-    const auto& m = c.metrics;
-    rolling_energy = m.Number("energy_per_m_J");
-    Table(r, {{"path error max [m]", N(m.Number("path_err_max_m")), "<= 0.2"},
-              {"roll error max [rad]", N(m.Number("roll_err_max_rad")), "<= 0.4"},
-              {"mean power [W]", N(m.Number("mean_power_W")), "~284"},
-              {"energy per metre [J/m]", N(m.Number("energy_per_m_J")), "1428"}});
-    report::Timing(r, m);
-    r << "![roll_circle](roll_circle/roll_circle.png)\n\n";
-  }
-  {
-    const auto g = run("air_ground");
-    heading("air_ground", {&g});
-    const auto& m = g.metrics;
-    Table(r, {{"completed", m.Raw("completed"), "-"},
-              {"mode sequence", m.Raw("mode_sequence"), "-"},
-              {"hand-overs (largest thrust step in the second after)", m.Raw("handovers"), "no jump"}});
-    report::Timing(r, m);
-    r << "![air_ground](air_ground/air_ground.png)\n\n";
-  }
-  // The paper's energy comparison: circle flight against circle rolling, per metre.
-  const double ratio = circle_energy_per_m_J / rolling_energy;
-  const bool ratio_ok = ratio >= 3.8;
-  all = all && ratio_ok;
-  r << "### Energy: flying against rolling\n\n";
-  Table(r, {{"circle flight [J/m]", N(circle_energy_per_m_J), "5438"},
-            {"circle rolling [J/m]", N(rolling_energy), "1428"},
-            {"air_to_ground_energy_ratio", N(ratio), "3.8"}});
-  std::ofstream e(out + "/energy.json");
-  e << "{\n  \"circle_flight_energy_per_m_J\": " << circle_energy_per_m_J
-    << ",\n  \"circle_rolling_energy_per_m_J\": " << rolling_energy << ",\n  \"air_to_ground_energy_ratio\": " << ratio
-    << "\n}\n";
-  return all;
+  GroundReport g{r, dds, out, seed};
+  WriteStandUp(g);
+  WriteDisturbance(g);
+  WriteRollStraight(g);
+  const double rolling_energy = WriteRollCircle(g);
+  WriteAirGround(g);
+  const bool ratio_ok = WriteEnergyComparison(r, out, circle_energy_per_m_J, rolling_energy);
+  return g.all && ratio_ok;
 }
 
 }  // namespace delta::tools

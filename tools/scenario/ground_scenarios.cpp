@@ -13,6 +13,45 @@
 
 namespace delta::tools {
 
+namespace {
+
+using Trace = std::vector<std::pair<double, double>>;  // (t since stand, roll)
+
+// For each target angle on the way up, how much later the robot reached it; the largest.
+double MaxDelay(const Trace& trace, const control::StandUpProfile& profile, double roll0, double duration) {
+  double max_delay = 0;
+  for (const auto& [tau, roll] : trace) {
+    if (tau < 0 || tau > duration) continue;
+    const double target = profile.At(tau).angle;
+    if (target < roll0 + 0.05 || target > M_PI / 2 - 0.05) continue;
+    double reached = NAN;
+    for (const auto& [tau2, roll2] : trace) {
+      if (tau2 >= tau && roll2 >= target) {
+        reached = tau2;
+        break;
+      }
+    }
+    max_delay = std::max(max_delay, std::isnan(reached) ? INFINITY : reached - tau);
+  }
+  return max_delay;
+}
+
+// After the profile's end, when the roll last came within 0.05 rad of the vertical for good.
+double SettleTime(const Trace& trace, double duration) {
+  double settle = NAN;
+  for (size_t i = trace.size(); i-- > 0;) {
+    if (std::abs(trace[i].second - M_PI / 2) > 0.05) {
+      // Rounded to the sample clock: a settle within the profile reads 0, not -1e-16.
+      settle = i + 1 < trace.size() ? std::max(0.0, std::round((trace[i + 1].first - duration) * 1e6) * 1e-6) : NAN;
+      break;
+    }
+    if (i == 0) settle = 0.0;
+  }
+  return settle;
+}
+
+}  // namespace
+
 ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
   constexpr double kDuration = 5.0, kAfter = 6.0;
   GroundRun g(dds, out, "stand_up", opt, {}, "stand_up_recorder");
@@ -40,7 +79,7 @@ ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out,
   const control::StandUpProfile profile(
       roll0, M_PI / 2, kDuration,
       opt.linear_profile ? control::StandUpShape::kLinear : control::StandUpShape::kMinimumJerk);
-  std::vector<std::pair<double, double>> trace;  // (t since stand, roll)
+  Trace trace;
   s.RunFor(kDuration + kAfter, [&](double t) {
     rec.Pump(t);
     const auto& st = s.robot_state();
@@ -51,31 +90,10 @@ ScenarioResult RunStandUp(const runtime::DdsConfig& dds, const std::string& out,
     return tau < 0.5 || s.mode().ground_mode == delta_msg_GM_STANDING;
   });
   const double max_thrust = rec.Stats().max_thrust_run_N;
-  // Delay: for each target angle on the way up, how much later the robot reached it.
-  double max_delay = 0;
-  for (const auto& [tau, roll] : trace) {
-    if (tau < 0 || tau > kDuration) continue;
-    const double target = profile.At(tau).angle;
-    if (target < roll0 + 0.05 || target > M_PI / 2 - 0.05) continue;
-    double reached = NAN;
-    for (const auto& [tau2, roll2] : trace) {
-      if (tau2 >= tau && roll2 >= target) {
-        reached = tau2;
-        break;
-      }
-    }
-    max_delay = std::max(max_delay, std::isnan(reached) ? INFINITY : reached - tau);
-  }
-  double overshoot = 0, settle = NAN;
+  const double max_delay = MaxDelay(trace, profile, roll0, kDuration);
+  double overshoot = 0;
   for (const auto& [tau, roll] : trace) overshoot = std::max(overshoot, roll - M_PI / 2);
-  for (size_t i = trace.size(); i-- > 0;) {
-    if (std::abs(trace[i].second - M_PI / 2) > 0.05) {
-      // Rounded to the sample clock: a settle within the profile reads 0, not -1e-16.
-      settle = i + 1 < trace.size() ? std::max(0.0, std::round((trace[i + 1].first - kDuration) * 1e6) * 1e-6) : NAN;
-      break;
-    }
-    if (i == 0) settle = 0.0;
-  }
+  const double settle = SettleTime(trace, kDuration);
   const double final_roll = trace.empty() ? NAN : trace.back().second;
   const bool stood = s.mode().ground_mode == delta_msg_GM_STANDING && std::abs(final_roll - M_PI / 2) < 0.1;
   auto& m = r.metrics;

@@ -60,6 +60,45 @@ bool Time(Stats& s, F&& solve) {
 
 }  // namespace
 
+namespace {
+
+// A standing pose near vertical at a random rolling phase that the robot can hold without
+// feedback (the nominal problem solves; from 6 links on the chain's own weight exceeds the joint
+// servos' torque at some phases, and no solver can succeed there), at most `max_poses` drawn in
+// all (`poses` counts them); returns the nominal problem's solution, the warm start.
+allocation::AllocationResult DrawHoldablePose(const model::RobotDescription& d, model::Kinematics& k,
+                                              const Eigen::VectorXd& phi_now, std::mt19937& rng,
+                                              std::normal_distribution<double>& N,
+                                              std::uniform_real_distribution<double>& U, int max_poses, int& poses,
+                                              model::ContactPoint& c) {
+  allocation::AllocationResult prev;
+  do {
+    ++poses;
+    ComputeKinematics(d, k, d.standard_joint_angles_rad, phi_now, M_PI / 2 + 0.05 * N(rng), 2.0 * M_PI * U(rng));
+    c = model::ComputeContactPoint(d, k);
+    const auto nominal =
+        allocation::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, allocation::GroundWeights{}, true);
+    allocation::GroundAllocator warm(d.link_count());
+    prev = warm.Solve(nominal, Eigen::VectorXd::Constant(d.link_count(), 3.0), phi_now);
+  } while (!prev.ok && poses < max_poses);
+  return prev;
+}
+
+void ReportSolver(int n, const char* name, const Stats& s, std::ofstream& csv, nlohmann::ordered_json& cases) {
+  const double rate = static_cast<double>(s.success) / std::max(1, s.trials);
+  const double iters = s.success ? s.iterations / s.success : 0;
+  std::printf("%-6d %-22s %7.1f%% %8.1f %10.1f %10.1f\n", n, name, 100 * rate, iters, s.Mean(), s.Quantile(0.99));
+  csv << n << "," << name << "," << rate << "," << iters << "," << s.Mean() << "," << s.Quantile(0.99) << "\n";
+  cases.push_back({{"links", n},
+                   {"solver", name},
+                   {"success_rate", Rounded(rate, 6)},
+                   {"mean_iterations", Rounded(iters, 6)},
+                   {"mean_us", Rounded(s.Mean(), 6)},
+                   {"p99_us", Rounded(s.Quantile(0.99), 6)}});
+}
+
+}  // namespace
+
 int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o) {
   std::ofstream csv(o.out_dir + "/alloc_bench.csv");
   csv << "links,solver,success_rate,mean_iterations,mean_us,p99_us\n";
@@ -84,16 +123,7 @@ int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o)
       model::Kinematics k(d);
       const Eigen::VectorXd phi_now = Eigen::VectorXd::Constant(n, M_PI / 2);
       model::ContactPoint c;
-      allocation::AllocationResult prev;
-      do {
-        ++poses;
-        ComputeKinematics(d, k, d.standard_joint_angles_rad, phi_now, M_PI / 2 + 0.05 * N(rng), 2.0 * M_PI * U(rng));
-        c = model::ComputeContactPoint(d, k);
-        const auto nominal =
-            allocation::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, allocation::GroundWeights{}, true);
-        allocation::GroundAllocator warm(n);
-        prev = warm.Solve(nominal, Eigen::VectorXd::Constant(n, 3.0), phi_now);
-      } while (!prev.ok && poses < 100 * o.trials);
+      const allocation::AllocationResult prev = DrawHoldablePose(d, k, phi_now, rng, N, U, 100 * o.trials, poses, c);
       const Eigen::Vector3d noise(0.3 * N(rng), 0.3 * N(rng), 0.2 * N(rng));
       const auto p = allocation::MakeGroundProblem(d, k, c, noise, phi_now, allocation::GroundWeights{}, true);
       const bool ok_full = Time(s_full, [&] { return full.Solve(p, prev.lambda, prev.phi); });
@@ -116,18 +146,8 @@ int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o)
                            {"fast_missed", fast_missed},
                            {"fast_success_on_solvable", Rounded(fast_on_solvable, 6)}});
     for (auto [name, s] :
-         {std::pair<const char*, Stats*>{"(i) slsqp", &s_full}, {"(ii) slsqp", &s_sub}, {"fast sequential", &s_fast}}) {
-      const double rate = static_cast<double>(s->success) / std::max(1, s->trials);
-      const double iters = s->success ? s->iterations / s->success : 0;
-      std::printf("%-6d %-22s %7.1f%% %8.1f %10.1f %10.1f\n", n, name, 100 * rate, iters, s->Mean(), s->Quantile(0.99));
-      csv << n << "," << name << "," << rate << "," << iters << "," << s->Mean() << "," << s->Quantile(0.99) << "\n";
-      cases.push_back({{"links", n},
-                       {"solver", name},
-                       {"success_rate", Rounded(rate, 6)},
-                       {"mean_iterations", Rounded(iters, 6)},
-                       {"mean_us", Rounded(s->Mean(), 6)},
-                       {"p99_us", Rounded(s->Quantile(0.99), 6)}});
-    }
+         {std::pair<const char*, Stats*>{"(i) slsqp", &s_full}, {"(ii) slsqp", &s_sub}, {"fast sequential", &s_fast}})
+      ReportSolver(n, name, *s, csv, cases);
     if (n == 3) {
       ground3_p99 = s_fast.Quantile(0.99);
       ground3_full_mean = s_full.Mean();
