@@ -7,7 +7,8 @@ add_library(delta_spinal_bridge STATIC
   src/rosserial_host.cpp
   src/serial_port.cpp
   src/spinal_bridge_component.cpp
-  src/spinal_link.cpp)
+  src/spinal_link.cpp
+  src/spinal_link_io_thread.cpp)
 target_include_directories(delta_spinal_bridge PUBLIC include)
 target_link_libraries(delta_spinal_bridge PUBLIC delta_spinal delta_runtime)
 
