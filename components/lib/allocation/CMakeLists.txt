@@ -2,9 +2,11 @@
 # chains. Pure functions of (geometry, target, options); no I/O, no clocks.
 add_library(delta_allocation STATIC
   src/flight_sequential.cpp
+  src/flight_chain.cpp
   src/flight_slsqp.cpp
   src/ground_problem.cpp
   src/ground_slsqp.cpp
+  src/ground_chain.cpp
   src/ground_fast.cpp
   src/small_qp.cpp)
 target_include_directories(delta_allocation PUBLIC include)
