@@ -18,12 +18,7 @@ void CheckCommandWriters(const Bringup& bringup, const ComponentRegistry& regist
   for (const auto& process : bringup.processes) {
     for (const auto& ci : process.components) {
       ComponentRecord record;
-      record.name = ci.name;
-      record.type = ci.type;
-      record.params = ParameterSet(ci.name);
-      record.component = registry.Create(ci.type);
-      Declarations d(record);
-      record.component->Declare(d);
+      registry.Declare(ci.type, ci.name, record);
       claims.Claim(process.name + "/" + ci.name, record);
     }
   }

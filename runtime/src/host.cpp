@@ -109,13 +109,8 @@ Host::Host(const HostOptions& options, const ComponentRegistry& registry, const 
     if (!names.insert(ci.name).second)
       throw ConfigError("process '" + options_.process + "': component name '" + ci.name + "' used twice");
     auto hc = std::make_unique<HostedComponent>();
-    hc->record.name = ci.name;
-    hc->record.type = ci.type;
-    hc->record.params = ParameterSet(ci.name);
+    registry.Declare(ci.type, ci.name, hc->record);
     hc->record.logger = MakeLogger(ci.name);
-    hc->record.component = registry.Create(ci.type);
-    Declarations d(hc->record);
-    hc->record.component->Declare(d);
     hc->record.params.Bind(sources.For(ci.name), sources.Wildcard());
     hc->record.component->Configure();
     components_.push_back(std::move(hc));

@@ -15,11 +15,7 @@ int LockstepParties(const Bringup& bringup, const ComponentRegistry& registry) {
     parties += static_cast<int>(process.executors.size());
     for (const auto& ci : process.components) {
       ComponentRecord record;
-      record.name = ci.name;
-      record.params = ParameterSet(ci.name);
-      record.component = registry.Create(ci.type);
-      Declarations d(record);
-      record.component->Declare(d);
+      registry.Declare(ci.type, ci.name, record);
       for (const auto& s : record.steps) {
         if (!placed.count(ci.name) && !placed.count(ci.name + "." + s.name)) ++parties;
       }

@@ -94,7 +94,7 @@ runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& c
   allocation::AllocationResult r = allocator_->Solve(geometry, w);
   const double solve_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - solve_start).count();
-  const std::string note = ApplyEnvelope(ctx, geometry, in.R_WC, q, lift_bounded, r);
+  const std::string note = ApplyEnvelope(ctx, dt, geometry, in.R_WC, q, lift_bounded, r);
   PublishCommand(s, geometry, w, r, solve_us, note);
   // Said once per kind, not at 100 Hz.
   if (flying && ctx.log && !note.empty() && note != last_note_) ctx.log->warn("flight envelope: {}", note);
@@ -148,7 +148,7 @@ bool FlightAllocatorComponent::TakeReference(const runtime::TickContext& ctx, co
   return flying;
 }
 
-std::string FlightAllocatorComponent::ApplyEnvelope(const runtime::TickContext& ctx,
+std::string FlightAllocatorComponent::ApplyEnvelope(const runtime::TickContext& ctx, double interval_s,
                                                     const model::RotorGeometry& geometry, const Eigen::Matrix3d& R_WC,
                                                     const Eigen::VectorXd& q, bool lift_bounded,
                                                     allocation::AllocationResult& r) {
@@ -156,7 +156,6 @@ std::string FlightAllocatorComponent::ApplyEnvelope(const runtime::TickContext& 
   // The gimbal turns at its rate limit between two commands: over the interval since the last
   // one, at most the control period (a late tick does not license a larger step, and is counted
   // in the status; before the first command there is no interval and the period stands for it).
-  const double interval_s = ctx.IntervalS(kControlPeriod);
   if (interval_s > runtime::ToSeconds(kControlPeriod)) {
     if (late_intervals_++ == 0 && ctx.log) {
       ctx.log->warn("control interval {:.1f} ms (period {} ms): the gimbal step is bounded by the period",

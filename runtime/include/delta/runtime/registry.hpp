@@ -38,6 +38,16 @@ class ComponentRegistry {
     return it->second.factory();
   }
   const std::map<std::string, Entry>& entries() const { return entries_; }
+  // Creates a `type` named `name` in `record` and declares it (ports, parameters, steps); nothing
+  // is bound, configured or started. In place: the ports and parameters point into the record.
+  void Declare(const std::string& type, const std::string& name, ComponentRecord& record) const {
+    record.name = name;
+    record.type = type;
+    record.params = ParameterSet(name);
+    record.component = Create(type);
+    Declarations d(record);
+    record.component->Declare(d);
+  }
 
  private:
   std::map<std::string, Entry> entries_;

@@ -37,7 +37,8 @@ class FlightAllocatorComponent final : public runtime::Component {
   bool TakeReference(const runtime::TickContext& ctx, const control::FlightStateInput& in, const Eigen::VectorXd& phi,
                      control::FlightReference& ref);
   // The flight envelope on the allocation `r`; returns what acted (EnvelopeNote).
-  std::string ApplyEnvelope(const runtime::TickContext& ctx, const model::RotorGeometry& geometry,
+  // `interval_s`: since the previous command (the control period on the first).
+  std::string ApplyEnvelope(const runtime::TickContext& ctx, double interval_s, const model::RotorGeometry& geometry,
                             const Eigen::Matrix3d& R_WC, const Eigen::VectorXd& q, bool lift_bounded,
                             allocation::AllocationResult& r);
   void PublishCommand(const msg::RobotState& s, const model::RotorGeometry& geometry, const allocation::Wrench& w,
