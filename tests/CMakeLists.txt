@@ -16,11 +16,12 @@ if(DELTA_CLANGXX)
   set(FUZZ_SRC ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/spinal_fuzz.cpp
                ${CMAKE_SOURCE_DIR}/components/lib/spinal/src/frame.cpp)
   set(SPINAL_INC ${CMAKE_SOURCE_DIR}/components/lib/spinal/include/delta/spinal)
-  set(FUZZ_DEPS ${FUZZ_SRC} ${SPINAL_INC}/frame.hpp ${SPINAL_INC}/ros1_codec.hpp ${SPINAL_INC}/spinal_msgs.hpp
+  set(FUZZ_DEPS ${FUZZ_SRC} ${CMAKE_SOURCE_DIR}/components/lib/core/include/delta/core/time.hpp ${SPINAL_INC}/frame.hpp ${SPINAL_INC}/ros1_codec.hpp ${SPINAL_INC}/spinal_msgs.hpp
                 ${SPINAL_INC}/ros_msgs.hpp)
   add_custom_command(OUTPUT ${FUZZ_BIN}
     COMMAND ${DELTA_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined
-            -I${CMAKE_SOURCE_DIR}/components/lib/spinal/include ${FUZZ_SRC} -o ${FUZZ_BIN}
+            -I${CMAKE_SOURCE_DIR}/components/lib/spinal/include -I${CMAKE_SOURCE_DIR}/components/lib/core/include
+            ${FUZZ_SRC} -o ${FUZZ_BIN}
     DEPENDS ${FUZZ_DEPS}
     COMMENT "Building the libFuzzer target spinal_fuzz with ${DELTA_CLANGXX}")
   # The same target without sanitizers, 8x faster, for long runs (delta bench fuzz --fast replays
@@ -28,7 +29,8 @@ if(DELTA_CLANGXX)
   set(FUZZ_FAST_BIN ${CMAKE_BINARY_DIR}/bin/spinal_fuzz_fast)
   add_custom_command(OUTPUT ${FUZZ_FAST_BIN}
     COMMAND ${DELTA_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer
-            -I${CMAKE_SOURCE_DIR}/components/lib/spinal/include ${FUZZ_SRC} -o ${FUZZ_FAST_BIN}
+            -I${CMAKE_SOURCE_DIR}/components/lib/spinal/include -I${CMAKE_SOURCE_DIR}/components/lib/core/include
+            ${FUZZ_SRC} -o ${FUZZ_FAST_BIN}
     DEPENDS ${FUZZ_DEPS}
     COMMENT "Building the libFuzzer target spinal_fuzz_fast (no sanitizers) with ${DELTA_CLANGXX}")
   add_custom_target(spinal_fuzz ALL DEPENDS ${FUZZ_BIN} ${FUZZ_FAST_BIN})

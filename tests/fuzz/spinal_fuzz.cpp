@@ -34,7 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   while (pos < size) {
     const size_t chunk = 1 + data[pos] % 64;
     const size_t n = std::min(chunk, size - pos);
-    decoder.Feed(std::span(data + pos, n), frames, now);
+    decoder.Feed(std::span(data + pos, n), frames, delta::core::Time{now});
     now += 5'000'000 * (data[pos] & 0x7);  // ages partial frames now and then
     pos += n;
   }

@@ -2,7 +2,8 @@
 """The pure libraries (components/lib/) stay blind to the component runtime, to DDS and to clocks.
 
 Checks every source and header under components/lib/ and every lib CMakeLists.txt:
-  - no #include of delta/runtime/..., of Cyclone DDS (dds/...), of <chrono>/<ctime>/<thread>;
+  - no #include of delta/runtime/..., of Cyclone DDS (dds/...), of <ctime>/<thread>; <chrono> is
+    allowed for core::Duration, its clocks are not;
   - no use of a clock (steady_clock, system_clock, high_resolution_clock, clock_gettime, time());
   - no link to delta_runtime or CycloneDDS in the libraries' CMake files.
 Time is an argument of a library function, never read from a clock. Exit 1 with one line per
@@ -18,7 +19,7 @@ INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]')
 FORBIDDEN_INCLUDES = [
     (re.compile(r'^delta/runtime/'), 'the component runtime'),
     (re.compile(r'^dds/'), 'Cyclone DDS'),
-    (re.compile(r'^(chrono|ctime|time\.h|thread|sys/time\.h)$'), 'a clock or thread header'),
+    (re.compile(r'^(ctime|time\.h|thread|sys/time\.h)$'), 'a clock or thread header'),
 ]
 CLOCKS = re.compile(r'\b(steady_clock|system_clock|high_resolution_clock|clock_gettime|gettimeofday)\b|\bstd::time\(')
 FORBIDDEN_LINKS = re.compile(r'\b(delta_runtime|CycloneDDS::ddsc|delta_launch)\b')
@@ -56,7 +57,7 @@ def self_test():
         lib = os.path.join(tmp, 'components', 'lib', 'x', 'src')
         os.makedirs(lib)
         with open(os.path.join(lib, 'bad.cpp'), 'w') as f:
-            f.write('#include <chrono>\n#include "delta/runtime/error.hpp"\nauto t = std::chrono::steady_clock::now();\n')
+            f.write('#include <thread>\n#include "delta/runtime/error.hpp"\nauto t = std::chrono::steady_clock::now();\n')
         with open(os.path.join(tmp, 'components', 'lib', 'x', 'CMakeLists.txt'), 'w') as f:
             f.write('target_link_libraries(x PRIVATE delta_runtime)  # no\n')
         found = check(os.path.join(tmp, 'components', 'lib'))

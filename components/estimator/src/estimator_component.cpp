@@ -63,7 +63,7 @@ runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
     ++mocap_samples_;
     seen_mocap_ = true;
     last_mocap_ = ctx.now;
-    const int64_t t_meas = ctx.now.ns - static_cast<int64_t>(mocap_latency_s_() * 1e9);
+    const runtime::Time t_meas{ctx.now.ns - static_cast<int64_t>(mocap_latency_s_() * 1e9)};
     filter_->Correct(t_meas, Eigen::Vector3d(m.p_WB_m[0], m.p_WB_m[1], m.p_WB_m[2]),
                      Eigen::Quaterniond(m.q_WB[0], m.q_WB[1], m.q_WB[2], m.q_WB[3]));
   }
@@ -72,8 +72,7 @@ runtime::StepStatus EstimatorComponent::Tick(const runtime::TickContext& ctx) {
     ++imu_samples_;
     last_imu_ = ctx.now;
     last_imu_stamp_ns_ = s.header.sample_stamp_ns ? s.header.sample_stamp_ns : ctx.now.ns;
-    filter_->Predict(s.header.sample_stamp_ns ? s.header.sample_stamp_ns : ctx.now.ns,
-                     Eigen::Vector3d(s.acc_mps2[0], s.acc_mps2[1], s.acc_mps2[2]),
+    filter_->Predict(runtime::Time{last_imu_stamp_ns_}, Eigen::Vector3d(s.acc_mps2[0], s.acc_mps2[1], s.acc_mps2[2]),
                      Eigen::Vector3d(s.gyro_radps[0], s.gyro_radps[1], s.gyro_radps[2]));
   }
   if (servos_->has_value()) {

@@ -96,7 +96,7 @@ void ModeSupervisorComponent::Configure() {
 
 supervision::SupervisorFrame ModeSupervisorComponent::ReadFrame(runtime::Time now) const {
   supervision::SupervisorFrame f;
-  f.now_ns = now.ns;
+  f.now = now;
   f.state = Read(*state_, now);
   f.imu = Read(*imu_, now);
   f.flight = Read(*flight_, now);

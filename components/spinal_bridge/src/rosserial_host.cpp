@@ -86,7 +86,7 @@ std::vector<uint8_t> RosserialHost::OnBytes(std::span<const uint8_t> bytes, int6
                                             const spinal::Ros1Time& wall) {
   std::vector<uint8_t> reply;
   frames_.clear();
-  decoder_.Feed(bytes, frames_, now_ns);
+  decoder_.Feed(bytes, frames_, core::Time{now_ns});
   for (const Frame& f : frames_) {
     ++stats_.frames_in;
     switch (f.topic) {

@@ -107,7 +107,7 @@ void SpinalEmulator::OnFlightConfig(const FlightConfigCmd& c, int64_t) {
 std::vector<uint8_t> SpinalEmulator::OnBytes(std::span<const uint8_t> bytes, int64_t now_ns) {
   now_ns_ = now_ns;
   try {
-    return link_.OnBytes(bytes, now_ns);
+    return link_.OnBytes(bytes, core::Time{now_ns});
   } catch (const DecodeError&) {
     return {};  // the firmware would misread such a payload; the emulator drops it
   }
@@ -118,7 +118,7 @@ std::vector<uint8_t> SpinalEmulator::Step(int64_t now_ns, const BoardSensors& s)
   ++tick_;
   std::vector<uint8_t> out;
   out.swap(pending_);
-  Append(out, link_.Spin(now_ns));
+  Append(out, link_.Spin(core::Time{now_ns}));
   // Failsafe: commands stopped while armed -> force landing, announced like the firmware does.
   if (out_.armed && !out_.force_landing && last_command_ns_ >= 0 && now_ns - last_command_ns_ > kCommandTimeoutNs) {
     out_.force_landing = true;

@@ -26,7 +26,8 @@ void PoseFilter::Apply(int64_t dt_ns, const Eigen::Vector3d& acc, const Eigen::V
   x.w_B = gyro;
 }
 
-void PoseFilter::Predict(int64_t t_ns, const Eigen::Vector3d& acc, const Eigen::Vector3d& gyro) {
+void PoseFilter::Predict(core::Time t, const Eigen::Vector3d& acc, const Eigen::Vector3d& gyro) {
+  const int64_t t_ns = t.ns;
   if (!initialised_) return;
   if (t_ns - t_ns_ > kImuGapNs) {
     ++anomalies_.imu_gaps;
@@ -46,7 +47,8 @@ void PoseFilter::Predict(int64_t t_ns, const Eigen::Vector3d& acc, const Eigen::
   while (!history_.empty() && history_.front().t_ns < t_ns_ - kHistoryNs) history_.pop_front();
 }
 
-void PoseFilter::Correct(int64_t t_ns, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+void PoseFilter::Correct(core::Time t, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+  const int64_t t_ns = t.ns;
   if (!initialised_) {
     x_.p_W = p;
     x_.q_WB = q.normalized();

@@ -20,10 +20,11 @@ std::vector<uint8_t> BoardLink::Negotiate(int64_t now_ns) {
   return out;
 }
 
-std::vector<uint8_t> BoardLink::OnBytes(std::span<const uint8_t> bytes, int64_t now_ns) {
+std::vector<uint8_t> BoardLink::OnBytes(std::span<const uint8_t> bytes, core::Time now) {
+  const int64_t now_ns = now.ns;
   std::vector<uint8_t> out;
   frames_.clear();
-  decoder_.Feed(bytes, frames_, now_ns);
+  decoder_.Feed(bytes, frames_, now);
   for (const auto& f : frames_) {
     if (f.topic == kTopicPublisher) {
       Append(out, Negotiate(now_ns));
@@ -48,7 +49,8 @@ std::vector<uint8_t> BoardLink::OnBytes(std::span<const uint8_t> bytes, int64_t 
   return out;
 }
 
-std::vector<uint8_t> BoardLink::Spin(int64_t now_ns) {
+std::vector<uint8_t> BoardLink::Spin(core::Time now) {
+  const int64_t now_ns = now.ns;
   std::vector<uint8_t> out;
   if (!configured_) return out;
   if (now_ns - last_time_reply_ns_ > kSyncTimeoutNs) {

@@ -20,8 +20,8 @@ std::vector<uint8_t> EncodeFrame(uint16_t topic, std::span<const uint8_t> payloa
   return f;
 }
 
-FrameDecoder::FrameDecoder(size_t max_payload, int64_t partial_timeout_ns)
-    : max_payload_(max_payload), timeout_ns_(partial_timeout_ns) {
+FrameDecoder::FrameDecoder(size_t max_payload, core::Duration partial_timeout)
+    : max_payload_(max_payload), timeout_ns_(partial_timeout.count()) {
   buf_.reserve(max_payload + kFrameOverhead);
 }
 
@@ -31,15 +31,16 @@ void FrameDecoder::DropOne(uint64_t& counter) {
   partial_since_ns_ = -1;
 }
 
-void FrameDecoder::Feed(std::span<const uint8_t> bytes, std::vector<Frame>& out, int64_t now_ns) {
+void FrameDecoder::Feed(std::span<const uint8_t> bytes, std::vector<Frame>& out, core::Time now) {
   stats_.bytes += bytes.size();
-  Poll(now_ns, out);
+  Poll(now, out);
   buf_.insert(buf_.end(), bytes.begin(), bytes.end());
   Parse(out);
-  if (!buf_.empty() && partial_since_ns_ < 0) partial_since_ns_ = now_ns;
+  if (!buf_.empty() && partial_since_ns_ < 0) partial_since_ns_ = now.ns;
 }
 
-void FrameDecoder::Poll(int64_t now_ns, std::vector<Frame>& out) {
+void FrameDecoder::Poll(core::Time now, std::vector<Frame>& out) {
+  const int64_t now_ns = now.ns;
   if (partial_since_ns_ >= 0 && !buf_.empty() && now_ns - partial_since_ns_ > timeout_ns_) {
     DropOne(stats_.timeouts);
     Parse(out);

@@ -98,11 +98,11 @@ TEST(FrameTest, RejectsOversizeLengthsAndAbandonsStalePartialFrames) {
   EXPECT_EQ(d.stats().oversize, 1u);
   FrameDecoder t;
   const auto f = EncodeMessage(kTopicLog, Log{2, "hello"});
-  t.Feed(std::span(f).first(6), out, 0);
-  t.Feed(std::span(f).subspan(6), out, 30'000'000);  // 30 ms later: the board would have given up
+  t.Feed(std::span(f).first(6), out, core::Time{0});
+  t.Feed(std::span(f).subspan(6), out, core::Time{30'000'000});  // 30 ms later: the board would have given up
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(t.stats().timeouts, 1u);
-  t.Feed(f, out, 31'000'000);
+  t.Feed(f, out, core::Time{31'000'000});
   EXPECT_EQ(out.size(), 1u);
 }
 

@@ -10,7 +10,8 @@ bool IsAllocator(delta_msg_AllocatorId id) { return id == delta_msg_ALLOC_FLIGHT
 
 }  // namespace
 
-void CommandBlend::Apply(double t_s, msg::ActuatorCommand& c) {
+void CommandBlend::Apply(core::Time now, msg::ActuatorCommand& c) {
+  const double t_s = now.seconds();
   // Into an allocator from anything that was driving armed motors (the other allocator, or the
   // idle-armed safe value): ramp. Out of an allocator to the safe value: at once.
   if (have_last_ && c.allocator != last_.allocator && IsAllocator(c.allocator) && last_.armed) {

@@ -63,7 +63,8 @@ void FlightStateMachine::UpdateTakeoff(double t, const SupervisorInputs& in) {
     Go(delta_msg_FS_HOVER, t, "takeoff height reached");
 }
 
-void FlightStateMachine::UpdateLand(double t, double dt, const SupervisorInputs& in) {
+void FlightStateMachine::UpdateLand(core::Time now, double dt, const SupervisorInputs& in) {
+  const double t = now.seconds();
   if (std::isnan(hover_thrust_N_) && std::isfinite(in.thrust_N) && in.thrust_N > 0) hover_thrust_N_ = in.thrust_N;
   // Down at the landing speed, but never further below the robot than the lead: on the floor the
   // error stays bounded instead of growing until the controller asks the rotors to pull down.
@@ -76,7 +77,7 @@ void FlightStateMachine::UpdateLand(double t, double dt, const SupervisorInputs&
   sig.imu_at_rest = in.imu_at_rest;
   sig.thrust_ratio = std::isfinite(hover_thrust_N_) && std::isfinite(in.thrust_N) ? in.thrust_N / hover_thrust_N_ : 1.0;
   std::string why;
-  if (touchdown_.Update(t, sig, &why)) {
+  if (touchdown_.Update(now, sig, &why)) {
     Go(delta_msg_FS_STOP, t, why + "; thrust to idle");
     return;
   }
@@ -107,7 +108,8 @@ void FlightStateMachine::Go(delta_msg_FlightState s, double t, std::string why) 
   target_.a.setZero();
 }
 
-bool FlightStateMachine::AdoptArmedBoard(double t, delta_msg_BoardArmState board, bool on_frames) {
+bool FlightStateMachine::AdoptArmedBoard(core::Time now, delta_msg_BoardArmState board, bool on_frames) {
+  const double t = now.seconds();
   if (state_ != delta_msg_FS_ARM_OFF || (board != delta_msg_BOARD_ARMED && board != delta_msg_BOARD_FORCE_LANDING))
     return false;
   if (on_frames) {
@@ -125,7 +127,8 @@ bool FlightStateMachine::AdoptArmedBoard(double t, delta_msg_BoardArmState board
   return true;
 }
 
-bool FlightStateMachine::Teleop(double t, const Eigen::Vector3d& v_W, double yaw_rate, std::string* error) {
+bool FlightStateMachine::Teleop(core::Time now, const Eigen::Vector3d& v_W, double yaw_rate, std::string* error) {
+  const double t = now.seconds();
   if (state_ != delta_msg_FS_HOVER) {
     if (error) *error = "teleop: only while hovering";
     return false;
@@ -165,7 +168,8 @@ bool FlightStateMachine::Goto(const Eigen::Vector3d& goal, std::optional<double>
   return true;
 }
 
-bool FlightStateMachine::Track(double t, const Setpoint& s, std::string* error) {
+bool FlightStateMachine::Track(core::Time now, const Setpoint& s, std::string* error) {
+  const double t = now.seconds();
   if (state_ != delta_msg_FS_HOVER) {
     if (error) *error = "trajectory: only while hovering";
     return false;
@@ -203,12 +207,13 @@ void FlightStateMachine::MoveReference(double t, double dt) {
   }
 }
 
-bool FlightStateMachine::Update(double t, const SupervisorInputs& in, Request req, std::string* error) {
+bool FlightStateMachine::Update(core::Time now, const SupervisorInputs& in, Request req, std::string* error) {
+  const double t = now.seconds();
   // Flying as the tick found it: a failsafe of this tick does not make a disarm acceptable.
   const bool flying = state_ == delta_msg_FS_TAKEOFF || state_ == delta_msg_FS_HOVER || state_ == delta_msg_FS_LAND;
   ApplyFailsafes(t, in, flying);
   if (!ApplyRequest(t, in, req, flying, error)) return false;
-  Advance(t, in);
+  Advance(now, in);
   return true;
 }
 
@@ -274,7 +279,8 @@ bool FlightStateMachine::ApplyRequest(double t, const SupervisorInputs& in, Requ
   return true;
 }
 
-void FlightStateMachine::Advance(double t, const SupervisorInputs& in) {
+void FlightStateMachine::Advance(core::Time now, const SupervisorInputs& in) {
+  const double t = now.seconds();
   const double dt_state = t - entered_s_;
   // Ramps use the real step (the supervisor may be triggered by the allocator), bounded so that a
   // pause does not become a jump; a bounded step is reported.
@@ -296,7 +302,7 @@ void FlightStateMachine::Advance(double t, const SupervisorInputs& in) {
       MoveReference(t, dt);
       break;
     case delta_msg_FS_LAND:
-      UpdateLand(t, dt, in);
+      UpdateLand(now, dt, in);
       break;
     case delta_msg_FS_STOP:
       if (dt_state >= p_.stop_ramp_s) Go(delta_msg_FS_ARM_OFF, t, "landed: motors stopped");

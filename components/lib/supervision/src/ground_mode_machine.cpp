@@ -45,7 +45,8 @@ bool GroundModeMachine::Standing(double t, const Eigen::Matrix3d& R_WB) const {
          std::abs(control::PlaneTilt(R_WB) - M_PI / 2) < p_.standing_converged_rad;
 }
 
-bool GroundModeMachine::Stand(double t, const Eigen::Matrix3d& R_WB, std::string* error) {
+bool GroundModeMachine::Stand(core::Time now, const Eigen::Matrix3d& R_WB, std::string* error) {
+  const double t = now.seconds();
   if (mode_ != delta_msg_GM_FLYING && !(mode_ == delta_msg_GM_DOWN && lying(R_WB))) {
     *error = std::string("stand: only lying on the ground (now ") + std::string(msg::EnumName(mode_)) + ")";
     return false;
@@ -60,8 +61,9 @@ bool GroundModeMachine::Stand(double t, const Eigen::Matrix3d& R_WB, std::string
   return true;
 }
 
-bool GroundModeMachine::Roll(double t, double pitch_rate, double yaw_rate, const Eigen::Matrix3d& R_WB,
+bool GroundModeMachine::Roll(core::Time now, double pitch_rate, double yaw_rate, const Eigen::Matrix3d& R_WB,
                              std::string* error) {
+  const double t = now.seconds();
   if (!std::isfinite(pitch_rate) || std::abs(pitch_rate) > p_.max_pitch_rate_radps) {
     *error = Fmt("roll: pitch rate %g rad/s outside +-%g rad/s", pitch_rate, p_.max_pitch_rate_radps);
     return false;
@@ -88,7 +90,8 @@ bool GroundModeMachine::Roll(double t, double pitch_rate, double yaw_rate, const
   return true;
 }
 
-bool GroundModeMachine::Down(double t, const Eigen::Matrix3d& R_WB, std::string* error) {
+bool GroundModeMachine::Down(core::Time now, const Eigen::Matrix3d& R_WB, std::string* error) {
+  const double t = now.seconds();
   if (mode_ != delta_msg_GM_ROLLING && !Standing(t, R_WB)) {
     *error = std::string("down: only standing or rolling (now ") + std::string(msg::EnumName(mode_)) + ")";
     return false;
@@ -119,13 +122,15 @@ bool GroundModeMachine::Fly(const Eigen::Matrix3d& R_WB, std::string* error) {
   return true;
 }
 
-double GroundModeMachine::thrust_scale(double t) const {
+double GroundModeMachine::thrust_scale(core::Time now) const {
+  const double t = now.seconds();
   if (mode_ != delta_msg_GM_DOWN) return 1.0;
   const double from = std::min(rest_from_s_, t0_ + profile_.duration());
   return std::clamp(1.0 - (t - from) / p_.rest_ramp_s, 0.0, 1.0);
 }
 
-void GroundModeMachine::Rest(double t) {
+void GroundModeMachine::Rest(core::Time now) {
+  const double t = now.seconds();
   if (mode_ == delta_msg_GM_DOWN) rest_from_s_ = std::min(rest_from_s_, t);
 }
 
@@ -134,7 +139,8 @@ void GroundModeMachine::Abort(const std::string& why) {
   reason_ = why;
 }
 
-BaselinkReference GroundModeMachine::Update(double t, const Eigen::Matrix3d& R_WB) {
+BaselinkReference GroundModeMachine::Update(core::Time now, const Eigen::Matrix3d& R_WB) {
+  const double t = now.seconds();
   interval_problem_ = core::ImplausibleInterval(t - last_t_, kMaxStepS, "ground mode machine");
   if (!interval_problem_.empty()) interval_problem_ += t < last_t_ ? ": taken as zero" : ": integrated as it is";
   const double dt = std::max(0.0, t - last_t_);

@@ -47,15 +47,14 @@ Eigen::Matrix3d Supervisor::MeasuredAttitude(const SupervisorFrame& f) const {
 
 SupervisorOutput Supervisor::Step(const SupervisorFrame& frame) {
   SupervisorOutput out;
-  const double t = static_cast<double>(frame.now_ns) * 1e-9;
-  const Tick k{frame, t, ReadInputs(frame, t), out};
+  const Tick k{frame, ReadInputs(frame), out};
   const bool board_known = BoardKnownAtStartUp(k);
   const auto state_before = sm_.state();
   const auto ground_before = gm_.mode();
   const bool handled = HandleRequests(k);
   FollowTrajectory(k);
   HandleTeleop(k);
-  if (!handled) sm_.Update(t, k.in, Request::kNone, nullptr);
+  if (!handled) sm_.Update(frame.now, k.in, Request::kNone, nullptr);
   if (!sm_.interval_problem().empty()) k.Log(LogLine::Level::kWarn, sm_.interval_problem());
   // An allocator's failure count starts from zero when it takes control.
   if (sm_.state() == delta_msg_FS_TAKEOFF && state_before != delta_msg_FS_TAKEOFF) failed_allocations_ = 0;
@@ -78,7 +77,8 @@ SupervisorOutput Supervisor::Step(const SupervisorFrame& frame) {
   return out;
 }
 
-SupervisorInputs Supervisor::ReadInputs(const SupervisorFrame& f, double t) {
+SupervisorInputs Supervisor::ReadInputs(const SupervisorFrame& f) {
+  const double t = f.now.seconds();
   SupervisorInputs in;
   if (f.state.fresh) {
     const auto& s = *f.state.value;
@@ -161,7 +161,7 @@ PreArmInputs Supervisor::PreArm(const SupervisorFrame& f, const SupervisorInputs
 
 bool Supervisor::BoardKnownAtStartUp(const Tick& k) {
   if (board_adopted_) return true;
-  if (!ticked_) first_tick_ns_ = k.f.now_ns;
+  if (!ticked_) first_tick_ns_ = k.f.now.ns;
   ticked_ = true;
   // Commanding "disarmed" to a board a dead predecessor left flying would drop the robot: learn
   // the board's state first (the bridge's status comes at 10 Hz), for at most kStartUpWaitNs.
@@ -170,8 +170,8 @@ bool Supervisor::BoardKnownAtStartUp(const Tick& k) {
     // Standing or rolling (the link plane within ~45 deg of vertical): no flight looks like that.
     const bool on_frames =
         k.in.estimator_healthy && k.f.state.value && control::PlaneTilt(MeasuredAttitude(k.f)) > kOnFramesTiltRad;
-    if (sm_.AdoptArmedBoard(k.t_s, k.in.board_arm, on_frames)) k.Log(LogLine::Level::kWarn, sm_.reason());
-  } else if (k.f.now_ns - first_tick_ns_ >= kStartUpWaitNs) {
+    if (sm_.AdoptArmedBoard(k.f.now, k.in.board_arm, on_frames)) k.Log(LogLine::Level::kWarn, sm_.reason());
+  } else if (k.f.now.ns - first_tick_ns_ >= kStartUpWaitNs) {
     board_adopted_ = true;
     k.Log(LogLine::Level::kInfo, "no board status within " + std::to_string(kStartUpWaitNs / 1'000'000) +
                                      " ms of start-up: commanding disarmed");
@@ -181,7 +181,7 @@ bool Supervisor::BoardKnownAtStartUp(const Tick& k) {
 
 void Supervisor::SuperviseGround(const Tick& k) {
   const SupervisorFrame& f = k.f;
-  const double t = k.t_s;
+  const core::Time t = f.now;
   // Resting at the end of DOWN the frames carry the robot and the allocator's thrust is not sent:
   // its failures there (a lying robot is not its problem) are no reason to stop.
   // Near the end of DOWN the robot may tip onto its frames faster than the profile: failures

@@ -19,7 +19,7 @@ std::optional<msg::ActuatorCommand> Supervisor::BoardCommand(const Tick& k) {
     for (int i = 0; i < c.rotor_count; ++i) c.thrust_N[i] *= sm_.thrust_scale();
   } else if (on_ground_control) {
     c = *f.ground.value;
-    for (int i = 0; i < c.rotor_count; ++i) c.thrust_N[i] *= gm_.thrust_scale(k.t_s);
+    for (int i = 0; i < c.rotor_count; ++i) c.thrust_N[i] *= gm_.thrust_scale(k.f.now);
   }
   c.rotor_count = c.rotor_count ? c.rotor_count : static_cast<uint8_t>(desc_.link_count());
   c.armed = sm_.motors_armed();
@@ -31,16 +31,16 @@ std::optional<msg::ActuatorCommand> Supervisor::BoardCommand(const Tick& k) {
   c.joint_targets_valid = !joint_targets_.empty();
   c.joint_count = static_cast<uint8_t>(joint_targets_.size());
   for (size_t j = 0; j < joint_targets_.size(); ++j) c.joint_target_rad[j] = joint_targets_[j];
-  c.header.sample_stamp_ns = in_flight || on_ground_control ? c.header.sample_stamp_ns : f.now_ns;
-  blend_.Apply(k.t_s, c);
+  c.header.sample_stamp_ns = in_flight || on_ground_control ? c.header.sample_stamp_ns : f.now.ns;
+  blend_.Apply(k.f.now, c);
   return c;
 }
 
 std::optional<msg::PoseSetpoint> Supervisor::Setpoint(const Tick& k) {
   msg::PoseSetpoint sp{};
-  sp.header.sample_stamp_ns = k.f.now_ns;
+  sp.header.sample_stamp_ns = k.f.now.ns;
   if (gm_.mode() != delta_msg_GM_FLYING && k.f.state.value) {
-    const BaselinkReference ref = gm_.Update(k.t_s, MeasuredAttitude(k.f));
+    const BaselinkReference ref = gm_.Update(k.f.now, MeasuredAttitude(k.f));
     sp.baselink_rpy_valid = true;
     for (int i = 0; i < 3; ++i) {
       sp.rpy_WB_rad[i] = ref.rpy[i];
@@ -66,7 +66,7 @@ std::optional<msg::PoseSetpoint> Supervisor::Setpoint(const Tick& k) {
 msg::ModeState Supervisor::ModeState(const Tick& k) const {
   const auto fs = sm_.state();
   msg::ModeState m{};
-  m.header.sample_stamp_ns = k.f.now_ns;
+  m.header.sample_stamp_ns = k.f.now.ns;
   m.flight_state = fs;
   m.ground_mode = gm_.mode();
   m.motion_mode = motion_mode_;

@@ -96,7 +96,7 @@ bool Supervisor::HandleRequest(const Tick& k, const SupervisorInputs& in, const 
     *error = std::string(msg::EnumName(r.kind)) + ": not handled by the flight supervisor yet";
     return false;
   }
-  return sm_.Update(k.t_s, in, req, error);
+  return sm_.Update(k.f.now, in, req, error);
 }
 
 bool Supervisor::HandleGroundRequest(const Tick& k, const SupervisorInputs& in, const msg::ModeCommand& r,
@@ -116,19 +116,19 @@ bool Supervisor::HandleGroundRequest(const Tick& k, const SupervisorInputs& in, 
   const Eigen::Matrix3d R_WB = MeasuredAttitude(k.f);
   switch (r.kind) {
     case delta_msg_CMD_STAND:
-      return gm_.Stand(k.t_s, R_WB, error);
+      return gm_.Stand(k.f.now, R_WB, error);
     case delta_msg_CMD_ROLL:
       if (r.arg_count != 1 && r.arg_count != 2) {
         *error = "roll: PITCH_RATE [YAW_RATE] expected, got " + std::to_string(r.arg_count) + " values";
         return false;
       }
-      return gm_.Roll(k.t_s, r.args[0], r.arg_count == 2 ? r.args[1] : 0.0, R_WB, error);
+      return gm_.Roll(k.f.now, r.args[0], r.arg_count == 2 ? r.args[1] : 0.0, R_WB, error);
     case delta_msg_CMD_DOWN:
-      return gm_.Down(k.t_s, R_WB, error);
+      return gm_.Down(k.f.now, R_WB, error);
     case delta_msg_CMD_FLY:
       if (!gm_.Fly(R_WB, error)) return false;
       // Lying in ARM_ON: the flight state machine takes off; the board command blends over.
-      return sm_.Update(k.t_s, in, Request::kTakeoff, error);
+      return sm_.Update(k.f.now, in, Request::kTakeoff, error);
     default:
       *error = verb + ": not a ground request";
       return false;
@@ -180,7 +180,7 @@ void Supervisor::FollowTrajectory(const Tick& k) {
   if (!tr.position_valid)
     error = "trajectory: sample without a position";
   else
-    sm_.Track(k.t_s, s, &error);
+    sm_.Track(k.f.now, s, &error);
   // Said once per kind of refusal, not at the stream's rate.
   if (!error.empty() && error != trajectory_error_) k.Log(LogLine::Level::kWarn, error);
   trajectory_error_ = error;
@@ -206,7 +206,7 @@ void Supervisor::HandleTeleop(const Tick& k) {
     error = b;
     if (sm_.teleop_active()) sm_.ReleaseTeleop();
   } else {
-    sm_.Teleop(k.t_s, lin * config_.teleop_speed_mps, tc.angular[2] * config_.teleop_yaw_rate_radps, &error);
+    sm_.Teleop(k.f.now, lin * config_.teleop_speed_mps, tc.angular[2] * config_.teleop_yaw_rate_radps, &error);
   }
   if (!error.empty() && error != teleop_error_) k.Log(LogLine::Level::kWarn, error);
   teleop_error_ = error;

@@ -7,7 +7,8 @@ namespace delta::supervision {
 
 void TouchdownDetector::Reset() { all_since_s_ = still_since_s_ = -1.0; }
 
-bool TouchdownDetector::Update(double t, const TouchdownSignals& s, std::string* reason) {
+bool TouchdownDetector::Update(core::Time now, const TouchdownSignals& s, std::string* reason) {
+  const double t = now.seconds();
   const bool still =
       s.height_m < p_.touchdown_height_m && std::abs(s.v_z_mps) < p_.touchdown_speed_mps && s.imu_at_rest;
   const bool all = still && s.thrust_ratio < p_.touchdown_thrust_ratio;

@@ -93,7 +93,7 @@ class SupervisorRig {
     battery_.Send(b, now_ns);
     if (bridge_on && now_ns % (100 * kMs) == 0) board_status_.Send(board.Status(), now_ns);
     SupervisorFrame f;
-    f.now_ns = now_ns;
+    f.now = core::Time{now_ns};
     f.state = state_.At(now_ns);
     f.imu = imu_.At(now_ns);
     f.flight = flight_.At(now_ns);

@@ -18,7 +18,7 @@ TouchdownSignals OnTheFloor() {
 // Runs the detector at 100 Hz on the same signals; the time of the decision, or -1.
 double DecidedAfter(TouchdownDetector& d, const TouchdownSignals& s, double seconds, std::string* why = nullptr) {
   for (double t = 0.0; t <= seconds + 1e-9; t += 0.01) {
-    if (d.Update(t, s, why)) return t;
+    if (d.Update(core::Time::AtSeconds(t), s, why)) return t;
   }
   return -1.0;
 }
@@ -57,11 +57,11 @@ TEST(TouchdownDetectorTest, AnInterruptionRestartsTheWait) {
   const auto floor = OnTheFloor();
   auto bounce = floor;
   bounce.v_z_mps = 0.3;
-  for (double t = 0.0; t < 0.25; t += 0.01) EXPECT_FALSE(d.Update(t, floor, nullptr));
-  EXPECT_FALSE(d.Update(0.25, bounce, nullptr));
+  for (double t = 0.0; t < 0.25; t += 0.01) EXPECT_FALSE(d.Update(core::Time::AtSeconds(t), floor, nullptr));
+  EXPECT_FALSE(d.Update(core::Time::AtSeconds(0.25), bounce, nullptr));
   double decided = -1;
   for (double t = 0.26; t < 1.0 && decided < 0; t += 0.01) {
-    if (d.Update(t, floor, nullptr)) decided = t;
+    if (d.Update(core::Time::AtSeconds(t), floor, nullptr)) decided = t;
   }
   EXPECT_NEAR(decided, 0.56, 0.011);
 }

@@ -1,24 +1,16 @@
 #pragma once
-// Time in the runtime: signed nanoseconds on the executor's clock (monotonic or simulated).
+// Clocks of the runtime. The time type itself is core::Time (shared with the libraries).
 #include <chrono>
 #include <cstdint>
 
+#include "delta/core/time.hpp"
+
 namespace delta::runtime {
 
-using Duration = std::chrono::nanoseconds;
-
-// A point on an executor clock, in ns since the clock's epoch.
-struct Time {
-  int64_t ns = 0;
-  friend auto operator<=>(const Time&, const Time&) = default;
-  Time operator+(Duration d) const { return Time{ns + d.count()}; }
-  Time operator-(Duration d) const { return Time{ns - d.count()}; }
-  Duration operator-(Time o) const { return Duration{ns - o.ns}; }
-  double seconds() const { return static_cast<double>(ns) * 1e-9; }
-};
-
-inline double ToSeconds(Duration d) { return static_cast<double>(d.count()) * 1e-9; }
-inline Duration FromSeconds(double s) { return Duration{static_cast<int64_t>(s * 1e9)}; }
+using core::Duration;
+using core::FromSeconds;
+using core::Time;
+using core::ToSeconds;
 
 // Source of "now" for an executor. Tests inject ManualClock and step it with run_once(t).
 class Clock {

@@ -19,7 +19,7 @@ class StandUpProfile {
   // Throws std::invalid_argument for a non-positive or non-finite duration or non-finite angles.
   StandUpProfile(double from_rad, double to_rad, double duration_s, StandUpShape shape);
   // Clamped to the ends outside [0, duration]: before the start it holds `from`, after it `to`.
-  ProfileSample At(double t_s) const;
+  ProfileSample At(double elapsed_s) const;
   double duration() const { return duration_; }
 
  private:

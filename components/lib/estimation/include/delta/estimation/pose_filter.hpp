@@ -11,6 +11,8 @@
 
 #include <Eigen/Geometry>
 
+#include "delta/core/time.hpp"
+
 namespace delta::estimation {
 
 struct PoseFilterGains {
@@ -40,10 +42,10 @@ struct FilterAnomalies {
 class PoseFilter {
  public:
   explicit PoseFilter(PoseFilterGains g = {}) : g_(g) {}
-  // IMU sample taken at t_ns: specific force and angular rate in the baselink frame.
-  void Predict(int64_t t_ns, const Eigen::Vector3d& acc_B, const Eigen::Vector3d& gyro_B);
-  // Mocap pose measured at t_ns (may be older than the last IMU sample). The first one initialises.
-  void Correct(int64_t t_ns, const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q_WB);
+  // IMU sample taken at `t`: specific force and angular rate in the baselink frame.
+  void Predict(core::Time t, const Eigen::Vector3d& acc_B, const Eigen::Vector3d& gyro_B);
+  // Mocap pose measured at `t` (may be older than the last IMU sample). The first one initialises.
+  void Correct(core::Time t, const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q_WB);
   bool initialised() const { return initialised_; }
   const PoseEstimate& estimate() const { return x_; }
   const Eigen::Vector3d& last_position_innovation() const { return innovation_p_; }

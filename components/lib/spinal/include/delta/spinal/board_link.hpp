@@ -33,10 +33,10 @@ class BoardLink {
     return id;
   }
 
-  // Received bytes at board time `now_ns`; returns the bytes to transmit.
-  std::vector<uint8_t> OnBytes(std::span<const uint8_t> bytes, int64_t now_ns);
+  // Received bytes at board time `now`; returns the bytes to transmit.
+  std::vector<uint8_t> OnBytes(std::span<const uint8_t> bytes, core::Time now);
   // Periodic work (time requests, sync timeout); returns bytes to transmit.
-  std::vector<uint8_t> Spin(int64_t now_ns);
+  std::vector<uint8_t> Spin(core::Time now);
   // A publication; empty until the host has configured the link.
   template <Ros1Message T>
   std::vector<uint8_t> Publish(uint16_t id, const T& m) {

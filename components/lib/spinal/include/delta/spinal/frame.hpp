@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "delta/core/time.hpp"
 #include "delta/spinal/ros1_codec.hpp"
 
 namespace delta::spinal {
@@ -42,12 +43,12 @@ struct DecoderStats {
 class FrameDecoder {
  public:
   // `max_payload`: the receiving side's message buffer (the host reads board frames of up to
-  // 1024 bytes; the board accepts 512). `partial_timeout_ns`: 20 ms as on the board.
-  explicit FrameDecoder(size_t max_payload = 1024, int64_t partial_timeout_ns = 20'000'000);
-  // Appends every complete, valid frame to `out`. `now_ns` (monotonic) ages partial frames.
-  void Feed(std::span<const uint8_t> bytes, std::vector<Frame>& out, int64_t now_ns = 0);
+  // 1024 bytes; the board accepts 512). `partial_timeout`: 20 ms as on the board.
+  explicit FrameDecoder(size_t max_payload = 1024, core::Duration partial_timeout = std::chrono::milliseconds(20));
+  // Appends every complete, valid frame to `out`. `now` (monotonic) ages partial frames.
+  void Feed(std::span<const uint8_t> bytes, std::vector<Frame>& out, core::Time now = {});
   // Drops a partial frame older than the timeout (call when no bytes arrive).
-  void Poll(int64_t now_ns, std::vector<Frame>& out);
+  void Poll(core::Time now, std::vector<Frame>& out);
   const DecoderStats& stats() const { return stats_; }
   size_t buffered() const { return buf_.size(); }
 

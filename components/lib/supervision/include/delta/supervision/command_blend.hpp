@@ -8,6 +8,7 @@
 // more than `max_step_N` between two commands (a solver that brings a rotor in late, e.g. once
 // its gimbal has turned up, would otherwise step it). A change to the supervisor's safe value (motors stopped or
 // idling) is not blended: stopping is never delayed.
+#include "delta/core/time.hpp"
 #include "delta/msg/messages.hpp"
 
 namespace delta::supervision {
@@ -16,7 +17,7 @@ class CommandBlend {
  public:
   explicit CommandBlend(double duration_s, double max_step_N = 1.5) : duration_(duration_s), max_step_(max_step_N) {}
   // `c` is the source's command for this tick; on return, what goes to the board.
-  void Apply(double t_s, msg::ActuatorCommand& c);
+  void Apply(core::Time now, msg::ActuatorCommand& c);
   bool blending(double t_s) const { return t_switch_ >= 0.0 && t_s - t_switch_ < duration_; }
 
  private:

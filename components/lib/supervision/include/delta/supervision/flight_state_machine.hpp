@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 
 #include "delta/control/stand_up_profile.hpp"
+#include "delta/core/time.hpp"
 #include "delta/msg/messages.hpp"
 #include "delta/supervision/touchdown_detector.hpp"
 
@@ -82,16 +83,16 @@ class FlightStateMachine {
  public:
   explicit FlightStateMachine(SupervisorParams p = {}) : p_(p), touchdown_(p.touchdown) {}
   // Advances at time t_s; returns false (and sets `error`) when `request` is refused in this state.
-  bool Update(double t_s, const SupervisorInputs& in, Request request, std::string* error);
+  bool Update(core::Time now, const SupervisorInputs& in, Request request, std::string* error);
   delta_msg_FlightState state() const { return state_; }
   const std::string& reason() const { return reason_; }
   // Straight-line move of the hover reference to `goal` (yaw kept unless given); HOVER only.
   bool Goto(const Eigen::Vector3d& goal, std::optional<double> yaw, std::string* error);
   // One sample of a streamed trajectory at time t_s; HOVER only. Cancels a running goto.
-  bool Track(double t_s, const Setpoint& sample, std::string* error);
+  bool Track(core::Time now, const Setpoint& sample, std::string* error);
   // One teleop sample with the dead-man held: the reference moves at `v_W` and turns at
   // `yaw_rate`; HOVER only. Teleop then has control until Release or its timeout (-> LAND).
-  bool Teleop(double t_s, const Eigen::Vector3d& v_W, double yaw_rate, std::string* error);
+  bool Teleop(core::Time now, const Eigen::Vector3d& v_W, double yaw_rate, std::string* error);
   // The operator let go of the dead-man: the reference stops where it is.
   void ReleaseTeleop();
   bool teleop_active() const { return teleop_active_; }
@@ -102,7 +103,7 @@ class FlightStateMachine {
   // robot. In the air force-land from ARM_OFF and disarm once at rest; standing or rolling on its
   // frames (`on_frames`: the link plane far from level, which no flight reaches) stop the motors
   // at once, as the ground failsafes do. False in any state but ARM_OFF.
-  bool AdoptArmedBoard(double t_s, delta_msg_BoardArmState board, bool on_frames);
+  bool AdoptArmedBoard(core::Time now, delta_msg_BoardArmState board, bool on_frames);
   // Reference while flying (takeoff/hover/land), in world.
   const Setpoint& target() const { return target_; }
   bool motors_armed() const;
@@ -118,7 +119,7 @@ class FlightStateMachine {
   // false (and `error`) when `req` is refused in this state.
   bool ApplyRequest(double t, const SupervisorInputs& in, Request req, bool flying, std::string* error);
   // The state's own progress: timers, references, landing and touchdown.
-  void Advance(double t, const SupervisorInputs& in);
+  void Advance(core::Time now, const SupervisorInputs& in);
   void Go(delta_msg_FlightState s, double t, std::string why);
   SupervisorParams p_;
   delta_msg_FlightState state_ = delta_msg_FS_ARM_OFF;
@@ -136,7 +137,7 @@ class FlightStateMachine {
   void StartTakeoff(double t, const SupervisorInputs& in);
   void StartLand(double t, const SupervisorInputs& in, const std::string& why);
   void UpdateTakeoff(double t, const SupervisorInputs& in);
-  void UpdateLand(double t, double dt, const SupervisorInputs& in);
+  void UpdateLand(core::Time now, double dt, const SupervisorInputs& in);
   double last_update_s_ = 0.0;
   std::optional<control::StandUpProfile> climb_;  // z of the take-off reference over time
   double floor_contact_z_ = NAN, floor_cog_z_ = 0.0;

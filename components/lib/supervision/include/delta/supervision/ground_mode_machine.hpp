@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 
 #include "delta/control/stand_up_profile.hpp"
+#include "delta/core/time.hpp"
 #include "delta/msg/messages.hpp"
 
 namespace delta::supervision {
@@ -45,23 +46,23 @@ class GroundModeMachine {
  public:
   explicit GroundModeMachine(GroundParams p = {});
   // Requests; false and `error` when refused (the mode is unchanged). R_WB: measured attitude.
-  bool Stand(double t, const Eigen::Matrix3d& R_WB, std::string* error);
-  bool Roll(double t, double pitch_rate, double yaw_rate, const Eigen::Matrix3d& R_WB, std::string* error);
-  bool Down(double t, const Eigen::Matrix3d& R_WB, std::string* error);
+  bool Stand(core::Time now, const Eigen::Matrix3d& R_WB, std::string* error);
+  bool Roll(core::Time now, double pitch_rate, double yaw_rate, const Eigen::Matrix3d& R_WB, std::string* error);
+  bool Down(core::Time now, const Eigen::Matrix3d& R_WB, std::string* error);
   bool Fly(const Eigen::Matrix3d& R_WB, std::string* error);
   // Back to FLYING without a request (failsafe: motors stopped on the ground).
   void Abort(const std::string& why);
   // The reference at time t (advances the rolling targets; call once per tick).
-  BaselinkReference Update(double t, const Eigen::Matrix3d& R_WB);
+  BaselinkReference Update(core::Time now, const Eigen::Matrix3d& R_WB);
 
   delta_msg_GroundMode mode() const { return mode_; }
   const std::string& reason() const { return reason_; }
 
   // Share of the ground allocator's thrust sent to the board: 1, ramping to 0 at the end of DOWN.
-  double thrust_scale(double t) const;
+  double thrust_scale(core::Time now) const;
   // DOWN: the thrust ramps to idle from now (if not already), e.g. when the robot tips onto its
   // frames before the profile has ended.
-  void Rest(double t);
+  void Rest(core::Time now);
   bool lying(const Eigen::Matrix3d& R_WB) const;
   // What was implausible about the last Update's interval ("" if nothing): a negative one counts
   // as zero, a long one is integrated as it is (the reference then jumps; core/interval.hpp).

@@ -38,12 +38,11 @@ class Supervisor {
   // Per tick; valid during Step only.
   struct Tick {
     const SupervisorFrame& f;
-    double t_s;
     SupervisorInputs in;
     SupervisorOutput& out;
     void Log(LogLine::Level level, std::string text) const { out.log.push_back({level, std::move(text)}); }
   };
-  SupervisorInputs ReadInputs(const SupervisorFrame& f, double t_s);
+  SupervisorInputs ReadInputs(const SupervisorFrame& f);
   PreArmInputs PreArm(const SupervisorFrame& f, const SupervisorInputs& in) const;
   bool BoardKnownAtStartUp(const Tick& k);
   bool HandleRequests(const Tick& k);

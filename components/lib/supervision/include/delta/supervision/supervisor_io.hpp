@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "delta/core/time.hpp"
 #include "delta/msg/messages.hpp"
 
 namespace delta::supervision {
@@ -19,7 +20,7 @@ struct Latest {
 };
 
 struct SupervisorFrame {
-  int64_t now_ns = 0;  // the tick's time (monotonic, simulated in lockstep)
+  core::Time now;  // the tick's time (monotonic, simulated in lockstep)
   Latest<msg::RobotState> state;
   Latest<msg::ImuSample> imu;
   Latest<msg::ActuatorCommand> flight, ground;

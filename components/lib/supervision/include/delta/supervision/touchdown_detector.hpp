@@ -10,6 +10,8 @@
 // declared after disagree_duration_s and the reason says so.
 #include <string>
 
+#include "delta/core/time.hpp"
+
 namespace delta::supervision {
 
 struct TouchdownParams {
@@ -31,7 +33,7 @@ class TouchdownDetector {
  public:
   explicit TouchdownDetector(TouchdownParams p = {}) : p_(p) {}
   // True once touchdown is decided at time t_s; `reason` then says on which signals.
-  bool Update(double t_s, const TouchdownSignals& s, std::string* reason);
+  bool Update(core::Time now, const TouchdownSignals& s, std::string* reason);
   void Reset();
 
  private:
