@@ -39,6 +39,7 @@ find_package(mujoco REQUIRED)
 # JSON for metrics and summaries (written with escaping, read back in tests): nlohmann-json,
 # Debian's nlohmann-json3-dev, instead of hand-made writers that did not escape strings.
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
 
 # Source-tree locations baked into binaries so that they find the project's
 # default configuration without depending on the working directory.

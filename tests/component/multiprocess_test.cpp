@@ -184,6 +184,17 @@ TEST_F(MultiProcessTest, CliHelpAndUsageErrorsQuoteTheSameSynopsis) {
   auto [rc3, unknown] = RunCli({"scenario", "run", "loop_the_loop"});
   EXPECT_EQ(rc3, 2);
   EXPECT_THAT(unknown, HasSubstr("unknown scenario 'loop_the_loop' (available: hover|circle"));
+  // Typed flags of the CLI11 verbs: the value and the flag are named, with the verb's synopsis.
+  auto [rc5, profile] = RunCli({"scenario", "run", "stand_up", "--profile", "cubic"});
+  EXPECT_EQ(rc5, 2);
+  EXPECT_THAT(profile, HasSubstr("--profile: cubic not in {min_jerk,linear}"));
+  EXPECT_THAT(profile, HasSubstr("usage: delta scenario run NAME"));
+  auto [rc6, both] = RunCli({"scenario", "run", "hover", "--container", "--bringup", "bringup/sil_flight.yaml"});
+  EXPECT_EQ(rc6, 2);
+  EXPECT_THAT(both, HasSubstr("--bringup excludes --container"));
+  auto [rc7, run_help] = RunCli({"scenario", "run", "--help"});
+  EXPECT_EQ(rc7, 0);
+  EXPECT_THAT(run_help, HasSubstr("--no-restart"));
   auto [rc4, cmd] = RunCli({"cmd"});
   EXPECT_EQ(rc4, 2);
   EXPECT_THAT(cmd, HasSubstr("usage: delta cmd arm|disarm|takeoff"));

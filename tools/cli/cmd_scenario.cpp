@@ -2,10 +2,14 @@
 // the SIL twin (tools/scenario/), writing DIR/metrics.json (default results/<name>/), a CSV and
 // plots. --lockstep runs bringup/sim.yaml in simulated time: the same seed gives the same metrics.
 // delta scenario campaign <name> --seeds A-B [--jobs J]: the same over many seeds (campaign.hpp).
+// delta scenario drills: the fault-drill matrix. Parsed with CLI11 (`delta scenario run --help`).
 #include <cstdio>
+#include <optional>
 
-#include "cli_args.hpp"
+#include <CLI/CLI.hpp>
+
 #include "commands.hpp"
+#include "dds_flags.hpp"
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "scenario/campaign.hpp"
@@ -17,35 +21,69 @@ namespace delta::tools {
 
 namespace {
 
-// delta scenario campaign NAME --seeds A-B [--jobs J] [--out DIR] [run flags]
-int Campaign(const Args& a, const std::string& name) {
-  if (!a.Has("--seeds"))
-    throw runtime::ConfigError("scenario campaign: --seeds A-B (or A,B,C) is required\n" + Usage("scenario"));
-  if (a.Has("--seed"))
-    throw runtime::ConfigError("scenario campaign: --seed is for 'scenario run'; a campaign takes --seeds A-B");
-  CampaignOptions o;
-  o.scenario = name;
-  o.seeds = ParseSeedList(a.Get("--seeds"), "--seeds");
-  o.out = a.Get("--out", "results/campaign/" + name);
-  const double jobs = a.GetDouble("--jobs", 1);
-  if (jobs != static_cast<int>(jobs)) throw runtime::ConfigError("--jobs must be an integer");
-  o.jobs = static_cast<int>(jobs);
-  const runtime::DdsConfig dds = DdsFromArgs(a);
+// The flags `run` and `campaign` share: how each run of the scenario is made.
+struct RunFlags {
+  ScenarioOptions options;
+  std::string profile = "min_jerk";
+};
+
+void AddRunFlags(CLI::App& app, RunFlags& f) {
+  auto* bringup =
+      app.add_option("--bringup", f.options.bringup, "real time: another bringup file than bringup/sil_flight.yaml");
+  app.add_flag("--lockstep", f.options.lockstep, "bringup/sim.yaml in simulated time (reproducible)")
+      ->excludes(bringup);
+  app.add_flag("--container", f.options.container, "lockstep with every component in one process")->excludes(bringup);
+  app.add_option("--profile", f.profile, "stand_up: the roll profile")->check(CLI::IsMember({"min_jerk", "linear"}));
+  app.add_flag("--nominal", f.options.nominal, "the twin as described: no per-seed mass/CoG/motor/pose spread");
+  app.add_option("--drill", f.options.drill, "drill: PROCESS:FAULT:PHASE, e.g. bridge:kill:hover");
+  app.add_flag("--no-restart", f.options.drill_no_restart, "drill: the bridge required and never restarted");
+}
+
+// What the runs of a campaign are given: the same flags, as `delta scenario run` spells them.
+std::vector<std::string> RunFlagArgs(const RunFlags& f) {
+  std::vector<std::string> args;
+  const ScenarioOptions& o = f.options;
+  if (o.lockstep) args.push_back("--lockstep");
+  if (o.container) args.push_back("--container");
+  if (o.nominal) args.push_back("--nominal");
+  if (!o.bringup.empty()) args.insert(args.end(), {"--bringup", o.bringup});
+  if (f.profile != "min_jerk") args.insert(args.end(), {"--profile", f.profile});
+  if (!o.drill.empty()) args.insert(args.end(), {"--drill", o.drill});
+  if (o.drill_no_restart) args.push_back("--no-restart");
+  return args;
+}
+
+int Run(const std::string& name, RunFlags f, const runtime::DdsConfig& dds, std::string out) {
+  if (out.empty()) out = "results/" + name;
+  f.options.lockstep = f.options.lockstep || f.options.container;
+  f.options.linear_profile = f.profile == "linear";
+  if (name == "drill" && f.options.drill.empty())
+    throw runtime::ConfigError("scenario drill: --drill PROCESS:FAULT:PHASE is required (e.g. bridge:kill:hover)");
+  if (name != "drill" && (!f.options.drill.empty() || f.options.drill_no_restart))
+    throw runtime::ConfigError("--drill and --no-restart are for 'scenario run drill'");
+  const ScenarioResult r = RunScenario(name, dds, out, f.options);
+  std::printf("%s\n", r.summary.c_str());
+  if (!r.passed) std::printf("FAILED: %s\n", r.failure.c_str());
+  std::printf("wrote %s/metrics.json\n", out.c_str());
+  return r.passed ? 0 : 1;
+}
+
+int Campaign(CampaignOptions o, const RunFlags& f, const DdsFlags& dds_flags, const std::optional<std::string>& seeds) {
+  if (!seeds) throw runtime::ConfigError("scenario campaign: --seeds A-B (or A,B,C) is required\n" + Usage("scenario"));
+  o.seeds = ParseSeedList(*seeds, "--seeds");
+  if (o.out.empty()) o.out = "results/campaign/" + o.scenario;
+  const runtime::DdsConfig dds = ResolveDds(dds_flags);
   o.first_domain = dds.domain_id;
   if (o.first_domain + o.jobs - 1 > 232)
     throw runtime::ConfigError("--domain " + std::to_string(o.first_domain) + " + --jobs exceeds DDS domain 232");
   o.partition = dds.partition;
-  for (const char* f : {"--lockstep", "--container", "--nominal"}) {
-    if (a.Has(f)) o.run_flags.push_back(f);
-  }
-  for (const char* f : {"--bringup", "--profile", "--drill"}) {
-    if (a.Has(f)) o.run_flags.insert(o.run_flags.end(), {f, a.Get(f)});
-  }
-  if (a.Has("--log-level")) o.run_flags.insert(o.run_flags.end(), {"--log-level", a.Get("--log-level")});
-  std::printf("campaign %s: %zu seeds, %d at a time, in %s\n", name.c_str(), o.seeds.size(), o.jobs, o.out.c_str());
+  o.run_flags = RunFlagArgs(f);
+  if (!dds_flags.log_level.empty()) o.run_flags.insert(o.run_flags.end(), {"--log-level", dds_flags.log_level});
+  std::printf("campaign %s: %zu seeds, %d at a time, in %s\n", o.scenario.c_str(), o.seeds.size(), o.jobs,
+              o.out.c_str());
   const int failed = RunCampaign(o);
-  std::printf("campaign %s: %zu of %zu seeds succeeded; summary in %s/summary.md and summary.json\n", name.c_str(),
-              o.seeds.size() - failed, o.seeds.size(), o.out.c_str());
+  std::printf("campaign %s: %zu of %zu seeds succeeded; summary in %s/summary.md and summary.json\n",
+              o.scenario.c_str(), o.seeds.size() - failed, o.seeds.size(), o.out.c_str());
   if (failed > 0)
     std::printf("FAILED: %d seed(s) failed; they are listed by reason in %s/summary.md\n", failed, o.out.c_str());
   return failed > 0 ? 1 : 0;
@@ -54,47 +92,49 @@ int Campaign(const Args& a, const std::string& name) {
 }  // namespace
 
 int CmdScenario(int argc, char** argv) {
-  auto flags = kDdsFlags;
-  flags.insert(flags.end(), {"--seed", "--seeds", "--jobs", "--out", "--bringup", "--profile", "--drill"});
-  Args a(argc, argv, 2, flags, {"--lockstep", "--container", "--nominal", "--no-restart"});
-  runtime::ConfigureLogging(a.Get("--log-level", "info"));
-  const auto& pos = a.positional();
-  if (pos.size() == 2 && pos[0] == "campaign") return Campaign(a, pos[1]);
-  if (pos.size() == 1 && pos[0] == "drills") {
-    DrillMatrixOptions d;
-    d.out = a.Get("--out", d.out);
-    d.first_seed = static_cast<unsigned>(a.GetDouble("--seed", d.first_seed));
-    const auto dds = DdsFromArgs(a);
-    d.domain = dds.domain_id;
-    d.partition = dds.partition;
-    return RunDrillMatrix(d) == 0 ? 0 : 1;
+  CLI::App app("one of the paper's experiments in the SIL twin, a seed campaign or the fault drills", "delta scenario");
+  app.require_subcommand(1);
+  app.fallthrough();  // the DDS flags may follow the subcommand, as in every other verb
+  DdsFlags dds;
+  AddDdsFlags(app, dds);
+
+  auto* run = app.add_subcommand("run", "one scenario: metrics.json, a CSV and plots in --out");
+  std::string name, out;
+  RunFlags run_flags;
+  run->add_option("NAME", name, std::string(kScenarioNames))->required();
+  run->add_option("--seed", run_flags.options.seed, "initial pose, mass/CoG/motor spread and noise");
+  run->add_option("--out", out, "output folder (default results/NAME)");
+  AddRunFlags(*run, run_flags);
+
+  auto* campaign = app.add_subcommand("campaign", "one scenario over many seeds, each its own run");
+  CampaignOptions co;
+  std::optional<std::string> seeds;
+  RunFlags campaign_flags;
+  campaign->add_option("NAME", co.scenario, std::string(kScenarioNames))->required();
+  campaign->add_option("--seeds", seeds, "A-B (inclusive) or A,B,C");
+  campaign->add_option("--jobs", co.jobs, "runs at a time, each on its own DDS domain")->check(CLI::Range(1, 64));
+  campaign->add_option("--out", co.out, "output folder (default results/campaign/NAME)");
+  AddRunFlags(*campaign, campaign_flags);
+
+  auto* drills = app.add_subcommand("drills", "the whole fault-drill matrix, one cell after the other");
+  DrillMatrixOptions d;
+  drills->add_option("--seed", d.first_seed, "seed of the first cell");
+  drills->add_option("--out", d.out, "output folder");
+
+  try {
+    app.parse(argc - 1, argv + 1);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);  // the help of the subcommand asked for
+  } catch (const CLI::ParseError& e) {
+    throw runtime::ConfigError(std::string(e.what()) + "\n" + Usage("scenario"));
   }
-  if (pos.size() != 2 || pos[0] != "run") throw runtime::ConfigError(Usage("scenario"));
-  if (a.Has("--seeds") || a.Has("--jobs")) throw runtime::ConfigError("--seeds and --jobs are for 'scenario campaign'");
-  const std::string out = a.Get("--out", "results/" + pos[1]);
-  const double seed = a.GetDouble("--seed", 1);
-  if (seed < 0 || seed != static_cast<unsigned>(seed))
-    throw runtime::ConfigError("--seed must be a non-negative integer");
-  const bool lockstep = a.Has("--lockstep") || a.Has("--container");
-  if (lockstep && a.Has("--bringup"))
-    throw runtime::ConfigError(
-        "--bringup is for real-time runs; lockstep uses bringup/sim.yaml (or sim_container.yaml)");
-  const std::string profile = a.Get("--profile", "min_jerk");
-  if (profile != "min_jerk" && profile != "linear")
-    throw runtime::ConfigError("--profile must be min_jerk or linear, got '" + profile + "'");
-  if (pos[1] == "drill" && !a.Has("--drill"))
-    throw runtime::ConfigError("scenario drill: --drill PROCESS:FAULT:PHASE is required (e.g. bridge:kill:hover)");
-  if (pos[1] != "drill" && a.Has("--drill")) throw runtime::ConfigError("--drill is for 'scenario run drill'");
-  ScenarioOptions so{static_cast<unsigned>(seed), lockstep,          a.Has("--container"), a.Get("--bringup", ""),
-                     profile == "linear",         a.Has("--nominal")};
-  so.drill = a.Get("--drill", "");
-  so.drill_no_restart = a.Has("--no-restart");
-  if (so.drill_no_restart && pos[1] != "drill") throw runtime::ConfigError("--no-restart is for 'scenario run drill'");
-  const ScenarioResult r = RunScenario(pos[1], DdsFromArgs(a), out, so);
-  std::printf("%s\n", r.summary.c_str());
-  if (!r.passed) std::printf("FAILED: %s\n", r.failure.c_str());
-  std::printf("wrote %s/metrics.json\n", out.c_str());
-  return r.passed ? 0 : 1;
+  runtime::ConfigureLogging(dds.log_level);
+  if (run->parsed()) return Run(name, run_flags, ResolveDds(dds), out);
+  if (campaign->parsed()) return Campaign(co, campaign_flags, dds, seeds);
+  const runtime::DdsConfig resolved = ResolveDds(dds);
+  d.domain = resolved.domain_id;
+  d.partition = resolved.partition;
+  return RunDrillMatrix(d) == 0 ? 0 : 1;
 }
 
 }  // namespace delta::tools

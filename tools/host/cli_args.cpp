@@ -64,16 +64,17 @@ double Args::GetDouble(const std::string& f, double def) const {
 
 runtime::DdsConfig DdsFromArgs(const Args& a, int fallback_domain, const std::string& fallback_config,
                                const std::string& fallback_partition) {
-  int domain = fallback_domain;
+  DdsFlags f;
   if (a.Has("--domain")) {
     const std::string v = a.Get("--domain");
     char* end = nullptr;
     long d = std::strtol(v.c_str(), &end, 10);
     if (v.empty() || *end != '\0' || d < 0) throw runtime::ConfigError("--domain: '" + v + "' is not a domain id");
-    domain = static_cast<int>(d);
+    f.domain = static_cast<int>(d);
   }
-  return runtime::ResolveDdsConfig(domain, a.Get("--dds-config", fallback_config),
-                                   a.Get("--partition", fallback_partition));
+  f.config = a.Get("--dds-config");
+  f.partition = a.Get("--partition");
+  return ResolveDds(f, fallback_domain, fallback_config, fallback_partition);
 }
 
 }  // namespace delta::tools

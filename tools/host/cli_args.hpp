@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "dds_flags.hpp"
 #include "delta/runtime/dds_config.hpp"
 
 namespace delta::tools {
@@ -29,10 +30,7 @@ class Args {
 // Flags every DDS-using command accepts.
 inline const std::vector<std::string> kDdsFlags = {"--domain", "--dds-config", "--partition", "--log-level"};
 
-// The one domain rule of every verb: --domain, then the fallback (a bringup file's domain_id; no
-// verb has a default of its own), then DELTA_DOMAIN_ID, then 0; the same order for the
-// configuration file and the partition. A scenario and `delta topic echo` with the same (or no)
-// flags and environment meet on one domain.
+// DdsFlags from the parsed flags, resolved by the one rule of dds_flags.hpp.
 runtime::DdsConfig DdsFromArgs(const Args& a, int fallback_domain = -1, const std::string& fallback_config = "",
                                const std::string& fallback_partition = "");
 
