@@ -175,19 +175,20 @@ TEST_F(MultiProcessTest, CliEchoPrintsFieldNamesAndComponentListShowsHosts) {
 TEST_F(MultiProcessTest, CliHelpAndUsageErrorsQuoteTheSameSynopsis) {
   auto [rc, help] = RunCli({"help"});
   EXPECT_EQ(rc, 0);
-  for (const char* s : {"scenario run NAME", "roll_circle", "air_ground", "ee-force", "goto X Y Z", "--emit-systemd"})
+  for (const char* s :
+       {"scenario run NAME", "roll-circle", "air-ground", "ee-force", "goto X Y Z", "--emit-systemd", "aliases"})
     EXPECT_THAT(help, HasSubstr(s));
   auto [rc2, scen] = RunCli({"scenario", "run"});
   EXPECT_EQ(rc2, 2);
   EXPECT_THAT(scen, HasSubstr("usage: delta scenario run NAME"));
-  EXPECT_THAT(scen, HasSubstr("NAME: hover|circle|aerial_transform"));
+  EXPECT_THAT(scen, HasSubstr("NAME: hover|circle|aerial-transform"));
   auto [rc3, unknown] = RunCli({"scenario", "run", "loop_the_loop"});
   EXPECT_EQ(rc3, 2);
   EXPECT_THAT(unknown, HasSubstr("unknown scenario 'loop_the_loop' (available: hover|circle"));
   // Typed flags of the CLI11 verbs: the value and the flag are named, with the verb's synopsis.
   auto [rc5, profile] = RunCli({"scenario", "run", "stand_up", "--profile", "cubic"});
   EXPECT_EQ(rc5, 2);
-  EXPECT_THAT(profile, HasSubstr("--profile: cubic not in {min_jerk,linear}"));
+  EXPECT_THAT(profile, HasSubstr("--profile: cubic not in {min-jerk,linear}"));
   EXPECT_THAT(profile, HasSubstr("usage: delta scenario run NAME"));
   auto [rc6, both] = RunCli({"scenario", "run", "hover", "--container", "--bringup", "bringup/sil_flight.yaml"});
   EXPECT_EQ(rc6, 2);

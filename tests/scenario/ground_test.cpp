@@ -78,7 +78,7 @@ TEST(StandUpScenario, SameSeedGivesIdenticalMetricsAndProfileInEitherDeployment)
 // Steering by yaw rate on a CCW circle of 0.75 m: the paper's path error stays within 0.2 m.
 TEST(RollCircleScenario, FollowsTheCircleWithinThePapersPathError) {
   const std::string out = TempPath("roll_circle");
-  auto [rc, log] = RunCli({"scenario", "run", "roll_circle", "--out", out}, 150s);
+  auto [rc, log] = RunCli({"scenario", "run", "roll-circle", "--out", out}, 150s);
   ASSERT_EQ(rc, 0) << log;
   const MetricsFile m(out + "/metrics.json");
   EXPECT_TRUE(m.Flag("completed")) << m.text();

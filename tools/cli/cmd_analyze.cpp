@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "delta/analysis/analyses.hpp"
 #include "delta/runtime/error.hpp"
+#include "scenario/scenario_names.hpp"
 #include "usage.hpp"
 
 namespace delta::tools {
@@ -14,7 +15,7 @@ namespace delta::tools {
 int CmdAnalyze(int argc, char** argv) {
   Args a(argc, argv, 2, {"--out", "--seed", "--trials", "--robot"}, {});
   if (a.positional().size() != 1) throw runtime::ConfigError(Usage("analyze"));
-  const std::string name = a.positional()[0];
+  const std::string name = CliName(a.positional()[0]);  // joint_torque: an alias of joint-torque
   analysis::AnalysisOptions o;
   o.out_dir = a.Get("--out", "results/analyze/" + name);
   o.seed = static_cast<unsigned>(a.GetDouble("--seed", 1));

@@ -18,6 +18,7 @@
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"
+#include "scenario/scenario_names.hpp"
 #include "usage.hpp"
 
 namespace delta::tools {
@@ -41,7 +42,8 @@ delta_msg_ModeCommandKind KindOf(const std::string& verb) {
       {"fly", delta_msg_CMD_FLY},
       {"locomotion", delta_msg_CMD_LOCOMOTION},
       {"manipulation", delta_msg_CMD_MANIPULATION}};
-  const auto found = std::find_if(kVerbs.begin(), kVerbs.end(), [&](const auto& v) { return v.first == verb; });
+  const auto found =
+      std::find_if(kVerbs.begin(), kVerbs.end(), [&](const auto& v) { return v.first == CliName(verb); });
   if (found == kVerbs.end()) {
     std::string names;
     for (const auto& v : kVerbs) names += (names.empty() ? "" : ", ") + v.first;

@@ -24,7 +24,7 @@ namespace {
 // The flags `run` and `campaign` share: how each run of the scenario is made.
 struct RunFlags {
   ScenarioOptions options;
-  std::string profile = "min_jerk";
+  std::string profile = "min-jerk";
 };
 
 void AddRunFlags(CLI::App& app, RunFlags& f) {
@@ -33,7 +33,9 @@ void AddRunFlags(CLI::App& app, RunFlags& f) {
   app.add_flag("--lockstep", f.options.lockstep, "bringup/sim.yaml in simulated time (reproducible)")
       ->excludes(bringup);
   app.add_flag("--container", f.options.container, "lockstep with every component in one process")->excludes(bringup);
-  app.add_option("--profile", f.profile, "stand_up: the roll profile")->check(CLI::IsMember({"min_jerk", "linear"}));
+  app.add_option("--profile", f.profile, "stand-up: the roll profile")
+      ->transform([](std::string s) { return CliName(s); })
+      ->check(CLI::IsMember({"min-jerk", "linear"}));
   app.add_flag("--nominal", f.options.nominal, "the twin as described: no per-seed mass/CoG/motor/pose spread");
   app.add_option("--drill", f.options.drill, "drill: PROCESS:FAULT:PHASE, e.g. bridge:kill:hover");
   app.add_flag("--no-restart", f.options.drill_no_restart, "drill: the bridge required and never restarted");
@@ -47,13 +49,14 @@ std::vector<std::string> RunFlagArgs(const RunFlags& f) {
   if (o.container) args.push_back("--container");
   if (o.nominal) args.push_back("--nominal");
   if (!o.bringup.empty()) args.insert(args.end(), {"--bringup", o.bringup});
-  if (f.profile != "min_jerk") args.insert(args.end(), {"--profile", f.profile});
+  if (f.profile != "min-jerk") args.insert(args.end(), {"--profile", f.profile});
   if (!o.drill.empty()) args.insert(args.end(), {"--drill", o.drill});
   if (o.drill_no_restart) args.push_back("--no-restart");
   return args;
 }
 
-int Run(const std::string& name, RunFlags f, const runtime::DdsConfig& dds, std::string out) {
+int Run(const std::string& cli_name, RunFlags f, const runtime::DdsConfig& dds, std::string out) {
+  const std::string name = ScenarioId(cli_name);
   if (out.empty()) out = "results/" + name;
   f.options.lockstep = f.options.lockstep || f.options.container;
   f.options.linear_profile = f.profile == "linear";
@@ -61,7 +64,7 @@ int Run(const std::string& name, RunFlags f, const runtime::DdsConfig& dds, std:
     throw runtime::ConfigError("scenario drill: --drill PROCESS:FAULT:PHASE is required (e.g. bridge:kill:hover)");
   if (name != "drill" && (!f.options.drill.empty() || f.options.drill_no_restart))
     throw runtime::ConfigError("--drill and --no-restart are for 'scenario run drill'");
-  const ScenarioResult r = RunScenario(name, dds, out, f.options);
+  const ScenarioResult r = RunScenario(cli_name, dds, out, f.options);
   std::printf("%s\n", r.summary.c_str());
   if (!r.passed) std::printf("FAILED: %s\n", r.failure.c_str());
   std::printf("wrote %s/metrics.json\n", out.c_str());
@@ -71,6 +74,7 @@ int Run(const std::string& name, RunFlags f, const runtime::DdsConfig& dds, std:
 int Campaign(CampaignOptions o, const RunFlags& f, const DdsFlags& dds_flags, const std::optional<std::string>& seeds) {
   if (!seeds) throw runtime::ConfigError("scenario campaign: --seeds A-B (or A,B,C) is required\n" + Usage("scenario"));
   o.seeds = ParseSeedList(*seeds, "--seeds");
+  o.scenario = ScenarioId(o.scenario);
   if (o.out.empty()) o.out = "results/campaign/" + o.scenario;
   const runtime::DdsConfig dds = ResolveDds(dds_flags);
   o.first_domain = dds.domain_id;

@@ -27,7 +27,7 @@ inline constexpr std::array kVerbUsages{
     VerbUsage{
         "scenario",
         "scenario run NAME [--seed N] [--out DIR] [--lockstep [--container] | --bringup FILE] [--profile "
-        "min_jerk|linear] [--nominal]\n"
+        "min-jerk|linear] [--nominal]\n"
         "         | run drill --drill PROCESS:FAULT:PHASE [--seed N] (kill|hang of "
         "bridge|estimator|flight|ground|supervisor in takeoff|hover|land|standing|rolling)\n"
         "         | drills [--seed FIRST] [--out DIR]   (the whole fault-drill matrix, one cell after the other)\n"
@@ -55,6 +55,7 @@ inline std::string HelpText() {
   std::string s = "usage: delta <verb> ...\n";
   for (const auto& v : kVerbUsages) s += "  " + std::string(v.synopsis) + "\n";
   s += "Scenarios: " + std::string(kScenarioNames) + "\n";
+  s += "Names are kebab-case; their snake_case spellings (aerial_transform, force_land) are aliases.\n";
   s += "Common flags: --domain N  --dds-config FILE  --partition P  --log-level L\n"
        "Without --dds-config (or DELTA_DDS_CONFIG) every command uses the loopback-only default\n"
        "configuration (config/cyclonedds.xml).\n";

@@ -75,8 +75,9 @@ ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& ou
 
 namespace {
 
-ScenarioResult Dispatch(const std::string& name, const runtime::DdsConfig& dds, const std::string& out,
+ScenarioResult Dispatch(const std::string& cli_name, const runtime::DdsConfig& dds, const std::string& out,
                         const ScenarioOptions& opt) {
+  const std::string name = ScenarioId(cli_name);
   if (name == "hover") return RunHover(dds, out, opt);
   if (name == "circle") return RunCircle(dds, out, opt);
   if (name == "aerial_transform") return RunAerialTransform(dds, out, opt);
@@ -88,7 +89,7 @@ ScenarioResult Dispatch(const std::string& name, const runtime::DdsConfig& dds, 
   if (name == "disturbance") return RunDisturbance(dds, out, opt);
   if (name == "drill") return RunDrill(dds, out, opt);
   if (name == "safe_stop") return RunSafeStop(dds, out, opt);
-  throw runtime::ConfigError("unknown scenario '" + name + "' (available: " + std::string(kScenarioNames) + ")");
+  throw runtime::ConfigError("unknown scenario '" + cli_name + "' (available: " + std::string(kScenarioNames) + ")");
 }
 
 }  // namespace
