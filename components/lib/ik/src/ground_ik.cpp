@@ -1,0 +1,286 @@
+#include "delta/ik/ground_ik.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+
+namespace delta::ik {
+
+namespace {
+
+std::string Fmt(const char* fmt, double a, double b = 0, double c = 0) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, fmt, a, b, c);
+  return buf;
+}
+
+double WrapNear(double a, double centre) { return centre + std::remainder(a - centre, 2.0 * M_PI); }
+
+}  // namespace
+
+struct GroundIk::Frame {
+  PlanarPose pose;
+  double beta = 0.0;  // the baselink's angle in P
+  Eigen::Vector2d o_B, o_P;
+  Eigen::Vector2d ToP(const Eigen::Vector2d& p_B) const { return o_P + Rot2(beta) * (p_B - o_B); }
+};
+
+GroundIk::GroundIk(const PlanarChain& chain, int contact_link, int ee_link, GroundIkConfig config)
+    : chain_(chain), contact_(contact_link), ee_(ee_link), config_(std::move(config)) {
+  const int last = chain.link_count() - 1;
+  if ((contact_ != 0 && contact_ != last) || (ee_ != 0 && ee_ != last) || contact_ == ee_)
+    throw std::invalid_argument("GroundIk: the contact and the end effector must be the two end links (link 1 and " +
+                                std::to_string(last + 1) + "), got contact link " + std::to_string(contact_ + 1) +
+                                " and end effector link " + std::to_string(ee_ + 1));
+  if (config_.q_lower.size() == 0) config_.q_lower = Eigen::VectorXd::Constant(chain.joint_count(), 0.0);
+  if (config_.q_upper.size() == 0) config_.q_upper = Eigen::VectorXd::Constant(chain.joint_count(), 2.0 * M_PI / 3);
+  if (config_.q_lower.size() != chain.joint_count() || config_.q_upper.size() != chain.joint_count() ||
+      (config_.q_lower.array() >= config_.q_upper.array()).any())
+    throw std::invalid_argument("GroundIk: the joint range needs lower < upper for each of the " +
+                                std::to_string(chain.joint_count()) + " joints");
+  // The lowest point of the contacting arc sits at arc angle pi/2 - psi (planar_chain.hpp).
+  const PlanarLink& c = chain.link(contact_);
+  psi_lo_ = M_PI / 2 - c.arc_end_rad + config_.arc_margin_rad;
+  psi_hi_ = M_PI / 2 - c.arc_start_rad - config_.arc_margin_rad;
+  if (psi_lo_ >= psi_hi_) throw std::invalid_argument("GroundIk: the contacting arc is shorter than its margins");
+}
+
+GroundIk::Frame GroundIk::Place(const GroundIkState& s) const {
+  Frame f;
+  chain_.Pose(s.q, f.pose);
+  const PlanarLink& c = chain_.link(contact_);
+  f.beta = s.psi_rad - f.pose.angle_rad[static_cast<size_t>(contact_)];
+  f.o_B = PlanarChain::InPlane(f.pose, contact_, c.arc_centre_L);
+  // Rolling without slip: a CCW turn moves the wheel backwards.
+  f.o_P = Eigen::Vector2d(-c.arc_radius_m * (s.psi_rad - anchor_psi_), c.arc_radius_m);
+  return f;
+}
+
+void GroundIk::SetAnchor(const GroundIkState& s) { anchor_psi_ = s.psi_rad; }
+
+Eigen::Vector2d GroundIk::EndEffector(const GroundIkState& s) const {
+  const Frame f = Place(s);
+  return f.ToP(chain_.FreeEnd(f.pose, ee_));
+}
+
+Eigen::Vector2d GroundIk::ContactPoint(const GroundIkState& s) const { return {Place(s).o_P.x(), 0.0}; }
+
+Eigen::MatrixXd GroundIk::Jacobian(const GroundIkState& s) const {
+  const Frame f = Place(s);
+  const Eigen::Vector2d p = f.ToP(chain_.FreeEnd(f.pose, ee_));
+  Eigen::MatrixXd J(2, 1 + chain_.joint_count());
+  J.col(0) = Perp(p - Eigen::Vector2d(f.o_P.x(), 0.0));
+  // Joint j turns link j+1 against link j; with the contacting link held, the end effector's
+  // side turns by +dq (contact on link 1) or -dq (contact on the last link) about the joint.
+  const double side = contact_ == 0 ? 1.0 : -1.0;
+  for (int j = 0; j < chain_.joint_count(); ++j)
+    J.col(1 + j) = side * Perp(p - f.ToP(f.pose.origin[static_cast<size_t>(j + 1)]));
+  return J;
+}
+
+GroundIkState GroundIk::FromBaselinkPitch(double pitch_rad, const Eigen::VectorXd& q) const {
+  PlanarPose pose;
+  chain_.Pose(q, pose);
+  // R_WB = Ry(pitch) Rx(pi/2) turns the baselink's plane axes by -pitch in P.
+  const double psi = -pitch_rad + pose.angle_rad[static_cast<size_t>(contact_)];
+  return {WrapNear(psi, 0.5 * (psi_lo_ + psi_hi_)), q};
+}
+
+double GroundIk::BaselinkPitch(const GroundIkState& s) const { return -Place(s).beta; }
+
+std::string GroundIk::CheckState(const GroundIkState& s) const {
+  if (s.psi_rad < psi_lo_ || s.psi_rad > psi_hi_)
+    return Fmt("the contact would leave link %.0f's arc (its pitch %.3f rad ", contact_ + 1.0, s.psi_rad) +
+           Fmt("outside %.3f..%.3f rad)", psi_lo_, psi_hi_);
+  for (int j = 0; j < chain_.joint_count(); ++j) {
+    if (s.q[j] < config_.q_lower[j] - 1e-9 || s.q[j] > config_.q_upper[j] + 1e-9)
+      return Fmt("joint %.0f at %.3f rad outside its range %.3f..", j + 1.0, s.q[j], config_.q_lower[j]) +
+             Fmt("%.3f rad", config_.q_upper[j]);
+  }
+  const Eigen::VectorXd c = Clearances(s);
+  for (int i = 0; i < chain_.link_count(); ++i) {
+    if (c[i] < 0)
+      return Fmt("link %.0f would come within %.3f m of the floor (needs %.3f m)", i + 1.0,
+                 c[i] + config_.floor_clearance_m, config_.floor_clearance_m);
+  }
+  return "";
+}
+
+Eigen::VectorXd GroundIk::Clearances(const GroundIkState& s) const {
+  const Frame f = Place(s);
+  Eigen::VectorXd out(chain_.link_count());
+  for (int i = 0; i < chain_.link_count(); ++i) {
+    const PlanarLink& l = chain_.link(i);
+    double lowest = f.ToP(chain_.FreeEnd(f.pose, i)).y();
+    if (i != contact_) {
+      const Eigen::Vector2d centre = f.ToP(PlanarChain::InPlane(f.pose, i, l.arc_centre_L));
+      const double link_angle_P = f.beta + f.pose.angle_rad[static_cast<size_t>(i)];
+      const double down = WrapNear(M_PI / 2 - link_angle_P, 0.5 * (l.arc_start_rad + l.arc_end_rad));
+      const double a = std::clamp(down, l.arc_start_rad, l.arc_end_rad);
+      const Eigen::Vector2d arc_point =
+          centre + Rot2(link_angle_P) * Eigen::Vector2d(-std::cos(a), -std::sin(a)) * l.arc_radius_m;
+      lowest = std::min(lowest, arc_point.y());
+    }
+    out[i] = lowest - config_.floor_clearance_m;
+  }
+  return out;
+}
+
+Eigen::VectorXd GroundIk::Step(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& lo,
+                               const Eigen::VectorXd& hi, double lambda) const {
+  const Eigen::Index n = A.cols();
+  Eigen::VectorXd dx = Eigen::VectorXd::Zero(n);
+  std::vector<bool> fixed(static_cast<size_t>(n), false);
+  for (Eigen::Index pass = 0; pass <= n; ++pass) {
+    // Damped least squares on the free variables for what the clamped ones leave of b.
+    Eigen::VectorXd rest = b;
+    std::vector<Eigen::Index> free;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (fixed[static_cast<size_t>(i)])
+        rest -= A.col(i) * dx[i];
+      else
+        free.push_back(i);
+    }
+    if (free.empty()) break;
+    const Eigen::Index m = static_cast<Eigen::Index>(free.size());
+    Eigen::MatrixXd Af(A.rows(), m);
+    for (Eigen::Index k = 0; k < m; ++k) Af.col(k) = A.col(free[static_cast<size_t>(k)]);
+    const Eigen::MatrixXd H = Af.transpose() * Af + lambda * lambda * Eigen::MatrixXd::Identity(m, m);
+    const Eigen::VectorXd dxf = H.ldlt().solve(Af.transpose() * rest);
+    // Clamp the variable that overshoots its bound most and redistribute the rest.
+    Eigen::Index worst = -1;
+    double worst_excess = 0.0;
+    for (Eigen::Index k = 0; k < m; ++k) {
+      const Eigen::Index i = free[static_cast<size_t>(k)];
+      dx[i] = dxf[k];
+      const double excess = dx[i] > hi[i] ? dx[i] - hi[i] : (dx[i] < lo[i] ? lo[i] - dx[i] : 0.0);
+      if (excess > worst_excess) worst_excess = excess, worst = i;
+    }
+    if (worst < 0) break;
+    dx[worst] = std::clamp(dx[worst], lo[worst], hi[worst]);
+    fixed[static_cast<size_t>(worst)] = true;
+  }
+  return dx;
+}
+
+Eigen::VectorXd GroundIk::ConstrainedStep(const Eigen::VectorXd& x, const Eigen::MatrixXd& J, const Eigen::Vector2d& e,
+                                          const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, double lambda) const {
+  const Eigen::Index n = x.size();
+  auto state_of = [&](const Eigen::VectorXd& v) { return GroundIkState{v[0], v.tail(n - 1)}; };
+  const Eigen::VectorXd c0 = Clearances(state_of(x));
+  Eigen::MatrixXd grad(c0.size(), n);  // d clearance / dx by forward differences, when needed
+  std::vector<bool> have_grad(static_cast<size_t>(c0.size()), false), active(have_grad);
+  Eigen::MatrixXd A = J;
+  Eigen::VectorXd b = e;
+  Eigen::VectorXd dx = Step(A, b, lo, hi, lambda);
+  for (int pass = 0; pass < c0.size(); ++pass) {
+    bool added = false;
+    for (Eigen::Index i = 0; i < c0.size(); ++i) {
+      if (active[static_cast<size_t>(i)]) continue;
+      if (!have_grad[static_cast<size_t>(i)]) {
+        if (c0[i] > config_.max_step_rad) continue;  // far off the floor: cannot reach it in one step
+        for (Eigen::Index v = 0; v < n; ++v) {
+          Eigen::VectorXd xh = x;
+          xh[v] += 1e-7;
+          grad(i, v) = (Clearances(state_of(xh))[i] - c0[i]) / 1e-7;
+        }
+        have_grad[static_cast<size_t>(i)] = true;
+      }
+      if (c0[i] + grad.row(i).dot(dx) >= 0.0) continue;
+      // Keep the link on the clearance: a row, weighted above the target's.
+      active[static_cast<size_t>(i)] = added = true;
+      A.conservativeResize(A.rows() + 1, Eigen::NoChange);
+      b.conservativeResize(b.size() + 1);
+      A.row(A.rows() - 1) = 10.0 * grad.row(i);
+      b[b.size() - 1] = 10.0 * std::max(-c0[i], 0.0);
+    }
+    if (!added) break;
+    dx = Step(A, b, lo, hi, lambda);
+  }
+  return dx;
+}
+
+GroundIkResult GroundIk::Descend(const GroundIkState& start, const Eigen::Vector2d& target) const {
+  GroundIkResult r;
+  r.state = start;
+  if (!target.allFinite()) {
+    r.reason = "end-effector target is not finite";
+    return r;
+  }
+  if (start.q.size() != chain_.joint_count() || !start.q.allFinite() || !std::isfinite(start.psi_rad)) {
+    r.reason = "start state is not finite or has the wrong number of joints";
+    return r;
+  }
+  const Eigen::Index n = 1 + chain_.joint_count();
+  Eigen::VectorXd lower(n), upper(n);
+  lower << psi_lo_, config_.q_lower;
+  upper << psi_hi_, config_.q_upper;
+  Eigen::VectorXd x(n);
+  x << start.psi_rad, start.q;
+  x = x.cwiseMax(lower).cwiseMin(upper);
+  auto state_of = [&](const Eigen::VectorXd& v) { return GroundIkState{v[0], v.tail(n - 1)}; };
+  double lambda = config_.damping;
+  Eigen::Vector2d e = target - EndEffector(state_of(x));
+  while (r.iterations < config_.max_iterations && e.norm() > config_.tolerance_m) {
+    ++r.iterations;
+    const Eigen::MatrixXd J = Jacobian(state_of(x));
+    const Eigen::VectorXd lo = (lower - x).cwiseMax(-config_.max_step_rad);
+    const Eigen::VectorXd hi = (upper - x).cwiseMin(config_.max_step_rad);
+    const Eigen::VectorXd x_new = x + ConstrainedStep(x, J, e, lo, hi, lambda);
+    const Eigen::Vector2d e_new = target - EndEffector(state_of(x_new));
+    // Accepted when it brings the end effector closer without taking a link into the floor.
+    const bool clear = (Clearances(state_of(x_new)).array() >= Clearances(state_of(x)).array().min(0.0) - 1e-9).all();
+    if (clear && e_new.norm() < e.norm()) {
+      x = x_new, e = e_new;
+      lambda = std::max(lambda / 3.0, 1e-6);
+    } else if ((lambda *= 10.0) > 1e2) {
+      break;  // no step within the bounds reduces the error: a boundary minimum
+    }
+  }
+  r.state = state_of(x);
+  r.residual_m = e.norm();
+  if (r.residual_m > config_.tolerance_m) {
+    r.reason =
+        Fmt("target (%.3f, %.3f) m out of reach: the closest pose within the joint range and the contact's "
+            "arc is %.3f m away",
+            target.x(), target.y(), r.residual_m);
+    return r;
+  }
+  r.reason = CheckState(r.state);
+  r.ok = r.reason.empty();
+  return r;
+}
+
+GroundIkResult GroundIk::Solve(const GroundIkState& start, const Eigen::Vector2d& target) const {
+  GroundIkResult best = Descend(start, target);
+  const bool bad_input = best.iterations == 0 &&
+                         (best.reason.rfind("end-effector target", 0) == 0 || best.reason.rfind("start state", 0) == 0);
+  if (best.ok || !config_.restarts || bad_input) return best;
+  int iterations = best.iterations;
+  const Eigen::Index nq = chain_.joint_count();
+  for (const double fp : {0.5, 0.2, 0.8}) {
+    for (const double fq : {0.25, 0.75, 0.5}) {
+      for (const double fr : {0.75, 0.25}) {
+        GroundIkState seed{psi_lo_ + fp * (psi_hi_ - psi_lo_), Eigen::VectorXd(nq)};
+        for (Eigen::Index j = 0; j < nq; ++j) {
+          const double f = j % 2 == 0 ? fq : fr;
+          seed.q[j] = config_.q_lower[j] + f * (config_.q_upper[j] - config_.q_lower[j]);
+        }
+        GroundIkResult r = Descend(seed, target);
+        iterations += r.iterations;
+        if (r.ok || r.residual_m < best.residual_m) best = std::move(r);
+        if (best.ok) {
+          best.iterations = iterations;
+          return best;
+        }
+      }
+    }
+  }
+  best.iterations = iterations;
+  return best;
+}
+
+}  // namespace delta::ik
