@@ -1,4 +1,5 @@
-// delta analyze <tilt|joint-torque|payload|ee-force|alloc-bench> [--out DIR] [--seed N] [--trials N] [--robot FILE]
+// delta analyze <tilt|joint-torque|payload|ee-force|alloc-bench|ik-bench> [--out DIR] [--seed N] [--trials N] [--robot
+// FILE]
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -33,13 +34,15 @@ int CmdAnalyze(int argc, char** argv) {
     rc = analysis::RunPayload(robot, o);
   else if (name == "ee-force")
     rc = analysis::RunEndEffectorForce(robot, o);
+  else if (name == "ik-bench")
+    rc = analysis::RunIkBench(robot, o);
   else
     throw runtime::ConfigError("unknown analysis '" + name +
-                               "' (available: tilt, joint-torque, payload, ee-force, alloc-bench)");
+                               "' (available: tilt, joint-torque, payload, ee-force, alloc-bench, ik-bench)");
   std::printf("wrote %s/metrics.json\n", o.out_dir.c_str());
   const std::string plot =
       "/usr/bin/python3 " + SourceDir() + "/tools/analysis/plot_analysis.py " + name + " " + o.out_dir;
-  if (name != "tilt" && std::system(plot.c_str()) != 0)
+  if (name != "tilt" && name != "ik-bench" && std::system(plot.c_str()) != 0)
     std::fprintf(stderr, "delta analyze: plotting failed (is python3-matplotlib installed?)\n");
   return rc;
 }

@@ -36,7 +36,8 @@ inline constexpr std::array kVerbUsages{
               "cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|joints "
               "standard|open|square|stand|roll PITCH_RATE [YAW_RATE]|down|fly|locomotion|manipulation"},
     VerbUsage{"spinal", "spinal messages"},
-    VerbUsage{"analyze", "analyze tilt|joint-torque|payload|ee-force|alloc-bench [--out DIR] [--seed N] [--trials N]"},
+    VerbUsage{"analyze",
+              "analyze tilt|joint-torque|payload|ee-force|alloc-bench|ik-bench [--out DIR] [--seed N] [--trials N]"},
 };
 
 // "usage: delta <synopsis>" of one verb (the scenario line also names the scenarios).

@@ -109,6 +109,13 @@ std::string GroundIk::CheckState(const GroundIkState& s) const {
   return "";
 }
 
+void GroundIk::Bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper) const {
+  lower.resize(1 + chain_.joint_count());
+  upper.resize(1 + chain_.joint_count());
+  lower << psi_lo_, config_.q_lower;
+  upper << psi_hi_, config_.q_upper;
+}
+
 Eigen::VectorXd GroundIk::Clearances(const GroundIkState& s) const {
   const Frame f = Place(s);
   Eigen::VectorXd out(chain_.link_count());
@@ -181,7 +188,9 @@ Eigen::VectorXd GroundIk::ConstrainedStep(const Eigen::VectorXd& x, const Eigen:
     for (Eigen::Index i = 0; i < c0.size(); ++i) {
       if (active[static_cast<size_t>(i)]) continue;
       if (!have_grad[static_cast<size_t>(i)]) {
-        if (c0[i] > config_.max_step_rad) continue;  // far off the floor: cannot reach it in one step
+        // No point of the robot moves more than ~2 m per radian of any variable (1.6 m of links and
+        // the rolling): a link further off the floor than that cannot reach it in this step.
+        if (c0[i] > 2.0 * dx.cwiseAbs().sum()) continue;
         for (Eigen::Index v = 0; v < n; ++v) {
           Eigen::VectorXd xh = x;
           xh[v] += 1e-7;
@@ -215,14 +224,14 @@ GroundIkResult GroundIk::Descend(const GroundIkState& start, const Eigen::Vector
     return r;
   }
   const Eigen::Index n = 1 + chain_.joint_count();
-  Eigen::VectorXd lower(n), upper(n);
-  lower << psi_lo_, config_.q_lower;
-  upper << psi_hi_, config_.q_upper;
+  Eigen::VectorXd lower, upper;
+  Bounds(lower, upper);
   Eigen::VectorXd x(n);
   x << start.psi_rad, start.q;
   x = x.cwiseMax(lower).cwiseMin(upper);
   auto state_of = [&](const Eigen::VectorXd& v) { return GroundIkState{v[0], v.tail(n - 1)}; };
   double lambda = config_.damping;
+  int slow = 0;
   Eigen::Vector2d e = target - EndEffector(state_of(x));
   while (r.iterations < config_.max_iterations && e.norm() > config_.tolerance_m) {
     ++r.iterations;
@@ -234,8 +243,12 @@ GroundIkResult GroundIk::Descend(const GroundIkState& start, const Eigen::Vector
     // Accepted when it brings the end effector closer without taking a link into the floor.
     const bool clear = (Clearances(state_of(x_new)).array() >= Clearances(state_of(x)).array().min(0.0) - 1e-9).all();
     if (clear && e_new.norm() < e.norm()) {
+      // Crawling far from the target (under 5 % per step, three times running): a local minimum
+      // against a bound or the floor; leave it to a restart instead of spending the iterations.
+      slow = e_new.norm() > 0.95 * e.norm() && e_new.norm() > 10.0 * config_.tolerance_m ? slow + 1 : 0;
       x = x_new, e = e_new;
       lambda = std::max(lambda / 3.0, 1e-6);
+      if (slow >= 3) break;
     } else if ((lambda *= 10.0) > 1e2) {
       break;  // no step within the bounds reduces the error: a boundary minimum
     }

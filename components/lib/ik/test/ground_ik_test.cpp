@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "delta/ik/ground_ik_slsqp.hpp"
 #include "delta/model/contact.hpp"
 #include "delta/model/joint_torque.hpp"
 #include "delta/model/rolling_jacobian.hpp"
@@ -173,6 +174,24 @@ TEST_P(GroundIkTest, AJointAtItsLimitStopsThereAndTheOthersCarryTheStep) {
   ASSERT_TRUE(r.ok) << r.reason << " from " << p0.transpose();
   EXPECT_LE(r.state.q.maxCoeff(), 2.0944 + 1e-12);
   EXPECT_GE(r.state.q.minCoeff(), -1e-12);
+}
+
+// The hand-written solver against the NLopt SLSQP reference from the same start: where the
+// reference reaches a target the solver does too, and the solver's answer is as close.
+TEST_P(GroundIkTest, AgreesWithTheSlsqpReference) {
+  const GroundIkState start{0.0, DeltaRobot().standard_joint_angles_rad};
+  int reference_ok = 0;
+  for (const auto& goal : ValidStates(ik_, 100, 31)) {
+    const Eigen::Vector2d target = ik_.EndEffector(goal);
+    const GroundIkResult ours = ik_.Solve(start, target);
+    const GroundIkResult ref = SolveGroundIkSlsqp(ik_, start, target);
+    if (ref.ok) {
+      ++reference_ok;
+      EXPECT_TRUE(ours.ok) << ours.reason;
+    }
+    EXPECT_LE(ours.residual_m, ref.residual_m + 1e-4) << target.transpose();
+  }
+  EXPECT_GE(reference_ok, 50) << "the reference is a real one";
 }
 
 INSTANTIATE_TEST_SUITE_P(ContactOnEitherEndLink, GroundIkTest, ::testing::Values(0, 2),

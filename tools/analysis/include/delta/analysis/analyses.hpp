@@ -31,4 +31,8 @@ int RunPayload(const model::RobotDescription& d, const AnalysisOptions& o);
 // Maximum end-effector force in +x and +y on the ground (max_force_x_N, max_force_y_N).
 int RunEndEffectorForce(const model::RobotDescription& d, const AnalysisOptions& o);
 
+// Whole-body IK on the ground: random reachable targets, damped least squares against the NLopt
+// SLSQP reference. Last printed lines: ik3_p99_us=<cold p99> and ik3_success=<fraction solved>.
+int RunIkBench(const model::RobotDescription& d, const AnalysisOptions& o);
+
 }  // namespace delta::analysis

@@ -77,6 +77,12 @@ class GroundIk {
   // One descent from `start` (no restarts).
   GroundIkResult Descend(const GroundIkState& start, const Eigen::Vector2d& target_P) const;
 
+  // Height above the floor clearance of each link's lowest point (arcs of the other links, free
+  // ends of all): negative where a link would touch the floor.
+  Eigen::VectorXd Clearances(const GroundIkState& s) const;
+  // The bounds of [psi, q]: the contact's arc span and the joint range.
+  void Bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper) const;
+
   const GroundIkConfig& config() const { return config_; }
   int contact_link() const { return contact_; }
   int ee_link() const { return ee_; }
@@ -84,9 +90,6 @@ class GroundIk {
  private:
   struct Frame;  // the chain placed in P for one state
   Frame Place(const GroundIkState& s) const;
-  // Height above the floor clearance of each link's lowest point (arcs of the other links, free
-  // ends of all): negative where a link would touch the floor.
-  Eigen::VectorXd Clearances(const GroundIkState& s) const;
   Eigen::VectorXd Step(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& lo,
                        const Eigen::VectorXd& hi, double lambda) const;
   // The step for the target error `e`, with the clearances of links predicted to cross the floor
