@@ -267,13 +267,11 @@ TEST_F(SupervisorGatingTest, GroundRequestsOutOfOrderOrRangeAreRefusedWithTheRea
   auto [rc3, log3] = RunCli({"cmd", "fly"});
   EXPECT_EQ(rc3, 1) << log3;
   EXPECT_NE(log3.find("fly: already flying"), std::string::npos) << log3;
+  // Manipulation needs the robot standing on an end link (or hovering); roll and joints are then
+  // refused (SupervisorManipulationTest).
   auto [rc4, log4] = RunCli({"cmd", "manipulation"});
-  EXPECT_EQ(rc4, 0) << log4;
-  msg::ModeState m{};
-  ASSERT_TRUE(WaitFor([&] { return mode_.TakeLatest(m) && m.motion_mode == delta_msg_MM_MANIPULATION; }, 2s));
-  auto [rc5, log5] = RunCli({"cmd", "roll", "0.5"});
-  EXPECT_EQ(rc5, 1) << log5;
-  EXPECT_NE(log5.find("in MANIPULATION"), std::string::npos) << log5;
+  EXPECT_EQ(rc4, 1) << log4;
+  EXPECT_NE(log4.find("manipulation: stand on the ground or hover first"), std::string::npos) << log4;
   auto [rc6, log6] = RunCli({"cmd", "roll"});
   EXPECT_EQ(rc6, 2) << "roll needs its rate: " << log6;
 }

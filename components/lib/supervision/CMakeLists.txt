@@ -11,7 +11,8 @@ add_library(delta_supervision STATIC
   src/pre_arm_checks.cpp
   src/supervisor.cpp
   src/supervisor_outputs.cpp
-  src/supervisor_requests.cpp)
+  src/supervisor_requests.cpp
+  src/supervisor_manipulation.cpp)
 target_include_directories(delta_supervision PUBLIC include)
 target_link_libraries(delta_supervision PUBLIC delta_msgs delta_control delta_model Eigen3::Eigen)
 

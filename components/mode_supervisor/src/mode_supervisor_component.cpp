@@ -26,6 +26,8 @@ void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
       &d.Input<msg::PoseSetpoint>("trajectory", msg::topic::kTrajectory, {.required = false, .max_age = 200ms});
   battery_ = &d.Input<msg::BatteryState>("battery", msg::topic::kBattery, {.required = false, .max_age = 1s});
   teleop_ = &d.Input<msg::TeleopCommand>("teleop", msg::topic::kTeleop, {.required = false});
+  manipulation_ = &d.Input<msg::ManipulationSetpoint>("manipulation", msg::topic::kManipulationSetpoint,
+                                                      {.required = false, .max_age = 200ms});
   ground_ = &d.Input<msg::ActuatorCommand>("ground", msg::topic::kGroundCommand, {.required = false, .max_age = 100ms});
   // Published at 10 Hz by the bridge: three missed in a row and the board counts as unknown.
   board_status_ =
@@ -104,6 +106,7 @@ supervision::SupervisorFrame ModeSupervisorComponent::ReadFrame(runtime::Time no
   f.trajectory = Read(*trajectory_, now);
   f.battery = Read(*battery_, now);
   f.teleop = Read(*teleop_, now);
+  f.manipulation = Read(*manipulation_, now);
   f.board_status = Read(*board_status_, now);
   const auto requests = request_->received();
   f.requests.assign(requests.begin(), requests.end());

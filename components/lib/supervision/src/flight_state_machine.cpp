@@ -147,6 +147,12 @@ bool FlightStateMachine::Teleop(core::Time now, const Eigen::Vector3d& v_W, doub
   return true;
 }
 
+void FlightStateMachine::TeleopAlive(core::Time now) {
+  if (state_ != delta_msg_FS_HOVER) return;
+  teleop_active_ = true;
+  teleop_stamp_s_ = now.seconds();
+}
+
 void FlightStateMachine::ReleaseTeleop() {
   teleop_active_ = false;
   target_.v.setZero();

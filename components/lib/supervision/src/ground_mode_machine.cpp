@@ -85,6 +85,7 @@ bool GroundModeMachine::Roll(core::Time now, double pitch_rate, double yaw_rate,
   pitch_rate_ = pitch_rate;
   yaw_rate_ = yaw_rate;
   last_t_ = t;
+  manipulating_ = false;
   mode_ = delta_msg_GM_ROLLING;
   reason_ = Fmt("rolling at %g rad/s pitch, %g rad/s yaw", pitch_rate, yaw_rate);
   return true;
@@ -102,8 +103,42 @@ bool GroundModeMachine::Down(core::Time now, const Eigen::Matrix3d& R_WB, std::s
   profile_ = control::StandUpProfile(M_PI / 2, 0.0, p_.stand_duration_s, p_.stand_shape);
   t0_ = last_t_ = t;
   rest_from_s_ = 1e18;
+  manipulating_ = false;
   mode_ = delta_msg_GM_DOWN;
   reason_ = "down requested";
+  return true;
+}
+
+bool GroundModeMachine::Manipulate(core::Time now, double pitch, double pitch_rate, double yaw, double yaw_rate,
+                                   const Eigen::Matrix3d& R_WB, std::string* error) {
+  const double t = now.seconds();
+  if (!std::isfinite(pitch) || !std::isfinite(yaw) || !std::isfinite(pitch_rate) || !std::isfinite(yaw_rate)) {
+    *error = "manipulation: a non-finite baselink reference";
+    return false;
+  }
+  if (mode_ != delta_msg_GM_ROLLING && !Standing(t, R_WB)) {
+    *error = mode_ == delta_msg_GM_STANDING
+                 ? std::string("manipulation: not standing yet (stand-up in progress)")
+                 : std::string("manipulation: stand first (now ") + std::string(msg::EnumName(mode_)) + ")";
+    return false;
+  }
+  // Rate limits against the previous reference: 2 ticks of slack for the setpoint's jitter.
+  const double since = manipulating_ ? std::max(t - manipulated_at_s_, 0.0) + 0.02 : 0.02;
+  const double dpitch = std::remainder(pitch - ref_.rpy.y(), 2 * M_PI),
+               dyaw = std::remainder(yaw - ref_.rpy.z(), 2 * M_PI);
+  if (std::abs(dpitch) > p_.max_pitch_rate_radps * since || std::abs(dyaw) > p_.max_yaw_rate_radps * since) {
+    *error = Fmt("manipulation: baselink step of %.3f rad pitch, %.3f rad yaw", dpitch, dyaw) +
+             Fmt(" in %.3f s exceeds the rolling rate limits (%.2f rad/s)", since, p_.max_pitch_rate_radps);
+    return false;
+  }
+  ref_.rpy = Eigen::Vector3d(M_PI / 2, ref_.rpy.y() + dpitch, ref_.rpy.z() + dyaw);
+  ref_.rate = Eigen::Vector3d(0, pitch_rate, yaw_rate);
+  ref_.acc.setZero();
+  pitch_rate_ = yaw_rate_ = 0.0;
+  manipulated_at_s_ = last_t_ = t;
+  if (!manipulating_) reason_ = "manipulating: baselink pitch and yaw from the whole-body IK";
+  manipulating_ = true;
+  mode_ = delta_msg_GM_ROLLING;
   return true;
 }
 
@@ -135,6 +170,7 @@ void GroundModeMachine::Rest(core::Time now) {
 }
 
 void GroundModeMachine::Abort(const std::string& why) {
+  manipulating_ = false;
   mode_ = delta_msg_GM_FLYING;
   reason_ = why;
 }
@@ -154,6 +190,7 @@ BaselinkReference GroundModeMachine::Update(core::Time now, const Eigen::Matrix3
       break;
     }
     case delta_msg_GM_ROLLING: {
+      if (manipulating_) break;  // the IK's reference holds until its next setpoint
       // The targets run ahead only while the wheel keeps up, so that a stalled robot is not
       // handed an ever larger error.
       const bool keeping_up = std::abs(AttitudeError(R_WB, ref_).y()) < p_.pitch_update_thresh_rad;

@@ -53,6 +53,7 @@ SupervisorOutput Supervisor::Step(const SupervisorFrame& frame) {
   const auto ground_before = gm_.mode();
   const bool handled = HandleRequests(k);
   FollowTrajectory(k);
+  FollowManipulation(k);
   HandleTeleop(k);
   if (!handled) sm_.Update(frame.now, k.in, Request::kNone, nullptr);
   if (!sm_.interval_problem().empty()) k.Log(LogLine::Level::kWarn, sm_.interval_problem());

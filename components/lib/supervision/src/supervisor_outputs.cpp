@@ -87,6 +87,7 @@ msg::ModeState Supervisor::ModeState(const Tick& k) const {
   m.last_request_id = last_request_id_;
   m.last_request_accepted = last_accepted_;
   std::snprintf(m.last_request_error, sizeof m.last_request_error, "%s", last_error_.c_str());
+  std::snprintf(m.manipulation_status, sizeof m.manipulation_status, "%s", manipulation_status_.c_str());
   return m;
 }
 

@@ -70,9 +70,7 @@ bool Supervisor::HandleRequest(const Tick& k, const SupervisorInputs& in, const 
       return SetJointTargets(r, error);
     case delta_msg_CMD_LOCOMOTION:
     case delta_msg_CMD_MANIPULATION:
-      // The motion flag; manipulation itself (whole-body IK, end-effector targets) comes later.
-      motion_mode_ = r.kind == delta_msg_CMD_MANIPULATION ? delta_msg_MM_MANIPULATION : delta_msg_MM_LOCOMOTION;
-      return true;
+      return SetMotionMode(k, r, error);
     case delta_msg_CMD_ROLL:
       if (motion_mode_ == delta_msg_MM_MANIPULATION) {
         *error = "roll: in MANIPULATION the base holds still; send locomotion first";
@@ -135,20 +133,11 @@ bool Supervisor::HandleGroundRequest(const Tick& k, const SupervisorInputs& in, 
   }
 }
 
-bool Supervisor::SetJointTargets(const msg::ModeCommand& r, std::string* error) {
-  const auto fs = sm_.state();
-  if (fs != delta_msg_FS_HOVER && fs != delta_msg_FS_ARM_OFF && fs != delta_msg_FS_ARM_ON) {
-    *error = std::string("joints: only while hovering or on the ground (now ") + std::string(msg::EnumName(fs)) + ")";
-    return false;
-  }
-  const int n = desc_.joint_count();
-  if (r.arg_count != n) {
-    *error = "joints: " + std::to_string(n) + " angles expected, got " + std::to_string(r.arg_count);
-    return false;
-  }
+std::string Supervisor::CheckJointTargets(const double* values, int count, const std::string& what,
+                                          std::vector<double>& q) const {
   const double lower = desc_.joint.lower_rad, upper = desc_.joint.upper_rad;
-  std::vector<double> q(r.args, r.args + n);
-  for (int j = 0; j < n; ++j) {
+  q.assign(values, values + count);
+  for (int j = 0; j < count; ++j) {
     // A decimal typed from a printed limit (2.0944 for 2pi/3) is the limit: within this of one,
     // the input is taken as that limit (README); anything further out is refused.
     double& qj = q[static_cast<size_t>(j)];
@@ -156,14 +145,34 @@ bool Supervisor::SetJointTargets(const msg::ModeCommand& r, std::string* error) 
     if (std::isfinite(qj) && qj < lower && qj >= lower - kJointLimitTolerance_rad) qj = lower;
     if (!std::isfinite(qj) || qj < lower || qj > upper) {
       char buf[200];
-      std::snprintf(
-          buf, sizeof buf,
-          "joints: q%d = %.9g rad outside the joint limits [%.9g, %.9g] (within %g rad of a limit counts as the limit)",
-          j + 1, r.args[j], lower, upper, kJointLimitTolerance_rad);
-      *error = buf;
-      return false;
+      std::snprintf(buf, sizeof buf,
+                    "%s: q%d = %.9g rad outside the joint limits [%.9g, %.9g] (within %g rad of a limit counts as the "
+                    "limit)",
+                    what.c_str(), j + 1, values[j], lower, upper, kJointLimitTolerance_rad);
+      return buf;
     }
   }
+  return "";
+}
+
+bool Supervisor::SetJointTargets(const msg::ModeCommand& r, std::string* error) {
+  const auto fs = sm_.state();
+  if (fs != delta_msg_FS_HOVER && fs != delta_msg_FS_ARM_OFF && fs != delta_msg_FS_ARM_ON) {
+    *error = std::string("joints: only while hovering or on the ground (now ") + std::string(msg::EnumName(fs)) + ")";
+    return false;
+  }
+  if (motion_mode_ == delta_msg_MM_MANIPULATION) {
+    *error = "joints: in MANIPULATION the whole-body IK sets the joints; send locomotion first";
+    return false;
+  }
+  const int n = desc_.joint_count();
+  if (r.arg_count != n) {
+    *error = "joints: " + std::to_string(n) + " angles expected, got " + std::to_string(r.arg_count);
+    return false;
+  }
+  std::vector<double> q;
+  *error = CheckJointTargets(r.args, n, "joints", q);
+  if (!error->empty()) return false;
   joint_targets_ = q;
   return true;
 }
@@ -205,6 +214,8 @@ void Supervisor::HandleTeleop(const Tick& k) {
         lin.x(), lin.y(), lin.z(), tc.angular[2]);
     error = b;
     if (sm_.teleop_active()) sm_.ReleaseTeleop();
+  } else if (motion_mode_ == delta_msg_MM_MANIPULATION) {
+    sm_.TeleopAlive(k.f.now);  // the IK/teleop component turns the sticks into end-effector motion
   } else {
     sm_.Teleop(k.f.now, lin * config_.teleop_speed_mps, tc.angular[2] * config_.teleop_yaw_rate_radps, &error);
   }

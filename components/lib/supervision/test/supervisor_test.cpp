@@ -101,6 +101,7 @@ class SupervisorRig {
     f.trajectory = trajectory_.At(now_ns);
     f.battery = battery_.At(now_ns);
     f.teleop = teleop_.At(now_ns);
+    f.manipulation = manipulation_.At(now_ns);
     f.board_status = board_status_.At(now_ns);
     f.requests = std::move(requests);
     SupervisorOutput out = sup_.Step(f);
@@ -127,6 +128,8 @@ class SupervisorRig {
     robot_.q_WB[1] = robot_.q_WC[1] = std::sqrt(0.5);
   }
   Supervisor& sup() { return sup_; }
+  msg::RobotState& robot() { return robot_; }
+  void SendManipulation(const msg::ManipulationSetpoint& m) { manipulation_.Send(m, now_ns); }
 
   BoardDouble board;
   int64_t now_ns = 0;
@@ -158,6 +161,7 @@ class SupervisorRig {
   Stream<msg::PoseSetpoint> trajectory_;
   Stream<msg::BatteryState> battery_;
   Stream<msg::TeleopCommand> teleop_;
+  Stream<msg::ManipulationSetpoint> manipulation_;
   Stream<msg::BoardStatus> board_status_;
   uint32_t request_id_ = 0;
 };
@@ -292,6 +296,91 @@ TEST(SupervisorTest, AStalledTickIsInTheLog) {
   for (const auto& l : out.log)
     said = said || l.text.rfind("flight state machine: 0.310 s since the previous update", 0) == 0;
   EXPECT_TRUE(said);
+}
+
+// Standing on the frames after the stand-up, the contact on `link` (0-based).
+class StandingRig : public ArmedRig {
+ public:
+  explicit StandingRig(int link) {
+    StandOnFrames();
+    robot().contact_valid = true;
+    robot().contact_link = static_cast<uint8_t>(link);
+    Request(delta_msg_CMD_STAND);
+    TickUntil([](const SupervisorOutput&) { return false; }, 510);  // the 5 s stand-up and some
+  }
+  msg::ManipulationSetpoint Ground(double pitch, double q1, double q2) const {
+    msg::ManipulationSetpoint m{};
+    m.domain = delta_msg_MD_GROUND;
+    m.joint_count = 2;
+    m.joint_target_rad[0] = q1;
+    m.joint_target_rad[1] = q2;
+    m.baselink_pitch_rad = pitch;
+    return m;
+  }
+};
+
+TEST(SupervisorManipulationTest, TheMotionFlagNeedsAnEndLinkOnTheGroundOrHovering) {
+  ArmedRig lying;
+  SupervisorOutput out = lying.Request(delta_msg_CMD_MANIPULATION);
+  EXPECT_FALSE(out.mode.last_request_accepted);
+  EXPECT_THAT(out.mode.last_request_error, HasSubstr("manipulation: stand on the ground or hover first"));
+  StandingRig on_baselink(1);
+  out = on_baselink.Request(delta_msg_CMD_MANIPULATION);
+  EXPECT_FALSE(out.mode.last_request_accepted);
+  EXPECT_THAT(out.mode.last_request_error, HasSubstr("stand on link 1 or link 3 (the contact is on link 2)"));
+  StandingRig on_link1(0);
+  out = on_link1.Request(delta_msg_CMD_MANIPULATION);
+  EXPECT_TRUE(out.mode.last_request_accepted) << out.mode.last_request_error;
+  EXPECT_EQ(out.mode.motion_mode, delta_msg_MM_MANIPULATION);
+}
+
+TEST(SupervisorManipulationTest, SetpointsAreFollowedOnlyInManipulationAndRefusalsSayWhy) {
+  StandingRig rig(0);
+  rig.SendManipulation(rig.Ground(0.0, 1.5, 1.8));
+  SupervisorOutput out = rig.Tick();
+  EXPECT_STREQ(out.mode.manipulation_status, "manipulation setpoint refused: not in MANIPULATION");
+  ASSERT_TRUE(out.board.has_value());
+  EXPECT_FALSE(out.board->joint_targets_valid) << "the joints stay where they are";
+  rig.Request(delta_msg_CMD_MANIPULATION);
+  rig.SendManipulation(rig.Ground(0.005, 1.5, 1.8));
+  out = rig.Tick();
+  EXPECT_STREQ(out.mode.manipulation_status, "following the whole-body IK");
+  ASSERT_TRUE(out.board && out.board->joint_targets_valid);
+  EXPECT_DOUBLE_EQ(out.board->joint_target_rad[0], 1.5);
+  EXPECT_DOUBLE_EQ(out.board->joint_target_rad[1], 1.8);
+  ASSERT_TRUE(out.setpoint && out.setpoint->baselink_rpy_valid);
+  EXPECT_DOUBLE_EQ(out.setpoint->rpy_WB_rad[1], 0.005);
+  EXPECT_DOUBLE_EQ(out.setpoint->rpy_WB_rad[0], M_PI / 2);
+  // A jump of the baselink beyond the rolling rate limit (1 rad/s) is refused, not smoothed.
+  rig.SendManipulation(rig.Ground(0.5, 1.5, 1.8));
+  out = rig.Tick();
+  EXPECT_THAT(out.mode.manipulation_status, HasSubstr("exceeds the rolling rate limits"));
+  EXPECT_DOUBLE_EQ(out.setpoint->rpy_WB_rad[1], 0.005) << "the last reference holds";
+  // Joints outside the description's limits.
+  rig.SendManipulation(rig.Ground(0.005, 1.5, 2.5));
+  out = rig.Tick();
+  EXPECT_THAT(out.mode.manipulation_status, HasSubstr("q2 = 2.5 rad outside the joint limits"));
+  EXPECT_DOUBLE_EQ(out.board->joint_target_rad[1], 1.8);
+  // Back to locomotion: the IK no longer moves the robot, and roll is allowed again.
+  out = rig.Request(delta_msg_CMD_LOCOMOTION);
+  EXPECT_TRUE(out.mode.last_request_accepted) << out.mode.last_request_error;
+  rig.SendManipulation(rig.Ground(0.006, 1.5, 1.8));
+  out = rig.Tick();
+  EXPECT_STREQ(out.mode.manipulation_status, "manipulation setpoint refused: not in MANIPULATION");
+}
+
+TEST(SupervisorManipulationTest, JointCommandsAndRollAreRefusedWhileTheIkHasTheJoints) {
+  StandingRig rig(2);
+  ASSERT_TRUE(rig.Request(delta_msg_CMD_MANIPULATION).mode.last_request_accepted);
+  msg::ModeCommand joints{};
+  joints.kind = delta_msg_CMD_JOINTS;
+  joints.arg_count = 2;
+  joints.args[0] = joints.args[1] = 1.0;
+  SupervisorOutput out = rig.Tick({joints});
+  EXPECT_FALSE(out.mode.last_request_accepted);
+  EXPECT_THAT(out.mode.last_request_error, HasSubstr("in MANIPULATION the whole-body IK sets the joints"));
+  out = rig.Request(delta_msg_CMD_ROLL);
+  EXPECT_FALSE(out.mode.last_request_accepted);
 }
 
 }  // namespace

@@ -12,13 +12,16 @@
 // Requests: arm, disarm, takeoff, land, force-land, halt, goto x y z [yaw] (hovering), joints
 // q1..qN (hovering or on the ground; each within the description's joint limits, else refused);
 // on the ground (ground_mode_machine.hpp): stand (from ARM_ON, lying), roll w_pitch [w_yaw],
-// down, fly (lying after down: takes off); locomotion|manipulation set the motion flag (roll is
-// refused in MANIPULATION). Ground failsafes stop the motors (the frames carry the robot).
+// down, fly (lying after down: takes off); locomotion|manipulation set the motion flag (manipulation
+// standing on an end link or hovering; roll and joints are refused in MANIPULATION, where the
+// whole-body IK's setpoints set the joints and the baselink or CoG reference). Ground failsafes stop the motors (the
+// frames carry the robot).
 //
 // inputs:  state (delta/robot_state), imu (delta/imu: touchdown while force landing), flight (delta/flight/command),
 //          request (delta/mode/command), trajectory (delta/trajectory: followed while hovering), battery
 //          (delta/battery), teleop (delta/teleop: velocity and yaw rate of the reference while the dead-man is held),
-//          board_status (delta/spinal/status: pre-arm check of the board link)
+//          board_status (delta/spinal/status: pre-arm check of the board link), manipulation
+//          (delta/manipulation/setpoint: the IK/teleop component's, followed in MANIPULATION)
 // outputs: board (delta/spinal/command), setpoint (delta/setpoint), mode (delta/mode/state)
 #include <memory>
 
@@ -38,6 +41,7 @@ class ModeSupervisorComponent final : public runtime::Component {
   supervision::SupervisorFrame ReadFrame(runtime::Time now) const;
 
   runtime::InputPort<msg::RobotState>* state_ = nullptr;
+  runtime::InputPort<msg::ManipulationSetpoint>* manipulation_ = nullptr;
   runtime::InputPort<msg::ImuSample>* imu_ = nullptr;
   runtime::InputPort<msg::ActuatorCommand>* flight_ = nullptr;
   runtime::InputPort<msg::ModeCommand>* request_ = nullptr;

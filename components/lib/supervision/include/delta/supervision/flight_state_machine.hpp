@@ -93,6 +93,9 @@ class FlightStateMachine {
   // One teleop sample with the dead-man held: the reference moves at `v_W` and turns at
   // `yaw_rate`; HOVER only. Teleop then has control until Release or its timeout (-> LAND).
   bool Teleop(core::Time now, const Eigen::Vector3d& v_W, double yaw_rate, std::string* error);
+  // The operator holds the dead-man while another component turns the sticks into motion (the
+  // IK in MANIPULATION): the teleop-loss failsafe watches the stream, the target is untouched.
+  void TeleopAlive(core::Time now);
   // The operator let go of the dead-man: the reference stops where it is.
   void ReleaseTeleop();
   bool teleop_active() const { return teleop_active_; }

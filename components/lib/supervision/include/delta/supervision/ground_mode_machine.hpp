@@ -50,6 +50,12 @@ class GroundModeMachine {
   bool Roll(core::Time now, double pitch_rate, double yaw_rate, const Eigen::Matrix3d& R_WB, std::string* error);
   bool Down(core::Time now, const Eigen::Matrix3d& R_WB, std::string* error);
   bool Fly(const Eigen::Matrix3d& R_WB, std::string* error);
+  // Manipulation: the whole-body IK's baselink pitch and yaw (with feed-forward rates) replace the
+  // rolling targets; standing (stand-up done) or rolling only, and within the rolling rate limits
+  // since the previous reference (a jump is refused, not smoothed). Ends with Roll, Down or Abort.
+  bool Manipulate(core::Time now, double pitch_rad, double pitch_rate, double yaw_rad, double yaw_rate,
+                  const Eigen::Matrix3d& R_WB, std::string* error);
+  bool manipulating() const { return manipulating_; }
   // Back to FLYING without a request (failsafe: motors stopped on the ground).
   void Abort(const std::string& why);
   // The reference at time t (advances the rolling targets; call once per tick).
@@ -83,6 +89,8 @@ class GroundModeMachine {
   // taken when lying down started.
   double down_yaw_ = 0.0, down_spin_ = 0.0;
   double pitch_rate_ = 0.0, yaw_rate_ = 0.0;
+  bool manipulating_ = false;
+  double manipulated_at_s_ = 0.0;
   static constexpr double kMaxStepS = 0.1;  // three missed supervisor ticks
   std::string interval_problem_;
 };

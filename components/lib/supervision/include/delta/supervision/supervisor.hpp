@@ -24,6 +24,8 @@ struct SupervisorConfig {
   double handover_s = 0.3;  // thrust blend between allocators
   double low_voltage_V = 21.0, low_duration_s = 2.0;
   double teleop_speed_mps = 0.5, teleop_yaw_rate_radps = 0.5;
+  // Manipulation in flight: the CoG target may move at most this fast between IK setpoints.
+  double manipulation_max_speed_mps = 0.5;
 };
 
 class Supervisor {
@@ -49,6 +51,12 @@ class Supervisor {
   bool HandleRequest(const Tick& k, const SupervisorInputs& in, const msg::ModeCommand& r, std::string* error);
   bool HandleGroundRequest(const Tick& k, const SupervisorInputs& in, const msg::ModeCommand& r, std::string* error);
   bool SetJointTargets(const msg::ModeCommand& r, std::string* error);
+  // `q` (count values) within the joint limits into `out`; "" or why not, starting with `what`.
+  std::string CheckJointTargets(const double* q, int count, const std::string& what, std::vector<double>& out) const;
+  // supervisor_manipulation.cpp: the motion flag and the whole-body IK's setpoints.
+  bool SetMotionMode(const Tick& k, const msg::ModeCommand& r, std::string* error);
+  void FollowManipulation(const Tick& k);
+  std::string AcceptManipulation(const Tick& k, const msg::ManipulationSetpoint& m);
   void FollowTrajectory(const Tick& k);
   void HandleTeleop(const Tick& k);
   void SuperviseGround(const Tick& k);
@@ -74,6 +82,8 @@ class Supervisor {
   static constexpr int64_t kStartUpWaitNs = 1'000'000'000;
   int failed_allocations_ = 0, failed_ground_allocations_ = 0;
   std::string trajectory_error_, teleop_error_;
+  std::string manipulation_status_ = "not manipulating (locomotion)";
+  double manipulation_at_s_ = 0.0;
   bool ground_failsafe_ = false;
   std::string ground_failsafe_reason_;
   delta_msg_MotionMode motion_mode_ = delta_msg_MM_LOCOMOTION;

@@ -27,6 +27,7 @@ struct SupervisorFrame {
   Latest<msg::PoseSetpoint> trajectory;
   Latest<msg::BatteryState> battery;
   Latest<msg::TeleopCommand> teleop;
+  Latest<msg::ManipulationSetpoint> manipulation;
   Latest<msg::BoardStatus> board_status;
   std::vector<msg::ModeCommand> requests;  // received since the previous tick, in order
 };
