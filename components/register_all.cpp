@@ -3,6 +3,7 @@
 #include "delta/estimator/estimator_component.hpp"
 #include "delta/flight_allocator/flight_allocator_component.hpp"
 #include "delta/ground_allocator/ground_allocator_component.hpp"
+#include "delta/ik_teleop/ik_teleop_component.hpp"
 #include "delta/mode_supervisor/mode_supervisor_component.hpp"
 #include "delta/spinal_bridge/spinal_bridge_component.hpp"
 #include "demo/bench_ping_pong.hpp"
@@ -23,6 +24,8 @@ void RegisterAll(runtime::ComponentRegistry& r) {
   r.Register<ground_allocator::GroundAllocatorComponent>(
       "ground_allocator",
       "attitude control on the contact frames and ground allocation (friction pyramid, no lift-off)");
+  r.Register<ik_teleop::IkTeleopComponent>(
+      "ik_teleop", "whole-body IK with the rolling contact: end-effector targets and sticks -> manipulation setpoints");
   r.Register<mode_supervisor::ModeSupervisorComponent>(
       "mode_supervisor", "flight state machine, the only writer of the board command, failsafes");
   r.Register<spinal_bridge::SpinalBridgeComponent>("spinal_bridge",

@@ -66,6 +66,14 @@ Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R) {
                          std::atan2(R(1, 0), R(0, 0)));
 }
 
+Eigen::Vector2d StandingPitchYaw(const Eigen::Matrix3d& R_WB) {
+  const Eigen::Vector3d n = R_WB.col(2);  // the links' plane normal: Rz(yaw) (0, -1, 0)
+  const double yaw = std::atan2(n.x(), -n.y());
+  const Eigen::Matrix3d Ry = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_WB *
+                             Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  return {std::atan2(Ry(0, 2), Ry(0, 0)), yaw};
+}
+
 void ComputeKinematics(const RobotDescription& d, Kinematics& k, const Eigen::VectorXd& q, const Eigen::VectorXd& phi,
                        double roll_des, double pitch_des) {
   ComputeKinematics(

@@ -285,5 +285,15 @@ TEST(ChainTest, SevenLinkModuleChainClosesAndScales) {
   }
 }
 
+TEST(StandingPitchYawTest, RecoversPitchOverTheWholeTurnAndTheHeading) {
+  for (double yaw : {-2.5, -0.3, 0.0, 1.0, 3.0}) {
+    for (double pitch = -3.1; pitch < 3.1; pitch += 0.37) {
+      const Eigen::Vector2d py = StandingPitchYaw(RotationFromRpy(M_PI / 2, pitch, yaw));
+      EXPECT_NEAR(std::remainder(py.x() - pitch, 2 * M_PI), 0.0, 1e-12) << pitch << " " << yaw;
+      EXPECT_NEAR(std::remainder(py.y() - yaw, 2 * M_PI), 0.0, 1e-12) << pitch << " " << yaw;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace delta::model

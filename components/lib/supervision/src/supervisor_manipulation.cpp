@@ -38,8 +38,8 @@ bool Supervisor::SetMotionMode(const Tick& k, const msg::ModeCommand& r, std::st
     if (gm_.mode() == delta_msg_GM_ROLLING && !gm_.manipulating()) {
       // The base holds still: the rolling targets stop where they are.
       std::string ignored;
-      gm_.Manipulate(k.f.now, k.f.state.value->rpy_WB_rad[1], 0.0, k.f.state.value->rpy_WB_rad[2], 0.0,
-                     MeasuredAttitude(k.f), &ignored);
+      gm_.Manipulate(k.f.now, gm_.reference().rpy.y(), 0.0, gm_.reference().rpy.z(), 0.0, MeasuredAttitude(k.f),
+                     &ignored);
     }
   }
   motion_mode_ = delta_msg_MM_MANIPULATION;

@@ -57,5 +57,9 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& a);
 Eigen::Matrix3d RotationFromRpy(double roll, double pitch, double yaw);
 // Its inverse: (roll, pitch, yaw) with pitch in [-pi/2, pi/2] (ill-defined roll and yaw at +-pi/2).
 Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R);
+// Standing on the frames, R_WB = Rz(yaw) Ry(pitch) Rx(pi/2) (nearly): (pitch, yaw) with pitch over the
+// whole turn, which RpyFromRotation folds into [-pi/2, pi/2] by flipping roll and yaw. The yaw is
+// the heading of the links' plane (its normal is -y of the heading), the pitch the rest.
+Eigen::Vector2d StandingPitchYaw(const Eigen::Matrix3d& R_WB);
 
 }  // namespace delta::model

@@ -56,6 +56,7 @@ class GroundModeMachine {
   bool Manipulate(core::Time now, double pitch_rad, double pitch_rate, double yaw_rad, double yaw_rate,
                   const Eigen::Matrix3d& R_WB, std::string* error);
   bool manipulating() const { return manipulating_; }
+  const BaselinkReference& reference() const { return ref_; }
   // Back to FLYING without a request (failsafe: motors stopped on the ground).
   void Abort(const std::string& why);
   // The reference at time t (advances the rolling targets; call once per tick).
