@@ -18,39 +18,12 @@
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"
-#include "scenario/scenario_names.hpp"
+#include "mode_request.hpp"
 #include "usage.hpp"
 
 namespace delta::tools {
 
 namespace {
-
-// One table for parsing and for the error message.
-delta_msg_ModeCommandKind KindOf(const std::string& verb) {
-  static const std::vector<std::pair<std::string, delta_msg_ModeCommandKind>> kVerbs = {
-      {"arm", delta_msg_CMD_ARM},
-      {"disarm", delta_msg_CMD_DISARM},
-      {"takeoff", delta_msg_CMD_TAKEOFF},
-      {"land", delta_msg_CMD_LAND},
-      {"force-land", delta_msg_CMD_FORCE_LAND},
-      {"halt", delta_msg_CMD_HALT},
-      {"goto", delta_msg_CMD_GOTO},
-      {"joints", delta_msg_CMD_JOINTS},
-      {"stand", delta_msg_CMD_STAND},
-      {"roll", delta_msg_CMD_ROLL},
-      {"down", delta_msg_CMD_DOWN},
-      {"fly", delta_msg_CMD_FLY},
-      {"locomotion", delta_msg_CMD_LOCOMOTION},
-      {"manipulation", delta_msg_CMD_MANIPULATION}};
-  const auto found =
-      std::find_if(kVerbs.begin(), kVerbs.end(), [&](const auto& v) { return v.first == CliName(verb); });
-  if (found == kVerbs.end()) {
-    std::string names;
-    for (const auto& v : kVerbs) names += (names.empty() ? "" : ", ") + v.first;
-    throw runtime::ConfigError("unknown command '" + verb + "' (" + names + ")");
-  }
-  return found->second;
-}
 
 // `joints NAME`: a shape of the robot description (robot.named_shapes_rad).
 std::vector<double> NamedShape(const Args& a, const std::string& name) {
@@ -107,12 +80,8 @@ int SendAndAwait(const Args& a, const std::string& verb, delta_msg_ModeCommandKi
     std::fprintf(stderr, "delta cmd: no mode supervisor on domain %d\n", p.config().domain_id);
     return 1;
   }
-  msg::ModeCommand c{};
-  c.request_id = static_cast<uint32_t>(getpid()) * 100u + static_cast<uint32_t>(kind);
-  c.kind = kind;
-  c.arg_count = static_cast<uint8_t>(values.size());
-  std::copy(values.begin(), values.end(), c.args);
-  std::snprintf(c.source, sizeof c.source, "cli");
+  const msg::ModeCommand c =
+      MakeModeCommand(kind, values, "cli", static_cast<uint32_t>(getpid()) * 100u + static_cast<uint32_t>(kind));
   w.Write(c);
   msg::ModeState s{};
   while (elapsed() < timeout) {
@@ -142,7 +111,7 @@ int CmdCmd(int argc, char** argv) {
   const std::string usage = Usage("cmd");
   if (a.positional().empty()) throw runtime::ConfigError(usage);
   const std::string verb = a.positional()[0];
-  const delta_msg_ModeCommandKind kind = KindOf(verb);
+  const delta_msg_ModeCommandKind kind = ModeCommandKindOf(verb);
   return SendAndAwait(a, verb, kind, ValuesOf(a, verb, kind, usage));
 }
 

@@ -19,4 +19,5 @@ int CmdAnalyze(int argc, char** argv);
 int CmdSpinal(int argc, char** argv);
 int CmdCmd(int argc, char** argv);
 int CmdScenario(int argc, char** argv);
+int CmdTeleop(int argc, char** argv);
 }  // namespace delta::tools

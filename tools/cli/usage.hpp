@@ -35,6 +35,9 @@ inline constexpr std::array kVerbUsages{
     VerbUsage{"cmd",
               "cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|joints "
               "standard|open|square|stand|roll PITCH_RATE [YAW_RATE]|down|fly|locomotion|manipulation"},
+    VerbUsage{"teleop",
+              "teleop [--device /dev/input/jsN | --name NAME] [--layout ps4_kernel|ps4_ds4drv|auto] [--rate HZ] "
+              "[--keyboard] [--duration S]"},
     VerbUsage{"spinal", "spinal messages"},
     VerbUsage{"analyze",
               "analyze tilt|joint-torque|payload|ee-force|alloc-bench|ik-bench [--out DIR] [--seed N] [--trials N]"},
