@@ -11,6 +11,7 @@
 #include "delta/ik/ground_ik.hpp"
 #include "delta/runtime/topic.hpp"
 #include "host_fixture.hpp"
+#include "recorded_stream.hpp"
 #include "robot_fixture.hpp"
 
 namespace delta::testing {
@@ -122,6 +123,57 @@ TEST_F(IkTeleopTest, ATargetOutOfReachIsRefusedWithTheReasonAndLocomotionStopsTh
   setpoint_.TakeLatest(sp);
   std::this_thread::sleep_for(200ms);
   EXPECT_FALSE(setpoint_.TakeLatest(sp)) << "no setpoints outside MANIPULATION";
+}
+
+}  // namespace
+}  // namespace delta::testing
+
+namespace delta::testing {
+namespace {
+
+// The joystick client against a recorded stream played in time through a FIFO: TeleopCommand at
+// its fixed rate, and the chords as requests on the supervisor's request topic.
+TEST(TeleopClientTest, PublishesAtItsRateAndSendsTheChordsAsRequests) {
+  teleop::Fifo fifo("client");
+  fifo.OpenReadWrite();
+  runtime::Participant p(TestDds(), {"teleop_client_test", ""});
+  runtime::Reader<msg::TeleopCommand> teleop(p, msg::topic::kTeleop, runtime::QosClass::kCommand, {512});
+  runtime::Reader<msg::ModeCommand> requests(p, msg::topic::kModeCommand, runtime::QosClass::kRequest);
+  std::vector<std::string> argv = {BinDir() + "/delta", "teleop",
+                                   "--device",          fifo.path(),
+                                   "--duration",        "3",
+                                   "--domain",          std::to_string(TestDomainId()),
+                                   "--partition",       TestDds().partition};
+  ChildProcess client(argv, TempPath("teleop_client.log"));
+  ASSERT_TRUE(WaitFor([&] { return requests.matched() > 0; }, 5s)) << client.Log();
+  std::vector<runtime::Received<msg::TeleopCommand>> got;
+  teleop.Take(got, 512);
+  got.clear();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const auto& r : teleop::RecordedRecords("ps4_kernel_chords.txt")) {
+    std::this_thread::sleep_until(t0 + std::chrono::milliseconds(r.time_ms));
+    fifo.Write(r.bytes);
+  }
+  std::this_thread::sleep_until(t0 + 1s);
+  teleop.Take(got, 512);
+  EXPECT_GE(got.size(), 40u) << "50 Hz over 1 s, whatever the pad sends";
+  EXPECT_LE(got.size(), 60u);
+  for (const auto& g : got) EXPECT_FALSE(g.value.deadman) << "chords only: no dead-man";
+  std::vector<delta_msg_ModeCommandKind> kinds;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        std::vector<runtime::Received<msg::ModeCommand>> rs;
+        requests.Take(rs, 16);
+        for (const auto& r : rs) {
+          EXPECT_STREQ(r.value.source, "teleop");
+          kinds.push_back(r.value.kind);
+        }
+        return kinds.size() >= 2;
+      },
+      3s))
+      << client.Log();
+  EXPECT_EQ(kinds, (std::vector<delta_msg_ModeCommandKind>{delta_msg_CMD_TAKEOFF, delta_msg_CMD_LAND}));
+  EXPECT_EQ(client.Wait(5s).value_or(-1), 0) << client.Log();
 }
 
 }  // namespace
