@@ -118,6 +118,11 @@ TEST_F(IkTeleopTest, ATargetOutOfReachIsRefusedWithTheReasonAndLocomotionStopsTh
   ASSERT_TRUE(WaitStatus(2, &st)) << host_->Log();
   EXPECT_FALSE(st.target_accepted);
   EXPECT_NE(std::string(st.reason).find("out of reach"), std::string::npos) << st.reason;
+  // The CLI says the same in words.
+  auto [rc, log] = RunCli({"ee", "0.3", "0", "2.5"});
+  EXPECT_EQ(rc, 1) << log;
+  EXPECT_NE(log.find("delta ee: refused: target refused: target (0.300, 2.500) m out of reach"), std::string::npos)
+      << log;
   SetMotion(delta_msg_MM_LOCOMOTION);
   ASSERT_TRUE(WaitFor([&] { return status_.TakeLatest(st) && !st.active; }, 5s));
   setpoint_.TakeLatest(sp);

@@ -11,6 +11,7 @@ add_executable(delta
   cmd_cmd.cpp
   cmd_scenario.cpp
   cmd_teleop.cpp
+  cmd_ee.cpp
   mode_request.cpp
   bench_fuzz.cpp
   message_printer.cpp)

@@ -20,4 +20,5 @@ int CmdSpinal(int argc, char** argv);
 int CmdCmd(int argc, char** argv);
 int CmdScenario(int argc, char** argv);
 int CmdTeleop(int argc, char** argv);
+int CmdEe(int argc, char** argv);
 }  // namespace delta::tools

@@ -38,6 +38,7 @@ inline constexpr std::array kVerbUsages{
     VerbUsage{"teleop",
               "teleop [--device /dev/input/jsN | --name NAME] [--layout ps4_kernel|ps4_ds4drv|auto] [--rate HZ] "
               "[--keyboard] [--duration S]"},
+    VerbUsage{"ee", "ee X Y Z [--world] [--velocity] [--yaw RAD] [--timeout S]"},
     VerbUsage{"spinal", "spinal messages"},
     VerbUsage{"analyze",
               "analyze tilt|joint-torque|payload|ee-force|alloc-bench|ik-bench [--out DIR] [--seed N] [--trials N]"},
