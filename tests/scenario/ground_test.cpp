@@ -119,5 +119,18 @@ TEST(DisturbanceScenario, RecoversFromPushesAboutRollAndPitch) {
   EXPECT_GT(m.Number("mean_power_W"), m.Number("mean_power_rest_W")) << "pushed, it works harder\n" << m.text();
 }
 
+// Whole-body IK on the ground in the twin: standing on an end link in MANIPULATION, the end
+// effector moved 10 cm forward and 10 cm up at 5 cm/s and held there.
+TEST(EeReachScenario, TheEndEffectorReachesItsTargetAndTheRobotStaysStanding) {
+  const std::string out = TempPath("ee_reach");
+  auto [rc, log] = RunCli({"scenario", "run", "ee-reach", "--container", "--out", out}, 150s);
+  ASSERT_EQ(rc, 0) << log;
+  const MetricsFile m(out + "/metrics.json");
+  EXPECT_TRUE(m.Flag("completed")) << m.text();
+  EXPECT_TRUE(m.Flag("stayed_standing")) << m.text();
+  EXPECT_LT(m.Number("ee_err_rms_m"), 0.02) << m.text();
+  EXPECT_NEAR(m.Number("time_to_complete_s"), 0.1414 / 0.05, 1.0) << "at the configured 5 cm/s" << m.text();
+}
+
 }  // namespace
 }  // namespace delta::testing

@@ -19,6 +19,7 @@ add_library(delta_scenario STATIC
   lockstep_backend.cpp
   realtime_backend.cpp
   rolling_scenarios.cpp
+  manipulation_scenarios.cpp
   safe_stop_scenario.cpp
   scenario_metrics.cpp
   scenario_session.cpp

@@ -19,8 +19,10 @@ SessionOptions GroundSessionOptions(const ScenarioOptions& opt) {
 
 namespace {
 
-SessionOptions WithEdits(SessionOptions so, const std::vector<std::pair<std::string, std::string>>& edits) {
+SessionOptions WithEdits(SessionOptions so, const std::vector<std::pair<std::string, std::string>>& edits,
+                         const std::string& lockstep_bringup) {
   so.replacements.insert(so.replacements.end(), edits.begin(), edits.end());
+  so.lockstep_bringup = lockstep_bringup;
   return so;
 }
 
@@ -28,11 +30,11 @@ SessionOptions WithEdits(SessionOptions so, const std::vector<std::pair<std::str
 
 GroundRun::GroundRun(const runtime::DdsConfig& dds, const std::string& out_dir, const std::string& name,
                      const ScenarioOptions& opt, const std::vector<std::pair<std::string, std::string>>& edits,
-                     const std::string& csv)
+                     const std::string& csv, const std::string& lockstep_bringup)
     : dir(out_dir),
       out(out_dir),
       csv_name(csv.empty() ? name : csv),
-      session(dds, WithEdits(GroundSessionOptions(opt), edits)),
+      session(dds, WithEdits(GroundSessionOptions(opt), edits, lockstep_bringup)),
       recorder(session, out_dir + "/" + csv_name + ".csv") {
   result.name = name;
 }

@@ -22,7 +22,8 @@ SessionOptions GroundSessionOptions(const ScenarioOptions& opt);
 // `edits` to the private bringup copy), the recorder writing OUT/<csv_name>.csv, the result.
 struct GroundRun {
   GroundRun(const runtime::DdsConfig& dds, const std::string& out, const std::string& name, const ScenarioOptions& opt,
-            const std::vector<std::pair<std::string, std::string>>& edits = {}, const std::string& csv_name = "");
+            const std::vector<std::pair<std::string, std::string>>& edits = {}, const std::string& csv_name = "",
+            const std::string& lockstep_bringup = "");
   // Halts the motors, adds the common metrics, plots OUT/<csv_name>.csv, writes metrics.json.
   void Finish();
   struct OutDir {

@@ -16,6 +16,7 @@ class MissionComponent final : public runtime::Component {
   void Declare(runtime::Declarations& d) override {
     mode_ = &d.Input<msg::ModeState>("mode", msg::topic::kModeState, {.required = false});
     status_ = &d.Input<msg::BoardStatus>("status", msg::topic::kBoardStatus, {.required = false});
+    ik_ = &d.Input<msg::IkStatus>("ik", msg::topic::kIkStatus, {.required = false});
     state_ = &d.Input<msg::RobotState>("state", msg::topic::kRobotState, {.required = false, .queue = 64});
     board_ = &d.Input<msg::ActuatorCommand>("board", msg::topic::kBoardCommand, {.required = false, .queue = 64});
     flight_ = &d.Input<msg::ActuatorCommand>("flight", msg::topic::kFlightCommand, {.required = false, .queue = 64});
@@ -26,6 +27,7 @@ class MissionComponent final : public runtime::Component {
     mocap_ = &d.Input<msg::MocapPose>("mocap", msg::topic::kMocapPose, {.required = false, .queue = 64});
     request_ = &d.Output<msg::ModeCommand>("request", msg::topic::kModeCommand);
     trajectory_ = &d.Output<msg::PoseSetpoint>("trajectory", msg::topic::kTrajectory);
+    ee_ = &d.Output<msg::EndEffectorTarget>("ee_target", msg::topic::kEndEffectorTarget);
     d.Step("mission", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 10ms});
   }
   uint32_t matched() const { return request_->matched(); }
@@ -35,6 +37,7 @@ class MissionComponent final : public runtime::Component {
     Inbox in;
     if (mode_->has_value()) in.mode = mode_->value();
     if (status_->has_value()) in.status = status_->value();
+    if (ik_->has_value()) in.ik = ik_->value();
     if (state_->has_value()) in.state = state_->value();
     for (const auto& s : state_->received()) in.states.push_back(s);
     for (const auto& c : board_->received()) in.board.push_back(c);
@@ -42,17 +45,18 @@ class MissionComponent final : public runtime::Component {
     for (const auto& g : diag_->received()) in.diagnostics.push_back(g);
     for (const auto& g : ground_diag_->received()) in.diagnostics.push_back(g);
     in.mocap_samples = mocap_->received().size();
-    std::vector<msg::ModeCommand> cmds;
-    std::vector<msg::PoseSetpoint> traj;
-    backend_->OnTick(ctx.now.seconds(), in, &cmds, &traj);
-    for (const auto& c : cmds) request_->Publish(c);
-    for (const auto& t : traj) trajectory_->Publish(t);
+    LockstepBackend::Outbox out;
+    backend_->OnTick(ctx.now.seconds(), in, &out);
+    for (const auto& c : out.cmds) request_->Publish(c);
+    for (const auto& t : out.traj) trajectory_->Publish(t);
+    for (const auto& t : out.ee) ee_->Publish(t);
     return runtime::StepStatus::Ok();
   }
 
   LockstepBackend* backend_;
   runtime::InputPort<msg::ModeState>* mode_ = nullptr;
   runtime::InputPort<msg::BoardStatus>* status_ = nullptr;
+  runtime::InputPort<msg::IkStatus>* ik_ = nullptr;
   runtime::InputPort<msg::RobotState>* state_ = nullptr;
   runtime::InputPort<msg::ActuatorCommand>* board_ = nullptr;
   runtime::InputPort<msg::ActuatorCommand>* flight_ = nullptr;
@@ -61,6 +65,7 @@ class MissionComponent final : public runtime::Component {
   runtime::InputPort<msg::MocapPose>* mocap_ = nullptr;
   runtime::OutputPort<msg::ModeCommand>* request_ = nullptr;
   runtime::OutputPort<msg::PoseSetpoint>* trajectory_ = nullptr;
+  runtime::OutputPort<msg::EndEffectorTarget>* ee_ = nullptr;
 };
 
 LockstepBackend::LockstepBackend(const runtime::DdsConfig& dds) {
@@ -93,8 +98,7 @@ void LockstepBackend::Release() {
   cv_.notify_all();
 }
 
-void LockstepBackend::OnTick(double now_s, const Inbox& arrived, std::vector<msg::ModeCommand>* cmds,
-                             std::vector<msg::PoseSetpoint>* traj) {
+void LockstepBackend::OnTick(double now_s, const Inbox& arrived, Outbox* out) {
   std::unique_lock l(mu_);
   if (!first_tick_) first_tick_ = std::chrono::steady_clock::now();
   now_s_ = now_s;
@@ -103,10 +107,8 @@ void LockstepBackend::OnTick(double now_s, const Inbox& arrived, std::vector<msg
   script_turn_ = true;
   cv_.notify_all();
   cv_.wait(l, [&] { return !script_turn_ || released_; });
-  cmds->swap(cmds_);
-  traj->swap(traj_);
-  cmds_.clear();
-  traj_.clear();
+  std::swap(*out, out_);
+  out_ = Outbox{};
 }
 
 double LockstepBackend::WallSinceFirstTick() {
@@ -137,12 +139,17 @@ void LockstepBackend::Collect(Inbox& in) {
 
 void LockstepBackend::Send(const msg::ModeCommand& c) {
   std::lock_guard l(mu_);
-  cmds_.push_back(c);
+  out_.cmds.push_back(c);
 }
 
 void LockstepBackend::Send(const msg::PoseSetpoint& s) {
   std::lock_guard l(mu_);
-  traj_.push_back(s);
+  out_.traj.push_back(s);
+}
+
+void LockstepBackend::Send(const msg::EndEffectorTarget& t) {
+  std::lock_guard l(mu_);
+  out_.ee.push_back(t);
 }
 
 bool LockstepBackend::SupervisorMatched() { return mission_ && mission_->matched() > 0; }

@@ -27,6 +27,7 @@ class LockstepBackend final : public SessionBackend {
   void Collect(Inbox& in) override;
   void Send(const msg::ModeCommand& c) override;
   void Send(const msg::PoseSetpoint& s) override;
+  void Send(const msg::EndEffectorTarget& t) override;
   bool SupervisorMatched() override;
   bool simulated_time() const override { return true; }
   double WallSinceFirstTick() override;
@@ -35,9 +36,14 @@ class LockstepBackend final : public SessionBackend {
 
  private:
   friend class MissionComponent;
+  // What the script sends, published by the mission tick.
+  struct Outbox {
+    std::vector<msg::ModeCommand> cmds;
+    std::vector<msg::PoseSetpoint> traj;
+    std::vector<msg::EndEffectorTarget> ee;
+  };
   // Called on the executor thread by the mission tick.
-  void OnTick(double now_s, const Inbox& arrived, std::vector<msg::ModeCommand>* cmds,
-              std::vector<msg::PoseSetpoint>* traj);
+  void OnTick(double now_s, const Inbox& arrived, Outbox* out);
 
   std::mutex mu_;
   std::condition_variable cv_;
@@ -45,8 +51,7 @@ class LockstepBackend final : public SessionBackend {
   double now_s_ = 0.0;
   std::optional<std::chrono::steady_clock::time_point> first_tick_;
   Inbox pending_;
-  std::vector<msg::ModeCommand> cmds_;
-  std::vector<msg::PoseSetpoint> traj_;
+  Outbox out_;
   MissionComponent* mission_ = nullptr;
   std::unique_ptr<runtime::Host> host_;
 };

@@ -19,7 +19,9 @@ RealtimeBackend::RealtimeBackend(const runtime::DdsConfig& dds)
     : participant_(dds, {"delta-scenario", ""}),
       cmd_(participant_, msg::topic::kModeCommand, msg::QosClass::kRequest),
       trajectory_(participant_, msg::topic::kTrajectory, msg::QosClass::kStream),
+      ee_(participant_, msg::topic::kEndEffectorTarget, msg::QosClass::kRequest),
       mode_(participant_, msg::topic::kModeState, msg::QosClass::kLatched),
+      ik_(participant_, msg::topic::kIkStatus, msg::QosClass::kLatched),
       status_(participant_, msg::topic::kBoardStatus, msg::QosClass::kLatched),
       state_(participant_, msg::topic::kRobotState, msg::QosClass::kStream, {256}),
       board_(participant_, msg::topic::kBoardCommand, msg::QosClass::kStream, {256}),
@@ -32,6 +34,7 @@ void RealtimeBackend::Wait() { std::this_thread::sleep_for(std::chrono::millisec
 
 void RealtimeBackend::Collect(Inbox& in) {
   mode_.TakeLatest(in.mode);
+  ik_.TakeLatest(in.ik);
   status_.TakeLatest(in.status);
   const size_t before = in.states.size();
   Drain(state_, in.states);

@@ -14,6 +14,7 @@ class RealtimeBackend final : public SessionBackend {
   void Collect(Inbox& in) override;
   void Send(const msg::ModeCommand& c) override { cmd_.Write(c); }
   void Send(const msg::PoseSetpoint& s) override { trajectory_.Write(s); }
+  void Send(const msg::EndEffectorTarget& t) override { ee_.Write(t); }
   bool SupervisorMatched() override { return cmd_.matched() > 0; }
   bool simulated_time() const override { return false; }
   double WallSinceFirstTick() override { return Now(); }
@@ -22,7 +23,9 @@ class RealtimeBackend final : public SessionBackend {
   runtime::Participant participant_;
   runtime::Writer<msg::ModeCommand> cmd_;
   runtime::Writer<msg::PoseSetpoint> trajectory_;
+  runtime::Writer<msg::EndEffectorTarget> ee_;
   runtime::Reader<msg::ModeState> mode_;
+  runtime::Reader<msg::IkStatus> ik_;
   runtime::Reader<msg::BoardStatus> status_;
   runtime::Reader<msg::RobotState> state_;
   runtime::Reader<msg::ActuatorCommand> board_, flight_;

@@ -40,6 +40,8 @@ inline std::vector<std::string> TwinEnvironment(const ScenarioOptions& opt, std:
 ScenarioResult RunHover(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 ScenarioResult RunCircle(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 ScenarioResult RunAerialTransform(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
+// Manipulation scenarios (manipulation_scenarios.cpp): ee_reach.
+ScenarioResult RunEeReach(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Failsafe scenarios (failsafe_scenarios.cpp): failsafe_mocap_loss.
 ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Ground scenarios (ground_scenarios.cpp): stand_up.

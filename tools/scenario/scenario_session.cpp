@@ -24,14 +24,16 @@ namespace {
 // simulator waits for ${lockstep_parties}: the stack's executors, and the scenario script
 // (`delta launch --extra-lockstep-parties 1`).
 std::unique_ptr<PrivateBringup> SessionBringup(bool lockstep, bool container, bool ground,
-                                               const std::string& realtime_file,
+                                               const std::string& realtime_file, const std::string& lockstep_file,
                                                const std::vector<std::pair<std::string, std::string>>& extra) {
   const std::string tag = "scenario_" + std::to_string(getpid());
   const std::string link = "/tmp/delta_spinal_" + tag;
   if (lockstep) {
     const std::string file =
-        SourceDir() + (ground ? (container ? "/bringup/sim_ground_container.yaml" : "/bringup/sim_ground.yaml")
-                              : (container ? "/bringup/sim_container.yaml" : "/bringup/sim.yaml"));
+        !lockstep_file.empty()
+            ? lockstep_file
+            : SourceDir() + (ground ? (container ? "/bringup/sim_ground_container.yaml" : "/bringup/sim_ground.yaml")
+                                    : (container ? "/bringup/sim_container.yaml" : "/bringup/sim.yaml"));
     std::vector<std::pair<std::string, std::string>> edits = {{"/tmp/delta_spinal_sim", link}};
     edits.insert(edits.end(), extra.begin(), extra.end());
     return std::make_unique<PrivateBringup>(file, edits, tag);
@@ -66,7 +68,7 @@ ScenarioSession::ScenarioSession(const runtime::DdsConfig& dds, const SessionOpt
     backend_ = std::make_unique<LockstepBackend>(dds);
   else
     backend_ = std::make_unique<RealtimeBackend>(dds);
-  bringup_ = SessionBringup(o.lockstep, o.container, o.ground, o.bringup, o.replacements);
+  bringup_ = SessionBringup(o.lockstep, o.container, o.ground, o.bringup, o.lockstep_bringup, o.replacements);
   std::vector<std::string> env = {"DELTA_SIM_SEED=" + std::to_string(o.seed)};
   env.insert(env.end(), o.env.begin(), o.env.end());
   stack_ = SpawnProcess(LaunchArgs(bringup_->path(), o.duration_s, o.lockstep, dds), env, -1);

@@ -27,6 +27,7 @@ struct SessionOptions {
   std::string bringup;     // real time: this file instead of bringup/sil_flight.yaml
   bool ground = false;     // lockstep with the ground allocator (bringup/sim_ground.yaml)
   std::vector<std::pair<std::string, std::string>> replacements;  // further edits of the private bringup copy
+  std::string lockstep_bringup;  // lockstep: this file instead of sim.yaml or its variants
 };
 
 class ScenarioSession {
@@ -51,6 +52,11 @@ class ScenarioSession {
   // Calls `each(t)` every 10 ms for `seconds`; stops early when `each` returns false.
   void RunFor(double seconds, const std::function<bool(double)>& each);
   void StreamTrajectory(const msg::PoseSetpoint& s) { backend_->Send(s); }
+  void SendEeTarget(const msg::EndEffectorTarget& t) { backend_->Send(t); }
+  const msg::IkStatus& ik_status() {
+    Poll();
+    return inbox_.ik;
+  }
   std::vector<double> joints();  // latest estimated joint angles
   const msg::RobotState& robot_state() {
     Poll();

@@ -14,6 +14,7 @@ struct Inbox {
   msg::ModeState mode{};
   msg::RobotState state{};
   msg::BoardStatus status{};
+  msg::IkStatus ik{};
   std::vector<msg::RobotState> states;
   std::vector<msg::ActuatorCommand> board, flight;
   std::vector<msg::AllocatorDiagnostics> diagnostics;  // flight and ground allocators
@@ -22,6 +23,7 @@ struct Inbox {
   void Append(const Inbox& more) {
     mode = more.mode;
     status = more.status;
+    ik = more.ik;
     state = more.state;
     states.insert(states.end(), more.states.begin(), more.states.end());
     board.insert(board.end(), more.board.begin(), more.board.end());
@@ -46,6 +48,7 @@ class SessionBackend {
   virtual void Collect(Inbox& in) = 0;  // appends what arrived, updates the latest values
   virtual void Send(const msg::ModeCommand& c) = 0;
   virtual void Send(const msg::PoseSetpoint& s) = 0;
+  virtual void Send(const msg::EndEffectorTarget& t) = 0;
   virtual bool SupervisorMatched() = 0;
   virtual bool simulated_time() const = 0;
   // Wall seconds since the first tick of the mission clock (the stack's start-up excluded).

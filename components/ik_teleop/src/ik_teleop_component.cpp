@@ -98,6 +98,7 @@ ik::RobotView IkTeleopComponent::View(runtime::Time now) const {
   // supervisor already is (the measured attitude lags it by the tracking error).
   const bool reference = reference_->valid(now) && reference_->value().baselink_rpy_valid;
   v.baselink_pitch_rad = reference ? reference_->value().rpy_WB_rad[1] : pitch_yaw.x();
+  v.measured_pitch_rad = pitch_yaw.x();
   v.yaw_rad = reference ? reference_->value().rpy_WB_rad[2] : pitch_yaw.y();
   if (m.flight_state == delta_msg_FS_HOVER) v.yaw_rad = 2.0 * std::atan2(s.q_WC[3], s.q_WC[0]);  // CoG frame yaw
   v.contact_valid = s.contact_valid;

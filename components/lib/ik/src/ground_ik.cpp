@@ -109,6 +109,10 @@ std::string GroundIk::CheckState(const GroundIkState& s) const {
   return "";
 }
 
+GroundIkState GroundIk::WithinBounds(const GroundIkState& s) const {
+  return {std::clamp(s.psi_rad, psi_lo_, psi_hi_), s.q.cwiseMax(config_.q_lower).cwiseMin(config_.q_upper)};
+}
+
 void GroundIk::Bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper) const {
   lower.resize(1 + chain_.joint_count());
   upper.resize(1 + chain_.joint_count());

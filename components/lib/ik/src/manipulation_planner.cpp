@@ -38,8 +38,11 @@ void ManipulationPlanner::Enter(Domain d, const RobotView& robot) {
   if (d == Domain::kGround) {
     const int last = desc_.link_count() - 1;
     ik_ = std::make_unique<GroundIk>(chain_, robot.contact_link, last - robot.contact_link, config_.ik);
-    state_ = ik_->FromBaselinkPitch(robot.baselink_pitch_rad, robot.q);
+    // The servos overshoot their targets a little: the IK starts from the nearest state in its range.
+    state_ = ik_->WithinBounds(ik_->FromBaselinkPitch(robot.baselink_pitch_rad, robot.q));
     ik_->SetAnchor(state_);
+    commanded_ = state_;
+    bias_ = Eigen::VectorXd::Zero(1 + state_.q.size());
     contact0_W_ = robot.contact_W;
     command_ = goal_ = Lift(ik_->EndEffector(state_));
     status_ = PlannerStatus{};
@@ -140,9 +143,24 @@ Eigen::Vector3d ManipulationPlanner::Motion(core::Time now, double dt, const Tel
   return d.norm() > 1e-12 ? Eigen::Vector3d(d.normalized() * step) : Eigen::Vector3d::Zero();
 }
 
-std::optional<PlannerSetpoint> ManipulationPlanner::GroundStep(core::Time now, double dt, const TeleopView& teleop) {
+void ManipulationPlanner::UpdateBias(double dt, const RobotView& robot) {
+  if (config_.bias_time_constant_s <= 0.0 || !std::isfinite(robot.measured_pitch_rad) || dt <= 0.0) return;
+  const GroundIkState m = ik_->FromBaselinkPitch(robot.measured_pitch_rad, robot.q);
+  Eigen::VectorXd off(bias_.size());
+  off << std::remainder(m.psi_rad - commanded_.psi_rad, 2 * M_PI), m.q - commanded_.q;
+  bias_ += (off - bias_) * std::min(1.0, dt / config_.bias_time_constant_s);
+  if (bias_.cwiseAbs().maxCoeff() > config_.max_bias_rad) {
+    bias_ *= config_.max_bias_rad / bias_.cwiseAbs().maxCoeff();
+    status_.reason = "the robot settles far from its commands: offset compensation limited to " +
+                     std::to_string(config_.max_bias_rad).substr(0, 4) + " rad";
+  }
+}
+
+std::optional<PlannerSetpoint> ManipulationPlanner::GroundStep(core::Time now, double dt, const TeleopView& teleop,
+                                                               const RobotView& robot) {
+  UpdateBias(dt, robot);
   const Eigen::Vector3d next = command_ + Motion(now, dt, teleop);
-  const double pitch_before = ik_->BaselinkPitch(state_);
+  const double pitch_before = ik_->BaselinkPitch(commanded_);
   if ((next - command_).norm() > 0.0) {
     // One descent from where the robot is: continuity, no jump to another branch of the IK.
     const GroundIkResult r = ik_->Descend(state_, Eigen::Vector2d(next.x(), next.z()));
@@ -166,8 +184,15 @@ std::optional<PlannerSetpoint> ManipulationPlanner::GroundStep(core::Time now, d
   yaw_ += yaw_rate_ * dt;
   PlannerSetpoint s;
   s.domain = Domain::kGround;
-  s.q = state_.q;
-  s.baselink_pitch_rad = ik_->BaselinkPitch(state_);
+  // The command is where the IK has the robot less the offset it settles at; the joints stay in
+  // the IK's range (the compensation stops at its ends).
+  Eigen::VectorXd lo, hi;
+  ik_->Bounds(lo, hi);
+  commanded_.psi_rad = state_.psi_rad - bias_[0];
+  commanded_.q =
+      (state_.q - bias_.tail(bias_.size() - 1)).cwiseMax(lo.tail(lo.size() - 1)).cwiseMin(hi.tail(hi.size() - 1));
+  s.q = commanded_.q;
+  s.baselink_pitch_rad = ik_->BaselinkPitch(commanded_);
   s.pitch_rate_radps = dt > 0 ? (s.baselink_pitch_rad - pitch_before) / dt : 0.0;
   s.yaw_rad = yaw_;
   s.yaw_rate_radps = yaw_rate_;
@@ -221,7 +246,7 @@ std::optional<PlannerSetpoint> ManipulationPlanner::Step(core::Time now, const R
     Accept(*pending_);
     pending_.reset();
   }
-  auto s = domain_ == Domain::kGround ? GroundStep(now, dt, teleop) : FlightStep(now, dt, teleop);
+  auto s = domain_ == Domain::kGround ? GroundStep(now, dt, teleop, robot) : FlightStep(now, dt, teleop);
   status_.goal = goal_;
   status_.command = command_;
   return s;

@@ -80,6 +80,8 @@ class GroundIk {
   // Height above the floor clearance of each link's lowest point (arcs of the other links, free
   // ends of all): negative where a link would touch the floor.
   Eigen::VectorXd Clearances(const GroundIkState& s) const;
+  // The nearest state within the bounds (a measured joint a little past its limit).
+  GroundIkState WithinBounds(const GroundIkState& s) const;
   // The bounds of [psi, q]: the contact's arc span and the joint range.
   void Bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper) const;
 

@@ -6,6 +6,7 @@
 // or a CoG position, yaw and the held joints in flight. Targets out of reach, out of the links'
 // plane or not finite are refused with the reason, never clamped; joint and pitch rates are
 // limited by scaling the step (the end effector lags, its path is kept).
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -25,7 +26,8 @@ enum class Domain { kNone, kGround, kFlight };
 struct RobotView {
   bool valid = false;
   Eigen::VectorXd q;
-  double baselink_pitch_rad = 0.0, yaw_rad = 0.0;
+  double baselink_pitch_rad = 0.0, yaw_rad = 0.0;  // the supervisor's reference (entry)
+  double measured_pitch_rad = NAN;                 // the estimate (NaN: unknown)
   bool contact_valid = false;
   int contact_link = -1;
   Eigen::Vector3d contact_W = Eigen::Vector3d::Zero();
@@ -58,7 +60,12 @@ struct PlannerConfig {
   double pitch_rate_radps = 0.3;     // the baselink's
   double velocity_timeout_s = 0.5;   // a velocity target ends after this silence
   double plane_tolerance_m = 0.02;   // a world target may lie this far out of the links' plane
-  int flight_ee_link = -1;           // in flight: whose free end (-1: the last link)
+  // The robot settles a little off its commands (the pitch under the ground controller, the
+  // servos under load): that offset, low-passed with this time constant, is added to the
+  // commands so that the end effector lands where the IK puts it (0: off).
+  double bias_time_constant_s = 1.0;
+  double max_bias_rad = 0.15;
+  int flight_ee_link = -1;  // in flight: whose free end (-1: the last link)
   GroundIkConfig ik;
 };
 
@@ -98,7 +105,8 @@ class ManipulationPlanner {
   // The end-effector command's motion this tick (plane or world), from teleop, a velocity target
   // or the approach to the goal.
   Eigen::Vector3d Motion(core::Time now, double dt, const TeleopView& teleop);
-  std::optional<PlannerSetpoint> GroundStep(core::Time now, double dt, const TeleopView& teleop);
+  std::optional<PlannerSetpoint> GroundStep(core::Time now, double dt, const TeleopView& teleop,
+                                            const RobotView& robot);
   std::optional<PlannerSetpoint> FlightStep(core::Time now, double dt, const TeleopView& teleop);
   Eigen::Vector3d ToPlane(const Eigen::Vector3d& p_W) const;
   Eigen::Vector3d FlightEndEffectorOffset();  // in the CoG frame rotated by yaw only
@@ -111,7 +119,10 @@ class ManipulationPlanner {
   Domain domain_ = Domain::kNone;
   std::optional<EeRequest> pending_;
   PlannerStatus status_;
-  GroundIkState state_;
+  GroundIkState state_;      // where the IK has the robot (what it is commanded to reach)
+  Eigen::VectorXd bias_;     // [psi, q]: measured minus commanded, low-passed
+  GroundIkState commanded_;  // what was sent last
+  void UpdateBias(double dt, const RobotView& robot);
   Eigen::Vector3d goal_ = Eigen::Vector3d::Zero(), command_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();
   core::Time velocity_until_{}, last_{};

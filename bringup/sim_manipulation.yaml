@@ -1,0 +1,11 @@
+# The ground stack plus the IK/teleop component in the SIL twin, in lockstep simulated time:
+# sim_ground.yaml with a seventh process. Used by the manipulation scenarios (`delta scenario run
+# ee-reach`), which send end-effector targets and read delta/ik/status.
+include: sim_ground.yaml
+processes:
+  ik:
+    host: onboard
+    depends_on: [estimator]
+    components: [{type: ik_teleop, name: ik_teleop}]
+    executors:
+      plan: {members: [ik_teleop]}
