@@ -1,6 +1,7 @@
 #include "delta/ik/ground_ik.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -68,10 +69,10 @@ Eigen::Vector2d GroundIk::EndEffector(const GroundIkState& s) const {
 
 Eigen::Vector2d GroundIk::ContactPoint(const GroundIkState& s) const { return {Place(s).o_P.x(), 0.0}; }
 
-Eigen::MatrixXd GroundIk::Jacobian(const GroundIkState& s) const {
+SmallMatrix GroundIk::Jacobian(const GroundIkState& s) const {
   const Frame f = Place(s);
   const Eigen::Vector2d p = f.ToP(chain_.FreeEnd(f.pose, ee_));
-  Eigen::MatrixXd J(2, 1 + chain_.joint_count());
+  SmallMatrix J(2, 1 + chain_.joint_count());
   J.col(0) = Perp(p - Eigen::Vector2d(f.o_P.x(), 0.0));
   // Joint j turns link j+1 against link j; with the contacting link held, the end effector's
   // side turns by +dq (contact on link 1) or -dq (contact on the last link) about the joint.
@@ -100,7 +101,7 @@ std::string GroundIk::CheckState(const GroundIkState& s) const {
       return Fmt("joint %.0f at %.3f rad outside its range %.3f..", j + 1.0, s.q[j], config_.q_lower[j]) +
              Fmt("%.3f rad", config_.q_upper[j]);
   }
-  const Eigen::VectorXd c = Clearances(s);
+  const VarVector c = Clearances(s);
   for (int i = 0; i < chain_.link_count(); ++i) {
     if (c[i] < 0)
       return Fmt("link %.0f would come within %.3f m of the floor (needs %.3f m)", i + 1.0,
@@ -120,9 +121,9 @@ void GroundIk::Bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper) const {
   upper << psi_hi_, config_.q_upper;
 }
 
-Eigen::VectorXd GroundIk::Clearances(const GroundIkState& s) const {
+VarVector GroundIk::Clearances(const GroundIkState& s) const {
   const Frame f = Place(s);
-  Eigen::VectorXd out(chain_.link_count());
+  VarVector out(chain_.link_count());
   for (int i = 0; i < chain_.link_count(); ++i) {
     const PlanarLink& l = chain_.link(i);
     double lowest = f.ToP(chain_.FreeEnd(f.pose, i)).y();
@@ -140,14 +141,14 @@ Eigen::VectorXd GroundIk::Clearances(const GroundIkState& s) const {
   return out;
 }
 
-Eigen::VectorXd GroundIk::Step(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& lo,
-                               const Eigen::VectorXd& hi, double lambda) const {
+VarVector GroundIk::Step(const SmallMatrix& A, const VarVector& b, const VarVector& lo, const VarVector& hi,
+                         double lambda) const {
   const Eigen::Index n = A.cols();
-  Eigen::VectorXd dx = Eigen::VectorXd::Zero(n);
+  VarVector dx = VarVector::Zero(n);
   std::vector<bool> fixed(static_cast<size_t>(n), false);
   for (Eigen::Index pass = 0; pass <= n; ++pass) {
     // Damped least squares on the free variables for what the clamped ones leave of b.
-    Eigen::VectorXd rest = b;
+    VarVector rest = b;
     std::vector<Eigen::Index> free;
     for (Eigen::Index i = 0; i < n; ++i) {
       if (fixed[static_cast<size_t>(i)])
@@ -157,10 +158,10 @@ Eigen::VectorXd GroundIk::Step(const Eigen::MatrixXd& A, const Eigen::VectorXd& 
     }
     if (free.empty()) break;
     const Eigen::Index m = static_cast<Eigen::Index>(free.size());
-    Eigen::MatrixXd Af(A.rows(), m);
+    SmallMatrix Af(A.rows(), m);
     for (Eigen::Index k = 0; k < m; ++k) Af.col(k) = A.col(free[static_cast<size_t>(k)]);
-    const Eigen::MatrixXd H = Af.transpose() * Af + lambda * lambda * Eigen::MatrixXd::Identity(m, m);
-    const Eigen::VectorXd dxf = H.ldlt().solve(Af.transpose() * rest);
+    const SmallMatrix H = Af.transpose() * Af + lambda * lambda * SmallMatrix::Identity(m, m);
+    const VarVector dxf = H.ldlt().solve(Af.transpose() * rest);
     // Clamp the variable that overshoots its bound most and redistribute the rest.
     Eigen::Index worst = -1;
     double worst_excess = 0.0;
@@ -177,30 +178,31 @@ Eigen::VectorXd GroundIk::Step(const Eigen::MatrixXd& A, const Eigen::VectorXd& 
   return dx;
 }
 
-Eigen::VectorXd GroundIk::ConstrainedStep(const Eigen::VectorXd& x, const Eigen::MatrixXd& J, const Eigen::Vector2d& e,
-                                          const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, double lambda) const {
+VarVector GroundIk::ConstrainedStep(const VarVector& x, const SmallMatrix& J, const Eigen::Vector2d& e,
+                                    const VarVector& lo, const VarVector& hi, double lambda) const {
   const Eigen::Index n = x.size();
-  auto state_of = [&](const Eigen::VectorXd& v) { return GroundIkState{v[0], v.tail(n - 1)}; };
-  const Eigen::VectorXd c0 = Clearances(state_of(x));
-  Eigen::MatrixXd grad(c0.size(), n);  // d clearance / dx by forward differences, when needed
-  std::vector<bool> have_grad(static_cast<size_t>(c0.size()), false), active(have_grad);
-  Eigen::MatrixXd A = J;
-  Eigen::VectorXd b = e;
-  Eigen::VectorXd dx = Step(A, b, lo, hi, lambda);
+  auto state_of = [&](const VarVector& v) { return GroundIkState{v[0], v.tail(n - 1)}; };
+  const VarVector c0 = Clearances(state_of(x));
+  SmallMatrix grad(c0.size(), n);  // d clearance / dx by forward differences, once, when needed
+  bool have_grad = false;
+  std::array<bool, kMaxLinks> active{};
+  SmallMatrix A = J;
+  VarVector b = e;
+  VarVector dx = Step(A, b, lo, hi, lambda);
   for (int pass = 0; pass < c0.size(); ++pass) {
     bool added = false;
     for (Eigen::Index i = 0; i < c0.size(); ++i) {
       if (active[static_cast<size_t>(i)]) continue;
-      if (!have_grad[static_cast<size_t>(i)]) {
-        // No point of the robot moves more than ~2 m per radian of any variable (1.6 m of links and
-        // the rolling): a link further off the floor than that cannot reach it in this step.
-        if (c0[i] > 2.0 * dx.cwiseAbs().sum()) continue;
+      // No point of the robot moves more than ~2 m per radian of any variable (1.6 m of links and
+      // the rolling): a link further off the floor than that cannot reach it in this step.
+      if (c0[i] > 2.0 * dx.cwiseAbs().sum()) continue;
+      if (!have_grad) {
         for (Eigen::Index v = 0; v < n; ++v) {
-          Eigen::VectorXd xh = x;
+          VarVector xh = x;
           xh[v] += 1e-7;
-          grad(i, v) = (Clearances(state_of(xh))[i] - c0[i]) / 1e-7;
+          grad.col(v) = (Clearances(state_of(xh)) - c0) / 1e-7;
         }
-        have_grad[static_cast<size_t>(i)] = true;
+        have_grad = true;
       }
       if (c0[i] + grad.row(i).dot(dx) >= 0.0) continue;
       // Keep the link on the clearance: a row, weighted above the target's.
@@ -228,29 +230,32 @@ GroundIkResult GroundIk::Descend(const GroundIkState& start, const Eigen::Vector
     return r;
   }
   const Eigen::Index n = 1 + chain_.joint_count();
-  Eigen::VectorXd lower, upper;
-  Bounds(lower, upper);
-  Eigen::VectorXd x(n);
+  Eigen::VectorXd lower_d, upper_d;
+  Bounds(lower_d, upper_d);
+  const VarVector lower = lower_d, upper = upper_d;
+  VarVector x(n);
   x << start.psi_rad, start.q;
   x = x.cwiseMax(lower).cwiseMin(upper);
-  auto state_of = [&](const Eigen::VectorXd& v) { return GroundIkState{v[0], v.tail(n - 1)}; };
+  auto state_of = [&](const VarVector& v) { return GroundIkState{v[0], v.tail(n - 1)}; };
   double lambda = config_.damping;
   int slow = 0;
   Eigen::Vector2d e = target - EndEffector(state_of(x));
+  VarVector c_x = Clearances(state_of(x));
   while (r.iterations < config_.max_iterations && e.norm() > config_.tolerance_m) {
     ++r.iterations;
-    const Eigen::MatrixXd J = Jacobian(state_of(x));
-    const Eigen::VectorXd lo = (lower - x).cwiseMax(-config_.max_step_rad);
-    const Eigen::VectorXd hi = (upper - x).cwiseMin(config_.max_step_rad);
-    const Eigen::VectorXd x_new = x + ConstrainedStep(x, J, e, lo, hi, lambda);
+    const SmallMatrix J = Jacobian(state_of(x));
+    const VarVector lo = (lower - x).cwiseMax(-config_.max_step_rad);
+    const VarVector hi = (upper - x).cwiseMin(config_.max_step_rad);
+    const VarVector x_new = x + ConstrainedStep(x, J, e, lo, hi, lambda);
     const Eigen::Vector2d e_new = target - EndEffector(state_of(x_new));
     // Accepted when it brings the end effector closer without taking a link into the floor.
-    const bool clear = (Clearances(state_of(x_new)).array() >= Clearances(state_of(x)).array().min(0.0) - 1e-9).all();
+    const VarVector c_new = Clearances(state_of(x_new));
+    const bool clear = (c_new.array() >= c_x.array().min(0.0) - 1e-9).all();
     if (clear && e_new.norm() < e.norm()) {
       // Crawling far from the target (under 5 % per step, three times running): a local minimum
       // against a bound or the floor; leave it to a restart instead of spending the iterations.
       slow = e_new.norm() > 0.95 * e.norm() && e_new.norm() > 10.0 * config_.tolerance_m ? slow + 1 : 0;
-      x = x_new, e = e_new;
+      x = x_new, e = e_new, c_x = c_new;
       lambda = std::max(lambda / 3.0, 1e-6);
       if (slow >= 3) break;
     } else if ((lambda *= 10.0) > 1e2) {
@@ -278,23 +283,28 @@ GroundIkResult GroundIk::Solve(const GroundIkState& start, const Eigen::Vector2d
   if (best.ok || !config_.restarts || bad_input) return best;
   int iterations = best.iterations;
   const Eigen::Index nq = chain_.joint_count();
+  // The seeds spread over the bounds, tried nearest first (by where they put the end effector):
+  // the first one usually converges.
+  std::array<std::pair<double, GroundIkState>, 18> seeds;
+  size_t k = 0;
   for (const double fp : {0.5, 0.2, 0.8}) {
     for (const double fq : {0.25, 0.75, 0.5}) {
       for (const double fr : {0.75, 0.25}) {
-        GroundIkState seed{psi_lo_ + fp * (psi_hi_ - psi_lo_), Eigen::VectorXd(nq)};
+        GroundIkState seed{psi_lo_ + fp * (psi_hi_ - psi_lo_), VarVector(nq)};
         for (Eigen::Index j = 0; j < nq; ++j) {
           const double f = j % 2 == 0 ? fq : fr;
           seed.q[j] = config_.q_lower[j] + f * (config_.q_upper[j] - config_.q_lower[j]);
         }
-        GroundIkResult r = Descend(seed, target);
-        iterations += r.iterations;
-        if (r.ok || r.residual_m < best.residual_m) best = std::move(r);
-        if (best.ok) {
-          best.iterations = iterations;
-          return best;
-        }
+        seeds[k++] = {(EndEffector(seed) - target).squaredNorm(), seed};
       }
     }
+  }
+  std::stable_sort(seeds.begin(), seeds.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [distance, seed] : seeds) {
+    GroundIkResult r = Descend(seed, target);
+    iterations += r.iterations;
+    if (r.ok || r.residual_m < best.residual_m) best = std::move(r);
+    if (best.ok) break;
   }
   best.iterations = iterations;
   return best;

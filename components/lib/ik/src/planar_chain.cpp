@@ -14,6 +14,9 @@ Eigen::Matrix2d Rot2(double a) {
 }
 
 PlanarChain::PlanarChain(const model::RobotDescription& d) : baselink_(d.baselink) {
+  if (d.link_count() > kMaxLinks)
+    throw std::invalid_argument("PlanarChain: " + std::to_string(d.link_count()) + " links, at most " +
+                                std::to_string(kMaxLinks));
   for (const auto& l : d.links) {
     PlanarLink p;
     p.length_m = l.length_m;
@@ -25,13 +28,11 @@ PlanarChain::PlanarChain(const model::RobotDescription& d) : baselink_(d.baselin
   }
 }
 
-void PlanarChain::Pose(const Eigen::VectorXd& q, PlanarPose& pose) const {
+void PlanarChain::Pose(const Eigen::Ref<const Eigen::VectorXd>& q, PlanarPose& pose) const {
   if (q.size() != joint_count())
     throw std::invalid_argument("PlanarChain::Pose: expected " + std::to_string(joint_count()) + " joint angles, got " +
                                 std::to_string(q.size()));
   const size_t n = links_.size(), b = static_cast<size_t>(baselink_);
-  pose.origin.resize(n);
-  pose.angle_rad.resize(n);
   pose.origin[b].setZero();
   pose.angle_rad[b] = 0.0;
   // As model::ComputeKinematics: X_{i+1} = X_i Trans(length_i, 0, 0) Rz(q_i).

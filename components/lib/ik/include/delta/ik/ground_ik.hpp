@@ -26,7 +26,7 @@ namespace delta::ik {
 
 struct GroundIkState {
   double psi_rad = 0.0;  // the contacting link's angle in P (CCW from x, towards z)
-  Eigen::VectorXd q;     // joint angles
+  VarVector q;           // joint angles
 };
 
 struct GroundIkConfig {
@@ -62,7 +62,7 @@ class GroundIk {
   Eigen::Vector2d EndEffector(const GroundIkState& s) const;
   Eigen::Vector2d ContactPoint(const GroundIkState& s) const;
   // d EndEffector / d [psi, q] (2 x (1 + joints)).
-  Eigen::MatrixXd Jacobian(const GroundIkState& s) const;
+  SmallMatrix Jacobian(const GroundIkState& s) const;
 
   // The state from the baselink's pitch (R_WB = Rz(yaw) Ry(pitch) Rx(pi/2) standing) and back.
   GroundIkState FromBaselinkPitch(double pitch_rad, const Eigen::VectorXd& q) const;
@@ -79,7 +79,7 @@ class GroundIk {
 
   // Height above the floor clearance of each link's lowest point (arcs of the other links, free
   // ends of all): negative where a link would touch the floor.
-  Eigen::VectorXd Clearances(const GroundIkState& s) const;
+  VarVector Clearances(const GroundIkState& s) const;
   // The nearest state within the bounds (a measured joint a little past its limit).
   GroundIkState WithinBounds(const GroundIkState& s) const;
   // The bounds of [psi, q]: the contact's arc span and the joint range.
@@ -92,12 +92,12 @@ class GroundIk {
  private:
   struct Frame;  // the chain placed in P for one state
   Frame Place(const GroundIkState& s) const;
-  Eigen::VectorXd Step(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& lo,
-                       const Eigen::VectorXd& hi, double lambda) const;
+  VarVector Step(const SmallMatrix& A, const VarVector& b, const VarVector& lo, const VarVector& hi,
+                 double lambda) const;
   // The step for the target error `e`, with the clearances of links predicted to cross the floor
   // added as rows (an active set, rebuilt every iteration).
-  Eigen::VectorXd ConstrainedStep(const Eigen::VectorXd& x, const Eigen::MatrixXd& J, const Eigen::Vector2d& e,
-                                  const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, double lambda) const;
+  VarVector ConstrainedStep(const VarVector& x, const SmallMatrix& J, const Eigen::Vector2d& e, const VarVector& lo,
+                            const VarVector& hi, double lambda) const;
 
   const PlanarChain& chain_;
   int contact_, ee_;

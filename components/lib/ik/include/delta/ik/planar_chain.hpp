@@ -7,6 +7,7 @@
 // Plane coordinates are the baselink frame's (x, y): link i's origin is its joint towards the
 // baselink side (link 1's origin is its free tip), x along the link. Angles are CCW from the
 // baselink's x axis.
+#include <array>
 #include <vector>
 
 #include <Eigen/Core>
@@ -23,9 +24,15 @@ struct PlanarLink {
 };
 
 // Poses of the links in the baselink plane for joint angles q.
+inline constexpr int kMaxLinks = 8;  // the paper's Appendix A goes to 7
+// Fixed-capacity vectors and matrices (no heap in the IK's inner loop): variables [psi, q] (at
+// most kMaxLinks), rows of the step (2 + one per link), clearances (one per link).
+using VarVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 2 + kMaxLinks, 1>;
+using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2 + kMaxLinks, kMaxLinks>;
+
 struct PlanarPose {
-  std::vector<Eigen::Vector2d> origin;  // link origins
-  std::vector<double> angle_rad;        // link x axes
+  std::array<Eigen::Vector2d, kMaxLinks> origin;  // link origins
+  std::array<double, kMaxLinks> angle_rad;        // link x axes
 };
 
 class PlanarChain {
@@ -37,8 +44,8 @@ class PlanarChain {
   int baselink() const { return baselink_; }
   const PlanarLink& link(int i) const { return links_[static_cast<size_t>(i)]; }
 
-  // Fills `pose` (resized once) for joint angles q (size joint_count()).
-  void Pose(const Eigen::VectorXd& q, PlanarPose& pose) const;
+  // Fills `pose` for joint angles q (size joint_count()).
+  void Pose(const Eigen::Ref<const Eigen::VectorXd>& q, PlanarPose& pose) const;
   // A point given in link i's (x, y), in the baselink plane.
   static Eigen::Vector2d InPlane(const PlanarPose& pose, int link, const Eigen::Vector2d& p_L);
   // Link i's far end: its tip for the first link (its origin), the end of the last link.
