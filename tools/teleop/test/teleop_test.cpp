@@ -25,6 +25,7 @@ struct Played {
   const PadLayout* layout = nullptr;
 };
 
+// `layouts` must outlive the result (it points to the chosen layout).
 Played Play(const std::string& file, const std::vector<PadLayout>& layouts) {
   Fifo fifo(file);
   JoystickDevice dev;
@@ -90,7 +91,8 @@ TEST(JoystickTest, ABadLayoutFileIsNamedWithTheKey) {
 }
 
 TEST(JoystickTest, AStickHeldAtStartDoesNothingUntilItMovesAndL1IsTheDeadMan) {
-  const Played p = Play("ps4_kernel_sticks.txt", Layouts());
+  const auto layouts = Layouts();  // outlives the layout the played stream points to
+  const Played p = Play("ps4_kernel_sticks.txt", layouts);
   ASSERT_EQ(p.layout->name, "ps4_kernel") << "from the INIT burst's counts";
   ASSERT_GE(p.frames.size(), 5u);
   EXPECT_TRUE(p.frames[0].deadman) << "L1 pressed";
@@ -101,15 +103,17 @@ TEST(JoystickTest, AStickHeldAtStartDoesNothingUntilItMovesAndL1IsTheDeadMan) {
 }
 
 TEST(JoystickTest, ChordsFireOnceWhenTheyCloseInEitherLayout) {
+  const auto layouts = Layouts();
   for (const char* file : {"ps4_kernel_chords.txt", "ps4_ds4drv_chords.txt"}) {
-    const Played p = Play(file, Layouts());
+    const Played p = Play(file, layouts);
     EXPECT_EQ(AllRequests(p), (std::vector<PadRequest>{PadRequest::kTakeoff, PadRequest::kLand})) << file;
     for (const auto& f : p.frames) EXPECT_FALSE(f.deadman) << "chords move nothing";
   }
 }
 
 TEST(JoystickTest, GarbageIsIgnoredAndCountedATornRecordWaits) {
-  const Played p = Play("garbage.txt", Layouts());
+  const auto layouts = Layouts();
+  const Played p = Play("garbage.txt", layouts);
   EXPECT_EQ(p.pad.ignored(), 2u);
   ASSERT_EQ(p.frames.size(), 3u) << "two ignored records and L1; the torn one waits for its rest";
   EXPECT_FALSE(p.frames[1].deadman);
