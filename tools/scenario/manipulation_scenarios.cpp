@@ -43,15 +43,17 @@ struct Plane {
 // Rolls slowly until an end link carries the robot (the IK reaches with the other end link),
 // then stops; false with the reason.
 bool OntoAnEndLink(ScenarioSession& s, FlightRecorder& rec, std::string* why) {
-  auto on_end = [&] {
+  // Within `margin` of the middle of an end link's arc; the roll stops well inside (0.15 rad) so
+  // that the wheel settling back after the stop stays within the accepted 0.4 rad.
+  auto on_end = [&](double margin) {
     const auto& st = s.robot_state();
-    return st.contact_valid && st.contact_link != 1 && std::abs(st.contact_arc_angle_rad - M_PI / 2) < 0.4;
+    return st.contact_valid && st.contact_link != 1 && std::abs(st.contact_arc_angle_rad - M_PI / 2) < margin;
   };
-  if (!on_end()) {
+  if (!on_end(0.4)) {
     if (!s.Request(delta_msg_CMD_ROLL, {0.3, 0.0}, why)) return false;
     s.RunFor(15.0, [&](double t) {
       rec.Pump(t);
-      return !on_end();
+      return !on_end(0.15);
     });
     if (!s.Request(delta_msg_CMD_ROLL, {0.0, 0.0}, why)) return false;
     s.RunFor(2.0, [&](double t) {
@@ -59,8 +61,8 @@ bool OntoAnEndLink(ScenarioSession& s, FlightRecorder& rec, std::string* why) {
       return true;
     });
   }
-  if (!on_end()) *why = "no end link came onto the ground within 15 s of rolling";
-  return on_end();
+  if (!on_end(0.4)) *why = "no end link came onto the ground within 15 s of rolling";
+  return on_end(0.4);
 }
 
 }  // namespace
