@@ -19,6 +19,7 @@
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"
 #include "mode_request.hpp"
+#include "request_answer.hpp"
 #include "usage.hpp"
 
 namespace delta::tools {
@@ -73,32 +74,28 @@ int SendAndAwait(const Args& a, const std::string& verb, delta_msg_ModeCommandKi
   runtime::Writer<msg::ModeCommand> w(p, msg::topic::kModeCommand, msg::QosClass::kRequest);
   runtime::Reader<msg::ModeState> state(p, msg::topic::kModeState, msg::QosClass::kLatched);
   const double timeout = a.GetDouble("--timeout", 3.0);
-  const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  while (w.matched() == 0 && elapsed() < timeout) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  if (w.matched() == 0) {
+  const Deadline deadline(timeout);
+  if (!WaitMatched(w, deadline)) {
     std::fprintf(stderr, "delta cmd: no mode supervisor on domain %d\n", p.config().domain_id);
     return 1;
   }
   const msg::ModeCommand c =
       MakeModeCommand(kind, values, "cli", static_cast<uint32_t>(getpid()) * 100u + static_cast<uint32_t>(kind));
   w.Write(c);
-  msg::ModeState s{};
-  while (elapsed() < timeout) {
-    if (state.TakeLatest(s) && s.last_request_id == c.request_id) {
-      if (!s.last_request_accepted) {
-        std::fprintf(stderr, "delta cmd %s: refused: %s\n", verb.c_str(), s.last_request_error);
-        return 1;
-      }
-      std::printf("%s accepted; flight state %s, ground mode %s (%s)\n", verb.c_str(),
-                  std::string(msg::EnumName(s.flight_state)).c_str(), std::string(msg::EnumName(s.ground_mode)).c_str(),
-                  s.last_transition_reason);
-      return 0;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const auto s =
+      AwaitAnswer(state, deadline, [&](const msg::ModeState& m) { return m.last_request_id == c.request_id; });
+  if (!s) {
+    std::fprintf(stderr, "delta cmd %s: no answer within %.1f s\n", verb.c_str(), timeout);
+    return 1;
   }
-  std::fprintf(stderr, "delta cmd %s: no answer within %.1f s\n", verb.c_str(), timeout);
-  return 1;
+  if (!s->last_request_accepted) {
+    std::fprintf(stderr, "delta cmd %s: refused: %s\n", verb.c_str(), s->last_request_error);
+    return 1;
+  }
+  std::printf("%s accepted; flight state %s, ground mode %s (%s)\n", verb.c_str(),
+              std::string(msg::EnumName(s->flight_state)).c_str(), std::string(msg::EnumName(s->ground_mode)).c_str(),
+              s->last_transition_reason);
+  return 0;
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"
+#include "request_answer.hpp"
 #include "usage.hpp"
 
 namespace delta::tools {
@@ -41,28 +42,23 @@ int CmdEe(int argc, char** argv) {
   runtime::Writer<msg::EndEffectorTarget> w(p, msg::topic::kEndEffectorTarget, msg::QosClass::kRequest);
   runtime::Reader<msg::IkStatus> status(p, msg::topic::kIkStatus, msg::QosClass::kLatched);
   const double timeout = a.GetDouble("--timeout", 3.0);
-  const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  while (w.matched() == 0 && elapsed() < timeout) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  if (w.matched() == 0) {
+  const Deadline deadline(timeout);
+  if (!WaitMatched(w, deadline)) {
     std::fprintf(stderr, "delta ee: no IK/teleop component on domain %d\n", p.config().domain_id);
     return 1;
   }
   w.Write(t);
-  msg::IkStatus s{};
-  while (elapsed() < timeout) {
-    if (status.TakeLatest(s) && s.target_id == t.target_id) {
-      if (!s.target_accepted) {
-        std::fprintf(stderr, "delta ee: refused: %s\n", s.reason);
-        return 1;
-      }
-      std::printf("accepted: %s\n", s.reason);
-      return 0;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const auto s = AwaitAnswer(status, deadline, [&](const msg::IkStatus& m) { return m.target_id == t.target_id; });
+  if (!s) {
+    std::fprintf(stderr, "delta ee: no answer within %.1f s\n", timeout);
+    return 1;
   }
-  std::fprintf(stderr, "delta ee: no answer within %.1f s\n", timeout);
-  return 1;
+  if (!s->target_accepted) {
+    std::fprintf(stderr, "delta ee: refused: %s\n", s->reason);
+    return 1;
+  }
+  std::printf("accepted: %s\n", s->reason);
+  return 0;
 }
 
 }  // namespace delta::tools

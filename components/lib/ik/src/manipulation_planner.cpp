@@ -50,7 +50,8 @@ void ManipulationPlanner::Enter(Domain d, const RobotView& robot) {
   } else {
     q_ = robot.q;
     p_WC_ = robot.p_WC;
-    command_ = goal_ = p_WC_ + Rz(yaw_) * FlightEndEffectorOffset();
+    flight_offset_C_ = FlightEndEffectorOffset();  // the hover shape is held: computed once
+    command_ = goal_ = p_WC_ + Rz(yaw_) * flight_offset_C_;
     status_ = PlannerStatus{};
     status_.world_frame = true;
     status_.reason = "manipulating in flight: holding the end effector where it is";
@@ -207,7 +208,7 @@ std::optional<PlannerSetpoint> ManipulationPlanner::FlightStep(core::Time now, d
     if (std::abs(d) < 1e-9) yaw_goal_.reset();
   }
   yaw_ += yaw_rate_ * dt;
-  p_WC_ = command_ - Rz(yaw_) * FlightEndEffectorOffset();
+  p_WC_ = command_ - Rz(yaw_) * flight_offset_C_;
   PlannerSetpoint s;
   s.domain = Domain::kFlight;
   s.q = q_;

@@ -128,6 +128,7 @@ class ManipulationPlanner {
   core::Time velocity_until_{}, last_{};
   bool velocity_mode_ = false;
   Eigen::Vector3d contact0_W_ = Eigen::Vector3d::Zero(), p_WC_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d flight_offset_C_ = Eigen::Vector3d::Zero();  // end effector from the CoG, yaw-rotated frame
   Eigen::VectorXd q_;
   double yaw_ = 0.0, yaw_rate_ = 0.0;
   std::optional<double> yaw_goal_;  // flight: a target's yaw, approached at the yaw rate

@@ -1,0 +1,41 @@
+#pragma once
+// The request/answer pattern of `delta cmd` and `delta ee`: wait (within one deadline) until the
+// request writer has a reader, then for the latched answer that names the request.
+#include <chrono>
+#include <optional>
+#include <thread>
+
+#include "delta/runtime/topic.hpp"
+
+namespace delta::tools {
+
+class Deadline {
+ public:
+  explicit Deadline(double seconds)
+      : end_(std::chrono::steady_clock::now() +
+             std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds))) {}
+  bool passed() const { return std::chrono::steady_clock::now() >= end_; }
+
+ private:
+  std::chrono::steady_clock::time_point end_;
+};
+
+// True when `w` has matched a reader before the deadline.
+template <class W>
+bool WaitMatched(const W& w, const Deadline& d) {
+  while (w.matched() == 0 && !d.passed()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  return w.matched() > 0;
+}
+
+// The first sample of `r` for which `answers` holds, or nothing by the deadline.
+template <class T, class Pred>
+std::optional<T> AwaitAnswer(const runtime::Reader<T>& r, const Deadline& d, Pred answers) {
+  T s{};
+  while (!d.passed()) {
+    if (r.TakeLatest(s) && answers(s)) return s;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return std::nullopt;
+}
+
+}  // namespace delta::tools
