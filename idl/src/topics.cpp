@@ -45,6 +45,7 @@ const std::vector<TopicInfo>& KnownTopics() {
       {topic::kExecutorStats, "delta::msg::ExecutorStats", Q::kStream},
       {topic::kSimClock, "delta::msg::SimClock", Q::kRequest},
       {topic::kSimTruth, "delta::msg::SimTruth", Q::kStream},
+      {topic::kSimProps, "delta::msg::PropState", Q::kStream},
       {topic::kLockstepAck, "delta::msg::LockstepAck", Q::kRequest},
       {topic::kParamRequest, "delta::msg::ParamRequest", Q::kRequest},
       {topic::kParamResponse, "delta::msg::ParamResponse", Q::kRequest},

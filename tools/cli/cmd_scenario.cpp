@@ -37,6 +37,8 @@ void AddRunFlags(CLI::App& app, RunFlags& f) {
       ->transform([](std::string s) { return CliName(s); })
       ->check(CLI::IsMember({"min-jerk", "linear"}));
   app.add_flag("--nominal", f.options.nominal, "the twin as described: no per-seed mass/CoG/motor/pose spread");
+  app.add_option("--scene", f.options.scene, "manipulation: the twin's props from this YAML scene (config/scenes/)")
+      ->check(CLI::ExistingFile);
   app.add_option("--drill", f.options.drill, "drill: PROCESS:FAULT:PHASE, e.g. bridge:kill:hover");
   app.add_flag("--no-restart", f.options.drill_no_restart, "drill: the bridge required and never restarted");
 }
@@ -51,6 +53,7 @@ std::vector<std::string> RunFlagArgs(const RunFlags& f) {
   if (!o.bringup.empty()) args.insert(args.end(), {"--bringup", o.bringup});
   if (f.profile != "min-jerk") args.insert(args.end(), {"--profile", f.profile});
   if (!o.drill.empty()) args.insert(args.end(), {"--drill", o.drill});
+  if (!o.scene.empty()) args.insert(args.end(), {"--scene", o.scene});
   if (o.drill_no_restart) args.push_back("--no-restart");
   return args;
 }

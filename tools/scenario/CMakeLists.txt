@@ -3,6 +3,7 @@
 # `delta demo`) and the scenario tests both call.
 add_library(delta_scenario STATIC
   air_ground_scenario.cpp
+  button_push_scenario.cpp
   campaign.cpp
   demo_flight_section.cpp
   demo_ground_section.cpp
@@ -19,6 +20,7 @@ add_library(delta_scenario STATIC
   lockstep_backend.cpp
   realtime_backend.cpp
   rolling_scenarios.cpp
+  manipulation_mission.cpp
   manipulation_scenarios.cpp
   safe_stop_scenario.cpp
   scenario_metrics.cpp
@@ -26,4 +28,4 @@ add_library(delta_scenario STATIC
 )
 target_include_directories(delta_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(delta_scenario PUBLIC delta_cli_common delta_launch delta_runtime delta_analysis delta_spinal
-  delta_model delta_control nlohmann_json::nlohmann_json)
+  delta_model delta_control delta_ik nlohmann_json::nlohmann_json)

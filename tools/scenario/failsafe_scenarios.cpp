@@ -90,6 +90,7 @@ ScenarioResult Dispatch(const std::string& cli_name, const runtime::DdsConfig& d
   if (name == "drill") return RunDrill(dds, out, opt);
   if (name == "safe_stop") return RunSafeStop(dds, out, opt);
   if (name == "ee_reach") return RunEeReach(dds, out, opt);
+  if (name == "button_push") return RunButtonPush(dds, out, opt);
   throw runtime::ConfigError("unknown scenario '" + cli_name + "' (available: " + std::string(kScenarioNames) + ")");
 }
 

@@ -83,6 +83,7 @@ void FlightRecorder::Pump(double t) {
       ground_.max_friction_ratio = std::max(ground_.max_friction_ratio, d.friction_ratio);
       ground_.friction_mu = d.friction_mu;
       ground_.max_violation = std::max(ground_.max_violation, d.max_violation);
+      if (d.infeasible || d.stage != delta_msg_STAGE_FAST) ground_.last_fallback = d.stage_reason;
     }
     // NONE is the allocator's safe value before its inputs are valid, not a solver fallback.
     if (d.stage != delta_msg_STAGE_FAST && d.stage != delta_msg_STAGE_NONE) ++fallbacks_;

@@ -41,6 +41,7 @@ struct HandOver {
 struct GroundConstraintStats {
   size_t samples = 0;
   double max_friction_ratio = 0.0, friction_mu = 0.0, max_violation = 0.0;
+  std::string last_fallback;  // the allocator's reason for its last result not from the exact solver
 };
 
 class FlightRecorder {

@@ -25,9 +25,11 @@ class MissionComponent final : public runtime::Component {
     ground_diag_ = &d.Input<msg::AllocatorDiagnostics>("ground_diagnostics", msg::topic::kGroundDiagnostics,
                                                        {.required = false, .queue = 64});
     mocap_ = &d.Input<msg::MocapPose>("mocap", msg::topic::kMocapPose, {.required = false, .queue = 64});
+    props_ = &d.Input<msg::PropState>("props", msg::topic::kSimProps, {.required = false, .queue = 64});
     request_ = &d.Output<msg::ModeCommand>("request", msg::topic::kModeCommand);
     trajectory_ = &d.Output<msg::PoseSetpoint>("trajectory", msg::topic::kTrajectory);
     ee_ = &d.Output<msg::EndEffectorTarget>("ee_target", msg::topic::kEndEffectorTarget);
+    teleop_ = &d.Output<msg::TeleopCommand>("teleop", msg::topic::kTeleop);
     d.Step("mission", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 10ms});
   }
   uint32_t matched() const { return request_->matched(); }
@@ -45,11 +47,14 @@ class MissionComponent final : public runtime::Component {
     for (const auto& g : diag_->received()) in.diagnostics.push_back(g);
     for (const auto& g : ground_diag_->received()) in.diagnostics.push_back(g);
     in.mocap_samples = mocap_->received().size();
+    for (const auto& p : props_->received()) in.prop_samples.push_back(p);
+    if (!in.prop_samples.empty()) in.props = in.prop_samples.back();
     LockstepBackend::Outbox out;
     backend_->OnTick(ctx.now.seconds(), in, &out);
     for (const auto& c : out.cmds) request_->Publish(c);
     for (const auto& t : out.traj) trajectory_->Publish(t);
     for (const auto& t : out.ee) ee_->Publish(t);
+    for (const auto& t : out.teleop) teleop_->Publish(t);
     return runtime::StepStatus::Ok();
   }
 
@@ -63,9 +68,11 @@ class MissionComponent final : public runtime::Component {
   runtime::InputPort<msg::AllocatorDiagnostics>* diag_ = nullptr;
   runtime::InputPort<msg::AllocatorDiagnostics>* ground_diag_ = nullptr;
   runtime::InputPort<msg::MocapPose>* mocap_ = nullptr;
+  runtime::InputPort<msg::PropState>* props_ = nullptr;
   runtime::OutputPort<msg::ModeCommand>* request_ = nullptr;
   runtime::OutputPort<msg::PoseSetpoint>* trajectory_ = nullptr;
   runtime::OutputPort<msg::EndEffectorTarget>* ee_ = nullptr;
+  runtime::OutputPort<msg::TeleopCommand>* teleop_ = nullptr;
 };
 
 LockstepBackend::LockstepBackend(const runtime::DdsConfig& dds) {
@@ -150,6 +157,11 @@ void LockstepBackend::Send(const msg::PoseSetpoint& s) {
 void LockstepBackend::Send(const msg::EndEffectorTarget& t) {
   std::lock_guard l(mu_);
   out_.ee.push_back(t);
+}
+
+void LockstepBackend::Send(const msg::TeleopCommand& t) {
+  std::lock_guard l(mu_);
+  out_.teleop.push_back(t);
 }
 
 bool LockstepBackend::SupervisorMatched() { return mission_ && mission_->matched() > 0; }

@@ -28,6 +28,7 @@ class LockstepBackend final : public SessionBackend {
   void Send(const msg::ModeCommand& c) override;
   void Send(const msg::PoseSetpoint& s) override;
   void Send(const msg::EndEffectorTarget& t) override;
+  void Send(const msg::TeleopCommand& t) override;
   bool SupervisorMatched() override;
   bool simulated_time() const override { return true; }
   double WallSinceFirstTick() override;
@@ -41,6 +42,7 @@ class LockstepBackend final : public SessionBackend {
     std::vector<msg::ModeCommand> cmds;
     std::vector<msg::PoseSetpoint> traj;
     std::vector<msg::EndEffectorTarget> ee;
+    std::vector<msg::TeleopCommand> teleop;
   };
   // Called on the executor thread by the mission tick.
   void OnTick(double now_s, const Inbox& arrived, Outbox* out);

@@ -20,6 +20,7 @@ RealtimeBackend::RealtimeBackend(const runtime::DdsConfig& dds)
       cmd_(participant_, msg::topic::kModeCommand, msg::QosClass::kRequest),
       trajectory_(participant_, msg::topic::kTrajectory, msg::QosClass::kStream),
       ee_(participant_, msg::topic::kEndEffectorTarget, msg::QosClass::kRequest),
+      teleop_(participant_, msg::topic::kTeleop, msg::QosClass::kCommand),
       mode_(participant_, msg::topic::kModeState, msg::QosClass::kLatched),
       ik_(participant_, msg::topic::kIkStatus, msg::QosClass::kLatched),
       status_(participant_, msg::topic::kBoardStatus, msg::QosClass::kLatched),
@@ -28,7 +29,8 @@ RealtimeBackend::RealtimeBackend(const runtime::DdsConfig& dds)
       flight_(participant_, msg::topic::kFlightCommand, msg::QosClass::kStream, {256}),
       diag_(participant_, msg::topic::kFlightDiagnostics, msg::QosClass::kStream, {256}),
       ground_diag_(participant_, msg::topic::kGroundDiagnostics, msg::QosClass::kStream, {256}),
-      mocap_(participant_, msg::topic::kMocapPose, msg::QosClass::kStream, {256}) {}
+      mocap_(participant_, msg::topic::kMocapPose, msg::QosClass::kStream, {256}),
+      props_(participant_, msg::topic::kSimProps, msg::QosClass::kStream, {256}) {}
 
 void RealtimeBackend::Wait() { std::this_thread::sleep_for(std::chrono::milliseconds(10)); }
 
@@ -43,6 +45,8 @@ void RealtimeBackend::Collect(Inbox& in) {
   Drain(flight_, in.flight);
   Drain(diag_, in.diagnostics);
   Drain(ground_diag_, in.diagnostics);
+  Drain(props_, in.prop_samples);
+  if (!in.prop_samples.empty()) in.props = in.prop_samples.back();
   std::vector<runtime::Received<msg::MocapPose>> poses;
   in.mocap_samples += mocap_.Take(poses, 256);
 }

@@ -15,6 +15,7 @@ class RealtimeBackend final : public SessionBackend {
   void Send(const msg::ModeCommand& c) override { cmd_.Write(c); }
   void Send(const msg::PoseSetpoint& s) override { trajectory_.Write(s); }
   void Send(const msg::EndEffectorTarget& t) override { ee_.Write(t); }
+  void Send(const msg::TeleopCommand& t) override { teleop_.Write(t); }
   bool SupervisorMatched() override { return cmd_.matched() > 0; }
   bool simulated_time() const override { return false; }
   double WallSinceFirstTick() override { return Now(); }
@@ -24,6 +25,7 @@ class RealtimeBackend final : public SessionBackend {
   runtime::Writer<msg::ModeCommand> cmd_;
   runtime::Writer<msg::PoseSetpoint> trajectory_;
   runtime::Writer<msg::EndEffectorTarget> ee_;
+  runtime::Writer<msg::TeleopCommand> teleop_;
   runtime::Reader<msg::ModeState> mode_;
   runtime::Reader<msg::IkStatus> ik_;
   runtime::Reader<msg::BoardStatus> status_;
@@ -31,6 +33,7 @@ class RealtimeBackend final : public SessionBackend {
   runtime::Reader<msg::ActuatorCommand> board_, flight_;
   runtime::Reader<msg::AllocatorDiagnostics> diag_, ground_diag_;
   runtime::Reader<msg::MocapPose> mocap_;
+  runtime::Reader<msg::PropState> props_;
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
 };
 

@@ -28,11 +28,13 @@ struct ScenarioOptions {
   bool nominal = false;
   std::string drill;              // drill: PROCESS:FAULT:PHASE (drill_table.hpp)
   bool drill_no_restart = false;  // drill: the bridge required and without restarts
+  std::string scene;              // a YAML scene of props for the twin (twin/scene.hpp); "": the scenario's own
 };
 
 // The environment that tells the twin what the options ask of it (DELTA_SIM_NOMINAL).
 inline std::vector<std::string> TwinEnvironment(const ScenarioOptions& opt, std::vector<std::string> more = {}) {
   if (opt.nominal) more.push_back("DELTA_SIM_NOMINAL=1");
+  if (!opt.scene.empty()) more.push_back("DELTA_SIM_OBJECTS=" + opt.scene);
   return more;
 }
 
@@ -42,6 +44,8 @@ ScenarioResult RunCircle(const runtime::DdsConfig& dds, const std::string& out, 
 ScenarioResult RunAerialTransform(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Manipulation scenarios (manipulation_scenarios.cpp): ee_reach.
 ScenarioResult RunEeReach(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
+// button_push_scenario.cpp: the paper's button experiment.
+ScenarioResult RunButtonPush(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Failsafe scenarios (failsafe_scenarios.cpp): failsafe_mocap_loss.
 ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Ground scenarios (ground_scenarios.cpp): stand_up.

@@ -53,6 +53,16 @@ class ScenarioSession {
   void RunFor(double seconds, const std::function<bool(double)>& each);
   void StreamTrajectory(const msg::PoseSetpoint& s) { backend_->Send(s); }
   void SendEeTarget(const msg::EndEffectorTarget& t) { backend_->Send(t); }
+  void SendTeleop(const msg::TeleopCommand& t) { backend_->Send(t); }
+  // The twin's props (scenes with props): the latest state, and every sample since the last call.
+  const msg::PropState& props() {
+    Poll();
+    return inbox_.props;
+  }
+  std::vector<msg::PropState> TakePropSamples() {
+    Poll();
+    return std::exchange(inbox_.prop_samples, {});
+  }
   const msg::IkStatus& ik_status() {
     Poll();
     return inbox_.ik;

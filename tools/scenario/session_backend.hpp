@@ -15,7 +15,9 @@ struct Inbox {
   msg::RobotState state{};
   msg::BoardStatus status{};
   msg::IkStatus ik{};
+  msg::PropState props{};  // the twin's props (scenes with props only)
   std::vector<msg::RobotState> states;
+  std::vector<msg::PropState> prop_samples;
   std::vector<msg::ActuatorCommand> board, flight;
   std::vector<msg::AllocatorDiagnostics> diagnostics;  // flight and ground allocators
   size_t mocap_samples = 0;
@@ -24,6 +26,8 @@ struct Inbox {
     mode = more.mode;
     status = more.status;
     ik = more.ik;
+    if (!more.prop_samples.empty()) props = more.props;
+    prop_samples.insert(prop_samples.end(), more.prop_samples.begin(), more.prop_samples.end());
     state = more.state;
     states.insert(states.end(), more.states.begin(), more.states.end());
     board.insert(board.end(), more.board.begin(), more.board.end());
@@ -33,6 +37,7 @@ struct Inbox {
   }
   void ClearStreams() {
     states.clear();
+    prop_samples.clear();
     board.clear();
     flight.clear();
     diagnostics.clear();
@@ -49,6 +54,7 @@ class SessionBackend {
   virtual void Send(const msg::ModeCommand& c) = 0;
   virtual void Send(const msg::PoseSetpoint& s) = 0;
   virtual void Send(const msg::EndEffectorTarget& t) = 0;
+  virtual void Send(const msg::TeleopCommand& t) = 0;
   virtual bool SupervisorMatched() = 0;
   virtual bool simulated_time() const = 0;
   // Wall seconds since the first tick of the mission clock (the stack's start-up excluded).

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -26,6 +27,8 @@
 #include "delta/runtime/topic.hpp"
 #include "delta/spinal_bridge/serial_port.hpp"
 #include "emulated_spinal/spinal_emulator.hpp"
+#include "twin/prop_monitor.hpp"
+#include "twin/scene.hpp"
 #include "twin/sensor_models.hpp"
 #include "twin/twin.hpp"
 
@@ -74,13 +77,20 @@ SimConfig ParseConfig(const tools::Args& a) {
   return c;
 }
 
-sim::MjcfOptions MjcfFrom(const tools::Args& a) {
+static_assert(delta_msg_MAX_PROPS == sim::kMaxProps, "the scene holds what delta/sim/props carries");
+
+// --objects FILE (or DELTA_SIM_OBJECTS, set by scenario runners): the YAML scene of props
+// (twin/scene.hpp).
+std::optional<sim::Scene> SceneFrom(const tools::Args& a) {
+  const char* env = std::getenv("DELTA_SIM_OBJECTS");
+  const std::string path = a.Get("--objects", env ? env : "");
+  if (path.empty()) return std::nullopt;
+  return sim::LoadScene(path);
+}
+
+sim::MjcfOptions MjcfFrom(const std::optional<sim::Scene>& scene, const sim::Perturbation& p) {
   sim::MjcfOptions mjcf;
-  if (a.Has("--objects")) {
-    std::ifstream f(a.Get("--objects"));
-    if (!f) throw runtime::ConfigError("--objects: cannot read '" + a.Get("--objects") + "'");
-    mjcf.extra_worldbody_xml.assign(std::istreambuf_iterator<char>(f), {});
-  }
+  if (scene) mjcf.extra_worldbody_xml = sim::SceneMjcf(*scene, p.start_xy, p.start_yaw_rad);
   return mjcf;
 }
 
@@ -123,15 +133,17 @@ class SimLoop {
       : c_(c),
         log_(runtime::MakeLogger("delta_sim")),
         rng_(c.seed),
-        twin_(desc, MjcfFrom(a), {}, c.seed),
         perturbation_(c.nominal ? sim::Perturbation::Nominal(desc.link_count())
                                 : sim::Perturbation::Draw(c.seed, desc.link_count())),
+        scene_(SceneFrom(a)),
+        twin_(desc, MjcfFrom(scene_, perturbation_), {}, c.seed),
         imu_(rng_, {}),
         mocap_(rng_, c.mocap_rate_hz, c.mocap_latency_s, 0.001, 0.002),
         board_(desc.link_count()),
         participant_(tools::DdsFromArgs(a), {"delta_sim", ""}),
         mocap_out_(participant_, msg::topic::kMocapPose, msg::QosClass::kStream),
         truth_out_(participant_, msg::topic::kSimTruth, msg::QosClass::kStream),
+        props_out_(participant_, msg::topic::kSimProps, msg::QosClass::kStream),
         pty_(spinal_bridge::OpenPty()),
         to_host_("serial:" + c.link + ":to_host"),
         to_board_("serial:" + c.link + ":to_board"),
@@ -139,6 +151,10 @@ class SimLoop {
     // The robot and start of this seed (twin/perturbation.hpp).
     twin_.Apply(perturbation_);
     AddDisturbances(a, desc, twin_);
+    if (scene_) {
+      props_.emplace(twin_, *scene_, perturbation_.start_yaw_rad);
+      log_->info("scene {}: {} prop(s)", scene_->path, scene_->props.size());
+    }
     fcntl(pty_.master, F_SETFL, fcntl(pty_.master, F_GETFL) | O_NONBLOCK);
     if (!c.link.empty()) {
       unlink(c.link.c_str());
@@ -174,6 +190,7 @@ class SimLoop {
       // Ground truth at 100 Hz for drills and tests; not in lockstep (the parties would have to
       // count it, and lockstep runs check their own records).
       if (!master_ && std::fmod(twin_.time() + 1e-9, 0.01) < 1e-3) PublishTruth(now_ns);
+      if (props_ && std::fmod(twin_.time() + 1e-9, 0.01) < 1e-3) PublishProps(now_ns);
       PublishMocap();
       if (master_ && !master_->Step(runtime::Time{static_cast<int64_t>(std::llround(twin_.time() * 1e9))},
                                     std::chrono::milliseconds(5000), [] { return g_stop != 0; })) {
@@ -302,6 +319,29 @@ class SimLoop {
     truth_out_.Write(t);
   }
 
+  // The props at 100 Hz, in lockstep too (counted): the manipulation scenarios measure them.
+  void PublishProps(int64_t now_ns) {
+    msg::PropState ps{};
+    ps.header.stamp_ns = ps.header.sample_stamp_ns = now_ns;
+    ps.t_s = twin_.time();
+    const auto readings = props_->Read(twin_);
+    ps.prop_count = static_cast<uint8_t>(std::min<size_t>(readings.size(), delta_msg_MAX_PROPS));
+    for (size_t i = 0; i < ps.prop_count; ++i) {
+      const auto& r = readings[i];
+      auto& o = ps.props[i];
+      std::snprintf(o.name, sizeof o.name, "%s", r.name.c_str());
+      std::snprintf(o.kind, sizeof o.kind, "%s", sim::PropKindName(r.kind));
+      o.travel_m = r.travel_m;
+      o.velocity_mps = r.velocity_mps;
+      for (int k = 0; k < 3; ++k) o.p_W_m[k] = r.p_W[k];
+      o.facing_yaw_rad = r.facing_rad;
+      o.robot_force_N = r.robot_force_N;
+      o.active = r.active;
+    }
+    props_out_.Write(ps);
+    if (master_) master_->CountOwnWrite(std::string(msg::topic::kSimProps));
+  }
+
   void PublishMocap() {
     sim::MocapSample m;
     if (!mocap_.Update(twin_.time(), twin_.BasePosition(), Eigen::Quaterniond(twin_.BaseRotation()), m) ||
@@ -324,14 +364,17 @@ class SimLoop {
   const SimConfig c_;
   std::shared_ptr<spdlog::logger> log_;
   std::mt19937 rng_;
-  sim::Twin twin_;
   const sim::Perturbation perturbation_;
+  const std::optional<sim::Scene> scene_;
+  sim::Twin twin_;
+  std::optional<sim::PropMonitor> props_;
   sim::ImuModel imu_;
   sim::MocapModel mocap_;
   sim::SpinalEmulator board_;
   runtime::Participant participant_;
   runtime::Writer<msg::MocapPose> mocap_out_;
   runtime::Writer<msg::SimTruth> truth_out_;
+  runtime::Writer<msg::PropState> props_out_;
   spinal_bridge::PtyPair pty_;
   std::unique_ptr<runtime::Host> stack_;
   std::unique_ptr<runtime::LockstepMaster> master_;

@@ -51,6 +51,13 @@ void GroundAllocatorComponent::Declare(runtime::Declarations& d) {
                                             {.unit = "rad", .min = 0.01, .max = 1.0, .description = "phi_alpha"});
   vertical_hysteresis_ = d.Parameter<double>(
       "vertical.hysteresis_rad", 0.02, {.unit = "rad", .min = 0.0, .max = 0.5, .description = "switch-back margin"});
+  // The paper keeps every rotor facing outward near vertical (its eq. rolling_gimbal_range: no
+  // 180 deg swings of the vectoring while rolling, no cable wound up). The reaching shapes of the
+  // whole-body IK hold only with a rotor turned inward (the top link's, pressing the robot onto
+  // its contact), which the warm-started allocation reaches gradually as the links open.
+  manipulation_outward_ = d.Parameter<bool>(
+      "manipulation.outward_rotors", false,
+      {.description = "in MANIPULATION too, every rotor faces outward near vertical (the rolling constraint)"});
   d.Step("allocate", [this](const runtime::TickContext& c) { return Tick(c); },
          {.period = kWatchdog, .trigger_input = "state", .trigger_every = 2});
 }
@@ -90,8 +97,10 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   const int n = desc_->link_count();
   // Baselink attitude target (and feed-forward) from the setpoint, else held from the first state.
   Eigen::Vector3d rpy_des, rate = Eigen::Vector3d::Zero(), acc = Eigen::Vector3d::Zero();
+  bool manipulating = false;
   if (setpoint_->valid(ctx.now) && setpoint_->value().baselink_rpy_valid) {
     const auto& sp = setpoint_->value();
+    manipulating = sp.manipulating;
     rpy_des = Eigen::Map<const Eigen::Vector3d>(sp.rpy_WB_rad);
     rate = Eigen::Map<const Eigen::Vector3d>(sp.rpy_rate_WB_radps);
     acc = Eigen::Map<const Eigen::Vector3d>(sp.rpy_acc_WB_radps2);
@@ -123,8 +132,12 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   const Eigen::Vector3d tau_des = control::PivotTorque(I_cp, R_meas_des * alpha_Cdes, R_meas_des * w_Cdes);
   // On the link plane's tilt (the baselink roll at zero pitch), free of the Euler singularity.
   const bool vertical = vertical_->Update(control::PlaneTilt(R_WB)) == control::VectoringState::kVertical;
-  const allocation::GroundProblem problem = allocation::MakeGroundProblem(
-      *desc_, *kin_, contact, tau_des, phi, allocation::GroundWeights{w_thrust_(), w_torque_(), w_phi_()}, vertical);
+  Eigen::VectorXd lower, upper;
+  const bool outward = vertical && outward_.Update(manipulating && !manipulation_outward_(), phi, dt, lower, upper);
+  allocation::GroundProblem problem = allocation::MakeGroundProblem(
+      *desc_, *kin_, contact, tau_des, phi, allocation::GroundWeights{w_thrust_(), w_torque_(), w_phi_()}, outward);
+  problem.vertical_lower = lower;
+  problem.vertical_upper = upper;
   if (last_lambda_.size() != n)
     last_lambda_ = Eigen::VectorXd::Constant(n, kin_->mass_kg * desc_->gravity_mps2 / (2.0 * n));
   const auto t0 = std::chrono::steady_clock::now();
@@ -135,7 +148,11 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   msg::ActuatorCommand c;
   msg::AllocatorDiagnostics dg;
   components::ToMessages(r, delta_msg_ALLOC_GROUND, s.header.sample_stamp_ns, solve_us,
-                         vertical ? "[VERTICAL] " : "[STANDING] ", c, dg);
+                         !vertical              ? "[STANDING] "
+                         : !outward             ? "[VERTICAL, rotors free] "
+                         : outward_.returning() ? "[VERTICAL, rotors returning outward] "
+                                                : "[VERTICAL] ",
+                         c, dg);
   command_->Publish(c);
   for (int k = 0; k < 3; ++k) dg.target_wrench[3 + k] = tau_des[k];
   dg.residual_norm = check.moment_residual;  // against the exact model, with the implied contact force

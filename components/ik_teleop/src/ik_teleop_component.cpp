@@ -50,6 +50,9 @@ void IkTeleopComponent::Declare(runtime::Declarations& d) {
                              {.unit = "rad", .min = -3.15, .max = 3.15, .description = "joint range of the IK"});
   joint_upper_ = d.Parameter("ik.joint_upper_rad", std::vector<double>{2.0943951, 2.0943951},
                              {.unit = "rad", .min = -3.15, .max = 3.15, .description = "joint range of the IK"});
+  ee_point_ = d.Parameter<std::string>(
+      "ik.ee_point", "guard_end",
+      {.description = "the end effector: free_end (of the end link) or guard_end (the far end of its guard arc)"});
   flight_ee_link_ = d.Parameter<int64_t>(
       "flight.ee_link", 3, {.min = 1, .max = 8, .description = "link whose free end is the end effector"});
   d.Step("plan", [this](const runtime::TickContext& c) { return Tick(c); }, {.period = 10ms});
@@ -64,7 +67,10 @@ void IkTeleopComponent::Configure() {
   if (flight_ee_link_() != 1 && flight_ee_link_() != desc_->link_count())
     throw runtime::ConfigError("ik_teleop: flight.ee_link must be an end link (1 or " +
                                std::to_string(desc_->link_count()) + ")");
+  if (ee_point_() != "free_end" && ee_point_() != "guard_end")
+    throw runtime::ConfigError("ik_teleop: ik.ee_point '" + ee_point_() + "' is not one of free_end, guard_end");
   ik::PlannerConfig c;
+  c.ik.ee_point = ee_point_() == "free_end" ? ik::EePoint::kFreeEnd : ik::EePoint::kGuardEnd;
   c.ee_speed_mps = ee_speed_();
   c.teleop_speed_mps = teleop_speed_();
   c.yaw_rate_radps = teleop_yaw_rate_();

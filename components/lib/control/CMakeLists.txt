@@ -7,6 +7,7 @@ add_library(delta_control STATIC
   src/ground_attitude_control.cpp
   src/stand_up_profile.cpp
   src/vectoring_state.cpp
+  src/outward_range.cpp
   src/allocation_frame.cpp)
 target_include_directories(delta_control PUBLIC include)
 target_link_libraries(delta_control PUBLIC Eigen3::Eigen delta_model)

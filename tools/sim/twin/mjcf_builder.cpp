@@ -83,8 +83,7 @@ std::string BuildMjcf(const model::RobotDescription& d, const MjcfOptions& o) {
     x << "    <mesh name=\"arc" << i + 1 << "\" vertex=\"" << ArcMesh(d.links[static_cast<size_t>(i)], o) << "\"/>\n";
   x << o.extra_asset_xml << "  </asset>\n  <worldbody>\n"
     << "    <geom name=\"ground\" type=\"plane\" size=\"50 50 0.1\" friction=\"" << o.ground_friction
-    << " 0.005 0.0001\"/>\n"
-    << o.extra_worldbody_xml;
+    << " 0.005 0.0001\"/>\n";
   // One link body: inertial, arc geom, gimbal child with the rotor site; children appended by caller.
   auto link_open = [&](int i, const std::string& pos, const std::string& joint_xml, int indent) {
     const auto& l = d.links[static_cast<size_t>(i)];
@@ -131,7 +130,8 @@ std::string BuildMjcf(const model::RobotDescription& d, const MjcfOptions& o) {
               6 + 2 * depth);
   }
   for (int k = 0; k < depth; ++k) x << "      </body>\n";
-  x << "    </body>\n  </worldbody>\n  <actuator>\n";
+  // The scene's objects after the robot: the robot's free joint stays the model's first.
+  x << "    </body>\n" << o.extra_worldbody_xml << "  </worldbody>\n  <actuator>\n";
   for (int i = 0; i < n; ++i) {
     const auto& r = d.links[static_cast<size_t>(i)].rotor;
     x << "    <general name=\"thrust" << i + 1 << "\" site=\"" << RotorSiteName(i) << "\" gear=\"0 0 1 0 0 "

@@ -26,6 +26,11 @@ Twin::Twin(const model::RobotDescription& d, const MjcfOptions& o, MotorModel mo
   mj_deleteVFS(&vfs);
   if (!model_) throw std::runtime_error(std::string("generated MuJoCo model does not compile: ") + error);
   data_ = mj_makeData(model_);
+  // Scene objects may have joints of their own: the robot's free joint is found by name.
+  const int root = Id(mjOBJ_JOINT, "root");
+  root_qpos_ = model_->jnt_qposadr[root];
+  root_dof_ = model_->jnt_dofadr[root];
+  robot_root_body_ = model_->body_rootid[Id(mjOBJ_BODY, LinkBodyName(d.baselink))];
   const int n = d.link_count();
   for (int j = 0; j < d.joint_count(); ++j) {
     joint_qpos_.push_back(model_->jnt_qposadr[Id(mjOBJ_JOINT, JointName(j))]);
@@ -47,9 +52,11 @@ Twin::Twin(const model::RobotDescription& d, const MjcfOptions& o, MotorModel mo
 void Twin::Apply(const Perturbation& p) {
   if (static_cast<int>(p.thrust_gain.size()) != desc_.link_count())
     throw std::runtime_error("twin: perturbation for another rotor count");
-  // Every body scaled: the shape's CoG stays where it was, the total mass moves.
+  // Every body of the robot scaled (not the scene's): the shape's CoG stays where it was, the
+  // total mass moves.
   double total = 0.0;
   for (int b = 1; b < model_->nbody; ++b) {
+    if (!IsRobotBody(b)) continue;
     model_->body_mass[b] *= p.mass_scale;
     for (int k = 0; k < 3; ++k) model_->body_inertia[3 * b + k] *= p.mass_scale;
     total += model_->body_mass[b];
@@ -75,13 +82,14 @@ int Twin::Id(mjtObj type, const std::string& name) const {
 
 void Twin::Reset() {
   mj_resetData(model_, data_);
-  data_->qpos[0] += perturbation_.start_xy.x();
-  data_->qpos[1] += perturbation_.start_xy.y();
+  double* root = data_->qpos + root_qpos_;
+  root[0] += perturbation_.start_xy.x();
+  root[1] += perturbation_.start_xy.y();
   const Eigen::Quaterniond yaw(Eigen::AngleAxisd(perturbation_.start_yaw_rad, Eigen::Vector3d::UnitZ()));
-  data_->qpos[3] = yaw.w();
-  data_->qpos[4] = yaw.x();
-  data_->qpos[5] = yaw.y();
-  data_->qpos[6] = yaw.z();
+  root[3] = yaw.w();
+  root[4] = yaw.x();
+  root[5] = yaw.y();
+  root[6] = yaw.z();
   std::vector<double> q(desc_.standard_joint_angles_rad.data(),
                         desc_.standard_joint_angles_rad.data() + desc_.joint_count());
   SetShape(q, std::vector<double>(static_cast<size_t>(desc_.link_count()), 0.0));
@@ -150,10 +158,10 @@ void Twin::Step() {
   mj_step(model_, data_);
 }
 
-Eigen::Vector3d Twin::BasePosition() const { return Eigen::Vector3d(data_->qpos[0], data_->qpos[1], data_->qpos[2]); }
+Eigen::Vector3d Twin::BasePosition() const { return Eigen::Map<const Eigen::Vector3d>(data_->qpos + root_qpos_); }
 
 // The free joint's first three velocities are the baselink's linear velocity in world.
-Eigen::Vector3d Twin::BaseVelocity() const { return Eigen::Vector3d(data_->qvel[0], data_->qvel[1], data_->qvel[2]); }
+Eigen::Vector3d Twin::BaseVelocity() const { return Eigen::Map<const Eigen::Vector3d>(data_->qvel + root_dof_); }
 
 int Twin::FloorContacts() const {
   const int ground = mj_name2id(model_, mjOBJ_GEOM, "ground");
@@ -163,7 +171,8 @@ int Twin::FloorContacts() const {
 }
 
 Eigen::Matrix3d Twin::BaseRotation() const {
-  const Eigen::Quaterniond q(data_->qpos[3], data_->qpos[4], data_->qpos[5], data_->qpos[6]);
+  const double* r = data_->qpos + root_qpos_;
+  const Eigen::Quaterniond q(r[3], r[4], r[5], r[6]);
   return q.normalized().toRotationMatrix();
 }
 

@@ -58,6 +58,7 @@ class Twin {
   Eigen::Vector3d BaseVelocity() const;  // baselink linear velocity in world
   double MotorPower_W() const;           // electrical power estimate from thrust
   const mjModel* model() const { return model_; }
+  bool IsRobotBody(int body) const { return model_->body_rootid[body] == robot_root_body_; }
   mjData* data() { return data_; }
   std::vector<double> StateVector() const;  // qpos, qvel, act, time: for bit-exactness checks
 
@@ -72,6 +73,7 @@ class Twin {
   Perturbation perturbation_;
   std::vector<int> joint_qpos_, gimbal_qpos_, thrust_act_, joint_act_, gimbal_act_;
   int acc_adr_ = 0, gyro_adr_ = 0;
+  int root_qpos_ = 0, root_dof_ = 0, robot_root_body_ = 0;
   struct Disturbance {
     int body;
     double t, duration;

@@ -26,8 +26,8 @@ struct GroundSequentialSolver::Workspace {
   // rows(F) = c + G F on the stacked rotor forces F = [f_1; ...; f_n]: the moment about the
   // contact point (3 rows, = 0), the joint torques (nj) and the friction and lift-off rows (5, <= 0).
   Eigen::MatrixXd G, Jall, H, Hx, H_ladder, Htry, JtJ, AtA, Ain, Hp, no_equalities;
-  Eigen::VectorXd c, F, rows, sin_b, cos_b, lam, phi, lam_new, phi_new, g, g_qp, gp, Atb, bin, b_soft, lower, upper,
-      weighted_rows, y_eq, y_in;
+  Eigen::VectorXd c, F, rows, sin_b, cos_b, lam, phi, lam_new, phi_new, phi_lo, phi_hi, g, g_qp, gp, Atb, bin, b_soft,
+      lower, upper, weighted_rows, y_eq, y_in;
   Eigen::Matrix3Xd fl, du, fp,
       fpp;  // unit force direction, its phi derivative, and both scaled by the thrust (fp, fpp: first and second)
   Eigen::LLT<Eigen::MatrixXd> llt, llt_try;
@@ -98,7 +98,8 @@ AllocationResult GroundSequentialSolver::Workspace::Run(const GroundProblem& p, 
                                                         const Eigen::VectorXd& phi0, const GroundSequentialOptions& o,
                                                         unsigned held) {
   Workspace& w = *this;
-  const double phi_lo = p.vertical ? 0.0 : p.g.phi_lower, phi_hi = p.vertical ? M_PI : p.g.phi_upper;
+  Eigen::VectorXd &phi_lo = w.phi_lo, &phi_hi = w.phi_hi;
+  VectoringRange(p, phi_lo, phi_hi);
   // A rotor warm-started at zero thrust has no vectoring sensitivity (d f/d phi = 0), which can
   // make the first linearisation infeasible; starting it slightly above zero avoids that.
   constexpr double kIdleLift = 0.5;
@@ -162,8 +163,8 @@ AllocationResult GroundSequentialSolver::Workspace::Run(const GroundProblem& p, 
     w.Ain.middleRows(5 + nj, nj) = -Jt;
     w.bin.segment(5 + nj, nj) = p.tau_max + tau.array();
     // Thrust and vectoring limits as bounds on the step.
-    w.lower << -lam, phi_lo - phi.array();
-    w.upper << p.g.max_thrust_N - lam, phi_hi - phi.array();
+    w.lower << -lam, phi_lo - phi;
+    w.upper << p.g.max_thrust_N - lam, phi_hi - phi;
     for (int i = 0; i < n; ++i) {
       if (is_held(i)) w.upper[i] = w.lower[i];
     }

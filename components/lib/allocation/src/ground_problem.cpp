@@ -132,16 +132,38 @@ GroundCheck CheckGroundSolution(const GroundProblem& p, const Eigen::VectorXd& l
   c.friction_ratio = fc.z() > 0 ? std::max(std::abs(fc.x()), std::abs(fc.y())) / fc.z() : INFINITY;
   const Eigen::VectorXd tau = JointTorques(p, lambda, phi, fc);
   v = std::max(v, tau.cwiseAbs().maxCoeff() - p.tau_max);
+  Eigen::VectorXd lower, upper;
+  VectoringRange(p, lower, upper);
   for (int i = 0; i < p.n; ++i) {
     v = std::max(v, -lambda[i]);
     v = std::max(v, lambda[i] - p.g.max_thrust_N[i]);
     if (p.vertical) {
-      v = std::max(v, -phi[i]);
-      v = std::max(v, phi[i] - M_PI);
+      v = std::max(v, lower[i] - phi[i]);
+      v = std::max(v, phi[i] - upper[i]);
     }
   }
   c.max_violation = std::max(0.0, v);
   return c;
+}
+
+void VectoringRange(const GroundProblem& p, Eigen::VectorXd& lower, Eigen::VectorXd& upper, double vertical_margin) {
+  lower.resize(p.n);
+  upper.resize(p.n);
+  if (!p.vertical) {
+    lower.setConstant(p.g.phi_lower);
+    upper.setConstant(p.g.phi_upper);
+  } else {
+    if (p.vertical_lower.size() == p.n)
+      lower = p.vertical_lower;
+    else
+      lower.setZero();
+    if (p.vertical_upper.size() == p.n)
+      upper = p.vertical_upper;
+    else
+      upper.setConstant(M_PI);
+    lower.array() += vertical_margin;
+    upper.array() -= vertical_margin;
+  }
 }
 
 }  // namespace delta::allocation

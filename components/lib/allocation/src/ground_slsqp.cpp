@@ -109,15 +109,15 @@ AllocationResult GroundSlsqp::Solve(const GroundProblem& p, const Eigen::VectorX
   opt.add_inequality_mconstraint(&Impl::IneqCb, &s,
                                  std::vector<double>(static_cast<size_t>(s.Ineq().rows()), o.constraint_tol));
   std::vector<double> lo(static_cast<size_t>(s.nv)), hi(static_cast<size_t>(s.nv)), x(static_cast<size_t>(s.nv), 0.0);
-  const double phi_lo = p.vertical ? p.vertical_margin_rad : p.g.phi_lower;
-  const double phi_hi = p.vertical ? M_PI - p.vertical_margin_rad : p.g.phi_upper;
+  Eigen::VectorXd phi_lo, phi_hi;
+  VectoringRange(p, phi_lo, phi_hi, p.vertical_margin_rad);
   for (int i = 0; i < s.n; ++i) {
     lo[static_cast<size_t>(i)] = 0.0;
     hi[static_cast<size_t>(i)] = p.g.max_thrust_N[i];
-    lo[static_cast<size_t>(s.n + i)] = phi_lo;
-    hi[static_cast<size_t>(s.n + i)] = phi_hi;
+    lo[static_cast<size_t>(s.n + i)] = phi_lo[i];
+    hi[static_cast<size_t>(s.n + i)] = phi_hi[i];
     x[static_cast<size_t>(i)] = std::clamp(lambda0[i], 0.0, p.g.max_thrust_N[i]);
-    x[static_cast<size_t>(s.n + i)] = std::clamp(phi0[i], phi_lo, phi_hi);
+    x[static_cast<size_t>(s.n + i)] = std::clamp(phi0[i], phi_lo[i], phi_hi[i]);
   }
   Eigen::VectorXd l0 = Eigen::Map<Eigen::VectorXd>(x.data(), s.n),
                   f0 = Eigen::Map<Eigen::VectorXd>(x.data() + s.n, s.n);

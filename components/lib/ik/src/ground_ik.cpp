@@ -42,6 +42,7 @@ GroundIk::GroundIk(const PlanarChain& chain, int contact_link, int ee_link, Grou
       (config_.q_lower.array() >= config_.q_upper.array()).any())
     throw std::invalid_argument("GroundIk: the joint range needs lower < upper for each of the " +
                                 std::to_string(chain.joint_count()) + " joints");
+  ee_point_L_ = chain.EePointL(ee_, config_.ee_point);
   // The lowest point of the contacting arc sits at arc angle pi/2 - psi (planar_chain.hpp).
   const PlanarLink& c = chain.link(contact_);
   psi_lo_ = M_PI / 2 - c.arc_end_rad + config_.arc_margin_rad;
@@ -64,14 +65,14 @@ void GroundIk::SetAnchor(const GroundIkState& s) { anchor_psi_ = s.psi_rad; }
 
 Eigen::Vector2d GroundIk::EndEffector(const GroundIkState& s) const {
   const Frame f = Place(s);
-  return f.ToP(chain_.FreeEnd(f.pose, ee_));
+  return f.ToP(PlanarChain::InPlane(f.pose, ee_, ee_point_L_));
 }
 
 Eigen::Vector2d GroundIk::ContactPoint(const GroundIkState& s) const { return {Place(s).o_P.x(), 0.0}; }
 
 SmallMatrix GroundIk::Jacobian(const GroundIkState& s) const {
   const Frame f = Place(s);
-  const Eigen::Vector2d p = f.ToP(chain_.FreeEnd(f.pose, ee_));
+  const Eigen::Vector2d p = f.ToP(PlanarChain::InPlane(f.pose, ee_, ee_point_L_));
   SmallMatrix J(2, 1 + chain_.joint_count());
   J.col(0) = Perp(p - Eigen::Vector2d(f.o_P.x(), 0.0));
   // Joint j turns link j+1 against link j; with the contacting link held, the end effector's

@@ -20,6 +20,7 @@ Eigen::Matrix3d Rz(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::
 Eigen::Vector3d Lift(const Eigen::Vector2d& p) { return {p.x(), 0.0, p.y()}; }
 
 constexpr double kMaxTickS = 0.1;  // a longer interval moves nothing (reported)
+constexpr double kOnTheWayM = 1e-3;
 
 }  // namespace
 
@@ -66,7 +67,8 @@ Eigen::Vector3d ManipulationPlanner::FlightEndEffectorOffset() {
   model::Kinematics& k = kin_;
   model::ComputeKinematics(desc_, k, q_, Eigen::VectorXd::Zero(desc_.link_count()));
   const int e = config_.flight_ee_link;
-  const Eigen::Vector3d tip = e == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(desc_.links[e].length_m, 0, 0);
+  const Eigen::Vector2d p_L = chain_.EePointL(e, config_.ik.ee_point);
+  const Eigen::Vector3d tip(p_L.x(), p_L.y(), 0.0);
   return k.R_CL[static_cast<size_t>(e)] * tip + k.p_CL_C[static_cast<size_t>(e)];
 }
 
@@ -166,7 +168,9 @@ std::optional<PlannerSetpoint> ManipulationPlanner::GroundStep(core::Time now, d
     // One descent from where the robot is: continuity, no jump to another branch of the IK.
     const GroundIkResult r = ik_->Descend(state_, Eigen::Vector2d(next.x(), next.z()));
     status_.iterations = r.iterations;
-    if (r.ok) {
+    // Within a millimetre of this tick's point is on the way (the command follows the pose
+    // reached, the goal stays): the descent may stop short of its 0.1 mm against an active margin.
+    if (r.ok || (r.residual_m < kOnTheWayM && ik_->CheckState(r.state).empty())) {
       // The joints and the baselink at their rates: the step is scaled as a whole.
       Eigen::VectorXd step(1 + r.state.q.size());
       step << r.state.psi_rad - state_.psi_rad, r.state.q - state_.q;

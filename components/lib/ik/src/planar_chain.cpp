@@ -56,6 +56,18 @@ Eigen::Vector2d PlanarChain::FreeEnd(const PlanarPose& pose, int link) const {
   return InPlane(pose, link, Eigen::Vector2d(links_[static_cast<size_t>(link)].length_m, 0));
 }
 
+Eigen::Vector2d PlanarChain::EePointL(int link, EePoint which) const {
+  const PlanarLink& l = links_[static_cast<size_t>(link)];
+  // Link 1's free end is its origin (its joint at x = length), the last link's at x = length.
+  const Eigen::Vector2d free_end(link == 0 ? 0.0 : l.length_m, 0.0), joint(link == 0 ? l.length_m : 0.0, 0.0);
+  if (which == EePoint::kFreeEnd) return free_end;
+  auto arc_point = [&](double a) {
+    return Eigen::Vector2d(l.arc_centre_L - l.arc_radius_m * Eigen::Vector2d(std::cos(a), std::sin(a)));
+  };
+  const Eigen::Vector2d a = arc_point(l.arc_start_rad), b = arc_point(l.arc_end_rad);
+  return (a - joint).norm() > (b - joint).norm() ? a : b;
+}
+
 double PlanarChain::ArcAngleTowards(const PlanarPose& pose, int link, const Eigen::Vector2d& dir) const {
   // Arc point at angle a: centre + R_link (-cos a, -sin a) (the ArcSpec frame is turned by pi).
   const Eigen::Vector2d d_L = Rot2(-pose.angle_rad[static_cast<size_t>(link)]) * dir;

@@ -42,6 +42,7 @@ std::optional<msg::PoseSetpoint> Supervisor::Setpoint(const Tick& k) {
   if (gm_.mode() != delta_msg_GM_FLYING && k.f.state.value) {
     const BaselinkReference ref = gm_.Update(k.f.now, MeasuredAttitude(k.f));
     sp.baselink_rpy_valid = true;
+    sp.manipulating = gm_.manipulating();
     for (int i = 0; i < 3; ++i) {
       sp.rpy_WB_rad[i] = ref.rpy[i];
       sp.rpy_rate_WB_radps[i] = ref.rate[i];

@@ -49,6 +49,7 @@ inline constexpr std::string_view kComponentStatus = "delta/system/status";
 inline constexpr std::string_view kExecutorStats = "delta/system/executor_stats";
 inline constexpr std::string_view kSimClock = "delta/sim/clock";
 inline constexpr std::string_view kSimTruth = "delta/sim/truth";
+inline constexpr std::string_view kSimProps = "delta/sim/props";
 inline constexpr std::string_view kLockstepAck = "delta/sim/ack";
 inline constexpr std::string_view kParamRequest = "delta/param/request";
 inline constexpr std::string_view kParamResponse = "delta/param/response";

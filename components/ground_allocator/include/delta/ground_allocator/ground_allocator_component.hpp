@@ -19,6 +19,7 @@
 
 #include "delta/allocation/ground_allocation.hpp"
 #include "delta/control/ground_attitude_control.hpp"
+#include "delta/control/outward_range.hpp"
 #include "delta/control/vectoring_state.hpp"
 #include "delta/model/kinematics.hpp"
 #include "delta/runtime/component.hpp"
@@ -47,6 +48,8 @@ class GroundAllocatorComponent final : public runtime::Component {
   runtime::Param<std::string> robot_;
   runtime::Param<std::vector<double>> att_p_, att_i_, att_d_;
   runtime::Param<double> w_thrust_, w_torque_, w_phi_, vertical_threshold_, vertical_hysteresis_;
+  runtime::Param<bool> manipulation_outward_;
+  control::OutwardRange outward_;
 
   std::unique_ptr<model::RobotDescription> desc_;
   std::unique_ptr<model::Kinematics> kin_;

@@ -42,6 +42,7 @@ class IkTeleopComponent final : public runtime::Component {
   runtime::Param<double> ee_speed_, teleop_speed_, teleop_yaw_rate_, joint_rate_, pitch_rate_, velocity_timeout_,
       plane_tolerance_, ik_tolerance_;
   runtime::Param<std::vector<double>> joint_lower_, joint_upper_;
+  runtime::Param<std::string> ee_point_;
   runtime::Param<int64_t> flight_ee_link_;
 
   std::unique_ptr<model::RobotDescription> desc_;

@@ -49,6 +49,9 @@ struct GroundProblem {
   double lift_margin_N = 0.1;  // f_c,z >= margin: strictly no lift-off
   bool vertical = false;       // 0 < phi_i < pi (outward-facing rotors when standing)
   double vertical_margin_rad = 1e-3;
+  // Per rotor, when vertical: the outward range widened to these (empty: [0, pi] for every rotor),
+  // e.g. while a rotor that turned inward comes back at a bounded rate.
+  Eigen::VectorXd vertical_lower, vertical_upper;
   Eigen::Vector3d tau_des = Eigen::Vector3d::Zero();  // I(PID + ff) + w x I w, about the CoG
   Eigen::VectorXd phi_current;
   GroundWeights weights;
@@ -71,6 +74,12 @@ GroundProblem MakeGroundProblem(const model::RobotDescription& d, const model::K
                                 const model::ContactPoint& contact, const Eigen::Vector3d& tau_des,
                                 const Eigen::VectorXd& phi_current, const GroundWeights& w, bool vertical,
                                 const std::vector<ExternalForce>& external = {});
+
+// The range of each rotor's vectoring angle in this problem: the outward range when vertical
+// (or its per-rotor widening; `vertical_margin` inside it), else the geometry's. Filled in place
+// (the solvers' workspaces).
+void VectoringRange(const GroundProblem& p, Eigen::VectorXd& lower, Eigen::VectorXd& upper,
+                    double vertical_margin = 0.0);
 
 // Contact force implied by (ii) for given thrusts: m g e_z - sum f_i.
 Eigen::Vector3d SubstitutedContactForce(const GroundProblem& p, const Eigen::VectorXd& lambda,

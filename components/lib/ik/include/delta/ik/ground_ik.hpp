@@ -40,6 +40,7 @@ struct GroundIkConfig {
   // When the descent from the start ends in a local minimum (a bound or the floor in the way),
   // it starts again from fixed spread-out states, nearest first: deterministic.
   bool restarts = true;
+  EePoint ee_point = EePoint::kFreeEnd;  // which point of the end link the target is for
 };
 
 struct GroundIkResult {
@@ -52,7 +53,7 @@ struct GroundIkResult {
 
 class GroundIk {
  public:
-  // Contact on `contact_link`, end effector at the free end of `ee_link` (both end links).
+  // Contact on `contact_link`, end effector at `config.ee_point` of `ee_link` (both end links).
   // Throws std::invalid_argument for a contact on a middle link, equal links or a bad range.
   GroundIk(const PlanarChain& chain, int contact_link, int ee_link, GroundIkConfig config = {});
 
@@ -104,6 +105,7 @@ class GroundIk {
   GroundIkConfig config_;
   double psi_lo_ = 0.0, psi_hi_ = 0.0;  // the arc's span as a range of psi
   double anchor_psi_ = 0.0, anchor_x_ = 0.0;
+  Eigen::Vector2d ee_point_L_;  // in the end-effector link's (x, y)
 };
 
 }  // namespace delta::ik

@@ -30,6 +30,11 @@ inline constexpr int kMaxLinks = 8;  // the paper's Appendix A goes to 7
 using VarVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 2 + kMaxLinks, 1>;
 using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2 + kMaxLinks, kMaxLinks>;
 
+// Which point of an end link is its end effector: the link's free end, or the far end of its
+// guard arc, which lies beyond the free end (8 cm further out and 5 cm to the outside on DELTA)
+// and is what meets a button or a handle first when the link reaches forward.
+enum class EePoint { kFreeEnd, kGuardEnd };
+
 struct PlanarPose {
   std::array<Eigen::Vector2d, kMaxLinks> origin;  // link origins
   std::array<double, kMaxLinks> angle_rad;        // link x axes
@@ -50,6 +55,8 @@ class PlanarChain {
   static Eigen::Vector2d InPlane(const PlanarPose& pose, int link, const Eigen::Vector2d& p_L);
   // Link i's far end: its tip for the first link (its origin), the end of the last link.
   Eigen::Vector2d FreeEnd(const PlanarPose& pose, int link) const;
+  // The end-effector point `which` of end link `link`, in that link's (x, y).
+  Eigen::Vector2d EePointL(int link, EePoint which) const;
   // Angle of link i's arc (ArcSpec convention) whose point lies in direction `dir` (plane, unit)
   // from the arc's centre: the contact angle when `dir` points down.
   double ArcAngleTowards(const PlanarPose& pose, int link, const Eigen::Vector2d& dir) const;

@@ -1,0 +1,107 @@
+// button_push (the paper's section V-C, bringup/sim_manipulation.yaml with the scene
+// config/scenes/button_push.yaml): stand up, roll onto an end link, MANIPULATION, turn the robot
+// until the button lies in the links' plane (yaw stick), bring the end effector 4 cm in front of
+// the button, press it in past its press point, hold, and pull back. The run ends there, still in
+// MANIPULATION (halted): the reach turns the top link's rotor inward, and back in LOCOMOTION the
+// rolling constraint on the vectoring (every rotor outward) does not yet bring it back out
+// without upsetting the balance (README, known limits).
+// Pass: pressed, the baselink pitch's oscillation within 10 deg, standing throughout, the
+// friction of the commands inside the cone.
+#include <cmath>
+#include <cstdio>
+
+#include "scenario/manipulation_mission.hpp"
+#include "scenario/scenario_result.hpp"
+#include "tool_paths.hpp"
+
+namespace delta::tools {
+
+namespace {
+
+constexpr double kApproachM = 0.04;  // in front of the face
+// The press target lies past the button's stop (6 mm): the end effector settles short of its
+// command under the load, as an operator pushes until the button clicks.
+constexpr double kPressDepthM = 0.02;
+constexpr double kPressHoldS = 0.5;  // pressed this long, then back
+
+}  // namespace
+
+ScenarioResult RunButtonPush(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
+  ScenarioOptions o = opt;
+  if (o.scene.empty()) o.scene = SourceDir() + "/config/scenes/button_push.yaml";
+  GroundRun g(dds, out, "button_push", o, {}, "", ManipulationBringup(o));
+  ManipulationMission mm(g);
+  ScenarioSession& s = g.session;
+  auto& m = g.result.metrics;
+  PropLog button{"button"};
+  std::string why;
+  bool ok = mm.Enter(&why);
+  const msg::PropSample* b = ok ? FindProp(s.props(), "button") : nullptr;
+  if (ok && !b) ok = false, why = "the twin has no prop 'button' (scene " + o.scene + ")";
+  double t_pressed = NAN, press_offset = NAN;
+  if (ok) {
+    const Eigen::Vector3d c_W(b->p_W_m[0], b->p_W_m[1], b->p_W_m[2]);
+    const Eigen::Vector3d n(std::cos(b->facing_yaw_rad), std::sin(b->facing_yaw_rad), 0.0);
+    const Eigen::Vector3d c_P = mm.plane().ToPlane(c_W);
+    m.Set("button_in_plane_m", std::vector<double>{c_P.x(), c_P.y(), c_P.z()});
+    const double t0 = s.Since();
+    auto pump = [&](double) {
+      button.Add(s.TakePropSamples(), t0);
+      return true;
+    };
+    ok = mm.TurnTo(mm.plane().yaw + std::atan2(c_P.y(), c_P.x()), 10.0, &why) &&
+         mm.MoveTo(c_W + kApproachM * n, 0.01, 1.0, 30.0, &why, pump);
+    if (ok) {
+      const Eigen::Vector3d press = c_W - kPressDepthM * n;
+      mm.SendTarget(press);
+      mm.Run(20.0, [&](double t) {
+        pump(t);
+        mm.Steer(press, t);
+        const msg::PropSample* now = FindProp(s.props(), "button");
+        if (now && now->active && std::isnan(press_offset)) {
+          const Eigen::Vector3d d = mm.EndEffectorW() - c_W;
+          press_offset = (d - d.dot(n) * n).norm();
+        }
+        return s.mode().ground_mode == delta_msg_GM_ROLLING &&
+               (std::isnan(button.first_active_s) || t - t0 < button.first_active_s + kPressHoldS);
+      });
+      t_pressed = button.first_active_s;
+      if (std::isnan(t_pressed))
+        ok = false, why = "button not pressed within 20 s (pushed in " + std::to_string(1e3 * button.max_travel_m) +
+                          " mm at most, " + std::to_string(button.max_force_N) + " N; " + s.ik_status().reason + ")";
+    }
+    ok = ok && mm.MoveTo(c_W + kApproachM * n, 0.01, 1.0, 20.0, &why, pump);
+    if (ok && FindProp(s.props(), "button")->active) ok = false, why = "the button stayed pressed after the retreat";
+  }
+  g.recorder.Record(false);
+  const bool standing = mm.min_tilt_rad() > M_PI / 2 - 0.2;
+  const auto& gc = g.recorder.ground_constraints();
+  const bool in_cone = gc.samples > 0 && gc.max_friction_ratio <= gc.friction_mu + 1e-6;
+  m.Set("scenario", g.result.name);
+  m.Set("completed", ok);
+  if (!(ok)) m.Set("failure", why);
+  m.Set("pressed", !std::isnan(t_pressed));
+  m.Set("max_travel_m", button.max_travel_m);
+  m.Set("press_offset_m", press_offset);
+  m.Set("time_to_complete_s", t_pressed);
+  m.Set("ee_err_rms_m", mm.ee_err_rms_m());
+  m.Set("max_contact_force_N", button.max_force_N);
+  m.Set("max_pitch_osc_rad", mm.max_pitch_osc_rad());
+  m.Set("min_plane_tilt_rad", mm.min_tilt_rad());
+  m.Set("stayed_standing", standing);
+  m.Set("friction_in_cone", in_cone);
+  g.result.passed = ok && standing && in_cone && mm.max_pitch_osc_rad() <= 10.0 * M_PI / 180;
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "button_push: %s; pressed %.1f s after the start of the reach (%.1f mm in, %.1f mm off centre), "
+                "force <= %.1f N, pitch oscillation <= %.3f rad, friction ratio <= %.2f (mu %.2f)",
+                ok ? "completed" : "not completed", t_pressed, 1e3 * button.max_travel_m, 1e3 * press_offset,
+                button.max_force_N, mm.max_pitch_osc_rad(), gc.max_friction_ratio, gc.friction_mu);
+  g.result.summary = line;
+  g.Finish();
+  g.result.failure =
+      g.result.passed ? std::string() : (why.empty() ? "pitch oscillation, tilt or friction out of bounds" : why);
+  return g.result;
+}
+
+}  // namespace delta::tools

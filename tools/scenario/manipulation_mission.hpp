@@ -1,0 +1,112 @@
+#pragma once
+// Steps shared by the ground-manipulation scenarios (bringup/sim_manipulation.yaml): bring an end
+// link onto the ground, switch to MANIPULATION, measure the end effector, turn the robot with the
+// teleop yaw stick, send end-effector targets, and read the twin's props.
+// Measured end effector: from the estimated CoG, baselink attitude and joints (model
+// kinematics) at the IK's end-effector point (ik.ee_point, the guard arc's far end by default).
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "delta/ik/planar_chain.hpp"
+#include "delta/model/kinematics.hpp"
+#include "scenario/ground_mission.hpp"
+
+namespace delta::tools {
+
+// The bringup of the manipulation scenarios (sim_manipulation_container.yaml with opt.container).
+std::string ManipulationBringup(const ScenarioOptions& opt);
+
+// Rolls slowly until an end link carries the robot (the IK reaches with the other end link),
+// then stops; false with the reason.
+bool OntoAnEndLink(ScenarioSession& s, FlightRecorder& rec, std::string* why);
+
+// The contact plane at the entry into manipulation (the IK's frame: origin the contact, x the
+// heading, z up), turned by the yaw the robot has turned since.
+struct ContactPlane {
+  Eigen::Vector3d origin_W = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+  Eigen::Vector3d ToPlane(const Eigen::Vector3d& p_W) const;
+};
+
+// The standing robot's heading (the links' plane) from the state.
+double StandingYaw(const msg::RobotState& st);
+double StandingPitch(const msg::RobotState& st);
+
+class ManipulationMission {
+ public:
+  explicit ManipulationMission(GroundRun& g, ik::EePoint point = ik::EePoint::kGuardEnd);
+  // Arm, stand, roll onto an end link, MANIPULATION; false with the reason.
+  bool Enter(std::string* why);
+  // Where the end effector is in the world now.
+  Eigen::Vector3d EndEffectorW();
+  // Turns the robot with the yaw stick (dead-man held, the end effector held) until its heading
+  // is `yaw` (measured, within 3 mrad) or `timeout_s`; false with the reason.
+  bool TurnTo(double yaw, double timeout_s, std::string* why);
+  // Moves the end effector to `p_W` and runs until it is within `tol_m` of it (then `hold_s`
+  // more) or `timeout_s`; `each(t)` every tick (false stops). False with the reason. The target
+  // goes in the contact frame, at p_W's distance along the robot's measured heading and its
+  // height: the IK's own heading may sit off the measured one by the yaw controller's error, and
+  // what has to meet p_W is the real end effector (an operator looks at the robot, not at the
+  // reference).
+  bool MoveTo(const Eigen::Vector3d& p_W, double tol_m, double hold_s, double timeout_s, std::string* why,
+              const std::function<bool(double)>& each = {});
+  // Sends the position target of MoveTo without waiting; its id (ik_status().target_id answers).
+  uint32_t SendTarget(const Eigen::Vector3d& p_W);
+  // As an operator watching the robot: once the IK's command has arrived at the target sent,
+  // every 0.5 s, the target is moved by 0.7 of the end effector's remaining error (at most 5 cm
+  // in all), since the robot settles a little off its commands under its own weight and the
+  // load (the IK's offset compensation works on the joints and the pitch, this on what is seen).
+  // Call every tick after SendTarget/MoveTo's start with the same goal.
+  void Steer(const Eigen::Vector3d& goal_W, double t);
+  // The end effector's error from p_W in the robot's heading frame (ahead, left, up).
+  Eigen::Vector3d ErrorInHeading(const Eigen::Vector3d& p_W);
+  // One teleop sample (50 Hz is the client's rate; the mission ticks at 100 Hz).
+  void Teleop(bool deadman, double linear_x, double yaw);
+  // Runs `seconds`, pumping the recorder and calling `each(t)` (false stops early).
+  void Run(double seconds, const std::function<bool(double)>& each = {});
+
+  const ContactPlane& plane() const { return plane_; }
+  int ee_link() const { return ee_; }
+  double entry_time() const { return t_entry_; }
+  // Measured while manipulating: the pitch's oscillation about its 1 s low-pass, the plane tilt.
+  double max_pitch_osc_rad() const { return max_pitch_osc_; }
+  double min_tilt_rad() const { return min_tilt_; }
+  // RMS distance of the end effector from the target it was sent, over the holds of MoveTo.
+  double ee_err_rms_m() const { return n_err_ ? std::sqrt(err_sq_ / n_err_) : NAN; }
+  ScenarioSession& session() { return g_.session; }
+
+ private:
+  void Observe(double t);
+  GroundRun& g_;
+  model::RobotDescription desc_;
+  model::Kinematics kin_;
+  Eigen::Vector2d ee_point_L_ = Eigen::Vector2d::Zero();
+  ik::EePoint point_;
+  ContactPlane plane_;
+  int ee_ = -1;
+  uint32_t target_id_ = 0;
+  double t_entry_ = 0.0, pitch_lp_ = NAN, max_pitch_osc_ = 0.0, min_tilt_ = M_PI, last_t_ = NAN;
+  double err_sq_ = 0.0;
+  size_t n_err_ = 0;
+  bool manipulating_ = false;
+  Eigen::Vector3d steer_goal_ = Eigen::Vector3d::Constant(NAN), steer_sent_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d steer_correction_ = Eigen::Vector3d::Zero();
+  double steer_last_t_ = -1.0;
+};
+
+// The prop named `name` in the latest prop state; nullptr when the twin has none by that name.
+const msg::PropSample* FindProp(const msg::PropState& s, const std::string& name);
+
+// Accumulates what a prop did over the samples handed to it.
+struct PropLog {
+  std::string name;
+  double max_travel_m = 0.0, max_force_N = 0.0, first_active_s = NAN;
+  size_t samples = 0;
+  void Add(const std::vector<msg::PropState>& samples, double t0_s);
+};
+
+}  // namespace delta::tools

@@ -1,0 +1,44 @@
+#include "twin/prop_monitor.hpp"
+
+#include <stdexcept>
+
+namespace delta::sim {
+
+PropMonitor::PropMonitor(const Twin& twin, const Scene& scene, double start_yaw_rad) {
+  const mjModel* m = twin.model();
+  for (const auto& p : scene.props) {
+    const int joint = mj_name2id(m, mjOBJ_JOINT, PropJointName(p).c_str());
+    const int body = mj_name2id(m, mjOBJ_BODY, PropBodyName(p).c_str());
+    if (joint < 0 || body < 0) throw std::runtime_error("twin: the model has no prop '" + p.name + "'");
+    props_.push_back({p, m->jnt_qposadr[joint], m->jnt_dofadr[joint], body, PropFacingW(scene, p, start_yaw_rad)});
+  }
+}
+
+std::vector<PropReading> PropMonitor::Read(Twin& twin) const {
+  const mjModel* m = twin.model();
+  mjData* d = twin.data();
+  std::vector<PropReading> out;
+  for (const auto& t : props_) {
+    PropReading r;
+    r.name = t.spec.name;
+    r.kind = t.spec.kind;
+    r.travel_m = d->qpos[t.qpos];
+    r.velocity_mps = d->qvel[t.dof];
+    r.facing_rad = t.facing_rad;
+    // The button's face centre (its body origin) and the handle's centre (the panel's origin).
+    r.p_W = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * t.body);
+    r.active =
+        t.spec.kind == PropKind::kButton ? r.travel_m >= t.spec.pressed_at_m : r.travel_m >= t.spec.opening_m - 0.005;
+    for (int i = 0; i < d->ncon; ++i) {
+      const int b1 = m->geom_bodyid[d->contact[i].geom1], b2 = m->geom_bodyid[d->contact[i].geom2];
+      if (!((b1 == t.body && twin.IsRobotBody(b2)) || (b2 == t.body && twin.IsRobotBody(b1)))) continue;
+      mjtNum f[6];
+      mj_contactForce(m, d, i, f);
+      r.robot_force_N += f[0];
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace delta::sim

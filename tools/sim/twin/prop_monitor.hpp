@@ -1,0 +1,40 @@
+#pragma once
+// What the scene's props are doing in the twin: how far each has moved on its slide, where its
+// reference point is now, and how hard the robot presses on it (MuJoCo's contact forces between
+// a robot body and the prop's moving body).
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "twin/scene.hpp"
+#include "twin/twin.hpp"
+
+namespace delta::sim {
+
+struct PropReading {
+  std::string name;
+  PropKind kind = PropKind::kButton;
+  double travel_m = 0.0, velocity_mps = 0.0;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  double facing_rad = 0.0;
+  double robot_force_N = 0.0;
+  bool active = false;  // button pressed, door fully open
+};
+
+class PropMonitor {
+ public:
+  // Throws std::runtime_error when the twin's model lacks a prop of the scene.
+  PropMonitor(const Twin& twin, const Scene& scene, double start_yaw_rad);
+  std::vector<PropReading> Read(Twin& twin) const;
+
+ private:
+  struct Tracked {
+    PropSpec spec;
+    int qpos = 0, dof = 0, body = 0;
+    double facing_rad = 0.0;
+  };
+  std::vector<Tracked> props_;
+};
+
+}  // namespace delta::sim

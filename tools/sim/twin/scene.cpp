@@ -1,0 +1,192 @@
+#include "twin/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/Geometry>
+
+#include "delta/core/error.hpp"
+#include "delta/core/yaml_file.hpp"
+
+namespace delta::sim {
+
+namespace {
+
+using core::ConfigError;
+
+// Reads a prop's keys, each at most once, refusing the unknown ones (a typo is not a default).
+class PropReader {
+ public:
+  PropReader(const std::string& where, const YAML::Node& n) : where_(where), node_(n) {
+    if (!n.IsMap()) throw ConfigError(where + ": a prop is a map of keys");
+  }
+  double Number(const char* key, double fallback, double lo, double hi) {
+    used_.push_back(key);
+    if (!node_[key]) return fallback;
+    double v = 0.0;
+    try {
+      v = node_[key].as<double>();
+    } catch (const YAML::Exception&) {
+      throw ConfigError(where_ + "." + key + ": not a number");
+    }
+    if (!std::isfinite(v) || v < lo || v > hi) {
+      std::ostringstream os;
+      os << where_ << "." << key << ": " << v << " outside [" << lo << ", " << hi << "]";
+      throw ConfigError(os.str());
+    }
+    return v;
+  }
+  std::string Text(const char* key, const std::string& fallback) {
+    used_.push_back(key);
+    return node_[key] ? node_[key].as<std::string>() : fallback;
+  }
+  Eigen::Vector3d Position() {
+    used_.push_back("position_m");
+    const YAML::Node p = node_["position_m"];
+    if (!p || !p.IsSequence() || p.size() != 3) throw ConfigError(where_ + ".position_m: needs [x, y, z] in metres");
+    Eigen::Vector3d v(p[0].as<double>(), p[1].as<double>(), p[2].as<double>());
+    if (!v.allFinite() || v.z() < 0.0) throw ConfigError(where_ + ".position_m: not finite or below the floor");
+    return v;
+  }
+  void CheckAllKnown() const {
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.as<std::string>();
+      if (std::find(used_.begin(), used_.end(), k) == used_.end())
+        throw ConfigError(where_ + ": unknown key '" + k + "'");
+    }
+  }
+
+ private:
+  std::string where_;
+  YAML::Node node_;
+  std::vector<std::string> used_;
+};
+
+PropSpec ReadProp(const std::string& where, const YAML::Node& n) {
+  PropReader r(where, n);
+  PropSpec p;
+  p.name = r.Text("name", "");
+  if (p.name.empty()) throw ConfigError(where + ".name: every prop needs a name");
+  const std::string kind = r.Text("kind", "");
+  if (kind == "button")
+    p.kind = PropKind::kButton;
+  else if (kind == "sliding_door")
+    p.kind = PropKind::kSlidingDoor;
+  else
+    throw ConfigError(where + ".kind: '" + kind + "' is not one of button, sliding_door");
+  p.position_m = r.Position();
+  p.facing_rad = r.Number("facing_rad", 0.0, -2 * M_PI, 2 * M_PI);
+  if (p.kind == PropKind::kButton) {
+    p.diameter_m = r.Number("diameter_m", p.diameter_m, 0.005, 0.5);
+    p.travel_m = r.Number("travel_m", p.travel_m, 0.001, 0.05);
+    p.pressed_at_m = r.Number("pressed_at_m", p.pressed_at_m, 0.0005, p.travel_m);
+    p.stiffness_Npm = r.Number("stiffness_Npm", p.stiffness_Npm, 1.0, 1e5);
+    p.damping_Nspm = r.Number("damping_Nspm", p.damping_Nspm, 0.0, 1e3);
+  } else {
+    p.opening_m = r.Number("opening_m", p.opening_m, 0.05, 3.0);
+    p.friction_N = r.Number("friction_N", p.friction_N, 0.0, 200.0);
+    p.door_damping_Nspm = r.Number("damping_Nspm", p.door_damping_Nspm, 0.0, 1e3);
+    p.panel_mass_kg = r.Number("panel_mass_kg", p.panel_mass_kg, 0.1, 100.0);
+    p.handle_protrusion_m = r.Number("handle_protrusion_m", p.handle_protrusion_m, 0.02, 0.3);
+    const std::string opens = r.Text("opens", "left");
+    if (opens != "left" && opens != "right")
+      throw ConfigError(where + ".opens: '" + opens + "' is not one of left, right");
+    p.opens_sign = opens == "left" ? 1.0 : -1.0;
+  }
+  r.CheckAllKnown();
+  return p;
+}
+
+std::string V(const Eigen::Vector3d& v) {
+  std::ostringstream os;
+  os.precision(12);
+  os << v.x() << " " << v.y() << " " << v.z();
+  return os.str();
+}
+
+void ButtonMjcf(const PropSpec& p, std::ostringstream& x) {
+  const double z0 = p.position_m.z(), h = p.thickness_m, wall_h = z0 + 0.3;
+  // The wall behind the disc, standing on the floor, its face clear of the disc's travel: the
+  // disc's body hangs from a static body, i.e. from the world, and MuJoCo collides a body with
+  // the world's geoms (no parent-child exclusion there).
+  const double face = -h - p.travel_m - 0.002;
+  x << "      <geom name=\"" << p.name << "_wall\" type=\"box\" size=\"0.02 0.3 " << 0.5 * wall_h << "\" pos=\""
+    << V({face - 0.02, 0.0, 0.5 * wall_h - z0}) << "\" rgba=\"0.8 0.8 0.75 1\"/>\n"
+    << "      <body name=\"" << PropBodyName(p) << "\">\n"
+    << "        <joint name=\"" << PropJointName(p) << "\" type=\"slide\" axis=\"-1 0 0\" range=\"0 " << p.travel_m
+    << "\" stiffness=\"" << p.stiffness_Npm << "\" springref=\"0\" damping=\"" << p.damping_Nspm << "\"/>\n"
+    << "        <geom type=\"cylinder\" size=\"" << 0.5 * p.diameter_m << " " << 0.5 * h << "\" pos=\"" << -0.5 * h
+    << " 0 0\" zaxis=\"1 0 0\" mass=\"0.02\" rgba=\"0.9 0.1 0.1 1\"/>\n"
+    << "      </body>\n";
+}
+
+void DoorMjcf(const PropSpec& p, std::ostringstream& x) {
+  const double z0 = p.position_m.z(), panel_h = 1.8, panel_w = 0.9, t = 0.015;
+  x << "      <body name=\"" << PropBodyName(p) << "\">\n"
+    << "        <joint name=\"" << PropJointName(p) << "\" type=\"slide\" axis=\"0 " << p.opens_sign
+    << " 0\" range=\"0 " << p.opening_m << "\" frictionloss=\"" << p.friction_N << "\" damping=\""
+    << p.door_damping_Nspm << "\"/>\n"
+    << "        <geom name=\"" << p.name << "_leaf\" type=\"box\" size=\"" << t << " " << 0.5 * panel_w << " "
+    << 0.5 * panel_h << "\" pos=\"" << V({-p.handle_protrusion_m - t, 0.0, 0.02 + 0.5 * panel_h - z0}) << "\" mass=\""
+    << p.panel_mass_kg << "\" rgba=\"0.6 0.45 0.3 1\"/>\n"
+    << "        <geom name=\"" << p.name << "_handle\" type=\"cylinder\" size=\"" << p.handle_radius_m << " "
+    << 0.5 * p.handle_length_m << "\" mass=\"0.1\" rgba=\"0.7 0.7 0.7 1\"/>\n"
+    << "      </body>\n";
+}
+
+}  // namespace
+
+Scene LoadScene(const std::string& path) {
+  const YAML::Node root = core::LoadYamlFile(path, "scene file");
+  Scene s;
+  s.path = path;
+  const std::string frame = root["frame"] ? root["frame"].as<std::string>() : "world";
+  if (frame != "world" && frame != "start")
+    throw ConfigError(path + ": frame: '" + frame + "' is not one of world, start");
+  s.relative_to_start = frame == "start";
+  if (!root["props"] || !root["props"].IsSequence() || root["props"].size() == 0)
+    throw ConfigError(path + ": props: needs a list of at least one prop");
+  for (size_t i = 0; i < root["props"].size(); ++i) {
+    s.props.push_back(ReadProp(path + ": props[" + std::to_string(i) + "]", root["props"][i]));
+    for (size_t k = 0; k + 1 < s.props.size(); ++k) {
+      if (s.props[k].name == s.props.back().name)
+        throw ConfigError(path + ": props[" + std::to_string(i) + "].name: '" + s.props.back().name + "' used twice");
+    }
+  }
+  if (s.props.size() > kMaxProps)
+    throw ConfigError(path + ": props: " + std::to_string(s.props.size()) + " props, at most " +
+                      std::to_string(kMaxProps) + " (what delta/sim/props carries)");
+  for (const auto& kv : root) {
+    const std::string k = kv.first.as<std::string>();
+    if (k != "frame" && k != "props") throw ConfigError(path + ": unknown key '" + k + "'");
+  }
+  return s;
+}
+
+Eigen::Vector3d PropOriginW(const Scene& s, const PropSpec& p, const Eigen::Vector2d& start_xy, double start_yaw_rad) {
+  if (!s.relative_to_start) return p.position_m;
+  const Eigen::Vector2d xy = start_xy + Eigen::Rotation2Dd(start_yaw_rad) * p.position_m.head<2>();
+  return {xy.x(), xy.y(), p.position_m.z()};
+}
+
+double PropFacingW(const Scene& s, const PropSpec& p, double start_yaw_rad) {
+  return s.relative_to_start ? p.facing_rad + start_yaw_rad : p.facing_rad;
+}
+
+std::string SceneMjcf(const Scene& s, const Eigen::Vector2d& start_xy, double start_yaw_rad) {
+  std::ostringstream x;
+  x.precision(12);
+  for (const auto& p : s.props) {
+    x << "    <body name=\"" << p.name << "\" pos=\"" << V(PropOriginW(s, p, start_xy, start_yaw_rad))
+      << "\" euler=\"0 0 " << PropFacingW(s, p, start_yaw_rad) << "\">\n";
+    if (p.kind == PropKind::kButton)
+      ButtonMjcf(p, x);
+    else
+      DoorMjcf(p, x);
+    x << "    </body>\n";
+  }
+  return x.str();
+}
+
+}  // namespace delta::sim

@@ -1,0 +1,59 @@
+#pragma once
+// Props of the twin's world from a YAML scene file (`delta_sim --objects FILE`, config/scenes/):
+// a push button on a wall and a sliding door, as in the paper's ground-manipulation experiments.
+// Each prop has a frame F: origin at its reference point (the button's face centre, the door
+// handle's centre when closed), x its facing direction (out of the wall, towards the robot),
+// z up. Poses are given in the world or, with `frame: start`, relative to the robot's start pose
+// of the seed (as the lab puts the robot in front of the wall), so that a campaign over start
+// poses meets the same task.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace delta::sim {
+
+inline constexpr size_t kMaxProps = 4;  // msg::PropState's capacity (MAX_PROPS in system.idl)
+
+enum class PropKind { kButton, kSlidingDoor };
+
+struct PropSpec {
+  PropKind kind = PropKind::kButton;
+  std::string name;
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // F's origin
+  double facing_rad = 0.0;                               // F's x, about z
+  // Button: a disc on a spring-loaded slide joint into the wall.
+  double diameter_m = 0.05, thickness_m = 0.01, travel_m = 0.006, pressed_at_m = 0.003;
+  double stiffness_Npm = 500.0, damping_Nspm = 2.0;
+  // Sliding door: a panel on a slide joint along F's y (to the left of the facing direction,
+  // `opens: left`, or to the right) with Coulomb friction and a stop at the opening.
+  double opening_m = 0.5, friction_N = 7.0, door_damping_Nspm = 1.0, panel_mass_kg = 3.0;
+  double handle_radius_m = 0.015, handle_length_m = 0.3, handle_protrusion_m = 0.05;
+  double opens_sign = 1.0;  // +1: towards +y of F (left), -1: right
+};
+
+struct Scene {
+  std::string path;
+  bool relative_to_start = false;
+  std::vector<PropSpec> props;
+};
+
+// Throws ConfigError naming the file and the key for a missing or wrong value.
+Scene LoadScene(const std::string& path);
+
+// The props as MJCF bodies (inside <worldbody>), placed in the world: relative to the start pose
+// (start_xy, start_yaw) when the scene says so. Names: <prop>_* bodies, <prop>_slide joints.
+std::string SceneMjcf(const Scene& s, const Eigen::Vector2d& start_xy, double start_yaw_rad);
+
+// F's pose in the world.
+Eigen::Vector3d PropOriginW(const Scene& s, const PropSpec& p, const Eigen::Vector2d& start_xy, double start_yaw_rad);
+double PropFacingW(const Scene& s, const PropSpec& p, double start_yaw_rad);
+
+inline std::string PropJointName(const PropSpec& p) { return p.name + "_slide"; }
+inline std::string PropBodyName(const PropSpec& p) {
+  return p.name + (p.kind == PropKind::kButton ? "_cap" : "_panel");
+}
+inline const char* PropKindName(PropKind k) { return k == PropKind::kButton ? "button" : "sliding_door"; }
+
+}  // namespace delta::sim
