@@ -132,5 +132,25 @@ TEST(EeReachScenario, TheEndEffectorReachesItsTargetAndTheRobotStaysStanding) {
   EXPECT_NEAR(m.Number("time_to_complete_s"), 0.1414 / 0.05, 1.0) << "at the configured 5 cm/s" << m.text();
 }
 
+// The paper's button push in the twin (config/scenes/button_push.yaml: 50 mm at 0.78 m): the
+// scripted operator turns the robot onto the button, reaches 4 cm in front of it and presses it
+// in past its 3 mm press point; the robot stays standing, its pitch calm, the friction inside
+// the cone. The prop's travel and force come from the simulator over delta/sim/props.
+TEST(ButtonPushScenario, TheButtonIsPressedWhileTheRobotStaysStanding) {
+  const std::string out = TempPath("button_push");
+  auto [rc, log] = RunCli({"scenario", "run", "button-push", "--container", "--seed", "3", "--out", out}, 200s);
+  ASSERT_EQ(rc, 0) << log;
+  const MetricsFile m(out + "/metrics.json");
+  EXPECT_TRUE(m.Flag("completed")) << m.text();
+  EXPECT_TRUE(m.Flag("pressed")) << m.text();
+  EXPECT_GE(m.Number("max_travel_m"), 0.003) << m.text();
+  EXPECT_LE(m.Number("max_travel_m"), 0.007) << "the button's stop" << m.text();
+  EXPECT_LT(m.Number("press_offset_m"), 0.025) << "within the button's radius" << m.text();
+  EXPECT_GT(m.Number("max_contact_force_N"), 1.0) << "the robot pushed it\n" << m.text();
+  EXPECT_LT(m.Number("max_pitch_osc_rad"), 10.0 * M_PI / 180) << m.text();
+  EXPECT_TRUE(m.Flag("stayed_standing")) << m.text();
+  EXPECT_TRUE(m.Flag("friction_in_cone")) << m.text();
+}
+
 }  // namespace
 }  // namespace delta::testing

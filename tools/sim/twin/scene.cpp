@@ -115,7 +115,8 @@ void ButtonMjcf(const PropSpec& p, std::ostringstream& x) {
     << V({face - 0.02, 0.0, 0.5 * wall_h - z0}) << "\" rgba=\"0.8 0.8 0.75 1\"/>\n"
     << "      <body name=\"" << PropBodyName(p) << "\">\n"
     << "        <joint name=\"" << PropJointName(p) << "\" type=\"slide\" axis=\"-1 0 0\" range=\"0 " << p.travel_m
-    << "\" stiffness=\"" << p.stiffness_Npm << "\" springref=\"0\" damping=\"" << p.damping_Nspm << "\"/>\n"
+    << "\" stiffness=\"" << p.stiffness_Npm << "\" springref=\"0\" damping=\"" << p.damping_Nspm
+    << "\" solreflimit=\"0.004 1\"/>\n"
     << "        <geom type=\"cylinder\" size=\"" << 0.5 * p.diameter_m << " " << 0.5 * h << "\" pos=\"" << -0.5 * h
     << " 0 0\" zaxis=\"1 0 0\" mass=\"0.02\" rgba=\"0.9 0.1 0.1 1\"/>\n"
     << "      </body>\n";

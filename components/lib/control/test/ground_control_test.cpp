@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "delta/control/allocation_frame.hpp"
+#include "delta/control/outward_range.hpp"
 #include "delta/control/stand_up_profile.hpp"
 #include "delta/control/vectoring_state.hpp"
 
@@ -121,3 +122,34 @@ TEST(AllocationFrameTest, LyingFlatPivotsOnTheCommandedSide) {
   const Eigen::Matrix3d tilted = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()).toRotationMatrix();
   EXPECT_LT((AllocationFrame(tilted, 0.0, -0.3, 0.0) - tilted).norm(), 1e-12);
 }
+
+namespace delta::control {
+namespace {
+
+// The outward range: [0, pi] until a release; released, no range; afterwards it starts where the
+// rotors are (on their winding) and tightens back at its rate.
+TEST(OutwardRangeTest, ReleasedWhileManipulatingAndBroughtBackAtItsRate) {
+  OutwardRange range(0.5);
+  Eigen::VectorXd lo, hi;
+  const Eigen::Vector3d outward(1.5, 1.6, 1.4);
+  ASSERT_TRUE(range.Update(false, outward, 0.01, lo, hi));
+  EXPECT_TRUE(lo.isZero());
+  EXPECT_TRUE(hi.isApprox(Eigen::Vector3d::Constant(M_PI)));
+  EXPECT_FALSE(range.returning());
+  EXPECT_FALSE(range.Update(true, outward, 0.01, lo, hi));
+  // Rotor 2 turned inward by 0.4 rad, one turn up (multi-turn gimbal).
+  const Eigen::Vector3d after(1.5, 2 * M_PI - 0.4, 1.4);
+  ASSERT_TRUE(range.Update(false, after, 0.01, lo, hi));
+  EXPECT_NEAR(lo[1], 2 * M_PI - 0.4, 1e-12) << "starts where the rotor is, on its winding";
+  EXPECT_NEAR(hi[1], 3 * M_PI, 1e-12);
+  EXPECT_NEAR(lo[0], 0.0, 1e-12);
+  EXPECT_TRUE(range.returning());
+  for (int k = 0; k < 40; ++k) range.Update(false, after, 0.01, lo, hi);
+  EXPECT_NEAR(lo[1], 2 * M_PI - 0.2, 1e-9) << "0.5 rad/s for 0.4 s";
+  for (int k = 0; k < 100; ++k) range.Update(false, after, 0.01, lo, hi);
+  EXPECT_NEAR(lo[1], 2 * M_PI, 1e-12);
+  EXPECT_FALSE(range.returning());
+}
+
+}  // namespace
+}  // namespace delta::control

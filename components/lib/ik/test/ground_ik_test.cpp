@@ -194,6 +194,47 @@ TEST_P(GroundIkTest, AgreesWithTheSlsqpReference) {
   EXPECT_GE(reference_ok, 50) << "the reference is a real one";
 }
 
+// The guard's far end: on the arc, beyond the free end and farther from the link's joint; the
+// IK for that point has the same structure (a point rigid with the end link), so its Jacobian
+// matches central differences and a solve puts that point, not the free end, on the target.
+TEST_P(GroundIkTest, TheGuardEndIsTheEndEffectorWhenAsked) {
+  const int ee = 2 - GetParam();
+  const PlanarLink& l = chain_.link(ee);
+  const Eigen::Vector2d guard = chain_.EePointL(ee, EePoint::kGuardEnd);
+  const Eigen::Vector2d free_end = chain_.EePointL(ee, EePoint::kFreeEnd);
+  const Eigen::Vector2d joint(ee == 0 ? l.length_m : 0.0, 0.0);
+  EXPECT_NEAR((guard - l.arc_centre_L).norm(), l.arc_radius_m, 1e-12) << "on the arc";
+  EXPECT_GT((guard - joint).norm(), (free_end - joint).norm() + 0.05) << "beyond the free end";
+  GroundIkConfig c;
+  c.ee_point = EePoint::kGuardEnd;
+  const GroundIk guarded(chain_, GetParam(), ee, c);
+  PlanarPose pose;
+  for (const auto& s : ValidStates(guarded, 20, 5)) {
+    const SmallMatrix J = guarded.Jacobian(s);
+    for (int v = 0; v < 3; ++v) {
+      GroundIkState a = s, b = s;
+      const double h = 1e-6;
+      if (v == 0)
+        a.psi_rad += h, b.psi_rad -= h;
+      else
+        a.q[v - 1] += h, b.q[v - 1] -= h;
+      EXPECT_NEAR((J.col(v) - (guarded.EndEffector(a) - guarded.EndEffector(b)) / (2 * h)).norm(), 0.0, 1e-7);
+    }
+    // The guard end sits where the free end's IK puts the free end plus the rigid offset.
+    chain_.Pose(s.q, pose);
+    const double link_angle =
+        s.psi_rad - pose.angle_rad[static_cast<size_t>(GetParam())] + pose.angle_rad[static_cast<size_t>(ee)];
+    EXPECT_NEAR((guarded.EndEffector(s) - ik_.EndEffector(s) - Rot2(link_angle) * (guard - free_end)).norm(), 0.0,
+                1e-9);
+  }
+  const auto start = ValidStates(guarded, 1, 9)[0];
+  const Eigen::Vector2d target = guarded.EndEffector(ValidStates(guarded, 2, 21)[1]);
+  const GroundIkResult r = guarded.Solve(start, target);
+  ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_LT((guarded.EndEffector(r.state) - target).norm(), 1e-4);
+  EXPECT_GT((ik_.EndEffector(r.state) - target).norm(), 0.05) << "the free end is elsewhere";
+}
+
 INSTANTIATE_TEST_SUITE_P(ContactOnEitherEndLink, GroundIkTest, ::testing::Values(0, 2),
                          [](const auto& info) { return info.param == 0 ? "Link1OnTheGround" : "Link3OnTheGround"; });
 

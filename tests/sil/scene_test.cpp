@@ -1,0 +1,156 @@
+// The twin's props: the YAML scene (every key checked, errors naming the file and the key), the
+// generated bodies beside the robot, and what PropMonitor reads of a button and a sliding door.
+#include "twin/scene.hpp"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "delta/core/error.hpp"
+#include "robot_fixture.hpp"
+#include "test_domain.hpp"
+#include "twin/prop_monitor.hpp"
+#include "twin/twin.hpp"
+
+namespace delta::sim {
+namespace {
+
+std::string WriteScene(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/scene_" + name + ".yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+// The error of loading `text`, or "" when it loads.
+std::string LoadError(const std::string& name, const std::string& text) {
+  try {
+    LoadScene(WriteScene(name, text));
+  } catch (const core::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+constexpr const char* kButtonAndDoor = R"(frame: world
+props:
+  - {name: button, kind: button, position_m: [2.0, 0.0, 0.78], facing_rad: 3.14159265}
+  - {name: door, kind: sliding_door, position_m: [-2.0, 0.0, 0.7], facing_rad: 0.0, friction_N: 7, opens: left}
+)";
+
+TEST(SceneTest, TheButtonScenesFileLoadsWithThePapersButton) {
+  const Scene s = LoadScene(::delta::testing::SourceDir() + "/config/scenes/button_push.yaml");
+  ASSERT_EQ(s.props.size(), 1u);
+  EXPECT_TRUE(s.relative_to_start);
+  EXPECT_EQ(s.props[0].kind, PropKind::kButton);
+  EXPECT_DOUBLE_EQ(s.props[0].diameter_m, 0.05);
+  EXPECT_DOUBLE_EQ(s.props[0].position_m.z(), 0.78);
+}
+
+TEST(SceneTest, WrongScenesAreRefusedNamingTheFileAndTheKey) {
+  const std::string bad_kind = LoadError("kind", "props: [{name: b, kind: lever, position_m: [1, 0, 1]}]");
+  EXPECT_NE(bad_kind.find("scene_kind.yaml"), std::string::npos) << bad_kind;
+  EXPECT_NE(bad_kind.find("props[0].kind: 'lever'"), std::string::npos) << bad_kind;
+  EXPECT_NE(LoadError("typo", "props: [{name: b, kind: button, position_m: [1, 0, 1], travle_m: 0.01}]")
+                .find("unknown key 'travle_m'"),
+            std::string::npos);
+  EXPECT_NE(LoadError("range", "props: [{name: b, kind: button, position_m: [1, 0, 1], travel_m: 2}]")
+                .find("props[0].travel_m: 2 outside"),
+            std::string::npos);
+  EXPECT_NE(LoadError("where", "props: [{name: b, kind: button}]").find("position_m: needs [x, y, z]"),
+            std::string::npos);
+  EXPECT_NE(LoadError("twice",
+                      "props: [{name: b, kind: button, position_m: [1, 0, 1]}, "
+                      "{name: b, kind: button, position_m: [2, 0, 1]}]")
+                .find("'b' used twice"),
+            std::string::npos);
+  EXPECT_NE(LoadError("frame", "frame: robot\nprops: [{name: b, kind: button, position_m: [1, 0, 1]}]")
+                .find("frame: 'robot'"),
+            std::string::npos);
+  EXPECT_NE(LoadError("many", "props: [" + std::string("{name: a, kind: button, position_m: [1, 0, 1]},") +
+                                  "{name: b, kind: button, position_m: [1, 1, 1]}," +
+                                  "{name: c, kind: button, position_m: [1, 2, 1]}," +
+                                  "{name: d, kind: button, position_m: [1, 3, 1]}," +
+                                  "{name: e, kind: button, position_m: [1, 4, 1]}]")
+                .find("at most 4"),
+            std::string::npos);
+  EXPECT_EQ(LoadError("good", kButtonAndDoor), "");
+}
+
+TEST(SceneTest, StartRelativePropsFollowTheStartPose) {
+  Scene s = LoadScene(WriteScene("start", "frame: start\nprops: [{name: b, kind: button, position_m: [1, 0, 0.78]}]"));
+  const Eigen::Vector3d p = PropOriginW(s, s.props[0], Eigen::Vector2d(0.5, -0.5), M_PI / 2);
+  EXPECT_NEAR(p.x(), 0.5, 1e-12);
+  EXPECT_NEAR(p.y(), 0.5, 1e-12);
+  EXPECT_NEAR(p.z(), 0.78, 1e-12);
+  EXPECT_NEAR(PropFacingW(s, s.props[0], M_PI / 2), M_PI / 2, 1e-12);
+}
+
+class PropTwinTest : public ::testing::Test {
+ protected:
+  PropTwinTest()
+      : scene_(LoadScene(WriteScene("twin", kButtonAndDoor))),
+        twin_(::delta::testing::DeltaRobot(), Make(scene_)),
+        props_(twin_, scene_, 0.0) {}
+  static MjcfOptions Make(const Scene& s) {
+    MjcfOptions o;
+    o.extra_worldbody_xml = SceneMjcf(s, Eigen::Vector2d::Zero(), 0.0);
+    return o;
+  }
+  const PropReading& Prop(const std::string& name) {
+    readings_ = props_.Read(twin_);
+    for (const auto& r : readings_)
+      if (r.name == name) return r;
+    throw std::runtime_error("no prop " + name);
+  }
+  // Pushes the prop's moving body with `f` (world) for `seconds`.
+  void Push(const std::string& body, const Eigen::Vector3d& f, double seconds) {
+    const int b = mj_name2id(twin_.model(), mjOBJ_BODY, body.c_str());
+    for (int i = 0; i < static_cast<int>(seconds / 0.001); ++i) {
+      for (int k = 0; k < 3; ++k) twin_.data()->xfrc_applied[6 * b + k] = f[k];
+      twin_.Step();
+    }
+    for (int k = 0; k < 3; ++k) twin_.data()->xfrc_applied[6 * b + k] = 0.0;
+  }
+  Scene scene_;
+  Twin twin_;
+  PropMonitor props_;
+  std::vector<PropReading> readings_;
+};
+
+TEST_F(PropTwinTest, TheRobotKeepsItsFreeJointAndItsMassBesideTheProps) {
+  Twin plain(::delta::testing::DeltaRobot());
+  EXPECT_LT((twin_.BasePosition() - plain.BasePosition()).norm(), 1e-12);
+  twin_.Apply(Perturbation::Nominal(3));
+  const int cap = mj_name2id(twin_.model(), mjOBJ_BODY, "button_cap");
+  EXPECT_DOUBLE_EQ(twin_.model()->body_mass[cap], 0.02);
+  EXPECT_FALSE(twin_.IsRobotBody(cap));
+}
+
+TEST_F(PropTwinTest, TheButtonIsPressedPastItsPressPointAndSpringsBack) {
+  EXPECT_NEAR(Prop("button").travel_m, 0.0, 1e-6);
+  EXPECT_FALSE(Prop("button").active);
+  EXPECT_NEAR(Prop("button").p_W.z(), 0.78, 1e-9);
+  // Facing -x: pressing in is +x. 2.5 N against 500 N/m holds it 5 mm in (the stop at 6 mm).
+  Push("button_cap", Eigen::Vector3d(2.5, 0, 0), 1.0);
+  EXPECT_NEAR(Prop("button").travel_m, 0.005, 3e-4);
+  EXPECT_TRUE(Prop("button").active);
+  Push("button_cap", Eigen::Vector3d(20.0, 0, 0), 0.5);
+  EXPECT_LE(Prop("button").travel_m, 0.007);  // the stop (soft by a millimetre under 20 N, as MuJoCo limits are)
+  Push("button_cap", Eigen::Vector3d::Zero(), 1.0);
+  EXPECT_LT(Prop("button").travel_m, 0.0005);
+  EXPECT_FALSE(Prop("button").active);
+  EXPECT_DOUBLE_EQ(Prop("button").robot_force_N, 0.0);  // nothing of the robot touches it
+}
+
+TEST_F(PropTwinTest, TheDoorNeedsItsFrictionForceAndStopsAtItsOpening) {
+  // Facing +x, opening to the left: along +y. Below 7 N it stays; above, it slides to the stop.
+  Push("door_panel", Eigen::Vector3d(0, 5.0, 0), 1.0);
+  EXPECT_LT(Prop("door").travel_m, 0.002);
+  Push("door_panel", Eigen::Vector3d(0, 12.0, 0), 3.0);
+  EXPECT_NEAR(Prop("door").travel_m, 0.5, 0.01);
+  EXPECT_TRUE(Prop("door").active);
+  EXPECT_NEAR(Prop("door").p_W.y(), 0.5, 0.01);
+}
+
+}  // namespace
+}  // namespace delta::sim
