@@ -9,3 +9,6 @@ processes:
     components: [{type: ik_teleop, name: ik_teleop}]
     executors:
       plan: {members: [ik_teleop]}
+  ground:
+    # The MANIPULATION gains, listed so that a task can set its own (door-open: a yaw integral).
+    overrides: ["ground_allocator.gains.manipulation.attitude.i:=[0.1,0.0,0.0]"]

@@ -150,6 +150,8 @@ TEST_F(PropTwinTest, TheDoorNeedsItsFrictionForceAndStopsAtItsOpening) {
   EXPECT_NEAR(Prop("door").travel_m, 0.5, 0.01);
   EXPECT_TRUE(Prop("door").active);
   EXPECT_NEAR(Prop("door").p_W.y(), 0.5, 0.01);
+  EXPECT_TRUE(Prop("door").axis_W.isApprox(Eigen::Vector3d::UnitY()));
+  EXPECT_TRUE(Prop("button").axis_W.isApprox(Eigen::Vector3d::UnitX(), 1e-6)) << "pressed in along +x";
 }
 
 }  // namespace

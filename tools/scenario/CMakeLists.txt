@@ -8,6 +8,7 @@ add_library(delta_scenario STATIC
   demo_flight_section.cpp
   demo_ground_section.cpp
   disturbance_scenario.cpp
+  door_open_scenario.cpp
   drill_matrix.cpp
   drill_scenario.cpp
   envelope_monitor.cpp

@@ -27,17 +27,15 @@ constexpr double kPressHoldS = 0.5;  // pressed this long, then back
 }  // namespace
 
 ScenarioResult RunButtonPush(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
-  ScenarioOptions o = opt;
-  if (o.scene.empty()) o.scene = SourceDir() + "/config/scenes/button_push.yaml";
+  const ScenarioOptions o = WithScene(opt, "button_push.yaml");
   GroundRun g(dds, out, "button_push", o, {}, "", ManipulationBringup(o));
   ManipulationMission mm(g);
   ScenarioSession& s = g.session;
   auto& m = g.result.metrics;
   PropLog button{"button"};
   std::string why;
-  bool ok = mm.Enter(&why);
-  const msg::PropSample* b = ok ? FindProp(s.props(), "button") : nullptr;
-  if (ok && !b) ok = false, why = "the twin has no prop 'button' (scene " + o.scene + ")";
+  const msg::PropSample* b = mm.EnterAt("button", &why);
+  bool ok = b != nullptr;
   double t_pressed = NAN, press_offset = NAN;
   if (ok) {
     const Eigen::Vector3d c_W(b->p_W_m[0], b->p_W_m[1], b->p_W_m[2]);

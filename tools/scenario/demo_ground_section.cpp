@@ -104,6 +104,23 @@ double WriteRollCircle(GroundReport& g) {
   return rolling_energy;
 }
 
+void WriteButtonPush(GroundReport& g) {
+  std::ostream& r = g.r;
+  const auto b = g.Run("button_push");
+  g.Heading("button_push (the paper's button: 50 mm at 0.78 m, whole-body IK, scene config/scenes/button_push.yaml)",
+            {&b});
+  const auto& m = b.metrics;
+  Table(r, {{"pressed", m.Raw("pressed"), "yes"},
+            {"travel [mm]", N(1e3 * m.Number("max_travel_m")), ">= 3 (stop at 6)"},
+            {"end effector off the button's centre when pressed [mm]", N(1e3 * m.Number("press_offset_m")), "<= 25"},
+            {"time from the turn to pressed [s]", N(m.Number("time_to_complete_s")), "-"},
+            {"largest push on the button [N]", N(m.Number("max_contact_force_N")), "-"},
+            {"pitch oscillation [rad]", N(m.Number("max_pitch_osc_rad")), "<= 0.175 (10 deg)"},
+            {"friction ratio / mu", N(m.Number("max_friction_ratio")) + " / " + N(m.Number("friction_mu")), "<= 1"}});
+  report::Timing(r, m);
+  r << "![button_push](button_push/button_push.png)\n\n";
+}
+
 void WriteAirGround(GroundReport& g) {
   std::ostream& r = g.r;
   const auto a = g.Run("air_ground");
@@ -153,6 +170,7 @@ bool WriteGroundSection(std::ostream& r, const runtime::DdsConfig& dds, const st
   WriteRollStraight(g);
   const double rolling_energy = WriteRollCircle(g);
   WriteAirGround(g);
+  WriteButtonPush(g);
   const bool ratio_ok = WriteEnergyComparison(r, out, circle_energy_per_m_J, rolling_energy);
   return g.all && ratio_ok;
 }

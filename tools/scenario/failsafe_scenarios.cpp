@@ -91,6 +91,7 @@ ScenarioResult Dispatch(const std::string& cli_name, const runtime::DdsConfig& d
   if (name == "safe_stop") return RunSafeStop(dds, out, opt);
   if (name == "ee_reach") return RunEeReach(dds, out, opt);
   if (name == "button_push") return RunButtonPush(dds, out, opt);
+  if (name == "door_open") return RunDoorOpen(dds, out, opt);
   throw runtime::ConfigError("unknown scenario '" + cli_name + "' (available: " + std::string(kScenarioNames) + ")");
 }
 

@@ -46,6 +46,12 @@ bool OntoAnEndLink(ScenarioSession& s, FlightRecorder& rec, std::string* why) {
   return on_end(0.4);
 }
 
+ScenarioOptions WithScene(const ScenarioOptions& opt, const std::string& file) {
+  ScenarioOptions o = opt;
+  if (o.scene.empty()) o.scene = SourceDir() + "/config/scenes/" + file;
+  return o;
+}
+
 std::string ManipulationBringup(const ScenarioOptions& opt) {
   return SourceDir() + (opt.container ? "/bringup/sim_manipulation_container.yaml" : "/bringup/sim_manipulation.yaml");
 }
@@ -77,6 +83,13 @@ bool ManipulationMission::Enter(std::string* why) {
   Run(0.5, [&](double) { return !s.ik_status().active; });
   if (!s.ik_status().active) *why = std::string("the IK did not take over: ") + s.ik_status().reason;
   return s.ik_status().active;
+}
+
+const msg::PropSample* ManipulationMission::EnterAt(const std::string& name, std::string* why) {
+  if (!Enter(why)) return nullptr;
+  const msg::PropSample* p = FindProp(g_.session.props(), name);
+  if (!p) *why = "the twin has no prop '" + name + "' (the scene must have one by that name)";
+  return p;
 }
 
 Eigen::Vector3d ManipulationMission::EndEffectorW() {

@@ -20,6 +20,9 @@ namespace delta::tools {
 // The bringup of the manipulation scenarios (sim_manipulation_container.yaml with opt.container).
 std::string ManipulationBringup(const ScenarioOptions& opt);
 
+// `opt` with its scene, or config/scenes/<file> when it names none.
+ScenarioOptions WithScene(const ScenarioOptions& opt, const std::string& file);
+
 // Rolls slowly until an end link carries the robot (the IK reaches with the other end link),
 // then stops; false with the reason.
 bool OntoAnEndLink(ScenarioSession& s, FlightRecorder& rec, std::string* why);
@@ -41,6 +44,8 @@ class ManipulationMission {
   explicit ManipulationMission(GroundRun& g, ik::EePoint point = ik::EePoint::kGuardEnd);
   // Arm, stand, roll onto an end link, MANIPULATION; false with the reason.
   bool Enter(std::string* why);
+  // Enter, then the prop `name` of the twin's scene; nullptr with the reason.
+  const msg::PropSample* EnterAt(const std::string& name, std::string* why);
   // Where the end effector is in the world now.
   Eigen::Vector3d EndEffectorW();
   // Turns the robot with the yaw stick (dead-man held, the end effector held) until its heading

@@ -44,8 +44,9 @@ ScenarioResult RunCircle(const runtime::DdsConfig& dds, const std::string& out, 
 ScenarioResult RunAerialTransform(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Manipulation scenarios (manipulation_scenarios.cpp): ee_reach.
 ScenarioResult RunEeReach(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
-// button_push_scenario.cpp: the paper's button experiment.
+// button_push_scenario.cpp, door_open_scenario.cpp: the paper's ground-manipulation experiments.
 ScenarioResult RunButtonPush(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
+ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Failsafe scenarios (failsafe_scenarios.cpp): failsafe_mocap_loss.
 ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Ground scenarios (ground_scenarios.cpp): stand_up.

@@ -333,7 +333,7 @@ class SimLoop {
       std::snprintf(o.kind, sizeof o.kind, "%s", sim::PropKindName(r.kind));
       o.travel_m = r.travel_m;
       o.velocity_mps = r.velocity_mps;
-      for (int k = 0; k < 3; ++k) o.p_W_m[k] = r.p_W[k];
+      for (int k = 0; k < 3; ++k) o.p_W_m[k] = r.p_W[k], o.axis_W[k] = r.axis_W[k];
       o.facing_yaw_rad = r.facing_rad;
       o.robot_force_N = r.robot_force_N;
       o.active = r.active;

@@ -41,6 +41,12 @@ void GroundAllocatorComponent::Declare(runtime::Declarations& d) {
   att_p_ = d.Parameter("gains.attitude.p", std::vector<double>{5.0, 6.0, 8.0}, gain);
   att_i_ = d.Parameter("gains.attitude.i", std::vector<double>{0.1, 0.0, 0.0}, gain);
   att_d_ = d.Parameter("gains.attitude.d", std::vector<double>{8.0, 4.0, 4.0}, gain);
+  // In MANIPULATION. Pushing with the end effector (the door: the force comes from turning the
+  // whole robot) the reaction has to be integrated out: with P alone and a bounded heading lead
+  // the handle saw 0.6 N of the 7 N it needs (door_open in the twin), with a yaw integral of 6 it
+  // builds up to the breakaway. Reaching and pressing (button_push) do better without it (12 of
+  // 12 seeds against 9), so it is the task's choice (door_open sets it).
+  manip_i_ = d.Parameter("gains.manipulation.attitude.i", std::vector<double>{0.1, 0.0, 0.0}, gain);
   w_thrust_ = d.Parameter<double>("weights.thrust", 1.0,
                                   {.min = 0.0, .max = 100.0, .description = "cost weight of sum lambda^2"});
   w_torque_ = d.Parameter<double>("weights.torque", 6.0,
@@ -63,7 +69,7 @@ void GroundAllocatorComponent::Declare(runtime::Declarations& d) {
 }
 
 void GroundAllocatorComponent::LoadGains() {
-  for (const auto* p : {&att_p_, &att_i_, &att_d_}) {
+  for (const auto* p : {&att_p_, &att_i_, &att_d_, &manip_i_}) {
     if ((*p)().size() != 3)
       throw runtime::ConfigError("ground_allocator: every gain list needs 3 values (roll, pitch, yaw)");
   }
@@ -73,6 +79,8 @@ void GroundAllocatorComponent::LoadGains() {
   gains_.d = V3(att_d_());
   gains_.i_limit = Eigen::Vector3d::Constant(20.0);
   gains_.out_limit = Eigen::Vector3d::Constant(50.0);
+  manip_gains_ = gains_;
+  manip_gains_.i = V3(manip_i_());
 }
 
 void GroundAllocatorComponent::Configure() {
@@ -121,7 +129,8 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   const Eigen::Vector3d w_Cdes =
       Eigen::Map<const Eigen::Vector3d>(s.w_WC_C_radps);  // the estimator's frame: the commanded one
   const double dt = ctx.IntervalS(kControlPeriod);
-  const Eigen::Vector3d alpha_Cdes = controller_.AngularAcceleration(gains_, R_WC_des, w_Cdes, ref, dt, true);
+  const Eigen::Vector3d alpha_Cdes =
+      controller_.AngularAcceleration(manipulating ? manip_gains_ : gains_, R_WC_des, w_Cdes, ref, dt, true);
   // Allocation in the CoG frame of the measured attitude (see allocation_frame.hpp).
   model::ComputeKinematics(*desc_, *kin_, q, phi, control::AllocationFrame(R_WB, rpy_des.z(), rpy_des.x(), rate.x()));
   const model::ContactPoint contact = model::ComputeContactPoint(*desc_, *kin_);

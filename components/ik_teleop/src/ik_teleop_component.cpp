@@ -36,6 +36,9 @@ void IkTeleopComponent::Declare(runtime::Declarations& d) {
   teleop_speed_ = d.Parameter<double>("teleop.speed_mps", 0.05, speed("end-effector speed at full stick"));
   teleop_yaw_rate_ = d.Parameter<double>(
       "teleop.yaw_rate_radps", 0.3, {.unit = "rad/s", .min = 0.0, .max = 1.0, .description = "yaw rate at full stick"});
+  max_yaw_lead_ = d.Parameter<double>(
+      "teleop.max_yaw_lead_rad", 0.3,
+      {.unit = "rad", .min = 0.05, .max = 1.0, .description = "ground: the heading reference's lead on the robot's"});
   joint_rate_ = d.Parameter<double>("joint_rate_radps", 0.1755,
                                     {.unit = "rad/s", .min = 0.01, .max = 5.0, .description = "joint servo speed"});
   pitch_rate_ = d.Parameter<double>("pitch_rate_radps", 0.3,
@@ -74,6 +77,7 @@ void IkTeleopComponent::Configure() {
   c.ee_speed_mps = ee_speed_();
   c.teleop_speed_mps = teleop_speed_();
   c.yaw_rate_radps = teleop_yaw_rate_();
+  c.max_yaw_lead_rad = max_yaw_lead_();
   c.joint_rate_radps = joint_rate_();
   c.pitch_rate_radps = pitch_rate_();
   c.velocity_timeout_s = velocity_timeout_();
@@ -105,6 +109,7 @@ ik::RobotView IkTeleopComponent::View(runtime::Time now) const {
   const bool reference = reference_->valid(now) && reference_->value().baselink_rpy_valid;
   v.baselink_pitch_rad = reference ? reference_->value().rpy_WB_rad[1] : pitch_yaw.x();
   v.measured_pitch_rad = pitch_yaw.x();
+  v.measured_yaw_rad = pitch_yaw.y();
   v.yaw_rad = reference ? reference_->value().rpy_WB_rad[2] : pitch_yaw.y();
   if (m.flight_state == delta_msg_FS_HOVER) v.yaw_rad = 2.0 * std::atan2(s.q_WC[3], s.q_WC[0]);  // CoG frame yaw
   v.contact_valid = s.contact_valid;

@@ -1,6 +1,9 @@
 #include "twin/prop_monitor.hpp"
 
+#include <cmath>
 #include <stdexcept>
+
+#include <Eigen/Geometry>
 
 namespace delta::sim {
 
@@ -25,6 +28,11 @@ std::vector<PropReading> PropMonitor::Read(Twin& twin) const {
     r.travel_m = d->qpos[t.qpos];
     r.velocity_mps = d->qvel[t.dof];
     r.facing_rad = t.facing_rad;
+    // Pressed in against the facing direction; opened along F's y (times the side it opens to).
+    const Eigen::Vector3d facing(std::cos(t.facing_rad), std::sin(t.facing_rad), 0.0);
+    r.axis_W = t.spec.kind == PropKind::kButton
+                   ? Eigen::Vector3d(-facing)
+                   : Eigen::Vector3d(Eigen::Vector3d::UnitZ().cross(facing) * t.spec.opens_sign);
     // The button's face centre (its body origin) and the handle's centre (the panel's origin).
     r.p_W = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * t.body);
     r.active =

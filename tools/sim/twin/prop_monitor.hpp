@@ -18,6 +18,7 @@ struct PropReading {
   double travel_m = 0.0, velocity_mps = 0.0;
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
   double facing_rad = 0.0;
+  Eigen::Vector3d axis_W = Eigen::Vector3d::Zero();  // its slide's direction of travel
   double robot_force_N = 0.0;
   bool active = false;  // button pressed, door fully open
 };

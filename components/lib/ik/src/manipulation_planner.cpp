@@ -187,6 +187,15 @@ std::optional<PlannerSetpoint> ManipulationPlanner::GroundStep(core::Time now, d
     status_.residual_m = (Lift(ik_->EndEffector(state_)) - next).norm();
   }
   yaw_ += yaw_rate_ * dt;
+  if (std::isfinite(robot.measured_yaw_rad)) {
+    const double lead = std::remainder(yaw_ - robot.measured_yaw_rad, 2 * M_PI);
+    if (std::abs(lead) > config_.max_yaw_lead_rad) {
+      yaw_ = robot.measured_yaw_rad + std::copysign(config_.max_yaw_lead_rad, lead);
+      yaw_rate_ = 0.0;
+      status_.reason = "the heading reference held " + std::to_string(config_.max_yaw_lead_rad).substr(0, 4) +
+                       " rad ahead of the robot's (it is pushing against something)";
+    }
+  }
   PlannerSetpoint s;
   s.domain = Domain::kGround;
   // The command is where the IK has the robot less the offset it settles at; the joints stay in

@@ -46,7 +46,7 @@ class GroundAllocatorComponent final : public runtime::Component {
   runtime::OutputPort<msg::ActuatorCommand>* command_ = nullptr;
   runtime::OutputPort<msg::AllocatorDiagnostics>* diagnostics_ = nullptr;
   runtime::Param<std::string> robot_;
-  runtime::Param<std::vector<double>> att_p_, att_i_, att_d_;
+  runtime::Param<std::vector<double>> att_p_, att_i_, att_d_, manip_i_;
   runtime::Param<double> w_thrust_, w_torque_, w_phi_, vertical_threshold_, vertical_hysteresis_;
   runtime::Param<bool> manipulation_outward_;
   control::OutwardRange outward_;
@@ -56,7 +56,7 @@ class GroundAllocatorComponent final : public runtime::Component {
   std::unique_ptr<allocation::GroundAllocator> allocator_;
   std::unique_ptr<control::VectoringStateSwitch> vertical_;
   control::GroundAttitudeController controller_;
-  control::PidGains gains_;
+  control::PidGains gains_, manip_gains_;
   std::optional<Eigen::Vector3d> hold_rpy_;
   Eigen::VectorXd last_lambda_;
 };

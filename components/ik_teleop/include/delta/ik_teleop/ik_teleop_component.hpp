@@ -40,7 +40,7 @@ class IkTeleopComponent final : public runtime::Component {
   runtime::OutputPort<msg::IkStatus>* status_ = nullptr;
   runtime::Param<std::string> robot_;
   runtime::Param<double> ee_speed_, teleop_speed_, teleop_yaw_rate_, joint_rate_, pitch_rate_, velocity_timeout_,
-      plane_tolerance_, ik_tolerance_;
+      plane_tolerance_, ik_tolerance_, max_yaw_lead_;
   runtime::Param<std::vector<double>> joint_lower_, joint_upper_;
   runtime::Param<std::string> ee_point_;
   runtime::Param<int64_t> flight_ee_link_;

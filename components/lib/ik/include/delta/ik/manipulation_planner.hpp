@@ -28,6 +28,7 @@ struct RobotView {
   Eigen::VectorXd q;
   double baselink_pitch_rad = 0.0, yaw_rad = 0.0;  // the supervisor's reference (entry)
   double measured_pitch_rad = NAN;                 // the estimate (NaN: unknown)
+  double measured_yaw_rad = NAN;                   // ground: the links' plane's heading (NaN: unknown)
   bool contact_valid = false;
   int contact_link = -1;
   Eigen::Vector3d contact_W = Eigen::Vector3d::Zero();
@@ -53,9 +54,13 @@ struct TeleopView {
 };
 
 struct PlannerConfig {
-  double ee_speed_mps = 0.05;        // approach speed of a position target
-  double teleop_speed_mps = 0.05;    // end-effector speed at full stick
-  double yaw_rate_radps = 0.3;       // yaw rate at full stick
+  double ee_speed_mps = 0.05;      // approach speed of a position target
+  double teleop_speed_mps = 0.05;  // end-effector speed at full stick
+  double yaw_rate_radps = 0.3;     // yaw rate at full stick
+  // Ground: the heading reference leads the robot's by at most this (a stick held against an
+  // obstacle, a door, builds the yaw torque up to this error and no further; it does not wind
+  // the reference up to a spin when the obstacle gives way).
+  double max_yaw_lead_rad = 0.3;
   double joint_rate_radps = 0.1755;  // the servos' speed
   double pitch_rate_radps = 0.3;     // the baselink's
   double velocity_timeout_s = 0.5;   // a velocity target ends after this silence
