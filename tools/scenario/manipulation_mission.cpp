@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include <Eigen/Geometry>
 
@@ -17,8 +16,8 @@ Eigen::Matrix3d Attitude(const msg::RobotState& st) {
   return Eigen::Quaterniond(st.q_WB[0], st.q_WB[1], st.q_WB[2], st.q_WB[3]).normalized().toRotationMatrix();
 }
 
-// Where the end effector is on its way to the stick's yaw rate at full deflection (the IK/teleop
-// component's teleop.yaw_rate_radps as the bringups leave it).
+// The yaw rate at full stick: the IK/teleop component's teleop.yaw_rate_radps as the bringups
+// leave it (TurnTo's stick is a rate, its loop is on the heading).
 constexpr double kYawRateAtFullStick = 0.3;
 
 }  // namespace

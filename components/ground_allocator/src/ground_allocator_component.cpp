@@ -60,7 +60,8 @@ void GroundAllocatorComponent::Declare(runtime::Declarations& d) {
   // The paper keeps every rotor facing outward near vertical (its eq. rolling_gimbal_range: no
   // 180 deg swings of the vectoring while rolling, no cable wound up). The reaching shapes of the
   // whole-body IK hold only with a rotor turned inward (the top link's, pressing the robot onto
-  // its contact), which the warm-started allocation reaches gradually as the links open.
+  // its contact): in MANIPULATION the range is widened inward on the gimbal's winding
+  // (control::OutwardRange), which the warm-started allocation uses gradually as the links open.
   manipulation_outward_ = d.Parameter<bool>(
       "manipulation.outward_rotors", false,
       {.description = "in MANIPULATION too, every rotor faces outward near vertical (the rolling constraint)"});
@@ -142,9 +143,10 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   // On the link plane's tilt (the baselink roll at zero pitch), free of the Euler singularity.
   const bool vertical = vertical_->Update(control::PlaneTilt(R_WB)) == control::VectoringState::kVertical;
   Eigen::VectorXd lower, upper;
-  const bool outward = vertical && outward_.Update(manipulating && !manipulation_outward_(), phi, dt, lower, upper);
+  const bool widened = manipulating && !manipulation_outward_();
+  if (vertical) outward_.Update(widened, phi, dt, lower, upper);
   allocation::GroundProblem problem = allocation::MakeGroundProblem(
-      *desc_, *kin_, contact, tau_des, phi, allocation::GroundWeights{w_thrust_(), w_torque_(), w_phi_()}, outward);
+      *desc_, *kin_, contact, tau_des, phi, allocation::GroundWeights{w_thrust_(), w_torque_(), w_phi_()}, vertical);
   problem.vertical_lower = lower;
   problem.vertical_upper = upper;
   if (last_lambda_.size() != n)
@@ -158,7 +160,7 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   msg::AllocatorDiagnostics dg;
   components::ToMessages(r, delta_msg_ALLOC_GROUND, s.header.sample_stamp_ns, solve_us,
                          !vertical              ? "[STANDING] "
-                         : !outward             ? "[VERTICAL, rotors free] "
+                         : widened              ? "[VERTICAL, rotors widened inward] "
                          : outward_.returning() ? "[VERTICAL, rotors returning outward] "
                                                 : "[VERTICAL] ",
                          c, dg);

@@ -126,9 +126,10 @@ TEST(AllocationFrameTest, LyingFlatPivotsOnTheCommandedSide) {
 namespace delta::control {
 namespace {
 
-// The outward range: [0, pi] until a release; released, no range; afterwards it starts where the
-// rotors are (on their winding) and tightens back at its rate.
-TEST(OutwardRangeTest, ReleasedWhileManipulatingAndBroughtBackAtItsRate) {
+// The outward range: [0, pi] until a release; released, widened inward by 1.75 rad on either side
+// (less than a whole turn); afterwards it starts where the rotors are (on their winding) and
+// tightens back at its rate.
+TEST(OutwardRangeTest, WidenedWhileManipulatingAndBroughtBackAtItsRate) {
   OutwardRange range(0.5);
   Eigen::VectorXd lo, hi;
   const Eigen::Vector3d outward(1.5, 1.6, 1.4);
@@ -136,7 +137,12 @@ TEST(OutwardRangeTest, ReleasedWhileManipulatingAndBroughtBackAtItsRate) {
   EXPECT_TRUE(lo.isZero());
   EXPECT_TRUE(hi.isApprox(Eigen::Vector3d::Constant(M_PI)));
   EXPECT_FALSE(range.returning());
-  EXPECT_FALSE(range.Update(true, outward, 0.01, lo, hi));
+  ASSERT_TRUE(range.Update(true, outward, 0.01, lo, hi));
+  EXPECT_NEAR(lo[1], -1.75, 1e-12) << "widened inward on the winding, less than a turn";
+  EXPECT_NEAR(hi[1], M_PI + 1.75, 1e-12);
+  // The winding is the one at the start of the release, whatever the rotors do meanwhile.
+  range.Update(true, Eigen::Vector3d(1.5, -1.0, 1.4), 0.01, lo, hi);
+  EXPECT_NEAR(lo[1], -1.75, 1e-12);
   // Rotor 2 turned inward by 0.4 rad, one turn up (multi-turn gimbal).
   const Eigen::Vector3d after(1.5, 2 * M_PI - 0.4, 1.4);
   ASSERT_TRUE(range.Update(false, after, 0.01, lo, hi));
