@@ -76,7 +76,6 @@ bool ManipulationMission::Enter(std::string* why) {
   ee_ = st.contact_link == 0 ? desc_.link_count() - 1 : 0;
   ee_point_L_ = ik::PlanarChain(desc_).EePointL(ee_, point_);
   g_.result.metrics.Set("contact_link", static_cast<double>(st.contact_link + 1));
-  t_entry_ = s.Since();
   manipulating_ = true;
   g_.recorder.Record(true);
   Run(0.5, [&](double) { return !s.ik_status().active; });

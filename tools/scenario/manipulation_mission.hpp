@@ -76,7 +76,6 @@ class ManipulationMission {
 
   const ContactPlane& plane() const { return plane_; }
   int ee_link() const { return ee_; }
-  double entry_time() const { return t_entry_; }
   // Measured while manipulating: the pitch's oscillation about its 1 s low-pass, the plane tilt.
   double max_pitch_osc_rad() const { return max_pitch_osc_; }
   double min_tilt_rad() const { return min_tilt_; }
@@ -94,7 +93,7 @@ class ManipulationMission {
   ContactPlane plane_;
   int ee_ = -1;
   uint32_t target_id_ = 0;
-  double t_entry_ = 0.0, pitch_lp_ = NAN, max_pitch_osc_ = 0.0, min_tilt_ = M_PI, last_t_ = NAN;
+  double pitch_lp_ = NAN, max_pitch_osc_ = 0.0, min_tilt_ = M_PI, last_t_ = NAN;
   double err_sq_ = 0.0;
   size_t n_err_ = 0;
   bool manipulating_ = false;
