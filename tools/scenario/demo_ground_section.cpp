@@ -121,6 +121,26 @@ void WriteButtonPush(GroundReport& g) {
   r << "![button_push](button_push/button_push.png)\n\n";
 }
 
+void WriteDoorOpen(GroundReport& g) {
+  std::ostream& r = g.r;
+  const auto d = g.Run("door_open");
+  g.Heading(
+      "door_open (the paper's sliding door: 7 N over 0.5 m, pushed by turning the whole robot, scene "
+      "config/scenes/door_open.yaml)",
+      {&d});
+  const auto& m = d.metrics;
+  r << "A known limit: over seed campaigns the door opens on about one seed in three; the others end in ground "
+       "allocation failures on the reaching shape (README, Manipulation).\n\n";
+  Table(r, {{"door travel [m]", N(m.Number("door_travel_m")), ">= 0.5 (its stop)"},
+            {"pushing until open [s]", N(m.Number("push_time_s")), "-"},
+            {"largest force on the handle [N]", N(m.Number("max_contact_force_N")), "7 to move"},
+            {"links' plane tilt, least [rad]", N(m.Number("min_plane_tilt_rad")), ">= 1.37 (standing)"},
+            {"pitch oscillation [rad]", N(m.Number("max_pitch_osc_rad")), "-"},
+            {"friction ratio / mu", N(m.Number("max_friction_ratio")) + " / " + N(m.Number("friction_mu")), "<= 1"}});
+  report::Timing(r, m);
+  r << "![door_open](door_open/door_open.png)\n\n";
+}
+
 void WriteAirGround(GroundReport& g) {
   std::ostream& r = g.r;
   const auto a = g.Run("air_ground");
@@ -171,6 +191,7 @@ bool WriteGroundSection(std::ostream& r, const runtime::DdsConfig& dds, const st
   const double rolling_energy = WriteRollCircle(g);
   WriteAirGround(g);
   WriteButtonPush(g);
+  WriteDoorOpen(g);
   const bool ratio_ok = WriteEnergyComparison(r, out, circle_energy_per_m_J, rolling_energy);
   return g.all && ratio_ok;
 }

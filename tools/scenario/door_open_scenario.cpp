@@ -4,7 +4,8 @@
 // paper's operator, hold the yaw stick towards the door's opening: the end link's side pushes the
 // handle, and the extension stick keeps the end effector at the handle's depth as the door slides
 // (the paper: "the EE target keeps being updated as the door moves away").
-// Pass: the door open by 0.5 m (its stop), standing throughout, the friction inside the cone.
+// Pass: the door open by 0.5 m (its stop), standing throughout and for 4 s after, the friction
+// inside the cone.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -19,10 +20,12 @@ namespace delta::tools {
 
 namespace {
 
-constexpr double kBesideM = 0.045;    // the link's plane from the handle's axis (bar radius 1.5 cm + 3 cm)
-constexpr double kPastAxisM = 0.025;  // the end effector past the handle's axis (the leaf is 5 cm behind)
-constexpr double kPushStick = 0.6;    // of the yaw stick while pushing
+constexpr double kBesideM = 0.045;     // the link's plane from the handle's axis (bar radius 1.5 cm + 3 cm)
+constexpr double kPastAxisM = 0.025;   // the end effector past the handle's axis (the leaf is 5 cm behind)
+constexpr double kPushStick = 0.6;     // of the yaw stick while pushing
+constexpr double kDoorSpeedMps = 0.1;  // the operator's pace of the door
 constexpr double kPushTimeoutS = 60.0;
+constexpr double kAfterOpenS = 4.0;  // watched after the door is open, the sticks released
 
 Eigen::Vector3d V3(const double* v) { return {v[0], v[1], v[2]}; }
 
@@ -60,10 +63,11 @@ void DoorMetrics(GroundRun& g, const ManipulationMission& mm, const PropLog& doo
 
 ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
   const ScenarioOptions o = WithScene(opt, "door_open.yaml");
-  // The push needs the yaw integral in MANIPULATION (ground_allocator_component.cpp says why).
+  // The push needs the yaw and the roll integrals in MANIPULATION (ground_allocator_component.cpp
+  // says why).
   GroundRun g(dds, out, "door_open", o,
               {{"ground_allocator.gains.manipulation.attitude.i:=[0.1,0.0,0.0]",
-                "ground_allocator.gains.manipulation.attitude.i:=[0.1,0.0,6.0]"}},
+                "ground_allocator.gains.manipulation.attitude.i:=[6.0,0.0,6.0]"}},
               "", ManipulationBringup(o));
   ManipulationMission mm(g);
   ScenarioSession& s = g.session;
@@ -95,9 +99,12 @@ ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out
         const Eigen::Vector3d c(st.p_WContact_m[0], st.p_WContact_m[1], 0.0), ee = mm.EndEffectorW();
         // Turning which way moves the end effector along the door's opening.
         const double sign = Eigen::Vector3d::UnitZ().cross(ee - c).dot(u) > 0 ? 1.0 : -1.0;
-        // Ramped, as a thumb; eased off once the door slides, so that the end link stays on the
-        // handle when the door breaks away from its friction.
-        stick = std::min(now->velocity_mps > 0.02 ? 0.3 : kPushStick, stick + 0.02);
+        // Ramped, as a thumb, on the door's speed: pushed while it stands, let go and held back
+        // once it slides faster than kDoorSpeed (the yaw integral that broke it away keeps it
+        // moving; a held stick swings the robot past the handle). The paper's operator opened it
+        // in stages too.
+        const double want = std::clamp(kPushStick * (1.0 - now->velocity_mps / kDoorSpeedMps), 0.0, kPushStick);
+        stick += std::clamp(want - stick, -0.05, 0.02);
         // The end effector kept at the depth it had past the handle's axis: the yaw swings it on
         // a circle, the door slides on a line.
         const double depth_err = (ee - V3(now->p_W_m)).dot(-n) - kPastAxisM;
@@ -110,6 +117,8 @@ ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out
       });
       mm.Teleop(false, 0.0, 0.0);
       t_open = door.first_active_s;
+      // Let go and watch the robot after the breakaway: standing is judged over this too.
+      if (!std::isnan(t_open)) mm.Run(kAfterOpenS, pump);
       if (std::isnan(t_open))
         ok = false, why = "door not open within " + std::to_string(kPushTimeoutS).substr(0, 4) + " s (moved " +
                           std::to_string(door.max_travel_m).substr(0, 5) + " m, " +

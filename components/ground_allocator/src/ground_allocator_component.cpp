@@ -44,8 +44,10 @@ void GroundAllocatorComponent::Declare(runtime::Declarations& d) {
   // In MANIPULATION. Pushing with the end effector (the door: the force comes from turning the
   // whole robot) the reaction has to be integrated out: with P alone and a bounded heading lead
   // the handle saw 0.6 N of the 7 N it needs (door_open in the twin), with a yaw integral of 6 it
-  // builds up to the breakaway. Reaching and pressing (button_push) do better without it (12 of
-  // 12 seeds against 9), so it is the task's choice (door_open sets it).
+  // builds up to the breakaway. The same push at the handle's height (0.75 m) rolls the links'
+  // plane over: P alone let it lean 0.37 rad, a roll integral of 6 holds it within 0.1 rad.
+  // Reaching and pressing (button_push) do better without them (12 of 12 seeds against 9), so
+  // they are the task's choice (door_open sets [6, 0, 6]).
   manip_i_ = d.Parameter("gains.manipulation.attitude.i", std::vector<double>{0.1, 0.0, 0.0}, gain);
   w_thrust_ = d.Parameter<double>("weights.thrust", 1.0,
                                   {.min = 0.0, .max = 100.0, .description = "cost weight of sum lambda^2"});

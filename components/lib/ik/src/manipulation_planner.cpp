@@ -188,8 +188,10 @@ std::optional<PlannerSetpoint> ManipulationPlanner::GroundStep(core::Time now, d
   }
   yaw_ += yaw_rate_ * dt;
   if (std::isfinite(robot.measured_yaw_rad)) {
+    // Only the stick winds the reference away from a blocked robot; a robot that has swung past
+    // a held reference (a door breaking away) is brought back to it, not followed.
     const double lead = std::remainder(yaw_ - robot.measured_yaw_rad, 2 * M_PI);
-    if (std::abs(lead) > config_.max_yaw_lead_rad) {
+    if (std::abs(lead) > config_.max_yaw_lead_rad && lead * yaw_rate_ > 0.0) {
       yaw_ = robot.measured_yaw_rad + std::copysign(config_.max_yaw_lead_rad, lead);
       yaw_rate_ = 0.0;
       status_.reason = "the heading reference held " + std::to_string(config_.max_yaw_lead_rad).substr(0, 4) +

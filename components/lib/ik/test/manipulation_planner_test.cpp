@@ -113,6 +113,30 @@ TEST(ManipulationPlannerTest, ReleasingTheDeadManHoldsTheTarget) {
   EXPECT_LT((rig.planner.status().command - held).norm(), 1e-9);
 }
 
+// Pushing a door: the stick winds the heading reference at most max_yaw_lead_rad ahead of a
+// blocked robot; once the door gives and the robot swings past the held reference, the
+// reference stays where it was (the controller brakes the swing) instead of being dragged along.
+TEST(ManipulationPlannerTest, TheHeadingLeadsABlockedRobotByTheLimitAndWaitsForOneThatSwungPast) {
+  RobotView robot = StandingOnLink1();
+  robot.measured_yaw_rad = 0.0;
+  PlannerRig rig(robot);
+  TeleopView push;
+  push.fresh = push.deadman = true;
+  push.yaw = 1.0;
+  std::optional<PlannerSetpoint> s;
+  for (int k = 0; k < 300; ++k) s = rig.Tick(push);  // 3 s at 0.3 rad/s: 0.9 rad unclamped
+  ASSERT_TRUE(s);
+  EXPECT_NEAR(s->yaw_rad, 0.3, 1e-9) << "held at the lead limit ahead of the blocked robot";
+  EXPECT_THAT(rig.planner.status().reason, HasSubstr("ahead of the robot"));
+  push.yaw = 0.0;  // let go: the door gives, the robot swings on past the reference
+  rig.robot.measured_yaw_rad = 0.9;
+  for (int k = 0; k < 10; ++k) s = rig.Tick(push);
+  EXPECT_NEAR(s->yaw_rad, 0.3, 1e-9) << "the reference is not dragged after the robot";
+  push.yaw = -1.0;  // the stick back towards the robot: winding the lead the other way is limited
+  for (int k = 0; k < 300; ++k) s = rig.Tick(push);
+  EXPECT_NEAR(s->yaw_rad, 0.9 - 0.3, 1e-9);
+}
+
 TEST(ManipulationPlannerTest, BadTargetsAreRefusedWithTheReasonAndNothingMoves) {
   PlannerRig rig(StandingOnLink1());
   rig.Tick();
