@@ -3,7 +3,8 @@
 //   L1 held: locomotion/flight sticks live; R1 held: manipulation sticks live. Either is the
 //   dead-man: no motion without one, and releasing it holds the target.
 //   Sticks: left vertical = forward (x), left horizontal = left (y, flight only), right vertical
-//   = up (z), right horizontal = yaw; normalised -1..1.
+//   = up (z), right horizontal = yaw; normalised -1..1. Standing or rolling on the frames (L1):
+//   left vertical rolls, right horizontal steers (the supervisor's teleop.roll_*_rate).
 //   OPTIONS: arm.  d-pad left + circle: take-off.  d-pad right + square: land.  SHARE: force-land;
 //   held 1 s: halt.  L1 + d-pad up: stand; L1 + d-pad down: down; L1 + d-pad left: fly.
 //   R2: manipulation; L2: locomotion.

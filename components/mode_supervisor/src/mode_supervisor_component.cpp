@@ -54,6 +54,12 @@ void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
   teleop_yaw_rate_radps_ =
       d.Parameter<double>("teleop.max_yaw_rate_radps", 0.5,
                           {.unit = "rad/s", .min = 0.0, .max = 3.0, .description = "yaw rate at full stick"});
+  teleop_roll_pitch_rate_ = d.Parameter<double>(
+      "teleop.roll_pitch_rate_radps", 0.5,
+      {.unit = "rad/s", .min = 0.0, .max = 5.0, .description = "standing: roll rate at full forward stick"});
+  teleop_roll_yaw_rate_ = d.Parameter<double>(
+      "teleop.roll_yaw_rate_radps", 0.3,
+      {.unit = "rad/s", .min = 0.0, .max = 5.0, .description = "standing: steering rate at full yaw stick"});
   stand_duration_s_ = d.Parameter<double>("stand.duration_s", 5.0,
                                           {.unit = "s", .min = 0.5, .max = 60.0, .description = "stand-up time t1"});
   stand_profile_ = d.Parameter<std::string>("stand.profile", "min_jerk",
@@ -79,6 +85,11 @@ void ModeSupervisorComponent::Configure() {
     throw runtime::ConfigError("mode_supervisor: stand.profile must be min_jerk or linear, got '" + stand_profile_() +
                                "'");
   }
+  if (teleop_roll_pitch_rate_() > max_pitch_rate_() || teleop_roll_yaw_rate_() > max_yaw_rate_()) {
+    throw runtime::ConfigError(
+        "mode_supervisor: teleop.roll_pitch_rate_radps / roll_yaw_rate_radps must not exceed "
+        "rolling.max_pitch_rate_radps / max_yaw_rate_radps (full stick would be refused)");
+  }
   supervision::SupervisorConfig c;
   c.flight.takeoff_height_m = takeoff_height_m_();
   c.flight.goto_speed_mps = goto_speed_mps_();
@@ -93,6 +104,8 @@ void ModeSupervisorComponent::Configure() {
   c.low_duration_s = low_duration_s_();
   c.teleop_speed_mps = teleop_speed_mps_();
   c.teleop_yaw_rate_radps = teleop_yaw_rate_radps_();
+  c.teleop_roll_pitch_rate_radps = teleop_roll_pitch_rate_();
+  c.teleop_roll_yaw_rate_radps = teleop_roll_yaw_rate_();
   core_ = std::make_unique<supervision::Supervisor>(c, model::LoadRobotDescription(robot_()));
 }
 

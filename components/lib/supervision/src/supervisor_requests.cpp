@@ -196,12 +196,18 @@ void Supervisor::FollowTrajectory(const Tick& k) {
 }
 
 void Supervisor::HandleTeleop(const Tick& k) {
-  if (!k.f.teleop.updated) return;
+  if (!k.f.teleop.updated) {
+    // The client died or the link dropped while its sticks rolled the robot: stop where it is.
+    if (teleop_rolling_ && k.f.now.seconds() - teleop_roll_stamp_s_ > config_.flight.teleop_timeout_s)
+      StopTeleopRoll(k, LogLine::Level::kWarn, "failsafe: teleop silent while it rolled the robot, rolling stopped");
+    return;
+  }
   const auto& tc = *k.f.teleop.value;
   std::string error;
   const Eigen::Vector3d lin(tc.linear[0], tc.linear[1], tc.linear[2]);
   if (!tc.deadman) {
     if (sm_.teleop_active()) sm_.ReleaseTeleop();
+    if (teleop_rolling_) StopTeleopRoll(k, LogLine::Level::kInfo, "teleop: dead-man released, rolling stopped");
     return;
   }
   // Normalised sticks: a value outside [-1, 1] is a broken client, not a request to go faster.
@@ -214,13 +220,43 @@ void Supervisor::HandleTeleop(const Tick& k) {
         lin.x(), lin.y(), lin.z(), tc.angular[2]);
     error = b;
     if (sm_.teleop_active()) sm_.ReleaseTeleop();
+    if (teleop_rolling_) StopTeleopRoll(k, LogLine::Level::kWarn, "teleop: bad sample, rolling stopped");
   } else if (motion_mode_ == delta_msg_MM_MANIPULATION) {
+    teleop_rolling_ = false;   // the IK has the base now
     sm_.TeleopAlive(k.f.now);  // the IK/teleop component turns the sticks into end-effector motion
+  } else if (gm_.mode() == delta_msg_GM_STANDING || gm_.mode() == delta_msg_GM_ROLLING) {
+    TeleopRoll(k, lin.x(), tc.angular[2], &error);
   } else {
     sm_.Teleop(k.f.now, lin * config_.teleop_speed_mps, tc.angular[2] * config_.teleop_yaw_rate_radps, &error);
   }
   if (!error.empty() && error != teleop_error_) k.Log(LogLine::Level::kWarn, error);
   teleop_error_ = error;
+}
+
+void Supervisor::TeleopRoll(const Tick& k, double forward, double yaw, std::string* error) {
+  // Centred sticks leave a standing robot standing; they stop one the sticks were rolling.
+  if (!teleop_rolling_ && forward == 0.0 && yaw == 0.0) return;
+  if (sm_.state() != delta_msg_FS_ARM_ON || !k.f.state.value) {
+    *error = "teleop: the sticks roll the robot once it is armed and stands";
+    return;
+  }
+  std::string why;
+  if (!gm_.Roll(k.f.now, forward * config_.teleop_roll_pitch_rate_radps, yaw * config_.teleop_roll_yaw_rate_radps,
+                MeasuredAttitude(k.f), &why)) {
+    // Stable text (the ground machine's carries the tilt): said once, not at the stream's rate.
+    *error = "teleop: the sticks roll the robot once it stands (now " + std::string(msg::EnumName(gm_.mode())) + ")";
+    return;
+  }
+  teleop_rolling_ = true;
+  teleop_roll_stamp_s_ = k.f.now.seconds();
+}
+
+void Supervisor::StopTeleopRoll(const Tick& k, LogLine::Level level, const std::string& why) {
+  teleop_rolling_ = false;
+  std::string ignored;
+  if (gm_.mode() == delta_msg_GM_ROLLING && k.f.state.value &&
+      gm_.Roll(k.f.now, 0.0, 0.0, MeasuredAttitude(k.f), &ignored))
+    k.Log(level, why);
 }
 
 }  // namespace delta::supervision

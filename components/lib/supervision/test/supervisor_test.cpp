@@ -130,6 +130,13 @@ class SupervisorRig {
   Supervisor& sup() { return sup_; }
   msg::RobotState& robot() { return robot_; }
   void SendManipulation(const msg::ManipulationSetpoint& m) { manipulation_.Send(m, now_ns); }
+  void SendTeleop(bool deadman, double forward, double yaw) {
+    msg::TeleopCommand c{};
+    c.deadman = deadman;
+    c.linear[0] = forward;
+    c.angular[2] = yaw;
+    teleop_.Send(c, now_ns);
+  }
 
   BoardDouble board;
   int64_t now_ns = 0;
@@ -381,6 +388,50 @@ TEST(SupervisorManipulationTest, JointCommandsAndRollAreRefusedWhileTheIkHasTheJ
   EXPECT_THAT(out.mode.last_request_error, HasSubstr("in MANIPULATION the whole-body IK sets the joints"));
   out = rig.Request(delta_msg_CMD_ROLL);
   EXPECT_FALSE(out.mode.last_request_accepted);
+}
+
+bool Logged(const SupervisorOutput& out, const std::string& text) {
+  for (const auto& l : out.log)
+    if (l.text.find(text) != std::string::npos) return true;
+  return false;
+}
+
+// Standing, the pad's dead-man held: the forward stick rolls at teleop.roll_pitch_rate (0.5
+// rad/s at full stick), the yaw stick steers (0.3 rad/s); centred sticks leave it standing; the
+// dead-man let go stops the roll, and so does a teleop stream that falls silent for 0.5 s.
+TEST(SupervisorTeleopTest, TheSticksRollAStandingRobotAndLettingGoOrSilenceStopsIt) {
+  StandingRig rig(1);
+  rig.SendTeleop(true, 0.0, 0.0);
+  SupervisorOutput out = rig.Tick();
+  EXPECT_EQ(out.mode.ground_mode, delta_msg_GM_STANDING) << "centred sticks do not start a roll";
+  rig.SendTeleop(true, 1.0, -0.5);
+  out = rig.Tick();
+  EXPECT_EQ(out.mode.ground_mode, delta_msg_GM_ROLLING);
+  EXPECT_THAT(out.mode.last_transition_reason, HasSubstr("rolling at 0.5 rad/s pitch, -0.15 rad/s yaw"));
+  rig.SendTeleop(false, 1.0, 0.0);
+  out = rig.Tick();
+  EXPECT_TRUE(Logged(out, "dead-man released, rolling stopped"));
+  EXPECT_THAT(out.mode.last_transition_reason, HasSubstr("rolling at 0 rad/s pitch, 0 rad/s yaw"));
+  rig.SendTeleop(true, 0.4, 0.0);
+  out = rig.Tick();
+  EXPECT_THAT(out.mode.last_transition_reason, HasSubstr("rolling at 0.2 rad/s pitch"));
+  int silent_ticks = 0;
+  while (!Logged(out, "failsafe: teleop silent") && silent_ticks < 200) out = rig.Tick(), ++silent_ticks;
+  EXPECT_EQ(silent_ticks, 51) << "the first tick past 0.5 s without a sample";
+  EXPECT_THAT(out.mode.last_transition_reason, HasSubstr("rolling at 0 rad/s pitch"));
+  EXPECT_EQ(out.mode.ground_mode, delta_msg_GM_ROLLING) << "stopped where it is, still on its frames";
+}
+
+// Lying, or not yet armed, the sticks roll nothing and say so once.
+TEST(SupervisorTeleopTest, TheSticksRollNothingBeforeTheRobotStands) {
+  SupervisorRig rig;
+  rig.SendTeleop(true, 1.0, 0.0);
+  SupervisorOutput out = rig.Tick();
+  EXPECT_EQ(out.mode.ground_mode, delta_msg_GM_FLYING) << "lying: no ground mode";
+  EXPECT_TRUE(Logged(out, "teleop:")) << "the refusal is in the log";
+  rig.SendTeleop(true, 1.0, 0.0);
+  out = rig.Tick();
+  EXPECT_FALSE(Logged(out, "teleop:")) << "said once, not at the stream's rate";
 }
 
 }  // namespace

@@ -54,7 +54,8 @@ class ModeSupervisorComponent final : public runtime::Component {
   runtime::OutputPort<msg::PoseSetpoint>* setpoint_ = nullptr;
   runtime::OutputPort<msg::ModeState>* mode_ = nullptr;
   runtime::Param<double> takeoff_height_m_, climb_speed_mps_, goto_speed_mps_, low_voltage_V_, low_duration_s_,
-      teleop_speed_mps_, teleop_yaw_rate_radps_, stand_duration_s_, max_pitch_rate_, max_yaw_rate_, handover_s_;
+      teleop_speed_mps_, teleop_yaw_rate_radps_, teleop_roll_pitch_rate_, teleop_roll_yaw_rate_, stand_duration_s_,
+      max_pitch_rate_, max_yaw_rate_, handover_s_;
   runtime::Param<std::string> robot_, stand_profile_;
   std::unique_ptr<supervision::Supervisor> core_;
 };

@@ -24,6 +24,8 @@ struct SupervisorConfig {
   double handover_s = 0.3;  // thrust blend between allocators
   double low_voltage_V = 21.0, low_duration_s = 2.0;
   double teleop_speed_mps = 0.5, teleop_yaw_rate_radps = 0.5;
+  // Standing or rolling, the dead-man held: the forward stick rolls, the yaw stick steers.
+  double teleop_roll_pitch_rate_radps = 0.5, teleop_roll_yaw_rate_radps = 0.3;
   // Manipulation in flight: the CoG target may move at most this fast between IK setpoints.
   double manipulation_max_speed_mps = 0.5;
 };
@@ -59,6 +61,8 @@ class Supervisor {
   std::string AcceptManipulation(const Tick& k, const msg::ManipulationSetpoint& m);
   void FollowTrajectory(const Tick& k);
   void HandleTeleop(const Tick& k);
+  void TeleopRoll(const Tick& k, double forward, double yaw, std::string* error);
+  void StopTeleopRoll(const Tick& k, LogLine::Level level, const std::string& why);
   void SuperviseGround(const Tick& k);
   std::optional<msg::ActuatorCommand> BoardCommand(const Tick& k);
   std::optional<msg::PoseSetpoint> Setpoint(const Tick& k);
@@ -84,6 +88,8 @@ class Supervisor {
   std::string trajectory_error_, teleop_error_;
   std::string manipulation_status_ = "not manipulating (locomotion)";
   double manipulation_at_s_ = 0.0;
+  bool teleop_rolling_ = false;  // the sticks, not a roll request, set the rolling rates
+  double teleop_roll_stamp_s_ = 0.0;
   bool ground_failsafe_ = false;
   std::string ground_failsafe_reason_;
   delta_msg_MotionMode motion_mode_ = delta_msg_MM_LOCOMOTION;
