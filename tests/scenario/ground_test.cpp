@@ -171,5 +171,24 @@ TEST(DoorOpenScenario, TheDoorSlidesOpenWhileTheRobotStaysStanding) {
   EXPECT_TRUE(m.Flag("friction_in_cone")) << m.text();
 }
 
+// A recorded PS4 stream (tests/data/joystick/ps4_kernel_reach.txt, hid-playstation layout)
+// drives the stack in the twin from lying to standing to an end-effector move through the teleop
+// client's decoding and mapping: OPTIONS arms, L1 + d-pad up stands, L1 + the left stick rolls
+// onto an end link, R2 switches to manipulation, R1 + the sticks move the end effector 10 cm
+// forward and 10 cm up (2 s each at the IK/teleop's 5 cm/s).
+TEST(JoystickReachScenario, ARecordedStreamStandsTheRobotAndMovesTheEndEffector) {
+  const std::string out = TempPath("joystick_reach");
+  auto [rc, log] = RunCli({"scenario", "run", "joystick-reach", "--container", "--out", out}, 200s);
+  ASSERT_EQ(rc, 0) << log;
+  const MetricsFile m(out + "/metrics.json");
+  EXPECT_TRUE(m.Flag("completed")) << m.text();
+  EXPECT_EQ(m.Number("requests_refused"), 0.0) << m.text();
+  EXPECT_NE(m.text().find("manipulation@"), std::string::npos) << "R2 became a manipulation request\n" << m.text();
+  EXPECT_EQ(m.Text("layout"), "ps4_kernel") << "chosen by the stream's 8 axes and 13 buttons";
+  EXPECT_NEAR(m.Number("ee_forward_m"), 0.10, 0.03) << m.text();
+  EXPECT_NEAR(m.Number("ee_up_m"), 0.10, 0.03) << m.text();
+  EXPECT_TRUE(m.Flag("stayed_standing")) << m.text();
+}
+
 }  // namespace
 }  // namespace delta::testing

@@ -13,50 +13,15 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "js_recording.hpp"
 #include "test_domain.hpp"
 
 namespace delta::teleop {
 
-// The records of a stream with their times (ms), garbage as raw bytes at the previous time.
-struct TimedBytes {
-  uint32_t time_ms = 0;
-  std::vector<uint8_t> bytes;
-};
-
+// The records of tests/data/joystick/NAME, as the teleop library reads them.
+using TimedBytes = JsRecord;
 inline std::vector<TimedBytes> RecordedRecords(const std::string& name) {
-  const std::string path = ::delta::testing::SourceDir() + "/tests/data/joystick/" + name;
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error("cannot read " + path);
-  std::vector<TimedBytes> out;
-  std::string line;
-  uint32_t last_ms = 0;
-  while (std::getline(f, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream in(line);
-    std::string first, type;
-    in >> first;
-    TimedBytes r{last_ms, {}};
-    if (first == "raw") {
-      unsigned byte = 0;
-      while (in >> std::hex >> byte) r.bytes.push_back(static_cast<uint8_t>(byte));
-      out.push_back(r);
-      continue;
-    }
-    int number = 0, value = 0;
-    in >> type >> number >> value;
-    js_event e{};
-    e.time = last_ms = r.time_ms = static_cast<uint32_t>(std::stoul(first));
-    e.value = static_cast<int16_t>(value);
-    e.number = static_cast<uint8_t>(number);
-    e.type = type == "axis"        ? JS_EVENT_AXIS
-             : type == "button"    ? JS_EVENT_BUTTON
-             : type == "init-axis" ? (JS_EVENT_AXIS | JS_EVENT_INIT)
-                                   : (JS_EVENT_BUTTON | JS_EVENT_INIT);
-    const auto* b = reinterpret_cast<const uint8_t*>(&e);
-    r.bytes.assign(b, b + sizeof e);
-    out.push_back(r);
-  }
-  return out;
+  return LoadJsRecording(::delta::testing::SourceDir() + "/tests/data/joystick/" + name);
 }
 
 // All of a stream's bytes at once.

@@ -12,7 +12,6 @@ add_executable(delta
   cmd_scenario.cpp
   cmd_teleop.cpp
   cmd_ee.cpp
-  mode_request.cpp
   bench_fuzz.cpp
   message_printer.cpp)
 target_include_directories(delta PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -18,8 +18,8 @@
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"
-#include "mode_request.hpp"
 #include "request_answer.hpp"
+#include "scenario/mode_request.hpp"
 #include "usage.hpp"
 
 namespace delta::tools {

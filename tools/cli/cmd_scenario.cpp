@@ -39,6 +39,8 @@ void AddRunFlags(CLI::App& app, RunFlags& f) {
   app.add_flag("--nominal", f.options.nominal, "the twin as described: no per-seed mass/CoG/motor/pose spread");
   app.add_option("--scene", f.options.scene, "manipulation: the twin's props from this YAML scene (config/scenes/)")
       ->check(CLI::ExistingFile);
+  app.add_option("--stream", f.options.stream, "joystick-reach: a recorded joystick stream (tests/data/joystick/)")
+      ->check(CLI::ExistingFile);
   app.add_option("--drill", f.options.drill, "drill: PROCESS:FAULT:PHASE, e.g. bridge:kill:hover");
   app.add_flag("--no-restart", f.options.drill_no_restart, "drill: the bridge required and never restarted");
 }
@@ -54,6 +56,7 @@ std::vector<std::string> RunFlagArgs(const RunFlags& f) {
   if (f.profile != "min-jerk") args.insert(args.end(), {"--profile", f.profile});
   if (!o.drill.empty()) args.insert(args.end(), {"--drill", o.drill});
   if (!o.scene.empty()) args.insert(args.end(), {"--scene", o.scene});
+  if (!o.stream.empty()) args.insert(args.end(), {"--stream", o.stream});
   if (o.drill_no_restart) args.push_back("--no-restart");
   return args;
 }

@@ -17,7 +17,7 @@
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"
 #include "joystick_device.hpp"
-#include "mode_request.hpp"
+#include "scenario/mode_request.hpp"
 #include "teleop_mapper.hpp"
 #include "tool_paths.hpp"
 

@@ -16,6 +16,7 @@ add_library(delta_scenario STATIC
   flight_mission.cpp
   flight_recorder.cpp
   flight_scenarios.cpp
+  joystick_reach_scenario.cpp
   ground_mission.cpp
   ground_scenarios.cpp
   lockstep_backend.cpp
@@ -23,10 +24,11 @@ add_library(delta_scenario STATIC
   rolling_scenarios.cpp
   manipulation_mission.cpp
   manipulation_scenarios.cpp
+  mode_request.cpp
   safe_stop_scenario.cpp
   scenario_metrics.cpp
   scenario_session.cpp
 )
 target_include_directories(delta_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(delta_scenario PUBLIC delta_cli_common delta_launch delta_runtime delta_analysis delta_spinal
-  delta_model delta_control delta_ik nlohmann_json::nlohmann_json)
+  delta_model delta_control delta_ik delta_teleop nlohmann_json::nlohmann_json)

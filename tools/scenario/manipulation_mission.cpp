@@ -70,7 +70,14 @@ bool ManipulationMission::Enter(std::string* why) {
   if (!ArmAndStand(s, g_.recorder, why) || !OntoAnEndLink(s, g_.recorder, why) ||
       !s.Request(delta_msg_CMD_MANIPULATION, {}, why))
     return false;
-  const auto& st = s.robot_state();
+  Adopt();
+  Run(0.5, [&](double) { return !s.ik_status().active; });
+  if (!s.ik_status().active) *why = std::string("the IK did not take over: ") + s.ik_status().reason;
+  return s.ik_status().active;
+}
+
+void ManipulationMission::Adopt() {
+  const auto& st = g_.session.robot_state();
   plane_.origin_W = Eigen::Vector3d(st.p_WContact_m[0], st.p_WContact_m[1], st.p_WContact_m[2]);
   plane_.yaw = StandingYaw(st);
   ee_ = st.contact_link == 0 ? desc_.link_count() - 1 : 0;
@@ -78,9 +85,6 @@ bool ManipulationMission::Enter(std::string* why) {
   g_.result.metrics.Set("contact_link", static_cast<double>(st.contact_link + 1));
   manipulating_ = true;
   g_.recorder.Record(true);
-  Run(0.5, [&](double) { return !s.ik_status().active; });
-  if (!s.ik_status().active) *why = std::string("the IK did not take over: ") + s.ik_status().reason;
-  return s.ik_status().active;
 }
 
 const msg::PropSample* ManipulationMission::EnterAt(const std::string& name, std::string* why) {

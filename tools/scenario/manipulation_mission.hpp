@@ -44,6 +44,9 @@ class ManipulationMission {
   explicit ManipulationMission(GroundRun& g, ik::EePoint point = ik::EePoint::kGuardEnd);
   // Arm, stand, roll onto an end link, MANIPULATION; false with the reason.
   bool Enter(std::string* why);
+  // The robot has just entered MANIPULATION (another way than Enter): its contact plane and end
+  // link from now on, measured and recorded from here.
+  void Adopt();
   // Enter, then the prop `name` of the twin's scene; nullptr with the reason.
   const msg::PropSample* EnterAt(const std::string& name, std::string* why);
   // Where the end effector is in the world now.

@@ -123,18 +123,24 @@ bool ScenarioSession::WaitReady(double timeout_s, double settle_s, std::string* 
   return false;
 }
 
-bool ScenarioSession::Request(delta_msg_ModeCommandKind k, const std::vector<double>& args, std::string* error) {
+uint32_t ScenarioSession::SendRequest(delta_msg_ModeCommandKind k, const std::vector<double>& args,
+                                      const std::string& source) {
   msg::ModeCommand c{};
   c.request_id = ++request_id_;
   c.kind = k;
   c.arg_count = static_cast<uint8_t>(std::min<size_t>(args.size(), 8));
   std::copy(args.begin(), args.begin() + c.arg_count, c.args);
-  std::snprintf(c.source, sizeof c.source, "scenario");
+  std::snprintf(c.source, sizeof c.source, "%s", source.c_str());
   backend_->Send(c);
+  return c.request_id;
+}
+
+bool ScenarioSession::Request(delta_msg_ModeCommandKind k, const std::vector<double>& args, std::string* error) {
+  const uint32_t id = SendRequest(k, args);
   for (const double until = Since() + 3.0; Since() < until;) {
     backend_->Wait();
     Poll();
-    if (inbox_.mode.last_request_id == c.request_id) {
+    if (inbox_.mode.last_request_id == id) {
       if (!inbox_.mode.last_request_accepted && error) *error = inbox_.mode.last_request_error;
       return inbox_.mode.last_request_accepted;
     }

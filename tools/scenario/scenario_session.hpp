@@ -42,6 +42,9 @@ class ScenarioSession {
   // A healthy estimator and a matched supervisor, then `settle_s` for the twin to come to rest on
   // the ground; false with the reason otherwise.
   bool WaitReady(double timeout_s, double settle_s, std::string* why);
+  // Sends a request without waiting (mode().last_request_id answers it); its id.
+  uint32_t SendRequest(delta_msg_ModeCommandKind k, const std::vector<double>& args = {},
+                       const std::string& source = "scenario");
   // Sends a request and waits for its answer; false with the refusal (or the timeout) in `error`.
   bool Request(delta_msg_ModeCommandKind k, const std::vector<double>& args = {}, std::string* error = nullptr);
   // Polls until the flight state is `want`, calling `each(t)` every 10 ms.

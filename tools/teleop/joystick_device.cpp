@@ -44,14 +44,18 @@ JoystickDevice::ReadStatus JoystickDevice::Read(std::vector<js_event>& out) {
       return ReadStatus::kUnplugged;
     }
     partial_.insert(partial_.end(), buf, buf + n);
-    size_t used = 0;
-    for (; used + sizeof(js_event) <= partial_.size(); used += sizeof(js_event)) {
-      js_event e;
-      std::memcpy(&e, partial_.data() + used, sizeof e);
-      out.push_back(e);
-    }
-    partial_.erase(partial_.begin(), partial_.begin() + static_cast<long>(used));
+    TakeJsEvents(partial_, out);
   }
+}
+
+void TakeJsEvents(std::vector<uint8_t>& bytes, std::vector<js_event>& out) {
+  size_t used = 0;
+  for (; used + sizeof(js_event) <= bytes.size(); used += sizeof(js_event)) {
+    js_event e;
+    std::memcpy(&e, bytes.data() + used, sizeof e);
+    out.push_back(e);
+  }
+  bytes.erase(bytes.begin(), bytes.begin() + static_cast<long>(used));
 }
 
 std::optional<std::string> JoystickDevice::FindByName(const std::string& name) {

@@ -12,6 +12,9 @@
 
 namespace delta::teleop {
 
+// Moves every complete js_event at the front of `bytes` into `out`; a torn record stays.
+void TakeJsEvents(std::vector<uint8_t>& bytes, std::vector<js_event>& out);
+
 class JoystickDevice {
  public:
   enum class ReadStatus { kOk, kUnplugged };

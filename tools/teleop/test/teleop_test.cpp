@@ -7,6 +7,7 @@
 #include "delta/core/error.hpp"
 #include "joystick_device.hpp"
 #include "pad.hpp"
+#include "recorded_pad.hpp"
 #include "recorded_stream.hpp"
 #include "teleop_mapper.hpp"
 
@@ -150,6 +151,51 @@ TEST(JoystickTest, HoldingShareForceLandsThenHaltsAfterOneSecond) {
     seen.insert(seen.end(), f.requests.begin(), f.requests.end());
   }
   EXPECT_EQ(seen, (std::vector<PadRequest>{PadRequest::kForceLand, PadRequest::kHalt}));
+}
+
+}  // namespace
+}  // namespace delta::teleop
+
+namespace delta::teleop {
+namespace {
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = "/tmp/delta_js_" + std::to_string(getpid()) + "_" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(JsRecordingTest, ABadLineIsNamedWithItsFileAndLine) {
+  const std::string bad_type = WriteTemp("bad_type.txt", "# comment\n0 init-axis 0 0\n10 stick 1 5\n");
+  EXPECT_THAT([&] { LoadJsRecording(bad_type); },
+              ::testing::ThrowsMessage<core::ConfigError>(HasSubstr(bad_type + ":3: unknown type 'stick'")));
+  const std::string backwards = WriteTemp("backwards.txt", "20 axis 0 1\n10 axis 0 2\n");
+  EXPECT_THAT([&] { LoadJsRecording(backwards); },
+              ::testing::ThrowsMessage<core::ConfigError>(HasSubstr(backwards + ":2: time goes backwards")));
+  const std::string range = WriteTemp("range.txt", "0 axis 0 40000\n");
+  EXPECT_THAT([&] { LoadJsRecording(range); },
+              ::testing::ThrowsMessage<core::ConfigError>(HasSubstr("value -32768..32767")));
+  const std::string hex = WriteTemp("hex.txt", "raw 01 zz\n");
+  EXPECT_THAT([&] { LoadJsRecording(hex); }, ::testing::ThrowsMessage<core::ConfigError>(HasSubstr("'zz' is no hex")));
+  EXPECT_THAT([] { LoadJsRecording("/nonexistent/stream.txt"); },
+              ::testing::ThrowsMessage<core::ConfigError>(HasSubstr("cannot read")));
+  for (const auto& p : {bad_type, backwards, range, hex}) std::remove(p.c_str());
+}
+
+// Played on a clock, only what has been recorded by then counts: the L1 press at 100 ms and the
+// stick at 120 ms of ps4_kernel_sticks.txt, the release at 600 ms.
+TEST(RecordedPadTest, OnlyWhatHasArrivedByTheClockIsPlayed) {
+  RecordedPad pad(RecordedRecords("ps4_kernel_sticks.txt"), Layouts());
+  EXPECT_FALSE(pad.Tick(0.05).deadman) << "before L1";
+  ASSERT_NE(pad.layout(), nullptr);
+  EXPECT_EQ(pad.layout()->name, "ps4_kernel");
+  EXPECT_TRUE(pad.Tick(0.10).deadman);
+  EXPECT_EQ(pad.Tick(0.11).linear.x(), 0.0) << "the stick held at start is centre until it moves";
+  EXPECT_EQ(pad.Tick(0.12).linear.x(), 1.0);
+  EXPECT_FALSE(pad.finished());
+  EXPECT_FALSE(pad.Tick(0.70).deadman);
+  EXPECT_TRUE(pad.finished());
+  EXPECT_NEAR(pad.duration_s(), 0.62, 1e-9);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "mode_request.hpp"
+#include "scenario/mode_request.hpp"
 
 #include <algorithm>
 #include <cstdio>
