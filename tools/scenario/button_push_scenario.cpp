@@ -72,23 +72,13 @@ ScenarioResult RunButtonPush(const runtime::DdsConfig& dds, const std::string& o
     if (ok && FindProp(s.props(), "button")->active) ok = false, why = "the button stayed pressed after the retreat";
   }
   g.recorder.Record(false);
-  const bool standing = mm.min_tilt_rad() > M_PI / 2 - 0.2;
-  const auto& gc = g.recorder.ground_constraints();
-  const bool in_cone = gc.samples > 0 && gc.max_friction_ratio <= gc.friction_mu + 1e-6;
-  m.Set("scenario", g.result.name);
-  m.Set("completed", ok);
-  if (!(ok)) m.Set("failure", why);
+  const ManipulationOutcome outcome = SetManipulationOutcome(g, mm, button, ok, why);
   m.Set("pressed", !std::isnan(t_pressed));
   m.Set("max_travel_m", button.max_travel_m);
   m.Set("press_offset_m", press_offset);
   m.Set("time_to_complete_s", t_pressed);
-  m.Set("ee_err_rms_m", mm.ee_err_rms_m());
-  m.Set("max_contact_force_N", button.max_force_N);
-  m.Set("max_pitch_osc_rad", mm.max_pitch_osc_rad());
-  m.Set("min_plane_tilt_rad", mm.min_tilt_rad());
-  m.Set("stayed_standing", standing);
-  m.Set("friction_in_cone", in_cone);
-  g.result.passed = ok && standing && in_cone && mm.max_pitch_osc_rad() <= 10.0 * M_PI / 180;
+  g.result.passed = ok && outcome.standing && outcome.in_cone && mm.max_pitch_osc_rad() <= 10.0 * M_PI / 180;
+  const auto& gc = g.recorder.ground_constraints();
   char line[320];
   std::snprintf(line, sizeof line,
                 "button_push: %s; pressed %.1f s after the start of the reach (%.1f mm in, %.1f mm off centre), "

@@ -33,23 +33,13 @@ Eigen::Vector3d V3(const double* v) { return {v[0], v[1], v[2]}; }
 void DoorMetrics(GroundRun& g, const ManipulationMission& mm, const PropLog& door, bool ok, const std::string& why,
                  double push_s) {
   auto& m = g.result.metrics;
-  const bool standing = mm.min_tilt_rad() > M_PI / 2 - 0.2;
-  const auto& gc = g.recorder.ground_constraints();
-  const bool in_cone = gc.samples > 0 && gc.max_friction_ratio <= gc.friction_mu + 1e-6;
-  m.Set("scenario", g.result.name);
-  m.Set("completed", ok);
-  if (!ok) m.Set("failure", why);
+  const ManipulationOutcome outcome = SetManipulationOutcome(g, mm, door, ok, why);
   m.Set("door_travel_m", door.max_travel_m);
   m.Set("door_open", !std::isnan(door.first_active_s));
   m.Set("time_to_complete_s", door.first_active_s);
   m.Set("push_time_s", push_s);
-  m.Set("ee_err_rms_m", mm.ee_err_rms_m());
-  m.Set("max_contact_force_N", door.max_force_N);
-  m.Set("max_pitch_osc_rad", mm.max_pitch_osc_rad());
-  m.Set("min_plane_tilt_rad", mm.min_tilt_rad());
-  m.Set("stayed_standing", standing);
-  m.Set("friction_in_cone", in_cone);
-  g.result.passed = ok && standing && in_cone;
+  g.result.passed = ok && outcome.standing && outcome.in_cone;
+  const auto& gc = g.recorder.ground_constraints();
   char line[320];
   std::snprintf(line, sizeof line,
                 "door_open: %s; open %.2f m after %.1f s of pushing, handle force <= %.1f N, pitch oscillation <= "

@@ -271,4 +271,23 @@ void PropLog::Add(const std::vector<msg::PropState>& in, double t0_s) {
   }
 }
 
+ManipulationOutcome SetManipulationOutcome(GroundRun& g, const ManipulationMission& mm, const PropLog& prop, bool ok,
+                                           const std::string& why) {
+  auto& m = g.result.metrics;
+  const auto& gc = g.recorder.ground_constraints();
+  ManipulationOutcome o;
+  o.standing = mm.min_tilt_rad() > M_PI / 2 - 0.2;
+  o.in_cone = gc.samples > 0 && gc.max_friction_ratio <= gc.friction_mu + 1e-6;
+  m.Set("scenario", g.result.name);
+  m.Set("completed", ok);
+  if (!ok) m.Set("failure", why);
+  m.Set("ee_err_rms_m", mm.ee_err_rms_m());
+  m.Set("max_contact_force_N", prop.max_force_N);
+  m.Set("max_pitch_osc_rad", mm.max_pitch_osc_rad());
+  m.Set("min_plane_tilt_rad", mm.min_tilt_rad());
+  m.Set("stayed_standing", o.standing);
+  m.Set("friction_in_cone", o.in_cone);
+  return o;
+}
+
 }  // namespace delta::tools

@@ -116,4 +116,14 @@ struct PropLog {
   void Add(const std::vector<msg::PropState>& samples, double t0_s);
 };
 
+// What every prop scenario reports (scenario, completed, failure, ee_err_rms_m,
+// max_contact_force_N, max_pitch_osc_rad, min_plane_tilt_rad, stayed_standing,
+// friction_in_cone) into g's metrics; whether the robot stood (plane within 0.2 rad of vertical)
+// and the friction stayed inside the cone.
+struct ManipulationOutcome {
+  bool standing = false, in_cone = false;
+};
+ManipulationOutcome SetManipulationOutcome(GroundRun& g, const ManipulationMission& mm, const PropLog& prop, bool ok,
+                                           const std::string& why);
+
 }  // namespace delta::tools
