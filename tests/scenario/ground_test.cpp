@@ -128,6 +128,7 @@ TEST(EeReachScenario, TheEndEffectorReachesItsTargetAndTheRobotStaysStanding) {
   const MetricsFile m(out + "/metrics.json");
   EXPECT_TRUE(m.Flag("completed")) << m.text();
   EXPECT_TRUE(m.Flag("stayed_standing")) << m.text();
+  EXPECT_TRUE(m.Flag("lying_at_end")) << m.text();
   EXPECT_LT(m.Number("ee_err_rms_m"), 0.02) << m.text();
   EXPECT_NEAR(m.Number("time_to_complete_s"), 0.1414 / 0.05, 1.0) << "at the configured 5 cm/s" << m.text();
 }
@@ -150,6 +151,7 @@ TEST(ButtonPushScenario, TheButtonIsPressedWhileTheRobotStaysStanding) {
   EXPECT_LT(m.Number("max_pitch_osc_rad"), 10.0 * M_PI / 180) << m.text();
   EXPECT_TRUE(m.Flag("stayed_standing")) << m.text();
   EXPECT_TRUE(m.Flag("friction_in_cone")) << m.text();
+  EXPECT_TRUE(m.Flag("lying_at_end")) << "back in LOCOMOTION, the standard joints, down\n" << m.text();
 }
 
 // The paper's door in the twin (config/scenes/door_open.yaml: 7 N of friction over a 0.5 m

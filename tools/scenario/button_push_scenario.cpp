@@ -1,10 +1,8 @@
 // button_push (the paper's section V-C, bringup/sim_manipulation.yaml with the scene
 // config/scenes/button_push.yaml): stand up, roll onto an end link, MANIPULATION, turn the robot
 // until the button lies in the links' plane (yaw stick), bring the end effector 4 cm in front of
-// the button, press it in past its press point, hold, and pull back. The run ends there, still in
-// MANIPULATION (halted): the reach turns the top link's rotor inward, and back in LOCOMOTION the
-// rolling constraint on the vectoring (every rotor outward) does not yet bring it back out
-// without upsetting the balance (README, known limits).
+// the button, press it in past its press point, hold, and pull back; then back to the entry
+// shape, LOCOMOTION, the standard joints and down onto the frames (ManipulationMission::Leave).
 // Pass: pressed, the baselink pitch's oscillation within 10 deg, standing throughout, the
 // friction of the commands inside the cone.
 #include <cmath>
@@ -37,6 +35,7 @@ ScenarioResult RunButtonPush(const runtime::DdsConfig& dds, const std::string& o
   const msg::PropSample* b = mm.EnterAt("button", &why);
   bool ok = b != nullptr;
   double t_pressed = NAN, press_offset = NAN;
+  bool lying = false;
   if (ok) {
     const Eigen::Vector3d c_W(b->p_W_m[0], b->p_W_m[1], b->p_W_m[2]);
     const Eigen::Vector3d n(std::cos(b->facing_yaw_rad), std::sin(b->facing_yaw_rad), 0.0);
@@ -70,6 +69,8 @@ ScenarioResult RunButtonPush(const runtime::DdsConfig& dds, const std::string& o
     }
     ok = ok && mm.MoveTo(c_W + kApproachM * n, 0.01, 1.0, 20.0, &why, pump);
     if (ok && FindProp(s.props(), "button")->active) ok = false, why = "the button stayed pressed after the retreat";
+    lying = ok && mm.Leave(&why, pump);
+    ok = ok && lying;
   }
   g.recorder.Record(false);
   const ManipulationOutcome outcome = SetManipulationOutcome(g, mm, button, ok, why);
@@ -77,8 +78,9 @@ ScenarioResult RunButtonPush(const runtime::DdsConfig& dds, const std::string& o
   m.Set("max_travel_m", button.max_travel_m);
   m.Set("press_offset_m", press_offset);
   m.Set("time_to_complete_s", t_pressed);
+  m.Set("lying_at_end", lying);
   g.result.passed = ok && outcome.standing && outcome.in_cone && mm.max_pitch_osc_rad() <= 10.0 * M_PI / 180;
-  const auto& gc = g.recorder.ground_constraints();
+  const auto& gc = mm.constraints();
   char line[320];
   std::snprintf(line, sizeof line,
                 "button_push: %s; pressed %.1f s after the start of the reach (%.1f mm in, %.1f mm off centre), "

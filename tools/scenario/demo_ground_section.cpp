@@ -116,7 +116,8 @@ void WriteButtonPush(GroundReport& g) {
             {"time from the turn to pressed [s]", N(m.Number("time_to_complete_s")), "-"},
             {"largest push on the button [N]", N(m.Number("max_contact_force_N")), "-"},
             {"pitch oscillation [rad]", N(m.Number("max_pitch_osc_rad")), "<= 0.175 (10 deg)"},
-            {"friction ratio / mu", N(m.Number("max_friction_ratio")) + " / " + N(m.Number("friction_mu")), "<= 1"}});
+            {"friction ratio while manipulating / mu",
+             N(m.Number("manipulation_friction_ratio")) + " / " + N(m.Number("friction_mu")), "<= 1"}});
   report::Timing(r, m);
   r << "![button_push](button_push/button_push.png)\n\n";
 }
@@ -136,7 +137,8 @@ void WriteDoorOpen(GroundReport& g) {
             {"largest force on the handle [N]", N(m.Number("max_contact_force_N")), "7 to move"},
             {"links' plane tilt, least [rad]", N(m.Number("min_plane_tilt_rad")), ">= 1.37 (standing)"},
             {"pitch oscillation [rad]", N(m.Number("max_pitch_osc_rad")), "-"},
-            {"friction ratio / mu", N(m.Number("max_friction_ratio")) + " / " + N(m.Number("friction_mu")), "<= 1"}});
+            {"friction ratio while manipulating / mu",
+             N(m.Number("manipulation_friction_ratio")) + " / " + N(m.Number("friction_mu")), "<= 1"}});
   report::Timing(r, m);
   r << "![door_open](door_open/door_open.png)\n\n";
 }

@@ -84,7 +84,36 @@ void ManipulationMission::Adopt() {
   ee_point_L_ = ik::PlanarChain(desc_).EePointL(ee_, point_);
   g_.result.metrics.Set("contact_link", static_cast<double>(st.contact_link + 1));
   manipulating_ = true;
+  entry_W_ = EndEffectorW();
   g_.recorder.Record(true);
+}
+
+bool ManipulationMission::Leave(std::string* why, const std::function<bool(double)>& each) {
+  ScenarioSession& s = g_.session;
+  const double heading = StandingYaw(s.robot_state());
+  const Eigen::Vector3d back = entry_W_ + 0.01 * Eigen::Vector3d(std::cos(heading), std::sin(heading), 1.0);
+  if (!MoveTo(back, 0.02, 1.0, 30.0, why, each) || !s.Request(delta_msg_CMD_LOCOMOTION, {}, why)) return false;
+  manipulating_ = false;
+  g_.recorder.Record(false);  // the manipulation's measurements end here
+  constraints_at_leave_ = g_.recorder.ground_constraints();
+  left_ = true;
+  const std::vector<double> standard(desc_.standard_joint_angles_rad.data(),
+                                     desc_.standard_joint_angles_rad.data() + desc_.joint_count());
+  auto rolling = [&](double t) { return (!each || each(t)) && s.mode().ground_mode == delta_msg_GM_ROLLING; };
+  if (!s.Request(delta_msg_CMD_JOINTS, standard, why)) return false;
+  Run(4.0, rolling);
+  if (s.mode().ground_mode != delta_msg_GM_ROLLING) {
+    *why = "left the ground mode while the joints went back: " + std::string(s.mode().last_transition_reason);
+    return false;
+  }
+  if (!s.Request(delta_msg_CMD_DOWN, {}, why)) return false;
+  Run(8.0, [&](double t) { return (!each || each(t)) && PlaneTilt(s.robot_state()) > 0.05; });
+  if (PlaneTilt(s.robot_state()) > 0.05) {
+    *why = "not lying on the frames 8 s after down (plane at " + std::to_string(PlaneTilt(s.robot_state())) + " rad; " +
+           s.mode().last_transition_reason + ")";
+    return false;
+  }
+  return true;
 }
 
 const msg::PropSample* ManipulationMission::EnterAt(const std::string& name, std::string* why) {
@@ -274,7 +303,7 @@ void PropLog::Add(const std::vector<msg::PropState>& in, double t0_s) {
 ManipulationOutcome SetManipulationOutcome(GroundRun& g, const ManipulationMission& mm, const PropLog& prop, bool ok,
                                            const std::string& why) {
   auto& m = g.result.metrics;
-  const auto& gc = g.recorder.ground_constraints();
+  const auto& gc = mm.constraints();
   ManipulationOutcome o;
   o.standing = mm.min_tilt_rad() > M_PI / 2 - 0.2;
   o.in_cone = gc.samples > 0 && gc.max_friction_ratio <= gc.friction_mu + 1e-6;
@@ -287,6 +316,7 @@ ManipulationOutcome SetManipulationOutcome(GroundRun& g, const ManipulationMissi
   m.Set("min_plane_tilt_rad", mm.min_tilt_rad());
   m.Set("stayed_standing", o.standing);
   m.Set("friction_in_cone", o.in_cone);
+  m.Set("manipulation_friction_ratio", gc.max_friction_ratio);  // max_friction_ratio: the whole run
   return o;
 }
 

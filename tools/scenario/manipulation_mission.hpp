@@ -49,6 +49,11 @@ class ManipulationMission {
   void Adopt();
   // Enter, then the prop `name` of the twin's scene; nullptr with the reason.
   const msg::PropSample* EnterAt(const std::string& name, std::string* why);
+  // Ends the manipulation as an operator would: the end effector back to where it was at the
+  // entry (1 cm out and up: the entry shape, the wheel, is a corner of the workspace),
+  // LOCOMOTION, the standard joints, and down onto the frames; false with the reason. The
+  // standing measurements end with LOCOMOTION.
+  bool Leave(std::string* why, const std::function<bool(double)>& each = {});
   // Where the end effector is in the world now.
   Eigen::Vector3d EndEffectorW();
   // Turns the robot with the yaw stick (dead-man held, the end effector held) until its heading
@@ -85,6 +90,11 @@ class ManipulationMission {
   // RMS distance of the end effector from the target it was sent, over the holds of MoveTo.
   double ee_err_rms_m() const { return n_err_ ? std::sqrt(err_sq_ / n_err_) : NAN; }
   ScenarioSession& session() { return g_.session; }
+  // The ground allocation's constraints while manipulating (up to Leave; the lying down after it
+  // is no manipulation).
+  const GroundConstraintStats& constraints() const {
+    return left_ ? constraints_at_leave_ : g_.recorder.ground_constraints();
+  }
 
  private:
   void Observe(double t);
@@ -100,6 +110,9 @@ class ManipulationMission {
   double err_sq_ = 0.0;
   size_t n_err_ = 0;
   bool manipulating_ = false;
+  Eigen::Vector3d entry_W_ = Eigen::Vector3d::Zero();  // the end effector when manipulation began
+  bool left_ = false;
+  GroundConstraintStats constraints_at_leave_;
   Eigen::Vector3d steer_goal_ = Eigen::Vector3d::Constant(NAN), steer_sent_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d steer_correction_ = Eigen::Vector3d::Zero();
   double steer_last_t_ = -1.0;

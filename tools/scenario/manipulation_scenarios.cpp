@@ -1,6 +1,7 @@
 // Ground manipulation in lockstep (bringup/sim_manipulation.yaml): stand up, bring an end link
 // onto the ground, switch to MANIPULATION, and move the end effector with the whole-body IK.
-//   ee_reach: a target 10 cm forward and 10 cm up of where the end effector is, held 3 s.
+//   ee_reach: a target 10 cm forward and 10 cm up of where the end effector is, held 3 s; then
+//   back, LOCOMOTION, the standard joints and down onto the frames (ManipulationMission::Leave).
 #include <cmath>
 #include <cstdio>
 
@@ -18,6 +19,7 @@ ScenarioResult RunEeReach(const runtime::DdsConfig& dds, const std::string& out,
   std::string why;
   bool ok = mm.Enter(&why);
   double t_done = NAN;
+  bool lying = false;
   if (ok) {
     const Eigen::Vector3d goal = mm.EndEffectorW() + Eigen::AngleAxisd(mm.plane().yaw, Eigen::Vector3d::UnitZ()) *
                                                          Eigen::Vector3d(0.10, 0, 0.10);
@@ -26,6 +28,8 @@ ScenarioResult RunEeReach(const runtime::DdsConfig& dds, const std::string& out,
       if (std::isnan(t_done) && (mm.EndEffectorW() - goal).norm() < 0.01) t_done = t - t0;
       return true;
     });
+    lying = ok && mm.Leave(&why);
+    ok = ok && lying;
   }
   g.recorder.Record(false);
   const bool standing = mm.min_tilt_rad() > M_PI / 2 - 0.2;
@@ -33,6 +37,7 @@ ScenarioResult RunEeReach(const runtime::DdsConfig& dds, const std::string& out,
   m.Set("completed", ok);
   if (!ok) m.Set("failure", why);
   m.Set("time_to_complete_s", t_done);
+  m.Set("lying_at_end", lying);
   m.Set("ee_err_rms_m", mm.ee_err_rms_m());
   m.Set("min_plane_tilt_rad", mm.min_tilt_rad());
   m.Set("max_pitch_osc_rad", mm.max_pitch_osc_rad());
