@@ -143,6 +143,23 @@ void WriteDoorOpen(GroundReport& g) {
   r << "![door_open](door_open/door_open.png)\n\n";
 }
 
+void WriteJoystickReach(GroundReport& g) {
+  std::ostream& r = g.r;
+  const auto j = g.Run("joystick_reach");
+  g.Heading(
+      "joystick_reach (a recorded PS4 stream, tests/data/joystick/ps4_kernel_reach.txt: arm, stand, roll onto an "
+      "end link, manipulation, the end effector forward and up)",
+      {&j});
+  const auto& m = j.metrics;
+  Table(r, {{"requests of the stream", m.Raw("requests"), "all accepted"},
+            {"pad layout (from the stream's counts)", m.Raw("layout"), "ps4_kernel"},
+            {"end effector forward [m]", N(m.Number("ee_forward_m")), "0.10 (2 s at 5 cm/s)"},
+            {"end effector up [m]", N(m.Number("ee_up_m")), "0.10"},
+            {"links' plane tilt, least [rad]", N(m.Number("min_plane_tilt_rad")), ">= 1.37 (standing)"}});
+  report::Timing(r, m);
+  r << "![joystick_reach](joystick_reach/joystick_reach.png)\n\n";
+}
+
 void WriteAirGround(GroundReport& g) {
   std::ostream& r = g.r;
   const auto a = g.Run("air_ground");
@@ -194,6 +211,7 @@ bool WriteGroundSection(std::ostream& r, const runtime::DdsConfig& dds, const st
   WriteAirGround(g);
   WriteButtonPush(g);
   WriteDoorOpen(g);
+  WriteJoystickReach(g);
   const bool ratio_ok = WriteEnergyComparison(r, out, circle_energy_per_m_J, rolling_energy);
   return g.all && ratio_ok;
 }
