@@ -5,11 +5,15 @@
 # delta/mocap/pose from the mocap bridge of your lab (not part of this stack).
 #
 #   onboard$ delta launch bringup/robot.yaml --host onboard
-#   host$    delta cmd arm --dds-config config/cyclonedds_robot.xml   (your network config)
+#   host$    delta dds-config bringup/robot.yaml --host host > host.xml
+#   host$    delta cmd arm --dds-config host.xml
 #
-# Across two machines DDS must leave loopback: pass your own Cyclone configuration with
-# --dds-config on both (interface of the robot network, peers of both machines); the project's
-# default configuration is loopback only on purpose.
+# Across two machines DDS leaves loopback on the interfaces named in deployment.hosts (set them
+# to your robot network's): `delta launch --host NAME` generates that host's Cyclone
+# configuration (that interface only, multicast off, the other host as unicast peer, SPDP 1 s /
+# lease 3 s: a lost link is seen in 3 s and the peer found again within ~0.1 s of its return) and
+# `delta dds-config` prints it for the operator's tools; --dds-config FILE replaces it,
+# --all-local keeps the loopback default. A host whose interface does not exist is refused.
 #
 # The control chain's executors run SCHED_FIFO (rt_priority; the launcher must run as root or
 # with CAP_SYS_NICE / an rtprio limit, otherwise the process stops with an error naming the
@@ -24,8 +28,8 @@
 # stopped (a second Ctrl-C stops at once). The SIL bringups use the same policies (a test checks).
 deployment:
   hosts:
-    onboard: {address: 192.168.1.10}
-    host: {address: 192.168.1.20}
+    onboard: {address: 192.168.1.10, interface: eth0}
+    host: {address: 192.168.1.20, interface: eth0}
 processes:
   bridge:
     host: onboard

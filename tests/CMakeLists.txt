@@ -56,3 +56,10 @@ delta_add_gtest(drill_tests LABEL scenario TIMEOUT 200
   SOURCES scenario/drill_test.cpp
   LIBS delta_scenario delta_runtime Eigen3::Eigen nlohmann_json::nlohmann_json)
 add_dependencies(drill_tests delta_host delta delta_sim)
+
+# Two hosts over a real link (network namespaces and a veth pair the script creates and deletes;
+# root only, skipped with a message otherwise). Its own namespaces: the domain id cannot collide.
+add_test(NAME component.TwoHosts.ThePoseAndItsEchoCrossTheLinkAndRideThroughACablePull
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deployment/two_host_test.sh ${CMAKE_BINARY_DIR}/bin 141)
+set_tests_properties(component.TwoHosts.ThePoseAndItsEchoCrossTheLinkAndRideThroughACablePull
+  PROPERTIES LABELS component TIMEOUT 120 SKIP_RETURN_CODE 77)

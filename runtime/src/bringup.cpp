@@ -264,7 +264,11 @@ Bringup LoadBringup(const std::string& path) {
       for (auto it = h.begin(); it != h.end(); ++it) {
         const auto hn = it->first.as<std::string>();
         CheckKeys(c, it->second, "deployment.hosts." + hn, {"address", "interface"});
-        b.hosts[hn] = Get<std::string>(c, it->second["address"], "deployment.hosts." + hn + ".address", "");
+        const std::string where = "deployment.hosts." + hn;
+        HostEntry& e = b.hosts[hn];
+        e.address = Get<std::string>(c, it->second["address"], where + ".address", "");
+        e.interface = Get<std::string>(c, it->second["interface"], where + ".interface", "");
+        if (e.address.empty()) throw ConfigError(path + ": " + where + ".address: required");
       }
     }
   }

@@ -9,6 +9,7 @@
 #include "delta/components/register_all.hpp"
 #include "delta/runtime/command_claims.hpp"
 #include "delta/runtime/error.hpp"
+#include "delta/runtime/host_dds_config.hpp"
 #include "delta/runtime/lockstep_parties.hpp"
 #include "private_bringup.hpp"
 #include "test_domain.hpp"
@@ -219,6 +220,44 @@ TEST(BringupTest, ExecutorThreadPolicyIsParsedAndItsRangesChecked) {
   ASSERT_TRUE(t.rt_priority.has_value());
   EXPECT_EQ(*t.rt_priority, 80);
   EXPECT_EQ(t.cpus, (std::vector<int>{1, 0}));
+}
+
+}  // namespace
+}  // namespace delta::runtime
+
+namespace delta::runtime {
+namespace {
+
+// deployment.hosts with interfaces: each host's configuration on its interface with the others
+// as unicast peers and the robot link's discovery timing; what is missing is named.
+TEST(HostDdsConfigTest, EachHostOnItsInterfaceWithTheOthersAsPeers) {
+  const std::string file =
+      WriteFile("delta_hosts",
+                "deployment:\n  hosts:\n    onboard: {address: 10.1.0.1, interface: lo}\n"
+                "    operator: {address: 10.1.0.2, interface: eth_robot}\n"
+                "    nowhere: {address: 10.1.0.3}\n"
+                "processes:\n  p: {host: onboard, components: [{type: demo_pose_source, name: s}]}\n");
+  const Bringup b = LoadBringup(file);
+  EXPECT_EQ(b.hosts.at("operator").interface, "eth_robot");
+  const std::string xml = HostCycloneXml(b, "onboard");
+  EXPECT_THAT(xml, HasSubstr("<NetworkInterface name=\"lo\"/>"));
+  EXPECT_THAT(xml, HasSubstr("<Peer address=\"10.1.0.2\"/>"));
+  EXPECT_THAT(xml, HasSubstr("<Peer address=\"10.1.0.3\"/>"));
+  EXPECT_THAT(xml, ::testing::Not(HasSubstr("10.1.0.1\"")));
+  EXPECT_THAT(xml, HasSubstr("<AllowMulticast>false</AllowMulticast>"));
+  EXPECT_THAT(xml, HasSubstr("<ParticipantIndex>auto</ParticipantIndex>"));
+  EXPECT_THAT(xml, HasSubstr("<SPDPInterval>1s</SPDPInterval>"));
+  EXPECT_THAT(xml, HasSubstr("<LeaseDuration>3s</LeaseDuration>"));
+  EXPECT_THAT([&] { HostCycloneXml(b, "operator"); },
+              ::testing::ThrowsMessage<ConfigError>(
+                  HasSubstr("deployment.hosts.operator.interface: 'eth_robot' does not exist on this machine")));
+  EXPECT_NO_THROW(HostCycloneXml(b, "operator", /*check_interface=*/false)) << "another machine's interface";
+  EXPECT_THAT([&] { HostCycloneXml(b, "nowhere"); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("deployment.hosts.nowhere.interface: required")));
+  EXPECT_THAT([&] { HostCycloneXml(b, "mars"); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("host 'mars' is not in deployment.hosts")));
+  EXPECT_THAT(Error("deployment:\n  hosts:\n    onboard: {interface: lo}\nprocesses:\n  p: {host: onboard}\n"),
+              HasSubstr("deployment.hosts.onboard.address: required"));
 }
 
 }  // namespace

@@ -1,7 +1,10 @@
-// delta launch BRINGUP.yaml [--host NAME | --all-local] [--duration S] [--emit-systemd DIR]
+// delta launch BRINGUP.yaml [--host NAME | --all-local] [--duration S] [--emit-systemd DIR], and
+// delta dds-config BRINGUP.yaml --host NAME: a host's Cyclone configuration of the robot network.
 #include <climits>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include <unistd.h>
 
@@ -10,6 +13,7 @@
 #include "delta/components/register_all.hpp"
 #include "delta/runtime/command_claims.hpp"
 #include "delta/runtime/error.hpp"
+#include "delta/runtime/host_dds_config.hpp"
 #include "delta/runtime/lockstep_parties.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/participant.hpp"
@@ -18,6 +22,33 @@
 #include "usage.hpp"
 
 namespace delta::tools {
+
+namespace {
+
+// The host's generated configuration in a file the launcher and its children read.
+std::string WriteHostDdsConfig(const runtime::Bringup& b, const std::string& host) {
+  const std::string xml = runtime::HostCycloneXml(b, host);
+  const char* dir = std::getenv("XDG_RUNTIME_DIR");
+  const std::string path =
+      std::string(dir && *dir ? dir : "/tmp") + "/delta-dds-" + host + "-" + std::to_string(getpid()) + ".xml";
+  std::ofstream f(path);
+  if (!(f << xml)) throw runtime::ConfigError("cannot write the DDS configuration of host '" + host + "' to " + path);
+  auto log = runtime::MakeLogger("launch");
+  log->info("DDS: host '{}' on {} ({}), configuration {}", host, b.hosts.at(host).interface, b.hosts.at(host).address,
+            path);
+  return path;
+}
+
+}  // namespace
+
+// delta dds-config BRINGUP.yaml --host NAME [--no-check]: the host's Cyclone configuration.
+int CmdDdsConfig(int argc, char** argv) {
+  Args a(argc, argv, 2, {"--host"}, {"--no-check"});
+  if (a.positional().size() != 1 || !a.Has("--host")) throw runtime::ConfigError(Usage("dds-config"));
+  const auto bringup = runtime::LoadBringup(a.positional()[0]);
+  std::fputs(runtime::HostCycloneXml(bringup, a.Get("--host"), !a.Has("--no-check")).c_str(), stdout);
+  return 0;
+}
 
 int CmdLaunch(int argc, char** argv) {
   auto flags = kDdsFlags;
@@ -49,10 +80,16 @@ int CmdLaunch(int argc, char** argv) {
     return 0;
   }
   if (a.Has("--duration")) o.duration_s = a.GetDouble("--duration", 0);
-  o.dds = DdsFromArgs(a, bringup.domain_id.value_or(-1), bringup.dds_config, bringup.partition);
+  // A host of the robot network (deployment.hosts with an interface) gets its own configuration,
+  // unless the user passes one or asks for loopback.
+  std::string dds_file = a.Has("--dds-config") ? a.Get("--dds-config") : bringup.dds_config;
+  const auto self = bringup.hosts.find(o.host);
+  if (dds_file.empty() && !o.all_local && self != bringup.hosts.end() && !self->second.interface.empty())
+    dds_file = WriteHostDdsConfig(bringup, o.host);
+  o.dds = DdsFromArgs(a, bringup.domain_id.value_or(-1), dds_file, bringup.partition);
   // Children get the resolved domain and configuration explicitly, never Cyclone's defaults.
   o.pass_flags = {"--domain", std::to_string(o.dds.domain_id)};
-  if (a.Has("--dds-config")) o.pass_flags.insert(o.pass_flags.end(), {"--dds-config", a.Get("--dds-config")});
+  if (!dds_file.empty()) o.pass_flags.insert(o.pass_flags.end(), {"--dds-config", dds_file});
   if (!o.dds.partition.empty()) o.pass_flags.insert(o.pass_flags.end(), {"--partition", o.dds.partition});
   if (a.Has("--log-level")) o.pass_flags.insert(o.pass_flags.end(), {"--log-level", a.Get("--log-level")});
   return Launch(bringup, o);

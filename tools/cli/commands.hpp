@@ -10,6 +10,7 @@
 namespace delta::tools {
 
 int CmdLaunch(int argc, char** argv);
+int CmdDdsConfig(int argc, char** argv);
 int CmdTopic(int argc, char** argv);
 int CmdComponent(int argc, char** argv);
 int CmdParam(int argc, char** argv);

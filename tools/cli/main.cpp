@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   const std::string verb = argv[1];
   try {
     if (verb == "launch") return delta::tools::CmdLaunch(argc, argv);
+    if (verb == "dds-config") return delta::tools::CmdDdsConfig(argc, argv);
     if (verb == "topic") return delta::tools::CmdTopic(argc, argv);
     if (verb == "component") return delta::tools::CmdComponent(argc, argv);
     if (verb == "param") return delta::tools::CmdParam(argc, argv);

@@ -17,6 +17,7 @@ inline constexpr std::array kVerbUsages{
     VerbUsage{"launch",
               "launch BRINGUP.yaml [--host NAME | --all-local] [--duration S] [--emit-systemd DIR] "
               "[--extra-lockstep-parties N]"},
+    VerbUsage{"dds-config", "dds-config BRINGUP.yaml --host NAME [--no-check]   (the host's Cyclone configuration)"},
     VerbUsage{"topic", "topic list | echo TOPIC [--count N] [--timeout S] | hz TOPIC [--window S]"},
     VerbUsage{"component", "component list [--wait S]"},
     VerbUsage{"param", "param get COMPONENT NAME | set COMPONENT NAME VALUE | dump [COMPONENT] | describe COMPONENT"},

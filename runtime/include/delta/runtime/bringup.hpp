@@ -67,14 +67,20 @@ std::string ExpandCommandArg(std::string arg, const std::string& bin_dir, const 
 // paths in either resolve against this file's folder. Throws ConfigError naming the file.
 YAML::Node LoadBringupYaml(const std::string& path);
 
+// One machine of the deployment (deployment.hosts.NAME): its address on the robot network and
+// the interface that network is on ("" when the file gives none: loopback use only).
+struct HostEntry {
+  std::string address, interface;
+};
+
 struct Bringup {
   std::string path;
   std::optional<int> domain_id;
   std::string partition;
   std::string dds_config;  // resolved path or ""
   bool sim_time = false;
-  std::map<std::string, std::string> hosts;  // name -> address
-  std::vector<ProcessConfig> processes;      // in file order
+  std::map<std::string, HostEntry> hosts;
+  std::vector<ProcessConfig> processes;  // in file order
   const ProcessConfig& Process(const std::string& name) const;
 };
 

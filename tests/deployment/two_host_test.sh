@@ -1,0 +1,108 @@
+#!/usr/bin/env bash
+# Two hosts over a real link: two network namespaces joined by a veth pair whose addresses exist
+# only inside them. The onboard namespace launches the onboard process of a bringup, the host
+# namespace the operator's, each with the Cyclone configuration `delta launch --host` generates
+# from deployment.hosts (that interface only, multicast off, the other host as unicast peer).
+# Checks: the pose crosses onboard -> host and its echo host -> onboard at the source's 100 Hz;
+# a 2 s cable pull is ridden through (the echo back at its rate after the link returns, found
+# again within the 3 s lease); a host whose interface does not exist is refused naming both.
+# Root only (namespaces): exits 77 (ctest: skipped) with a message otherwise.
+# Usage: two_host_test.sh BIN_DIR DOMAIN_ID
+set -u
+BIN="$1"
+DOMAIN="$2"
+if [ "$(id -u)" -ne 0 ]; then
+  echo "SKIPPED: the two-host test needs root (network namespaces and a veth pair)"
+  exit 77
+fi
+TAG="d$$"
+OB="${TAG}ob"; HO="${TAG}ho"                   # namespace names
+VOB="${TAG}vo"; VHO="${TAG}vh"                 # interface names (<= 15 characters)
+NET="10.$((200 + $$ % 50)).$(( ($$ / 50) % 250 )).0"
+A_OB="${NET%.0}.1"; A_HO="${NET%.0}.2"
+WORK="$(mktemp -d /tmp/delta_twohost.XXXXXX)"
+PIDS=()
+cleanup() {
+  for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  sleep 1
+  for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null; done
+  ip netns del "$OB" 2>/dev/null
+  ip netns del "$HO" 2>/dev/null
+  rm -rf "$WORK"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; for f in "$WORK"/*.log; do echo "--- $f"; grep -v "ddsi_udp_conn_write" "$f" | tail -20; done; exit 1; }
+
+if ! ip netns add "$OB" 2>"$WORK/netns.err"; then
+  echo "SKIPPED: ip netns add failed: $(cat "$WORK/netns.err")"
+  exit 77
+fi
+ip netns add "$HO" || fail "ip netns add $HO"
+ip link add "$VOB" type veth peer name "$VHO" || fail "ip link add veth"
+ip link set "$VOB" netns "$OB" && ip link set "$VHO" netns "$HO" || fail "moving the veth ends"
+ip -n "$OB" addr add "$A_OB/24" dev "$VOB" && ip -n "$HO" addr add "$A_HO/24" dev "$VHO" || fail "addresses"
+for ns in "$OB" "$HO"; do ip -n "$ns" link set lo up; done
+ip -n "$OB" link set "$VOB" up && ip -n "$HO" link set "$VHO" up || fail "links up"
+
+cat > "$WORK/two_hosts.yaml" <<YAML
+deployment:
+  domain_id: $DOMAIN
+  hosts:
+    onboard: {address: $A_OB, interface: $VOB}
+    operator: {address: $A_HO, interface: $VHO}
+processes:
+  source:
+    host: onboard
+    required: true
+    components: [{type: demo_pose_source, name: pose_source}]
+    executors:
+      main: {rate_hz: 100, mode: chain, members: [pose_source]}
+  echo:
+    host: operator
+    components: [{type: demo_pose_echo, name: pose_echo}]
+    executors:
+      relay: {trigger: pose_echo.pose, members: [pose_echo]}
+YAML
+B="$WORK/two_hosts.yaml"
+
+# The generated configurations, each checked inside its own namespace.
+ip netns exec "$OB" "$BIN/delta" dds-config "$B" --host onboard > "$WORK/onboard.xml" || fail "dds-config onboard"
+ip netns exec "$HO" "$BIN/delta" dds-config "$B" --host operator > "$WORK/operator.xml" || fail "dds-config operator"
+grep -q "<NetworkInterface name=\"$VOB\"/>" "$WORK/onboard.xml" || fail "onboard config without its interface"
+grep -q "<Peer address=\"$A_HO\"/>" "$WORK/onboard.xml" || fail "onboard config without the operator as peer"
+grep -q "<AllowMulticast>false</AllowMulticast>" "$WORK/operator.xml" || fail "multicast not off"
+# Outside its namespace the onboard interface does not exist: refused, naming host and interface.
+out="$("$BIN/delta" dds-config "$B" --host onboard 2>&1)"; rc=$?
+[ "$rc" -eq 2 ] && echo "$out" | grep -q "'$VOB' does not exist on this machine (host 'onboard')" ||
+  fail "a missing interface was not refused by name (rc $rc: $out)"
+
+ip netns exec "$OB" "$BIN/delta" launch "$B" --host onboard --duration 40 > "$WORK/onboard.log" 2>&1 &
+PIDS+=($!)
+ip netns exec "$HO" "$BIN/delta" launch "$B" --host operator --duration 40 > "$WORK/operator.log" 2>&1 &
+PIDS+=($!)
+
+# rate TOPIC NS CONFIG: the average rate over a 2 s window, seen in namespace NS.
+rate() {
+  ip netns exec "$2" "$BIN/delta" topic hz "$1" --window 2 --count 1 --domain "$DOMAIN" --dds-config "$3" 2>/dev/null |
+    sed -n 's/.*average rate: \([0-9.]*\).*/\1/p' | head -1
+}
+within() { awk -v r="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(r != "" && r >= lo && r <= hi) }'; }
+
+sleep 4
+r1="$(rate delta/demo/pose "$HO" "$WORK/operator.xml")"
+within "$r1" 90 110 || fail "the pose did not cross onboard -> operator at 100 Hz (got '$r1')"
+r2="$(rate delta/demo/echo "$OB" "$WORK/onboard.xml")"
+within "$r2" 90 110 || fail "the echo did not cross operator -> onboard at 100 Hz (got '$r2')"
+echo "across the link: pose $r1 Hz on the operator side, echo $r2 Hz back onboard"
+
+# A 2 s cable pull: shorter than the 3 s lease, so nobody is lost; the echo comes back.
+ip -n "$OB" link set "$VOB" down
+sleep 2
+ip -n "$OB" link set "$VOB" up
+sleep 1
+r3="$(rate delta/demo/echo "$OB" "$WORK/onboard.xml")"
+within "$r3" 90 110 || fail "after a 2 s cable pull the echo is not back at 100 Hz (got '$r3')"
+echo "after a 2 s cable pull: echo $r3 Hz"
+grep -q "DDS: host 'onboard' on $VOB" "$WORK/onboard.log" || fail "the launcher did not say which configuration it used"
+echo "PASSED"
+exit 0
