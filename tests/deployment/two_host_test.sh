@@ -104,5 +104,33 @@ r3="$(rate delta/demo/echo "$OB" "$WORK/onboard.xml")"
 within "$r3" 90 110 || fail "after a 2 s cable pull the echo is not back at 100 Hz (got '$r3')"
 echo "after a 2 s cable pull: echo $r3 Hz"
 grep -q "DDS: host 'onboard' on $VOB" "$WORK/onboard.log" || fail "the launcher did not say which configuration it used"
+
+# Cross-host latency: the runtime's ping/pong components (typed writer -> executor -> reader)
+# across the link, against ddsperf ping/pong over the same link and configurations.
+LD=$((DOMAIN + 1))
+ip netns exec "$HO" "$BIN/delta_host" --component bench_pong:pong --domain "$LD" --dds-config "$WORK/operator.xml" \
+  --log-level warn > "$WORK/pong.log" 2>&1 &
+PIDS+=($!)
+ip netns exec "$OB" "$BIN/delta_host" --component bench_ping:ping --domain "$LD" --dds-config "$WORK/onboard.xml" \
+  --log-level warn -p ping.samples:=3000 -p "ping.output_file:=$WORK/rtt.txt" > "$WORK/ping.log" 2>&1 &
+PIDS+=($!)
+for _ in $(seq 1 300); do [ -s "$WORK/rtt.txt" ] && break; sleep 0.1; done
+sleep 0.3
+[ -s "$WORK/rtt.txt" ] || fail "the runtime's ping/pong across the link gave no round trips"
+read -r n p50 p99 < <(python3 -c "
+import sys
+v = sorted(float(x) / 2e3 for x in open(sys.argv[1]).read().split())  # one-way, us
+v = v[len(v) // 10:] if len(v) > 100 else v
+print(len(v), v[len(v) // 2], v[int(0.99 * (len(v) - 1))])" "$WORK/rtt.txt")
+[ "$n" -ge 1000 ] || fail "only $n round trips across the link"
+CYCLONEDDS_URI="file://$WORK/operator.xml" ip netns exec "$HO" ddsperf -D 8 -i "$LD" pong > "$WORK/ddsperf_pong.log" 2>&1 &
+PIDS+=($!)
+CYCLONEDDS_URI="file://$WORK/onboard.xml" ip netns exec "$OB" ddsperf -Qminmatch:1 -Qinitwait:3 -D 5 -i "$LD" ping \
+  > "$WORK/ddsperf_ping.log" 2>&1 || fail "ddsperf found no pong across the link"
+read -r d50 d99 < <(sed -n 's/.* 50% \([0-9.]*\)us 90% [0-9.]*us 99% \([0-9.]*\)us.*/\1 \2/p' "$WORK/ddsperf_ping.log" |
+  tail -n +2 | sort -n | awk '{a[NR]=$1; b[NR]=$2} END {m=int((NR+1)/2); print a[m], b[m]}')
+printf 'cross-host one-way latency: runtime p50 %.1f us p99 %.1f us (%d round trips); ddsperf p50 %s us p99 %s us\n' \
+  "$p50" "$p99" "$n" "$d50" "$d99"
+awk -v a="$p50" 'BEGIN { exit !(a < 5000) }' || fail "runtime latency across the link p50 $p50 us"
 echo "PASSED"
 exit 0
