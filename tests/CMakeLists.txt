@@ -59,7 +59,16 @@ add_dependencies(drill_tests delta_host delta delta_sim)
 
 # Two hosts over a real link (network namespaces and a veth pair the script creates and deletes;
 # root only, skipped with a message otherwise). Its own namespaces: the domain id cannot collide.
-add_test(NAME component.TwoHosts.ThePoseAndItsEchoCrossTheLinkAndRideThroughACablePull
+# Real time, so alone on the machine as the scenario tests are.
+add_test(NAME scenario.TwoHosts.ThePoseAndItsEchoCrossTheLinkAndRideThroughACablePull
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deployment/two_host_test.sh ${CMAKE_BINARY_DIR}/bin 141)
-set_tests_properties(component.TwoHosts.ThePoseAndItsEchoCrossTheLinkAndRideThroughACablePull
-  PROPERTIES LABELS component TIMEOUT 120 SKIP_RETURN_CODE 77)
+set_tests_properties(scenario.TwoHosts.ThePoseAndItsEchoCrossTheLinkAndRideThroughACablePull
+  PROPERTIES LABELS scenario RUN_SERIAL TRUE TIMEOUT 120 SKIP_RETURN_CODE 77)
+# A flight across the link: the twin and the onboard stack in one namespace, the operator
+# (delta cmd, the joystick client) in the other; a 13 s cable pull lands the robot on the teleop
+# failsafe, the host loses it, both find each other again.
+add_test(NAME scenario.TwoHosts.AFlightAcrossTheLinkLandsOnTheTeleopFailsafeWhenTheCableIsPulled
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deployment/two_host_flight_test.sh ${CMAKE_BINARY_DIR}/bin
+          ${CMAKE_SOURCE_DIR} 142)
+set_tests_properties(scenario.TwoHosts.AFlightAcrossTheLinkLandsOnTheTeleopFailsafeWhenTheCableIsPulled
+  PROPERTIES LABELS scenario RUN_SERIAL TRUE TIMEOUT 150 SKIP_RETURN_CODE 77)

@@ -414,6 +414,12 @@ void BlockStopSignals() {
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
 }
 
+bool StopSignalPending() {
+  sigset_t set;
+  sigpending(&set);
+  return sigismember(&set, SIGINT) || sigismember(&set, SIGTERM);
+}
+
 int RunHostUntilSignal(Host& host) {
   sigset_t set;
   sigemptyset(&set);

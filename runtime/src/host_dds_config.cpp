@@ -23,7 +23,10 @@ std::string HostCycloneXml(const Bringup& b, const std::string& host, bool check
   if (check_interface && if_nametoindex(me.interface.c_str()) == 0)
     throw ConfigError(where + ".interface: '" + me.interface + "' does not exist on this machine (host '" + host +
                       "')");
+  // Its own address too: without multicast the processes of one host find each other only
+  // through a unicast peer of their own (the launcher waited in vain for its children).
   std::ostringstream peers;
+  peers << "        <Peer address=\"" << me.address << "\"/>  <!-- " << host << ", its own processes -->\n";
   int others = 0;
   for (const auto& [name, e] : b.hosts) {
     if (name == host) continue;

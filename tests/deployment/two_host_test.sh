@@ -11,38 +11,7 @@
 set -u
 BIN="$1"
 DOMAIN="$2"
-if [ "$(id -u)" -ne 0 ]; then
-  echo "SKIPPED: the two-host test needs root (network namespaces and a veth pair)"
-  exit 77
-fi
-TAG="d$$"
-OB="${TAG}ob"; HO="${TAG}ho"                   # namespace names
-VOB="${TAG}vo"; VHO="${TAG}vh"                 # interface names (<= 15 characters)
-NET="10.$((200 + $$ % 50)).$(( ($$ / 50) % 250 )).0"
-A_OB="${NET%.0}.1"; A_HO="${NET%.0}.2"
-WORK="$(mktemp -d /tmp/delta_twohost.XXXXXX)"
-PIDS=()
-cleanup() {
-  for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  sleep 1
-  for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null; done
-  ip netns del "$OB" 2>/dev/null
-  ip netns del "$HO" 2>/dev/null
-  rm -rf "$WORK"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*"; for f in "$WORK"/*.log; do echo "--- $f"; grep -v "ddsi_udp_conn_write" "$f" | tail -20; done; exit 1; }
-
-if ! ip netns add "$OB" 2>"$WORK/netns.err"; then
-  echo "SKIPPED: ip netns add failed: $(cat "$WORK/netns.err")"
-  exit 77
-fi
-ip netns add "$HO" || fail "ip netns add $HO"
-ip link add "$VOB" type veth peer name "$VHO" || fail "ip link add veth"
-ip link set "$VOB" netns "$OB" && ip link set "$VHO" netns "$HO" || fail "moving the veth ends"
-ip -n "$OB" addr add "$A_OB/24" dev "$VOB" && ip -n "$HO" addr add "$A_HO/24" dev "$VHO" || fail "addresses"
-for ns in "$OB" "$HO"; do ip -n "$ns" link set lo up; done
-ip -n "$OB" link set "$VOB" up && ip -n "$HO" link set "$VHO" up || fail "links up"
+source "$(dirname "$0")/netns_pair.sh"
 
 cat > "$WORK/two_hosts.yaml" <<YAML
 deployment:

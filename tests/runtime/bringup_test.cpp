@@ -243,7 +243,7 @@ TEST(HostDdsConfigTest, EachHostOnItsInterfaceWithTheOthersAsPeers) {
   EXPECT_THAT(xml, HasSubstr("<NetworkInterface name=\"lo\"/>"));
   EXPECT_THAT(xml, HasSubstr("<Peer address=\"10.1.0.2\"/>"));
   EXPECT_THAT(xml, HasSubstr("<Peer address=\"10.1.0.3\"/>"));
-  EXPECT_THAT(xml, ::testing::Not(HasSubstr("10.1.0.1\"")));
+  EXPECT_THAT(xml, HasSubstr("<Peer address=\"10.1.0.1\"/>")) << "its own processes find each other";
   EXPECT_THAT(xml, HasSubstr("<AllowMulticast>false</AllowMulticast>"));
   EXPECT_THAT(xml, HasSubstr("<ParticipantIndex>auto</ParticipantIndex>"));
   EXPECT_THAT(xml, HasSubstr("<SPDPInterval>1s</SPDPInterval>"));

@@ -90,6 +90,7 @@ int CmdLaunch(int argc, char** argv) {
   // Children get the resolved domain and configuration explicitly, never Cyclone's defaults.
   o.pass_flags = {"--domain", std::to_string(o.dds.domain_id)};
   if (!dds_file.empty()) o.pass_flags.insert(o.pass_flags.end(), {"--dds-config", dds_file});
+  o.dds_config_file = dds_file;
   if (!o.dds.partition.empty()) o.pass_flags.insert(o.pass_flags.end(), {"--partition", o.dds.partition});
   if (a.Has("--log-level")) o.pass_flags.insert(o.pass_flags.end(), {"--log-level", a.Get("--log-level")});
   return Launch(bringup, o);

@@ -14,6 +14,7 @@
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "delta/runtime/error.hpp"
+#include "delta/runtime/host.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/topic.hpp"
 #include "joystick_device.hpp"
@@ -216,7 +217,7 @@ int CmdTeleop(int argc, char** argv) {
   for (auto next = t0;; next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period)) {
     std::this_thread::sleep_until(next);
     const double now_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (duration > 0 && now_s > duration) break;
+    if ((duration > 0 && now_s > duration) || runtime::StopSignalPending()) break;
     const TeleopFrame f = keys ? keys->Tick(now_s) : pad->Tick(now_s);
     link.Publish(f, pad ? pad->buttons() : 0u,
                  std::chrono::duration_cast<std::chrono::nanoseconds>(next.time_since_epoch()).count());
@@ -225,6 +226,10 @@ int CmdTeleop(int argc, char** argv) {
     if (line != last_line) std::printf(tty ? "\r\033[K%s" : "%s\n", line.c_str()), std::fflush(stdout);
     last_line = line;
   }
+  // The operator let go: the dead-man released at once, not after the supervisor's teleop timeout.
+  link.Publish(TeleopFrame{}, 0u,
+               std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+                   .count());
   if (tty) std::printf("\n");
   return 0;
 }

@@ -12,6 +12,7 @@
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "delta/runtime/error.hpp"
+#include "delta/runtime/host.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/stats.hpp"
 #include "delta/runtime/topic.hpp"
@@ -69,11 +70,7 @@ std::string TypeOf(runtime::Participant& p, const std::string& topic, msg::QosCl
 // that they match (a best-effort reader would also match, but would miss latched history).
 msg::QosClass ToolReaderClass(msg::QosClass c) { return c == msg::QosClass::kCommand ? msg::QosClass::kStream : c; }
 
-bool Interrupted() {
-  sigset_t set;
-  sigpending(&set);
-  return sigismember(&set, SIGINT) || sigismember(&set, SIGTERM);
-}
+bool Interrupted() { return runtime::StopSignalPending(); }
 
 int List(const Args& a) {
   runtime::Participant p(DdsFromArgs(a), {"delta-cli", ""});

@@ -78,6 +78,7 @@ class LaunchRun {
     }
     env_ = {"DELTA_DOMAIN_ID=" + std::to_string(o.dds.domain_id)};
     if (!o.dds.partition.empty()) env_.push_back("DELTA_PARTITION=" + o.dds.partition);
+    if (!o.dds_config_file.empty()) env_.push_back("DELTA_DDS_CONFIG=" + o.dds_config_file);
     // The supervisor among this host's processes (hosted ones included): the safe stop goes through it.
     for (const auto& p : bringup.processes) {
       if (!o.all_local && p.host != o.host) continue;

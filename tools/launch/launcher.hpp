@@ -24,6 +24,9 @@ struct LaunchOptions {
   std::string bin_dir;                  // where delta_host lives; substituted for ${bin} in commands
   std::vector<std::string> pass_flags;  // forwarded to delta_host (--domain, --log-level, ...)
   runtime::DdsConfig dds;               // for the launcher's own participant (readiness)
+  // A Cyclone configuration file for every child (DELTA_DDS_CONFIG, so that command processes
+  // such as the simulator use it too); "": the children resolve their own (the loopback default).
+  std::string dds_config_file;
   // ${name} in the bringup's commands (beside ${bin} and ${bringup}): lockstep_parties.
   std::map<std::string, std::string> variables;
 };

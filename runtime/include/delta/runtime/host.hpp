@@ -78,6 +78,8 @@ class Host {
 // Blocks SIGINT/SIGTERM in the calling thread and every thread created afterwards (DDS threads
 // included); call first in main() so that only RunHostUntilSignal's sigwait receives them.
 void BlockStopSignals();
+// A SIGINT or SIGTERM is pending (blocked by BlockStopSignals): a tool's loop polls it to stop.
+bool StopSignalPending();
 // Starts the host and runs it until SIGINT/SIGTERM or an executor failure; then stops it
 // cleanly (DDS entities deleted, so peers see the exit at once). Returns the exit code.
 int RunHostUntilSignal(Host& host);

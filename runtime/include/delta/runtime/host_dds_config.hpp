@@ -1,7 +1,8 @@
 #pragma once
 // The Cyclone DDS configuration of one host of a deployment over a real network
 // (deployment.hosts in the bringup: address and interface per host): that interface only,
-// multicast off, every other host a unicast peer, participant index auto (unicast discovery
+// multicast off, every host a unicast peer (itself too: its own processes find each other only
+// so without multicast), participant index auto (unicast discovery
 // needs it), and the robot link's discovery timing — SPDP every 1 s and a 3 s lease, so that a
 // lost link is seen in 3 s and the peer found again about 0.1 s after the link returns (Cyclone's
 // defaults: 10 s and about 6 s; shared/reference/deployment-security-recording.md).

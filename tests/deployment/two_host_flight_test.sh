@@ -1,0 +1,97 @@
+#!/usr/bin/env bash
+# A flight across the link: the SIL twin and the onboard stack (bringup/sil_flight.yaml) in the
+# onboard namespace, the operator in the host namespace (`delta cmd`, the joystick client reading
+# a pad stream from a FIFO with the dead-man held). The operator arms and takes off across the
+# link and takes teleop control in hover; then the cable is pulled for 13 s: the robot side lands
+# on the teleop failsafe (0.5 s of teleop silence while it had control) and disarms, the host side
+# loses the robot (no mode state within the 3 s lease), and both find each other again after
+# the link returns. Root only: exits 77 (ctest: skipped) with a message otherwise.
+# Usage: two_host_flight_test.sh BIN_DIR SOURCE_DIR DOMAIN_ID
+set -u
+BIN="$1"
+SRC="$2"
+DOMAIN="$3"
+source "$(dirname "$0")/netns_pair.sh"
+
+LINK="/tmp/delta_spinal_twohost_$$"
+# bringup/sil_flight.yaml on this link: the hosts' interfaces, a domain and a serial link of its own.
+sed -e "s|onboard: {address: 127.0.0.1}|onboard: {address: $A_OB, interface: $VOB}|" \
+    -e "s|ground: {address: 127.0.0.1}|ground: {address: $A_HO, interface: $VHO}|" \
+    -e "s|^deployment:|deployment:\n  domain_id: $DOMAIN|" \
+    -e "s|/tmp/delta_spinal_flight|$LINK|g" "$SRC/bringup/sil_flight.yaml" > "$WORK/robot.yaml"
+grep -q "interface: $VOB" "$WORK/robot.yaml" && grep -q "$LINK" "$WORK/robot.yaml" ||
+  fail "bringup/sil_flight.yaml no longer has the lines this test edits"
+B="$WORK/robot.yaml"
+ip netns exec "$HO" "$BIN/delta" dds-config "$B" --host ground > "$WORK/ground.xml" || fail "dds-config ground"
+OPS=(--domain "$DOMAIN" --dds-config "$WORK/ground.xml")
+# state NS CONFIG: the flight state in one mode state sample seen in namespace NS ("" when none in 2 s).
+state() {
+  ip netns exec "$1" "$BIN/delta" topic echo delta/mode/state --count 1 --timeout 2 --domain "$DOMAIN" \
+    --dds-config "$2" 2>/dev/null | sed -n 's/^flight_state: \(FS_[A-Z_]*\).*/\1/p' | head -1
+}
+wait_state() {  # NS CONFIG WANT TIMEOUT_S
+  local t0=$SECONDS
+  while [ $((SECONDS - t0)) -lt "$4" ]; do
+    [ "$(state "$1" "$2")" = "$3" ] && return 0
+    sleep 0.5
+  done
+  return 1
+}
+
+ip netns exec "$OB" "$BIN/delta" launch "$B" --host onboard --duration 90 > "$WORK/onboard.log" 2>&1 &
+PIDS+=($!)
+ip netns exec "$OB" "$BIN/delta" dds-config "$B" --host onboard > "$WORK/onboard.xml" || fail "dds-config onboard"
+wait_state "$HO" "$WORK/ground.xml" FS_ARM_OFF 30 || fail "the host side never saw the robot's mode state"
+
+# The pad: a FIFO held open by its writer, the kernel layout's INIT burst, then L1 (the dead-man).
+mkfifo "$WORK/pad"
+exec 7<>"$WORK/pad"  # a writer from the start: the client never reads an EOF (an unplugged pad)
+python3 - "$WORK/pad" > /dev/null 2>&1 <<'PY' &
+import struct, sys, time
+with open(sys.argv[1], "wb", buffering=0) as f:
+    ev = lambda t, v, typ, n: struct.pack("<IhBB", t, v, typ, n)
+    burst = b"".join(ev(0, 0, 0x81, b) for b in range(13)) + b"".join(
+        ev(0, -32767 if a in (2, 5) else 0, 0x82, a) for a in range(8))
+    f.write(burst)
+    time.sleep(1.0)
+    f.write(ev(1000, 1, 0x01, 4))  # L1 pressed, held from here on
+    time.sleep(120)
+PY
+PIDS+=($!)
+ip netns exec "$HO" "$BIN/delta" teleop --device "$WORK/pad" --layout ps4_kernel --duration 85 "${OPS[@]}" \
+  > "$WORK/teleop.log" 2>&1 &
+PIDS+=($!)
+
+# Armed once the estimator has its first mocap fixes (the pre-arm check refuses before).
+armed=0
+for _ in $(seq 1 20); do
+  ip netns exec "$HO" "$BIN/delta" cmd arm "${OPS[@]}" >> "$WORK/cmd.log" 2>&1 && { armed=1; break; }
+  sleep 1
+done
+[ "$armed" -eq 1 ] || fail "arm across the link refused for 20 s"
+wait_state "$HO" "$WORK/ground.xml" FS_ARM_ON 10 || fail "not ARM_ON 10 s after the arm across the link"
+ip netns exec "$HO" "$BIN/delta" cmd takeoff "${OPS[@]}" >> "$WORK/cmd.log" 2>&1 || fail "takeoff across the link refused"
+wait_state "$HO" "$WORK/ground.xml" FS_HOVER 30 || fail "not hovering 30 s after the take-off across the link"
+sleep 2
+echo "armed, took off and hovering across the link, the teleop client holding the dead-man"
+
+ip -n "$OB" link set "$VOB" down
+pulled=$SECONDS
+sleep 5
+[ -z "$(state "$HO" "$WORK/ground.xml")" ] || fail "the host side still sees the robot 5 s into the pull (3 s lease)"
+# Onboard, read from the launcher's log: a new participant cannot join on the downed interface.
+t0=$SECONDS
+until grep -q -- "-> FS_ARM_OFF" <(sed -n '/teleop lost while it had control/,$p' "$WORK/onboard.log"); do
+  [ $((SECONDS - t0)) -lt 7 ] || fail "the robot did not land on the teleop failsafe and disarm during the pull"
+  sleep 0.2
+done
+grep -q "FS_HOVER -> FS_LAND: failsafe: teleop lost while it had control" "$WORK/onboard.log" ||
+  fail "the landing was not the teleop failsafe"
+while [ $((SECONDS - pulled)) -lt 13 ]; do sleep 0.2; done
+ip -n "$OB" link set "$VOB" up
+back=$SECONDS
+wait_state "$HO" "$WORK/ground.xml" FS_ARM_OFF 10 || fail "the host side did not find the robot again after the link returned"
+[ "$(state "$OB" "$WORK/onboard.xml")" = FS_ARM_OFF ] || fail "onboard not disarmed after the pull"
+echo "13 s pull: landed on the teleop failsafe and disarmed onboard, lost on the host side, found again $((SECONDS - back)) s after the link returned"
+echo "PASSED"
+exit 0
