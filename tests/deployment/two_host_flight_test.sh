@@ -2,7 +2,8 @@
 # A flight across the link: the SIL twin and the onboard stack (bringup/sil_flight.yaml) in the
 # onboard namespace, the operator in the host namespace (`delta cmd`, the joystick client reading
 # a pad stream from a FIFO with the dead-man held). The operator arms and takes off across the
-# link and takes teleop control in hover; then the cable is pulled for 13 s: the robot side lands
+# link and takes teleop control in hover; 5 % packet loss for 6 s keeps it hovering; then the
+# cable is pulled for 13 s: the robot side lands
 # on the teleop failsafe (0.5 s of teleop silence while it had control) and disarms, the host side
 # loses the robot (no mode state within the 3 s lease), and both find each other again after
 # the link returns. Root only: exits 77 (ctest: skipped) with a message otherwise.
@@ -74,6 +75,34 @@ ip netns exec "$HO" "$BIN/delta" cmd takeoff "${OPS[@]}" >> "$WORK/cmd.log" 2>&1
 wait_state "$HO" "$WORK/ground.xml" FS_HOVER 30 || fail "not hovering 30 s after the take-off across the link"
 sleep 2
 echo "armed, took off and hovering across the link, the teleop client holding the dead-man"
+
+# 5 % packet loss on both ends for 6 s: netem where the kernel has it, else nftables (this
+# kernel has no netem); the robot keeps hovering, the teleop failsafe does not trip.
+if ip netns exec "$OB" tc qdisc add dev "$VOB" root netem loss 5% 2>"$WORK/netem.err"; then
+  ip netns exec "$HO" tc qdisc add dev "$VHO" root netem loss 5%
+  loss="netem"
+elif command -v nft > /dev/null; then
+  for ns in "$OB" "$HO"; do
+    ip netns exec "$ns" nft add table inet lossy
+    ip netns exec "$ns" nft add chain inet lossy out '{ type filter hook output priority 0; }'
+    ip netns exec "$ns" nft add rule inet lossy out meta l4proto udp numgen random mod 100 '<' 5 counter drop
+  done
+  loss="nftables; netem: $(sed 's/^Error: //' "$WORK/netem.err" | head -1)"
+else
+  loss=""
+  echo "SKIPPED (that case only): no netem ($(cat "$WORK/netem.err")) and no nft for packet loss"
+fi
+if [ -n "$loss" ]; then
+  sleep 6
+  dropped="$(ip netns exec "$OB" nft list ruleset 2>/dev/null | sed -n 's/.*counter packets \([0-9]*\).*/\1/p' | head -1)"
+  [ "$(state "$HO" "$WORK/ground.xml")" = FS_HOVER ] || fail "not hovering after 6 s of 5 % packet loss ($loss)"
+  ! grep -q "teleop lost" "$WORK/onboard.log" || fail "the teleop failsafe tripped under 5 % packet loss"
+  for ns in "$OB" "$HO"; do
+    ip netns exec "$ns" tc qdisc del dev "$([ "$ns" = "$OB" ] && echo "$VOB" || echo "$VHO")" root 2>/dev/null
+    ip netns exec "$ns" nft delete table inet lossy 2>/dev/null
+  done
+  echo "5 % packet loss for 6 s ($loss, ${dropped:-?} packets dropped onboard): still hovering, no failsafe"
+fi
 
 ip -n "$OB" link set "$VOB" down
 pulled=$SECONDS
