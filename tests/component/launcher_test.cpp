@@ -106,5 +106,25 @@ TEST(LauncherTest, EmitsSystemdUnitsWithRestartPolicy) {
   EXPECT_THAT(unit, HasSubstr("Requires=delta-source.service"));
 }
 
+// The robot's bringup for the onboard host: the units carry the host's generated Cyclone
+// configuration (written beside them, for eth0 of that machine), and systemd accepts them.
+TEST(LauncherTest, EmitsUnitsForTheRobotNetworkThatSystemdAccepts) {
+  const auto dir = TempPath("robot_units");
+  auto [rc, out] = RunCli({"launch", SourceDir() + "/bringup/robot.yaml", "--host", "onboard", "--emit-systemd", dir});
+  ASSERT_EQ(rc, 0) << out;
+  std::stringstream unit, xml;
+  unit << std::ifstream(dir + "/delta-supervisor.service").rdbuf();
+  xml << std::ifstream(dir + "/delta-dds-onboard.xml").rdbuf();
+  EXPECT_THAT(unit.str(), HasSubstr("Environment=DELTA_DDS_CONFIG=" + dir + "/delta-dds-onboard.xml"));
+  EXPECT_THAT(xml.str(), HasSubstr("<NetworkInterface name=\"eth0\"/>"));
+  EXPECT_THAT(xml.str(), HasSubstr("<Peer address=\"192.168.1.20\"/>"));
+  if (std::system("command -v systemd-analyze > /dev/null 2>&1") != 0) {
+    std::printf("systemd-analyze not installed: the units' syntax is not checked\n");
+    return;
+  }
+  const std::string verify = "cd '" + dir + "' && systemd-analyze verify *.service delta.target 2>&1";
+  EXPECT_EQ(std::system(verify.c_str()), 0) << "systemd-analyze verify of " << dir;
+}
+
 }  // namespace
 }  // namespace delta::testing

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "delta/runtime/error.hpp"
+#include "delta/runtime/host_dds_config.hpp"
 
 namespace delta::tools {
 
@@ -26,6 +27,15 @@ int EmitSystemdUnits(const runtime::Bringup& b, const std::string& host, const s
   if (ec) throw runtime::ConfigError("--emit-systemd: cannot create '" + dir + "': " + ec.message());
   const std::string bringup = fs::absolute(b.path).lexically_normal().string();
   const std::string bin = fs::absolute(bin_dir).lexically_normal().string();
+  // A host of the robot network: its Cyclone configuration beside the units (generated for that
+  // machine, whose interfaces this one need not have).
+  std::string dds;
+  if (const auto h = b.hosts.find(host); h != b.hosts.end() && !h->second.interface.empty()) {
+    dds = (fs::absolute(dir) / ("delta-dds-" + host + ".xml")).lexically_normal().string();
+    std::ofstream x(dds);
+    if (!(x << runtime::HostCycloneXml(b, host, /*check_interface=*/false)))
+      throw runtime::ConfigError("--emit-systemd: cannot write '" + dds + "'");
+  }
   int n = 0;
   std::string wants;
   for (const auto& p : b.processes) {
@@ -56,6 +66,7 @@ int EmitSystemdUnits(const runtime::Bringup& b, const std::string& host, const s
       << "Restart=" << p.restart.policy << "\nRestartSec=" << p.restart.delay_s << "\n"
       << "KillSignal=SIGTERM\nTimeoutStopSec=" << p.sigterm_timeout_s << "\n";
     if (b.domain_id) f << "Environment=DELTA_DOMAIN_ID=" << *b.domain_id << "\n";
+    if (!dds.empty()) f << "Environment=DELTA_DDS_CONFIG=" << dds << "\n";
     f << "\n[Install]\nWantedBy=delta.target\n";
     wants += " " + unit;
     ++n;
