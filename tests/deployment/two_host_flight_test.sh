@@ -108,6 +108,7 @@ ip -n "$OB" link set "$VOB" down
 pulled=$SECONDS
 sleep 5
 [ -z "$(state "$HO" "$WORK/ground.xml")" ] || fail "the host side still sees the robot 5 s into the pull (3 s lease)"
+grep -q "robot lost: no mode state for" "$WORK/teleop.log" || fail "the joystick client did not show the robot as lost"
 # Onboard, read from the launcher's log: a new participant cannot join on the downed interface.
 t0=$SECONDS
 until grep -q -- "-> FS_ARM_OFF" <(sed -n '/teleop lost while it had control/,$p' "$WORK/onboard.log"); do

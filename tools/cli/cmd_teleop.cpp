@@ -55,9 +55,17 @@ class TeleopLink {
     requests_.Write(MakeModeCommand(ModeCommandKindOf(pending_), {}, "teleop", pending_id_));
     answer_ = pending_ + ": sent";
   }
-  // The mode and the answer to the last request.
+  // The mode and the answer to the last request; the robot lost when its mode state (at least
+  // every 30 ms from the supervisor) has not come for a second.
   std::string Status() {
-    while (mode_.TakeLatest(state_)) have_state_ = true;
+    const auto now = std::chrono::steady_clock::now();
+    while (mode_.TakeLatest(state_)) have_state_ = true, last_state_ = now;
+    if (have_state_ && now - last_state_ > std::chrono::seconds(1)) {
+      char b[96];
+      std::snprintf(b, sizeof b, "robot lost: no mode state for %.1f s | ",
+                    std::chrono::duration<double>(now - last_state_).count());
+      return b + answer_;
+    }
     if (have_state_ && pending_id_ != 0 && state_.last_request_id == pending_id_) {
       answer_ = pending_ +
                 (state_.last_request_accepted ? ": accepted" : ": refused: " + std::string(state_.last_request_error));
@@ -77,6 +85,7 @@ class TeleopLink {
   std::string pending_, answer_ = "no request yet";
   msg::ModeState state_{};
   bool have_state_ = false;
+  std::chrono::steady_clock::time_point last_state_;
 };
 
 // The pad: device, layout, state; reopened when it comes back.
