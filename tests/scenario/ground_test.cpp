@@ -192,5 +192,21 @@ TEST(JoystickReachScenario, ARecordedStreamStandsTheRobotAndMovesTheEndEffector)
   EXPECT_TRUE(m.Flag("stayed_standing")) << m.text();
 }
 
+// The paper's button pushed through a recorded PS4 stream (tests/data/joystick/ps4_kernel_button.txt):
+// arm, stand, roll towards the wall, manipulation, the end effector up and forward, pressed,
+// back to where the reach began, locomotion; open loop through the client's mapping.
+TEST(JoystickButtonScenario, ARecordedStreamPressesTheButton) {
+  const std::string out = TempPath("joystick_button");
+  auto [rc, log] = RunCli({"scenario", "run", "joystick-button", "--container", "--out", out}, 200s);
+  ASSERT_EQ(rc, 0) << log;
+  const MetricsFile m(out + "/metrics.json");
+  EXPECT_TRUE(m.Flag("completed")) << m.text();
+  EXPECT_EQ(m.Number("requests_refused"), 0.0) << m.text();
+  EXPECT_TRUE(m.Flag("pressed")) << m.text();
+  EXPECT_GE(m.Number("max_travel_m"), 0.003) << m.text();
+  EXPECT_TRUE(m.Flag("stayed_standing")) << m.text();
+  EXPECT_TRUE(m.Flag("friction_in_cone")) << m.text();
+}
+
 }  // namespace
 }  // namespace delta::testing

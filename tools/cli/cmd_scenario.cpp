@@ -39,7 +39,8 @@ void AddRunFlags(CLI::App& app, RunFlags& f) {
   app.add_flag("--nominal", f.options.nominal, "the twin as described: no per-seed mass/CoG/motor/pose spread");
   app.add_option("--scene", f.options.scene, "manipulation: the twin's props from this YAML scene (config/scenes/)")
       ->check(CLI::ExistingFile);
-  app.add_option("--stream", f.options.stream, "joystick-reach: a recorded joystick stream (tests/data/joystick/)")
+  app.add_option("--stream", f.options.stream,
+                 "joystick-reach|joystick-button: a recorded joystick stream (tests/data/joystick/)")
       ->check(CLI::ExistingFile);
   app.add_option("--drill", f.options.drill, "drill: PROCESS:FAULT:PHASE, e.g. bridge:kill:hover");
   app.add_flag("--no-restart", f.options.drill_no_restart, "drill: the bridge required and never restarted");

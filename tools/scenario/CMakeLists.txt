@@ -16,6 +16,7 @@ add_library(delta_scenario STATIC
   flight_mission.cpp
   flight_recorder.cpp
   flight_scenarios.cpp
+  joystick_button_scenario.cpp
   joystick_reach_scenario.cpp
   ground_mission.cpp
   ground_scenarios.cpp
@@ -25,6 +26,7 @@ add_library(delta_scenario STATIC
   manipulation_mission.cpp
   manipulation_scenarios.cpp
   mode_request.cpp
+  pad_player.cpp
   safe_stop_scenario.cpp
   scenario_metrics.cpp
   scenario_session.cpp

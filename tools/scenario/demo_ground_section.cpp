@@ -162,6 +162,22 @@ void WriteJoystickReach(GroundReport& g) {
   r << "![joystick_reach](joystick_reach/joystick_reach.png)\n\n";
 }
 
+void WriteJoystickButton(GroundReport& g) {
+  std::ostream& r = g.r;
+  const auto j = g.Run("joystick_button");
+  g.Heading(
+      "joystick_button (the button pressed through a recorded PS4 stream, "
+      "tests/data/joystick/ps4_kernel_button.txt)",
+      {&j});
+  const auto& m = j.metrics;
+  Table(r, {{"requests of the stream", m.Raw("requests"), "all accepted"},
+            {"pressed", m.Raw("pressed"), "yes"},
+            {"travel [mm]", N(1e3 * m.Number("max_travel_m")), ">= 3 (stop at 6)"},
+            {"links' plane tilt, least [rad]", N(m.Number("min_plane_tilt_rad")), ">= 1.37 (standing)"}});
+  report::Timing(r, m);
+  r << "![joystick_button](joystick_button/joystick_button.png)\n\n";
+}
+
 void WriteAirGround(GroundReport& g) {
   std::ostream& r = g.r;
   const auto a = g.Run("air_ground");
@@ -214,6 +230,7 @@ bool WriteGroundSection(std::ostream& r, const runtime::DdsConfig& dds, const st
   WriteButtonPush(g);
   WriteDoorOpen(g);
   WriteJoystickReach(g);
+  WriteJoystickButton(g);
   const bool ratio_ok = WriteEnergyComparison(r, out, circle_energy_per_m_J, rolling_energy);
   return g.all && ratio_ok;
 }

@@ -12,9 +12,8 @@
 
 #include <Eigen/Geometry>
 
-#include "recorded_pad.hpp"
 #include "scenario/manipulation_mission.hpp"
-#include "scenario/mode_request.hpp"
+#include "scenario/pad_player.hpp"
 #include "scenario/scenario_result.hpp"
 #include "tool_paths.hpp"
 
@@ -22,74 +21,8 @@ namespace delta::tools {
 
 namespace {
 
-constexpr double kClientPeriodS = 0.02;  // the client's 50 Hz
-constexpr double kAskedM = 0.10;         // 2 s of full stick at the IK/teleop's 0.05 m/s, per direction
-constexpr double kTailS = 3.0;           // watched after the stream's last record
-
-// A request the stream made and the supervisor's answer to it.
-struct PadRequestLog {
-  uint32_t id = 0;
-  std::string name;
-  double t_s = 0.0;
-  bool answered = false, accepted = false;
-  std::string error;
-};
-
-std::string Describe(const std::vector<PadRequestLog>& log, int* refused) {
-  std::string out;
-  *refused = 0;
-  for (const auto& r : log) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%s@%.1fs ", r.name.c_str(), r.t_s);
-    out += (out.empty() ? "" : "; ") + std::string(b) +
-           (!r.answered  ? "unanswered"
-            : r.accepted ? "accepted"
-                         : "refused: " + r.error);
-    *refused += r.answered && r.accepted ? 0 : 1;
-  }
-  return out;
-}
-
-// Plays the stream: publishes what the client would, every 20 ms, and collects the answers.
-class PadPlayer {
- public:
-  PadPlayer(ScenarioSession& s, const std::string& stream)
-      : s_(s),
-        pad_(teleop::LoadJsRecording(stream), teleop::LoadPadLayouts(SourceDir() + "/config/joystick")),
-        t0_(s.Since()) {}
-  void Tick(double t) {
-    const teleop::TeleopFrame f = pad_.Tick(t - t0_);
-    if (t - last_sent_ >= kClientPeriodS - 1e-6) {
-      msg::TeleopCommand c{};
-      c.deadman = f.deadman;
-      for (int i = 0; i < 3; ++i) c.linear[i] = f.linear[i];
-      c.angular[2] = f.yaw;
-      c.buttons = pad_.buttons();
-      s_.SendTeleop(c);
-      last_sent_ = t;
-      for (teleop::PadRequest r : f.requests) {
-        const std::string name = teleop::RequestName(r);
-        log_.push_back({s_.SendRequest(ModeCommandKindOf(name), {}, "teleop"), name, t - t0_});
-      }
-    }
-    const auto& md = s_.mode();
-    for (auto& r : log_) {
-      if (r.answered || md.last_request_id != r.id) continue;
-      r.answered = true;
-      r.accepted = md.last_request_accepted;
-      r.error = md.last_request_error;
-    }
-  }
-  double end_s() const { return t0_ + pad_.duration_s(); }
-  const std::vector<PadRequestLog>& log() const { return log_; }
-  const teleop::RecordedPad& pad() const { return pad_; }
-
- private:
-  ScenarioSession& s_;
-  teleop::RecordedPad pad_;
-  double t0_, last_sent_ = -1.0;
-  std::vector<PadRequestLog> log_;
-};
+constexpr double kAskedM = 0.10;  // 2 s of full stick at the IK/teleop's 0.05 m/s, per direction
+constexpr double kTailS = 3.0;    // watched after the stream's last record
 
 }  // namespace
 
@@ -103,7 +36,7 @@ ScenarioResult RunJoystickReach(const runtime::DdsConfig& dds, const std::string
   const std::string stream =
       opt.stream.empty() ? SourceDir() + "/tests/data/joystick/ps4_kernel_reach.txt" : opt.stream;
   double min_tilt = M_PI, stood_at = NAN;
-  bool adopted = false, armed = false, dropped = false;
+  bool adopted = false;
   Eigen::Vector3d ee0 = Eigen::Vector3d::Zero(), moved = Eigen::Vector3d::Zero();
   double yaw0 = 0.0;
   std::unique_ptr<PadPlayer> player;
@@ -114,9 +47,6 @@ ScenarioResult RunJoystickReach(const runtime::DdsConfig& dds, const std::string
       player->Tick(t);
       const auto& md = s.mode();
       const auto& st = s.robot_state();
-      armed = armed || md.flight_state == delta_msg_FS_ARM_ON;
-      // Armed, then anything but ARM_ON: a failsafe or a disarm the stream did not ask for.
-      dropped = dropped || (armed && md.flight_state != delta_msg_FS_ARM_ON);
       if (std::isnan(stood_at) && md.ground_mode == delta_msg_GM_STANDING && std::abs(PlaneTilt(st) - M_PI / 2) < 0.05)
         stood_at = t;
       if (!std::isnan(stood_at)) min_tilt = std::min(min_tilt, PlaneTilt(st));
@@ -127,15 +57,13 @@ ScenarioResult RunJoystickReach(const runtime::DdsConfig& dds, const std::string
         adopted = true;
       }
       if (adopted) moved = Eigen::AngleAxisd(-yaw0, Eigen::Vector3d::UnitZ()) * (mm.EndEffectorW() - ee0);
-      return !dropped;
+      return !player->dropped();
     });
   }
   g.recorder.Record(false);
   int refused = 0;
-  const std::string requests = player ? Describe(player->log(), &refused) : "";
-  if (ok && dropped) ok = false, why = "left ARM_ON: " + std::string(s.mode().last_transition_reason);
-  if (ok && refused > 0) ok = false, why = "a request of the stream was refused or unanswered: " + requests;
-  if (ok && !adopted) ok = false, why = "the IK never took over (" + std::string(s.ik_status().reason) + ")";
+  std::string requests;
+  if (ok && !(why = player->Problem(adopted, &requests, &refused)).empty()) ok = false;
   if (ok && (moved.x() < 0.7 * kAskedM || moved.z() < 0.7 * kAskedM)) {
     char b[160];
     std::snprintf(b, sizeof b, "the end effector moved %.3f m forward and %.3f m up (asked %.2f m each)", moved.x(),

@@ -29,7 +29,7 @@ struct ScenarioOptions {
   std::string drill;              // drill: PROCESS:FAULT:PHASE (drill_table.hpp)
   bool drill_no_restart = false;  // drill: the bridge required and without restarts
   std::string scene;              // a YAML scene of props for the twin (twin/scene.hpp); "": the scenario's own
-  std::string stream;             // joystick_reach: a recorded js_event stream (tests/data/joystick/README.md)
+  std::string stream;             // joystick_*: a recorded js_event stream (tests/data/joystick/README.md)
 };
 
 // The environment that tells the twin what the options ask of it (DELTA_SIM_NOMINAL).
@@ -49,6 +49,7 @@ ScenarioResult RunEeReach(const runtime::DdsConfig& dds, const std::string& out,
 ScenarioResult RunButtonPush(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 ScenarioResult RunJoystickReach(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
+ScenarioResult RunJoystickButton(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Failsafe scenarios (failsafe_scenarios.cpp): failsafe_mocap_loss.
 ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Ground scenarios (ground_scenarios.cpp): stand_up.
