@@ -28,7 +28,7 @@ inline constexpr std::array kVerbUsages{
     VerbUsage{
         "scenario",
         "scenario run NAME [--seed N] [--out DIR] [--lockstep [--container] | --bringup FILE] [--profile "
-        "min-jerk|linear] [--nominal] [--scene FILE]\n"
+        "min-jerk|linear] [--nominal] [--scene FILE] [--stream FILE]\n"
         "         | run drill --drill PROCESS:FAULT:PHASE [--seed N] (kill|hang of "
         "bridge|estimator|flight|ground|supervisor in takeoff|hover|land|standing|rolling)\n"
         "         | drills [--seed FIRST] [--out DIR]   (the whole fault-drill matrix, one cell after the other)\n"
