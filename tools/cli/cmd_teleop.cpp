@@ -40,13 +40,7 @@ class TeleopLink {
         next_id_(static_cast<uint32_t>(getpid()) * 1000u) {}
 
   void Publish(const TeleopFrame& f, uint32_t buttons, int64_t stamp_ns) {
-    msg::TeleopCommand c{};
-    c.header.sample_stamp_ns = stamp_ns;
-    c.deadman = f.deadman;
-    for (int i = 0; i < 3; ++i) c.linear[i] = f.linear[i];
-    c.angular[2] = f.yaw;
-    c.buttons = buttons;
-    teleop_.Write(c);
+    teleop_.Write(MakeTeleopCommand(f, buttons, stamp_ns));
     for (PadRequest r : f.requests) Send(r);
   }
   void Send(PadRequest r) {

@@ -96,7 +96,6 @@ bool ManipulationMission::Leave(std::string* why, const std::function<bool(doubl
   manipulating_ = false;
   g_.recorder.Record(false);  // the manipulation's measurements end here
   constraints_at_leave_ = g_.recorder.ground_constraints();
-  left_ = true;
   const std::vector<double> standard(desc_.standard_joint_angles_rad.data(),
                                      desc_.standard_joint_angles_rad.data() + desc_.joint_count());
   auto rolling = [&](double t) { return (!each || each(t)) && s.mode().ground_mode == delta_msg_GM_ROLLING; };

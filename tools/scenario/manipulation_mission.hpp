@@ -6,6 +6,7 @@
 // kinematics) at the IK's end-effector point (ik.ee_point, the guard arc's far end by default).
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -93,7 +94,7 @@ class ManipulationMission {
   // The ground allocation's constraints while manipulating (up to Leave; the lying down after it
   // is no manipulation).
   const GroundConstraintStats& constraints() const {
-    return left_ ? constraints_at_leave_ : g_.recorder.ground_constraints();
+    return constraints_at_leave_ ? *constraints_at_leave_ : g_.recorder.ground_constraints();
   }
 
  private:
@@ -110,9 +111,8 @@ class ManipulationMission {
   double err_sq_ = 0.0;
   size_t n_err_ = 0;
   bool manipulating_ = false;
-  Eigen::Vector3d entry_W_ = Eigen::Vector3d::Zero();  // the end effector when manipulation began
-  bool left_ = false;
-  GroundConstraintStats constraints_at_leave_;
+  Eigen::Vector3d entry_W_ = Eigen::Vector3d::Zero();          // the end effector when manipulation began
+  std::optional<GroundConstraintStats> constraints_at_leave_;  // set by Leave
   Eigen::Vector3d steer_goal_ = Eigen::Vector3d::Constant(NAN), steer_sent_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d steer_correction_ = Eigen::Vector3d::Zero();
   double steer_last_t_ = -1.0;

@@ -47,4 +47,14 @@ msg::ModeCommand MakeModeCommand(delta_msg_ModeCommandKind kind, const std::vect
   return c;
 }
 
+msg::TeleopCommand MakeTeleopCommand(const teleop::TeleopFrame& f, uint32_t buttons, int64_t stamp_ns) {
+  msg::TeleopCommand c{};
+  c.header.sample_stamp_ns = stamp_ns;
+  c.deadman = f.deadman;
+  for (int i = 0; i < 3; ++i) c.linear[i] = f.linear[i];
+  c.angular[2] = f.yaw;
+  c.buttons = buttons;
+  return c;
+}
+
 }  // namespace delta::tools

@@ -36,12 +36,7 @@ PadPlayer::PadPlayer(ScenarioSession& s, const std::string& stream)
 void PadPlayer::Tick(double t) {
   const teleop::TeleopFrame f = pad_.Tick(t - t0_);
   if (t - last_sent_ >= kClientPeriodS - 1e-6) {
-    msg::TeleopCommand c{};
-    c.deadman = f.deadman;
-    for (int i = 0; i < 3; ++i) c.linear[i] = f.linear[i];
-    c.angular[2] = f.yaw;
-    c.buttons = pad_.buttons();
-    s_.SendTeleop(c);
+    s_.SendTeleop(MakeTeleopCommand(f, pad_.buttons(), 0));
     last_sent_ = t;
     for (teleop::PadRequest r : f.requests) {
       const std::string name = teleop::RequestName(r);

@@ -13,6 +13,7 @@
 #include "child.hpp"
 #include "delta/runtime/error.hpp"
 #include "scenario/lockstep_backend.hpp"
+#include "scenario/mode_request.hpp"
 #include "scenario/realtime_backend.hpp"
 #include "tool_paths.hpp"
 
@@ -125,12 +126,7 @@ bool ScenarioSession::WaitReady(double timeout_s, double settle_s, std::string* 
 
 uint32_t ScenarioSession::SendRequest(delta_msg_ModeCommandKind k, const std::vector<double>& args,
                                       const std::string& source) {
-  msg::ModeCommand c{};
-  c.request_id = ++request_id_;
-  c.kind = k;
-  c.arg_count = static_cast<uint8_t>(std::min<size_t>(args.size(), 8));
-  std::copy(args.begin(), args.begin() + c.arg_count, c.args);
-  std::snprintf(c.source, sizeof c.source, "%s", source.c_str());
+  const msg::ModeCommand c = MakeModeCommand(k, args, source, ++request_id_);
   backend_->Send(c);
   return c.request_id;
 }
