@@ -18,7 +18,14 @@ add_custom_command(
   DEPENDS ${DELTA_IDL_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/gen_reflect.py
   COMMENT "Generating IDL reflection")
 
-add_library(delta_msgs STATIC src/topics.cpp ${REFLECT_DIR}/reflect.hpp)
+set(IDL_TEXT_CPP ${CMAKE_CURRENT_BINARY_DIR}/idl_text.cpp)
+add_custom_command(
+  OUTPUT ${IDL_TEXT_CPP}
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gen_idl_text.py ${IDL_TEXT_CPP} ${DELTA_IDL_FILES}
+  DEPENDS ${DELTA_IDL_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/gen_idl_text.py
+  COMMENT "Embedding the IDL text (MCAP schemas)")
+
+add_library(delta_msgs STATIC src/topics.cpp ${REFLECT_DIR}/reflect.hpp ${IDL_TEXT_CPP})
 target_link_libraries(delta_msgs PRIVATE delta_idl_gen PUBLIC CycloneDDS::ddsc)
 target_include_directories(delta_msgs PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -72,3 +72,18 @@ add_test(NAME scenario.TwoHosts.AFlightAcrossTheLinkLandsOnTheTeleopFailsafeWhen
           ${CMAKE_SOURCE_DIR} 142)
 set_tests_properties(scenario.TwoHosts.AFlightAcrossTheLinkLandsOnTheTeleopFailsafeWhenTheCableIsPulled
   PROPERTIES LABELS scenario RUN_SERIAL TRUE TIMEOUT 150 SKIP_RETURN_CODE 77)
+
+# Recording and replay through the CLI (delta record / --info / replay, scenario --record), and
+# the recordings read by an independent MCAP reader (Node, skipped with the reason when the npm
+# packages of tests/recording/mcap_check are not installed). Lockstep runs: load does not change
+# them. Own domain ids, outside the 1..100 the gtests reserve.
+add_test(NAME component.Recording.RecordInfoReplayAndBadInputThroughTheCli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/recording/record_replay_cli_test.sh ${CMAKE_BINARY_DIR}/bin
+          ${CMAKE_SOURCE_DIR} 143)
+set_tests_properties(component.Recording.RecordInfoReplayAndBadInputThroughTheCli
+  PROPERTIES LABELS component TIMEOUT 180)
+add_test(NAME component.Recording.AnIndependentReaderDecodesEveryRecordedType
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/recording/independent_reader_test.sh ${CMAKE_BINARY_DIR}/bin
+          ${CMAKE_SOURCE_DIR} 144)
+set_tests_properties(component.Recording.AnIndependentReaderDecodesEveryRecordedType
+  PROPERTIES LABELS component TIMEOUT 180 SKIP_RETURN_CODE 77)

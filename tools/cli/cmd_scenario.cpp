@@ -42,6 +42,8 @@ void AddRunFlags(CLI::App& app, RunFlags& f) {
   app.add_option("--stream", f.options.stream,
                  "joystick-reach|joystick-button: a recorded joystick stream (tests/data/joystick/)")
       ->check(CLI::ExistingFile);
+  app.add_flag("--record", f.options.record,
+               "every registered topic into OUT/NAME.mcap (delta record --info reads it)");
   app.add_option("--drill", f.options.drill, "drill: PROCESS:FAULT:PHASE, e.g. bridge:kill:hover");
   app.add_flag("--no-restart", f.options.drill_no_restart, "drill: the bridge required and never restarted");
 }
@@ -59,6 +61,7 @@ std::vector<std::string> RunFlagArgs(const RunFlags& f) {
   if (!o.scene.empty()) args.insert(args.end(), {"--scene", o.scene});
   if (!o.stream.empty()) args.insert(args.end(), {"--stream", o.stream});
   if (o.drill_no_restart) args.push_back("--no-restart");
+  if (o.record) args.push_back("--record");
   return args;
 }
 

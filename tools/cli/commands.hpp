@@ -22,4 +22,6 @@ int CmdCmd(int argc, char** argv);
 int CmdScenario(int argc, char** argv);
 int CmdTeleop(int argc, char** argv);
 int CmdEe(int argc, char** argv);
+int CmdRecord(int argc, char** argv);
+int CmdReplay(int argc, char** argv);
 }  // namespace delta::tools

@@ -28,7 +28,7 @@ inline constexpr std::array kVerbUsages{
     VerbUsage{
         "scenario",
         "scenario run NAME [--seed N] [--out DIR] [--lockstep [--container] | --bringup FILE] [--profile "
-        "min-jerk|linear] [--nominal] [--scene FILE] [--stream FILE]\n"
+        "min-jerk|linear] [--nominal] [--scene FILE] [--stream FILE] [--record]\n"
         "         | run drill --drill PROCESS:FAULT:PHASE [--seed N] (kill|hang of "
         "bridge|estimator|flight|ground|supervisor in takeoff|hover|land|standing|rolling)\n"
         "         | drills [--seed FIRST] [--out DIR]   (the whole fault-drill matrix, one cell after the other)\n"
@@ -40,6 +40,10 @@ inline constexpr std::array kVerbUsages{
               "teleop [--device /dev/input/jsN | --name NAME] [--layout ps4_kernel|ps4_ds4drv|auto] [--rate HZ] "
               "[--keyboard] [--duration S]"},
     VerbUsage{"ee", "ee X Y Z [--world] [--velocity] [--yaw RAD] [--timeout S]"},
+    VerbUsage{"record", "record TOPIC... | --all -o FILE.mcap [--duration S] | record --info FILE.mcap"},
+    VerbUsage{"replay",
+              "replay FILE.mcap [--rate R] [--topic T]... [--include-commands] [--delay S]   (into partition "
+              "'replay' unless --partition)"},
     VerbUsage{"spinal", "spinal messages"},
     VerbUsage{"analyze",
               "analyze tilt|joint-torque|payload|ee-force|alloc-bench|ik-bench [--out DIR] [--seed N] [--trials N]"},

@@ -14,7 +14,8 @@ Args::Args(int argc, char** argv, int first, const std::vector<std::string>& val
   };
   for (int i = first; i < argc; ++i) {
     std::string a = argv[i];
-    if (a == "-p") a = "--param";  // ROS-style "-p comp.key:=value"
+    if (a == "-p") a = "--param";   // ROS-style "-p comp.key:=value"
+    if (a == "-o") a = "--output";  // as ros2 bag record -o
     if (a.rfind("--", 0) != 0) {
       positional_.push_back(a);
       continue;

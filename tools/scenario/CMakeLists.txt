@@ -30,7 +30,8 @@ add_library(delta_scenario STATIC
   safe_stop_scenario.cpp
   scenario_metrics.cpp
   scenario_session.cpp
+  session_recording.cpp
 )
 target_include_directories(delta_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(delta_scenario PUBLIC delta_cli_common delta_launch delta_runtime delta_analysis delta_spinal
-  delta_model delta_control delta_ik delta_teleop nlohmann_json::nlohmann_json)
+  delta_model delta_control delta_ik delta_teleop delta_recording nlohmann_json::nlohmann_json)

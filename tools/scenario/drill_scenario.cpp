@@ -189,7 +189,7 @@ std::string DrillFailure(const DrillObservation& o, bool reached, const std::str
 SessionOptions DrillSession(const ScenarioOptions& opt, const DrillCell& cell) {
   if (opt.lockstep)
     throw runtime::ConfigError("drill: real time only (a killed lockstep party would stop the simulated clock)");
-  SessionOptions so{opt.seed, 120.0, TwinEnvironment(opt), false, false, opt.bringup};
+  SessionOptions so{opt.seed, 120.0, TwinEnvironment(opt), false, false, opt.bringup, false, {}, "", opt.record_file};
   if (opt.drill_no_restart) {
     // As sil_flight.yaml shipped before the drills: the process required, without restarts; the
     // launcher then shuts down, and its safe stop must still land and disarm.

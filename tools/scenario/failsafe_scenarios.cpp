@@ -15,8 +15,16 @@ ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& ou
   std::filesystem::create_directories(out);
   ScenarioResult r;
   r.name = "failsafe_mocap_loss";
-  ScenarioSession s(dds, {opt.seed, opt.lockstep ? 600.0 : 60.0, TwinEnvironment(opt, {"DELTA_SIM_MOCAP_DROPOUT_S=12"}),
-                          opt.lockstep, opt.container, opt.bringup});
+  ScenarioSession s(dds, {opt.seed,
+                          opt.lockstep ? 600.0 : 60.0,
+                          TwinEnvironment(opt, {"DELTA_SIM_MOCAP_DROPOUT_S=12"}),
+                          opt.lockstep,
+                          opt.container,
+                          opt.bringup,
+                          false,
+                          {},
+                          "",
+                          opt.record_file});
   FlightRecorder rec(s, out + "/failsafe_mocap_loss.csv");
   std::string why;
   Eigen::Vector3d from;
@@ -100,8 +108,14 @@ ScenarioResult Dispatch(const std::string& cli_name, const runtime::DdsConfig& d
 }  // namespace
 
 ScenarioResult RunScenario(const std::string& name, const runtime::DdsConfig& dds, const std::string& out,
-                           const ScenarioOptions& opt) {
+                           const ScenarioOptions& options) {
+  ScenarioOptions opt = options;
+  if (opt.record) {
+    std::filesystem::create_directories(out);
+    opt.record_file = out + "/" + ScenarioId(name) + ".mcap";
+  }
   ScenarioResult r = Dispatch(name, dds, out, opt);
+  if (opt.record) r.metrics.Set("recording", opt.record_file);
   // Every scenario's metrics say whether its mission completed and why not (campaigns read them).
   if (r.metrics.Raw("completed").empty()) r.metrics.Set("completed", r.passed);
   if (!r.passed && r.metrics.Raw("failure").empty())

@@ -22,8 +22,16 @@ struct FlightRun {
   FlightRun(const runtime::DdsConfig& dds, const std::string& out, const std::string& name, const ScenarioOptions& opt,
             double duration_s)
       : dir(out),
-        session(dds, {opt.seed, opt.lockstep ? 10 * duration_s : duration_s, TwinEnvironment(opt), opt.lockstep,
-                      opt.container, opt.bringup}),
+        session(dds, {opt.seed,
+                      opt.lockstep ? 10 * duration_s : duration_s,
+                      TwinEnvironment(opt),
+                      opt.lockstep,
+                      opt.container,
+                      opt.bringup,
+                      false,
+                      {},
+                      "",
+                      opt.record_file}),
         recorder(session, out + "/" + name + ".csv") {
     result.name = name;
   }

@@ -12,6 +12,7 @@ namespace delta::tools {
 
 SessionOptions GroundSessionOptions(const ScenarioOptions& opt) {
   SessionOptions so{opt.seed, 900.0, TwinEnvironment(opt), true, opt.container, "", true};
+  so.record_file = opt.record_file;
   so.replacements = {{"mode_supervisor.stand.profile:=min_jerk",
                       std::string("mode_supervisor.stand.profile:=") + (opt.linear_profile ? "linear" : "min_jerk")}};
   return so;

@@ -21,7 +21,8 @@ ScenarioResult RunSafeStop(const runtime::DdsConfig& dds, const std::string& out
   r.name = "safe_stop";
   if (opt.lockstep)
     throw runtime::ConfigError("safe_stop: real time only (the launcher's stop is a wall-clock sequence)");
-  ScenarioSession s(dds, {opt.seed, 120.0, TwinEnvironment(opt), false, false, opt.bringup});
+  ScenarioSession s(dds,
+                    {opt.seed, 120.0, TwinEnvironment(opt), false, false, opt.bringup, false, {}, "", opt.record_file});
   runtime::Participant truth_participant(dds, {"delta-safe-stop", ""});
   TruthLog truth(truth_participant);
   FlightRecorder rec(s, out + "/safe_stop.csv");

@@ -30,6 +30,8 @@ struct ScenarioOptions {
   bool drill_no_restart = false;  // drill: the bridge required and without restarts
   std::string scene;              // a YAML scene of props for the twin (twin/scene.hpp); "": the scenario's own
   std::string stream;             // joystick_*: a recorded js_event stream (tests/data/joystick/README.md)
+  bool record = false;            // every registered topic into OUT/NAME.mcap (session_recording.hpp)
+  std::string record_file;        // set by RunScenario when `record`
 };
 
 // The environment that tells the twin what the options ask of it (DELTA_SIM_NOMINAL).

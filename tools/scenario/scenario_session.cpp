@@ -69,6 +69,8 @@ ScenarioSession::ScenarioSession(const runtime::DdsConfig& dds, const SessionOpt
     backend_ = std::make_unique<LockstepBackend>(dds);
   else
     backend_ = std::make_unique<RealtimeBackend>(dds);
+  // Before the stack starts: the recording has the latched states and the first samples.
+  if (!o.record_file.empty()) recording_ = std::make_unique<SessionRecording>(dds, o.record_file);
   bringup_ = SessionBringup(o.lockstep, o.container, o.ground, o.bringup, o.lockstep_bringup, o.replacements);
   std::vector<std::string> env = {"DELTA_SIM_SEED=" + std::to_string(o.seed)};
   env.insert(env.end(), o.env.begin(), o.env.end());
@@ -83,6 +85,18 @@ ScenarioSession::~ScenarioSession() {
     int st = 0;
     waitpid(stack_, &st, 0);
   }
+  if (recording_) {
+    try {
+      recording_->Close();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "scenario: the recording could not be closed: %s\n", e.what());
+    }
+  }
+}
+
+void ScenarioSession::Poll() {
+  backend_->Collect(inbox_);
+  if (recording_) recording_->Poll(backend_->Now());
 }
 
 double ScenarioSession::Since() { return backend_->Now(); }

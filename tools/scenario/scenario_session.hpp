@@ -15,6 +15,7 @@
 
 #include "private_bringup.hpp"
 #include "scenario/session_backend.hpp"
+#include "scenario/session_recording.hpp"
 
 namespace delta::tools {
 
@@ -28,6 +29,7 @@ struct SessionOptions {
   bool ground = false;     // lockstep with the ground allocator (bringup/sim_ground.yaml)
   std::vector<std::pair<std::string, std::string>> replacements;  // further edits of the private bringup copy
   std::string lockstep_bringup;  // lockstep: this file instead of sim.yaml or its variants
+  std::string record_file;       // non-empty: the run's topics into this MCAP file
 };
 
 class ScenarioSession {
@@ -99,10 +101,11 @@ class ScenarioSession {
   double mission_wall_seconds() { return backend_->WallSinceFirstTick(); }
 
  private:
-  void Poll() { backend_->Collect(inbox_); }
+  void Poll();
   unsigned seed_;
   std::unique_ptr<SessionBackend> backend_;
   std::unique_ptr<PrivateBringup> bringup_;
+  std::unique_ptr<SessionRecording> recording_;
   pid_t stack_ = -1;
   std::optional<int> stack_exit_;
   std::chrono::steady_clock::time_point wall0_;
