@@ -7,6 +7,7 @@ add_library(delta_scenario STATIC
   campaign.cpp
   demo_flight_section.cpp
   demo_ground_section.cpp
+  demo_recording.cpp
   disturbance_scenario.cpp
   door_open_scenario.cpp
   drill_matrix.cpp

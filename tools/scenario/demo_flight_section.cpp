@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "scenario/demo_recording.hpp"
 #include "scenario/demo_tables.hpp"
 #include "scenario/scenario_result.hpp"
 
@@ -36,8 +37,10 @@ bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const st
        "is 4 ms; "
     << "the real-time figure is the one to compare with hardware.\n\n";
   bool all = true;
-  auto run = [&](const std::string& name, bool lockstep) {
-    ScenarioResult res = RunScenario(name, dds, out + "/" + name, {seed, lockstep, lockstep, "", false, true});
+  auto run = [&](const std::string& name, bool lockstep, bool record = false) {
+    ScenarioOptions o{seed, lockstep, lockstep, "", false, true};
+    o.record = record;
+    ScenarioResult res = RunScenario(name, dds, out + "/" + name, o);
     all = all && res.passed;
     r << "### " << name
       << (lockstep ? " (lockstep, `bringup/sim_container.yaml`)" : " (real time, `bringup/sil_flight.yaml`)")
@@ -56,7 +59,7 @@ bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const st
     r << "![hover](hover/hover.png)\n\n";
   }
   {
-    const auto c = run("circle", true);
+    const auto c = run("circle", true, /*record=*/true);
     const auto& m = c.metrics;
     *circle_energy_per_m_J = m.Number("energy_per_m_J");
     Table(r, {{"position RMS x, y, z [m]", V(m.Vector("pos_rms_m")), "0.0466, 0.0478, 0.0209"},
@@ -68,6 +71,7 @@ bool WriteFlightSection(std::ostream& r, const runtime::DdsConfig& dds, const st
               {"landed", m.Raw("landed"), "-"}});
     report::Timing(r, m);
     r << "![circle](circle/circle.png)\n\n";
+    report::RecordingLine(r, m, "circle");
   }
   {
     const auto t = run("aerial_transform", true);

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scenario/demo_recording.hpp"
 #include "scenario/demo_tables.hpp"
 #include "scenario/scenario_result.hpp"
 
@@ -24,9 +25,10 @@ struct GroundReport {
   unsigned seed;
   bool all = true;
 
-  ScenarioResult Run(const std::string& name, bool linear = false, bool counted = true) {
-    ScenarioResult res =
-        RunScenario(name, dds, out + "/" + name + (linear ? "_linear" : ""), {seed, true, true, "", linear, true});
+  ScenarioResult Run(const std::string& name, bool linear = false, bool counted = true, bool record = false) {
+    ScenarioOptions o{seed, true, true, "", linear, true};
+    o.record = record;
+    ScenarioResult res = RunScenario(name, dds, out + "/" + name + (linear ? "_linear" : ""), o);
     all = all && (res.passed || !counted);
     return res;
   }
@@ -106,7 +108,7 @@ double WriteRollCircle(GroundReport& g) {
 
 void WriteButtonPush(GroundReport& g) {
   std::ostream& r = g.r;
-  const auto b = g.Run("button_push");
+  const auto b = g.Run("button_push", false, true, /*record=*/true);
   g.Heading("button_push (the paper's button: 50 mm at 0.78 m, whole-body IK, scene config/scenes/button_push.yaml)",
             {&b});
   const auto& m = b.metrics;
@@ -120,6 +122,7 @@ void WriteButtonPush(GroundReport& g) {
              N(m.Number("manipulation_friction_ratio")) + " / " + N(m.Number("friction_mu")), "<= 1"}});
   report::Timing(r, m);
   r << "![button_push](button_push/button_push.png)\n\n";
+  report::RecordingLine(r, m, "button_push");
 }
 
 void WriteDoorOpen(GroundReport& g) {

@@ -40,6 +40,11 @@ std::string Metrics::Raw(const std::string& key) const {
   return it == json_.end() ? "" : it->dump();
 }
 
+std::string Metrics::Text(const std::string& key) const {
+  const auto it = json_.find(key);
+  return it == json_.end() || !it->is_string() ? "" : it->get<std::string>();
+}
+
 double Metrics::Number(const std::string& key) const {
   const auto it = json_.find(key);
   return it == json_.end() || !it->is_number() ? NAN : it->get<double>();
