@@ -10,6 +10,7 @@ add_library(delta_runtime STATIC
   src/lockstep_parties.cpp
   src/dds_config.cpp
   src/host_dds_config.cpp
+  src/security_config.cpp
   src/executor.cpp
   src/host.cpp
   src/liveness_monitor.cpp

@@ -87,3 +87,12 @@ add_test(NAME component.Recording.AnIndependentReaderDecodesEveryRecordedType
           ${CMAKE_SOURCE_DIR} 144)
 set_tests_properties(component.Recording.AnIndependentReaderDecodesEveryRecordedType
   PROPERTIES LABELS component TIMEOUT 180 SKIP_RETURN_CODE 77)
+
+# DDS Security on loopback (no root): the operator flies the SIL twin with its identity; no
+# security, another CA's certificate and the onboard identity (no grant) are refused; latency and
+# first-sample overhead against the same run without security. Real time: alone on the machine.
+add_test(NAME scenario.Security.TheOperatorFliesAndParticipantsWithoutAGrantAreRefused
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deployment/secure_flight_test.sh ${CMAKE_BINARY_DIR}/bin
+          ${CMAKE_SOURCE_DIR} 145)
+set_tests_properties(scenario.Security.TheOperatorFliesAndParticipantsWithoutAGrantAreRefused
+  PROPERTIES LABELS scenario RUN_SERIAL TRUE TIMEOUT 180)

@@ -255,20 +255,24 @@ Bringup LoadBringup(const std::string& path) {
   Bringup b;
   b.path = path;
   if (auto d = root["deployment"]) {
-    CheckKeys(c, d, "deployment", {"domain_id", "partition", "dds_config", "sim_time", "hosts"});
+    CheckKeys(c, d, "deployment", {"domain_id", "partition", "dds_config", "sim_time", "hosts", "security"});
     if (d["domain_id"]) b.domain_id = Get<int>(c, d["domain_id"], "deployment.domain_id", 0);
     b.partition = Get<std::string>(c, d["partition"], "deployment.partition", "");
     b.dds_config = Resolve(base, Get<std::string>(c, d["dds_config"], "deployment.dds_config", ""));
     b.sim_time = Get<bool>(c, d["sim_time"], "deployment.sim_time", false);
+    b.security = Resolve(base, Get<std::string>(c, d["security"], "deployment.security", ""));
     if (auto h = d["hosts"]) {
       for (auto it = h.begin(); it != h.end(); ++it) {
         const auto hn = it->first.as<std::string>();
-        CheckKeys(c, it->second, "deployment.hosts." + hn, {"address", "interface"});
+        CheckKeys(c, it->second, "deployment.hosts." + hn, {"address", "interface", "role"});
         const std::string where = "deployment.hosts." + hn;
         HostEntry& e = b.hosts[hn];
         e.address = Get<std::string>(c, it->second["address"], where + ".address", "");
         e.interface = Get<std::string>(c, it->second["interface"], where + ".interface", "");
         if (e.address.empty()) throw ConfigError(path + ": " + where + ".address: required");
+        e.role = Get<std::string>(c, it->second["role"], where + ".role", "");
+        if (!e.role.empty() && e.role != "onboard" && e.role != "operator")
+          throw ConfigError(path + ": " + where + ".role: '" + e.role + "' is neither onboard nor operator");
       }
     }
   }

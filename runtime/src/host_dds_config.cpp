@@ -5,10 +5,12 @@
 #include <net/if.h>
 
 #include "delta/runtime/error.hpp"
+#include "delta/runtime/security_config.hpp"
 
 namespace delta::runtime {
 
-std::string HostCycloneXml(const Bringup& b, const std::string& host, bool check_interface) {
+std::string HostCycloneXml(const Bringup& b, const std::string& host, bool check_interface,
+                           const std::string& identity) {
   const auto self = b.hosts.find(host);
   if (self == b.hosts.end()) {
     std::string known;
@@ -50,6 +52,7 @@ std::string HostCycloneXml(const Bringup& b, const std::string& host, bool check
     << "      <SPDPInterval>1s</SPDPInterval>\n"
     << "      <LeaseDuration>3s</LeaseDuration>\n"
     << "    </Discovery>\n"
+    << (b.security.empty() ? "" : CycloneSecurityXml(b.security, identity.empty() ? HostRole(b, host) : identity))
     << "  </Domain>\n"
     << "</CycloneDDS>\n";
   return x.str();

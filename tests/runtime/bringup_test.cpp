@@ -11,6 +11,7 @@
 #include "delta/runtime/error.hpp"
 #include "delta/runtime/host_dds_config.hpp"
 #include "delta/runtime/lockstep_parties.hpp"
+#include "delta/runtime/security_config.hpp"
 #include "private_bringup.hpp"
 #include "test_domain.hpp"
 
@@ -258,6 +259,46 @@ TEST(HostDdsConfigTest, EachHostOnItsInterfaceWithTheOthersAsPeers) {
               ::testing::ThrowsMessage<ConfigError>(HasSubstr("host 'mars' is not in deployment.hosts")));
   EXPECT_THAT(Error("deployment:\n  hosts:\n    onboard: {interface: lo}\nprocesses:\n  p: {host: onboard}\n"),
               HasSubstr("deployment.hosts.onboard.address: required"));
+}
+
+// deployment.security: each host's configuration carries its role's identity (a host that runs
+// processes is onboard, one that does not the operator, `role` overrides); missing files and
+// unknown roles are named.
+TEST(HostDdsConfigTest, WithSecurityEachHostPresentsItsRolesIdentity) {
+  const fs::path keys = fs::temp_directory_path() / ("delta_keys_" + std::to_string(getpid()));
+  const std::string head = "deployment:\n  security: " + keys.string() +
+                           "\n  hosts:\n    onboard: {address: 127.0.0.1, interface: lo}\n"
+                           "    ground: {address: 127.0.0.1, interface: lo}\n";
+  const std::string procs = "processes:\n  p: {host: onboard, components: [{type: demo_pose_source, name: s}]}\n";
+  const Bringup b = LoadBringup(WriteFile("delta_secure", head + procs));
+  EXPECT_EQ(b.security, keys.string());
+  EXPECT_EQ(HostRole(b, "onboard"), "onboard");
+  EXPECT_EQ(HostRole(b, "ground"), "operator");
+  EXPECT_THAT([&] { HostCycloneXml(b, "ground"); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("ca_cert.pem does not exist (make the directory with "
+                                                              "`delta security init")));
+  fs::create_directories(keys);
+  for (const char* f : {"ca_cert.pem", "onboard_cert.pem", "onboard_key.pem", "launcher_cert.pem", "launcher_key.pem",
+                        "operator_cert.pem", "operator_key.pem", "governance.p7s", "permissions.p7s"})
+    std::ofstream(keys / f) << "x";
+  const std::string ground = HostCycloneXml(b, "ground"), onboard = HostCycloneXml(b, "onboard");
+  EXPECT_THAT(ground, HasSubstr("<IdentityCertificate>file:" + (keys / "operator_cert.pem").string()));
+  EXPECT_THAT(ground, HasSubstr("<Governance>file:" + (keys / "governance.p7s").string()));
+  EXPECT_THAT(onboard, HasSubstr("<PrivateKey>file:" + (keys / "onboard_key.pem").string()));
+  EXPECT_THAT(HostCycloneXml(b, "onboard", true, "launcher"), HasSubstr("launcher_cert.pem"));
+  EXPECT_THAT([&] { HostCycloneXml(b, "onboard", true, "mallory"); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("'mallory' is not an identity")));
+  const std::string with_role =
+      "deployment:\n  hosts:\n    onboard: {address: 127.0.0.1, interface: lo, role: operator}\n" + procs;
+  EXPECT_EQ(HostRole(LoadBringup(WriteFile("delta_role", with_role)), "onboard"), "operator");
+  EXPECT_THAT(Error("deployment:\n  hosts:\n    onboard: {address: 127.0.0.1, role: pilot}\n" + procs),
+              HasSubstr("deployment.hosts.onboard.role: 'pilot' is neither onboard nor operator"));
+  EXPECT_EQ(HostCycloneXml(LoadBringup(WriteFile("delta_plain",
+                                                 head.substr(head.find("  hosts")).insert(0, "deployment:\n") + procs)),
+                           "ground")
+                .find("<Security>"),
+            std::string::npos);
+  fs::remove_all(keys);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "delta/runtime/lockstep_parties.hpp"
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/participant.hpp"
+#include "delta/runtime/security_config.hpp"
 #include "launcher.hpp"
 #include "systemd_units.hpp"
 #include "usage.hpp"
@@ -26,11 +27,12 @@ namespace delta::tools {
 namespace {
 
 // The host's generated configuration in a file the launcher and its children read.
-std::string WriteHostDdsConfig(const runtime::Bringup& b, const std::string& host) {
-  const std::string xml = runtime::HostCycloneXml(b, host);
+// `identity`: "" for the host's processes, "launcher" for the launcher's own participant.
+std::string WriteHostDdsConfig(const runtime::Bringup& b, const std::string& host, const std::string& identity = "") {
+  const std::string xml = runtime::HostCycloneXml(b, host, true, identity);
   const char* dir = std::getenv("XDG_RUNTIME_DIR");
-  const std::string path =
-      std::string(dir && *dir ? dir : "/tmp") + "/delta-dds-" + host + "-" + std::to_string(getpid()) + ".xml";
+  const std::string path = std::string(dir && *dir ? dir : "/tmp") + "/delta-dds-" + host +
+                           (identity.empty() ? "" : "-" + identity) + "-" + std::to_string(getpid()) + ".xml";
   std::ofstream f(path);
   if (!(f << xml)) throw runtime::ConfigError("cannot write the DDS configuration of host '" + host + "' to " + path);
   auto log = runtime::MakeLogger("launch");
@@ -43,10 +45,13 @@ std::string WriteHostDdsConfig(const runtime::Bringup& b, const std::string& hos
 
 // delta dds-config BRINGUP.yaml --host NAME [--no-check]: the host's Cyclone configuration.
 int CmdDdsConfig(int argc, char** argv) {
-  Args a(argc, argv, 2, {"--host"}, {"--no-check"});
+  Args a(argc, argv, 2, {"--host", "--identity"}, {"--no-check"});
   if (a.positional().size() != 1 || !a.Has("--host")) throw runtime::ConfigError(Usage("dds-config"));
   const auto bringup = runtime::LoadBringup(a.positional()[0]);
-  std::fputs(runtime::HostCycloneXml(bringup, a.Get("--host"), !a.Has("--no-check")).c_str(), stdout);
+  if (a.Has("--identity") && bringup.security.empty())
+    throw runtime::ConfigError(bringup.path + ": --identity needs deployment.security (delta security init)");
+  std::fputs(runtime::HostCycloneXml(bringup, a.Get("--host"), !a.Has("--no-check"), a.Get("--identity")).c_str(),
+             stdout);
   return 0;
 }
 
@@ -84,9 +89,15 @@ int CmdLaunch(int argc, char** argv) {
   // unless the user passes one or asks for loopback.
   std::string dds_file = a.Has("--dds-config") ? a.Get("--dds-config") : bringup.dds_config;
   const auto self = bringup.hosts.find(o.host);
-  if (dds_file.empty() && !o.all_local && self != bringup.hosts.end() && !self->second.interface.empty())
-    dds_file = WriteHostDdsConfig(bringup, o.host);
-  o.dds = DdsFromArgs(a, bringup.domain_id.value_or(-1), dds_file, bringup.partition);
+  const bool generated =
+      dds_file.empty() && !o.all_local && self != bringup.hosts.end() && !self->second.interface.empty();
+  if (generated) dds_file = WriteHostDdsConfig(bringup, o.host);
+  // With DDS Security the launcher presents an identity of its own: the onboard processes may not
+  // publish mode requests, its safe stop must.
+  std::string launcher_file = dds_file;
+  if (generated && !bringup.security.empty() && runtime::HostRole(bringup, o.host) == "onboard")
+    launcher_file = WriteHostDdsConfig(bringup, o.host, "launcher");
+  o.dds = DdsFromArgs(a, bringup.domain_id.value_or(-1), launcher_file, bringup.partition);
   // Children get the resolved domain and configuration explicitly, never Cyclone's defaults.
   o.pass_flags = {"--domain", std::to_string(o.dds.domain_id)};
   if (!dds_file.empty()) o.pass_flags.insert(o.pass_flags.end(), {"--dds-config", dds_file});

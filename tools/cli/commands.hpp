@@ -24,4 +24,5 @@ int CmdTeleop(int argc, char** argv);
 int CmdEe(int argc, char** argv);
 int CmdRecord(int argc, char** argv);
 int CmdReplay(int argc, char** argv);
+int CmdSecurity(int argc, char** argv);
 }  // namespace delta::tools

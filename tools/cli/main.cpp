@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
     if (verb == "ee") return delta::tools::CmdEe(argc, argv);
     if (verb == "record") return delta::tools::CmdRecord(argc, argv);
     if (verb == "replay") return delta::tools::CmdReplay(argc, argv);
+    if (verb == "security") return delta::tools::CmdSecurity(argc, argv);
     std::fprintf(stderr, "delta: unknown verb '%s'\n%s", verb.c_str(), delta::tools::HelpText().c_str());
     return 2;
   } catch (const delta::runtime::ConfigError& e) {

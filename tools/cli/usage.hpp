@@ -17,7 +17,9 @@ inline constexpr std::array kVerbUsages{
     VerbUsage{"launch",
               "launch BRINGUP.yaml [--host NAME | --all-local] [--duration S] [--emit-systemd DIR] "
               "[--extra-lockstep-parties N]"},
-    VerbUsage{"dds-config", "dds-config BRINGUP.yaml --host NAME [--no-check]   (the host's Cyclone configuration)"},
+    VerbUsage{"dds-config",
+              "dds-config BRINGUP.yaml --host NAME [--identity onboard|launcher|operator] [--no-check]   (the host's "
+              "Cyclone configuration)"},
     VerbUsage{"topic", "topic list | echo TOPIC [--count N] [--timeout S] | hz TOPIC [--window S]"},
     VerbUsage{"component", "component list [--wait S]"},
     VerbUsage{"param", "param get COMPONENT NAME | set COMPONENT NAME VALUE | dump [COMPONENT] | describe COMPONENT"},
@@ -44,6 +46,9 @@ inline constexpr std::array kVerbUsages{
     VerbUsage{"replay",
               "replay FILE.mcap [--rate R] [--topic T]... [--include-commands] [--delay S]   (into partition "
               "'replay' unless --partition)"},
+    VerbUsage{"security",
+              "security init DIR --bringup FILE [--days N] [--force]   (CA, identities, signed governance and "
+              "permissions)"},
     VerbUsage{"spinal", "spinal messages"},
     VerbUsage{"analyze",
               "analyze tilt|joint-torque|payload|ee-force|alloc-bench|ik-bench [--out DIR] [--seed N] [--trials N]"},

@@ -14,8 +14,8 @@ void RecordingLine(std::ostream& r, const Metrics& m, const std::string& dir) {
   r << "Recording: [" << dir << "/" << name << "](" << dir << "/" << name << ")";
   try {
     const auto c = recording::ReadMcap(path);
-    r << " — " << c.messages.size() << " messages on " << c.channels.size() << " topics in " << c.chunks
-      << " chunks, " << (c.complete ? "complete" : "TRUNCATED: " + c.truncation)
+    r << " — " << c.messages.size() << " messages on " << c.channels.size() << " topics in " << c.chunks << " chunks, "
+      << (c.complete ? "complete" : "TRUNCATED: " + c.truncation)
       << " (MCAP, cdr + omgidl: opens in Foxglove; `./delta record --info` summarises it, `./delta replay` "
          "republishes it into the partition `replay`).\n\n";
   } catch (const recording::McapError& e) {

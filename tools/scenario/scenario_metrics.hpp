@@ -23,7 +23,7 @@ class Metrics {
   std::string Raw(const std::string& key) const;
   double Number(const std::string& key) const;  // NaN when absent or not a number
   Eigen::Vector3d Vector(const std::string& key) const;
-  bool Flag(const std::string& key) const;  // false when absent or not a boolean
+  bool Flag(const std::string& key) const;         // false when absent or not a boolean
   std::string Text(const std::string& key) const;  // empty when absent or not a string
   std::string Json() const;
   void WriteJson(const std::string& path) const;

@@ -71,6 +71,7 @@ YAML::Node LoadBringupYaml(const std::string& path);
 // the interface that network is on ("" when the file gives none: loopback use only).
 struct HostEntry {
   std::string address, interface;
+  std::string role;  // DDS Security identity: "onboard" or "operator"; "" = derived (security_config.hpp)
 };
 
 struct Bringup {
@@ -78,6 +79,7 @@ struct Bringup {
   std::optional<int> domain_id;
   std::string partition;
   std::string dds_config;  // resolved path or ""
+  std::string security;    // DDS Security directory (delta security init), resolved path or "" (off)
   bool sim_time = false;
   std::map<std::string, HostEntry> hosts;
   std::vector<ProcessConfig> processes;  // in file order

@@ -26,7 +26,15 @@ class DdsError : public std::runtime_error {
 using ConfigError = core::ConfigError;
 
 // Throws DdsError when a DDS call returned a negative code; returns the value otherwise.
+// DDS Security's refusal is said in words: the API gives only -13 and the reason is in Cyclone's
+// finest trace.
 inline dds_return_t CheckDds(dds_return_t rc, const std::string& what) {
+  if (rc == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) {
+    throw DdsError(what +
+                       ": refused by DDS Security — the permissions of this participant's identity do not grant "
+                       "it (delta security init writes them; see permissions.xml)",
+                   rc);
+  }
   if (rc < 0) throw DdsError(what, rc);
   return rc;
 }

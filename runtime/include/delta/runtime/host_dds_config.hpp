@@ -15,7 +15,9 @@ namespace delta::runtime {
 // ConfigError naming the file, the host and what is wrong: a host not in deployment.hosts, one
 // without an interface, an interface this machine does not have (`check_interface`: the
 // launcher and `delta dds-config` check it; the interface of another machine cannot be), or a
-// deployment with no other host to find.
-std::string HostCycloneXml(const Bringup& b, const std::string& host, bool check_interface = true);
+// deployment with no other host to find. With deployment.security, the <Security> element of
+// `identity` ("": the host's role, security_config.hpp).
+std::string HostCycloneXml(const Bringup& b, const std::string& host, bool check_interface = true,
+                           const std::string& identity = "");
 
 }  // namespace delta::runtime
