@@ -71,7 +71,7 @@ add_test(NAME scenario.TwoHosts.AFlightAcrossTheLinkLandsOnTheTeleopFailsafeWhen
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deployment/two_host_flight_test.sh ${CMAKE_BINARY_DIR}/bin
           ${CMAKE_SOURCE_DIR} 142)
 set_tests_properties(scenario.TwoHosts.AFlightAcrossTheLinkLandsOnTheTeleopFailsafeWhenTheCableIsPulled
-  PROPERTIES LABELS scenario RUN_SERIAL TRUE TIMEOUT 150 SKIP_RETURN_CODE 77)
+  PROPERTIES LABELS scenario RUN_SERIAL TRUE TIMEOUT 280 SKIP_RETURN_CODE 77)
 
 # Recording and replay through the CLI (delta record / --info / replay, scenario --record), and
 # the recordings read by an independent MCAP reader (Node, skipped with the reason when the npm

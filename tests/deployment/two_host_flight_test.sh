@@ -6,7 +6,10 @@
 # cable is pulled for 13 s: the robot side lands
 # on the teleop failsafe (0.5 s of teleop silence while it had control) and disarms, the host side
 # loses the robot (no mode state within the 3 s lease), and both find each other again after
-# the link returns. Root only: exits 77 (ctest: skipped) with a message otherwise.
+# the link returns. Then on the ground: the operator arms and stands the robot up across the link
+# and rolls it with the pad's stick; a second 13 s pull stops the roll on the teleop failsafe
+# (0.5 s of teleop silence while the sticks rolled it) and the robot stays standing until the
+# link returns. Root only: exits 77 (ctest: skipped) with a message otherwise.
 # Usage: two_host_flight_test.sh BIN_DIR SOURCE_DIR DOMAIN_ID
 set -u
 BIN="$1"
@@ -38,17 +41,30 @@ wait_state() {  # NS CONFIG WANT TIMEOUT_S
   done
   return 1
 }
+gmode() {  # NS CONFIG: the ground mode in one mode state sample ("" when none in 2 s)
+  ip netns exec "$1" "$BIN/delta" topic echo delta/mode/state --count 1 --timeout 2 --domain "$DOMAIN" \
+    --dds-config "$2" 2>/dev/null | sed -n 's/^ground_mode: \(GM_[A-Z_]*\).*/\1/p' | head -1
+}
+wait_gmode() {  # NS CONFIG WANT TIMEOUT_S
+  local t0=$SECONDS
+  while [ $((SECONDS - t0)) -lt "$4" ]; do
+    [ "$(gmode "$1" "$2")" = "$3" ] && return 0
+    sleep 0.5
+  done
+  return 1
+}
 
-ip netns exec "$OB" "$BIN/delta" launch "$B" --host onboard --duration 90 > "$WORK/onboard.log" 2>&1 &
+ip netns exec "$OB" "$BIN/delta" launch "$B" --host onboard --duration 160 > "$WORK/onboard.log" 2>&1 &
 PIDS+=($!)
 ip netns exec "$OB" "$BIN/delta" dds-config "$B" --host onboard > "$WORK/onboard.xml" || fail "dds-config onboard"
 wait_state "$HO" "$WORK/ground.xml" FS_ARM_OFF 30 || fail "the host side never saw the robot's mode state"
 
-# The pad: a FIFO held open by its writer, the kernel layout's INIT burst, then L1 (the dead-man).
+# The pad: a FIFO held open by its writer, the kernel layout's INIT burst, then L1 (the dead-man);
+# the left stick is pushed forward while the file $WORK/stick exists (the ground phase).
 mkfifo "$WORK/pad"
 exec 7<>"$WORK/pad"  # a writer from the start: the client never reads an EOF (an unplugged pad)
-python3 - "$WORK/pad" > /dev/null 2>&1 <<'PY' &
-import struct, sys, time
+python3 - "$WORK/pad" "$WORK/stick" > /dev/null 2>&1 <<'PY' &
+import os, struct, sys, time
 with open(sys.argv[1], "wb", buffering=0) as f:
     ev = lambda t, v, typ, n: struct.pack("<IhBB", t, v, typ, n)
     burst = b"".join(ev(0, 0, 0x81, b) for b in range(13)) + b"".join(
@@ -56,10 +72,17 @@ with open(sys.argv[1], "wb", buffering=0) as f:
     f.write(burst)
     time.sleep(1.0)
     f.write(ev(1000, 1, 0x01, 4))  # L1 pressed, held from here on
-    time.sleep(120)
+    pushed, t = False, 2000
+    for _ in range(3600):  # 180 s
+        want = os.path.exists(sys.argv[2])
+        if want != pushed:
+            f.write(ev(t, -19000 if want else 0, 0x02, 1))  # left stick Y: up (forward) is negative raw
+            pushed = want
+        t += 50
+        time.sleep(0.05)
 PY
 PIDS+=($!)
-ip netns exec "$HO" "$BIN/delta" teleop --device "$WORK/pad" --layout ps4_kernel --duration 85 "${OPS[@]}" \
+ip netns exec "$HO" "$BIN/delta" teleop --device "$WORK/pad" --layout ps4_kernel --duration 150 "${OPS[@]}" \
   > "$WORK/teleop.log" 2>&1 &
 PIDS+=($!)
 
@@ -123,5 +146,60 @@ back=$SECONDS
 wait_state "$HO" "$WORK/ground.xml" FS_ARM_OFF 10 || fail "the host side did not find the robot again after the link returned"
 [ "$(state "$OB" "$WORK/onboard.xml")" = FS_ARM_OFF ] || fail "onboard not disarmed after the pull"
 echo "13 s pull: landed on the teleop failsafe and disarmed onboard, lost on the host side, found again $((SECONDS - back)) s after the link returned"
+
+# On the ground: arm and stand up across the link, roll with the pad's stick, pull the cable.
+ip netns exec "$HO" "$BIN/delta" cmd arm "${OPS[@]}" >> "$WORK/cmd.log" 2>&1 || fail "arm for the ground phase refused"
+wait_state "$HO" "$WORK/ground.xml" FS_ARM_ON 10 || fail "not ARM_ON for the ground phase"
+ip netns exec "$HO" "$BIN/delta" cmd stand "${OPS[@]}" >> "$WORK/cmd.log" 2>&1 || fail "stand across the link refused"
+wait_gmode "$HO" "$WORK/ground.xml" GM_STANDING 40 || fail "not standing 40 s after the stand request"
+touch "$WORK/stick"
+wait_gmode "$HO" "$WORK/ground.xml" GM_ROLLING 10 || fail "the pad's stick did not roll the standing robot"
+sleep 2
+echo "standing up and rolling on the pad's stick across the link"
+# Onboard observers started before the pull (a new participant cannot join on a downed interface).
+ip netns exec "$OB" "$BIN/delta" topic echo delta/mode/state --domain "$DOMAIN" --dds-config "$WORK/onboard.xml" \
+  > "$WORK/ob_mode.txt" 2>/dev/null &
+PIDS+=($!)
+ip netns exec "$OB" "$BIN/delta" topic echo delta/robot_state --domain "$DOMAIN" --dds-config "$WORK/onboard.xml" \
+  > "$WORK/ob_state.txt" 2>/dev/null &
+PIDS+=($!)
+sleep 1.5
+sp=$(wc -l < "$WORK/ob_state.txt")
+ip -n "$OB" link set "$VOB" down
+pulled=$SECONDS
+t0=$SECONDS
+until grep -q "failsafe: teleop silent while it rolled the robot, rolling stopped" "$WORK/onboard.log"; do
+  [ $((SECONDS - t0)) -lt 5 ] || fail "the roll did not stop on the teleop failsafe during the pull"
+  sleep 0.2
+done
+sleep 3
+m0=$(wc -l < "$WORK/ob_mode.txt"); s0=$(wc -l < "$WORK/ob_state.txt")
+sleep 5
+# From 3 s after the stop for 5 s, as the onboard processes saw it: on its frames, and not moving.
+read -r modes speed before < <(python3 - "$WORK/ob_mode.txt" "$m0" "$WORK/ob_state.txt" "$s0" "$sp" <<'PY'
+import re, sys
+mode_lines = open(sys.argv[1]).read().splitlines()[int(sys.argv[2]):]
+modes = sorted({l.split(":")[1].strip() for l in mode_lines if l.startswith("ground_mode:")})
+lines = open(sys.argv[3]).read().splitlines()
+def vmax(ls):
+    v = [max(abs(float(x)) for x in re.findall(r"-?[0-9.]+(?:e-?[0-9]+)?", l.split(":", 1)[1]))
+         for l in ls if l.startswith("v_WC_mps:")]
+    return max(v) if v else -1
+print(",".join(modes) or "none", "%.3f" % vmax(lines[int(sys.argv[4]):]), "%.3f" % vmax(lines[:int(sys.argv[5])]))
+PY
+)
+# (A stopped roll stays GM_ROLLING at zero rates, as `delta cmd roll 0` leaves it.)
+case "$modes" in GM_ROLLING | GM_STANDING | GM_ROLLING,GM_STANDING) ;; *) fail "onboard ground modes 3-8 s after the stop: $modes" ;; esac
+awk -v v="$speed" 'BEGIN { exit !(v >= 0 && v < 0.05) }' || fail "the CoG moved at up to $speed m/s 3-8 s after the stop"
+awk -v v="$before" 'BEGIN { exit !(v >= 0.03) }' || fail "the robot was not rolling before the pull (CoG speed up to $before m/s)"
+[ -z "$(state "$HO" "$WORK/ground.xml")" ] || fail "the host side still sees the robot during the second pull"
+while [ $((SECONDS - pulled)) -lt 13 ]; do sleep 0.2; done
+rm -f "$WORK/stick"
+sleep 0.5  # the pad centres its stick before the link returns: no stale forward sample rolls it again
+ip -n "$OB" link set "$VOB" up
+back=$SECONDS
+[ -n "$(gmode "$HO" "$WORK/ground.xml")" ] || sleep 3
+[ -n "$(gmode "$HO" "$WORK/ground.xml")" ] || fail "the host side did not find the robot again after the second pull"
+echo "13 s pull while rolling: the roll stopped on the teleop failsafe; CoG speed up to $before m/s before it, <= $speed m/s onboard 3-8 s after the stop ($modes at zero rates); found again $((SECONDS - back)) s after the link returned"
 echo "PASSED"
 exit 0

@@ -37,11 +37,14 @@ echo "recorded robot states: $STATES, CSV rows: $CSV_ROWS"
 
 echo "== a replay into the replay partition, recorded again; the commands stay out"
 "$DELTA" record delta/robot_state delta/mode/command delta/spinal/command --domain "$DOMAIN" --partition replay \
-  -o "$WORK/again.mcap" --duration 6 2>"$WORK/again.log" &
+  -o "$WORK/again.mcap" --duration 11 2>"$WORK/again.log" &
 REC_PID=$!
 PIDS+=("$REC_PID")
 sleep 1
-"$DELTA" replay "$REC" --rate 8 --domain "$DOMAIN" --delay 0.5 2>"$WORK/replay.log" ||
+# Only the recorded topics are replayed (the commands among them are left out): 4x, so that a
+# loaded machine (the sanitizer builds) keeps up with the best-effort stream.
+"$DELTA" replay "$REC" --rate 4 --topic delta/robot_state --topic delta/mode/command --topic delta/spinal/command \
+  --domain "$DOMAIN" --delay 0.5 2>"$WORK/replay.log" ||
   { cat "$WORK/replay.log"; fail "replay failed"; }
 cat "$WORK/replay.log"
 grep -q "leaving out the command topics.*delta/mode/command" "$WORK/replay.log" || fail "replay did not say it left out the mode requests"

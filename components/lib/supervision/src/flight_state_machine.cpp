@@ -130,7 +130,9 @@ bool FlightStateMachine::AdoptArmedBoard(core::Time now, delta_msg_BoardArmState
 bool FlightStateMachine::Teleop(core::Time now, const Eigen::Vector3d& v_W, double yaw_rate, std::string* error) {
   const double t = now.seconds();
   if (state_ != delta_msg_FS_HOVER) {
-    if (error) *error = "teleop: only while hovering";
+    // Centred sticks outside hover (the dead-man held in a chord, lying) ask for nothing: no
+    // refusal to report.
+    if (error && !(v_W.isZero() && yaw_rate == 0.0)) *error = "teleop: only while hovering";
     return false;
   }
   if (!v_W.allFinite() || !std::isfinite(yaw_rate)) {

@@ -226,8 +226,6 @@ void Supervisor::HandleTeleop(const Tick& k) {
     sm_.TeleopAlive(k.f.now);  // the IK/teleop component turns the sticks into end-effector motion
   } else if (gm_.mode() == delta_msg_GM_STANDING || gm_.mode() == delta_msg_GM_ROLLING) {
     TeleopRoll(k, lin.x(), tc.angular[2], &error);
-  } else if (sm_.state() != delta_msg_FS_HOVER && lin.isZero() && tc.angular[2] == 0.0) {
-    // The dead-man held with the sticks centred (a chord with L1, lying): nothing to move.
   } else {
     sm_.Teleop(k.f.now, lin * config_.teleop_speed_mps, tc.angular[2] * config_.teleop_yaw_rate_radps, &error);
   }

@@ -269,6 +269,19 @@ TEST(FlightStateMachineTest, GotoAndTrajectoryAreRefusedUnlessHovering) {
   EXPECT_EQ(err, "goto: target is not finite");
 }
 
+// Outside hover a stick deflection is refused with the reason; centred sticks (the dead-man held
+// in a chord while lying) ask for nothing and get no refusal to report.
+TEST(FlightStateMachineTest, TeleopOutsideHoverIsRefusedOnlyWhenTheSticksAskForMotion) {
+  FlightStateMachine sm = TakingOff();
+  std::string err;
+  EXPECT_FALSE(sm.Teleop(core::Time::AtSeconds(0.7), Eigen::Vector3d(0.2, 0, 0), 0.0, &err));
+  EXPECT_EQ(err, "teleop: only while hovering");
+  err.clear();
+  EXPECT_FALSE(sm.Teleop(core::Time::AtSeconds(0.7), Eigen::Vector3d::Zero(), 0.0, &err));
+  EXPECT_EQ(err, "");
+  EXPECT_FALSE(sm.teleop_active());
+}
+
 TEST(FlightStateMachineTest, AStoppedTrajectoryIsHeldWithoutFeedForward) {
   FlightStateMachine sm = Hovering();
   Setpoint s;

@@ -91,7 +91,8 @@ class FlightStateMachine {
   // One sample of a streamed trajectory at time t_s; HOVER only. Cancels a running goto.
   bool Track(core::Time now, const Setpoint& sample, std::string* error);
   // One teleop sample with the dead-man held: the reference moves at `v_W` and turns at
-  // `yaw_rate`; HOVER only. Teleop then has control until Release or its timeout (-> LAND).
+  // `yaw_rate`; HOVER only (elsewhere centred sticks return false without an error: nothing was
+  // asked). Teleop then has control until Release or its timeout (-> LAND).
   bool Teleop(core::Time now, const Eigen::Vector3d& v_W, double yaw_rate, std::string* error);
   // The operator holds the dead-man while another component turns the sticks into motion (the
   // IK in MANIPULATION): the teleop-loss failsafe watches the stream, the target is untouched.
