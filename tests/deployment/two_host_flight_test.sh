@@ -58,6 +58,10 @@ ip netns exec "$OB" "$BIN/delta" launch "$B" --host onboard --duration 160 > "$W
 PIDS+=($!)
 ip netns exec "$OB" "$BIN/delta" dds-config "$B" --host onboard > "$WORK/onboard.xml" || fail "dds-config onboard"
 wait_state "$HO" "$WORK/ground.xml" FS_ARM_OFF 30 || fail "the host side never saw the robot's mode state"
+# The operator side records the whole mission across the link (stopped with SIGINT at the end).
+ip netns exec "$HO" "$BIN/delta" record --all "${OPS[@]}" -o "$WORK/host.mcap" > "$WORK/record.log" 2>&1 &
+REC_PID=$!
+PIDS+=($REC_PID)
 
 # The pad: a FIFO held open by its writer, the kernel layout's INIT burst, then L1 (the dead-man);
 # the left stick is pushed forward while the file $WORK/stick exists (the ground phase).
@@ -201,5 +205,16 @@ back=$SECONDS
 [ -n "$(gmode "$HO" "$WORK/ground.xml")" ] || sleep 3
 [ -n "$(gmode "$HO" "$WORK/ground.xml")" ] || fail "the host side did not find the robot again after the second pull"
 echo "13 s pull while rolling: the roll stopped on the teleop failsafe; CoG speed up to $before m/s before it, <= $speed m/s onboard 3-8 s after the stop ($modes at zero rates); found again $((SECONDS - back)) s after the link returned"
+kill -INT "$REC_PID"
+wait "$REC_PID" || fail "the host's recorder did not stop cleanly: $(tail -3 "$WORK/record.log")"
+"$BIN/delta" record --info "$WORK/host.mcap" > "$WORK/host_info.txt"
+grep -q "state:     complete" "$WORK/host_info.txt" || fail "the host's recording is not complete"
+read -r n_states gap < <(awk '$1 == "delta/robot_state" { print $3, $7 }' "$WORK/host_info.txt")
+n_requests=$(awk '$1 == "delta/mode/command" { print $3 }' "$WORK/host_info.txt")
+[ "${n_states:-0}" -gt 3000 ] && [ "${n_requests:-0}" -ge 4 ] ||
+  fail "the host's recording has ${n_states:-0} robot states and ${n_requests:-0} mode requests"
+awk -v g="$gap" 'BEGIN { exit !(g >= 10) }' || fail "the host's recording shows no gap for the pulls (largest ${gap} s)"
+sed -n '1,5p; /delta\/robot_state /p; /delta\/mode\/state /p' "$WORK/host_info.txt"
+echo "host-side recording: $n_states robot states, $n_requests mode requests, largest gap ${gap} s (the pulls)"
 echo "PASSED"
 exit 0

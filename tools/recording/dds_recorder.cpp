@@ -36,6 +36,7 @@ DdsRecorder::DdsRecorder(runtime::Participant& p, const std::vector<TopicSpec>& 
         runtime::CheckDds(dds_create_reader(p.subscriber(), p.Topic(spec.name, desc), qos.get(), nullptr),
                           "creating the recorder's reader on '" + spec.name + "'");
     readers_.emplace_back(reader);
+    take_errors_.push_back("taking raw samples from '" + spec.name + "'");
     topics_.push_back({spec, channel, 0});
   }
 }
@@ -47,8 +48,8 @@ size_t DdsRecorder::Poll(uint64_t log_time_ns) {
     for (;;) {
       ddsi_serdata* samples[kBatch];
       dds_sample_info_t infos[kBatch];
-      const dds_return_t n = runtime::CheckDds(dds_takecdr(readers_[i].get(), samples, kBatch, infos, DDS_ANY_STATE),
-                                               "taking raw samples from '" + topics_[i].spec.name + "'");
+      const dds_return_t n =
+          runtime::CheckDds(dds_takecdr(readers_[i].get(), samples, kBatch, infos, DDS_ANY_STATE), take_errors_[i]);
       for (dds_return_t k = 0; k < n; ++k) {
         if (infos[k].valid_data) {
           scratch_.resize(ddsi_serdata_size(samples[k]));

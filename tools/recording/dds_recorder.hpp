@@ -31,6 +31,7 @@ class DdsRecorder {
   McapWriter& writer_;
   std::vector<RecordedTopic> topics_;
   std::vector<runtime::Entity> readers_;
+  std::vector<std::string> take_errors_;  // per topic, built once: Poll runs at the recorder's rate
   std::vector<uint8_t> scratch_;
 };
 

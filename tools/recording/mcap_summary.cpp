@@ -18,13 +18,16 @@ std::string Format(const char* fmt, auto... args) {
 
 std::string DescribeMcap(const McapContents& c, const std::string& path) {
   std::map<uint16_t, std::pair<uint64_t, uint64_t>> span;  // channel -> first, last log time
-  std::map<uint16_t, uint64_t> count;
+  std::map<uint16_t, uint64_t> count, max_gap, last;       // per channel; gaps show lost links
   uint64_t t_min = UINT64_MAX, t_max = 0;
   for (const auto& m : c.messages) {
     auto [it, added] = span.try_emplace(m.channel_id, m.log_time_ns, m.log_time_ns);
     it->second.first = std::min(it->second.first, m.log_time_ns);
     it->second.second = std::max(it->second.second, m.log_time_ns);
     ++count[m.channel_id];
+    if (const auto l = last.find(m.channel_id); l != last.end() && m.log_time_ns > l->second)
+      max_gap[m.channel_id] = std::max(max_gap[m.channel_id], m.log_time_ns - l->second);
+    last[m.channel_id] = m.log_time_ns;
     t_min = std::min(t_min, m.log_time_ns);
     t_max = std::max(t_max, m.log_time_ns);
   }
@@ -43,15 +46,15 @@ std::string DescribeMcap(const McapContents& c, const std::string& path) {
   } else {
     out += "state:     TRUNCATED: " + c.truncation + "\n";
   }
-  out += "channels:\n";
+  out += Format("%-72s%8s%18s%13s\n", "channels:", "messages", "rate", "largest gap");
   for (const auto& [id, ch] : c.channels) {
     const auto s = c.schemas.find(ch.schema_id);
     const uint64_t n = count.count(id) ? count[id] : 0;
     const double dt = n > 1 ? static_cast<double>(span[id].second - span[id].first) * 1e-9 : 0.0;
-    out += Format("  %-32s %-36s %8llu msgs %9.1f Hz  [%s/%s]\n", ch.topic.c_str(),
+    out += Format("  %-32s %-36s %8llu msgs %9.1f Hz %8.3f s  [%s/%s]\n", ch.topic.c_str(),
                   s == c.schemas.end() ? "(no schema)" : s->second.name.c_str(), static_cast<unsigned long long>(n),
-                  dt > 0 ? static_cast<double>(n - 1) / dt : 0.0, ch.message_encoding.c_str(),
-                  s == c.schemas.end() ? "-" : s->second.encoding.c_str());
+                  dt > 0 ? static_cast<double>(n - 1) / dt : 0.0, static_cast<double>(max_gap[id]) * 1e-9,
+                  ch.message_encoding.c_str(), s == c.schemas.end() ? "-" : s->second.encoding.c_str());
   }
   return out;
 }
