@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include <Eigen/Geometry>
 
@@ -11,6 +12,7 @@
 #include "delta/components/allocator_ports.hpp"
 #include "delta/components/state_shape.hpp"
 #include "delta/control/allocation_frame.hpp"
+#include "delta/control/transit_gate.hpp"
 #include "delta/model/contact.hpp"
 
 namespace delta::ground_allocator {
@@ -20,6 +22,20 @@ using namespace std::chrono_literals;
 namespace {
 
 Eigen::Vector3d V3(const std::vector<double>& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+
+// The vectoring state in front of the stage's reason, with the rotors held back in transit.
+std::string StatePrefix(bool vertical, bool widened, bool returning, unsigned in_transit) {
+  std::string s = !vertical   ? "[STANDING"
+                  : widened   ? "[VERTICAL, rotors widened inward"
+                  : returning ? "[VERTICAL, rotors returning outward"
+                              : "[VERTICAL";
+  if (in_transit != 0) s.append("; in transit:");
+  for (int i = 0; i < 32; ++i) {
+    if ((in_transit >> i) & 1u) s.append(" ").append(std::to_string(i + 1));
+  }
+  s.append("] ");
+  return s;
+}
 
 }  // namespace
 
@@ -67,6 +83,12 @@ void GroundAllocatorComponent::Declare(runtime::Declarations& d) {
   manipulation_outward_ = d.Parameter<bool>(
       "manipulation.outward_rotors", false,
       {.description = "in MANIPULATION too, every rotor faces outward near vertical (the rolling constraint)"});
+  // While the rotors are widened, a rotor whose gimbal is still turning to its commanded angle
+  // gets cos(error)^sharpness of its thrust (control/transit_gate.hpp says why). door_open over
+  // seeds 1-24: 8 opened and stood without it, 15 with 10.
+  transit_sharpness_ = d.Parameter<double>(
+      "manipulation.transit_gate_sharpness", 10.0,
+      {.min = 0.0, .max = 100.0, .description = "thrust share cos(gimbal error)^this while widened; 0: no gate"});
   d.Step("allocate", [this](const runtime::TickContext& c) { return Tick(c); },
          {.period = kWatchdog, .trigger_input = "state", .trigger_every = 2});
 }
@@ -154,18 +176,15 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   if (last_lambda_.size() != n)
     last_lambda_ = Eigen::VectorXd::Constant(n, kin_->mass_kg * desc_->gravity_mps2 / (2.0 * n));
   const auto t0 = std::chrono::steady_clock::now();
-  const allocation::AllocationResult r = allocator_->Solve(problem, last_lambda_, phi);
+  allocation::AllocationResult r = allocator_->Solve(problem, last_lambda_, phi);
   const double solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   const allocation::GroundCheck check = allocation::CheckGroundSolution(problem, r.lambda, r.phi);
-  if (r.ok) last_lambda_ = r.lambda;
+  if (r.ok) last_lambda_ = r.lambda;  // the warm start: the allocation, not the gated command
+  const unsigned in_transit = widened ? control::GateThrustInTransit(r.phi, phi, transit_sharpness_(), r.lambda) : 0u;
   msg::ActuatorCommand c;
   msg::AllocatorDiagnostics dg;
   components::ToMessages(r, delta_msg_ALLOC_GROUND, s.header.sample_stamp_ns, solve_us,
-                         !vertical              ? "[STANDING] "
-                         : widened              ? "[VERTICAL, rotors widened inward] "
-                         : outward_.returning() ? "[VERTICAL, rotors returning outward] "
-                                                : "[VERTICAL] ",
-                         c, dg);
+                         StatePrefix(vertical, widened, outward_.returning(), in_transit), c, dg);
   command_->Publish(c);
   for (int k = 0; k < 3; ++k) dg.target_wrench[3 + k] = tau_des[k];
   dg.residual_norm = check.moment_residual;  // against the exact model, with the implied contact force

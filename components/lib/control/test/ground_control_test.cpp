@@ -7,6 +7,7 @@
 #include "delta/control/allocation_frame.hpp"
 #include "delta/control/outward_range.hpp"
 #include "delta/control/stand_up_profile.hpp"
+#include "delta/control/transit_gate.hpp"
 #include "delta/control/vectoring_state.hpp"
 
 namespace delta::control {
@@ -155,6 +156,26 @@ TEST(OutwardRangeTest, WidenedWhileManipulatingAndBroughtBackAtItsRate) {
   for (int k = 0; k < 100; ++k) range.Update(false, after, 0.01, lo, hi);
   EXPECT_NEAR(lo[1], 2 * M_PI, 1e-12);
   EXPECT_FALSE(range.returning());
+}
+
+TEST(TransitGateTest, FullThrustOnTargetNoneHalfATurnAwayOnAnyWinding) {
+  EXPECT_DOUBLE_EQ(TransitShare(0.0, 10.0), 1.0);
+  EXPECT_GT(TransitShare(0.1, 10.0), 0.95);
+  EXPECT_NEAR(TransitShare(0.37, 10.0), 0.5, 0.03);
+  EXPECT_LT(TransitShare(1.1, 10.0), 0.01);
+  EXPECT_DOUBLE_EQ(TransitShare(M_PI, 10.0), 0.0);  // the far side: would push the wrong way
+  EXPECT_NEAR(TransitShare(2.0 * M_PI + 0.05, 10.0), TransitShare(0.05, 10.0), 1e-12);  // a whole turn is no error
+  EXPECT_DOUBLE_EQ(TransitShare(2.5, 0.0), 1.0);                                        // sharpness 0: no gate
+  // The flip door_open showed: rotor 2 commanded from 1.53 to 4.66 rad at 11 N is held off,
+  // the others (on target) keep their thrust; the gated rotor is named.
+  Eigen::VectorXd thrust(3), commanded(3), measured(3);
+  thrust << 7.7, 11.0, 0.9;
+  commanded << 1.65, 4.66, -0.74;
+  measured << 1.63, 1.53, -0.74;
+  EXPECT_EQ(GateThrustInTransit(commanded, measured, 10.0, thrust), 0b010u);
+  EXPECT_NEAR(thrust[0], 7.7, 0.02);
+  EXPECT_LT(thrust[1], 1e-6);
+  EXPECT_DOUBLE_EQ(thrust[2], 0.9);
 }
 
 }  // namespace

@@ -47,7 +47,7 @@ class GroundAllocatorComponent final : public runtime::Component {
   runtime::OutputPort<msg::AllocatorDiagnostics>* diagnostics_ = nullptr;
   runtime::Param<std::string> robot_;
   runtime::Param<std::vector<double>> att_p_, att_i_, att_d_, manip_i_;
-  runtime::Param<double> w_thrust_, w_torque_, w_phi_, vertical_threshold_, vertical_hysteresis_;
+  runtime::Param<double> w_thrust_, w_torque_, w_phi_, vertical_threshold_, vertical_hysteresis_, transit_sharpness_;
   runtime::Param<bool> manipulation_outward_;
   control::OutwardRange outward_;
 
