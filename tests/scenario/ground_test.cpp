@@ -208,5 +208,19 @@ TEST(JoystickButtonScenario, ARecordedStreamPressesTheButton) {
   EXPECT_TRUE(m.Flag("friction_in_cone")) << m.text();
 }
 
+// The paper's door through a recorded PS4 stream (tests/data/joystick/ps4_kernel_door.txt): the
+// same approach, the robot turned left and the end effector forward past the handle, then the
+// right stick turns the whole robot against the handle until the door slides to its stop. Known
+// limit (README): open loop, the stream cannot let go at the breakaway as door_open's operator
+// does, and the robot is lost in the swing after it; what is asserted is what works.
+TEST(JoystickDoorScenario, ARecordedStreamOpensTheDoor) {
+  const std::string out = TempPath("joystick_door");
+  auto [rc, log] = RunCli({"scenario", "run", "joystick-door", "--container", "--out", out}, 200s);
+  const MetricsFile m(out + "/metrics.json");
+  EXPECT_EQ(m.Number("requests_refused"), 0.0) << m.text();
+  EXPECT_TRUE(m.Flag("door_open")) << m.text() << log;
+  EXPECT_GE(m.Number("door_travel_m"), 0.5) << m.text();
+}
+
 }  // namespace
 }  // namespace delta::testing

@@ -40,7 +40,7 @@ void AddRunFlags(CLI::App& app, RunFlags& f) {
   app.add_option("--scene", f.options.scene, "manipulation: the twin's props from this YAML scene (config/scenes/)")
       ->check(CLI::ExistingFile);
   app.add_option("--stream", f.options.stream,
-                 "joystick-reach|joystick-button: a recorded joystick stream (tests/data/joystick/)")
+                 "joystick-reach|joystick-button|joystick-door: a recorded joystick stream (tests/data/joystick/)")
       ->check(CLI::ExistingFile);
   app.add_flag("--record", f.options.record,
                "every registered topic into OUT/NAME.mcap (delta record --info reads it)");

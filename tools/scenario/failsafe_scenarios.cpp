@@ -102,6 +102,7 @@ ScenarioResult Dispatch(const std::string& cli_name, const runtime::DdsConfig& d
   if (name == "door_open") return RunDoorOpen(dds, out, opt);
   if (name == "joystick_reach") return RunJoystickReach(dds, out, opt);
   if (name == "joystick_button") return RunJoystickButton(dds, out, opt);
+  if (name == "joystick_door") return RunJoystickDoor(dds, out, opt);
   throw runtime::ConfigError("unknown scenario '" + cli_name + "' (available: " + std::string(kScenarioNames) + ")");
 }
 

@@ -52,6 +52,7 @@ ScenarioResult RunButtonPush(const runtime::DdsConfig& dds, const std::string& o
 ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 ScenarioResult RunJoystickReach(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 ScenarioResult RunJoystickButton(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
+ScenarioResult RunJoystickDoor(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Failsafe scenarios (failsafe_scenarios.cpp): failsafe_mocap_loss.
 ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Ground scenarios (ground_scenarios.cpp): stand_up.
