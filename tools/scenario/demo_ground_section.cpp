@@ -134,9 +134,10 @@ void WriteDoorOpen(GroundReport& g) {
       "config/scenes/door_open.yaml)",
       {&d});
   const auto& m = d.metrics;
-  r << "A known limit, reported here and not counted in the demo's verdict: over seed campaigns the door opens on "
-       "about one seed in three; the others end in ground allocation failures on the reaching shape beside the "
-       "handle or in the friction cone while pushing (README, Manipulation).\n\n";
+  r << "A known limit, reported here and not counted in the demo's verdict: over seed campaigns the door opens and "
+       "the robot stays standing on about half of the seeds (16 of 1-24, 11 of 25-48 in containers); the others end "
+       "in ground allocation failures on the reaching shape beside the handle or in the friction cone while pushing "
+       "(README, Manipulation).\n\n";
   Table(r, {{"door travel [m]", N(m.Number("door_travel_m")), ">= 0.5 (its stop)"},
             {"pushing until open [s]", N(m.Number("push_time_s")), "-"},
             {"largest force on the handle [N]", N(m.Number("max_contact_force_N")), "7 to move"},
@@ -179,6 +180,23 @@ void WriteJoystickButton(GroundReport& g) {
             {"links' plane tilt, least [rad]", N(m.Number("min_plane_tilt_rad")), ">= 1.37 (standing)"}});
   report::Timing(r, m);
   r << "![joystick_button](joystick_button/joystick_button.png)\n\n";
+}
+
+void WriteJoystickDoor(GroundReport& g) {
+  std::ostream& r = g.r;
+  // A known limit (README): reported, not counted in the demo's verdict.
+  const auto j = g.Run("joystick_door", false, /*counted=*/false);
+  g.Heading("joystick_door (the door opened through a recorded PS4 stream, tests/data/joystick/ps4_kernel_door.txt)",
+            {&j});
+  const auto& m = j.metrics;
+  r << "A known limit, reported here and not counted in the demo's verdict: the stream opens the door to its stop "
+       "(12 of seeds 1-12), but open loop it cannot let go at the breakaway as door_open's operator does, and the "
+       "robot is lost in the swing after it (README, Manipulation).\n\n";
+  Table(r, {{"requests of the stream", m.Raw("requests"), "all accepted"},
+            {"door travel [m]", N(m.Number("door_travel_m")), ">= 0.5 (its stop)"},
+            {"links' plane tilt, least [rad]", N(m.Number("min_plane_tilt_rad")), ">= 1.37 (standing)"}});
+  report::Timing(r, m);
+  r << "![joystick_door](joystick_door/joystick_door.png)\n\n";
 }
 
 void WriteAirGround(GroundReport& g) {
@@ -234,6 +252,7 @@ bool WriteGroundSection(std::ostream& r, const runtime::DdsConfig& dds, const st
   WriteDoorOpen(g);
   WriteJoystickReach(g);
   WriteJoystickButton(g);
+  WriteJoystickDoor(g);
   const bool ratio_ok = WriteEnergyComparison(r, out, circle_energy_per_m_J, rolling_energy);
   return g.all && ratio_ok;
 }
