@@ -29,11 +29,15 @@ constexpr double kTailS = 3.0;  // watched after the stream's last record
 
 // One prop experiment by recorded stream: what differs between them.
 struct JoystickProp {
-  const char* scenario;                                    // run name
-  const char* scene;                                       // config/scenes/
-  const char* stream;                                      // tests/data/joystick/
-  const char* prop;                                        // the scene's prop
-  std::vector<std::pair<std::string, std::string>> edits;  // of the bringup copy
+  const char* scenario;                                         // run name
+  const char* scene;                                            // config/scenes/
+  const char* stream;                                           // tests/data/joystick/
+  const char* prop;                                             // the scene's prop
+  std::vector<std::pair<std::string, std::string>> edits = {};  // of the bringup copy
+  const char* worked_metric;                                    // true once the prop worked
+  const char* travel_metric;                                    // its largest travel, m
+  std::string (*not_worked)(const PropLog&);                    // the failure when it did not
+  std::string (*outcome)(const PropLog&);                       // the summary's figures
 };
 
 struct StreamRun {
@@ -70,83 +74,82 @@ StreamRun PlayAtProp(GroundRun& g, ManipulationMission& mm, const JoystickProp& 
   return r;
 }
 
-// The common end: in LOCOMOTION, standing and inside the cone, the failure named.
-void Judge(GroundRun& g, const ManipulationMission& mm, StreamRun& r) {
+ScenarioResult RunJoystickProp(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt,
+                               const JoystickProp& jp) {
+  const ScenarioOptions o = WithScene(opt, jp.scene);
+  GroundRun g(dds, out, jp.scenario, o, jp.edits, "", ManipulationBringup(o));
+  ManipulationMission mm(g);
+  StreamRun r = PlayAtProp(g, mm, jp, o);
+  g.recorder.Record(false);
+  const bool worked = !std::isnan(r.prop.first_active_s);
+  if (r.ok && !worked) r.ok = false, r.why = jp.not_worked(r.prop);
   if (r.ok && g.session.mode().motion_mode != delta_msg_MM_LOCOMOTION)
     r.ok = false, r.why = "the run did not end in LOCOMOTION";
   const ManipulationOutcome outcome = SetManipulationOutcome(g, mm, r.prop, r.ok, r.why);
   g.result.passed = r.ok && outcome.standing && outcome.in_cone;
-}
-
-void Finish(GroundRun& g, const StreamRun& r) {
+  auto& m = g.result.metrics;
+  m.Set(jp.worked_metric, worked);
+  m.Set(jp.travel_metric, r.prop.max_travel_m);
+  m.Set("time_to_complete_s", r.prop.first_active_s);
+  g.result.summary = std::string(jp.scenario) + ": " + (r.ok ? "completed" : "not completed") + "; " +
+                     jp.outcome(r.prop) + ", plane tilt >= " + std::to_string(mm.min_tilt_rad()).substr(0, 5) +
+                     " rad; " + r.requests;
   g.Finish();
   g.result.failure = g.result.passed ? std::string() : (r.why.empty() ? "tilt or friction out of bounds" : r.why);
+  return g.result;
 }
 
 }  // namespace
 
 ScenarioResult RunJoystickButton(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
-  const JoystickProp jp{"joystick_button", "button_push.yaml", "ps4_kernel_button.txt", "button", {}};
-  const ScenarioOptions o = WithScene(opt, jp.scene);
-  GroundRun g(dds, out, jp.scenario, o, jp.edits, "", ManipulationBringup(o));
-  ManipulationMission mm(g);
-  StreamRun r = PlayAtProp(g, mm, jp, o);
-  g.recorder.Record(false);
-  const PropLog& button = r.prop;
-  if (r.ok && std::isnan(button.first_active_s)) {
-    char b[160];
-    std::snprintf(b, sizeof b, "button not pressed (pushed in %.1f mm at most, %.1f N)", 1e3 * button.max_travel_m,
-                  button.max_force_N);
-    r.ok = false, r.why = b;
-  }
-  Judge(g, mm, r);
-  auto& m = g.result.metrics;
-  m.Set("pressed", !std::isnan(button.first_active_s));
-  m.Set("max_travel_m", button.max_travel_m);
-  m.Set("time_to_complete_s", button.first_active_s);
-  char b[320];
-  std::snprintf(b, sizeof b,
-                "joystick_button: %s; pressed %.1f mm in (at %.1f s), force <= %.1f N, plane tilt >= %.3f rad; %s",
-                r.ok ? "completed" : "not completed", 1e3 * button.max_travel_m, button.first_active_s,
-                button.max_force_N, mm.min_tilt_rad(), r.requests.c_str());
-  g.result.summary = b;
-  Finish(g, r);
-  return g.result;
+  const JoystickProp jp{.scenario = "joystick_button",
+                        .scene = "button_push.yaml",
+                        .stream = "ps4_kernel_button.txt",
+                        .prop = "button",
+                        .worked_metric = "pressed",
+                        .travel_metric = "max_travel_m",
+                        .not_worked =
+                            [](const PropLog& p) {
+                              char b[160];
+                              std::snprintf(b, sizeof b, "button not pressed (pushed in %.1f mm at most, %.1f N)",
+                                            1e3 * p.max_travel_m, p.max_force_N);
+                              return std::string(b);
+                            },
+                        .outcome =
+                            [](const PropLog& p) {
+                              char b[160];
+                              std::snprintf(b, sizeof b, "pressed %.1f mm in (at %.1f s), force <= %.1f N",
+                                            1e3 * p.max_travel_m, p.first_active_s, p.max_force_N);
+                              return std::string(b);
+                            }};
+  return RunJoystickProp(dds, out, opt, jp);
 }
 
 ScenarioResult RunJoystickDoor(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
-  // The push needs the yaw and roll integrals in MANIPULATION, as door_open.
-  const JoystickProp jp{"joystick_door",
-                        "door_open.yaml",
-                        "ps4_kernel_door.txt",
-                        "door",
-                        {{"ground_allocator.gains.manipulation.attitude.i:=[0.1,0.0,0.0]",
-                          "ground_allocator.gains.manipulation.attitude.i:=[6.0,0.0,6.0]"}}};
-  const ScenarioOptions o = WithScene(opt, jp.scene);
-  GroundRun g(dds, out, jp.scenario, o, jp.edits, "", ManipulationBringup(o));
-  ManipulationMission mm(g);
-  StreamRun r = PlayAtProp(g, mm, jp, o);
-  g.recorder.Record(false);
-  const PropLog& door = r.prop;
-  if (r.ok && std::isnan(door.first_active_s)) {
-    char b[160];
-    std::snprintf(b, sizeof b, "door not open (moved %.3f m at most, %.1f N on the handle)", door.max_travel_m,
-                  door.max_force_N);
-    r.ok = false, r.why = b;
-  }
-  Judge(g, mm, r);
-  auto& m = g.result.metrics;
-  m.Set("door_open", !std::isnan(door.first_active_s));
-  m.Set("door_travel_m", door.max_travel_m);
-  m.Set("time_to_complete_s", door.first_active_s);
-  char b[320];
-  std::snprintf(b, sizeof b,
-                "joystick_door: %s; open %.2f m (at %.1f s), handle force <= %.1f N, plane tilt >= %.3f rad; %s",
-                r.ok ? "completed" : "not completed", door.max_travel_m, door.first_active_s, door.max_force_N,
-                mm.min_tilt_rad(), r.requests.c_str());
-  g.result.summary = b;
-  Finish(g, r);
-  return g.result;
+  const JoystickProp jp{.scenario = "joystick_door",
+                        .scene = "door_open.yaml",
+                        .stream = "ps4_kernel_door.txt",
+                        .prop = "door",
+                        // The push needs the yaw and roll integrals in MANIPULATION, as door_open.
+                        .edits = {{"ground_allocator.gains.manipulation.attitude.i:=[0.1,0.0,0.0]",
+                                   "ground_allocator.gains.manipulation.attitude.i:=[6.0,0.0,6.0]"}},
+                        .worked_metric = "door_open",
+                        .travel_metric = "door_travel_m",
+                        .not_worked =
+                            [](const PropLog& p) {
+                              char b[160];
+                              std::snprintf(b, sizeof b, "door not open (moved %.3f m at most, %.1f N on the handle)",
+                                            p.max_travel_m, p.max_force_N);
+                              return std::string(b);
+                            },
+                        .outcome =
+                            [](const PropLog& p) {
+                              char b[160];
+                              std::snprintf(b, sizeof b, "open %.2f m (at %.1f s), handle force <= %.1f N",
+                                            p.max_travel_m, p.first_active_s, p.max_force_N);
+                              return std::string(b);
+                            }};
+  return RunJoystickProp(dds, out, opt, jp);
 }
 
 }  // namespace delta::tools
