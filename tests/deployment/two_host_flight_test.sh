@@ -152,7 +152,17 @@ wait_state "$HO" "$WORK/ground.xml" FS_ARM_OFF 10 || fail "the host side did not
 echo "13 s pull: landed on the teleop failsafe and disarmed onboard, lost on the host side, found again $((SECONDS - back)) s after the link returned"
 
 # On the ground: arm and stand up across the link, roll with the pad's stick, pull the cable.
-ip netns exec "$HO" "$BIN/delta" cmd arm "${OPS[@]}" >> "$WORK/cmd.log" 2>&1 || fail "arm for the ground phase refused"
+# A new participant right after the link's return may go unanswered while the onboard side is
+# still rediscovering the host (its leases of the host's participants ran out during the pull):
+# as an operator would, ask again while the robot is still disarmed, up to three times.
+armed_ok=0
+for try in 1 2 3; do
+  if ip netns exec "$HO" "$BIN/delta" cmd arm "${OPS[@]}" >> "$WORK/cmd.log" 2>&1; then armed_ok=1; break; fi
+  tail -1 "$WORK/cmd.log" | grep -q "no answer" || break
+  [ "$(state "$HO" "$WORK/ground.xml")" = FS_ARM_OFF ] || break
+  echo "arm for the ground phase: no answer (try $try), asking again"
+done
+[ "$armed_ok" = 1 ] || fail "arm for the ground phase refused"
 wait_state "$HO" "$WORK/ground.xml" FS_ARM_ON 10 || fail "not ARM_ON for the ground phase"
 ip netns exec "$HO" "$BIN/delta" cmd stand "${OPS[@]}" >> "$WORK/cmd.log" 2>&1 || fail "stand across the link refused"
 wait_gmode "$HO" "$WORK/ground.xml" GM_STANDING 40 || fail "not standing 40 s after the stand request"

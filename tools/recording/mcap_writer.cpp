@@ -26,6 +26,16 @@ void PutSchema(ByteWriter& w, uint16_t id, const std::string& name, const std::s
   w.FinishRecord(at);
 }
 
+// A map<uint16, uint64> as MCAP lays it out: its byte length, then (key, value) pairs (the chunk
+// index's message index offsets, the statistics' per-channel counts).
+void PutChannelMap(ByteWriter& w, const std::map<uint16_t, uint64_t>& m) {
+  w.Put<uint32_t>(static_cast<uint32_t>(m.size() * (sizeof(uint16_t) + sizeof(uint64_t))));
+  for (const auto& [channel, value] : m) {
+    w.Put<uint16_t>(channel);
+    w.Put<uint64_t>(value);
+  }
+}
+
 void PutChannel(ByteWriter& w, uint16_t id, uint16_t schema_id, const std::string& topic, const std::string& encoding,
                 const std::map<std::string, std::string>& metadata) {
   const size_t at = w.BeginRecord(Op::kChannel);
@@ -187,11 +197,7 @@ void McapWriter::Close() {
       w.Put<uint64_t>(c.end_ns);
       w.Put<uint64_t>(c.offset);
       w.Put<uint64_t>(c.length);
-      w.Put<uint32_t>(static_cast<uint32_t>(c.message_index_offsets.size() * 10));
-      for (const auto& [channel, off] : c.message_index_offsets) {
-        w.Put<uint16_t>(channel);
-        w.Put<uint64_t>(off);
-      }
+      PutChannelMap(w, c.message_index_offsets);
       w.Put<uint64_t>(c.message_index_length);
       w.PutString("");
       w.Put<uint64_t>(c.size);  // compressed size: the same, uncompressed
@@ -209,11 +215,7 @@ void McapWriter::Close() {
     w.Put<uint32_t>(static_cast<uint32_t>(chunk_indexes_.size()));
     w.Put<uint64_t>(start_ns_);
     w.Put<uint64_t>(end_ns_);
-    w.Put<uint32_t>(static_cast<uint32_t>(channel_counts_.size() * 10));
-    for (const auto& [channel, n] : channel_counts_) {
-      w.Put<uint16_t>(channel);
-      w.Put<uint64_t>(n);
-    }
+    PutChannelMap(w, channel_counts_);
     w.FinishRecord(sat);
   });
   const uint64_t summary_offset_start = offset_ + w.size();
