@@ -153,18 +153,25 @@ echo "13 s pull: landed on the teleop failsafe and disarmed onboard, lost on the
 
 # On the ground: arm and stand up across the link, roll with the pad's stick, pull the cable.
 # A new participant right after the link's return may go unanswered while the onboard side is
-# still rediscovering the host (its leases of the host's participants ran out during the pull):
-# as an operator would, ask again while the robot is still disarmed, up to three times.
-armed_ok=0
-for try in 1 2 3; do
-  if ip netns exec "$HO" "$BIN/delta" cmd arm "${OPS[@]}" >> "$WORK/cmd.log" 2>&1; then armed_ok=1; break; fi
-  tail -1 "$WORK/cmd.log" | grep -q "no answer" || break
-  [ "$(state "$HO" "$WORK/ground.xml")" = FS_ARM_OFF ] || break
-  echo "arm for the ground phase: no answer (try $try), asking again"
-done
-[ "$armed_ok" = 1 ] || fail "arm for the ground phase refused"
+# still rediscovering the host (its leases of the host's participants ran out during the pull;
+# CI, two tests at a time: "no answer within 3.0 s" for the arm, once for the stand): as an
+# operator would, ask again, up to three times, only while the robot is not yet where the
+# request takes it.
+ask_ground() {  # VERB CHECK_CMD...: the request, and what says it has taken effect
+  local verb=$1; shift
+  for try in 1 2 3; do
+    ip netns exec "$HO" "$BIN/delta" cmd "$verb" "${OPS[@]}" >> "$WORK/cmd.log" 2>&1 && return 0
+    tail -1 "$WORK/cmd.log" | grep -q "no answer" || return 1
+    "$@" && return 0
+    echo "$verb for the ground phase: no answer (try $try), asking again"
+  done
+  return 1
+}
+is_armed() { [ "$(state "$HO" "$WORK/ground.xml")" = FS_ARM_ON ]; }
+is_standing() { case "$(gmode "$HO" "$WORK/ground.xml")" in GM_STANDING | GM_ROLLING) return 0 ;; esac; return 1; }
+ask_ground arm is_armed || fail "arm for the ground phase refused"
 wait_state "$HO" "$WORK/ground.xml" FS_ARM_ON 10 || fail "not ARM_ON for the ground phase"
-ip netns exec "$HO" "$BIN/delta" cmd stand "${OPS[@]}" >> "$WORK/cmd.log" 2>&1 || fail "stand across the link refused"
+ask_ground stand is_standing || fail "stand across the link refused"
 wait_gmode "$HO" "$WORK/ground.xml" GM_STANDING 40 || fail "not standing 40 s after the stand request"
 touch "$WORK/stick"
 wait_gmode "$HO" "$WORK/ground.xml" GM_ROLLING 10 || fail "the pad's stick did not roll the standing robot"
