@@ -3,10 +3,8 @@
 // or refused with the reason).
 #include <algorithm>
 #include <cctype>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -79,11 +77,7 @@ int SendAndAwait(const Args& a, const std::string& verb, delta_msg_ModeCommandKi
     std::fprintf(stderr, "delta cmd: no mode supervisor on domain %d\n", p.config().domain_id);
     return 1;
   }
-  // The latched mode state arriving shows that the supervisor has discovered this participant;
-  // a request written before that can be dropped by a supervisor that does not know its writer
-  // yet (seen right after a link's return). Without it, the answer's wait below says so.
-  msg::ModeState seen{};
-  while (!state.TakeLatest(seen) && !deadline.passed()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  AwaitDiscovered(state, deadline);
   const msg::ModeCommand c =
       MakeModeCommand(kind, values, "cli", static_cast<uint32_t>(getpid()) * 100u + static_cast<uint32_t>(kind));
   w.Write(c);

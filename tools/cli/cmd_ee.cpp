@@ -47,6 +47,7 @@ int CmdEe(int argc, char** argv) {
     std::fprintf(stderr, "delta ee: no IK/teleop component on domain %d\n", p.config().domain_id);
     return 1;
   }
+  AwaitDiscovered(status, deadline);
   w.Write(t);
   const auto s = AwaitAnswer(status, deadline, [&](const msg::IkStatus& m) { return m.target_id == t.target_id; });
   if (!s) {

@@ -38,4 +38,13 @@ std::optional<T> AwaitAnswer(const runtime::Reader<T>& r, const Deadline& d, Pre
   return std::nullopt;
 }
 
+// The answering component's latched sample on `r`: its arrival shows that component has
+// discovered this participant, and a request written before it can be dropped by a component
+// that does not know the new writer yet (seen right after a link's return). Nothing by the
+// deadline: the answer's own wait then says so.
+template <class T>
+void AwaitDiscovered(const runtime::Reader<T>& r, const Deadline& d) {
+  AwaitAnswer(r, d, [](const T&) { return true; });
+}
+
 }  // namespace delta::tools

@@ -91,9 +91,10 @@ ScenarioResult RunJoystickProp(const runtime::DdsConfig& dds, const std::string&
   m.Set(jp.worked_metric, worked);
   m.Set(jp.travel_metric, r.prop.max_travel_m);
   m.Set("time_to_complete_s", r.prop.first_active_s);
+  char tilt[48];
+  std::snprintf(tilt, sizeof tilt, ", plane tilt >= %.3f rad; ", mm.min_tilt_rad());
   g.result.summary = std::string(jp.scenario) + ": " + (r.ok ? "completed" : "not completed") + "; " +
-                     jp.outcome(r.prop) + ", plane tilt >= " + std::to_string(mm.min_tilt_rad()).substr(0, 5) +
-                     " rad; " + r.requests;
+                     jp.outcome(r.prop) + tilt + r.requests;
   g.Finish();
   g.result.failure = g.result.passed ? std::string() : (r.why.empty() ? "tilt or friction out of bounds" : r.why);
   return g.result;

@@ -85,7 +85,7 @@ void GroundAllocatorComponent::Declare(runtime::Declarations& d) {
       {.description = "in MANIPULATION too, every rotor faces outward near vertical (the rolling constraint)"});
   // While the rotors are widened, a rotor whose gimbal is still turning to its commanded angle
   // gets cos(error)^sharpness of its thrust (control/transit_gate.hpp says why). door_open over
-  // seeds 1-24: 8 opened and stood without it, 15 with 10.
+  // seeds 1-24: 8 opened and stood without it, 16 with 10.
   transit_sharpness_ = d.Parameter<double>(
       "manipulation.transit_gate_sharpness", 10.0,
       {.min = 0.0, .max = 100.0, .description = "thrust share cos(gimbal error)^this while widened; 0: no gate"});
