@@ -20,11 +20,20 @@ class Deadline {
   std::chrono::steady_clock::time_point end_;
 };
 
-// True when `w` has matched a reader before the deadline.
+// True when `w` has matched a reader before the deadline. The first match is usually not the
+// only reader: once it is there, the count must hold still for 100 ms (within the deadline), so
+// that a recorder beside the supervisor has matched too and records the request (a two-host run
+// recorded 2 of its 4 requests when the supervisor across the link matched first).
 template <class W>
 bool WaitMatched(const W& w, const Deadline& d) {
   while (w.matched() == 0 && !d.passed()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  return w.matched() > 0;
+  auto count = w.matched();
+  for (auto still = std::chrono::steady_clock::now();
+       count > 0 && !d.passed() && std::chrono::steady_clock::now() - still < std::chrono::milliseconds(100);) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (w.matched() != count) count = w.matched(), still = std::chrono::steady_clock::now();
+  }
+  return count > 0;
 }
 
 // The first sample of `r` for which `answers` holds, or nothing by the deadline.

@@ -17,6 +17,7 @@ add_library(delta_scenario STATIC
   flight_mission.cpp
   flight_recorder.cpp
   flight_scenarios.cpp
+  grasp_flight_scenario.cpp
   joystick_prop_scenarios.cpp
   joystick_reach_scenario.cpp
   ground_mission.cpp

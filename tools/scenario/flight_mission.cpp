@@ -47,6 +47,18 @@ void Hold(ScenarioSession& s, FlightRecorder& rec, double seconds) {
   });
 }
 
+bool WaitJoints(ScenarioSession& s, FlightRecorder& rec, const std::vector<double>& q, double timeout_s) {
+  bool reached = false;
+  s.RunFor(timeout_s, [&](double t) {
+    rec.Pump(t);
+    const auto now = s.joints();
+    reached = now.size() == q.size();
+    for (size_t j = 0; reached && j < q.size(); ++j) reached = std::abs(now[j] - q[j]) < 0.03;
+    return !reached;
+  });
+  return reached;
+}
+
 void CommonMetrics(ScenarioSession& s, const FlightRecorder& rec, Metrics& m) {
   const msg::BoardStatus bs = s.board_status();
   const double wall = s.wall_seconds();

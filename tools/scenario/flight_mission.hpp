@@ -2,6 +2,7 @@
 // Steps shared by the flight scenarios: take off through the supervisor, land, and the metrics
 // block every scenario's metrics.json carries (seed, timing, allocation and chain latency).
 #include <string>
+#include <vector>
 
 #include "scenario/flight_recorder.hpp"
 #include "scenario/scenario_metrics.hpp"
@@ -16,6 +17,8 @@ bool TakeOff(ScenarioSession& s, FlightRecorder& rec, Eigen::Vector3d* takeoff_f
 bool Land(ScenarioSession& s, FlightRecorder& rec, std::string* why);
 // Hovers for `seconds` at `ref`, pumping `rec`.
 void Hold(ScenarioSession& s, FlightRecorder& rec, double seconds);
+// Waits until every joint is within 0.03 rad of `q` (the servos slew at their rate limit).
+bool WaitJoints(ScenarioSession& s, FlightRecorder& rec, const std::vector<double>& q, double timeout_s);
 // seed, sim/wall seconds, real-time factor, allocation_p99_us, chain_latency_{p50,p99}_us.
 void CommonMetrics(ScenarioSession& s, const FlightRecorder& rec, Metrics& m);
 // The block every flight mission reports: scenario, landed, pos_rms_m, pos_max_m, att_rms_rad,

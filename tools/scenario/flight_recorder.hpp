@@ -64,6 +64,7 @@ class FlightRecorder {
   const std::vector<HandOver>& handovers() const { return handovers_; }
   const GroundConstraintStats& ground_constraints() const { return ground_; }
   const EnvelopeStats& envelope() const { return envelope_.stats(); }
+  const msg::ActuatorCommand& last_command() const { return last_cmd_; }  // the board's latest
 
  private:
   ScenarioSession& session_;

@@ -7,70 +7,19 @@
 //                     the standard shape before landing), at the servos' rate limit.
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 #include "scenario/flight_mission.hpp"
+#include "scenario/flight_run.hpp"
 #include "scenario/scenario_result.hpp"
 
 namespace delta::tools {
 
 namespace {
 
-constexpr double kMaxThrustN = 26.5;  // per rotor, config/robot_delta.yaml
-
-struct FlightRun {
-  FlightRun(const runtime::DdsConfig& dds, const std::string& out, const std::string& name, const ScenarioOptions& opt,
-            double duration_s)
-      : dir(out),
-        session(dds, {opt.seed,
-                      opt.lockstep ? 10 * duration_s : duration_s,
-                      TwinEnvironment(opt),
-                      opt.lockstep,
-                      opt.container,
-                      opt.bringup,
-                      false,
-                      {},
-                      "",
-                      opt.record_file}),
-        recorder(session, out + "/" + name + ".csv") {
-    result.name = name;
-  }
-  // Finishes: common metrics, metrics.json, plots; `failure` empty means the mission completed.
-  ScenarioResult Finish(const std::string& out, const std::string& failure) {
-    result.failure = failure;
-    result.metrics.Set("completed", failure.empty());
-    if (!failure.empty()) result.metrics.Set("failure", failure);
-    CommonMetrics(session, recorder, result.metrics);
-    recorder.FlushCsv();
-    result.metrics.Set("plotted", PlotScenario(out, result.name));
-    result.metrics.WriteJson(out + "/metrics.json");
-    return std::move(result);
-  }
-  struct OutDir {
-    explicit OutDir(const std::string& d) { std::filesystem::create_directories(d); }
-  } dir;
-  ScenarioSession session;
-  FlightRecorder recorder;
-  ScenarioResult result;
-};
-
 std::string Vec(const Eigen::Vector3d& v) {
   char b[96];
   std::snprintf(b, sizeof b, "[%.4f, %.4f, %.4f]", v.x(), v.y(), v.z());
   return b;
-}
-
-// Waits until every joint is within 0.03 rad of `q` (the servos slew at their rate limit).
-bool WaitJoints(ScenarioSession& s, FlightRecorder& rec, const std::vector<double>& q, double timeout_s) {
-  bool reached = false;
-  s.RunFor(timeout_s, [&](double t) {
-    rec.Pump(t);
-    const auto now = s.joints();
-    reached = now.size() == q.size();
-    for (size_t j = 0; reached && j < q.size(); ++j) reached = std::abs(now[j] - q[j]) < 0.03;
-    return !reached;
-  });
-  return reached;
 }
 
 }  // namespace

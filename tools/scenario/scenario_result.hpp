@@ -53,6 +53,8 @@ ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out
 ScenarioResult RunJoystickReach(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 ScenarioResult RunJoystickButton(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 ScenarioResult RunJoystickDoor(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
+// grasp_flight_scenario.cpp: the paper's grasping flight with the 200 g box.
+ScenarioResult RunGraspFlight(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Failsafe scenarios (failsafe_scenarios.cpp): failsafe_mocap_loss.
 ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Ground scenarios (ground_scenarios.cpp): stand_up.

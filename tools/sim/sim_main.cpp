@@ -2,6 +2,7 @@
 // description, the emulated Spinal board behind a pty (connect the bridge to the printed path or
 // to --link), motion capture published on DDS. Real-time pacing by --speed (1 = real time,
 // 0 = as fast as possible); the achieved real-time factor is reported at the end.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -94,6 +95,11 @@ sim::MjcfOptions MjcfFrom(const std::optional<sim::Scene>& scene, const sim::Per
   if (scene) {
     mjcf.extra_worldbody_xml = sim::SceneMjcf(*scene, p.start_xy, p.start_yaw_rad);
     mjcf.extra_equality_xml = sim::SceneEqualityMjcf(*scene);
+    // A box is held in a steady squeeze, where MuJoCo's soft friction creeps (measured: the
+    // paper's box turned 0.03 rad/s in the grip, far inside its friction cone).
+    if (std::any_of(scene->props.begin(), scene->props.end(),
+                    [](const auto& p) { return p.kind == sim::PropKind::kBox; }))
+      mjcf.noslip_iterations = 10;
   }
   return mjcf;
 }
@@ -343,6 +349,7 @@ class SimLoop {
       std::snprintf(o.kind, sizeof o.kind, "%s", sim::PropKindName(r.kind));
       o.travel_m = r.travel_m;
       o.velocity_mps = r.velocity_mps;
+      o.turn_rad = r.turn_rad;
       for (int k = 0; k < 3; ++k) o.p_W_m[k] = r.p_W[k], o.axis_W[k] = r.axis_W[k];
       o.facing_yaw_rad = r.facing_rad;
       o.robot_force_N = r.robot_force_N;

@@ -131,6 +131,8 @@ bool FlightAllocatorComponent::TakeReference(const runtime::TickContext& ctx, co
     ref.v_W = Eigen::Map<const Eigen::Vector3d>(sp.v_WC_mps);
     ref.a_W = Eigen::Map<const Eigen::Vector3d>(sp.a_WC_mps2);
     ref.yaw = sp.yaw_valid ? sp.yaw_rad : 0.0;
+    ref.yaw_rate = sp.yaw_valid ? sp.yaw_rate_ff_radps : 0.0;
+    ref.yaw_acc = sp.yaw_valid ? sp.yaw_acc_ff_radps2 : 0.0;
   } else {
     // Not in control (no flight setpoint: on the ground, ground modes, or no supervisor). Nothing
     // is integrated, so that the floor's reaction never winds the integrators up; with a

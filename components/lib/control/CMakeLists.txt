@@ -14,5 +14,5 @@ target_include_directories(delta_control PUBLIC include)
 target_link_libraries(delta_control PUBLIC Eigen3::Eigen delta_model)
 
 delta_add_gtest(control_tests LABEL unit
-  SOURCES test/flight_envelope_test.cpp test/ground_control_test.cpp test/ground_attitude_control_test.cpp
+  SOURCES test/flight_control_test.cpp test/flight_envelope_test.cpp test/ground_control_test.cpp test/ground_attitude_control_test.cpp
   LIBS delta_control)

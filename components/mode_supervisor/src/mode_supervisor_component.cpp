@@ -85,7 +85,7 @@ void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
   grasp_timeout_s_ = d.Parameter<double>(
       "grasp.timeout_s", 6.0, {.unit = "s", .min = 0.5, .max = 60.0, .description = "closing longer fails the grasp"});
   grasp_squeeze_m_ = d.Parameter<double>(
-      "grasp.squeeze_m", 0.02,
+      "grasp.squeeze_m", 0.05,
       {.unit = "m", .min = 0.0, .max = 0.2, .description = "a grasp by width closes the links this much narrower"});
   robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT,
                                     {.description = "robot description YAML (joint count and limits)"});

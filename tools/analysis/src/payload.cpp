@@ -28,11 +28,14 @@ PayloadSweep Sweep(const model::RobotDescription& d, double grasp_mu, std::ofstr
   PayloadSweep out;
   double time_sum = 0.0;  // every check of the bisections, feasible or not
   int solve_count = 0;
+  // From the links in line to the shape that closes them on a 5 cm object.
+  std::string why;
+  const double q_max = (*model::EqualJointsForGap(d, 0.05, &why))[0];
   for (int s = 0; s <= 40; ++s) {
-    const double q = 1.9 * s / 40.0;
+    const double q = q_max * s / 40.0;
     model::Kinematics k(d);
     ComputeKinematics(d, k, Eigen::VectorXd::Constant(n - 1, q), Eigen::VectorXd::Zero(n));
-    const double width = (model::LastLinkEnd(d, k) - model::FirstLinkEnd(k)).norm();
+    const double width = (model::LastGraspFace(d, k) - model::FirstGraspFace(d, k)).norm();
     int solves = 0;
     const auto t0 = std::chrono::steady_clock::now();
     const double lo = allocation::MaxGraspPayloadKg(d, k, alloc, grasp_mu, &solves);

@@ -77,7 +77,8 @@ std::string BuildMjcf(const model::RobotDescription& d, const MjcfOptions& o) {
   x << "<mujoco model=\"" << d.name << "\">\n"
     << "  <compiler angle=\"radian\" autolimits=\"true\"/>\n"
     << "  <option timestep=\"" << o.timestep_s
-    << "\" integrator=\"implicit\" cone=\"elliptic\" impratio=\"10\" gravity=\"0 0 " << -d.gravity_mps2 << "\"/>\n"
+    << "\" integrator=\"implicit\" cone=\"elliptic\" impratio=\"10\" noslip_iterations=\"" << o.noslip_iterations
+    << "\" gravity=\"0 0 " << -d.gravity_mps2 << "\"/>\n"
     << "  <size nconmax=\"50\" njmax=\"200\"/>\n  <asset>\n";
   for (int i = 0; i < n; ++i)
     x << "    <mesh name=\"arc" << i + 1 << "\" vertex=\"" << ArcMesh(d.links[static_cast<size_t>(i)], o) << "\"/>\n";

@@ -20,6 +20,9 @@ struct MjcfOptions {
   double arc_depth_m = 0.03;
   double arc_width_m = 0.01;
   double initial_height_m = 0.6;  // baselink origin above the ground
+  // MuJoCo's noslip post-solver (0: off, as the flight and ground missions were tuned): its soft
+  // friction otherwise lets a squeezed object creep in a steady grip.
+  int noslip_iterations = 0;
   // Scenario hook: MJCF elements inserted into <worldbody> (objects such as a button, a slide
   // door, a box or a ladder), and into <asset>.
   std::string extra_worldbody_xml;

@@ -5,10 +5,13 @@
 
 #include <Eigen/Geometry>
 
+#include "twin/mjcf_builder.hpp"
+
 namespace delta::sim {
 
 PropMonitor::PropMonitor(const Twin& twin, const Scene& scene, double start_yaw_rad) {
   const mjModel* m = twin.model();
+  link_one_ = mj_name2id(m, mjOBJ_BODY, LinkBodyName(0).c_str());
   for (const auto& p : scene.props) {
     const int joint = mj_name2id(m, mjOBJ_JOINT, PropJointName(p).c_str());
     const int body = mj_name2id(m, mjOBJ_BODY, PropBodyName(p).c_str());
@@ -19,16 +22,38 @@ PropMonitor::PropMonitor(const Twin& twin, const Scene& scene, double start_yaw_
   }
 }
 
-std::vector<PropReading> PropMonitor::Read(Twin& twin) const {
+Eigen::Isometry3d PropMonitor::InLinkOne(Twin& twin, int body) const {
+  const mjData* d = twin.data();
+  auto pose = [&](int b) {
+    Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+    x.linear() = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * b);
+    x.translation() = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * b);
+    return x;
+  };
+  return pose(link_one_).inverse() * pose(body);
+}
+
+std::vector<PropReading> PropMonitor::Read(Twin& twin) {
   const mjModel* m = twin.model();
   mjData* d = twin.data();
   std::vector<PropReading> out;
-  for (const auto& t : props_) {
+  for (auto& t : props_) {
     PropReading r;
     r.name = t.spec.name;
     r.kind = t.spec.kind;
     const bool box = t.spec.kind == PropKind::kBox;
     r.travel_m = box ? (Eigen::Map<const Eigen::Vector3d>(d->qpos + t.qpos) - t.start_W).norm() : d->qpos[t.qpos];
+    if (box) {
+      // The grip: where the box sat on link 1 at the last reading before the let-go.
+      const Eigen::Isometry3d now = InLinkOne(twin, t.body);
+      const bool held = twin.EqualityActive(PropHandName(t.spec));
+      if (held || !t.grip_L1) t.grip_L1 = now;
+      const Eigen::Isometry3d slip = t.grip_L1->inverse() * now;
+      if (!held) {
+        r.travel_m = slip.translation().norm();
+        r.turn_rad = Eigen::AngleAxisd(slip.linear()).angle();
+      }
+    }
     r.velocity_mps = box ? Eigen::Map<const Eigen::Vector3d>(d->qvel + t.dof).norm() : d->qvel[t.dof];
     r.facing_rad = t.facing_rad;
     // Pressed in against the facing direction; opened along F's y (times the side it opens to).

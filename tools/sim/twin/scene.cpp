@@ -156,13 +156,16 @@ void DoorMjcf(const PropSpec& p, std::ostringstream& x) {
 }
 
 // A free body with sponge on its faces: soft contact (solref time constant, as the reference's S1
-// proposes 0.02 s) and the sponge's friction.
+// proposes 0.02 s) and the sponge's friction, torsional too (condim 4): a frame pressed into
+// sponge meets it over a patch (about 2 cm: the torsional coefficient's length), not at a point.
+// Without it the two grasp contacts are a frictionless hinge about the line between them and the
+// box swings (measured: it turned 2.4 rad and fell 0.3 s after the hand let go).
 void BoxMjcf(const PropSpec& p, const std::string& pose, std::ostringstream& x) {
   x << "    <body name=\"" << PropBodyName(p) << "\" " << pose << ">\n"
     << "      <freejoint name=\"" << PropJointName(p) << "\"/>\n"
     << "      <geom name=\"" << p.name << "_geom\" type=\"box\" size=\"" << V(0.5 * p.box_size_m) << "\" mass=\""
-    << p.box_mass_kg << "\" friction=\"" << p.box_friction << " 0.005 0.0001\" solref=\"" << p.sponge_time_constant_s
-    << " 1\" solimp=\"0.9 0.95 0.001\" rgba=\"0.9 0.75 0.3 1\"/>\n"
+    << p.box_mass_kg << "\" condim=\"4\" friction=\"" << p.box_friction << " 0.02 0.0001\" solref=\""
+    << p.sponge_time_constant_s << " 1\" solimp=\"0.9 0.95 0.001\" rgba=\"0.9 0.75 0.3 1\"/>\n"
     << "    </body>\n";
 }
 

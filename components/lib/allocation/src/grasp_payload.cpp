@@ -9,7 +9,7 @@ namespace delta::allocation {
 bool GraspPayloadFeasible(const model::RobotDescription& d, const model::Kinematics& k, FlightAllocator& alloc,
                           double object_kg, double grasp_mu) {
   const int n = d.link_count();
-  const Eigen::Vector3d c1 = model::FirstLinkEnd(k), c2 = model::LastLinkEnd(d, k);
+  const Eigen::Vector3d c1 = model::FirstGraspFace(d, k), c2 = model::LastGraspFace(d, k);
   const Eigen::Vector3d e = (c2 - c1).normalized();
   const double g = d.gravity_mps2;
   const double squeeze = 1.1 * object_kg * g / (2.0 * grasp_mu);

@@ -36,7 +36,11 @@ Eigen::Matrix<double, 6, 1> FlightController::Update(const FlightGains& g, const
   const bool bounded = BoundVerticalAcceleration(acc, min_lift_fraction * gravity);
   if (lift_bounded) *lift_bounded = bounded;
   const Eigen::Vector3d e_R = AttitudeError(s.R_WC, r.yaw);
-  const Eigen::Vector3d alpha = attitude_.Update(g.attitude, e_R, -s.w_C, dt, integrate);
+  // The damping acts on the rate error: against the absolute rate it would brake a turning
+  // reference (a lag of D/P times the turn rate: 0.47 rad at 0.31 rad/s with the yaw gains).
+  const Eigen::Vector3d w_ref_C = s.R_WC.transpose() * Eigen::Vector3d(0, 0, r.yaw_rate);
+  const Eigen::Vector3d alpha = s.R_WC.transpose() * Eigen::Vector3d(0, 0, r.yaw_acc) +
+                                attitude_.Update(g.attitude, e_R, w_ref_C - s.w_C, dt, integrate);
   Eigen::Matrix<double, 6, 1> w;
   w.head<3>() = mass * s.R_WC.transpose() * acc;
   w.tail<3>() = I * alpha + s.w_C.cross(I * s.w_C);

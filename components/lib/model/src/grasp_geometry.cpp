@@ -4,17 +4,20 @@
 #include <cmath>
 #include <cstdio>
 
+#include "delta/model/contact.hpp"
+
 namespace delta::model {
 
-Eigen::Vector3d FirstLinkEnd(const Kinematics& k) { return k.p_CL_C[0]; }
+Eigen::Vector3d FirstGraspFace(const RobotDescription& d, const Kinematics& k) {
+  return ArcPoint(d, k, 0, d.links.front().arc.start_rad);
+}
 
-Eigen::Vector3d LastLinkEnd(const RobotDescription& d, const Kinematics& k) {
-  const auto last = static_cast<size_t>(d.link_count() - 1);
-  return k.R_CL[last] * Eigen::Vector3d(d.links.back().length_m, 0, 0) + k.p_CL_C[last];
+Eigen::Vector3d LastGraspFace(const RobotDescription& d, const Kinematics& k) {
+  return ArcPoint(d, k, d.link_count() - 1, d.links.back().arc.end_rad);
 }
 
 Eigen::Vector3d GraspCentre(const RobotDescription& d, const Kinematics& k) {
-  return 0.5 * (FirstLinkEnd(k) + LastLinkEnd(d, k));
+  return 0.5 * (FirstGraspFace(d, k) + LastGraspFace(d, k));
 }
 
 void AttachPointMass(Kinematics& k, double mass_kg, const Eigen::Vector3d& p_C) {
@@ -37,7 +40,7 @@ void AttachPointMass(Kinematics& k, double mass_kg, const Eigen::Vector3d& p_C) 
 double EndLinkGap(const RobotDescription& d, const Eigen::VectorXd& q) {
   Kinematics k(d);
   ComputeKinematics(d, k, q, Eigen::VectorXd::Zero(d.link_count()));
-  return (LastLinkEnd(d, k) - FirstLinkEnd(k)).norm();
+  return (LastGraspFace(d, k) - FirstGraspFace(d, k)).norm();
 }
 
 std::optional<Eigen::VectorXd> EqualJointsForGap(const RobotDescription& d, double gap_m, std::string* why) {

@@ -71,6 +71,7 @@ void FlightStateMachine::UpdateLand(core::Time now, double dt, const SupervisorI
   target_.p.z() = std::max(target_.p.z() + p_.land_descend_vel_mps * dt, in.p_W.z() - p_.land_lead_m);
   target_.v = Eigen::Vector3d(0, 0, p_.land_descend_vel_mps);
   target_.a.setZero();
+  target_.yaw_rate = target_.yaw_acc = 0.0;
   TouchdownSignals sig;
   sig.height_m = HeightAboveFloor(in);
   sig.v_z_mps = in.v_W.z();
@@ -193,6 +194,8 @@ bool FlightStateMachine::Track(core::Time now, const Setpoint& s, std::string* e
 }
 
 void FlightStateMachine::MoveReference(double t, double dt) {
+  // Only a fresh stream carries a yaw feed-forward.
+  if (teleop_active_ || goal_) target_.yaw_rate = target_.yaw_acc = 0.0;
   if (teleop_active_) {
     // Integrate the operator's velocity; the feed-forward is that velocity.
     target_.p += target_.v * dt;
@@ -212,6 +215,7 @@ void FlightStateMachine::MoveReference(double t, double dt) {
   } else if (t - track_stamp_s_ > p_.track_timeout_s) {
     target_.v.setZero();
     target_.a.setZero();
+    target_.yaw_rate = target_.yaw_acc = 0.0;
   }
 }
 

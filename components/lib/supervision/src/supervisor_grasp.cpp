@@ -74,8 +74,13 @@ bool Supervisor::Grasp(const Tick& k, const msg::ModeCommand& r, std::string* er
   if (!close) return false;
   if (mass_kg > 0.0) {
     // Beyond the payload this shape can fly (delta analyze payload's analysis) it is refused, not flown.
+    // In the shape that holds it: the object's width, where the links stop on it (by joints the
+    // object is not known: the angles asked for).
+    std::string why;
+    const bool by_width = r.args[0] == delta_msg_GRASP_BY_WIDTH;
+    const Eigen::VectorXd hold = by_width ? model::EqualJointsForGap(desc_, r.args[1], &why).value_or(*close) : *close;
     model::Kinematics kin(desc_);
-    model::ComputeKinematics(desc_, kin, *close, Eigen::VectorXd::Zero(desc_.link_count()));
+    model::ComputeKinematics(desc_, kin, hold, Eigen::VectorXd::Zero(desc_.link_count()));
     if (!payload_alloc_) payload_alloc_ = std::make_unique<allocation::FlightAllocator>(desc_.link_count());
     const double limit = allocation::MaxGraspPayloadKg(desc_, kin, *payload_alloc_, desc_.friction_mu);
     if (mass_kg > limit) {

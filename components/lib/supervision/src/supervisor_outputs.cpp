@@ -60,6 +60,8 @@ std::optional<msg::PoseSetpoint> Supervisor::Setpoint(const Tick& k) {
   }
   sp.yaw_valid = true;
   sp.yaw_rad = target.yaw;
+  sp.yaw_rate_ff_radps = target.yaw_rate;
+  sp.yaw_acc_ff_radps2 = target.yaw_acc;
   sp.hold_integrators = sm_.hold_integrators();
   return sp;
 }

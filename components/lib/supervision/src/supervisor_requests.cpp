@@ -198,6 +198,10 @@ void Supervisor::FollowTrajectory(const Tick& k) {
   s.v = Eigen::Vector3d(tr.v_WC_mps[0], tr.v_WC_mps[1], tr.v_WC_mps[2]);
   s.a = Eigen::Vector3d(tr.a_WC_mps2[0], tr.a_WC_mps2[1], tr.a_WC_mps2[2]);
   s.yaw = tr.yaw_valid ? tr.yaw_rad : sm_.target().yaw;
+  if (tr.yaw_valid) {
+    s.yaw_rate = tr.yaw_rate_ff_radps;
+    s.yaw_acc = tr.yaw_acc_ff_radps2;
+  }
   std::string error;
   if (!tr.position_valid)
     error = "trajectory: sample without a position";

@@ -298,6 +298,30 @@ TEST(FlightStateMachineTest, AStoppedTrajectoryIsHeldWithoutFeedForward) {
   EXPECT_DOUBLE_EQ(sm.target().p.x(), 0.75) << "held where the stream stopped";
 }
 
+// A streamed turn's yaw rate and acceleration reach the allocator's reference while the stream
+// is fresh; a held reference (the stream stopped, a goto) turns nothing.
+TEST(FlightStateMachineTest, AStreamedTurnCarriesItsYawFeedForwardUntilTheStreamStops) {
+  FlightStateMachine sm = Hovering();
+  Setpoint s;
+  s.p = Eigen::Vector3d(0.0, 0.0, 0.8);
+  s.yaw = 0.2;
+  s.yaw_rate = 0.3;
+  s.yaw_acc = -0.1;
+  std::string err;
+  ASSERT_TRUE(sm.Track(core::Time::AtSeconds(kHoverAt), s, &err)) << err;
+  sm.Update(core::Time::AtSeconds(kHoverAt + 0.1), Healthy(0.8), Request::kNone, nullptr);
+  EXPECT_DOUBLE_EQ(sm.target().yaw_rate, 0.3);
+  EXPECT_DOUBLE_EQ(sm.target().yaw_acc, -0.1);
+  sm.Update(core::Time::AtSeconds(kHoverAt + 0.3), Healthy(0.8), Request::kNone, nullptr);
+  EXPECT_DOUBLE_EQ(sm.target().yaw_rate, 0.0) << "stream stopped";
+  EXPECT_DOUBLE_EQ(sm.target().yaw_acc, 0.0);
+  EXPECT_DOUBLE_EQ(sm.target().yaw, 0.2) << "held where the stream stopped";
+  ASSERT_TRUE(sm.Track(core::Time::AtSeconds(kHoverAt + 0.4), s, &err)) << err;
+  ASSERT_TRUE(sm.Goto(Eigen::Vector3d(0.5, 0.0, 0.8), 1.0, &err)) << err;
+  sm.Update(core::Time::AtSeconds(kHoverAt + 0.45), Healthy(0.8), Request::kNone, nullptr);
+  EXPECT_DOUBLE_EQ(sm.target().yaw_rate, 0.0) << "a goto steps the yaw";
+}
+
 TEST(FlightStateMachineTest, LowBatteryLandsInsteadOfDropping) {
   FlightStateMachine sm = Hovering();
   auto in = Healthy(0.8);

@@ -23,6 +23,7 @@ FlightGains DefaultFlightGains();
 struct FlightReference {
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero(), v_W = Eigen::Vector3d::Zero(), a_W = Eigen::Vector3d::Zero();
   double yaw = 0.0;
+  double yaw_rate = 0.0, yaw_acc = 0.0;  // feed-forward, about world z
 };
 
 struct FlightStateInput {

@@ -2,6 +2,10 @@
 // The grasp between the end links (paper section "Payload Analysis", and the grasping flight):
 // an object is squeezed between the free ends of link 1 and link N, both joints at the same
 // angle. The gap between those ends for a shape, and the shape that closes them to a gap.
+// The faces that touch the object are the contact frames' free ends (where the sponge goes): the
+// frames reach past the links' tips (link 1's by 0.12 m) and are what closes the standard shape
+// into a wheel, so it is they, not the tips, that meet an object (in the twin, whose only
+// collision shapes on the links are the frames, as on the robot).
 #include <optional>
 #include <string>
 
@@ -12,10 +16,10 @@
 
 namespace delta::model {
 
-// The free ends of link 1 (its origin) and link N (x = length), in the CoG frame of `k` (after
-// ComputeKinematics).
-Eigen::Vector3d FirstLinkEnd(const Kinematics& k);
-Eigen::Vector3d LastLinkEnd(const RobotDescription& d, const Kinematics& k);
+// The grasp faces of link 1 (its frame's start, by its free end) and of link N (its frame's end),
+// in the CoG frame of `k` (after ComputeKinematics).
+Eigen::Vector3d FirstGraspFace(const RobotDescription& d, const Kinematics& k);
+Eigen::Vector3d LastGraspFace(const RobotDescription& d, const Kinematics& k);
 // Their distance for the joints `q`.
 double EndLinkGap(const RobotDescription& d, const Eigen::VectorXd& q);
 
@@ -25,7 +29,7 @@ double EndLinkGap(const RobotDescription& d, const Eigen::VectorXd& q);
 // paper adds the measured object to the control model at the release (the original's
 // add_extra_module); a point mass keeps what the command knows (the mass) and nothing it does not.
 void AttachPointMass(Kinematics& k, double mass_kg, const Eigen::Vector3d& p_C);
-// The ideal grasp's object CoG: midway between the end links' free ends.
+// The ideal grasp's object CoG: midway between the grasp faces.
 Eigen::Vector3d GraspCentre(const RobotDescription& d, const Kinematics& k);
 
 // All joints at one angle within their limits such that the end links are `gap_m` apart; none

@@ -54,6 +54,7 @@ struct SupervisorParams {
 struct Setpoint {
   Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero();
   double yaw = 0.0;
+  double yaw_rate = 0.0, yaw_acc = 0.0;  // feed-forward of a streamed turn
 };
 
 struct SupervisorInputs {

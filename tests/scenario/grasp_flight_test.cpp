@@ -1,0 +1,33 @@
+// The paper's grasping flight in the twin (config/scenes/grasp_flight.yaml: the 200 g box held by
+// a hand): the robot takes off, opens its end links, comes down on the box, grasps it by its
+// width with its mass through the supervisor, the hand lets go, and it carries the box through
+// an xy and a yaw step and lands holding it.
+#include <gtest/gtest.h>
+
+#include "../component/host_fixture.hpp"
+#include "metrics_file.hpp"
+
+namespace delta::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(GraspFlightScenario, TheBoxIsCarriedWithinThePapersErrorsAndLandedInTheGrasp) {
+  const std::string out = TempPath("grasp_flight");
+  auto [rc, log] = RunCli({"scenario", "run", "grasp-flight", "--container", "--seed", "2", "--out", out}, 150s);
+  ASSERT_EQ(rc, 0) << log;
+  const MetricsFile m(out + "/metrics.json");
+  EXPECT_TRUE(m.Flag("completed")) << m.text();
+  EXPECT_LT(m.Number("max_pos_err_m"), 0.15) << m.text();
+  EXPECT_LT(m.Number("max_att_err_rad"), 0.15) << m.text();
+  EXPECT_LE(m.Number("box_slip_m"), 0.02) << "the box on link 1 from the let-go\n" << m.text();
+  EXPECT_LE(m.Number("box_turn_rad"), 0.1) << m.text();
+  EXPECT_GE(m.Number("thrust_margin_frac"), 0.10) << m.text();
+  EXPECT_TRUE(m.Flag("release_thrust_signs_as_paper")) << "links 1 and 3 rise, link 2 falls\n" << m.text();
+  EXPECT_TRUE(m.Flag("landed")) << m.text();
+  EXPECT_TRUE(m.Flag("landed_holding")) << m.text();
+  EXPECT_GT(m.Number("landed_squeeze_N"), 1.0) << "the links still squeeze it on the floor\n" << m.text();
+}
+
+}  // namespace
+}  // namespace delta::testing

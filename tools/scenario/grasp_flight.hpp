@@ -1,0 +1,59 @@
+#pragma once
+// The steps of the grasping flight (grasp_flight_scenario.cpp): the mission streams its own
+// reference (minimum-jerk moves) and measures the CoG against it, and the box on link 1, from the
+// hand's let-go until the steps are done.
+#include <deque>
+#include <string>
+#include <utility>
+
+#include "delta/model/robot_description.hpp"
+#include "scenario/flight_run.hpp"
+
+namespace delta::tools {
+
+class GraspFlight {
+ public:
+  explicit GraspFlight(FlightRun& run);
+  // The reference the supervisor holds after the take-off.
+  void Start(const Reference& hover) { ref_ = hover; }
+  void Hold(double seconds);
+  // The reference from where it is to (p, yaw) in `seconds`, minimum-jerk, with its rates.
+  void Move(const Eigen::Vector3d& p, double yaw, double seconds);
+  // The end links opened wider than the box; false with the reason.
+  bool Open(std::string* why);
+  // Turn, climb, fly over the box and come down on it so that the grasp centre is at its grip.
+  bool Approach(std::string* why);
+  // Grasp by the box's width with `mass_kg` through the supervisor, until the hand lets go.
+  bool Grasp(double mass_kg, std::string* why);
+  // The paper's transport after the release: an xy step back along the heading, then a yaw step.
+  void Steps();
+
+  double max_pos_err_m() const { return max_pos_err_; }
+  double max_att_err_rad() const { return max_att_err_; }
+  double max_slip_m() const { return max_slip_; }
+  double max_turn_rad() const { return max_turn_; }
+  // The thrust change of each rotor at the let-go (mean over 0.5-1 s after it minus over the
+  // 0.5 s before): the paper saw links 1 and 3 rise and link 2 fall.
+  Eigen::Vector3d release_thrust_change_N() const;
+  double held_at_s() const { return held_at_s_; }
+  double released_at_s() const { return released_at_s_; }
+
+ private:
+  void Observe(double t);
+  // Where the CoG has to be, and its yaw, for the grasp centre of the joints now to sit at the
+  // box's grip point with the squeeze along the box's y.
+  Reference GripPose(const msg::PropSample& box);
+
+  FlightRun& run_;
+  model::RobotDescription desc_;
+  Reference ref_;
+  double box_width_m_ = 0.15;
+  bool measuring_ = false;
+  double max_pos_err_ = 0.0, max_att_err_ = 0.0, max_slip_ = 0.0, max_turn_ = 0.0;
+  double held_at_s_ = NAN, released_at_s_ = NAN;
+  std::deque<std::pair<double, Eigen::Vector3d>> thrusts_;  // (t, thrusts) of the last 0.5 s
+  Eigen::Vector3d before_N_ = Eigen::Vector3d::Constant(NAN), after_sum_N_ = Eigen::Vector3d::Zero();
+  size_t after_n_ = 0;
+};
+
+}  // namespace delta::tools

@@ -1,0 +1,251 @@
+// grasp_flight (the paper's section VI-B, bringup/sim.yaml with the scene
+// config/scenes/grasp_flight.yaml): take off, open the end links wider than the box, fly the
+// grasp centre onto the box the twin's hand holds (from above, the links' plane through the
+// box's lower part), grasp it by its width with its mass through the supervisor, wait for the
+// hand to let go, then an xy step of 0.5 m and a yaw step of 0.5 rad (minimum-jerk, 3 s each),
+// and land with it. Measured from the let-go to the landing: the CoG's position and attitude
+// errors against the streamed reference, the box's slip on link 1 (the twin's truth), the
+// thrust margin; then whether the robot landed still holding it.
+#include <cmath>
+#include <cstdio>
+
+#include <Eigen/Geometry>
+
+#include "delta/control/stand_up_profile.hpp"
+#include "delta/model/grasp_geometry.hpp"
+#include "scenario/flight_run.hpp"
+#include "scenario/grasp_flight.hpp"
+#include "scenario/manipulation_mission.hpp"
+#include "tool_paths.hpp"
+
+namespace delta::tools {
+
+namespace {
+
+constexpr double kOpenGapM = 0.30;  // the end links' gap on the approach: the box's 0.15 m and 7.5 cm a side
+constexpr double kAboveM = 0.25;    // the approach comes down from this far above the grip
+// The links' plane 4 cm under the box's centre: its bottom 5 mm below the frames', so that the
+// robot lands on its frames holding it (hanging below them, the box would meet the floor first
+// and slide up out of the grip). Top-heavy in a two-point grip, it is held by the sponge patches'
+// torsional friction (up to about 0.35 Nm at the squeeze; its weight puts 0.08 Nm on them).
+constexpr double kGripBelowCentreM = 0.04;
+constexpr double kStepM = 0.5, kYawStepRad = 0.5, kMoveS = 3.0;
+
+Eigen::Vector3d Position(const msg::RobotState& st) { return {st.p_WC_m[0], st.p_WC_m[1], st.p_WC_m[2]}; }
+Eigen::Matrix3d Attitude(const msg::RobotState& st) {
+  return Eigen::Quaterniond(st.q_WC[0], st.q_WC[1], st.q_WC[2], st.q_WC[3]).normalized().toRotationMatrix();
+}
+
+}  // namespace
+
+GraspFlight::GraspFlight(FlightRun& run)
+    : run_(run), desc_(model::LoadRobotDescription(SourceDir() + "/config/robot_delta.yaml")) {}
+
+void GraspFlight::Observe(double t) {
+  run_.recorder.SetReference(ref_);
+  run_.recorder.Pump(t);
+  const auto& c = run_.recorder.last_command();
+  const Eigen::Vector3d thrust(c.thrust_N[0], c.thrust_N[1], c.thrust_N[2]);
+  if (std::isnan(released_at_s_)) {
+    thrusts_.emplace_back(t, thrust);
+    while (thrusts_.front().first < t - 0.5) thrusts_.pop_front();
+  } else if (t - released_at_s_ >= 0.5 && t - released_at_s_ < 1.0) {
+    after_sum_N_ += thrust;
+    ++after_n_;
+  }
+  if (!measuring_) return;
+  const auto& st = run_.session.robot_state();
+  max_pos_err_ = std::max(max_pos_err_, (Position(st) - ref_.p).norm());
+  const Eigen::Matrix3d R_ref = Eigen::AngleAxisd(ref_.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  max_att_err_ = std::max(max_att_err_, Eigen::AngleAxisd(R_ref.transpose() * Attitude(st)).angle());
+  if (const auto* box = FindProp(run_.session.props(), "box"); box && box->active) {
+    max_slip_ = std::max(max_slip_, box->travel_m);
+    max_turn_ = std::max(max_turn_, box->turn_rad);
+  }
+}
+
+void GraspFlight::Hold(double seconds) {
+  run_.session.RunFor(seconds, [&](double t) {
+    Observe(t);
+    return true;
+  });
+}
+
+void GraspFlight::Move(const Eigen::Vector3d& p, double yaw, double seconds) {
+  const Reference from = ref_;
+  const control::StandUpProfile s(0.0, 1.0, seconds, control::StandUpShape::kMinimumJerk);
+  const double t0 = run_.session.Since();
+  const double turn = std::remainder(yaw - from.yaw, 2.0 * M_PI);
+  run_.session.RunFor(seconds + 0.05, [&](double t) {
+    const control::ProfileSample k = s.At(t - t0);
+    msg::PoseSetpoint sp{};
+    sp.position_valid = sp.yaw_valid = true;
+    const Eigen::Vector3d d = p - from.p;
+    ref_.p = from.p + k.angle * d;
+    ref_.yaw = std::remainder(from.yaw + k.angle * turn, 2.0 * M_PI);
+    for (int i = 0; i < 3; ++i) {
+      sp.p_WC_m[i] = ref_.p[i];
+      sp.v_WC_mps[i] = k.rate * d[i];
+      sp.a_WC_mps2[i] = k.acceleration * d[i];
+    }
+    sp.yaw_rad = ref_.yaw;
+    sp.yaw_rate_ff_radps = k.rate * turn;
+    sp.yaw_acc_ff_radps2 = k.acceleration * turn;
+    run_.session.StreamTrajectory(sp);
+    Observe(t);
+    return true;
+  });
+}
+
+bool GraspFlight::Open(std::string* why) {
+  const auto q = model::EqualJointsForGap(desc_, kOpenGapM, why);
+  if (!q) return false;
+  const std::vector<double> open(q->data(), q->data() + q->size());
+  if (!run_.session.Request(delta_msg_CMD_JOINTS, open, why)) return false;
+  if (!WaitJoints(run_.session, run_.recorder, open, 20.0)) {
+    *why = "the joints did not open to the approach shape within 20 s";
+    return false;
+  }
+  return true;
+}
+
+Reference GraspFlight::GripPose(const msg::PropSample& box) {
+  const std::vector<double> joints = run_.session.joints();
+  model::Kinematics k(desc_);
+  model::ComputeKinematics(desc_, k, Eigen::Map<const Eigen::VectorXd>(joints.data(), joints.size()),
+                           Eigen::VectorXd::Zero(desc_.link_count()));
+  const Eigen::Vector3d g_C = model::GraspCentre(desc_, k);
+  const Eigen::Vector3d e_C = model::LastGraspFace(desc_, k) - model::FirstGraspFace(desc_, k);
+  // The squeeze along the box's y: the gap's direction turned onto it, the nearer of the two ways.
+  const double want = box.facing_yaw_rad + M_PI / 2 - std::atan2(e_C.y(), e_C.x());
+  Reference r;
+  r.yaw = std::remainder(ref_.yaw + std::remainder(want - ref_.yaw, M_PI), 2 * M_PI);
+  const Eigen::Vector3d grip_W =
+      Eigen::Vector3d(box.p_W_m[0], box.p_W_m[1], box.p_W_m[2]) - Eigen::Vector3d(0, 0, kGripBelowCentreM);
+  r.p = grip_W - Eigen::AngleAxisd(r.yaw, Eigen::Vector3d::UnitZ()) * g_C;
+  return r;
+}
+
+bool GraspFlight::Approach(std::string* why) {
+  const msg::PropSample* box = FindProp(run_.session.props(), "box");
+  if (!box) {
+    *why = "the twin's scene has no prop 'box'";
+    return false;
+  }
+  const msg::PropSample held = *box;
+  box_width_m_ = 0.15;
+  const Reference grip = GripPose(held);
+  const Eigen::Vector3d above = grip.p + Eigen::Vector3d(0, 0, kAboveM);
+  Move(ref_.p, grip.yaw, 8.0);
+  Move(Eigen::Vector3d(ref_.p.x(), ref_.p.y(), above.z()), ref_.yaw, kMoveS);
+  Move(above, grip.yaw, std::max(kMoveS, (above - ref_.p).norm() / 0.25));
+  Move(grip.p, grip.yaw, 4.0);
+  Hold(2.0);
+  return true;
+}
+
+bool GraspFlight::Grasp(double mass_kg, std::string* why) {
+  if (!run_.session.Request(delta_msg_CMD_GRASP, {delta_msg_GRASP_BY_WIDTH, box_width_m_, mass_kg}, why)) return false;
+  bool done = false;
+  run_.session.RunFor(10.0, [&](double t) {
+    Observe(t);
+    const auto s = run_.session.mode().grasp_state;
+    done = s == delta_msg_GRASP_HELD || s == delta_msg_GRASP_FAILED;
+    return !done;
+  });
+  if (run_.session.mode().grasp_state != delta_msg_GRASP_HELD) {
+    *why = "grasp: " + std::string(run_.session.mode().grasp_status);
+    return false;
+  }
+  held_at_s_ = run_.session.Since();
+  bool let_go = false;
+  run_.session.RunFor(5.0, [&](double t) {
+    Observe(t);
+    const auto* box = FindProp(run_.session.props(), "box");
+    let_go = box && box->active;
+    return !let_go;
+  });
+  if (!let_go) {
+    *why = "the hand did not let go of the box within 5 s of the grasp holding";
+    return false;
+  }
+  released_at_s_ = run_.session.Since();
+  before_N_.setZero();
+  for (const auto& [t, f] : thrusts_) before_N_ += f / static_cast<double>(thrusts_.size());
+  measuring_ = true;
+  run_.recorder.Record(true);
+  return true;
+}
+
+Eigen::Vector3d GraspFlight::release_thrust_change_N() const {
+  if (after_n_ == 0) return Eigen::Vector3d::Constant(NAN);
+  return after_sum_N_ / static_cast<double>(after_n_) - before_N_;
+}
+
+void GraspFlight::Steps() {
+  Hold(3.0);
+  const Eigen::Vector3d back = -kStepM * Eigen::Vector3d(std::cos(ref_.yaw), std::sin(ref_.yaw), 0.0);
+  Move(ref_.p + back, ref_.yaw, kMoveS);
+  Hold(5.0);
+  Move(ref_.p, ref_.yaw + kYawStepRad, kMoveS);
+  Hold(5.0);
+  measuring_ = false;
+  run_.recorder.Record(false);
+}
+
+ScenarioResult RunGraspFlight(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
+  FlightRun run(dds, out, "grasp_flight", WithScene(opt, "grasp_flight.yaml"), 180);
+  GraspFlight g(run);
+  std::string why;
+  Eigen::Vector3d from;
+  double yaw = 0;
+  if (!TakeOff(run.session, run.recorder, &from, &yaw, &why)) return run.Finish(out, why);
+  g.Start({from + Eigen::Vector3d(0, 0, 0.8), yaw});
+  g.Hold(2.0);
+  if (!g.Open(&why) || !g.Approach(&why) || !g.Grasp(0.2, &why)) return run.Finish(out, why);
+  g.Steps();
+  const TrackingStats t = run.recorder.Stats();
+  const bool landed = Land(run.session, run.recorder, &why);
+  g.Hold(1.0);  // a grasp lost in the touchdown shows within the monitor's hold time
+  const auto* box = FindProp(run.session.props(), "box");
+  // Landing, the box (hanging 6 cm below the frames) meets the floor first and slides up in the
+  // grip until the robot rests on its frames: held still means squeezed by the links.
+  const double landed_slip = box ? box->travel_m : NAN;
+  const double landed_squeeze = box ? box->robot_force_N : 0.0;
+  const bool holding = run.session.mode().grasp_state == delta_msg_GRASP_HELD;
+  auto& m = run.result.metrics;
+  FlightMetrics("grasp_flight", landed, t, m);
+  m.Set("max_pos_err_m", g.max_pos_err_m());
+  m.Set("max_att_err_rad", g.max_att_err_rad());
+  m.Set("box_slip_m", g.max_slip_m());
+  m.Set("box_turn_rad", g.max_turn_rad());
+  m.Set("max_thrust_N", t.max_thrust_N);
+  m.Set("thrust_margin_frac", 1.0 - t.max_thrust_N / kMaxThrustN);
+  const Eigen::Vector3d dl = g.release_thrust_change_N();
+  m.Set("release_thrust_change_N", dl);
+  m.Set("release_thrust_signs_as_paper", dl.x() > 0 && dl.z() > 0 && dl.y() < 0);
+  m.Set("held_to_let_go_s", g.released_at_s() - g.held_at_s());
+  m.Set("landed_box_slip_m", landed_slip);
+  m.Set("landed_holding", holding);
+  m.Set("landed_squeeze_N", landed_squeeze);
+  const bool tracked = g.max_pos_err_m() < 0.15 && g.max_att_err_rad() < 0.15;
+  const bool kept = g.max_slip_m() <= 0.02 && g.max_turn_rad() <= 0.1;
+  const bool margin = 1.0 - t.max_thrust_N / kMaxThrustN >= 0.10;
+  const bool with_box = holding && landed_squeeze >= 1.0;
+  run.result.passed = landed && tracked && kept && margin && with_box;
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "grasp_flight: pos err <= %.3f m, att err <= %.3f rad (paper < 0.15), box slip %.1f mm / %.3f rad, "
+                "thrust margin %.0f %%, landed %s holding %s",
+                g.max_pos_err_m(), g.max_att_err_rad(), 1e3 * g.max_slip_m(), g.max_turn_rad(),
+                100.0 * (1.0 - t.max_thrust_N / kMaxThrustN), landed ? "true" : "false", holding ? "true" : "false");
+  run.result.summary = b;
+  if (!landed) return run.Finish(out, why);
+  if (!tracked) return run.Finish(out, "the CoG left the 0.15 m / 0.15 rad tube while carrying the box");
+  if (!kept) return run.Finish(out, "the box slipped in the grasp (more than 2 cm or 0.1 rad)");
+  if (!margin) return run.Finish(out, "a rotor came within 10 % of its thrust limit");
+  if (!with_box) return run.Finish(out, "landed without the box in the grasp");
+  return run.Finish(out, "");
+}
+
+}  // namespace delta::tools
