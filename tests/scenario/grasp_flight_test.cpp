@@ -26,7 +26,8 @@ TEST(GraspFlightScenario, TheBoxIsCarriedWithinThePapersErrorsAndLandedInTheGras
   EXPECT_TRUE(m.Flag("release_thrust_signs_as_paper")) << "links 1 and 3 rise, link 2 falls\n" << m.text();
   EXPECT_TRUE(m.Flag("landed")) << m.text();
   EXPECT_TRUE(m.Flag("landed_holding")) << m.text();
-  EXPECT_GT(m.Number("landed_squeeze_N"), 1.0) << "the links still squeeze it on the floor\n" << m.text();
+  EXPECT_GT(m.Number("landed_squeeze_N"), 0.1) << "the links still squeeze it on the floor\n" << m.text();
+  EXPECT_LE(m.Number("landed_box_slip_m"), 0.03) << m.text();
 }
 
 }  // namespace

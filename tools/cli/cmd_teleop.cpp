@@ -1,12 +1,16 @@
-// delta teleop [--device PATH | --name NAME] [--layout NAME|auto] [--rate HZ] [--keyboard] [--duration S]:
+// delta teleop [--device PATH | --name NAME] [--layout NAME|auto] [--rate HZ] [--keyboard] [--duration S]
+//              [--grasp-width M [--grasp-mass KG]]:
 // the joystick teleoperation client of the host PC. It reads the pad (Linux joystick API,
 // non-blocking), publishes TeleopCommand at a fixed rate with the dead-man state, sends the
 // pad's chords as supervisor requests (the same path as `delta cmd`) and shows on one status
 // line the pad, the mode and the answer to the last request. An unplugged pad releases the
-// dead-man at once and is waited for; --keyboard drives the same from a terminal.
+// dead-man at once and is waited for; --keyboard drives the same from a terminal. The grasp chord
+// closes on the object the client was started for (--grasp-width, --grasp-mass).
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <thread>
+#include <vector>
 
 #include <termios.h>
 #include <unistd.h>
@@ -30,10 +34,17 @@ using teleop::PadRequest;
 using teleop::TeleopFrame;
 
 // The DDS side: teleop stream out, requests out, the supervisor's answers in.
+// The object the grasp chord closes on: its width (none: the chord is refused here) and mass.
+struct GraspObject {
+  std::optional<double> width_m;
+  double mass_kg = 0.0;
+};
+
 class TeleopLink {
  public:
-  explicit TeleopLink(const runtime::DdsConfig& dds)
-      : p_(dds, {"delta-teleop", ""}),
+  TeleopLink(const runtime::DdsConfig& dds, GraspObject grasp)
+      : grasp_(grasp),
+        p_(dds, {"delta-teleop", ""}),
         teleop_(p_, msg::topic::kTeleop, msg::QosClass::kCommand),
         requests_(p_, msg::topic::kModeCommand, msg::QosClass::kRequest),
         mode_(p_, msg::topic::kModeState, msg::QosClass::kLatched),
@@ -44,9 +55,17 @@ class TeleopLink {
     for (PadRequest r : f.requests) Send(r);
   }
   void Send(PadRequest r) {
+    std::vector<double> values;
+    if (r == PadRequest::kGrasp) {
+      if (!grasp_.width_m) {
+        answer_ = "grasp: not sent: start the client with --grasp-width (the object's width, m)";
+        return;
+      }
+      values = {delta_msg_GRASP_BY_WIDTH, *grasp_.width_m, grasp_.mass_kg};
+    }
     pending_id_ = ++next_id_;
     pending_ = teleop::RequestName(r);
-    requests_.Write(MakeModeCommand(ModeCommandKindOf(pending_), {}, "teleop", pending_id_));
+    requests_.Write(MakeModeCommand(ModeCommandKindOf(pending_), values, "teleop", pending_id_));
     answer_ = pending_ + ": sent";
   }
   // The mode and the answer to the last request; the robot lost when its mode state (at least
@@ -71,6 +90,7 @@ class TeleopLink {
   }
 
  private:
+  GraspObject grasp_;
   runtime::Participant p_;
   runtime::Writer<msg::TeleopCommand> teleop_;
   runtime::Writer<msg::ModeCommand> requests_;
@@ -135,7 +155,8 @@ class PadSource {
 };
 
 // A terminal without a pad: w/s a/d r/f q/e move (held by the terminal's key repeat), 1 arm,
-// t take-off, l land, k force-land, h halt, u stand, j down, y fly, m manipulation, n locomotion.
+// t take-off, l land, k force-land, h halt, u stand, j down, y fly, m manipulation, n locomotion,
+// g grasp, v release.
 class KeyboardSource {
  public:
   KeyboardSource() {
@@ -177,10 +198,10 @@ class KeyboardSource {
       return;
     }
     static const std::vector<std::pair<char, PadRequest>> kKeys = {
-        {'1', PadRequest::kArm},       {'t', PadRequest::kTakeoff}, {'l', PadRequest::kLand},
-        {'k', PadRequest::kForceLand}, {'h', PadRequest::kHalt},    {'u', PadRequest::kStand},
-        {'j', PadRequest::kDown},      {'y', PadRequest::kFly},     {'m', PadRequest::kManipulation},
-        {'n', PadRequest::kLocomotion}};
+        {'1', PadRequest::kArm},        {'t', PadRequest::kTakeoff}, {'l', PadRequest::kLand},
+        {'k', PadRequest::kForceLand},  {'h', PadRequest::kHalt},    {'u', PadRequest::kStand},
+        {'j', PadRequest::kDown},       {'y', PadRequest::kFly},     {'m', PadRequest::kManipulation},
+        {'n', PadRequest::kLocomotion}, {'g', PadRequest::kGrasp},   {'v', PadRequest::kRelease}};
     for (const auto& [key, r] : kKeys)
       if (c == key) f.requests.push_back(r);
   }
@@ -194,7 +215,8 @@ class KeyboardSource {
 
 int CmdTeleop(int argc, char** argv) {
   auto flags = kDdsFlags;
-  flags.insert(flags.end(), {"--device", "--name", "--layout", "--rate", "--duration"});
+  flags.insert(flags.end(),
+               {"--device", "--name", "--layout", "--rate", "--duration", "--grasp-width", "--grasp-mass"});
   Args a(argc, argv, 2, flags, {"--keyboard"});
   runtime::ConfigureLogging(a.Get("--log-level", "warn"));
   const double rate = a.GetDouble("--rate", 50.0);
@@ -206,7 +228,15 @@ int CmdTeleop(int argc, char** argv) {
     if (!found) throw runtime::ConfigError("no /dev/input/js* named like '" + a.Get("--name") + "'");
     path = *found;
   }
-  TeleopLink link(DdsFromArgs(a));
+  GraspObject grasp;
+  if (a.Has("--grasp-width")) {
+    grasp.width_m = a.GetDouble("--grasp-width", 0.0);
+    if (!(*grasp.width_m > 0.0)) throw runtime::ConfigError("--grasp-width must be a width > 0 m");
+  }
+  grasp.mass_kg = a.GetDouble("--grasp-mass", 0.0);
+  if (!(grasp.mass_kg >= 0.0)) throw runtime::ConfigError("--grasp-mass must be >= 0 kg");
+  if (a.Has("--grasp-mass") && !grasp.width_m) throw runtime::ConfigError("--grasp-mass needs --grasp-width");
+  TeleopLink link(DdsFromArgs(a), grasp);
   std::optional<PadSource> pad;
   std::optional<KeyboardSource> keys;
   if (a.Has("--keyboard"))

@@ -41,7 +41,7 @@ inline constexpr std::array kVerbUsages{
               "[MASS]|grasp joints Q1 Q2 [...] [MASS]|release"},
     VerbUsage{"teleop",
               "teleop [--device /dev/input/jsN | --name NAME] [--layout ps4_kernel|ps4_ds4drv|auto] [--rate HZ] "
-              "[--keyboard] [--duration S]"},
+              "[--keyboard] [--duration S] [--grasp-width M [--grasp-mass KG]]"},
     VerbUsage{"ee", "ee X Y Z [--world] [--velocity] [--yaw RAD] [--timeout S]"},
     VerbUsage{"record", "record TOPIC... | --all -o FILE.mcap [--duration S] | record --info FILE.mcap"},
     VerbUsage{"replay",

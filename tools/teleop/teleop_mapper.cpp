@@ -24,6 +24,10 @@ const char* RequestName(PadRequest r) {
       return "manipulation";
     case PadRequest::kLocomotion:
       return "locomotion";
+    case PadRequest::kGrasp:
+      return "grasp";
+    case PadRequest::kRelease:
+      return "release";
   }
   return "?";
 }
@@ -62,6 +66,8 @@ TeleopFrame TeleopMapper::Map(const PadState& pad, const PadLayout& l, double no
       {PadRequest::kFly, l1 && left},
       {PadRequest::kManipulation, on(Button::kR2) && !on(Button::kL2)},
       {PadRequest::kLocomotion, on(Button::kL2) && !on(Button::kR2)},
+      {PadRequest::kGrasp, down && on(Button::kCross) && !l1},
+      {PadRequest::kRelease, up && on(Button::kTriangle) && !l1},
   };
   was_.resize(chords.size(), false);
   for (size_t i = 0; i < chords.size(); ++i) {

@@ -8,6 +8,8 @@
 //   OPTIONS: arm.  d-pad left + circle: take-off.  d-pad right + square: land.  SHARE: force-land;
 //   held 1 s: halt.  L1 + d-pad up: stand; L1 + d-pad down: down; L1 + d-pad left: fly.
 //   R2: manipulation; L2: locomotion.
+//   d-pad down + cross: grasp (the client's configured width and mass); d-pad up + triangle:
+//   release.
 // Each request fires once when its chord closes (a rising edge), never while it is held.
 #include <optional>
 #include <string>
@@ -19,7 +21,20 @@
 
 namespace delta::teleop {
 
-enum class PadRequest { kArm, kTakeoff, kLand, kForceLand, kHalt, kStand, kDown, kFly, kManipulation, kLocomotion };
+enum class PadRequest {
+  kArm,
+  kTakeoff,
+  kLand,
+  kForceLand,
+  kHalt,
+  kStand,
+  kDown,
+  kFly,
+  kManipulation,
+  kLocomotion,
+  kGrasp,
+  kRelease
+};
 const char* RequestName(PadRequest r);
 
 struct TeleopFrame {

@@ -153,6 +153,36 @@ TEST(JoystickTest, HoldingShareForceLandsThenHaltsAfterOneSecond) {
   EXPECT_EQ(seen, (std::vector<PadRequest>{PadRequest::kForceLand, PadRequest::kHalt}));
 }
 
+// The grasp chords (d-pad down + cross, d-pad up + triangle) fire once, never with L1 held (L1 +
+// d-pad down is DOWN).
+TEST(JoystickTest, GraspAndReleaseAreTwoButtonChords) {
+  const auto layouts = Layouts();
+  const PadLayout& l = ChooseLayout(layouts, "ps4_kernel", "", 8, 13);
+  auto button = [&](Button b, int16_t v) {
+    return js_event{0, v, JS_EVENT_BUTTON, static_cast<uint8_t>(l.button[static_cast<size_t>(b)])};
+  };
+  auto dpad_y = [&](int16_t v) {
+    return js_event{0, v, JS_EVENT_AXIS, static_cast<uint8_t>(l.axis[static_cast<size_t>(Axis::kDpadY)])};
+  };
+  PadState pad;
+  TeleopMapper m;
+  std::vector<PadRequest> seen;
+  double t = 0.0;
+  auto tick = [&](std::initializer_list<js_event> events) {
+    for (const auto& e : events) pad.Apply(e);
+    for (int i = 0; i < 3; ++i) {
+      const auto f = m.Map(pad, l, t += 0.02);
+      seen.insert(seen.end(), f.requests.begin(), f.requests.end());
+    }
+  };
+  tick({dpad_y(32767), button(Button::kCross, 1)});  // d-pad down (+32767 is down) and cross
+  tick({dpad_y(0), button(Button::kCross, 0)});
+  tick({dpad_y(-32767), button(Button::kTriangle, 1)});
+  tick({dpad_y(0), button(Button::kTriangle, 0)});
+  tick({button(Button::kL1, 1), dpad_y(32767), button(Button::kCross, 1)});
+  EXPECT_EQ(seen, (std::vector<PadRequest>{PadRequest::kGrasp, PadRequest::kRelease, PadRequest::kDown}));
+}
+
 }  // namespace
 }  // namespace delta::teleop
 
