@@ -48,14 +48,14 @@ robot:
       gimbal: {mass_kg: 0.30953, com_m: [0.180, 0.0, 0.0106], inertia_kgm2: [7.76e-4, 8.5e-4, 1.9e-4, 0.0, -1.6e-4, 0.0]}
       # drag_ratio_m is m_f_rate; the drag moment of rotor i is drag_ratio_m * spin_i * thrust_i along u_i.
       rotor: {x_m: 0.170, tilt_rad: -0.0727822, spin: 1, max_thrust_N: 26.5, drag_ratio_m: -0.0156}
-      arc: {center_m: [0.23025, 0.15228], radius_m: 0.405, start_rad: 0.52359878, end_rad: 2.61799388}
+      arc: {center_m: [0.23025, 0.15228], radius_m: 0.405, start_rad: 0.52359878, end_rad: 2.61799388, depth_m: 0.03}
     - name: link2
       length_m: 0.5275
       body: {mass_kg: 0.82525662, com_m: [0.29984, -0.04054, 0.00752],   # URDF link + one 10 g leg
              inertia_kgm2: [0.00398803, 0.02991643, 0.03256914, -3.3115e-4, 7.759e-4, 2.4828e-4]}
       gimbal: {mass_kg: 0.30813, com_m: [0.2135, 0.0, 0.0106], inertia_kgm2: [7.76e-4, 8.5e-4, 1.9e-4, 0.0, -1.6e-4, 0.0]}
       rotor: {x_m: 0.2035, tilt_rad: 0.178982, spin: -1, max_thrust_N: 26.5, drag_ratio_m: -0.0156}
-      arc: {center_m: [0.26375, 0.15228], radius_m: 0.405, start_rad: 0.52359878, end_rad: 2.61799388}
+      arc: {center_m: [0.26375, 0.15228], radius_m: 0.405, start_rad: 0.52359878, end_rad: 2.61799388, depth_m: 0.03}
       extra_bodies:
         - {name: flight_controller, mass_kg: 0.12308403, com_m: [0.1160, -0.0020, 0.0111],
            inertia_kgm2: [8.65e-5, 6.90e-5, 8.51e-5, 0.0, 0.0, 0.0]}
@@ -67,4 +67,4 @@ robot:
              inertia_kgm2: [0.00346166, 0.02400775, 0.02657264, -1.60932e-3, -1.4653e-4, 3.337e-5]}
       gimbal: {mass_kg: 0.30974, com_m: [0.2135, 0.0, 0.0106], inertia_kgm2: [7.76e-4, 8.5e-4, 1.9e-4, 0.0, -1.6e-4, 0.0]}
       rotor: {x_m: 0.2035, tilt_rad: -0.0802372, spin: 1, max_thrust_N: 26.5, drag_ratio_m: -0.0156}
-      arc: {center_m: [0.26375, 0.15228], radius_m: 0.405, start_rad: 0.52359878, end_rad: 2.61799388}
+      arc: {center_m: [0.26375, 0.15228], radius_m: 0.405, start_rad: 0.52359878, end_rad: 2.61799388, depth_m: 0.03}

@@ -42,6 +42,8 @@ void AddRunFlags(CLI::App& app, RunFlags& f) {
   app.add_option("--stream", f.options.stream,
                  "joystick-reach|joystick-button|joystick-door: a recorded joystick stream (tests/data/joystick/)")
       ->check(CLI::ExistingFile);
+  app.add_option("--mass", f.options.object_mass_kg, "grasp-flight: the box's mass in kg instead of the scene's")
+      ->check(CLI::Range(0.005, 10.0));
   app.add_flag("--record", f.options.record,
                "every registered topic into OUT/NAME.mcap (delta record --info reads it)");
   app.add_option("--drill", f.options.drill, "drill: PROCESS:FAULT:PHASE, e.g. bridge:kill:hover");
@@ -62,6 +64,7 @@ std::vector<std::string> RunFlagArgs(const RunFlags& f) {
   if (!o.stream.empty()) args.insert(args.end(), {"--stream", o.stream});
   if (o.drill_no_restart) args.push_back("--no-restart");
   if (o.record) args.push_back("--record");
+  if (o.object_mass_kg > 0.0) args.insert(args.end(), {"--mass", std::to_string(o.object_mass_kg)});
   return args;
 }
 

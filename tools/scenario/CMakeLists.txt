@@ -18,6 +18,7 @@ add_library(delta_scenario STATIC
   flight_recorder.cpp
   flight_scenarios.cpp
   grasp_flight_scenario.cpp
+  grasp_mass_sweep.cpp
   joystick_prop_scenarios.cpp
   joystick_reach_scenario.cpp
   ground_mission.cpp

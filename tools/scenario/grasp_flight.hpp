@@ -11,6 +11,15 @@
 
 namespace delta::tools {
 
+// The box the mission grasps: its scene (the scenario's own, or a copy in OUT with the mass
+// asked for), and what the operator knows of it for the grasp request.
+struct BoxObject {
+  std::string scene;
+  double mass_kg = 0.2, width_m = 0.15;  // width: its y, the squeezed side
+};
+// Throws ConfigError when the scene has no box.
+BoxObject PrepareBox(const ScenarioOptions& opt, const std::string& out);
+
 class GraspFlight {
  public:
   explicit GraspFlight(FlightRun& run);
@@ -23,8 +32,8 @@ class GraspFlight {
   bool Open(std::string* why);
   // Turn, climb, fly over the box and come down on it so that the grasp centre is at its grip.
   bool Approach(std::string* why);
-  // Grasp by the box's width with `mass_kg` through the supervisor, until the hand lets go.
-  bool Grasp(double mass_kg, std::string* why);
+  // Grasp by the box's width with its mass through the supervisor, until the hand lets go.
+  bool Grasp(const BoxObject& box, std::string* why);
   // The paper's transport after the release: an xy step back along the heading, then a yaw step.
   void Steps();
 
@@ -47,7 +56,6 @@ class GraspFlight {
   FlightRun& run_;
   model::RobotDescription desc_;
   Reference ref_;
-  double box_width_m_ = 0.15;
   bool measuring_ = false;
   double max_pos_err_ = 0.0, max_att_err_ = 0.0, max_slip_ = 0.0, max_turn_ = 0.0;
   double held_at_s_ = NAN, released_at_s_ = NAN;

@@ -8,11 +8,15 @@
 // thrust margin; then whether the robot landed still holding it.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 
 #include <Eigen/Geometry>
 
 #include "delta/control/stand_up_profile.hpp"
+#include "delta/core/yaml_file.hpp"
 #include "delta/model/grasp_geometry.hpp"
+#include "delta/runtime/error.hpp"
 #include "scenario/flight_run.hpp"
 #include "scenario/grasp_flight.hpp"
 #include "scenario/manipulation_mission.hpp"
@@ -24,11 +28,11 @@ namespace {
 
 constexpr double kOpenGapM = 0.30;  // the end links' gap on the approach: the box's 0.15 m and 7.5 cm a side
 constexpr double kAboveM = 0.25;    // the approach comes down from this far above the grip
-// The links' plane 4 cm under the box's centre: its bottom 5 mm below the frames', so that the
-// robot lands on its frames holding it (hanging below them, the box would meet the floor first
-// and slide up out of the grip). Top-heavy in a two-point grip, it is held by the sponge patches'
-// torsional friction (up to about 0.35 Nm at the squeeze; its weight puts 0.08 Nm on them).
-constexpr double kGripBelowCentreM = 0.04;
+// The links' plane through the box's centre: held at two contacts, the box would topple about
+// the line between them if its CoG were above it (measured 4 cm below the centre: the 0.4 kg box
+// turned out of the grip, the sponge's torsional friction is no hinge lock). Landing, it meets
+// the floor 4.5 cm before the frames and slides up in the grip.
+constexpr double kGripBelowCentreM = 0.0;
 constexpr double kStepM = 0.5, kYawStepRad = 0.5, kMoveS = 3.0;
 
 Eigen::Vector3d Position(const msg::RobotState& st) { return {st.p_WC_m[0], st.p_WC_m[1], st.p_WC_m[2]}; }
@@ -37,6 +41,29 @@ Eigen::Matrix3d Attitude(const msg::RobotState& st) {
 }
 
 }  // namespace
+
+BoxObject PrepareBox(const ScenarioOptions& opt, const std::string& out) {
+  BoxObject b;
+  b.scene = WithScene(opt, "grasp_flight.yaml").scene;
+  YAML::Node scene = core::LoadYamlFile(b.scene, "scene file");
+  YAML::Node box;
+  for (size_t i = 0; i < scene["props"].size(); ++i) {
+    const YAML::Node p = scene["props"][i];
+    if (p["kind"] && p["kind"].as<std::string>() == "box") box.reset(p);  // a reference: edits go to the scene
+  }
+  if (!box) throw runtime::ConfigError(b.scene + ": grasp_flight needs a prop of kind box");
+  if (opt.object_mass_kg > 0.0) {
+    box["mass_kg"] = opt.object_mass_kg;
+    std::filesystem::create_directories(out);
+    b.scene = out + "/scene.yaml";
+    std::ofstream(b.scene) << "# " << WithScene(opt, "grasp_flight.yaml").scene << " with the box's mass "
+                           << opt.object_mass_kg << " kg\n"
+                           << scene << "\n";
+  }
+  if (box["mass_kg"]) b.mass_kg = box["mass_kg"].as<double>();
+  if (box["size_m"]) b.width_m = box["size_m"][1].as<double>();
+  return b;
+}
 
 GraspFlight::GraspFlight(FlightRun& run)
     : run_(run), desc_(model::LoadRobotDescription(SourceDir() + "/config/robot_delta.yaml")) {}
@@ -133,7 +160,6 @@ bool GraspFlight::Approach(std::string* why) {
     return false;
   }
   const msg::PropSample held = *box;
-  box_width_m_ = 0.15;
   const Reference grip = GripPose(held);
   const Eigen::Vector3d above = grip.p + Eigen::Vector3d(0, 0, kAboveM);
   Move(ref_.p, grip.yaw, 8.0);
@@ -144,8 +170,9 @@ bool GraspFlight::Approach(std::string* why) {
   return true;
 }
 
-bool GraspFlight::Grasp(double mass_kg, std::string* why) {
-  if (!run_.session.Request(delta_msg_CMD_GRASP, {delta_msg_GRASP_BY_WIDTH, box_width_m_, mass_kg}, why)) return false;
+bool GraspFlight::Grasp(const BoxObject& box, std::string* why) {
+  if (!run_.session.Request(delta_msg_CMD_GRASP, {delta_msg_GRASP_BY_WIDTH, box.width_m, box.mass_kg}, why))
+    return false;
   bool done = false;
   run_.session.RunFor(10.0, [&](double t) {
     Observe(t);
@@ -154,7 +181,7 @@ bool GraspFlight::Grasp(double mass_kg, std::string* why) {
     return !done;
   });
   if (run_.session.mode().grasp_state != delta_msg_GRASP_HELD) {
-    *why = "grasp: " + std::string(run_.session.mode().grasp_status);
+    *why = std::string(run_.session.mode().grasp_status);
     return false;
   }
   held_at_s_ = run_.session.Since();
@@ -194,7 +221,10 @@ void GraspFlight::Steps() {
 }
 
 ScenarioResult RunGraspFlight(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt) {
-  FlightRun run(dds, out, "grasp_flight", WithScene(opt, "grasp_flight.yaml"), 180);
+  const BoxObject object = PrepareBox(opt, out);
+  ScenarioOptions o = opt;
+  o.scene = object.scene;
+  FlightRun run(dds, out, "grasp_flight", o, 180);
   GraspFlight g(run);
   std::string why;
   Eigen::Vector3d from;
@@ -202,20 +232,27 @@ ScenarioResult RunGraspFlight(const runtime::DdsConfig& dds, const std::string& 
   if (!TakeOff(run.session, run.recorder, &from, &yaw, &why)) return run.Finish(out, why);
   g.Start({from + Eigen::Vector3d(0, 0, 0.8), yaw});
   g.Hold(2.0);
-  if (!g.Open(&why) || !g.Approach(&why) || !g.Grasp(0.2, &why)) return run.Finish(out, why);
+  if (!g.Open(&why) || !g.Approach(&why)) return run.Finish(out, why);
+  if (!g.Grasp(object, &why)) {
+    // Refused or failed: the box stays with the hand; the robot lands without it and ends safe.
+    std::string landing;
+    run.result.metrics.Set("landed", Land(run.session, run.recorder, &landing));
+    return run.Finish(out, why);
+  }
   g.Steps();
   const TrackingStats t = run.recorder.Stats();
   const bool landed = Land(run.session, run.recorder, &why);
   g.Hold(1.0);  // a grasp lost in the touchdown shows within the monitor's hold time
   const auto* box = FindProp(run.session.props(), "box");
-  // On the floor the box still sits in the grip (within 3 cm of where it was held, touching both
-  // links) with the grasp held. The squeeze falls on touchdown (0.9 to 9.6 N over seeds 101-150):
-  // the frames' friction on the floor takes part of the servos' torque.
+  // On the floor the box still sits in the grip (touching both links, within 5 cm of where it was
+  // held: it meets the floor 4.5 cm before the frames and slides up) with the grasp held. The
+  // squeeze falls on touchdown: the frames' friction on the floor takes part of the servos' torque.
   const double landed_slip = box ? box->travel_m : NAN;
   const double landed_squeeze = box ? box->robot_force_N : 0.0;
   const bool holding = run.session.mode().grasp_state == delta_msg_GRASP_HELD;
   auto& m = run.result.metrics;
   FlightMetrics("grasp_flight", landed, t, m);
+  m.Set("box_mass_kg", object.mass_kg);
   m.Set("max_pos_err_m", g.max_pos_err_m());
   m.Set("max_att_err_rad", g.max_att_err_rad());
   m.Set("box_slip_m", g.max_slip_m());
@@ -232,7 +269,7 @@ ScenarioResult RunGraspFlight(const runtime::DdsConfig& dds, const std::string& 
   const bool tracked = g.max_pos_err_m() < 0.15 && g.max_att_err_rad() < 0.15;
   const bool kept = g.max_slip_m() <= 0.02 && g.max_turn_rad() <= 0.1;
   const bool margin = 1.0 - t.max_thrust_N / kMaxThrustN >= 0.10;
-  const bool with_box = holding && landed_squeeze > 0.1 && landed_slip <= 0.03;
+  const bool with_box = holding && landed_squeeze > 0.1 && landed_slip <= 0.05;
   run.result.passed = landed && tracked && kept && margin && with_box;
   char b[320];
   std::snprintf(b, sizeof b,

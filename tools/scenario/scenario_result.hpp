@@ -30,6 +30,7 @@ struct ScenarioOptions {
   bool drill_no_restart = false;  // drill: the bridge required and without restarts
   std::string scene;              // a YAML scene of props for the twin (twin/scene.hpp); "": the scenario's own
   std::string stream;             // joystick_*: a recorded js_event stream (tests/data/joystick/README.md)
+  double object_mass_kg = 0.0;    // grasp_flight: the box's mass instead of the scene's (0: the scene's)
   bool record = false;            // every registered topic into OUT/NAME.mcap (session_recording.hpp)
   std::string record_file;        // set by RunScenario when `record`
 };
@@ -55,6 +56,8 @@ ScenarioResult RunJoystickButton(const runtime::DdsConfig& dds, const std::strin
 ScenarioResult RunJoystickDoor(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // grasp_flight_scenario.cpp: the paper's grasping flight with the 200 g box.
 ScenarioResult RunGraspFlight(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
+// grasp_mass_sweep.cpp: grasp_flight from 0.2 to 1.6 kg beside the payload analysis.
+ScenarioResult RunGraspMassSweep(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Failsafe scenarios (failsafe_scenarios.cpp): failsafe_mocap_loss.
 ScenarioResult RunMocapLoss(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Ground scenarios (ground_scenarios.cpp): stand_up.

@@ -87,6 +87,12 @@ void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
   grasp_squeeze_m_ = d.Parameter<double>(
       "grasp.squeeze_m", 0.05,
       {.unit = "m", .min = 0.0, .max = 0.2, .description = "a grasp by width closes the links this much narrower"});
+  grasp_mu_ = d.Parameter<double>(
+      "grasp.friction_mu", 1.0,
+      {.min = 0.05, .max = 3.0, .description = "friction of the grasped object on the links (payload pre-check)"});
+  grasp_margin_ = d.Parameter<double>(
+      "grasp.grip_margin", 2.0,
+      {.min = 1.0, .max = 10.0, .description = "the squeeze must carry the object's weight this many times over"});
   robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT,
                                     {.description = "robot description YAML (joint count and limits)"});
   // On each flight allocator command (the control chain), and every 30 ms without one: the
@@ -125,6 +131,8 @@ void ModeSupervisorComponent::Configure() {
   c.grasp.hold_s = grasp_hold_s_();
   c.grasp.timeout_s = grasp_timeout_s_();
   c.grasp_squeeze_m = grasp_squeeze_m_();
+  c.grasp_friction_mu = grasp_mu_();
+  c.grasp_grip_margin = grasp_margin_();
   core_ = std::make_unique<supervision::Supervisor>(c, model::LoadRobotDescription(robot_()));
 }
 

@@ -58,7 +58,7 @@ std::string ArcMesh(const model::LinkSpec& l, const MjcfOptions& o) {
   os.precision(12);
   for (int k = 0; k <= facets; ++k) {
     const double a = l.arc.start_rad + (l.arc.end_rad - l.arc.start_rad) * k / facets;
-    for (double r : {l.arc.radius_m, l.arc.radius_m - o.arc_depth_m}) {
+    for (double r : {l.arc.radius_m, l.arc.radius_m - l.arc.depth_m}) {
       for (double z : {-0.5 * o.arc_width_m, 0.5 * o.arc_width_m}) {
         os << (l.arc.center_m.x() - r * std::cos(a)) << " " << (l.arc.center_m.y() - r * std::sin(a)) << " " << z
            << " ";

@@ -13,11 +13,10 @@ struct MjcfOptions {
   double timestep_s = 0.001;
   double ground_friction = 1.0;
   int arc_facets = 128;
-  // Cross-section of the contact arc: radial depth and width across the link plane. The width
-  // is kept small (the original guard is a thin arc): a wide rim lets the standing robot rest
-  // statically on its edge up to atan(width / 2 r) of lean (2.8 deg at 4 cm), which hides the
-  // balance controller's errors and is not what the model's line contact describes.
-  double arc_depth_m = 0.03;
+  // Width of the contact arc across the link plane (its radial depth is the description's). The
+  // width is kept small (the original guard is a thin arc): a wide rim lets the standing robot
+  // rest statically on its edge up to atan(width / 2 r) of lean (2.8 deg at 4 cm), which hides
+  // the balance controller's errors and is not what the model's line contact describes.
   double arc_width_m = 0.01;
   double initial_height_m = 0.6;  // baselink origin above the ground
   // MuJoCo's noslip post-solver (0: off, as the flight and ground missions were tuned): its soft

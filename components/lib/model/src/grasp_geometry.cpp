@@ -4,16 +4,31 @@
 #include <cmath>
 #include <cstdio>
 
-#include "delta/model/contact.hpp"
+#include "delta/model/joint_torque.hpp"
 
 namespace delta::model {
 
+namespace {
+
+// The inner corner of `link`'s frame band at `angle`: the frame's solid is the band between
+// its inner and outer radius, and at a free end the inner corner stands out furthest towards
+// the other end link (the outer one lies 3 cm further out and round: a box centred between the
+// outer corners hung 3 cm off the line of its contacts and turned in the grip).
+Eigen::Vector3d InnerCorner(const RobotDescription& d, const Kinematics& k, int link, double angle) {
+  const auto& arc = d.links[static_cast<size_t>(link)].arc;
+  const double r = arc.radius_m - arc.depth_m;
+  const Eigen::Vector3d p_L(arc.center_m.x() - r * std::cos(angle), arc.center_m.y() - r * std::sin(angle), 0.0);
+  return k.R_CL[static_cast<size_t>(link)] * p_L + k.p_CL_C[static_cast<size_t>(link)];
+}
+
+}  // namespace
+
 Eigen::Vector3d FirstGraspFace(const RobotDescription& d, const Kinematics& k) {
-  return ArcPoint(d, k, 0, d.links.front().arc.start_rad);
+  return InnerCorner(d, k, 0, d.links.front().arc.start_rad);
 }
 
 Eigen::Vector3d LastGraspFace(const RobotDescription& d, const Kinematics& k) {
-  return ArcPoint(d, k, d.link_count() - 1, d.links.back().arc.end_rad);
+  return InnerCorner(d, k, d.link_count() - 1, d.links.back().arc.end_rad);
 }
 
 Eigen::Vector3d GraspCentre(const RobotDescription& d, const Kinematics& k) {
@@ -35,6 +50,13 @@ void AttachPointMass(Kinematics& k, double mass_kg, const Eigen::Vector3d& p_C) 
   k.body_link.push_back(0);
   k.p_BCo_B += k.R_CB.transpose() * shift;
   k.mass_kg = total;
+}
+
+Eigen::VectorXd SqueezeTorquePerNewton(const RobotDescription& d, const Kinematics& k) {
+  const Eigen::Vector3d c1 = FirstGraspFace(d, k), c2 = LastGraspFace(d, k);
+  const Eigen::Vector3d e = (c2 - c1).normalized();
+  return (PointJacobian(d, k, 0, c1).transpose() * (-e) + PointJacobian(d, k, d.link_count() - 1, c2).transpose() * e)
+      .cwiseAbs();
 }
 
 double EndLinkGap(const RobotDescription& d, const Eigen::VectorXd& q) {

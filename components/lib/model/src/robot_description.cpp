@@ -229,6 +229,8 @@ LinkSpec ReadLink(const Reader& r, const YAML::Node& n, const std::string& p) {
   l.arc.radius_m = r.Positive(a, "radius_m", ap);
   l.arc.start_rad = r.Number(a, "start_rad", ap);
   l.arc.end_rad = r.Number(a, "end_rad", ap);
+  if (a["depth_m"]) l.arc.depth_m = r.Positive(a, "depth_m", ap);
+  if (l.arc.depth_m >= l.arc.radius_m) throw ConfigError(r.Where(a, ap) + ": depth_m must be below radius_m");
   return l;
 }
 

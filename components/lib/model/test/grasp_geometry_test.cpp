@@ -28,8 +28,8 @@ TEST(GraspGeometryTest, EqualJointsCloseTheEndLinksToTheGapAndBack) {
   EXPECT_GT((*EqualJointsForGap(d, 0.12, &why))[0], (*EqualJointsForGap(d, 0.35, &why))[0]);
 }
 
-// The grasp faces are the contact frames' free ends, which close the standard shape into the
-// wheel: there they meet (the links' tips stay 4 cm apart, the links differ in length).
+// The grasp faces are the contact frames' free ends (the band's inner corners), which close the
+// standard shape into the wheel: there they meet (the links' tips stay 4 cm apart, the links differ in length).
 TEST(GraspGeometryTest, TheStandardShapeClosesTheFramesOnEachOther) {
   const RobotDescription d = ::delta::testing::DeltaRobot();
   const Eigen::VectorXd standard = Eigen::VectorXd::Constant(d.joint_count(), 2.0 * M_PI / 3.0);
@@ -37,8 +37,8 @@ TEST(GraspGeometryTest, TheStandardShapeClosesTheFramesOnEachOther) {
   Kinematics k(d);
   ComputeKinematics(d, k, Eigen::VectorXd::Constant(d.joint_count(), 1.9), Eigen::VectorXd::Zero(d.link_count()));
   const Eigen::Vector3d tip1 = k.p_CL_C[0];
-  EXPECT_NEAR((FirstGraspFace(d, k) - tip1).norm(), std::hypot(0.1205, 0.0502), 1e-3) << "link 1's frame end";
-  EXPECT_NEAR(EndLinkGap(d, Eigen::VectorXd::Constant(d.joint_count(), 1.9)), 0.225, 2e-3);
+  EXPECT_NEAR((FirstGraspFace(d, k) - tip1).norm(), std::hypot(0.0945, 0.0352), 1e-3) << "link 1's frame end, inside";
+  EXPECT_NEAR(EndLinkGap(d, Eigen::VectorXd::Constant(d.joint_count(), 1.9)), 0.2136, 1e-3);
 }
 
 TEST(GraspGeometryTest, AGapTheLinksCannotCloseToIsRefusedWithTheRange) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 namespace delta::supervision {
 
@@ -30,7 +31,9 @@ std::string Fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
 
 }  // namespace
 
-void GraspMonitor::Close(const Eigen::VectorXd& open, const Eigen::VectorXd& close, double mass_kg, double now_s) {
+void GraspMonitor::Close(const Eigen::VectorXd& open, const Eigen::VectorXd& close, double mass_kg, double now_s,
+                         GripCheck grip) {
+  check_ = std::move(grip);
   open_ = open;
   close_ = targets_ = close;
   mass_kg_ = mass_kg;
@@ -46,6 +49,21 @@ const Eigen::VectorXd& GraspMonitor::Release(const std::string& why) {
   status_ = why;
   targets_ = open_;
   return targets_;
+}
+
+std::string GraspMonitor::WeakGrip(const Eigen::VectorXd& squeeze_frac) const {
+  if (check_.torque_per_N.size() != squeeze_frac.size() || mass_kg_ <= 0.0) return "";
+  // The squeeze the servos' loads say (the least over the joints), and what it carries.
+  const double squeeze_N =
+      (squeeze_frac.cwiseAbs() * check_.stall_torque_Nm).cwiseQuotient(check_.torque_per_N).minCoeff();
+  const double carries_kg = 2.0 * check_.friction_mu * squeeze_N / (check_.gravity_mps2 * check_.margin);
+  if (mass_kg_ <= carries_kg) return "";
+  char b[192];
+  std::snprintf(b, sizeof b,
+                "grasp failed: the squeeze (%.1f N a side at mu %.2f) carries %.2f kg with a margin of %.1f, the "
+                "object is %.2f kg",
+                squeeze_N, check_.friction_mu, carries_kg, check_.margin, mass_kg_);
+  return b;
 }
 
 void GraspMonitor::Fail(const std::string& why) {
@@ -69,7 +87,9 @@ void GraspMonitor::Update(double now_s, const msg::ServoStates& servos, bool fre
   if (state_ == delta_msg_GRASP_CLOSING) {
     loaded_since_s_ = loaded ? (loaded_since_s_ < 0 ? now_s : loaded_since_s_) : -1.0;
     if (loaded_since_s_ >= 0 && now_s - loaded_since_s_ >= p_.hold_s) {
+      if (const std::string weak = WeakGrip(j.load - baseline_); !weak.empty()) return Fail(weak);
       state_ = delta_msg_GRASP_HELD;
+      grip_ = j.angle;
       status_ = Fmt("holding: the joints squeeze with %.0f %% of stall more than before closing", 100.0 * least);
     } else if (!loaded && (j.angle - close_).cwiseAbs().maxCoeff() <= p_.reached_rad) {
       Fail(
@@ -80,10 +100,13 @@ void GraspMonitor::Update(double now_s, const msg::ServoStates& servos, bool fre
     }
     return;
   }
+  const double closed_past = (j.angle - grip_).cwiseProduct(towards).maxCoeff();
+  if (closed_past > p_.reached_rad)
+    return Fail(Fmt("grasp lost: a joint closed %.3f rad past where it held the object (it slipped out)", closed_past));
   unloaded_since_s_ = loaded ? -1.0 : (unloaded_since_s_ < 0 ? now_s : unloaded_since_s_);
-  if (unloaded_since_s_ >= 0 && now_s - unloaded_since_s_ >= p_.hold_s)
+  if (unloaded_since_s_ >= 0 && now_s - unloaded_since_s_ >= p_.lost_s)
     Fail(Fmt("grasp lost: the joints' squeeze fell to %.0f %% of stall (below %.0f %% for %.1f s)", 100.0 * least,
-             100.0 * p_.hold_load_frac, p_.hold_s));
+             100.0 * p_.hold_load_frac, p_.lost_s));
 }
 
 }  // namespace delta::supervision

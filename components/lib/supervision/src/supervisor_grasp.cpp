@@ -72,17 +72,17 @@ bool Supervisor::Grasp(const Tick& k, const msg::ModeCommand& r, std::string* er
   double mass_kg = 0.0;
   const auto close = GraspJoints(r, &mass_kg, error);
   if (!close) return false;
+  // The shape that holds the object: its width, where the links stop on it (by joints the object
+  // is not known: the angles asked for).
+  std::string why;
+  const bool by_width = r.args[0] == delta_msg_GRASP_BY_WIDTH;
+  const Eigen::VectorXd hold = by_width ? model::EqualJointsForGap(desc_, r.args[1], &why).value_or(*close) : *close;
+  model::Kinematics kin(desc_);
+  model::ComputeKinematics(desc_, kin, hold, Eigen::VectorXd::Zero(desc_.link_count()));
   if (mass_kg > 0.0) {
     // Beyond the payload this shape can fly (delta analyze payload's analysis) it is refused, not flown.
-    // In the shape that holds it: the object's width, where the links stop on it (by joints the
-    // object is not known: the angles asked for).
-    std::string why;
-    const bool by_width = r.args[0] == delta_msg_GRASP_BY_WIDTH;
-    const Eigen::VectorXd hold = by_width ? model::EqualJointsForGap(desc_, r.args[1], &why).value_or(*close) : *close;
-    model::Kinematics kin(desc_);
-    model::ComputeKinematics(desc_, kin, hold, Eigen::VectorXd::Zero(desc_.link_count()));
     if (!payload_alloc_) payload_alloc_ = std::make_unique<allocation::FlightAllocator>(desc_.link_count());
-    const double limit = allocation::MaxGraspPayloadKg(desc_, kin, *payload_alloc_, desc_.friction_mu);
+    const double limit = allocation::MaxGraspPayloadKg(desc_, kin, *payload_alloc_, config_.grasp_friction_mu);
     if (mass_kg > limit) {
       char b[192];
       std::snprintf(b, sizeof b,
@@ -92,7 +92,9 @@ bool Supervisor::Grasp(const Tick& k, const msg::ModeCommand& r, std::string* er
       return false;
     }
   }
-  grasp_.Close(open, *close, mass_kg, k.f.now.seconds());
+  const supervision::GripCheck grip{model::SqueezeTorquePerNewton(desc_, kin), desc_.joint.stall_torque_Nm,
+                                    config_.grasp_friction_mu, desc_.gravity_mps2, config_.grasp_grip_margin};
+  grasp_.Close(open, *close, mass_kg, k.f.now.seconds(), grip);
   joint_targets_.assign(close->data(), close->data() + close->size());
   return true;
 }

@@ -42,8 +42,43 @@ TEST(GraspMonitorTest, HeldWhenTheLoadHoldsAndLostWhenItFalls) {
   EXPECT_THAT(g.status(), HasSubstr("holding"));
   EXPECT_EQ(g.mass_kg(), 0.2);
   EXPECT_EQ(g.joint_targets(), Eigen::VectorXd(kClose));
-  for (; t < 11.3; t += 0.01) g.Update(t, Joints(1.95, 1.86, 0.02, 0.35), true);
+  const double held_at = t;
+  for (; g.state() == delta_msg_GRASP_HELD && t < 11.3; t += 0.01) g.Update(t, Joints(1.85, 1.86, 0.02, 0.35), true);
   ExpectFailedOpen(g, "grasp lost: the joints' squeeze fell to -3 % of stall");
+  EXPECT_LT(t - held_at, 0.13) << "lost within lost_s (0.1 s): the model drops the mass at once";
+}
+
+// 0.6 kg in a grip whose servos squeeze 0.4 of stall: at the holding shape's lever that is too
+// little to carry it with the margin, so the grasp fails when it would count as held (the hand
+// still has the object) and says the numbers; 0.1 kg in the same grip is held.
+TEST(GraspMonitorTest, AGripTooWeakForTheMassFailsBeforeItCountsAsHeld) {
+  const GripCheck grip{Eigen::Vector2d(0.6, 0.5), 6.8, 1.0, 9.80665, 2.0};  // 0.5 Nm per N: 2.72 / 0.5 N
+  for (const double mass : {0.6, 0.1}) {
+    GraspMonitor g;
+    g.Close(kOpen, kClose, mass, 10.0, grip);
+    double t = 10.0;
+    for (; t < 10.2; t += 0.01) g.Update(t, Joints(1.7, 1.7, 0.0, 0.0), true);
+    for (; t < 10.6; t += 0.01) g.Update(t, Joints(1.85, 1.86, 0.4, 0.4), true);
+    if (mass > 0.5) {
+      ExpectFailedOpen(g, "the squeeze (4.5 N a side at mu 1.00) carries 0.46 kg with a margin of 2.0");
+    } else {
+      EXPECT_EQ(g.state(), delta_msg_GRASP_HELD) << g.status();
+    }
+  }
+}
+
+// The object slipping out: the servos close past where they held it before their load falls.
+TEST(GraspMonitorTest, AJointClosingPastItsGripIsALostGraspAtOnce) {
+  GraspMonitor g;
+  g.Close(kOpen, kClose, 0.6, 10.0);
+  double t = 10.0;
+  for (; t < 10.2; t += 0.01) g.Update(t, Joints(1.7, 1.7, 0.05, 0.05), true);  // closing, unloaded
+  for (; t < 10.6; t += 0.01) g.Update(t, Joints(1.85, 1.86, 0.4, 0.35), true);
+  ASSERT_EQ(g.state(), delta_msg_GRASP_HELD) << g.status();
+  g.Update(t += 0.01, Joints(1.86, 1.86, 0.4, 0.35), true);
+  EXPECT_EQ(g.state(), delta_msg_GRASP_HELD) << "within reached_rad of the grip";
+  g.Update(t += 0.01, Joints(1.88, 1.86, 0.4, 0.35), true);
+  ExpectFailedOpen(g, "grasp lost: a joint closed 0.030 rad past where it held the object");
 }
 
 TEST(GraspMonitorTest, ClosingOnNothingOrTooLongFailsAndOpens) {

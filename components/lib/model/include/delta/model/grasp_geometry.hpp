@@ -32,6 +32,10 @@ void AttachPointMass(Kinematics& k, double mass_kg, const Eigen::Vector3d& p_C);
 // The ideal grasp's object CoG: midway between the grasp faces.
 Eigen::Vector3d GraspCentre(const RobotDescription& d, const Kinematics& k);
 
+// Each joint's torque per newton of squeeze between the grasp faces (the object pushing the faces
+// apart along the line between them), magnitudes: how a servo's load tells the squeeze.
+Eigen::VectorXd SqueezeTorquePerNewton(const RobotDescription& d, const Kinematics& k);
+
 // All joints at one angle within their limits such that the end links are `gap_m` apart; none
 // (and `why`) when no angle in the range gives that gap.
 std::optional<Eigen::VectorXd> EqualJointsForGap(const RobotDescription& d, double gap_m, std::string* why);

@@ -33,6 +33,9 @@ struct ArcSpec {
   // (0, pi) lie on the -y side of the link, outside the polygon of links).
   double start_rad = 0.0;
   double end_rad = 0.0;
+  // Radial depth of the frame's band (the radius is its outer edge): the twin's frame solid, and
+  // the grasp faces, which are the band's inner corners at the frames' free ends.
+  double depth_m = 0.03;
 };
 
 struct LinkSpec {

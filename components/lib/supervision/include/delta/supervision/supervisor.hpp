@@ -32,6 +32,10 @@ struct SupervisorConfig {
   double manipulation_max_speed_mps = 0.5;
   GraspParams grasp;
   double grasp_squeeze_m = 0.02;  // a grasp by width closes the end links this much narrower
+  // Friction between the end links and the object in the payload pre-check (sponge on the faces:
+  // about 1, the reference's S1; the robot description's mu is the floor's).
+  double grasp_friction_mu = 1.0;
+  double grasp_grip_margin = 2.0;  // the squeeze must carry the object's weight this many times over
 };
 
 class Supervisor {
