@@ -26,6 +26,7 @@
 #include "delta/runtime/logging.hpp"
 #include "delta/runtime/stats.hpp"
 #include "delta/runtime/topic.hpp"
+#include "scenario/demo_aerial_section.hpp"
 #include "scenario/demo_flight_section.hpp"
 #include "scenario/demo_ground_section.hpp"
 
@@ -214,17 +215,20 @@ int CmdDemo(int argc, char** argv) {
   // The ground experiments and the air/ground energy comparison (bringup/sim_ground_container.yaml).
   const bool ground_ok = WriteGroundSection(r, dds, out, 1, circle_energy);
   log->info("ground scenarios: {}", ground_ok ? "all passed" : "FAILED (see the report)");
+  const bool aerial_ok = WriteAerialSection(r, dds, out, 1);
+  log->info("aerial manipulation: {}", aerial_ok ? "all passed" : "FAILED (see the report)");
   const bool campaigns_ok = WriteCampaignSection(r, dds, out);
   log->info("seed campaigns: {}", campaigns_ok ? "all seeds passed" : "FAILED (see the report)");
   WriteAnalysesSection(r, out);
   log->info("wrote {}/report.md: pose {:.1f} Hz, echo {:.1f} Hz, hop median {:.0f} us p99 {:.0f} us", out, ex.pose_hz,
             ex.echo_hz, ex.latency_us.Quantile(0.5), ex.latency_us.Quantile(0.99));
-  const bool ok = ex.launch_rc == 0 && ex.n_echo > 0 && ex.delivered > 0.9 && flight_ok && ground_ok && campaigns_ok;
+  const bool ok =
+      ex.launch_rc == 0 && ex.n_echo > 0 && ex.delivered > 0.9 && flight_ok && ground_ok && aerial_ok && campaigns_ok;
   if (!ok)
     log->error(
         "demo failed: launcher exit {}, {} echoes for {} poses, flight scenarios passed: {}, ground scenarios passed: "
-        "{}, campaigns passed: {}",
-        ex.launch_rc, ex.n_echo, ex.n_pose, flight_ok, ground_ok, campaigns_ok);
+        "{}, aerial manipulation passed: {}, campaigns passed: {}",
+        ex.launch_rc, ex.n_echo, ex.n_pose, flight_ok, ground_ok, aerial_ok, campaigns_ok);
   return ok ? 0 : 1;
 }
 

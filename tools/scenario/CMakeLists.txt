@@ -5,6 +5,7 @@ add_library(delta_scenario STATIC
   air_ground_scenario.cpp
   button_push_scenario.cpp
   campaign.cpp
+  demo_aerial_section.cpp
   demo_flight_section.cpp
   demo_ground_section.cpp
   demo_recording.cpp

@@ -1,0 +1,57 @@
+#include "scenario/demo_aerial_section.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "scenario/demo_tables.hpp"
+#include "scenario/scenario_result.hpp"
+
+namespace delta::tools {
+
+using report::N;
+using report::Table;
+
+namespace {
+
+std::string Slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+bool WriteAerialSection(std::ostream& r, const runtime::DdsConfig& dds, const std::string& out, unsigned seed) {
+  r << "\n## Aerial manipulation in the SIL twin\n\n"
+    << "The paper's grasping flight (`delta scenario run grasp-flight`, config/scenes/grasp_flight.yaml): a hand "
+       "holds the 200 g box (200 x 150 x 100 mm, sponge) where the robot comes down on it with its end links open; "
+       "the supervisor closes them by the box's width with its mass (`delta cmd grasp 0.15 0.2`), the hand lets go "
+       "once both links press on it, the robot carries it through a 0.5 m xy step and a 0.5 rad yaw step and lands "
+       "holding it. Errors from the let-go to the landing.\n\n";
+  ScenarioOptions o{seed, true, true, "", false, true};
+  const ScenarioResult g = RunScenario("grasp_flight", dds, out + "/grasp_flight", o);
+  const auto& m = g.metrics;
+  r << "### grasp_flight (lockstep, `bringup/sim_container.yaml`)"
+    << (g.passed ? "" : " — **FAILED: " + g.failure + "**") << "\n\n";
+  Table(r, {{"max CoG position error [m]", N(m.Number("max_pos_err_m")), "< 0.15"},
+            {"max attitude error [rad]", N(m.Number("max_att_err_rad")), "< 0.15"},
+            {"box slip on link 1 [m], [rad]", N(m.Number("box_slip_m")) + ", " + N(m.Number("box_turn_rad")),
+             "- (ours: <= 0.02, 0.1)"},
+            {"thrust margin", N(m.Number("thrust_margin_frac")), "- (ours: >= 0.10)"},
+            {"thrust change at the let-go, rotors 1, 2, 3 [N]", report::V(m.Vector("release_thrust_change_N")),
+             "1 and 3 rise, 2 falls"},
+            {"landed holding the box", m.Raw("landed_holding"), "-"}});
+  report::Timing(r, m);
+  r << "![grasp_flight](grasp_flight/grasp_flight.png)\n\n";
+  const ScenarioResult s = RunScenario("grasp_mass_sweep", dds, out + "/grasp_mass_sweep", o);
+  r << "### grasp_mass_sweep" << (s.passed ? "" : " — **FAILED: " + s.failure + "**") << "\n\n"
+    << "The same flight with the box from 0.2 to 1.6 kg (the grip check: the squeeze the servos' loads report must "
+       "carry the mass twice over at mu 1; the payload pre-check: the analysis of `delta analyze payload` at the "
+       "holding shape). "
+    << s.summary << "\n\n```\n"
+    << Slurp(out + "/grasp_mass_sweep/mass_sweep.csv") << "```\n";
+  return g.passed && s.passed;
+}
+
+}  // namespace delta::tools
