@@ -24,6 +24,8 @@ TEST(GraspFlightScenario, TheBoxIsCarriedWithinThePapersErrorsAndLandedInTheGras
   EXPECT_LE(m.Number("box_turn_rad"), 0.1) << m.text();
   EXPECT_GE(m.Number("thrust_margin_frac"), 0.10) << m.text();
   EXPECT_TRUE(m.Flag("release_thrust_signs_as_paper")) << "links 1 and 3 rise, link 2 falls\n" << m.text();
+  EXPECT_NEAR(m.Number("thrust_estimated_mass_kg"), m.Number("box_mass_kg"), 0.03) << "from the thrust at hover\n"
+                                                                                   << m.text();
   EXPECT_TRUE(m.Flag("landed")) << m.text();
   EXPECT_TRUE(m.Flag("landed_holding")) << m.text();
   EXPECT_GT(m.Number("landed_squeeze_N"), 0.1) << "the links still squeeze it on the floor\n" << m.text();

@@ -41,6 +41,9 @@ bool WriteAerialSection(std::ostream& r, const runtime::DdsConfig& dds, const st
             {"thrust margin", N(m.Number("thrust_margin_frac")), "- (ours: >= 0.10)"},
             {"thrust change at the let-go, rotors 1, 2, 3 [N]", report::V(m.Vector("release_thrust_change_N")),
              "1 and 3 rise, 2 falls"},
+            {"box mass from the thrust at hover, given [kg]",
+             N(m.Number("thrust_estimated_mass_kg")) + ", " + N(m.Number("box_mass_kg")),
+             "- (measured inertia added at the release)"},
             {"landed holding the box", m.Raw("landed_holding"), "-"}});
   report::Timing(r, m);
   r << "![grasp_flight](grasp_flight/grasp_flight.png)\n\n";

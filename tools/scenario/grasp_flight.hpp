@@ -44,6 +44,10 @@ class GraspFlight {
   // The thrust change of each rotor at the let-go (mean over 0.5-1 s after it minus over the
   // 0.5 s before): the paper saw links 1 and 3 rise and link 2 fall.
   Eigen::Vector3d release_thrust_change_N() const;
+  // The object's mass from the thrust at hover (the paper's alternative to a known object): the
+  // rise of the rotors' vertical thrust from the 0.5 s of free hover before the grasp to seconds
+  // 1-3 after the let-go.
+  double thrust_estimated_mass_kg() const;
   double held_at_s() const { return held_at_s_; }
   double released_at_s() const { return released_at_s_; }
 
@@ -60,8 +64,12 @@ class GraspFlight {
   double max_pos_err_ = 0.0, max_att_err_ = 0.0, max_slip_ = 0.0, max_turn_ = 0.0;
   double held_at_s_ = NAN, released_at_s_ = NAN;
   std::deque<std::pair<double, Eigen::Vector3d>> thrusts_;  // (t, thrusts) of the last 0.5 s
+  std::deque<std::pair<double, double>> lifts_;             // (t, vertical thrust) of the last 0.5 s
   Eigen::Vector3d before_N_ = Eigen::Vector3d::Constant(NAN), after_sum_N_ = Eigen::Vector3d::Zero();
   size_t after_n_ = 0;
+  double lift_before_N_ = 0.0, lift_after_sum_N_ = 0.0;
+  size_t lift_before_n_ = 0, lift_after_n_ = 0;
+  double gravity_mps2_ = 9.80665;
 };
 
 }  // namespace delta::tools

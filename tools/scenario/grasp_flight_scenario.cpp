@@ -66,19 +66,30 @@ BoxObject PrepareBox(const ScenarioOptions& opt, const std::string& out) {
 }
 
 GraspFlight::GraspFlight(FlightRun& run)
-    : run_(run), desc_(model::LoadRobotDescription(SourceDir() + "/config/robot_delta.yaml")) {}
+    : run_(run), desc_(model::LoadRobotDescription(SourceDir() + "/config/robot_delta.yaml")) {
+  gravity_mps2_ = desc_.gravity_mps2;
+}
 
 void GraspFlight::Observe(double t) {
   run_.recorder.SetReference(ref_);
   run_.recorder.Pump(t);
   const auto& c = run_.recorder.last_command();
   const Eigen::Vector3d thrust(c.thrust_N[0], c.thrust_N[1], c.thrust_N[2]);
+  // The links lie level in hover: a rotor's vertical thrust is its thrust times cos(vectoring).
+  double lift = 0.0;
+  for (int i = 0; i < 3; ++i) lift += c.thrust_N[i] * std::cos(c.vectoring_rad[i]);
   if (std::isnan(released_at_s_)) {
     thrusts_.emplace_back(t, thrust);
     while (thrusts_.front().first < t - 0.5) thrusts_.pop_front();
-  } else if (t - released_at_s_ >= 0.5 && t - released_at_s_ < 1.0) {
-    after_sum_N_ += thrust;
-    ++after_n_;
+    lifts_.emplace_back(t, lift);
+    while (lifts_.front().first < t - 0.5) lifts_.pop_front();
+  } else {
+    const double since = t - released_at_s_;
+    if (since >= 0.5 && since < 1.0) {
+      after_sum_N_ += thrust;
+      ++after_n_;
+    }
+    if (since >= 1.0 && since < 3.0) lift_after_sum_N_ += lift, ++lift_after_n_;
   }
   if (!measuring_) return;
   const auto& st = run_.session.robot_state();
@@ -171,6 +182,9 @@ bool GraspFlight::Approach(std::string* why) {
 }
 
 bool GraspFlight::Grasp(const BoxObject& box, std::string* why) {
+  // The lift of the free hover at the grip, before the links touch the box.
+  for (const auto& [t, l] : lifts_) lift_before_N_ += l / static_cast<double>(lifts_.size());
+  lift_before_n_ = lifts_.size();
   if (!run_.session.Request(delta_msg_CMD_GRASP, {delta_msg_GRASP_BY_WIDTH, box.width_m, box.mass_kg}, why))
     return false;
   bool done = false;
@@ -199,6 +213,7 @@ bool GraspFlight::Grasp(const BoxObject& box, std::string* why) {
   released_at_s_ = run_.session.Since();
   before_N_.setZero();
   for (const auto& [t, f] : thrusts_) before_N_ += f / static_cast<double>(thrusts_.size());
+
   measuring_ = true;
   run_.recorder.Record(true);
   return true;
@@ -207,6 +222,11 @@ bool GraspFlight::Grasp(const BoxObject& box, std::string* why) {
 Eigen::Vector3d GraspFlight::release_thrust_change_N() const {
   if (after_n_ == 0) return Eigen::Vector3d::Constant(NAN);
   return after_sum_N_ / static_cast<double>(after_n_) - before_N_;
+}
+
+double GraspFlight::thrust_estimated_mass_kg() const {
+  if (lift_before_n_ == 0 || lift_after_n_ == 0) return NAN;
+  return (lift_after_sum_N_ / static_cast<double>(lift_after_n_) - lift_before_N_) / gravity_mps2_;
 }
 
 void GraspFlight::Steps() {
@@ -253,6 +273,7 @@ ScenarioResult RunGraspFlight(const runtime::DdsConfig& dds, const std::string& 
   auto& m = run.result.metrics;
   FlightMetrics("grasp_flight", landed, t, m);
   m.Set("box_mass_kg", object.mass_kg);
+  m.Set("thrust_estimated_mass_kg", g.thrust_estimated_mass_kg());
   m.Set("max_pos_err_m", g.max_pos_err_m());
   m.Set("max_att_err_rad", g.max_att_err_rad());
   m.Set("box_slip_m", g.max_slip_m());
