@@ -63,13 +63,18 @@ class GraspFlight {
   bool measuring_ = false;
   double max_pos_err_ = 0.0, max_att_err_ = 0.0, max_slip_ = 0.0, max_turn_ = 0.0;
   double held_at_s_ = NAN, released_at_s_ = NAN;
-  std::deque<std::pair<double, Eigen::Vector3d>> thrusts_;  // (t, thrusts) of the last 0.5 s
-  std::deque<std::pair<double, double>> lifts_;             // (t, vertical thrust) of the last 0.5 s
+  struct ThrustSample {
+    double t_s;
+    Eigen::Vector3d thrust_N;
+    double lift_N;  // vertical
+  };
+  std::deque<ThrustSample> recent_;  // the last 0.5 s before the let-go
+  // Their mean (thrusts, lift) over the last 0.5 s.
+  std::pair<Eigen::Vector3d, double> RecentMean() const;
   Eigen::Vector3d before_N_ = Eigen::Vector3d::Constant(NAN), after_sum_N_ = Eigen::Vector3d::Zero();
   size_t after_n_ = 0;
-  double lift_before_N_ = 0.0, lift_after_sum_N_ = 0.0;
-  size_t lift_before_n_ = 0, lift_after_n_ = 0;
-  double gravity_mps2_ = 9.80665;
+  double lift_before_N_ = NAN, lift_after_sum_N_ = 0.0;
+  size_t lift_after_n_ = 0;
 };
 
 }  // namespace delta::tools

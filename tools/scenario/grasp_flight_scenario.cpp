@@ -66,9 +66,7 @@ BoxObject PrepareBox(const ScenarioOptions& opt, const std::string& out) {
 }
 
 GraspFlight::GraspFlight(FlightRun& run)
-    : run_(run), desc_(model::LoadRobotDescription(SourceDir() + "/config/robot_delta.yaml")) {
-  gravity_mps2_ = desc_.gravity_mps2;
-}
+    : run_(run), desc_(model::LoadRobotDescription(SourceDir() + "/config/robot_delta.yaml")) {}
 
 void GraspFlight::Observe(double t) {
   run_.recorder.SetReference(ref_);
@@ -79,10 +77,8 @@ void GraspFlight::Observe(double t) {
   double lift = 0.0;
   for (int i = 0; i < 3; ++i) lift += c.thrust_N[i] * std::cos(c.vectoring_rad[i]);
   if (std::isnan(released_at_s_)) {
-    thrusts_.emplace_back(t, thrust);
-    while (thrusts_.front().first < t - 0.5) thrusts_.pop_front();
-    lifts_.emplace_back(t, lift);
-    while (lifts_.front().first < t - 0.5) lifts_.pop_front();
+    recent_.push_back({t, thrust, lift});
+    while (recent_.front().t_s < t - 0.5) recent_.pop_front();
   } else {
     const double since = t - released_at_s_;
     if (since >= 0.5 && since < 1.0) {
@@ -183,8 +179,7 @@ bool GraspFlight::Approach(std::string* why) {
 
 bool GraspFlight::Grasp(const BoxObject& box, std::string* why) {
   // The lift of the free hover at the grip, before the links touch the box.
-  for (const auto& [t, l] : lifts_) lift_before_N_ += l / static_cast<double>(lifts_.size());
-  lift_before_n_ = lifts_.size();
+  lift_before_N_ = RecentMean().second;
   if (!run_.session.Request(delta_msg_CMD_GRASP, {delta_msg_GRASP_BY_WIDTH, box.width_m, box.mass_kg}, why))
     return false;
   bool done = false;
@@ -211,8 +206,7 @@ bool GraspFlight::Grasp(const BoxObject& box, std::string* why) {
     return false;
   }
   released_at_s_ = run_.session.Since();
-  before_N_.setZero();
-  for (const auto& [t, f] : thrusts_) before_N_ += f / static_cast<double>(thrusts_.size());
+  before_N_ = RecentMean().first;
 
   measuring_ = true;
   run_.recorder.Record(true);
@@ -224,9 +218,18 @@ Eigen::Vector3d GraspFlight::release_thrust_change_N() const {
   return after_sum_N_ / static_cast<double>(after_n_) - before_N_;
 }
 
+std::pair<Eigen::Vector3d, double> GraspFlight::RecentMean() const {
+  std::pair<Eigen::Vector3d, double> m{Eigen::Vector3d::Constant(NAN), NAN};
+  if (recent_.empty()) return m;
+  m = {Eigen::Vector3d::Zero(), 0.0};
+  for (const auto& s : recent_) m.first += s.thrust_N, m.second += s.lift_N;
+  const double n = static_cast<double>(recent_.size());
+  return {m.first / n, m.second / n};
+}
+
 double GraspFlight::thrust_estimated_mass_kg() const {
-  if (lift_before_n_ == 0 || lift_after_n_ == 0) return NAN;
-  return (lift_after_sum_N_ / static_cast<double>(lift_after_n_) - lift_before_N_) / gravity_mps2_;
+  if (lift_after_n_ == 0) return NAN;  // NaN too when lift_before_N_ was never taken
+  return (lift_after_sum_N_ / static_cast<double>(lift_after_n_) - lift_before_N_) / desc_.gravity_mps2;
 }
 
 void GraspFlight::Steps() {

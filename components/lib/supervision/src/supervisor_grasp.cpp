@@ -21,8 +21,8 @@ std::string State(delta_msg_FlightState fs, delta_msg_GroundMode gm) {
 
 // The joints the grasp closes to, from the request's form: a width (the object's; the links
 // close `squeeze` narrower, their torque limit stops them on it) or the angles themselves.
-std::optional<Eigen::VectorXd> Supervisor::GraspJoints(const msg::ModeCommand& r, double* mass_kg,
-                                                       std::string* error) const {
+std::optional<Supervisor::GraspShapes> Supervisor::GraspJoints(const msg::ModeCommand& r, double* mass_kg,
+                                                               std::string* error) const {
   const int n = desc_.joint_count();
   const bool by_width = r.arg_count >= 1 && r.args[0] == delta_msg_GRASP_BY_WIDTH;
   const bool by_joints = r.arg_count >= 1 && r.args[0] == delta_msg_GRASP_BY_JOINTS;
@@ -39,13 +39,18 @@ std::optional<Eigen::VectorXd> Supervisor::GraspJoints(const msg::ModeCommand& r
   if (by_width) {
     std::string why;
     const auto q = model::EqualJointsForGap(desc_, r.args[1] - config_.grasp_squeeze_m, &why);
-    if (!q) *error = "grasp: an object " + std::to_string(r.args[1]).substr(0, 5) + " m wide cannot be held: " + why;
-    return q;
+    if (!q) {
+      *error = "grasp: an object " + std::to_string(r.args[1]).substr(0, 5) + " m wide cannot be held: " + why;
+      return std::nullopt;
+    }
+    // An object wider than the links open holds where they close to.
+    return GraspShapes{*q, model::EqualJointsForGap(desc_, r.args[1], &why).value_or(*q)};
   }
   std::vector<double> q;
   *error = CheckJointTargets(r.args + 1, n, "grasp", q);
   if (!error->empty()) return std::nullopt;
-  return Eigen::Map<const Eigen::VectorXd>(q.data(), n);
+  const Eigen::VectorXd close = Eigen::Map<const Eigen::VectorXd>(q.data(), n);
+  return GraspShapes{close, close};
 }
 
 bool Supervisor::Grasp(const Tick& k, const msg::ModeCommand& r, std::string* error) {
@@ -70,15 +75,10 @@ bool Supervisor::Grasp(const Tick& k, const msg::ModeCommand& r, std::string* er
     return false;
   }
   double mass_kg = 0.0;
-  const auto close = GraspJoints(r, &mass_kg, error);
-  if (!close) return false;
-  // The shape that holds the object: its width, where the links stop on it (by joints the object
-  // is not known: the angles asked for).
-  std::string why;
-  const bool by_width = r.args[0] == delta_msg_GRASP_BY_WIDTH;
-  const Eigen::VectorXd hold = by_width ? model::EqualJointsForGap(desc_, r.args[1], &why).value_or(*close) : *close;
+  const auto shapes = GraspJoints(r, &mass_kg, error);
+  if (!shapes) return false;
   model::Kinematics kin(desc_);
-  model::ComputeKinematics(desc_, kin, hold, Eigen::VectorXd::Zero(desc_.link_count()));
+  model::ComputeKinematics(desc_, kin, shapes->hold, Eigen::VectorXd::Zero(desc_.link_count()));
   if (mass_kg > 0.0) {
     // Beyond the payload this shape can fly (delta analyze payload's analysis) it is refused, not flown.
     if (!payload_alloc_) payload_alloc_ = std::make_unique<allocation::FlightAllocator>(desc_.link_count());
@@ -94,8 +94,8 @@ bool Supervisor::Grasp(const Tick& k, const msg::ModeCommand& r, std::string* er
   }
   const supervision::GripCheck grip{model::SqueezeTorquePerNewton(desc_, kin), desc_.joint.stall_torque_Nm,
                                     config_.grasp_friction_mu, desc_.gravity_mps2, config_.grasp_grip_margin};
-  grasp_.Close(open, *close, mass_kg, k.f.now.seconds(), grip);
-  joint_targets_.assign(close->data(), close->data() + close->size());
+  grasp_.Close(open, shapes->close, mass_kg, k.f.now.seconds(), grip);
+  joint_targets_.assign(shapes->close.data(), shapes->close.data() + shapes->close.size());
   return true;
 }
 

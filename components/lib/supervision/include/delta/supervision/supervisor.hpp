@@ -70,7 +70,12 @@ class Supervisor {
   void FollowManipulation(const Tick& k);
   std::string AcceptManipulation(const Tick& k, const msg::ManipulationSetpoint& m);
   // supervisor_grasp.cpp: CMD_GRASP / CMD_RELEASE and the grasp's watch.
-  std::optional<Eigen::VectorXd> GraspJoints(const msg::ModeCommand& r, double* mass_kg, std::string* error) const;
+  // The joints a grasp closes to and those that hold the object (by width: at its width, where
+  // the links stop on it; by joints the object is not known: the angles asked for).
+  struct GraspShapes {
+    Eigen::VectorXd close, hold;
+  };
+  std::optional<GraspShapes> GraspJoints(const msg::ModeCommand& r, double* mass_kg, std::string* error) const;
   bool Grasp(const Tick& k, const msg::ModeCommand& r, std::string* error);
   bool ReleaseGrasp(const Tick& k, std::string* error);
   void SuperviseGrasp(const Tick& k);
