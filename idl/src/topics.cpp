@@ -35,6 +35,7 @@ const std::vector<TopicInfo>& KnownTopics() {
       {topic::kTrajectory, "delta::msg::PoseSetpoint", Q::kStream},
       {topic::kModeCommand, "delta::msg::ModeCommand", Q::kRequest},
       {topic::kModeState, "delta::msg::ModeState", Q::kLatched},
+      {topic::kMagnetCommand, "delta::msg::MagnetCommand", Q::kLatched},
       {topic::kTeleop, "delta::msg::TeleopCommand", Q::kCommand},
       {topic::kEndEffectorTarget, "delta::msg::EndEffectorTarget", Q::kRequest},
       {topic::kManipulationSetpoint, "delta::msg::ManipulationSetpoint", Q::kCommand},

@@ -1,6 +1,6 @@
 // delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|joints SHAPE|stand|roll
-// PITCH_RATE [YAW_RATE]|down|fly|grasp WIDTH [MASS]|grasp joints Q1 Q2 [...] [MASS]|release: a request to the mode
-// supervisor, answered through the latched mode state (accepted, or refused with the reason).
+// PITCH_RATE [YAW_RATE]|down|fly|grasp WIDTH [MASS]|grasp joints Q1 Q2 [...] [MASS]|release|magnet on|off
+// [handover]: a request to the mode supervisor, answered through the latched mode state (accepted, or refused with the reason).
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -35,6 +35,16 @@ std::vector<double> NamedShape(const Args& a, const std::string& name) {
                                " (named shapes: " + names + ")");
   }
   return std::vector<double>(q->data(), q->data() + q->size());
+}
+
+// magnet on | off [handover] (commands.idl, MAGNET_HANDOVER).
+std::vector<double> MagnetValues(const Args& a, const std::string& usage) {
+  const auto& pos = a.positional();
+  const bool on = pos.size() == 2 && pos[1] == "on";
+  const bool off = (pos.size() == 2 || (pos.size() == 3 && pos[2] == "handover")) && pos[1] == "off";
+  if (!on && !off) throw runtime::ConfigError("delta cmd magnet: on, off or off handover expected; " + usage);
+  if (on) return {1.0};
+  return pos.size() == 3 ? std::vector<double>{0.0, delta_msg_MAGNET_HANDOVER} : std::vector<double>{0.0};
 }
 
 // Numbers after the verb; how many a verb needs is the supervisor's to check (it knows the robot).
@@ -113,7 +123,8 @@ int CmdCmd(int argc, char** argv) {
   if (a.positional().empty()) throw runtime::ConfigError(usage);
   const std::string verb = a.positional()[0];
   const delta_msg_ModeCommandKind kind = ModeCommandKindOf(verb);
-  return SendAndAwait(a, verb, kind, ValuesOf(a, verb, kind, usage));
+  return SendAndAwait(a, verb, kind,
+                      kind == delta_msg_CMD_MAGNET ? MagnetValues(a, usage) : ValuesOf(a, verb, kind, usage));
 }
 
 }  // namespace delta::tools

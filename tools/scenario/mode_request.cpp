@@ -27,7 +27,8 @@ delta_msg_ModeCommandKind ModeCommandKindOf(const std::string& verb) {
       {"locomotion", delta_msg_CMD_LOCOMOTION},
       {"manipulation", delta_msg_CMD_MANIPULATION},
       {"grasp", delta_msg_CMD_GRASP},
-      {"release", delta_msg_CMD_RELEASE}};
+      {"release", delta_msg_CMD_RELEASE},
+      {"magnet", delta_msg_CMD_MAGNET}};
   const auto found =
       std::find_if(kVerbs.begin(), kVerbs.end(), [&](const auto& v) { return v.first == CliName(verb); });
   if (found == kVerbs.end()) {

@@ -1,5 +1,5 @@
 # Supervision: the flight state machine, the ground mode machine, the command blend, touchdown
-# detection, the pre-arm checks, the grasp of the end links, the board's arm state, and the core that decides the board
+# detection, the pre-arm checks, the grasp of the end links, the magnet, the board's arm state, and the core that decides the board
 # command from them (Supervisor). They speak the IDL's data types (the
 # mode and board enums, the state messages) but never DDS, the runtime or a clock: time is an
 # argument.
@@ -14,7 +14,9 @@ add_library(delta_supervision STATIC
   src/supervisor_requests.cpp
   src/supervisor_manipulation.cpp
   src/grasp_monitor.cpp
-  src/supervisor_grasp.cpp)
+  src/supervisor_grasp.cpp
+  src/magnet_switch.cpp
+  src/supervisor_magnet.cpp)
 target_include_directories(delta_supervision PUBLIC include)
 target_link_libraries(delta_supervision PUBLIC delta_msgs delta_control delta_model delta_allocation Eigen3::Eigen)
 

@@ -37,6 +37,7 @@ void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
   board_ = &d.Output<msg::ActuatorCommand>("board", msg::topic::kBoardCommand);
   setpoint_ = &d.Output<msg::PoseSetpoint>("setpoint", msg::topic::kSetpoint);
   mode_ = &d.Output<msg::ModeState>("mode", msg::topic::kModeState);
+  magnet_ = &d.Output<msg::MagnetCommand>("magnet", msg::topic::kMagnetCommand);
   takeoff_height_m_ = d.Parameter<double>(
       "takeoff_height_m", 0.8, {.unit = "m", .min = 0.1, .max = 5.0, .description = "takeoff height above the start"});
   climb_speed_mps_ = d.Parameter<double>(
@@ -159,6 +160,7 @@ runtime::StepStatus ModeSupervisorComponent::Tick(const runtime::TickContext& ct
   if (out.board) board_->Publish(*out.board);
   if (out.setpoint) setpoint_->Publish(*out.setpoint);
   mode_->Publish(out.mode);
+  if (out.magnet) magnet_->Publish(*out.magnet);
   if (ctx.log) {
     for (const auto& line : out.log) {
       ctx.log->log(line.level == supervision::LogLine::Level::kWarn ? spdlog::level::warn : spdlog::level::info, "{}",

@@ -75,6 +75,7 @@ SupervisorOutput Supervisor::Step(const SupervisorFrame& frame) {
   if (out.setpoint && out.setpoint->baselink_rpy_valid && !gm_.interval_problem().empty())
     k.Log(LogLine::Level::kWarn, gm_.interval_problem());
   out.mode = ModeState(k);
+  out.magnet = magnet_.TakeCommand(frame.now.ns);
   out.status = std::string(msg::EnumName(sm_.state())) + " (" + std::string(msg::EnumName(k.in.board_arm)) +
                "): " + sm_.reason();
   return out;

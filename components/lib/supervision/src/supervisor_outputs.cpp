@@ -94,6 +94,8 @@ msg::ModeState Supervisor::ModeState(const Tick& k) const {
   m.grasp_state = grasp_.state();
   std::snprintf(m.grasp_status, sizeof m.grasp_status, "%s", grasp_.status().c_str());
   m.grasp_mass_kg = grasp_.mass_kg();
+  m.magnet_on = magnet_.on();
+  std::snprintf(m.magnet_status, sizeof m.magnet_status, "%s", magnet_.status().c_str());
   return m;
 }
 

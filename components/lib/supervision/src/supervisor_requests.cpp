@@ -72,6 +72,8 @@ bool Supervisor::HandleRequest(const Tick& k, const SupervisorInputs& in, const 
       return Grasp(k, r, error);
     case delta_msg_CMD_RELEASE:
       return ReleaseGrasp(k, error);
+    case delta_msg_CMD_MAGNET:
+      return SwitchMagnet(k, r, error);
     case delta_msg_CMD_LOCOMOTION:
     case delta_msg_CMD_MANIPULATION:
       return SetMotionMode(k, r, error);

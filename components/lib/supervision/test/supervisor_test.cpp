@@ -457,13 +457,16 @@ TEST(SupervisorTeleopTest, TheSticksRollNothingBeforeTheRobotStands) {
 namespace delta::supervision {
 namespace {
 
-msg::ModeCommand GraspRequest(std::vector<double> args) {
+msg::ModeCommand RequestWith(delta_msg_ModeCommandKind kind, std::vector<double> args, uint32_t id = 0) {
   msg::ModeCommand r{};
-  r.kind = delta_msg_CMD_GRASP;
+  r.kind = kind;
+  r.request_id = id;
   r.arg_count = static_cast<uint8_t>(args.size());
   std::copy(args.begin(), args.end(), r.args);
   return r;
 }
+
+msg::ModeCommand GraspRequest(std::vector<double> args) { return RequestWith(delta_msg_CMD_GRASP, std::move(args)); }
 
 msg::ModeCommand JointsRequest(double q) {
   msg::ModeCommand r{};
@@ -560,6 +563,54 @@ TEST(SupervisorGraspTest, NoReleaseInTheAirAndAGraspThatCannotBeWatchedFails) {
   out = rig.Tick();
   EXPECT_EQ(out.mode.grasp_state, delta_msg_GRASP_FAILED);
   EXPECT_THAT(out.mode.grasp_status, HasSubstr("no joint servo states"));
+}
+
+// The magnet's driver is told the state at the start and on every change, never in between; on
+// is accepted anywhere, off in flight only as a hand-over, and malformed requests say what is
+// expected.
+TEST(SupervisorMagnetTest, SwitchesOnAnywhereOffInFlightOnlyAsAHandOverAndTellsTheDriverOnChanges) {
+  ArmedRig rig;
+  SupervisorOutput out = rig.Tick({RequestWith(delta_msg_CMD_MAGNET, {1.0}, 7)});
+  ASSERT_TRUE(out.mode.last_request_accepted) << out.mode.last_request_error;
+  ASSERT_TRUE(out.magnet.has_value());
+  EXPECT_TRUE(out.magnet->on);
+  EXPECT_EQ(out.magnet->request_id, 7u);
+  EXPECT_TRUE(out.mode.magnet_on);
+  EXPECT_THAT(out.mode.magnet_status, HasSubstr("on since"));
+  EXPECT_FALSE(rig.Tick().magnet.has_value()) << "unchanged: nothing to tell";
+  EXPECT_FALSE(rig.Tick({RequestWith(delta_msg_CMD_MAGNET, {1.0}, 8)}).magnet.has_value()) << "already on";
+  for (const auto& bad : std::vector<std::vector<double>>{{}, {0.5}, {1.0, 1.0}, {0.0, 2.0}, {0.0, 1.0, 1.0}}) {
+    out = rig.Tick({RequestWith(delta_msg_CMD_MAGNET, bad)});
+    EXPECT_FALSE(out.mode.last_request_accepted) << bad.size() << " values";
+    EXPECT_THAT(out.mode.last_request_error, HasSubstr("magnet: on, off or off handover expected"));
+    EXPECT_TRUE(out.mode.magnet_on);
+  }
+  ASSERT_TRUE(rig.Request(delta_msg_CMD_TAKEOFF).mode.last_request_accepted);
+  out = rig.Tick({RequestWith(delta_msg_CMD_MAGNET, {0.0})});
+  EXPECT_FALSE(out.mode.last_request_accepted);
+  EXPECT_THAT(out.mode.last_request_error, HasSubstr("would drop the tool"));
+  EXPECT_TRUE(out.mode.magnet_on);
+  EXPECT_FALSE(out.magnet.has_value());
+  out = rig.Tick({RequestWith(delta_msg_CMD_MAGNET, {0.0, delta_msg_MAGNET_HANDOVER}, 9)});
+  ASSERT_TRUE(out.mode.last_request_accepted) << out.mode.last_request_error;
+  ASSERT_TRUE(out.magnet.has_value());
+  EXPECT_FALSE(out.magnet->on);
+  EXPECT_THAT(out.mode.magnet_status, HasSubstr("hand-over"));
+}
+
+TEST(SupervisorMagnetTest, TheFirstTickTellsTheDriverTheMagnetIsOffAndOffIsAcceptedOnTheGround) {
+  ArmedRig rig;
+  // ArmedRig has ticked already: the start's command went out then; a fresh supervisor sends it.
+  SupervisorRig fresh;
+  const SupervisorOutput first = fresh.Tick();
+  ASSERT_TRUE(first.magnet.has_value());
+  EXPECT_FALSE(first.magnet->on);
+  EXPECT_EQ(first.magnet->request_id, 0u);
+  ASSERT_TRUE(rig.Tick({RequestWith(delta_msg_CMD_MAGNET, {1.0})}).mode.last_request_accepted);
+  const SupervisorOutput off = rig.Tick({RequestWith(delta_msg_CMD_MAGNET, {0.0})});
+  ASSERT_TRUE(off.mode.last_request_accepted) << off.mode.last_request_error;
+  ASSERT_TRUE(off.magnet.has_value());
+  EXPECT_FALSE(off.magnet->on);
 }
 
 }  // namespace

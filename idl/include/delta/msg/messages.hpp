@@ -16,6 +16,7 @@ using EstimatorDiagnostics = delta_msg_EstimatorDiagnostics;
 using ActuatorCommand = delta_msg_ActuatorCommand;
 using PoseSetpoint = delta_msg_PoseSetpoint;
 using ModeCommand = delta_msg_ModeCommand;
+using MagnetCommand = delta_msg_MagnetCommand;
 using ModeState = delta_msg_ModeState;
 using TeleopCommand = delta_msg_TeleopCommand;
 using EndEffectorTarget = delta_msg_EndEffectorTarget;

@@ -39,6 +39,8 @@ inline constexpr std::string_view kSetpoint = "delta/setpoint";
 inline constexpr std::string_view kTrajectory = "delta/trajectory";
 inline constexpr std::string_view kModeCommand = "delta/mode/command";
 inline constexpr std::string_view kModeState = "delta/mode/state";
+// The end effector's magnet (supervisor -> the magnet's driver; the twin in simulation).
+inline constexpr std::string_view kMagnetCommand = "delta/magnet/command";
 inline constexpr std::string_view kTeleop = "delta/teleop";
 inline constexpr std::string_view kEndEffectorTarget = "delta/ee_target";
 inline constexpr std::string_view kManipulationSetpoint = "delta/manipulation/setpoint";

@@ -25,7 +25,8 @@
 //          board_status (delta/spinal/status: pre-arm check of the board link), manipulation
 //          (delta/manipulation/setpoint: the IK/teleop component's, followed in MANIPULATION), servos
 //          (delta/servo/states: the joint loads the grasp is watched by)
-// outputs: board (delta/spinal/command), setpoint (delta/setpoint), mode (delta/mode/state)
+// outputs: board (delta/spinal/command), setpoint (delta/setpoint), mode (delta/mode/state), magnet
+//          (delta/magnet/command: the end effector's magnet, at the start and on every change)
 #include <memory>
 
 #include "delta/runtime/component.hpp"
@@ -57,6 +58,7 @@ class ModeSupervisorComponent final : public runtime::Component {
   runtime::OutputPort<msg::ActuatorCommand>* board_ = nullptr;
   runtime::OutputPort<msg::PoseSetpoint>* setpoint_ = nullptr;
   runtime::OutputPort<msg::ModeState>* mode_ = nullptr;
+  runtime::OutputPort<msg::MagnetCommand>* magnet_ = nullptr;
   runtime::Param<double> grasp_load_, grasp_hold_s_, grasp_timeout_s_, grasp_squeeze_m_, grasp_mu_, grasp_margin_;
   runtime::Param<double> takeoff_height_m_, climb_speed_mps_, goto_speed_mps_, low_voltage_V_, low_duration_s_,
       teleop_speed_mps_, teleop_yaw_rate_radps_, teleop_roll_pitch_rate_, teleop_roll_yaw_rate_, stand_duration_s_,

@@ -14,6 +14,7 @@
 #include "delta/supervision/command_blend.hpp"
 #include "delta/supervision/flight_state_machine.hpp"
 #include "delta/supervision/grasp_monitor.hpp"
+#include "delta/supervision/magnet_switch.hpp"
 #include "delta/supervision/ground_mode_machine.hpp"
 #include "delta/supervision/pre_arm_checks.hpp"
 #include "delta/supervision/supervisor_io.hpp"
@@ -79,6 +80,8 @@ class Supervisor {
   bool Grasp(const Tick& k, const msg::ModeCommand& r, std::string* error);
   bool ReleaseGrasp(const Tick& k, std::string* error);
   void SuperviseGrasp(const Tick& k);
+  // supervisor_magnet.cpp: CMD_MAGNET.
+  bool SwitchMagnet(const Tick& k, const msg::ModeCommand& r, std::string* error);
   void FollowTrajectory(const Tick& k);
   void HandleTeleop(const Tick& k);
   void TeleopRoll(const Tick& k, double forward, double yaw, std::string* error);
@@ -97,6 +100,7 @@ class Supervisor {
   CommandBlend blend_;
   std::vector<double> joint_targets_;  // empty: joints stay where they are
   GraspMonitor grasp_;
+  MagnetSwitch magnet_;
   std::unique_ptr<allocation::FlightAllocator> payload_alloc_;  // the grasp's payload pre-check
   double low_since_s_ = -1.0;
   // Consecutive allocator results from a fallback stage; 10 (0.1 s at 100 Hz) force-land.

@@ -41,6 +41,7 @@ struct LogLine {
 struct SupervisorOutput {
   std::optional<msg::ActuatorCommand> board;  // none: nothing goes to the board this tick
   std::optional<msg::PoseSetpoint> setpoint;
+  std::optional<msg::MagnetCommand> magnet;  // at the start and on every change
   msg::ModeState mode{};
   std::string status;        // one line for the component's heartbeat
   std::vector<LogLine> log;  // transitions, refusals and failsafes of this tick
