@@ -43,7 +43,7 @@ else()
 endif()
 
 delta_add_gtest(sil_tests LABEL unit
-  SOURCES sil/spinal_emulator_test.cpp sil/twin_test.cpp sil/scene_test.cpp sil/bridge_in_process_test.cpp sil/spinal_link_lockstep_test.cpp
+  SOURCES sil/spinal_emulator_test.cpp sil/twin_test.cpp sil/scene_test.cpp sil/magnet_test.cpp sil/bridge_in_process_test.cpp sil/spinal_link_lockstep_test.cpp
   LIBS delta_emulated_spinal delta_spinal_bridge delta_twin delta_components)
 
 delta_add_gtest(scenario_tests LABEL scenario TIMEOUT 200

@@ -1,6 +1,7 @@
 // delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|joints SHAPE|stand|roll
 // PITCH_RATE [YAW_RATE]|down|fly|grasp WIDTH [MASS]|grasp joints Q1 Q2 [...] [MASS]|release|magnet on|off
-// [handover]: a request to the mode supervisor, answered through the latched mode state (accepted, or refused with the reason).
+// [handover]: a request to the mode supervisor, answered through the latched mode state (accepted, or refused with the
+// reason).
 #include <algorithm>
 #include <cctype>
 #include <cstdio>

@@ -29,6 +29,7 @@
 #include "delta/spinal_bridge/serial_port.hpp"
 #include "emulated_spinal/spinal_emulator.hpp"
 #include "twin/hand_over.hpp"
+#include "twin/magnet.hpp"
 #include "twin/prop_monitor.hpp"
 #include "twin/scene.hpp"
 #include "twin/sensor_models.hpp"
@@ -164,6 +165,10 @@ class SimLoop {
     if (scene_) {
       props_.emplace(twin_, *scene_, perturbation_.start_yaw_rad);
       hand_over_.emplace(twin_, *scene_);
+      magnet_.emplace(twin_, *scene_, desc, perturbation_.start_xy, perturbation_.start_yaw_rad);
+      // The twin is the magnet's driver: it listens where the lab's driver would.
+      if (magnet_->tool_count() > 0)
+        magnet_in_.emplace(participant_, msg::topic::kMagnetCommand, msg::QosClass::kLatched);
       log_->info("scene {}: {} prop(s)", scene_->path, scene_->props.size());
     }
     fcntl(pty_.master, F_SETFL, fcntl(pty_.master, F_GETFL) | O_NONBLOCK);
@@ -192,6 +197,7 @@ class SimLoop {
       const int64_t now_ns = static_cast<int64_t>(std::llround(twin_.time() * 1e9));
       StepBoard(now_ns, master_ ? ReadLockstepBytes(now_ns) : ReadAvailableBytes(now_ns));
       ApplyBoardOutputs();
+      if (magnet_in_) StepMagnet();
       twin_.Step();
       if (hand_over_) {
         for (const auto& name : hand_over_->Step(twin_, twin_.time()))
@@ -308,6 +314,26 @@ class SimLoop {
     }
   }
 
+  // The magnet's commands (lockstep: exactly those written up to the previous step, as for the
+  // serial bytes), then its rule on this step's poses.
+  void StepMagnet() {
+    const uint64_t want = master_ ? master_->Written().Get(std::string(msg::topic::kMagnetCommand)) : 0;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    for (;;) {
+      std::vector<runtime::Received<msg::MagnetCommand>> got;
+      magnet_taken_ += magnet_in_->Take(got, 16);
+      for (const auto& g : got) {
+        if (g.value.on != magnet_->on())
+          log_->info("t={:.3f} s: magnet {} (request {})", twin_.time(), g.value.on ? "on" : "off", g.value.request_id);
+        magnet_->Command(g.value.on);
+      }
+      if (magnet_taken_ >= want || std::chrono::steady_clock::now() >= deadline) break;
+      std::this_thread::sleep_for(std::chrono::microseconds(20));
+    }
+    if (magnet_taken_ < want) log_->error("lockstep: {} of {} magnet commands arrived", magnet_taken_, want);
+    for (const auto& e : magnet_->Step(twin_)) log_->info("t={:.3f} s: {}", twin_.time(), e);
+  }
+
   void ApplyBoardOutputs() {
     const auto& o = board_.outputs();
     twin_.SetThrustCommand(o.armed ? o.thrust_N : std::vector<double>(o.thrust_N.size(), 0.0));
@@ -354,6 +380,7 @@ class SimLoop {
       o.facing_yaw_rad = r.facing_rad;
       o.robot_force_N = r.robot_force_N;
       o.active = r.active;
+      o.in_hand = r.in_hand;
     }
     props_out_.Write(ps);
     if (master_) master_->CountOwnWrite(std::string(msg::topic::kSimProps));
@@ -386,6 +413,7 @@ class SimLoop {
   sim::Twin twin_;
   std::optional<sim::PropMonitor> props_;
   std::optional<sim::HandOver> hand_over_;
+  std::optional<sim::Magnet> magnet_;
   sim::ImuModel imu_;
   sim::MocapModel mocap_;
   sim::SpinalEmulator board_;
@@ -393,6 +421,8 @@ class SimLoop {
   runtime::Writer<msg::MocapPose> mocap_out_;
   runtime::Writer<msg::SimTruth> truth_out_;
   runtime::Writer<msg::PropState> props_out_;
+  std::optional<runtime::Reader<msg::MagnetCommand>> magnet_in_;
+  uint64_t magnet_taken_ = 0;
   spinal_bridge::PtyPair pty_;
   std::unique_ptr<runtime::Host> stack_;
   std::unique_ptr<runtime::LockstepMaster> master_;

@@ -41,8 +41,8 @@ std::vector<PropReading> PropMonitor::Read(Twin& twin) {
     PropReading r;
     r.name = t.spec.name;
     r.kind = t.spec.kind;
-    const bool box = t.spec.kind == PropKind::kBox;
-    r.travel_m = box ? (Eigen::Map<const Eigen::Vector3d>(d->qpos + t.qpos) - t.start_W).norm() : d->qpos[t.qpos];
+    const bool box = t.spec.kind == PropKind::kBox, free = IsFreeProp(t.spec);
+    r.travel_m = free ? (Eigen::Map<const Eigen::Vector3d>(d->qpos + t.qpos) - t.start_W).norm() : d->qpos[t.qpos];
     if (box) {
       // The grip: where the box sat on link 1 at the last reading before the let-go.
       const Eigen::Isometry3d now = InLinkOne(twin, t.body);
@@ -54,18 +54,20 @@ std::vector<PropReading> PropMonitor::Read(Twin& twin) {
         r.turn_rad = Eigen::AngleAxisd(slip.linear()).angle();
       }
     }
-    r.velocity_mps = box ? Eigen::Map<const Eigen::Vector3d>(d->qvel + t.dof).norm() : d->qvel[t.dof];
+    r.velocity_mps = free ? Eigen::Map<const Eigen::Vector3d>(d->qvel + t.dof).norm() : d->qvel[t.dof];
     r.facing_rad = t.facing_rad;
     // Pressed in against the facing direction; opened along F's y (times the side it opens to).
     const Eigen::Vector3d facing(std::cos(t.facing_rad), std::sin(t.facing_rad), 0.0);
     r.axis_W = t.spec.kind == PropKind::kButton ? Eigen::Vector3d(-facing)
-               : box                            ? facing
-                     : Eigen::Vector3d(Eigen::Vector3d::UnitZ().cross(facing) * t.spec.opens_sign);
+               : free                           ? facing
+                      : Eigen::Vector3d(Eigen::Vector3d::UnitZ().cross(facing) * t.spec.opens_sign);
     // The button's face centre (its body origin) and the handle's centre (the panel's origin).
     r.p_W = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * t.body);
     r.active = t.spec.kind == PropKind::kButton ? r.travel_m >= t.spec.pressed_at_m
                : box                            ? !twin.EqualityActive(PropHandName(t.spec))
+               : free                           ? twin.EqualityActive(PropMagnetName(t.spec))
                                                 : r.travel_m >= t.spec.opening_m - 0.005;
+    r.in_hand = t.spec.kind == PropKind::kTool && twin.EqualityActive(PropHandName(t.spec));
     for (int i = 0; i < d->ncon; ++i) {
       const int b1 = m->geom_bodyid[d->contact[i].geom1], b2 = m->geom_bodyid[d->contact[i].geom2];
       if (!((b1 == t.body && twin.IsRobotBody(b2)) || (b2 == t.body && twin.IsRobotBody(b1)))) continue;

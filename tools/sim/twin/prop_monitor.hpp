@@ -2,7 +2,8 @@
 // What the scene's props are doing in the twin: how far each has moved on its slide (a box: from
 // where its hand held it, and once the hand has let go, from where it sat on link 1 then: the
 // grasp's slip), where its reference point is now, and how hard the robot presses on it
-// (MuJoCo's contact forces between a robot body and the prop's moving body).
+// (MuJoCo's contact forces between a robot body and the prop's moving body). A tool: how far it
+// is from where it lay, whether the magnet or the hand holds it.
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,7 +25,8 @@ struct PropReading {
   double facing_rad = 0.0;
   Eigen::Vector3d axis_W = Eigen::Vector3d::Zero();  // its slide's direction of travel
   double robot_force_N = 0.0;
-  bool active = false;  // button pressed, door fully open, box let go by its hand
+  bool active = false;   // button pressed, door fully open, box let go by its hand, tool on the magnet
+  bool in_hand = false;  // tool: taken by the person's hand
 };
 
 class PropMonitor {

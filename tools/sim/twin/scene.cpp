@@ -8,12 +8,15 @@
 
 #include "delta/core/error.hpp"
 #include "delta/core/yaml_file.hpp"
+#include "twin/mjcf_builder.hpp"
 
 namespace delta::sim {
 
 namespace {
 
 using core::ConfigError;
+
+constexpr double kLadderBeyondHandM = 0.3;  // the column's axis from the hand, away from the start
 
 // Reads a prop's keys, each at most once, refusing the unknown ones (a typo is not a default).
 class PropReader {
@@ -44,12 +47,16 @@ class PropReader {
     used_.push_back(key);
     return node_[key] ? node_[key].as<std::string>() : fallback;
   }
-  Eigen::Vector3d Position() {
-    used_.push_back("position_m");
-    const YAML::Node p = node_["position_m"];
-    if (!p || !p.IsSequence() || p.size() != 3) throw ConfigError(where_ + ".position_m: needs [x, y, z] in metres");
-    Eigen::Vector3d v(p[0].as<double>(), p[1].as<double>(), p[2].as<double>());
-    if (!v.allFinite() || v.z() < 0.0) throw ConfigError(where_ + ".position_m: not finite or below the floor");
+  Eigen::Vector3d Position() { return Point("position_m"); }
+  // A point [x, y, z] in metres at or above the floor (required).
+  Eigen::Vector3d Point(const char* key) {
+    used_.push_back(key);
+    const YAML::Node p = node_[key];
+    const std::string k(key);
+    if (!p || !p.IsSequence() || p.size() != 3) throw ConfigError(where_ + "." + k + ": needs [x, y, z] in metres");
+    Eigen::Vector3d v(Number(p[0], k + "[0]", -1e3, 1e3), Number(p[1], k + "[1]", -1e3, 1e3),
+                      Number(p[2], k + "[2]", -1e3, 1e3));
+    if (v.z() < 0.0) throw ConfigError(where_ + "." + k + ": below the floor");
     return v;
   }
   Eigen::Vector3d Size(const char* key, const Eigen::Vector3d& fallback) {
@@ -87,8 +94,10 @@ PropSpec ReadProp(const std::string& where, const YAML::Node& n) {
     p.kind = PropKind::kSlidingDoor;
   else if (kind == "box")
     p.kind = PropKind::kBox;
+  else if (kind == "tool")
+    p.kind = PropKind::kTool;
   else
-    throw ConfigError(where + ".kind: '" + kind + "' is not one of button, sliding_door, box");
+    throw ConfigError(where + ".kind: '" + kind + "' is not one of button, sliding_door, box, tool");
   p.position_m = r.Position();
   p.facing_rad = r.Number("facing_rad", 0.0, -2 * M_PI, 2 * M_PI);
   if (p.kind == PropKind::kButton) {
@@ -102,6 +111,13 @@ PropSpec ReadProp(const std::string& where, const YAML::Node& n) {
     p.box_mass_kg = r.Number("mass_kg", p.box_mass_kg, 0.005, 10.0);
     p.box_friction = r.Number("friction", p.box_friction, 0.05, 3.0);
     p.sponge_time_constant_s = r.Number("sponge_time_constant_s", p.sponge_time_constant_s, 0.002, 0.2);
+  } else if (p.kind == PropKind::kTool) {
+    p.box_size_m = r.Size("size_m", p.tool_size_m);
+    p.box_mass_kg = r.Number("mass_kg", 0.1, 0.005, 2.0);
+    p.box_friction = r.Number("friction", 0.8, 0.05, 3.0);
+    p.magnet_link = static_cast<int>(r.Number("magnet_link", 1, 1, 8)) - 1;
+    p.hand_m = r.Point("hand_m");
+    p.hand_reach_m = r.Number("hand_reach_m", p.hand_reach_m, 0.02, 1.0);
   } else {
     p.opening_m = r.Number("opening_m", p.opening_m, 0.05, 3.0);
     p.friction_N = r.Number("friction_N", p.friction_N, 0.0, 200.0);
@@ -169,7 +185,33 @@ void BoxMjcf(const PropSpec& p, const std::string& pose, std::ostringstream& x) 
     << "    </body>\n";
 }
 
+// A tool lying on the floor (a free body), and beside the person's hand a ladder column (a
+// static geom of the world's, so the robot collides with it as with a real one).
+void ToolMjcf(const Scene& s, const PropSpec& p, const std::string& pose, const Eigen::Vector2d& start_xy,
+              double start_yaw_rad, std::ostringstream& x) {
+  x << "    <body name=\"" << PropBodyName(p) << "\" " << pose << ">\n"
+    << "      <freejoint name=\"" << PropJointName(p) << "\"/>\n"
+    << "      <geom name=\"" << p.name << "_geom\" type=\"box\" size=\"" << V(0.5 * p.box_size_m) << "\" mass=\""
+    << p.box_mass_kg << "\" friction=\"" << p.box_friction << " 0.005 0.0001\" rgba=\"0.2 0.4 0.9 1\"/>\n"
+    << "    </body>\n";
+  const Eigen::Vector3d hand = ScenePointW(s, p.hand_m, start_xy, start_yaw_rad);
+  const Eigen::Vector2d from_start = (hand.head<2>() - start_xy).normalized();
+  const Eigen::Vector2d column = hand.head<2>() + kLadderBeyondHandM * from_start;
+  const double h = hand.z() + 0.3;
+  x << "    <geom name=\"" << p.name << "_ladder\" type=\"cylinder\" size=\"0.03 " << 0.5 * h << "\" pos=\""
+    << V({column.x(), column.y(), 0.5 * h}) << "\" rgba=\"0.6 0.6 0.6 1\"/>\n"
+    << "    <site name=\"" << PropHandName(p) << "_site\" type=\"sphere\" size=\"0.04\" pos=\"" << V(hand)
+    << "\" rgba=\"0.95 0.7 0.6 0.8\"/>\n";
+}
+
 }  // namespace
+
+Eigen::Vector3d ScenePointW(const Scene& s, const Eigen::Vector3d& p, const Eigen::Vector2d& start_xy,
+                            double start_yaw_rad) {
+  if (!s.relative_to_start) return p;
+  const Eigen::Vector2d xy = start_xy + Eigen::Rotation2Dd(start_yaw_rad) * p.head<2>();
+  return {xy.x(), xy.y(), p.z()};
+}
 
 Scene LoadScene(const std::string& path) {
   const YAML::Node root = core::LoadYamlFile(path, "scene file");
@@ -199,9 +241,7 @@ Scene LoadScene(const std::string& path) {
 }
 
 Eigen::Vector3d PropOriginW(const Scene& s, const PropSpec& p, const Eigen::Vector2d& start_xy, double start_yaw_rad) {
-  if (!s.relative_to_start) return p.position_m;
-  const Eigen::Vector2d xy = start_xy + Eigen::Rotation2Dd(start_yaw_rad) * p.position_m.head<2>();
-  return {xy.x(), xy.y(), p.position_m.z()};
+  return ScenePointW(s, p.position_m, start_xy, start_yaw_rad);
 }
 
 double PropFacingW(const Scene& s, const PropSpec& p, double start_yaw_rad) {
@@ -217,6 +257,10 @@ std::string SceneMjcf(const Scene& s, const Eigen::Vector2d& start_xy, double st
     // A free joint only on a body of the world's: the box is its own frame F.
     if (p.kind == PropKind::kBox) {
       BoxMjcf(p, pose, x);
+      continue;
+    }
+    if (p.kind == PropKind::kTool) {
+      ToolMjcf(s, p, pose, start_xy, start_yaw_rad, x);
       continue;
     }
     x << "    <body name=\"" << p.name << "\" " << pose << ">\n";
@@ -238,6 +282,14 @@ std::string SceneEqualityMjcf(const Scene& s) {
     if (p.kind == PropKind::kBox)
       x << "    <weld name=\"" << PropHandName(p) << "\" body1=\"" << PropBodyName(p)
         << "\" active=\"true\" solref=\"0.005 1\"/>\n";
+    // The magnet and the hand attach the tool where it is when they switch on (the rule writes
+    // the relative pose first); stiff as the box's hand.
+    if (p.kind == PropKind::kTool) {
+      x << "    <weld name=\"" << PropMagnetName(p) << "\" body1=\"" << LinkBodyName(p.magnet_link) << "\" body2=\""
+        << PropBodyName(p) << "\" active=\"false\" solref=\"0.005 1\"/>\n"
+        << "    <weld name=\"" << PropHandName(p) << "\" body1=\"world\" body2=\"" << PropBodyName(p)
+        << "\" active=\"false\" solref=\"0.005 1\"/>\n";
+    }
   }
   return x.str();
 }

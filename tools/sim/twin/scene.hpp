@@ -1,7 +1,8 @@
 #pragma once
 // Props of the twin's world from a YAML scene file (`delta_sim --objects FILE`, config/scenes/):
 // a push button on a wall and a sliding door, as in the paper's ground-manipulation experiments,
-// and a box held by a hand (the grasping flight's object, handed over by a person).
+// a box held by a hand (the grasping flight's object, handed over by a person), and a tool lying
+// on the floor that the robot's magnet picks up and hands to a person (the integrated transport).
 // Each prop has a frame F: origin at its reference point (the button's face centre, the door
 // handle's centre when closed), x its facing direction (out of the wall, towards the robot),
 // z up. Poses are given in the world or, with `frame: start`, relative to the robot's start pose
@@ -17,7 +18,7 @@ namespace delta::sim {
 
 inline constexpr size_t kMaxProps = 4;  // msg::PropState's capacity (MAX_PROPS in system.idl)
 
-enum class PropKind { kButton, kSlidingDoor, kBox };
+enum class PropKind { kButton, kSlidingDoor, kBox, kTool };
 
 struct PropSpec {
   PropKind kind = PropKind::kButton;
@@ -37,6 +38,15 @@ struct PropSpec {
   // hand lets go (Twin::SetEqualityActive on PropHandName).
   Eigen::Vector3d box_size_m{0.20, 0.15, 0.10};
   double box_mass_kg = 0.2, box_friction = 1.0, sponge_time_constant_s = 0.02;
+  // Tool: a free body of `box_size_m` (default tool_size_m) with `box_mass_kg` and
+  // `box_friction` lying on the floor (position_m: its centre), picked up by the magnet on the
+  // end-effector point of link `magnet_link` (0-based; the scene says 1-based) and taken by the
+  // person's hand at `hand_m` (F's frame as position_m) when the magnet lets go within
+  // `hand_reach_m` of it; a ladder column stands beside the hand, beyond it as seen from the start.
+  static inline const Eigen::Vector3d tool_size_m{0.12, 0.04, 0.02};
+  int magnet_link = 0;
+  Eigen::Vector3d hand_m = Eigen::Vector3d::Zero();
+  double hand_reach_m = 0.3;
 };
 
 struct Scene {
@@ -52,20 +62,31 @@ Scene LoadScene(const std::string& path);
 // (start_xy, start_yaw) when the scene says so. Names: <prop>_* bodies, <prop>_slide joints,
 // <prop>_free for a box.
 std::string SceneMjcf(const Scene& s, const Eigen::Vector2d& start_xy, double start_yaw_rad);
-// Their equality constraints (inside <equality>): each box's hand, active at the start.
+// Their equality constraints (inside <equality>): each box's hand, active at the start; each
+// tool's magnet (to its link's body) and hand (to the world), inactive until the twin's magnet
+// rule switches them (twin/magnet.hpp).
 std::string SceneEqualityMjcf(const Scene& s);
 
 // F's pose in the world.
 Eigen::Vector3d PropOriginW(const Scene& s, const PropSpec& p, const Eigen::Vector2d& start_xy, double start_yaw_rad);
 double PropFacingW(const Scene& s, const PropSpec& p, double start_yaw_rad);
 
-inline std::string PropJointName(const PropSpec& p) { return p.name + (p.kind == PropKind::kBox ? "_free" : "_slide"); }
+// A free body: the box and the tool.
+inline bool IsFreeProp(const PropSpec& p) { return p.kind == PropKind::kBox || p.kind == PropKind::kTool; }
+inline std::string PropJointName(const PropSpec& p) { return p.name + (IsFreeProp(p) ? "_free" : "_slide"); }
 inline std::string PropBodyName(const PropSpec& p) {
-  return p.name + (p.kind == PropKind::kButton ? "_cap" : p.kind == PropKind::kBox ? "_body" : "_panel");
+  return p.name + (p.kind == PropKind::kButton ? "_cap" : IsFreeProp(p) ? "_body" : "_panel");
 }
 inline std::string PropHandName(const PropSpec& p) { return p.name + "_hand"; }
+inline std::string PropMagnetName(const PropSpec& p) { return p.name + "_magnet"; }
 inline const char* PropKindName(PropKind k) {
-  return k == PropKind::kButton ? "button" : k == PropKind::kBox ? "box" : "sliding_door";
+  return k == PropKind::kButton ? "button"
+         : k == PropKind::kBox  ? "box"
+         : k == PropKind::kTool ? "tool"
+                                : "sliding_door";
 }
+// A point given in F's frame of the scene (position_m's), in the world.
+Eigen::Vector3d ScenePointW(const Scene& s, const Eigen::Vector3d& p, const Eigen::Vector2d& start_xy,
+                            double start_yaw_rad);
 
 }  // namespace delta::sim

@@ -198,6 +198,27 @@ bool Twin::SetEqualityActive(const std::string& name, bool active) {
   return true;
 }
 
+bool Twin::AttachWeld(const std::string& name) {
+  const int e = mj_name2id(model_, mjOBJ_EQUALITY, name.c_str());
+  if (e < 0 || model_->eq_type[e] != mjEQ_WELD) return false;
+  auto pose = [&](int b) {
+    Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+    x.linear() = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(data_->xmat + 9 * b);
+    x.translation() = Eigen::Map<const Eigen::Vector3d>(data_->xpos + 3 * b);
+    return x;
+  };
+  const Eigen::Isometry3d rel = pose(model_->eq_obj1id[e]).inverse() * pose(model_->eq_obj2id[e]);
+  const Eigen::Quaterniond q(rel.linear());
+  // MuJoCo 2.2's weld data: anchor (3), body2's position (3) and orientation (4, w first) in
+  // body1's frame, torque scale (1).
+  mjtNum* w = model_->eq_data + mjNEQDATA * e;
+  for (int k = 0; k < 3; ++k) w[k] = 0.0, w[3 + k] = rel.translation()[k];
+  w[6] = q.w(), w[7] = q.x(), w[8] = q.y(), w[9] = q.z();
+  w[10] = 1.0;
+  model_->eq_active[e] = 1;
+  return true;
+}
+
 bool Twin::EqualityActive(const std::string& name) const {
   const int e = mj_name2id(model_, mjOBJ_EQUALITY, name.c_str());
   return e >= 0 && model_->eq_active[e] != 0;

@@ -64,8 +64,12 @@ class Twin {
   // Switches the equality constraint `name` (a prop's hand) on or off; false when there is none.
   bool SetEqualityActive(const std::string& name, bool active);
   bool EqualityActive(const std::string& name) const;
+  // Switches the weld `name` on, holding its two bodies in the pose they have relative to each
+  // other now (no jump); false when there is no such weld.
+  bool AttachWeld(const std::string& name);
   bool IsRobotBody(int body) const { return model_->body_rootid[body] == robot_root_body_; }
   mjData* data() { return data_; }
+  const mjData* data() const { return data_; }
   std::vector<double> StateVector() const;  // qpos, qvel, act, time: for bit-exactness checks
 
  private:

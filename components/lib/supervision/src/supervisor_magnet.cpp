@@ -21,8 +21,8 @@ bool Supervisor::SwitchMagnet(const Tick& k, const msg::ModeCommand& r, std::str
              ") would drop the tool; hand it over (magnet off handover) or land first";
     return false;
   }
-  const std::string why = std::string(r.source) + ", request " + std::to_string(r.request_id) +
-                          (handover ? ", hand-over" : "");
+  const std::string why =
+      std::string(r.source) + ", request " + std::to_string(r.request_id) + (handover ? ", hand-over" : "");
   magnet_.Set(on, k.f.now.seconds(), r.request_id, why);
   k.Log(LogLine::Level::kInfo, "magnet " + magnet_.status());
   return true;

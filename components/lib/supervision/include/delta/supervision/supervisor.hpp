@@ -14,8 +14,8 @@
 #include "delta/supervision/command_blend.hpp"
 #include "delta/supervision/flight_state_machine.hpp"
 #include "delta/supervision/grasp_monitor.hpp"
-#include "delta/supervision/magnet_switch.hpp"
 #include "delta/supervision/ground_mode_machine.hpp"
+#include "delta/supervision/magnet_switch.hpp"
 #include "delta/supervision/pre_arm_checks.hpp"
 #include "delta/supervision/supervisor_io.hpp"
 
