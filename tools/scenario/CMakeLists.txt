@@ -19,6 +19,10 @@ add_library(delta_scenario STATIC
   flight_recorder.cpp
   flight_scenarios.cpp
   grasp_flight_scenario.cpp
+  reference_stream.cpp
+  phase_timer.cpp
+  transport_mission.cpp
+  transport_scenario.cpp
   grasp_mass_sweep.cpp
   joystick_prop_scenarios.cpp
   joystick_reach_scenario.cpp

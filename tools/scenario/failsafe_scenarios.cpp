@@ -105,6 +105,7 @@ ScenarioResult Dispatch(const std::string& cli_name, const runtime::DdsConfig& d
   if (name == "joystick_door") return RunJoystickDoor(dds, out, opt);
   if (name == "grasp_flight") return RunGraspFlight(dds, out, opt);
   if (name == "grasp_mass_sweep") return RunGraspMassSweep(dds, out, opt);
+  if (name == "transport") return RunTransport(dds, out, opt);
   throw runtime::ConfigError("unknown scenario '" + cli_name + "' (available: " + std::string(kScenarioNames) + ")");
 }
 

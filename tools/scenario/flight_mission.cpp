@@ -31,13 +31,17 @@ bool TakeOff(ScenarioSession& s, FlightRecorder& rec, Eigen::Vector3d* from, dou
   return true;
 }
 
-bool Land(ScenarioSession& s, FlightRecorder& rec, std::string* why) {
+bool Land(ScenarioSession& s, FlightRecorder& rec, std::string* why, const std::function<void(double)>& each) {
+  auto pump = [&](double t) {
+    rec.Pump(t);
+    if (each) each(t);
+  };
   if (!s.Request(delta_msg_CMD_LAND, {}, why)) return false;
-  if (!s.WaitMode(delta_msg_FS_ARM_OFF, 25.0, [&](double t) { rec.Pump(t); })) {
+  if (!s.WaitMode(delta_msg_FS_ARM_OFF, 25.0, pump)) {
     *why = "not landed (ARM_OFF) within 25 s: " + std::string(s.mode().last_transition_reason);
     return false;
   }
-  return s.WaitBoardDisarmed(2.0, why, [&](double t) { rec.Pump(t); });
+  return s.WaitBoardDisarmed(2.0, why, pump);
 }
 
 void Hold(ScenarioSession& s, FlightRecorder& rec, double seconds) {

@@ -13,8 +13,9 @@ namespace delta::tools {
 // Waits for the stack, arms, takes off and waits for HOVER, pumping `rec` throughout. On success
 // `takeoff_from` is the CoG position on the ground; false with the reason otherwise.
 bool TakeOff(ScenarioSession& s, FlightRecorder& rec, Eigen::Vector3d* takeoff_from, double* yaw, std::string* why);
-// Lands and waits for ARM_OFF; false with the reason otherwise.
-bool Land(ScenarioSession& s, FlightRecorder& rec, std::string* why);
+// Lands and waits for ARM_OFF; false with the reason otherwise. `each(t)` every tick after the
+// recorder's pump (a mission's own measurements).
+bool Land(ScenarioSession& s, FlightRecorder& rec, std::string* why, const std::function<void(double)>& each = {});
 // Hovers for `seconds` at `ref`, pumping `rec`.
 void Hold(ScenarioSession& s, FlightRecorder& rec, double seconds);
 // Waits until every joint is within 0.03 rad of `q` (the servos slew at their rate limit).

@@ -78,6 +78,7 @@ void FlightRecorder::Pump(double t) {
     // Only the allocator that drives the board: the idle one may fail on a state it is not for.
     if (d.allocator != last_cmd_.allocator) continue;
     solve_us_.Add(d.solve_time_us);
+    ++allocations_;
     if (d.allocator == delta_msg_ALLOC_GROUND) {
       ground_.samples++;
       ground_.max_friction_ratio = std::max(ground_.max_friction_ratio, d.friction_ratio);

@@ -8,6 +8,7 @@
 
 #include "delta/model/robot_description.hpp"
 #include "scenario/flight_run.hpp"
+#include "scenario/reference_stream.hpp"
 
 namespace delta::tools {
 
@@ -24,10 +25,10 @@ class GraspFlight {
  public:
   explicit GraspFlight(FlightRun& run);
   // The reference the supervisor holds after the take-off.
-  void Start(const Reference& hover) { ref_ = hover; }
-  void Hold(double seconds);
+  void Start(const Reference& hover) { stream_.Start(hover); }
+  void Hold(double seconds) { stream_.Hold(seconds); }
   // The reference from where it is to (p, yaw) in `seconds`, minimum-jerk, with its rates.
-  void Move(const Eigen::Vector3d& p, double yaw, double seconds);
+  void Move(const Eigen::Vector3d& p, double yaw, double seconds) { stream_.Move(p, yaw, seconds); }
   // The end links opened wider than the box; false with the reason.
   bool Open(std::string* why);
   // Turn, climb, fly over the box and come down on it so that the grasp centre is at its grip.
@@ -59,7 +60,7 @@ class GraspFlight {
 
   FlightRun& run_;
   model::RobotDescription desc_;
-  Reference ref_;
+  ReferenceStream stream_;
   bool measuring_ = false;
   double max_pos_err_ = 0.0, max_att_err_ = 0.0, max_slip_ = 0.0, max_turn_ = 0.0;
   double held_at_s_ = NAN, released_at_s_ = NAN;

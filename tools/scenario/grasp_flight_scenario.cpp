@@ -13,7 +13,6 @@
 
 #include <Eigen/Geometry>
 
-#include "delta/control/stand_up_profile.hpp"
 #include "delta/core/yaml_file.hpp"
 #include "delta/model/grasp_geometry.hpp"
 #include "delta/runtime/error.hpp"
@@ -66,10 +65,12 @@ BoxObject PrepareBox(const ScenarioOptions& opt, const std::string& out) {
 }
 
 GraspFlight::GraspFlight(FlightRun& run)
-    : run_(run), desc_(model::LoadRobotDescription(SourceDir() + "/config/robot_delta.yaml")) {}
+    : run_(run),
+      desc_(model::LoadRobotDescription(SourceDir() + "/config/robot_delta.yaml")),
+      stream_(run.session, [this](double t) { Observe(t); }) {}
 
 void GraspFlight::Observe(double t) {
-  run_.recorder.SetReference(ref_);
+  run_.recorder.SetReference(stream_.ref());
   run_.recorder.Pump(t);
   const auto& c = run_.recorder.last_command();
   const Eigen::Vector3d thrust(c.thrust_N[0], c.thrust_N[1], c.thrust_N[2]);
@@ -89,46 +90,13 @@ void GraspFlight::Observe(double t) {
   }
   if (!measuring_) return;
   const auto& st = run_.session.robot_state();
-  max_pos_err_ = std::max(max_pos_err_, (Position(st) - ref_.p).norm());
-  const Eigen::Matrix3d R_ref = Eigen::AngleAxisd(ref_.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  max_pos_err_ = std::max(max_pos_err_, (Position(st) - stream_.ref().p).norm());
+  const Eigen::Matrix3d R_ref = Eigen::AngleAxisd(stream_.ref().yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   max_att_err_ = std::max(max_att_err_, Eigen::AngleAxisd(R_ref.transpose() * Attitude(st)).angle());
   if (const auto* box = FindProp(run_.session.props(), "box"); box && box->active) {
     max_slip_ = std::max(max_slip_, box->travel_m);
     max_turn_ = std::max(max_turn_, box->turn_rad);
   }
-}
-
-void GraspFlight::Hold(double seconds) {
-  run_.session.RunFor(seconds, [&](double t) {
-    Observe(t);
-    return true;
-  });
-}
-
-void GraspFlight::Move(const Eigen::Vector3d& p, double yaw, double seconds) {
-  const Reference from = ref_;
-  const control::StandUpProfile s(0.0, 1.0, seconds, control::StandUpShape::kMinimumJerk);
-  const double t0 = run_.session.Since();
-  const double turn = std::remainder(yaw - from.yaw, 2.0 * M_PI);
-  run_.session.RunFor(seconds + 0.05, [&](double t) {
-    const control::ProfileSample k = s.At(t - t0);
-    msg::PoseSetpoint sp{};
-    sp.position_valid = sp.yaw_valid = true;
-    const Eigen::Vector3d d = p - from.p;
-    ref_.p = from.p + k.angle * d;
-    ref_.yaw = std::remainder(from.yaw + k.angle * turn, 2.0 * M_PI);
-    for (int i = 0; i < 3; ++i) {
-      sp.p_WC_m[i] = ref_.p[i];
-      sp.v_WC_mps[i] = k.rate * d[i];
-      sp.a_WC_mps2[i] = k.acceleration * d[i];
-    }
-    sp.yaw_rad = ref_.yaw;
-    sp.yaw_rate_ff_radps = k.rate * turn;
-    sp.yaw_acc_ff_radps2 = k.acceleration * turn;
-    run_.session.StreamTrajectory(sp);
-    Observe(t);
-    return true;
-  });
 }
 
 bool GraspFlight::Open(std::string* why) {
@@ -153,7 +121,7 @@ Reference GraspFlight::GripPose(const msg::PropSample& box) {
   // The squeeze along the box's y: the gap's direction turned onto it, the nearer of the two ways.
   const double want = box.facing_yaw_rad + M_PI / 2 - std::atan2(e_C.y(), e_C.x());
   Reference r;
-  r.yaw = std::remainder(ref_.yaw + std::remainder(want - ref_.yaw, M_PI), 2 * M_PI);
+  r.yaw = std::remainder(stream_.ref().yaw + std::remainder(want - stream_.ref().yaw, M_PI), 2 * M_PI);
   const Eigen::Vector3d grip_W =
       Eigen::Vector3d(box.p_W_m[0], box.p_W_m[1], box.p_W_m[2]) - Eigen::Vector3d(0, 0, kGripBelowCentreM);
   r.p = grip_W - Eigen::AngleAxisd(r.yaw, Eigen::Vector3d::UnitZ()) * g_C;
@@ -169,9 +137,9 @@ bool GraspFlight::Approach(std::string* why) {
   const msg::PropSample held = *box;
   const Reference grip = GripPose(held);
   const Eigen::Vector3d above = grip.p + Eigen::Vector3d(0, 0, kAboveM);
-  Move(ref_.p, grip.yaw, 8.0);
-  Move(Eigen::Vector3d(ref_.p.x(), ref_.p.y(), above.z()), ref_.yaw, kMoveS);
-  Move(above, grip.yaw, std::max(kMoveS, (above - ref_.p).norm() / 0.25));
+  Move(stream_.ref().p, grip.yaw, 8.0);
+  Move(Eigen::Vector3d(stream_.ref().p.x(), stream_.ref().p.y(), above.z()), stream_.ref().yaw, kMoveS);
+  Move(above, grip.yaw, std::max(kMoveS, (above - stream_.ref().p).norm() / 0.25));
   Move(grip.p, grip.yaw, 4.0);
   Hold(2.0);
   return true;
@@ -234,10 +202,10 @@ double GraspFlight::thrust_estimated_mass_kg() const {
 
 void GraspFlight::Steps() {
   Hold(3.0);
-  const Eigen::Vector3d back = -kStepM * Eigen::Vector3d(std::cos(ref_.yaw), std::sin(ref_.yaw), 0.0);
-  Move(ref_.p + back, ref_.yaw, kMoveS);
+  const Eigen::Vector3d back = -kStepM * Eigen::Vector3d(std::cos(stream_.ref().yaw), std::sin(stream_.ref().yaw), 0.0);
+  Move(stream_.ref().p + back, stream_.ref().yaw, kMoveS);
   Hold(5.0);
-  Move(ref_.p, ref_.yaw + kYawStepRad, kMoveS);
+  Move(stream_.ref().p, stream_.ref().yaw + kYawStepRad, kMoveS);
   Hold(5.0);
   measuring_ = false;
   run_.recorder.Record(false);

@@ -88,10 +88,10 @@ void ManipulationMission::Adopt() {
   g_.recorder.Record(true);
 }
 
-bool ManipulationMission::Leave(std::string* why, const std::function<bool(double)>& each) {
+bool ManipulationMission::Leave(std::string* why, const std::function<bool(double)>& each, double up_m) {
   ScenarioSession& s = g_.session;
   const double heading = StandingYaw(s.robot_state());
-  const Eigen::Vector3d back = entry_W_ + 0.01 * Eigen::Vector3d(std::cos(heading), std::sin(heading), 1.0);
+  const Eigen::Vector3d back = entry_W_ + Eigen::Vector3d(0.01 * std::cos(heading), 0.01 * std::sin(heading), up_m);
   if (!MoveTo(back, 0.02, 1.0, 30.0, why, each) || !s.Request(delta_msg_CMD_LOCOMOTION, {}, why)) return false;
   manipulating_ = false;
   g_.recorder.Record(false);  // the manipulation's measurements end here

@@ -53,8 +53,9 @@ class ManipulationMission {
   // Ends the manipulation as an operator would: the end effector back to where it was at the
   // entry (1 cm out and up: the entry shape, the wheel, is a corner of the workspace),
   // LOCOMOTION, the standard joints, and down onto the frames; false with the reason. The
-  // standing measurements end with LOCOMOTION.
-  bool Leave(std::string* why, const std::function<bool(double)>& each = {});
+  // standing measurements end with LOCOMOTION. `up_m`: how far above the entry (more when the end
+  // effector carries something under it).
+  bool Leave(std::string* why, const std::function<bool(double)>& each = {}, double up_m = 0.01);
   // Where the end effector is in the world now.
   Eigen::Vector3d EndEffectorW();
   // Turns the robot with the yaw stick (dead-man held, the end effector held) until its heading

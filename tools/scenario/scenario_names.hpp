@@ -13,7 +13,7 @@ namespace delta::tools {
 inline constexpr std::string_view kScenarioNames =
     "hover|circle|aerial-transform|failsafe-mocap-loss|stand-up|roll-straight|roll-circle|air-ground|disturbance|drill|"
     "safe-stop|ee-reach|button-push|door-open|joystick-reach|joystick-button|joystick-door|grasp-flight|grasp-mass-"
-    "sweep";
+    "sweep|transport";
 
 // A command-line name in the CLI's spelling: snake_case aliases become kebab-case.
 inline std::string CliName(std::string name) {

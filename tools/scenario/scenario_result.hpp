@@ -56,6 +56,8 @@ ScenarioResult RunJoystickButton(const runtime::DdsConfig& dds, const std::strin
 ScenarioResult RunJoystickDoor(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // grasp_flight_scenario.cpp: the paper's grasping flight with the 200 g box.
 ScenarioResult RunGraspFlight(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
+// transport_scenario.cpp: the paper's integrated transport with the magnet and the hand-over.
+ScenarioResult RunTransport(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // grasp_mass_sweep.cpp: grasp_flight from 0.2 to 1.6 kg beside the payload analysis.
 ScenarioResult RunGraspMassSweep(const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& opt);
 // Failsafe scenarios (failsafe_scenarios.cpp): failsafe_mocap_loss.

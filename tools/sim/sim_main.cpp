@@ -381,6 +381,7 @@ class SimLoop {
       o.robot_force_N = r.robot_force_N;
       o.active = r.active;
       o.in_hand = r.in_hand;
+      for (int k = 0; k < 3; ++k) o.hand_W_m[k] = r.hand_W[k];
     }
     props_out_.Write(ps);
     if (master_) master_->CountOwnWrite(std::string(msg::topic::kSimProps));

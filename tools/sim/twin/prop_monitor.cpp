@@ -19,6 +19,9 @@ PropMonitor::PropMonitor(const Twin& twin, const Scene& scene, double start_yaw_
     const int qpos = m->jnt_qposadr[joint];
     props_.push_back({p, qpos, m->jnt_dofadr[joint], body, PropFacingW(scene, p, start_yaw_rad),
                       Eigen::Map<const Eigen::Vector3d>(m->qpos0 + qpos)});
+    // A site of the world's: its position is in the world frame.
+    const int hand = mj_name2id(m, mjOBJ_SITE, (PropHandName(p) + "_site").c_str());
+    if (hand >= 0) props_.back().hand_W = Eigen::Map<const Eigen::Vector3d>(m->site_pos + 3 * hand);
   }
 }
 
@@ -68,6 +71,7 @@ std::vector<PropReading> PropMonitor::Read(Twin& twin) {
                : free                           ? twin.EqualityActive(PropMagnetName(t.spec))
                                                 : r.travel_m >= t.spec.opening_m - 0.005;
     r.in_hand = t.spec.kind == PropKind::kTool && twin.EqualityActive(PropHandName(t.spec));
+    r.hand_W = t.hand_W;
     for (int i = 0; i < d->ncon; ++i) {
       const int b1 = m->geom_bodyid[d->contact[i].geom1], b2 = m->geom_bodyid[d->contact[i].geom2];
       if (!((b1 == t.body && twin.IsRobotBody(b2)) || (b2 == t.body && twin.IsRobotBody(b1)))) continue;

@@ -27,6 +27,7 @@ struct PropReading {
   double robot_force_N = 0.0;
   bool active = false;   // button pressed, door fully open, box let go by its hand, tool on the magnet
   bool in_hand = false;  // tool: taken by the person's hand
+  Eigen::Vector3d hand_W = Eigen::Vector3d::Zero();  // tool: where the hand waits
 };
 
 class PropMonitor {
@@ -43,6 +44,7 @@ class PropMonitor {
     double facing_rad = 0.0;
     Eigen::Vector3d start_W = Eigen::Vector3d::Zero();  // a box: where its hand holds it
     std::optional<Eigen::Isometry3d> grip_L1;           // a box: its pose in link 1's frame while held
+    Eigen::Vector3d hand_W = Eigen::Vector3d::Zero();   // a tool: its hand's site
   };
   // The box's pose in link 1's frame now.
   Eigen::Isometry3d InLinkOne(Twin& twin, int body) const;
