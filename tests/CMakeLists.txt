@@ -48,7 +48,7 @@ delta_add_gtest(sil_tests LABEL unit
 
 delta_add_gtest(scenario_tests LABEL scenario TIMEOUT 200
   SOURCES scenario/hover_test.cpp scenario/ground_test.cpp scenario/campaign_test.cpp scenario/golden_test.cpp
-    scenario/grasp_flight_test.cpp
+    scenario/grasp_flight_test.cpp scenario/transport_test.cpp
   LIBS delta_scenario delta_runtime delta_launch Eigen3::Eigen nlohmann_json::nlohmann_json OpenSSL::Crypto)
 add_dependencies(scenario_tests delta_host delta delta_sim)
 

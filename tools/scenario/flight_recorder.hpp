@@ -57,7 +57,7 @@ class FlightRecorder {
   void FlushCsv() { csv_.flush(); }
   double allocation_p99_us() const { return solve_us_.total() ? solve_us_.Quantile(0.99) : NAN; }
   double allocation_mean_us() const { return solve_us_.total() ? solve_us_.mean() : NAN; }
-  size_t fallbacks() const { return fallbacks_; }  // active allocator's results not from the exact solver
+  size_t fallbacks() const { return fallbacks_; }      // active allocator's results not from the exact solver
   size_t allocations() const { return allocations_; }  // active allocator's results, all stages
   // Where the chain latency goes: IMU stamp -> publication of the state (estimator), of the flight
   // command (allocator) and of the board command (supervisor), p50 and p99 in us.

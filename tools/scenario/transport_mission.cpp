@@ -19,7 +19,8 @@ constexpr double kRollRateRadps = 0.65;  // as air_ground: about 0.26 m/s
 // The end link's reach of the floor ahead of the contact (the IK's, the links' arcs 1 cm above the
 // floor: 0.5-0.9 m at the tool's height).
 constexpr double kReachNearM = 0.5, kReachFarM = 0.8;
-constexpr double kAboveToolM = 0.004;  // the magnet's point above the tool's top: inside its 1 cm reach
+constexpr double kMaxSideM = 0.25;
+constexpr double kAboveToolM = 0.004;      // the magnet's point above the tool's top: inside its 1 cm reach
 constexpr double kStageBeforeHandM = 0.8;  // the joints open here, short of the hand
 constexpr double kHandOverRadiusM = 0.15, kHandOverHoldS = 1.0;
 constexpr double kBackAwayM = 1.2;
@@ -117,8 +118,24 @@ bool TransportMission::RollToTool(std::string* why) {
     return st.contact_valid && st.contact_link == other && std::abs(st.contact_arc_angle_rad - M_PI / 2) < 0.25 &&
            to_tool() <= kReachFarM;
   };
+  // The end effector reaches in the links' plane, which the roll moves along: a tool far to the
+  // side of that line cannot be reached by rolling (the turn at the end corrects a few degrees).
+  const double heading = StandingYaw(s.robot_state());
+  const Eigen::Vector2d ahead(std::cos(heading), std::sin(heading));
+  const Eigen::Vector2d rel = tool_xy - P(s.robot_state().p_WContact_m).head<2>();
+  const double side = ahead.x() * rel.y() - ahead.y() * rel.x();
+  if (std::abs(side) > kMaxSideM || rel.dot(ahead) < kReachNearM)
+    return *why =
+               Fmt("the tool lies %.2f m ahead and %.2f m to the side of the line the robot rolls along (reachable: "
+                   "ahead, within %.2f m of the line)",
+                   rel.dot(ahead), side, kMaxSideM),
+           false;
   if (!s.Request(delta_msg_CMD_ROLL, {kRollRateRadps, 0.0}, why)) return false;
-  Run(40.0, [&](double) { return !in_place() && to_tool() > kReachNearM; });
+  double nearest = INFINITY;
+  Run(40.0, [&](double) {
+    nearest = std::min(nearest, to_tool());
+    return !in_place() && to_tool() > kReachNearM && to_tool() < nearest + 0.1;  // not past it
+  });
   if (!s.Request(delta_msg_CMD_ROLL, {0.0, 0.0}, why)) return false;
   Run(2.0, {});
   rolled_m_ = (P(s.robot_state().p_WC_m).head<2>() - start).norm();
@@ -144,8 +161,7 @@ bool TransportMission::PickUp(std::string* why) {
   if (!mm_.TurnTo(mm_.plane().yaw + std::atan2(top_P.y(), top_P.x()), 10.0, why)) return false;
   auto attached = [&] { return attached_at_s_ >= 0; };
   // Above the tool first, then down onto it (a reach along the floor would push it away).
-  if (!mm_.MoveTo(top + Eigen::Vector3d(0, 0, 0.05), 0.01, 0.5, 40.0, why,
-                  [&](double t) { return Observe(t), true; }))
+  if (!mm_.MoveTo(top + Eigen::Vector3d(0, 0, 0.05), 0.01, 0.5, 40.0, why, [&](double t) { return Observe(t), true; }))
     return false;
   std::string reach;
   mm_.MoveTo(top, 0.006, 1.0, 20.0, &reach, [&](double t) { return Observe(t), !attached(); });
@@ -266,6 +282,34 @@ bool TransportMission::BackAwayAndLand(std::string* why) {
   stream_.Move(Eigen::Vector3d(stream_.ref().p.x(), stream_.ref().p.y(), 0.8), stream_.ref().yaw, 5.0);
   stream_.Hold(2.0);
   return Land(s, g_.recorder, why, [this](double t) { Observe(t); });
+}
+
+bool TransportMission::EndSafe(std::string* how) {
+  ScenarioSession& s = g_.session;
+  const auto& m = s.mode();
+  std::string why;
+  if (m.ground_mode == delta_msg_GM_FLYING && m.flight_state != delta_msg_FS_ARM_OFF) {
+    // In the air: land with whatever the magnet holds.
+    if (!Land(s, g_.recorder, &why, [this](double t) { Observe(t); })) return *how = "landing: " + why, false;
+    return *how = "landed and disarmed", true;
+  }
+  if (m.ground_mode == delta_msg_GM_STANDING || m.ground_mode == delta_msg_GM_ROLLING) {
+    // Standing: as an operator, locomotion, the standard joints, down onto the frames, disarm.
+    const std::vector<double> standard(desc_.standard_joint_angles_rad.data(),
+                                       desc_.standard_joint_angles_rad.data() + desc_.joint_count());
+    if (m.motion_mode == delta_msg_MM_MANIPULATION && !s.Request(delta_msg_CMD_LOCOMOTION, {}, &why))
+      return *how = "locomotion: " + why, false;
+    if (!s.Request(delta_msg_CMD_ROLL, {0.0, 0.0}, &why) || !s.Request(delta_msg_CMD_JOINTS, standard, &why))
+      return *how = why, false;
+    Run(4.0, {});
+    if (!s.Request(delta_msg_CMD_DOWN, {}, &why)) return *how = "down: " + why, false;
+    Run(8.0, [&](double) { return PlaneTilt(s.robot_state()) > 0.05; });
+  }
+  if (s.mode().flight_state != delta_msg_FS_ARM_OFF && !s.Request(delta_msg_CMD_DISARM, {}, &why))
+    return *how = "disarm: " + why, false;
+  if (!s.WaitBoardDisarmed(2.0, &why, [&](double t) { g_.recorder.Pump(t), Observe(t); })) return *how = why, false;
+  *how = PlaneTilt(s.robot_state()) < 0.1 ? "lying on the frames, disarmed" : "disarmed, not lying";
+  return true;
 }
 
 }  // namespace delta::tools

@@ -35,7 +35,8 @@ class TransportMission {
   // Back to the entry shape (the tool under the end effector clear of the floor), LOCOMOTION, the
   // standard joints, down onto the frames.
   bool Down(std::string* why) {
-    return mm_.Leave(why, [this](double t) { return Observe(t), true; }, target_.tool_height_m + 0.025);
+    return mm_.Leave(
+        why, [this](double t) { return Observe(t), true; }, target_.tool_height_m + 0.025);
   }
   // fly: the ground allocator hands over to the flight allocator, hover.
   bool TakeOff(std::string* why);
@@ -46,6 +47,10 @@ class TransportMission {
   bool HandOver(std::string* why);
   // Back away from the ladder, down to the take-off height, land.
   bool BackAwayAndLand(std::string* why);
+
+  // After a failed phase: landed in the air, or down on the frames from standing; disarmed either
+  // way (the magnet keeps what it holds). `how` says where it ended.
+  bool EndSafe(std::string* how);
 
   // The magnet's point in the world from the estimate.
   Eigen::Vector3d MagnetPointW();

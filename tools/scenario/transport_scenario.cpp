@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "scenario/flight_mission.hpp"
 #include "scenario/phase_timer.hpp"
 #include "scenario/scenario_result.hpp"
 #include "scenario/transport_mission.hpp"
@@ -36,16 +35,14 @@ ScenarioResult RunTransport(const runtime::DdsConfig& dds, const std::string& ou
   timer.Run("hand_over", kPhaseTimeoutS, [&](std::string* w) { return tm.HandOver(w); });
   timer.Run("back_away_and_land", kPhaseTimeoutS, [&](std::string* w) { return tm.BackAwayAndLand(w); });
   ScenarioSession& s = g.session;
-  // A failure in the air ends landed (the tool stays on the magnet); on the ground Finish halts.
-  bool landed_after_failure = true;
-  if (!timer.all_completed() && s.mode().flight_state != delta_msg_FS_ARM_OFF && s.mode().ground_mode == delta_msg_GM_FLYING) {
-    std::string landing;
-    landed_after_failure = Land(s, g.recorder, &landing);
-  }
+  // A failed phase ends safe: landed, or down on the frames; disarmed.
+  std::string ended = "landed and disarmed";
+  const bool safe = timer.all_completed() || tm.EndSafe(&ended);
   auto& m = g.result.metrics;
   m.Set("scenario", "transport");
   timer.SetMetrics(m);
-  const double frac = g.recorder.allocations() ? static_cast<double>(g.recorder.fallbacks()) / g.recorder.allocations() : 0.0;
+  const double frac =
+      g.recorder.allocations() ? static_cast<double>(g.recorder.fallbacks()) / g.recorder.allocations() : 0.0;
   const double h = tm.handover_height_m();
   m.Set("rolled_m", tm.rolled_m());
   m.Set("handover_height_m", h);
@@ -58,7 +55,9 @@ ScenarioResult RunTransport(const runtime::DdsConfig& dds, const std::string& ou
   m.Set("mean_ground_thrust_N", tm.mean_ground_thrust_N());
   m.Set("mean_flight_thrust_N", tm.mean_flight_thrust_N());
   m.Set("touchdown_speed_mps", tm.touchdown_speed_mps());
-  m.Set("landed_after_failure", landed_after_failure);
+  m.Set("ended_safe", safe);
+  m.Set("ended", ended);
+  m.Set("max_thrust_N", g.recorder.Stats().max_thrust_run_N);
   const bool height_ok = std::abs(h - kHandHeightM) <= kHandHeightTolM;
   const bool energy = tm.mean_ground_thrust_N() < tm.mean_flight_thrust_N();
   g.result.passed = timer.all_completed() && tm.attached_until_handover() && height_ok && !tm.force_landed() &&
