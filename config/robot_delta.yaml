@@ -34,6 +34,10 @@ robot:
     ground_range_rad: [-3.1415927, 3.1415927]
     rate_limit_radps: 12.5
     stall_torque_Nm: 3.0
+  # The integrated transport's end effector: a switchable (electro-permanent) magnet on link 1's
+  # end effector, the far end of its guard arc (delta/magnet/command drives it).
+  magnet:
+    link: 1
   contact:
     friction_mu: 0.5             # assumed by the controller (the simulator uses its own)
   imu:

@@ -5,7 +5,8 @@
 # along the start heading, y to its left): the tool on the line the standing robot rolls along
 # (the links' plane lies 0.225 m to the right of the start pose), far enough for a roll of about
 # 1.5 m; the hand 3 m from the start, the ladder's column 0.3 m beyond it. Used by
-# `delta scenario run transport` (delta_sim --objects config/scenes/transport.yaml).
+# `delta scenario run transport` (delta_sim --objects config/scenes/transport.yaml). The magnet is
+# the robot's (config/robot_delta.yaml: robot.magnet.link).
 frame: start
 props:
   - name: tool
@@ -15,6 +16,5 @@ props:
     size_m: [0.15, 0.03, 0.02]         # a pair of scissors, closed
     mass_kg: 0.1
     friction: 0.8
-    magnet_link: 1                     # the magnet sits on link 1's end effector (the guard arc's far end)
     hand_m: [2.6, 1.4, 1.8]            # the person's hand, on the ladder
     hand_reach_m: 0.3

@@ -44,7 +44,7 @@ class MagnetTwin {
       MjcfOptions o;
       const Scene far = LoadScene(WriteScene("far", ToolScene({3, 3, 0.01}, {3, 3, 1.8})));
       o.extra_worldbody_xml = SceneMjcf(far, Eigen::Vector2d::Zero(), 0.0);
-      o.extra_equality_xml = SceneEqualityMjcf(far);
+      o.extra_equality_xml = SceneEqualityMjcf(far, d.magnet_link);
       Twin dropped(d, o);
       for (int i = 0; i < 2000; ++i) dropped.Step();
       initial_height_m_ = dropped.BasePosition().z();
@@ -68,7 +68,7 @@ class MagnetTwin {
     MjcfOptions o;
     o.initial_height_m = initial_height_m_;
     o.extra_worldbody_xml = SceneMjcf(scene_, Eigen::Vector2d::Zero(), 0.0);
-    o.extra_equality_xml = SceneEqualityMjcf(scene_);
+    o.extra_equality_xml = SceneEqualityMjcf(scene_, d.magnet_link);
     twin_ = std::make_unique<Twin>(d, o);
     magnet_ = std::make_unique<Magnet>(*twin_, scene_, d, Eigen::Vector2d::Zero(), 0.0);
     monitor_ = std::make_unique<PropMonitor>(*twin_, scene_, 0.0);
@@ -157,22 +157,13 @@ TEST(MagnetTest, AToolSceneNamesItsMistakes) {
   EXPECT_NE(
       error("props: [{name: t, kind: tool, position_m: [1, 0, 0.01], hand_m: [1, 0, -1]}]").find("below the floor"),
       std::string::npos);
-  EXPECT_NE(error("props: [{name: t, kind: tool, position_m: [1, 0, 0.01], hand_m: [1, 0, 1], magnet_link: 0}]")
-                .find("magnet_link: 0 outside"),
-            std::string::npos);
-  const Scene middle =
-      LoadScene(WriteScene("middle",
-                           "props: [{name: t, kind: tool, position_m: [1, 0, 0.01], hand_m: [1, 0, 1.8], "
-                           "magnet_link: 2}]"));
-  MjcfOptions o;
-  o.extra_worldbody_xml = SceneMjcf(middle, Eigen::Vector2d::Zero(), 0.0);
-  o.extra_equality_xml = SceneEqualityMjcf(middle);
-  Twin twin(::delta::testing::DeltaRobot(), o);
+  const Scene tool =
+      LoadScene(WriteScene("tool", "props: [{name: t, kind: tool, position_m: [1, 0, 0.01], hand_m: [1, 0, 1.8]}]"));
   try {
-    Magnet(twin, middle, ::delta::testing::DeltaRobot(), Eigen::Vector2d::Zero(), 0.0);
-    ADD_FAILURE() << "a magnet on the middle link was accepted";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("magnet_link 2 is not an end link"), std::string::npos) << e.what();
+    SceneEqualityMjcf(tool);
+    ADD_FAILURE() << "a tool for a robot without a magnet was accepted";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("needs a robot with a magnet"), std::string::npos) << e.what();
   }
 }
 

@@ -151,8 +151,8 @@ bool WriteCampaignSection(std::ostream& r, const runtime::DdsConfig& dds, const 
        "and campaigns); "
     << "`delta scenario campaign NAME --seeds A-B --container`. Per-seed outputs in `campaign/NAME/seed-N/`.\n\n";
   bool ok = true;
-  for (const auto& [name, seeds] :
-       std::vector<std::pair<std::string, std::string>>{{"hover", "2-7"}, {"air_ground", "2-4"}}) {
+  for (const auto& [name, seeds] : std::vector<std::pair<std::string, std::string>>{
+           {"hover", "2-7"}, {"air_ground", "2-4"}, {"transport", "2-4"}}) {
     const std::string dir = out + "/campaign/" + name;
     const std::string cmd = BinDir() + "/delta scenario campaign " + name + " --seeds " + seeds +
                             " --container --jobs 2 --out " + dir + " --domain " + std::to_string(dds.domain_id) +

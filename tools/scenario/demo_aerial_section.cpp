@@ -20,6 +20,34 @@ std::string Slurp(const std::string& path) {
   return ss.str();
 }
 
+// The integrated transport: its phase timeline and the pass criteria.
+bool WriteTransport(std::ostream& r, const runtime::DdsConfig& dds, const std::string& out, const ScenarioOptions& o) {
+  r << "### transport (lockstep, `bringup/sim_manipulation_container.yaml`, config/scenes/transport.yaml)\n\n"
+    << "The paper's integrated transport (`delta scenario run transport`): stand up, roll until link 3 carries the "
+       "robot with the 0.1 kg tool within link 1's reach, MANIPULATION, the end effector onto the tool until the "
+       "magnet picks it up (`delta cmd magnet on`; the twin's rule: within 1 cm and 0.05 m/s), down onto the frames, "
+       "fly, fly to the person's hand 1.8 m up beside a ladder while the joints open, hand over after 1 s within "
+       "0.15 m (`delta cmd magnet off handover`), back away and land; every phase within 60 s.\n\n";
+  const ScenarioResult t = RunScenario("transport", dds, out + "/transport", o);
+  const auto& m = t.metrics;
+  if (!t.passed) r << "**FAILED: " << t.failure << "**\n\n";
+  Table(r, {{"phases completed in order", std::to_string(m.Strings("phases").size()) + " of 7", "all"},
+            {"tool on the magnet from the pick-up to the hand-over", m.Raw("tool_attached_until_handover"), "yes"},
+            {"hand-over height [m] (magnet's point from the hand [m])",
+             N(m.Number("handover_height_m")) + " (" + N(m.Number("handover_distance_m")) + ")", "1.8 +- 0.15"},
+            {"mean total thrust on the ground, in flight [N]",
+             N(m.Number("mean_ground_thrust_N")) + ", " + N(m.Number("mean_flight_thrust_N")), "smaller on the ground"},
+            {"allocator fallbacks (fraction of results)", N(m.Number("allocator_fallback_frac")), "- (ours: <= 0.01)"},
+            {"largest rotor thrust [N]", N(m.Number("max_thrust_N")), "- (limit 26.5)"},
+            {"touchdown speed [m/s]", N(m.Number("touchdown_speed_mps")), "-"}});
+  r << "Phases: ";
+  for (const auto& p : m.Strings("phase_timeline")) r << "`" << p << "` ";
+  r << "\n\n";
+  report::Timing(r, m);
+  r << "![transport](transport/transport.png)\n\n";
+  return t.passed;
+}
+
 }  // namespace
 
 bool WriteAerialSection(std::ostream& r, const runtime::DdsConfig& dds, const std::string& out, unsigned seed) {
@@ -53,8 +81,9 @@ bool WriteAerialSection(std::ostream& r, const runtime::DdsConfig& dds, const st
        "carry the mass twice over at mu 1; the payload pre-check: the analysis of `delta analyze payload` at the "
        "holding shape). "
     << s.summary << "\n\n```\n"
-    << Slurp(out + "/grasp_mass_sweep/mass_sweep.csv") << "```\n";
-  return g.passed && s.passed;
+    << Slurp(out + "/grasp_mass_sweep/mass_sweep.csv") << "```\n\n";
+  const bool transported = WriteTransport(r, dds, out, o);
+  return g.passed && s.passed && transported;
 }
 
 }  // namespace delta::tools

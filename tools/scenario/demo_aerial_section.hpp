@@ -1,6 +1,6 @@
 #pragma once
-// The demo report's aerial-manipulation section: the grasping flight with the paper's box and the
-// mass sweep beside the payload analysis.
+// The demo report's aerial-manipulation section: the grasping flight with the paper's box, the
+// mass sweep beside the payload analysis, and the integrated transport with the magnet.
 #include <ostream>
 #include <string>
 
@@ -8,8 +8,8 @@
 
 namespace delta::tools {
 
-// Runs grasp_flight and grasp_mass_sweep into OUT/<name>/ and appends the section; true when both
-// passed.
+// Runs grasp_flight, grasp_mass_sweep and transport into OUT/<name>/ and appends the section; true
+// when all passed.
 bool WriteAerialSection(std::ostream& report, const runtime::DdsConfig& dds, const std::string& out, unsigned seed);
 
 }  // namespace delta::tools

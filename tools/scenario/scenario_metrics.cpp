@@ -45,6 +45,15 @@ std::string Metrics::Text(const std::string& key) const {
   return it == json_.end() || !it->is_string() ? "" : it->get<std::string>();
 }
 
+std::vector<std::string> Metrics::Strings(const std::string& key) const {
+  std::vector<std::string> out;
+  const auto it = json_.find(key);
+  if (it == json_.end() || !it->is_array()) return out;
+  for (const auto& v : *it)
+    if (v.is_string()) out.push_back(v.get<std::string>());
+  return out;
+}
+
 double Metrics::Number(const std::string& key) const {
   const auto it = json_.find(key);
   return it == json_.end() || !it->is_number() ? NAN : it->get<double>();

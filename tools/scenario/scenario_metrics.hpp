@@ -23,8 +23,9 @@ class Metrics {
   std::string Raw(const std::string& key) const;
   double Number(const std::string& key) const;  // NaN when absent or not a number
   Eigen::Vector3d Vector(const std::string& key) const;
-  bool Flag(const std::string& key) const;         // false when absent or not a boolean
-  std::string Text(const std::string& key) const;  // empty when absent or not a string
+  bool Flag(const std::string& key) const;                         // false when absent or not a boolean
+  std::string Text(const std::string& key) const;                  // empty when absent or not a string
+  std::vector<std::string> Strings(const std::string& key) const;  // empty when absent; non-strings skipped
   std::string Json() const;
   void WriteJson(const std::string& path) const;
 

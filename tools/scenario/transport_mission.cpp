@@ -6,7 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "delta/core/yaml_file.hpp"
-#include "delta/ik/planar_chain.hpp"
+#include "delta/model/end_effector.hpp"
 #include "delta/runtime/error.hpp"
 #include "scenario/flight_mission.hpp"
 #include "tool_paths.hpp"
@@ -37,13 +37,14 @@ std::string Fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
 }  // namespace
 
 TransportTarget ReadTransportScene(const std::string& scene_path) {
+  // The tool's size and mass as the scene gives them (the defaults: twin/scene.hpp's).
   const YAML::Node scene = core::LoadYamlFile(scene_path, "scene file");
   for (size_t i = 0; i < scene["props"].size(); ++i) {
     const YAML::Node p = scene["props"][i];
     if (!p["kind"] || p["kind"].as<std::string>() != "tool") continue;
     TransportTarget t;
     if (p["size_m"]) t.tool_height_m = p["size_m"][2].as<double>();
-    if (p["magnet_link"]) t.magnet_link = p["magnet_link"].as<int>() - 1;
+    if (p["mass_kg"]) t.tool_mass_kg = p["mass_kg"].as<double>();
     return t;
   }
   throw runtime::ConfigError(scene_path + ": transport needs a prop of kind tool");
@@ -95,10 +96,10 @@ Eigen::Vector3d TransportMission::MagnetPointW() {
   Eigen::VectorXd q(desc_.joint_count());
   for (int j = 0; j < desc_.joint_count(); ++j) q[j] = st.joint_angle_rad[j];
   model::ComputeKinematics(desc_, kin_, q, Eigen::VectorXd::Zero(desc_.link_count()));
-  const Eigen::Vector2d p2 = ik::PlanarChain(desc_).EePointL(target_.magnet_link, ik::EePoint::kGuardEnd);
   const Eigen::Quaterniond q_WB(st.q_WB[0], st.q_WB[1], st.q_WB[2], st.q_WB[3]);
-  const size_t l = static_cast<size_t>(target_.magnet_link);
-  return P(st.p_WC_m) + q_WB.normalized() * (kin_.X_BL[l] * Eigen::Vector3d(p2.x(), p2.y(), 0.0) - kin_.p_BCo_B);
+  const size_t l = static_cast<size_t>(desc_.magnet_link);
+  return P(st.p_WC_m) +
+         q_WB.normalized() * (kin_.X_BL[l] * model::EndEffectorL(desc_, desc_.magnet_link) - kin_.p_BCo_B);
 }
 
 bool TransportMission::RollToTool(std::string* why) {
@@ -112,7 +113,7 @@ bool TransportMission::RollToTool(std::string* why) {
   auto to_tool = [&] { return (tool_xy - P(s.robot_state().p_WContact_m).head<2>()).norm(); };
   // Stop where the end link without the magnet carries the robot near the middle of its arc and
   // the tool lies within the other end link's reach of the floor ahead.
-  const int other = target_.magnet_link == 0 ? desc_.link_count() - 1 : 0;
+  const int other = desc_.magnet_link == 0 ? desc_.link_count() - 1 : 0;
   auto in_place = [&] {
     const auto& st = s.robot_state();
     return st.contact_valid && st.contact_link == other && std::abs(st.contact_arc_angle_rad - M_PI / 2) < 0.25 &&
@@ -155,7 +156,8 @@ bool TransportMission::PickUp(std::string* why) {
   mm_.Adopt();
   Run(0.5, [&](double) { return !s.ik_status().active; });
   if (!s.ik_status().active) return *why = std::string("the IK did not take over: ") + s.ik_status().reason, false;
-  if (!s.Request(delta_msg_CMD_MAGNET, {1.0}, why)) return false;
+  // The tool's mass with the magnet: the flight model carries it from the take-off to the hand-over.
+  if (!s.Request(delta_msg_CMD_MAGNET, {1.0, target_.tool_mass_kg}, why)) return false;
   const Eigen::Vector3d top = P(Tool()->p_W_m) + Eigen::Vector3d(0, 0, 0.5 * target_.tool_height_m + kAboveToolM);
   const Eigen::Vector3d top_P = mm_.plane().ToPlane(top);
   if (!mm_.TurnTo(mm_.plane().yaw + std::atan2(top_P.y(), top_P.x()), 10.0, why)) return false;
@@ -195,9 +197,7 @@ Reference TransportMission::PoseForMagnetAt(const Eigen::Vector3d& point_W, doub
   const std::vector<double> joints = g_.session.joints();
   model::ComputeKinematics(desc_, kin_, Eigen::Map<const Eigen::VectorXd>(joints.data(), joints.size()),
                            Eigen::VectorXd::Zero(desc_.link_count()));
-  const size_t l = static_cast<size_t>(target_.magnet_link);
-  const Eigen::Vector2d p2 = ik::PlanarChain(desc_).EePointL(target_.magnet_link, ik::EePoint::kGuardEnd);
-  const Eigen::Vector3d m_C = kin_.R_CL[l] * Eigen::Vector3d(p2.x(), p2.y(), 0.0) + kin_.p_CL_C[l];
+  const Eigen::Vector3d m_C = model::MagnetPointC(desc_, kin_);
   Reference r;
   r.yaw = std::remainder(heading - std::atan2(m_C.y(), m_C.x()), 2 * M_PI);
   r.p = point_W - Eigen::AngleAxisd(r.yaw, Eigen::Vector3d::UnitZ()) * m_C;

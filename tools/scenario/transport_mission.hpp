@@ -18,7 +18,7 @@ namespace delta::tools {
 // from the props once the twin runs (the scene may be relative to the start pose).
 struct TransportTarget {
   double tool_height_m = 0.02;  // its thickness, lying flat
-  int magnet_link = 0;          // 0-based
+  double tool_mass_kg = 0.1;    // given with the magnet's on (the operator knows the tool)
 };
 // Throws ConfigError when the scene has no tool.
 TransportTarget ReadTransportScene(const std::string& scene_path);

@@ -10,7 +10,7 @@ target_link_libraries(delta_spinal_emulator PRIVATE delta_emulated_spinal delta_
 # The MuJoCo twin (model generated from the robot description).
 add_library(delta_twin STATIC twin/mjcf_builder.cpp twin/perturbation.cpp twin/twin.cpp twin/scene.cpp twin/prop_monitor.cpp twin/hand_over.cpp twin/magnet.cpp)
 target_include_directories(delta_twin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(delta_twin PUBLIC delta_model mujoco::mujoco Eigen3::Eigen PRIVATE delta_ik)
+target_link_libraries(delta_twin PUBLIC delta_model mujoco::mujoco Eigen3::Eigen)
 
 add_executable(delta_sim sim_main.cpp)
 # delta_components: --host-process runs a bringup process's components inside the simulator.

@@ -91,11 +91,12 @@ std::optional<sim::Scene> SceneFrom(const tools::Args& a) {
   return sim::LoadScene(path);
 }
 
-sim::MjcfOptions MjcfFrom(const std::optional<sim::Scene>& scene, const sim::Perturbation& p) {
+sim::MjcfOptions MjcfFrom(const std::optional<sim::Scene>& scene, const sim::Perturbation& p,
+                          const model::RobotDescription& desc) {
   sim::MjcfOptions mjcf;
   if (scene) {
     mjcf.extra_worldbody_xml = sim::SceneMjcf(*scene, p.start_xy, p.start_yaw_rad);
-    mjcf.extra_equality_xml = sim::SceneEqualityMjcf(*scene);
+    mjcf.extra_equality_xml = sim::SceneEqualityMjcf(*scene, desc.magnet_link);
     // A box is held in a steady squeeze, where MuJoCo's soft friction creeps (measured: the
     // paper's box turned 0.03 rad/s in the grip, far inside its friction cone).
     if (std::any_of(scene->props.begin(), scene->props.end(),
@@ -147,7 +148,7 @@ class SimLoop {
         perturbation_(c.nominal ? sim::Perturbation::Nominal(desc.link_count())
                                 : sim::Perturbation::Draw(c.seed, desc.link_count())),
         scene_(SceneFrom(a)),
-        twin_(desc, MjcfFrom(scene_, perturbation_), {}, c.seed),
+        twin_(desc, MjcfFrom(scene_, perturbation_, desc), {}, c.seed),
         imu_(rng_, {}),
         mocap_(rng_, c.mocap_rate_hz, c.mocap_latency_s, 0.001, 0.002),
         board_(desc.link_count()),

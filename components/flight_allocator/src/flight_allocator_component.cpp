@@ -8,6 +8,7 @@
 #include "delta/components/allocator_ports.hpp"
 #include "delta/components/state_shape.hpp"
 #include "delta/control/flight_envelope.hpp"
+#include "delta/model/end_effector.hpp"
 #include "delta/model/grasp_geometry.hpp"
 #include "delta/model/wrench_map.hpp"
 
@@ -77,6 +78,9 @@ void FlightAllocatorComponent::ShapeKinematics(model::Kinematics& k, const Eigen
   const msg::ModeState& m = mode_->value();
   if (m.grasp_state == delta_msg_GRASP_HELD && m.grasp_mass_kg > 0.0)
     model::AttachPointMass(k, m.grasp_mass_kg, model::GraspCentre(*desc_, k));
+  // The tool on the magnet: it leaves the model the tick the magnet is switched off (the hand-over).
+  if (m.magnet_on && m.magnet_mass_kg > 0.0 && desc_->magnet_link >= 0)
+    model::AttachPointMass(k, m.magnet_mass_kg, model::MagnetPointC(*desc_, k));
 }
 
 runtime::StepStatus FlightAllocatorComponent::Tick(const runtime::TickContext& ctx) {

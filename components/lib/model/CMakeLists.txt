@@ -1,6 +1,6 @@
 # The robot model: description loading, kinematics, mass properties, the rotor geometry and the
 # wrench map (the one home of the effectiveness model), joint torques, the ground contact point,
-# the rolling Jacobian, the end links' grasp gap. No I/O beyond loading the description.
+# the rolling Jacobian, the end links' grasp gap, the end effector and its magnet. No I/O beyond loading the description.
 add_library(delta_model STATIC
   src/robot_description.cpp
   src/kinematics.cpp
@@ -9,7 +9,8 @@ add_library(delta_model STATIC
   src/joint_torque.cpp
   src/contact.cpp
   src/rolling_jacobian.cpp
-  src/grasp_geometry.cpp)
+  src/grasp_geometry.cpp
+  src/end_effector.cpp)
 target_include_directories(delta_model PUBLIC include)
 target_link_libraries(delta_model PUBLIC Eigen3::Eigen delta_core PRIVATE yaml-cpp)
 

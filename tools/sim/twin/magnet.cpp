@@ -6,7 +6,7 @@
 
 #include <Eigen/Geometry>
 
-#include "delta/ik/planar_chain.hpp"
+#include "delta/model/end_effector.hpp"
 #include "twin/mjcf_builder.hpp"
 
 namespace delta::sim {
@@ -26,22 +26,20 @@ Magnet::Magnet(const Twin& twin, const Scene& scene, const model::RobotDescripti
                double start_yaw_rad, MagnetRule rule)
     : rule_(rule) {
   const mjModel* m = twin.model();
-  const ik::PlanarChain chain(d);
   for (const auto& p : scene.props) {
     if (p.kind != PropKind::kTool) continue;
-    if (p.magnet_link != 0 && p.magnet_link != d.link_count() - 1)
-      throw std::runtime_error(scene.path + ": tool '" + p.name + "': magnet_link " +
-                               std::to_string(p.magnet_link + 1) + " is not an end link (1 or " +
-                               std::to_string(d.link_count()) + ")");
+    if (d.magnet_link < 0)
+      throw std::runtime_error(scene.path + ": tool '" + p.name + "' needs a magnet on the robot (" + d.source +
+                               ": robot.magnet.link)");
     Tool t;
     t.name = p.name;
     t.magnet = PropMagnetName(p);
     t.hand = PropHandName(p);
     t.body = mj_name2id(m, mjOBJ_BODY, PropBodyName(p).c_str());
-    t.link_body = mj_name2id(m, mjOBJ_BODY, LinkBodyName(p.magnet_link).c_str());
+    t.link_body = mj_name2id(m, mjOBJ_BODY, LinkBodyName(d.magnet_link).c_str());
     if (t.body < 0 || t.link_body < 0) throw std::runtime_error("twin: the model has no tool '" + p.name + "'");
     t.half_size = 0.5 * p.box_size_m;
-    t.point_L << chain.EePointL(p.magnet_link, ik::EePoint::kGuardEnd), 0.0;
+    t.point_L = model::EndEffectorL(d, d.magnet_link);
     t.hand_W = ScenePointW(scene, p.hand_m, start_xy, start_yaw_rad);
     t.hand_reach_m = p.hand_reach_m;
     tools_.push_back(t);
@@ -80,7 +78,10 @@ std::vector<std::string> Magnet::Step(Twin& twin) {
       twin.SetEqualityActive(t.magnet, false);
       const double to_hand = (BodyPose(twin.data(), t.body).translation() - t.hand_W).norm();
       if (to_hand <= t.hand_reach_m) {
+        // The person takes the tool away: it no longer touches the robot (held fixed where it
+        // sits against the end effector, it would pin the flying robot to a point in space).
         twin.AttachWeld(t.hand);
+        twin.DisableCollisions(t.body);
         std::snprintf(b, sizeof b, "the magnet lets go of '%s' and the hand takes it (%.2f m from the hand)",
                       t.name.c_str(), to_hand);
       } else {

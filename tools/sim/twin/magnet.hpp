@@ -1,11 +1,11 @@
 #pragma once
 // The end effector's magnet in the twin, standing in for the magnet's driver: switched by
-// delta/magnet/command, it picks up a tool of the scene when it is on and its point (the IK's end
-// effector of the tool's magnet link: the guard arc's far end) is within `reach_m` of the tool's
+// delta/magnet/command, it picks up a tool of the scene when it is on and its point (the end
+// effector of the robot's magnet link, model::EndEffectorL) is within `reach_m` of the tool's
 // surface and moving slower than `max_speed_mps` relative to it (the reference's S4 rule: 1 cm,
 // 0.05 m/s), by a weld that keeps the pose they have then. Switched off, it lets go; within the
-// person's reach of the hand the hand takes the tool (a weld to the world where it is), else the
-// tool falls.
+// person's reach of the hand the hand takes the tool (a weld to the world where it is, and the
+// tool out of the robot's way), else the tool falls.
 #include <string>
 #include <vector>
 

@@ -115,7 +115,6 @@ PropSpec ReadProp(const std::string& where, const YAML::Node& n) {
     p.box_size_m = r.Size("size_m", p.tool_size_m);
     p.box_mass_kg = r.Number("mass_kg", 0.1, 0.005, 2.0);
     p.box_friction = r.Number("friction", 0.8, 0.05, 3.0);
-    p.magnet_link = static_cast<int>(r.Number("magnet_link", 1, 1, 8)) - 1;
     p.hand_m = r.Point("hand_m");
     p.hand_reach_m = r.Number("hand_reach_m", p.hand_reach_m, 0.02, 1.0);
   } else {
@@ -273,7 +272,7 @@ std::string SceneMjcf(const Scene& s, const Eigen::Vector2d& start_xy, double st
   return x.str();
 }
 
-std::string SceneEqualityMjcf(const Scene& s) {
+std::string SceneEqualityMjcf(const Scene& s, int magnet_link) {
   std::ostringstream x;
   for (const auto& p : s.props) {
     // body1 alone: welded to the world where the model puts it (its reference pose); stiff (a
@@ -285,7 +284,9 @@ std::string SceneEqualityMjcf(const Scene& s) {
     // The magnet and the hand attach the tool where it is when they switch on (the rule writes
     // the relative pose first); stiff as the box's hand.
     if (p.kind == PropKind::kTool) {
-      x << "    <weld name=\"" << PropMagnetName(p) << "\" body1=\"" << LinkBodyName(p.magnet_link) << "\" body2=\""
+      if (magnet_link < 0)
+        throw ConfigError(s.path + ": tool '" + p.name + "' needs a robot with a magnet (robot.magnet.link)");
+      x << "    <weld name=\"" << PropMagnetName(p) << "\" body1=\"" << LinkBodyName(magnet_link) << "\" body2=\""
         << PropBodyName(p) << "\" active=\"false\" solref=\"0.005 1\"/>\n"
         << "    <weld name=\"" << PropHandName(p) << "\" body1=\"world\" body2=\"" << PropBodyName(p)
         << "\" active=\"false\" solref=\"0.005 1\"/>\n";

@@ -39,12 +39,11 @@ struct PropSpec {
   Eigen::Vector3d box_size_m{0.20, 0.15, 0.10};
   double box_mass_kg = 0.2, box_friction = 1.0, sponge_time_constant_s = 0.02;
   // Tool: a free body of `box_size_m` (default tool_size_m) with `box_mass_kg` and
-  // `box_friction` lying on the floor (position_m: its centre), picked up by the magnet on the
-  // end-effector point of link `magnet_link` (0-based; the scene says 1-based) and taken by the
-  // person's hand at `hand_m` (F's frame as position_m) when the magnet lets go within
-  // `hand_reach_m` of it; a ladder column stands beside the hand, beyond it as seen from the start.
+  // `box_friction` lying on the floor (position_m: its centre), picked up by the robot's magnet
+  // (robot.magnet.link) and taken by the person's hand at `hand_m` (F's frame as position_m)
+  // when the magnet lets go within `hand_reach_m` of it; a ladder column stands beside the hand,
+  // beyond it as seen from the start.
   static inline const Eigen::Vector3d tool_size_m{0.12, 0.04, 0.02};
-  int magnet_link = 0;
   Eigen::Vector3d hand_m = Eigen::Vector3d::Zero();
   double hand_reach_m = 0.3;
 };
@@ -63,9 +62,9 @@ Scene LoadScene(const std::string& path);
 // <prop>_free for a box.
 std::string SceneMjcf(const Scene& s, const Eigen::Vector2d& start_xy, double start_yaw_rad);
 // Their equality constraints (inside <equality>): each box's hand, active at the start; each
-// tool's magnet (to its link's body) and hand (to the world), inactive until the twin's magnet
-// rule switches them (twin/magnet.hpp).
-std::string SceneEqualityMjcf(const Scene& s);
+// tool's magnet (to the body of `magnet_link`, 0-based; a tool without one is a ConfigError) and
+// hand (to the world), inactive until the twin's magnet rule switches them (twin/magnet.hpp).
+std::string SceneEqualityMjcf(const Scene& s, int magnet_link = -1);
 
 // F's pose in the world.
 Eigen::Vector3d PropOriginW(const Scene& s, const PropSpec& p, const Eigen::Vector2d& start_xy, double start_yaw_rad);

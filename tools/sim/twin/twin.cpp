@@ -219,6 +219,12 @@ bool Twin::AttachWeld(const std::string& name) {
   return true;
 }
 
+void Twin::DisableCollisions(int body) {
+  for (int g = 0; g < model_->ngeom; ++g) {
+    if (model_->geom_bodyid[g] == body) model_->geom_contype[g] = model_->geom_conaffinity[g] = 0;
+  }
+}
+
 bool Twin::EqualityActive(const std::string& name) const {
   const int e = mj_name2id(model_, mjOBJ_EQUALITY, name.c_str());
   return e >= 0 && model_->eq_active[e] != 0;

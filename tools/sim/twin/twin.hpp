@@ -67,6 +67,8 @@ class Twin {
   // Switches the weld `name` on, holding its two bodies in the pose they have relative to each
   // other now (no jump); false when there is no such weld.
   bool AttachWeld(const std::string& name);
+  // The geoms of `body` collide with nothing from now on (a prop taken out of the scene).
+  void DisableCollisions(int body);
   bool IsRobotBody(int body) const { return model_->body_rootid[body] == robot_root_body_; }
   mjData* data() { return data_; }
   const mjData* data() const { return data_; }

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "delta/model/end_effector.hpp"
+
 namespace delta::ik {
 
 Eigen::Matrix2d Rot2(double a) {
@@ -24,6 +26,7 @@ PlanarChain::PlanarChain(const model::RobotDescription& d) : baselink_(d.baselin
     p.arc_radius_m = l.arc.radius_m;
     p.arc_start_rad = l.arc.start_rad;
     p.arc_end_rad = l.arc.end_rad;
+    p.guard_end_L = model::EndEffectorL(d, static_cast<int>(links_.size())).head<2>();
     links_.push_back(p);
   }
 }
@@ -59,13 +62,7 @@ Eigen::Vector2d PlanarChain::FreeEnd(const PlanarPose& pose, int link) const {
 Eigen::Vector2d PlanarChain::EePointL(int link, EePoint which) const {
   const PlanarLink& l = links_[static_cast<size_t>(link)];
   // Link 1's free end is its origin (its joint at x = length), the last link's at x = length.
-  const Eigen::Vector2d free_end(link == 0 ? 0.0 : l.length_m, 0.0), joint(link == 0 ? l.length_m : 0.0, 0.0);
-  if (which == EePoint::kFreeEnd) return free_end;
-  auto arc_point = [&](double a) {
-    return Eigen::Vector2d(l.arc_centre_L - l.arc_radius_m * Eigen::Vector2d(std::cos(a), std::sin(a)));
-  };
-  const Eigen::Vector2d a = arc_point(l.arc_start_rad), b = arc_point(l.arc_end_rad);
-  return (a - joint).norm() > (b - joint).norm() ? a : b;
+  return which == EePoint::kFreeEnd ? Eigen::Vector2d(link == 0 ? 0.0 : l.length_m, 0.0) : l.guard_end_L;
 }
 
 double PlanarChain::ArcAngleTowards(const PlanarPose& pose, int link, const Eigen::Vector2d& dir) const {

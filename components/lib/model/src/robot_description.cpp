@@ -112,6 +112,9 @@ void ValidateRobotDescription(const RobotDescription& d) {
   if (d.standard_joint_angles_rad.size() != d.joint_count()) {
     throw ConfigError(f + ": robot.standard_joint_angles_rad: expected " + std::to_string(d.joint_count()) + " angles");
   }
+  if (d.magnet_link != -1 && d.magnet_link != 0 && d.magnet_link != d.link_count() - 1)
+    throw ConfigError(f + ": robot.magnet.link: the magnet sits on an end link's end effector (1 or " +
+                      std::to_string(d.link_count()) + "), got " + std::to_string(d.magnet_link + 1));
   for (const auto& [name, q] : d.named_shapes_rad) {
     if (q.size() != d.joint_count())
       throw ConfigError(f + ": robot.named_shapes_rad." + name + ": expected " + std::to_string(d.joint_count()) +
@@ -276,6 +279,7 @@ RobotDescription LoadRobotDescription(const std::string& path) {
   d.standard_joint_angles_rad = r.Vector(robot, "standard_joint_angles_rad", "robot", -1);
   d.named_shapes_rad.emplace_back("standard", d.standard_joint_angles_rad);
   ReadNamedShapes(r, robot, d);
+  if (const YAML::Node magnet = robot["magnet"]) d.magnet_link = r.Integer(magnet, "link", "robot.magnet") - 1;
   if (d.imu.link < 0 || d.imu.link >= d.link_count())
     throw ConfigError(r.Where(imu, "robot.imu.link") + ": no such link");
   ValidateRobotDescription(d);
@@ -318,6 +322,7 @@ RobotDescription MakeChainDescription(const RobotDescription& base, int n) {
   }
   d.total_mass_kg = total;
   d.imu.link = d.baselink;
+  if (base.magnet_link > 0) d.magnet_link = n - 1;  // on the last link as on the base's
   d.standard_joint_angles_rad = Eigen::VectorXd::Constant(n - 1, turn);
   d.named_shapes_rad = {{"standard", d.standard_joint_angles_rad}};
   d.source = base.source + " (x" + std::to_string(n) + " module)";

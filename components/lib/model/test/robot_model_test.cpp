@@ -8,6 +8,7 @@
 
 #include "delta/core/error.hpp"
 #include "delta/model/contact.hpp"
+#include "delta/model/end_effector.hpp"
 #include "delta/model/joint_torque.hpp"
 #include "delta/model/wrench_map.hpp"
 #include "robot_fixture.hpp"
@@ -59,6 +60,24 @@ TEST(RobotDescriptionTest, ErrorsNameTheKey) {
   EXPECT_THAT(LoadError("total_mass_kg: 3.65", "total_mass_kg: 3.5"), HasSubstr("robot.total_mass_kg: 3.5"));
   EXPECT_THAT(LoadError("center_m: [0.23025, 0.15228]", "center_m: [0.25025, 0.15228]"),
               HasSubstr("the frames do not close into a circle"));
+  EXPECT_THAT(LoadError("magnet:\n    link: 1", "magnet:\n    link: 2"),
+              HasSubstr("robot.magnet.link: the magnet sits on an end link's end effector (1 or 3), got 2"));
+}
+
+// The magnet's point is link 1's end effector (the guard arc's far end): 12 cm beyond its free end
+// along the link and 5 cm to the outside, as the IK's end effector; in the CoG frame it moves with
+// the shape.
+TEST(EndEffectorTest, TheMagnetSitsAtLinkOnesGuardEnd) {
+  const auto& d = ::delta::testing::DeltaRobot();
+  ASSERT_EQ(d.magnet_link, 0);
+  const Eigen::Vector3d e = EndEffectorL(d, 0);
+  EXPECT_NEAR(e.x(), -0.12, 0.01) << "beyond the free end (x = 0 on link 1)";
+  EXPECT_NEAR(std::abs(e.y()), 0.05, 0.01);
+  Kinematics k(d);
+  ComputeKinematics(d, k, Standard(), Eigen::VectorXd::Zero(3));
+  const Eigen::Vector3d m = MagnetPointC(d, k);
+  EXPECT_NEAR((m - (k.R_CL[0] * e + k.p_CL_C[0])).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(m.norm(), d.links[0].arc.radius_m, 0.02) << "on the guard circle in the standard shape";
 }
 
 TEST(KinematicsTest, StandardShapeClosesTheFramesIntoOneCircle) {

@@ -4,9 +4,10 @@
 
 namespace delta::supervision {
 
-void MagnetSwitch::Set(bool on, double now_s, uint32_t request_id, const std::string& why) {
+void MagnetSwitch::Set(bool on, double mass_kg, double now_s, uint32_t request_id, const std::string& why) {
   pending_ = pending_ || on != on_;
   on_ = on;
+  mass_kg_ = on ? mass_kg : 0.0;
   request_id_ = request_id;
   char b[96];
   std::snprintf(b, sizeof b, "%s since %.2f s (%s)", on ? "on" : "off", now_s, why.c_str());

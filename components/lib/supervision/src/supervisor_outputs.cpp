@@ -95,6 +95,7 @@ msg::ModeState Supervisor::ModeState(const Tick& k) const {
   std::snprintf(m.grasp_status, sizeof m.grasp_status, "%s", grasp_.status().c_str());
   m.grasp_mass_kg = grasp_.mass_kg();
   m.magnet_on = magnet_.on();
+  m.magnet_mass_kg = magnet_.mass_kg();
   std::snprintf(m.magnet_status, sizeof m.magnet_status, "%s", magnet_.status().c_str());
   return m;
 }

@@ -570,21 +570,26 @@ TEST(SupervisorGraspTest, NoReleaseInTheAirAndAGraspThatCannotBeWatchedFails) {
 // expected.
 TEST(SupervisorMagnetTest, SwitchesOnAnywhereOffInFlightOnlyAsAHandOverAndTellsTheDriverOnChanges) {
   ArmedRig rig;
-  SupervisorOutput out = rig.Tick({RequestWith(delta_msg_CMD_MAGNET, {1.0}, 7)});
+  SupervisorOutput out = rig.Tick({RequestWith(delta_msg_CMD_MAGNET, {1.0, 0.1}, 7)});
   ASSERT_TRUE(out.mode.last_request_accepted) << out.mode.last_request_error;
   ASSERT_TRUE(out.magnet.has_value());
   EXPECT_TRUE(out.magnet->on);
   EXPECT_EQ(out.magnet->request_id, 7u);
   EXPECT_TRUE(out.mode.magnet_on);
+  EXPECT_DOUBLE_EQ(out.mode.magnet_mass_kg, 0.1) << "the flight model carries the tool";
   EXPECT_THAT(out.mode.magnet_status, HasSubstr("on since"));
   EXPECT_FALSE(rig.Tick().magnet.has_value()) << "unchanged: nothing to tell";
-  EXPECT_FALSE(rig.Tick({RequestWith(delta_msg_CMD_MAGNET, {1.0}, 8)}).magnet.has_value()) << "already on";
-  for (const auto& bad : std::vector<std::vector<double>>{{}, {0.5}, {1.0, 1.0}, {0.0, 2.0}, {0.0, 1.0, 1.0}}) {
+  EXPECT_FALSE(rig.Tick({RequestWith(delta_msg_CMD_MAGNET, {1.0, 0.1}, 8)}).magnet.has_value()) << "already on";
+  for (const auto& bad : std::vector<std::vector<double>>{{}, {0.5}, {0.0, 2.0}, {0.0, 1.0, 1.0}}) {
     out = rig.Tick({RequestWith(delta_msg_CMD_MAGNET, bad)});
     EXPECT_FALSE(out.mode.last_request_accepted) << bad.size() << " values";
-    EXPECT_THAT(out.mode.last_request_error, HasSubstr("magnet: on, off or off handover expected"));
+    EXPECT_THAT(out.mode.last_request_error, HasSubstr("magnet: on [MASS], off or off handover expected"));
     EXPECT_TRUE(out.mode.magnet_on);
   }
+  out = rig.Tick({RequestWith(delta_msg_CMD_MAGNET, {1.0, -0.1})});
+  EXPECT_FALSE(out.mode.last_request_accepted);
+  EXPECT_THAT(out.mode.last_request_error, HasSubstr("the tool's mass must be a finite number >= 0 kg"));
+  EXPECT_DOUBLE_EQ(out.mode.magnet_mass_kg, 0.1) << "unchanged by a refusal";
   ASSERT_TRUE(rig.Request(delta_msg_CMD_TAKEOFF).mode.last_request_accepted);
   out = rig.Tick({RequestWith(delta_msg_CMD_MAGNET, {0.0})});
   EXPECT_FALSE(out.mode.last_request_accepted);
@@ -596,6 +601,7 @@ TEST(SupervisorMagnetTest, SwitchesOnAnywhereOffInFlightOnlyAsAHandOverAndTellsT
   ASSERT_TRUE(out.magnet.has_value());
   EXPECT_FALSE(out.magnet->on);
   EXPECT_THAT(out.mode.magnet_status, HasSubstr("hand-over"));
+  EXPECT_DOUBLE_EQ(out.mode.magnet_mass_kg, 0.0) << "the tool left the model with the magnet";
 }
 
 TEST(SupervisorMagnetTest, TheFirstTickTellsTheDriverTheMagnetIsOffAndOffIsAcceptedOnTheGround) {

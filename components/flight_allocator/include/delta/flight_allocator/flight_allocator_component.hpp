@@ -4,7 +4,8 @@
 //
 // inputs:  state (delta/robot_state, required, 100 ms), setpoint (delta/setpoint, optional, 1 s),
 //          mode (delta/mode/state, optional: an object the grasp holds, with its mass, joins the
-//          control model as a point mass between the end links, model::AttachPointMass)
+//          control model as a point mass between the end links, model::AttachPointMass; a tool on
+//          the magnet, with the mass given, as a point mass at the magnet's point)
 // outputs: command (delta/flight/command: thrusts, vectoring, allocation inverse; safe value =
 //          zero thrust), diagnostics (delta/flight/diagnostics)
 // params:  robot_description, gains.position.{p,i,d}, gains.attitude.{p,i,d} (dynamic)

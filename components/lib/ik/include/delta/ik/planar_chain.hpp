@@ -20,7 +20,8 @@ struct PlanarLink {
   double length_m = 0.0;
   Eigen::Vector2d arc_centre_L = Eigen::Vector2d::Zero();  // in the link's (x, y)
   double arc_radius_m = 0.0;
-  double arc_start_rad = 0.0, arc_end_rad = 0.0;  // ArcSpec convention (rotated by pi about z)
+  double arc_start_rad = 0.0, arc_end_rad = 0.0;          // ArcSpec convention (rotated by pi about z)
+  Eigen::Vector2d guard_end_L = Eigen::Vector2d::Zero();  // model::EndEffectorL: the guard arc's far end
 };
 
 // Poses of the links in the baselink plane for joint angles q.

@@ -83,6 +83,9 @@ struct RobotDescription {
   Eigen::VectorXd standard_joint_angles_rad;
   // Shapes a user asks for by name (`delta cmd joints standard`); "standard" is always one.
   std::vector<std::pair<std::string, Eigen::VectorXd>> named_shapes_rad;
+  // The end link whose end effector carries a switchable magnet (robot.magnet.link), 0-based;
+  // -1: no magnet.
+  int magnet_link = -1;
   const Eigen::VectorXd* NamedShape(const std::string& name) const;
 
   int link_count() const { return static_cast<int>(links.size()); }
