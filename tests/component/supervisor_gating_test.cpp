@@ -352,6 +352,28 @@ TEST_F(SupervisorGatingTest, AGraspClosesOnTheServosLoadAndReleaseOpens) {
   EXPECT_STREQ(m.last_request_error, "release: nothing is grasped");
 }
 
+// The magnet's driver joins late and still learns the state (latched), then follows `delta cmd
+// magnet`; an off in flight that is not a hand-over is refused by the CLI's answer.
+TEST_F(SupervisorGatingTest, TheMagnetsDriverGetsTheStateLateAndEveryChange) {
+  ASSERT_TRUE(WaitMode(delta_msg_FS_ARM_OFF)) << host_->Log();
+  runtime::Reader<msg::MagnetCommand> driver(p_, msg::topic::kMagnetCommand, runtime::QosClass::kLatched);
+  msg::MagnetCommand c{};
+  ASSERT_TRUE(WaitFor([&] { return driver.TakeLatest(c); }, 3s)) << "the start's command, kept for late joiners";
+  EXPECT_FALSE(c.on);
+  auto [rc, log] = RunCli({"cmd", "magnet", "on", "0.1"});
+  ASSERT_EQ(rc, 0) << log;
+  ASSERT_TRUE(WaitFor([&] { return driver.TakeLatest(c) && c.on; }, 3s));
+  msg::ModeState m{};
+  ASSERT_TRUE(WaitFor([&] { return mode_.TakeLatest(m) && m.magnet_on; }, 3s));
+  EXPECT_DOUBLE_EQ(m.magnet_mass_kg, 0.1);
+  auto [rc_bad, log_bad] = RunCli({"cmd", "magnet", "of"});
+  EXPECT_NE(rc_bad, 0);
+  EXPECT_NE(log_bad.find("magnet: on, off or off handover expected"), std::string::npos) << log_bad;
+  auto [rc_off, log_off] = RunCli({"cmd", "magnet", "off"});
+  ASSERT_EQ(rc_off, 0) << log_off << "\non the ground, off needs no hand-over";
+  ASSERT_TRUE(WaitFor([&] { return driver.TakeLatest(c) && !c.on; }, 3s));
+}
+
 TEST_F(SupervisorGatingTest, ArmOffIsNotShownAsSafeWhileTheBoardStateIsUnknown) {
   fake_board_ = FakeBoard::kUnknown;
   msg::ModeState m{};

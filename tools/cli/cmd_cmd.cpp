@@ -1,5 +1,5 @@
 // delta cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|joints SHAPE|stand|roll
-// PITCH_RATE [YAW_RATE]|down|fly|grasp WIDTH [MASS]|grasp joints Q1 Q2 [...] [MASS]|release|magnet on|off
+// PITCH_RATE [YAW_RATE]|down|fly|grasp WIDTH [MASS]|grasp joints Q1 Q2 [...] [MASS]|release|magnet on [MASS]|off
 // [handover]: a request to the mode supervisor, answered through the latched mode state (accepted, or refused with the
 // reason).
 #include <algorithm>
@@ -38,14 +38,20 @@ std::vector<double> NamedShape(const Args& a, const std::string& name) {
   return std::vector<double>(q->data(), q->data() + q->size());
 }
 
-// magnet on | off [handover] (commands.idl, MAGNET_HANDOVER).
+// magnet on [MASS] | off [handover] (commands.idl, MAGNET_HANDOVER).
 std::vector<double> MagnetValues(const Args& a, const std::string& usage) {
   const auto& pos = a.positional();
-  const bool on = pos.size() == 2 && pos[1] == "on";
-  const bool off = (pos.size() == 2 || (pos.size() == 3 && pos[2] == "handover")) && pos[1] == "off";
-  if (!on && !off) throw runtime::ConfigError("delta cmd magnet: on, off or off handover expected; " + usage);
-  if (on) return {1.0};
-  return pos.size() == 3 ? std::vector<double>{0.0, delta_msg_MAGNET_HANDOVER} : std::vector<double>{0.0};
+  const std::string what = pos.size() >= 2 ? pos[1] : "";
+  const std::string extra = pos.size() == 3 ? pos[2] : "";
+  if (pos.size() > 3 || (what != "on" && what != "off") || (what == "off" && !extra.empty() && extra != "handover"))
+    throw runtime::ConfigError("delta cmd magnet: on, off or off handover expected; " + usage);
+  if (what == "off")
+    return extra.empty() ? std::vector<double>{0.0} : std::vector<double>{0.0, delta_msg_MAGNET_HANDOVER};
+  if (extra.empty()) return {1.0};
+  char* end = nullptr;
+  const double mass = std::strtod(extra.c_str(), &end);
+  if (*end != '\0') throw runtime::ConfigError("delta cmd magnet on: the tool's mass '" + extra + "' is not a number");
+  return {1.0, mass};
 }
 
 // Numbers after the verb; how many a verb needs is the supervisor's to check (it knows the robot).

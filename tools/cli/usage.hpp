@@ -38,7 +38,7 @@ inline constexpr std::array kVerbUsages{
     VerbUsage{"cmd",
               "cmd arm|disarm|takeoff|land|force-land|halt|goto X Y Z [YAW]|joints Q1 Q2 [...]|joints "
               "standard|open|square|stand|roll PITCH_RATE [YAW_RATE]|down|fly|locomotion|manipulation|grasp WIDTH "
-              "[MASS]|grasp joints Q1 Q2 [...] [MASS]|release|magnet on|off [handover]"},
+              "[MASS]|grasp joints Q1 Q2 [...] [MASS]|release|magnet on [MASS]|off [handover]"},
     VerbUsage{"teleop",
               "teleop [--device /dev/input/jsN | --name NAME] [--layout ps4_kernel|ps4_ds4drv|auto] [--rate HZ] "
               "[--keyboard] [--duration S] [--grasp-width M [--grasp-mass KG]]"},

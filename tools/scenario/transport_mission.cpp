@@ -21,6 +21,7 @@ constexpr double kRollRateRadps = 0.65;  // as air_ground: about 0.26 m/s
 constexpr double kReachNearM = 0.5, kReachFarM = 0.8;
 constexpr double kMaxSideM = 0.25;
 constexpr double kAboveToolM = 0.004;      // the magnet's point above the tool's top: inside its 1 cm reach
+constexpr double kLiftM = 0.08;            // the tool lifted off the floor before the links move back
 constexpr double kStageBeforeHandM = 0.8;  // the joints open here, short of the hand
 constexpr double kHandOverRadiusM = 0.15, kHandOverHoldS = 1.0;
 constexpr double kBackAwayM = 1.2;
@@ -175,9 +176,15 @@ bool TransportMission::PickUp(std::string* why) {
            (reach.empty() ? "" : "; " + reach);
     return false;
   }
-  // Lift it clear of the floor before the links move back.
-  return mm_.MoveTo(top + Eigen::Vector3d(0, 0, 0.08), 0.015, 0.5, 20.0, why,
-                    [&](double t) { return Observe(t), true; });
+  // Lift it clear of the floor before the links move back: what matters is the tool off the
+  // floor (with the tool on it the end effector settles a little short of its target).
+  const double lay_z = Tool()->p_W_m[2];
+  std::string lift;
+  if (!mm_.MoveTo(top + Eigen::Vector3d(0, 0, kLiftM), 0.02, 0.5, 20.0, &lift,
+                  [&](double t) { return Observe(t), true; }) &&
+      Tool()->p_W_m[2] < lay_z + 0.5 * kLiftM)
+    return *why = Fmt("the tool only %.3f m off the floor: ", Tool()->p_W_m[2] - lay_z) + lift, false;
+  return true;
 }
 
 bool TransportMission::TakeOff(std::string* why) {

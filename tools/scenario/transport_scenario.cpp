@@ -55,6 +55,11 @@ ScenarioResult RunTransport(const runtime::DdsConfig& dds, const std::string& ou
   m.Set("mean_ground_thrust_N", tm.mean_ground_thrust_N());
   m.Set("mean_flight_thrust_N", tm.mean_flight_thrust_N());
   m.Set("touchdown_speed_mps", tm.touchdown_speed_mps());
+  // The ground allocation's friction while manipulating (the run's whole-run figure includes the
+  // lying take-off, where the contact's normal force goes to zero).
+  const GroundConstraintStats& gc = tm.manipulation().constraints();
+  m.Set("manipulation_max_friction_ratio", gc.max_friction_ratio);
+  m.Set("manipulation_max_constraint_violation", gc.max_violation);
   m.Set("ended_safe", safe);
   m.Set("ended", ended);
   m.Set("max_thrust_N", g.recorder.Stats().max_thrust_run_N);
