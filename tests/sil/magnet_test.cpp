@@ -10,6 +10,7 @@
 
 #include "delta/core/error.hpp"
 #include "robot_fixture.hpp"
+#include "scene_files.hpp"
 #include "twin/prop_monitor.hpp"
 #include "twin/scene.hpp"
 #include "twin/twin.hpp"
@@ -17,11 +18,7 @@
 namespace delta::sim {
 namespace {
 
-std::string WriteScene(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/magnet_" + name + ".yaml";
-  std::ofstream(path) << text;
-  return path;
-}
+using testing::WriteScene;
 
 std::string ToolScene(const Eigen::Vector3d& at, const Eigen::Vector3d& hand) {
   std::ostringstream y;
@@ -144,14 +141,7 @@ TEST(MagnetTest, AToolBeyondReachIsNotPickedUp) {
 }
 
 TEST(MagnetTest, AToolSceneNamesItsMistakes) {
-  auto error = [](const std::string& text) {
-    try {
-      LoadScene(WriteScene("bad", text));
-    } catch (const core::ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto error = [](const std::string& text) { return testing::SceneLoadError("bad_tool", text); };
   EXPECT_NE(error("props: [{name: t, kind: tool, position_m: [1, 0, 0.01]}]").find("hand_m: needs [x, y, z]"),
             std::string::npos);
   EXPECT_NE(

@@ -8,6 +8,7 @@
 
 #include "delta/core/error.hpp"
 #include "robot_fixture.hpp"
+#include "scene_files.hpp"
 #include "test_domain.hpp"
 #include "twin/hand_over.hpp"
 #include "twin/prop_monitor.hpp"
@@ -16,21 +17,9 @@
 namespace delta::sim {
 namespace {
 
-std::string WriteScene(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/scene_" + name + ".yaml";
-  std::ofstream(path) << text;
-  return path;
-}
+using testing::WriteScene;
 
-// The error of loading `text`, or "" when it loads.
-std::string LoadError(const std::string& name, const std::string& text) {
-  try {
-    LoadScene(WriteScene(name, text));
-  } catch (const core::ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string LoadError(const std::string& name, const std::string& text) { return testing::SceneLoadError(name, text); }
 
 constexpr const char* kButtonAndDoor = R"(frame: world
 props:
