@@ -42,15 +42,13 @@ TEST_P(SeedCampaign, EverySeedEndsOnTheGroundDisarmedWithinTheEnvelope) {
   EXPECT_TRUE(json.json().contains("failures") && json.json()["failures"].empty()) << json.text();
 }
 
-INSTANTIATE_TEST_SUITE_P(Missions, SeedCampaign,
-                         ::testing::Values(CampaignCase{"hover", "1001-1005"}, CampaignCase{"circle", "1011-1015"},
-                                           CampaignCase{"aerial_transform", "1021-1025"},
-                                           CampaignCase{"failsafe_mocap_loss", "1031-1035"},
-                                           CampaignCase{"air_ground", "1041-1045"},
-                                           CampaignCase{"stand_up", "1051-1055"},
-                                           CampaignCase{"grasp_flight", "1061-1065"},
-                                           CampaignCase{"transport", "1071-1075"}),
-                         [](const auto& info) { return std::string(info.param.scenario); });
+INSTANTIATE_TEST_SUITE_P(
+    Missions, SeedCampaign,
+    ::testing::Values(CampaignCase{"hover", "1001-1005"}, CampaignCase{"circle", "1011-1015"},
+                      CampaignCase{"aerial_transform", "1021-1025"}, CampaignCase{"failsafe_mocap_loss", "1031-1035"},
+                      CampaignCase{"air_ground", "1041-1045"}, CampaignCase{"stand_up", "1051-1055"},
+                      CampaignCase{"grasp_flight", "1061-1065"}, CampaignCase{"transport", "1071-1075"}),
+    [](const auto& info) { return std::string(info.param.scenario); });
 
 // The failing case found with the campaign tool at 7b1c6e1, replayed on the same robot and noise.
 TEST(LandingRegression, HoverSeed102TouchesDownRampsToIdleAndDisarms) {

@@ -64,11 +64,15 @@ TEST(FlightAllocationTest, FastSolverMeetsRandomFeasibleWrenchesExactly) {
 TEST(FlightAllocationTest, SlsqpMeetsRandomFeasibleWrenchesAndBounds) {
   std::mt19937 rng(8);
   FlightSlsqp slsqp(3);
+  // What the solver reaches, not how fast (the bench measures that): the run-time cap of the
+  // controller's options would count a loaded machine's slow solve as a failure.
+  SlsqpOptions untimed;
+  untimed.max_time_s = 1.0;
   int ok = 0;
   for (int t = 0; t < 300; ++t) {
     const Case c = RandomFeasible(::delta::testing::DeltaRobot(), rng);
     const auto lin = SolveFlightLinear(c.g, c.w);
-    const auto r = slsqp.Solve(c.g, c.w, lin.lambda, lin.phi);
+    const auto r = slsqp.Solve(c.g, c.w, lin.lambda, lin.phi, untimed);
     if (!r.ok) continue;
     ++ok;
     EXPECT_LT((model::WrenchAtCog(c.g, r.lambda, r.phi) - c.w).norm(), 1e-6);
