@@ -13,9 +13,7 @@ props:
     kind: tool
     position_m: [1.75, -0.225, 0.01]   # its centre, lying flat
     facing_rad: 0.0                    # its long side along the start heading (the links' plane)
-    size_m: [0.15, 0.02, 0.02]         # a pair of scissors, closed, 2 cm wide (lying on the frames the
-                                       # robot holds it upright: a wider tool met the floor and the ground
-                                       # allocation lost its contact model, friction ratio 12)
+    size_m: [0.15, 0.02, 0.02]         # a pair of scissors, closed
     mass_kg: 0.1
     friction: 0.8
     hand_m: [2.6, 1.4, 1.8]            # the person's hand, on the ladder

@@ -25,6 +25,7 @@ constexpr double kLiftM = 0.08;            // the tool lifted off the floor befo
 constexpr double kStageBeforeHandM = 0.8;  // the joints open here, short of the hand
 constexpr double kHandOverRadiusM = 0.15, kHandOverHoldS = 1.0;
 constexpr double kBackAwayM = 1.2;
+constexpr double kSettleS = 2.0;          // on the frames before the take-off
 constexpr double kJointsThereRad = 0.03;  // as WaitJoints
 
 Eigen::Vector3d P(const double* v) { return {v[0], v[1], v[2]}; }
@@ -189,6 +190,10 @@ bool TransportMission::PickUp(std::string* why) {
 
 bool TransportMission::TakeOff(std::string* why) {
   ScenarioSession& s = g_.session;
+  // From rest on the frames: the down ends as the plane levels, with the robot still settling
+  // (seed 338 asked to fly 0.13 m/s into the touchdown and the hand-over from the ground
+  // allocator stepped the gimbals 0.20 rad between two commands).
+  Run(kSettleS, {});
   if (!s.Request(delta_msg_CMD_FLY, {}, why)) return false;
   if (!s.WaitMode(delta_msg_FS_HOVER, 25.0, [&](double t) { g_.recorder.Pump(t), Observe(t); }))
     return *why = "not HOVER within 25 s of fly: " + std::string(s.mode().last_transition_reason), false;
