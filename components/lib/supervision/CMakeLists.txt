@@ -21,5 +21,5 @@ target_include_directories(delta_supervision PUBLIC include)
 target_link_libraries(delta_supervision PUBLIC delta_msgs delta_control delta_model delta_allocation Eigen3::Eigen)
 
 delta_add_gtest(supervision_tests LABEL unit
-  SOURCES test/flight_state_machine_test.cpp test/ground_mode_machine_test.cpp test/touchdown_detector_test.cpp test/pre_arm_checks_test.cpp test/supervisor_test.cpp test/grasp_monitor_test.cpp
+  SOURCES test/flight_state_machine_test.cpp test/ground_mode_machine_test.cpp test/touchdown_detector_test.cpp test/pre_arm_checks_test.cpp test/supervisor_test.cpp test/supervisor_grasp_test.cpp test/grasp_monitor_test.cpp
   LIBS delta_supervision)
