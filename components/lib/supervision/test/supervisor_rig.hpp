@@ -220,7 +220,7 @@ class StandingRig : public ArmedRig {
   }
 };
 
-msg::ModeCommand RequestWith(delta_msg_ModeCommandKind kind, std::vector<double> args, uint32_t id = 0) {
+inline msg::ModeCommand RequestWith(delta_msg_ModeCommandKind kind, std::vector<double> args, uint32_t id = 0) {
   msg::ModeCommand r{};
   r.kind = kind;
   r.request_id = id;
@@ -229,9 +229,11 @@ msg::ModeCommand RequestWith(delta_msg_ModeCommandKind kind, std::vector<double>
   return r;
 }
 
-msg::ModeCommand GraspRequest(std::vector<double> args) { return RequestWith(delta_msg_CMD_GRASP, std::move(args)); }
+inline msg::ModeCommand GraspRequest(std::vector<double> args) {
+  return RequestWith(delta_msg_CMD_GRASP, std::move(args));
+}
 
-msg::ModeCommand JointsRequest(double q) {
+inline msg::ModeCommand JointsRequest(double q) {
   msg::ModeCommand r{};
   r.kind = delta_msg_CMD_JOINTS;
   r.arg_count = 2;
@@ -239,7 +241,7 @@ msg::ModeCommand JointsRequest(double q) {
   return r;
 }
 
-std::vector<double> BoardJoints(const BoardDouble&, const SupervisorOutput& out) {
+inline std::vector<double> BoardJoints(const BoardDouble&, const SupervisorOutput& out) {
   return std::vector<double>(out.board->joint_target_rad, out.board->joint_target_rad + out.board->joint_count);
 }
 
