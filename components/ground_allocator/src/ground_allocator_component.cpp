@@ -151,6 +151,13 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   const Eigen::Vector3d w_Cdes =
       Eigen::Map<const Eigen::Vector3d>(s.w_WC_C_radps);  // the estimator's frame: the commanded one
   const double dt = ctx.IntervalS(kControlPeriod);
+  if (manipulating != was_manipulating_) {
+    // Bumpless: entering MANIPULATION door_open's roll integral gain goes 0.1 -> 6, and the
+    // state built over the stand-up and the roll came out 60 times over as a roll kick (4 rad/s^2)
+    // that tipped seeds 13, 14 and 19 in their first turn.
+    controller_.RescaleIntegral(manipulating ? gains_ : manip_gains_, manipulating ? manip_gains_ : gains_);
+    was_manipulating_ = manipulating;
+  }
   const Eigen::Vector3d alpha_Cdes =
       controller_.AngularAcceleration(manipulating ? manip_gains_ : gains_, R_WC_des, w_Cdes, ref, dt, true);
   // Allocation in the CoG frame of the measured attitude (see allocation_frame.hpp).

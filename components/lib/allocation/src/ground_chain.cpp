@@ -1,5 +1,7 @@
 // The ground fallback chain behind GroundAllocator: the fast SQP -> SLSQP (formulation (ii)) ->
-// the last good command, never NaN, each result saying which stage produced it and why.
+// other starts (the last good vectoring, gimbals turned over) -> the last good command, never
+// NaN, each result saying which stage produced it and why.
+#include <algorithm>
 #include <cmath>
 
 #include "delta/allocation/ground_allocation.hpp"
@@ -7,6 +9,36 @@
 namespace delta::allocation {
 
 GroundAllocator::GroundAllocator(int n) : slsqp_(n, GroundFormulation::kSubstitutedContactForce) {}
+
+// Both local solvers start from the gimbals where they are, and may end there in a local
+// minimum with the push of a manipulating robot still growing: door_open seed 7, pushing the
+// door's handle, had rotors 2 and 3 near the lower end of their widened range; the local solvers
+// failed, while from rotor 3 turned over by pi the same pose could take 2.6 times the push (2.8
+// with rotor 2 too). Tried in turn: the last good command's vectoring (a gimbal on its way there
+// keeps its course), then every subset of the gimbals turned over by pi (those that stay in
+// their range) with the fast solver; the cheapest solution wins.
+AllocationResult GroundAllocator::SolveElsewhere(const GroundProblem& p, const Eigen::VectorXd& lambda0,
+                                                 const Eigen::VectorXd& phi0) {
+  Eigen::VectorXd lower, upper;
+  VectoringRange(p, lower, upper);
+  AllocationResult best;
+  double best_cost = INFINITY;
+  auto keep = [&](const AllocationResult& r) {
+    if (!r.ok) return;
+    const double c = GroundCost(p, r.lambda, r.phi, r.tau_joint);
+    if (c < best_cost) best = r, best_cost = c;
+  };
+  if (last_good_) {
+    AllocationResult r = fast_.Solve(p, lambda0, last_good_->phi);
+    keep(r.ok ? r : slsqp_.Solve(p, lambda0, last_good_->phi));
+  }
+  for (int i = 0; i < p.n; ++i) {
+    Eigen::VectorXd start = phi0;
+    start[i] += phi0[i] - lower[i] < upper[i] - phi0[i] ? M_PI : -M_PI;
+    if (start[i] >= lower[i] && start[i] <= upper[i]) keep(fast_.Solve(p, lambda0, start));
+  }
+  return best;
+}
 
 AllocationResult GroundAllocator::Solve(const GroundProblem& p, const Eigen::VectorXd& lambda0,
                                         const Eigen::VectorXd& phi0) {
@@ -20,6 +52,12 @@ AllocationResult GroundAllocator::Solve(const GroundProblem& p, const Eigen::Vec
     sq.reason = "fast stage failed: " + fast.reason;
     last_good_ = sq;
     return sq;
+  }
+  if (AllocationResult turned = SolveElsewhere(p, lambda0, phi0); turned.ok) {
+    turned.reason = "from the gimbals where they are: fast: " + fast.reason + "; " + sq.reason +
+                    "; solved from the last good vectoring or gimbals turned over";
+    last_good_ = turned;
+    return turned;
   }
   AllocationResult r = last_good_ ? *last_good_ : (sq.lambda.allFinite() && sq.phi.allFinite() ? sq : fast);
   for (int i = 0; i < p.n; ++i) {

@@ -186,6 +186,34 @@ TEST(GroundAllocationTest, BothSlsqpFormulationsReachTheSameOptimum) {
   EXPECT_GE(agreed, compared * 9 / 10) << agreed << " of " << compared;
 }
 
+// A gimbal held at an end of a widened range (MANIPULATION) with a moment that wants it facing the
+// other way: the local solvers started there end in a local minimum; the chain solves from the
+// gimbal turned over, and what it returns holds against the exact model.
+TEST(GroundAllocationTest, AGimbalHeldAtAnEndOfItsRangeIsTriedTurnedOver) {
+  const auto& d = ::delta::testing::DeltaRobot();
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> rotor(0, 2);
+  int turned = 0, ok = 0;
+  for (int t = 0; t < 300; ++t) {
+    Eigen::VectorXd phi_now;
+    GroundProblem p = RandomGroundCase(d, rng, true, &phi_now);
+    p.vertical_lower = Eigen::VectorXd::Constant(3, -1.75);  // control::OutwardRange's widened range
+    p.vertical_upper = Eigen::VectorXd::Constant(3, 3 * M_PI / 2 + 0.18);
+    phi_now[rotor(rng)] = -1.75 + 1e-3;
+    p.phi_current = phi_now;
+    GroundAllocator chain(3);
+    const auto r = chain.Solve(p, Eigen::VectorXd::Constant(3, 8.0), phi_now);
+    if (!r.ok) continue;
+    ++ok;
+    if (r.reason.find("turned over") != std::string::npos) ++turned;
+    const auto c = CheckGroundSolution(p, r.lambda, r.phi);
+    EXPECT_LT(c.moment_residual, 1e-6) << r.reason;
+    EXPECT_LT(c.max_violation, 1e-6) << r.reason;
+  }
+  EXPECT_GE(turned, 1) << "no trial needed the turned-over start (" << ok << " of 300 solved)";
+  EXPECT_GE(ok, 290) << ok << " of 300, " << turned << " of them turned over";
+}
+
 TEST(GroundAllocationTest, ImpossibleMomentIsReportedAsAFailureWithReason) {
   const auto& d = ::delta::testing::DeltaRobot();
   model::Kinematics k(d);

@@ -23,3 +23,28 @@ TEST(GroundAttitudeLawTest, InertiaAboutTheContactIsTheParallelAxisShift) {
 
 }  // namespace
 }  // namespace delta::control
+
+namespace delta::control {
+namespace {
+
+// Changing the integral gains (LOCOMOTION -> MANIPULATION: roll 0.1 -> 6) keeps the output where
+// it was on the axes where both gains act; an axis that had no integral gain keeps its state.
+TEST(PidTest, RescalingTheIntegralOnAGainChangeLeavesNoStep) {
+  PidGains before, after;
+  before.i = Eigen::Vector3d(0.1, 0.0, 2.0);
+  after.i = Eigen::Vector3d(6.0, 0.0, 6.0);
+  Pid3 pid;
+  const Eigen::Vector3d e(0.2, -0.1, 0.05);
+  for (int k = 0; k < 100; ++k) pid.Update(before, e, Eigen::Vector3d::Zero(), 0.01);
+  const Eigen::Vector3d state = pid.integral();
+  const Eigen::Vector3d u_before = pid.Update(before, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.01);
+  pid.RescaleIntegral(before.i, after.i);
+  const Eigen::Vector3d u_after = pid.Update(after, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.01);
+  EXPECT_NEAR(u_after.x(), u_before.x(), 1e-12);
+  EXPECT_NEAR(u_after.z(), u_before.z(), 1e-12);
+  EXPECT_GT(std::abs(u_before.x()), 0.01);  // there was something to carry over
+  EXPECT_DOUBLE_EQ(pid.integral().y(), state.y());
+}
+
+}  // namespace
+}  // namespace delta::control

@@ -59,6 +59,7 @@ class GroundAllocatorComponent final : public runtime::Component {
   control::PidGains gains_, manip_gains_;
   std::optional<Eigen::Vector3d> hold_rpy_;
   Eigen::VectorXd last_lambda_;
+  bool was_manipulating_ = false;
 };
 
 }  // namespace delta::ground_allocator

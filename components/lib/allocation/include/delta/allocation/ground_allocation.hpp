@@ -7,7 +7,8 @@
 //    and vectoring-range inequalities). Verified against the exact model before acceptance. A run
 //    that fails is repeated with the rotors it left under 1 N held idle (accepted only as a KKT
 //    point of the whole problem, else the start of a third run).
-//  - GroundAllocator: fallback chain fast -> SLSQP (ii) -> last good.
+//  - GroundAllocator: fallback chain fast -> SLSQP (ii) -> other starts (the last good vectoring,
+//    gimbals turned over by pi) -> last good.
 #include <memory>
 #include <optional>
 
@@ -62,6 +63,7 @@ class GroundAllocator {
   void Reset() { last_good_.reset(); }
 
  private:
+  AllocationResult SolveElsewhere(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0);
   GroundSequentialSolver fast_;
   GroundSlsqp slsqp_;
   std::optional<AllocationResult> last_good_;

@@ -29,6 +29,10 @@ class GroundAttitudeController {
                                       const Eigen::Vector3d& w_C, const GroundAttitudeReference& r, double dt,
                                       bool integrate);
   void Reset() { pid_.Reset(); }
+  // The gains change from `from` to `to` (Pid3::RescaleIntegral).
+  void RescaleIntegral(const control::PidGains& from, const control::PidGains& to) {
+    pid_.RescaleIntegral(from.i, to.i);
+  }
 
  private:
   control::Pid3 pid_;

@@ -22,6 +22,12 @@ class Pid3 {
     return u.cwiseMax(-g.out_limit).cwiseMin(g.out_limit);
   }
   void Reset() { integral_.setZero(); }
+  // The integral gains change from `from` to `to` without a step in the output (bumpless) on the
+  // axes where both are nonzero; an axis that had none keeps its state.
+  void RescaleIntegral(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+    for (int k = 0; k < 3; ++k)
+      if (from[k] != 0.0 && to[k] != 0.0) integral_[k] *= from[k] / to[k];
+  }
   const Eigen::Vector3d& integral() const { return integral_; }
 
  private:
