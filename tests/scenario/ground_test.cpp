@@ -210,9 +210,10 @@ TEST(JoystickButtonScenario, ARecordedStreamPressesTheButton) {
 
 // The paper's door through a recorded PS4 stream (tests/data/joystick/ps4_kernel_door.txt): the
 // same approach, the robot turned left and the end effector forward past the handle, then the
-// right stick turns the whole robot against the handle until the door slides to its stop. Known
-// limit (README): open loop, the stream cannot let go at the breakaway as door_open's operator
-// does, and the robot is lost in the swing after it; what is asserted is what works.
+// right stick turns the whole robot against the handle until the door slides to its stop, and the
+// robot stays standing after it (the ground allocator bleeds the yaw integral off the spin that
+// follows the breakaway; before that rule the robot was lost there on every seed). Known limit
+// (README): on 6 of seeds 1-12 the open-loop push stops the door 2-6 cm short of its stop.
 TEST(JoystickDoorScenario, ARecordedStreamOpensTheDoor) {
   const std::string out = TempPath("joystick_door");
   auto [rc, log] = RunCli({"scenario", "run", "joystick-door", "--container", "--out", out}, 200s);
@@ -220,6 +221,8 @@ TEST(JoystickDoorScenario, ARecordedStreamOpensTheDoor) {
   EXPECT_EQ(m.Number("requests_refused"), 0.0) << m.text();
   EXPECT_TRUE(m.Flag("door_open")) << m.text() << log;
   EXPECT_GE(m.Number("door_travel_m"), 0.5) << m.text();
+  EXPECT_TRUE(m.Flag("stayed_standing")) << m.text();
+  EXPECT_EQ(rc, 0) << log;
 }
 
 }  // namespace

@@ -89,6 +89,13 @@ void GroundAllocatorComponent::Declare(runtime::Declarations& d) {
   transit_sharpness_ = d.Parameter<double>(
       "manipulation.transit_gate_sharpness", 10.0,
       {.min = 0.0, .max = 100.0, .description = "thrust share cos(gimbal error)^this while widened; 0: no gate"});
+  spin_unwind_ = d.Parameter<double>(
+      "manipulation.spin_unwind_radps", 0.8,
+      {.unit = "rad/s",
+       .min = 0.0,
+       .max = 10.0,
+       .description = "in MANIPULATION, yawing faster than this the way the yaw integral pushes bleeds it; 0: off",
+       .dynamic = true});
   d.Step("allocate", [this](const runtime::TickContext& c) { return Tick(c); },
          {.period = kWatchdog, .trigger_input = "state", .trigger_every = 2});
 }
@@ -118,6 +125,22 @@ void GroundAllocatorComponent::Configure() {
 }
 
 void GroundAllocatorComponent::OnParameterChanged(const std::string&) { LoadGains(); }
+
+void GroundAllocatorComponent::AdaptIntegral(bool manipulating, const Eigen::Vector3d& w_C) {
+  if (manipulating != was_manipulating_) {
+    // Bumpless: entering MANIPULATION door_open's roll integral gain goes 0.1 -> 6, and the
+    // state built over the stand-up and the roll came out 60 times over as a roll kick (4 rad/s^2)
+    // that tipped seeds 13, 14 and 19 in their first turn.
+    controller_.RescaleIntegral(manipulating ? gains_ : manip_gains_, manipulating ? manip_gains_ : gains_);
+    was_manipulating_ = manipulating;
+  }
+  // A robot yawing fast the way its yaw integral pushes has lost what the integral was built
+  // against (door_open: the end link slipped off the handle at the door's stop, and the push that
+  // moved the door spun the robot over, seeds 1, 34, 44, 45): the integral is bled off.
+  if (manipulating && spin_unwind_() > 0.0 && std::abs(w_C.z()) > spin_unwind_() &&
+      w_C.z() * controller_.IntegralAxis(2) > 0.0)
+    controller_.ScaleIntegralAxis(2, kSpinBleed);
+}
 
 runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& ctx) {
   const msg::RobotState& s = state_->value();
@@ -151,13 +174,7 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   const Eigen::Vector3d w_Cdes =
       Eigen::Map<const Eigen::Vector3d>(s.w_WC_C_radps);  // the estimator's frame: the commanded one
   const double dt = ctx.IntervalS(kControlPeriod);
-  if (manipulating != was_manipulating_) {
-    // Bumpless: entering MANIPULATION door_open's roll integral gain goes 0.1 -> 6, and the
-    // state built over the stand-up and the roll came out 60 times over as a roll kick (4 rad/s^2)
-    // that tipped seeds 13, 14 and 19 in their first turn.
-    controller_.RescaleIntegral(manipulating ? gains_ : manip_gains_, manipulating ? manip_gains_ : gains_);
-    was_manipulating_ = manipulating;
-  }
+  AdaptIntegral(manipulating, w_Cdes);
   const Eigen::Vector3d alpha_Cdes =
       controller_.AngularAcceleration(manipulating ? manip_gains_ : gains_, R_WC_des, w_Cdes, ref, dt, true);
   // Allocation in the CoG frame of the measured attitude (see allocation_frame.hpp).

@@ -144,5 +144,47 @@ TEST_F(GroundAllocatorTest, InvalidStateGivesTheSafeZeroThrustCommand) {
   EXPECT_NE(comp_->health.Get().message.find("mocap timeout"), std::string::npos) << comp_->health.Get().message;
 }
 
+// MANIPULATION with door_open's integral gains: the yaw reference 0.3 rad ahead of a robot that
+// does not turn (blocked) builds the yaw integral's push; then the robot yaws at 1.5 rad/s the way
+// it pushes (the load it pushed against gave way). Returns the demanded yaw torque at the first
+// and the 30th tick of that spin.
+class ManipulationSpinTest : public GroundAllocatorTest {
+ public:
+  std::pair<double, double> SpinAfterAPush(double spin_unwind_radps) {
+    comp_->record.params.Set("gains.manipulation.attitude.i", std::vector<double>{6.0, 0.0, 6.0});
+    comp_->record.params.Set("manipulation.spin_unwind_radps", spin_unwind_radps);
+    comp_->record.component->OnParameterChanged("gains.manipulation.attitude.i");
+    msg::PoseSetpoint sp{};
+    sp.baselink_rpy_valid = true;
+    sp.manipulating = true;
+    sp.rpy_WB_rad[0] = M_PI / 2;
+    sp.rpy_WB_rad[2] = 0.3;
+    msg::RobotState s = Standing(M_PI / 2, 0.0, Eigen::Vector3d::Constant(M_PI / 2));
+    int64_t t_ms = 0;
+    auto tick = [&] {
+      setpoint_.Write(sp);  // the supervisor's stream (a setpoint is valid for 1 s)
+      return Run(s, M_PI / 2, true, t_ms += 10).diag.target_wrench[5];
+    };
+    for (int k = 0; k < 400; ++k) tick();  // 4 s: the integral pushes 6 x 0.3 x 4 = 7.2 rad/s^2
+    s.w_WC_C_radps[2] = 1.5;
+    const double first = tick();
+    double last = first;
+    for (int k = 1; k < 30; ++k) last = tick();
+    return {first, last};
+  }
+};
+
+TEST_F(ManipulationSpinTest, TheYawIntegralIsBledOffWhenTheRobotSpinsTheWayItPushes) {
+  const auto [first, last] = SpinAfterAPush(0.8);
+  EXPECT_GT(first, 0.0);
+  // 0.9 per tick over 29 ticks leaves 5 % of the integral's push (about 0.8 Nm here).
+  EXPECT_LT(last, first - 0.5) << "first " << first << " Nm, after 0.3 s " << last << " Nm";
+}
+
+TEST_F(ManipulationSpinTest, WithoutTheRuleTheIntegralKeepsItsPush) {
+  const auto [first, last] = SpinAfterAPush(0.0);
+  EXPECT_GE(last, first - 1e-6) << "first " << first << " Nm, after 0.3 s " << last << " Nm";
+}
+
 }  // namespace
 }  // namespace delta::ground_allocator

@@ -12,7 +12,10 @@
 //          rates, accelerations; optional, 1 s)
 // outputs: command (delta/ground/command; safe value = zero thrust), diagnostics (delta/ground/diagnostics)
 // params:  robot_description, gains.attitude.{p,i,d} (dynamic; defaults: the original
-//          standing_controller), weights.{thrust,torque,phi}, vertical.threshold_rad, vertical.hysteresis_rad
+//          standing_controller), gains.manipulation.attitude.i, weights.{thrust,torque,phi},
+//          vertical.threshold_rad, vertical.hysteresis_rad, manipulation.{outward_rotors,
+//          transit_gate_sharpness, spin_unwind_radps}
+// Entering and leaving MANIPULATION the integral is rescaled to its gains (no step).
 // Without a setpoint it holds the baselink attitude of its first valid state.
 #include <memory>
 #include <optional>
@@ -35,11 +38,14 @@ class GroundAllocatorComponent final : public runtime::Component {
  private:
   runtime::StepStatus Tick(const runtime::TickContext& ctx);
   void LoadGains();
+  // The attitude integral across the MANIPULATION switch and while the robot spins the way it pushes.
+  void AdaptIntegral(bool manipulating, const Eigen::Vector3d& w_C);
   // Every second robot state of the 200 Hz IMU chain: control at 100 Hz. The watchdog keeps the
   // safe value going when the estimator stops (well above the period, so that it never races the
   // next sample).
   static constexpr runtime::Duration kControlPeriod = std::chrono::milliseconds(10);
   static constexpr runtime::Duration kWatchdog = std::chrono::milliseconds(50);
+  static constexpr double kSpinBleed = 0.9;  // the yaw integral's share kept per tick while spinning
 
   runtime::InputPort<msg::RobotState>* state_ = nullptr;
   runtime::InputPort<msg::PoseSetpoint>* setpoint_ = nullptr;
@@ -47,7 +53,8 @@ class GroundAllocatorComponent final : public runtime::Component {
   runtime::OutputPort<msg::AllocatorDiagnostics>* diagnostics_ = nullptr;
   runtime::Param<std::string> robot_;
   runtime::Param<std::vector<double>> att_p_, att_i_, att_d_, manip_i_;
-  runtime::Param<double> w_thrust_, w_torque_, w_phi_, vertical_threshold_, vertical_hysteresis_, transit_sharpness_;
+  runtime::Param<double> w_thrust_, w_torque_, w_phi_, vertical_threshold_, vertical_hysteresis_, transit_sharpness_,
+      spin_unwind_;
   runtime::Param<bool> manipulation_outward_;
   control::OutwardRange outward_;
 

@@ -29,6 +29,8 @@ class GroundAttitudeController {
                                       const Eigen::Vector3d& w_C, const GroundAttitudeReference& r, double dt,
                                       bool integrate);
   void Reset() { pid_.Reset(); }
+  void ScaleIntegralAxis(int k, double factor) { pid_.ScaleIntegralAxis(k, factor); }
+  double IntegralAxis(int k) const { return pid_.integral()[k]; }
   // The gains change from `from` to `to` (Pid3::RescaleIntegral).
   void RescaleIntegral(const control::PidGains& from, const control::PidGains& to) {
     pid_.RescaleIntegral(from.i, to.i);

@@ -28,6 +28,8 @@ class Pid3 {
     for (int k = 0; k < 3; ++k)
       if (from[k] != 0.0 && to[k] != 0.0) integral_[k] *= from[k] / to[k];
   }
+  // One axis's state times `factor` (bled off by a rule outside the law).
+  void ScaleIntegralAxis(int k, double factor) { integral_[k] *= factor; }
   const Eigen::Vector3d& integral() const { return integral_; }
 
  private:
