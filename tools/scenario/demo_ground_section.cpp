@@ -127,17 +127,15 @@ void WriteButtonPush(GroundReport& g) {
 
 void WriteDoorOpen(GroundReport& g) {
   std::ostream& r = g.r;
-  // A known limit (README): reported, not counted in the demo's verdict.
-  const auto d = g.Run("door_open", false, /*counted=*/false);
+  const auto d = g.Run("door_open");
   g.Heading(
       "door_open (the paper's sliding door: 7 N over 0.5 m, pushed by turning the whole robot, scene "
       "config/scenes/door_open.yaml)",
       {&d});
   const auto& m = d.metrics;
-  r << "A known limit, reported here and not counted in the demo's verdict: over seed campaigns the door opens and "
-       "the robot stays standing on about half of the seeds (16 of 1-24, 11 of 25-48 in containers); the others end "
-       "in ground allocation failures on the reaching shape beside the handle or in the friction cone while pushing "
-       "(README, Manipulation).\n\n";
+  r << "Over seed campaigns (containers) the door opens with the robot standing on 43 of seeds 1-48 and 23 of "
+       "49-72, 10 of 12 nominal; the others end in ground allocation failures after gimbal turn-overs while pushing, "
+       "or lean past the 0.2 rad bound (README, Manipulation).\n\n";
   Table(r, {{"door travel [m]", N(m.Number("door_travel_m")), ">= 0.5 (its stop)"},
             {"pushing until open [s]", N(m.Number("push_time_s")), "-"},
             {"largest force on the handle [N]", N(m.Number("max_contact_force_N")), "7 to move"},
@@ -189,9 +187,9 @@ void WriteJoystickDoor(GroundReport& g) {
   g.Heading("joystick_door (the door opened through a recorded PS4 stream, tests/data/joystick/ps4_kernel_door.txt)",
             {&j});
   const auto& m = j.metrics;
-  r << "A known limit, reported here and not counted in the demo's verdict: the stream opens the door to its stop "
-       "(12 of seeds 1-12), but open loop it cannot let go at the breakaway as door_open's operator does, and the "
-       "robot is lost in the swing after it (README, Manipulation).\n\n";
+  r << "A known limit, reported here and not counted in the demo's verdict: the robot stays standing on 12 of seeds "
+       "1-12, but the open-loop push stops the door 2-6 cm short of its stop on 6 of them (README, "
+       "Manipulation).\n\n";
   Table(r, {{"requests of the stream", m.Raw("requests"), "all accepted"},
             {"door travel [m]", N(m.Number("door_travel_m")), ">= 0.5 (its stop)"},
             {"links' plane tilt, least [rad]", N(m.Number("min_plane_tilt_rad")), ">= 1.37 (standing)"}});
