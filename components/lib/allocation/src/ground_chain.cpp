@@ -1,7 +1,6 @@
 // The ground fallback chain behind GroundAllocator: the fast SQP -> SLSQP (formulation (ii)) ->
 // other starts (the last good vectoring, gimbals turned over) -> the last good command, never
 // NaN, each result saying which stage produced it and why.
-#include <algorithm>
 #include <cmath>
 
 #include "delta/allocation/ground_allocation.hpp"
@@ -15,8 +14,9 @@ GroundAllocator::GroundAllocator(int n) : slsqp_(n, GroundFormulation::kSubstitu
 // door's handle, had rotors 2 and 3 near the lower end of their widened range; the local solvers
 // failed, while from rotor 3 turned over by pi the same pose could take 2.6 times the push (2.8
 // with rotor 2 too). Tried in turn: the last good command's vectoring (a gimbal on its way there
-// keeps its course), then every subset of the gimbals turned over by pi (those that stay in
-// their range) with the fast solver; the cheapest solution wins.
+// keeps its course), then each gimbal alone turned over by pi (if that stays in its range) with
+// the fast solver; the cheapest solution wins. Every subset turned over at once also gave 21 of
+// door-open seeds 1-24, but lost seed 2 to a double flip.
 AllocationResult GroundAllocator::SolveElsewhere(const GroundProblem& p, const Eigen::VectorXd& lambda0,
                                                  const Eigen::VectorXd& phi0) {
   Eigen::VectorXd lower, upper;
