@@ -3,9 +3,9 @@
 // it (Declarations::ExternalIo) and the runtime drives it: in real time it hands the I/O a way to
 // run the component's executor at once when data arrives; in simulated time it has the I/O wait
 // for the bytes a lockstep step announces and report the bytes it wrote.
-#include <atomic>
 #include <cstdint>
 #include <map>
+#include <mutex>
 #include <string>
 
 namespace delta::runtime {
@@ -30,12 +30,20 @@ class ExternalIo {
   // arrived). Thread-safe; does nothing before the component is hosted, after the host stops and
   // in simulated time (where the I/O happens inside the step).
   void RequestRun() const {
-    if (RunRequester* r = run_requester_.load(std::memory_order_acquire)) r->RequestRun();
+    std::lock_guard l(mu_);
+    if (run_requester_) run_requester_->RequestRun();
   }
-  void SetRunRequester(RunRequester* r) { run_requester_.store(r, std::memory_order_release); }
+  // Returns only when no RequestRun is under way: after SetRunRequester(nullptr) the old requester
+  // (an executor about to be destroyed) is never touched again. An atomic pointer alone let the I/O
+  // thread load it just before the reset and call it while the host deleted it (TSan, CI).
+  void SetRunRequester(RunRequester* r) {
+    std::lock_guard l(mu_);
+    run_requester_ = r;
+  }
 
  private:
-  std::atomic<RunRequester*> run_requester_{nullptr};
+  mutable std::mutex mu_;
+  RunRequester* run_requester_ = nullptr;
 };
 
 }  // namespace delta::runtime
