@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "bench_fuzz.hpp"
+#include "bench_replay.hpp"
 #include "child.hpp"
 #include "cli_args.hpp"
 #include "commands.hpp"
@@ -127,6 +128,7 @@ int CmdBench(int argc, char** argv) {
   Args a(argc, argv, 2, flags, {"--fast"});
   runtime::ConfigureLogging(a.Get("--log-level", "warn"));
   if (!a.positional().empty() && a.positional()[0] == "fuzz") return BenchFuzz(a);
+  if (!a.positional().empty() && a.positional()[0] == "replay") return BenchReplay(a);
   if (a.positional().empty() || a.positional()[0] != "dds") throw runtime::ConfigError(Usage("bench"));
   const auto dds = DdsFromArgs(a);
   const long samples = static_cast<long>(a.GetDouble("--samples", 20000));

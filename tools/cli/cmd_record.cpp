@@ -87,7 +87,7 @@ int CmdRecord(int argc, char** argv) {
   try {
     if (a.Has("--info")) {
       const std::string path = a.Get("--info");
-      std::fputs(recording::DescribeMcap(recording::ReadMcap(path), path).c_str(), stdout);
+      std::fputs(recording::DescribeMcap(path).c_str(), stdout);
       return 0;
     }
     return Record(a);

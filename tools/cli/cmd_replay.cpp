@@ -2,6 +2,7 @@
 // Republishes a recording, into the partition "replay" unless --partition says otherwise (a
 // replay must not drive a live robot by default), never commands unless --include-commands.
 #include <cstdio>
+#include <memory>
 
 #include "cli_args.hpp"
 #include "commands.hpp"
@@ -26,25 +27,25 @@ int CmdReplay(int argc, char** argv) {
   o.include_commands = a.Has("--include-commands");
   o.topics = a.All("--topic");
   o.start_delay_s = a.GetDouble("--delay", 1.0);
-  recording::McapContents contents;
+  // Every message is checked before the first is published; the file is mapped, not read in.
+  std::unique_ptr<recording::McapReplay> replay;
   try {
-    contents = recording::ReadMcap(path);
+    replay = std::make_unique<recording::McapReplay>(path, o);
   } catch (const recording::McapError& e) {
     throw runtime::ConfigError(std::string(e.what()) + "; nothing was published");
   }
-  if (!contents.complete) std::fprintf(stderr, "delta replay: %s: %s\n", path.c_str(), contents.truncation.c_str());
-  recording::McapReplay replay(contents, o);  // decodes everything before publishing anything
+  if (!replay->complete()) std::fprintf(stderr, "delta replay: %s: %s\n", path.c_str(), replay->truncation().c_str());
   auto dds = DdsFromArgs(a);
   if (!a.Has("--partition")) dds.partition = dds.partition.empty() ? "replay" : dds.partition + "-replay";
   runtime::Participant p(dds, {"delta-replay", ""});
   std::string skipped;
-  for (const auto& t : replay.skipped_commands()) skipped += (skipped.empty() ? "" : ", ") + t.name;
+  for (const auto& t : replay->skipped_commands()) skipped += (skipped.empty() ? "" : ", ") + t.name;
   if (!skipped.empty())
     std::fprintf(stderr, "delta replay: leaving out the command topics (--include-commands replays them): %s\n",
                  skipped.c_str());
   std::fprintf(stderr, "delta replay: %zu message(s) on %zu topic(s) into domain %d partition '%s' at %.2gx\n",
-               replay.message_count(), replay.published().size(), dds.domain_id, dds.partition.c_str(), o.rate);
-  const size_t n = replay.Run(p, [] { return runtime::StopSignalPending(); });
+               replay->message_count(), replay->published().size(), dds.domain_id, dds.partition.c_str(), o.rate);
+  const size_t n = replay->Run(p, [] { return runtime::StopSignalPending(); });
   std::fprintf(stderr, "delta replay: published %zu message(s)\n", n);
   return 0;
 }

@@ -25,7 +25,8 @@ inline constexpr std::array kVerbUsages{
     VerbUsage{"param", "param get COMPONENT NAME | set COMPONENT NAME VALUE | dump [COMPONENT] | describe COMPONENT"},
     VerbUsage{
         "bench",
-        "bench dds [--samples N] [--seconds S] | bench fuzz [--runs N] [--seed S] [--corpus DIR] [--out DIR] [--fast]"},
+        "bench dds [--samples N] [--seconds S] | bench fuzz [--runs N] [--seed S] [--corpus DIR] [--out DIR] [--fast] "
+        "| bench replay FILE.mcap"},
     VerbUsage{"demo", "demo [--out DIR]"},
     VerbUsage{
         "scenario",

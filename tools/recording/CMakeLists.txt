@@ -3,7 +3,7 @@
 # out, zlib for the chunk and summary CRCs.
 find_package(ZLIB REQUIRED)
 add_library(delta_recording STATIC
-  mcap_bytes.cpp mcap_writer.cpp mcap_reader.cpp mcap_summary.cpp
+  mcap_bytes.cpp mcap_file.cpp mcap_writer.cpp mcap_reader.cpp mcap_summary.cpp
   topic_selection.cpp cdr_sample.cpp dds_recorder.cpp mcap_replay.cpp)
 target_include_directories(delta_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(delta_recording PUBLIC delta_runtime delta_msgs PRIVATE ZLIB::ZLIB)

@@ -1,9 +1,6 @@
 #include "mcap_reader.hpp"
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
 #include <iterator>
 
 #include <zlib.h>
@@ -25,7 +22,7 @@ std::string OpName(uint8_t op) {
 
 class Parser {
  public:
-  Parser(std::string path, McapContents& out) : path_(std::move(path)), out_(out) {}
+  Parser(McapContents& out, const McapMessageSink& sink) : out_(out), sink_(sink) {}
 
   void Schema(ByteReader& r) {
     McapSchemaInfo s;
@@ -53,18 +50,17 @@ class Parser {
     out_.channels.try_emplace(c.id, std::move(c));
   }
   void Message(ByteReader& r, const std::string& where) {
-    McapRecordedMessage m;
+    McapMessageView m;
     m.channel_id = r.Get<uint16_t>("channel_id");
     m.sequence = r.Get<uint32_t>("sequence");
     m.log_time_ns = r.Get<uint64_t>("log_time");
     m.publish_time_ns = r.Get<uint64_t>("publish_time");
-    auto data = r.Rest();
-    m.data.assign(data.begin(), data.end());
+    m.data = r.Rest();
     if (!out_.channels.count(m.channel_id)) {
       throw McapError(where + ": message on channel " + std::to_string(m.channel_id) +
                       ", which no earlier record defines");
     }
-    out_.messages.push_back(std::move(m));
+    sink_(m);
   }
   void Chunk(ByteReader& r, const std::string& where) {
     r.Get<uint64_t>("message_start_time");
@@ -132,26 +128,21 @@ class Parser {
   }
 
  private:
-  std::string path_;
   McapContents& out_;
+  const McapMessageSink& sink_;
 };
-
-std::vector<uint8_t> Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw McapError("cannot read '" + path + "': " + std::strerror(errno));
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 }  // namespace
 
-McapContents ReadMcap(const std::string& path) {
-  const std::vector<uint8_t> file = Slurp(path);
+McapContents ScanMcap(const McapFile& mapped, const McapMessageSink& sink) {
+  const std::span<const uint8_t> file = mapped.bytes();
+  const std::string& path = mapped.path();
   McapContents out;
   out.file_bytes = file.size();
   if (file.size() < kMcapMagic.size() || !std::equal(kMcapMagic.begin(), kMcapMagic.end(), file.begin())) {
     throw McapError("'" + path + "' is not an MCAP file (it does not start with the MCAP magic)");
   }
-  Parser parser(path, out);
+  Parser parser(out, sink);
   size_t pos = kMcapMagic.size();
   bool first = true, in_summary = false;
   for (;;) {
@@ -162,7 +153,7 @@ McapContents ReadMcap(const std::string& path) {
       break;
     }
     const uint8_t op = file[pos];
-    ByteReader head(std::span<const uint8_t>(file).subspan(pos + 1, 8), "record at byte " + std::to_string(pos));
+    ByteReader head(file.subspan(pos + 1, 8), "record at byte " + std::to_string(pos));
     const auto length = head.Get<uint64_t>("length");
     const std::string where = "'" + path + "': " + OpName(op) + " record at byte " + std::to_string(pos);
     if (length > file.size() - pos - kRecordPrefix) {
@@ -171,7 +162,7 @@ McapContents ReadMcap(const std::string& path) {
                        " left): read up to the last complete record";
       break;
     }
-    ByteReader body(std::span<const uint8_t>(file).subspan(pos + kRecordPrefix, length), where);
+    ByteReader body(file.subspan(pos + kRecordPrefix, length), where);
     pos += kRecordPrefix + length;
     if (first && static_cast<Op>(op) != Op::kHeader) throw McapError(where + ": the first record is not a Header");
     if (first) {
@@ -191,6 +182,16 @@ McapContents ReadMcap(const std::string& path) {
     // The summary repeats schemas and channels; its messages-free records are read the same way.
     parser.Dispatch(op, body, where);
   }
+  return out;
+}
+
+McapContents ReadMcap(const std::string& path) {
+  const McapFile file(path);
+  std::vector<McapRecordedMessage> messages;
+  McapContents out = ScanMcap(file, [&](const McapMessageView& v) {
+    messages.push_back({v.channel_id, v.sequence, v.log_time_ns, v.publish_time_ns, {v.data.begin(), v.data.end()}});
+  });
+  out.messages = std::move(messages);
   return out;
 }
 

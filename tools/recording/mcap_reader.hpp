@@ -1,14 +1,20 @@
 #pragma once
-// Reads a whole MCAP file as this project writes it (uncompressed chunks, schemas and channels in
+// Reads an MCAP file as this project writes it (uncompressed chunks, schemas and channels in
 // the data section or in chunks): every message in file order, the statistics of the summary, and
 // — for a file whose writer was killed — everything up to the last complete record, with the
 // reason reading stopped. A file that is not MCAP, a chunk whose CRC does not match or a record
-// that does not parse is an McapError naming the file and the byte.
+// that does not parse is an McapError naming the file and the byte. ScanMcap hands each message
+// over where it lies in the mapped file (memory independent of the file's length); ReadMcap
+// copies them all (tests, small files).
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
+
+#include "mcap_file.hpp"
 
 namespace delta::recording {
 
@@ -50,6 +56,21 @@ struct McapContents {
   std::string truncation;                    // why reading stopped early; empty when complete
 };
 
+// One message as it lies in the file: `data` points into the McapFile it was scanned from.
+struct McapMessageView {
+  uint16_t channel_id = 0;
+  uint32_t sequence = 0;
+  uint64_t log_time_ns = 0, publish_time_ns = 0;
+  std::span<const uint8_t> data;
+};
+using McapMessageSink = std::function<void(const McapMessageView&)>;
+
+// Walks `file` record by record: the header, schemas, channels, statistics and the file's state
+// go into the result (its `messages` left empty), each message to `sink` as it is reached (every
+// channel defined before it).
+McapContents ScanMcap(const McapFile& file, const McapMessageSink& sink);
+
+// Everything, each message copied into `messages`.
 McapContents ReadMcap(const std::string& path);
 
 }  // namespace delta::recording

@@ -16,11 +16,13 @@ std::string Format(const char* fmt, auto... args) {
 
 }  // namespace
 
-std::string DescribeMcap(const McapContents& c, const std::string& path) {
+std::string DescribeMcap(const std::string& path) {
   std::map<uint16_t, std::pair<uint64_t, uint64_t>> span;  // channel -> first, last log time
   std::map<uint16_t, uint64_t> count, max_gap, last;       // per channel; gaps show lost links
   uint64_t t_min = UINT64_MAX, t_max = 0;
-  for (const auto& m : c.messages) {
+  size_t messages = 0;
+  const McapFile file(path);
+  const McapContents c = ScanMcap(file, [&](const McapMessageView& m) {
     auto [it, added] = span.try_emplace(m.channel_id, m.log_time_ns, m.log_time_ns);
     it->second.first = std::min(it->second.first, m.log_time_ns);
     it->second.second = std::max(it->second.second, m.log_time_ns);
@@ -30,18 +32,19 @@ std::string DescribeMcap(const McapContents& c, const std::string& path) {
     last[m.channel_id] = m.log_time_ns;
     t_min = std::min(t_min, m.log_time_ns);
     t_max = std::max(t_max, m.log_time_ns);
-  }
-  const double duration = c.messages.empty() ? 0.0 : static_cast<double>(t_max - t_min) * 1e-9;
+    ++messages;
+  });
+  const double duration = messages == 0 ? 0.0 : static_cast<double>(t_max - t_min) * 1e-9;
   std::string out = Format("file:      %s (%.1f KiB)\n", path.c_str(), static_cast<double>(c.file_bytes) / 1024.0);
   out += Format("library:   %s   profile: '%s'\n", c.library.c_str(), c.profile.c_str());
   out += Format("duration:  %.3f s\n", duration);
-  out += Format("messages:  %zu in %u chunk(s), %zu channel(s), %zu schema(s)\n", c.messages.size(), c.chunks,
-                c.channels.size(), c.schemas.size());
+  out += Format("messages:  %zu in %u chunk(s), %zu channel(s), %zu schema(s)\n", messages, c.chunks, c.channels.size(),
+                c.schemas.size());
   if (c.complete) {
     out += "state:     complete (summary, chunk indexes and statistics present)\n";
-    if (c.statistics && c.statistics->message_count != c.messages.size()) {
+    if (c.statistics && c.statistics->message_count != messages) {
       out += Format("WARNING:   the statistics count %llu messages, the chunks hold %zu\n",
-                    static_cast<unsigned long long>(c.statistics->message_count), c.messages.size());
+                    static_cast<unsigned long long>(c.statistics->message_count), messages);
     }
   } else {
     out += "state:     TRUNCATED: " + c.truncation + "\n";

@@ -13,8 +13,10 @@ void RecordingLine(std::ostream& r, const Metrics& m, const std::string& dir) {
   const std::string name = std::filesystem::path(path).filename().string();
   r << "Recording: [" << dir << "/" << name << "](" << dir << "/" << name << ")";
   try {
-    const auto c = recording::ReadMcap(path);
-    r << " — " << c.messages.size() << " messages on " << c.channels.size() << " topics in " << c.chunks << " chunks, "
+    size_t messages = 0;
+    const recording::McapFile file(path);
+    const auto c = recording::ScanMcap(file, [&](const recording::McapMessageView&) { ++messages; });
+    r << " — " << messages << " messages on " << c.channels.size() << " topics in " << c.chunks << " chunks, "
       << (c.complete ? "complete" : "TRUNCATED: " + c.truncation)
       << " (MCAP, cdr + omgidl: opens in Foxglove; `./delta record --info` summarises it, `./delta replay` "
          "republishes it into the partition `replay`).\n\n";

@@ -1,5 +1,6 @@
 // The MCAP writer and reader without DDS: round trip over several chunks, a file cut off as a
 // killed recorder leaves it, corrupt and foreign files, an unwritable path, CDR decoding.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -11,6 +12,7 @@
 #include "delta/msg/messages.hpp"
 #include "mcap_error.hpp"
 #include "mcap_reader.hpp"
+#include "mcap_summary.hpp"
 #include "mcap_writer.hpp"
 
 namespace delta::recording {
@@ -69,6 +71,35 @@ TEST(McapFileTest, MessagesSurviveARoundTripOverSeveralChunksWithStatisticsAndAF
     EXPECT_EQ(c.messages[i].channel_id, i % 2);
   }
   fs::remove(p);
+}
+
+TEST(McapFileTest, AScanHandsEachMessageOverWhereItLiesInTheMappedFile) {
+  const auto p = TempFile("scan");
+  WriteSample(p, 40);
+  const McapContents copied = ReadMcap(p.string());
+  const McapFile file(p.string());
+  const auto bytes = file.bytes();
+  size_t n = 0;
+  const McapContents scanned = ScanMcap(file, [&](const McapMessageView& m) {
+    ASSERT_LT(n, copied.messages.size());
+    // A view into the mapping, not a copy: nothing of the file is held by the reader.
+    EXPECT_GE(m.data.data(), bytes.data());
+    EXPECT_LE(m.data.data() + m.data.size(), bytes.data() + bytes.size());
+    EXPECT_TRUE(
+        std::equal(m.data.begin(), m.data.end(), copied.messages[n].data.begin(), copied.messages[n].data.end()));
+    EXPECT_EQ(m.log_time_ns, copied.messages[n].log_time_ns);
+    ++n;
+  });
+  EXPECT_EQ(n, 40u);
+  EXPECT_TRUE(scanned.messages.empty());
+  EXPECT_TRUE(scanned.complete);
+  EXPECT_EQ(scanned.chunks, copied.chunks);
+  EXPECT_EQ(scanned.channels.size(), 2u);
+  const std::string info = DescribeMcap(p.string());
+  EXPECT_NE(info.find("messages:  40 in " + std::to_string(copied.chunks) + " chunk(s)"), std::string::npos) << info;
+  EXPECT_NE(info.find("      20 msgs"), std::string::npos) << info;
+  fs::remove(p);
+  EXPECT_THROW(McapFile(p.string()), McapError);
 }
 
 TEST(McapFileTest, AFileCutInsideAChunkIsReadUpToTheLastCompleteChunkAndSaysSo) {

@@ -118,8 +118,11 @@ TEST_F(RecorderTest, AReplayRepublishesIntoAnotherPartitionAndLeavesCommandsOutU
   runtime::Reader<msg::RobotState> states(listen, msg::topic::kRobotState, msg::QosClass::kStream, {.depth = 100});
   runtime::Reader<msg::ModeCommand> modes(listen, msg::topic::kModeCommand, msg::QosClass::kRequest);
   // Run waits start_delay_s after creating its writers, so that the reader above is matched
-  // before the first best-effort sample goes out.
-  McapReplay slow(c, {.rate = 1.0, .start_delay_s = 0.5});
+  // before the first best-effort sample goes out. From the file, as `delta replay` does: the
+  // messages are published from the mapping.
+  McapReplay slow(path_, {.rate = 1.0, .start_delay_s = 0.5});
+  EXPECT_EQ(slow.message_count(), 30u);
+  EXPECT_TRUE(slow.complete());
   EXPECT_EQ(slow.Run(out, [] { return false; }), 30u);
   std::vector<runtime::Received<msg::RobotState>> got;
   WaitFor([&] {
