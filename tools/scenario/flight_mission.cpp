@@ -51,16 +51,21 @@ void Hold(ScenarioSession& s, FlightRecorder& rec, double seconds) {
   });
 }
 
-bool WaitJoints(ScenarioSession& s, FlightRecorder& rec, const std::vector<double>& q, double timeout_s) {
+bool WaitJoints(ScenarioSession& s, const std::vector<double>& q, double timeout_s,
+                const std::function<void(double)>& each) {
   bool reached = false;
   s.RunFor(timeout_s, [&](double t) {
-    rec.Pump(t);
+    each(t);
     const auto now = s.joints();
     reached = now.size() == q.size();
     for (size_t j = 0; reached && j < q.size(); ++j) reached = std::abs(now[j] - q[j]) < 0.03;
     return !reached;
   });
   return reached;
+}
+
+bool WaitJoints(ScenarioSession& s, FlightRecorder& rec, const std::vector<double>& q, double timeout_s) {
+  return WaitJoints(s, q, timeout_s, [&](double t) { rec.Pump(t); });
 }
 
 void CommonMetrics(ScenarioSession& s, const FlightRecorder& rec, Metrics& m) {

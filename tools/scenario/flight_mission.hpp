@@ -18,7 +18,10 @@ bool TakeOff(ScenarioSession& s, FlightRecorder& rec, Eigen::Vector3d* takeoff_f
 bool Land(ScenarioSession& s, FlightRecorder& rec, std::string* why, const std::function<void(double)>& each = {});
 // Hovers for `seconds` at `ref`, pumping `rec`.
 void Hold(ScenarioSession& s, FlightRecorder& rec, double seconds);
-// Waits until every joint is within 0.03 rad of `q` (the servos slew at their rate limit).
+// Waits until every joint is within 0.03 rad of `q` (the servos slew at their rate limit);
+// `each(t)` every tick (the recorder's pump, a mission's stream).
+bool WaitJoints(ScenarioSession& s, const std::vector<double>& q, double timeout_s,
+                const std::function<void(double)>& each);
 bool WaitJoints(ScenarioSession& s, FlightRecorder& rec, const std::vector<double>& q, double timeout_s);
 // seed, sim/wall seconds, real-time factor, allocation_p99_us, chain_latency_{p50,p99}_us.
 void CommonMetrics(ScenarioSession& s, const FlightRecorder& rec, Metrics& m);

@@ -25,8 +25,7 @@ constexpr double kLiftM = 0.08;            // the tool lifted off the floor befo
 constexpr double kStageBeforeHandM = 0.8;  // the joints open here, short of the hand
 constexpr double kHandOverRadiusM = 0.15, kHandOverHoldS = 1.0;
 constexpr double kBackAwayM = 1.2;
-constexpr double kSettleS = 2.0;          // on the frames before the take-off
-constexpr double kJointsThereRad = 0.03;  // as WaitJoints
+constexpr double kSettleS = 2.0;  // on the frames before the take-off
 
 Eigen::Vector3d P(const double* v) { return {v[0], v[1], v[2]}; }
 
@@ -229,7 +228,8 @@ bool TransportMission::FlyToHand(std::string* why) {
   const Reference stage = PoseForMagnetAt(hand_W_ - kStageBeforeHandM * d, heading);
   if (!s.Request(delta_msg_CMD_JOINTS, q, why)) return false;
   stream_.Move(stage.p, stage.yaw, std::max(6.0, (stage.p - from).norm() / 0.3));
-  if (!HoldUntilJoints(q, 25.0)) return *why = "the joints did not open within 25 s of the request in flight", false;
+  if (!WaitJoints(g_.session, q, 25.0, [&](double t) { stream_.Observe(t); }))
+    return *why = "the joints did not open within 25 s of the request in flight", false;
   const Reference staged = PoseForMagnetAt(hand_W_ - kStageBeforeHandM * d, heading);
   stream_.Move(staged.p, staged.yaw, 4.0);
   const Reference at = PoseForMagnetAt(hand_W_, heading);
@@ -239,18 +239,6 @@ bool TransportMission::FlyToHand(std::string* why) {
   stream_.Hold(2.0);
   stream_.Move(stream_.ref().p + (hand_W_ - MagnetPointW()), stream_.ref().yaw, 2.0);
   return true;
-}
-
-bool TransportMission::HoldUntilJoints(const std::vector<double>& q, double timeout_s) {
-  bool there = false;
-  g_.session.RunFor(timeout_s, [&](double t) {
-    stream_.Observe(t);
-    const std::vector<double> now = g_.session.joints();
-    there = now.size() == q.size();
-    for (size_t j = 0; there && j < q.size(); ++j) there = std::abs(now[j] - q[j]) < kJointsThereRad;
-    return !there;
-  });
-  return there;
 }
 
 bool TransportMission::HandOver(std::string* why) {
@@ -289,7 +277,7 @@ bool TransportMission::BackAwayAndLand(std::string* why) {
                                      desc_.standard_joint_angles_rad.data() + desc_.joint_count());
   stream_.Move(at.p - kBackAwayM * Eigen::Vector3d(d.x(), d.y(), 0.0), at.yaw, 5.0);
   if (!s.Request(delta_msg_CMD_JOINTS, standard, why)) return false;
-  if (!HoldUntilJoints(standard, 25.0))
+  if (!WaitJoints(g_.session, standard, 25.0, [&](double t) { stream_.Observe(t); }))
     return *why = "the joints did not come back to the standard shape within 25 s", false;
   stream_.Move(Eigen::Vector3d(stream_.ref().p.x(), stream_.ref().p.y(), 0.8), stream_.ref().yaw, 5.0);
   stream_.Hold(2.0);

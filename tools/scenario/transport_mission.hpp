@@ -68,8 +68,6 @@ class TransportMission {
  private:
   void Observe(double t);
   void Run(double seconds, const std::function<bool(double)>& each);
-  // Holds the reference until every joint is within 0.03 rad of `q`; false after `timeout_s`.
-  bool HoldUntilJoints(const std::vector<double>& q, double timeout_s);
   const msg::PropSample* Tool();
   // Where the CoG goes, and the yaw, for the magnet's point of the joints now to be at `point_W`,
   // the point facing along `heading` (the robot on the near side).
