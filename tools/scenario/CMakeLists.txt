@@ -20,6 +20,7 @@ add_library(delta_scenario STATIC
   flight_scenarios.cpp
   grasp_flight_scenario.cpp
   reference_stream.cpp
+  scene_prop.cpp
   phase_timer.cpp
   transport_mission.cpp
   transport_scenario.cpp

@@ -19,6 +19,7 @@
 #include "scenario/flight_run.hpp"
 #include "scenario/grasp_flight.hpp"
 #include "scenario/manipulation_mission.hpp"
+#include "scenario/scene_prop.hpp"
 #include "tool_paths.hpp"
 
 namespace delta::tools {
@@ -45,12 +46,7 @@ BoxObject PrepareBox(const ScenarioOptions& opt, const std::string& out) {
   BoxObject b;
   b.scene = WithScene(opt, "grasp_flight.yaml").scene;
   YAML::Node scene = core::LoadYamlFile(b.scene, "scene file");
-  YAML::Node box;
-  for (size_t i = 0; i < scene["props"].size(); ++i) {
-    const YAML::Node p = scene["props"][i];
-    if (p["kind"] && p["kind"].as<std::string>() == "box") box.reset(p);  // a reference: edits go to the scene
-  }
-  if (!box) throw runtime::ConfigError(b.scene + ": grasp_flight needs a prop of kind box");
+  YAML::Node box = ScenePropOfKind(scene, "box", b.scene, "grasp_flight");  // edits go to the scene
   if (opt.object_mass_kg > 0.0) {
     box["mass_kg"] = opt.object_mass_kg;
     std::filesystem::create_directories(out);

@@ -9,6 +9,7 @@
 #include "delta/model/end_effector.hpp"
 #include "delta/runtime/error.hpp"
 #include "scenario/flight_mission.hpp"
+#include "scenario/scene_prop.hpp"
 #include "tool_paths.hpp"
 
 namespace delta::tools {
@@ -39,16 +40,11 @@ std::string Fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
 
 TransportTarget ReadTransportScene(const std::string& scene_path) {
   // The tool's size and mass as the scene gives them (the defaults: twin/scene.hpp's).
-  const YAML::Node scene = core::LoadYamlFile(scene_path, "scene file");
-  for (size_t i = 0; i < scene["props"].size(); ++i) {
-    const YAML::Node p = scene["props"][i];
-    if (!p["kind"] || p["kind"].as<std::string>() != "tool") continue;
-    TransportTarget t;
-    if (p["size_m"]) t.tool_height_m = p["size_m"][2].as<double>();
-    if (p["mass_kg"]) t.tool_mass_kg = p["mass_kg"].as<double>();
-    return t;
-  }
-  throw runtime::ConfigError(scene_path + ": transport needs a prop of kind tool");
+  const YAML::Node p = ScenePropOfKind(core::LoadYamlFile(scene_path, "scene file"), "tool", scene_path, "transport");
+  TransportTarget t;
+  if (p["size_m"]) t.tool_height_m = p["size_m"][2].as<double>();
+  if (p["mass_kg"]) t.tool_mass_kg = p["mass_kg"].as<double>();
+  return t;
 }
 
 TransportMission::TransportMission(GroundRun& g, const TransportTarget& target)
