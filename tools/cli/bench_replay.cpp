@@ -6,9 +6,11 @@
 // cache, dropped under pressure, and not counted.
 #include "bench_replay.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <string>
 
 #include "delta/runtime/error.hpp"
@@ -33,14 +35,15 @@ struct Setup {
   size_t messages;
 };
 
-// Prepares a replay with `make` and measures it while it is alive.
+// Prepares a replay with `make` and measures what it holds while it is alive (`make` may keep
+// more alive through its captures: the baseline's contents).
 template <class Make>
 Setup Measure(const Make& make) {
   const double before = RssAnonMb();
   const auto t0 = std::chrono::steady_clock::now();
-  const auto held = make();
+  const std::unique_ptr<recording::McapReplay> replay = make();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return {RssAnonMb() - before, seconds, held.second};
+  return {RssAnonMb() - before, seconds, replay->message_count()};
 }
 
 }  // namespace
@@ -51,16 +54,11 @@ int BenchReplay(const Args& a) {
   const recording::ReplayOptions options{.include_commands = true};
   try {
     // The mapped way first: the baseline's freed heap could otherwise be reused by it unseen.
-    const Setup mapped = Measure([&] {
-      auto r = std::make_unique<recording::McapReplay>(path, options);
-      const size_t n = r->message_count();
-      return std::make_pair(std::move(r), n);
-    });
+    const Setup mapped = Measure([&] { return std::make_unique<recording::McapReplay>(path, options); });
+    std::unique_ptr<recording::McapContents> contents;  // the baseline's, held until it is measured
     const Setup in_memory = Measure([&] {
-      auto c = std::make_unique<recording::McapContents>(recording::ReadMcap(path));
-      auto r = std::make_unique<recording::McapReplay>(*c, options);
-      const size_t n = r->message_count();
-      return std::make_pair(std::make_pair(std::move(c), std::move(r)), n);
+      contents = std::make_unique<recording::McapContents>(recording::ReadMcap(path));
+      return std::make_unique<recording::McapReplay>(*contents, options);
     });
     std::printf("recording: %s, %zu message(s)\n", path.c_str(), mapped.messages);
     std::printf("replay_setup_anon_mb_mapped=%.1f\n", mapped.anon_mb);
