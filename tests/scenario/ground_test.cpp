@@ -103,6 +103,9 @@ TEST(AirGroundScenario, FliesLandsStandsRollsLiesDownAndFliesAgain) {
       << m.text();
   EXPECT_LT(m.Number("max_thrust_jump_max_N"), 2.0) << m.text();
   EXPECT_GE(m.Number("rolled_m"), 2.0) << m.text();
+  // It idles in flight: what is left are take-off ticks before it sees the first flight setpoint
+  // (thousands while it solved in the air).
+  EXPECT_LT(m.Number("ground_solves_in_flight"), 20) << m.text();
 }
 
 // Standing vertically, pushed about the CoG frame's roll and pitch axes: back on the vertical.

@@ -37,6 +37,31 @@ FlightRecorder::FlightRecorder(ScenarioSession& s, const std::string& csv_path)
           "state\n";
 }
 
+void FlightRecorder::TakeDiagnostics(const std::vector<msg::AllocatorDiagnostics>& diagnostics) {
+  for (const auto& d : diagnostics) {
+    // The ground allocator solving while the flight allocator drives the board: work for nothing
+    // on the onboard PC (it idles in flight; counted so that a run shows it).
+    if (d.allocator == delta_msg_ALLOC_GROUND && last_cmd_.allocator == delta_msg_ALLOC_FLIGHT &&
+        d.stage != delta_msg_STAGE_NONE) {
+      ++ground_in_flight_.solves;
+      ground_in_flight_.solve_ms += d.solve_time_us * 1e-3;
+    }
+    // Only the allocator that drives the board: the idle one may fail on a state it is not for.
+    if (d.allocator != last_cmd_.allocator) continue;
+    solve_us_.Add(d.solve_time_us);
+    ++allocations_;
+    if (d.allocator == delta_msg_ALLOC_GROUND) {
+      ground_.samples++;
+      ground_.max_friction_ratio = std::max(ground_.max_friction_ratio, d.friction_ratio);
+      ground_.friction_mu = d.friction_mu;
+      ground_.max_violation = std::max(ground_.max_violation, d.max_violation);
+      if (d.infeasible || d.stage != delta_msg_STAGE_FAST) ground_.last_fallback = d.stage_reason;
+    }
+    // NONE is the allocator's safe value before its inputs are valid, not a solver fallback.
+    if (d.stage != delta_msg_STAGE_FAST && d.stage != delta_msg_STAGE_NONE) ++fallbacks_;
+  }
+}
+
 void FlightRecorder::Pump(double t) {
   const Inbox in = session_.TakeStreams();
   envelope_.OnMode(t, session_.mode());
@@ -74,21 +99,7 @@ void FlightRecorder::Pump(double t) {
       ++n_power_;
     }
   }
-  for (const auto& d : in.diagnostics) {
-    // Only the allocator that drives the board: the idle one may fail on a state it is not for.
-    if (d.allocator != last_cmd_.allocator) continue;
-    solve_us_.Add(d.solve_time_us);
-    ++allocations_;
-    if (d.allocator == delta_msg_ALLOC_GROUND) {
-      ground_.samples++;
-      ground_.max_friction_ratio = std::max(ground_.max_friction_ratio, d.friction_ratio);
-      ground_.friction_mu = d.friction_mu;
-      ground_.max_violation = std::max(ground_.max_violation, d.max_violation);
-      if (d.infeasible || d.stage != delta_msg_STAGE_FAST) ground_.last_fallback = d.stage_reason;
-    }
-    // NONE is the allocator's safe value before its inputs are valid, not a solver fallback.
-    if (d.stage != delta_msg_STAGE_FAST && d.stage != delta_msg_STAGE_NONE) ++fallbacks_;
-  }
+  TakeDiagnostics(in.diagnostics);
   for (const auto& s : in.states) {
     hop(hop_state_us_, s.header);
     envelope_.OnState(t, s);

@@ -44,6 +44,12 @@ struct GroundConstraintStats {
   std::string last_fallback;  // the allocator's reason for its last result not from the exact solver
 };
 
+// The ground allocator's solves while the flight allocator drove the board.
+struct IdleSolveStats {
+  size_t solves = 0;
+  double solve_ms = 0.0;  // their solve time, summed
+};
+
 class FlightRecorder {
  public:
   FlightRecorder(ScenarioSession& s, const std::string& csv_path);
@@ -64,10 +70,14 @@ class FlightRecorder {
   Eigen::Vector3d chain_hops_us(double q) const;
   const std::vector<HandOver>& handovers() const { return handovers_; }
   const GroundConstraintStats& ground_constraints() const { return ground_; }
+  const IdleSolveStats& ground_in_flight() const { return ground_in_flight_; }
   const EnvelopeStats& envelope() const { return envelope_.stats(); }
   const msg::ActuatorCommand& last_command() const { return last_cmd_; }  // the board's latest
 
  private:
+  // The allocators' diagnostics: solve times and fallbacks of the one driving the board.
+  void TakeDiagnostics(const std::vector<msg::AllocatorDiagnostics>& diagnostics);
+
   ScenarioSession& session_;
   model::RobotDescription desc_;
   EnvelopeMonitor envelope_;
@@ -85,6 +95,7 @@ class FlightRecorder {
   bool have_cmd_ = false;
   std::vector<HandOver> handovers_;
   GroundConstraintStats ground_;
+  IdleSolveStats ground_in_flight_;
   runtime::SampleWindow solve_us_{1 << 16};
 };
 

@@ -142,8 +142,39 @@ void GroundAllocatorComponent::AdaptIntegral(bool manipulating, const Eigen::Vec
     controller_.ScaleIntegralAxis(2, kSpinBleed);
 }
 
+bool GroundAllocatorComponent::FlightHasTheRobot(runtime::Time now) const {
+  if (!setpoint_->valid(now) || setpoint_->age(now) > kFlightSetpointAge) return false;
+  const msg::PoseSetpoint& sp = setpoint_->value();
+  return sp.position_valid && !sp.baselink_rpy_valid;
+}
+
+runtime::StepStatus GroundAllocatorComponent::Idle(const msg::RobotState& s) {
+  // In the air there is no contact for the problem to hold: solving anyway ran a chain that failed
+  // down to its last good command at about 1 ms a tick (transport seed 3). Back on the ground the
+  // allocator starts afresh: from the attitude it lands in, without the integral, the warm start
+  // or the last good command of before the flight.
+  if (!idle_) {
+    controller_.Reset();
+    hold_rpy_.reset();
+    last_lambda_.resize(0);
+    outward_ = control::OutwardRange{};
+    allocator_ = std::make_unique<allocation::GroundAllocator>(desc_->link_count());
+    was_manipulating_ = false;
+    idle_ = true;
+  }
+  msg::AllocatorDiagnostics dg{};
+  dg.header.sample_stamp_ns = s.header.sample_stamp_ns;
+  dg.allocator = delta_msg_ALLOC_GROUND;
+  dg.stage = delta_msg_STAGE_NONE;
+  std::snprintf(dg.stage_reason, sizeof dg.stage_reason, "%s", kIdleReason);
+  diagnostics_->Publish(dg);
+  return runtime::StepStatus::Ok(kIdleReason);
+}
+
 runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& ctx) {
   const msg::RobotState& s = state_->value();
+  if (FlightHasTheRobot(ctx.now)) return Idle(s);
+  idle_ = false;
   Eigen::VectorXd q, phi;
   if (const std::string why = components::ShapeFromState(*desc_, s, q, phi); !why.empty())
     return runtime::StepStatus::Error(why);

@@ -144,6 +144,38 @@ TEST_F(GroundAllocatorTest, InvalidStateGivesTheSafeZeroThrustCommand) {
   EXPECT_NE(comp_->health.Get().message.find("mocap timeout"), std::string::npos) << comp_->health.Get().message;
 }
 
+// In flight (a current flight setpoint) the allocator idles: no command, the diagnostics say why.
+// Once the setpoint stops (landed) it allocates again within the setpoint's 50 ms.
+TEST_F(GroundAllocatorTest, ItIdlesWhileAFlightSetpointIsCurrentAndAllocatesAgainAfterIt) {
+  const msg::RobotState pose = Standing(M_PI / 2, 0.0, Eigen::Vector3d::Constant(M_PI / 2));  // any pose
+  msg::PoseSetpoint flight{};
+  flight.position_valid = true;
+  flight.p_WC_m[2] = 1.0;
+  int64_t t_ms = 0;
+  for (int k = 0; k < 20; ++k) {
+    setpoint_.Write(flight);
+    state_.Write(pose);
+    exec_->RunOnce(Time{(t_ms += 10) * 1'000'000});
+  }
+  msg::ActuatorCommand c{};
+  EXPECT_FALSE(cmd_.TakeLatest(c)) << "no ground command in flight";
+  msg::AllocatorDiagnostics d{};
+  ASSERT_TRUE(diag_.TakeLatest(d));
+  EXPECT_EQ(d.stage, delta_msg_STAGE_NONE);
+  EXPECT_STREQ(d.stage_reason, "idle: the flight allocator has the robot (flight setpoint)");
+  EXPECT_EQ(d.solve_time_us, 0.0);
+  int ticks_to_command = 0;
+  for (int k = 1; k <= 20 && ticks_to_command == 0; ++k) {
+    state_.Write(pose);
+    exec_->RunOnce(Time{(t_ms += 10) * 1'000'000});
+    if (cmd_.TakeLatest(c)) ticks_to_command = k;
+  }
+  ASSERT_GT(ticks_to_command, 0) << "no ground command within 200 ms of the last flight setpoint";
+  EXPECT_LE(ticks_to_command, 6);
+  EXPECT_EQ(c.allocator, delta_msg_ALLOC_GROUND);
+  EXPECT_NE(c.stage, delta_msg_STAGE_NONE);
+}
+
 // MANIPULATION with door_open's integral gains: the yaw reference 0.3 rad ahead of a robot that
 // does not turn (blocked) builds the yaw integral's push; then the robot yaws at 1.5 rad/s the way
 // it pushes (the load it pushed against gave way). Returns the demanded yaw torque at the first

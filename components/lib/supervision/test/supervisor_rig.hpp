@@ -88,7 +88,7 @@ class SupervisorRig {
     imu_.Send(ImuAtRest(), now_ns);
     if (allocators_on) {
       flight_.Send(AllocatorCommand(delta_msg_ALLOC_FLIGHT), now_ns);
-      ground_.Send(AllocatorCommand(delta_msg_ALLOC_GROUND), now_ns);
+      if (ground_allocator_on) ground_.Send(AllocatorCommand(delta_msg_ALLOC_GROUND), now_ns);
     }
     msg::BatteryState b{};
     b.voltage_V = 24.0;
@@ -158,7 +158,7 @@ class SupervisorRig {
 
   BoardDouble board;
   int64_t now_ns = 0;
-  bool estimator_on = true, allocators_on = true, bridge_on = true;
+  bool estimator_on = true, allocators_on = true, ground_allocator_on = true, bridge_on = true;
 
  private:
   static msg::ImuSample ImuAtRest() {

@@ -106,6 +106,26 @@ TEST(SupervisorTest, AStaleGroundAllocatorWhileStandingStopsTheMotorsWithTheReas
   EXPECT_FALSE(rig.board.armed);
 }
 
+// The ground allocator idles in flight and may have died: standing is refused with the reason
+// instead of being accepted and stopped by the stale-command failsafe on its first tick.
+TEST(SupervisorTest, StandIsRefusedWithoutACurrentGroundCommandAndTheMotorsStayArmed) {
+  ArmedRig rig;
+  rig.StandOnFrames();
+  rig.ground_allocator_on = false;
+  for (int k = 0; k < 11; ++k) rig.Tick();  // past the ground command's maximum age (100 ms)
+  SupervisorOutput out = rig.Request(delta_msg_CMD_STAND);
+  EXPECT_FALSE(out.mode.last_request_accepted);
+  EXPECT_THAT(out.mode.last_request_error, HasSubstr("stand: the ground allocator has no current command"));
+  EXPECT_EQ(out.mode.ground_mode, delta_msg_GM_FLYING);
+  EXPECT_EQ(out.mode.flight_state, delta_msg_FS_ARM_ON);
+  EXPECT_TRUE(rig.board.armed);
+  rig.ground_allocator_on = true;
+  rig.Tick();
+  out = rig.Request(delta_msg_CMD_STAND);
+  EXPECT_TRUE(out.mode.last_request_accepted) << out.mode.last_request_error;
+  EXPECT_EQ(out.mode.ground_mode, delta_msg_GM_STANDING);
+}
+
 TEST(SupervisorTest, TheSameFramesGiveTheSameDecisions) {
   auto run = [] {
     ArmedRig rig;

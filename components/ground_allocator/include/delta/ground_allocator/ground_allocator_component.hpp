@@ -16,7 +16,9 @@
 //          vertical.threshold_rad, vertical.hysteresis_rad, manipulation.{outward_rotors,
 //          transit_gate_sharpness, spin_unwind_radps}
 // Entering and leaving MANIPULATION the integral is rescaled to its gains (no step).
-// Without a setpoint it holds the baselink attitude of its first valid state.
+// Without a setpoint it holds the baselink attitude of its first valid state. While a flight
+// setpoint is current it idles: no command, diagnostics with stage NONE and the reason; it starts
+// afresh on the ground (the attitude held is then the first one after the flight).
 #include <memory>
 #include <optional>
 
@@ -40,12 +42,20 @@ class GroundAllocatorComponent final : public runtime::Component {
   void LoadGains();
   // The attitude integral across the MANIPULATION switch and while the robot spins the way it pushes.
   void AdaptIntegral(bool manipulating, const Eigen::Vector3d& w_C);
+  // A current flight setpoint (a position, no baselink reference): the flight allocator drives.
+  bool FlightHasTheRobot(runtime::Time now) const;
+  // In flight: no command, the diagnostics say why; the controller's state is dropped once.
+  runtime::StepStatus Idle(const msg::RobotState& s);
   // Every second robot state of the 200 Hz IMU chain: control at 100 Hz. The watchdog keeps the
   // safe value going when the estimator stops (well above the period, so that it never races the
   // next sample).
   static constexpr runtime::Duration kControlPeriod = std::chrono::milliseconds(10);
   static constexpr runtime::Duration kWatchdog = std::chrono::milliseconds(50);
   static constexpr double kSpinBleed = 0.9;  // the yaw integral's share kept per tick while spinning
+  // The supervisor sends a setpoint every 10 ms while it flies: one older than this means it stopped
+  // (landed), although the port keeps it valid for 1 s.
+  static constexpr runtime::Duration kFlightSetpointAge = std::chrono::milliseconds(50);
+  static constexpr const char* kIdleReason = "idle: the flight allocator has the robot (flight setpoint)";
 
   runtime::InputPort<msg::RobotState>* state_ = nullptr;
   runtime::InputPort<msg::PoseSetpoint>* setpoint_ = nullptr;
@@ -66,7 +76,7 @@ class GroundAllocatorComponent final : public runtime::Component {
   control::PidGains gains_, manip_gains_;
   std::optional<Eigen::Vector3d> hold_rpy_;
   Eigen::VectorXd last_lambda_;
-  bool was_manipulating_ = false;
+  bool was_manipulating_ = false, idle_ = false;
 };
 
 }  // namespace delta::ground_allocator
