@@ -157,11 +157,25 @@ TEST(ButtonPushScenario, TheButtonIsPressedWhileTheRobotStaysStanding) {
   EXPECT_TRUE(m.Flag("lying_at_end")) << "back in LOCOMOTION, the standard joints, down\n" << m.text();
 }
 
+// Seed 18: after the press, the entry point Leave goes back to lies 1 mm outside the workspace
+// (the wheel rolled under the reach), and the IK refuses it as out of reach; the operator re-aims
+// a centimetre closer to the end effector and the robot leaves and lies down (it failed there
+// before the re-aim).
+TEST(ButtonPushScenario, TheWayBackIsReAimedWhenTheEntryPointIsOutOfReach) {
+  const std::string out = TempPath("button_push_18");
+  auto [rc, log] = RunCli({"scenario", "run", "button-push", "--container", "--seed", "18", "--out", out}, 200s);
+  ASSERT_EQ(rc, 0) << log;
+  const MetricsFile m(out + "/metrics.json");
+  EXPECT_TRUE(m.Flag("completed")) << m.text();
+  EXPECT_GE(m.Number("leave_reaims"), 1.0) << "seed 18's entry point was out of reach\n" << m.text();
+  EXPECT_TRUE(m.Flag("lying_at_end")) << m.text();
+}
+
 // The paper's door in the twin (config/scenes/door_open.yaml: 7 N of friction over a 0.5 m
 // slide): the scripted operator puts the end link beside the handle and turns the robot with the
 // yaw stick; the door reaches its stop, the robot stays standing (also for 4 s after) and the
-// friction inside the cone. Seed 2 (the demo runs seed 1); over campaigns this passes on about a
-// third of the seeds (README).
+// friction inside the cone. Seed 2 (the demo runs seed 1); over seeds 1-72 this passes on 66
+// (README).
 TEST(DoorOpenScenario, TheDoorSlidesOpenWhileTheRobotStaysStanding) {
   const std::string out = TempPath("door_open");
   auto [rc, log] = RunCli({"scenario", "run", "door-open", "--container", "--seed", "2", "--out", out}, 200s);

@@ -79,6 +79,7 @@ ScenarioResult RunButtonPush(const runtime::DdsConfig& dds, const std::string& o
   m.Set("press_offset_m", press_offset);
   m.Set("time_to_complete_s", t_pressed);
   m.Set("lying_at_end", lying);
+  m.Set("leave_reaims", static_cast<double>(mm.leave_reaims()));
   g.result.passed = ok && outcome.standing && outcome.in_cone && mm.max_pitch_osc_rad() <= 10.0 * M_PI / 180;
   const auto& gc = mm.constraints();
   char line[320];

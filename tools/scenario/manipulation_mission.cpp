@@ -88,11 +88,29 @@ void ManipulationMission::Adopt() {
   g_.recorder.Record(true);
 }
 
+bool ManipulationMission::MoveBackTowards(Eigen::Vector3d back, std::string* why,
+                                          const std::function<bool(double)>& each) {
+  // The entry point is held in the world while the wheel rolls under the reach (the IK's plane
+  // keeps the contact where manipulation began), so it can end up a millimetre outside the
+  // workspace (button_push seed 18). Refused as out of reach, the operator aims a centimetre
+  // closer to where the end effector is, at most kBackRetries times; any other refusal stands.
+  for (int attempt = 0;; ++attempt) {
+    std::string w;
+    if (MoveTo(back, 0.02, 1.0, 30.0, &w, each)) return true;
+    if (attempt == kBackRetries || w.find("out of reach") == std::string::npos) {
+      *why = w;
+      return false;
+    }
+    back += 0.01 * (EndEffectorW() - back).normalized();
+    ++back_reaims_;
+  }
+}
+
 bool ManipulationMission::Leave(std::string* why, const std::function<bool(double)>& each, double up_m) {
   ScenarioSession& s = g_.session;
   const double heading = StandingYaw(s.robot_state());
   const Eigen::Vector3d back = entry_W_ + Eigen::Vector3d(0.01 * std::cos(heading), 0.01 * std::sin(heading), up_m);
-  if (!MoveTo(back, 0.02, 1.0, 30.0, why, each) || !s.Request(delta_msg_CMD_LOCOMOTION, {}, why)) return false;
+  if (!MoveBackTowards(back, why, each) || !s.Request(delta_msg_CMD_LOCOMOTION, {}, why)) return false;
   manipulating_ = false;
   g_.recorder.Record(false);  // the manipulation's measurements end here
   constraints_at_leave_ = g_.recorder.ground_constraints();

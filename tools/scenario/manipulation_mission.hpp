@@ -92,6 +92,7 @@ class ManipulationMission {
   // RMS distance of the end effector from the target it was sent, over the holds of MoveTo.
   double ee_err_rms_m() const { return n_err_ ? std::sqrt(err_sq_ / n_err_) : NAN; }
   ScenarioSession& session() { return g_.session; }
+  int leave_reaims() const { return back_reaims_; }  // Leave's way back re-aimed after out-of-reach refusals
   // The ground allocation's constraints while manipulating (up to Leave; the lying down after it
   // is no manipulation).
   const GroundConstraintStats& constraints() const {
@@ -99,7 +100,10 @@ class ManipulationMission {
   }
 
  private:
+  static constexpr int kBackRetries = 3;  // see MoveBackTowards
   void Observe(double t);
+  // Leave's way back to the entry point, re-aimed closer to the end effector when out of reach.
+  bool MoveBackTowards(Eigen::Vector3d back, std::string* why, const std::function<bool(double)>& each);
   GroundRun& g_;
   model::RobotDescription desc_;
   model::Kinematics kin_;
@@ -112,6 +116,7 @@ class ManipulationMission {
   double err_sq_ = 0.0;
   size_t n_err_ = 0;
   bool manipulating_ = false;
+  int back_reaims_ = 0;
   Eigen::Vector3d entry_W_ = Eigen::Vector3d::Zero();          // the end effector when manipulation began
   std::optional<GroundConstraintStats> constraints_at_leave_;  // set by Leave
   Eigen::Vector3d steer_goal_ = Eigen::Vector3d::Constant(NAN), steer_sent_ = Eigen::Vector3d::Zero();

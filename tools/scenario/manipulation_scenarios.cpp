@@ -38,6 +38,7 @@ ScenarioResult RunEeReach(const runtime::DdsConfig& dds, const std::string& out,
   if (!ok) m.Set("failure", why);
   m.Set("time_to_complete_s", t_done);
   m.Set("lying_at_end", lying);
+  m.Set("leave_reaims", static_cast<double>(mm.leave_reaims()));
   m.Set("ee_err_rms_m", mm.ee_err_rms_m());
   m.Set("min_plane_tilt_rad", mm.min_tilt_rad());
   m.Set("max_pitch_osc_rad", mm.max_pitch_osc_rad());
