@@ -39,9 +39,12 @@ inline void Timing(std::ostream& r, const Metrics& m) {
   r << "Timing: " << N(m.Number("wall_seconds"), "%.1f") << " s wall, real-time factor "
     << N(m.Number("real_time_factor")) << "; allocation p99 " << N(m.Number("allocation_p99_us"), "%.0f")
     << " us (mean " << N(m.Number("allocation_mean_us"), "%.0f") << " us, "
-    << N(m.Number("allocation_fallbacks"), "%.0f") << " fallbacks); IMU-to-board-command chain latency p50 "
-    << N(m.Number("chain_latency_p50_us"), "%.0f") << " us, p99 " << N(m.Number("chain_latency_p99_us"), "%.0f")
-    << " us.\n\n";
+    << N(m.Number("allocation_fallbacks"), "%.0f") << " fallbacks";
+  // Where the mission flew: the ground allocator idles in the air (README, Ground stack).
+  if (m.Number("takeoffs") > 0)
+    r << "; ground allocator solves in flight " << N(m.Number("ground_solves_in_flight"), "%.0f");
+  r << "); IMU-to-board-command chain latency p50 " << N(m.Number("chain_latency_p50_us"), "%.0f") << " us, p99 "
+    << N(m.Number("chain_latency_p99_us"), "%.0f") << " us.\n\n";
 }
 
 }  // namespace delta::tools::report
