@@ -183,6 +183,12 @@ bool Supervisor::BoardKnownAtStartUp(const Tick& k) {
   return board_adopted_;
 }
 
+std::string Supervisor::GroundCommandProblem(const SupervisorFrame& f) {
+  if (!f.ground.fresh) return "ground allocator command stale";
+  if (f.ground.value->stage == delta_msg_STAGE_NONE) return "ground allocator publishes its safe value";
+  return "";
+}
+
 void Supervisor::SuperviseGround(const Tick& k) {
   const SupervisorFrame& f = k.f;
   const core::Time t = f.now;
@@ -201,10 +207,8 @@ void Supervisor::SuperviseGround(const Tick& k) {
   std::string why;
   if (!k.in.estimator_healthy)
     why = "failsafe: estimator unhealthy (" + k.in.estimator_reason + "), motors stopped on the ground";
-  else if (!f.ground.fresh)
-    why = "failsafe: ground allocator command stale, motors stopped on the ground";
-  else if (f.ground.value->stage == delta_msg_STAGE_NONE)
-    why = "failsafe: ground allocator publishes its safe value, motors stopped on the ground";
+  else if (const std::string problem = GroundCommandProblem(f); !problem.empty())
+    why = "failsafe: " + problem + ", motors stopped on the ground";
   else if (failed_ground_allocations_ >= kMaxFailedAllocations) {
     why = "failsafe: ground allocation failed " + std::to_string(failed_ground_allocations_) +
           " times in a row, motors stopped on the ground";

@@ -120,9 +120,8 @@ bool Supervisor::HandleGroundRequest(const Tick& k, const SupervisorInputs& in, 
   // Standing hands the board to the ground allocator at once (SuperviseGround): without a current
   // command from it (not running, or just landed: it idles in flight) the motors would stop on the
   // first tick of the stand-up.
-  if (r.kind == delta_msg_CMD_STAND && (!k.f.ground.fresh || k.f.ground.value->stage == delta_msg_STAGE_NONE)) {
-    *error = verb + ": the ground allocator has no current command (" +
-             (k.f.ground.fresh ? "it sends its safe value" : "none within its maximum age") + "); is it running?";
+  if (const std::string problem = GroundCommandProblem(k.f); r.kind == delta_msg_CMD_STAND && !problem.empty()) {
+    *error = verb + ": the ground allocator has no current command (" + problem + "); is it running?";
     return false;
   }
   const Eigen::Matrix3d R_WB = MeasuredAttitude(k.f);

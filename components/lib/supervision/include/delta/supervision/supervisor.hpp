@@ -87,6 +87,9 @@ class Supervisor {
   void TeleopRoll(const Tick& k, double forward, double yaw, std::string* error);
   void StopTeleopRoll(const Tick& k, LogLine::Level level, const std::string& why);
   void SuperviseGround(const Tick& k);
+  // Why the ground allocator's latest command cannot drive the board ("" when it can): stale, or
+  // its safe value. The ground failsafe and the stand request share it.
+  static std::string GroundCommandProblem(const SupervisorFrame& f);
   std::optional<msg::ActuatorCommand> BoardCommand(const Tick& k);
   std::optional<msg::PoseSetpoint> Setpoint(const Tick& k);
   msg::ModeState ModeState(const Tick& k) const;
