@@ -13,5 +13,5 @@ target_include_directories(delta_spinal_bridge PUBLIC include)
 target_link_libraries(delta_spinal_bridge PUBLIC delta_spinal delta_runtime)
 
 delta_add_gtest(spinal_bridge_tests LABEL unit
-  SOURCES test/rosserial_host_test.cpp test/serial_port_test.cpp
+  SOURCES test/link_rate_test.cpp test/rosserial_host_test.cpp test/serial_port_test.cpp
   LIBS delta_spinal_bridge)

@@ -151,7 +151,9 @@ TEST(SilTwinTest, BringupFileBringsSensorAndBoardDataOntoDds) {
   ASSERT_TRUE(WaitFor([&] { return servos.TakeLatest(sv); }, 15s)) << launch.Log();
   EXPECT_TRUE(WaitFor([&] { return battery.TakeLatest(bat); }, 3s));
   EXPECT_TRUE(WaitFor([&] { return mocap.TakeLatest(mp); }, 3s));
-  EXPECT_TRUE(WaitFor([&] { return status.TakeLatest(st) && st.link_up && st.rx_Bps > 0; }, 5s));
+  // The first window may open before the link does and hold only part of a second's bytes.
+  EXPECT_TRUE(WaitFor([&] { return status.TakeLatest(st) && st.link_up && st.rx_Bps > 5000.0; }, 5s))
+      << "link utilisation reported: rx " << st.rx_Bps << " B/s";
   EXPECT_EQ(sv.count, 5) << "3 gimbals and 2 joints";
   double joint = 0;
   for (int i = 0; i < sv.count; ++i) {
@@ -162,7 +164,6 @@ TEST(SilTwinTest, BringupFileBringsSensorAndBoardDataOntoDds) {
   std::vector<runtime::Received<msg::ImuSample>> got;
   imu.Take(got, 256);
   EXPECT_FALSE(got.empty());
-  EXPECT_GT(st.rx_Bps, 5000.0) << "link utilisation reported";
   // --duration is only a cap: under ASan the twin and the bridge take more than the 6 s it was
   // to bring the first servo states (CI of a clean clone); the launcher stops on SIGTERM.
   launch.Signal(SIGTERM);

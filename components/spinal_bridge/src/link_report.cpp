@@ -6,6 +6,15 @@
 namespace delta::spinal_bridge {
 
 void LinkRate::Update(runtime::Time now, const LinkCounters& c) {
+  // The first window opens at the first update: opened at the clock's zero it would divide the
+  // first second's bytes by the machine's uptime.
+  if (!window_open_) {
+    window_open_ = true;
+    window_start_ = now;
+    window_in_ = c.bytes_in;
+    window_out_ = c.bytes_out;
+    return;
+  }
   if (now - window_start_ < std::chrono::seconds(1)) return;
   const double s = runtime::ToSeconds(now - window_start_);
   rx_Bps_ = static_cast<double>(c.bytes_in - window_in_) / s;

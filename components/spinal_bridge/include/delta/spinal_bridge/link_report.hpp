@@ -11,7 +11,7 @@
 
 namespace delta::spinal_bridge {
 
-// Bytes per second both ways, over windows of at least one second.
+// Bytes per second both ways, over windows of at least one second; 0 until the first window closes.
 class LinkRate {
  public:
   void Update(runtime::Time now, const LinkCounters& c);
@@ -19,6 +19,7 @@ class LinkRate {
   double tx_Bps() const { return tx_Bps_; }
 
  private:
+  bool window_open_ = false;
   runtime::Time window_start_{};
   uint64_t window_in_ = 0, window_out_ = 0;
   double rx_Bps_ = 0, tx_Bps_ = 0;
