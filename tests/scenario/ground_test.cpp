@@ -2,6 +2,7 @@
 // driven through the supervisor as a user would.
 #include <cmath>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "../component/host_fixture.hpp"
@@ -11,6 +12,7 @@ namespace delta::testing {
 namespace {
 
 using namespace std::chrono_literals;
+using ::testing::HasSubstr;
 
 // Lying flat, `stand`: the robot reaches the vertical with both profiles, and the minimum-jerk
 // profile is followed more closely than the linear one (the paper: ~1 s against up to 3 s).
@@ -188,6 +190,22 @@ TEST(DoorOpenScenario, TheDoorSlidesOpenWhileTheRobotStaysStanding) {
   EXPECT_TRUE(m.Flag("stayed_standing")) << m.text();
   EXPECT_GT(m.Number("min_plane_tilt_rad"), M_PI / 2 - 0.2) << m.text();
   EXPECT_TRUE(m.Flag("friction_in_cone")) << m.text();
+}
+
+// Seed 80: the door reaches its stop, and then, in the 4 s the run watches after it, the ground
+// allocation fails at the stop and the supervisor's failsafe stops the motors; the end link rests
+// on the handle, so the plane's tilt stays within its bound. The run must fail and say so (it was
+// reported as "tilt or friction out of bounds" before). A failing seed by design: should the push
+// come to hold there, this test wants another seed whose watch ends in a failsafe.
+TEST(DoorOpenScenario, AFailsafeAfterTheDoorOpensFailsTheRunAndNamesIt) {
+  const std::string out = TempPath("door_open_80");
+  auto [rc, log] = RunCli({"scenario", "run", "door-open", "--container", "--seed", "80", "--out", out}, 200s);
+  EXPECT_NE(rc, 0) << log;
+  const MetricsFile m(out + "/metrics.json");
+  EXPECT_TRUE(m.Flag("door_open")) << m.text();
+  EXPECT_FALSE(m.Flag("completed")) << m.text();
+  EXPECT_THAT(m.Text("failure"), HasSubstr("after the door opened: FS_ARM_OFF")) << m.text();
+  EXPECT_THAT(m.Text("failure"), HasSubstr("failsafe: ground allocation failed")) << m.text();
 }
 
 // A recorded PS4 stream (tests/data/joystick/ps4_kernel_reach.txt, hid-playstation layout)
