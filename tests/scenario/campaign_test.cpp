@@ -32,8 +32,11 @@ class SeedCampaign : public ::testing::TestWithParam<CampaignCase> {};
 
 TEST_P(SeedCampaign, EverySeedEndsOnTheGroundDisarmedWithinTheEnvelope) {
   const std::string out = TempPath(std::string("campaign_") + GetParam().scenario);
-  auto [rc, log] = RunCli(
-      {"scenario", "campaign", GetParam().scenario, "--seeds", GetParam().seeds, "--container", "--out", out}, 190s);
+  // Two runs at a time (domains d and d + 1): lockstep runs give the same numbers under load, and
+  // the five runs are a quarter of the CI's scenario time one after the other.
+  auto [rc, log] = RunCli({"scenario", "campaign", GetParam().scenario, "--seeds", GetParam().seeds, "--container",
+                           "--jobs", "2", "--out", out},
+                          190s);
   const std::string summary = Read(out + "/summary.md");
   EXPECT_EQ(rc, 0) << log << "\n" << summary;
   EXPECT_NE(summary.find("succeeded 5 of 5 (100.0 %)"), std::string::npos) << summary;
