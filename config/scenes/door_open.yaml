@@ -15,3 +15,4 @@ props:
     friction_N: 7.0                   # Coulomb friction of the slide: 7 N to move it
     damping_Nspm: 1.0
     handle_protrusion_m: 0.05
+    handle_friction: 1.0              # the bar against the robot's frames (MuJoCo's default; the push depends on it, README)

@@ -24,7 +24,8 @@ std::string LoadError(const std::string& name, const std::string& text) { return
 constexpr const char* kButtonAndDoor = R"(frame: world
 props:
   - {name: button, kind: button, position_m: [2.0, 0.0, 0.78], facing_rad: 3.14159265}
-  - {name: door, kind: sliding_door, position_m: [-2.0, 0.0, 0.7], facing_rad: 0.0, friction_N: 7, opens: left}
+  - {name: door, kind: sliding_door, position_m: [-2.0, 0.0, 0.7], facing_rad: 0.0, friction_N: 7, opens: left,
+     handle_friction: 0.3}
   - {name: box, kind: box, position_m: [0.0, 2.0, 1.0], size_m: [0.2, 0.15, 0.1], mass_kg: 0.2}
 )";
 
@@ -63,6 +64,9 @@ TEST(SceneTest, WrongScenesAreRefusedNamingTheFileAndTheKey) {
                                   "{name: d, kind: button, position_m: [1, 3, 1]}," +
                                   "{name: e, kind: button, position_m: [1, 4, 1]}]")
                 .find("at most 4"),
+            std::string::npos);
+  EXPECT_NE(LoadError("grip", "props: [{name: d, kind: sliding_door, position_m: [1, 0, 1], handle_friction: -0.1}]")
+                .find("props[0].handle_friction: -0.1 outside"),
             std::string::npos);
   EXPECT_EQ(LoadError("good", kButtonAndDoor), "");
 }
@@ -144,6 +148,24 @@ TEST_F(PropTwinTest, TheDoorNeedsItsFrictionForceAndStopsAtItsOpening) {
   EXPECT_NEAR(Prop("door").p_W.y(), 0.5, 0.01);
   EXPECT_TRUE(Prop("door").axis_W.isApprox(Eigen::Vector3d::UnitY()));
   EXPECT_TRUE(Prop("button").axis_W.isApprox(Eigen::Vector3d::UnitX(), 1e-6)) << "pressed in along +x";
+}
+
+// The handle bar slides on the robot's frames with its own friction (the scene's
+// handle_friction, here 0.3): its priority is above every robot geom's, so MuJoCo takes its
+// friction for their contacts instead of the larger of the two (the frames' ground friction, 1).
+TEST_F(PropTwinTest, TheDoorsHandleSlidesOnTheRobotWithItsOwnFriction) {
+  const mjModel* m = twin_.model();
+  const int handle = mj_name2id(m, mjOBJ_GEOM, "door_handle");
+  ASSERT_GE(handle, 0);
+  EXPECT_DOUBLE_EQ(m->geom_friction[3 * handle], 0.3);
+  int robot_geoms = 0;
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (!twin_.IsRobotBody(m->geom_bodyid[g])) continue;
+    ++robot_geoms;
+    EXPECT_LT(m->geom_priority[g], m->geom_priority[handle]) << "robot geom " << g;
+    EXPECT_GT(m->geom_friction[3 * g], m->geom_friction[3 * handle]) << "robot geom " << g;
+  }
+  EXPECT_GE(robot_geoms, 3);
 }
 
 // The paper's box, handed over: its hand holds it in the air where the scene puts it; let go, it

@@ -123,6 +123,7 @@ PropSpec ReadProp(const std::string& where, const YAML::Node& n) {
     p.door_damping_Nspm = r.Number("damping_Nspm", p.door_damping_Nspm, 0.0, 1e3);
     p.panel_mass_kg = r.Number("panel_mass_kg", p.panel_mass_kg, 0.1, 100.0);
     p.handle_protrusion_m = r.Number("handle_protrusion_m", p.handle_protrusion_m, 0.02, 0.3);
+    p.handle_friction = r.Number("handle_friction", p.handle_friction, 0.0, 3.0);
     const std::string opens = r.Text("opens", "left");
     if (opens != "left" && opens != "right")
       throw ConfigError(where + ".opens: '" + opens + "' is not one of left, right");
@@ -166,7 +167,8 @@ void DoorMjcf(const PropSpec& p, std::ostringstream& x) {
     << 0.5 * panel_h << "\" pos=\"" << V({-p.handle_protrusion_m - t, 0.0, 0.02 + 0.5 * panel_h - z0}) << "\" mass=\""
     << p.panel_mass_kg << "\" rgba=\"0.6 0.45 0.3 1\"/>\n"
     << "        <geom name=\"" << p.name << "_handle\" type=\"cylinder\" size=\"" << p.handle_radius_m << " "
-    << 0.5 * p.handle_length_m << "\" mass=\"0.1\" rgba=\"0.7 0.7 0.7 1\"/>\n"
+    << 0.5 * p.handle_length_m << "\" mass=\"0.1\" priority=\"1\" friction=\"" << p.handle_friction
+    << " 0.005 0.0001\" rgba=\"0.7 0.7 0.7 1\"/>\n"
     << "      </body>\n";
 }
 

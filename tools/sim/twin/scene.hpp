@@ -32,6 +32,11 @@ struct PropSpec {
   // `opens: left`, or to the right) with Coulomb friction and a stop at the opening.
   double opening_m = 0.5, friction_N = 7.0, door_damping_Nspm = 1.0, panel_mass_kg = 3.0;
   double handle_radius_m = 0.015, handle_length_m = 0.3, handle_protrusion_m = 0.05;
+  // Sliding friction of the handle bar against the robot, which MuJoCo takes over the robot
+  // frames' (their ground friction) by the bar's higher geom priority. The paper does not give
+  // it; 1 is MuJoCo's default, the bar the door's push was tuned on. The push depends on it
+  // (door_open over seeds 1-144: 130 pass at 1, 128 at 0.3, README).
+  double handle_friction = 1.0;
   double opens_sign = 1.0;  // +1: towards +y of F (left), -1: right
   // Box: a free body of `box_size_m` (x along F's x) centred on F's origin, with sponge on its
   // faces (soft contact, high friction), held there by a weld to the world (the hand) until the
