@@ -204,7 +204,8 @@ TEST(DoorOpenScenario, AFailsafeAfterTheDoorOpensFailsTheRunAndNamesIt) {
   const MetricsFile m(out + "/metrics.json");
   EXPECT_TRUE(m.Flag("door_open")) << m.text();
   EXPECT_FALSE(m.Flag("completed")) << m.text();
-  EXPECT_THAT(m.Text("failure"), HasSubstr("after the door opened: FS_ARM_OFF")) << m.text();
+  EXPECT_THAT(m.Text("failure"), HasSubstr("disarmed while manipulating, at ")) << m.text();
+  EXPECT_THAT(m.Text("failure"), HasSubstr("FS_ARM_OFF, MM_MANIPULATION")) << m.text();
   EXPECT_THAT(m.Text("failure"), HasSubstr("failsafe: ground allocation failed")) << m.text();
 }
 

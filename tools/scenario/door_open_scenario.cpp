@@ -29,17 +29,8 @@ constexpr double kAfterOpenS = 4.0;  // watched after the door is open, the stic
 
 Eigen::Vector3d V3(const double* v) { return {v[0], v[1], v[2]}; }
 
-// Empty while the supervisor has the robot armed, on the ground and in MANIPULATION; else why not.
-std::string NotManipulating(const msg::ModeState& m) {
-  if (m.flight_state == delta_msg_FS_ARM_ON && m.ground_mode != delta_msg_GM_FLYING &&
-      m.motion_mode == delta_msg_MM_MANIPULATION)
-    return "";
-  return std::string(msg::EnumName(m.flight_state)) + ", " + std::string(msg::EnumName(m.motion_mode)) + ": " +
-         m.last_transition_reason;
-}
-
 // The door run's metrics and summary; passed when open, standing and inside the cone.
-void DoorMetrics(GroundRun& g, const ManipulationMission& mm, const PropLog& door, bool ok, const std::string& why,
+void DoorMetrics(GroundRun& g, const ManipulationMission& mm, const PropLog& door, bool& ok, std::string& why,
                  double push_s) {
   auto& m = g.result.metrics;
   const ManipulationOutcome outcome = SetManipulationOutcome(g, mm, door, ok, why);
@@ -116,15 +107,9 @@ ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out
       });
       mm.Teleop(false, 0.0, 0.0);
       t_open = door.first_active_s;
-      // Let go and watch the robot after the breakaway: standing is judged over this too, and the
-      // robot must still be armed and manipulating at its end. A failsafe there (door_open seeds 80,
-      // 113, 119, 127: ground allocation failures at the door's stop) stops the motors while the
-      // link rests on the handle, so the plane's tilt alone does not show it.
-      if (!std::isnan(t_open)) {
-        mm.Run(kAfterOpenS, pump);
-        if (const std::string lost = NotManipulating(s.mode()); !lost.empty())
-          ok = false, why = "after the door opened: " + lost;
-      }
+      // Let go and watch the robot after the breakaway: standing is judged over this too, and a
+      // failsafe in it fails the run (ManipulationMission::lost).
+      if (!std::isnan(t_open)) mm.Run(kAfterOpenS, pump);
       if (std::isnan(t_open))
         ok = false, why = "door not open within " + std::to_string(kPushTimeoutS).substr(0, 4) + " s (moved " +
                           std::to_string(door.max_travel_m).substr(0, 5) + " m, " +

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <Eigen/Geometry>
 
@@ -160,6 +161,13 @@ void ManipulationMission::Observe(double t) {
       std::isnan(pitch_lp_) ? pitch : pitch_lp_ + std::remainder(pitch - pitch_lp_, 2 * M_PI) * std::min(1.0, dt);
   max_pitch_osc_ = std::max(max_pitch_osc_, std::abs(std::remainder(pitch - pitch_lp_, 2 * M_PI)));
   min_tilt_ = std::min(min_tilt_, PlaneTilt(st));
+  const msg::ModeState& m = g_.session.mode();
+  if (lost_.empty() && m.flight_state != delta_msg_FS_ARM_ON) {
+    char at[32];
+    std::snprintf(at, sizeof at, "at %.1f s: ", t);
+    lost_ = at + std::string(msg::EnumName(m.flight_state)) + ", " + std::string(msg::EnumName(m.motion_mode)) + ": " +
+            m.last_transition_reason;
+  }
 }
 
 void ManipulationMission::Run(double seconds, const std::function<bool(double)>& each) {
@@ -317,9 +325,10 @@ void PropLog::Add(const std::vector<msg::PropState>& in, double t0_s) {
   }
 }
 
-ManipulationOutcome SetManipulationOutcome(GroundRun& g, const ManipulationMission& mm, const PropLog& prop, bool ok,
-                                           const std::string& why) {
+ManipulationOutcome SetManipulationOutcome(GroundRun& g, const ManipulationMission& mm, const PropLog& prop, bool& ok,
+                                           std::string& why) {
   auto& m = g.result.metrics;
+  if (ok && !mm.lost().empty()) ok = false, why = "disarmed while manipulating, " + mm.lost();
   const auto& gc = mm.constraints();
   ManipulationOutcome o;
   o.standing = mm.min_tilt_rad() > M_PI / 2 - 0.2;

@@ -93,6 +93,11 @@ class ManipulationMission {
   double ee_err_rms_m() const { return n_err_ ? std::sqrt(err_sq_ / n_err_) : NAN; }
   ScenarioSession& session() { return g_.session; }
   int leave_reaims() const { return back_reaims_; }  // Leave's way back re-aimed after out-of-reach refusals
+  // Empty while the robot stayed armed; else when and how the supervisor first disarmed it while
+  // manipulating ("at 45.2 s: FS_ARM_OFF, MM_MANIPULATION: <its reason>"). A failsafe on the
+  // ground stops the motors with an end link resting on the prop, so the plane's tilt alone does
+  // not show it (door_open seeds 80, 113, 119, 127 at the door's stop).
+  const std::string& lost() const { return lost_; }
   // The ground allocation's constraints while manipulating (up to Leave; the lying down after it
   // is no manipulation).
   const GroundConstraintStats& constraints() const {
@@ -117,6 +122,7 @@ class ManipulationMission {
   size_t n_err_ = 0;
   bool manipulating_ = false;
   int back_reaims_ = 0;
+  std::string lost_;
   Eigen::Vector3d entry_W_ = Eigen::Vector3d::Zero();          // the end effector when manipulation began
   std::optional<GroundConstraintStats> constraints_at_leave_;  // set by Leave
   Eigen::Vector3d steer_goal_ = Eigen::Vector3d::Constant(NAN), steer_sent_ = Eigen::Vector3d::Zero();
@@ -138,11 +144,12 @@ struct PropLog {
 // What every prop scenario reports (scenario, completed, failure, ee_err_rms_m,
 // max_contact_force_N, max_pitch_osc_rad, min_plane_tilt_rad, stayed_standing,
 // friction_in_cone) into g's metrics; whether the robot stood (plane within 0.2 rad of vertical)
-// and the friction stayed inside the cone.
+// and the friction stayed inside the cone. A run that had not failed yet fails when the robot was
+// disarmed while manipulating (mm.lost()): `ok` and `why` say so.
 struct ManipulationOutcome {
   bool standing = false, in_cone = false;
 };
-ManipulationOutcome SetManipulationOutcome(GroundRun& g, const ManipulationMission& mm, const PropLog& prop, bool ok,
-                                           const std::string& why);
+ManipulationOutcome SetManipulationOutcome(GroundRun& g, const ManipulationMission& mm, const PropLog& prop, bool& ok,
+                                           std::string& why);
 
 }  // namespace delta::tools
