@@ -115,7 +115,7 @@ void GroundAllocatorComponent::LoadGains() {
 void GroundAllocatorComponent::Configure() {
   desc_ = std::make_unique<model::RobotDescription>(model::LoadRobotDescription(robot_()));
   kin_ = std::make_unique<model::Kinematics>(*desc_);
-  allocator_ = std::make_unique<allocation::GroundAllocator>(desc_->link_count());
+  ep_.allocator = std::make_unique<allocation::GroundAllocator>(desc_->link_count());
   if (vertical_hysteresis_() >= vertical_threshold_()) {
     throw runtime::ConfigError("ground_allocator: vertical.hysteresis_rad must be below vertical.threshold_rad");
   }
@@ -127,19 +127,19 @@ void GroundAllocatorComponent::Configure() {
 void GroundAllocatorComponent::OnParameterChanged(const std::string&) { LoadGains(); }
 
 void GroundAllocatorComponent::AdaptIntegral(bool manipulating, const Eigen::Vector3d& w_C) {
-  if (manipulating != was_manipulating_) {
+  if (manipulating != ep_.was_manipulating) {
     // Bumpless: entering MANIPULATION door_open's roll integral gain goes 0.1 -> 6, and the
     // state built over the stand-up and the roll came out 60 times over as a roll kick (4 rad/s^2)
     // that tipped seeds 13, 14 and 19 in their first turn.
-    controller_.RescaleIntegral(manipulating ? gains_ : manip_gains_, manipulating ? manip_gains_ : gains_);
-    was_manipulating_ = manipulating;
+    ep_.controller.RescaleIntegral(manipulating ? gains_ : manip_gains_, manipulating ? manip_gains_ : gains_);
+    ep_.was_manipulating = manipulating;
   }
   // A robot yawing fast the way its yaw integral pushes has lost what the integral was built
   // against (door_open: the end link slipped off the handle at the door's stop, and the push that
   // moved the door spun the robot over, seeds 1, 34, 44, 45): the integral is bled off.
   if (manipulating && spin_unwind_() > 0.0 && std::abs(w_C.z()) > spin_unwind_() &&
-      w_C.z() * controller_.IntegralAxis(2) > 0.0)
-    controller_.ScaleIntegralAxis(2, kSpinBleed);
+      w_C.z() * ep_.controller.IntegralAxis(2) > 0.0)
+    ep_.controller.ScaleIntegralAxis(2, kSpinBleed);
 }
 
 bool GroundAllocatorComponent::FlightHasTheRobot(runtime::Time now) const {
@@ -154,12 +154,8 @@ runtime::StepStatus GroundAllocatorComponent::Idle(const msg::RobotState& s) {
   // allocator starts afresh: from the attitude it lands in, without the integral, the warm start
   // or the last good command of before the flight.
   if (!idle_) {
-    controller_.Reset();
-    hold_rpy_.reset();
-    last_lambda_.resize(0);
-    outward_ = control::OutwardRange{};
-    allocator_ = std::make_unique<allocation::GroundAllocator>(desc_->link_count());
-    was_manipulating_ = false;
+    ep_ = Episode{};
+    ep_.allocator = std::make_unique<allocation::GroundAllocator>(desc_->link_count());
     idle_ = true;
   }
   msg::AllocatorDiagnostics dg{};
@@ -189,8 +185,8 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
     rate = Eigen::Map<const Eigen::Vector3d>(sp.rpy_rate_WB_radps);
     acc = Eigen::Map<const Eigen::Vector3d>(sp.rpy_acc_WB_radps2);
   } else {
-    if (!hold_rpy_) hold_rpy_ = Eigen::Map<const Eigen::Vector3d>(s.rpy_WB_rad);
-    rpy_des = *hold_rpy_;
+    if (!ep_.hold_rpy) ep_.hold_rpy = Eigen::Map<const Eigen::Vector3d>(s.rpy_WB_rad);
+    rpy_des = *ep_.hold_rpy;
   }
   // Attitude error in the commanded CoG frame (level when the baselink is on target).
   const Eigen::Matrix3d R_CB_des = model::RotationFromRpy(rpy_des.x(), rpy_des.y(), 0.0);
@@ -207,7 +203,7 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   const double dt = ctx.IntervalS(kControlPeriod);
   AdaptIntegral(manipulating, w_Cdes);
   const Eigen::Vector3d alpha_Cdes =
-      controller_.AngularAcceleration(manipulating ? manip_gains_ : gains_, R_WC_des, w_Cdes, ref, dt, true);
+      ep_.controller.AngularAcceleration(manipulating ? manip_gains_ : gains_, R_WC_des, w_Cdes, ref, dt, true);
   // Allocation in the CoG frame of the measured attitude (see allocation_frame.hpp).
   model::ComputeKinematics(*desc_, *kin_, q, phi, control::AllocationFrame(R_WB, rpy_des.z(), rpy_des.x(), rate.x()));
   const model::ContactPoint contact = model::ComputeContactPoint(*desc_, *kin_);
@@ -220,23 +216,23 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   const bool vertical = vertical_->Update(control::PlaneTilt(R_WB)) == control::VectoringState::kVertical;
   Eigen::VectorXd lower, upper;
   const bool widened = manipulating && !manipulation_outward_();
-  if (vertical) outward_.Update(widened, phi, dt, lower, upper);
+  if (vertical) ep_.outward.Update(widened, phi, dt, lower, upper);
   allocation::GroundProblem problem = allocation::MakeGroundProblem(
       *desc_, *kin_, contact, tau_des, phi, allocation::GroundWeights{w_thrust_(), w_torque_(), w_phi_()}, vertical);
   problem.vertical_lower = lower;
   problem.vertical_upper = upper;
-  if (last_lambda_.size() != n)
-    last_lambda_ = Eigen::VectorXd::Constant(n, kin_->mass_kg * desc_->gravity_mps2 / (2.0 * n));
+  if (ep_.last_lambda.size() != n)
+    ep_.last_lambda = Eigen::VectorXd::Constant(n, kin_->mass_kg * desc_->gravity_mps2 / (2.0 * n));
   const auto t0 = std::chrono::steady_clock::now();
-  allocation::AllocationResult r = allocator_->Solve(problem, last_lambda_, phi);
+  allocation::AllocationResult r = ep_.allocator->Solve(problem, ep_.last_lambda, phi);
   const double solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   const allocation::GroundCheck check = allocation::CheckGroundSolution(problem, r.lambda, r.phi);
-  if (r.ok) last_lambda_ = r.lambda;  // the warm start: the allocation, not the gated command
+  if (r.ok) ep_.last_lambda = r.lambda;  // the warm start: the allocation, not the gated command
   const unsigned in_transit = widened ? control::GateThrustInTransit(r.phi, phi, transit_sharpness_(), r.lambda) : 0u;
   msg::ActuatorCommand c;
   msg::AllocatorDiagnostics dg;
   components::ToMessages(r, delta_msg_ALLOC_GROUND, s.header.sample_stamp_ns, solve_us,
-                         StatePrefix(vertical, widened, outward_.returning(), in_transit), c, dg);
+                         StatePrefix(vertical, widened, ep_.outward.returning(), in_transit), c, dg);
   command_->Publish(c);
   for (int k = 0; k < 3; ++k) dg.target_wrench[3 + k] = tau_des[k];
   dg.residual_norm = check.moment_residual;  // against the exact model, with the implied contact force

@@ -66,17 +66,22 @@ class GroundAllocatorComponent final : public runtime::Component {
   runtime::Param<double> w_thrust_, w_torque_, w_phi_, vertical_threshold_, vertical_hysteresis_, transit_sharpness_,
       spin_unwind_;
   runtime::Param<bool> manipulation_outward_;
-  control::OutwardRange outward_;
 
   std::unique_ptr<model::RobotDescription> desc_;
   std::unique_ptr<model::Kinematics> kin_;
-  std::unique_ptr<allocation::GroundAllocator> allocator_;
   std::unique_ptr<control::VectoringStateSwitch> vertical_;
-  control::GroundAttitudeController controller_;
   control::PidGains gains_, manip_gains_;
-  std::optional<Eigen::Vector3d> hold_rpy_;
-  Eigen::VectorXd last_lambda_;
-  bool was_manipulating_ = false, idle_ = false;
+  // What one stay on the ground builds up; back on the ground after a flight it starts afresh.
+  struct Episode {
+    std::unique_ptr<allocation::GroundAllocator> allocator;  // its warm start and last good command
+    control::GroundAttitudeController controller;
+    std::optional<Eigen::Vector3d> hold_rpy;  // held without a setpoint: the first attitude
+    Eigen::VectorXd last_lambda;              // the allocation's warm start
+    control::OutwardRange outward{};
+    bool was_manipulating = false;
+  };
+  Episode ep_;
+  bool idle_ = false;
 };
 
 }  // namespace delta::ground_allocator
