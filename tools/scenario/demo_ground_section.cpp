@@ -135,8 +135,10 @@ void WriteDoorOpen(GroundReport& g) {
   const auto& m = d.metrics;
   r << "Over seed campaigns (containers) the door opens with the robot standing on 66 of seeds 1-72 and 64 of "
        "73-144 (never run before), 10 of 12 nominal; the others end in ground allocation failures after gimbal "
-       "turn-overs while pushing, lean past the 0.2 rad bound, or end in a ground failsafe at the door's stop "
-       "(README, Manipulation).\n\n";
+       "turn-overs while pushing, lean past the 0.2 rad bound, or end in a ground failsafe at the door's stop; "
+       "the bar dragging along the link as the robot turns is what the push fights, so the figure depends on the "
+       "handle's friction against the robot, which the paper does not give (128 of 144 at 0.3 instead of "
+       "MuJoCo's 1; README, Manipulation).\n\n";
   Table(r, {{"door travel [m]", N(m.Number("door_travel_m")), ">= 0.5 (its stop)"},
             {"pushing until open [s]", N(m.Number("push_time_s")), "-"},
             {"largest force on the handle [N]", N(m.Number("max_contact_force_N")), "7 to move"},
