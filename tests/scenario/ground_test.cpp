@@ -187,6 +187,10 @@ TEST(DoorOpenScenario, TheDoorSlidesOpenWhileTheRobotStaysStanding) {
   EXPECT_TRUE(m.Flag("door_open")) << m.text();
   EXPECT_GE(m.Number("door_travel_m"), 0.49) << m.text();
   EXPECT_GT(m.Number("max_contact_force_N"), 7.0) << "the robot pushed past the door's friction\n" << m.text();
+  // The push is the whole robot's yaw (the paper's figure: about 5 rad/s^2 commanded about z).
+  EXPECT_GT(m.Number("push_yaw_alpha_p50_radps2"), 1.0) << m.text();
+  EXPECT_GE(m.Number("push_yaw_alpha_max_radps2"), m.Number("push_yaw_alpha_p50_radps2")) << m.text();
+  EXPECT_TRUE(m.Flag("push_plotted")) << "door_push.png (the paper's door panels)\n" << m.text();
   EXPECT_TRUE(m.Flag("stayed_standing")) << m.text();
   EXPECT_GT(m.Number("min_plane_tilt_rad"), M_PI / 2 - 0.2) << m.text();
   EXPECT_TRUE(m.Flag("friction_in_cone")) << m.text();

@@ -2,7 +2,10 @@
 """Plots of a scenario run (DIR/<name>.csv), laid out like the paper's figures. A recorder CSV gives
 the trajectory against its reference (none on the ground), position and attitude errors, thrusts,
 vectoring and joint angles, and power (DIR/<name>.png); a stand-up CSV (target and measured
-baselink roll) gives the stand-up tracking plot (DIR/<name>_profile.png).
+baselink roll) gives the stand-up tracking plot (DIR/<name>_profile.png); a door push CSV (the door_open
+scenario's door_push.csv) gives the panels of the paper's door figure that the recorder's plot has
+not: the end effector and the handle in the xy plane, the heading, the commanded yaw angular
+acceleration, the handle's force and the door's travel (DIR/<name>.png).
 Usage: plot_scenario.py DIR NAME"""
 import csv
 import sys
@@ -31,12 +34,53 @@ def stand_up(out, name, rows):
     fig.savefig(f"{out}/{name}_profile.png", dpi=90)
 
 
+def door_push(out, name, rows):
+    t = column(rows, "t_s")
+    pushing = [r["pushing"] == "1" for r in rows]
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8))
+    ax = axes[0][0]
+    ax.plot(column(rows, "ee_x_m"), column(rows, "ee_y_m"), label="end effector")
+    ax.plot(column(rows, "handle_x_m"), column(rows, "handle_y_m"), "--", label="handle")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend()
+    ax.set_title("xy plane of the world")
+    ax = axes[0][1]
+    ax.plot(t, column(rows, "heading_rad"))
+    ax.set_ylabel("heading (yaw of the links' plane) [rad]")
+    ax = axes[1][0]
+    ax.plot(t, column(rows, "yaw_alpha_cmd_radps2"), label="commanded yaw acceleration [rad/s^2]")
+    ax.plot(t, column(rows, "yaw_torque_cmd_Nm"), label="commanded yaw torque [N m]")
+    ax.axhline(0, color="k", linewidth=0.5)
+    ax.set_xlabel("t since the entry turn [s]")
+    ax.legend()
+    ax = axes[1][1]
+    ax.plot(t, column(rows, "handle_force_N"), label="handle force [N]")
+    ax.axhline(7.0, color="k", linestyle=":", label="door friction 7 N")
+    ax.set_xlabel("t since the entry turn [s]")
+    ax.legend(loc="upper left")
+    travel = ax.twinx()
+    travel.plot(t, column(rows, "door_travel_m"), color="C3", label="door travel [m]")
+    travel.set_ylabel("door travel [m]")
+    travel.legend(loc="lower right")
+    ends = [t[i] for i in range(len(t)) if pushing[i]]
+    if ends:
+        for a in (axes[0][1], axes[1][0], axes[1][1]):
+            a.axvspan(ends[0], ends[-1], color="0.9", zorder=0)
+    fig.suptitle(f"{name} (shaded: the push)")
+    fig.tight_layout()
+    fig.savefig(f"{out}/{name}.png", dpi=90)
+
+
 def main(out, name):
     rows = list(csv.DictReader(open(f"{out}/{name}.csv")))
     if not rows:
         raise SystemExit(f"{out}/{name}.csv: no samples")
     if "target_roll_rad" in rows[0]:
         return stand_up(out, name, rows)
+    if "handle_force_N" in rows[0]:
+        return door_push(out, name, rows)
     t = column(rows, "t_s")
     fig, axes = plt.subplots(3, 2, figsize=(11, 10))
     ax = axes[0][0]

@@ -11,6 +11,7 @@ add_library(delta_scenario STATIC
   demo_recording.cpp
   disturbance_scenario.cpp
   door_open_scenario.cpp
+  door_push_log.cpp
   drill_matrix.cpp
   drill_scenario.cpp
   envelope_monitor.cpp

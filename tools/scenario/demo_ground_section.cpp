@@ -142,12 +142,15 @@ void WriteDoorOpen(GroundReport& g) {
   Table(r, {{"door travel [m]", N(m.Number("door_travel_m")), ">= 0.5 (its stop)"},
             {"pushing until open [s]", N(m.Number("push_time_s")), "-"},
             {"largest force on the handle [N]", N(m.Number("max_contact_force_N")), "7 to move"},
+            {"commanded yaw acceleration while pushing, median / peak [rad/s^2]",
+             N(m.Number("push_yaw_alpha_p50_radps2")) + " / " + N(m.Number("push_yaw_alpha_max_radps2")),
+             "about 5 (the paper's)"},
             {"links' plane tilt, least [rad]", N(m.Number("min_plane_tilt_rad")), ">= 1.37 (standing)"},
             {"pitch oscillation [rad]", N(m.Number("max_pitch_osc_rad")), "-"},
             {"friction ratio while manipulating / mu",
              N(m.Number("manipulation_friction_ratio")) + " / " + N(m.Number("friction_mu")), "<= 1"}});
   report::Timing(r, m);
-  r << "![door_open](door_open/door_open.png)\n\n";
+  r << "![door_open](door_open/door_open.png)\n\n![door_push](door_open/door_push.png)\n\n";
 }
 
 void WriteJoystickReach(GroundReport& g) {

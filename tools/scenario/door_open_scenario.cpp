@@ -12,6 +12,8 @@
 
 #include <Eigen/Geometry>
 
+#include "scenario/door_push_log.hpp"
+#include "scenario/flight_mission.hpp"
 #include "scenario/manipulation_mission.hpp"
 #include "scenario/scenario_result.hpp"
 #include "tool_paths.hpp"
@@ -30,10 +32,11 @@ constexpr double kAfterOpenS = 4.0;  // watched after the door is open, the stic
 Eigen::Vector3d V3(const double* v) { return {v[0], v[1], v[2]}; }
 
 // The door run's metrics and summary; passed when open, standing and inside the cone.
-void DoorMetrics(GroundRun& g, const ManipulationMission& mm, const PropLog& door, bool& ok, std::string& why,
-                 double push_s) {
+void DoorMetrics(GroundRun& g, const ManipulationMission& mm, const PropLog& door, const DoorPushLog& push, bool& ok,
+                 std::string& why, double push_s) {
   auto& m = g.result.metrics;
   const ManipulationOutcome outcome = SetManipulationOutcome(g, mm, door, ok, why);
+  push.SetMetrics(m);
   m.Set("door_travel_m", door.max_travel_m);
   m.Set("door_open", !std::isnan(door.first_active_s));
   m.Set("time_to_complete_s", door.first_active_s);
@@ -42,9 +45,10 @@ void DoorMetrics(GroundRun& g, const ManipulationMission& mm, const PropLog& doo
   const auto& gc = g.recorder.ground_constraints();
   char line[320];
   std::snprintf(line, sizeof line,
-                "door_open: %s; open %.2f m after %.1f s of pushing, handle force <= %.1f N, pitch oscillation <= "
-                "%.3f rad, friction ratio <= %.2f (mu %.2f)",
-                ok ? "completed" : "not completed", door.max_travel_m, push_s, door.max_force_N, mm.max_pitch_osc_rad(),
+                "door_open: %s; open %.2f m after %.1f s of pushing, handle force <= %.1f N, yaw acceleration %.1f "
+                "rad/s^2 (median; <= %.1f), pitch oscillation <= %.3f rad, friction ratio <= %.2f (mu %.2f)",
+                ok ? "completed" : "not completed", door.max_travel_m, push_s, door.max_force_N,
+                m.Number("push_yaw_alpha_p50_radps2"), m.Number("push_yaw_alpha_max_radps2"), mm.max_pitch_osc_rad(),
                 gc.max_friction_ratio, gc.friction_mu);
   g.result.summary = line;
 }
@@ -62,6 +66,7 @@ ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out
   ManipulationMission mm(g);
   ScenarioSession& s = g.session;
   PropLog door{"door"};
+  DoorPushLog push_log(g.out + "/door_push.csv");
   std::string why;
   const msg::PropSample* d = mm.EnterAt("door", &why);
   bool ok = d != nullptr;
@@ -77,6 +82,11 @@ ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out
       door.Add(s.TakePropSamples(), t0);
       return true;
     };
+    auto log = [&](bool pushing) {
+      if (const msg::PropSample* now = FindProp(s.props(), "door"))
+        push_log.Add(s.Since() - t0, mm.EndEffectorW(), StandingYaw(s.robot_state()),
+                     g.recorder.last_ground_diagnostics(), *now, pushing);
+    };
     ok = mm.TurnTo(std::atan2(to.y(), to.x()), 10.0, &why) && mm.MoveTo(beside, 0.015, 1.0, 30.0, &why, pump);
     if (ok) {
       t_push = s.Since() - t0;
@@ -84,6 +94,7 @@ ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out
       mm.Run(kPushTimeoutS, [&](double t) {
         pump(t);
         const msg::PropSample* now = FindProp(s.props(), "door");
+        log(!(now && now->active));
         if (now && now->active) return false;
         const auto& st = s.robot_state();
         const Eigen::Vector3d c(st.p_WContact_m[0], st.p_WContact_m[1], 0.0), ee = mm.EndEffectorW();
@@ -109,7 +120,11 @@ ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out
       t_open = door.first_active_s;
       // Let go and watch the robot after the breakaway: standing is judged over this too, and a
       // failsafe in it fails the run (ManipulationMission::lost).
-      if (!std::isnan(t_open)) mm.Run(kAfterOpenS, pump);
+      if (!std::isnan(t_open))
+        mm.Run(kAfterOpenS, [&](double t) {
+          log(false);
+          return pump(t);
+        });
       if (std::isnan(t_open))
         ok = false, why = "door not open within " + std::to_string(kPushTimeoutS).substr(0, 4) + " s (moved " +
                           std::to_string(door.max_travel_m).substr(0, 5) + " m, " +
@@ -118,7 +133,9 @@ ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out
     }
   }
   g.recorder.Record(false);
-  DoorMetrics(g, mm, door, ok, why, t_open - t_push);
+  DoorMetrics(g, mm, door, push_log, ok, why, t_open - t_push);
+  push_log.Flush();
+  g.result.metrics.Set("push_plotted", PlotScenario(g.out, "door_push"));
   g.Finish();
   g.result.failure = g.result.passed ? std::string() : (why.empty() ? "tilt or friction out of bounds" : why);
   return g.result;

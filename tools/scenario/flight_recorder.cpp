@@ -51,6 +51,7 @@ void FlightRecorder::TakeDiagnostics(const std::vector<msg::AllocatorDiagnostics
     solve_us_.Add(d.solve_time_us);
     ++allocations_;
     if (d.allocator == delta_msg_ALLOC_GROUND) {
+      last_ground_ = d;
       ground_.samples++;
       ground_.max_friction_ratio = std::max(ground_.max_friction_ratio, d.friction_ratio);
       ground_.friction_mu = d.friction_mu;

@@ -73,6 +73,8 @@ class FlightRecorder {
   const IdleSolveStats& ground_in_flight() const { return ground_in_flight_; }
   const EnvelopeStats& envelope() const { return envelope_.stats(); }
   const msg::ActuatorCommand& last_command() const { return last_cmd_; }  // the board's latest
+  // The ground allocator's latest diagnostics while it drove the board (zeros before).
+  const msg::AllocatorDiagnostics& last_ground_diagnostics() const { return last_ground_; }
 
  private:
   // The allocators' diagnostics: solve times and fallbacks of the one driving the board.
@@ -95,6 +97,7 @@ class FlightRecorder {
   bool have_cmd_ = false;
   std::vector<HandOver> handovers_;
   GroundConstraintStats ground_;
+  msg::AllocatorDiagnostics last_ground_{};
   IdleSolveStats ground_in_flight_;
   runtime::SampleWindow solve_us_{1 << 16};
 };

@@ -234,7 +234,10 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   components::ToMessages(r, delta_msg_ALLOC_GROUND, s.header.sample_stamp_ns, solve_us,
                          StatePrefix(vertical, widened, ep_.outward.returning(), in_transit), c, dg);
   command_->Publish(c);
-  for (int k = 0; k < 3; ++k) dg.target_wrench[3 + k] = tau_des[k];
+  for (int k = 0; k < 3; ++k) {
+    dg.target_wrench[3 + k] = tau_des[k];
+    dg.target_alpha_C[k] = alpha_Cdes[k];
+  }
   dg.residual_norm = check.moment_residual;  // against the exact model, with the implied contact force
   dg.friction_ratio = check.friction_ratio;
   dg.friction_mu = problem.mu;

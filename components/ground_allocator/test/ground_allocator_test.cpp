@@ -1,3 +1,5 @@
+#include <array>
+
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
@@ -128,6 +130,31 @@ TEST_F(GroundAllocatorTest, EveryAcceptedOutputRespectsFrictionAndLiftOffOverASw
   }
   EXPECT_GE(accepted, total * 8 / 10) << accepted << " of " << total << " attitudes allocated";
   std::printf("%d of %d attitudes allocated\n", accepted, total);
+}
+
+// The diagnostics carry the angular acceleration the attitude controller asked for (the paper's
+// door figure plots its yaw component), the one the reported torque was made from: standing on
+// the roll target at rest with the yaw target 0.2 rad to either side, it turns towards the
+// target, the torque follows it with one positive inertia, and the roll and pitch stay at rest.
+TEST_F(GroundAllocatorTest, TheDiagnosticsCarryTheCommandedAngularAcceleration) {
+  std::array<double, 2> alpha_z{}, ratio{};
+  for (int side = 0; side < 2; ++side) {
+    msg::PoseSetpoint sp{};
+    sp.baselink_rpy_valid = true;
+    sp.rpy_WB_rad[0] = M_PI / 2;
+    sp.rpy_WB_rad[2] = side == 0 ? 0.2 : -0.2;
+    setpoint_.Write(sp);
+    const Tick t = Run(Standing(M_PI / 2, 0.0, Eigen::Vector3d::Constant(M_PI / 2)), M_PI / 2, true, 10 + 10 * side);
+    alpha_z[side] = t.diag.target_alpha_C[2];
+    ratio[side] = t.diag.target_wrench[5] / t.diag.target_alpha_C[2];
+    EXPECT_NEAR(t.diag.target_alpha_C[0], 0.0, 1e-6);
+    EXPECT_NEAR(t.diag.target_alpha_C[1], 0.0, 1e-6);
+  }
+  EXPECT_GT(alpha_z[0], 0.1) << "towards the yaw target";
+  // (Less the first tick's integral, which the second unwinds.)
+  EXPECT_NEAR(alpha_z[1], -alpha_z[0], 0.05 * alpha_z[0]) << "the same error the other way";
+  EXPECT_GT(ratio[0], 0.0) << "the torque turns the same way";
+  EXPECT_NEAR(ratio[1], ratio[0], 1e-6 * ratio[0]) << "one inertia for both";
 }
 
 TEST_F(GroundAllocatorTest, InvalidStateGivesTheSafeZeroThrustCommand) {
