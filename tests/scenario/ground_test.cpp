@@ -191,6 +191,10 @@ TEST(DoorOpenScenario, TheDoorSlidesOpenWhileTheRobotStaysStanding) {
   EXPECT_GT(m.Number("push_yaw_alpha_p50_radps2"), 1.0) << m.text();
   EXPECT_GE(m.Number("push_yaw_alpha_max_radps2"), m.Number("push_yaw_alpha_p50_radps2")) << m.text();
   EXPECT_TRUE(m.Flag("push_plotted")) << "door_push.png (the paper's door panels)\n" << m.text();
+  // The paper's estimate of the handle's force from the thrusts follows the twin's contact force
+  // (seed 2: 0.42 N RMS over a push that ramps to 9 N).
+  EXPECT_GT(m.Number("push_force_est_p50_N"), 1.0) << m.text();
+  EXPECT_LT(m.Number("push_force_est_err_rms_N"), 1.5) << m.text();
   EXPECT_TRUE(m.Flag("stayed_standing")) << m.text();
   EXPECT_GT(m.Number("min_plane_tilt_rad"), M_PI / 2 - 0.2) << m.text();
   EXPECT_TRUE(m.Flag("friction_in_cone")) << m.text();

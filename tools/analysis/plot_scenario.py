@@ -56,7 +56,8 @@ def door_push(out, name, rows):
     ax.set_xlabel("t since the entry turn [s]")
     ax.legend()
     ax = axes[1][1]
-    ax.plot(t, column(rows, "handle_force_N"), label="handle force [N]")
+    ax.plot(t, column(rows, "handle_force_N"), label="handle force, the twin's [N]")
+    ax.plot(t, column(rows, "force_est_N"), label="estimated from the thrusts [N]")
     ax.axhline(7.0, color="k", linestyle=":", label="door friction 7 N")
     ax.set_xlabel("t since the entry turn [s]")
     ax.legend(loc="upper left")

@@ -142,6 +142,8 @@ void WriteDoorOpen(GroundReport& g) {
   Table(r, {{"door travel [m]", N(m.Number("door_travel_m")), ">= 0.5 (its stop)"},
             {"pushing until open [s]", N(m.Number("push_time_s")), "-"},
             {"largest force on the handle [N]", N(m.Number("max_contact_force_N")), "7 to move"},
+            {"handle force estimated from the thrusts (the paper's), median / RMS error against the twin's [N]",
+             N(m.Number("push_force_est_p50_N")) + " / " + N(m.Number("push_force_est_err_rms_N")), "-"},
             {"commanded yaw acceleration while pushing, median / peak [rad/s^2]",
              N(m.Number("push_yaw_alpha_p50_radps2")) + " / " + N(m.Number("push_yaw_alpha_max_radps2")),
              "about 5 (the paper's)"},

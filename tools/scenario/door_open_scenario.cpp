@@ -85,7 +85,7 @@ ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out
     auto log = [&](bool pushing) {
       if (const msg::PropSample* now = FindProp(s.props(), "door"))
         push_log.Add(s.Since() - t0, mm.EndEffectorW(), StandingYaw(s.robot_state()),
-                     g.recorder.last_ground_diagnostics(), *now, pushing);
+                     g.recorder.last_ground_diagnostics(), mm.ExertedForceW(), *now, pushing);
     };
     ok = mm.TurnTo(std::atan2(to.y(), to.x()), 10.0, &why) && mm.MoveTo(beside, 0.015, 1.0, 30.0, &why, pump);
     if (ok) {

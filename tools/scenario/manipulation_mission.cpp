@@ -6,6 +6,8 @@
 
 #include <Eigen/Geometry>
 
+#include "delta/model/contact.hpp"
+#include "delta/model/exerted_force.hpp"
 #include "scenario/flight_mission.hpp"
 #include "tool_paths.hpp"
 
@@ -149,6 +151,25 @@ Eigen::Vector3d ManipulationMission::EndEffectorW() {
   const Eigen::Vector3d p_L(ee_point_L_.x(), ee_point_L_.y(), 0.0);
   return Eigen::Vector3d(st.p_WC_m[0], st.p_WC_m[1], st.p_WC_m[2]) +
          Attitude(st) * (kin_.X_BL[static_cast<size_t>(ee_)] * p_L - kin_.p_BCo_B);
+}
+
+Eigen::Vector3d ManipulationMission::ExertedForceW() {
+  const msg::RobotState& st = g_.session.robot_state();
+  const msg::ActuatorCommand& c = g_.recorder.last_command();
+  const int n = desc_.link_count();
+  if (!c.armed || c.rotor_count != n) return Eigen::Vector3d::Constant(NAN);
+  Eigen::VectorXd q(desc_.joint_count()), phi(n), thrust(n);
+  for (int j = 0; j < desc_.joint_count(); ++j) q[j] = st.joint_angle_rad[j];
+  for (int i = 0; i < n; ++i) phi[i] = st.gimbal_angle_rad[i], thrust[i] = c.thrust_N[i];
+  // {C} with world axes: gravity straight down, the force in the world's axes.
+  model::ComputeKinematics(desc_, kin_, q, phi, Attitude(st));
+  const model::ContactPoint contact = model::ComputeContactPoint(desc_, kin_);
+  if (!contact.valid) return Eigen::Vector3d::Constant(NAN);
+  const auto e = static_cast<size_t>(ee_);
+  const Eigen::Vector3d p_ee = kin_.R_CL[e] * Eigen::Vector3d(ee_point_L_.x(), ee_point_L_.y(), 0.0) + kin_.p_CL_C[e];
+  return model::EstimateExertedForce(kin_, model::MakeRotorGeometry(desc_, kin_, contact.p_C), thrust, phi, contact.p_C,
+                                     p_ee, Eigen::Vector3d(0.0, 0.0, -desc_.gravity_mps2))
+      .force_C;
 }
 
 void ManipulationMission::Observe(double t) {

@@ -58,6 +58,10 @@ class ManipulationMission {
   bool Leave(std::string* why, const std::function<bool(double)>& each = {}, double up_m = 0.01);
   // Where the end effector is in the world now.
   Eigen::Vector3d EndEffectorW();
+  // The force the end effector exerts on the world now (N, world axes), estimated as the paper's
+  // door figure does, from the board's thrust command and the measured shape and attitude
+  // (model::EstimateExertedForce); NaN before an armed command.
+  Eigen::Vector3d ExertedForceW();
   // Turns the robot with the yaw stick (dead-man held, the end effector held) until its heading
   // is `yaw` (measured, within 3 mrad) or `timeout_s`; false with the reason.
   bool TurnTo(double yaw, double timeout_s, std::string* why);
