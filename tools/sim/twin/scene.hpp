@@ -35,7 +35,7 @@ struct PropSpec {
   // Sliding friction of the handle bar against the robot, which MuJoCo takes over the robot
   // frames' (their ground friction) by the bar's higher geom priority. The paper does not give
   // it; 1 is MuJoCo's default, the bar the door's push was tuned on. The push depends on it
-  // (door_open over seeds 1-144: 130 pass at 1, 128 at 0.3, README).
+  // (README, Manipulation, has the campaigns).
   double handle_friction = 1.0;
   double opens_sign = 1.0;  // +1: towards +y of F (left), -1: right
   // Box: a free body of `box_size_m` (x along F's x) centred on F's origin, with sponge on its
