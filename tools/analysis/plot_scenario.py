@@ -20,6 +20,15 @@ def column(rows, key):
     return [float(r[key]) for r in rows]
 
 
+def world_xy(ax, title):
+    """A path panel in the world's xy plane, to scale."""
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend()
+    ax.set_title(title)
+
+
 def stand_up(out, name, rows):
     t = column(rows, "t_s")
     fig, ax = plt.subplots(figsize=(7, 4))
@@ -41,11 +50,7 @@ def door_push(out, name, rows):
     ax = axes[0][0]
     ax.plot(column(rows, "ee_x_m"), column(rows, "ee_y_m"), label="end effector")
     ax.plot(column(rows, "handle_x_m"), column(rows, "handle_y_m"), "--", label="handle")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.legend()
-    ax.set_title("xy plane of the world")
+    world_xy(ax, "xy plane of the world")
     ax = axes[0][1]
     ax.plot(t, column(rows, "heading_rad"))
     ax.set_ylabel("heading (yaw of the links' plane) [rad]")
@@ -88,11 +93,7 @@ def main(out, name):
     if any(float(r["ref_x"]) or float(r["ref_y"]) for r in rows):
         ax.plot(column(rows, "ref_x"), column(rows, "ref_y"), "--", label="reference")
     ax.plot(column(rows, "x_m"), column(rows, "y_m"), label="CoG (estimate)")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.legend()
-    ax.set_title("trajectory")
+    world_xy(ax, "trajectory")
     ax = axes[0][1]
     for k in "xyz":
         ax.plot(t, column(rows, f"err_{k}"), label=f"e_{k}")
