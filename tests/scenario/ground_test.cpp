@@ -200,6 +200,29 @@ TEST(DoorOpenScenario, TheDoorSlidesOpenWhileTheRobotStaysStanding) {
   EXPECT_TRUE(m.Flag("friction_in_cone")) << m.text();
 }
 
+// Lockstep: the same seed gives the same door run, metric for metric and sample for sample (the
+// push's log too), with the stack in its own processes and inside the simulator's.
+TEST(DoorOpenScenario, SameSeedGivesIdenticalMetricsAndPushInEitherDeployment) {
+  SeededRun runs[2];
+  std::string push[2];
+  for (int run = 0; run < 2; ++run) {
+    const std::string out = TempPath("door_open_seed_" + std::to_string(run));
+    std::vector<std::string> args = {"scenario", "run", "door-open", "--seed", "2", "--out", out};
+    if (run == 1) args.push_back("--container");
+    auto [rc, log] = RunCli(args, 300s);
+    ASSERT_EQ(rc, 0) << log;
+    runs[run] = ReadSeededRun(out, "door_open.csv");
+    push[run] = ReadSeededRun(out, "door_push.csv").csv;
+  }
+  EXPECT_EQ(runs[0].simulated_metrics.value("seed", -1), 2) << runs[0].simulated_metrics.dump(2);
+  EXPECT_EQ(runs[0].simulated_metrics, runs[1].simulated_metrics)
+      << nlohmann::json::diff(runs[0].simulated_metrics, runs[1].simulated_metrics).dump(2);
+  EXPECT_GT(runs[0].csv.size(), 10000u);
+  EXPECT_TRUE(runs[0].csv == runs[1].csv) << "the recorder's samples differ";
+  EXPECT_GT(push[0].size(), 10000u);
+  EXPECT_TRUE(push[0] == push[1]) << "the push's logs differ";
+}
+
 // Seed 80: the door reaches its stop, and then, in the 4 s the run watches after it, the ground
 // allocation fails at the stop and the supervisor's failsafe stops the motors; the end link rests
 // on the handle, so the plane's tilt stays within its bound. The run must fail and say so (it was

@@ -157,7 +157,7 @@ Eigen::Vector3d ManipulationMission::ExertedForceW() {
   const msg::RobotState& st = g_.session.robot_state();
   const msg::ActuatorCommand& c = g_.recorder.last_command();
   const int n = desc_.link_count();
-  if (!c.armed || c.rotor_count != n) return Eigen::Vector3d::Constant(NAN);
+  if (ee_ < 0 || !c.armed || c.rotor_count != n) return Eigen::Vector3d::Constant(NAN);
   Eigen::VectorXd q(desc_.joint_count()), phi(n), thrust(n);
   for (int j = 0; j < desc_.joint_count(); ++j) q[j] = st.joint_angle_rad[j];
   for (int i = 0; i < n; ++i) phi[i] = st.gimbal_angle_rad[i], thrust[i] = c.thrust_N[i];

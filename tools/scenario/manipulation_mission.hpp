@@ -60,7 +60,7 @@ class ManipulationMission {
   Eigen::Vector3d EndEffectorW();
   // The force the end effector exerts on the world now (N, world axes), estimated as the paper's
   // door figure does, from the board's thrust command and the measured shape and attitude
-  // (model::EstimateExertedForce); NaN before an armed command.
+  // (model::EstimateExertedForce); NaN before an armed command or outside manipulation.
   Eigen::Vector3d ExertedForceW();
   // Turns the robot with the yaw stick (dead-man held, the end effector held) until its heading
   // is `yaw` (measured, within 3 mrad) or `timeout_s`; false with the reason.
