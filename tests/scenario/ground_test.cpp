@@ -7,12 +7,25 @@
 
 #include "../component/host_fixture.hpp"
 #include "metrics_file.hpp"
+#include "seeded_runs.hpp"
 
 namespace delta::testing {
 namespace {
 
 using namespace std::chrono_literals;
 using ::testing::HasSubstr;
+
+// Runs `scenario` with `seed` twice, the second time with the stack inside the simulator's process
+// (its container bringup); `out` gets the two run folders.
+void RunInBothDeployments(const std::string& scenario, int seed, std::chrono::seconds timeout, std::string (&out)[2]) {
+  for (int run = 0; run < 2; ++run) {
+    out[run] = TempPath(scenario + "_seed_" + std::to_string(run));
+    std::vector<std::string> args = {"scenario", "run", scenario, "--seed", std::to_string(seed), "--out", out[run]};
+    if (run == 1) args.push_back("--container");
+    auto [rc, log] = RunCli(args, timeout);
+    ASSERT_EQ(rc, 0) << log;
+  }
+}
 
 // Lying flat, `stand`: the robot reaches the vertical with both profiles, and the minimum-jerk
 // profile is followed more closely than the linear one (the paper: ~1 s against up to 3 s).
@@ -61,20 +74,10 @@ TEST(RollStraightScenario, RollsAtAQuarterMetrePerSecondWithinTheRollErrorOfTheP
 // Lockstep: the same seed gives the same ground run, metric for metric and sample for sample, also
 // with the stack inside the simulator's process (bringup/sim_ground_container.yaml) the second time.
 TEST(StandUpScenario, SameSeedGivesIdenticalMetricsAndProfileInEitherDeployment) {
-  SeededRun runs[2];
-  for (int run = 0; run < 2; ++run) {
-    const std::string out = TempPath("stand_up_seed_" + std::to_string(run));
-    std::vector<std::string> args = {"scenario", "run", "stand_up", "--seed", "5", "--out", out};
-    if (run == 1) args.push_back("--container");
-    auto [rc, log] = RunCli(args, 120s);
-    ASSERT_EQ(rc, 0) << log;
-    runs[run] = ReadSeededRun(out, "stand_up.csv");
-  }
-  EXPECT_EQ(runs[0].simulated_metrics.value("seed", -1), 5) << runs[0].simulated_metrics.dump(2);
-  EXPECT_EQ(runs[0].simulated_metrics, runs[1].simulated_metrics)
-      << nlohmann::json::diff(runs[0].simulated_metrics, runs[1].simulated_metrics).dump(2);
-  EXPECT_GT(runs[0].csv.size(), 10000u);
-  EXPECT_TRUE(runs[0].csv == runs[1].csv) << "the stand-up profiles differ";
+  std::string out[2];
+  ASSERT_NO_FATAL_FAILURE(RunInBothDeployments("stand_up", 5, 120s, out));
+  ExpectIdenticalRuns(ReadSeededRun(out[0], "stand_up.csv"), ReadSeededRun(out[1], "stand_up.csv"), 5,
+                      "the stand-up profiles");
 }
 
 // Steering by yaw rate on a CCW circle of 0.75 m: the paper's path error stays within 0.2 m.
@@ -203,24 +206,12 @@ TEST(DoorOpenScenario, TheDoorSlidesOpenWhileTheRobotStaysStanding) {
 // Lockstep: the same seed gives the same door run, metric for metric and sample for sample (the
 // push's log too), with the stack in its own processes and inside the simulator's.
 TEST(DoorOpenScenario, SameSeedGivesIdenticalMetricsAndPushInEitherDeployment) {
-  SeededRun runs[2];
-  std::string push[2];
-  for (int run = 0; run < 2; ++run) {
-    const std::string out = TempPath("door_open_seed_" + std::to_string(run));
-    std::vector<std::string> args = {"scenario", "run", "door-open", "--seed", "2", "--out", out};
-    if (run == 1) args.push_back("--container");
-    auto [rc, log] = RunCli(args, 300s);
-    ASSERT_EQ(rc, 0) << log;
-    runs[run] = ReadSeededRun(out, "door_open.csv");
-    push[run] = ReadSeededRun(out, "door_push.csv").csv;
-  }
-  EXPECT_EQ(runs[0].simulated_metrics.value("seed", -1), 2) << runs[0].simulated_metrics.dump(2);
-  EXPECT_EQ(runs[0].simulated_metrics, runs[1].simulated_metrics)
-      << nlohmann::json::diff(runs[0].simulated_metrics, runs[1].simulated_metrics).dump(2);
-  EXPECT_GT(runs[0].csv.size(), 10000u);
-  EXPECT_TRUE(runs[0].csv == runs[1].csv) << "the recorder's samples differ";
-  EXPECT_GT(push[0].size(), 10000u);
-  EXPECT_TRUE(push[0] == push[1]) << "the push's logs differ";
+  std::string out[2];
+  ASSERT_NO_FATAL_FAILURE(RunInBothDeployments("door-open", 2, 300s, out));
+  ExpectIdenticalRuns(ReadSeededRun(out[0], "door_open.csv"), ReadSeededRun(out[1], "door_open.csv"), 2,
+                      "the recorder's samples");
+  ExpectIdenticalRuns(ReadSeededRun(out[0], "door_push.csv"), ReadSeededRun(out[1], "door_push.csv"), 2,
+                      "the push's logs");
 }
 
 // Seed 80: the door reaches its stop, and then, in the 4 s the run watches after it, the ground

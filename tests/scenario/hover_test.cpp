@@ -14,6 +14,7 @@
 #include "metrics_file.hpp"
 #include "private_bringup.hpp"
 #include "scenario/scenario_result.hpp"
+#include "seeded_runs.hpp"
 
 namespace delta::testing {
 namespace {
@@ -138,12 +139,8 @@ TEST(LockstepScenario, SameSeedGivesIdenticalMetricsAndTrajectoryInEitherDeploym
     ASSERT_TRUE(r.passed) << r.failure;
     runs[run] = ReadSeededRun(out, "hover.csv");
   }
-  EXPECT_EQ(runs[0].simulated_metrics.value("seed", -1), 7) << runs[0].simulated_metrics.dump(2);
   EXPECT_EQ(runs[0].simulated_metrics.value("landed", false), true) << runs[0].simulated_metrics.dump(2);
-  EXPECT_EQ(runs[0].simulated_metrics, runs[1].simulated_metrics)
-      << nlohmann::json::diff(runs[0].simulated_metrics, runs[1].simulated_metrics).dump(2);
-  EXPECT_GT(runs[0].csv.size(), 10000u);
-  EXPECT_TRUE(runs[0].csv == runs[1].csv) << "trajectories differ";
+  ExpectIdenticalRuns(runs[0], runs[1], 7, "the trajectories");
 }
 
 // A dead component in flight: kill -9 one process of the stack while hovering. The supervisor
