@@ -280,6 +280,10 @@ TEST(JoystickDoorScenario, ARecordedStreamOpensTheDoor) {
   EXPECT_TRUE(m.Flag("door_open")) << m.text() << log;
   EXPECT_GE(m.Number("door_travel_m"), 0.5) << m.text();
   EXPECT_TRUE(m.Flag("stayed_standing")) << m.text();
+  // The push logged as door_open logs it: the whole robot's yaw pushed the handle.
+  EXPECT_TRUE(m.Flag("push_plotted")) << m.text();
+  EXPECT_GT(m.Number("push_yaw_alpha_p50_radps2"), 1.0) << m.text();
+  EXPECT_GT(m.Number("push_force_est_p50_N"), 1.0) << m.text();
   EXPECT_EQ(rc, 0) << log;
 }
 

@@ -31,6 +31,14 @@ constexpr double kAfterOpenS = 4.0;  // watched after the door is open, the stic
 
 Eigen::Vector3d V3(const double* v) { return {v[0], v[1], v[2]}; }
 
+// Why a push that ran out of time failed: how far the door came, and the supervisor's last word.
+std::string DoorNotOpen(const PropLog& door, const msg::ModeState& mode) {
+  char b[96];
+  std::snprintf(b, sizeof b, "door not open within %.0f s (moved %.3f m, %.1f N at most; ", kPushTimeoutS,
+                door.max_travel_m, door.max_force_N);
+  return b + std::string(mode.last_transition_reason) + ")";
+}
+
 // The door run's metrics and summary; passed when open, standing and inside the cone.
 void DoorMetrics(GroundRun& g, const ManipulationMission& mm, const PropLog& door, const DoorPushLog& push, bool& ok,
                  std::string& why, double push_s) {
@@ -82,10 +90,10 @@ ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out
       door.Add(s.TakePropSamples(), t0);
       return true;
     };
-    auto log = [&](bool pushing) {
+    auto log = [&](bool pushing, const Eigen::Vector3d& ee) {
       if (const msg::PropSample* now = FindProp(s.props(), "door"))
-        push_log.Add(s.Since() - t0, mm.EndEffectorW(), StandingYaw(s.robot_state()),
-                     g.recorder.last_ground_diagnostics(), mm.ExertedForceW(), *now, pushing);
+        push_log.Add(s.Since() - t0, ee, StandingYaw(s.robot_state()), g.recorder.last_ground_diagnostics(),
+                     mm.ExertedForceW(), *now, pushing);
     };
     ok = mm.TurnTo(std::atan2(to.y(), to.x()), 10.0, &why) && mm.MoveTo(beside, 0.015, 1.0, 30.0, &why, pump);
     if (ok) {
@@ -94,10 +102,11 @@ ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out
       mm.Run(kPushTimeoutS, [&](double t) {
         pump(t);
         const msg::PropSample* now = FindProp(s.props(), "door");
-        log(!(now && now->active));
+        const Eigen::Vector3d ee = mm.EndEffectorW();
+        log(!(now && now->active), ee);
         if (now && now->active) return false;
         const auto& st = s.robot_state();
-        const Eigen::Vector3d c(st.p_WContact_m[0], st.p_WContact_m[1], 0.0), ee = mm.EndEffectorW();
+        const Eigen::Vector3d c(st.p_WContact_m[0], st.p_WContact_m[1], 0.0);
         // Turning which way moves the end effector along the door's opening.
         const double sign = Eigen::Vector3d::UnitZ().cross(ee - c).dot(u) > 0 ? 1.0 : -1.0;
         // Ramped, as a thumb, on the door's speed: pushed while it stands, let go and held back
@@ -122,14 +131,10 @@ ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out
       // failsafe in it fails the run (ManipulationMission::lost).
       if (!std::isnan(t_open))
         mm.Run(kAfterOpenS, [&](double t) {
-          log(false);
+          log(false, mm.EndEffectorW());
           return pump(t);
         });
-      if (std::isnan(t_open))
-        ok = false, why = "door not open within " + std::to_string(kPushTimeoutS).substr(0, 4) + " s (moved " +
-                          std::to_string(door.max_travel_m).substr(0, 5) + " m, " +
-                          std::to_string(door.max_force_N).substr(0, 5) + " N at most; " +
-                          s.mode().last_transition_reason + ")";
+      if (std::isnan(t_open)) ok = false, why = DoorNotOpen(door, s.mode());
     }
   }
   g.recorder.Record(false);

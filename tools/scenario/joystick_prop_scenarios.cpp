@@ -6,16 +6,20 @@
 //   button's height and forward, pressed, backed off, locomotion.
 // - joystick_door (config/scenes/door_open.yaml, tests/data/joystick/ps4_kernel_door.txt): the
 //   same approach to beside the door's handle, then the right stick turns the whole robot so
-//   that the end link pushes the handle (the paper's door), let go, backed off, locomotion.
+//   that the end link pushes the handle (the paper's door), let go, backed off, locomotion; the
+//   push is logged as door_open logs it (door_push.csv, door_push.png: DoorPushLog).
 // --stream FILE plays another recording. Pass: every request of the stream accepted, the prop
 // worked (pressed; the door at its stop), standing throughout, the friction inside the cone,
 // ending in LOCOMOTION.
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
+#include "scenario/door_push_log.hpp"
+#include "scenario/flight_mission.hpp"
 #include "scenario/manipulation_mission.hpp"
 #include "scenario/pad_player.hpp"
 #include "scenario/scenario_result.hpp"
@@ -38,6 +42,7 @@ struct JoystickProp {
   const char* travel_metric;                                    // its largest travel, m
   std::string (*not_worked)(const PropLog&);                    // the failure when it did not
   std::string (*outcome)(const PropLog&);                       // the summary's figures
+  bool log_push = false;                                        // the door's push log (DoorPushLog)
 };
 
 struct StreamRun {
@@ -54,6 +59,8 @@ StreamRun PlayAtProp(GroundRun& g, ManipulationMission& mm, const JoystickProp& 
   if (!r.ok) return r;
   const std::string stream = o.stream.empty() ? SourceDir() + "/tests/data/joystick/" + jp.stream : o.stream;
   PadPlayer player(s, stream);
+  std::optional<DoorPushLog> push;
+  if (jp.log_push) push.emplace(g.out + "/door_push.csv");
   bool adopted = false;
   const double t0 = s.Since();
   mm.Run(player.end_s() - s.Since() + kTailS, [&](double t) {
@@ -64,8 +71,19 @@ StreamRun PlayAtProp(GroundRun& g, ManipulationMission& mm, const JoystickProp& 
       mm.Adopt();  // standing and friction are judged from here
       adopted = true;
     }
+    const msg::PropSample* now = FindProp(s.props(), jp.prop);
+    // A recording does not say when its operator pushes: the push is the end link on the handle
+    // while the door has not reached its stop.
+    if (push && adopted && now)
+      push->Add(s.Since() - t0, mm.EndEffectorW(), StandingYaw(s.robot_state()), g.recorder.last_ground_diagnostics(),
+                mm.ExertedForceW(), *now, now->robot_force_N > 0.0 && !now->active);
     return !player.dropped();
   });
+  if (push) {
+    push->SetMetrics(g.result.metrics);
+    push->Flush();
+    g.result.metrics.Set("push_plotted", PlotScenario(g.out, "door_push"));
+  }
   int refused = 0;
   r.why = player.Problem(adopted, &r.requests, &refused);
   r.ok = r.why.empty();
@@ -149,7 +167,8 @@ ScenarioResult RunJoystickDoor(const runtime::DdsConfig& dds, const std::string&
                               std::snprintf(b, sizeof b, "open %.2f m (at %.1f s), handle force <= %.1f N",
                                             p.max_travel_m, p.first_active_s, p.max_force_N);
                               return std::string(b);
-                            }};
+                            },
+                        .log_push = true};
   return RunJoystickProp(dds, out, opt, jp);
 }
 
