@@ -167,8 +167,8 @@ Eigen::Vector3d ManipulationMission::ExertedForceW() {
   if (!contact.valid) return Eigen::Vector3d::Constant(NAN);
   const auto e = static_cast<size_t>(ee_);
   const Eigen::Vector3d p_ee = kin_.R_CL[e] * Eigen::Vector3d(ee_point_L_.x(), ee_point_L_.y(), 0.0) + kin_.p_CL_C[e];
-  return model::EstimateExertedForce(kin_, model::MakeRotorGeometry(desc_, kin_, contact.p_C), thrust, phi, contact.p_C,
-                                     p_ee, Eigen::Vector3d(0.0, 0.0, -desc_.gravity_mps2))
+  return model::EstimateExertedForce(model::MakeRotorGeometry(desc_, kin_, contact.p_C), thrust, phi, contact.p_C, p_ee,
+                                     Eigen::Vector3d(0.0, 0.0, -kin_.mass_kg * desc_.gravity_mps2))
       .force_C;
 }
 

@@ -4,13 +4,11 @@
 
 namespace delta::model {
 
-ExertedForce EstimateExertedForce(const Kinematics& k, const RotorGeometry& about_contact,
-                                  const Eigen::VectorXd& thrust_N, const Eigen::VectorXd& phi,
-                                  const Eigen::Vector3d& p_contact_C, const Eigen::Vector3d& p_point_C,
-                                  const Eigen::Vector3d& gravity_C) {
+ExertedForce EstimateExertedForce(const RotorGeometry& about_contact, const Eigen::VectorXd& thrust_N,
+                                  const Eigen::VectorXd& phi, const Eigen::Vector3d& p_contact_C,
+                                  const Eigen::Vector3d& p_point_C, const Eigen::Vector3d& weight_C) {
   // The moment the reaction at p_e has to supply: r x F_on_robot = b.
-  const Eigen::Vector3d b =
-      -(MomentAboutReference(about_contact, thrust_N, phi) + (-p_contact_C).cross(k.mass_kg * gravity_C));
+  const Eigen::Vector3d b = -(MomentAboutReference(about_contact, thrust_N, phi) + (-p_contact_C).cross(weight_C));
   const Eigen::Vector3d r = p_point_C - p_contact_C;
   const double r2 = r.squaredNorm();
   ExertedForce e;

@@ -50,21 +50,22 @@ TEST_F(ExertedForceTest, APushAcrossTheLineFromTheContactIsRecovered) {
   const Eigen::Vector3d side = Eigen::Vector3d::UnitZ().cross(r).normalized();
   const Eigen::Vector3d down = r.cross(side).normalized();
   const Eigen::Vector3d push = 7.0 * side + 3.0 * down;
-  const ExertedForce e =
-      EstimateExertedForce(k_, geometry_, BalancingThrusts(push, Eigen::Vector3d::Zero()), phi_, contact_.p_C, ee_, g_);
+  const ExertedForce e = EstimateExertedForce(geometry_, BalancingThrusts(push, Eigen::Vector3d::Zero()), phi_,
+                                              contact_.p_C, ee_, k_.mass_kg * g_);
   EXPECT_LT((e.force_C - push).norm(), 1e-9) << e.force_C.transpose() << " for " << push.transpose();
   EXPECT_NEAR(e.unexplained_Nm, 0.0, 1e-9);
   // Without a push the thrusts balance gravity alone: nothing is exerted.
-  const ExertedForce none = EstimateExertedForce(
-      k_, geometry_, BalancingThrusts(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()), phi_, contact_.p_C, ee_, g_);
+  const ExertedForce none =
+      EstimateExertedForce(geometry_, BalancingThrusts(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()), phi_,
+                           contact_.p_C, ee_, k_.mass_kg * g_);
   EXPECT_LT(none.force_C.norm(), 1e-9);
 }
 
 TEST_F(ExertedForceTest, AMomentAlongTheLineIsReportedNotTurnedIntoAForce) {
   const Eigen::Vector3d r_hat = (ee_ - contact_.p_C).normalized();
   const Eigen::Vector3d side = Eigen::Vector3d::UnitZ().cross(r_hat).normalized();
-  const ExertedForce e =
-      EstimateExertedForce(k_, geometry_, BalancingThrusts(5.0 * side, 0.3 * r_hat), phi_, contact_.p_C, ee_, g_);
+  const ExertedForce e = EstimateExertedForce(geometry_, BalancingThrusts(5.0 * side, 0.3 * r_hat), phi_, contact_.p_C,
+                                              ee_, k_.mass_kg * g_);
   EXPECT_LT((e.force_C - 5.0 * side).norm(), 1e-9);
   EXPECT_NEAR(e.unexplained_Nm, -0.3, 1e-9) << "the thrusts' extra moment along r, unbalanced";
   // A squeeze along r moves no moment: the least-squares force has no component there.
@@ -73,7 +74,7 @@ TEST_F(ExertedForceTest, AMomentAlongTheLineIsReportedNotTurnedIntoAForce) {
 
 TEST_F(ExertedForceTest, APointAtTheContactExplainsNothing) {
   const ExertedForce e =
-      EstimateExertedForce(k_, geometry_, Eigen::Vector3d(5, 5, 5), phi_, contact_.p_C, contact_.p_C, g_);
+      EstimateExertedForce(geometry_, Eigen::Vector3d(5, 5, 5), phi_, contact_.p_C, contact_.p_C, k_.mass_kg * g_);
   EXPECT_EQ(e.force_C, Eigen::Vector3d::Zero());
   EXPECT_GT(e.unexplained_Nm, 0.0);
 }

@@ -10,7 +10,6 @@
 // is taken as zero, so a fast turn shows up in the estimate.
 #include <Eigen/Core>
 
-#include "delta/model/kinematics.hpp"
 #include "delta/model/rotor_geometry.hpp"
 
 namespace delta::model {
@@ -22,10 +21,10 @@ struct ExertedForce {
   double unexplained_Nm = 0.0;
 };
 
-// `about_contact`: MakeRotorGeometry(d, k, p_contact_C); `gravity_C`: g in {C} (m/s^2).
-ExertedForce EstimateExertedForce(const Kinematics& k, const RotorGeometry& about_contact,
-                                  const Eigen::VectorXd& thrust_N, const Eigen::VectorXd& phi,
-                                  const Eigen::Vector3d& p_contact_C, const Eigen::Vector3d& p_point_C,
-                                  const Eigen::Vector3d& gravity_C);
+// `about_contact`: MakeRotorGeometry(d, k, p_contact_C); `weight_C`: the robot's weight m g in {C}
+// (N), acting at the CoG, {C}'s origin.
+ExertedForce EstimateExertedForce(const RotorGeometry& about_contact, const Eigen::VectorXd& thrust_N,
+                                  const Eigen::VectorXd& phi, const Eigen::Vector3d& p_contact_C,
+                                  const Eigen::Vector3d& p_point_C, const Eigen::Vector3d& weight_C);
 
 }  // namespace delta::model
