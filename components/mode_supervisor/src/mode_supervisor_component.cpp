@@ -73,8 +73,24 @@ void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
   max_yaw_rate_ =
       d.Parameter<double>("rolling.max_yaw_rate_radps", 1.0,
                           {.unit = "rad/s", .min = 0.0, .max = 5.0, .description = "largest steering command"});
+  fallen_rad_ = d.Parameter<double>(
+      "ground.fallen_rad", 0.8,
+      {.unit = "rad",
+       .min = 0.3,
+       .max = 1.5,
+       .description = "stood up, the link plane this far from vertical: fallen over, motors stopped"});
   handover_s_ = d.Parameter<double>(
       "handover_s", 0.3, {.unit = "s", .min = 0.0, .max = 5.0, .description = "thrust blend between allocators"});
+  DeclareGraspParameters(d);
+  robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT,
+                                    {.description = "robot description YAML (joint count and limits)"});
+  // On each flight allocator command (the control chain), and every 30 ms without one: the
+  // failsafes run when the allocator stops.
+  d.Step("supervise", [this](const runtime::TickContext& c) { return Tick(c); },
+         {.period = 30ms, .trigger_input = "flight"});
+}
+
+void ModeSupervisorComponent::DeclareGraspParameters(runtime::Declarations& d) {
   grasp_load_ =
       d.Parameter<double>("grasp.hold_load_frac", 0.25,
                           {.min = 0.01,
@@ -94,12 +110,6 @@ void ModeSupervisorComponent::Declare(runtime::Declarations& d) {
   grasp_margin_ = d.Parameter<double>(
       "grasp.grip_margin", 2.0,
       {.min = 1.0, .max = 10.0, .description = "the squeeze must carry the object's weight this many times over"});
-  robot_ = d.Parameter<std::string>("robot_description", DELTA_DEFAULT_ROBOT,
-                                    {.description = "robot description YAML (joint count and limits)"});
-  // On each flight allocator command (the control chain), and every 30 ms without one: the
-  // failsafes run when the allocator stops.
-  d.Step("supervise", [this](const runtime::TickContext& c) { return Tick(c); },
-         {.period = 30ms, .trigger_input = "flight"});
 }
 
 void ModeSupervisorComponent::Configure() {
@@ -121,6 +131,7 @@ void ModeSupervisorComponent::Configure() {
       stand_profile_() == "linear" ? control::StandUpShape::kLinear : control::StandUpShape::kMinimumJerk;
   c.ground.max_pitch_rate_radps = max_pitch_rate_();
   c.ground.max_yaw_rate_radps = max_yaw_rate_();
+  c.ground.fallen_rad = fallen_rad_();
   c.handover_s = handover_s_();
   c.low_voltage_V = low_voltage_V_();
   c.low_duration_s = low_duration_s_();

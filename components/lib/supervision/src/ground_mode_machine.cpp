@@ -40,6 +40,11 @@ Eigen::Vector3d GroundModeMachine::AttitudeError(const Eigen::Matrix3d& R_WB, co
   return aa.angle() * aa.axis();
 }
 
+bool GroundModeMachine::Fallen(const Eigen::Matrix3d& R_WB) const {
+  return stood_ && (mode_ == delta_msg_GM_STANDING || mode_ == delta_msg_GM_ROLLING) &&
+         std::abs(control::PlaneTilt(R_WB) - M_PI / 2) > p_.fallen_rad;
+}
+
 bool GroundModeMachine::Standing(double t, const Eigen::Matrix3d& R_WB) const {
   return mode_ == delta_msg_GM_STANDING && t - t0_ >= profile_.duration() &&
          std::abs(control::PlaneTilt(R_WB) - M_PI / 2) < p_.standing_converged_rad;
@@ -57,6 +62,7 @@ bool GroundModeMachine::Stand(core::Time now, const Eigen::Matrix3d& R_WB, std::
   ref_ = BaselinkReference{};
   ref_.rpy = Eigen::Vector3d(rpy.x(), 0.0, rpy.z());
   mode_ = delta_msg_GM_STANDING;
+  stood_ = false;
   reason_ = "stand requested";
   return true;
 }
@@ -181,6 +187,7 @@ BaselinkReference GroundModeMachine::Update(core::Time now, const Eigen::Matrix3
   if (!interval_problem_.empty()) interval_problem_ += t < last_t_ ? ": taken as zero" : ": integrated as it is";
   const double dt = std::max(0.0, t - last_t_);
   last_t_ = t;
+  stood_ = stood_ || mode_ == delta_msg_GM_ROLLING || Standing(t, R_WB);
   switch (mode_) {
     case delta_msg_GM_STANDING: {
       const auto s = profile_.At(t - t0_);

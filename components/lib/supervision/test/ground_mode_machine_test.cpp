@@ -97,6 +97,24 @@ TEST_F(GroundModeTest, DownTiltsThePlaneBackKeepingHeadingAndSpinThenFlyNeedsLyi
   EXPECT_EQ(g_.mode(), delta_msg_GM_FLYING);
 }
 
+// Fallen: only once stood up. A robot still lying half-way through its stand-up has not fallen;
+// standing, 0.5 rad of lean is not a fall and 0.9 rad is (fallen_rad 0.8); rolling too.
+TEST_F(GroundModeTest, FallenOnlyOnceStoodUpAndBeyondItsLeanFromVertical) {
+  ASSERT_TRUE(g_.Stand(core::Time::AtSeconds(0.0), Attitude(0.0), &error_)) << error_;
+  g_.Update(core::Time::AtSeconds(2.5), Attitude(0.0));
+  EXPECT_FALSE(g_.Fallen(Attitude(0.0))) << "lagging its stand-up is not a fall";
+  g_ = GroundModeMachine{};
+  StandUp();
+  EXPECT_FALSE(g_.Fallen(FromReference(ref_)));
+  EXPECT_FALSE(g_.Fallen(Attitude(M_PI / 2 - 0.5)));
+  EXPECT_TRUE(g_.Fallen(Attitude(M_PI / 2 - 0.9)));
+  EXPECT_TRUE(g_.Fallen(Attitude(M_PI / 2 + 0.9, 0.3, 1.0))) << "either side, any heading";
+  ASSERT_TRUE(g_.Roll(core::Time::AtSeconds(t_), 0.3, 0.0, FromReference(ref_), &error_)) << error_;
+  EXPECT_TRUE(g_.Fallen(Attitude(0.1)));
+  ASSERT_TRUE(g_.Down(core::Time::AtSeconds(t_), FromReference(ref_), &error_)) << error_;
+  EXPECT_FALSE(g_.Fallen(Attitude(0.1))) << "lying down is not falling";
+}
+
 TEST_F(GroundModeTest, AbortReturnsToFlyingWithTheReason) {
   StandUp();
   g_.Abort("failsafe: estimator unhealthy");

@@ -1,5 +1,6 @@
 // The supervisor's core on a manual clock (10 ms ticks, as the component runs it) against a
 // board-link double: what reaches the board, and when, to the tick.
+#include <Eigen/Geometry>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -103,6 +104,28 @@ TEST(SupervisorTest, AStaleGroundAllocatorWhileStandingStopsTheMotorsWithTheReas
   EXPECT_EQ(ticks, 11) << "max age 100 ms: 110 ms after the STAND tick's command is the first tick with it stale";
   const SupervisorOutput out = rig.Tick();
   EXPECT_THAT(out.mode.last_transition_reason, HasSubstr("ground allocator command stale, motors stopped"));
+  EXPECT_FALSE(rig.board.armed);
+}
+
+// Stood up, the link plane 0.9 rad from vertical (fallen_rad 0.8): the robot fell over, whatever
+// its allocator still manages; the motors stop on the first tick with the reason.
+TEST(SupervisorTest, AStandingRobotThatFallsOverStopsTheMotorsWithTheReason) {
+  StandingRig rig(1);
+  ASSERT_EQ(rig.Tick().mode.ground_mode, delta_msg_GM_STANDING);
+  const Eigen::Quaterniond leaning(Eigen::AngleAxisd(M_PI / 2 - 0.5, Eigen::Vector3d::UnitX()));
+  const Eigen::Quaterniond fallen(Eigen::AngleAxisd(M_PI / 2 - 0.9, Eigen::Vector3d::UnitX()));
+  auto set = [&](const Eigen::Quaterniond& q) {
+    const double v[4] = {q.w(), q.x(), q.y(), q.z()};
+    for (int k = 0; k < 4; ++k) rig.robot().q_WB[k] = rig.robot().q_WC[k] = v[k];
+  };
+  set(leaning);
+  EXPECT_EQ(rig.Tick().mode.flight_state, delta_msg_FS_ARM_ON) << "0.5 rad of lean is not a fall";
+  set(fallen);
+  const SupervisorOutput out = rig.Tick();
+  EXPECT_EQ(out.mode.flight_state, delta_msg_FS_ARM_OFF);
+  EXPECT_THAT(out.mode.last_transition_reason,
+              HasSubstr("failsafe: fell over (link plane 0.90 rad from vertical, limit 0.80), motors stopped"));
+  rig.Tick();
   EXPECT_FALSE(rig.board.armed);
 }
 

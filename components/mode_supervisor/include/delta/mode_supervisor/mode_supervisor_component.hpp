@@ -41,6 +41,7 @@ class ModeSupervisorComponent final : public runtime::Component {
   void Configure() override;
 
  private:
+  void DeclareGraspParameters(runtime::Declarations& d);
   runtime::StepStatus Tick(const runtime::TickContext& ctx);
   supervision::SupervisorFrame ReadFrame(runtime::Time now) const;
 
@@ -62,7 +63,7 @@ class ModeSupervisorComponent final : public runtime::Component {
   runtime::Param<double> grasp_load_, grasp_hold_s_, grasp_timeout_s_, grasp_squeeze_m_, grasp_mu_, grasp_margin_;
   runtime::Param<double> takeoff_height_m_, climb_speed_mps_, goto_speed_mps_, low_voltage_V_, low_duration_s_,
       teleop_speed_mps_, teleop_yaw_rate_radps_, teleop_roll_pitch_rate_, teleop_roll_yaw_rate_, stand_duration_s_,
-      max_pitch_rate_, max_yaw_rate_, handover_s_;
+      max_pitch_rate_, max_yaw_rate_, fallen_rad_, handover_s_;
   runtime::Param<std::string> robot_, stand_profile_;
   std::unique_ptr<supervision::Supervisor> core_;
 };

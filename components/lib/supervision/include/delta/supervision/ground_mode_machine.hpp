@@ -31,6 +31,9 @@ struct GroundParams {
   double standing_converged_rad = 0.2;   // standing_baselink_roll_converged_thresh
   double pitch_update_thresh_rad = 0.2;  // rolling_pitch_update_thresh
   double lying_thresh_rad = 0.1;         // the plane this close to horizontal counts as lying
+  // Once stood up (standing or rolling), the plane this far from vertical: fallen over (the
+  // supervisor's ground failsafe). Rolling leans up to 0.4 rad, pushing a door 0.2.
+  double fallen_rad = 0.8;
   // DOWN: once its profile has ended the thrust ramps to idle over this time and the frames take
   // the robot (a robot lighter than its description was held a few degrees up by the thrust).
   double rest_ramp_s = 1.0;
@@ -71,6 +74,9 @@ class GroundModeMachine {
   // frames before the profile has ended.
   void Rest(core::Time now);
   bool lying(const Eigen::Matrix3d& R_WB) const;
+  // Stood up since the last stand request (standing converged, or rolling) and now standing or
+  // rolling with the link plane beyond `fallen_rad` from vertical.
+  bool Fallen(const Eigen::Matrix3d& R_WB) const;
   // What was implausible about the last Update's interval ("" if nothing): a negative one counts
   // as zero, a long one is integrated as it is (the reference then jumps; core/interval.hpp).
   const std::string& interval_problem() const { return interval_problem_; }
@@ -91,6 +97,7 @@ class GroundModeMachine {
   double down_yaw_ = 0.0, down_spin_ = 0.0;
   double pitch_rate_ = 0.0, yaw_rate_ = 0.0;
   bool manipulating_ = false;
+  bool stood_ = false;  // standing converged (or rolling) since the last stand request
   double manipulated_at_s_ = 0.0;
   static constexpr double kMaxStepS = 0.1;  // three missed supervisor ticks
   std::string interval_problem_;
