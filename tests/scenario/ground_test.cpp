@@ -214,11 +214,12 @@ TEST(DoorOpenScenario, SameSeedGivesIdenticalMetricsAndPushInEitherDeployment) {
                       "the push's logs");
 }
 
-// Seed 80: the door reaches its stop, and then, in the 4 s the run watches after it, the ground
-// allocation fails at the stop and the supervisor's failsafe stops the motors; the end link rests
-// on the handle, so the plane's tilt stays within its bound. The run must fail and say so (it was
-// reported as "tilt or friction out of bounds" before). A failing seed by design: should the push
-// come to hold there, this test wants another seed whose watch ends in a failsafe.
+// Seed 80: the door reaches its stop, and then, in the 4 s the run watches after it, the end link
+// slides off the handle at the stop, the robot spins after it and falls over, and the supervisor's
+// fall failsafe stops the motors (before the ground allocation eased the torque it cannot meet,
+// its failures stopped them first; eased, a fallen robot kept its motors running until the fall
+// rule). The run must fail and say so. A failing seed by design: should the push come to hold
+// there, this test wants another seed whose watch ends in a failsafe.
 TEST(DoorOpenScenario, AFailsafeAfterTheDoorOpensFailsTheRunAndNamesIt) {
   const std::string out = TempPath("door_open_80");
   auto [rc, log] = RunCli({"scenario", "run", "door-open", "--container", "--seed", "80", "--out", out}, 200s);
@@ -228,7 +229,7 @@ TEST(DoorOpenScenario, AFailsafeAfterTheDoorOpensFailsTheRunAndNamesIt) {
   EXPECT_FALSE(m.Flag("completed")) << m.text();
   EXPECT_THAT(m.Text("failure"), HasSubstr("disarmed while manipulating, at ")) << m.text();
   EXPECT_THAT(m.Text("failure"), HasSubstr("FS_ARM_OFF, MM_MANIPULATION")) << m.text();
-  EXPECT_THAT(m.Text("failure"), HasSubstr("failsafe: ground allocation failed")) << m.text();
+  EXPECT_THAT(m.Text("failure"), HasSubstr("failsafe: fell over (link plane ")) << m.text();
 }
 
 // A recorded PS4 stream (tests/data/joystick/ps4_kernel_reach.txt, hid-playstation layout)

@@ -203,7 +203,7 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   const double dt = ctx.IntervalS(kControlPeriod);
   AdaptIntegral(manipulating, w_Cdes);
   const Eigen::Vector3d alpha_Cdes =
-      ep_.controller.AngularAcceleration(manipulating ? manip_gains_ : gains_, R_WC_des, w_Cdes, ref, dt, true);
+      ep_.controller.AngularAcceleration(manipulating ? manip_gains_ : gains_, R_WC_des, w_Cdes, ref, dt, !ep_.eased);
   // Allocation in the CoG frame of the measured attitude (see allocation_frame.hpp).
   model::ComputeKinematics(*desc_, *kin_, q, phi, control::AllocationFrame(R_WB, rpy_des.z(), rpy_des.x(), rate.x()));
   const model::ContactPoint contact = model::ComputeContactPoint(*desc_, *kin_);
@@ -228,6 +228,9 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   const double solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   const allocation::GroundCheck check = allocation::CheckGroundSolution(problem, r.lambda, r.phi);
   if (r.ok) ep_.last_lambda = r.lambda;  // the warm start: the allocation, not the gated command
+  // Conditional integration: while the command meets only part of the torque, the integral would
+  // wind up against the limits.
+  ep_.eased = r.ok && r.torque_scale < 1.0;
   const unsigned in_transit = widened ? control::GateThrustInTransit(r.phi, phi, transit_sharpness_(), r.lambda) : 0u;
   msg::ActuatorCommand c;
   msg::AllocatorDiagnostics dg;
@@ -243,6 +246,7 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   dg.friction_mu = problem.mu;
   dg.max_violation = check.max_violation;
   diagnostics_->Publish(dg);
+  if (ep_.eased) return runtime::StepStatus::Ok("torque eased: " + r.reason);
   return r.ok ? runtime::StepStatus::Ok(vertical ? "VERTICAL_STATE" : "STANDING_STATE")
               : runtime::StepStatus::Ok(std::string("allocation fallback: ") + allocation::StageName(r.stage) + ": " +
                                         r.reason);

@@ -1,4 +1,5 @@
 #include <array>
+#include <thread>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -243,6 +244,41 @@ TEST_F(ManipulationSpinTest, TheYawIntegralIsBledOffWhenTheRobotSpinsTheWayItPus
 TEST_F(ManipulationSpinTest, WithoutTheRuleTheIntegralKeepsItsPush) {
   const auto [first, last] = SpinAfterAPush(0.0);
   EXPECT_GE(last, first - 1e-6) << "first " << first << " Nm, after 0.3 s " << last << " Nm";
+}
+
+// Standing in MANIPULATION with the roll reference 1 rad and the yaw reference 3 rad away: the attitude law asks for
+// more yaw torque than the thrusts and the cone allow, the chain meets part of it (its reason says how much, and the
+// command counts as good), and meanwhile the integral holds still instead of winding up against the limits: with the
+// error held, the commanded acceleration stays where it is.
+TEST_F(GroundAllocatorTest, AnUnreachableTorqueIsEasedAndTheIntegralHoldsMeanwhile) {
+  comp_->record.params.Set("gains.manipulation.attitude.i", std::vector<double>{6.0, 0.0, 6.0});
+  comp_->record.params.Set("gains.attitude.p", std::vector<double>{1000.0, 6.0, 8.0});
+  comp_->record.component->OnParameterChanged("gains.attitude.p");
+  msg::PoseSetpoint sp{};
+  sp.baselink_rpy_valid = true;
+  sp.manipulating = true;
+  sp.rpy_WB_rad[0] = M_PI / 2 + 0.1;
+  sp.rpy_WB_rad[2] = 0.3;
+  const msg::RobotState s = Standing(M_PI / 2, 0.0, Eigen::Vector3d::Constant(M_PI / 2));
+  int64_t t_ms = 0;
+  auto tick = [&] {
+    setpoint_.Write(sp);
+    std::this_thread::sleep_for(1ms);  // the setpoint's delivery over DDS
+    return Run(s, M_PI / 2, true, t_ms += 10);
+  };
+  auto eased = [](const Tick& t) {
+    return std::string(t.diag.stage_reason).find("torque eased to") != std::string::npos;
+  };
+  Tick t = tick();
+  for (int k = 0; k < 400 && !eased(t); ++k) t = tick();
+  ASSERT_TRUE(eased(t)) << t.diag.stage_reason << " alpha " << t.diag.target_alpha_C[0] << " "
+                        << t.diag.target_alpha_C[1] << " " << t.diag.target_alpha_C[2] << " torque "
+                        << t.diag.target_wrench[3] << " " << t.diag.target_wrench[4] << " " << t.diag.target_wrench[5];
+  EXPECT_TRUE(t.cmd.solver_ok) << t.diag.stage_reason;
+  const double alpha = t.diag.target_alpha_C[2];
+  const Tick next = tick();
+  ASSERT_TRUE(eased(next)) << next.diag.stage_reason;
+  EXPECT_DOUBLE_EQ(next.diag.target_alpha_C[2], alpha) << "the yaw integral wound on while eased";
 }
 
 }  // namespace

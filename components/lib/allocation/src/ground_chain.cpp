@@ -40,6 +40,26 @@ AllocationResult GroundAllocator::SolveElsewhere(const GroundProblem& p, const E
   return best;
 }
 
+// No start meets the torque the attitude law asks: rather than hold a command made for another
+// pose, meet as much of it as the limits allow (as a flight mixer desaturates). door_open: at the
+// door's stop the robot, still turning with the door, is stopped by the handle, the damping asks
+// for a torque beyond the friction cone, and the held command ended in the supervisor's failsafe
+// (seeds 38, 80, 113, 119, 127; eased, 38 and 113 stand and seeds 1-144 give 132 against 130).
+// Halving steps, each by the fast solver then SLSQP; the attitude law stops integrating meanwhile.
+AllocationResult GroundAllocator::SolveWithLessTorque(const GroundProblem& p, const Eigen::VectorXd& lambda0,
+                                                      const Eigen::VectorXd& phi0) {
+  for (const double scale : {0.5, 0.25, 0.0}) {
+    const GroundProblem eased = WithDemandedTorque(p, scale * p.tau_des);
+    AllocationResult r = fast_.Solve(eased, lambda0, phi0);
+    if (!r.ok) r = slsqp_.Solve(eased, lambda0, phi0);
+    if (r.ok) {
+      r.torque_scale = scale;
+      return r;
+    }
+  }
+  return {};
+}
+
 AllocationResult GroundAllocator::Solve(const GroundProblem& p, const Eigen::VectorXd& lambda0,
                                         const Eigen::VectorXd& phi0) {
   AllocationResult fast = fast_.Solve(p, lambda0, phi0);
@@ -58,6 +78,12 @@ AllocationResult GroundAllocator::Solve(const GroundProblem& p, const Eigen::Vec
                     "; solved from the last good vectoring or gimbals turned over";
     last_good_ = turned;
     return turned;
+  }
+  if (AllocationResult eased = SolveWithLessTorque(p, lambda0, phi0); eased.ok) {
+    eased.reason = "torque eased to " + std::to_string(static_cast<int>(100.0 * eased.torque_scale)) +
+                   " %: no start meets the demanded torque (fast: " + fast.reason + "; " + sq.reason + ")";
+    last_good_ = eased;
+    return eased;
   }
   AllocationResult r = last_good_ ? *last_good_ : (sq.lambda.allFinite() && sq.phi.allFinite() ? sq : fast);
   for (int i = 0; i < p.n; ++i) {

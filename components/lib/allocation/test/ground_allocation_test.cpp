@@ -49,11 +49,14 @@ TEST(GroundAllocationTest, ChainOutputsAlwaysRespectFrictionLiftOffAndLimits) {
       const auto r = chain.Solve(p, Eigen::VectorXd::Constant(3, 8.0), phi_now);
       ++total;
       if (!r.ok) continue;
+      const auto c = CheckGroundSolution(p, r.lambda, r.phi);
+      EXPECT_LT(c.max_violation, 1e-7);
+      // An eased command meets part of the moment (SolveWithLessTorque): within every limit, but
+      // not a solution of this problem.
+      if (r.torque_scale < 1.0) continue;
       ++ok;
       fast += r.stage == Stage::kFast ? 1 : 0;
-      const auto c = CheckGroundSolution(p, r.lambda, r.phi);
       EXPECT_LT(c.moment_residual, 1e-7);
-      EXPECT_LT(c.max_violation, 1e-7);
       EXPECT_LE(c.friction_ratio, p.mu + 1e-9);
       EXPECT_GE(r.contact_force.z(), p.lift_margin_N - 1e-9);
       if (vertical) {
@@ -214,13 +217,41 @@ TEST(GroundAllocationTest, AGimbalHeldAtAnEndOfItsRangeIsTriedTurnedOver) {
   EXPECT_GE(ok, 290) << ok << " of 300, " << turned << " of them turned over";
 }
 
-TEST(GroundAllocationTest, ImpossibleMomentIsReportedAsAFailureWithReason) {
+// Standing upright with a yaw moment of 80 N m demanded (beyond the thrusts and the cone): the
+// chain meets what part of it the limits allow, within every limit, and says how much.
+TEST(GroundAllocationTest, AnImpossibleMomentIsEasedToWhatTheLimitsAllowAndSaysSo) {
   const auto& d = ::delta::testing::DeltaRobot();
   model::Kinematics k(d);
   const Eigen::VectorXd phi = Eigen::VectorXd::Constant(3, M_PI / 2);
   ComputeKinematics(d, k, d.standard_joint_angles_rad, phi, M_PI / 2, 0.0);
   const auto c = model::ComputeContactPoint(d, k);
-  const auto p = MakeGroundProblem(d, k, c, Eigen::Vector3d(0, 0, 80.0), phi, GroundWeights{}, true);
+  const Eigen::Vector3d demanded(0, 0, 80.0);
+  const auto p = MakeGroundProblem(d, k, c, demanded, phi, GroundWeights{}, true);
+  GroundAllocator alloc(3);
+  const auto r = alloc.Solve(p, Eigen::VectorXd::Constant(3, 5.0), phi);
+  ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_LT(r.torque_scale, 1.0);
+  EXPECT_THAT(r.reason,
+              ::testing::HasSubstr("torque eased to " + std::to_string(static_cast<int>(100 * r.torque_scale)) +
+                                   " %: no start meets the demanded torque"));
+  const auto eased = WithDemandedTorque(p, r.torque_scale * demanded);
+  const auto met = CheckGroundSolution(eased, r.lambda, r.phi);
+  EXPECT_LT(met.moment_residual, 1e-6) << "the eased moment is met";
+  EXPECT_LT(met.max_violation, 1e-6);
+  EXPECT_GT(CheckGroundSolution(p, r.lambda, r.phi).moment_residual, 1.0) << "not the demanded one";
+}
+
+// A pose no command holds (no thrust, and joints without torque against gravity): the chain
+// fails, says why, and never hands out NaN.
+TEST(GroundAllocationTest, APoseNoCommandHoldsIsReportedAsAFailureWithReason) {
+  const auto& d = ::delta::testing::DeltaRobot();
+  model::Kinematics k(d);
+  const Eigen::VectorXd phi = Eigen::VectorXd::Constant(3, M_PI / 2);
+  ComputeKinematics(d, k, d.standard_joint_angles_rad, phi, M_PI / 2, 0.0);
+  const auto c = model::ComputeContactPoint(d, k);
+  auto p = MakeGroundProblem(d, k, c, Eigen::Vector3d(0, 0, 80.0), phi, GroundWeights{}, true);
+  p.tau_max = 0.0;
+  p.g.max_thrust_N.setZero();
   GroundAllocator alloc(3);
   const auto r = alloc.Solve(p, Eigen::VectorXd::Constant(3, 5.0), phi);
   EXPECT_FALSE(r.ok);

@@ -79,6 +79,7 @@ class GroundAllocatorComponent final : public runtime::Component {
     Eigen::VectorXd last_lambda;              // the allocation's warm start
     control::OutwardRange outward{};
     bool was_manipulating = false;
+    bool eased = false;  // the last command met only part of the demanded torque
   };
   Episode ep_;
   bool idle_ = false;

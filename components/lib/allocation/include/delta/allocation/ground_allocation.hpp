@@ -64,6 +64,8 @@ class GroundAllocator {
 
  private:
   AllocationResult SolveElsewhere(const GroundProblem& p, const Eigen::VectorXd& lambda0, const Eigen::VectorXd& phi0);
+  AllocationResult SolveWithLessTorque(const GroundProblem& p, const Eigen::VectorXd& lambda0,
+                                       const Eigen::VectorXd& phi0);
   GroundSequentialSolver fast_;
   GroundSlsqp slsqp_;
   std::optional<AllocationResult> last_good_;

@@ -22,6 +22,7 @@ struct AllocationResult {
   double residual = 0.0;                                    // norm of the violated equalities at the result
   double max_violation = 0.0;                               // largest inequality violation (ground)
   unsigned saturated_mask = 0;                              // bit i: rotor i at a thrust bound
+  double torque_scale = 1.0;  // ground: the share of the demanded torque the command meets (< 1: eased)
 };
 
 }  // namespace delta::allocation
