@@ -133,12 +133,11 @@ void WriteDoorOpen(GroundReport& g) {
       "config/scenes/door_open.yaml)",
       {&d});
   const auto& m = d.metrics;
-  r << "Over seed campaigns (containers) the door opens with the robot standing on 66 of seeds 1-72 and 64 of "
-       "73-144 (never run before), 10 of 12 nominal; the others end in ground allocation failures after gimbal "
-       "turn-overs while pushing, lean past the 0.2 rad bound, or end in a ground failsafe at the door's stop; "
-       "the bar dragging along the link as the robot turns is what the push fights, so the figure depends on the "
-       "handle's friction against the robot, which the paper does not give (128 of 144 at 0.3 instead of "
-       "MuJoCo's 1; README, Manipulation).\n\n";
+  r << "Over seed campaigns (containers) the door opens with the robot standing on 68 of seeds 1-72 and 64 of "
+       "73-144 (never run before); the others jam the end link against the handle and fall over, lean past the "
+       "0.2 rad bound, or fall over at the door's stop (the supervisor's fall failsafe stops the motors); the bar "
+       "dragging along the link as the robot turns is what the push fights, so the figure depends on the "
+       "handle's friction against the robot, which the paper does not give (README, Manipulation).\n\n";
   Table(r, {{"door travel [m]", N(m.Number("door_travel_m")), ">= 0.5 (its stop)"},
             {"pushing until open [s]", N(m.Number("push_time_s")), "-"},
             {"largest force on the handle [N]", N(m.Number("max_contact_force_N")), "7 to move"},
@@ -195,14 +194,18 @@ void WriteJoystickDoor(GroundReport& g) {
   g.Heading("joystick_door (the door opened through a recorded PS4 stream, tests/data/joystick/ps4_kernel_door.txt)",
             {&j});
   const auto& m = j.metrics;
-  r << "A known limit, reported here and not counted in the demo's verdict: the robot stays standing on 12 of seeds "
-       "1-12, but the open-loop push stops the door 2-6 cm short of its stop on 6 of them (README, "
+  r << "A known limit, reported here and not counted in the demo's verdict: the robot stays standing on 24 of seeds "
+       "1-24, but the open-loop push stops the door 2-6 cm short of its stop on 11 of them (README, "
        "Manipulation).\n\n";
   Table(r, {{"requests of the stream", m.Raw("requests"), "all accepted"},
             {"door travel [m]", N(m.Number("door_travel_m")), ">= 0.5 (its stop)"},
+            {"commanded yaw acceleration while pushing, median / peak [rad/s^2]",
+             N(m.Number("push_yaw_alpha_p50_radps2")) + " / " + N(m.Number("push_yaw_alpha_max_radps2")),
+             "about 5 (the paper's)"},
             {"links' plane tilt, least [rad]", N(m.Number("min_plane_tilt_rad")), ">= 1.37 (standing)"}});
   report::Timing(r, m);
   r << "![joystick_door](joystick_door/joystick_door.png)\n\n";
+  r << "![joystick_door push](joystick_door/door_push.png)\n\n";
 }
 
 void WriteAirGround(GroundReport& g) {

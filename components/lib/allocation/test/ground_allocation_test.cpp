@@ -217,16 +217,21 @@ TEST(GroundAllocationTest, AGimbalHeldAtAnEndOfItsRangeIsTriedTurnedOver) {
   EXPECT_GE(ok, 290) << ok << " of 300, " << turned << " of them turned over";
 }
 
+// Standing upright in the standard shape, the rotors vertical (`phi`), with `demanded` about the CoG.
+GroundProblem UprightProblem(const Eigen::Vector3d& demanded, Eigen::VectorXd& phi) {
+  const auto& d = ::delta::testing::DeltaRobot();
+  model::Kinematics k(d);
+  phi = Eigen::VectorXd::Constant(3, M_PI / 2);
+  ComputeKinematics(d, k, d.standard_joint_angles_rad, phi, M_PI / 2, 0.0);
+  return MakeGroundProblem(d, k, model::ComputeContactPoint(d, k), demanded, phi, GroundWeights{}, true);
+}
+
 // Standing upright with a yaw moment of 80 N m demanded (beyond the thrusts and the cone): the
 // chain meets what part of it the limits allow, within every limit, and says how much.
 TEST(GroundAllocationTest, AnImpossibleMomentIsEasedToWhatTheLimitsAllowAndSaysSo) {
-  const auto& d = ::delta::testing::DeltaRobot();
-  model::Kinematics k(d);
-  const Eigen::VectorXd phi = Eigen::VectorXd::Constant(3, M_PI / 2);
-  ComputeKinematics(d, k, d.standard_joint_angles_rad, phi, M_PI / 2, 0.0);
-  const auto c = model::ComputeContactPoint(d, k);
   const Eigen::Vector3d demanded(0, 0, 80.0);
-  const auto p = MakeGroundProblem(d, k, c, demanded, phi, GroundWeights{}, true);
+  Eigen::VectorXd phi;
+  const auto p = UprightProblem(demanded, phi);
   GroundAllocator alloc(3);
   const auto r = alloc.Solve(p, Eigen::VectorXd::Constant(3, 5.0), phi);
   ASSERT_TRUE(r.ok) << r.reason;
@@ -244,12 +249,8 @@ TEST(GroundAllocationTest, AnImpossibleMomentIsEasedToWhatTheLimitsAllowAndSaysS
 // A pose no command holds (no thrust, and joints without torque against gravity): the chain
 // fails, says why, and never hands out NaN.
 TEST(GroundAllocationTest, APoseNoCommandHoldsIsReportedAsAFailureWithReason) {
-  const auto& d = ::delta::testing::DeltaRobot();
-  model::Kinematics k(d);
-  const Eigen::VectorXd phi = Eigen::VectorXd::Constant(3, M_PI / 2);
-  ComputeKinematics(d, k, d.standard_joint_angles_rad, phi, M_PI / 2, 0.0);
-  const auto c = model::ComputeContactPoint(d, k);
-  auto p = MakeGroundProblem(d, k, c, Eigen::Vector3d(0, 0, 80.0), phi, GroundWeights{}, true);
+  Eigen::VectorXd phi;
+  auto p = UprightProblem(Eigen::Vector3d(0, 0, 80.0), phi);
   p.tau_max = 0.0;
   p.g.max_thrust_N.setZero();
   GroundAllocator alloc(3);
