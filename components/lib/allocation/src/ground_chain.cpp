@@ -48,8 +48,9 @@ AllocationResult GroundAllocator::SolveElsewhere(const GroundProblem& p, const E
 // Halving steps, each by the fast solver then SLSQP; the attitude law stops integrating meanwhile.
 AllocationResult GroundAllocator::SolveWithLessTorque(const GroundProblem& p, const Eigen::VectorXd& lambda0,
                                                       const Eigen::VectorXd& phi0) {
+  GroundProblem eased = p;  // one copy of the blocks for the three steps
   for (const double scale : {0.5, 0.25, 0.0}) {
-    const GroundProblem eased = WithDemandedTorque(p, scale * p.tau_des);
+    SetDemandedTorque(eased, scale * p.tau_des);
     AllocationResult r = fast_.Solve(eased, lambda0, phi0);
     if (!r.ok) r = slsqp_.Solve(eased, lambda0, phi0);
     if (r.ok) {

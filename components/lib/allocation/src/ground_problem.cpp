@@ -146,14 +146,12 @@ GroundCheck CheckGroundSolution(const GroundProblem& p, const Eigen::VectorXd& l
   return c;
 }
 
-GroundProblem WithDemandedTorque(const GroundProblem& p, const Eigen::Vector3d& tau_des) {
-  GroundProblem q = p;
+void SetDemandedTorque(GroundProblem& p, const Eigen::Vector3d& tau_des) {
   // Both formulations carry -tau_des in their first three equality constants.
   const Eigen::Vector3d shift = p.tau_des - tau_des;
-  q.eq_full.c.head<3>() += shift;
-  q.eq_sub.c.head<3>() += shift;
-  q.tau_des = tau_des;
-  return q;
+  p.eq_full.c.head<3>() += shift;
+  p.eq_sub.c.head<3>() += shift;
+  p.tau_des = tau_des;
 }
 
 void VectoringRange(const GroundProblem& p, Eigen::VectorXd& lower, Eigen::VectorXd& upper, double vertical_margin) {

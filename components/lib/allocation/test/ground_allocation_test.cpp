@@ -239,7 +239,8 @@ TEST(GroundAllocationTest, AnImpossibleMomentIsEasedToWhatTheLimitsAllowAndSaysS
   EXPECT_THAT(r.reason,
               ::testing::HasSubstr("torque eased to " + std::to_string(static_cast<int>(100 * r.torque_scale)) +
                                    " %: no start meets the demanded torque"));
-  const auto eased = WithDemandedTorque(p, r.torque_scale * demanded);
+  GroundProblem eased = p;
+  SetDemandedTorque(eased, r.torque_scale * demanded);
   const auto met = CheckGroundSolution(eased, r.lambda, r.phi);
   EXPECT_LT(met.moment_residual, 1e-6) << "the eased moment is met";
   EXPECT_LT(met.max_violation, 1e-6);

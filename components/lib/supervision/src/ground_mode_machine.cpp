@@ -40,9 +40,10 @@ Eigen::Vector3d GroundModeMachine::AttitudeError(const Eigen::Matrix3d& R_WB, co
   return aa.angle() * aa.axis();
 }
 
-bool GroundModeMachine::Fallen(const Eigen::Matrix3d& R_WB) const {
-  return stood_ && (mode_ == delta_msg_GM_STANDING || mode_ == delta_msg_GM_ROLLING) &&
-         std::abs(control::PlaneTilt(R_WB) - M_PI / 2) > p_.fallen_rad;
+double GroundModeMachine::FallenLean(const Eigen::Matrix3d& R_WB) const {
+  if (!stood_ || (mode_ != delta_msg_GM_STANDING && mode_ != delta_msg_GM_ROLLING)) return 0.0;
+  const double lean = std::abs(control::PlaneTilt(R_WB) - M_PI / 2);
+  return lean > p_.fallen_rad ? lean : 0.0;
 }
 
 bool GroundModeMachine::Standing(double t, const Eigen::Matrix3d& R_WB) const {

@@ -209,10 +209,10 @@ void Supervisor::SuperviseGround(const Tick& k) {
     why = "failsafe: estimator unhealthy (" + k.in.estimator_reason + "), motors stopped on the ground";
   else if (const std::string problem = GroundCommandProblem(f); !problem.empty())
     why = "failsafe: " + problem + ", motors stopped on the ground";
-  else if (f.state.value && gm_.Fallen(MeasuredAttitude(f))) {
+  else if (const double lean = f.state.value ? gm_.FallenLean(MeasuredAttitude(f)) : 0.0; lean > 0.0) {
     char b[120];
-    std::snprintf(b, sizeof b, "failsafe: fell over (link plane %.2f rad from vertical, limit %.2f)",
-                  std::abs(control::PlaneTilt(MeasuredAttitude(f)) - M_PI / 2), config_.ground.fallen_rad);
+    std::snprintf(b, sizeof b, "failsafe: fell over (link plane %.2f rad from vertical, limit %.2f)", lean,
+                  config_.ground.fallen_rad);
     why = std::string(b) + ", motors stopped on the ground";
   } else if (failed_ground_allocations_ >= kMaxFailedAllocations) {
     why = "failsafe: ground allocation failed " + std::to_string(failed_ground_allocations_) +

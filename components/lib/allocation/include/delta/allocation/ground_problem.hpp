@@ -75,8 +75,9 @@ GroundProblem MakeGroundProblem(const model::RobotDescription& d, const model::K
                                 const Eigen::VectorXd& phi_current, const GroundWeights& w, bool vertical,
                                 const std::vector<ExternalForce>& external = {});
 
-// The same problem with another demanded torque about the CoG (its equality constants shifted).
-GroundProblem WithDemandedTorque(const GroundProblem& p, const Eigen::Vector3d& tau_des);
+// Another demanded torque about the CoG for the same problem, in place (its equality constants
+// shifted; nothing else depends on it).
+void SetDemandedTorque(GroundProblem& p, const Eigen::Vector3d& tau_des);
 
 // The range of each rotor's vectoring angle in this problem: the outward range when vertical
 // (or its per-rotor widening; `vertical_margin` inside it), else the geometry's. Filled in place

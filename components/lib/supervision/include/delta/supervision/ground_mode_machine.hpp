@@ -76,7 +76,9 @@ class GroundModeMachine {
   bool lying(const Eigen::Matrix3d& R_WB) const;
   // Stood up since the last stand request (standing converged, or rolling) and now standing or
   // rolling with the link plane beyond `fallen_rad` from vertical.
-  bool Fallen(const Eigen::Matrix3d& R_WB) const;
+  bool Fallen(const Eigen::Matrix3d& R_WB) const { return FallenLean(R_WB) > 0.0; }
+  // The plane's lean from vertical when Fallen, else 0 (rad).
+  double FallenLean(const Eigen::Matrix3d& R_WB) const;
   // What was implausible about the last Update's interval ("" if nothing): a negative one counts
   // as zero, a long one is integrated as it is (the reference then jumps; core/interval.hpp).
   const std::string& interval_problem() const { return interval_problem_; }
