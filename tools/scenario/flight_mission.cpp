@@ -86,6 +86,7 @@ void CommonMetrics(ScenarioSession& s, const FlightRecorder& rec, Metrics& m) {
   m.Set("allocation_mean_us", rec.allocation_mean_us());
   m.Set("allocation_p99_us", rec.allocation_p99_us());
   m.Set("allocation_fallbacks", static_cast<double>(rec.fallbacks()));
+  m.Set("allocation_eased", static_cast<double>(rec.eased()));
   m.Set("ground_solves_in_flight", static_cast<double>(rec.ground_in_flight().solves));
   m.Set("allocation_ground_ms_in_flight", rec.ground_in_flight().solve_ms);
   m.Set("chain_latency_samples", static_cast<double>(bs.chain_latency_count));

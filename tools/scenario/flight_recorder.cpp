@@ -60,6 +60,7 @@ void FlightRecorder::TakeDiagnostics(const std::vector<msg::AllocatorDiagnostics
     }
     // NONE is the allocator's safe value before its inputs are valid, not a solver fallback.
     if (d.stage != delta_msg_STAGE_FAST && d.stage != delta_msg_STAGE_NONE) ++fallbacks_;
+    if (d.stage == delta_msg_STAGE_EASED) ++eased_;
   }
 }
 

@@ -65,6 +65,7 @@ class FlightRecorder {
   double allocation_mean_us() const { return solve_us_.total() ? solve_us_.mean() : NAN; }
   size_t fallbacks() const { return fallbacks_; }      // active allocator's results not from the exact solver
   size_t allocations() const { return allocations_; }  // active allocator's results, all stages
+  size_t eased() const { return eased_; }              // of them, ground commands meeting part of the torque
   // Where the chain latency goes: IMU stamp -> publication of the state (estimator), of the flight
   // command (allocator) and of the board command (supervisor), p50 and p99 in us.
   Eigen::Vector3d chain_hops_us(double q) const;
@@ -91,7 +92,7 @@ class FlightRecorder {
   bool recording_ = false;
   Eigen::Vector3d sq_p_ = Eigen::Vector3d::Zero(), sq_a_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d max_p_ = Eigen::Vector3d::Zero(), max_a_ = Eigen::Vector3d::Zero();
-  size_t n_ = 0, n_power_ = 0, fallbacks_ = 0, allocations_ = 0;
+  size_t n_ = 0, n_power_ = 0, fallbacks_ = 0, allocations_ = 0, eased_ = 0;
   double power_sum_ = 0.0, max_thrust_ = 0.0, max_thrust_rec_ = 0.0, t_first_ = NAN, t_last_ = NAN;
   msg::ActuatorCommand last_cmd_{};
   bool have_cmd_ = false;

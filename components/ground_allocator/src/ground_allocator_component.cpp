@@ -230,7 +230,7 @@ runtime::StepStatus GroundAllocatorComponent::Tick(const runtime::TickContext& c
   if (r.ok) ep_.last_lambda = r.lambda;  // the warm start: the allocation, not the gated command
   // Conditional integration: while the command meets only part of the torque, the integral would
   // wind up against the limits.
-  ep_.eased = r.ok && r.torque_scale < 1.0;
+  ep_.eased = r.ok && r.stage == allocation::Stage::kEased;
   const unsigned in_transit = widened ? control::GateThrustInTransit(r.phi, phi, transit_sharpness_(), r.lambda) : 0u;
   msg::ActuatorCommand c;
   msg::AllocatorDiagnostics dg;

@@ -275,6 +275,8 @@ TEST_F(GroundAllocatorTest, AnUnreachableTorqueIsEasedAndTheIntegralHoldsMeanwhi
                         << t.diag.target_alpha_C[1] << " " << t.diag.target_alpha_C[2] << " torque "
                         << t.diag.target_wrench[3] << " " << t.diag.target_wrench[4] << " " << t.diag.target_wrench[5];
   EXPECT_TRUE(t.cmd.solver_ok) << t.diag.stage_reason;
+  EXPECT_EQ(t.cmd.stage, delta_msg_STAGE_EASED);
+  EXPECT_EQ(t.diag.stage, delta_msg_STAGE_EASED);
   const double alpha = t.diag.target_alpha_C[2];
   const Tick next = tick();
   ASSERT_TRUE(eased(next)) << next.diag.stage_reason;

@@ -97,6 +97,51 @@ void ReportSolver(int n, const char* name, const Stats& s, std::ofstream& csv, n
                    {"p99_us", Rounded(s.Quantile(0.99), 6)}});
 }
 
+// The whole ground chain on demands beyond the limits (a moment of 20-80 N m in a random
+// direction, standing at a holdable pose): the ticks where a pushing robot asks more than its
+// rotors and the cone allow, and the chain goes through every stage down to the eased torque
+// (door_open's hardest seeds). Each repeat starts as in the loop, after a good nominal command.
+struct ExcessDemand {
+  Stats chain;  // every trial, timed whatever the outcome
+  int eased = 0, full = 0, failed = 0;
+};
+
+ExcessDemand TimeChainOnExcessDemand(const model::RobotDescription& d, unsigned seed, int trials) {
+  const int n = d.link_count();
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> N(0, 1);
+  std::uniform_real_distribution<double> U(0, 1);
+  allocation::GroundAllocator chain(n);
+  ExcessDemand e;
+  int poses = 0;
+  for (int t = 0; t < trials; ++t) {
+    model::Kinematics k(d);
+    const Eigen::VectorXd phi_now = Eigen::VectorXd::Constant(n, M_PI / 2);
+    model::ContactPoint c;
+    const allocation::AllocationResult prev = DrawHoldablePose(d, k, phi_now, rng, N, U, 100 * trials, poses, c);
+    const Eigen::Vector3d dir(N(rng), N(rng), N(rng));
+    const Eigen::Vector3d tau = (20.0 + 60.0 * U(rng)) * dir.normalized();
+    const auto nominal =
+        allocation::MakeGroundProblem(d, k, c, Eigen::Vector3d::Zero(), phi_now, allocation::GroundWeights{}, true);
+    const auto p = allocation::MakeGroundProblem(d, k, c, tau, phi_now, allocation::GroundWeights{}, true);
+    allocation::AllocationResult r;
+    double us = INFINITY;
+    for (int rep = 0; rep < kRepeats; ++rep) {
+      chain.Reset();
+      chain.Solve(nominal, prev.lambda, prev.phi);  // the last good command, as in the loop
+      const auto t0 = Clock::now();
+      r = chain.Solve(p, prev.lambda, prev.phi);
+      us = std::min(us, std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    }
+    ++e.chain.trials;
+    e.chain.us.push_back(us);
+    e.eased += r.ok && r.stage == allocation::Stage::kEased;
+    e.full += r.ok && r.stage != allocation::Stage::kEased;
+    e.failed += !r.ok;
+  }
+  return e;
+}
+
 }  // namespace
 
 int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o) {
@@ -154,8 +199,24 @@ int RunAllocBench(const model::RobotDescription& base, const AnalysisOptions& o)
       ground3_fast_mean = s_fast.Mean();
     }
   }
+  const ExcessDemand excess = TimeChainOnExcessDemand(base, o.seed, o.trials);
+  // Against the fast solver's p99 at 3 links in this run: how much longer the hardest ticks take.
+  const double excess_p99 = excess.chain.Quantile(0.99);
+  const double excess_ratio = ground3_p99 > 0 ? excess_p99 / ground3_p99 : 0;
+  std::printf(
+      "3      chain, demand beyond the limits: eased %d, met in full %d, failed %d; mean %.1f us, p99 %.1f us "
+      "(%.1f x the fast solver's p99)\n",
+      excess.eased, excess.full, excess.failed, excess.chain.Mean(), excess_p99, excess_ratio);
   {
     MetricsWriter m(o.out_dir + "/metrics.json");
+    m.Value("excess_demand", nlohmann::ordered_json{{"links", base.link_count()},
+                                                    {"trials", excess.chain.trials},
+                                                    {"eased", excess.eased},
+                                                    {"met_in_full", excess.full},
+                                                    {"failed", excess.failed},
+                                                    {"mean_us", Rounded(excess.chain.Mean(), 6)},
+                                                    {"p99_us", Rounded(excess_p99, 6)},
+                                                    {"p99_vs_fast_p99", Rounded(excess_ratio, 6)}});
     m.Number("seed", o.seed);
     m.Number("trials", o.trials);
     m.Value("cases", cases);

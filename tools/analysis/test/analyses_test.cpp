@@ -141,6 +141,11 @@ TEST(AnalysesTest, AllocBenchReportsEveryCaseAndTheFastSolverSolvesTheSolvableTr
   }
   ASSERT_EQ(m["feasibility"].size(), 5u);
   for (const auto& f : m["feasibility"]) EXPECT_EQ(f["fast_missed"].get<int>(), 0) << f["links"].get<int>() << " links";
+  // Demands beyond the limits go down the whole chain: most are eased, each trial is counted once.
+  const auto& e = m["excess_demand"];
+  EXPECT_EQ(e["eased"].get<int>() + e["met_in_full"].get<int>() + e["failed"].get<int>(), o.trials);
+  EXPECT_GT(e["eased"].get<int>(), o.trials / 2) << e.dump();
+  EXPECT_GT(e["p99_us"].get<double>(), 0.0);
 }
 
 // A failure reason may quote a log line: quotes, backslashes and control characters survive the

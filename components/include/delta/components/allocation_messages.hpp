@@ -10,6 +10,9 @@
 
 namespace delta::components {
 
+static_assert(static_cast<int>(allocation::Stage::kEased) == delta_msg_STAGE_EASED,
+              "allocation::Stage and the IDL's SolverStage list the stages in the same order");
+
 inline void ToMessages(const allocation::AllocationResult& r, delta_msg_AllocatorId id, int64_t sample_stamp_ns,
                        double solve_time_us, const std::string& reason_prefix, msg::ActuatorCommand& c,
                        msg::AllocatorDiagnostics& dg) {

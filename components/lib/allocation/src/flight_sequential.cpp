@@ -18,6 +18,8 @@ const char* StageName(Stage s) {
       return "linear";
     case Stage::kLastGood:
       return "last_good";
+    case Stage::kEased:
+      return "eased";
   }
   return "?";
 }

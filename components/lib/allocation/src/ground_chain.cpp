@@ -55,6 +55,7 @@ AllocationResult GroundAllocator::SolveWithLessTorque(const GroundProblem& p, co
     if (!r.ok) r = slsqp_.Solve(eased, lambda0, phi0);
     if (r.ok) {
       r.torque_scale = scale;
+      r.stage = Stage::kEased;
       return r;
     }
   }

@@ -235,6 +235,7 @@ TEST(GroundAllocationTest, AnImpossibleMomentIsEasedToWhatTheLimitsAllowAndSaysS
   GroundAllocator alloc(3);
   const auto r = alloc.Solve(p, Eigen::VectorXd::Constant(3, 5.0), phi);
   ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_EQ(r.stage, Stage::kEased);
   EXPECT_LT(r.torque_scale, 1.0);
   EXPECT_THAT(r.reason,
               ::testing::HasSubstr("torque eased to " + std::to_string(static_cast<int>(100 * r.torque_scale)) +

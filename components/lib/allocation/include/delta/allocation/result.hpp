@@ -6,7 +6,8 @@
 
 namespace delta::allocation {
 
-enum class Stage { kNone, kFast, kSlsqp, kLinear, kLastGood };
+// In the order of the IDL's SolverStage (allocation_messages.hpp converts by value).
+enum class Stage { kNone, kFast, kSlsqp, kLinear, kLastGood, kEased };
 const char* StageName(Stage s);
 
 struct AllocationResult {
