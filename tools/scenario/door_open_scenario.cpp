@@ -91,9 +91,7 @@ ScenarioResult RunDoorOpen(const runtime::DdsConfig& dds, const std::string& out
       return true;
     };
     auto log = [&](bool pushing, const Eigen::Vector3d& ee) {
-      if (const msg::PropSample* now = FindProp(s.props(), "door"))
-        push_log.Add(s.Since() - t0, ee, StandingYaw(s.robot_state()), g.recorder.last_ground_diagnostics(),
-                     mm.ExertedForceW(), *now, pushing);
+      if (const msg::PropSample* now = FindProp(s.props(), "door")) push_log.Add(s.Since() - t0, mm, ee, *now, pushing);
     };
     ok = mm.TurnTo(std::atan2(to.y(), to.x()), 10.0, &why) && mm.MoveTo(beside, 0.015, 1.0, 30.0, &why, pump);
     if (ok) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "delta/runtime/error.hpp"
+#include "scenario/manipulation_mission.hpp"
 
 namespace delta::tools {
 
@@ -12,10 +13,11 @@ DoorPushLog::DoorPushLog(const std::string& csv_path) : csv_(csv_path) {
           "force_est_N,handle_force_N,door_travel_m,door_speed_mps\n";
 }
 
-void DoorPushLog::Add(double t_s, const Eigen::Vector3d& ee_W, double heading_rad,
-                      const msg::AllocatorDiagnostics& ground, const Eigen::Vector3d& exerted_W,
-                      const msg::PropSample& door, bool pushing) {
-  const double alpha_z = ground.target_alpha_C[2], estimate = exerted_W.norm();
+void DoorPushLog::Add(double t_s, ManipulationMission& mm, const Eigen::Vector3d& ee_W, const msg::PropSample& door,
+                      bool pushing) {
+  const msg::AllocatorDiagnostics& ground = mm.ground_diagnostics();
+  const double heading_rad = StandingYaw(mm.session().robot_state());
+  const double alpha_z = ground.target_alpha_C[2], estimate = mm.ExertedForceW().norm();
   if (pushing) {
     alpha_.Add(std::abs(alpha_z));
     if (std::isfinite(estimate)) {

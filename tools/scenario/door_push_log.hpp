@@ -17,12 +17,14 @@
 
 namespace delta::tools {
 
+class ManipulationMission;
+
 class DoorPushLog {
  public:
   explicit DoorPushLog(const std::string& csv_path);
-  // One tick; `pushing`: the yaw stick is the operator's push (the samples the metrics are over).
-  void Add(double t_s, const Eigen::Vector3d& ee_W, double heading_rad, const msg::AllocatorDiagnostics& ground,
-           const Eigen::Vector3d& exerted_W, const msg::PropSample& door, bool pushing);
+  // One tick of `mm`'s robot at the end effector `ee_W` (the caller has measured it this tick);
+  // `pushing`: the yaw stick is the operator's push (the samples the metrics are over).
+  void Add(double t_s, ManipulationMission& mm, const Eigen::Vector3d& ee_W, const msg::PropSample& door, bool pushing);
   // While pushing (NaN without a push): push_yaw_alpha_p50_radps2 and _max_radps2, of |the
   // commanded yaw acceleration|; push_force_est_p50_N, of |the estimated force|, and
   // push_force_est_err_rms_N, its error against the twin's contact force.

@@ -75,8 +75,7 @@ StreamRun PlayAtProp(GroundRun& g, ManipulationMission& mm, const JoystickProp& 
     // A recording does not say when its operator pushes: the push is the end link on the handle
     // while the door has not reached its stop.
     if (push && adopted && now)
-      push->Add(s.Since() - t0, mm.EndEffectorW(), StandingYaw(s.robot_state()), g.recorder.last_ground_diagnostics(),
-                mm.ExertedForceW(), *now, now->robot_force_N > 0.0 && !now->active);
+      push->Add(s.Since() - t0, mm, mm.EndEffectorW(), *now, now->robot_force_N > 0.0 && !now->active);
     return !player.dropped();
   });
   if (push) {

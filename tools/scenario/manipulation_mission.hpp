@@ -96,6 +96,8 @@ class ManipulationMission {
   // RMS distance of the end effector from the target it was sent, over the holds of MoveTo.
   double ee_err_rms_m() const { return n_err_ ? std::sqrt(err_sq_ / n_err_) : NAN; }
   ScenarioSession& session() { return g_.session; }
+  // The ground allocator's latest diagnostics (the attitude law's demand, the stage).
+  const msg::AllocatorDiagnostics& ground_diagnostics() const { return g_.recorder.last_ground_diagnostics(); }
   int leave_reaims() const { return back_reaims_; }  // Leave's way back re-aimed after out-of-reach refusals
   // Empty while the robot stayed armed; else when and how the supervisor first disarmed it while
   // manipulating ("at 45.2 s: FS_ARM_OFF, MM_MANIPULATION: <its reason>"). A failsafe on the
