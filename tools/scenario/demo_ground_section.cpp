@@ -25,11 +25,11 @@ struct GroundReport {
   unsigned seed;
   bool all = true;
 
-  ScenarioResult Run(const std::string& name, bool linear = false, bool counted = true, bool record = false) {
+  ScenarioResult Run(const std::string& name, bool linear = false, bool record = false) {
     ScenarioOptions o{seed, true, true, "", linear, true};
     o.record = record;
     ScenarioResult res = RunScenario(name, dds, out + "/" + name + (linear ? "_linear" : ""), o);
-    all = all && (res.passed || !counted);
+    all = all && res.passed;
     return res;
   }
   void Heading(const std::string& title, const std::vector<const ScenarioResult*>& runs) {
@@ -108,7 +108,7 @@ double WriteRollCircle(GroundReport& g) {
 
 void WriteButtonPush(GroundReport& g) {
   std::ostream& r = g.r;
-  const auto b = g.Run("button_push", false, true, /*record=*/true);
+  const auto b = g.Run("button_push", false, /*record=*/true);
   g.Heading("button_push (the paper's button: 50 mm at 0.78 m, whole-body IK, scene config/scenes/button_push.yaml)",
             {&b});
   const auto& m = b.metrics;
@@ -189,14 +189,11 @@ void WriteJoystickButton(GroundReport& g) {
 
 void WriteJoystickDoor(GroundReport& g) {
   std::ostream& r = g.r;
-  // A known limit (README): reported, not counted in the demo's verdict.
-  const auto j = g.Run("joystick_door", false, /*counted=*/false);
+  const auto j = g.Run("joystick_door");
   g.Heading("joystick_door (the door opened through a recorded PS4 stream, tests/data/joystick/ps4_kernel_door.txt)",
             {&j});
   const auto& m = j.metrics;
-  r << "A known limit, reported here and not counted in the demo's verdict: the robot stays standing on 24 of seeds "
-       "1-24, but the open-loop push stops the door 2-6 cm short of its stop on 11 of them (README, "
-       "Manipulation).\n\n";
+  r << "Over seeds 1-144 the stream opens the door with the robot standing on 141 (README, Manipulation).\n\n";
   Table(r, {{"requests of the stream", m.Raw("requests"), "all accepted"},
             {"door travel [m]", N(m.Number("door_travel_m")), ">= 0.5 (its stop)"},
             {"commanded yaw acceleration while pushing, median / peak [rad/s^2]",

@@ -6,7 +6,8 @@
 //   button's height and forward, pressed, backed off, locomotion.
 // - joystick_door (config/scenes/door_open.yaml, tests/data/joystick/ps4_kernel_door.txt): the
 //   same approach to beside the door's handle, then the right stick turns the whole robot so
-//   that the end link pushes the handle (the paper's door), let go, backed off, locomotion; the
+//   that the end link pushes the handle (the paper's door), let go, a counter-turn, backed off,
+//   locomotion; the
 //   push is logged as door_open logs it (door_push.csv, door_push.png: DoorPushLog).
 // --stream FILE plays another recording. Pass: every request of the stream accepted, the prop
 // worked (pressed; the door at its stop), standing throughout, the friction inside the cone,
